@@ -1,0 +1,25 @@
+//! `tessera-glsl`: the GLSL 1.10/1.20 front-end of Tessera.
+//!
+//! Source strings go through the preprocessor ([`pp`]), the lexer ([`lex`]) and the parser
+//! ([`parse`]) into an [`ast::Ast`]; the checker ([`sema`]) resolves names and types against
+//! the built-in tables ([`builtins`], [`state`]) and lowers the shader to the scalar, typed IR
+//! ([`ir`], semantics in `docs/ir.md`); the linker ([`link`]) joins the shaders of a program,
+//! assigns the uniform block layout and the varying slots, runs the optimisation passes
+//! ([`opt`]) and the uniformity analysis ([`analysis`]), and validates the result ([`valid`]).
+//! [`interp`] is the reference interpreter of the IR, the oracle for the JIT.
+//!
+//! Non-goals: GLSL 1.30 and later, GLSL ES, SPIR-V.
+//!
+//! ```text
+//! compile(Stage, &[source])  -> Shader  (info log, ok)
+//! link(&[&Shader], &options) -> Result<Program, info log>
+//! ```
+
+#![warn(missing_docs)]
+
+pub mod analysis;
+pub mod ast;
+pub mod diag;
+pub mod ir;
+pub mod program;
+pub mod state;
