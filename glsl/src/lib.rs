@@ -1,12 +1,13 @@
 //! `tessera-glsl`: the GLSL 1.10/1.20 front-end of Tessera.
 //!
 //! Source strings go through the preprocessor ([`pp`]), the lexer ([`lex`]) and the parser
-//! ([`parse`]) into an [`ast::Ast`]; the checker ([`sema`]) resolves names and types against
-//! the built-in tables ([`builtins`], [`state`]) and lowers the shader to the scalar, typed IR
-//! ([`ir`], semantics in `docs/ir.md`); the linker ([`link`]) joins the shaders of a program,
-//! assigns the uniform block layout and the varying slots, runs the optimisation passes
-//! ([`opt`]) and the uniformity analysis ([`analysis`]), and validates the result ([`valid`]).
-//! [`interp`] is the reference interpreter of the IR, the oracle for the JIT.
+//! ([`parse`]) into an [`ast::Ast`]; the checker ([`sema`]) resolves names and types ([`types`])
+//! against the built-in tables ([`builtins`], [`state`]) and lowers the shader to the scalar,
+//! typed IR ([`ir`], semantics in `docs/ir.md`); the linker ([`link`]) joins the shaders of a
+//! program, assigns the uniform block layout and the varying slots, runs the optimisation
+//! passes ([`opt`]) and the uniformity analysis ([`analysis`]), and validates the result
+//! ([`valid`]). [`interp`] is the reference interpreter of the IR, the oracle for the JIT;
+//! [`text`] prints and parses the IR's textual form for snapshots and reproducers.
 //!
 //! Non-goals: GLSL 1.30 and later, GLSL ES, SPIR-V.
 //!
@@ -19,7 +20,23 @@
 
 pub mod analysis;
 pub mod ast;
+pub mod builtins;
 pub mod diag;
+pub mod interp;
 pub mod ir;
+pub mod lex;
+pub mod link;
+pub mod opt;
+pub mod parse;
+pub mod pp;
 pub mod program;
+pub mod sema;
 pub mod state;
+pub mod text;
+pub mod types;
+pub mod valid;
+
+pub use ir::Stage;
+pub use link::{link, LinkOptions};
+pub use program::Program;
+pub use sema::{compile, Shader};

@@ -1,1 +1,3 @@
-//! placeholder
+//! `tessera-jit`: compiles the typed IR with Cranelift into 8-wide kernels. (Being written.)
+
+#![warn(missing_docs)]

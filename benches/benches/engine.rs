@@ -1,0 +1,2 @@
+//! Criterion benchmarks (engine): being written.
+fn main() {}

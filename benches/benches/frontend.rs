@@ -1,0 +1,2 @@
+//! Criterion benchmarks (frontend): being written.
+fn main() {}

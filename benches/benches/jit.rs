@@ -1,0 +1,2 @@
+//! Criterion benchmarks (jit): being written.
+fn main() {}

@@ -1,0 +1,2 @@
+//! Criterion benchmarks (raster): being written.
+fn main() {}

@@ -1,0 +1,17 @@
+//! The linker: joins the shaders of a program. (Being written.)
+
+use crate::program::Program;
+use crate::sema::Shader;
+
+/// Options of a link (`glBindAttribLocation` calls made before `glLinkProgram`, ...).
+#[derive(Clone, Debug, Default)]
+pub struct LinkOptions {
+    /// `(name, location)` pairs from `glBindAttribLocation`.
+    pub attrib_bindings: Vec<(String, u32)>,
+}
+
+/// Links shaders into a program, or returns the link info log.
+pub fn link(shaders: &[&Shader], options: &LinkOptions) -> Result<Program, String> {
+    let _ = (shaders, options);
+    Err("error: the linker is not implemented yet\n".into())
+}
