@@ -6,3 +6,5 @@
 #![warn(missing_docs)]
 
 pub mod abi;
+pub mod fpenv;
+pub mod limits;
