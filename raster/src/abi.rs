@@ -94,7 +94,11 @@ pub struct Plane {
 impl Plane {
     /// A constant.
     pub const fn constant(a: f32) -> Self {
-        Self { a, dx: 0.0, dy: 0.0 }
+        Self {
+            a,
+            dx: 0.0,
+            dy: 0.0,
+        }
     }
 
     /// The value at pixel offset `(fx, fy)` from the reference pixel.
@@ -190,7 +194,10 @@ mod tests {
         assert_eq!(offset_of!(FragPrim, front_facing), 68);
         assert_eq!(offset_of!(FragQuad, mask), 8);
         assert_eq!(offset_of!(FragQuad, color), 16);
-        assert_eq!(offset_of!(FragQuad, depth), 16 + 4 * 8 * 4 * MAX_COLOR_OUTPUTS);
+        assert_eq!(
+            offset_of!(FragQuad, depth),
+            16 + 4 * 8 * 4 * MAX_COLOR_OUTPUTS
+        );
         assert_eq!(align_of::<FragQuad>(), 16);
         assert_eq!(offset_of!(ThreadCtx, status), 8);
         assert_eq!(offset_of!(VertexBatch, count), 16);

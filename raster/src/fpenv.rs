@@ -33,11 +33,16 @@ impl FtzGuard {
         {
             let saved = read_mxcsr();
             write_mxcsr(saved | MXCSR_FTZ | MXCSR_DAZ);
-            Self { saved, _not_send: PhantomData }
+            Self {
+                saved,
+                _not_send: PhantomData,
+            }
         }
         #[cfg(not(target_arch = "x86_64"))]
         {
-            Self { _not_send: PhantomData }
+            Self {
+                _not_send: PhantomData,
+            }
         }
     }
 }
@@ -94,7 +99,10 @@ mod tests {
         assert!(halve_min_positive() > 0.0, "denormals are kept by default");
         {
             let _guard = FtzGuard::new();
-            assert_eq!(read_mxcsr() & (MXCSR_FTZ | MXCSR_DAZ), MXCSR_FTZ | MXCSR_DAZ);
+            assert_eq!(
+                read_mxcsr() & (MXCSR_FTZ | MXCSR_DAZ),
+                MXCSR_FTZ | MXCSR_DAZ
+            );
             assert_eq!(halve_min_positive(), 0.0);
             // DAZ: a denormal input reads as zero.
             let denormal = std::hint::black_box(f32::from_bits(1));

@@ -6,5 +6,27 @@
 #![warn(missing_docs)]
 
 pub mod abi;
+mod bin;
+mod blend;
+mod clip;
+mod depth;
+pub mod draw;
 pub mod fpenv;
+pub mod framebuffer;
+pub mod kernel;
 pub mod limits;
+mod prim;
+mod sched;
+mod setup;
+pub mod state;
+mod stencil;
+mod tile;
+mod vertex;
+
+pub use draw::{
+    Draw, DrawError, DrawStats, Elements, FragInput, FragmentKernel, Program, VertexKernel,
+    VertexOutputs,
+};
+pub use framebuffer::{ColorFormat, DepthFormat, Framebuffer, FramebufferError};
+pub use sched::{draw, Renderer, TileOrder};
+pub use state::RasterState;

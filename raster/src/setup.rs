@@ -1,0 +1,600 @@
+//! Setup: from clip-space primitives to what the tile rasterizer needs.
+//!
+//! Per primitive: the viewport and depth-range transform, snapping to 8 sub-pixel bits,
+//! facing from the signed area of the (clipped) polygon in window space, culling, two-sided
+//! input selection, 64-bit edge functions with the top-left rule, a pixel bounding box, and
+//! the FragPrim planes of `1/w`, `z` and `value/w`, computed in f64 about a reference pixel at
+//! the bounding box's lower-left corner and stored as f32.
+//!
+//! Fill convention (GL window coordinates, y up): a pixel is covered when its centre is
+//! strictly inside the triangle, or exactly on a *top* edge (horizontal, interior below) or a
+//! *left* edge (interior to its right). Two triangles sharing an edge see it with opposite
+//! directions, so exactly one of them owns the centres on it.
+
+use crate::abi::Plane;
+use crate::bin::Chunk;
+use crate::clip::{clip_polygon, clip_segment, ClipPlanes, ClipVertex, Polygon};
+use crate::draw::Elements;
+use crate::limits::{
+    COORD_LIMIT, FIXED_ONE, MAX_CLIPPED_VERTICES, MAX_CLIP_PLANES, MAX_POINT_SIZE, SUBPIXEL_BITS,
+};
+use crate::prim::{self, Shape};
+use crate::state::{CullFace, PointOrigin, PointState, PrimitiveMode};
+use crate::vertex::Shaded;
+
+/// Half a pixel in fixed point: pixel `p`'s centre is at `p * FIXED_ONE + HALF`.
+const HALF: i64 = FIXED_ONE / 2;
+
+/// A half-open pixel rectangle `[x0, x1) x [y0, y1)`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct PixRect {
+    pub x0: i32,
+    pub y0: i32,
+    pub x1: i32,
+    pub y1: i32,
+}
+
+impl PixRect {
+    pub fn intersect(&self, o: &PixRect) -> PixRect {
+        PixRect {
+            x0: self.x0.max(o.x0),
+            y0: self.y0.max(o.y0),
+            x1: self.x1.min(o.x1),
+            y1: self.y1.min(o.y1),
+        }
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.x0 >= self.x1 || self.y0 >= self.y1
+    }
+}
+
+/// An edge function `c + a * px + b * py` over integer pixel coordinates; the pixel is on the
+/// inner side when the value is `>= 0` (the top-left bias is folded into `c`).
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct Edge {
+    pub c: i64,
+    pub a: i64,
+    pub b: i64,
+}
+
+impl Edge {
+    #[inline]
+    pub fn at(&self, px: i64, py: i64) -> i64 {
+        self.c + self.a * px + self.b * py
+    }
+}
+
+/// A width-1 segment in fixed point, rasterized by the diamond-exit rule.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct Segment {
+    pub xa: i64,
+    pub ya: i64,
+    pub xb: i64,
+    pub yb: i64,
+}
+
+/// Which pixels of its bounding box a primitive covers.
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum Coverage {
+    Triangle([Edge; 3]),
+    Line(Segment),
+    /// Every pixel of the bounding box (points).
+    Rect,
+}
+
+/// A primitive ready for the tile rasterizer.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Prim {
+    pub bbox: PixRect,
+    pub coverage: Coverage,
+    pub front: bool,
+    pub ref_x: i32,
+    pub ref_y: i32,
+    pub w: Plane,
+    pub z: Plane,
+    pub point_coord: [Plane; 2],
+    /// Index of the first input plane in the chunk's plane array.
+    pub planes: u32,
+}
+
+/// A vertex output slot gathered for setup.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct SlotRef {
+    pub slot: u32,
+    pub clamp: bool,
+    /// Take the provoking vertex's value (colour under flat shading).
+    pub flat: bool,
+}
+
+/// A fragment input: indices into the gathered slots.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct InputRef {
+    pub front: usize,
+    pub back: usize,
+    pub flat: bool,
+}
+
+/// Per-draw constants of setup.
+pub(crate) struct Setup {
+    pub mode: PrimitiveMode,
+    /// Viewport transform: window = ndc * scale + offset, for x, y, z.
+    pub scale: [f64; 3],
+    pub offset: [f64; 3],
+    /// Where triangles and lines may produce fragments (viewport, scissor, framebuffer).
+    pub rect: PixRect,
+    /// Where points may (scissor, framebuffer: wide points may leave the viewport).
+    pub point_rect: PixRect,
+    pub clip: ClipPlanes,
+    pub user_planes: [[f64; 4]; MAX_CLIP_PLANES],
+    pub cull: Option<CullFace>,
+    pub ccw_is_front: bool,
+    pub two_side: bool,
+    pub slots: Vec<SlotRef>,
+    pub inputs: Vec<InputRef>,
+    pub position: u32,
+    pub point_size: Option<u32>,
+    pub clip_vertex: Option<u32>,
+    pub point: PointState,
+    pub tiles_x: u32,
+}
+
+/// Per-task scratch: two clipping buffers and the provoking vertex's attributes.
+pub(crate) struct Scratch {
+    poly: Polygon,
+    tmp: Polygon,
+    flat: Vec<f32>,
+    point_size: f32,
+}
+
+impl Scratch {
+    pub fn new(n_attr: usize) -> Self {
+        Self {
+            poly: Polygon::new(n_attr),
+            tmp: Polygon::new(n_attr),
+            flat: vec![0.0; n_attr],
+            point_size: 1.0,
+        }
+    }
+}
+
+#[inline]
+fn floor_div(a: i64, b: i64) -> i64 {
+    a.div_euclid(b)
+}
+
+/// Window coordinate to fixed point. The clamp only acts on values the guard band already
+/// excluded up to rounding; NaN cannot reach here (clip drops it) but would map to 0.
+#[inline]
+fn snap(v: f64) -> i64 {
+    (v.clamp(-COORD_LIMIT, COORD_LIMIT) * FIXED_ONE as f64).round() as i64
+}
+
+impl Setup {
+    /// Sets up primitives `range` into `chunk`.
+    pub fn run(
+        &self,
+        shaded: &Shaded,
+        elements: &Elements,
+        range: std::ops::Range<usize>,
+        sc: &mut Scratch,
+        chunk: &mut Chunk,
+    ) {
+        let n_elem = elements.len();
+        let shape = prim::shape(self.mode);
+        let nv = match shape {
+            Shape::Point => 1,
+            Shape::Line => 2,
+            Shape::Triangle => 3,
+        };
+        for i in range {
+            let a = prim::get(self.mode, n_elem, i);
+            chunk.stats.primitives += 1;
+            let before = chunk.prims.len();
+            if self.gather(shaded, elements, &a, nv, sc) {
+                match shape {
+                    Shape::Point => self.point(sc, chunk),
+                    Shape::Line => self.line(sc, chunk),
+                    Shape::Triangle => self.polygon(sc, chunk),
+                }
+            }
+            if chunk.prims.len() == before {
+                chunk.stats.primitives_dropped += 1;
+            }
+        }
+    }
+
+    /// Loads the primitive's vertices into `sc.poly`; false if a position is not finite.
+    fn gather(
+        &self,
+        shaded: &Shaded,
+        elements: &Elements,
+        a: &prim::Assembled,
+        nv: usize,
+        sc: &mut Scratch,
+    ) -> bool {
+        let poly = &mut sc.poly;
+        poly.n = nv;
+        for k in 0..nv {
+            let v = shaded.vertex_of(elements, a.verts[k]);
+            let cv = &mut poly.verts[k];
+            for j in 0..4 {
+                cv.pos[j] = f64::from(shaded.get(v, self.position + j as u32));
+            }
+            if !cv.pos.iter().all(|p| p.is_finite()) {
+                return false;
+            }
+            if self.clip.n_user > 0 {
+                let src = self.clip_vertex.unwrap_or(self.position);
+                let e: [f64; 4] = std::array::from_fn(|j| f64::from(shaded.get(v, src + j as u32)));
+                for (u, plane) in self.user_planes[..self.clip.n_user].iter().enumerate() {
+                    // NaN distances are outside (see `ClipPlanes::outcode`).
+                    cv.user[u] =
+                        plane[0] * e[0] + plane[1] * e[1] + plane[2] * e[2] + plane[3] * e[3];
+                }
+            }
+            let attrs = poly.attr_mut(k);
+            for (d, s) in attrs.iter_mut().zip(&self.slots) {
+                let x = shaded.get(v, s.slot);
+                *d = if s.clamp { x.max(0.0).min(1.0) } else { x };
+            }
+        }
+        if self.slots.iter().any(|s| s.flat) {
+            let v = shaded.vertex_of(elements, a.provoking);
+            for (d, s) in sc.flat.iter_mut().zip(&self.slots) {
+                let x = shaded.get(v, s.slot);
+                *d = if s.clamp { x.max(0.0).min(1.0) } else { x };
+            }
+            for k in 0..nv {
+                let attrs = poly.attr_mut(k);
+                for ((d, s), &f) in attrs.iter_mut().zip(&self.slots).zip(&sc.flat) {
+                    if s.flat {
+                        *d = f;
+                    }
+                }
+            }
+        }
+        if nv == 1 {
+            let v = shaded.vertex_of(elements, a.verts[0]);
+            let size = match self.point_size {
+                Some(slot) if self.point.program_size => shaded.get(v, slot),
+                _ => self.point.size,
+            };
+            // NaN becomes 1 through `max`.
+            sc.point_size = size.max(1.0).min(MAX_POINT_SIZE);
+        }
+        true
+    }
+
+    /// Window position of a clip vertex: fixed-point x, y; depth; 1/w.
+    #[inline]
+    fn window(&self, v: &ClipVertex) -> (i64, i64, f64, f64) {
+        let iw = 1.0 / v.pos[3];
+        let x = v.pos[0] * iw * self.scale[0] + self.offset[0];
+        let y = v.pos[1] * iw * self.scale[1] + self.offset[1];
+        let z = (v.pos[2] * iw * self.scale[2] + self.offset[2]).clamp(0.0, 1.0);
+        (snap(x), snap(y), z, iw)
+    }
+
+    fn polygon(&self, sc: &mut Scratch, chunk: &mut Chunk) {
+        let poly = &mut sc.poly;
+        let mut any_out = 0;
+        let mut all_out = !0;
+        for k in 0..3 {
+            let code = self.clip.outcode(&poly.verts[k]);
+            any_out |= code;
+            all_out &= code;
+        }
+        if all_out != 0 {
+            return;
+        }
+        if any_out != 0 {
+            clip_polygon(&self.clip, any_out, poly, &mut sc.tmp);
+            if poly.n < 3 {
+                return;
+            }
+        }
+        let n = poly.n;
+        let mut win = [(0i64, 0i64, 0f64, 0f64); MAX_CLIPPED_VERTICES];
+        for (w, v) in win.iter_mut().zip(&poly.verts[..n]) {
+            *w = self.window(v);
+        }
+        // Twice the polygon's signed area in fixed point; each term is below 2^52.
+        let mut area: i128 = 0;
+        for i in 1..n - 1 {
+            area += i128::from(cross(&win[0], &win[i], &win[i + 1]));
+        }
+        if area == 0 {
+            return;
+        }
+        let front = (area > 0) == self.ccw_is_front;
+        match self.cull {
+            Some(CullFace::FrontAndBack) => return,
+            Some(CullFace::Front) if front => return,
+            Some(CullFace::Back) if !front => return,
+            _ => {}
+        }
+        let back_inputs = self.two_side && !front;
+        for i in 1..n - 1 {
+            self.triangle(poly, [0, i, i + 1], &win, front, back_inputs, chunk);
+        }
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn triangle(
+        &self,
+        poly: &Polygon,
+        idx: [usize; 3],
+        win: &[(i64, i64, f64, f64); MAX_CLIPPED_VERTICES],
+        front: bool,
+        back_inputs: bool,
+        chunk: &mut Chunk,
+    ) {
+        let [i0, mut i1, mut i2] = idx;
+        let area = cross(&win[i0], &win[i1], &win[i2]);
+        if area == 0 {
+            return;
+        }
+        if area < 0 {
+            std::mem::swap(&mut i1, &mut i2);
+        }
+        let v = [win[i0], win[i1], win[i2]];
+        let mut edges = [Edge::default(); 3];
+        for (k, e) in edges.iter_mut().enumerate() {
+            let (xa, ya) = (v[k].0, v[k].1);
+            let (xb, yb) = (v[(k + 1) % 3].0, v[(k + 1) % 3].1);
+            let (dx, dy) = (xb - xa, yb - ya);
+            let top_left = dy < 0 || (dy == 0 && dx < 0);
+            *e = Edge {
+                a: -dy * FIXED_ONE,
+                b: dx * FIXED_ONE,
+                c: dx * (HALF - ya) - dy * (HALF - xa) - i64::from(!top_left),
+            };
+        }
+        let (xmin, xmax) = (
+            v.iter().map(|p| p.0).min().unwrap_or(0),
+            v.iter().map(|p| p.0).max().unwrap_or(0),
+        );
+        let (ymin, ymax) = (
+            v.iter().map(|p| p.1).min().unwrap_or(0),
+            v.iter().map(|p| p.1).max().unwrap_or(0),
+        );
+        let bbox = PixRect {
+            x0: (floor_div(xmin - HALF - 1, FIXED_ONE) + 1) as i32,
+            y0: (floor_div(ymin - HALF - 1, FIXED_ONE) + 1) as i32,
+            x1: (floor_div(xmax - HALF, FIXED_ONE) + 1) as i32,
+            y1: (floor_div(ymax - HALF, FIXED_ONE) + 1) as i32,
+        }
+        .intersect(&self.rect);
+        if bbox.is_empty() {
+            return;
+        }
+        let (rx, ry) = (bbox.x0, bbox.y0);
+        let to_px = |f: i64| f as f64 / FIXED_ONE as f64;
+        let (x0, y0) = (to_px(v[0].0), to_px(v[0].1));
+        let (ex1, ey1) = (to_px(v[1].0) - x0, to_px(v[1].1) - y0);
+        let (ex2, ey2) = (to_px(v[2].0) - x0, to_px(v[2].1) - y0);
+        let inv_area = 1.0 / (ex1 * ey2 - ex2 * ey1);
+        let (fx, fy) = (f64::from(rx) + 0.5 - x0, f64::from(ry) + 0.5 - y0);
+        let plane = |f0: f64, f1: f64, f2: f64| -> Plane {
+            let (d1, d2) = (f1 - f0, f2 - f0);
+            let dx = (d1 * ey2 - d2 * ey1) * inv_area;
+            let dy = (d2 * ex1 - d1 * ex2) * inv_area;
+            Plane {
+                a: (f0 + dx * fx + dy * fy) as f32,
+                dx: dx as f32,
+                dy: dy as f32,
+            }
+        };
+        let ids = [i0, i1, i2];
+        let iw = ids.map(|i| win[i].3);
+        let w = plane(iw[0], iw[1], iw[2]);
+        let z = plane(win[i0].2, win[i1].2, win[i2].2);
+        let first_plane = chunk.planes.len() as u32;
+        for inp in &self.inputs {
+            let s = if back_inputs { inp.back } else { inp.front };
+            let p = if inp.flat {
+                let c = poly.attr(i0)[s];
+                Plane {
+                    a: c * w.a,
+                    dx: c * w.dx,
+                    dy: c * w.dy,
+                }
+            } else {
+                let f = ids.map(|i| f64::from(poly.attr(i)[s]));
+                plane(f[0] * iw[0], f[1] * iw[1], f[2] * iw[2])
+            };
+            chunk.planes.push(p);
+        }
+        chunk.push(
+            Prim {
+                bbox,
+                coverage: Coverage::Triangle(edges),
+                front,
+                ref_x: rx,
+                ref_y: ry,
+                w,
+                z,
+                point_coord: [Plane::default(); 2],
+                planes: first_plane,
+            },
+            self.tiles_x,
+        );
+    }
+
+    fn line(&self, sc: &mut Scratch, chunk: &mut Chunk) {
+        let poly = &mut sc.poly;
+        let c0 = self.clip.outcode(&poly.verts[0]);
+        let c1 = self.clip.outcode(&poly.verts[1]);
+        if c0 & c1 != 0 {
+            return;
+        }
+        if (c0 | c1) != 0 && !clip_segment(&self.clip, c0 | c1, poly, &mut sc.tmp) {
+            return;
+        }
+        let (a, b) = (self.window(&poly.verts[0]), self.window(&poly.verts[1]));
+        let seg = Segment {
+            xa: a.0,
+            ya: a.1,
+            xb: b.0,
+            yb: b.1,
+        };
+        let (dx, dy) = (seg.xb - seg.xa, seg.yb - seg.ya);
+        if dx == 0 && dy == 0 {
+            return;
+        }
+        // Fragments lie within one pixel of the segment's extent.
+        let bbox = PixRect {
+            x0: floor_div(seg.xa.min(seg.xb), FIXED_ONE) as i32 - 1,
+            y0: floor_div(seg.ya.min(seg.yb), FIXED_ONE) as i32 - 1,
+            x1: floor_div(seg.xa.max(seg.xb), FIXED_ONE) as i32 + 2,
+            y1: floor_div(seg.ya.max(seg.yb), FIXED_ONE) as i32 + 2,
+        }
+        .intersect(&self.rect);
+        if bbox.is_empty() {
+            return;
+        }
+        let (rx, ry) = (bbox.x0, bbox.y0);
+        // t = ((p - a) . (b - a)) / |b - a|^2 at pixel centres (GL 2.1 eq. 3.5).
+        let (fdx, fdy) = (dx as f64 / FIXED_ONE as f64, dy as f64 / FIXED_ONE as f64);
+        let len2 = fdx * fdx + fdy * fdy;
+        let (px, py) = (
+            f64::from(rx) + 0.5 - seg.xa as f64 / FIXED_ONE as f64,
+            f64::from(ry) + 0.5 - seg.ya as f64 / FIXED_ONE as f64,
+        );
+        let (t0, tdx, tdy) = ((px * fdx + py * fdy) / len2, fdx / len2, fdy / len2);
+        let plane = |fa: f64, fb: f64| -> Plane {
+            let d = fb - fa;
+            Plane {
+                a: (fa + d * t0) as f32,
+                dx: (d * tdx) as f32,
+                dy: (d * tdy) as f32,
+            }
+        };
+        let w = plane(a.3, b.3);
+        let z = plane(a.2, b.2);
+        let first_plane = chunk.planes.len() as u32;
+        for inp in &self.inputs {
+            let p = if inp.flat {
+                let c = poly.attr(0)[inp.front];
+                Plane {
+                    a: c * w.a,
+                    dx: c * w.dx,
+                    dy: c * w.dy,
+                }
+            } else {
+                plane(
+                    f64::from(poly.attr(0)[inp.front]) * a.3,
+                    f64::from(poly.attr(1)[inp.front]) * b.3,
+                )
+            };
+            chunk.planes.push(p);
+        }
+        chunk.push(
+            Prim {
+                bbox,
+                coverage: Coverage::Line(seg),
+                front: true,
+                ref_x: rx,
+                ref_y: ry,
+                w,
+                z,
+                point_coord: [Plane::default(); 2],
+                planes: first_plane,
+            },
+            self.tiles_x,
+        );
+    }
+
+    fn point(&self, sc: &mut Scratch, chunk: &mut Chunk) {
+        let poly = &sc.poly;
+        if !self.clip.point_visible(&poly.verts[0]) {
+            return;
+        }
+        let (x, y, z, iw) = self.window(&poly.verts[0]);
+        let (xw, yw) = (x as f64 / FIXED_ONE as f64, y as f64 / FIXED_ONE as f64);
+        let size = f64::from(sc.point_size);
+        let (x0, y0, side_x, side_y) = if self.point.sprite {
+            // Pixels whose centres lie in the square [c - size/2, c + size/2), per axis.
+            let lo = |c: f64| (c - size / 2.0 - 0.5).ceil();
+            let hi = |c: f64| (c + size / 2.0 - 0.5).ceil();
+            (lo(xw), lo(yw), hi(xw) - lo(xw), hi(yw) - lo(yw))
+        } else {
+            // GL 2.1 section 3.3: the size is rounded; odd sizes centre on the pixel holding
+            // the point, even sizes on the nearest pixel corner.
+            let w = size.round().max(1.0);
+            let start = |c: f64| {
+                if w % 2.0 == 1.0 {
+                    c.floor() - (w - 1.0) / 2.0
+                } else {
+                    (c + 0.5).floor() - w / 2.0
+                }
+            };
+            (start(xw), start(yw), w, w)
+        };
+        let bbox = PixRect {
+            x0: x0 as i32,
+            y0: y0 as i32,
+            x1: (x0 + side_x) as i32,
+            y1: (y0 + side_y) as i32,
+        }
+        .intersect(&self.point_rect);
+        if bbox.is_empty() {
+            return;
+        }
+        let (rx, ry) = (bbox.x0, bbox.y0);
+        let point_coord = if self.point.sprite {
+            // GL 2.1 eq. 3.4: s = 1/2 + (x_f + 1/2 - x_w) / size, t likewise with the sign
+            // chosen by the coordinate origin.
+            let s = Plane {
+                a: (0.5 + (f64::from(rx) + 0.5 - xw) / size) as f32,
+                dx: (1.0 / size) as f32,
+                dy: 0.0,
+            };
+            let sign = match self.point.origin {
+                PointOrigin::UpperLeft => -1.0,
+                PointOrigin::LowerLeft => 1.0,
+            };
+            let t = Plane {
+                a: (0.5 + sign * (f64::from(ry) + 0.5 - yw) / size) as f32,
+                dx: 0.0,
+                dy: (sign / size) as f32,
+            };
+            [s, t]
+        } else {
+            [Plane::default(); 2]
+        };
+        let w = Plane::constant(iw as f32);
+        let first_plane = chunk.planes.len() as u32;
+        for inp in &self.inputs {
+            chunk.planes.push(Plane::constant(
+                (f64::from(poly.attr(0)[inp.front]) * iw) as f32,
+            ));
+        }
+        chunk.push(
+            Prim {
+                bbox,
+                coverage: Coverage::Rect,
+                front: true,
+                ref_x: rx,
+                ref_y: ry,
+                w,
+                z: Plane::constant(z as f32),
+                point_coord,
+                planes: first_plane,
+            },
+            self.tiles_x,
+        );
+    }
+}
+
+/// Twice the signed area of a window-space triangle, in fixed point squared.
+#[inline]
+fn cross(a: &(i64, i64, f64, f64), b: &(i64, i64, f64, f64), c: &(i64, i64, f64, f64)) -> i64 {
+    (b.0 - a.0) * (c.1 - a.1) - (c.0 - a.0) * (b.1 - a.1)
+}
+
+const _: () = assert!(
+    SUBPIXEL_BITS == 8,
+    "HALF and the fixed-point budget in limits assume 8 bits"
+);

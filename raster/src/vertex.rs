@@ -1,0 +1,170 @@
+//! The vertex stage: shades every vertex a draw references exactly once, on the pool.
+//!
+//! Reuse: a dense index range (every `glDrawArrays`, and index buffers whose range is at most
+//! twice their length) is shaded as the range; a sparse index buffer is reduced to its sorted
+//! unique indices first. Either way each element maps to one shaded vertex, so strips and
+//! indexed meshes shade each vertex once, with no post-transform cache to miss.
+
+use crate::abi::{KernelEnv, ThreadCtx, VertexBatch, LANES, STATUS_LOOP_LIMIT};
+use crate::draw::{Draw, DrawError, Elements};
+use crate::fpenv::FtzGuard;
+use crate::limits::VERTEX_GROUPS_PER_TASK;
+use rayon::prelude::*;
+
+/// How an element position finds its shaded vertex.
+enum VertexMap {
+    /// Shaded vertex `i` is vertex `base + i`.
+    Dense { base: u32 },
+    /// Element `e`'s shaded vertex is `map[e]`; shaded vertex `i` is vertex `unique[i]`.
+    Sparse { map: Vec<u32>, unique: Vec<u32> },
+}
+
+/// The shaded vertices of a draw: output slot `s` of shaded vertex `v` is at
+/// `outputs[(v / 8) * stride + s * 8 + v % 8]`, the layout the kernel wrote.
+pub(crate) struct Shaded {
+    outputs: Vec<f32>,
+    stride: usize,
+    map: VertexMap,
+    /// Number of real (not padding) shaded vertices.
+    pub count: usize,
+}
+
+impl Shaded {
+    /// The shaded vertex of element position `e`.
+    #[inline]
+    pub fn vertex_of(&self, elements: &Elements, e: usize) -> u32 {
+        match &self.map {
+            VertexMap::Dense { base } => elements.get(e) - base,
+            VertexMap::Sparse { map, .. } => map[e],
+        }
+    }
+
+    /// Output slot `slot` of shaded vertex `v`.
+    #[inline]
+    pub fn get(&self, v: u32, slot: u32) -> f32 {
+        let v = v as usize;
+        self.outputs[(v / LANES) * self.stride + slot as usize * LANES + v % LANES]
+    }
+}
+
+/// Checks the element list against the vertex data; returns the inclusive index range.
+fn index_range(elements: &Elements, vertex_count: usize) -> Result<(u32, u32), DrawError> {
+    if let Elements::Range { first, count } = *elements {
+        let last = u64::from(first) + u64::from(count) - 1;
+        if last >= vertex_count as u64 {
+            return Err(DrawError::IndexOutOfRange {
+                position: (vertex_count as u64).saturating_sub(u64::from(first)) as usize,
+                index: last.min(u64::from(u32::MAX)) as u32,
+                vertex_count,
+            });
+        }
+        return Ok((first, last as u32));
+    }
+    let (mut lo, mut hi) = (u32::MAX, 0u32);
+    for e in 0..elements.len() {
+        let i = elements.get(e);
+        lo = lo.min(i);
+        hi = hi.max(i);
+    }
+    if hi as usize >= vertex_count {
+        // Report the first offending element: that is the one a user wants to find.
+        let position = (0..elements.len()).find(|&e| elements.get(e) as usize >= vertex_count);
+        return Err(DrawError::IndexOutOfRange {
+            position: position.unwrap_or(0),
+            index: position.map_or(hi, |e| elements.get(e)),
+            vertex_count,
+        });
+    }
+    Ok((lo, hi))
+}
+
+/// Shades the draw's vertices (the caller validated slot counts and element count, and
+/// that `elements` is not empty).
+pub(crate) fn shade(draw: &Draw, env: &KernelEnv) -> Result<Shaded, DrawError> {
+    let vk = draw.program.vertex();
+    let n_in = vk.n_inputs as usize;
+    let vertex_count = if n_in == 0 {
+        u32::MAX as usize + 1
+    } else {
+        draw.vertices.len() / n_in
+    };
+    let elements = &draw.elements;
+    let (lo, hi) = index_range(elements, vertex_count)?;
+    let span = (hi - lo) as usize + 1;
+    let map = if span <= 2 * elements.len() + 64 {
+        VertexMap::Dense { base: lo }
+    } else {
+        let mut unique: Vec<u32> = (0..elements.len()).map(|e| elements.get(e)).collect();
+        unique.par_sort_unstable();
+        unique.dedup();
+        let map = (0..elements.len())
+            .into_par_iter()
+            .map(|e| unique.binary_search(&elements.get(e)).unwrap_or(0) as u32)
+            .collect();
+        VertexMap::Sparse { map, unique }
+    };
+    let count = match &map {
+        VertexMap::Dense { .. } => span,
+        VertexMap::Sparse { unique, .. } => unique.len(),
+    };
+    let source = |i: usize| -> usize {
+        match &map {
+            VertexMap::Dense { base } => *base as usize + i,
+            VertexMap::Sparse { unique, .. } => unique[i] as usize,
+        }
+    };
+
+    let n_out = vk.n_outputs as usize;
+    let stride = n_out * LANES;
+    let groups = count.div_ceil(LANES);
+    let mut outputs = vec![0.0f32; groups * stride];
+    let task_floats = VERTEX_GROUPS_PER_TASK * stride;
+    let status = outputs
+        .par_chunks_mut(task_floats)
+        .enumerate()
+        .map(|(task, out)| {
+            let first_group = task * VERTEX_GROUPS_PER_TASK;
+            let n_groups = out.len() / stride;
+            // Gather the task's vertices into the kernel's SoA layout; padding lanes copy the
+            // last real vertex so they compute finite values.
+            let mut input = vec![0.0f32; n_groups * n_in * LANES];
+            for g in 0..n_groups {
+                for l in 0..LANES {
+                    let v = ((first_group + g) * LANES + l).min(count - 1);
+                    let src = &draw.vertices[source(v) * n_in..][..n_in];
+                    for (s, &x) in src.iter().enumerate() {
+                        input[g * n_in * LANES + s * LANES + l] = x;
+                    }
+                }
+            }
+            let batch = VertexBatch {
+                inputs: input.as_ptr(),
+                outputs: out.as_mut_ptr(),
+                count: n_groups as u32,
+                in_stride: (n_in * LANES) as u32,
+                out_stride: stride as u32,
+                reserved: 0,
+            };
+            let mut tc = ThreadCtx {
+                loop_budget: draw.loop_budget,
+                status: 0,
+                reserved: 0,
+            };
+            let _ftz = FtzGuard::new();
+            // SAFETY: `Program::new`'s contract: the kernel reads `n_inputs` slots of the
+            // `n_groups` groups at `input` and writes `n_outputs` slots of as many groups in
+            // `out`, both of which are that large; `env` and `tc` are live for the call.
+            unsafe { (vk.func)(env, &mut tc, &batch) };
+            tc.status
+        })
+        .reduce(|| 0, |a, b| a | b);
+    if status & STATUS_LOOP_LIMIT != 0 {
+        return Err(DrawError::LoopLimit);
+    }
+    Ok(Shaded {
+        outputs,
+        stride,
+        map,
+        count,
+    })
+}
