@@ -1,0 +1,1 @@
+//! Meshes of the bundled scenes (being written).
