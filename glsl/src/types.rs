@@ -159,7 +159,10 @@ impl Type {
 
     /// Whether this is a scalar, vector or matrix.
     pub fn is_basic(&self) -> bool {
-        matches!(self, Type::Scalar(_) | Type::Vector(..) | Type::Matrix { .. })
+        matches!(
+            self,
+            Type::Scalar(_) | Type::Vector(..) | Type::Matrix { .. }
+        )
     }
 
     /// Whether this is a scalar or vector of floats or ints (arithmetic operands).
@@ -208,7 +211,11 @@ impl Type {
         match self {
             Type::Sampler(_) => true,
             Type::Array(e, _) => e.contains_sampler(types),
-            Type::Struct(id) => types.get(*id).fields.iter().any(|f| f.ty.contains_sampler(types)),
+            Type::Struct(id) => types
+                .get(*id)
+                .fields
+                .iter()
+                .any(|f| f.ty.contains_sampler(types)),
             _ => false,
         }
     }
@@ -217,7 +224,11 @@ impl Type {
     pub fn contains_array(&self, types: &Types) -> bool {
         match self {
             Type::Array(..) => true,
-            Type::Struct(id) => types.get(*id).fields.iter().any(|f| f.ty.contains_array(types)),
+            Type::Struct(id) => types
+                .get(*id)
+                .fields
+                .iter()
+                .any(|f| f.ty.contains_array(types)),
             _ => false,
         }
     }
@@ -498,10 +509,22 @@ mod tests {
         t.add(StructDef {
             name: "L".into(),
             fields: vec![
-                Field { name: "pos".into(), ty: Type::vec(3) },
-                Field { name: "m".into(), ty: Type::mat(2, 3) },
-                Field { name: "on".into(), ty: Type::BOOL },
-                Field { name: "w".into(), ty: Type::Array(Box::new(Type::INT), Some(2)) },
+                Field {
+                    name: "pos".into(),
+                    ty: Type::vec(3),
+                },
+                Field {
+                    name: "m".into(),
+                    ty: Type::mat(2, 3),
+                },
+                Field {
+                    name: "on".into(),
+                    ty: Type::BOOL,
+                },
+                Field {
+                    name: "w".into(),
+                    ty: Type::Array(Box::new(Type::INT), Some(2)),
+                },
             ],
         })
     }
@@ -563,8 +586,14 @@ mod tests {
     #[test]
     fn gl_types() {
         assert_eq!(Type::mat(3, 2).gl_type(), Some(GlType::FloatMat3x2));
-        assert_eq!(Type::Vector(Scalar::Int, 4).gl_type(), Some(GlType::IntVec4));
-        assert_eq!(Type::Sampler(SamplerKind::S2DRectShadow).gl_type(), Some(GlType::Sampler2DRectShadow));
+        assert_eq!(
+            Type::Vector(Scalar::Int, 4).gl_type(),
+            Some(GlType::IntVec4)
+        );
+        assert_eq!(
+            Type::Sampler(SamplerKind::S2DRectShadow).gl_type(),
+            Some(GlType::Sampler2DRectShadow)
+        );
         for (ty, n) in [(Type::mat(4, 3), 12), (Type::vec(2), 2), (Type::BOOL, 1)] {
             assert_eq!(ty.gl_type().map(|g| g.components()), Some(n));
         }

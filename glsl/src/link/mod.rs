@@ -1,5 +1,6 @@
 //! The linker: joins the shaders of a program. (Being written.)
 
+use crate::ir::Stage;
 use crate::program::Program;
 use crate::sema::Shader;
 
@@ -8,6 +9,8 @@ use crate::sema::Shader;
 pub struct LinkOptions {
     /// `(name, location)` pairs from `glBindAttribLocation`.
     pub attrib_bindings: Vec<(String, u32)>,
+    /// The stage whose shader the caller generated to stand in for fixed-function processing.
+    pub generated_stage: Option<Stage>,
 }
 
 /// Links shaders into a program, or returns the link info log.
