@@ -37,7 +37,12 @@ impl Parser<'_> {
                 continue;
             }
             match self.external_declaration() {
-                Ok(Some(d)) => self.decls.push(d),
+                Ok(Some(d)) => {
+                    for p in std::mem::take(&mut self.hoisted) {
+                        self.decls.push(ExternalDecl::Prototype(p));
+                    }
+                    self.decls.push(d);
+                }
                 Ok(None) => {}
                 Err(Reported) => self.recover_global(),
             }
@@ -306,7 +311,15 @@ impl Parser<'_> {
         if let Some(s) = q.first {
             self.error(s, "struct members cannot have qualifiers");
         }
-        let ty = self.type_spec(Some("inside a struct (embedded struct definitions)"))?;
+        // GLSL 1.10 allows struct definitions, named or not, inside structs (the 3Dlabs
+        // conformance shaders in piglit's glslparsertest use them); GLSL 1.20 section 4.1.8 forbids
+        // embedded definitions, and piglit's glsl-1.20 embedded-struct-01 checks that.
+        let embedded = if self.version >= 120 {
+            Some("inside a struct in GLSL 1.20 (embedded struct definitions)")
+        } else {
+            None
+        };
+        let ty = self.type_spec(embedded)?;
         let mut names = Vec::new();
         if self.is_punct(Punct::Semicolon) {
             let s = self.span();
@@ -499,15 +512,29 @@ impl Parser<'_> {
             params,
             span: self.since(start),
         };
+        if self.eat_punct(Punct::Semicolon) {
+            self.scopes.pop();
+            if !global {
+                // GLSL 1.10 allows prototypes in function bodies (piglit's glslparsertest
+                // local-function-03); 1.20 does not (local-function-01). The AST has no local
+                // prototype, so it is hoisted in front of the enclosing function: that only
+                // makes the name visible in a larger scope.
+                if self.version >= 120 {
+                    self.error(
+                        proto.span,
+                        "function prototypes are not allowed inside functions in GLSL 1.20",
+                    );
+                } else {
+                    self.hoisted.push(proto.clone());
+                }
+            }
+            return Ok(Declared::Prototype(proto));
+        }
         if !global {
             self.error(
                 proto.span,
-                "function declarations and definitions are not allowed inside functions",
+                "function definitions are not allowed inside functions",
             );
-        }
-        if self.eat_punct(Punct::Semicolon) {
-            self.scopes.pop();
-            return Ok(Declared::Prototype(proto));
         }
         if !self.is_punct(Punct::LBrace) {
             self.scopes.pop();
@@ -515,7 +542,7 @@ impl Parser<'_> {
         }
         self.bump();
         let was_in_function = std::mem::replace(&mut self.in_function, true);
-        let body = self.block_body();
+        let body = self.block_body(true);
         self.in_function = was_in_function;
         self.scopes.pop();
         let (body, end) = body?;

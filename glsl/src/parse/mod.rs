@@ -126,6 +126,8 @@ pub(crate) struct Parser<'t> {
     /// End of the last consumed token.
     prev_end: Loc,
     decls: Vec<crate::ast::ExternalDecl>,
+    /// Prototypes found inside the current function (GLSL 1.10), emitted before it.
+    hoisted: Vec<crate::ast::FunctionProto>,
     exprs: Vec<Expr>,
     expr_spans: Vec<Span>,
 }
@@ -149,10 +151,20 @@ impl<'t> Parser<'t> {
             aborted: false,
             prev_end: Loc::default(),
             decls: Vec::new(),
+            hoisted: Vec::new(),
             exprs: Vec::new(),
             expr_spans: Vec::new(),
         };
         p.scopes.push();
+        // The built-in uniform structs (`gl_LightSourceParameters`, ...) are type names.
+        for name in crate::state::STATE_VARS
+            .iter()
+            .filter_map(|v| v.struct_name)
+        {
+            if let Some(sym) = interner.lookup(name) {
+                p.scopes.declare(sym, true);
+            }
+        }
         p.skip_pragmas();
         p
     }

@@ -10,12 +10,16 @@ use crate::pp::Punct;
 impl Parser<'_> {
     /// Statements up to and including the `}` that closes the current block (whose `{` has
     /// been consumed); returns them and the span of the `}`. Errors inside are recovered
-    /// from statement by statement.
-    pub(super) fn block_body(&mut self) -> PResult<(Vec<Stmt>, Span)> {
+    /// from statement by statement. `function_body` says the block is a function's body.
+    pub(super) fn block_body(&mut self, function_body: bool) -> PResult<(Vec<Stmt>, Span)> {
         let mut stmts = Vec::new();
         loop {
             match self.kind() {
                 TokenKind::Punct(Punct::RBrace) => {
+                    if function_body {
+                        // A `#pragma` right after the closing brace is outside the function.
+                        self.in_function = false;
+                    }
                     let end = self.bump().span;
                     return Ok((stmts, end));
                 }
@@ -57,7 +61,7 @@ impl Parser<'_> {
             TokenKind::Punct(Punct::LBrace) => {
                 self.bump();
                 self.scopes.push();
-                let body = self.block_body();
+                let body = self.block_body(false);
                 self.scopes.pop();
                 StmtKind::Compound(body?.0)
             }

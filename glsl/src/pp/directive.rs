@@ -125,7 +125,7 @@ impl Pp<'_, '_> {
             pos: 0,
             macro_id: None,
             span: None,
-            lead_space: false,
+            lead: 0,
             barrier: true,
         });
         let mut v = Vec::new();

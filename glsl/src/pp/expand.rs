@@ -10,7 +10,7 @@
 use std::rc::Rc;
 
 use super::{
-    Context, PpKind, PpToken, Punct, Symbol, FLAG_NO_EXPAND, FLAG_PASTE_OP, FLAG_SPACE,
+    Context, PpKind, PpToken, Punct, Symbol, FLAG_LEAD, FLAG_NO_EXPAND, FLAG_PASTE_OP, FLAG_SPACE,
     MAX_ARGUMENT_NESTING, MAX_EXPANDED_TOKENS,
 };
 use super::{Interner, Pp};
@@ -148,7 +148,7 @@ impl Pp<'_, '_> {
         toks: Rc<[PpToken]>,
         macro_id: Option<usize>,
         span: Option<Span>,
-        lead_space: bool,
+        lead: u8,
     ) {
         if let Some(m) = macro_id {
             self.macros[m].disabled = true;
@@ -158,14 +158,14 @@ impl Pp<'_, '_> {
             pos: 0,
             macro_id,
             span,
-            lead_space,
+            lead,
             barrier: false,
         });
     }
 
     /// Puts one token back in front of the input.
     fn push_back(&mut self, t: PpToken) {
-        let lead = t.space_before();
+        let lead = t.flags & FLAG_LEAD;
         self.push_context(Rc::from([t]), None, None, lead);
     }
 
@@ -189,8 +189,7 @@ impl Pp<'_, '_> {
                         t.span = s;
                     }
                     if top.pos == 0 {
-                        t.flags =
-                            (t.flags & !FLAG_SPACE) | if top.lead_space { FLAG_SPACE } else { 0 };
+                        t.flags = (t.flags & !FLAG_LEAD) | top.lead;
                     }
                     top.pos += 1;
                     return Some(t);
@@ -228,7 +227,7 @@ impl Pp<'_, '_> {
                 t.flags |= FLAG_NO_EXPAND;
                 return Some(t);
             }
-            let lead = t.space_before();
+            let lead = t.flags & FLAG_LEAD;
             match self.macros[mid].kind {
                 MacroKind::Line | MacroKind::File => {
                     let n = if self.macros[mid].kind == MacroKind::Line {
@@ -238,7 +237,7 @@ impl Pp<'_, '_> {
                     };
                     let sym = self.interner.intern(&n.to_string());
                     let mut r = self.number_token(sym, t.span);
-                    r.flags = t.flags & FLAG_SPACE;
+                    r.flags = t.flags & FLAG_LEAD;
                     return Some(r);
                 }
                 MacroKind::Object => {
@@ -459,13 +458,13 @@ impl Pp<'_, '_> {
         }
         self.arg_depth += 1;
         let floor = self.contexts.len();
-        let lead = arg[0].space_before();
+        let lead = arg[0].flags & FLAG_LEAD;
         self.contexts.push(Context {
             toks: arg.into(),
             pos: 0,
             macro_id: None,
             span: None,
-            lead_space: lead,
+            lead,
             barrier: true,
         });
         let mut v = Vec::new();

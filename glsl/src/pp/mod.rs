@@ -301,6 +301,8 @@ pub(crate) const FLAG_LINE_START: u8 = 2;
 pub(crate) const FLAG_NO_EXPAND: u8 = 4;
 /// A `##` from a macro definition (not one that came in through an argument).
 pub(crate) const FLAG_PASTE_OP: u8 = 8;
+/// The flags an expansion's first token inherits from the invocation.
+pub(crate) const FLAG_LEAD: u8 = FLAG_SPACE | FLAG_LINE_START;
 
 /// A preprocessing token.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -350,9 +352,10 @@ pub struct Preprocessed {
 }
 
 impl Preprocessed {
-    /// The output as text, one line per source line that produced tokens, for tests and
-    /// tools (`glslc -E`-like). Tokens are separated by a space where the source had one or
-    /// where they would otherwise run together.
+    /// The output as text, for tests and tools (`cpp`-like): a token that began a source
+    /// line begins an output line (a macro expansion takes the place of its invocation);
+    /// tokens are separated by a space where the source had one or where they would
+    /// otherwise run together.
     pub fn text(&self) -> String {
         let mut out = String::new();
         let mut prev: Option<&PpToken> = None;
@@ -362,9 +365,7 @@ impl Preprocessed {
             }
             let s = t.text(&self.interner);
             if let Some(p) = prev {
-                if t.span.start.line != p.span.start.line
-                    || t.span.start.source != p.span.start.source
-                {
+                if t.flags & FLAG_LINE_START != 0 {
                     out.push('\n');
                 } else if t.space_before() || glue(p.text(&self.interner), s) {
                     out.push(' ');
@@ -440,8 +441,8 @@ struct Context {
     macro_id: Option<usize>,
     /// For object-like macros: every token takes the invocation's location.
     span: Option<Span>,
-    /// The white-space flag of the invocation, given to the first token.
-    lead_space: bool,
+    /// The white-space and line-start flags of the invocation, given to the first token.
+    lead: u8,
     /// Reading stops here instead of popping (argument pre-expansion and `#if` lines).
     barrier: bool,
 }
