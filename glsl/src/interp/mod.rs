@@ -30,6 +30,7 @@
 //! transparent one for tests).
 
 pub mod eval;
+pub mod testgen;
 
 use std::fmt;
 
