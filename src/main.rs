@@ -5,6 +5,7 @@
 //! - `tessera` with no arguments: the bundled default job.
 
 mod check;
+mod run;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -39,12 +40,19 @@ enum Command {
         #[arg(required = true)]
         files: Vec<PathBuf>,
     },
+    /// Run the conformance tests (piglit glslparsertest files) found under the paths.
+    Run {
+        /// Files or directories.
+        #[arg(required = true)]
+        paths: Vec<PathBuf>,
+    },
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
         Some(Command::Check { stage, files }) => check::run(stage, &files),
+        Some(Command::Run { paths }) => run::run(&paths),
         None => check::run(None, &bundled_shaders()),
     }
 }
