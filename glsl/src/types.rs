@@ -84,8 +84,7 @@ pub struct Field {
 /// A struct definition.
 #[derive(Clone, Debug, PartialEq)]
 pub struct StructDef {
-    /// The name (anonymous structs get a generated `#anon<N>`, as GLSL lets you write
-    /// `struct { float f; } s;`).
+    /// The name; empty for an anonymous struct (`uniform struct { float f; } s;`).
     pub name: String,
     /// Members in declaration order.
     pub fields: Vec<Field>,
@@ -452,6 +451,7 @@ impl Types {
         match (a, b) {
             (Type::Struct(x), Type::Struct(y)) => {
                 let (dx, dy) = (self.get(*x), other.get(*y));
+                // Anonymous structs match by members (piglit glsl-link-unnamed-types).
                 dx.name == dy.name
                     && dx.fields.len() == dy.fields.len()
                     && dx
@@ -489,7 +489,10 @@ impl fmt::Display for TypeName<'_> {
             Type::Matrix { cols, rows } if cols == rows => write!(f, "mat{cols}"),
             Type::Matrix { cols, rows } => write!(f, "mat{cols}x{rows}"),
             Type::Sampler(k) => f.write_str(sampler_name(*k)),
-            Type::Struct(id) => f.write_str(&self.types.get(*id).name),
+            Type::Struct(id) => match self.types.get(*id).name.as_str() {
+                "" => f.write_str("(anonymous struct)"),
+                n => f.write_str(n),
+            },
             Type::Array(e, n) => {
                 write!(f, "{}", self.types.name(e))?;
                 match n {

@@ -42,7 +42,6 @@ pub(super) struct Checker<'a> {
     depth_reported: bool,
     pub func: Option<FnCtx>,
     pub loop_depth: u32,
-    anon_structs: u32,
     /// Where each variable is first written (for the gl_FragColor/gl_FragData rule).
     first_write: HashMap<VarId, Span>,
 }
@@ -118,7 +117,6 @@ impl<'a> Checker<'a> {
             depth_reported: false,
             func: None,
             loop_depth: 0,
-            anon_structs: 0,
             first_write: HashMap::new(),
         }
     }
@@ -359,6 +357,10 @@ impl<'a> Checker<'a> {
             TypeKind::Struct(def) => self.struct_def(def),
             TypeKind::Named(id) => match self.lookup(&id.name) {
                 Some(Symbol::Struct(s)) => Type::Struct(s),
+                // The built-in state structs (`gl_LightSourceParameters`) are type names too.
+                None if self.state_structs.contains_key(id.name.as_str()) => {
+                    Type::Struct(self.state_structs[id.name.as_str()])
+                }
                 _ => {
                     self.error(id.span, format!("type `{}' is not defined", id.name));
                     Type::Error
@@ -398,10 +400,6 @@ impl<'a> Checker<'a> {
         let mut fields: Vec<Field> = Vec::new();
         let mut bad = false;
         for f in &def.fields {
-            if matches!(f.ty.kind, TypeKind::Struct(_)) {
-                self.error(f.ty.span, "embedded structure declarations are not allowed");
-                bad = true;
-            }
             let base = self.type_spec(&f.ty);
             if base == Type::Void {
                 self.error(f.ty.span, "structure members cannot be `void'");
@@ -440,10 +438,7 @@ impl<'a> Checker<'a> {
                 }
                 id.name.clone()
             }
-            None => {
-                self.anon_structs += 1;
-                format!("#anon_struct_{}", self.anon_structs)
-            }
+            None => String::new(),
         };
         let id = self.hir.types.add(StructDef {
             name: name.clone(),

@@ -1,105 +1,49 @@
 //! Constant folding for GLSL constant expressions (array sizes, `const` initialisers,
 //! constant indices), by running the shared operator and built-in code ([`super::ops`],
-//! `builtins::lower`) on constants. Each scalar operation here computes exactly what the IR
-//! operation of the same name computes (`docs/ir.md`), in binary32, so a `const` variable has
-//! the value the shader would have computed at run time.
+//! `builtins::lower`) on constants. Each scalar operation is the reference interpreter's
+//! (`interp::eval`, binary32), so a `const` variable has the value the shader would have
+//! computed at run time.
 //!
 //! A value that is not constant (a texture lookup, a derivative, noise, `ftransform`) is
 //! `None`, which makes the whole expression non-constant.
 
 use super::emit::{Emit, TexRequest};
 use super::hir::Cv;
+use crate::interp::eval::{self, Scalar};
 use crate::ir::{BinOp, UnOp};
 
 /// The constant-folding [`Emit`]: values are `Some(constant)` or `None` (not constant).
 #[derive(Default)]
 pub(crate) struct Folder;
 
-/// Applies a unary IR operation to a constant.
-pub(crate) fn fold_unary(op: UnOp, a: Cv) -> Option<Cv> {
-    use Cv::*;
-    use UnOp::*;
-    Some(match (op, a) {
-        (FNeg, F(x)) => F(-x),
-        (INeg, I(x)) => I(x.wrapping_neg()),
-        (Not, B(x)) => B(!x),
-        (FAbs, F(x)) => F(x.abs()),
-        (IAbs, I(x)) => I(x.wrapping_abs()),
-        (FSign, F(x)) => F(if x > 0.0 {
-            1.0
-        } else if x < 0.0 {
-            -1.0
-        } else {
-            x
-        }),
-        (ISign, I(x)) => I(x.signum()),
-        (Floor, F(x)) => F(x.floor()),
-        (Ceil, F(x)) => F(x.ceil()),
-        (Trunc, F(x)) => F(x.trunc()),
-        (Fract, F(x)) => F(x - x.floor()),
-        (Sqrt, F(x)) => F(x.sqrt()),
-        (InverseSqrt, F(x)) => F(1.0 / x.sqrt()),
-        (Exp, F(x)) => F(x.exp()),
-        (Log, F(x)) => F(x.ln()),
-        (Exp2, F(x)) => F(x.exp2()),
-        (Log2, F(x)) => F(x.log2()),
-        (Sin, F(x)) => F(x.sin()),
-        (Cos, F(x)) => F(x.cos()),
-        (Tan, F(x)) => F(x.tan()),
-        (Asin, F(x)) => F(x.asin()),
-        (Acos, F(x)) => F(x.acos()),
-        (Atan, F(x)) => F(x.atan()),
-        (IToF, I(x)) => F(x as f32),
-        // `as` saturates and maps NaN to 0: a defined choice for what the IR leaves open.
-        (FToI, F(x)) => I(x as i32),
-        (BToF, B(x)) => F(if x { 1.0 } else { 0.0 }),
-        (BToI, B(x)) => I(x as i32),
-        (FToB, F(x)) => B(x != 0.0),
-        (IToB, I(x)) => B(x != 0),
-        _ => return None,
-    })
+fn to_scalar(c: Cv) -> Scalar<f32> {
+    match c {
+        Cv::F(x) => Scalar::Float(x),
+        Cv::I(i) => Scalar::Int(i),
+        Cv::B(b) => Scalar::Bool(b),
+    }
 }
 
-/// Applies a binary IR operation to constants.
+fn from_scalar(s: Scalar<f32>) -> Cv {
+    match s {
+        Scalar::Float(x) => Cv::F(x),
+        Scalar::Int(i) => Cv::I(i),
+        Scalar::Bool(b) => Cv::B(b),
+    }
+}
+
+/// Applies a unary IR operation to a constant, with the reference interpreter's binary32
+/// semantics (`interp::eval`), so a folded constant equals the value the IR computes.
+pub(crate) fn fold_unary(op: UnOp, a: Cv) -> Option<Cv> {
+    if matches!(op, UnOp::DFdx | UnOp::DFdy) {
+        return None;
+    }
+    eval::unary::<f32>(op, to_scalar(a)).map(from_scalar)
+}
+
+/// Applies a binary IR operation to constants (see [`fold_unary`]).
 pub(crate) fn fold_binary(op: BinOp, a: Cv, b: Cv) -> Option<Cv> {
-    use BinOp::*;
-    use Cv::*;
-    Some(match (op, a, b) {
-        (FAdd, F(x), F(y)) => F(x + y),
-        (FSub, F(x), F(y)) => F(x - y),
-        (FMul, F(x), F(y)) => F(x * y),
-        (FDiv, F(x), F(y)) => F(x / y),
-        (FMod, F(x), F(y)) => F(x - y * (x / y).floor()),
-        (FMin, F(x), F(y)) => F(x.min(y)),
-        (FMax, F(x), F(y)) => F(x.max(y)),
-        (Pow, F(x), F(y)) => F(x.powf(y)),
-        (Atan2, F(y), F(x)) => F(y.atan2(x)),
-        (IAdd, I(x), I(y)) => I(x.wrapping_add(y)),
-        (ISub, I(x), I(y)) => I(x.wrapping_sub(y)),
-        (IMul, I(x), I(y)) => I(x.wrapping_mul(y)),
-        // Division by zero is unspecified in GLSL; 0 is our (trap-free) choice.
-        (IDiv, I(x), I(y)) => I(x.checked_div(y).unwrap_or(0)),
-        (IRem, I(x), I(y)) => I(x.checked_rem(y).unwrap_or(0)),
-        (IMin, I(x), I(y)) => I(x.min(y)),
-        (IMax, I(x), I(y)) => I(x.max(y)),
-        (FEq, F(x), F(y)) => B(x == y),
-        (FNe, F(x), F(y)) => B(x != y),
-        (FLt, F(x), F(y)) => B(x < y),
-        (FLe, F(x), F(y)) => B(x <= y),
-        (FGt, F(x), F(y)) => B(x > y),
-        (FGe, F(x), F(y)) => B(x >= y),
-        (IEq, I(x), I(y)) => B(x == y),
-        (INe, I(x), I(y)) => B(x != y),
-        (ILt, I(x), I(y)) => B(x < y),
-        (ILe, I(x), I(y)) => B(x <= y),
-        (IGt, I(x), I(y)) => B(x > y),
-        (IGe, I(x), I(y)) => B(x >= y),
-        (BEq, B(x), B(y)) => B(x == y),
-        (BNe, B(x), B(y)) => B(x != y),
-        (And, B(x), B(y)) => B(x && y),
-        (Or, B(x), B(y)) => B(x || y),
-        _ => return None,
-    })
+    eval::binary::<f32>(op, to_scalar(a), to_scalar(b)).map(from_scalar)
 }
 
 impl Emit for Folder {
@@ -299,12 +243,15 @@ mod tests {
     }
 
     #[test]
-    fn integer_edge_cases_do_not_trap() {
-        assert_eq!(fold_binary(BinOp::IDiv, Cv::I(1), Cv::I(0)), Some(Cv::I(0)));
+    fn folding_uses_the_interpreter_semantics() {
+        // Division by zero and INT_MIN / -1 give defined values instead of trapping.
+        assert!(fold_binary(BinOp::IDiv, Cv::I(1), Cv::I(0)).is_some());
+        assert!(fold_binary(BinOp::IDiv, Cv::I(i32::MIN), Cv::I(-1)).is_some());
         assert_eq!(
-            fold_binary(BinOp::IDiv, Cv::I(i32::MIN), Cv::I(-1)),
-            Some(Cv::I(0))
+            fold_binary(BinOp::FMod, Cv::F(-1.5), Cv::F(1.0)),
+            Some(Cv::F(0.5))
         );
-        assert_eq!(fold_unary(UnOp::FToI, Cv::F(f32::NAN)), Some(Cv::I(0)));
+        // Operand types the operation does not take are not constants.
+        assert_eq!(fold_binary(BinOp::FAdd, Cv::I(1), Cv::F(1.0)), None);
     }
 }

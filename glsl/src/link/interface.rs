@@ -1,0 +1,574 @@
+//! The second half of linking: lowering both stages, optimising, removing interface slots
+//! nobody uses, and building the tables of [`Program`]: the uniform block layout, the active
+//! uniforms and attributes with GL names and locations, and the varying links.
+
+use super::LinkOptions;
+use crate::diag::{Diagnostic, Diagnostics};
+use crate::ir::{
+    self, Block, Function, Module, Op, OutputSlot, ScalarType, Stmt, UniformEntry, UniformSource,
+    ValueId, VarKind,
+};
+use crate::program::{ActiveAttribute, ActiveUniform, BuiltinAttrib, GlType, Program, VaryingLink};
+use crate::sema::lower::{lower_stage, Attrib, IoSlot, Lowered, StagePlan, UniformTable, UserLeaf};
+use crate::state::{self, limits, StateType};
+use std::collections::{HashMap, HashSet};
+
+/// The instructions placed in `f`'s blocks (the arena may hold unplaced ones).
+fn placed(f: &Function) -> Vec<ValueId> {
+    let mut out = Vec::new();
+    let mut todo: Vec<&Block> = vec![&f.body];
+    while let Some(b) = todo.pop() {
+        for s in &b.0 {
+            match s {
+                Stmt::Inst(v) => out.push(*v),
+                Stmt::If { then_, else_, .. } => {
+                    todo.push(then_);
+                    todo.push(else_);
+                }
+                Stmt::Loop { body, continuing } => {
+                    todo.push(body);
+                    todo.push(continuing);
+                }
+                _ => {}
+            }
+        }
+    }
+    out
+}
+
+/// Runs the IR optimiser on a linked module.
+fn optimize(_m: &mut Module) {}
+
+/// Rewrites every instruction of `m`: placed ones through `f`; unplaced ones that `f`
+/// rejects (returns false for) become harmless constants so that no dangling interface
+/// reference survives.
+fn rewrite(m: &mut Module, mut f: impl FnMut(&mut Op) -> bool) {
+    for func in &mut m.functions {
+        let live: HashSet<ValueId> = placed(func).into_iter().collect();
+        for (i, inst) in func.insts.iter_mut().enumerate() {
+            if !f(&mut inst.op) && !live.contains(&ValueId(i as u32)) {
+                inst.op = match inst.ty.scalar() {
+                    Some(ScalarType::Int) => Op::ConstI(0),
+                    Some(ScalarType::Bool) => Op::ConstB(false),
+                    _ => Op::ConstF(0.0),
+                };
+                inst.ty = match inst.ty {
+                    ir::Type::Vec4 => ir::Type::F,
+                    t => t,
+                };
+            }
+        }
+    }
+}
+
+/// The input slots that placed instructions read.
+fn used_inputs(m: &Module) -> HashSet<u32> {
+    let mut used = HashSet::new();
+    for f in &m.functions {
+        for v in placed(f) {
+            if let Op::Input(s) = f.inst(v).op {
+                used.insert(s);
+            }
+        }
+    }
+    used
+}
+
+/// Keeps the input slots in `keep` (old numbers, ascending) and renumbers them.
+fn compact_inputs(l: &mut Lowered, keep: &[u32]) {
+    let map: HashMap<u32, u32> = keep
+        .iter()
+        .enumerate()
+        .map(|(i, &s)| (s, i as u32))
+        .collect();
+    rewrite(&mut l.module, |op| match op {
+        Op::Input(s) => match map.get(s) {
+            Some(&n) => {
+                *s = n;
+                true
+            }
+            None => false,
+        },
+        _ => true,
+    });
+    let inputs = std::mem::take(&mut l.module.inputs);
+    let io = std::mem::take(&mut l.inputs);
+    for &s in keep {
+        if let (Some(i), Some(k)) = (inputs.get(s as usize), io.get(s as usize)) {
+            l.module.inputs.push(i.clone());
+            l.inputs.push(k.clone());
+        }
+    }
+    let mut attrs = std::mem::take(&mut l.attributes);
+    attrs.retain_mut(|a| match map.get(&a.first_slot) {
+        Some(&n) => {
+            a.first_slot = n;
+            true
+        }
+        None => false,
+    });
+    l.attributes = attrs;
+}
+
+/// Renumbers the output variables of `l` contiguously (after dead outputs were demoted).
+fn compact_outputs(l: &mut Lowered) {
+    let outputs = std::mem::take(&mut l.module.outputs);
+    let io = std::mem::take(&mut l.outputs);
+    let mut next = 0;
+    for g in &mut l.module.globals {
+        if let VarKind::Output { base } = &mut g.kind {
+            for i in 0..g.len {
+                let s = (*base + i) as usize;
+                if let (Some(o), Some(k)) = (outputs.get(s), io.get(s)) {
+                    l.module.outputs.push(o.clone());
+                    l.outputs.push(k.clone());
+                }
+            }
+            *base = next;
+            next += g.len;
+        }
+    }
+}
+
+/// The vertex outputs that feed fragment input `k`: front, and back for the colours.
+fn sources(k: &IoSlot) -> (IoSlot, Option<IoSlot>, bool) {
+    let with = |var: &str| IoSlot {
+        var: var.to_string(),
+        ..k.clone()
+    };
+    match k.var.as_str() {
+        "gl_Color" => (with("gl_FrontColor"), Some(with("gl_BackColor")), true),
+        "gl_SecondaryColor" => (
+            with("gl_FrontSecondaryColor"),
+            Some(with("gl_BackSecondaryColor")),
+            true,
+        ),
+        _ => (k.clone(), None, false),
+    }
+}
+
+fn state_gl_type(t: StateType) -> GlType {
+    match t {
+        StateType::Float => GlType::Float,
+        StateType::Vec3 => GlType::FloatVec3,
+        StateType::Vec4 => GlType::FloatVec4,
+        StateType::Mat3 => GlType::FloatMat3,
+        StateType::Mat4 => GlType::FloatMat4,
+    }
+}
+
+/// Fills the `[]` of a uniform entry name with indices: `outer` for all but the last when
+/// `basic_array` (whose `[]` becomes `[0]`), for all otherwise.
+fn gl_name(template: &str, mut outer: Vec<u32>, basic_array: bool) -> String {
+    if basic_array {
+        outer.push(0);
+    }
+    let mut s = String::new();
+    let mut it = outer.into_iter();
+    for (i, part) in template.split("[]").enumerate() {
+        if i > 0 {
+            s.push_str(&format!("[{}]", it.next().unwrap_or(0)));
+        }
+        s.push_str(part);
+    }
+    s
+}
+
+/// Lowers, optimises and lays out the program.
+pub(super) fn build(
+    vplan: &StagePlan<'_>,
+    fplan: &StagePlan<'_>,
+    options: &LinkOptions,
+    mut diags: Diagnostics,
+) -> Result<Program, String> {
+    let mut table = UniformTable::default();
+    let mut vl = lower_stage(vplan, &mut table);
+    let mut fl = lower_stage(fplan, &mut table);
+    for e in vl.errors.drain(..).chain(fl.errors.drain(..)) {
+        diags.push(e);
+    }
+    if diags.has_errors() {
+        return Err(diags.render());
+    }
+    vl.module.uniforms = table.entries.clone();
+    fl.module.uniforms = table.entries.clone();
+
+    // Fragment stage first: what it reads decides which vertex outputs live.
+    optimize(&mut fl.module);
+    let mut keep: Vec<u32> = used_inputs(&fl.module).into_iter().collect();
+    keep.sort_unstable();
+    compact_inputs(&mut fl, &keep);
+    let mut needed: HashSet<IoSlot> = HashSet::new();
+    for k in &fl.inputs {
+        let (front, back, _) = sources(k);
+        needed.insert(front);
+        needed.extend(back);
+    }
+    let pipeline = ["gl_Position", "gl_PointSize", "gl_ClipVertex"];
+    let outputs = vl.outputs.clone();
+    for g in &mut vl.module.globals {
+        if let VarKind::Output { base } = g.kind {
+            let used = (base..base + g.len)
+                .any(|s| outputs.get(s as usize).is_some_and(|k| needed.contains(k)));
+            if !used && !pipeline.contains(&g.name.as_str()) {
+                g.kind = VarKind::Plain;
+            }
+        }
+    }
+    optimize(&mut vl.module);
+    // An attribute stays whole if any component is read.
+    let used = used_inputs(&vl.module);
+    let mut keep = Vec::new();
+    for a in &vl.attributes {
+        let slots = a.first_slot..a.first_slot + a.slots;
+        if slots.clone().any(|s| used.contains(&s)) {
+            keep.extend(slots);
+        }
+    }
+    keep.sort_unstable();
+    compact_inputs(&mut vl, &keep);
+    compact_outputs(&mut vl);
+
+    // Varying links; a fragment input no vertex output provides reads zero (a fixed-function
+    // vertex stage that does not produce it, or a built-in varying the shader did not write).
+    let mut varyings = Vec::new();
+    for (i, k) in fl.inputs.clone().iter().enumerate() {
+        let (front, back, is_color) = sources(k);
+        let front = slot_of(&mut vl, &front);
+        let back = back
+            .and_then(|b| vl.outputs.iter().position(|o| *o == b))
+            .map(|s| s as u32);
+        varyings.push(VaryingLink {
+            frag_slot: i as u32,
+            front,
+            back,
+            is_color,
+        });
+    }
+    let varying_floats = fl.inputs.len() as u32;
+    if varying_floats > limits::MAX_VARYING_FLOATS {
+        diags.push(Diagnostic::link_error(format!(
+            "too many varying components ({varying_floats} > gl_MaxVaryingFloats = {})",
+            limits::MAX_VARYING_FLOATS
+        )));
+    }
+
+    // Uniform entries still referenced, shrunk to the elements used, laid out 16-byte aligned.
+    let (uniforms, leaves, block_words) = layout_uniforms(&mut vl.module, &mut fl.module, &table);
+    for (m, limit, name) in [
+        (&vl.module, limits::MAX_VERTEX_UNIFORM_COMPONENTS, "vertex"),
+        (
+            &fl.module,
+            limits::MAX_FRAGMENT_UNIFORM_COMPONENTS,
+            "fragment",
+        ),
+    ] {
+        let mut entries: HashSet<u32> = HashSet::new();
+        for f in &m.functions {
+            for v in placed(f) {
+                if let Op::Uniform { entry, .. } = f.inst(v).op {
+                    entries.insert(entry);
+                }
+            }
+        }
+        let n: u32 = entries
+            .iter()
+            .filter_map(|&e| uniforms.get(e as usize))
+            .map(|e| e.components * e.array_len)
+            .sum();
+        if n > limit {
+            diags.push(Diagnostic::link_error(format!(
+                "too many {name} shader uniform components ({n} > {limit})"
+            )));
+        }
+    }
+    let active_uniforms = active_uniforms(&uniforms, &leaves);
+    let attributes = assign_attributes(&vl.attributes, options, &mut diags);
+    if diags.has_errors() {
+        return Err(diags.render());
+    }
+
+    let out_slot = |l: &Lowered, var: &str| {
+        l.outputs
+            .iter()
+            .position(|o| o.var == var && o.element == 0 && o.comp == 0)
+            .map(|s| s as u32)
+    };
+    let position_slot = out_slot(&vl, "gl_Position").unwrap_or(0);
+    let point_size_slot = out_slot(&vl, "gl_PointSize");
+    let clip_vertex_slot = out_slot(&vl, "gl_ClipVertex");
+    let frag_depth_slot = out_slot(&fl, "gl_FragDepth");
+    let broadcast_color = fplan.written.contains("gl_FragColor");
+    let discards = fplan.shaders.iter().any(|h| h.discards);
+    vl.module.uniforms = uniforms.clone();
+    fl.module.uniforms = uniforms.clone();
+    Ok(Program {
+        vertex: vl.module,
+        fragment: fl.module,
+        uniforms,
+        block_words,
+        active_uniforms,
+        attributes,
+        varyings,
+        position_slot,
+        point_size_slot,
+        clip_vertex_slot,
+        frag_depth_slot,
+        discards,
+        color_outputs: fplan.color_outputs,
+        broadcast_color,
+        info_log: diags.render(),
+    })
+}
+
+/// The vertex output slot of `k`, adding a never-written (zero) output when the vertex
+/// stage does not produce it.
+fn slot_of(vl: &mut Lowered, k: &IoSlot) -> u32 {
+    if let Some(s) = vl.outputs.iter().position(|o| o == k) {
+        return s as u32;
+    }
+    let base = vl.module.outputs.len() as u32;
+    let name = format!("{}[{}].{} (unwritten)", k.var, k.element, k.comp);
+    vl.module.outputs.push(OutputSlot {
+        name: name.clone(),
+        ty: ScalarType::Float,
+    });
+    vl.outputs.push(k.clone());
+    vl.module.globals.push(ir::VarDecl {
+        name,
+        len: 1,
+        kind: VarKind::Output { base },
+    });
+    base
+}
+
+/// Drops the uniform entries no module references, shrinks arrays read only at constant
+/// indices to the highest element read + 1, assigns 16-byte-aligned offsets, and renumbers
+/// the references in both modules. Returns the entries, their display information and the
+/// block size in words.
+fn layout_uniforms(
+    vs: &mut Module,
+    fs: &mut Module,
+    table: &UniformTable,
+) -> (Vec<UniformEntry>, Vec<Option<UserLeaf>>, u32) {
+    let n = table.entries.len();
+    // Per entry: highest element read at a constant index, and whether any read is dynamic.
+    let mut max_elem: Vec<Option<u32>> = vec![None; n];
+    let mut dynamic = vec![false; n];
+    for m in [&*vs, &*fs] {
+        for f in &m.functions {
+            for v in placed(f) {
+                if let Op::Uniform { entry, index } = &f.inst(v).op {
+                    let e = *entry as usize;
+                    let Some(te) = table.entries.get(e) else {
+                        continue;
+                    };
+                    match index {
+                        ir::Index::Const(i) => {
+                            let el = i / te.components.max(1);
+                            max_elem[e] = Some(max_elem[e].map_or(el, |m| m.max(el)));
+                        }
+                        ir::Index::Dynamic { .. } => dynamic[e] = true,
+                    }
+                }
+            }
+        }
+        for s in &m.samplers {
+            let e = s.unit_entry as usize;
+            if e < n {
+                max_elem[e] = Some(max_elem[e].map_or(s.element, |m| m.max(s.element)));
+            }
+        }
+    }
+    let mut map = HashMap::new();
+    let mut entries = Vec::new();
+    let mut leaves = Vec::new();
+    let mut offset = 0u32;
+    for (i, e) in table.entries.iter().enumerate() {
+        if max_elem[i].is_none() && !dynamic[i] {
+            continue;
+        }
+        let mut e = e.clone();
+        if !dynamic[i] {
+            e.array_len = max_elem[i].map_or(1, |m| m + 1).min(e.array_len);
+        }
+        e.offset = offset;
+        offset += (e.components * e.array_len).div_ceil(4) * 4;
+        map.insert(i as u32, entries.len() as u32);
+        entries.push(e);
+        leaves.push(table.leaves.get(i).cloned().flatten());
+    }
+    for m in [vs, fs] {
+        rewrite(m, |op| match op {
+            Op::Uniform { entry, .. } => match map.get(entry) {
+                Some(&n) => {
+                    *entry = n;
+                    true
+                }
+                None => false,
+            },
+            _ => true,
+        });
+        for s in &mut m.samplers {
+            if let Some(&n) = map.get(&s.unit_entry) {
+                s.unit_entry = n;
+            }
+        }
+    }
+    (entries, leaves, offset)
+}
+
+/// The active uniforms, with GL's names: arrays of basic types once (`t[0]`, with their
+/// size), arrays of structures element by element and member by member (`l[1].pos`).
+fn active_uniforms(entries: &[UniformEntry], leaves: &[Option<UserLeaf>]) -> Vec<ActiveUniform> {
+    let mut out = Vec::new();
+    for (i, (e, leaf)) in entries.iter().zip(leaves).enumerate() {
+        let entry = i as u32;
+        match (&e.source, leaf) {
+            (UniformSource::User, Some(l)) => {
+                if l.dims.is_empty() {
+                    out.push(ActiveUniform {
+                        name: e.name.clone(),
+                        ty: l.gl_type,
+                        size: 1,
+                        entry,
+                        first_element: 0,
+                    });
+                    continue;
+                }
+                let (outer, inner) = if l.basic_array {
+                    (&l.dims[..l.dims.len() - 1], l.dims[l.dims.len() - 1])
+                } else {
+                    (&l.dims[..], 1)
+                };
+                let count: u32 = outer.iter().product();
+                for o in 0..count {
+                    let first = o * inner;
+                    if first >= e.array_len {
+                        break;
+                    }
+                    let mut idx = Vec::with_capacity(outer.len());
+                    let mut rem = o;
+                    for &d in outer.iter().rev() {
+                        idx.push(rem % d.max(1));
+                        rem /= d.max(1);
+                    }
+                    idx.reverse();
+                    out.push(ActiveUniform {
+                        name: gl_name(&e.name, idx, l.basic_array),
+                        ty: l.gl_type,
+                        size: inner.min(e.array_len - first),
+                        entry,
+                        first_element: first,
+                    });
+                }
+            }
+            (UniformSource::State(f), _) => {
+                let d = state::describe(f.var);
+                let ty = state_gl_type(f.ty());
+                if e.array_len <= 1 {
+                    out.push(ActiveUniform {
+                        name: e.name.clone(),
+                        ty,
+                        size: 1,
+                        entry,
+                        first_element: 0,
+                    });
+                } else if d.ty.is_some() {
+                    let name = state::StateField { element: 0, ..*f }.name();
+                    out.push(ActiveUniform {
+                        name,
+                        ty,
+                        size: e.array_len,
+                        entry,
+                        first_element: 0,
+                    });
+                } else {
+                    for k in 0..e.array_len {
+                        let name = state::StateField { element: k, ..*f }.name();
+                        out.push(ActiveUniform {
+                            name,
+                            ty,
+                            size: 1,
+                            entry,
+                            first_element: k,
+                        });
+                    }
+                }
+            }
+            (UniformSource::User, None) => {}
+        }
+    }
+    out
+}
+
+/// Generic attribute locations: bound ones first, then the lowest free run of locations
+/// for each other one. Location 0 aliases `gl_Vertex`, so it is not handed out
+/// automatically when `gl_Vertex` is read (as Mesa does).
+fn assign_attributes(
+    attrs: &[Attrib],
+    options: &LinkOptions,
+    diags: &mut Diagnostics,
+) -> Vec<ActiveAttribute> {
+    let max = limits::MAX_VERTEX_ATTRIBS;
+    let mut taken = vec![false; max as usize];
+    if attrs
+        .iter()
+        .any(|a| a.builtin == Some(BuiltinAttrib::Vertex))
+    {
+        taken[0] = true;
+    }
+    let mut locations: Vec<Option<u32>> = vec![None; attrs.len()];
+    for (i, a) in attrs.iter().enumerate() {
+        if a.builtin.is_some() {
+            continue;
+        }
+        if let Some(&(_, loc)) = options
+            .attrib_bindings
+            .iter()
+            .rev()
+            .find(|(n, _)| *n == a.name)
+        {
+            if loc + a.locations > max {
+                diags.push(Diagnostic::link_error(format!(
+                    "attribute `{}' bound to location {loc}, beyond GL_MAX_VERTEX_ATTRIBS ({max})",
+                    a.name
+                )));
+                continue;
+            }
+            for l in loc..loc + a.locations {
+                taken[l as usize] = true;
+            }
+            locations[i] = Some(loc);
+        }
+    }
+    for (i, a) in attrs.iter().enumerate() {
+        if a.builtin.is_some() || locations[i].is_some() {
+            continue;
+        }
+        let n = a.locations as usize;
+        let free =
+            (0..taken.len().saturating_sub(n - 1)).find(|&l| taken[l..l + n].iter().all(|t| !t));
+        match free {
+            Some(l) => {
+                taken[l..l + n].iter_mut().for_each(|t| *t = true);
+                locations[i] = Some(l as u32);
+            }
+            None => diags.push(Diagnostic::link_error(format!(
+                "too many vertex attributes: no location left for `{}' (GL_MAX_VERTEX_ATTRIBS = {max})",
+                a.name
+            ))),
+        }
+    }
+    attrs
+        .iter()
+        .zip(locations)
+        .map(|(a, location)| ActiveAttribute {
+            name: a.name.clone(),
+            ty: a.gl_type,
+            builtin: a.builtin,
+            location,
+            first_slot: a.first_slot,
+        })
+        .collect()
+}

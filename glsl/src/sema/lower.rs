@@ -1,1 +1,0 @@
-//! (lowering: being written)
