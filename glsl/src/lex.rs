@@ -263,10 +263,17 @@ pub fn tokenize(pp: &Preprocessed, diags: &mut Diagnostics) -> Vec<Token> {
             PpKind::Pragma(k) => TokenKind::Pragma(k),
             PpKind::Other => {
                 let text = pp.interner.get(t.sym);
+                // Control characters are shown escaped, the rest as they are.
                 let shown: String = text
                     .chars()
-                    .flat_map(char::escape_default)
                     .take(40)
+                    .map(|c| {
+                        if c.is_control() {
+                            c.escape_default().to_string()
+                        } else {
+                            c.to_string()
+                        }
+                    })
                     .collect();
                 let msg = if text.chars().count() == 1 {
                     format!("invalid character `{shown}`")

@@ -281,18 +281,22 @@ impl Parser<'_> {
         }
         self.expect(Punct::LBrace, "to begin the struct members")?;
         let mut fields = Vec::new();
+        let mut had_error = false;
         while !self.is_punct(Punct::RBrace) {
             if self.kind() == TokenKind::Eof {
                 return Err(self.unexpected("`}` to close the struct"));
             }
             match self.struct_member() {
                 Ok(Some(f)) => fields.push(f),
-                Ok(None) => {}
-                Err(Reported) => self.recover_stmt(),
+                Ok(None) => had_error = true,
+                Err(Reported) => {
+                    had_error = true;
+                    self.recover_stmt();
+                }
             }
         }
         let close = self.bump().span;
-        if fields.is_empty() {
+        if fields.is_empty() && !had_error {
             self.error(start.to(close), "a struct must have at least one member");
         }
         if let Some((sym, _)) = name {
@@ -540,8 +544,9 @@ impl Parser<'_> {
             self.scopes.pop();
             return Err(self.unexpected("`;` or `{` after the function header"));
         }
-        self.bump();
+        // Set before consuming `{` so that a `#pragma` right after it is caught.
         let was_in_function = std::mem::replace(&mut self.in_function, true);
+        self.bump();
         let body = self.block_body(true);
         self.in_function = was_in_function;
         self.scopes.pop();

@@ -29,8 +29,11 @@ use crate::diag::{Diagnostic, Diagnostics, Loc, Span};
 use crate::lex::{self, Keyword, Token, TokenKind};
 use crate::pp::{self, Interner, PragmaKind, Punct, Symbol};
 
-/// The deepest nesting of expressions plus statements the parser accepts.
-pub const MAX_NESTING: u32 = 256;
+/// The deepest nesting of expressions plus statements the parser accepts. Measured stack
+/// use per level is at most 2.6 KB in release builds and 10.3 KB in debug builds (nested
+/// blocks are the worst case), so 128 levels fit in the 2 MiB of a default spawned thread
+/// even unoptimised; real shaders nest a few tens deep at most.
+pub const MAX_NESTING: u32 = 128;
 
 /// Preprocesses, lexes and parses the source strings of one shader.
 ///
