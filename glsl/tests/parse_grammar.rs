@@ -387,7 +387,7 @@ fn grammar_errors_with_locations() {
         ("void main() { a + b = c; }", "0:1(15): error: syntax error: the left-hand side of an assignment must be a unary expression\n"),
         ("void main() { if (a) }", "0:1(22): error: syntax error: expected an expression, found `}`\n"),
         ("void main() {", "0:1(14): error: syntax error: expected `}` to close the block, found end of input\n"),
-        ("centroid vec4 x;", "0:1(10): error: syntax error: `centroid` must be followed by `varying`\n"),
+        ("#version 120\ncentroid vec4 x;", "0:2(10): error: syntax error: `centroid` must be followed by `varying`\n"),
         ("void f(uniform float x);", "0:1(8): error: storage qualifiers other than `const` are not allowed on parameters\n"),
         ("void f(struct S { float a; } s);", "0:1(8): error: struct definitions are not allowed in parameter lists\n"),
         ("void main() { while (float x) {} }", "0:1(29): error: syntax error: expected `=` after the variable declared in a condition (it must be initialized), found `)`\n"),
