@@ -47,6 +47,28 @@ impl ClipPlanes {
         }
     }
 
+    /// Puts `v`, cut from edge `a`-`b` by guard plane `k` (3..=6), exactly on the projection
+    /// of the edge onto that plane. The interpolated point loses the plane offset when the
+    /// edge's coordinates dwarf it (a vertex at 1e30 against a band of 1e3 leaves nothing of
+    /// the 1e3 in `t`); the projected edge, as the cross product of its endpoints (2x2
+    /// minors, accurate relative to their own size), does not. `w` and the attributes keep
+    /// their interpolated values, which only need relative accuracy.
+    fn snap_to_guard(&self, k: usize, a: &[f64; 4], b: &[f64; 4], v: &mut [f64; 4]) {
+        let l0 = a[1] * b[3] - a[3] * b[1];
+        let l1 = a[3] * b[0] - a[0] * b[3];
+        let l2 = a[0] * b[1] - a[1] * b[0];
+        let g = self.guard[k - 3];
+        let (x, y) = if k <= 4 {
+            (g, (l2 + g * l0) / -l1)
+        } else {
+            ((-g * l1 - l2) / l0, g)
+        };
+        if x.is_finite() && y.is_finite() {
+            v[0] = x * v[3];
+            v[1] = y * v[3];
+        }
+    }
+
     fn n_equations(&self) -> usize {
         FIRST_USER_PLANE + self.n_user
     }
@@ -154,6 +176,10 @@ pub(crate) fn clip_polygon(planes: &ClipPlanes, mask: u32, poly: &mut Polygon, t
                     tmp.push_lerp(poly, i, j, di / (di - dj));
                 } else {
                     tmp.push_lerp(poly, j, i, dj / (dj - di));
+                }
+                if (3..=6).contains(&k) {
+                    let v = &mut tmp.verts[tmp.n - 1].pos;
+                    planes.snap_to_guard(k, &poly.verts[i].pos, &poly.verts[j].pos, v);
                 }
             }
         }
