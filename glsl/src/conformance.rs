@@ -8,7 +8,12 @@
 //! shader for the other stage and marks it as generated ([`LinkOptions::generated_stage`]),
 //! which is how the engine links a program with one missing stage, too.
 //!
-//! Used by the `sema_piglit_compiler` integration test and by the CLI.
+//! The second half handles piglit's `.shader_test` files as far as the front-end is
+//! concerned: their shader sections ([`ShaderTest`]) must compile and link, unless the
+//! `[test]` section expects `link error`.
+//!
+//! Used by the `sema_piglit_compiler` and `link_piglit_shader_tests` integration tests and by
+//! the CLI.
 
 use crate::link::{link, LinkOptions};
 use crate::sema::compile;
@@ -172,6 +177,139 @@ pub fn collect(dir: &Path) -> Vec<PathBuf> {
     out
 }
 
+/// The stages of a `.shader_test` file.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct ShaderTest {
+    /// `GLSL >= x.yz` from `[require]`, as 110, 120, ... (110 when absent).
+    pub glsl_version: u32,
+    /// The `[vertex shader]` sections, in order (each is one shader object).
+    pub vertex: Vec<String>,
+    /// The `[fragment shader]` sections.
+    pub fragment: Vec<String>,
+    /// `[vertex shader passthrough]`: shader_runner's pass-through vertex shader.
+    pub vertex_passthrough: bool,
+    /// Other shader stages (geometry, tessellation...), which GLSL 1.10/1.20 do not have.
+    pub other_stages: bool,
+    /// `link error` in `[test]`: the program must fail to link.
+    pub expect_link_error: bool,
+}
+
+/// shader_runner's pass-through vertex shader.
+pub const PASSTHROUGH_VERTEX_SHADER: &str =
+    "#if __VERSION__ >= 130\nin vec4 piglit_vertex;\n#else\n\
+attribute vec4 piglit_vertex;\n#endif\nvoid main() { gl_Position = piglit_vertex; }\n";
+
+/// Splits a `.shader_test` file into its shaders and expectations.
+pub fn parse_shader_test(text: &str) -> ShaderTest {
+    let mut t = ShaderTest {
+        glsl_version: 110,
+        ..ShaderTest::default()
+    };
+    let mut section = String::new();
+    let mut body: Option<(bool, String)> = None;
+    let flush = |t: &mut ShaderTest, body: &mut Option<(bool, String)>| {
+        if let Some((vertex, src)) = body.take() {
+            if vertex {
+                t.vertex.push(src);
+            } else {
+                t.fragment.push(src);
+            }
+        }
+    };
+    for line in text.lines() {
+        let trimmed = line.trim();
+        if trimmed.starts_with('[') && trimmed.ends_with(']') {
+            flush(&mut t, &mut body);
+            section = trimmed[1..trimmed.len() - 1].trim().to_string();
+            match section.as_str() {
+                "vertex shader" => body = Some((true, String::new())),
+                "fragment shader" => body = Some((false, String::new())),
+                "vertex shader passthrough" => t.vertex_passthrough = true,
+                s if s.ends_with("shader") || s.contains("shader ") => t.other_stages = true,
+                _ => {}
+            }
+            continue;
+        }
+        if let Some((_, src)) = &mut body {
+            src.push_str(line);
+            src.push('\n');
+            continue;
+        }
+        match section.as_str() {
+            "require" => {
+                if let Some(v) = trimmed
+                    .strip_prefix("GLSL >=")
+                    .or_else(|| trimmed.strip_prefix("GLSL ES >="))
+                {
+                    let v = v.trim();
+                    let (maj, min) = v.split_once('.').unwrap_or((v, "0"));
+                    if let (Ok(a), Ok(b)) = (maj.parse::<u32>(), min.trim().parse::<u32>()) {
+                        t.glsl_version = a * 100 + b;
+                    }
+                }
+            }
+            "test" => {
+                if trimmed.split_whitespace().take(2).eq(["link", "error"]) {
+                    t.expect_link_error = true;
+                }
+            }
+            _ => {}
+        }
+    }
+    flush(&mut t, &mut body);
+    t
+}
+
+/// Compiles and links the shaders of a `.shader_test` file the way shader_runner does: a
+/// shader without `#version` gets `#version <required>` as a first source string, and a
+/// missing stage is fixed function. `Err` holds the compile or link log.
+pub fn build_shader_test(t: &ShaderTest) -> Result<crate::Program, String> {
+    let version = format!("#version {}\n", t.glsl_version);
+    let mut shaders = Vec::new();
+    let mut log = String::new();
+    let mut sources: Vec<(Stage, &str)> = t
+        .vertex
+        .iter()
+        .map(|s| (Stage::Vertex, s.as_str()))
+        .collect();
+    if t.vertex_passthrough && t.vertex.is_empty() {
+        sources.push((Stage::Vertex, PASSTHROUGH_VERTEX_SHADER));
+    }
+    sources.extend(t.fragment.iter().map(|s| (Stage::Fragment, s.as_str())));
+    for (stage, src) in sources {
+        let s = if src.contains("#version ") {
+            compile(stage, &[src])
+        } else {
+            compile(stage, &[&version, src])
+        };
+        if !s.ok {
+            log.push_str(&format!(
+                "{stage} shader failed to compile:\n{}",
+                s.info_log
+            ));
+        }
+        shaders.push(s);
+    }
+    if !log.is_empty() {
+        return Err(log);
+    }
+    let mut generated = None;
+    for stage in [Stage::Vertex, Stage::Fragment] {
+        if !shaders.iter().any(|s| s.stage == stage) {
+            shaders.push(compile(stage, &[complementary(stage)]));
+            generated = Some(stage);
+        }
+    }
+    let refs: Vec<&crate::Shader> = shaders.iter().collect();
+    link(
+        &refs,
+        &LinkOptions {
+            generated_stage: generated,
+            ..LinkOptions::default()
+        },
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -193,5 +331,20 @@ mod tests {
         assert!(c.expect_pass && !c.check_link);
         assert_eq!(c.require_extensions, vec!["GL_ARB_foo".to_string()]);
         assert!(parse_config("void main() {}").is_err());
+    }
+
+    #[test]
+    fn shader_test_sections() {
+        let t = parse_shader_test(
+            "[require]\nGLSL >= 1.20\n\n[vertex shader]\nvoid f();\n[vertex shader]\nvoid main() {}\n\
+             [fragment shader]\nvoid main() {}\n[test]\nlink error\n",
+        );
+        assert_eq!(t.glsl_version, 120);
+        assert_eq!(
+            t.vertex,
+            vec!["void f();\n".to_string(), "void main() {}\n".to_string()]
+        );
+        assert_eq!(t.fragment.len(), 1);
+        assert!(t.expect_link_error && !t.vertex_passthrough && !t.other_stages);
     }
 }

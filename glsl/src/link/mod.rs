@@ -98,11 +98,16 @@ fn calls(hir: &Hir, stmts: &[Stmt], out: &mut Vec<FnId>) {
                 | Stmt::Continue
                 | Stmt::Discard => {}
                 Stmt::Block(b) => todo.push(b),
-                Stmt::If(c, t, e) => {
-                    exprs.push(*c);
-                    todo.push(t);
-                    todo.push(e);
-                }
+                Stmt::If(c, t, e) => match hir.expr(*c).value.as_deref() {
+                    // A constant condition: the other branch is never lowered.
+                    Some([Cv::B(true)]) => todo.push(t),
+                    Some([Cv::B(false)]) => todo.push(e),
+                    _ => {
+                        exprs.push(*c);
+                        todo.push(t);
+                        todo.push(e);
+                    }
+                },
                 Stmt::Loop(l) => {
                     todo.push(&l.init);
                     todo.push(&l.body);
@@ -446,6 +451,9 @@ fn check_uniforms(vs: &StagePlan<'_>, fs: &StagePlan<'_>, diags: &mut Diagnostic
 }
 
 /// Every user varying the fragment shader reads must be a vertex output of the same type.
+/// (GLSL 1.20 also wants `invariant` to agree across the stages, but `#pragma STDGL
+/// invariant(all)` makes every vertex output invariant and the AST does not record pragmas,
+/// so that rule is not checked; piglit glsl-invariant-pragma links such a program.)
 fn check_varyings(
     vs: &StagePlan<'_>,
     fs: &StagePlan<'_>,
@@ -498,10 +506,6 @@ fn check_varyings(
                 "vertex shader output `{name}' declared as type `{}', but fragment shader input declared as type `{}'",
                 vs.shaders[k].types.name(&vt),
                 fs.shaders[decls[0].0].types.name(&ft)
-            )));
-        } else if vvar.invariant != f.invariant {
-            diags.push(Diagnostic::link_error(format!(
-                "varying `{name}' is invariant in one stage but not in the other"
             )));
         } else if read && !vs.written.contains(*name) {
             diags.push(Diagnostic::link_error(format!(

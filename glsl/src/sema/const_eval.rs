@@ -60,7 +60,11 @@ impl Emit for Folder {
         Some(Cv::B(x))
     }
     fn unary(&mut self, op: UnOp, a: Self::V) -> Self::V {
-        fold_unary(op, a?)
+        match op {
+            // The derivative of a constant is 0 (Mesa folds `const float d = dFdx(0.0);`).
+            UnOp::DFdx | UnOp::DFdy => a.map(|_| Cv::F(0.0)),
+            _ => fold_unary(op, a?),
+        }
     }
     fn binary(&mut self, op: BinOp, a: Self::V, b: Self::V) -> Self::V {
         fold_binary(op, a?, b?)
@@ -236,10 +240,14 @@ mod tests {
 
     #[test]
     fn non_constant_parts_poison_the_result() {
-        let ovs = lookup("dFdx", Stage::Fragment, 110);
+        let ovs = lookup("noise1", Stage::Fragment, 110);
         let v = [Some(Cv::F(1.0))];
         let r = call(&mut Folder, ovs[0], &[(&Type::FLOAT, &v)], None);
         assert_eq!(r, vec![None]);
+        // ...but a constant's derivative is the constant 0.
+        let ovs = lookup("fwidth", Stage::Fragment, 110);
+        let r = call(&mut Folder, ovs[0], &[(&Type::FLOAT, &v)], None);
+        assert_eq!(r, vec![Some(Cv::F(0.0))]);
     }
 
     #[test]

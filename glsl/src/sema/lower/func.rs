@@ -2,6 +2,7 @@
 //! implementation of [`Emit`]), statements, expressions, short circuits and calls.
 //! Storage access (places, loads and stores) is in `place.rs`.
 
+use super::place::UniformCursor;
 use super::{SamplerRef, StageCx};
 use crate::ast::ParamDir;
 use crate::builtins::functions::{Func, Overload};
@@ -27,8 +28,8 @@ pub(super) struct FnLower<'c, 'a, 'u> {
     pub f: Function,
     blocks: Vec<Vec<Stmt>>,
     locals: HashMap<(usize, VarId), u32>,
-    /// Sampler parameters of this instance.
-    pub bindings: HashMap<VarId, SamplerRef>,
+    /// Parameters of this instance that hold samplers, bound to the uniforms passed.
+    pub bindings: HashMap<VarId, UniformCursor>,
     /// The local holding the return value, and its type.
     ret: Option<(u32, Type)>,
 }
@@ -93,13 +94,13 @@ fn empty_function(name: &str) -> Function {
     }
 }
 
-/// Lowers user function `f` of shader `shader`, with its sampler parameters bound to the
-/// sampler slots `bindings` (in parameter order).
+/// Lowers user function `f` of shader `shader`, with its sampler-holding parameters bound to
+/// the uniforms `bindings` (in parameter order).
 pub(super) fn lower_function(
     cx: &mut StageCx<'_, '_>,
     shader: usize,
     f: FnId,
-    bindings: &[u32],
+    bindings: &[UniformCursor],
 ) -> Function {
     let hir = cx.plan.shaders[shader];
     let func = hir.func(f);
@@ -120,11 +121,13 @@ pub(super) fn lower_function(
             VarKind::Param { dir, .. } => dir,
             _ => ParamDir::In,
         };
-        if let Type::Sampler(_) = var.ty {
-            if let Some(&s) = samplers.next() {
-                l.bindings.insert(p, SamplerRef::Static(s));
+        if var.ty.contains_sampler(&hir.types) {
+            if let Some(b) = samplers.next() {
+                l.bindings.insert(p, b.clone());
             }
-            continue;
+            if only_samplers(&hir.types, &var.ty) {
+                continue;
+            }
         }
         let local = l.local(shader, p);
         let scalars = hir.types.leaf_scalars(&var.ty);
@@ -152,6 +155,20 @@ pub(super) fn lower_function(
     let mut function = l.finish();
     function.outs = outs;
     function
+}
+
+/// Whether every slot of `ty` is a sampler (such parameters pass no values).
+fn only_samplers(types: &crate::types::Types, ty: &Type) -> bool {
+    match ty {
+        Type::Sampler(_) => true,
+        Type::Array(e, _) => only_samplers(types, e),
+        Type::Struct(id) => types
+            .get(*id)
+            .fields
+            .iter()
+            .all(|f| only_samplers(types, &f.ty)),
+        _ => false,
+    }
 }
 
 impl<'c, 'a, 'u> FnLower<'c, 'a, 'u> {
@@ -298,6 +315,12 @@ impl<'c, 'a, 'u> FnLower<'c, 'a, 'u> {
             }
             hir::Stmt::Block(b) => self.stmts(b),
             hir::Stmt::If(c, t, e) => {
+                // A constant condition keeps only the branch taken, so that calls in dead
+                // branches need no definition (piglit glsl-const-folding-01; Mesa folds them).
+                if let Some([Cv::B(b)]) = self.hir().expr(*c).value.as_deref() {
+                    self.stmts(if *b { t } else { e });
+                    return;
+                }
                 let cond = self.rvalue(*c)[0];
                 let then_ = self.block(|l| l.stmts(t));
                 let else_ = self.block(|l| l.stmts(e));
@@ -636,25 +659,20 @@ impl<'c, 'a, 'u> FnLower<'c, 'a, 'u> {
                 VarKind::Param { dir, .. } => dir,
                 _ => ParamDir::In,
             };
-            if let Type::Sampler(_) = var.ty {
-                match self.sampler_ref(a) {
-                    Some(SamplerRef::Static(s)) => bindings.push(s),
+            if var.ty.contains_sampler(&hir.types) {
+                match self.uniform_cursor(a) {
+                    Some((c, _)) if c.is_static() => bindings.push(c),
                     _ => {
                         self.unsupported(
                             span,
-                            "passing a dynamically indexed sampler to a function is not supported",
+                            "passing a sampler indexed with a variable to a function is not supported",
                         );
                         return self.zeros(&func.ret);
                     }
                 }
-                continue;
-            }
-            if var.ty.contains_sampler(&hir.types) {
-                self.unsupported(
-                    span,
-                    "passing a structure containing a sampler to a function is not supported",
-                );
-                return self.zeros(&func.ret);
+                if only_samplers(&hir.types, &var.ty) {
+                    continue;
+                }
             }
             let at = hir.expr(a).ty.clone();
             match dir {

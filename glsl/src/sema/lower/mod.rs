@@ -12,7 +12,7 @@
 //! inputs, outputs and uniform entries that the linker publishes.
 
 mod func;
-mod place;
+pub(crate) mod place;
 
 use super::hir::{FnId, Hir, VarId, VarKind};
 use crate::builtins::variables::{FragmentOutput, Role, VertexOutput};
@@ -206,8 +206,8 @@ pub(crate) struct StageCx<'a, 'u> {
     io_out: Vec<IoSlot>,
     attributes: Vec<Attrib>,
     samplers: HashMap<(u32, u32), u32>,
-    instances: HashMap<(usize, FnId, Vec<u32>), u32>,
-    queue: Vec<(u32, usize, FnId, Vec<u32>)>,
+    instances: HashMap<(usize, FnId, String), u32>,
+    queue: Vec<(u32, usize, FnId, Vec<place::UniformCursor>)>,
     errors: Vec<Diagnostic>,
 }
 
@@ -516,10 +516,16 @@ impl<'a> StageCx<'a, '_> {
         s
     }
 
-    /// The IR function of `f` (of shader `shader`) with sampler parameters bound to
-    /// `bindings`, queued for lowering on first use.
-    fn instance(&mut self, shader: usize, f: FnId, bindings: Vec<u32>) -> u32 {
-        let key = (shader, f, bindings);
+    /// The IR function of `f` (of shader `shader`) with its sampler-holding parameters
+    /// bound to the uniforms `bindings` (in parameter order), queued for lowering on first
+    /// use. Samplers are not values in the IR, so each binding gets its own function.
+    fn instance(&mut self, shader: usize, f: FnId, bindings: Vec<place::UniformCursor>) -> u32 {
+        let key_text = bindings
+            .iter()
+            .map(place::UniformCursor::key)
+            .collect::<Vec<_>>()
+            .join(";");
+        let key = (shader, f, key_text);
         if let Some(&id) = self.instances.get(&key) {
             return id;
         }
@@ -533,7 +539,7 @@ impl<'a> StageCx<'a, '_> {
             insts: Vec::new(),
             body: Default::default(),
         });
-        self.queue.push((id, key.0, key.1, key.2.clone()));
+        self.queue.push((id, shader, f, bindings));
         self.instances.insert(key, id);
         id
     }

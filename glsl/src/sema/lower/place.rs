@@ -39,7 +39,7 @@ pub(super) enum Root {
 
 /// An index step's value.
 #[derive(Clone, Copy, Debug)]
-pub(super) enum Idx {
+pub(crate) enum Idx {
     Const(u32),
     Dyn(ValueId),
 }
@@ -58,6 +58,56 @@ pub(super) struct Place {
     pub root: Root,
     pub ty: Type,
     pub steps: Vec<Step>,
+}
+
+/// A position inside a user uniform, during a walk from its root: the entry name so far
+/// (`s[].t`), the array indices met with their dimensions, and whether the last dimension is
+/// an array of a non-struct type.
+#[derive(Clone, Debug)]
+pub(crate) struct UniformCursor {
+    pub prefix: String,
+    pub terms: Vec<(Idx, u32)>,
+    pub basic_array: bool,
+}
+
+impl UniformCursor {
+    /// Whether every index is a constant (so the cursor can be bound into another function).
+    pub fn is_static(&self) -> bool {
+        self.terms.iter().all(|t| matches!(t.0, Idx::Const(_)))
+    }
+
+    /// A text identifying a static cursor.
+    pub fn key(&self) -> String {
+        let idx: Vec<String> = self
+            .terms
+            .iter()
+            .map(|t| match t.0 {
+                Idx::Const(k) => k.to_string(),
+                Idx::Dyn(v) => format!("v{}", v.0),
+            })
+            .collect();
+        format!("{}@{}", self.prefix, idx.join(","))
+    }
+
+    /// The GL name of element `element` of the entry: each `[]` filled with its index.
+    fn element_name(&self, element: u32) -> String {
+        let mut idx = Vec::with_capacity(self.terms.len());
+        let mut rem = element;
+        for t in self.terms.iter().rev() {
+            idx.push(rem % t.1.max(1));
+            rem /= t.1.max(1);
+        }
+        idx.reverse();
+        let mut s = String::new();
+        let mut it = idx.into_iter();
+        for (i, part) in self.prefix.split("[]").enumerate() {
+            if i > 0 {
+                s.push_str(&format!("[{}]", it.next().unwrap_or(0)));
+            }
+            s.push_str(part);
+        }
+        s
+    }
 }
 
 /// A dynamic index term: `(value, count, stride)`.
@@ -629,11 +679,14 @@ impl FnLower<'_, '_, '_> {
             );
             return;
         };
+        if let Some(split) = dyn_after_swizzle(&p.steps) {
+            return self.write_swizzle_indexed(p, split, vals);
+        }
         let types = &self.hir().types;
         let Some(w) = walk(types, &p.ty, &p.steps) else {
             self.cx.unsupported(
                 Default::default(),
-                "assignment through a swizzle indexed with a variable is not supported",
+                "internal error: unsupported assignment path",
             );
             return;
         };
@@ -647,65 +700,115 @@ impl FnLower<'_, '_, '_> {
         }
     }
 
-    /// Resolves a sampler-typed expression.
-    pub fn sampler_ref(&mut self, e: ExprId) -> Option<SamplerRef> {
+    /// `v.wzyx[i] = x`: every component of the swizzle is rewritten, with `x` where the
+    /// (clamped) index selects it and its old value elsewhere.
+    fn write_swizzle_indexed(&mut self, p: &Place, split: usize, vals: Vec<ValueId>) {
+        let [Step::Index(Idx::Dyn(i))] = p.steps[split..] else {
+            self.cx.unsupported(
+                Default::default(),
+                "assignment through a swizzle indexed with a variable is not supported here",
+            );
+            return;
+        };
+        let head = Place {
+            root: p.root.clone(),
+            ty: p.ty.clone(),
+            steps: p.steps[..split].to_vec(),
+        };
+        let hty = walk(&self.hir().types, &p.ty, &head.steps).map_or(Type::Error, |w| w.ty);
+        let old = self.read(&head, &hty);
+        let Some(&x) = vals.first() else { return };
+        let n = old.len();
+        let new: Vec<ValueId> = old
+            .iter()
+            .enumerate()
+            .map(|(k, &o)| {
+                let kk = self.int(k as i32);
+                let op = match k {
+                    0 => BinOp::ILe,
+                    k if k + 1 == n => BinOp::IGe,
+                    _ => BinOp::IEq,
+                };
+                let c = self.binary(op, i, kk);
+                self.select(c, x, o)
+            })
+            .collect();
+        self.write(&head, new);
+    }
+
+    /// The uniform an expression selects (for sampler arguments and lookups): a uniform, or
+    /// a parameter bound to one, followed by indices and members. Also returns the type
+    /// reached, in the current shader's type table.
+    pub fn uniform_cursor(&mut self, e: ExprId) -> Option<(UniformCursor, Type)> {
         let hir = self.hir();
-        if let ExprKind::Var(v) = hir.expr(e).kind {
-            if let Some(b) = self.bindings.get(&v) {
-                return Some(b.clone());
+        let x = hir.expr(e);
+        match &x.kind {
+            ExprKind::Var(v) => {
+                if let Some(b) = self.bindings.get(v) {
+                    return Some((b.clone(), hir.var(*v).ty.clone()));
+                }
+                let var = hir.var(*v);
+                (var.kind == VarKind::Uniform).then(|| {
+                    let c = UniformCursor {
+                        prefix: var.name.clone(),
+                        terms: Vec::new(),
+                        basic_array: false,
+                    };
+                    (c, self.cx.var_type(self.shader, *v))
+                })
             }
+            ExprKind::Index(b, i) => {
+                let (mut c, ty) = self.uniform_cursor(*b)?;
+                let Type::Array(elem, n) = ty else {
+                    return None;
+                };
+                let idx = match hir.expr(*i).value.as_deref() {
+                    Some([Cv::I(k)]) if *k >= 0 => Idx::Const(*k as u32),
+                    _ => Idx::Dyn(self.rvalue(*i)[0]),
+                };
+                c.prefix.push_str("[]");
+                c.terms.push((idx, n.unwrap_or(1)));
+                c.basic_array = !matches!(*elem, Type::Struct(_));
+                Some((c, *elem))
+            }
+            ExprKind::Field(b, k) => {
+                let (mut c, ty) = self.uniform_cursor(*b)?;
+                let Type::Struct(id) = ty else { return None };
+                let f = hir.types.get(id).fields.get(*k as usize)?;
+                c.prefix.push('.');
+                c.prefix.push_str(&f.name);
+                c.basic_array = false;
+                Some((c, f.ty.clone()))
+            }
+            _ => None,
         }
-        let p = self.place(e);
-        let Root::Uniform { name } = &p.root else {
-            return None;
-        };
-        let (prefix, terms, basic_array, cur, used) = self.uniform_prefix(name, &p.ty, &p.steps);
-        let Type::Sampler(kind) = cur else {
-            return None;
-        };
-        if used != p.steps.len() {
-            return None;
-        }
-        let dims: Vec<u32> = terms.iter().map(|t| t.1).collect();
+    }
+
+    /// Resolves a sampler-typed expression to its sampler slot(s).
+    pub fn sampler_ref(&mut self, e: ExprId) -> Option<SamplerRef> {
+        let (c, ty) = self.uniform_cursor(e)?;
+        let Type::Sampler(kind) = ty else { return None };
+        let dims: Vec<u32> = c.terms.iter().map(|t| t.1).collect();
         let entry = self.cx.uniforms.user(
-            &prefix,
-            &cur,
+            &c.prefix,
+            &ty,
             dims.clone(),
-            basic_array && !terms.is_empty(),
+            c.basic_array && !c.terms.is_empty(),
         );
         let (dim, shadow) = sampler_dim(kind);
         let total: u32 = dims.iter().product::<u32>().max(1);
-        let gl_name = |element: u32| {
-            // Replace each `[]` of the entry name by the element's index in that dimension.
-            let mut idx = Vec::with_capacity(dims.len());
-            let mut rem = element;
-            for &d in dims.iter().rev() {
-                idx.push(rem % d.max(1));
-                rem /= d.max(1);
-            }
-            idx.reverse();
-            let mut s = String::new();
-            let mut it = idx.into_iter();
-            for (i, part) in prefix.split("[]").enumerate() {
-                if i > 0 {
-                    s.push_str(&format!("[{}]", it.next().unwrap_or(0)));
-                }
-                s.push_str(part);
-            }
-            s
-        };
         let mut base = 0u32;
         let mut mult = 1u32;
         let mut dyns = Vec::new();
-        for &(ix, dim) in terms.iter().rev() {
+        for &(ix, d) in c.terms.iter().rev() {
             match ix {
                 Idx::Const(k) => base += k * mult,
-                Idx::Dyn(v) => dyns.push((v, dim, mult)),
+                Idx::Dyn(v) => dyns.push((v, d, mult)),
             }
-            mult *= dim;
+            mult *= d;
         }
         if dyns.is_empty() {
-            let name = gl_name(base);
+            let name = c.element_name(base);
             return Some(SamplerRef::Static(
                 self.cx.sampler_slot(entry, base, dim, shadow, name),
             ));
@@ -718,7 +821,10 @@ impl FnLower<'_, '_, '_> {
             index
         };
         let slots = (0..total)
-            .map(|k| self.cx.sampler_slot(entry, k, dim, shadow, gl_name(k)))
+            .map(|k| {
+                self.cx
+                    .sampler_slot(entry, k, dim, shadow, c.element_name(k))
+            })
             .collect();
         Some(SamplerRef::Dynamic { slots, index })
     }

@@ -1,0 +1,126 @@
+//! piglit's `.shader_test` files for GLSL 1.10 and 1.20 (tests/spec and generated_tests/spec):
+//! their shader sections must compile and link, except where `[test]` expects `link error`.
+//! The linker directories are checked exactly; the whole corpus is summarised by reason.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use tessera_glsl::conformance::{build_shader_test, parse_shader_test};
+
+const PIGLIT: &str = "/usr/lib/x86_64-linux-gnu/piglit";
+
+fn shader_tests(dir: &Path) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).into_iter().flatten().flatten() {
+            let p = e.path();
+            if p.is_dir() {
+                stack.push(p);
+            } else if p.extension().is_some_and(|x| x == "shader_test") {
+                out.push(p);
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+/// (agreeing, total, disagreements with their logs) for the files under `rel`.
+fn run(rel: &str) -> Option<(usize, usize, Vec<(String, String)>)> {
+    let dir = Path::new(PIGLIT).join(rel);
+    if !dir.is_dir() {
+        eprintln!("piglit not found at {}: skipping", dir.display());
+        return None;
+    }
+    let mut ok = 0;
+    let mut total = 0;
+    let mut bad = Vec::new();
+    for p in shader_tests(&dir) {
+        let Ok(text) = std::fs::read_to_string(&p) else {
+            continue;
+        };
+        let t = parse_shader_test(&text);
+        if t.glsl_version > 120 || t.other_stages {
+            continue;
+        }
+        total += 1;
+        let r = build_shader_test(&t);
+        let rel = p.strip_prefix(PIGLIT).unwrap_or(&p).display().to_string();
+        match (r, t.expect_link_error) {
+            (Ok(_), false) | (Err(_), true) => ok += 1,
+            (Ok(_), true) => bad.push((rel, "linked, but `link error` was expected".to_string())),
+            (Err(log), false) => bad.push((rel, log)),
+        }
+    }
+    Some((ok, total, bad))
+}
+
+#[test]
+fn linker_tests_agree_with_piglit() {
+    for rel in ["tests/spec/glsl-1.10/linker", "tests/spec/glsl-1.20/linker"] {
+        let Some((ok, total, bad)) = run(rel) else {
+            return;
+        };
+        for (p, log) in &bad {
+            eprintln!("DISAGREE {p}\n{log}");
+        }
+        eprintln!("{rel}: {ok}/{total}");
+        assert_eq!(ok, total, "{rel}");
+    }
+}
+
+/// The first line of a log with names and numbers blanked, as a failure category.
+fn category(log: &str) -> String {
+    let line = log.lines().find(|l| l.contains("error")).unwrap_or("");
+    let msg = line.split("error: ").last().unwrap_or(line);
+    let mut out = String::new();
+    let mut quoted = false;
+    for c in msg.chars() {
+        match c {
+            '`' => {
+                quoted = true;
+                out.push_str("`_'");
+            }
+            '\'' if quoted => quoted = false,
+            _ if quoted => {}
+            c if c.is_ascii_digit() => {
+                if !out.ends_with('N') {
+                    out.push('N')
+                }
+            }
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+#[test]
+fn shader_test_corpus_builds() {
+    let mut all_ok = 0;
+    let mut all_total = 0;
+    let mut reasons: BTreeMap<String, Vec<String>> = BTreeMap::new();
+    for rel in [
+        "tests/spec/glsl-1.10",
+        "tests/spec/glsl-1.20",
+        "generated_tests/spec/glsl-1.10",
+        "generated_tests/spec/glsl-1.20",
+    ] {
+        let Some((ok, total, bad)) = run(rel) else {
+            return;
+        };
+        eprintln!("{rel}: {ok}/{total} build as expected");
+        all_ok += ok;
+        all_total += total;
+        for (p, log) in bad {
+            reasons.entry(category(&log)).or_default().push(p);
+        }
+    }
+    for (why, files) in &reasons {
+        eprintln!("{} x {why}", files.len());
+        for f in files.iter().take(3) {
+            eprintln!("    {f}");
+        }
+    }
+    eprintln!("total: {all_ok}/{all_total}");
+    assert!(all_ok * 100 >= all_total * 99, "{all_ok}/{all_total}");
+}
