@@ -1,0 +1,416 @@
+//! Sampler state and the filtering arithmetic of GL 2.1 section 3.8.8, per lane in f32.
+
+use glsl::ir::TexDim;
+
+use super::{BoundTexture, Image, Lod, TexelData};
+
+/// Texture wrap modes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Wrap {
+    /// `GL_REPEAT`.
+    Repeat,
+    /// `GL_CLAMP`: clamp to [0, 1]; LINEAR filtering then blends the border colour in.
+    Clamp,
+    /// `GL_CLAMP_TO_EDGE`.
+    ClampToEdge,
+    /// `GL_CLAMP_TO_BORDER`.
+    ClampToBorder,
+    /// `GL_MIRRORED_REPEAT`.
+    MirroredRepeat,
+}
+
+/// Minification and magnification filters.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Filter {
+    /// `GL_NEAREST`.
+    Nearest,
+    /// `GL_LINEAR`.
+    Linear,
+    /// `GL_NEAREST_MIPMAP_NEAREST`.
+    NearestMipmapNearest,
+    /// `GL_LINEAR_MIPMAP_NEAREST`.
+    LinearMipmapNearest,
+    /// `GL_NEAREST_MIPMAP_LINEAR`.
+    NearestMipmapLinear,
+    /// `GL_LINEAR_MIPMAP_LINEAR`.
+    LinearMipmapLinear,
+}
+
+impl Filter {
+    /// Whether the filter reads more than the base level.
+    pub fn uses_mipmaps(self) -> bool {
+        !matches!(self, Filter::Nearest | Filter::Linear)
+    }
+
+    fn linear_texels(self) -> bool {
+        matches!(self, Filter::Linear | Filter::LinearMipmapNearest | Filter::LinearMipmapLinear)
+    }
+}
+
+/// Depth comparison functions (`GL_TEXTURE_COMPARE_FUNC`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[allow(missing_docs)]
+pub enum CompareFunc {
+    Never,
+    Less,
+    Equal,
+    LEqual,
+    Greater,
+    NotEqual,
+    GEqual,
+    Always,
+}
+
+/// `GL_DEPTH_TEXTURE_MODE`: how a depth value (or comparison result) becomes RGBA.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum DepthMode {
+    /// (d, d, d, 1).
+    Luminance,
+    /// (d, d, d, d).
+    Intensity,
+    /// (0, 0, 0, d).
+    Alpha,
+}
+
+/// Texture parameters and texture-unit state that affect sampling.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SamplerState {
+    /// `GL_TEXTURE_WRAP_S`, `_T`, `_R`.
+    pub wrap: [Wrap; 3],
+    /// `GL_TEXTURE_MIN_FILTER`.
+    pub min_filter: Filter,
+    /// `GL_TEXTURE_MAG_FILTER` (Nearest or Linear).
+    pub mag_filter: Filter,
+    /// `GL_TEXTURE_BORDER_COLOR`.
+    pub border: [f32; 4],
+    /// `GL_TEXTURE_LOD_BIAS` of the object plus that of the texture unit.
+    pub lod_bias: f32,
+    /// `GL_TEXTURE_MIN_LOD`.
+    pub min_lod: f32,
+    /// `GL_TEXTURE_MAX_LOD`.
+    pub max_lod: f32,
+    /// `GL_TEXTURE_BASE_LEVEL`.
+    pub base_level: u32,
+    /// `GL_TEXTURE_MAX_LEVEL`.
+    pub max_level: u32,
+    /// `GL_TEXTURE_COMPARE_MODE` = `GL_COMPARE_R_TO_TEXTURE`, with this function.
+    pub compare: Option<CompareFunc>,
+    /// `GL_DEPTH_TEXTURE_MODE`.
+    pub depth_mode: DepthMode,
+}
+
+impl Default for SamplerState {
+    /// GL's initial state (REPEAT, NEAREST_MIPMAP_LINEAR / LINEAR, LOD range [-1000, 1000]).
+    fn default() -> Self {
+        SamplerState {
+            wrap: [Wrap::Repeat; 3],
+            min_filter: Filter::NearestMipmapLinear,
+            mag_filter: Filter::Linear,
+            border: [0.0; 4],
+            lod_bias: 0.0,
+            min_lod: -1000.0,
+            max_lod: 1000.0,
+            base_level: 0,
+            max_level: 1000,
+            compare: None,
+            depth_mode: DepthMode::Luminance,
+        }
+    }
+}
+
+/// `log2(rho)` for texel-space derivatives `(du/dx, dv/dx, dw/dx)` and `(du/dy, ...)`: rho
+/// is the larger of the two vectors' lengths (GL 2.1 equation 3.19's maximum form).
+pub fn lod_from_derivatives(dx: [f32; 3], dy: [f32; 3]) -> f32 {
+    let lx = (dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2]).sqrt();
+    let ly = (dy[0] * dy[0] + dy[1] * dy[1] + dy[2] * dy[2]).sqrt();
+    lx.max(ly).log2()
+}
+
+/// Face (0..6 = +X, -X, +Y, -Y, +Z, -Z) and face coordinates (s, t) of a cube direction,
+/// GL 2.1 table 3.21.
+pub(crate) fn cube_face(rx: f32, ry: f32, rz: f32) -> (usize, f32, f32) {
+    let (ax, ay, az) = (rx.abs(), ry.abs(), rz.abs());
+    let (face, sc, tc, ma) = if ax >= ay && ax >= az {
+        if rx >= 0.0 {
+            (0, -rz, -ry, ax)
+        } else {
+            (1, rz, -ry, ax)
+        }
+    } else if ay >= az {
+        if ry >= 0.0 {
+            (2, rx, rz, ay)
+        } else {
+            (3, rx, -rz, ay)
+        }
+    } else if rz >= 0.0 {
+        (4, rx, -ry, az)
+    } else {
+        (5, -rx, -ry, az)
+    };
+    (face, (sc / ma + 1.0) * 0.5, (tc / ma + 1.0) * 0.5)
+}
+
+/// Texel coordinate(s) along one axis: `(i0, i1, weight of i1)`; an index of -1 means
+/// "border texel". `u` is in texels already for rectangle textures.
+fn axis(s: f32, n: u32, wrap: Wrap, linear: bool, normalized: bool) -> (i64, i64, f32) {
+    let nf = n as f32;
+    let ni = n as i64;
+    let u = match (wrap, normalized) {
+        (Wrap::Repeat, true) => s * nf,
+        (Wrap::MirroredRepeat, true) => {
+            let f = s.floor();
+            let fr = s - f;
+            let m = if (f as i64).rem_euclid(2) == 0 { fr } else { 1.0 - fr };
+            m * nf
+        }
+        (Wrap::Clamp, true) => s.clamp(0.0, 1.0) * nf,
+        (Wrap::ClampToEdge, true) => s.clamp(0.5 / nf, 1.0 - 0.5 / nf) * nf,
+        (Wrap::ClampToBorder, true) => s.clamp(-0.5 / nf, 1.0 + 0.5 / nf) * nf,
+        // Rectangle textures: unnormalised; REPEAT and MIRRORED_REPEAT are not allowed, so
+        // they act as CLAMP_TO_EDGE.
+        (Wrap::Clamp, false) => s.clamp(0.0, nf),
+        (Wrap::ClampToBorder, false) => s.clamp(-0.5, nf + 0.5),
+        (_, false) => s.clamp(0.5, nf - 0.5),
+    };
+    let fix = |i: i64| -> i64 {
+        match wrap {
+            Wrap::Repeat if normalized => i.rem_euclid(ni),
+            Wrap::Clamp | Wrap::ClampToBorder => {
+                if i < 0 || i >= ni {
+                    -1
+                } else {
+                    i
+                }
+            }
+            _ => i.clamp(0, ni - 1),
+        }
+    };
+    if !u.is_finite() {
+        return (fix(0), fix(0), 0.0);
+    }
+    if linear {
+        let v = u - 0.5;
+        let f = v.floor();
+        let i0 = f as i64;
+        (fix(i0), fix(i0 + 1), v - f)
+    } else {
+        let mut i = u.floor() as i64;
+        // CLAMP with NEAREST: s = 1 maps to the last texel, not the border.
+        if wrap == Wrap::Clamp && i == ni {
+            i = ni - 1;
+        }
+        (fix(i), fix(i), 0.0)
+    }
+}
+
+/// Fetches texel (x, y, z) of `img`, or the border colour for index -1. Depth textures
+/// return the depth in R (compared against `cmp` when given).
+fn texel(img: &Image, x: i64, y: i64, z: i64, border: [f32; 4], cmp: Option<(CompareFunc, f32)>) -> [f32; 4] {
+    let raw = if x < 0 || y < 0 || z < 0 {
+        border
+    } else {
+        let i = ((z as usize * img.height as usize) + y as usize) * img.width as usize + x as usize;
+        match &img.data {
+            TexelData::Rgba32F(v) => v.get(i).copied().unwrap_or(border),
+            TexelData::Rgba8(v) => v.get(i).map_or(border, |t| t.map(|c| c as f32 * (1.0 / 255.0))),
+            TexelData::Depth(v) => v.get(i).map_or(border, |&d| [d, d, d, 1.0]),
+        }
+    };
+    match cmp {
+        Some((f, r)) => {
+            let d = raw[0];
+            let pass = match f {
+                CompareFunc::Never => false,
+                CompareFunc::Less => r < d,
+                CompareFunc::Equal => r == d,
+                CompareFunc::LEqual => r <= d,
+                CompareFunc::Greater => r > d,
+                CompareFunc::NotEqual => r != d,
+                CompareFunc::GEqual => r >= d,
+                CompareFunc::Always => true,
+            };
+            let v = if pass { 1.0 } else { 0.0 };
+            [v, v, v, 1.0]
+        }
+        None => raw,
+    }
+}
+
+/// Filters one level at normalised (or rect) coordinates.
+fn filter_level(
+    img: &Image,
+    dim: TexDim,
+    st: &SamplerState,
+    c: [f32; 3],
+    layer: i64,
+    linear: bool,
+    cmp: Option<(CompareFunc, f32)>,
+) -> [f32; 4] {
+    let normalized = dim != TexDim::Rect;
+    let wrap = if dim == TexDim::Cube { [super::Wrap::ClampToEdge; 3] } else { st.wrap };
+    let (x0, x1, ax) = axis(c[0], img.width, wrap[0], linear, normalized);
+    let (y0, y1, ay) = if matches!(dim, TexDim::D1) {
+        (0, 0, 0.0)
+    } else {
+        axis(c[1], img.height, wrap[1], linear, normalized)
+    };
+    let (z0, z1, az) = if dim == TexDim::D3 {
+        axis(c[2], img.depth, wrap[2], linear, normalized)
+    } else {
+        (layer, layer, 0.0)
+    };
+    let b = st.border;
+    if !linear {
+        return texel(img, x0, y0, z0, b, cmp);
+    }
+    let mut acc = [0.0f32; 4];
+    for (z, wz) in [(z0, 1.0 - az), (z1, az)] {
+        if wz == 0.0 {
+            continue;
+        }
+        for (y, wy) in [(y0, 1.0 - ay), (y1, ay)] {
+            if wy == 0.0 {
+                continue;
+            }
+            for (x, wx) in [(x0, 1.0 - ax), (x1, ax)] {
+                if wx == 0.0 {
+                    continue;
+                }
+                let t = texel(img, x, y, z, b, cmp);
+                let w = wx * wy * wz;
+                for k in 0..4 {
+                    acc[k] += w * t[k];
+                }
+            }
+        }
+    }
+    acc
+}
+
+/// Samples one lane at level-of-detail `lambda` (already biased and clamped).
+fn sample_lane(bt: &BoundTexture, dim: TexDim, c: [f32; 3], layer: i64, lambda: f32, cmp: Option<(CompareFunc, f32)>) -> [f32; 4] {
+    let st = &bt.state;
+    let levels = bt.texture.levels();
+    let base = st.base_level as usize;
+    // Switch-over point c (GL 2.1 section 3.8.9).
+    let c0 = if st.mag_filter == Filter::Linear
+        && matches!(st.min_filter, Filter::NearestMipmapNearest | Filter::NearestMipmapLinear)
+    {
+        0.5
+    } else {
+        0.0
+    };
+    let img = |l: usize| &levels[l.min(levels.len() - 1)];
+    if lambda <= c0 || !lambda.is_finite() && lambda < 0.0 {
+        return filter_level(img(base), dim, st, c, layer, st.mag_filter == Filter::Linear, cmp);
+    }
+    let q = bt.max_level;
+    let linear = st.min_filter.linear_texels();
+    match st.min_filter {
+        Filter::Nearest | Filter::Linear => filter_level(img(base), dim, st, c, layer, linear, cmp),
+        Filter::NearestMipmapNearest | Filter::LinearMipmapNearest => {
+            let d = if lambda <= 0.5 { base } else { (base as f32 + (lambda + 0.5).ceil() - 1.0) as usize };
+            filter_level(img(d.min(q)), dim, st, c, layer, linear, cmp)
+        }
+        Filter::NearestMipmapLinear | Filter::LinearMipmapLinear => {
+            let top = q as f32 - base as f32;
+            if lambda >= top {
+                return filter_level(img(q), dim, st, c, layer, linear, cmp);
+            }
+            let d1 = base + lambda.floor() as usize;
+            let d2 = (d1 + 1).min(q);
+            let f = lambda - lambda.floor();
+            let t1 = filter_level(img(d1), dim, st, c, layer, linear, cmp);
+            let t2 = filter_level(img(d2), dim, st, c, layer, linear, cmp);
+            [0, 1, 2, 3].map(|k| (1.0 - f) * t1[k] + f * t2[k])
+        }
+    }
+}
+
+/// Samples 8 lanes (see `SamplerTable::sample`).
+pub(crate) fn sample8(dim: TexDim, shadow: bool, bound: Option<&BoundTexture>, comps: &[[f32; 8]; 4], lod: Lod, out: &mut [[f32; 8]; 4]) {
+    let Some(bt) = bound.filter(|b| b.complete) else {
+        for l in 0..8 {
+            out[0][l] = 0.0;
+            out[1][l] = 0.0;
+            out[2][l] = 0.0;
+            out[3][l] = 1.0;
+        }
+        return;
+    };
+    let n = dim.coords();
+    let extra = n + shadow as usize;
+    // Per-lane normalised coordinates (cube: face coordinates) and layer.
+    let mut coords = [[0.0f32; 3]; 8];
+    let mut layer = [0i64; 8];
+    for l in 0..8 {
+        if dim == TexDim::Cube {
+            let (f, s, t) = cube_face(comps[0][l], comps[1][l], comps[2][l]);
+            coords[l] = [s, t, 0.0];
+            layer[l] = f as i64;
+        } else {
+            for (k, c) in coords[l].iter_mut().enumerate().take(n) {
+                *c = comps[k][l];
+            }
+        }
+    }
+    let st = &bt.state;
+    let base = &bt.texture.levels()[(st.base_level as usize).min(bt.texture.levels().len() - 1)];
+    let scale = if dim == TexDim::Rect {
+        [1.0, 1.0, 1.0]
+    } else {
+        [base.width as f32, base.height as f32, base.depth as f32]
+    };
+    let used = match dim {
+        TexDim::D1 => 1,
+        TexDim::D2 | TexDim::Rect | TexDim::Cube => 2,
+        TexDim::D3 => 3,
+    };
+    let mut lambda = [0.0f32; 8];
+    match lod {
+        Lod::Implicit | Lod::Bias => {
+            for q in 0..2 {
+                let (l0, l1, l4) = (2 * q, 2 * q + 1, 2 * q + 4);
+                let mut dx = [0.0; 3];
+                let mut dy = [0.0; 3];
+                for k in 0..used {
+                    dx[k] = (coords[l1][k] - coords[l0][k]) * scale[k];
+                    dy[k] = (coords[l4][k] - coords[l0][k]) * scale[k];
+                }
+                let base_lod = lod_from_derivatives(dx, dy);
+                for l in [l0, l1, l4, l4 + 1] {
+                    lambda[l] = base_lod;
+                }
+            }
+            if lod == Lod::Bias {
+                for (l, lam) in lambda.iter_mut().enumerate() {
+                    *lam += comps[extra][l];
+                }
+            }
+        }
+        Lod::Explicit => {
+            for (l, lam) in lambda.iter_mut().enumerate() {
+                *lam = if extra < 4 { comps[extra][l] } else { 0.0 };
+            }
+        }
+    }
+    for l in 0..8 {
+        let lam = (lambda[l] + st.lod_bias).clamp(st.min_lod, st.max_lod);
+        let cmp = match (shadow, st.compare) {
+            (true, Some(f)) => Some((f, comps[n][l].clamp(0.0, 1.0))),
+            _ => None,
+        };
+        let mut t = sample_lane(bt, dim, coords[l], layer[l], lam, cmp);
+        if bt.texture.is_depth() {
+            let d = t[0];
+            t = match st.depth_mode {
+                DepthMode::Luminance => [d, d, d, 1.0],
+                DepthMode::Intensity => [d, d, d, d],
+                DepthMode::Alpha => [0.0, 0.0, 0.0, d],
+            };
+        }
+        for k in 0..4 {
+            out[k][l] = t[k];
+        }
+    }
+}
