@@ -1,0 +1,445 @@
+//! Vertex fetch: builds the vertex kernel's input for a draw, in the layout of
+//! `tessera_raster::abi::VertexBatch` (structure of arrays in groups of 8: input slot `s` of
+//! lane `l` in group `g` at `inputs[g * in_stride + s * 8 + l]`, `in_stride = n_inputs * 8`).
+//!
+//! Each active attribute of the program is fed by its array when enabled, else by the
+//! current value. Integer arrays are converted per GL 2.1 table 2.9 when normalised (normals
+//! and colours always are), missing components default to (0, 0, 0, 1). Generic attribute 0
+//! aliases the vertex position: its array, when enabled, takes precedence over
+//! `glVertexPointer` (section 2.8). Padding lanes of the last group repeat the last vertex,
+//! as the kernel ABI requires.
+
+use tessera_glsl::program::{ActiveAttribute, BuiltinAttrib, Program};
+
+use crate::aligned::AlignedF32;
+use crate::attribs::{imm, ArraySource, ArraySpec, AttribType, ImmediatePrimitive, Pointer};
+use crate::context::Context;
+use crate::error::GlError;
+use crate::gl::{self, GLenum, GLsizei};
+use tessera_glsl::state::limits::{MAX_TEXTURE_COORDS, MAX_VERTEX_ATTRIBS};
+
+/// Lanes per group (`tessera_raster::abi::LANES`).
+pub const LANES: usize = 8;
+
+/// Which vertices a draw reads from the arrays.
+#[derive(Clone, Copy, Debug)]
+pub enum VertexRange<'a> {
+    /// `glDrawArrays(first, count)`.
+    Range {
+        /// First vertex index.
+        first: u32,
+        /// Number of vertices.
+        count: u32,
+    },
+    /// Explicit vertex indices (deduplicated element indices, for example).
+    Indices(&'a [u32]),
+}
+
+impl VertexRange<'_> {
+    fn len(&self) -> usize {
+        match self {
+            VertexRange::Range { count, .. } => *count as usize,
+            VertexRange::Indices(i) => i.len(),
+        }
+    }
+
+    fn index(&self, v: usize) -> u64 {
+        match self {
+            VertexRange::Range { first, .. } => *first as u64 + v as u64,
+            VertexRange::Indices(i) => i[v] as u64,
+        }
+    }
+}
+
+/// Fetched vertex inputs, reusable across draws (the buffer only grows).
+#[derive(Clone, Debug, Default)]
+pub struct VertexInputs {
+    /// `groups * in_stride` floats, 16-byte aligned.
+    pub data: AlignedF32,
+    /// Number of real vertices.
+    pub vertices: u32,
+    /// Number of 8-vertex groups.
+    pub groups: u32,
+    /// Floats per group.
+    pub in_stride: u32,
+}
+
+impl VertexInputs {
+    fn prepare(&mut self, vertices: usize, n_inputs: usize) -> Result<(), GlError> {
+        let groups = vertices.div_ceil(LANES);
+        let stride = n_inputs * LANES;
+        let total = groups.checked_mul(stride).ok_or(GlError::OutOfMemory)?;
+        self.data.reset(total);
+        self.vertices = u32::try_from(vertices).map_err(|_| GlError::OutOfMemory)?;
+        self.groups = groups as u32;
+        self.in_stride = stride as u32;
+        Ok(())
+    }
+
+    fn put(&mut self, v: usize, slot: usize, value: f32) {
+        let stride = self.in_stride as usize;
+        self.data.as_mut_slice()[(v / LANES) * stride + slot * LANES + v % LANES] = value;
+    }
+
+    /// Copies the last real vertex into the padding lanes of the last group.
+    fn pad(&mut self) {
+        let n = self.vertices as usize;
+        if n == 0 || n.is_multiple_of(LANES) {
+            return;
+        }
+        let stride = self.in_stride as usize;
+        let g = (n - 1) / LANES;
+        let last = (n - 1) % LANES;
+        let d = self.data.as_mut_slice();
+        for s in 0..stride / LANES {
+            let base = g * stride + s * LANES;
+            let v = d[base + last];
+            d[base + last + 1..base + LANES].fill(v);
+        }
+    }
+
+    /// Input slot `slot` of vertex `v` (for tests and debugging).
+    pub fn get(&self, v: usize, slot: usize) -> f32 {
+        let stride = self.in_stride as usize;
+        self.data.as_slice()[(v / LANES) * stride + slot * LANES + v % LANES]
+    }
+}
+
+/// Where one column of an attribute comes from.
+enum Feed<'a> {
+    Array(&'a ArraySpec),
+    Constant([f32; 4]),
+}
+
+/// Rows (components) and columns of an attribute type (`matN` attributes use N locations).
+fn shape(a: &ActiveAttribute) -> (usize, usize) {
+    match a.ty.components() {
+        16 => (4, 4),
+        9 => (3, 3),
+        4 if matches!(a.ty, tessera_glsl::program::GlType::FloatMat2) => (2, 2),
+        n => (n as usize, 1),
+    }
+}
+
+/// A component type that arrays store.
+trait Component: Copy {
+    const SIZE: usize;
+    fn read(b: &[u8]) -> Self;
+    fn to_f32(self, normalized: bool) -> f32;
+}
+
+macro_rules! component {
+    ($t:ty, $n:expr, |$v:ident| $norm:expr) => {
+        impl Component for $t {
+            const SIZE: usize = $n;
+            fn read(b: &[u8]) -> Self {
+                let mut a = [0u8; $n];
+                a.copy_from_slice(&b[..$n]);
+                <$t>::from_ne_bytes(a)
+            }
+            fn to_f32(self, normalized: bool) -> f32 {
+                let $v = self;
+                if normalized {
+                    $norm
+                } else {
+                    $v as f32
+                }
+            }
+        }
+    };
+}
+
+// GL 2.1 table 2.9: unsigned c / (2^b - 1), signed (2c + 1) / (2^b - 1), in double.
+component!(u8, 1, |c| (c as f64 / 255.0) as f32);
+component!(i8, 1, |c| ((2.0 * c as f64 + 1.0) / 255.0) as f32);
+component!(u16, 2, |c| (c as f64 / 65535.0) as f32);
+component!(i16, 2, |c| ((2.0 * c as f64 + 1.0) / 65535.0) as f32);
+component!(u32, 4, |c| (c as f64 / 4294967295.0) as f32);
+component!(i32, 4, |c| ((2.0 * c as f64 + 1.0) / 4294967295.0) as f32);
+component!(f32, 4, |c| c);
+component!(f64, 8, |c| c as f32);
+
+impl Context {
+    /// Whether the arrays emit vertices at all: GL draws nothing when neither the vertex
+    /// array nor generic array 0 is enabled.
+    pub fn arrays_emit_vertices(&self) -> bool {
+        self.arrays.vertex.enabled || self.arrays.generic[0].enabled
+    }
+
+    fn feed(&self, a: &ActiveAttribute, column: usize) -> Feed<'_> {
+        let ar = &self.arrays;
+        let cur = &self.current;
+        match a.builtin {
+            Some(BuiltinAttrib::Vertex) => self.position_feed(),
+            Some(BuiltinAttrib::Normal) if ar.normal.enabled => Feed::Array(&ar.normal),
+            Some(BuiltinAttrib::Normal) => {
+                Feed::Constant([cur.normal[0], cur.normal[1], cur.normal[2], 1.0])
+            }
+            Some(BuiltinAttrib::Color) if ar.color.enabled => Feed::Array(&ar.color),
+            Some(BuiltinAttrib::Color) => Feed::Constant(cur.color),
+            Some(BuiltinAttrib::SecondaryColor) if ar.secondary_color.enabled => {
+                Feed::Array(&ar.secondary_color)
+            }
+            Some(BuiltinAttrib::SecondaryColor) => Feed::Constant(cur.secondary_color),
+            Some(BuiltinAttrib::FogCoord) if ar.fog_coord.enabled => Feed::Array(&ar.fog_coord),
+            Some(BuiltinAttrib::FogCoord) => Feed::Constant([cur.fog_coord, 0.0, 0.0, 1.0]),
+            Some(BuiltinAttrib::MultiTexCoord(u)) => match ar.tex_coord.get(u as usize) {
+                Some(t) if t.enabled => Feed::Array(t),
+                _ => Feed::Constant(
+                    cur.tex_coord
+                        .get(u as usize)
+                        .copied()
+                        .unwrap_or([0.0, 0.0, 0.0, 1.0]),
+                ),
+            },
+            None => {
+                let loc = a.location.unwrap_or(0) as usize + column;
+                if loc == 0 {
+                    return self.position_feed();
+                }
+                match ar.generic.get(loc) {
+                    Some(g) if g.enabled => Feed::Array(g),
+                    Some(_) => Feed::Constant(cur.generic[loc]),
+                    None => Feed::Constant([0.0, 0.0, 0.0, 1.0]),
+                }
+            }
+        }
+    }
+
+    /// The vertex position's source: generic array 0, else the vertex array, else the
+    /// current value of generic attribute 0.
+    fn position_feed(&self) -> Feed<'_> {
+        let ar = &self.arrays;
+        if ar.generic[0].enabled {
+            Feed::Array(&ar.generic[0])
+        } else if ar.vertex.enabled {
+            Feed::Array(&ar.vertex)
+        } else {
+            Feed::Constant(self.current.generic[0])
+        }
+    }
+
+    fn array_bytes<'a>(&'a self, spec: &'a ArraySpec) -> Result<(&'a [u8], usize), GlError> {
+        match &spec.source {
+            ArraySource::Client(c) => Ok((c.bytes(), 0)),
+            ArraySource::Buffer { name, offset } => {
+                let data = self.buffers.data(*name).ok_or(GlError::InvalidOperation)?;
+                Ok((data, *offset))
+            }
+            ArraySource::Unset => Err(GlError::InvalidOperation),
+        }
+    }
+
+    /// Fills `out` with the inputs of `program`'s vertex stage for the vertices of `range`.
+    /// An enabled array that is unset, or too short for an index, is `GL_INVALID_OPERATION`
+    /// (C would read out of bounds).
+    pub fn fetch_vertices(
+        &self,
+        program: &Program,
+        range: VertexRange,
+        out: &mut VertexInputs,
+    ) -> Result<(), GlError> {
+        let n_inputs = program.vertex.inputs.len();
+        let n = range.len();
+        out.prepare(n, n_inputs)?;
+        for a in &program.attributes {
+            let (rows, columns) = shape(a);
+            for c in 0..columns {
+                let first = a.first_slot as usize + c * rows;
+                let slots = (first..first + rows).filter(|&s| s < n_inputs).count();
+                if slots == 0 {
+                    continue;
+                }
+                match self.feed(a, c) {
+                    Feed::Constant(v) => {
+                        for vtx in 0..n {
+                            for (r, &x) in v.iter().take(slots).enumerate() {
+                                out.put(vtx, first + r, x);
+                            }
+                        }
+                    }
+                    Feed::Array(spec) => {
+                        let (bytes, offset) = self.array_bytes(spec)?;
+                        let job = Column {
+                            bytes,
+                            offset,
+                            spec,
+                            first_slot: first,
+                            slots,
+                        };
+                        match spec.ty {
+                            AttribType::Byte => job.fill::<i8>(&range, out)?,
+                            AttribType::UnsignedByte => job.fill::<u8>(&range, out)?,
+                            AttribType::Short => job.fill::<i16>(&range, out)?,
+                            AttribType::UnsignedShort => job.fill::<u16>(&range, out)?,
+                            AttribType::Int => job.fill::<i32>(&range, out)?,
+                            AttribType::UnsignedInt => job.fill::<u32>(&range, out)?,
+                            AttribType::Float => job.fill::<f32>(&range, out)?,
+                            AttribType::Double => job.fill::<f64>(&range, out)?,
+                        }
+                    }
+                }
+            }
+        }
+        out.pad();
+        Ok(())
+    }
+
+    /// Fills `out` from the vertices of an immediate-mode primitive.
+    pub fn fetch_immediate(
+        &self,
+        program: &Program,
+        prim: &ImmediatePrimitive,
+        out: &mut VertexInputs,
+    ) -> Result<(), GlError> {
+        let n_inputs = program.vertex.inputs.len();
+        let n = prim.vertex_count();
+        out.prepare(n, n_inputs)?;
+        for a in &program.attributes {
+            let (rows, columns) = shape(a);
+            for c in 0..columns {
+                let first = a.first_slot as usize + c * rows;
+                let at = match a.builtin {
+                    Some(BuiltinAttrib::Vertex) => imm::POSITION,
+                    Some(BuiltinAttrib::Normal) => imm::NORMAL,
+                    Some(BuiltinAttrib::Color) => imm::COLOR,
+                    Some(BuiltinAttrib::SecondaryColor) => imm::SECONDARY,
+                    Some(BuiltinAttrib::FogCoord) => imm::FOG,
+                    Some(BuiltinAttrib::MultiTexCoord(u)) if (u as u32) < MAX_TEXTURE_COORDS => {
+                        imm::TEX + 4 * u as usize
+                    }
+                    Some(BuiltinAttrib::MultiTexCoord(_)) => continue,
+                    None => {
+                        let loc = a.location.unwrap_or(0) as usize + c;
+                        match loc {
+                            0 => imm::POSITION,
+                            l if l < MAX_VERTEX_ATTRIBS as usize => imm::GENERIC_BASE + 4 * l,
+                            _ => continue,
+                        }
+                    }
+                };
+                // The normal has 3 stored components and the fog coordinate 1; the rest
+                // take the (0, 0, 0, 1) defaults.
+                let stored = match at {
+                    imm::NORMAL => 3,
+                    imm::FOG => 1,
+                    _ => 4,
+                };
+                for vtx in 0..n {
+                    let base = vtx * imm::STRIDE + at;
+                    for r in 0..rows {
+                        if first + r >= n_inputs {
+                            break;
+                        }
+                        let v = if r < stored {
+                            prim.data[base + r]
+                        } else if r == 3 {
+                            1.0
+                        } else {
+                            0.0
+                        };
+                        out.put(vtx, first + r, v);
+                    }
+                }
+            }
+        }
+        out.pad();
+        Ok(())
+    }
+
+    /// Reads `count` indices of type `ty` for `glDrawElements`: from the element array
+    /// buffer at byte offset `Pointer::Offset` when one is bound, else from client memory.
+    pub fn read_indices(
+        &self,
+        count: GLsizei,
+        ty: GLenum,
+        indices: &Pointer,
+        out: &mut Vec<u32>,
+    ) -> Result<(), GlError> {
+        let size = match ty {
+            gl::UNSIGNED_BYTE => 1,
+            gl::UNSIGNED_SHORT => 2,
+            gl::UNSIGNED_INT => 4,
+            _ => return Err(GlError::InvalidEnum),
+        };
+        let count = usize::try_from(count).map_err(|_| GlError::InvalidValue)?;
+        let (bytes, offset): (&[u8], usize) = match (indices, self.buffers.element) {
+            (Pointer::Client(c), 0) => (c.bytes(), 0),
+            (Pointer::Offset(o), name) if name != 0 => (
+                self.buffers.data(name).ok_or(GlError::InvalidOperation)?,
+                *o,
+            ),
+            _ => return Err(GlError::InvalidOperation),
+        };
+        let end = count
+            .checked_mul(size)
+            .and_then(|n| n.checked_add(offset))
+            .ok_or(GlError::InvalidOperation)?;
+        let src = bytes.get(offset..end).ok_or(GlError::InvalidOperation)?;
+        out.clear();
+        out.try_reserve(count).map_err(|_| GlError::OutOfMemory)?;
+        out.extend(src.chunks_exact(size).map(|c| match size {
+            1 => c[0] as u32,
+            2 => u16::from_ne_bytes([c[0], c[1]]) as u32,
+            _ => u32::from_ne_bytes([c[0], c[1], c[2], c[3]]),
+        }));
+        Ok(())
+    }
+}
+
+/// One array feeding `slots` consecutive input slots.
+struct Column<'a> {
+    bytes: &'a [u8],
+    offset: usize,
+    spec: &'a ArraySpec,
+    first_slot: usize,
+    slots: usize,
+}
+
+impl Column<'_> {
+    fn fill<T: Component>(
+        &self,
+        range: &VertexRange,
+        out: &mut VertexInputs,
+    ) -> Result<(), GlError> {
+        let stride = self.spec.effective_stride() as u64;
+        let size = self.spec.size as usize;
+        let need = (size * T::SIZE) as u64;
+        let len = self.bytes.len() as u64;
+        let normalized = self.spec.normalized;
+        for v in 0..range.len() {
+            let start = self.offset as u64 + range.index(v) * stride;
+            if start + need > len {
+                return Err(GlError::InvalidOperation);
+            }
+            let start = start as usize;
+            let mut value = [0.0, 0.0, 0.0, 1.0];
+            for (c, dst) in value.iter_mut().take(size).enumerate() {
+                *dst = T::read(&self.bytes[start + c * T::SIZE..]).to_f32(normalized);
+            }
+            for (r, &x) in value.iter().take(self.slots).enumerate() {
+                out.put(v, self.first_slot + r, x);
+            }
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn table_2_9_normalisation() {
+        assert_eq!(255u8.to_f32(true), 1.0);
+        assert_eq!(0u8.to_f32(true), 0.0);
+        assert_eq!(127i8.to_f32(true), 1.0);
+        assert_eq!((-128i8).to_f32(true), -1.0);
+        assert_eq!(0i16.to_f32(true), (1.0 / 65535.0f64) as f32);
+        assert_eq!(65535u16.to_f32(true), 1.0);
+        assert_eq!(i32::MAX.to_f32(true), 1.0);
+        assert_eq!(u32::MAX.to_f32(true), 1.0);
+        assert_eq!((-5i16).to_f32(false), -5.0);
+        assert_eq!(200u8.to_f32(false), 200.0);
+    }
+}

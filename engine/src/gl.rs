@@ -1,0 +1,568 @@
+//! GL's scalar types and the enumerants of the OpenGL 2.1 compatibility API that this crate
+//! accepts, with their values from the Khronos registry (`GL_` prefix dropped: `gl::LIGHT0`).
+//!
+//! Every API entry point takes enumerants as plain [`GLenum`] values so that an unknown value
+//! is a recordable `GL_INVALID_ENUM`, as in C, rather than something the type system hides.
+//! The values are checked against the system's `GL/gl.h` and `GL/glext.h` by
+//! `tests/enum_values.rs` when those headers are installed.
+
+#![allow(missing_docs)] // the constants are GL's own names
+
+/// `GLenum`.
+pub type GLenum = u32;
+/// `GLboolean` (as a Rust `bool` at the API).
+pub type GLboolean = bool;
+/// `GLint`.
+pub type GLint = i32;
+/// `GLuint`.
+pub type GLuint = u32;
+/// `GLsizei`: a count that GL checks for negativity (`GL_INVALID_VALUE`).
+pub type GLsizei = i32;
+/// `GLfloat`.
+pub type GLfloat = f32;
+/// `GLdouble`.
+pub type GLdouble = f64;
+/// `GLbitfield`.
+pub type GLbitfield = u32;
+/// `GLsizeiptr`.
+pub type GLsizeiptr = isize;
+/// `GLintptr`.
+pub type GLintptr = isize;
+
+// Errors.
+pub const NO_ERROR: GLenum = 0;
+pub const INVALID_ENUM: GLenum = 0x0500;
+pub const INVALID_VALUE: GLenum = 0x0501;
+pub const INVALID_OPERATION: GLenum = 0x0502;
+pub const STACK_OVERFLOW: GLenum = 0x0503;
+pub const STACK_UNDERFLOW: GLenum = 0x0504;
+pub const OUT_OF_MEMORY: GLenum = 0x0505;
+
+// Booleans and common values.
+pub const FALSE: GLenum = 0;
+pub const TRUE: GLenum = 1;
+pub const NONE: GLenum = 0;
+pub const ZERO: GLenum = 0;
+pub const ONE: GLenum = 1;
+
+// Primitives.
+pub const POINTS: GLenum = 0x0000;
+pub const LINES: GLenum = 0x0001;
+pub const LINE_LOOP: GLenum = 0x0002;
+pub const LINE_STRIP: GLenum = 0x0003;
+pub const TRIANGLES: GLenum = 0x0004;
+pub const TRIANGLE_STRIP: GLenum = 0x0005;
+pub const TRIANGLE_FAN: GLenum = 0x0006;
+pub const QUADS: GLenum = 0x0007;
+pub const QUAD_STRIP: GLenum = 0x0008;
+pub const POLYGON: GLenum = 0x0009;
+
+// Comparison functions.
+pub const NEVER: GLenum = 0x0200;
+pub const LESS: GLenum = 0x0201;
+pub const EQUAL: GLenum = 0x0202;
+pub const LEQUAL: GLenum = 0x0203;
+pub const GREATER: GLenum = 0x0204;
+pub const NOTEQUAL: GLenum = 0x0205;
+pub const GEQUAL: GLenum = 0x0206;
+pub const ALWAYS: GLenum = 0x0207;
+
+// Blending.
+pub const SRC_COLOR: GLenum = 0x0300;
+pub const ONE_MINUS_SRC_COLOR: GLenum = 0x0301;
+pub const SRC_ALPHA: GLenum = 0x0302;
+pub const ONE_MINUS_SRC_ALPHA: GLenum = 0x0303;
+pub const DST_ALPHA: GLenum = 0x0304;
+pub const ONE_MINUS_DST_ALPHA: GLenum = 0x0305;
+pub const DST_COLOR: GLenum = 0x0306;
+pub const ONE_MINUS_DST_COLOR: GLenum = 0x0307;
+pub const SRC_ALPHA_SATURATE: GLenum = 0x0308;
+pub const CONSTANT_COLOR: GLenum = 0x8001;
+pub const ONE_MINUS_CONSTANT_COLOR: GLenum = 0x8002;
+pub const CONSTANT_ALPHA: GLenum = 0x8003;
+pub const ONE_MINUS_CONSTANT_ALPHA: GLenum = 0x8004;
+pub const BLEND_COLOR: GLenum = 0x8005;
+pub const FUNC_ADD: GLenum = 0x8006;
+pub const MIN: GLenum = 0x8007;
+pub const MAX: GLenum = 0x8008;
+pub const BLEND_EQUATION_RGB: GLenum = 0x8009;
+pub const FUNC_SUBTRACT: GLenum = 0x800A;
+pub const FUNC_REVERSE_SUBTRACT: GLenum = 0x800B;
+pub const BLEND_DST_RGB: GLenum = 0x80C8;
+pub const BLEND_SRC_RGB: GLenum = 0x80C9;
+pub const BLEND_DST_ALPHA: GLenum = 0x80CA;
+pub const BLEND_SRC_ALPHA: GLenum = 0x80CB;
+pub const BLEND_EQUATION_ALPHA: GLenum = 0x883D;
+
+// Faces and winding.
+pub const FRONT: GLenum = 0x0404;
+pub const BACK: GLenum = 0x0405;
+pub const FRONT_AND_BACK: GLenum = 0x0408;
+pub const CW: GLenum = 0x0900;
+pub const CCW: GLenum = 0x0901;
+
+// Capabilities (glEnable).
+pub const POINT_SMOOTH: GLenum = 0x0B10;
+pub const LINE_SMOOTH: GLenum = 0x0B20;
+pub const LINE_STIPPLE: GLenum = 0x0B24;
+pub const POLYGON_SMOOTH: GLenum = 0x0B41;
+pub const POLYGON_STIPPLE: GLenum = 0x0B42;
+pub const CULL_FACE: GLenum = 0x0B44;
+pub const LIGHTING: GLenum = 0x0B50;
+pub const COLOR_MATERIAL: GLenum = 0x0B57;
+pub const FOG: GLenum = 0x0B60;
+pub const DEPTH_TEST: GLenum = 0x0B71;
+pub const STENCIL_TEST: GLenum = 0x0B90;
+pub const NORMALIZE: GLenum = 0x0BA1;
+pub const ALPHA_TEST: GLenum = 0x0BC0;
+pub const DITHER: GLenum = 0x0BD0;
+pub const BLEND: GLenum = 0x0BE2;
+pub const COLOR_LOGIC_OP: GLenum = 0x0BF2;
+pub const SCISSOR_TEST: GLenum = 0x0C11;
+pub const TEXTURE_GEN_S: GLenum = 0x0C60;
+pub const TEXTURE_GEN_T: GLenum = 0x0C61;
+pub const TEXTURE_GEN_R: GLenum = 0x0C62;
+pub const TEXTURE_GEN_Q: GLenum = 0x0C63;
+pub const TEXTURE_1D: GLenum = 0x0DE0;
+pub const TEXTURE_2D: GLenum = 0x0DE1;
+pub const POLYGON_OFFSET_POINT: GLenum = 0x2A01;
+pub const POLYGON_OFFSET_LINE: GLenum = 0x2A02;
+pub const POLYGON_OFFSET_FILL: GLenum = 0x8037;
+pub const CLIP_PLANE0: GLenum = 0x3000;
+pub const LIGHT0: GLenum = 0x4000;
+pub const RESCALE_NORMAL: GLenum = 0x803A;
+pub const TEXTURE_3D: GLenum = 0x806F;
+pub const MULTISAMPLE: GLenum = 0x809D;
+pub const SAMPLE_ALPHA_TO_COVERAGE: GLenum = 0x809E;
+pub const COLOR_SUM: GLenum = 0x8458;
+pub const TEXTURE_CUBE_MAP: GLenum = 0x8513;
+pub const TEXTURE_RECTANGLE: GLenum = 0x84F5;
+pub const VERTEX_PROGRAM_POINT_SIZE: GLenum = 0x8642;
+pub const VERTEX_PROGRAM_TWO_SIDE: GLenum = 0x8643;
+pub const POINT_SPRITE: GLenum = 0x8861;
+
+// Client arrays.
+pub const VERTEX_ARRAY: GLenum = 0x8074;
+pub const NORMAL_ARRAY: GLenum = 0x8075;
+pub const COLOR_ARRAY: GLenum = 0x8076;
+pub const INDEX_ARRAY: GLenum = 0x8077;
+pub const TEXTURE_COORD_ARRAY: GLenum = 0x8078;
+pub const EDGE_FLAG_ARRAY: GLenum = 0x8079;
+pub const FOG_COORD_ARRAY: GLenum = 0x8457;
+pub const SECONDARY_COLOR_ARRAY: GLenum = 0x845E;
+
+// Data types.
+pub const BYTE: GLenum = 0x1400;
+pub const UNSIGNED_BYTE: GLenum = 0x1401;
+pub const SHORT: GLenum = 0x1402;
+pub const UNSIGNED_SHORT: GLenum = 0x1403;
+pub const INT: GLenum = 0x1404;
+pub const UNSIGNED_INT: GLenum = 0x1405;
+pub const FLOAT: GLenum = 0x1406;
+pub const DOUBLE: GLenum = 0x140A;
+
+// Matrices.
+pub const MATRIX_MODE: GLenum = 0x0BA0;
+pub const MODELVIEW: GLenum = 0x1700;
+pub const PROJECTION: GLenum = 0x1701;
+pub const TEXTURE: GLenum = 0x1702;
+pub const MODELVIEW_STACK_DEPTH: GLenum = 0x0BA3;
+pub const PROJECTION_STACK_DEPTH: GLenum = 0x0BA4;
+pub const TEXTURE_STACK_DEPTH: GLenum = 0x0BA5;
+pub const MODELVIEW_MATRIX: GLenum = 0x0BA6;
+pub const PROJECTION_MATRIX: GLenum = 0x0BA7;
+pub const TEXTURE_MATRIX: GLenum = 0x0BA8;
+pub const TRANSPOSE_MODELVIEW_MATRIX: GLenum = 0x84E3;
+pub const TRANSPOSE_PROJECTION_MATRIX: GLenum = 0x84E4;
+pub const TRANSPOSE_TEXTURE_MATRIX: GLenum = 0x84E5;
+pub const MAX_MODELVIEW_STACK_DEPTH: GLenum = 0x0D36;
+pub const MAX_PROJECTION_STACK_DEPTH: GLenum = 0x0D38;
+pub const MAX_TEXTURE_STACK_DEPTH: GLenum = 0x0D39;
+
+// Lighting.
+pub const AMBIENT: GLenum = 0x1200;
+pub const DIFFUSE: GLenum = 0x1201;
+pub const SPECULAR: GLenum = 0x1202;
+pub const POSITION: GLenum = 0x1203;
+pub const SPOT_DIRECTION: GLenum = 0x1204;
+pub const SPOT_EXPONENT: GLenum = 0x1205;
+pub const SPOT_CUTOFF: GLenum = 0x1206;
+pub const CONSTANT_ATTENUATION: GLenum = 0x1207;
+pub const LINEAR_ATTENUATION: GLenum = 0x1208;
+pub const QUADRATIC_ATTENUATION: GLenum = 0x1209;
+pub const EMISSION: GLenum = 0x1600;
+pub const SHININESS: GLenum = 0x1601;
+pub const AMBIENT_AND_DIFFUSE: GLenum = 0x1602;
+pub const COLOR_INDEXES: GLenum = 0x1603;
+pub const LIGHT_MODEL_LOCAL_VIEWER: GLenum = 0x0B51;
+pub const LIGHT_MODEL_TWO_SIDE: GLenum = 0x0B52;
+pub const LIGHT_MODEL_AMBIENT: GLenum = 0x0B53;
+pub const SHADE_MODEL: GLenum = 0x0B54;
+pub const COLOR_MATERIAL_FACE: GLenum = 0x0B55;
+pub const COLOR_MATERIAL_PARAMETER: GLenum = 0x0B56;
+pub const LIGHT_MODEL_COLOR_CONTROL: GLenum = 0x81F8;
+pub const SINGLE_COLOR: GLenum = 0x81F9;
+pub const SEPARATE_SPECULAR_COLOR: GLenum = 0x81FA;
+pub const FLAT: GLenum = 0x1D00;
+pub const SMOOTH: GLenum = 0x1D01;
+
+// Fog.
+pub const FOG_INDEX: GLenum = 0x0B61;
+pub const FOG_DENSITY: GLenum = 0x0B62;
+pub const FOG_START: GLenum = 0x0B63;
+pub const FOG_END: GLenum = 0x0B64;
+pub const FOG_MODE: GLenum = 0x0B65;
+pub const FOG_COLOR: GLenum = 0x0B66;
+pub const EXP: GLenum = 0x0800;
+pub const EXP2: GLenum = 0x0801;
+pub const LINEAR: GLenum = 0x2601;
+pub const FOG_COORD_SRC: GLenum = 0x8450;
+pub const FOG_COORD: GLenum = 0x8451;
+pub const FRAGMENT_DEPTH: GLenum = 0x8452;
+
+// Points and lines.
+pub const POINT_SIZE: GLenum = 0x0B11;
+pub const POINT_SIZE_RANGE: GLenum = 0x0B12;
+pub const LINE_WIDTH: GLenum = 0x0B21;
+pub const LINE_WIDTH_RANGE: GLenum = 0x0B22;
+pub const POINT_SIZE_MIN: GLenum = 0x8126;
+pub const POINT_SIZE_MAX: GLenum = 0x8127;
+pub const POINT_FADE_THRESHOLD_SIZE: GLenum = 0x8128;
+pub const POINT_DISTANCE_ATTENUATION: GLenum = 0x8129;
+pub const ALIASED_POINT_SIZE_RANGE: GLenum = 0x846D;
+pub const ALIASED_LINE_WIDTH_RANGE: GLenum = 0x846E;
+pub const COORD_REPLACE: GLenum = 0x8862;
+pub const POINT_SPRITE_COORD_ORIGIN: GLenum = 0x8CA0;
+pub const LOWER_LEFT: GLenum = 0x8CA1;
+pub const UPPER_LEFT: GLenum = 0x8CA2;
+
+// Polygons.
+pub const POINT: GLenum = 0x1B00;
+pub const LINE: GLenum = 0x1B01;
+pub const FILL: GLenum = 0x1B02;
+pub const POLYGON_MODE: GLenum = 0x0B40;
+pub const CULL_FACE_MODE: GLenum = 0x0B45;
+pub const FRONT_FACE: GLenum = 0x0B46;
+pub const POLYGON_OFFSET_UNITS: GLenum = 0x2A00;
+pub const POLYGON_OFFSET_FACTOR: GLenum = 0x8038;
+
+// Per-fragment state.
+pub const DEPTH_RANGE: GLenum = 0x0B70;
+pub const DEPTH_WRITEMASK: GLenum = 0x0B72;
+pub const DEPTH_CLEAR_VALUE: GLenum = 0x0B73;
+pub const DEPTH_FUNC: GLenum = 0x0B74;
+pub const STENCIL_CLEAR_VALUE: GLenum = 0x0B91;
+pub const STENCIL_FUNC: GLenum = 0x0B92;
+pub const STENCIL_VALUE_MASK: GLenum = 0x0B93;
+pub const STENCIL_FAIL: GLenum = 0x0B94;
+pub const STENCIL_PASS_DEPTH_FAIL: GLenum = 0x0B95;
+pub const STENCIL_PASS_DEPTH_PASS: GLenum = 0x0B96;
+pub const STENCIL_REF: GLenum = 0x0B97;
+pub const STENCIL_WRITEMASK: GLenum = 0x0B98;
+pub const STENCIL_BACK_FUNC: GLenum = 0x8800;
+pub const STENCIL_BACK_FAIL: GLenum = 0x8801;
+pub const STENCIL_BACK_PASS_DEPTH_FAIL: GLenum = 0x8802;
+pub const STENCIL_BACK_PASS_DEPTH_PASS: GLenum = 0x8803;
+pub const STENCIL_BACK_REF: GLenum = 0x8CA3;
+pub const STENCIL_BACK_VALUE_MASK: GLenum = 0x8CA4;
+pub const STENCIL_BACK_WRITEMASK: GLenum = 0x8CA5;
+pub const KEEP: GLenum = 0x1E00;
+pub const REPLACE: GLenum = 0x1E01;
+pub const INCR: GLenum = 0x1E02;
+pub const DECR: GLenum = 0x1E03;
+pub const INVERT: GLenum = 0x150A;
+pub const INCR_WRAP: GLenum = 0x8507;
+pub const DECR_WRAP: GLenum = 0x8508;
+pub const ALPHA_TEST_FUNC: GLenum = 0x0BC1;
+pub const ALPHA_TEST_REF: GLenum = 0x0BC2;
+pub const BLEND_DST: GLenum = 0x0BE0;
+pub const BLEND_SRC: GLenum = 0x0BE1;
+pub const VIEWPORT: GLenum = 0x0BA2;
+pub const SCISSOR_BOX: GLenum = 0x0C10;
+pub const COLOR_CLEAR_VALUE: GLenum = 0x0C22;
+pub const COLOR_WRITEMASK: GLenum = 0x0C23;
+pub const MAX_VIEWPORT_DIMS: GLenum = 0x0D3A;
+
+// Hints.
+pub const PERSPECTIVE_CORRECTION_HINT: GLenum = 0x0C50;
+pub const POINT_SMOOTH_HINT: GLenum = 0x0C51;
+pub const LINE_SMOOTH_HINT: GLenum = 0x0C52;
+pub const POLYGON_SMOOTH_HINT: GLenum = 0x0C53;
+pub const FOG_HINT: GLenum = 0x0C54;
+pub const GENERATE_MIPMAP_HINT: GLenum = 0x8192;
+pub const TEXTURE_COMPRESSION_HINT: GLenum = 0x84EF;
+pub const FRAGMENT_SHADER_DERIVATIVE_HINT: GLenum = 0x8B8B;
+pub const DONT_CARE: GLenum = 0x1100;
+pub const FASTEST: GLenum = 0x1101;
+pub const NICEST: GLenum = 0x1102;
+
+// Pixel storage.
+pub const UNPACK_SWAP_BYTES: GLenum = 0x0CF0;
+pub const UNPACK_LSB_FIRST: GLenum = 0x0CF1;
+pub const UNPACK_ROW_LENGTH: GLenum = 0x0CF2;
+pub const UNPACK_SKIP_ROWS: GLenum = 0x0CF3;
+pub const UNPACK_SKIP_PIXELS: GLenum = 0x0CF4;
+pub const UNPACK_ALIGNMENT: GLenum = 0x0CF5;
+pub const PACK_SWAP_BYTES: GLenum = 0x0D00;
+pub const PACK_LSB_FIRST: GLenum = 0x0D01;
+pub const PACK_ROW_LENGTH: GLenum = 0x0D02;
+pub const PACK_SKIP_ROWS: GLenum = 0x0D03;
+pub const PACK_SKIP_PIXELS: GLenum = 0x0D04;
+pub const PACK_ALIGNMENT: GLenum = 0x0D05;
+pub const PACK_SKIP_IMAGES: GLenum = 0x806B;
+pub const PACK_IMAGE_HEIGHT: GLenum = 0x806C;
+pub const UNPACK_SKIP_IMAGES: GLenum = 0x806D;
+pub const UNPACK_IMAGE_HEIGHT: GLenum = 0x806E;
+
+// Pixel formats.
+pub const DEPTH_COMPONENT: GLenum = 0x1902;
+pub const RED: GLenum = 0x1903;
+pub const GREEN: GLenum = 0x1904;
+pub const BLUE: GLenum = 0x1905;
+pub const ALPHA: GLenum = 0x1906;
+pub const RGB: GLenum = 0x1907;
+pub const RGBA: GLenum = 0x1908;
+pub const LUMINANCE: GLenum = 0x1909;
+pub const LUMINANCE_ALPHA: GLenum = 0x190A;
+pub const BGR: GLenum = 0x80E0;
+pub const BGRA: GLenum = 0x80E1;
+pub const INTENSITY: GLenum = 0x8049;
+
+// Sized internal formats.
+pub const R3_G3_B2: GLenum = 0x2A10;
+pub const ALPHA4: GLenum = 0x803B;
+pub const ALPHA8: GLenum = 0x803C;
+pub const ALPHA12: GLenum = 0x803D;
+pub const ALPHA16: GLenum = 0x803E;
+pub const LUMINANCE4: GLenum = 0x803F;
+pub const LUMINANCE8: GLenum = 0x8040;
+pub const LUMINANCE12: GLenum = 0x8041;
+pub const LUMINANCE16: GLenum = 0x8042;
+pub const LUMINANCE4_ALPHA4: GLenum = 0x8043;
+pub const LUMINANCE6_ALPHA2: GLenum = 0x8044;
+pub const LUMINANCE8_ALPHA8: GLenum = 0x8045;
+pub const LUMINANCE12_ALPHA4: GLenum = 0x8046;
+pub const LUMINANCE12_ALPHA12: GLenum = 0x8047;
+pub const LUMINANCE16_ALPHA16: GLenum = 0x8048;
+pub const INTENSITY4: GLenum = 0x804A;
+pub const INTENSITY8: GLenum = 0x804B;
+pub const INTENSITY12: GLenum = 0x804C;
+pub const INTENSITY16: GLenum = 0x804D;
+pub const RGB4: GLenum = 0x804F;
+pub const RGB5: GLenum = 0x8050;
+pub const RGB8: GLenum = 0x8051;
+pub const RGB10: GLenum = 0x8052;
+pub const RGB12: GLenum = 0x8053;
+pub const RGB16: GLenum = 0x8054;
+pub const RGBA2: GLenum = 0x8055;
+pub const RGBA4: GLenum = 0x8056;
+pub const RGB5_A1: GLenum = 0x8057;
+pub const RGBA8: GLenum = 0x8058;
+pub const RGB10_A2: GLenum = 0x8059;
+pub const RGBA12: GLenum = 0x805A;
+pub const RGBA16: GLenum = 0x805B;
+pub const DEPTH_COMPONENT16: GLenum = 0x81A5;
+pub const DEPTH_COMPONENT24: GLenum = 0x81A6;
+pub const DEPTH_COMPONENT32: GLenum = 0x81A7;
+pub const SRGB: GLenum = 0x8C40;
+pub const SRGB8: GLenum = 0x8C41;
+pub const SRGB_ALPHA: GLenum = 0x8C42;
+pub const SRGB8_ALPHA8: GLenum = 0x8C43;
+pub const RGBA32F: GLenum = 0x8814;
+pub const RGB32F: GLenum = 0x8815;
+pub const ALPHA32F: GLenum = 0x8816;
+pub const INTENSITY32F: GLenum = 0x8817;
+pub const LUMINANCE32F: GLenum = 0x8818;
+pub const LUMINANCE_ALPHA32F: GLenum = 0x8819;
+pub const RGBA16F: GLenum = 0x881A;
+pub const RGB16F: GLenum = 0x881B;
+pub const ALPHA16F: GLenum = 0x881C;
+pub const INTENSITY16F: GLenum = 0x881D;
+pub const LUMINANCE16F: GLenum = 0x881E;
+pub const LUMINANCE_ALPHA16F: GLenum = 0x881F;
+
+// Textures.
+pub const TEXTURE_WIDTH: GLenum = 0x1000;
+pub const TEXTURE_HEIGHT: GLenum = 0x1001;
+pub const TEXTURE_INTERNAL_FORMAT: GLenum = 0x1003;
+pub const TEXTURE_BORDER_COLOR: GLenum = 0x1004;
+pub const TEXTURE_BORDER: GLenum = 0x1005;
+pub const TEXTURE_DEPTH: GLenum = 0x8071;
+pub const TEXTURE_RED_SIZE: GLenum = 0x805C;
+pub const TEXTURE_GREEN_SIZE: GLenum = 0x805D;
+pub const TEXTURE_BLUE_SIZE: GLenum = 0x805E;
+pub const TEXTURE_ALPHA_SIZE: GLenum = 0x805F;
+pub const TEXTURE_LUMINANCE_SIZE: GLenum = 0x8060;
+pub const TEXTURE_INTENSITY_SIZE: GLenum = 0x8061;
+pub const TEXTURE_DEPTH_SIZE: GLenum = 0x884A;
+pub const TEXTURE_MAG_FILTER: GLenum = 0x2800;
+pub const TEXTURE_MIN_FILTER: GLenum = 0x2801;
+pub const TEXTURE_WRAP_S: GLenum = 0x2802;
+pub const TEXTURE_WRAP_T: GLenum = 0x2803;
+pub const TEXTURE_WRAP_R: GLenum = 0x8072;
+pub const TEXTURE_PRIORITY: GLenum = 0x8066;
+pub const TEXTURE_RESIDENT: GLenum = 0x8067;
+pub const TEXTURE_MIN_LOD: GLenum = 0x813A;
+pub const TEXTURE_MAX_LOD: GLenum = 0x813B;
+pub const TEXTURE_BASE_LEVEL: GLenum = 0x813C;
+pub const TEXTURE_MAX_LEVEL: GLenum = 0x813D;
+pub const GENERATE_MIPMAP: GLenum = 0x8191;
+pub const TEXTURE_LOD_BIAS: GLenum = 0x8501;
+pub const DEPTH_TEXTURE_MODE: GLenum = 0x884B;
+pub const TEXTURE_COMPARE_MODE: GLenum = 0x884C;
+pub const TEXTURE_COMPARE_FUNC: GLenum = 0x884D;
+pub const COMPARE_R_TO_TEXTURE: GLenum = 0x884E;
+pub const NEAREST: GLenum = 0x2600;
+pub const NEAREST_MIPMAP_NEAREST: GLenum = 0x2700;
+pub const LINEAR_MIPMAP_NEAREST: GLenum = 0x2701;
+pub const NEAREST_MIPMAP_LINEAR: GLenum = 0x2702;
+pub const LINEAR_MIPMAP_LINEAR: GLenum = 0x2703;
+pub const CLAMP: GLenum = 0x2900;
+pub const REPEAT: GLenum = 0x2901;
+pub const CLAMP_TO_BORDER: GLenum = 0x812D;
+pub const CLAMP_TO_EDGE: GLenum = 0x812F;
+pub const MIRRORED_REPEAT: GLenum = 0x8370;
+pub const TEXTURE_BINDING_1D: GLenum = 0x8068;
+pub const TEXTURE_BINDING_2D: GLenum = 0x8069;
+pub const TEXTURE_BINDING_3D: GLenum = 0x806A;
+pub const TEXTURE_BINDING_CUBE_MAP: GLenum = 0x8514;
+pub const TEXTURE_BINDING_RECTANGLE: GLenum = 0x84F6;
+pub const TEXTURE_CUBE_MAP_POSITIVE_X: GLenum = 0x8515;
+pub const TEXTURE_CUBE_MAP_NEGATIVE_X: GLenum = 0x8516;
+pub const TEXTURE_CUBE_MAP_POSITIVE_Y: GLenum = 0x8517;
+pub const TEXTURE_CUBE_MAP_NEGATIVE_Y: GLenum = 0x8518;
+pub const TEXTURE_CUBE_MAP_POSITIVE_Z: GLenum = 0x8519;
+pub const TEXTURE_CUBE_MAP_NEGATIVE_Z: GLenum = 0x851A;
+pub const PROXY_TEXTURE_1D: GLenum = 0x8063;
+pub const PROXY_TEXTURE_2D: GLenum = 0x8064;
+pub const MAX_TEXTURE_SIZE: GLenum = 0x0D33;
+pub const MAX_3D_TEXTURE_SIZE: GLenum = 0x8073;
+pub const MAX_CUBE_MAP_TEXTURE_SIZE: GLenum = 0x851C;
+pub const MAX_RECTANGLE_TEXTURE_SIZE: GLenum = 0x84F8;
+pub const MAX_TEXTURE_LOD_BIAS: GLenum = 0x84FD;
+pub const TEXTURE0: GLenum = 0x84C0;
+pub const ACTIVE_TEXTURE: GLenum = 0x84E0;
+pub const CLIENT_ACTIVE_TEXTURE: GLenum = 0x84E1;
+pub const MAX_TEXTURE_UNITS: GLenum = 0x84E2;
+
+// Texture environment.
+pub const TEXTURE_ENV: GLenum = 0x2300;
+pub const TEXTURE_ENV_MODE: GLenum = 0x2200;
+pub const TEXTURE_ENV_COLOR: GLenum = 0x2201;
+pub const TEXTURE_FILTER_CONTROL: GLenum = 0x8500;
+pub const MODULATE: GLenum = 0x2100;
+pub const DECAL: GLenum = 0x2101;
+pub const ADD: GLenum = 0x0104;
+pub const COMBINE: GLenum = 0x8570;
+pub const COMBINE_RGB: GLenum = 0x8571;
+pub const COMBINE_ALPHA: GLenum = 0x8572;
+pub const RGB_SCALE: GLenum = 0x8573;
+pub const ADD_SIGNED: GLenum = 0x8574;
+pub const INTERPOLATE: GLenum = 0x8575;
+pub const CONSTANT: GLenum = 0x8576;
+pub const PRIMARY_COLOR: GLenum = 0x8577;
+pub const PREVIOUS: GLenum = 0x8578;
+pub const SUBTRACT: GLenum = 0x84E7;
+pub const DOT3_RGB: GLenum = 0x86AE;
+pub const DOT3_RGBA: GLenum = 0x86AF;
+pub const SRC0_RGB: GLenum = 0x8580;
+pub const SRC1_RGB: GLenum = 0x8581;
+pub const SRC2_RGB: GLenum = 0x8582;
+pub const SRC0_ALPHA: GLenum = 0x8588;
+pub const SRC1_ALPHA: GLenum = 0x8589;
+pub const SRC2_ALPHA: GLenum = 0x858A;
+pub const OPERAND0_RGB: GLenum = 0x8590;
+pub const OPERAND1_RGB: GLenum = 0x8591;
+pub const OPERAND2_RGB: GLenum = 0x8592;
+pub const OPERAND0_ALPHA: GLenum = 0x8598;
+pub const OPERAND1_ALPHA: GLenum = 0x8599;
+pub const OPERAND2_ALPHA: GLenum = 0x859A;
+pub const ALPHA_SCALE: GLenum = 0x0D1C;
+
+// Texture coordinate generation.
+pub const S: GLenum = 0x2000;
+pub const T: GLenum = 0x2001;
+pub const R: GLenum = 0x2002;
+pub const Q: GLenum = 0x2003;
+pub const TEXTURE_GEN_MODE: GLenum = 0x2500;
+pub const OBJECT_PLANE: GLenum = 0x2501;
+pub const EYE_PLANE: GLenum = 0x2502;
+pub const EYE_LINEAR: GLenum = 0x2400;
+pub const OBJECT_LINEAR: GLenum = 0x2401;
+pub const SPHERE_MAP: GLenum = 0x2402;
+pub const NORMAL_MAP: GLenum = 0x8511;
+pub const REFLECTION_MAP: GLenum = 0x8512;
+
+// Current values.
+pub const CURRENT_COLOR: GLenum = 0x0B00;
+pub const CURRENT_NORMAL: GLenum = 0x0B02;
+pub const CURRENT_TEXTURE_COORDS: GLenum = 0x0B03;
+pub const CURRENT_SECONDARY_COLOR: GLenum = 0x8459;
+pub const CURRENT_FOG_COORD: GLenum = 0x8453;
+
+// Buffer objects.
+pub const ARRAY_BUFFER: GLenum = 0x8892;
+pub const ELEMENT_ARRAY_BUFFER: GLenum = 0x8893;
+pub const ARRAY_BUFFER_BINDING: GLenum = 0x8894;
+pub const ELEMENT_ARRAY_BUFFER_BINDING: GLenum = 0x8895;
+pub const BUFFER_SIZE: GLenum = 0x8764;
+pub const BUFFER_USAGE: GLenum = 0x8765;
+pub const STREAM_DRAW: GLenum = 0x88E0;
+pub const STREAM_READ: GLenum = 0x88E1;
+pub const STREAM_COPY: GLenum = 0x88E2;
+pub const STATIC_DRAW: GLenum = 0x88E4;
+pub const STATIC_READ: GLenum = 0x88E5;
+pub const STATIC_COPY: GLenum = 0x88E6;
+pub const DYNAMIC_DRAW: GLenum = 0x88E8;
+pub const DYNAMIC_READ: GLenum = 0x88E9;
+pub const DYNAMIC_COPY: GLenum = 0x88EA;
+
+// Vertex attributes.
+pub const VERTEX_ATTRIB_ARRAY_ENABLED: GLenum = 0x8622;
+pub const VERTEX_ATTRIB_ARRAY_SIZE: GLenum = 0x8623;
+pub const VERTEX_ATTRIB_ARRAY_STRIDE: GLenum = 0x8624;
+pub const VERTEX_ATTRIB_ARRAY_TYPE: GLenum = 0x8625;
+pub const CURRENT_VERTEX_ATTRIB: GLenum = 0x8626;
+pub const VERTEX_ATTRIB_ARRAY_NORMALIZED: GLenum = 0x886A;
+pub const VERTEX_ATTRIB_ARRAY_BUFFER_BINDING: GLenum = 0x889F;
+pub const MAX_VERTEX_ATTRIBS: GLenum = 0x8869;
+pub const MAX_ELEMENTS_VERTICES: GLenum = 0x80E8;
+pub const MAX_ELEMENTS_INDICES: GLenum = 0x80E9;
+
+// Shaders and programs.
+pub const FRAGMENT_SHADER: GLenum = 0x8B30;
+pub const VERTEX_SHADER: GLenum = 0x8B31;
+pub const MAX_VERTEX_UNIFORM_COMPONENTS: GLenum = 0x8B4A;
+pub const MAX_FRAGMENT_UNIFORM_COMPONENTS: GLenum = 0x8B49;
+pub const MAX_VARYING_FLOATS: GLenum = 0x8B4B;
+pub const MAX_VARYING_COMPONENTS: GLenum = 0x8B4B;
+pub const MAX_VERTEX_TEXTURE_IMAGE_UNITS: GLenum = 0x8B4C;
+pub const MAX_COMBINED_TEXTURE_IMAGE_UNITS: GLenum = 0x8B4D;
+pub const MAX_TEXTURE_IMAGE_UNITS: GLenum = 0x8872;
+pub const MAX_TEXTURE_COORDS: GLenum = 0x8871;
+pub const MAX_DRAW_BUFFERS: GLenum = 0x8824;
+pub const MAX_LIGHTS: GLenum = 0x0D31;
+pub const MAX_CLIP_PLANES: GLenum = 0x0D32;
+pub const SHADER_TYPE: GLenum = 0x8B4F;
+pub const DELETE_STATUS: GLenum = 0x8B80;
+pub const COMPILE_STATUS: GLenum = 0x8B81;
+pub const LINK_STATUS: GLenum = 0x8B82;
+pub const VALIDATE_STATUS: GLenum = 0x8B83;
+pub const INFO_LOG_LENGTH: GLenum = 0x8B84;
+pub const ATTACHED_SHADERS: GLenum = 0x8B85;
+pub const ACTIVE_UNIFORMS: GLenum = 0x8B86;
+pub const ACTIVE_UNIFORM_MAX_LENGTH: GLenum = 0x8B87;
+pub const SHADER_SOURCE_LENGTH: GLenum = 0x8B88;
+pub const ACTIVE_ATTRIBUTES: GLenum = 0x8B89;
+pub const ACTIVE_ATTRIBUTE_MAX_LENGTH: GLenum = 0x8B8A;
+pub const CURRENT_PROGRAM: GLenum = 0x8B8D;
+
+// Strings.
+pub const VENDOR: GLenum = 0x1F00;
+pub const RENDERER: GLenum = 0x1F01;
+pub const VERSION: GLenum = 0x1F02;
+pub const EXTENSIONS: GLenum = 0x1F03;
+pub const SHADING_LANGUAGE_VERSION: GLenum = 0x8B8C;
+
+// Framebuffer sizes reported by queries.
+pub const SUBPIXEL_BITS: GLenum = 0x0D50;

@@ -1,0 +1,460 @@
+//! Texture formats: the internal formats GL 2.1 (plus `ARB_texture_float`) names, the
+//! external pixel formats and types an upload can use, the unpacking of client pixels
+//! (`glPixelStore`), and the conversion to the stored representation.
+//!
+//! Storage: every texel is four f32 (RGBA), already expanded from the base internal format
+//! as table 3.20 of the GL 2.1 specification says a lookup sees it (`LUMINANCE` L becomes
+//! (L, L, L, 1), `INTENSITY` I becomes (I, I, I, I), `ALPHA` A becomes (0, 0, 0, A)). Values
+//! are quantised at upload to the precision GL would store: 8-bit unsigned normalised for the
+//! unsized formats and sized formats of up to 8 bits per channel, 16-bit for the 10-, 12- and
+//! 16-bit formats, binary16 or binary32 for the float formats. Depth texels hold the depth,
+//! clamped to [0, 1] and unquantised, in R (G and B copy it, A = 1); the sampler applies the
+//! comparison and `GL_DEPTH_TEXTURE_MODE`.
+
+use crate::error::GlError;
+use crate::gl::{self, GLenum};
+
+/// The base internal format: which components a texture has (table 3.15).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum BaseFormat {
+    /// `GL_ALPHA`.
+    Alpha,
+    /// `GL_LUMINANCE`.
+    Luminance,
+    /// `GL_LUMINANCE_ALPHA`.
+    LuminanceAlpha,
+    /// `GL_INTENSITY`.
+    Intensity,
+    /// `GL_RGB`.
+    Rgb,
+    /// `GL_RGBA`.
+    Rgba,
+    /// `GL_DEPTH_COMPONENT`.
+    Depth,
+}
+
+impl BaseFormat {
+    /// The GL enumerant.
+    pub fn to_gl(self) -> GLenum {
+        match self {
+            BaseFormat::Alpha => gl::ALPHA,
+            BaseFormat::Luminance => gl::LUMINANCE,
+            BaseFormat::LuminanceAlpha => gl::LUMINANCE_ALPHA,
+            BaseFormat::Intensity => gl::INTENSITY,
+            BaseFormat::Rgb => gl::RGB,
+            BaseFormat::Rgba => gl::RGBA,
+            BaseFormat::Depth => gl::DEPTH_COMPONENT,
+        }
+    }
+}
+
+/// How stored values are quantised.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Storage {
+    /// 8-bit unsigned normalised.
+    Unorm8,
+    /// 16-bit unsigned normalised.
+    Unorm16,
+    /// IEEE binary16.
+    Float16,
+    /// IEEE binary32.
+    Float32,
+    /// A depth value in [0, 1], kept at f32 precision.
+    Depth,
+}
+
+impl Storage {
+    /// Bits per stored component (for `GL_TEXTURE_*_SIZE`).
+    pub fn bits(self) -> i32 {
+        match self {
+            Storage::Unorm8 => 8,
+            Storage::Unorm16 | Storage::Float16 => 16,
+            Storage::Float32 => 32,
+            Storage::Depth => 24,
+        }
+    }
+
+    /// Whether values are clamped to [0, 1] when stored.
+    pub fn clamps(self) -> bool {
+        !matches!(self, Storage::Float16 | Storage::Float32)
+    }
+
+    /// `v` as it reads back after storage.
+    pub fn quantize(self, v: f32) -> f32 {
+        match self {
+            Storage::Unorm8 => unorm(v, 255.0),
+            Storage::Unorm16 => unorm(v, 65535.0),
+            Storage::Float16 => round_to_f16(v),
+            Storage::Float32 => v,
+            Storage::Depth => clamp01(v),
+        }
+    }
+}
+
+fn clamp01(v: f32) -> f32 {
+    if v >= 1.0 {
+        1.0
+    } else if v > 0.0 {
+        v
+    } else {
+        0.0
+    }
+}
+
+/// Float to `bits`-bit unsigned normalised and back: `round(clamp(v) * max) / max`, ties to
+/// even as C's `lrintf` in Mesa's conversion.
+fn unorm(v: f32, max: f32) -> f32 {
+    (clamp01(v) * max).round_ties_even() / max
+}
+
+/// Rounds a binary32 value to the nearest binary16 value (ties to even), returned as f32.
+/// Overflow gives infinity, as a conversion to half does.
+pub(crate) fn round_to_f16(v: f32) -> f32 {
+    if !v.is_finite() {
+        return v;
+    }
+    let a = v.abs();
+    // Largest finite half is 65504; values rounding above it overflow.
+    if a >= 65520.0 {
+        return f32::INFINITY.copysign(v);
+    }
+    // Spacing of halves: 2^(e - 10) for normals (e >= -14), 2^-24 for subnormals.
+    let e = if a < f32::MIN_POSITIVE {
+        -14
+    } else {
+        ((a.to_bits() >> 23) as i32 - 127).max(-14)
+    };
+    let ulp = 2f32.powi(e - 10);
+    ((a / ulp).round_ties_even() * ulp).copysign(v)
+}
+
+/// The base format and storage of an internal format (`internalformat` of `glTexImage`).
+/// `None` for values GL 2.1 does not accept (`GL_INVALID_VALUE`). The legacy component
+/// counts 1-4 are accepted.
+pub fn internal_format(internal: i32) -> Option<(BaseFormat, Storage)> {
+    use BaseFormat::*;
+    use Storage::{Float16, Float32, Unorm16, Unorm8};
+    let f = u32::try_from(internal).ok()?;
+    Some(match f {
+        1 | gl::LUMINANCE | gl::LUMINANCE4 | gl::LUMINANCE8 => (Luminance, Unorm8),
+        gl::LUMINANCE12 | gl::LUMINANCE16 => (Luminance, Unorm16),
+        2
+        | gl::LUMINANCE_ALPHA
+        | gl::LUMINANCE4_ALPHA4
+        | gl::LUMINANCE6_ALPHA2
+        | gl::LUMINANCE8_ALPHA8 => (LuminanceAlpha, Unorm8),
+        gl::LUMINANCE12_ALPHA4 | gl::LUMINANCE12_ALPHA12 | gl::LUMINANCE16_ALPHA16 => {
+            (LuminanceAlpha, Unorm16)
+        }
+        gl::ALPHA | gl::ALPHA4 | gl::ALPHA8 => (Alpha, Unorm8),
+        gl::ALPHA12 | gl::ALPHA16 => (Alpha, Unorm16),
+        gl::INTENSITY | gl::INTENSITY4 | gl::INTENSITY8 => (Intensity, Unorm8),
+        gl::INTENSITY12 | gl::INTENSITY16 => (Intensity, Unorm16),
+        3 | gl::RGB | gl::R3_G3_B2 | gl::RGB4 | gl::RGB5 | gl::RGB8 => (Rgb, Unorm8),
+        gl::RGB10 | gl::RGB12 | gl::RGB16 => (Rgb, Unorm16),
+        4 | gl::RGBA | gl::RGBA2 | gl::RGBA4 | gl::RGB5_A1 | gl::RGBA8 => (Rgba, Unorm8),
+        gl::RGB10_A2 | gl::RGBA12 | gl::RGBA16 => (Rgba, Unorm16),
+        gl::RGBA32F => (Rgba, Float32),
+        gl::RGB32F => (Rgb, Float32),
+        gl::ALPHA32F => (Alpha, Float32),
+        gl::INTENSITY32F => (Intensity, Float32),
+        gl::LUMINANCE32F => (Luminance, Float32),
+        gl::LUMINANCE_ALPHA32F => (LuminanceAlpha, Float32),
+        gl::RGBA16F => (Rgba, Float16),
+        gl::RGB16F => (Rgb, Float16),
+        gl::ALPHA16F => (Alpha, Float16),
+        gl::INTENSITY16F => (Intensity, Float16),
+        gl::LUMINANCE16F => (Luminance, Float16),
+        gl::LUMINANCE_ALPHA16F => (LuminanceAlpha, Float16),
+        gl::DEPTH_COMPONENT
+        | gl::DEPTH_COMPONENT16
+        | gl::DEPTH_COMPONENT24
+        | gl::DEPTH_COMPONENT32 => (Depth, Storage::Depth),
+        _ => return None,
+    })
+}
+
+/// Client pixel data for an upload. The element type must agree with the `type` argument:
+/// `U8` with `GL_UNSIGNED_BYTE`, `F32` with `GL_FLOAT`.
+#[derive(Clone, Copy, Debug)]
+pub enum Pixels<'a> {
+    /// No data: the image is allocated with undefined (here: zero) contents.
+    None,
+    /// Unsigned bytes (components normalised by 255).
+    U8(&'a [u8]),
+    /// Floats.
+    F32(&'a [f32]),
+}
+
+/// `glPixelStore` state of one direction.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct PixelLayout {
+    /// `GL_*_ALIGNMENT`: row start alignment in bytes (1, 2, 4 or 8).
+    pub alignment: i32,
+    /// `GL_*_ROW_LENGTH` (0: the image width).
+    pub row_length: i32,
+    /// `GL_*_SKIP_ROWS`.
+    pub skip_rows: i32,
+    /// `GL_*_SKIP_PIXELS`.
+    pub skip_pixels: i32,
+    /// `GL_*_IMAGE_HEIGHT` (0: the image height).
+    pub image_height: i32,
+    /// `GL_*_SKIP_IMAGES`.
+    pub skip_images: i32,
+}
+
+impl Default for PixelLayout {
+    fn default() -> Self {
+        Self {
+            alignment: 4,
+            row_length: 0,
+            skip_rows: 0,
+            skip_pixels: 0,
+            image_height: 0,
+            skip_images: 0,
+        }
+    }
+}
+
+impl PixelLayout {
+    /// Index of the first element of pixel (x, y, z) and the number of elements a
+    /// `w x h x d` image of `n`-component pixels with `size`-byte elements spans.
+    fn addressing(&self, w: usize, h: usize, n: usize, size: usize) -> (usize, usize, usize) {
+        let row_len = if self.row_length > 0 {
+            self.row_length as usize
+        } else {
+            w
+        };
+        let a = self.alignment.max(1) as usize;
+        let row_elems = if size >= a {
+            n * row_len
+        } else {
+            (size * n * row_len).div_ceil(a) * a / size
+        };
+        let img_h = if self.image_height > 0 {
+            self.image_height as usize
+        } else {
+            h
+        };
+        (row_elems, row_elems * img_h, n)
+    }
+}
+
+/// Components per pixel of an external format, or `None` if the format is not accepted.
+pub fn format_components(format: GLenum) -> Option<usize> {
+    Some(match format {
+        gl::RED | gl::GREEN | gl::BLUE | gl::ALPHA | gl::LUMINANCE | gl::DEPTH_COMPONENT => 1,
+        gl::LUMINANCE_ALPHA => 2,
+        gl::RGB | gl::BGR => 3,
+        gl::RGBA | gl::BGRA => 4,
+        _ => return None,
+    })
+}
+
+/// One external pixel as RGBA (GL 2.1 section 3.6.4: luminance is copied into R, G and B;
+/// missing colour components are 0, missing alpha 1); depth is returned in R.
+fn to_rgba(format: GLenum, p: &[f32]) -> [f32; 4] {
+    match format {
+        gl::RED => [p[0], 0.0, 0.0, 1.0],
+        gl::GREEN => [0.0, p[0], 0.0, 1.0],
+        gl::BLUE => [0.0, 0.0, p[0], 1.0],
+        gl::ALPHA => [0.0, 0.0, 0.0, p[0]],
+        gl::LUMINANCE => [p[0], p[0], p[0], 1.0],
+        gl::LUMINANCE_ALPHA => [p[0], p[0], p[0], p[1]],
+        gl::RGB => [p[0], p[1], p[2], 1.0],
+        gl::BGR => [p[2], p[1], p[0], 1.0],
+        gl::RGBA => [p[0], p[1], p[2], p[3]],
+        gl::BGRA => [p[2], p[1], p[0], p[3]],
+        _ => [p[0], p[0], p[0], 1.0],
+    }
+}
+
+/// The stored texel of an RGBA group for a base format and storage (table 3.15 selects the
+/// components, table 3.20 expands them).
+pub fn store(base: BaseFormat, storage: Storage, c: [f32; 4]) -> [f32; 4] {
+    let q = |v: f32| storage.quantize(v);
+    match base {
+        BaseFormat::Alpha => [0.0, 0.0, 0.0, q(c[3])],
+        BaseFormat::Luminance => {
+            let l = q(c[0]);
+            [l, l, l, 1.0]
+        }
+        BaseFormat::LuminanceAlpha => {
+            let l = q(c[0]);
+            [l, l, l, q(c[3])]
+        }
+        BaseFormat::Intensity => {
+            let i = q(c[0]);
+            [i, i, i, i]
+        }
+        BaseFormat::Rgb => [q(c[0]), q(c[1]), q(c[2]), 1.0],
+        BaseFormat::Rgba => c.map(q),
+        BaseFormat::Depth => {
+            let d = q(c[0]);
+            [d, d, d, 1.0]
+        }
+    }
+}
+
+/// Checks that `format`/`type`/data agree and that a depth format is used exactly with a
+/// depth internal format (GL 2.1 section 3.8.1).
+pub fn check_upload(
+    base: BaseFormat,
+    format: GLenum,
+    ty: GLenum,
+    pixels: &Pixels,
+) -> Result<(), GlError> {
+    format_components(format).ok_or(GlError::InvalidEnum)?;
+    match ty {
+        gl::UNSIGNED_BYTE | gl::FLOAT => {}
+        gl::BYTE | gl::SHORT | gl::UNSIGNED_SHORT | gl::INT | gl::UNSIGNED_INT => {
+            // Valid GL types that this API has no slice form for.
+            return Err(GlError::InvalidEnum);
+        }
+        _ => return Err(GlError::InvalidEnum),
+    }
+    match (ty, pixels) {
+        (_, Pixels::None) | (gl::UNSIGNED_BYTE, Pixels::U8(_)) | (gl::FLOAT, Pixels::F32(_)) => {}
+        _ => return Err(GlError::InvalidOperation),
+    }
+    if (format == gl::DEPTH_COMPONENT) != (base == BaseFormat::Depth) {
+        return Err(GlError::InvalidOperation);
+    }
+    Ok(())
+}
+
+/// Reads a `w x h x d` block of client pixels into stored texels, calling `put(x, y, z, t)`
+/// for each. The slice must cover every addressed element (`GL_INVALID_VALUE` otherwise).
+#[allow(clippy::too_many_arguments)] // the dimensions and formats of a GL upload
+pub fn unpack(
+    layout: &PixelLayout,
+    (w, h, d): (usize, usize, usize),
+    format: GLenum,
+    pixels: &Pixels,
+    base: BaseFormat,
+    storage: Storage,
+    mut put: impl FnMut(usize, usize, usize, [f32; 4]),
+) -> Result<(), GlError> {
+    let n = format_components(format).ok_or(GlError::InvalidEnum)?;
+    let (len, size) = match pixels {
+        Pixels::None => {
+            for z in 0..d {
+                for y in 0..h {
+                    for x in 0..w {
+                        put(x, y, z, store(base, storage, [0.0, 0.0, 0.0, 0.0]));
+                    }
+                }
+            }
+            return Ok(());
+        }
+        Pixels::U8(s) => (s.len(), 1),
+        Pixels::F32(s) => (s.len(), 4),
+    };
+    if w == 0 || h == 0 || d == 0 {
+        return Ok(());
+    }
+    let (row, image, _) = layout.addressing(w, h, n, size);
+    let first = layout.skip_images.max(0) as usize * image
+        + layout.skip_rows.max(0) as usize * row
+        + layout.skip_pixels.max(0) as usize * n;
+    let last = first + (d - 1) * image + (h - 1) * row + w * n;
+    if last > len {
+        return Err(GlError::InvalidValue);
+    }
+    let mut px = [0.0f32; 4];
+    for z in 0..d {
+        for y in 0..h {
+            let start = first + z * image + y * row;
+            for x in 0..w {
+                let at = start + x * n;
+                for (c, v) in px.iter_mut().take(n).enumerate() {
+                    *v = match pixels {
+                        Pixels::U8(s) => s[at + c] as f32 / 255.0,
+                        Pixels::F32(s) => s[at + c],
+                        Pixels::None => 0.0,
+                    };
+                }
+                let rgba = to_rgba(format, &px[..n]);
+                put(x, y, z, store(base, storage, rgba));
+            }
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn unorm8_quantisation_matches_u8_round_trip() {
+        for i in 0..=255u32 {
+            let f = i as f32 / 255.0;
+            assert_eq!(Storage::Unorm8.quantize(f), f);
+        }
+        assert_eq!(Storage::Unorm8.quantize(0.5), 128.0 / 255.0);
+        assert_eq!(Storage::Unorm8.quantize(-3.0), 0.0);
+        assert_eq!(Storage::Unorm8.quantize(f32::NAN), 0.0);
+    }
+
+    #[test]
+    fn half_rounding() {
+        assert_eq!(round_to_f16(1.0), 1.0);
+        assert_eq!(round_to_f16(1.0 + 1.0 / 4096.0), 1.0); // below half an ulp (2^-10)
+        assert_eq!(round_to_f16(1.0 + 3.0 / 2048.0), 1.0 + 2.0 / 1024.0); // tie to even
+        assert_eq!(round_to_f16(65504.0), 65504.0);
+        assert_eq!(round_to_f16(70000.0), f32::INFINITY);
+        assert_eq!(round_to_f16(2f32.powi(-24)), 2f32.powi(-24)); // smallest subnormal
+        assert_eq!(round_to_f16(2f32.powi(-26)), 0.0);
+        assert_eq!(round_to_f16(-0.3330078125), -0.3330078125); // -341/1024, exactly representable
+    }
+
+    #[test]
+    fn luminance_and_alpha_expansion() {
+        let l = store(
+            BaseFormat::Luminance,
+            Storage::Float32,
+            [0.25, 0.5, 0.75, 0.5],
+        );
+        assert_eq!(l, [0.25, 0.25, 0.25, 1.0]);
+        let i = store(
+            BaseFormat::Intensity,
+            Storage::Float32,
+            [0.25, 0.5, 0.75, 0.5],
+        );
+        assert_eq!(i, [0.25; 4]);
+        let a = store(BaseFormat::Alpha, Storage::Float32, [0.25, 0.5, 0.75, 0.5]);
+        assert_eq!(a, [0.0, 0.0, 0.0, 0.5]);
+    }
+
+    #[test]
+    fn unpack_alignment_pads_rgb_rows() {
+        // 3x2 RGB bytes with the default alignment of 4: rows are 9 bytes padded to 12.
+        let mut data = vec![0u8; 12 + 9];
+        data[12] = 255; // pixel (0, 1) red
+        let mut got = Vec::new();
+        unpack(
+            &PixelLayout::default(),
+            (3, 2, 1),
+            gl::RGB,
+            &Pixels::U8(&data),
+            BaseFormat::Rgb,
+            Storage::Unorm8,
+            |x, y, _, t| got.push((x, y, t)),
+        )
+        .unwrap();
+        assert_eq!(got[3], (0, 1, [1.0, 0.0, 0.0, 1.0]));
+        // One byte short of the padded layout's last pixel.
+        let short = &data[..20];
+        let r = unpack(
+            &PixelLayout::default(),
+            (3, 2, 1),
+            gl::RGB,
+            &Pixels::U8(short),
+            BaseFormat::Rgb,
+            Storage::Unorm8,
+            |_, _, _, _| {},
+        );
+        assert_eq!(r, Err(GlError::InvalidValue));
+    }
+}

@@ -1,0 +1,838 @@
+//! Texture objects, texture units and image specification (OpenGL 2.1 section 3.8).
+//!
+//! Binding: each of the [`MAX_COMBINED_TEXTURE_IMAGE_UNITS`] units has one binding per
+//! target ([`TexTarget`]); name 0 is a per-target default object. The first eight units also
+//! carry fixed-function state ([`env::FixedUnit`]: enables, environment, coordinate
+//! generation). Images are stored as f32 RGBA ([`format`] explains the representation);
+//! borders (`border = 1`) are stripped at specification, as Mesa's gallium drivers do.
+
+pub mod env;
+pub mod format;
+pub mod object;
+pub mod params;
+
+use std::collections::HashMap;
+
+use crate::context::Context;
+use crate::error::{GlError, GlResult};
+use crate::gl::{self, GLenum, GLfloat, GLint, GLsizei, GLuint};
+use env::FixedUnit;
+use format::{check_upload, internal_format, unpack, PixelLayout, Pixels};
+use object::{image_target, TexImage, TexTarget, TextureObject, MAX_LEVELS};
+use tessera_glsl::state::limits::{MAX_COMBINED_TEXTURE_IMAGE_UNITS, MAX_TEXTURE_UNITS};
+
+/// `GL_MAX_TEXTURE_SIZE` (1D and 2D). Texels are stored as f32 RGBA, so one largest image
+/// takes 256 MiB; the limits bound what a single call can allocate.
+pub const MAX_TEXTURE_SIZE: u32 = 4096;
+/// `GL_MAX_3D_TEXTURE_SIZE` (a largest 3D image also takes 256 MiB).
+pub const MAX_3D_TEXTURE_SIZE: u32 = 256;
+/// `GL_MAX_CUBE_MAP_TEXTURE_SIZE`.
+pub const MAX_CUBE_MAP_TEXTURE_SIZE: u32 = 4096;
+/// `GL_MAX_RECTANGLE_TEXTURE_SIZE`.
+pub const MAX_RECTANGLE_TEXTURE_SIZE: u32 = 4096;
+/// `GL_MAX_TEXTURE_LOD_BIAS`.
+pub const MAX_TEXTURE_LOD_BIAS: f32 = 16.0;
+
+/// Pack and unpack pixel storage state (`glPixelStore`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct PixelStore {
+    /// `GL_UNPACK_*`.
+    pub unpack: PixelLayout,
+    /// `GL_UNPACK_SWAP_BYTES`.
+    pub unpack_swap_bytes: bool,
+    /// `GL_UNPACK_LSB_FIRST` (affects bitmaps only, which this API has none of).
+    pub unpack_lsb_first: bool,
+    /// `GL_PACK_*`, for `glReadPixels`.
+    pub pack: PixelLayout,
+    /// `GL_PACK_SWAP_BYTES`.
+    pub pack_swap_bytes: bool,
+    /// `GL_PACK_LSB_FIRST`.
+    pub pack_lsb_first: bool,
+}
+
+/// Texture objects and units.
+#[derive(Debug)]
+pub(crate) struct Textures {
+    active: usize,
+    /// `units[u][target]`: the bound name (0 = the default object).
+    units: Vec<[GLuint; 5]>,
+    pub fixed: Vec<FixedUnit>,
+    objects: HashMap<GLuint, TextureObject>,
+    defaults: [TextureObject; 5],
+    next_name: GLuint,
+    /// `GL_COLOR_SUM`.
+    pub color_sum: bool,
+}
+
+impl Default for Textures {
+    fn default() -> Self {
+        Self {
+            active: 0,
+            units: vec![[0; 5]; MAX_COMBINED_TEXTURE_IMAGE_UNITS as usize],
+            fixed: vec![FixedUnit::default(); MAX_TEXTURE_UNITS as usize],
+            objects: HashMap::new(),
+            defaults: TexTarget::ALL.map(|t| TextureObject::new(Some(t))),
+            next_name: 1,
+            color_sum: false,
+        }
+    }
+}
+
+impl Textures {
+    /// The active texture unit (`glActiveTexture` - `GL_TEXTURE0`).
+    pub fn active_unit(&self) -> usize {
+        self.active
+    }
+
+    /// The object bound to `target` on `unit`.
+    pub fn bound(&self, unit: usize, target: TexTarget) -> &TextureObject {
+        let name = self.units.get(unit).map_or(0, |u| u[target.index()]);
+        if name != 0 {
+            if let Some(t) = self.objects.get(&name) {
+                return t;
+            }
+        }
+        &self.defaults[target.index()]
+    }
+
+    /// The name bound to `target` on `unit` (0 for the default object).
+    pub fn bound_name(&self, unit: usize, target: TexTarget) -> GLuint {
+        self.units.get(unit).map_or(0, |u| u[target.index()])
+    }
+
+    fn bound_mut(&mut self, target: TexTarget) -> &mut TextureObject {
+        let name = self.units[self.active][target.index()];
+        match self.objects.get_mut(&name) {
+            Some(t) if name != 0 => t,
+            _ => &mut self.defaults[target.index()],
+        }
+    }
+
+    /// The fixed-function target of `unit`: the highest-priority enabled target (cube map,
+    /// 3D, rectangle, 2D, 1D) whose texture is complete, as Mesa selects it. `None` means
+    /// texturing is off for the unit.
+    pub fn fixed_target(&self, unit: usize) -> Option<TexTarget> {
+        let f = self.fixed.get(unit)?;
+        [
+            TexTarget::Cube,
+            TexTarget::D3,
+            TexTarget::Rect,
+            TexTarget::D2,
+            TexTarget::D1,
+        ]
+        .into_iter()
+        .find(|&t| f.enabled[t.index()] && self.bound(unit, t).is_complete())
+    }
+
+    fn cap_slot(&self, cap: GLenum) -> Option<CapSlot> {
+        if let Some(t) = TexTarget::from_gl(cap) {
+            return Some(CapSlot::Target(t.index()));
+        }
+        match cap {
+            gl::TEXTURE_GEN_S..=gl::TEXTURE_GEN_Q => {
+                Some(CapSlot::Gen((cap - gl::TEXTURE_GEN_S) as usize))
+            }
+            _ => None,
+        }
+    }
+
+    /// `glIsEnabled` of a per-unit capability.
+    pub fn unit_capability(&self, cap: GLenum) -> GlResult<bool> {
+        let slot = self.cap_slot(cap).ok_or(GlError::InvalidEnum)?;
+        let u = self
+            .fixed
+            .get(self.active)
+            .ok_or(GlError::InvalidOperation)?;
+        Ok(match slot {
+            CapSlot::Target(i) => u.enabled[i],
+            CapSlot::Gen(i) => u.texgen[i].enabled,
+        })
+    }
+
+    /// `glEnable`/`glDisable` of a per-unit capability.
+    pub fn set_unit_capability(&mut self, cap: GLenum, on: bool) -> GlResult<()> {
+        let slot = self.cap_slot(cap).ok_or(GlError::InvalidEnum)?;
+        let u = self.fixed_unit_mut()?;
+        match slot {
+            CapSlot::Target(i) => u.enabled[i] = on,
+            CapSlot::Gen(i) => u.texgen[i].enabled = on,
+        }
+        Ok(())
+    }
+}
+
+enum CapSlot {
+    Target(usize),
+    Gen(usize),
+}
+
+/// The largest size a level may have for a target.
+fn max_size(target: TexTarget) -> u32 {
+    match target {
+        TexTarget::D1 | TexTarget::D2 => MAX_TEXTURE_SIZE,
+        TexTarget::D3 => MAX_3D_TEXTURE_SIZE,
+        TexTarget::Cube => MAX_CUBE_MAP_TEXTURE_SIZE,
+        TexTarget::Rect => MAX_RECTANGLE_TEXTURE_SIZE,
+    }
+}
+
+/// The arguments of one `glTexImage*`/`glTexSubImage*` call, normalised to three dimensions.
+struct Upload<'a> {
+    dims: u8,
+    target: GLenum,
+    level: GLint,
+    size: [GLsizei; 3],
+    format: GLenum,
+    ty: GLenum,
+    pixels: Pixels<'a>,
+}
+
+impl Context {
+    /// `glActiveTexture`.
+    pub fn active_texture(&mut self, texture: GLenum) {
+        if !self.check_outside_begin_end() {
+            return;
+        }
+        let u = texture.wrapping_sub(gl::TEXTURE0);
+        if u >= MAX_COMBINED_TEXTURE_IMAGE_UNITS {
+            return self.record(GlError::InvalidEnum);
+        }
+        self.textures.active = u as usize;
+    }
+
+    /// `glGenTextures`.
+    pub fn gen_textures(&mut self, n: GLsizei) -> Vec<GLuint> {
+        if n < 0 {
+            self.record(GlError::InvalidValue);
+            return Vec::new();
+        }
+        if !self.check_outside_begin_end() {
+            return Vec::new();
+        }
+        let t = &mut self.textures;
+        let mut names = Vec::with_capacity(n as usize);
+        for _ in 0..n {
+            while t.objects.contains_key(&t.next_name) || t.next_name == 0 {
+                t.next_name = t.next_name.wrapping_add(1);
+            }
+            t.objects.insert(t.next_name, TextureObject::new(None));
+            names.push(t.next_name);
+            t.next_name = t.next_name.wrapping_add(1);
+        }
+        names
+    }
+
+    /// `glBindTexture`. Binding an unused name creates the object (GL 2.1 allows names that
+    /// `glGenTextures` did not return); binding an object to a target other than its first
+    /// one is `GL_INVALID_OPERATION`.
+    pub fn bind_texture(&mut self, target: GLenum, name: GLuint) {
+        if !self.check_outside_begin_end() {
+            return;
+        }
+        let Some(target) = TexTarget::from_gl(target) else {
+            return self.record(GlError::InvalidEnum);
+        };
+        let t = &mut self.textures;
+        if name != 0 {
+            let obj = t
+                .objects
+                .entry(name)
+                .or_insert_with(|| TextureObject::new(None));
+            match obj.target {
+                None => obj.bind_target(target),
+                Some(existing) if existing != target => {
+                    return self.record(GlError::InvalidOperation)
+                }
+                Some(_) => {}
+            }
+        }
+        t.units[t.active][target.index()] = name;
+    }
+
+    /// `glDeleteTextures`: bindings of deleted objects revert to 0; name 0 and unused names
+    /// are ignored.
+    pub fn delete_textures(&mut self, names: &[GLuint]) {
+        if !self.check_outside_begin_end() {
+            return;
+        }
+        let t = &mut self.textures;
+        for &name in names {
+            if name == 0 || t.objects.remove(&name).is_none() {
+                continue;
+            }
+            for unit in t.units.iter_mut() {
+                for b in unit.iter_mut() {
+                    if *b == name {
+                        *b = 0;
+                    }
+                }
+            }
+        }
+    }
+
+    /// `glIsTexture`: true for a name that has been bound.
+    pub fn is_texture(&self, name: GLuint) -> bool {
+        self.textures
+            .objects
+            .get(&name)
+            .is_some_and(|t| t.target.is_some())
+    }
+
+    /// The object bound to `target` on texture unit `unit` (the default object for name 0
+    /// or a unit out of range), for the draw path's samplers.
+    pub fn bound_texture(&self, unit: usize, target: TexTarget) -> &TextureObject {
+        self.textures.bound(unit, target)
+    }
+
+    /// Fixed-function state of texture unit `unit` (`None` at or above
+    /// `GL_MAX_TEXTURE_UNITS`).
+    pub fn fixed_texture_unit(&self, unit: usize) -> Option<&FixedUnit> {
+        self.textures.fixed.get(unit)
+    }
+
+    /// The target fixed-function texturing uses on `unit`, if any (see
+    /// [`Textures::fixed_target`]).
+    pub fn fixed_texture_target(&self, unit: usize) -> Option<TexTarget> {
+        self.textures.fixed_target(unit)
+    }
+
+    /// `glTexImage1D`.
+    #[allow(clippy::too_many_arguments)] // GL's signature
+    pub fn tex_image_1d(
+        &mut self,
+        target: GLenum,
+        level: GLint,
+        internal_format: GLint,
+        width: GLsizei,
+        border: GLint,
+        format: GLenum,
+        ty: GLenum,
+        pixels: Pixels,
+    ) {
+        let up = Upload {
+            dims: 1,
+            target,
+            level,
+            size: [width, 1, 1],
+            format,
+            ty,
+            pixels,
+        };
+        self.tex_image(up, internal_format, border);
+    }
+
+    /// `glTexImage2D` (also cube-map faces and rectangle textures).
+    #[allow(clippy::too_many_arguments)] // GL's signature
+    pub fn tex_image_2d(
+        &mut self,
+        target: GLenum,
+        level: GLint,
+        internal_format: GLint,
+        width: GLsizei,
+        height: GLsizei,
+        border: GLint,
+        format: GLenum,
+        ty: GLenum,
+        pixels: Pixels,
+    ) {
+        let up = Upload {
+            dims: 2,
+            target,
+            level,
+            size: [width, height, 1],
+            format,
+            ty,
+            pixels,
+        };
+        self.tex_image(up, internal_format, border);
+    }
+
+    /// `glTexImage3D`.
+    #[allow(clippy::too_many_arguments)] // GL's signature
+    pub fn tex_image_3d(
+        &mut self,
+        target: GLenum,
+        level: GLint,
+        internal_format: GLint,
+        width: GLsizei,
+        height: GLsizei,
+        depth: GLsizei,
+        border: GLint,
+        format: GLenum,
+        ty: GLenum,
+        pixels: Pixels,
+    ) {
+        let up = Upload {
+            dims: 3,
+            target,
+            level,
+            size: [width, height, depth],
+            format,
+            ty,
+            pixels,
+        };
+        self.tex_image(up, internal_format, border);
+    }
+
+    /// `glTexSubImage1D`.
+    #[allow(clippy::too_many_arguments)] // GL's signature
+    pub fn tex_sub_image_1d(
+        &mut self,
+        target: GLenum,
+        level: GLint,
+        xoffset: GLint,
+        width: GLsizei,
+        format: GLenum,
+        ty: GLenum,
+        pixels: Pixels,
+    ) {
+        let up = Upload {
+            dims: 1,
+            target,
+            level,
+            size: [width, 1, 1],
+            format,
+            ty,
+            pixels,
+        };
+        self.tex_sub_image(up, [xoffset, 0, 0]);
+    }
+
+    /// `glTexSubImage2D`.
+    #[allow(clippy::too_many_arguments)] // GL's signature
+    pub fn tex_sub_image_2d(
+        &mut self,
+        target: GLenum,
+        level: GLint,
+        xoffset: GLint,
+        yoffset: GLint,
+        width: GLsizei,
+        height: GLsizei,
+        format: GLenum,
+        ty: GLenum,
+        pixels: Pixels,
+    ) {
+        let up = Upload {
+            dims: 2,
+            target,
+            level,
+            size: [width, height, 1],
+            format,
+            ty,
+            pixels,
+        };
+        self.tex_sub_image(up, [xoffset, yoffset, 0]);
+    }
+
+    /// `glTexSubImage3D`.
+    #[allow(clippy::too_many_arguments)] // GL's signature
+    pub fn tex_sub_image_3d(
+        &mut self,
+        target: GLenum,
+        level: GLint,
+        xoffset: GLint,
+        yoffset: GLint,
+        zoffset: GLint,
+        width: GLsizei,
+        height: GLsizei,
+        depth: GLsizei,
+        format: GLenum,
+        ty: GLenum,
+        pixels: Pixels,
+    ) {
+        let up = Upload {
+            dims: 3,
+            target,
+            level,
+            size: [width, height, depth],
+            format,
+            ty,
+            pixels,
+        };
+        self.tex_sub_image(up, [xoffset, yoffset, zoffset]);
+    }
+
+    /// The image target of an upload, checked against the call's dimensionality.
+    fn upload_target(dims: u8, target: GLenum) -> GlResult<(TexTarget, usize)> {
+        let (t, face) = image_target(target).ok_or(GlError::InvalidEnum)?;
+        let ok = match dims {
+            1 => t == TexTarget::D1,
+            2 => matches!(t, TexTarget::D2 | TexTarget::Cube | TexTarget::Rect),
+            _ => t == TexTarget::D3,
+        };
+        if ok {
+            Ok((t, face))
+        } else {
+            Err(GlError::InvalidEnum)
+        }
+    }
+
+    fn check_level(target: TexTarget, level: GLint) -> GlResult<usize> {
+        let max_level = max_size(target).ilog2() as i32;
+        if level < 0 || level > max_level || (target == TexTarget::Rect && level != 0) {
+            return Err(GlError::InvalidValue);
+        }
+        Ok(level as usize)
+    }
+
+    fn tex_image(&mut self, up: Upload, internal: GLint, border: GLint) {
+        if !self.check_outside_begin_end() {
+            return;
+        }
+        if let Err(e) = self.try_tex_image(up, internal, border) {
+            self.record(e);
+        }
+    }
+
+    fn try_tex_image(&mut self, up: Upload, internal: GLint, border: GLint) -> GlResult<()> {
+        let (target, face) = Self::upload_target(up.dims, up.target)?;
+        let level = Self::check_level(target, up.level)?;
+        let (base, storage) = internal_format(internal).ok_or(GlError::InvalidValue)?;
+        if !matches!(border, 0 | 1) || (target == TexTarget::Rect && border != 0) {
+            return Err(GlError::InvalidValue);
+        }
+        // Borders are part of the given size; they are dropped, the interior kept.
+        let mut size = [0u32; 3];
+        for (i, &s) in up.size.iter().enumerate() {
+            let b = if (i as u8) < up.dims { border } else { 0 };
+            let inner = s
+                .checked_sub(2 * b)
+                .filter(|&v| v >= 0)
+                .ok_or(GlError::InvalidValue)?;
+            if inner as u32 > (max_size(target) >> level) && (i as u8) < up.dims {
+                return Err(GlError::InvalidValue);
+            }
+            size[i] = inner as u32;
+        }
+        if target == TexTarget::Cube && size[0] != size[1] {
+            return Err(GlError::InvalidValue);
+        }
+        check_upload(base, up.format, up.ty, &up.pixels)?;
+        let mut image = TexImage::new(
+            (size[0], size[1], size[2]),
+            internal as GLenum,
+            base,
+            storage,
+        )?;
+        let b = border as usize;
+        let layout = self.pixel_store.unpack;
+        let full = (
+            up.size[0] as usize,
+            up.size[1] as usize,
+            up.size[2] as usize,
+        );
+        let strip = |i: usize, v: usize| {
+            if (i as u8) < up.dims {
+                v.checked_sub(b)
+            } else {
+                Some(v)
+            }
+        };
+        let swapped = self.swapped_pixels(&up.pixels);
+        let pixels = swapped.as_ref().map_or(up.pixels, |v| Pixels::F32(v));
+        unpack(
+            &layout,
+            full,
+            up.format,
+            &pixels,
+            base,
+            storage,
+            |x, y, z, t| {
+                if let (Some(x), Some(y), Some(z)) = (strip(0, x), strip(1, y), strip(2, z)) {
+                    if x < size[0] as usize && y < size[1] as usize && z < size[2] as usize {
+                        let i = (z * size[1] as usize + y) * size[0] as usize + x;
+                        image.texels[i] = t;
+                    }
+                }
+            },
+        )?;
+        let obj = self.textures.bound_mut(target);
+        obj.set_image(face, level, image);
+        if obj.params.generate_mipmap
+            && target != TexTarget::Rect
+            && level as i32 == obj.params.base_level
+        {
+            obj.generate_mipmaps()?;
+        }
+        Ok(())
+    }
+
+    /// Byte-swapped float pixels when `GL_UNPACK_SWAP_BYTES` is set (bytes have nothing to
+    /// swap).
+    fn swapped_pixels(&self, pixels: &Pixels) -> Option<Vec<f32>> {
+        match pixels {
+            Pixels::F32(s) if self.pixel_store.unpack_swap_bytes => Some(
+                s.iter()
+                    .map(|v| f32::from_bits(v.to_bits().swap_bytes()))
+                    .collect(),
+            ),
+            _ => None,
+        }
+    }
+
+    fn tex_sub_image(&mut self, up: Upload, offset: [GLint; 3]) {
+        if !self.check_outside_begin_end() {
+            return;
+        }
+        if let Err(e) = self.try_tex_sub_image(up, offset) {
+            self.record(e);
+        }
+    }
+
+    fn try_tex_sub_image(&mut self, up: Upload, offset: [GLint; 3]) -> GlResult<()> {
+        let (target, face) = Self::upload_target(up.dims, up.target)?;
+        let level = Self::check_level(target, up.level)?;
+        if up.size.iter().any(|&s| s < 0) {
+            return Err(GlError::InvalidValue);
+        }
+        let layout = self.pixel_store.unpack;
+        let swapped = self.swapped_pixels(&up.pixels);
+        let pixels = swapped.as_ref().map_or(up.pixels, |v| Pixels::F32(v));
+        let obj = self.textures.bound_mut(target);
+        let image = obj
+            .image_mut(face, level)
+            .ok_or(GlError::InvalidOperation)?;
+        let dims = [image.width, image.height, image.depth];
+        for i in 0..3 {
+            let end = offset[i] as i64 + up.size[i] as i64;
+            if offset[i] < 0 || end > dims[i] as i64 {
+                return Err(GlError::InvalidValue);
+            }
+        }
+        check_upload(image.base, up.format, up.ty, &pixels)?;
+        let (base, storage) = (image.base, image.storage);
+        let size = (
+            up.size[0] as usize,
+            up.size[1] as usize,
+            up.size[2] as usize,
+        );
+        let o = offset.map(|v| v as usize);
+        let (w, h) = (image.width as usize, image.height as usize);
+        unpack(
+            &layout,
+            size,
+            up.format,
+            &pixels,
+            base,
+            storage,
+            |x, y, z, t| {
+                image.texels[((z + o[2]) * h + y + o[1]) * w + x + o[0]] = t;
+            },
+        )?;
+        if obj.params.generate_mipmap
+            && target != TexTarget::Rect
+            && level as i32 == obj.params.base_level
+        {
+            obj.generate_mipmaps()?;
+        }
+        Ok(())
+    }
+
+    /// `glGenerateMipmap` (`ARB_framebuffer_object`): `GL_INVALID_OPERATION` without a base
+    /// level image, or for a cube map whose base faces differ.
+    pub fn generate_mipmap(&mut self, target: GLenum) {
+        if !self.check_outside_begin_end() {
+            return;
+        }
+        let Some(t) = TexTarget::from_gl(target).filter(|&t| t != TexTarget::Rect) else {
+            return self.record(GlError::InvalidEnum);
+        };
+        let obj = self.textures.bound_mut(t);
+        if t == TexTarget::Cube {
+            let base = usize::try_from(obj.params.base_level).unwrap_or(MAX_LEVELS);
+            let first = obj
+                .image(0, base)
+                .map(|i| (i.width, i.height, i.internal_format));
+            let same = (0..6).all(|f| {
+                obj.image(f, base)
+                    .map(|i| (i.width, i.height, i.internal_format))
+                    == first
+            });
+            if first.is_none() || !same {
+                return self.record(GlError::InvalidOperation);
+            }
+        }
+        if let Err(e) = obj.generate_mipmaps() {
+            self.record(e);
+        }
+    }
+
+    /// `glTexParameterf`.
+    pub fn tex_parameter_f(&mut self, target: GLenum, pname: GLenum, param: GLfloat) {
+        if pname == gl::TEXTURE_BORDER_COLOR {
+            return self.record(GlError::InvalidEnum);
+        }
+        self.tex_parameter_fv(target, pname, &[param]);
+    }
+
+    /// `glTexParameterfv`.
+    pub fn tex_parameter_fv(&mut self, target: GLenum, pname: GLenum, params: &[GLfloat]) {
+        if !self.check_outside_begin_end() {
+            return;
+        }
+        let Some(t) = TexTarget::from_gl(target) else {
+            return self.record(GlError::InvalidEnum);
+        };
+        let obj = self.textures.bound_mut(t);
+        if let Err(e) = obj.params.set(pname, params, t == TexTarget::Rect) {
+            self.record(e);
+        }
+    }
+
+    /// `glTexParameteri`.
+    pub fn tex_parameter_i(&mut self, target: GLenum, pname: GLenum, param: GLint) {
+        self.tex_parameter_f(target, pname, param as f32);
+    }
+
+    /// `glTexParameteriv` (the border colour by GL's signed-integer rule).
+    pub fn tex_parameter_iv(&mut self, target: GLenum, pname: GLenum, params: &[GLint]) {
+        let f: Vec<f32> = params
+            .iter()
+            .take(4)
+            .map(|&v| {
+                if pname == gl::TEXTURE_BORDER_COLOR {
+                    crate::state::lighting::int_to_float(v)
+                } else {
+                    v as f32
+                }
+            })
+            .collect();
+        self.tex_parameter_fv(target, pname, &f);
+    }
+
+    /// `glGetTexParameterfv`; empty on error.
+    pub fn get_tex_parameter_fv(&mut self, target: GLenum, pname: GLenum) -> Vec<GLfloat> {
+        let r = TexTarget::from_gl(target)
+            .ok_or(GlError::InvalidEnum)
+            .and_then(|t| {
+                self.textures
+                    .bound(self.textures.active, t)
+                    .params
+                    .get(pname)
+            });
+        r.unwrap_or_else(|e| {
+            self.record(e);
+            Vec::new()
+        })
+    }
+
+    /// `glGetTexParameteriv`; empty on error.
+    pub fn get_tex_parameter_iv(&mut self, target: GLenum, pname: GLenum) -> Vec<GLint> {
+        let f = self.get_tex_parameter_fv(target, pname);
+        if pname == gl::TEXTURE_BORDER_COLOR {
+            f.into_iter()
+                .map(crate::query::float_to_int_color)
+                .collect()
+        } else {
+            f.into_iter().map(|v| v.round() as GLint).collect()
+        }
+    }
+
+    /// `glGetTexLevelParameteriv`: size, format and component sizes of one image (zeros for
+    /// a level without an image, as GL specifies).
+    pub fn get_tex_level_parameter_iv(
+        &mut self,
+        target: GLenum,
+        level: GLint,
+        pname: GLenum,
+    ) -> Option<GLint> {
+        let r = (|| {
+            let (t, face) = image_target(target).ok_or(GlError::InvalidEnum)?;
+            let level = Self::check_level(t, level)?;
+            let img = self
+                .textures
+                .bound(self.textures.active, t)
+                .image(face, level);
+            let bits = |present: bool| match img {
+                Some(i) if present => i.storage.bits(),
+                _ => 0,
+            };
+            use format::BaseFormat as B;
+            let base = img.map(|i| i.base);
+            let color = matches!(base, Some(B::Rgb | B::Rgba));
+            Ok(match pname {
+                gl::TEXTURE_WIDTH => img.map_or(0, |i| i.width as GLint),
+                gl::TEXTURE_HEIGHT => img.map_or(0, |i| i.height as GLint),
+                gl::TEXTURE_DEPTH => img.map_or(0, |i| i.depth as GLint),
+                gl::TEXTURE_INTERNAL_FORMAT => img.map_or(1, |i| i.internal_format as GLint),
+                gl::TEXTURE_BORDER => 0,
+                gl::TEXTURE_RED_SIZE | gl::TEXTURE_GREEN_SIZE | gl::TEXTURE_BLUE_SIZE => {
+                    bits(color)
+                }
+                gl::TEXTURE_ALPHA_SIZE => {
+                    bits(matches!(base, Some(B::Alpha | B::LuminanceAlpha | B::Rgba)))
+                }
+                gl::TEXTURE_LUMINANCE_SIZE => {
+                    bits(matches!(base, Some(B::Luminance | B::LuminanceAlpha)))
+                }
+                gl::TEXTURE_INTENSITY_SIZE => bits(base == Some(B::Intensity)),
+                gl::TEXTURE_DEPTH_SIZE => bits(base == Some(B::Depth)),
+                _ => return Err(GlError::InvalidEnum),
+            })
+        })();
+        r.map_err(|e| self.record(e)).ok()
+    }
+
+    /// `glPixelStorei`.
+    pub fn pixel_store_i(&mut self, pname: GLenum, param: GLint) {
+        if !self.check_outside_begin_end() {
+            return;
+        }
+        let ps = &mut self.pixel_store;
+        match pname {
+            gl::UNPACK_SWAP_BYTES => return ps.unpack_swap_bytes = param != 0,
+            gl::UNPACK_LSB_FIRST => return ps.unpack_lsb_first = param != 0,
+            gl::PACK_SWAP_BYTES => return ps.pack_swap_bytes = param != 0,
+            gl::PACK_LSB_FIRST => return ps.pack_lsb_first = param != 0,
+            _ => {}
+        }
+        let (layout, field) = match pname {
+            gl::UNPACK_ALIGNMENT => (&mut ps.unpack, 0),
+            gl::UNPACK_ROW_LENGTH => (&mut ps.unpack, 1),
+            gl::UNPACK_SKIP_ROWS => (&mut ps.unpack, 2),
+            gl::UNPACK_SKIP_PIXELS => (&mut ps.unpack, 3),
+            gl::UNPACK_IMAGE_HEIGHT => (&mut ps.unpack, 4),
+            gl::UNPACK_SKIP_IMAGES => (&mut ps.unpack, 5),
+            gl::PACK_ALIGNMENT => (&mut ps.pack, 0),
+            gl::PACK_ROW_LENGTH => (&mut ps.pack, 1),
+            gl::PACK_SKIP_ROWS => (&mut ps.pack, 2),
+            gl::PACK_SKIP_PIXELS => (&mut ps.pack, 3),
+            gl::PACK_IMAGE_HEIGHT => (&mut ps.pack, 4),
+            gl::PACK_SKIP_IMAGES => (&mut ps.pack, 5),
+            _ => return self.record(GlError::InvalidEnum),
+        };
+        let valid = if field == 0 {
+            matches!(param, 1 | 2 | 4 | 8)
+        } else {
+            param >= 0
+        };
+        if !valid {
+            return self.record(GlError::InvalidValue);
+        }
+        match field {
+            0 => layout.alignment = param,
+            1 => layout.row_length = param,
+            2 => layout.skip_rows = param,
+            3 => layout.skip_pixels = param,
+            4 => layout.image_height = param,
+            _ => layout.skip_images = param,
+        }
+    }
+
+    /// `glPixelStoref` (rounded to the nearest integer; booleans are "not zero").
+    pub fn pixel_store_f(&mut self, pname: GLenum, param: GLfloat) {
+        let v = match pname {
+            gl::UNPACK_SWAP_BYTES
+            | gl::UNPACK_LSB_FIRST
+            | gl::PACK_SWAP_BYTES
+            | gl::PACK_LSB_FIRST => (param != 0.0) as GLint,
+            _ => param.round().clamp(i32::MIN as f32, i32::MAX as f32) as GLint,
+        };
+        self.pixel_store_i(pname, v);
+    }
+
+    /// The pixel storage state (`glReadPixels` will use the pack half).
+    pub fn pixel_store(&self) -> &PixelStore {
+        &self.pixel_store
+    }
+}
