@@ -82,45 +82,57 @@ impl Hasher for FxHasher {
     }
 
     fn finish(&self) -> u64 {
-        self.0
+        // The multiply leaves the low bits (the bucket index) poorly mixed; fold the high
+        // bits in (the murmur3 finaliser's first half).
+        let z = (self.0 ^ (self.0 >> 33)).wrapping_mul(0xff51_afd7_ed55_8ccd);
+        z ^ (z >> 33)
     }
 }
 
 /// The string table of one compile. Symbols `1..=lex::WORDS.len()` are the GLSL keywords
 /// and reserved words in the order of [`crate::lex`]'s table, so that classifying an
-/// identifier is an array index.
-#[derive(Clone, Debug)]
+/// identifier is an array index. The words live in one process-wide table built on first
+/// use; each compile's own table holds only the other spellings, so creating one costs no
+/// allocation.
+#[derive(Clone, Debug, Default)]
 pub struct Interner {
     map: HashMap<Rc<str>, Symbol, BuildHasherDefault<FxHasher>>,
+    /// Spellings of symbols `words().len() + 1 ..`.
     names: Vec<Rc<str>>,
 }
 
-impl Default for Interner {
-    fn default() -> Self {
-        Self::new()
-    }
+type FxMap<K, V> = HashMap<K, V, BuildHasherDefault<FxHasher>>;
+
+/// Word -> symbol for the GLSL words (symbol 0 is the empty string).
+fn words() -> &'static FxMap<&'static str, Symbol> {
+    static WORDS: std::sync::OnceLock<FxMap<&'static str, Symbol>> = std::sync::OnceLock::new();
+    WORDS.get_or_init(|| {
+        let mut m = FxMap::default();
+        m.insert("", Symbol(0));
+        for (i, (w, _)) in crate::lex::WORDS.iter().enumerate() {
+            m.insert(*w, Symbol(i as u32 + 1));
+        }
+        m
+    })
+}
+
+/// The number of symbols with a fixed meaning: the empty string and the words.
+fn fixed() -> u32 {
+    crate::lex::WORDS.len() as u32 + 1
 }
 
 impl Interner {
     /// A table holding the empty string and the GLSL words.
     pub fn new() -> Self {
-        let mut i = Interner {
-            map: HashMap::default(),
-            names: Vec::new(),
-        };
-        i.intern("");
-        for (w, _) in crate::lex::WORDS {
-            i.intern(w);
-        }
-        i
+        Self::default()
     }
 
     /// The symbol of `s`, adding it if needed.
     pub fn intern(&mut self, s: &str) -> Symbol {
-        if let Some(&sym) = self.map.get(s) {
+        if let Some(sym) = self.lookup(s) {
             return sym;
         }
-        let sym = Symbol(self.names.len() as u32);
+        let sym = Symbol(fixed() + self.names.len() as u32);
         let rc: Rc<str> = Rc::from(s);
         self.names.push(rc.clone());
         self.map.insert(rc, sym);
@@ -129,22 +141,28 @@ impl Interner {
 
     /// The symbol of `s` if it was interned.
     pub fn lookup(&self, s: &str) -> Option<Symbol> {
-        self.map.get(s).copied()
+        words().get(s).or_else(|| self.map.get(s)).copied()
     }
 
     /// The string of `sym` (empty for a symbol of another table).
     pub fn get(&self, sym: Symbol) -> &str {
-        self.names.get(sym.0 as usize).map_or("", |s| s)
+        match sym.0.checked_sub(fixed()) {
+            Some(i) => self.names.get(i as usize).map_or("", |s| s),
+            None => match sym.0.checked_sub(1) {
+                Some(i) => crate::lex::WORDS.get(i as usize).map_or("", |w| w.0),
+                None => "",
+            },
+        }
     }
 
     /// The number of symbols.
     pub fn len(&self) -> usize {
-        self.names.len()
+        fixed() as usize + self.names.len()
     }
 
     /// Whether the table is empty (never: it always holds the words).
     pub fn is_empty(&self) -> bool {
-        self.names.is_empty()
+        false
     }
 }
 
