@@ -233,7 +233,7 @@ impl Pp<'_, '_> {
     fn check_macro_name(&mut self, t: PpToken, what: &str) -> bool {
         let name = self.name(t.sym).to_owned();
         if name == "defined" {
-            self.error(t.span, format!("`defined` cannot be used as a macro name"));
+            self.error(t.span, "`defined` cannot be used as a macro name");
             return false;
         }
         if name.starts_with("GL_") {
