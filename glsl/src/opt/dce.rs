@@ -1,0 +1,704 @@
+//! Dead-code elimination: unused instructions (then the arena is compacted, in program order),
+//! stores no later load can observe (a backward liveness over variable slots), locals and
+//! globals nobody reads, functions no longer reachable from the entry, and, for the linker,
+//! outputs the next stage does not consume.
+//!
+//! Liveness is exact in straight-line code and across `If`s; at a loop head it assumes live
+//! everything the loop may read (plus what is live after it), which avoids a fixed point and
+//! errs only on the side of keeping stores. Exits: at the end of `main` only the outputs are
+//! live, at the end of any other function its out slots and all globals; nothing is live
+//! after `Discard`; a call may read every global.
+
+use super::util::for_each_operand;
+use crate::ir::*;
+
+/// Removes dead instructions, stores, variables and functions; returns whether anything was
+/// removed. `live_outputs` (indexed by output slot) limits which outputs count as observed.
+pub fn eliminate_dead_code(module: &mut Module, live_outputs: Option<&[bool]>) -> bool {
+    let mut changed = remove_unreachable_functions(module);
+    let entry = module.entry.0 as usize;
+    for (i, f) in module.functions.iter_mut().enumerate() {
+        loop {
+            let used = used_values(f);
+            let stores = remove_dead_stores(f, &module.globals, &used, i == entry, live_outputs);
+            let insts = remove_unused(f, &used);
+            changed |= stores || insts;
+            if !stores {
+                break;
+            }
+        }
+    }
+    changed |= remove_unread_globals(module);
+    for f in &mut module.functions {
+        changed |= remove_unused_locals(f);
+    }
+    changed
+}
+
+/// Drops stores to output slots the next stage does not read (`live[slot]` false), turns
+/// output variables with no live slot into plain ones, and removes what became dead. The
+/// output table keeps its numbering; a dropped slot is simply never written (it reads as 0).
+pub fn eliminate_dead_outputs(module: &mut Module, live: &[bool]) {
+    for g in &mut module.globals {
+        if let VarKind::Output { base } = g.kind {
+            let any = (0..g.len).any(|i| live.get((base + i) as usize).copied().unwrap_or(false));
+            if !any {
+                g.kind = VarKind::Plain;
+            }
+        }
+    }
+    eliminate_dead_code(module, Some(live));
+}
+
+/// Renumbers the arena densely in program order, dropping instructions no statement places.
+pub(crate) fn compact(f: &mut Function) {
+    let n = f.insts.len();
+    let mut map = vec![u32::MAX; n];
+    let mut order = Vec::with_capacity(n);
+    fn number(b: &Block, map: &mut [u32], order: &mut Vec<u32>) {
+        for s in &b.0 {
+            match s {
+                Stmt::Inst(v) => {
+                    if let Some(m) = map.get_mut(v.0 as usize) {
+                        if *m == u32::MAX {
+                            *m = order.len() as u32;
+                            order.push(v.0);
+                        }
+                    }
+                }
+                Stmt::If { then_, else_, .. } => {
+                    number(then_, map, order);
+                    number(else_, map, order);
+                }
+                Stmt::Loop { body, continuing } => {
+                    number(body, map, order);
+                    number(continuing, map, order);
+                }
+                _ => {}
+            }
+        }
+    }
+    number(&f.body, &mut map, &mut order);
+    if order.len() == n && order.iter().enumerate().all(|(i, v)| i as u32 == *v) {
+        return;
+    }
+    let remap = |v: ValueId| ValueId(map.get(v.0 as usize).copied().unwrap_or(u32::MAX));
+    let old = std::mem::take(&mut f.insts);
+    f.insts = order
+        .iter()
+        .map(|&v| {
+            let mut inst = old[v as usize].clone();
+            super::util::map_operands(&mut inst.op, remap);
+            inst
+        })
+        .collect();
+    fn rewrite(b: &mut Block, remap: &dyn Fn(ValueId) -> ValueId) {
+        for s in &mut b.0 {
+            super::util::map_stmt_operands(s, remap);
+            match s {
+                Stmt::Inst(v) => *v = remap(*v),
+                Stmt::If { then_, else_, .. } => {
+                    rewrite(then_, remap);
+                    rewrite(else_, remap);
+                }
+                Stmt::Loop { body, continuing } => {
+                    rewrite(body, remap);
+                    rewrite(continuing, remap);
+                }
+                _ => {}
+            }
+        }
+    }
+    rewrite(&mut f.body, &remap);
+}
+
+/// Which values some statement needs, directly or through other needed values.
+fn used_values(f: &Function) -> Vec<bool> {
+    let mut used = vec![false; f.insts.len()];
+    fn mark(used: &mut [bool], v: ValueId) {
+        if let Some(u) = used.get_mut(v.0 as usize) {
+            *u = true;
+        }
+    }
+    // Uses follow definitions, so one walk in reverse program order finds every needed value.
+    fn walk(b: &Block, f: &Function, used: &mut Vec<bool>) {
+        for s in b.0.iter().rev() {
+            match s {
+                Stmt::Inst(v) => {
+                    if used.get(v.0 as usize).copied().unwrap_or(false) {
+                        if let Some(inst) = f.insts.get(v.0 as usize) {
+                            for_each_operand(&inst.op, |o| mark(used, o));
+                        }
+                    }
+                }
+                Stmt::Store { index, value, .. } => {
+                    mark(used, *value);
+                    if let Some(i) = index.value() {
+                        mark(used, i);
+                    }
+                }
+                Stmt::If { cond, then_, else_ } => {
+                    walk(then_, f, used);
+                    walk(else_, f, used);
+                    mark(used, *cond);
+                }
+                Stmt::Loop { body, continuing } => {
+                    walk(continuing, f, used);
+                    walk(body, f, used);
+                }
+                Stmt::Call { args, .. } => args.iter().for_each(|a| mark(used, *a)),
+                Stmt::Break | Stmt::Continue | Stmt::Return | Stmt::Discard => {}
+            }
+        }
+    }
+    walk(&f.body, f, &mut used);
+    used
+}
+
+fn remove_unused(f: &mut Function, used: &[bool]) -> bool {
+    let mut changed = false;
+    fn walk(b: &mut Block, used: &[bool], changed: &mut bool) {
+        let before = b.0.len();
+        b.0.retain(
+            |s| !matches!(s, Stmt::Inst(v) if !used.get(v.0 as usize).copied().unwrap_or(true)),
+        );
+        *changed |= b.0.len() != before;
+        for s in &mut b.0 {
+            match s {
+                Stmt::If { then_, else_, .. } => {
+                    walk(then_, used, changed);
+                    walk(else_, used, changed);
+                }
+                Stmt::Loop { body, continuing } => {
+                    walk(body, used, changed);
+                    walk(continuing, used, changed);
+                }
+                _ => {}
+            }
+        }
+    }
+    walk(&mut f.body, used, &mut changed);
+    if changed {
+        compact(f);
+    }
+    changed
+}
+
+/// A set of variable slots, as one bit vector over all globals then all locals.
+#[derive(Clone, PartialEq)]
+struct Live(Vec<u64>);
+
+struct Layout {
+    globals: Vec<(usize, u32)>,
+    locals: Vec<(usize, u32)>,
+    bits: usize,
+}
+
+impl Layout {
+    fn new(globals: &[VarDecl], locals: &[VarDecl]) -> Self {
+        let mut bits = 0;
+        let mut place = |decls: &[VarDecl]| -> Vec<(usize, u32)> {
+            decls
+                .iter()
+                .map(|d| {
+                    let base = bits;
+                    bits += d.len as usize;
+                    (base, d.len)
+                })
+                .collect()
+        };
+        let globals = place(globals);
+        let locals = place(locals);
+        Layout {
+            globals,
+            locals,
+            bits,
+        }
+    }
+
+    fn var(&self, v: VarRef) -> Option<(usize, u32)> {
+        match v {
+            VarRef::Global(g) => self.globals.get(g as usize).copied(),
+            VarRef::Local(l) => self.locals.get(l as usize).copied(),
+        }
+    }
+
+    fn empty(&self) -> Live {
+        Live(vec![0; self.bits.div_ceil(64)])
+    }
+
+    /// Whether `pred` holds for some slot `index` can address in `var`.
+    fn any_slot(&self, var: VarRef, index: &Index, mut pred: impl FnMut(u32) -> bool) -> bool {
+        match *index {
+            Index::Const(k) => pred(k),
+            Index::Dynamic {
+                count,
+                stride,
+                offset,
+                ..
+            } => {
+                let len = self.var(var).map_or(0, |(_, len)| len as u64);
+                // Valid modules keep every addressed slot below `len`, so this is at most
+                // `len` steps even for a huge count with stride 0.
+                let count = if stride == 0 { 1 } else { count as u64 };
+                (0..count)
+                    .map(|e| offset as u64 + e * stride as u64)
+                    .take_while(|s| *s < len)
+                    .any(|s| pred(s as u32))
+            }
+        }
+    }
+}
+
+impl Live {
+    fn bit(layout: &Layout, var: VarRef, slot: u32) -> Option<usize> {
+        let (base, len) = layout.var(var)?;
+        (slot < len).then_some(base + slot as usize)
+    }
+    fn get(&self, layout: &Layout, var: VarRef, slot: u32) -> bool {
+        Self::bit(layout, var, slot).is_some_and(|b| self.0[b / 64] & (1 << (b % 64)) != 0)
+    }
+    fn set(&mut self, layout: &Layout, var: VarRef, slot: u32) {
+        if let Some(b) = Self::bit(layout, var, slot) {
+            self.0[b / 64] |= 1 << (b % 64);
+        }
+    }
+    fn clear(&mut self, layout: &Layout, var: VarRef, slot: u32) {
+        if let Some(b) = Self::bit(layout, var, slot) {
+            self.0[b / 64] &= !(1 << (b % 64));
+        }
+    }
+    fn set_var(&mut self, layout: &Layout, var: VarRef, index: &Index) {
+        match *index {
+            Index::Const(k) => self.set(layout, var, k),
+            Index::Dynamic { .. } => {
+                if let Some((_, len)) = layout.var(var) {
+                    for k in 0..len {
+                        self.set(layout, var, k);
+                    }
+                }
+            }
+        }
+    }
+    fn union(&mut self, o: &Live) {
+        for (a, b) in self.0.iter_mut().zip(&o.0) {
+            *a |= *b;
+        }
+    }
+}
+
+struct Exits {
+    brk: Live,
+    cont: Live,
+    ret: Live,
+}
+
+struct Dse<'a> {
+    layout: Layout,
+    f_insts: &'a [Inst],
+    used: &'a [bool],
+    all_globals: Live,
+    changed: bool,
+}
+
+fn remove_dead_stores(
+    f: &mut Function,
+    globals: &[VarDecl],
+    used: &[bool],
+    is_entry: bool,
+    live_outputs: Option<&[bool]>,
+) -> bool {
+    let layout = Layout::new(globals, &f.locals);
+    let mut all_globals = layout.empty();
+    for (g, d) in globals.iter().enumerate() {
+        for k in 0..d.len {
+            all_globals.set(&layout, VarRef::Global(g as u32), k);
+        }
+    }
+    let mut exit = layout.empty();
+    if is_entry {
+        for (g, d) in globals.iter().enumerate() {
+            if let VarKind::Output { base } = d.kind {
+                for k in 0..d.len {
+                    let live = live_outputs
+                        .is_none_or(|l| l.get((base + k) as usize).copied().unwrap_or(false));
+                    if live {
+                        exit.set(&layout, VarRef::Global(g as u32), k);
+                    }
+                }
+            }
+        }
+    } else {
+        exit = all_globals.clone();
+        for (l, slot, _) in &f.outs {
+            exit.set(&layout, VarRef::Local(*l), *slot);
+        }
+    }
+    let mut body = std::mem::take(&mut f.body);
+    let mut d = Dse {
+        layout,
+        f_insts: &f.insts,
+        used,
+        all_globals,
+        changed: false,
+    };
+    let exits = Exits {
+        brk: d.layout.empty(),
+        cont: d.layout.empty(),
+        ret: exit.clone(),
+    };
+    d.block(&mut body, exit, &exits);
+    let changed = d.changed;
+    f.body = body;
+    changed
+}
+
+impl Dse<'_> {
+    /// The variable and index of `v` if it is a load whose value is needed.
+    fn used_load(&self, v: ValueId) -> Option<(VarRef, &Index)> {
+        if !self.used.get(v.0 as usize).copied().unwrap_or(true) {
+            return None;
+        }
+        match &self.f_insts.get(v.0 as usize)?.op {
+            Op::Load { var, index } => Some((*var, index)),
+            _ => None,
+        }
+    }
+
+    /// Slots the region may read (through used loads or calls).
+    fn reads(&self, b: &Block, into: &mut Live) {
+        for s in &b.0 {
+            match s {
+                Stmt::Inst(v) => {
+                    if let Some((var, index)) = self.used_load(*v) {
+                        into.set_var(&self.layout, var, index);
+                    }
+                }
+                Stmt::Call { .. } => into.union(&self.all_globals),
+                Stmt::If { then_, else_, .. } => {
+                    self.reads(then_, into);
+                    self.reads(else_, into);
+                }
+                Stmt::Loop { body, continuing } => {
+                    self.reads(body, into);
+                    self.reads(continuing, into);
+                }
+                _ => {}
+            }
+        }
+    }
+
+    fn has_return(b: &Block) -> bool {
+        b.0.iter().any(|s| match s {
+            Stmt::Return => true,
+            Stmt::If { then_, else_, .. } => Self::has_return(then_) || Self::has_return(else_),
+            Stmt::Loop { body, continuing } => {
+                Self::has_return(body) || Self::has_return(continuing)
+            }
+            _ => false,
+        })
+    }
+
+    /// Removes dead stores from `b`, given the slots live after it; returns those live before.
+    fn block(&mut self, b: &mut Block, after: Live, exits: &Exits) -> Live {
+        let mut live = after;
+        let mut keep = vec![true; b.0.len()];
+        for (i, s) in b.0.iter_mut().enumerate().rev() {
+            match s {
+                Stmt::Inst(v) => {
+                    if let Some((var, index)) = self.used_load(*v) {
+                        live.set_var(&self.layout, var, index);
+                    }
+                }
+                Stmt::Store { var, index, .. } => match *index {
+                    Index::Const(k) => {
+                        if live.get(&self.layout, *var, k) {
+                            live.clear(&self.layout, *var, k);
+                        } else {
+                            keep[i] = false;
+                        }
+                    }
+                    Index::Dynamic { .. } => {
+                        let any = self
+                            .layout
+                            .any_slot(*var, index, |k| live.get(&self.layout, *var, k));
+                        if !any {
+                            keep[i] = false;
+                        }
+                    }
+                },
+                Stmt::If { then_, else_, .. } => {
+                    let mut t = self.block(then_, live.clone(), exits);
+                    let e = self.block(else_, live, exits);
+                    t.union(&e);
+                    live = t;
+                }
+                Stmt::Loop { body, continuing } => {
+                    let mut head = live.clone();
+                    self.reads(body, &mut head);
+                    self.reads(continuing, &mut head);
+                    if Self::has_return(body) {
+                        head.union(&exits.ret);
+                    }
+                    let cont = self.block(continuing, head.clone(), exits);
+                    let inner = Exits {
+                        brk: live,
+                        cont: cont.clone(),
+                        ret: exits.ret.clone(),
+                    };
+                    let b = self.block(body, cont, &inner);
+                    head.union(&b);
+                    live = head;
+                }
+                Stmt::Break => live = exits.brk.clone(),
+                Stmt::Continue => live = exits.cont.clone(),
+                Stmt::Return => live = exits.ret.clone(),
+                Stmt::Discard => live = self.layout.empty(),
+                Stmt::Call { outs, .. } => {
+                    for (var, slot) in outs.iter() {
+                        live.clear(&self.layout, *var, *slot);
+                    }
+                    live.union(&self.all_globals);
+                }
+            }
+        }
+        if keep.iter().any(|k| !k) {
+            self.changed = true;
+            let mut it = keep.into_iter();
+            b.0.retain(|_| it.next().unwrap_or(true));
+        }
+        live
+    }
+}
+
+/// Functions reachable from the entry; the rest are removed and calls renumbered.
+fn remove_unreachable_functions(module: &mut Module) -> bool {
+    let n = module.functions.len();
+    let entry = module.entry.0 as usize;
+    if entry >= n {
+        return false;
+    }
+    let mut reach = vec![false; n];
+    let mut stack = vec![entry];
+    reach[entry] = true;
+    fn calls(b: &Block, out: &mut Vec<usize>) {
+        for s in &b.0 {
+            match s {
+                Stmt::Call { func, .. } => out.push(func.0 as usize),
+                Stmt::If { then_, else_, .. } => {
+                    calls(then_, out);
+                    calls(else_, out);
+                }
+                Stmt::Loop { body, continuing } => {
+                    calls(body, out);
+                    calls(continuing, out);
+                }
+                _ => {}
+            }
+        }
+    }
+    while let Some(f) = stack.pop() {
+        let mut c = Vec::new();
+        calls(&module.functions[f].body, &mut c);
+        for g in c {
+            if g < n && !reach[g] {
+                reach[g] = true;
+                stack.push(g);
+            }
+        }
+    }
+    if reach.iter().all(|r| *r) {
+        return false;
+    }
+    let mut map = vec![u32::MAX; n];
+    let mut next = 0;
+    for (i, r) in reach.iter().enumerate() {
+        if *r {
+            map[i] = next;
+            next += 1;
+        }
+    }
+    let mut i = 0;
+    module.functions.retain(|_| {
+        i += 1;
+        reach[i - 1]
+    });
+    module.entry = FuncId(map[entry]);
+    fn renumber(b: &mut Block, map: &[u32]) {
+        for s in &mut b.0 {
+            match s {
+                Stmt::Call { func, .. } => {
+                    *func = FuncId(map.get(func.0 as usize).copied().unwrap_or(u32::MAX))
+                }
+                Stmt::If { then_, else_, .. } => {
+                    renumber(then_, map);
+                    renumber(else_, map);
+                }
+                Stmt::Loop { body, continuing } => {
+                    renumber(body, map);
+                    renumber(continuing, map);
+                }
+                _ => {}
+            }
+        }
+    }
+    for f in &mut module.functions {
+        renumber(&mut f.body, &map);
+    }
+    true
+}
+
+/// Every variable reference of a function: loads, stores, call out targets and outs.
+fn for_each_var(f: &mut Function, g: &mut impl FnMut(&mut VarRef)) {
+    for inst in &mut f.insts {
+        if let Op::Load { var, .. } = &mut inst.op {
+            g(var);
+        }
+    }
+    fn walk(b: &mut Block, g: &mut impl FnMut(&mut VarRef)) {
+        for s in &mut b.0 {
+            match s {
+                Stmt::Store { var, .. } => g(var),
+                Stmt::Call { outs, .. } => outs.iter_mut().for_each(|(v, _)| g(v)),
+                Stmt::If { then_, else_, .. } => {
+                    walk(then_, g);
+                    walk(else_, g);
+                }
+                Stmt::Loop { body, continuing } => {
+                    walk(body, g);
+                    walk(continuing, g);
+                }
+                _ => {}
+            }
+        }
+    }
+    walk(&mut f.body, g);
+}
+
+fn remove_unused_locals(f: &mut Function) -> bool {
+    let n = f.locals.len();
+    let mut used = vec![false; n];
+    for (l, _, _) in &f.outs {
+        if let Some(u) = used.get_mut(*l as usize) {
+            *u = true;
+        }
+    }
+    for_each_var(f, &mut |v| {
+        if let VarRef::Local(l) = v {
+            if let Some(u) = used.get_mut(*l as usize) {
+                *u = true;
+            }
+        }
+    });
+    if used.iter().all(|u| *u) {
+        return false;
+    }
+    let mut map = vec![u32::MAX; n];
+    let mut next = 0;
+    for (i, u) in used.iter().enumerate() {
+        if *u {
+            map[i] = next;
+            next += 1;
+        }
+    }
+    let mut i = 0;
+    f.locals.retain(|_| {
+        i += 1;
+        used[i - 1]
+    });
+    for o in &mut f.outs {
+        o.0 = map.get(o.0 as usize).copied().unwrap_or(u32::MAX);
+    }
+    for_each_var(f, &mut |v| {
+        if let VarRef::Local(l) = v {
+            *l = map.get(*l as usize).copied().unwrap_or(u32::MAX);
+        }
+    });
+    true
+}
+
+/// Plain globals that no function loads: their stores go, and so do they unless a call
+/// still writes them.
+fn remove_unread_globals(module: &mut Module) -> bool {
+    let n = module.globals.len();
+    let mut read = vec![false; n];
+    let mut referenced = vec![false; n];
+    for f in &mut module.functions {
+        for inst in &f.insts {
+            if let Op::Load {
+                var: VarRef::Global(g),
+                ..
+            } = inst.op
+            {
+                if let Some(r) = read.get_mut(g as usize) {
+                    *r = true;
+                }
+            }
+        }
+    }
+    for (g, d) in module.globals.iter().enumerate() {
+        if matches!(d.kind, VarKind::Output { .. }) {
+            read[g] = true;
+            referenced[g] = true;
+        }
+    }
+    let mut changed = false;
+    fn drop_stores(b: &mut Block, read: &[bool], changed: &mut bool) {
+        let before = b.0.len();
+        b.0.retain(|s| !matches!(s, Stmt::Store { var: VarRef::Global(g), .. } if !read.get(*g as usize).copied().unwrap_or(true)));
+        *changed |= before != b.0.len();
+        for s in &mut b.0 {
+            match s {
+                Stmt::If { then_, else_, .. } => {
+                    drop_stores(then_, read, changed);
+                    drop_stores(else_, read, changed);
+                }
+                Stmt::Loop { body, continuing } => {
+                    drop_stores(body, read, changed);
+                    drop_stores(continuing, read, changed);
+                }
+                _ => {}
+            }
+        }
+    }
+    for f in &mut module.functions {
+        drop_stores(&mut f.body, &read, &mut changed);
+        for_each_var(f, &mut |v| {
+            if let VarRef::Global(g) = v {
+                if let Some(r) = referenced.get_mut(*g as usize) {
+                    *r = true;
+                }
+            }
+        });
+    }
+    if changed {
+        for f in &mut module.functions {
+            let used = used_values(f);
+            remove_unused(f, &used);
+        }
+    }
+    if referenced.iter().all(|r| *r) {
+        return changed;
+    }
+    let mut map = vec![u32::MAX; n];
+    let mut next = 0;
+    for (i, r) in referenced.iter().enumerate() {
+        if *r {
+            map[i] = next;
+            next += 1;
+        }
+    }
+    let mut i = 0;
+    module.globals.retain(|_| {
+        i += 1;
+        referenced[i - 1]
+    });
+    for f in &mut module.functions {
+        for_each_var(f, &mut |v| {
+            if let VarRef::Global(g) = v {
+                *g = map.get(*g as usize).copied().unwrap_or(u32::MAX);
+            }
+        });
+    }
+    true
+}

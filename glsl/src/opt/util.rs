@@ -1,0 +1,239 @@
+//! Rewriting helpers shared by the passes: operand iteration and substitution, copying blocks
+//! with fresh values, sizes, and the set of variables a region may write.
+
+use std::collections::HashSet;
+
+use crate::ir::*;
+
+/// Calls `f` on every operand of `op`.
+pub(crate) fn for_each_operand(op: &Op, mut f: impl FnMut(ValueId)) {
+    match op {
+        Op::ConstF(_)
+        | Op::ConstI(_)
+        | Op::ConstB(_)
+        | Op::Param(_)
+        | Op::Input(_)
+        | Op::FragInput(_) => {}
+        Op::Uniform { index, .. } | Op::Load { index, .. } => {
+            if let Some(v) = index.value() {
+                f(v)
+            }
+        }
+        Op::Unary(_, a) | Op::Extract(a, _) => f(*a),
+        Op::Binary(_, a, b) => {
+            f(*a);
+            f(*b)
+        }
+        Op::Select(a, b, c) | Op::Fma(a, b, c) => {
+            f(*a);
+            f(*b);
+            f(*c)
+        }
+        Op::Texture(t) => {
+            t.coords.iter().for_each(|v| f(*v));
+            if let Some(r) = t.shadow_ref {
+                f(r)
+            }
+            if let TexLod::Bias(v) | TexLod::Explicit(v) = t.lod {
+                f(v)
+            }
+        }
+        Op::Noise { args, .. } => args.iter().for_each(|v| f(*v)),
+    }
+}
+
+fn map_index(index: &mut Index, f: &mut impl FnMut(ValueId) -> ValueId) {
+    if let Index::Dynamic { index, .. } = index {
+        *index = f(*index);
+    }
+}
+
+/// Replaces every operand `v` of `op` by `f(v)`.
+pub(crate) fn map_operands(op: &mut Op, mut f: impl FnMut(ValueId) -> ValueId) {
+    match op {
+        Op::ConstF(_)
+        | Op::ConstI(_)
+        | Op::ConstB(_)
+        | Op::Param(_)
+        | Op::Input(_)
+        | Op::FragInput(_) => {}
+        Op::Uniform { index, .. } | Op::Load { index, .. } => map_index(index, &mut f),
+        Op::Unary(_, a) | Op::Extract(a, _) => *a = f(*a),
+        Op::Binary(_, a, b) => {
+            *a = f(*a);
+            *b = f(*b)
+        }
+        Op::Select(a, b, c) | Op::Fma(a, b, c) => {
+            *a = f(*a);
+            *b = f(*b);
+            *c = f(*c)
+        }
+        Op::Texture(t) => {
+            t.coords.iter_mut().for_each(|v| *v = f(*v));
+            if let Some(r) = &mut t.shadow_ref {
+                *r = f(*r)
+            }
+            if let TexLod::Bias(v) | TexLod::Explicit(v) = &mut t.lod {
+                *v = f(*v)
+            }
+        }
+        Op::Noise { args, .. } => args.iter_mut().for_each(|v| *v = f(*v)),
+    }
+}
+
+/// Replaces the value operands of a statement (not of the instructions it places, and not
+/// inside nested blocks) by `f(v)`.
+pub(crate) fn map_stmt_operands(s: &mut Stmt, mut f: impl FnMut(ValueId) -> ValueId) {
+    match s {
+        Stmt::Store { index, value, .. } => {
+            map_index(index, &mut f);
+            *value = f(*value);
+        }
+        Stmt::If { cond, .. } => *cond = f(*cond),
+        Stmt::Call { args, .. } => args.iter_mut().for_each(|v| *v = f(*v)),
+        Stmt::Inst(_)
+        | Stmt::Loop { .. }
+        | Stmt::Break
+        | Stmt::Continue
+        | Stmt::Return
+        | Stmt::Discard => {}
+    }
+}
+
+/// Number of statements in a block, nested ones included: the size measure of the inliner
+/// and the unroller.
+pub(crate) fn size(b: &Block) -> usize {
+    b.0.iter()
+        .map(|s| {
+            1 + match s {
+                Stmt::If { then_, else_, .. } => size(then_) + size(else_),
+                Stmt::Loop { body, continuing } => size(body) + size(continuing),
+                _ => 0,
+            }
+        })
+        .sum()
+}
+
+/// The variables a region may write: stored variables, call out targets, and every global
+/// when the region calls a function.
+#[derive(Default)]
+pub(crate) struct Writes {
+    pub vars: HashSet<VarRef>,
+    pub calls: bool,
+}
+
+impl Writes {
+    pub fn of(b: &Block) -> Writes {
+        let mut w = Writes::default();
+        w.add(b);
+        w
+    }
+
+    fn add(&mut self, b: &Block) {
+        for s in &b.0 {
+            match s {
+                Stmt::Store { var, .. } => {
+                    self.vars.insert(*var);
+                }
+                Stmt::Call { outs, .. } => {
+                    self.calls = true;
+                    self.vars.extend(outs.iter().map(|(v, _)| *v));
+                }
+                Stmt::If { then_, else_, .. } => {
+                    self.add(then_);
+                    self.add(else_);
+                }
+                Stmt::Loop { body, continuing } => {
+                    self.add(body);
+                    self.add(continuing);
+                }
+                _ => {}
+            }
+        }
+    }
+
+    /// Whether the region may write `var`.
+    pub fn may_write(&self, var: VarRef) -> bool {
+        self.vars.contains(&var) || (self.calls && matches!(var, VarRef::Global(_)))
+    }
+}
+
+/// A statement rewrite for [`Copier::block`]: given the copier, the destination arena, the
+/// statement and the loop depth inside the copied region, the replacement statements, or
+/// `None` to copy the statement as usual.
+pub(crate) type Rewrite<'r, 'a> =
+    dyn FnMut(&mut Copier<'a>, &mut Vec<Inst>, &Stmt, usize) -> Option<Vec<Stmt>> + 'r;
+
+/// Copies blocks into a function's arena with fresh values. Values defined outside the copied
+/// region keep their ids unless `map` says otherwise.
+pub(crate) struct Copier<'a> {
+    /// Where the copied instructions come from.
+    pub src: &'a [Inst],
+    /// Old value -> new value.
+    pub map: std::collections::HashMap<ValueId, ValueId>,
+}
+
+impl<'a> Copier<'a> {
+    pub fn value(&self, v: ValueId) -> ValueId {
+        self.map.get(&v).copied().unwrap_or(v)
+    }
+
+    /// Copies instruction `v` into `dst`, returning the new value.
+    pub fn inst(&mut self, dst: &mut Vec<Inst>, v: ValueId) -> ValueId {
+        let mut inst = self.src[v.0 as usize].clone();
+        map_operands(&mut inst.op, |o| self.value(o));
+        let new = ValueId(dst.len() as u32);
+        dst.push(inst);
+        self.map.insert(v, new);
+        new
+    }
+
+    /// Copies a block; `stmt` may rewrite statements other than `Inst` before the default
+    /// copy (return `None` to copy as usual).
+    pub fn block(
+        &mut self,
+        dst: &mut Vec<Inst>,
+        b: &Block,
+        stmt: &mut Rewrite<'_, 'a>,
+        loop_depth: usize,
+    ) -> Block {
+        let mut out = Vec::with_capacity(b.0.len());
+        for s in &b.0 {
+            if let Some(replacement) = stmt(self, dst, s, loop_depth) {
+                out.extend(replacement);
+                continue;
+            }
+            match s {
+                Stmt::Inst(v) => out.push(Stmt::Inst(self.inst(dst, *v))),
+                Stmt::If { cond, then_, else_ } => {
+                    let cond = self.value(*cond);
+                    let then_ = self.block(dst, then_, stmt, loop_depth);
+                    let else_ = self.block(dst, else_, stmt, loop_depth);
+                    out.push(Stmt::If { cond, then_, else_ });
+                }
+                Stmt::Loop { body, continuing } => {
+                    let body = self.block(dst, body, stmt, loop_depth + 1);
+                    let continuing = self.block(dst, continuing, stmt, loop_depth + 1);
+                    out.push(Stmt::Loop { body, continuing });
+                }
+                other => {
+                    let mut s = other.clone();
+                    map_stmt_operands(&mut s, |v| self.value(v));
+                    out.push(s);
+                }
+            }
+        }
+        Block(out)
+    }
+}
+
+/// Whether `b` contains `Break` or `Continue` (as selected) that targets the loop whose body
+/// `b` is (i.e. not nested inside an inner loop).
+pub(crate) fn has_jump(b: &Block, brk: bool) -> bool {
+    b.0.iter().any(|s| match s {
+        Stmt::Break => brk,
+        Stmt::Continue => !brk,
+        Stmt::If { then_, else_, .. } => has_jump(then_, brk) || has_jump(else_, brk),
+        _ => false,
+    })
+}
