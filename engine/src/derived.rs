@@ -324,3 +324,83 @@ pub(crate) fn write_field(
     }
     true
 }
+
+impl crate::context::Context {
+    /// The current value of one built-in uniform field (`field.element` for arrays), exactly
+    /// as the packer would write it into a program's block: `gl_NormalMatrix` as 9 floats
+    /// (column-major), `gl_LightSource[0].halfVector` as 4, ...
+    pub fn builtin_state(&mut self, field: StateField) -> Vec<f32> {
+        let mut out = vec![0.0; field.ty().components() as usize];
+        let mut view = StateView {
+            transform: &mut self.transform,
+            lighting: &self.lighting,
+            fog: &self.fog,
+            raster: &self.raster,
+            units: &self.textures.fixed,
+            gens: &self.gens,
+        };
+        write_field(&mut view, field, field.element, &mut out);
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::context::Context;
+    use tessera_glsl::state::STATE_VARS;
+
+    #[test]
+    fn every_field_of_the_table_has_a_value() {
+        let mut ctx = Context::new();
+        for d in STATE_VARS {
+            let fields = d.fields.len().max(1) as u32;
+            let elements = d.array_len.unwrap_or(1);
+            for field in 0..fields {
+                for element in [0, elements - 1] {
+                    let f = StateField { var: d.var, element, field };
+                    let mut out = vec![0.0; f.ty().components() as usize];
+                    let mut view = StateView {
+                        transform: &mut ctx.transform,
+                        lighting: &ctx.lighting,
+                        fog: &ctx.fog,
+                        raster: &ctx.raster,
+                        units: &ctx.textures.fixed,
+                        gens: &ctx.gens,
+                    };
+                    assert!(write_field(&mut view, f, element, &mut out), "{}", f.name());
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn defaults_of_the_initial_state() {
+        // GL 2.1 table 6.x initial values, as a shader sees them.
+        let mut ctx = Context::new();
+        let by = |var, element, field| StateField { var, element, field };
+        let ls = |f| by(StateVar::LightSource, 0, f);
+        assert_eq!(ctx.builtin_state(ls(1)), vec![1.0; 4], "light 0 diffuse is white");
+        let l1 = by(StateVar::LightSource, 1, 1);
+        assert_eq!(ctx.builtin_state(l1), vec![0.0, 0.0, 0.0, 1.0], "other lights are black");
+        assert_eq!(ctx.builtin_state(ls(3)), vec![0.0, 0.0, 1.0, 0.0], "position (0,0,1,0)");
+        assert_eq!(ctx.builtin_state(ls(4)), vec![0.0, 0.0, 1.0, 1.0], "half vector");
+        assert_eq!(ctx.builtin_state(ls(7)), vec![180.0], "cutoff");
+        assert_eq!(ctx.builtin_state(ls(8)), vec![0.0], "cos(180) clamped to 0");
+        let m = |f| by(StateVar::FrontMaterial, 0, f);
+        assert_eq!(ctx.builtin_state(m(1)), vec![0.2, 0.2, 0.2, 1.0]);
+        assert_eq!(ctx.builtin_state(m(2)), vec![0.8, 0.8, 0.8, 1.0]);
+        let scene = by(StateVar::FrontLightModelProduct, 0, 0);
+        let expect = 0.2f32 * 0.2f32;
+        assert_eq!(ctx.builtin_state(scene), vec![expect, expect, expect, 1.0]);
+        let dr = |f| ctx.builtin_state(by(StateVar::DepthRange, 0, f));
+        assert_eq!([dr(0), dr(1), dr(2)], [vec![0.0], vec![1.0], vec![1.0]]);
+        let fog_scale = ctx.builtin_state(by(StateVar::Fog, 0, 4));
+        assert_eq!(fog_scale, vec![1.0], "1 / (end - start) with start 0, end 1");
+        let eye_s = ctx.builtin_state(by(StateVar::EyePlaneS, 3, 0));
+        assert_eq!(eye_s, vec![1.0, 0.0, 0.0, 0.0]);
+        let nm = ctx.builtin_state(by(StateVar::NormalMatrix, 0, 0));
+        assert_eq!(nm, vec![1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]);
+        assert_eq!(ctx.builtin_state(by(StateVar::NormalScale, 0, 0)), vec![1.0]);
+    }
+}

@@ -207,10 +207,10 @@ impl Matrix {
     /// `glRotatef(angle, x, y, z)`: angle in degrees; the axis is normalised, and an axis
     /// shorter than 1e-4 leaves the matrix unchanged (GL leaves it undefined; Mesa's rule).
     pub fn rotate(&mut self, angle: f32, x: f32, y: f32, z: f32) {
-        // The angle conversion is in double, the sine and cosine in single precision, as in
-        // Mesa (`sinf(angle * M_PI / 180.0)`).
-        let rad = (angle as f64 * std::f64::consts::PI / 180.0) as f32;
-        let (s, c) = (rad.sin(), rad.cos());
+        // Sine and cosine in double precision, rounded to float: the values Mesa 22 (the
+        // reference of the tutorial probes) stores, `(GLfloat) sin(angle * M_PI / 180.0)`.
+        let rad = angle as f64 * std::f64::consts::PI / 180.0;
+        let (s, c) = (rad.sin() as f32, rad.cos() as f32);
         let mut m = IDENTITY;
         let axis_aligned = if x == 0.0 && y == 0.0 && z != 0.0 {
             set(&mut m, 0, 0, c);

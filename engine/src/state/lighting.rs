@@ -82,9 +82,9 @@ impl Light {
 
     fn set_cutoff(&mut self, degrees: f32) {
         self.spot_cutoff = degrees;
-        // Mesa: cosf(SpotCutoff * M_PI / 180.0), the product in double, the cosine in float.
-        let rad = (degrees as f64 * std::f64::consts::PI / 180.0) as f32;
-        self.spot_cos_cutoff = rad.cos().max(0.0);
+        // In double precision, rounded to float, as the rotation angles (see `math::Matrix::rotate`).
+        let rad = degrees as f64 * std::f64::consts::PI / 180.0;
+        self.spot_cos_cutoff = (rad.cos() as f32).max(0.0);
     }
 
     /// Whether the light is positional (w != 0).
@@ -460,12 +460,11 @@ impl Context {
             // Colour-index lighting does not exist in an RGBA-only implementation.
             return;
         }
-        let c = [
-            params[0],
-            params[1],
-            params[2],
-            params.get(3).copied().unwrap_or(1.0),
-        ];
+        // Only the colour parameters (checked to have 4 values) read `c`.
+        let c = match params {
+            [r, g, b, a, ..] => [*r, *g, *b, *a],
+            _ => [0.0; 4],
+        };
         for f in (0..2).filter(|&f| faces[f]) {
             let set_amb = matches!(pname, gl::AMBIENT | gl::AMBIENT_AND_DIFFUSE)
                 && !self.lighting.tracked(f, gl::AMBIENT);
