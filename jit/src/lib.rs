@@ -34,7 +34,6 @@
 #![warn(missing_docs)]
 
 mod cache;
-mod classify;
 mod error;
 mod isa;
 mod layout;
@@ -201,8 +200,8 @@ impl Jit {
 
     fn compile_uncached(&self, program: &Program) -> Result<CompiledProgram, JitError> {
         let start = Instant::now();
-        let uni_v = classify::uniformity(&program.vertex);
-        let uni_f = classify::uniformity(&program.fragment);
+        let uni_v = glsl::analysis::uniformity(&program.vertex);
+        let uni_f = glsl::analysis::uniformity(&program.fragment);
         let dl_v = layout::DerivedLayout::new(&program.vertex, &uni_v, 0);
         let dl_f = layout::DerivedLayout::new(&program.fragment, &uni_f, dl_v.words);
         let mut jm = JITModule::new(isa::jit_builder(&self.target.isa));

@@ -47,6 +47,13 @@ fn reduces(block: &ir::Block) -> bool {
     r
 }
 
+/// Whether `block` has a `continue` (of this loop or a nested one; conservative).
+fn has_continue(block: &ir::Block) -> bool {
+    let mut r = false;
+    visit_stmts(block, &mut |s| r |= matches!(s, Stmt::Continue));
+    r
+}
+
 /// The number of `If`/`Loop` statements in `block` (to keep the pre-order index in step
 /// when a block is skipped as dead).
 fn count_control(block: &[Stmt]) -> usize {
@@ -93,12 +100,11 @@ impl FnLower<'_, '_> {
                 let Some(lp) = self.loops.last() else {
                     return Err(self.err_invalid("break or continue outside a loop"));
                 };
-                let (uniform, target, mask) = if brk {
-                    (lp.uniform, lp.exit, lp.brk)
-                } else {
-                    (lp.uniform, lp.body_end, lp.cont)
-                };
-                match (uniform, mask) {
+                // A uniform loop's breaks are taken by all its lanes or none (the analysis'
+                // definition); its continues only when no divergent statement encloses them.
+                let plain = lp.uniform && (brk || self.divergent == lp.div_level);
+                let (target, mask) = if brk { (lp.exit, lp.brk) } else { (lp.body_end, lp.cont) };
+                match (plain, mask) {
                     (false, Some(m)) => {
                         let exec = self.exec_now();
                         let old = self.get_mask(m);
@@ -110,7 +116,8 @@ impl FnLower<'_, '_> {
                         self.full = false;
                         Ok(Flow::Dead)
                     }
-                    _ => {
+                    (false, None) => Err(self.err_invalid("divergent break in a loop analysed as uniform")),
+                    (true, _) => {
                         self.b.ins().jump(target, &[]);
                         Ok(Flow::Closed)
                     }
@@ -191,9 +198,11 @@ impl FnLower<'_, '_> {
             let tm = (self.b.ins().band(saved.0, m.0), self.b.ins().band(saved.1, m.1));
             let em = (self.b.ins().band_not(saved.0, m.0), self.b.ins().band_not(saved.1, m.1));
             let red = reduces(then_) || reduces(else_);
+            // The lanes that leave the statement alive; an absent else-part passes its
+            // lanes through untouched.
             let acc = if red {
-                let z = self.zeros();
-                Some(self.new_mask(z))
+                let init = if else_.0.is_empty() { em } else { self.zeros() };
+                Some(self.new_mask(init))
             } else {
                 None
             };
@@ -209,7 +218,10 @@ impl FnLower<'_, '_> {
                 self.b.switch_to_block(run);
                 self.set_mask(self.exec, mask);
                 self.full = false;
-                if self.lower_block(body)? != Flow::Closed {
+                self.skip.push(next);
+                let flow = self.lower_block(body)?;
+                self.skip.pop();
+                if flow != Flow::Closed {
                     if let Some(acc) = acc {
                         let e = self.exec_now();
                         let a = self.get_mask(acc);
@@ -238,13 +250,13 @@ impl FnLower<'_, '_> {
         }
     }
 
-    /// After lanes may have left: if none is active, go straight to where some can come back
-    /// (the innermost loop's continuing part) or to the function's exit.
+    /// After lanes may have left: if none is active, go straight to the end of the innermost
+    /// masked branch or loop body (where other lanes rejoin), or to the function's exit.
     fn skip_if_idle(&mut self) -> Result<(), JitError> {
         if self.in_continuing > 0 {
             return Ok(());
         }
-        let target = self.loops.last().map_or(self.exit, |l| l.body_end);
+        let target = self.skip.last().copied().unwrap_or(self.exit);
         let exec = self.exec_now();
         let any = self.any(exec);
         let go = self.b.create_block();
@@ -259,12 +271,9 @@ impl FnLower<'_, '_> {
         let header = self.b.create_block();
         let body_end = self.b.create_block();
         let exit = self.b.create_block();
-        let (brk, cont) = if uniform {
-            (None, None)
-        } else {
-            let z = self.zeros();
-            (Some(self.new_mask(z)), Some(self.new_mask(z)))
-        };
+        let z = self.zeros();
+        let brk = if uniform { None } else { Some(self.new_mask(z)) };
+        let cont = if uniform && !has_continue(body) { None } else { Some(self.new_mask(z)) };
         self.b.ins().jump(header, &[]);
         self.b.switch_to_block(header);
         if let Some(c) = cont {
@@ -282,9 +291,13 @@ impl FnLower<'_, '_> {
             brk,
             cont,
             body_end,
+            div_level: self.divergent,
             exit,
         });
-        if self.lower_block(body)? != Flow::Closed {
+        self.skip.push(body_end);
+        let flow = self.lower_block(body)?;
+        self.skip.pop();
+        if flow != Flow::Closed {
             self.b.ins().jump(body_end, &[]);
         }
         self.b.seal_block(body_end);

@@ -154,6 +154,8 @@ struct LoopCtx {
     cont: Option<MaskVar>,
     /// Where the body ends and `continuing` starts.
     body_end: Block,
+    /// `divergent` inside the body: a `continue` at this level is taken by all lanes.
+    div_level: usize,
     /// After the loop.
     exit: Block,
 }
@@ -211,6 +213,9 @@ pub(crate) struct FnLower<'a, 'b> {
     divergent: usize,
     /// Inside a `continuing` block (no early-out checks there).
     in_continuing: usize,
+    /// Where to go when no lane is active any more: the end of the innermost masked branch,
+    /// loop body, or the function.
+    skip: Vec<Block>,
     /// Where `return` and the end of the body go.
     pub exit: Block,
     /// Where an exhausted loop budget goes.
@@ -299,6 +304,7 @@ impl<'a, 'b> FnLower<'a, 'b> {
             ctl: 0,
             divergent: 0,
             in_continuing: 0,
+            skip: Vec::new(),
             exit,
             abort,
             params: Vec::new(),

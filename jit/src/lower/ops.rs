@@ -398,8 +398,9 @@ impl FnLower<'_, '_> {
         })
     }
 
-    /// Truncating i32 division that never traps: `x / 0 = x` and `x % 0 = 0` (the IR leaves
-    /// them unspecified), `INT_MIN / -1 = INT_MIN` (wrapping).
+    /// Truncating i32 division that never traps, with the interpreter's choices for the cases
+    /// the IR leaves open (`glsl::interp::eval`): `x / 0 = 0`, `x % 0 = x`,
+    /// `INT_MIN / -1 = INT_MIN` and `INT_MIN % -1 = 0` (wrapping).
     fn idiv_scalar(&mut self, a: Value, b: Value, rem: bool) -> Value {
         let zero = self.b.ins().iconst(types::I32, 0);
         let one = self.b.ins().iconst(types::I32, 1);
@@ -409,11 +410,13 @@ impl FnLower<'_, '_> {
         let safe = self.b.ins().select(bad, one, b);
         if rem {
             let r = self.b.ins().srem(a, safe);
-            self.b.ins().select(bm1, zero, r)
+            let r = self.b.ins().select(bm1, zero, r);
+            self.b.ins().select(bz, a, r)
         } else {
             let q = self.b.ins().sdiv(a, safe);
             let n = self.b.ins().ineg(a);
-            self.b.ins().select(bm1, n, q)
+            let q = self.b.ins().select(bm1, n, q);
+            self.b.ins().select(bz, zero, q)
         }
     }
 
@@ -598,7 +601,8 @@ impl FnLower<'_, '_> {
             TexLod::Implicit if fragment => (crate::sample::LOD_IMPLICIT, None),
             TexLod::Implicit => (crate::sample::LOD_EXPLICIT, None),
             TexLod::Bias(v) if fragment => (crate::sample::LOD_BIAS, Some(v)),
-            TexLod::Bias(_) => (crate::sample::LOD_EXPLICIT, None),
+            // The vertex stage has no derivatives: level 0 plus the bias.
+            TexLod::Bias(v) => (crate::sample::LOD_EXPLICIT, Some(v)),
             TexLod::Explicit(v) => (crate::sample::LOD_EXPLICIT, Some(v)),
         };
         let mut comps: Vec<ValueId> = t.coords.clone();

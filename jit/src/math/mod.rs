@@ -263,11 +263,18 @@ impl Emit<'_, '_> {
         self.log_specials(x, r)
     }
 
-    /// x^y = exp2(y log2 x).
+    /// x^y = exp2(y log2 x), with C's exact cases `pow(x, 0) = pow(1, y) = 1` (even for NaN),
+    /// which the reference interpreter also gives.
     pub fn pow(&mut self, x: Value, y: Value) -> Value {
         let l = self.log2(x);
         let p = self.b.ins().fmul(y, l);
-        self.exp2(p)
+        let r = self.exp2(p);
+        let one = self.c(1.0);
+        let zero = self.c(0.0);
+        let y0 = self.b.ins().fcmp(FloatCC::Equal, y, zero);
+        let x1 = self.b.ins().fcmp(FloatCC::Equal, x, one);
+        let exact = self.b.ins().bor(y0, x1);
+        self.blend(exact, one, r)
     }
 
     /// Reduces by pi/2: (quadrant as i32, sin r, cos r).

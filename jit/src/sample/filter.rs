@@ -2,6 +2,8 @@
 
 use glsl::ir::TexDim;
 
+use glsl::interp::LodInput;
+
 use super::{BoundTexture, Image, Lod, TexelData};
 
 /// Texture wrap modes.
@@ -327,88 +329,109 @@ fn sample_lane(bt: &BoundTexture, dim: TexDim, c: [f32; 3], layer: i64, lambda: 
     }
 }
 
-/// Samples 8 lanes (see `SamplerTable::sample`).
-pub(crate) fn sample8(dim: TexDim, shadow: bool, bound: Option<&BoundTexture>, comps: &[[f32; 8]; 4], lod: Lod, out: &mut [[f32; 8]; 4]) {
-    let Some(bt) = bound.filter(|b| b.complete) else {
-        for l in 0..8 {
-            out[0][l] = 0.0;
-            out[1][l] = 0.0;
-            out[2][l] = 0.0;
-            out[3][l] = 1.0;
-        }
-        return;
-    };
-    let n = dim.coords();
-    let extra = n + shadow as usize;
-    // Per-lane normalised coordinates (cube: face coordinates) and layer.
-    let mut coords = [[0.0f32; 3]; 8];
-    let mut layer = [0i64; 8];
-    for l in 0..8 {
-        if dim == TexDim::Cube {
-            let (f, s, t) = cube_face(comps[0][l], comps[1][l], comps[2][l]);
-            coords[l] = [s, t, 0.0];
-            layer[l] = f as i64;
-        } else {
-            for (k, c) in coords[l].iter_mut().enumerate().take(n) {
-                *c = comps[k][l];
-            }
-        }
-    }
-    let st = &bt.state;
-    let base = &bt.texture.levels()[(st.base_level as usize).min(bt.texture.levels().len() - 1)];
-    let scale = if dim == TexDim::Rect {
-        [1.0, 1.0, 1.0]
+/// Texel-space LOD of one lane from the derivatives of its raw coordinates. Cube maps
+/// project the neighbouring directions `c + ddx`, `c + ddy` to face coordinates first.
+fn implicit_lambda(dim: TexDim, c: [f32; 3], ddx: [f32; 3], ddy: [f32; 3], scale: [f32; 3]) -> f32 {
+    let (dx, dy) = if dim == TexDim::Cube {
+        let (_, s0, t0) = cube_face(c[0], c[1], c[2]);
+        let (_, sx, tx) = cube_face(c[0] + ddx[0], c[1] + ddx[1], c[2] + ddx[2]);
+        let (_, sy, ty) = cube_face(c[0] + ddy[0], c[1] + ddy[1], c[2] + ddy[2]);
+        ([sx - s0, tx - t0, 0.0], [sy - s0, ty - t0, 0.0])
     } else {
-        [base.width as f32, base.height as f32, base.depth as f32]
+        (ddx, ddy)
     };
     let used = match dim {
         TexDim::D1 => 1,
         TexDim::D2 | TexDim::Rect | TexDim::Cube => 2,
         TexDim::D3 => 3,
     };
-    let mut lambda = [0.0f32; 8];
-    match lod {
-        Lod::Implicit | Lod::Bias => {
-            for q in 0..2 {
-                let (l0, l1, l4) = (2 * q, 2 * q + 1, 2 * q + 4);
-                let mut dx = [0.0; 3];
-                let mut dy = [0.0; 3];
-                for k in 0..used {
-                    dx[k] = (coords[l1][k] - coords[l0][k]) * scale[k];
-                    dy[k] = (coords[l4][k] - coords[l0][k]) * scale[k];
-                }
-                let base_lod = lod_from_derivatives(dx, dy);
-                for l in [l0, l1, l4, l4 + 1] {
-                    lambda[l] = base_lod;
-                }
-            }
-            if lod == Lod::Bias {
-                for (l, lam) in lambda.iter_mut().enumerate() {
-                    *lam += comps[extra][l];
-                }
-            }
-        }
-        Lod::Explicit => {
-            for (l, lam) in lambda.iter_mut().enumerate() {
-                *lam = if extra < 4 { comps[extra][l] } else { 0.0 };
-            }
-        }
+    let mut sx = [0.0; 3];
+    let mut sy = [0.0; 3];
+    for k in 0..used {
+        sx[k] = dx[k] * scale[k];
+        sy[k] = dy[k] * scale[k];
     }
-    for l in 0..8 {
-        let lam = (lambda[l] + st.lod_bias).clamp(st.min_lod, st.max_lod);
-        let cmp = match (shadow, st.compare) {
-            (true, Some(f)) => Some((f, comps[n][l].clamp(0.0, 1.0))),
-            _ => None,
-        };
-        let mut t = sample_lane(bt, dim, coords[l], layer[l], lam, cmp);
-        if bt.texture.is_depth() {
-            let d = t[0];
-            t = match st.depth_mode {
-                DepthMode::Luminance => [d, d, d, 1.0],
-                DepthMode::Intensity => [d, d, d, d],
-                DepthMode::Alpha => [0.0, 0.0, 0.0, d],
-            };
+    lod_from_derivatives(sx, sy)
+}
+
+/// Samples one lane: coordinates (unused ones 0), the depth reference of a shadow lookup, and
+/// the LOD input (derivatives of the raw coordinates, or an explicit level).
+pub(crate) fn sample_one(dim: TexDim, shadow: bool, bound: Option<&BoundTexture>, c: [f32; 3], shadow_ref: Option<f32>, lod: LodInput) -> [f32; 4] {
+    let Some(bt) = bound.filter(|b| b.complete) else {
+        return [0.0, 0.0, 0.0, 1.0];
+    };
+    let st = &bt.state;
+    let levels = bt.texture.levels();
+    let base = &levels[(st.base_level as usize).min(levels.len() - 1)];
+    let scale = if dim == TexDim::Rect {
+        [1.0, 1.0, 1.0]
+    } else {
+        [base.width as f32, base.height as f32, base.depth as f32]
+    };
+    let lambda = match lod {
+        LodInput::Implicit { ddx, ddy } => implicit_lambda(dim, c, ddx, ddy, scale),
+        LodInput::Bias { ddx, ddy, bias } => implicit_lambda(dim, c, ddx, ddy, scale) + bias,
+        LodInput::Explicit(l) => l,
+    };
+    let lam = (lambda + st.lod_bias).clamp(st.min_lod, st.max_lod);
+    let (coords, layer) = if dim == TexDim::Cube {
+        let (f, s, t) = cube_face(c[0], c[1], c[2]);
+        ([s, t, 0.0], f as i64)
+    } else {
+        (c, 0)
+    };
+    let cmp = match (shadow, st.compare, shadow_ref) {
+        (true, Some(f), Some(r)) => Some((f, r.clamp(0.0, 1.0))),
+        _ => None,
+    };
+    let t = sample_lane(bt, dim, coords, layer, lam, cmp);
+    if bt.texture.is_depth() {
+        let d = t[0];
+        match st.depth_mode {
+            DepthMode::Luminance => [d, d, d, 1.0],
+            DepthMode::Intensity => [d, d, d, d],
+            DepthMode::Alpha => [0.0, 0.0, 0.0, d],
         }
+    } else {
+        t
+    }
+}
+
+/// Samples 8 lanes (see `SamplerTable::sample`). Implicit-LOD derivatives are the coarse
+/// quad derivatives of `docs/kernel-abi.md` (dFdx per row, dFdy per column of each 2x2 quad),
+/// exactly what the reference interpreter hands its sampler.
+pub(crate) fn sample8(dim: TexDim, shadow: bool, bound: Option<&BoundTexture>, comps: &[[f32; 8]; 4], lod: Lod, out: &mut [[f32; 8]; 4]) {
+    let n = dim.coords();
+    let extra = n + shadow as usize;
+    let coord = |l: usize| {
+        let mut c = [0.0f32; 3];
+        for (k, x) in c.iter_mut().enumerate().take(n) {
+            *x = comps[k][l];
+        }
+        c
+    };
+    for l in 0..8 {
+        let c = coord(l);
+        let left = (l & 4) | (l & 2);
+        let col = l & 3;
+        let deriv = || {
+            let (a, b, lo, hi) = (coord(left), coord(left + 1), coord(col), coord(col + 4));
+            ([0, 1, 2].map(|k| b[k] - a[k]), [0, 1, 2].map(|k| hi[k] - lo[k]))
+        };
+        let extra_v = if extra < 4 { comps[extra][l] } else { 0.0 };
+        let li = match lod {
+            Lod::Implicit => {
+                let (ddx, ddy) = deriv();
+                LodInput::Implicit { ddx, ddy }
+            }
+            Lod::Bias => {
+                let (ddx, ddy) = deriv();
+                LodInput::Bias { ddx, ddy, bias: extra_v }
+            }
+            Lod::Explicit => LodInput::Explicit(extra_v),
+        };
+        let r = if shadow { Some(comps[n][l]) } else { None };
+        let t = sample_one(dim, shadow, bound, c, r, li);
         for k in 0..4 {
             out[k][l] = t[k];
         }

@@ -301,7 +301,7 @@ impl SamplerTable {
         self as *const Self as *const std::ffi::c_void
     }
 
-    /// Samples 8 lanes of entry `index`. `comps` holds the coordinates (`dim.coords()` of
+    /// Samples 8 lanes of entry `index` (what the kernels call). `comps` holds the coordinates (`dim.coords()` of
     /// them), then the shadow reference for shadow samplers, then the bias or explicit LOD;
     /// `lod` says how the level of detail is chosen. With [`Lod::Implicit`]/[`Lod::Bias`] the
     /// lanes must be a 4x2 block in kernel-ABI order. Returns RGBA per lane.
@@ -315,6 +315,30 @@ impl SamplerTable {
         };
         filter::sample8(e.dim, e.shadow, e.bound.as_ref(), comps, lod, &mut out);
         out
+    }
+
+    /// The reference interpreter's view of this table for one stage of the program: its
+    /// module-local sampler `i` is table entry `base + i` (`base` = 0 for the vertex stage,
+    /// the vertex stage's sampler count for the fragment stage). Lookups go through the same
+    /// per-lane code as the kernels', so interpreter and JIT sample identically.
+    pub fn for_stage(&self, base: usize) -> StageSampler<'_> {
+        StageSampler { table: self, base }
+    }
+}
+
+/// A [`SamplerTable`] seen from one stage, as a [`glsl::interp::Sampler`].
+#[derive(Clone, Copy, Debug)]
+pub struct StageSampler<'a> {
+    table: &'a SamplerTable,
+    base: usize,
+}
+
+impl glsl::interp::Sampler for StageSampler<'_> {
+    fn sample(&self, sampler: u32, dim: TexDim, coords: [f32; 3], shadow_ref: Option<f32>, lod: glsl::interp::LodInput) -> [f32; 4] {
+        match self.table.entries.get(self.base + sampler as usize) {
+            Some(e) if e.dim == dim => filter::sample_one(e.dim, e.shadow, e.bound.as_ref(), coords, shadow_ref, lod),
+            _ => [0.0, 0.0, 0.0, 1.0],
+        }
     }
 }
 
