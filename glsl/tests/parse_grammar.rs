@@ -8,7 +8,7 @@ use tessera_glsl::ast::{
 };
 use tessera_glsl::diag::{Diagnostics, Kind};
 use tessera_glsl::parse::print::{print, print_expr};
-use tessera_glsl::parse::{parse, MAX_NESTING};
+use tessera_glsl::parse::{parse, MAX_EXPR_DEPTH, MAX_NESTING};
 
 fn parse_ok(src: &str) -> Ast {
     let mut d = Diagnostics::default();
@@ -459,13 +459,20 @@ fn nesting_is_limited_not_a_stack_overflow() {
     let mut d = Diagnostics::default();
     parse(&[&src], &mut d);
     assert_eq!(d.list[0].kind, Kind::Limit);
-    // Long flat chains are not nesting.
+    // Long flat chains are not nesting, but they make deep trees, which are bounded too.
+    let ok = MAX_EXPR_DEPTH as usize - 2;
     let src = format!(
         "void main() {{ float x = 1.0{}; bool b = {}true; }}",
-        " + 1.0".repeat(50_000),
-        "!".repeat(50_000)
+        " + 1.0".repeat(ok),
+        "!".repeat(ok)
     );
     parse_ok(&src);
-    let src = format!("void main() {{ float x = a{}; }}", "[0]".repeat(10_000));
-    parse_ok(&src);
+    for chain in [" + 1.0", " , 1.0", "[0]", ".x"] {
+        let src = format!("void main() {{ float x = (a{}); }}", chain.repeat(50_000));
+        let mut d = Diagnostics::default();
+        let ast = parse(&[&src], &mut d);
+        assert_eq!(d.list.len(), 1, "{chain}: {}", d.render());
+        assert_eq!(d.list[0].kind, Kind::Limit);
+        assert!(ast.decls.is_empty());
+    }
 }

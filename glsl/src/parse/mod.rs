@@ -40,11 +40,17 @@ use crate::pp::{self, Interner, PragmaKind, Punct, Symbol};
 /// even unoptimised; real shaders nest a few tens deep at most.
 pub const MAX_NESTING: u32 = 128;
 
+/// The deepest expression tree the parser builds. Flat chains such as `a + b + c + ...` or
+/// `!!!x` are not nesting for the parser, but they make deep trees that later passes walk
+/// recursively; this bounds them (generated shaders sum a few dozen terms at most).
+pub const MAX_EXPR_DEPTH: u32 = 512;
+
 /// Preprocesses, lexes and parses the source strings of one shader.
 ///
 /// Always returns an AST, possibly partial; problems are pushed to `diags` (the shader is
-/// valid only if no error was pushed). If preprocessing hit a resource limit the AST is
-/// empty, since the truncated token stream would only produce spurious syntax errors.
+/// valid only if no error was pushed). If preprocessing or parsing hit a resource limit the
+/// AST is empty: a truncated token stream would only produce spurious errors, and a tree
+/// past the limits should not reach passes that walk it recursively.
 pub fn parse(sources: &[&str], diags: &mut Diagnostics) -> Ast {
     let pre = pp::preprocess(sources, diags);
     let tokens = lex::tokenize(&pre, diags);
@@ -58,6 +64,10 @@ pub fn parse(sources: &[&str], diags: &mut Diagnostics) -> Ast {
     }
     let mut p = Parser::new(&tokens, &pre.interner, diags, pre.version);
     p.translation_unit();
+    if p.aborted {
+        // After a limit error the tree may be deeper than later passes can walk.
+        return ast;
+    }
     ast.decls = std::mem::take(&mut p.decls);
     ast.exprs = std::mem::take(&mut p.exprs);
     ast.expr_spans = std::mem::take(&mut p.expr_spans);
@@ -138,6 +148,8 @@ pub(crate) struct Parser<'t> {
     hoisted: Vec<crate::ast::FunctionProto>,
     exprs: Vec<Expr>,
     expr_spans: Vec<Span>,
+    /// The height of each expression's tree, parallel to `exprs`.
+    expr_depth: Vec<u16>,
 }
 
 impl<'t> Parser<'t> {
@@ -162,6 +174,7 @@ impl<'t> Parser<'t> {
             hoisted: Vec::new(),
             exprs: Vec::new(),
             expr_spans: Vec::new(),
+            expr_depth: Vec::new(),
         };
         p.scopes.push();
         // The built-in uniform structs (`gl_LightSourceParameters`, ...) are type names.
@@ -344,10 +357,36 @@ impl<'t> Parser<'t> {
     // ---- AST ----
 
     fn push_expr(&mut self, e: Expr, span: Span) -> ExprId {
+        let depth = 1 + self.children_depth(&e);
+        if u32::from(depth) > MAX_EXPR_DEPTH && !self.aborted {
+            self.diags.push(Diagnostic::limit(
+                span,
+                format!("expression tree deeper than {MAX_EXPR_DEPTH} operators"),
+            ));
+            self.pos = self.toks.len();
+            self.aborted = true;
+        }
         let id = ExprId(self.exprs.len() as u32);
         self.exprs.push(e);
         self.expr_spans.push(span);
+        self.expr_depth.push(depth);
         id
+    }
+
+    /// The depth of the deepest operand of `e`.
+    fn children_depth(&self, e: &Expr) -> u16 {
+        let d = |id: &ExprId| self.expr_depth.get(id.0 as usize).copied().unwrap_or(0);
+        match e {
+            Expr::Ident(_) | Expr::IntLit(_) | Expr::FloatLit(_) | Expr::BoolLit(_) => 0,
+            Expr::Unary(_, a) | Expr::Field(a, _) => d(a),
+            Expr::Binary(_, a, b)
+            | Expr::Assign(_, a, b)
+            | Expr::Comma(a, b)
+            | Expr::Index(a, b) => d(a).max(d(b)),
+            Expr::Ternary(a, b, c) => d(a).max(d(b)).max(d(c)),
+            Expr::Call(_, args) => args.iter().map(d).max().unwrap_or(0),
+            Expr::Method(a, _, args) => args.iter().map(d).max().unwrap_or(0).max(d(a)),
+        }
     }
 
     fn expr_span(&self, id: ExprId) -> Span {
