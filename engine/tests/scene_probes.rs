@@ -11,14 +11,20 @@ use tessera_engine::{gl, Context};
 use tessera_glsl::ir::UniformSource;
 
 fn scene() -> Value {
-    let path = format!("{}/tests/data/tutorial_scene.json", env!("CARGO_MANIFEST_DIR"));
+    let path = format!(
+        "{}/tests/data/tutorial_scene.json",
+        env!("CARGO_MANIFEST_DIR")
+    );
     let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
     serde_json::from_str(&text).expect("scene.json parses")
 }
 
 fn floats(v: &Value) -> Vec<f32> {
     match v {
-        Value::Array(a) => a.iter().map(|x| x.as_f64().expect("number") as f32).collect(),
+        Value::Array(a) => a
+            .iter()
+            .map(|x| x.as_f64().expect("number") as f32)
+            .collect(),
         Value::Number(n) => vec![n.as_f64().expect("number") as f32],
         _ => panic!("not numbers: {v}"),
     }
@@ -59,7 +65,11 @@ fn setup(ctx: &mut Context, scene: &Value, (w, h): (i32, i32), light: Light, tor
         Light::Spot => floats(&l["spot_position"]),
     };
     ctx.light_fv(gl::LIGHT0, gl::POSITION, &position);
-    for (pname, key) in [(gl::AMBIENT, "ambient"), (gl::DIFFUSE, "diffuse"), (gl::SPECULAR, "specular")] {
+    for (pname, key) in [
+        (gl::AMBIENT, "ambient"),
+        (gl::DIFFUSE, "diffuse"),
+        (gl::SPECULAR, "specular"),
+    ] {
         ctx.light_fv(gl::LIGHT0, pname, &floats(&l[key]));
     }
     let att = floats(&l["attenuation_const_lin_quad"]);
@@ -67,14 +77,29 @@ fn setup(ctx: &mut Context, scene: &Value, (w, h): (i32, i32), light: Light, tor
     ctx.light_f(gl::LIGHT0, gl::LINEAR_ATTENUATION, att[1]);
     ctx.light_f(gl::LIGHT0, gl::QUADRATIC_ATTENUATION, att[2]);
     if light == Light::Spot {
-        ctx.light_fv(gl::LIGHT0, gl::SPOT_DIRECTION, &floats(&l["spot_direction"]));
-        ctx.light_f(gl::LIGHT0, gl::SPOT_CUTOFF, floats(&l["spot_cutoff_deg"])[0]);
-        ctx.light_f(gl::LIGHT0, gl::SPOT_EXPONENT, floats(&l["spot_exponent"])[0]);
+        ctx.light_fv(
+            gl::LIGHT0,
+            gl::SPOT_DIRECTION,
+            &floats(&l["spot_direction"]),
+        );
+        ctx.light_f(
+            gl::LIGHT0,
+            gl::SPOT_CUTOFF,
+            floats(&l["spot_cutoff_deg"])[0],
+        );
+        ctx.light_f(
+            gl::LIGHT0,
+            gl::SPOT_EXPONENT,
+            floats(&l["spot_exponent"])[0],
+        );
     } else {
         ctx.light_f(gl::LIGHT0, gl::SPOT_CUTOFF, 180.0);
         ctx.light_f(gl::LIGHT0, gl::SPOT_EXPONENT, 0.0);
     }
-    ctx.light_model_fv(gl::LIGHT_MODEL_AMBIENT, &floats(&scene["light_model"]["ambient"]));
+    ctx.light_model_fv(
+        gl::LIGHT_MODEL_AMBIENT,
+        &floats(&scene["light_model"]["ambient"]),
+    );
     let m = &scene["material_front_and_back"];
     for (pname, key) in [
         (gl::AMBIENT, "ambient"),
@@ -84,7 +109,11 @@ fn setup(ctx: &mut Context, scene: &Value, (w, h): (i32, i32), light: Light, tor
     ] {
         ctx.material_fv(gl::FRONT_AND_BACK, pname, &floats(&m[key]));
     }
-    ctx.material_f(gl::FRONT_AND_BACK, gl::SHININESS, floats(&m["shininess"])[0]);
+    ctx.material_f(
+        gl::FRONT_AND_BACK,
+        gl::SHININESS,
+        floats(&m["shininess"])[0],
+    );
     if torus {
         ctx.rotate_f(-55.0, 1.0, 0.0, 0.0);
         ctx.rotate_f(20.0, 0.0, 0.0, 1.0);
@@ -134,7 +163,10 @@ fn every_probe_value_matches_mesa() {
         }
     }
     println!("{exact} of {total} probe components bit-exact, worst {worst} ulp");
-    assert!(exact >= 358, "regression in bit-exactness: {exact} of {total}");
+    assert!(
+        exact >= 358,
+        "regression in bit-exactness: {exact} of {total}"
+    );
 }
 
 #[test]
@@ -148,19 +180,49 @@ fn matrices_match_for_every_size() {
         let proj = state_field("gl_ProjectionMatrix");
         let mv = state_field("gl_ModelViewMatrix");
         let mvp = state_field("gl_ModelViewProjectionMatrix");
-        assert_close(&format!("{size} projection"), &ctx.builtin_state(proj), &floats(&m["projection"]), 1);
-        assert_close(&format!("{size} view"), &ctx.builtin_state(mv), &floats(&m["view"]), 0);
-        assert_close(&format!("{size} mvp_quad"), &ctx.builtin_state(mvp), &floats(&m["mvp_quad"]), 1);
+        assert_close(
+            &format!("{size} projection"),
+            &ctx.builtin_state(proj),
+            &floats(&m["projection"]),
+            1,
+        );
+        assert_close(
+            &format!("{size} view"),
+            &ctx.builtin_state(mv),
+            &floats(&m["view"]),
+            0,
+        );
+        assert_close(
+            &format!("{size} mvp_quad"),
+            &ctx.builtin_state(mvp),
+            &floats(&m["mvp_quad"]),
+            1,
+        );
         ctx.rotate_f(-55.0, 1.0, 0.0, 0.0);
         ctx.rotate_f(20.0, 0.0, 0.0, 1.0);
         let mt = &floats(&m["modelview_torus"]);
-        assert_close(&format!("{size} modelview_torus"), &ctx.builtin_state(mv), mt, 1);
-        assert_close(&format!("{size} mvp_torus"), &ctx.builtin_state(mvp), &floats(&m["mvp_torus"]), 1);
+        assert_close(
+            &format!("{size} modelview_torus"),
+            &ctx.builtin_state(mv),
+            mt,
+            1,
+        );
+        assert_close(
+            &format!("{size} mvp_torus"),
+            &ctx.builtin_state(mvp),
+            &floats(&m["mvp_torus"]),
+            1,
+        );
         // The model matrix alone, built on an identity modelview.
         ctx.load_identity();
         ctx.rotate_f(-55.0, 1.0, 0.0, 0.0);
         ctx.rotate_f(20.0, 0.0, 0.0, 1.0);
-        assert_close(&format!("{size} model_torus"), &ctx.builtin_state(mv), &floats(&m["model_torus"]), 1);
+        assert_close(
+            &format!("{size} model_torus"),
+            &ctx.builtin_state(mv),
+            &floats(&m["model_torus"]),
+            1,
+        );
     }
 }
 
@@ -193,7 +255,8 @@ fn tutorial_programs_pack_the_probe_values() {
         };
         let mut ctx = Context::new();
         setup(&mut ctx, &scene, (512, 512), light, torus);
-        let file = |k: &str| tutorial_source(s[k].as_str().expect("file").trim_start_matches("shaders/"));
+        let file =
+            |k: &str| tutorial_source(s[k].as_str().expect("file").trim_start_matches("shaders/"));
         let p = program(&mut ctx, Some(&file("vert")), Some(&file("frag")));
         ctx.use_program(p);
         for (u, v) in [("tex", 0), ("l3d", 1)] {
@@ -246,9 +309,17 @@ fn toon3_packs_only_what_it_reads() {
     fields.sort();
     assert_eq!(
         fields,
-        ["gl_LightSource[0].position", "gl_ModelViewProjectionMatrix", "gl_NormalMatrix"]
+        [
+            "gl_LightSource[0].position",
+            "gl_ModelViewProjectionMatrix",
+            "gl_NormalMatrix"
+        ]
     );
-    assert!(exe.program.uniforms.iter().all(|e| e.source != UniformSource::User));
+    assert!(exe
+        .program
+        .uniforms
+        .iter()
+        .all(|e| e.source != UniformSource::User));
     // 9 + 16 + 4 words, each entry 16-byte aligned.
     assert!(exe.uniform_block().len() <= 12 + 16 + 4);
 }
@@ -269,7 +340,12 @@ fn repacking_follows_state_changes() {
     ctx.prepare_draw().expect("prepare");
     let read = |ctx: &Context, name: &str| -> Vec<f32> {
         let exe = ctx.current_executable().expect("executable");
-        let e = exe.program.uniforms.iter().find(|e| e.name == name).expect(name);
+        let e = exe
+            .program
+            .uniforms
+            .iter()
+            .find(|e| e.name == name)
+            .expect(name);
         exe.uniform_block()[e.offset as usize..(e.offset + e.components) as usize].to_vec()
     };
     let mvp = read(&ctx, "gl_ModelViewProjectionMatrix");
@@ -278,7 +354,10 @@ fn repacking_follows_state_changes() {
     ctx.light_fv(gl::LIGHT0, gl::POSITION, &[0.0, 1.0, 0.0, 0.0]);
     ctx.pop_matrix();
     ctx.prepare_draw().expect("prepare");
-    assert_eq!(read(&ctx, "gl_LightSource[0].position"), vec![0.0, 1.0, 0.0, 0.0]);
+    assert_eq!(
+        read(&ctx, "gl_LightSource[0].position"),
+        vec![0.0, 1.0, 0.0, 0.0]
+    );
     assert_eq!(read(&ctx, "gl_ModelViewProjectionMatrix"), mvp);
     ctx.load_identity();
     ctx.prepare_draw().expect("prepare");

@@ -12,7 +12,11 @@ pub fn state_field(name: &str) -> StateField {
         let fields = d.fields.len().max(1) as u32;
         for element in 0..d.array_len.unwrap_or(1) {
             for field in 0..fields {
-                let f = StateField { var: d.var, element, field };
+                let f = StateField {
+                    var: d.var,
+                    element,
+                    field,
+                };
                 if f.name() == name {
                     return f;
                 }
@@ -76,7 +80,9 @@ pub fn ulp_distance(a: f32, b: f32) -> u32 {
             b
         }
     };
-    (key(a) as i64 - key(b) as i64).unsigned_abs().min(u32::MAX as u64) as u32
+    (key(a) as i64 - key(b) as i64)
+        .unsigned_abs()
+        .min(u32::MAX as u64) as u32
 }
 
 /// The error flag must be clear.
