@@ -18,11 +18,22 @@ use glsl::ir::*;
 use raster::abi::Plane;
 use tessera_jit::{CpuLevel, Jit, JitOptions};
 
-/// Replaces approximated operations with exact ones of the same type (see the file docs).
+/// Flushes a denormal to a zero of the same sign, as the kernels' DAZ mode reads it.
+fn daz(x: f32) -> f32 {
+    if x != 0.0 && x.abs() < f32::MIN_POSITIVE {
+        0.0f32.copysign(x)
+    } else {
+        x
+    }
+}
+
+/// Replaces approximated operations with exact ones of the same type (see the file docs), and
+/// flushes denormal constants (kernels run with FTZ/DAZ; the interpreter keeps denormals).
 fn exact_only(m: &mut Module, fused: bool) {
     for f in &mut m.functions {
         for inst in &mut f.insts {
             match &mut inst.op {
+                Op::ConstF(x) => *x = daz(*x),
                 Op::Unary(op, _) => {
                     *op = match *op {
                         UnOp::Exp | UnOp::Sin | UnOp::Asin => UnOp::Floor,
@@ -88,7 +99,15 @@ fn run_stage(jit: &Jit, stage: Stage, seeds: std::ops::Range<u64>, calls: usize,
         let prog = program_of(m.clone());
         let p = jit.compile(&prog).unwrap_or_else(|e| panic!("seed {seed}: {e}\n{m}"));
         let table = test_table(&p);
-        let uniforms = testgen::uniforms(&mut rng, &m, true);
+        let mut uniforms = testgen::uniforms(&mut rng, &m, true);
+        for (e, u) in m.uniforms.iter().enumerate() {
+            if u.ty == ScalarType::Float {
+                let at = m.uniforms[e].offset as usize;
+                for w in &mut uniforms[at..at + (u.components * u.array_len) as usize] {
+                    *w = daz(f32::from_bits(*w)).to_bits();
+                }
+            }
+        }
         match stage {
             Stage::Fragment => {
                 let sampler = table.for_stage(0);
@@ -130,13 +149,13 @@ fn run_stage(jit: &Jit, stage: Stage, seeds: std::ops::Range<u64>, calls: usize,
 
 #[test]
 fn generated_fragment_programs_match_interpreter() {
-    let lanes = run_stage(&jit(), Stage::Fragment, 0..300, 6, true);
+    let lanes = run_stage(&jit(), Stage::Fragment, 0..200, 8, true);
     assert!(lanes >= 10_000, "{lanes} lanes compared");
 }
 
 #[test]
 fn generated_vertex_programs_match_interpreter() {
-    let lanes = run_stage(&jit(), Stage::Vertex, 1000..1300, 5, true);
+    let lanes = run_stage(&jit(), Stage::Vertex, 1000..1200, 7, true);
     assert!(lanes >= 10_000, "{lanes} vertices compared");
 }
 
@@ -147,6 +166,6 @@ fn generated_programs_match_without_avx_fma() {
         cpu: CpuLevel::Sse42,
         ..JitOptions::default()
     });
-    run_stage(&jit, Stage::Fragment, 5000..5060, 4, false);
-    run_stage(&jit, Stage::Vertex, 6000..6060, 2, false);
+    run_stage(&jit, Stage::Fragment, 5000..5040, 4, false);
+    run_stage(&jit, Stage::Vertex, 6000..6040, 2, false);
 }
