@@ -200,6 +200,18 @@ impl Jit {
 
     fn compile_uncached(&self, program: &Program) -> Result<CompiledProgram, JitError> {
         let start = Instant::now();
+        // The lowering relies on the validator's invariants (dominance, types, index ranges).
+        for m in [&program.vertex, &program.fragment] {
+            if let Err(e) = glsl::valid::validate(m) {
+                return Err(JitError::InvalidModule {
+                    stage: match m.stage {
+                        glsl::Stage::Vertex => "vertex",
+                        glsl::Stage::Fragment => "fragment",
+                    },
+                    what: glsl::valid::render(&e),
+                });
+            }
+        }
         let uni_v = glsl::analysis::uniformity(&program.vertex);
         let uni_f = glsl::analysis::uniformity(&program.fragment);
         let dl_v = layout::DerivedLayout::new(&program.vertex, &uni_v, 0);

@@ -468,14 +468,19 @@ impl FnLower<'_, '_> {
         let a = self.b.ins().splat(types::F32X4, a);
         let dx = self.b.ins().splat(types::F32X4, dx);
         let dy = self.b.ins().splat(types::F32X4, dy);
-        let half = |me: &mut Self, fx: Value, fy: Value| {
-            let t = me.b.ins().fmul(dx, fx);
-            let t = me.b.ins().fadd(a, t);
-            let u = me.b.ins().fmul(dy, fy);
-            me.b.ins().fadd(t, u)
+        // Both rows share the x offsets, so `a + dx * fx` is computed once.
+        let t = self.b.ins().fmul(dx, fx.0);
+        let t_lo = self.b.ins().fadd(a, t);
+        let t_hi = if fx.1 == fx.0 {
+            t_lo
+        } else {
+            let t = self.b.ins().fmul(dx, fx.1);
+            self.b.ins().fadd(a, t)
         };
-        let lo = half(self, fx.0, fy.0);
-        let hi = half(self, fx.1, fy.1);
+        let u = self.b.ins().fmul(dy, fy.0);
+        let lo = self.b.ins().fadd(t_lo, u);
+        let u = self.b.ins().fmul(dy, fy.1);
+        let hi = self.b.ins().fadd(t_hi, u);
         (lo, hi)
     }
 

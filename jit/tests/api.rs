@@ -1,0 +1,171 @@
+//! The public API: caching (identical programs compile once, from many threads), typed
+//! errors, the per-draw prologue, the loop budget, and a snapshot of the CLIF of a small
+//! kernel (regenerate with `TESSERA_BLESS=1 cargo test --release -p tessera-jit --test api`).
+
+mod common;
+
+use std::sync::Arc;
+
+use common::*;
+use raster::abi::{FragQuad, KernelEnv, Plane, ThreadCtx, STATUS_LOOP_LIMIT};
+
+fn parse(text: &str) -> glsl::ir::Module {
+    let m = glsl::text::parse_module(text).unwrap_or_else(|e| panic!("{e:?}"));
+    glsl::valid::validate(&m).unwrap_or_else(|e| panic!("{}", glsl::valid::render(&e)));
+    m
+}
+
+/// `out = in0 * u + pow(u, 2)` where u is a uniform: `pow(u, 2)` is per-draw work.
+const SMALL: &str = "module fragment
+entry f0
+global g0 \"out\" 1 output 0
+input 0 f32 \"x\"
+output 0 f32 \"r\"
+uniform e0 \"u\" f32 components 1 array 1 offset 0 user
+fn f0 \"main\" () -> () {
+  v0 = input 0 : f32
+  v1 = uniform e0[0] : f32
+  v2 = fmul v0, v1 : f32
+  v3 = fconst 2.0 : f32
+  v4 = pow v1, v3 : f32
+  v5 = fadd v2, v4 : f32
+  store g0[0], v5
+}
+";
+
+#[test]
+fn clif_snapshot() {
+    let jit = jit_with(tessera_jit::JitOptions {
+        keep_clif: true,
+        ..Default::default()
+    });
+    let p = jit.compile(&program_of(parse(SMALL))).expect("compile");
+    let clif = p.clif().expect("clif kept");
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/snapshots/small_fragment.clif");
+    if std::env::var_os("TESSERA_BLESS").is_some() {
+        std::fs::write(&path, clif).expect("write snapshot");
+    }
+    let want = std::fs::read_to_string(&path).expect("snapshot exists (run with TESSERA_BLESS=1)");
+    assert!(want == clif, "CLIF changed; review and re-bless with TESSERA_BLESS=1\n{clif}");
+}
+
+#[test]
+fn prologue_computes_per_draw_values_once() {
+    let jit = jit();
+    let p = jit.compile(&program_of(parse(SMALL))).expect("compile");
+    // pow(u, 2) lives in the derived block; the kernel reads it.
+    assert_eq!(p.derived_words(), 1);
+    let mut derived = Vec::new();
+    p.prepare(&[3.0, 0.0, 0.0, 0.0], &mut derived).expect("prepare");
+    assert_eq!(derived, vec![9.0]);
+    assert!(matches!(
+        p.prepare(&[], &mut derived),
+        Err(tessera_jit::JitError::UniformBlockTooShort { needed: 4, given: 0 })
+    ));
+    let case = FragCase {
+        x: 8,
+        y: 4,
+        mask: 0xff,
+        front: true,
+        planes: vec![Plane { a: 1.0, dx: 1.0, dy: 4.0 }],
+        point: [Plane::constant(0.0); 2],
+    };
+    let (q, st) = run_fragment(&p, &[3.0f32.to_bits(), 0, 0, 0], None, &case);
+    assert_eq!(st, 0);
+    for l in 0..8 {
+        let x = 1.0 + (l & 3) as f32 + 4.0 * (l >> 2) as f32;
+        assert_eq!(q.color[0][l], x * 3.0 + 9.0, "lane {l}");
+    }
+}
+
+#[test]
+fn identical_programs_compile_once_across_threads() {
+    let jit = Arc::new(jit());
+    let prog = Arc::new(program_of(parse(SMALL)));
+    let handles: Vec<_> = (0..8)
+        .map(|_| {
+            let (jit, prog) = (Arc::clone(&jit), Arc::clone(&prog));
+            std::thread::spawn(move || jit.compile(&prog).expect("compile"))
+        })
+        .collect();
+    let progs: Vec<_> = handles.into_iter().map(|h| h.join().expect("thread")).collect();
+    for p in &progs[1..] {
+        assert!(Arc::ptr_eq(&progs[0], p));
+    }
+    let s = jit.cache_stats();
+    assert_eq!((s.misses, s.hits, s.entries), (1, 7, 1));
+    // A different precision tier is a different key.
+    let fast = jit_with(tessera_jit::JitOptions {
+        precision: tessera_jit::Precision::Fast,
+        ..Default::default()
+    });
+    let pf = fast.compile(&prog).expect("compile");
+    assert!(!Arc::ptr_eq(&progs[0], &pf));
+}
+
+#[test]
+fn loop_budget_stops_an_endless_loop() {
+    let m = parse(
+        "module fragment
+entry f0
+global g0 \"out\" 1 output 0
+input 0 f32 \"x\"
+output 0 f32 \"r\"
+fn f0 \"main\" () -> () {
+  v0 = input 0 : f32
+  loop {
+    v1 = fconst 1.0 : f32
+    store g0[0], v1
+  }
+}
+",
+    );
+    let jit = jit();
+    let p = jit.compile(&program_of(m)).expect("compile");
+    let plane = Plane::constant(0.0);
+    let block = [0.0f32; 4];
+    let env = KernelEnv {
+        uniforms: block.as_ptr(),
+        derived: std::ptr::null(),
+        samplers: std::ptr::null(),
+    };
+    let mut tc = ThreadCtx {
+        loop_budget: 1000,
+        status: 0,
+        reserved: 0,
+    };
+    let prim = raster::abi::FragPrim {
+        ref_x: 0,
+        ref_y: 0,
+        w_plane: Plane::constant(1.0),
+        z_plane: Plane::constant(0.5),
+        point_coord: [plane; 2],
+        inputs: &plane,
+        n_inputs: 1,
+        front_facing: 1,
+    };
+    let mut quad = FragQuad {
+        mask: 0xff,
+        ..FragQuad::default()
+    };
+    let _ftz = raster::fpenv::FtzGuard::new();
+    // SAFETY: all pointers are live and sized for the program.
+    unsafe { (p.fragment)(&env, &mut tc, &prim, &mut quad) };
+    assert_eq!(tc.status & STATUS_LOOP_LIMIT, STATUS_LOOP_LIMIT);
+    assert!(tc.loop_budget <= 0);
+}
+
+#[test]
+fn invalid_modules_are_errors_not_panics() {
+    let mut m = parse(SMALL);
+    // An input slot the module does not declare.
+    m.functions[0].insts[0].op = glsl::ir::Op::Input(7);
+    let err = jit().compile(&program_of(m)).expect_err("invalid");
+    assert!(matches!(err, tessera_jit::JitError::InvalidModule { .. }), "{err}");
+    let mut m = parse(SMALL);
+    m.stage = glsl::Stage::Vertex;
+    m.functions[0].body.0.push(glsl::ir::Stmt::Discard);
+    let err = jit().compile(&program_of(m)).expect_err("discard in a vertex shader");
+    assert!(matches!(err, tessera_jit::JitError::InvalidModule { stage: "vertex", .. }), "{err}");
+    assert!(err.to_string().contains("vertex shader"), "{err}");
+}
