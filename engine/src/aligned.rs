@@ -11,25 +11,39 @@ pub struct AlignedF32 {
 }
 
 impl AlignedF32 {
-    /// `len` zeros.
+    /// `len` zeros (for sizes known to be small, such as uniform blocks).
     pub fn zeroed(len: usize) -> Self {
         let mut a = Self::default();
-        a.reset(len);
+        // A failed allocation leaves an empty buffer, which a uniform block never is.
+        if a.try_reset(len).is_err() {
+            a.len = 0;
+        }
         a
     }
 
     /// Resizes to `len` zeros, reusing the allocation when it is large enough (no
-    /// allocation per draw once the buffer has grown).
-    pub fn reset(&mut self, len: usize) {
-        if self.buf.len() < len + 3 {
-            self.buf = vec![0.0; len + 3];
+    /// allocation per draw once the buffer has grown). Fails, leaving the buffer empty,
+    /// if the memory cannot be had.
+    pub fn try_reset(&mut self, len: usize) -> Result<(), std::collections::TryReserveError> {
+        let total = len.saturating_add(3);
+        if self.buf.len() < total {
+            let mut buf = Vec::new();
+            if let Err(e) = buf.try_reserve_exact(total) {
+                self.buf = Vec::new();
+                self.len = 0;
+                self.start = 0;
+                return Err(e);
+            }
+            buf.resize(total, 0.0);
+            self.buf = buf;
         } else {
-            self.buf[..len + 3].fill(0.0);
+            self.buf[..total].fill(0.0);
         }
         let addr = self.buf.as_ptr() as usize;
         // f32 is 4-aligned, so at most 3 elements separate it from a 16-byte boundary.
         self.start = ((16 - addr % 16) % 16) / 4;
         self.len = len;
+        Ok(())
     }
 
     /// The values.
@@ -73,7 +87,7 @@ mod tests {
         let mut a = AlignedF32::zeroed(100);
         a.as_mut_slice()[7] = 3.0;
         let before = a.buf.as_ptr();
-        a.reset(50);
+        a.try_reset(50).unwrap();
         assert_eq!(a.buf.as_ptr(), before, "no reallocation when shrinking");
         assert_eq!(a.as_slice()[7], 0.0, "reset zeroes");
         assert_eq!(a.as_ptr() as usize % 16, 0);

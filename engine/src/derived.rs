@@ -358,7 +358,11 @@ mod tests {
             let elements = d.array_len.unwrap_or(1);
             for field in 0..fields {
                 for element in [0, elements - 1] {
-                    let f = StateField { var: d.var, element, field };
+                    let f = StateField {
+                        var: d.var,
+                        element,
+                        field,
+                    };
                     let mut out = vec![0.0; f.ty().components() as usize];
                     let mut view = StateView {
                         transform: &mut ctx.transform,
@@ -378,13 +382,33 @@ mod tests {
     fn defaults_of_the_initial_state() {
         // GL 2.1 table 6.x initial values, as a shader sees them.
         let mut ctx = Context::new();
-        let by = |var, element, field| StateField { var, element, field };
+        let by = |var, element, field| StateField {
+            var,
+            element,
+            field,
+        };
         let ls = |f| by(StateVar::LightSource, 0, f);
-        assert_eq!(ctx.builtin_state(ls(1)), vec![1.0; 4], "light 0 diffuse is white");
+        assert_eq!(
+            ctx.builtin_state(ls(1)),
+            vec![1.0; 4],
+            "light 0 diffuse is white"
+        );
         let l1 = by(StateVar::LightSource, 1, 1);
-        assert_eq!(ctx.builtin_state(l1), vec![0.0, 0.0, 0.0, 1.0], "other lights are black");
-        assert_eq!(ctx.builtin_state(ls(3)), vec![0.0, 0.0, 1.0, 0.0], "position (0,0,1,0)");
-        assert_eq!(ctx.builtin_state(ls(4)), vec![0.0, 0.0, 1.0, 1.0], "half vector");
+        assert_eq!(
+            ctx.builtin_state(l1),
+            vec![0.0, 0.0, 0.0, 1.0],
+            "other lights are black"
+        );
+        assert_eq!(
+            ctx.builtin_state(ls(3)),
+            vec![0.0, 0.0, 1.0, 0.0],
+            "position (0,0,1,0)"
+        );
+        assert_eq!(
+            ctx.builtin_state(ls(4)),
+            vec![0.0, 0.0, 1.0, 1.0],
+            "half vector"
+        );
         assert_eq!(ctx.builtin_state(ls(7)), vec![180.0], "cutoff");
         assert_eq!(ctx.builtin_state(ls(8)), vec![0.0], "cos(180) clamped to 0");
         let m = |f| by(StateVar::FrontMaterial, 0, f);
@@ -393,14 +417,21 @@ mod tests {
         let scene = by(StateVar::FrontLightModelProduct, 0, 0);
         let expect = 0.2f32 * 0.2f32;
         assert_eq!(ctx.builtin_state(scene), vec![expect, expect, expect, 1.0]);
-        let dr = |f| ctx.builtin_state(by(StateVar::DepthRange, 0, f));
+        let mut dr = |f| ctx.builtin_state(by(StateVar::DepthRange, 0, f));
         assert_eq!([dr(0), dr(1), dr(2)], [vec![0.0], vec![1.0], vec![1.0]]);
         let fog_scale = ctx.builtin_state(by(StateVar::Fog, 0, 4));
-        assert_eq!(fog_scale, vec![1.0], "1 / (end - start) with start 0, end 1");
+        assert_eq!(
+            fog_scale,
+            vec![1.0],
+            "1 / (end - start) with start 0, end 1"
+        );
         let eye_s = ctx.builtin_state(by(StateVar::EyePlaneS, 3, 0));
         assert_eq!(eye_s, vec![1.0, 0.0, 0.0, 0.0]);
         let nm = ctx.builtin_state(by(StateVar::NormalMatrix, 0, 0));
         assert_eq!(nm, vec![1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]);
-        assert_eq!(ctx.builtin_state(by(StateVar::NormalScale, 0, 0)), vec![1.0]);
+        assert_eq!(
+            ctx.builtin_state(by(StateVar::NormalScale, 0, 0)),
+            vec![1.0]
+        );
     }
 }

@@ -43,6 +43,16 @@ impl VertexRange<'_> {
         }
     }
 
+    /// The largest vertex index (`None` for an empty range).
+    fn max_index(&self) -> Option<u64> {
+        match self {
+            VertexRange::Range { first, count } => {
+                (*count > 0).then(|| *first as u64 + *count as u64 - 1)
+            }
+            VertexRange::Indices(i) => i.iter().max().map(|&m| m as u64),
+        }
+    }
+
     fn index(&self, v: usize) -> u64 {
         match self {
             VertexRange::Range { first, .. } => *first as u64 + v as u64,
@@ -69,7 +79,9 @@ impl VertexInputs {
         let groups = vertices.div_ceil(LANES);
         let stride = n_inputs * LANES;
         let total = groups.checked_mul(stride).ok_or(GlError::OutOfMemory)?;
-        self.data.reset(total);
+        self.data
+            .try_reset(total)
+            .map_err(|_| GlError::OutOfMemory)?;
         self.vertices = u32::try_from(vertices).map_err(|_| GlError::OutOfMemory)?;
         self.groups = groups as u32;
         self.in_stride = stride as u32;
@@ -241,6 +253,24 @@ impl Context {
     ) -> Result<(), GlError> {
         let n_inputs = program.vertex.inputs.len();
         let n = range.len();
+        // Every array must hold the largest index before anything is allocated, so that a
+        // bad draw fails fast and cannot ask for memory in proportion to a bogus count.
+        if let Some(max) = range.max_index() {
+            for a in &program.attributes {
+                for c in 0..shape(a).1 {
+                    if let Feed::Array(spec) = self.feed(a, c) {
+                        let (bytes, offset) = self.array_bytes(spec)?;
+                        // In u128: offsets and strides come from the application.
+                        let end = offset as u128
+                            + max as u128 * spec.effective_stride() as u128
+                            + spec.size as u128 * spec.ty.size() as u128;
+                        if end > bytes.len() as u128 {
+                            return Err(GlError::InvalidOperation);
+                        }
+                    }
+                }
+            }
+        }
         out.prepare(n, n_inputs)?;
         for a in &program.attributes {
             let (rows, columns) = shape(a);
@@ -402,13 +432,13 @@ impl Column<'_> {
         range: &VertexRange,
         out: &mut VertexInputs,
     ) -> Result<(), GlError> {
-        let stride = self.spec.effective_stride() as u64;
+        let stride = self.spec.effective_stride() as u128;
         let size = self.spec.size as usize;
-        let need = (size * T::SIZE) as u64;
-        let len = self.bytes.len() as u64;
+        let need = (size * T::SIZE) as u128;
+        let len = self.bytes.len() as u128;
         let normalized = self.spec.normalized;
         for v in 0..range.len() {
-            let start = self.offset as u64 + range.index(v) * stride;
+            let start = self.offset as u128 + range.index(v) as u128 * stride;
             if start + need > len {
                 return Err(GlError::InvalidOperation);
             }

@@ -234,7 +234,7 @@ fn expected(scene: &Value, probe: &str, torus: bool, name: &str) -> Vec<f32> {
         return floats(&scene["matrices"]["512x512"][key]);
     }
     let p = &scene[probe];
-    let v = p.get(name).or_else(|| p.get(&format!("{name}_colmajor")));
+    let v = p.get(name).or_else(|| p.get(format!("{name}_colmajor")));
     floats(v.unwrap_or_else(|| panic!("{probe} has no value for {name}")))
 }
 

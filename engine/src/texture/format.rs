@@ -217,9 +217,9 @@ impl Default for PixelLayout {
 }
 
 impl PixelLayout {
-    /// Index of the first element of pixel (x, y, z) and the number of elements a
-    /// `w x h x d` image of `n`-component pixels with `size`-byte elements spans.
-    fn addressing(&self, w: usize, h: usize, n: usize, size: usize) -> (usize, usize, usize) {
+    /// Elements per row and per image of a `w x h` image of `n`-component pixels with
+    /// `size`-byte elements, or `None` if the layout does not fit in memory at all.
+    fn addressing(&self, w: usize, h: usize, n: usize, size: usize) -> Option<(usize, usize)> {
         let row_len = if self.row_length > 0 {
             self.row_length as usize
         } else {
@@ -227,16 +227,20 @@ impl PixelLayout {
         };
         let a = self.alignment.max(1) as usize;
         let row_elems = if size >= a {
-            n * row_len
+            n.checked_mul(row_len)?
         } else {
-            (size * n * row_len).div_ceil(a) * a / size
+            size.checked_mul(n)?
+                .checked_mul(row_len)?
+                .div_ceil(a)
+                .checked_mul(a)?
+                / size
         };
         let img_h = if self.image_height > 0 {
             self.image_height as usize
         } else {
             h
         };
-        (row_elems, row_elems * img_h, n)
+        Some((row_elems, row_elems.checked_mul(img_h)?))
     }
 }
 
@@ -353,14 +357,21 @@ pub fn unpack(
     if w == 0 || h == 0 || d == 0 {
         return Ok(());
     }
-    let (row, image, _) = layout.addressing(w, h, n, size);
-    let first = layout.skip_images.max(0) as usize * image
-        + layout.skip_rows.max(0) as usize * row
-        + layout.skip_pixels.max(0) as usize * n;
-    let last = first + (d - 1) * image + (h - 1) * row + w * n;
-    if last > len {
-        return Err(GlError::InvalidValue);
-    }
+    // Checked arithmetic: the pixel store values and sizes come from the application, and a
+    // layout that overflows cannot fit in the slice either.
+    let span = || -> Option<(usize, usize, usize)> {
+        let (row, image) = layout.addressing(w, h, n, size)?;
+        let skip = |v: i32, unit: usize| (v.max(0) as usize).checked_mul(unit);
+        let first = skip(layout.skip_images, image)?
+            .checked_add(skip(layout.skip_rows, row)?)?
+            .checked_add(skip(layout.skip_pixels, n)?)?;
+        let last = first
+            .checked_add((d - 1).checked_mul(image)?)?
+            .checked_add((h - 1).checked_mul(row)?)?
+            .checked_add(w.checked_mul(n)?)?;
+        (last <= len).then_some((row, image, first))
+    };
+    let (row, image, first) = span().ok_or(GlError::InvalidValue)?;
     let mut px = [0.0f32; 4];
     for z in 0..d {
         for y in 0..h {
@@ -406,7 +417,7 @@ mod tests {
         assert_eq!(round_to_f16(70000.0), f32::INFINITY);
         assert_eq!(round_to_f16(2f32.powi(-24)), 2f32.powi(-24)); // smallest subnormal
         assert_eq!(round_to_f16(2f32.powi(-26)), 0.0);
-        assert_eq!(round_to_f16(-0.3330078125), -0.3330078125); // -341/1024, exactly representable
+        assert_eq!(round_to_f16(-341.0 / 1024.0), -341.0 / 1024.0); // exactly representable
     }
 
     #[test]
