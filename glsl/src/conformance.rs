@@ -112,10 +112,15 @@ impl Outcome {
     }
 }
 
-/// A passthrough shader for the stage that a glslparsertest file does not provide.
+/// A stand-in for fixed-function processing of the stage a test does not provide: what the
+/// fixed-function pipeline computes with lighting and texturing disabled.
 fn complementary(stage: Stage) -> &'static str {
     match stage {
-        Stage::Vertex => "void main() { gl_Position = ftransform(); }\n",
+        Stage::Vertex => {
+            "void main() {\n  gl_Position = ftransform();\n  gl_FrontColor = gl_Color;\n  \
+             gl_FrontSecondaryColor = gl_SecondaryColor;\n  gl_TexCoord[0] = gl_MultiTexCoord0;\n  \
+             gl_TexCoord[1] = gl_MultiTexCoord1;\n  gl_FogFragCoord = gl_FogCoord;\n}\n"
+        }
         Stage::Fragment => "void main() { gl_FragColor = gl_Color; }\n",
     }
 }

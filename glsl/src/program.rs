@@ -139,6 +139,10 @@ pub struct Program {
     pub uniforms: Vec<UniformEntry>,
     /// Size of the uniform block in 32-bit words (a multiple of 4).
     pub block_words: u32,
+    /// The uniform block as linking leaves it (`block_words` words): the values of GLSL 1.20
+    /// uniform initialisers, zero everywhere else. `glLinkProgram` resets user uniforms to
+    /// these values; state entries are the engine's to fill.
+    pub initial_block: Vec<u32>,
     /// Active uniforms, in GL's order.
     pub active_uniforms: Vec<ActiveUniform>,
     /// Active attributes.

@@ -8,9 +8,12 @@ use crate::ir::{
     self, Block, Function, Module, Op, OutputSlot, ScalarType, Stmt, UniformEntry, UniformSource,
     ValueId, VarKind,
 };
+use crate::opt::{self, OptOptions};
 use crate::program::{ActiveAttribute, ActiveUniform, BuiltinAttrib, GlType, Program, VaryingLink};
+use crate::sema::hir::Cv;
 use crate::sema::lower::{lower_stage, Attrib, IoSlot, Lowered, StagePlan, UniformTable, UserLeaf};
 use crate::state::{self, limits, StateType};
+use crate::types::{Type, Types};
 use std::collections::{HashMap, HashSet};
 
 /// The instructions placed in `f`'s blocks (the arena may hold unplaced ones).
@@ -36,8 +39,20 @@ fn placed(f: &Function) -> Vec<ValueId> {
     out
 }
 
-/// Runs the IR optimiser on a linked module.
-fn optimize(_m: &mut Module) {}
+/// Checks a module with the validator: a failure is a bug in the lowering or a pass, reported
+/// as an internal error rather than handed to the JIT.
+fn validate(m: &Module, what: &str, diags: &mut Diagnostics) {
+    if let Err(errors) = crate::valid::validate(m) {
+        diags.push(Diagnostic::unsupported(
+            Default::default(),
+            format!(
+                "internal error: invalid IR for the {} stage {what}:\n{}",
+                m.stage,
+                crate::valid::render(&errors)
+            ),
+        ));
+    }
+}
 
 /// Rewrites every instruction of `m`: placed ones through `f`; unplaced ones that `f`
 /// rejects (returns false for) become harmless constants so that no dangling interface
@@ -192,9 +207,15 @@ pub(super) fn build(
     }
     vl.module.uniforms = table.entries.clone();
     fl.module.uniforms = table.entries.clone();
+    validate(&vl.module, "after lowering", &mut diags);
+    validate(&fl.module, "after lowering", &mut diags);
+    if diags.has_errors() {
+        return Err(diags.render());
+    }
+    let opts = OptOptions::default();
 
     // Fragment stage first: what it reads decides which vertex outputs live.
-    optimize(&mut fl.module);
+    opt::optimize(&mut fl.module, &opts);
     let mut keep: Vec<u32> = used_inputs(&fl.module).into_iter().collect();
     keep.sort_unstable();
     compact_inputs(&mut fl, &keep);
@@ -204,18 +225,14 @@ pub(super) fn build(
         needed.insert(front);
         needed.extend(back);
     }
+    opt::optimize(&mut vl.module, &opts);
     let pipeline = ["gl_Position", "gl_PointSize", "gl_ClipVertex"];
-    let outputs = vl.outputs.clone();
-    for g in &mut vl.module.globals {
-        if let VarKind::Output { base } = g.kind {
-            let used = (base..base + g.len)
-                .any(|s| outputs.get(s as usize).is_some_and(|k| needed.contains(k)));
-            if !used && !pipeline.contains(&g.name.as_str()) {
-                g.kind = VarKind::Plain;
-            }
-        }
-    }
-    optimize(&mut vl.module);
+    let live: Vec<bool> = vl
+        .outputs
+        .iter()
+        .map(|k| needed.contains(k) || pipeline.contains(&k.var.as_str()))
+        .collect();
+    opt::eliminate_dead_outputs(&mut vl.module, &live);
     // An attribute stays whole if any component is read.
     let used = used_inputs(&vl.module);
     let mut keep = Vec::new();
@@ -283,6 +300,7 @@ pub(super) fn build(
         }
     }
     let active_uniforms = active_uniforms(&uniforms, &leaves);
+    let initial_block = initial_block(&uniforms, block_words, [vplan, fplan]);
     let attributes = assign_attributes(&vl.attributes, options, &mut diags);
     if diags.has_errors() {
         return Err(diags.render());
@@ -302,11 +320,17 @@ pub(super) fn build(
     let discards = fplan.shaders.iter().any(|h| h.discards);
     vl.module.uniforms = uniforms.clone();
     fl.module.uniforms = uniforms.clone();
+    validate(&vl.module, "after linking", &mut diags);
+    validate(&fl.module, "after linking", &mut diags);
+    if diags.has_errors() {
+        return Err(diags.render());
+    }
     Ok(Program {
         vertex: vl.module,
         fragment: fl.module,
         uniforms,
         block_words,
+        initial_block,
         active_uniforms,
         attributes,
         varyings,
@@ -416,6 +440,101 @@ fn layout_uniforms(
         }
     }
     (entries, leaves, offset)
+}
+
+/// The uniform block after linking: initialiser values of user uniforms (GLSL 1.20), zero
+/// elsewhere.
+fn initial_block(entries: &[UniformEntry], words: u32, plans: [&StagePlan<'_>; 2]) -> Vec<u32> {
+    let mut block = vec![0u32; words as usize];
+    let by_name: HashMap<&str, &UniformEntry> =
+        entries.iter().map(|e| (e.name.as_str(), e)).collect();
+    for plan in plans {
+        for hir in &plan.shaders {
+            for &v in &hir.globals {
+                let var = hir.var(v);
+                if var.kind != crate::sema::hir::VarKind::Uniform {
+                    continue;
+                }
+                let Some(value) = var.init.and_then(|e| hir.expr(e).value.as_deref()) else {
+                    continue;
+                };
+                let mut vals = value.iter();
+                let ty = match &var.ty {
+                    Type::Array(e, None) => Type::Array(
+                        e.clone(),
+                        Some((value.len() as u32) / hir.types.slots(e).unwrap_or(1).max(1)),
+                    ),
+                    t => t.clone(),
+                };
+                store_init(
+                    &mut block,
+                    &by_name,
+                    &hir.types,
+                    var.name.clone(),
+                    &[],
+                    &ty,
+                    &mut vals,
+                );
+            }
+        }
+    }
+    block
+}
+
+/// Stores the flat values `vals` of a uniform subtree of type `ty` at entry name `prefix`
+/// with array indices `idx` (with their dimensions) into the block.
+fn store_init(
+    block: &mut [u32],
+    entries: &HashMap<&str, &UniformEntry>,
+    types: &Types,
+    prefix: String,
+    idx: &[(u32, u32)],
+    ty: &Type,
+    vals: &mut std::slice::Iter<'_, Cv>,
+) {
+    match ty {
+        Type::Array(e, n) => {
+            let n = n.unwrap_or(1);
+            for k in 0..n {
+                let mut i = idx.to_vec();
+                i.push((k, n));
+                store_init(block, entries, types, format!("{prefix}[]"), &i, e, vals);
+            }
+        }
+        Type::Struct(id) => {
+            for f in &types.get(*id).fields {
+                store_init(
+                    block,
+                    entries,
+                    types,
+                    format!("{prefix}.{}", f.name),
+                    idx,
+                    &f.ty,
+                    vals,
+                );
+            }
+        }
+        basic => {
+            let n = basic.components().unwrap_or(1);
+            let element = idx.iter().fold(0u32, |acc, &(k, d)| acc * d + k);
+            let entry = entries.get(prefix.as_str());
+            for c in 0..n {
+                let Some(v) = vals.next() else { return };
+                let Some(e) = entry else { continue };
+                if element >= e.array_len {
+                    continue;
+                }
+                let word = (e.offset + element * e.components + c) as usize;
+                if let Some(w) = block.get_mut(word) {
+                    *w = match *v {
+                        Cv::F(x) => x.to_bits(),
+                        Cv::I(i) => i as u32,
+                        Cv::B(b) => b as u32,
+                    };
+                }
+            }
+        }
+    }
 }
 
 /// The active uniforms, with GL's names: arrays of basic types once (`t[0]`, with their
