@@ -1,7 +1,42 @@
 //! `tessera-raster`: everything after vertex shading, and the kernel ABI.
 //!
-//! Knows nothing of GLSL or Cranelift: kernels are `extern "C"` functions over the
-//! `#[repr(C)]` types of [`abi`], written in Rust for this crate's tests.
+//! Role: given compiled kernels and GL 2.x raster state as plain data, draw into a
+//! [`Framebuffer`]. It shades vertices, assembles every GL 2.x primitive mode, clips in
+//! homogeneous space, sets up fixed-point edge functions and perspective-correct planes, bins
+//! into 64x64 tiles and rasterizes each tile on its own rayon task, running the fragment
+//! kernel on 4x2 blocks and the raster operations in GL's order. The shape is llvmpipe's
+//! (scene → bins → tiles), with the front half (vertex shading, setup, binning) parallel too.
+//!
+//! Non-goals: GLSL and Cranelift (kernels are `extern "C"` functions over the `#[repr(C)]`
+//! types of [`abi`]; this crate's tests write them in Rust), GL's state machine and texture
+//! objects (the `engine` crate), multisampling, polygon offset, polygon modes other than
+//! fill, line stipple, wide and antialiased lines, logic ops, dithering, accumulation.
+//!
+//! Measured (2-core machine, other jobs running; `cargo bench -p tessera-bench --bench
+//! raster`): MEASURED_NUMBER.
+//!
+//! # A draw
+//!
+//! ```text
+//! let program = unsafe { Program::new(vertex_kernel, fragment_kernel, env) }; // the ABI contract
+//! let draw = Draw { program: &program, vertices, elements, mode, outputs, inputs, state, loop_budget };
+//! let stats = renderer.draw(&mut framebuffer, &draw)?;      // or raster::draw(fb, &draw, pool)
+//! ```
+//!
+//! - [`Draw`]: vertex data (`n_inputs` floats per vertex), [`Elements`] (a range or u8/u16/u32
+//!   indices), the [`state::PrimitiveMode`], where the vertex kernel put position, point size
+//!   and clip vertex ([`VertexOutputs`]), the fragment input map ([`FragInput`]: front slot,
+//!   optional back slot, colour and clamp flags) and all [`RasterState`].
+//! - [`Renderer`] owns a rayon pool of a chosen size; [`draw()`] uses a pool you pass (or the
+//!   global one). Results are bit-identical for every thread count and tile order.
+//! - Errors ([`DrawError`]) are data: bad slots, indices beyond the vertex data, ragged
+//!   vertex data, a kernel's loop-limit status. No input makes a draw panic.
+//! - [`kernel`] evaluates the ABI's planes for a 4x2 block, for kernels written in Rust.
+//! - [`fpenv::FtzGuard`] sets FTZ|DAZ around kernel calls; anyone calling kernels uses it.
+//!
+//! Stages, one module each: [`vertex`](crate) shading and reuse, `prim` assembly, `clip`,
+//! `setup`, `bin`, `tile` (descent, lines, points, fragment pipeline), `stencil`, `depth`,
+//! `blend`, [`framebuffer`], `sched` (the phases on the pool), [`limits`].
 
 #![warn(missing_docs)]
 

@@ -334,14 +334,14 @@ impl TileRaster<'_> {
         let job = self.job;
         let ops = &job.ops;
         let t = &job.targets;
-        let lane_index = |l: usize| (y as usize + (l >> 2)) * t.width + x as usize + (l & 3);
+        let lane_index = |l: usize| pixel_index(t, x, y, l);
         let (fx, fy) = ((x - prim.ref_x) as f32, (y - prim.ref_y) as f32);
         let mut z = [0.0f32; LANES];
         for (l, zl) in z.iter_mut().enumerate() {
             *zl = prim.z.at(fx + (l & 3) as f32, fy + (l >> 2) as f32);
         }
         if ops.early {
-            mask = self.stencil_depth(mask, &z, prim.front, &lane_index);
+            mask = self.stencil_depth(mask, &z, prim.front, x, y);
             if mask == 0 {
                 return;
             }
@@ -366,7 +366,7 @@ impl TileRaster<'_> {
             if ops.writes_depth {
                 z = self.quad.depth;
             }
-            mask = self.stencil_depth(mask, &z, prim.front, &lane_index);
+            mask = self.stencil_depth(mask, &z, prim.front, x, y);
         }
         if mask == 0 {
             return;
@@ -392,13 +392,7 @@ impl TileRaster<'_> {
     }
 
     /// The stencil and depth tests of the lanes in `mask`; returns the lanes that pass.
-    fn stencil_depth(
-        &self,
-        mut mask: u32,
-        z: &[f32; LANES],
-        front: bool,
-        lane_index: &dyn Fn(usize) -> usize,
-    ) -> u32 {
+    fn stencil_depth(&self, mut mask: u32, z: &[f32; LANES], front: bool, x: i32, y: i32) -> u32 {
         let ops = &self.job.ops;
         if ops.stencil.is_none() && ops.depth.is_none() {
             return mask;
@@ -408,15 +402,14 @@ impl TileRaster<'_> {
         while m != 0 {
             let l = m.trailing_zeros() as usize;
             m &= m - 1;
-            let i = lane_index(l);
+            let i = pixel_index(t, x, y, l);
             let face = ops.stencil.as_ref().map(|f| &f[usize::from(!front)]);
-            // SAFETY: lane `l` is covered, so pixel `i` is in the buffers and in our tile.
-            let stencil = face.map(|f| (f, unsafe { &mut *t.stencil.add(i) }));
-            if let Some((f, s)) = &stencil {
-                if !f.test(**s) {
-                    let new = f.update(f.fail, **s);
+            if let Some(f) = face {
+                // SAFETY: lane `l` is covered, so pixel `i` is in the buffers and in our tile.
+                let stored = unsafe { *t.stencil.add(i) };
+                if !f.test(stored) {
                     // SAFETY: as above.
-                    unsafe { *t.stencil.add(i) = new };
+                    unsafe { *t.stencil.add(i) = f.update(f.fail, stored) };
                     mask &= !(1 << l);
                     continue;
                 }
@@ -426,8 +419,12 @@ impl TileRaster<'_> {
                 .depth
                 .as_ref()
                 .is_none_or(|d| unsafe { depth::test(d, t.depth, i, z[l]) });
-            if let Some((f, s)) = stencil {
-                *s = f.update(if pass { f.depth_pass } else { f.depth_fail }, *s);
+            if let Some(f) = face {
+                // SAFETY: as above; the depth test does not touch the stencil buffer.
+                unsafe {
+                    let s = t.stencil.add(i);
+                    *s = f.update(if pass { f.depth_pass } else { f.depth_fail }, *s);
+                }
             }
             if !pass {
                 mask &= !(1 << l);
@@ -435,6 +432,12 @@ impl TileRaster<'_> {
         }
         mask
     }
+}
+
+/// Buffer index of lane `l` of the block at `(x, y)`.
+#[inline]
+fn pixel_index(t: &Targets, x: i32, y: i32, l: usize) -> usize {
+    (y as usize + (l >> 2)) * t.width + x as usize + (l & 3)
 }
 
 #[inline]
