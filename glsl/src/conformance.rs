@@ -253,10 +253,8 @@ pub fn parse_shader_test(text: &str) -> ShaderTest {
                     }
                 }
             }
-            "test" => {
-                if trimmed.split_whitespace().take(2).eq(["link", "error"]) {
-                    t.expect_link_error = true;
-                }
+            "test" if trimmed.split_whitespace().take(2).eq(["link", "error"]) => {
+                t.expect_link_error = true;
             }
             _ => {}
         }

@@ -145,9 +145,7 @@ fn too_many_attributes_fail_to_link() {
         "{decls}void main() {{ gl_Position = {}; }}",
         sum.join(" + ")
     );
-    let e = build_with(&[&vs], &[TRIVIAL_FS], &LinkOptions::default())
-        .err()
-        .expect("must fail");
+    let e = build_with(&[&vs], &[TRIVIAL_FS], &LinkOptions::default()).expect_err("must fail");
     assert!(e.contains("too many vertex attributes"), "{e}");
 }
 

@@ -232,9 +232,9 @@ impl Runner {
                 (None, n) => return Err(format!("attribute {n}")),
             };
             let n = a.ty.components().min(4) as usize;
-            for i in 0..n {
+            for (i, x) in v.iter().enumerate().take(n) {
                 if let Some(slot) = inputs.get_mut(a.first_slot as usize + i) {
-                    *slot = v[i];
+                    *slot = *x;
                 }
             }
         }
@@ -426,7 +426,7 @@ impl Runner {
                     (4, [l, r, b, t]) => ortho(*l, *r, *b, *t),
                     _ => return skip(format!("command `{line}'")),
                 });
-                self.fill_state().or_else(|m| skip(m))
+                self.fill_state().or_else(skip)
             }
             ["color", ..] => {
                 let v = floats(line);
@@ -436,7 +436,7 @@ impl Runner {
                 self.color = [v[0], v[1], v[2], v[3]];
                 Ok(())
             }
-            ["uniform", ..] => self.set_uniform(line).or_else(|m| skip(m)),
+            ["uniform", ..] => self.set_uniform(line).or_else(skip),
             ["draw", "rect", "ortho", ..] | ["draw", "rect", ..] => {
                 let ortho = words.get(2) == Some(&"ortho");
                 let v = floats(line);
@@ -479,7 +479,7 @@ impl Runner {
                     (w / 2, h / 2),
                     (w / 3, 2 * h / 3),
                 ] {
-                    self.probe(x, y, v).or_else(|m| fail(m))?;
+                    self.probe(x, y, v).or_else(fail)?;
                 }
                 Ok(())
             }
@@ -500,7 +500,7 @@ impl Runner {
                 } else {
                     [v[0] as u32, v[1] as u32, v[2] as u32, v[3] as u32]
                 };
-                self.probe_rect(r, &v[4..4 + n]).or_else(|m| fail(m))
+                self.probe_rect(r, &v[4..4 + n]).or_else(fail)
             }
             ["probe", kind, ..] | ["relative", "probe", kind, ..] if kind.starts_with("rgb") => {
                 let n = if *kind == "rgba" { 4 } else { 3 };
@@ -516,7 +516,7 @@ impl Runner {
                 } else {
                     (v[0] as u32, v[1] as u32)
                 };
-                self.probe(x, y, &v[2..2 + n]).or_else(|m| fail(m))
+                self.probe(x, y, &v[2..2 + n]).or_else(fail)
             }
             _ => skip(format!(
                 "command `{}'",

@@ -25,8 +25,11 @@ fn shader_tests(dir: &Path) -> Vec<PathBuf> {
     out
 }
 
-/// (agreeing, total, disagreements with their logs) for the files under `rel`.
-fn run(rel: &str) -> Option<(usize, usize, Vec<(String, String)>)> {
+/// What [`run`] found: files agreeing, files run, and the disagreements with their logs.
+type Tally = (usize, usize, Vec<(String, String)>);
+
+/// The [`Tally`] of the files under `rel`.
+fn run(rel: &str) -> Option<Tally> {
     let dir = Path::new(PIGLIT).join(rel);
     if !dir.is_dir() {
         eprintln!("piglit not found at {}: skipping", dir.display());

@@ -162,8 +162,6 @@ fn link_error_varying_not_written() {
         .replacen("gl_FragColor = color;", "gl_FragColor = color * fog;", 1)],
     );
     assert!(vs.ok && fs.ok, "{}{}", vs.info_log, fs.info_log);
-    let log = link(&[&vs, &fs], &LinkOptions::default())
-        .err()
-        .expect("link must fail");
+    let log = link(&[&vs, &fs], &LinkOptions::default()).expect_err("link must fail");
     check_snapshot("link_varying_not_written", &log);
 }

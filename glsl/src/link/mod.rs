@@ -76,6 +76,9 @@ pub fn link(shaders: &[&Shader], options: &LinkOptions) -> Result<Program, Strin
     interface::build(&vplan, &fplan, options, diags)
 }
 
+/// A function of one of a stage's shaders: (shader index, function).
+type FnRef = (usize, FnId);
+
 /// `name` of stage `stage` for messages.
 fn stage_name(stage: Stage) -> &'static str {
     match stage {
@@ -202,9 +205,9 @@ fn plan<'a>(stage: Stage, shaders: Vec<&'a Hir>, diags: &mut Diagnostics) -> Opt
     };
     // Reachable functions, unresolved calls and recursion (an iterative depth-first search
     // with colours: 1 = on the stack, 2 = done).
-    let mut colour: HashMap<(usize, FnId), u8> = HashMap::new();
-    let mut stack: Vec<((usize, FnId), Vec<(usize, FnId)>)> = Vec::new();
-    let callees = |node: (usize, FnId), diags: &mut Diagnostics| -> Vec<(usize, FnId)> {
+    let mut colour: HashMap<FnRef, u8> = HashMap::new();
+    let mut stack: Vec<(FnRef, Vec<FnRef>)> = Vec::new();
+    let callees = |node: FnRef, diags: &mut Diagnostics| -> Vec<FnRef> {
         let h = shaders[node.0];
         let mut cs = Vec::new();
         if let Some(body) = &h.func(node.1).body {

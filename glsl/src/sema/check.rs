@@ -501,12 +501,11 @@ impl<'a> Checker<'a> {
                 continue;
             };
             let var = self.hir.var(v);
-            let output = match var.kind {
-                VarKind::Varying { .. } => true,
-                VarKind::Builtin(Role::VertexOutput(_)) => true,
-                VarKind::Builtin(Role::FragmentVarying(_)) => true,
-                _ => false,
-            };
+            let output = matches!(
+                var.kind,
+                VarKind::Varying { .. }
+                    | VarKind::Builtin(Role::VertexOutput(_) | Role::FragmentVarying(_))
+            );
             if !output {
                 self.error(
                     id.span,

@@ -496,7 +496,7 @@ impl<'c, 'a, 'u> FnLower<'c, 'a, 'u> {
             | ExprKind::Field(..)
             | ExprKind::Swizzle(..) => {
                 let p = self.place(e);
-                self.read(&p, &x.ty)
+                self.read(&p)
             }
             ExprKind::Unary(op, a) => {
                 let v = self.rvalue(*a);
@@ -541,7 +541,7 @@ impl<'c, 'a, 'u> FnLower<'c, 'a, 'u> {
                 let new = match op {
                     None => self.rvalue(*r),
                     Some(op) => {
-                        let old = self.read(&p, lt);
+                        let old = self.read(&p);
                         let rv = self.rvalue(*r);
                         ops::binary(self, &hir.types, *op, lt, &old, ty(*r), &rv)
                     }
@@ -552,7 +552,7 @@ impl<'c, 'a, 'u> FnLower<'c, 'a, 'u> {
             ExprKind::IncDec { inc, post, operand } => {
                 let p = self.place(*operand);
                 let t = ty(*operand);
-                let old = self.read(&p, t);
+                let old = self.read(&p);
                 let (one, op) = match (t.scalar(), inc) {
                     (Some(Scalar::Int), true) => (self.int(1), BinOp::IAdd),
                     (Some(Scalar::Int), false) => (self.int(1), BinOp::ISub),
@@ -680,7 +680,7 @@ impl<'c, 'a, 'u> FnLower<'c, 'a, 'u> {
                 ParamDir::Out => writebacks.push((self.place(a), var.ty.clone(), at)),
                 ParamDir::InOut => {
                     let p = self.place(a);
-                    ins.extend(self.read(&p, &at));
+                    ins.extend(self.read(&p));
                     writebacks.push((p, var.ty.clone(), at));
                 }
             }

@@ -15,7 +15,7 @@ mod func;
 pub(crate) mod place;
 
 use super::hir::{FnId, Hir, VarId, VarKind};
-use crate::builtins::variables::{FragmentOutput, Role, VertexOutput};
+use crate::builtins::variables::{FragmentOutput, Role};
 use crate::diag::Diagnostic;
 use crate::ir::{
     Function, InputSlot, Module, OutputSlot, SamplerSlot, ScalarType, Stage, TexDim, UniformEntry,
@@ -339,12 +339,14 @@ impl<'a> StageCx<'a, '_> {
             return g;
         }
         let ty = self.var_type(shader, v);
-        let output = match (self.plan.stage, var.kind) {
-            (Stage::Vertex, VarKind::Varying { .. }) => true,
-            (_, VarKind::Builtin(Role::VertexOutput(VertexOutput::Position))) => true,
-            (_, VarKind::Builtin(Role::VertexOutput(_) | Role::FragmentOutput(_))) => true,
-            _ => false,
-        } && self.plan.written.contains(&var.name);
+        let output = matches!(
+            (self.plan.stage, var.kind),
+            (Stage::Vertex, VarKind::Varying { .. })
+                | (
+                    _,
+                    VarKind::Builtin(Role::VertexOutput(_) | Role::FragmentOutput(_))
+                )
+        ) && self.plan.written.contains(&var.name);
         if !output {
             return self.plain_global(&var.name, &ty, &hir.types);
         }

@@ -340,8 +340,8 @@ impl FnLower<'_, '_, '_> {
         }
     }
 
-    /// Reads the value of place `p`, of type `ty`.
-    pub fn read(&mut self, p: &Place, ty: &Type) -> Vec<ValueId> {
+    /// Reads the value of place `p`.
+    pub fn read(&mut self, p: &Place) -> Vec<ValueId> {
         if let Some(split) = dyn_after_swizzle(&p.steps) {
             // `v.zyx[i]`: read the swizzle, then index the computed vector.
             let head = Place {
@@ -351,13 +351,13 @@ impl FnLower<'_, '_, '_> {
             };
             let hty =
                 walk(&self.hir().types, &p.ty, &p.steps[..split]).map_or(Type::Error, |w| w.ty);
-            let vals = self.read(&head, &hty);
+            let vals = self.read(&head);
             let rest = Place {
                 root: Root::Values(vals),
                 ty: hty,
                 steps: p.steps[split..].to_vec(),
             };
-            return self.read(&rest, ty);
+            return self.read(&rest);
         }
         match &p.root {
             Root::Var(var) => self.read_flat(*var, &p.ty, &p.steps),
@@ -715,8 +715,7 @@ impl FnLower<'_, '_, '_> {
             ty: p.ty.clone(),
             steps: p.steps[..split].to_vec(),
         };
-        let hty = walk(&self.hir().types, &p.ty, &head.steps).map_or(Type::Error, |w| w.ty);
-        let old = self.read(&head, &hty);
+        let old = self.read(&head);
         let Some(&x) = vals.first() else { return };
         let n = old.len();
         let new: Vec<ValueId> = old
