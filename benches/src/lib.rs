@@ -4,15 +4,20 @@
 //! - [`scene`]: the 17 tutorial scenes of `shaders/tutorial/scene.json` as plain data.
 //! - [`mesa`]: [`mesa::MesaGl`], which draws those scenes exactly as a GLUT program of the
 //!   tutorial would, on llvmpipe, in process (the `mesa-ref` binary writes the reference images).
+//! - [`lavapipe`]: [`lavapipe::Lavapipe`], the same scenes through Vulkan on lavapipe, with the
+//!   shaders ported to GLSL 450 and the GL state in one uniform block.
+//! - [`renderer`]: the [`renderer::SceneRenderer`] trait both implement, for harnesses.
 //! - [`rgba`], [`stats`]: images (PNG, comparison) and timing statistics shared by the renderers.
 //!
-//! Mesa is loaded at run time (`libloading`), so this crate builds without Mesa; a missing
-//! library is a [`mesa::MesaError`] naming the Debian package to install.
+//! Mesa and the Vulkan loader are loaded at run time (`libloading`, `ash`), so this crate builds
+//! without them; a missing library is an error naming the Debian package to install.
 //!
 //! Non-goals: rendering anything but the tutorial scenes; Mesa drivers other than llvmpipe.
 
+pub mod lavapipe;
 pub mod math;
 pub mod mesa;
+pub mod renderer;
 pub mod rgba;
 pub mod scene;
 pub mod stats;

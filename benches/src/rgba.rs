@@ -97,6 +97,8 @@ impl Error for ImageError {
 pub struct ImageDiff {
     /// Pixels compared.
     pub pixels: u64,
+    /// Pixels that differ at all.
+    pub differing: u64,
     /// Pixels whose largest channel difference exceeds 1/255.
     pub over_1: u64,
     /// Pixels whose largest channel difference exceeds 2/255.
@@ -114,6 +116,7 @@ pub fn compare(a: &RgbaImage, b: &RgbaImage) -> Option<ImageDiff> {
     }
     let mut diff = ImageDiff {
         pixels: u64::from(a.width) * u64::from(a.height),
+        differing: 0,
         over_1: 0,
         over_2: 0,
         max: 0,
@@ -131,6 +134,7 @@ pub fn compare(a: &RgbaImage, b: &RgbaImage) -> Option<ImageDiff> {
             .map(|(x, y)| x.abs_diff(*y))
             .max()
             .unwrap_or(0);
+        diff.differing += u64::from(d > 0);
         diff.over_1 += u64::from(d > 1);
         diff.over_2 += u64::from(d > 2);
         if d > diff.max {

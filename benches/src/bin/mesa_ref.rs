@@ -1,10 +1,14 @@
-//! `mesa-ref`: renders the tutorial scenes with Mesa's llvmpipe into PNG reference images and,
-//! with `--frames`, times them.
+//! `mesa-ref`: renders the tutorial scenes with Mesa's llvmpipe (or lavapipe) into PNG
+//! reference images and, with `--frames`, times them.
 //!
 //! ```text
 //! cargo run --release -p tessera-bench --bin mesa-ref -- [--size WxH] [--out DIR]
 //!     [--scene NAME]... [--threads N] [--frames N] [--torus-triangles 20000|200000]
+//!     [--driver llvmpipe|lavapipe] [--compare DIR]
 //! ```
+//!
+//! `--compare DIR` compares each image with `DIR/<name>.png` and prints the number of pixels
+//! differing at all, by more than 1/255 and by more than 2/255, and the largest difference.
 //!
 //! Per scene it writes `DIR/<name>.png` (the first frame, `time` = 100) and, with `--frames N`,
 //! prints the program build-to-first-pixel time (compile + link + the first draw, where llvmpipe
@@ -16,10 +20,22 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Duration;
 
-use clap::Parser;
+use clap::{Parser, ValueEnum};
+use tessera_bench::lavapipe::Lavapipe;
 use tessera_bench::mesa::MesaGl;
-use tessera_bench::scene::{MeshChoice, TutorialSet};
+use tessera_bench::renderer::SceneRenderer;
+use tessera_bench::rgba::{self, RgbaImage};
+use tessera_bench::scene::{MeshChoice, TutorialScene, TutorialSet};
 use tessera_bench::stats::{load_average, FrameStats};
+
+/// The Mesa driver to render with.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+enum Driver {
+    /// OpenGL on llvmpipe (EGL surfaceless).
+    Llvmpipe,
+    /// Vulkan on lavapipe.
+    Lavapipe,
+}
 
 /// Render the tutorial scenes with Mesa llvmpipe (reference images and timings).
 #[derive(Parser, Debug)]
@@ -46,6 +62,12 @@ struct Args {
     /// Directory holding scene.json and the shaders.
     #[arg(long, default_value_os_t = TutorialSet::default_dir())]
     tutorial: PathBuf,
+    /// Driver to render with.
+    #[arg(long, value_enum, default_value_t = Driver::Llvmpipe)]
+    driver: Driver,
+    /// Compare each image with DIR/<name>.png.
+    #[arg(long)]
+    compare: Option<PathBuf>,
 }
 
 fn parse_size(s: &str) -> Result<(u32, u32), String> {
@@ -82,35 +104,13 @@ fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
             known.join(", ")
         )
     })?;
-    let names: Vec<String> = if args.scenes.is_empty() {
-        set.scenes.iter().map(|s| s.name.clone()).collect()
+    let names: Vec<&str> = if args.scenes.is_empty() {
+        set.scenes.iter().map(|s| s.name.as_str()).collect()
     } else {
-        args.scenes.clone()
+        args.scenes.iter().map(String::as_str).collect()
     };
-    let threads = args
-        .threads
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    let gl = MesaGl::new(threads)?;
-    let (w, h) = args.size;
-    println!(
-        "{} | {} | {}",
-        gl.info().renderer,
-        gl.info().version,
-        gl.info().egl
-    );
-    println!(
-        "LP_NUM_THREADS={threads}, {w}x{h}, torus {} triangles",
-        args.torus_triangles
-    );
-    std::fs::create_dir_all(&args.out).map_err(|e| format!("{}: {e}", args.out.display()))?;
-    print_load("before");
-    if args.frames > 0 {
-        println!(
-            "{:<20} {:>9} {:>10} {:>10} {:>10} {:>9}",
-            "scene", "build+1st", "median ms", "min ms", "max ms", "Mpix/s"
-        );
-    }
-    for name in &names {
+    let mut scenes = Vec::new();
+    for name in names {
         let mut scene = set
             .scene(name)
             .ok_or_else(|| format!("--scene {name}: no such scene in scene.json"))?
@@ -118,28 +118,63 @@ fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
         if let MeshChoice::Torus { grid: g, .. } = &mut scene.mesh {
             *g = grid;
         }
-        let mut p = gl.prepare(&scene, w, h)?;
-        let first = gl.draw_frame(&mut p)?;
+        scenes.push(scene);
+    }
+    let threads = args
+        .threads
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    std::fs::create_dir_all(&args.out).map_err(|e| format!("{}: {e}", args.out.display()))?;
+    match args.driver {
+        Driver::Llvmpipe => render_all(&MesaGl::new(threads)?, &scenes, &args),
+        Driver::Lavapipe => render_all(&Lavapipe::new(threads)?, &scenes, &args),
+    }
+}
+
+/// Renders (and times, and compares) every scene with `r`.
+fn render_all<R: SceneRenderer>(
+    r: &R,
+    scenes: &[TutorialScene],
+    args: &Args,
+) -> Result<(), Box<dyn std::error::Error>> {
+    let (w, h) = args.size;
+    println!("{}", r.describe());
+    println!("{w}x{h}, torus {} triangles", args.torus_triangles);
+    print_load("before");
+    if args.frames > 0 {
+        println!(
+            "{:<20} {:>9} {:>10} {:>10} {:>10} {:>9}",
+            "scene", "build+1st", "median ms", "min ms", "max ms", "Mpix/s"
+        );
+    }
+    for scene in scenes {
+        let name = &scene.name;
+        let mut p = r.prepare(scene, w, h)?;
+        let first = r.draw_frame(&mut p)?;
+        let image = r.read_rgba(&p)?;
         let path = args.out.join(format!("{name}.png"));
-        gl.read_rgba(&p)?.write_png(&path)?;
+        image.write_png(&path)?;
+        let comparison = match &args.compare {
+            Some(dir) => compare_with(&image, &dir.join(format!("{name}.png")))?,
+            None => String::new(),
+        };
         if args.frames == 0 {
-            println!("{name}: {}", path.display());
+            println!("{name}: {}{comparison}", path.display());
             continue;
         }
-        p.set_time(0.0);
-        gl.draw_frame(&mut p)?;
+        R::set_time(&mut p, 0.0);
+        r.draw_frame(&mut p)?;
         let mut times = Vec::with_capacity(args.frames);
         for frame in 1..=args.frames {
-            p.set_time(frame as f32);
-            times.push(gl.draw_frame(&mut p)?);
+            R::set_time(&mut p, frame as f32);
+            times.push(r.draw_frame(&mut p)?);
         }
         let Some(stats) = FrameStats::of(&times) else {
             continue;
         };
         println!(
-            "{:<20} {:>9.1} {:>10.3} {:>10.3} {:>10.3} {:>9.1}",
+            "{:<20} {:>9.1} {:>10.3} {:>10.3} {:>10.3} {:>9.1}{comparison}",
             name,
-            ms(p.build_time() + first),
+            ms(R::build_time(&p) + first),
             ms(stats.median),
             ms(stats.min),
             ms(stats.max),
@@ -148,6 +183,35 @@ fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
     }
     print_load("after");
     Ok(())
+}
+
+/// The comparison of `image` with the PNG at `path`, as a column of the report.
+fn compare_with(
+    image: &RgbaImage,
+    path: &std::path::Path,
+) -> Result<String, Box<dyn std::error::Error>> {
+    let reference = RgbaImage::read_png(path)?;
+    let d = rgba::compare(image, &reference).ok_or_else(|| {
+        format!(
+            "{}: {}x{} does not match the image size {}x{}",
+            path.display(),
+            reference.width,
+            reference.height,
+            image.width,
+            image.height
+        )
+    })?;
+    let at = d
+        .max_at
+        .map_or(String::new(), |(x, y)| format!(" at ({x},{y})"));
+    Ok(format!(
+        "  vs {}: differing {} px, >1/255 {} px, >2/255 {} px, max {}{at}",
+        path.display(),
+        d.differing,
+        d.over_1,
+        d.over_2,
+        d.max
+    ))
 }
 
 fn main() -> ExitCode {

@@ -62,3 +62,11 @@ impl Drop for EnvLease {
         };
     }
 }
+
+/// Serializes the tests that start Mesa drivers: they share this process's thread count, and
+/// some count the `llvmpipe-N` threads, which llvmpipe and lavapipe both name that way.
+#[cfg(test)]
+pub(crate) fn test_lock() -> std::sync::MutexGuard<'static, ()> {
+    static LOCK: Mutex<()> = Mutex::new(());
+    LOCK.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
+}

@@ -714,18 +714,11 @@ impl From<MeshError> for MesaError {
 #[cfg(test)]
 mod tests {
     use std::path::Path;
-    use std::sync::{Mutex, MutexGuard};
 
     use super::*;
+    use crate::mesa::env::test_lock as lock;
     use crate::rgba;
     use crate::scene::{MeshChoice, TutorialSet};
-
-    /// Mesa tests share the process's driver; one at a time keeps their thread counts apart.
-    static MESA: Mutex<()> = Mutex::new(());
-
-    fn lock() -> MutexGuard<'static, ()> {
-        MESA.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
-    }
 
     fn set() -> TutorialSet {
         TutorialSet::load(&TutorialSet::default_dir()).unwrap()

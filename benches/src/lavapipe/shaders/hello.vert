@@ -1,0 +1,4 @@
+void tutorial_main()
+{
+	gl_Position = ftransform_gl();
+}
