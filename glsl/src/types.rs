@@ -147,15 +147,6 @@ impl Type {
         }
     }
 
-    /// Number of components of a scalar (1) or vector (N).
-    pub fn vector_size(&self) -> Option<u8> {
-        match self {
-            Type::Scalar(_) => Some(1),
-            Type::Vector(_, n) => Some(*n),
-            _ => None,
-        }
-    }
-
     /// Whether this is a scalar, vector or matrix.
     pub fn is_basic(&self) -> bool {
         matches!(

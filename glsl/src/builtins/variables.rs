@@ -324,6 +324,14 @@ pub const BUILTIN_VARS: &[BuiltinVar] = &[
     ),
 ];
 
+/// The name of vertex output `o` (`gl_FrontColor`).
+pub fn vertex_output_name(o: VertexOutput) -> &'static str {
+    BUILTIN_VARS
+        .iter()
+        .find(|b| b.role == Role::VertexOutput(o))
+        .map_or("", |b| b.name)
+}
+
 /// The built-in variable `name` of `stage` at `version` (not the uniform state).
 pub fn lookup(name: &str, stage: Stage, version: u32) -> Option<&'static BuiltinVar> {
     BUILTIN_VARS

@@ -3,7 +3,9 @@
 //! uniforms and attributes with GL names and locations, and the varying links.
 
 use super::LinkOptions;
+use crate::builtins::variables::{self, FragmentVarying, Role};
 use crate::diag::{Diagnostic, Diagnostics};
+use crate::ir::Stage;
 use crate::ir::{
     self, Block, Function, Module, Op, OutputSlot, ScalarType, Stmt, UniformEntry, UniformSource,
     ValueId, VarKind,
@@ -145,23 +147,24 @@ fn compact_outputs(l: &mut Lowered) {
     }
 }
 
-/// The vertex outputs that feed fragment input `k`: front, and back for the colours.
+/// The vertex outputs that feed fragment input `k`: the front one, the back one for the
+/// two-sided colours, and whether it is a colour.
 fn sources(k: &IoSlot) -> (IoSlot, Option<IoSlot>, bool) {
-    let with = |var: &str| IoSlot {
-        var: var.to_string(),
+    let with = |o| IoSlot {
+        var: variables::vertex_output_name(o).to_string(),
         ..k.clone()
     };
-    match k.var.as_str() {
-        "gl_Color" => (with("gl_FrontColor"), Some(with("gl_BackColor")), true),
-        "gl_SecondaryColor" => (
-            with("gl_FrontSecondaryColor"),
-            Some(with("gl_BackSecondaryColor")),
-            true,
-        ),
+    match variables::lookup(&k.var, Stage::Fragment, 120).map(|b| b.role) {
+        Some(Role::FragmentVarying(v)) => {
+            let (front, back) = v.sources();
+            let is_color = matches!(v, FragmentVarying::Color | FragmentVarying::SecondaryColor);
+            (with(front), back.map(with), is_color)
+        }
         _ => (k.clone(), None, false),
     }
 }
 
+/// The GL type of a state field.
 fn state_gl_type(t: StateType) -> GlType {
     match t {
         StateType::Float => GlType::Float,

@@ -204,7 +204,6 @@ impl<'a> Checker<'a> {
             written: false,
             max_index: None,
             dynamic_index: false,
-            explicit_size: false,
         });
         VarId(self.hir.vars.len() as u32 - 1)
     }
@@ -816,7 +815,6 @@ impl<'a> Checker<'a> {
         }
         let v = self.var_mut(old);
         v.ty = ty.clone();
-        v.explicit_size = true;
         if global {
             if init.is_some() {
                 v.init = init;
@@ -870,7 +868,6 @@ impl<'a> Checker<'a> {
             }
             let var = self.var_mut(v);
             var.ty = ty.clone();
-            var.explicit_size = true;
         }
         if list.ty.invariant {
             self.var_mut(v).invariant = true;

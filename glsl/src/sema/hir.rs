@@ -114,9 +114,6 @@ pub struct Var {
     pub max_index: Option<u32>,
     /// Indexed with a non-constant expression somewhere.
     pub dynamic_index: bool,
-    /// The size the shader gave an unsized array explicitly (`gl_TexCoord[4]` redeclared),
-    /// as opposed to one implied by the indices used.
-    pub explicit_size: bool,
 }
 
 /// Swizzle components (`.zyx` is `[2, 1, 0]`).
