@@ -78,8 +78,8 @@ impl ClipPlanes {
     pub fn outcode(&self, v: &ClipVertex) -> u32 {
         let mut code = 0;
         for k in 0..self.n_equations() {
-            // `!(d >= 0)` also puts NaN outside.
-            if !(self.distance(v, k) >= 0.0) {
+            let d = self.distance(v, k);
+            if d.is_nan() || d < 0.0 {
                 code |= 1 << k;
             }
         }
@@ -213,7 +213,7 @@ pub(crate) fn clip_segment(
             (true, true) => {}
         }
     }
-    if !(t0 < t1) {
+    if t0.is_nan() || t1.is_nan() || t0 >= t1 {
         return false;
     }
     tmp.n = 0;

@@ -44,7 +44,8 @@ mod tests {
 
     #[test]
     fn all_functions_against_the_spec() {
-        let funcs: [(CompareFunc, fn(u32, u32) -> bool); 8] = [
+        type Reference = fn(u32, u32) -> bool;
+        let funcs: [(CompareFunc, Reference); 8] = [
             (Never, |_, _| false),
             (Less, |a, b| a < b),
             (Equal, |a, b| a == b),

@@ -67,10 +67,18 @@ pub fn depth_to_d24(z: f32) -> u32 {
     (f64::from(z) * f64::from(D24_MAX)).round() as u32
 }
 
+/// `c` clamped to [0, 1], with NaN mapped to 0 (`f32::clamp` would keep the NaN, and a NaN
+/// colour must still store as a defined value).
+#[inline]
+#[allow(clippy::manual_clamp)]
+pub fn saturate(c: f32) -> f32 {
+    c.max(0.0).min(1.0)
+}
+
 /// GL's conversion of a colour channel to 8 bits: `round(clamp(c, 0, 1) * 255)`; NaN is 0.
 #[inline]
 pub fn unorm8(c: f32) -> u8 {
-    (c.max(0.0).min(1.0) * 255.0).round() as u8
+    (saturate(c) * 255.0).round() as u8
 }
 
 enum ColorBuffer {

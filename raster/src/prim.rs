@@ -71,7 +71,7 @@ pub(crate) fn get(mode: PrimitiveMode, n: usize, i: usize) -> Assembled {
         Polygon => ([0, i + 1, i + 2], 0),
         Quads => {
             let q = 4 * (i / 2);
-            let v = if i % 2 == 0 {
+            let v = if i.is_multiple_of(2) {
                 [q, q + 1, q + 2]
             } else {
                 [q, q + 2, q + 3]
@@ -81,7 +81,7 @@ pub(crate) fn get(mode: PrimitiveMode, n: usize, i: usize) -> Assembled {
         QuadStrip => {
             // Quad q is the polygon (2q, 2q+1, 2q+3, 2q+2).
             let q = 2 * (i / 2);
-            let v = if i % 2 == 0 {
+            let v = if i.is_multiple_of(2) {
                 [q, q + 1, q + 3]
             } else {
                 [q, q + 3, q + 2]

@@ -7,7 +7,7 @@
 use crate::bin::Chunk;
 use crate::clip::ClipPlanes;
 use crate::draw::{Draw, DrawError, DrawStats};
-use crate::framebuffer::Framebuffer;
+use crate::framebuffer::{saturate, Framebuffer};
 use crate::limits::{
     GUARD_BAND, MAX_CLIP_PLANES, MAX_DRAW_BUFFERS, MAX_DRAW_VERTICES, MAX_FRAGMENT_INPUTS,
     MAX_VERTEX_SLOTS, MAX_VIEWPORT_SIZE, PRIMS_PER_SETUP_TASK, TILE_ORDER, TILE_SIZE,
@@ -142,7 +142,7 @@ fn validate(draw: &Draw) -> Result<(), DrawError> {
             fk.color_outputs
         )));
     }
-    if vk.n_inputs > 0 && draw.vertices.len() % vk.n_inputs as usize != 0 {
+    if vk.n_inputs > 0 && !draw.vertices.len().is_multiple_of(vk.n_inputs as usize) {
         return Err(DrawError::RaggedVertexData {
             len: draw.vertices.len(),
             n_inputs: vk.n_inputs,
@@ -279,7 +279,7 @@ fn build_ops(fb: &Framebuffer, draw: &Draw) -> FragOps {
     FragOps {
         early: !fk.discards && !fk.writes_depth && st.alpha_test.is_none(),
         alpha: st.alpha_test.map(|mut a| {
-            a.reference = a.reference.max(0.0).min(1.0);
+            a.reference = saturate(a.reference);
             a
         }),
         stencil: st
@@ -288,9 +288,7 @@ fn build_ops(fb: &Framebuffer, draw: &Draw) -> FragOps {
             .map(|s| [Face::new(&s.front), Face::new(&s.back)]),
         depth: st.depth.filter(|_| fb.depth_format().is_some()),
         blend: st.blend,
-        blend_color_clamped: st
-            .blend
-            .map_or([0.0; 4], |b| b.color.map(|c| c.max(0.0).min(1.0))),
+        blend_color_clamped: st.blend.map_or([0.0; 4], |b| b.color.map(saturate)),
         color_mask: st.color_mask,
         writes,
         n_writes,

@@ -15,6 +15,7 @@ use crate::abi::Plane;
 use crate::bin::Chunk;
 use crate::clip::{clip_polygon, clip_segment, ClipPlanes, ClipVertex, Polygon};
 use crate::draw::Elements;
+use crate::framebuffer::saturate;
 use crate::limits::{
     COORD_LIMIT, FIXED_ONE, MAX_CLIPPED_VERTICES, MAX_CLIP_PLANES, MAX_POINT_SIZE, SUBPIXEL_BITS,
 };
@@ -236,14 +237,14 @@ impl Setup {
             let attrs = poly.attr_mut(k);
             for (d, s) in attrs.iter_mut().zip(&self.slots) {
                 let x = shaded.get(v, s.slot);
-                *d = if s.clamp { x.max(0.0).min(1.0) } else { x };
+                *d = if s.clamp { saturate(x) } else { x };
             }
         }
         if self.slots.iter().any(|s| s.flat) {
             let v = shaded.vertex_of(elements, a.provoking);
             for (d, s) in sc.flat.iter_mut().zip(&self.slots) {
                 let x = shaded.get(v, s.slot);
-                *d = if s.clamp { x.max(0.0).min(1.0) } else { x };
+                *d = if s.clamp { saturate(x) } else { x };
             }
             for k in 0..nv {
                 let attrs = poly.attr_mut(k);
@@ -260,8 +261,11 @@ impl Setup {
                 Some(slot) if self.point.program_size => shaded.get(v, slot),
                 _ => self.point.size,
             };
-            // NaN becomes 1 through `max`.
-            sc.point_size = size.max(1.0).min(MAX_POINT_SIZE);
+            sc.point_size = if size.is_nan() {
+                1.0
+            } else {
+                size.clamp(1.0, MAX_POINT_SIZE)
+            };
         }
         true
     }

@@ -12,7 +12,7 @@ use crate::blend::blend;
 use crate::depth;
 use crate::draw::DrawStats;
 use crate::fpenv::FtzGuard;
-use crate::framebuffer::{unorm8, ColorTarget, Targets};
+use crate::framebuffer::{saturate, unorm8, ColorTarget, Targets};
 use crate::limits::{BLOCK_SIZE, FIXED_ONE, MAX_DRAW_BUFFERS, SUBTILE_SIZE, TILE_SIZE};
 use crate::setup::{Coverage, Edge, PixRect, Prim, Segment};
 use crate::state::{AlphaTest, BlendState, DepthState};
@@ -358,7 +358,7 @@ impl TileRaster<'_> {
             if let Some(at) = &ops.alpha {
                 let alpha = &self.quad.color[3];
                 for (l, &a) in alpha.iter().enumerate() {
-                    if !at.func.test(a.max(0.0).min(1.0), at.reference) {
+                    if !at.func.test(saturate(a), at.reference) {
                         mask &= !(1 << l);
                     }
                 }
@@ -442,7 +442,7 @@ fn pixel_index(t: &Targets, x: i32, y: i32, l: usize) -> usize {
 
 #[inline]
 fn store_rgba8(ops: &FragOps, dst: &mut [u8; 4], src: [f32; 4]) {
-    let clamped = src.map(|c| c.max(0.0).min(1.0));
+    let clamped = src.map(saturate);
     let out = match &ops.blend {
         Some(b) => {
             let d = dst.map(|c| f32::from(c) / 255.0);

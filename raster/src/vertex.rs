@@ -83,11 +83,12 @@ fn index_range(elements: &Elements, vertex_count: usize) -> Result<(u32, u32), D
 pub(crate) fn shade(draw: &Draw, env: &KernelEnv) -> Result<Shaded, DrawError> {
     let vk = draw.program.vertex();
     let n_in = vk.n_inputs as usize;
-    let vertex_count = if n_in == 0 {
-        u32::MAX as usize + 1
-    } else {
-        draw.vertices.len() / n_in
-    };
+    // Without inputs any index is valid: the kernel reads nothing per vertex.
+    let vertex_count = draw
+        .vertices
+        .len()
+        .checked_div(n_in)
+        .unwrap_or(u32::MAX as usize + 1);
     let elements = &draw.elements;
     let (lo, hi) = index_range(elements, vertex_count)?;
     let span = (hi - lo) as usize + 1;

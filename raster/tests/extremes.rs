@@ -48,7 +48,7 @@ fn w_near_zero_is_safe() {
         s.draw_on(&r, &mut fb).unwrap();
         assert!(red_counts(&fb).iter().all(|&c| c <= 1), "w = {w}");
         assert!(
-            red_counts(&fb).iter().any(|&c| c == 1),
+            red_counts(&fb).contains(&1),
             "w = {w}: the finite part is visible"
         );
     }
@@ -140,7 +140,7 @@ fn nan_and_infinite_positions_are_dropped() {
             let st = s.draw_on(&r, &mut fb).unwrap();
             assert_eq!(st.primitives_dropped, 4, "{bad} {mode:?}");
             assert!(
-                red_counts(&fb).iter().any(|&c| c == 8),
+                red_counts(&fb).contains(&8),
                 "{bad} {mode:?}: 8 good primitives"
             );
         }

@@ -408,7 +408,8 @@ fn flat_shading_uses_the_provoking_vertex_of_table_2_12() {
         (60.0, 4.0),
     ];
     let quad = [(4.0, 4.0), (60.0, 4.0), (60.0, 60.0), (4.0, 60.0)];
-    let cases: Vec<(PrimitiveMode, Vec<(f64, f64)>, Vec<((i32, i32), usize)>)> = vec![
+    type Case = (PrimitiveMode, Vec<(f64, f64)>, Vec<((i32, i32), usize)>);
+    let cases: Vec<Case> = vec![
         (
             PrimitiveMode::TriangleStrip,
             strip.to_vec(),

@@ -219,6 +219,7 @@ impl Scene {
 
     /// Adds a vertex given in window coordinates (w = 1 unless `w` is given; x, y, z are
     /// pre-multiplied by w so the window position is unchanged).
+    #[allow(clippy::too_many_arguments)]
     pub fn vertex_window(
         &mut self,
         fb_w: u32,
