@@ -214,7 +214,7 @@ fn texel(img: &Image, x: i64, y: i64, z: i64, border: [f32; 4], cmp: Option<(Com
         let i = ((z as usize * img.height as usize) + y as usize) * img.width as usize + x as usize;
         match &img.data {
             TexelData::Rgba32F(v) => v.get(i).copied().unwrap_or(border),
-            TexelData::Rgba8(v) => v.get(i).map_or(border, |t| t.map(|c| c as f32 * (1.0 / 255.0))),
+            TexelData::Rgba8(v) => v.get(i).map_or(border, |t| t.map(|c| c as f32 / 255.0)),
             TexelData::Depth(v) => v.get(i).map_or(border, |&d| [d, d, d, 1.0]),
         }
     };

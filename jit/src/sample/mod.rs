@@ -200,7 +200,10 @@ impl BoundTexture {
         let levels = texture.levels();
         let mut complete = base < levels.len();
         let mut max_level = base;
-        if complete && state.min_filter.uses_mipmaps() && texture.target != TexTarget::Rect {
+        if complete && state.min_filter.uses_mipmaps() && state.max_level < state.base_level {
+            // GL: BASE_LEVEL above MAX_LEVEL makes a mipmapped texture incomplete.
+            complete = false;
+        } else if complete && state.min_filter.uses_mipmaps() && texture.target != TexTarget::Rect {
             let b = &levels[base];
             let mut want = (b.width, b.height, b.depth);
             let top = (state.max_level as usize).min(levels.len() - 1);
