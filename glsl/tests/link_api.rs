@@ -392,3 +392,43 @@ fn link_errors() {
         .err()
         .is_some_and(|e| e.contains("no fragment shader")));
 }
+
+#[test]
+fn texture_lookups_project_and_pass_the_lod() {
+    // 8.7: the Proj forms divide the coordinate (and a shadow reference) by its last
+    // component; Lod passes the level. The echo sampler returns the coordinates it got and,
+    // in the fourth component, the level + 1000 * sampler slot (`interp::EchoSampler`).
+    let vs = "uniform sampler2D s; uniform sampler2DShadow sh; uniform sampler2D ss[3]; uniform int i;\n\
+              varying vec4 a, b, c, d, e;\n\
+              void main() { gl_Position = gl_Vertex;\n\
+              a = texture2DProj(s, vec4(2.0, 4.0, 7.0, 2.0));\n\
+              b = texture2DLod(s, vec2(3.0, 4.0), 2.5);\n\
+              c = shadow2DProj(sh, vec4(1.0, 0.0, 1.5, 2.0));\n\
+              d = texture2D(ss[i], vec2(0.25));\n\
+              e = texture2D(ss[2], vec2(0.25)); }";
+    let fs = "varying vec4 a, b, c, d, e; void main() { gl_FragColor = a + b + c + d + e; }";
+    let p = build(&[vs], &[fs]);
+    let mut block = p.initial_block.clone();
+    set(&p, &mut block, "i", 0, &[7.0]);
+    let o = run_vs(&p, &block, [0.0; 4]);
+    let vec = |n: &str| -> Vec<f32> {
+        ["x", "y", "z", "w"]
+            .iter()
+            .map(|c| output(&p, &o, &format!("{n}.{c}")))
+            .collect()
+    };
+    let slot = |name: &str| {
+        p.vertex
+            .samplers
+            .iter()
+            .position(|s| s.name == name)
+            .expect(name) as f32
+    };
+    assert_eq!(vec("a"), [1.0, 2.0, 0.0, 1000.0 * slot("s")]);
+    assert_eq!(vec("b"), [3.0, 4.0, 0.0, 2.5 + 1000.0 * slot("s")]);
+    // Reference 1.5 / 2 = 0.75 is greater than s = 1 / 2 = 0.5: the comparison fails.
+    assert_eq!(vec("c"), [0.0, 0.0, 0.0, 1000.0 * slot("sh")]);
+    // A dynamic index (7, clamped to 2) selects the same sampler as the constant index 2.
+    assert_eq!(vec("d"), vec("e"));
+    assert_eq!(vec("e")[3], 1000.0 * slot("ss[2]"));
+}
