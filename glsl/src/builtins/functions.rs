@@ -10,8 +10,8 @@
 //! - `matCxR` / `matRxC`: the 1.20 matrices with C columns and R rows (and their transpose);
 //!   `vecC` / `vecR`: vectors of those sizes. Overloads with a non-square matrix need 1.20.
 //!
-//! The semantics of every [`Func`] live in `builtins::lower`, the only place that knows what
-//! a built-in computes.
+//! The 115 lines expand to 313 overloads of 81 functions. The semantics of every [`Func`]
+//! live in `builtins::lower`, the only place that knows what a built-in computes.
 
 use crate::ast::SamplerKind;
 use crate::ir::Stage;

@@ -11,7 +11,7 @@
 //! `gl_BackColor`). Then it lowers both stages to the IR with one shared uniform table, runs
 //! the optimiser, drops dead interface slots (attributes, varyings the other stage does not
 //! read, uniforms no longer referenced), lays out the uniform block and publishes the
-//! tables ([`interface`]). Messages follow Mesa's link log wording.
+//! tables (`interface.rs`). Messages follow Mesa's link log wording.
 //!
 //! A program with only one stage is linked by the engine together with a generated
 //! fixed-function shader for the other one; [`LinkOptions::generated_stage`] says which, so
