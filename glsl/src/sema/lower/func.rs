@@ -321,7 +321,7 @@ impl<'c, 'a, 'u> FnLower<'c, 'a, 'u> {
                     self.stmts(if *b { t } else { e });
                     return;
                 }
-                let cond = self.rvalue(*c)[0];
+                let cond = self.scalar(*c);
                 let then_ = self.block(|l| l.stmts(t));
                 let else_ = self.block(|l| l.stmts(e));
                 self.push(Stmt::If { cond, then_, else_ });
@@ -342,7 +342,7 @@ impl<'c, 'a, 'u> FnLower<'c, 'a, 'u> {
 
     fn condition(&mut self, c: &Cond) -> ValueId {
         match c {
-            Cond::Expr(e) => self.rvalue(*e)[0],
+            Cond::Expr(e) => self.scalar(*e),
             Cond::Decl(v, init) => {
                 let vals = self.rvalue(*init);
                 let l = self.local(self.shader, *v);
@@ -485,6 +485,18 @@ impl<'c, 'a, 'u> FnLower<'c, 'a, 'u> {
         self.zeros(&x.ty)
     }
 
+    /// The value of a scalar expression (a condition, an index).
+    pub fn scalar(&mut self, e: ExprId) -> ValueId {
+        match self.rvalue(e).first() {
+            Some(&v) => v,
+            None => {
+                let span = self.hir().expr(e).span;
+                self.unsupported(span, "internal error: a scalar expression has no value");
+                self.boolean(false)
+            }
+        }
+    }
+
     fn rvalue_inner(&mut self, e: ExprId) -> Vec<ValueId> {
         let hir = self.hir();
         let x = hir.expr(e);
@@ -503,7 +515,7 @@ impl<'c, 'a, 'u> FnLower<'c, 'a, 'u> {
                 ops::unary(self, *op, ty(*a), &v)
             }
             ExprKind::Binary(op @ (hir::BinOp::And | hir::BinOp::Or), a, b) if !self.cheap(*b) => {
-                let l = self.rvalue(*a)[0];
+                let l = self.scalar(*a);
                 let tmp = self.temp("short circuit", 1);
                 self.push(Stmt::Store {
                     var: VarRef::Local(tmp),
@@ -511,7 +523,7 @@ impl<'c, 'a, 'u> FnLower<'c, 'a, 'u> {
                     value: l,
                 });
                 let rhs = self.block(|s| {
-                    let r = s.rvalue(*b)[0];
+                    let r = s.scalar(*b);
                     s.push(Stmt::Store {
                         var: VarRef::Local(tmp),
                         index: Index::Const(0),
@@ -568,7 +580,7 @@ impl<'c, 'a, 'u> FnLower<'c, 'a, 'u> {
                 }
             }
             ExprKind::Ternary(c, a, b) => {
-                let cond = self.rvalue(*c)[0];
+                let cond = self.scalar(*c);
                 if self.cheap(*a) && self.cheap(*b) {
                     let va = self.rvalue(*a);
                     let vb = self.rvalue(*b);

@@ -266,7 +266,7 @@ impl FnLower<'_, '_, '_> {
                     let mut p = self.place(*b);
                     let idx = match hir.expr(*i).value.as_deref() {
                         Some([Cv::I(k)]) if *k >= 0 => Idx::Const(*k as u32),
-                        _ => Idx::Dyn(self.rvalue(*i)[0]),
+                        _ => Idx::Dyn(self.scalar(*i)),
                     };
                     p.steps.push(Step::Index(idx));
                     return p;
@@ -763,7 +763,7 @@ impl FnLower<'_, '_, '_> {
                 };
                 let idx = match hir.expr(*i).value.as_deref() {
                     Some([Cv::I(k)]) if *k >= 0 => Idx::Const(*k as u32),
-                    _ => Idx::Dyn(self.rvalue(*i)[0]),
+                    _ => Idx::Dyn(self.scalar(*i)),
                 };
                 c.prefix.push_str("[]");
                 c.terms.push((idx, n.unwrap_or(1)));
