@@ -3,7 +3,8 @@
 //! by running the same module on the JIT and on the interpreter. Everything is deterministic in
 //! the seed, so a failing case is reproduced from its seed (and dumped with `Display`).
 //!
-//! A module has 1-4 float inputs, 1-4 float outputs in one output variable, typed data
+//! A module has 1-4 float inputs, 1-4 float outputs (`out`) plus the `obs` outputs that receive
+//! the final values of `main`'s variables (so that a wrong store shows in the results), typed data
 //! variables (float, int and bool arrays; each variable is only ever stored and loaded with
 //! its own type, as the front-end guarantees), uniforms of every type (arrays, read with
 //! constant and clamped dynamic indices), up to four samplers (2D, 2D shadow, 3D, cube), up to
@@ -91,6 +92,10 @@ impl Default for GenOptions {
     }
 }
 
+/// Slots of `main`'s variables (`lf`, `li`, `lb`, `garr`, `gi`) copied to the `obs` outputs
+/// at the end, so that a wrong store or load anywhere shows in the results.
+const OBSERVED: u32 = 4 + 3 + 2 + 4 + 2;
+
 /// Uniform entries every generated module has.
 const E_FLOAT: u32 = 0;
 const E_INT: u32 = 1;
@@ -131,6 +136,11 @@ pub fn module(rng: &mut Rng, opts: &GenOptions) -> Module {
                 len: 2,
                 kind: VarKind::Plain,
             },
+            VarDecl {
+                name: "obs".into(),
+                len: OBSERVED,
+                kind: VarKind::Output { base: n_out as u32 },
+            },
         ],
         inputs: floats("in", n_in)
             .into_iter()
@@ -138,6 +148,7 @@ pub fn module(rng: &mut Rng, opts: &GenOptions) -> Module {
             .collect(),
         outputs: floats("out", n_out)
             .into_iter()
+            .chain(floats("obs", OBSERVED as usize))
             .map(|(name, ty)| OutputSlot { name, ty })
             .collect(),
         uniforms: vec![
@@ -386,7 +397,7 @@ impl<'a> FnGen<'a> {
             let l = self.local(name, len);
             self.data.push((VarRef::Local(l), len, t));
         }
-        let n_out = self.module.outputs.len() as u32;
+        let n_out = self.module.globals[0].len;
         self.data
             .push((VarRef::Global(0), n_out, ScalarType::Float));
         self.data.push((VarRef::Global(1), 4, ScalarType::Float));
@@ -399,6 +410,15 @@ impl<'a> FnGen<'a> {
         };
         self.scopes.push(Vec::new());
         let mut body = self.statements(ctx);
+        // Results flow out of callees through their outs: give each one a late value.
+        for (l, slot, ty) in self.f.outs.clone() {
+            let value = self.value(ty, &mut body);
+            body.push(Stmt::Store {
+                var: VarRef::Local(l),
+                index: Index::Const(slot),
+                value,
+            });
+        }
         if self.is_main {
             // Make every output depend on something, so that comparisons see the arithmetic.
             for s in 0..n_out {
@@ -408,6 +428,33 @@ impl<'a> FnGen<'a> {
                     index: Index::Const(s),
                     value: v,
                 });
+            }
+            let observed: Vec<(VarRef, u32, ScalarType)> = self
+                .data
+                .iter()
+                .copied()
+                .filter(|d| d.0 != VarRef::Global(0))
+                .collect();
+            let mut slot = 0;
+            for (var, len, ty) in observed {
+                for k in 0..len {
+                    let load = Op::Load {
+                        var,
+                        index: Index::Const(k),
+                    };
+                    let v = self.emit(&mut body, load, Type::Scalar(ty));
+                    let f = match ty {
+                        ScalarType::Float => v,
+                        ScalarType::Int => self.emit(&mut body, Op::Unary(UnOp::IToF, v), Type::F),
+                        ScalarType::Bool => self.emit(&mut body, Op::Unary(UnOp::BToF, v), Type::F),
+                    };
+                    body.push(Stmt::Store {
+                        var: VarRef::Global(3),
+                        index: Index::Const(slot),
+                        value: f,
+                    });
+                    slot += 1;
+                }
             }
         }
         self.scopes.pop();
