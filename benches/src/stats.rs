@@ -41,6 +41,20 @@ impl FrameStats {
     }
 }
 
+/// CPU time consumed so far by all threads of this process (driver threads included), from
+/// the nanosecond counters of `/proc/self/task/*/schedstat`; `None` where unavailable.
+///
+/// On a machine shared with other jobs the wall time of a frame grows with the contention while
+/// its CPU time mostly does not, so the two together tell how loaded a measurement was.
+pub fn process_cpu_time() -> Option<Duration> {
+    let mut total = 0u64;
+    for task in std::fs::read_dir("/proc/self/task").ok()? {
+        let stat = std::fs::read_to_string(task.ok()?.path().join("schedstat")).ok()?;
+        total += stat.split_whitespace().next()?.parse::<u64>().ok()?;
+    }
+    Some(Duration::from_nanos(total))
+}
+
 /// The three load averages of `/proc/loadavg` (1, 5 and 15 minutes), when readable.
 pub fn load_average() -> Option<[f64; 3]> {
     let text = std::fs::read_to_string("/proc/loadavg").ok()?;
@@ -66,5 +80,19 @@ mod tests {
         // 1920x1080 in 20 ms is 103.68 Mpix/s.
         let s = FrameStats::of(&[ms(20)]).unwrap();
         assert!((s.mpix_per_s(1920 * 1080) - 103.68).abs() < 1e-9);
+    }
+
+    #[test]
+    fn process_cpu_time_counts_this_thread_spinning() {
+        let before = process_cpu_time().unwrap();
+        let start = std::time::Instant::now();
+        let mut x = 0u64;
+        while start.elapsed() < Duration::from_millis(30) {
+            x = std::hint::black_box(x.wrapping_mul(31).wrapping_add(7));
+        }
+        let spent = process_cpu_time().unwrap() - before;
+        // The spin is on the CPU for (nearly all of) its 30 ms unless the machine is very busy;
+        // it can never use more CPU than wall time plus what the other test threads ran.
+        assert!(spent > Duration::from_millis(1), "{spent:?}");
     }
 }

@@ -13,8 +13,10 @@
 //! Per scene it writes `DIR/<name>.png` (the first frame, `time` = 100) and, with `--frames N`,
 //! prints the program build-to-first-pixel time (compile + link + the first draw, where llvmpipe
 //! JIT-compiles; the shader cache is disabled), then the median, minimum and maximum of N frames
-//! (clear + draw + `glFinish`, after one warm-up frame, `time` = 0, 1, 2, ...) and Mpix/s at the
-//! median. The load average is printed before and after.
+//! (clear + draw + `glFinish`, after one warm-up frame, `time` = 0, 1, 2, ...), Mpix/s at the
+//! median, and the process's CPU time per timed frame (all threads; on a shared machine it shows
+//! how much of the wall time was spent waiting for a CPU). The load average is printed before and
+//! after.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -26,7 +28,7 @@ use tessera_bench::mesa::MesaGl;
 use tessera_bench::renderer::SceneRenderer;
 use tessera_bench::rgba::{self, RgbaImage};
 use tessera_bench::scene::{MeshChoice, TutorialScene, TutorialSet};
-use tessera_bench::stats::{load_average, FrameStats};
+use tessera_bench::stats::{load_average, process_cpu_time, FrameStats};
 
 /// The Mesa driver to render with.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -142,8 +144,8 @@ fn render_all<R: SceneRenderer>(
     print_load("before");
     if args.frames > 0 {
         println!(
-            "{:<20} {:>9} {:>10} {:>10} {:>10} {:>9}",
-            "scene", "build+1st", "median ms", "min ms", "max ms", "Mpix/s"
+            "{:<20} {:>9} {:>10} {:>10} {:>10} {:>9} {:>10}",
+            "scene", "build+1st", "median ms", "min ms", "max ms", "Mpix/s", "cpu ms/fr"
         );
     }
     for scene in scenes {
@@ -164,15 +166,20 @@ fn render_all<R: SceneRenderer>(
         R::set_time(&mut p, 0.0);
         r.draw_frame(&mut p)?;
         let mut times = Vec::with_capacity(args.frames);
+        let cpu_before = process_cpu_time();
         for frame in 1..=args.frames {
             R::set_time(&mut p, frame as f32);
             times.push(r.draw_frame(&mut p)?);
         }
+        let cpu = match (cpu_before, process_cpu_time()) {
+            (Some(a), Some(b)) => format!("{:>10.3}", ms(b.saturating_sub(a)) / args.frames as f64),
+            _ => format!("{:>10}", "n/a"),
+        };
         let Some(stats) = FrameStats::of(&times) else {
             continue;
         };
         println!(
-            "{:<20} {:>9.1} {:>10.3} {:>10.3} {:>10.3} {:>9.1}{comparison}",
+            "{:<20} {:>9.1} {:>10.3} {:>10.3} {:>10.3} {:>9.1} {cpu}{comparison}",
             name,
             ms(R::build_time(&p) + first),
             ms(stats.median),
