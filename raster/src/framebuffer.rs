@@ -59,12 +59,15 @@ impl std::error::Error for FramebufferError {}
 /// Largest value of a 24-bit depth buffer.
 pub const D24_MAX: u32 = (1 << 24) - 1;
 
-/// GL's conversion of a window depth to 24-bit fixed point: `round(clamp(z) * (2^24 - 1))`.
+/// GL's conversion of a window depth to 24-bit fixed point: `round(clamp(z) * (2^24 - 1))`;
+/// NaN is 0, the near plane.
 #[inline]
 pub fn depth_to_d24(z: f32) -> u32 {
-    let z = z.clamp(0.0, 1.0);
-    // NaN clamps to NaN and the cast maps it to 0, the near plane.
-    (f64::from(z) * f64::from(D24_MAX)).round() as u32
+    let v = f64::from(saturate(z)) * f64::from(D24_MAX);
+    // Round half away from zero without `f64::round`, which is a libm call on baseline
+    // x86-64: truncate, then compare the (exact) remainder with one half.
+    let t = v as u32;
+    t + u32::from(v - f64::from(t) >= 0.5)
 }
 
 /// `c` clamped to [0, 1], with NaN mapped to 0 (`f32::clamp` would keep the NaN, and a NaN
@@ -78,7 +81,10 @@ pub fn saturate(c: f32) -> f32 {
 /// GL's conversion of a colour channel to 8 bits: `round(clamp(c, 0, 1) * 255)`; NaN is 0.
 #[inline]
 pub fn unorm8(c: f32) -> u8 {
-    (saturate(c) * 255.0).round() as u8
+    let v = saturate(c) * 255.0;
+    // As in `depth_to_d24`: `v - t` is exact (Sterbenz), so this is `v.round()` without libm.
+    let t = v as u8;
+    t + u8::from(v - f32::from(t) >= 0.5)
 }
 
 enum ColorBuffer {
@@ -471,6 +477,28 @@ unsafe impl Sync for Targets {}
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn fast_rounding_equals_round_for_every_input_near_the_halves() {
+        for k in 0..=255u32 {
+            for ulps in -3i32..=3 {
+                let half = (k as f32 + 0.5) / 255.0;
+                let c = f32::from_bits((half.to_bits() as i32 + ulps) as u32);
+                assert_eq!(unorm8(c), (c.clamp(0.0, 1.0) * 255.0).round() as u8, "{c}");
+            }
+        }
+        for k in (0..D24_MAX).step_by(9973) {
+            let z = ((f64::from(k) + 0.5) / f64::from(D24_MAX)) as f32;
+            for ulps in -2i32..=2 {
+                let z = f32::from_bits((z.to_bits() as i32 + ulps) as u32);
+                assert_eq!(
+                    depth_to_d24(z),
+                    (f64::from(z) * f64::from(D24_MAX)).round() as u32,
+                    "{z}"
+                );
+            }
+        }
+    }
 
     #[test]
     fn conversions_follow_gl_rounding() {

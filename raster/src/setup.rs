@@ -168,7 +168,12 @@ fn floor_div(a: i64, b: i64) -> i64 {
 /// excluded up to rounding; NaN cannot reach here (clip drops it) but would map to 0.
 #[inline]
 fn snap(v: f64) -> i64 {
-    (v.clamp(-COORD_LIMIT, COORD_LIMIT) * FIXED_ONE as f64).round() as i64
+    let x = v.clamp(-COORD_LIMIT, COORD_LIMIT) * FIXED_ONE as f64;
+    // `x.round()` without the libm call it is on baseline x86-64: truncate, then step by
+    // the exact remainder (|x| < 2^25, so `x - t` is exact).
+    let t = x as i64;
+    let r = x - t as f64;
+    t + i64::from(r >= 0.5) - i64::from(r <= -0.5)
 }
 
 impl Setup {
@@ -188,6 +193,8 @@ impl Setup {
             Shape::Line => 2,
             Shape::Triangle => 3,
         };
+        chunk.prims.reserve(range.len());
+        chunk.planes.reserve(range.len() * self.inputs.len());
         for i in range {
             let a = prim::get(self.mode, n_elem, i);
             chunk.stats.primitives += 1;
@@ -602,3 +609,30 @@ const _: () = assert!(
     SUBPIXEL_BITS == 8,
     "HALF and the fixed-point budget in limits assume 8 bits"
 );
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn snap_rounds_half_away_from_zero() {
+        let cases = [
+            0.0,
+            1.0 / 512.0,
+            -1.0 / 512.0,
+            3.0 / 512.0,
+            -3.0 / 512.0,
+            0.3,
+            -0.3,
+            8191.998,
+            -32768.5,
+            1e9,
+            -1e9,
+        ];
+        for v in cases {
+            let want = (v.clamp(-COORD_LIMIT, COORD_LIMIT) * 256.0).round() as i64;
+            assert_eq!(snap(v), want, "{v}");
+        }
+        assert_eq!(snap(f64::NAN), 0);
+    }
+}

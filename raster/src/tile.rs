@@ -12,10 +12,10 @@ use crate::blend::blend;
 use crate::depth;
 use crate::draw::DrawStats;
 use crate::fpenv::FtzGuard;
-use crate::framebuffer::{saturate, unorm8, ColorTarget, Targets};
+use crate::framebuffer::{depth_to_d24, saturate, unorm8, ColorTarget, DepthTarget, Targets};
 use crate::limits::{BLOCK_SIZE, FIXED_ONE, MAX_DRAW_BUFFERS, SUBTILE_SIZE, TILE_SIZE};
 use crate::setup::{Coverage, Edge, PixRect, Prim, Segment};
-use crate::state::{AlphaTest, BlendState, DepthState};
+use crate::state::{AlphaTest, BlendState, CompareFunc, DepthState};
 use crate::stencil::Face;
 
 /// The fragment pipeline of a draw, prepared once.
@@ -374,6 +374,29 @@ impl TileRaster<'_> {
         self.stats.fragments += u64::from(mask.count_ones());
         for &(buf, out) in &ops.writes[..ops.n_writes] {
             let color = &self.quad.color[out * 4..out * 4 + 4];
+            if let (ColorTarget::Rgba8(p), None, [true, true, true, true]) =
+                (t.colors[buf], &ops.blend, ops.color_mask)
+            {
+                // The common case without per-pixel branches: convert all lanes, store the
+                // covered ones.
+                let px: [[u8; 4]; LANES] = std::array::from_fn(|l| {
+                    [
+                        unorm8(color[0][l]),
+                        unorm8(color[1][l]),
+                        unorm8(color[2][l]),
+                        unorm8(color[3][l]),
+                    ]
+                });
+                let mut m = mask;
+                while m != 0 {
+                    let l = m.trailing_zeros() as usize;
+                    m &= m - 1;
+                    // SAFETY: lane `l` is covered, so its pixel is inside the framebuffer and
+                    // inside this task's tile, which no other task touches.
+                    unsafe { *p.add(lane_index(l)) = px[l] };
+                }
+                continue;
+            }
             let mut m = mask;
             while m != 0 {
                 let l = m.trailing_zeros() as usize;
@@ -398,6 +421,11 @@ impl TileRaster<'_> {
             return mask;
         }
         let t = &self.job.targets;
+        if let (None, Some(d), DepthTarget::D24(p)) = (&ops.stencil, &ops.depth, t.depth) {
+            if x as usize + 4 <= t.width && y as usize + 2 <= t.height {
+                return depth_block_d24(d, p, t.width, pixel_index(t, x, y, 0), mask, z);
+            }
+        }
         let mut m = mask;
         while m != 0 {
             let l = m.trailing_zeros() as usize;
@@ -432,6 +460,55 @@ impl TileRaster<'_> {
         }
         mask
     }
+}
+
+/// The depth test of a whole 4x2 block inside a 24-bit buffer, without stencil: all eight
+/// stored values are loaded, compared with one function and rewritten where covered and
+/// passing. Returns the lanes in `mask` that pass.
+#[inline]
+fn depth_block_d24(
+    d: &DepthState,
+    p: *mut u32,
+    width: usize,
+    base: usize,
+    mask: u32,
+    z: &[f32; LANES],
+) -> u32 {
+    let zf = z.map(depth_to_d24);
+    let mut stored = [0u32; LANES];
+    // SAFETY: the caller checked that the block lies inside the buffer, so rows `base` and
+    // `base + width` hold four pixels each; the block is inside this task's tile.
+    unsafe {
+        std::ptr::copy_nonoverlapping(p.add(base), stored.as_mut_ptr(), 4);
+        std::ptr::copy_nonoverlapping(p.add(base + width), stored.as_mut_ptr().add(4), 4);
+    }
+    fn bits(zf: &[u32; LANES], stored: &[u32; LANES], f: impl Fn(u32, u32) -> bool) -> u32 {
+        (0..LANES).fold(0, |m, l| m | (u32::from(f(zf[l], stored[l])) << l))
+    }
+    let pass = mask
+        & match d.func {
+            CompareFunc::Never => 0,
+            CompareFunc::Less => bits(&zf, &stored, |a, b| a < b),
+            CompareFunc::Equal => bits(&zf, &stored, |a, b| a == b),
+            CompareFunc::Lequal => bits(&zf, &stored, |a, b| a <= b),
+            CompareFunc::Greater => bits(&zf, &stored, |a, b| a > b),
+            CompareFunc::Notequal => bits(&zf, &stored, |a, b| a != b),
+            CompareFunc::Gequal => bits(&zf, &stored, |a, b| a >= b),
+            CompareFunc::Always => 0xff,
+        };
+    if d.write && pass != 0 {
+        for l in 0..LANES {
+            if pass & (1 << l) != 0 {
+                stored[l] = zf[l];
+            }
+        }
+        // SAFETY: as above.
+        unsafe {
+            std::ptr::copy_nonoverlapping(stored.as_ptr(), p.add(base), 4);
+            std::ptr::copy_nonoverlapping(stored.as_ptr().add(4), p.add(base + width), 4);
+        }
+    }
+    pass
 }
 
 /// Buffer index of lane `l` of the block at `(x, y)`.
