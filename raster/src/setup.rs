@@ -616,7 +616,7 @@ mod tests {
 
     #[test]
     fn snap_rounds_half_away_from_zero() {
-        let cases = [
+        let cases: [f64; 11] = [
             0.0,
             1.0 / 512.0,
             -1.0 / 512.0,
