@@ -10,7 +10,7 @@ use std::hint::black_box;
 use std::path::PathBuf;
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
-use glsl::interp::{self, Env, EchoSampler, Limits, Quad};
+use glsl::interp::{self, EchoSampler, Env, Limits, Quad};
 use glsl::{LinkOptions, Stage};
 use raster::abi::{FragPrim, FragQuad, KernelEnv, Plane, ThreadCtx};
 use tessera_glsl as glsl;
@@ -27,7 +27,13 @@ fn shaders() -> Vec<(String, String, String)> {
     .expect("tutorial shaders");
     let mut names: Vec<String> = std::fs::read_dir(&dir)
         .expect("dir")
-        .filter_map(|e| e.ok()?.file_name().to_str()?.strip_suffix(".vert").map(String::from))
+        .filter_map(|e| {
+            e.ok()?
+                .file_name()
+                .to_str()?
+                .strip_suffix(".vert")
+                .map(String::from)
+        })
         .collect();
     names.sort();
     names
@@ -58,22 +64,37 @@ fn compile(c: &mut Criterion) {
     let jit = uncached();
     let mut g = c.benchmark_group("compile");
     for (name, vs, fs) in shaders() {
-        g.bench_function(&name, |b| b.iter(|| jit.compile(&link(black_box(&vs), black_box(&fs))).expect("compile")));
+        g.bench_function(&name, |b| {
+            b.iter(|| {
+                jit.compile(&link(black_box(&vs), black_box(&fs)))
+                    .expect("compile")
+            })
+        });
     }
     g.finish();
     let mut g = c.benchmark_group("jit_only");
     for (name, vs, fs) in shaders() {
         let prog = link(&vs, &fs);
         let p = jit.compile(&prog).expect("compile");
-        println!("{name}: CLIF instructions vertex {}, fragment {}, prologue {}", p.stats().vertex_insts, p.stats().fragment_insts, p.stats().prologue_insts);
-        g.bench_function(&name, |b| b.iter(|| jit.compile(black_box(&prog)).expect("compile")));
+        println!(
+            "{name}: CLIF instructions vertex {}, fragment {}, prologue {}",
+            p.stats().vertex_insts,
+            p.stats().fragment_insts,
+            p.stats().prologue_insts
+        );
+        g.bench_function(&name, |b| {
+            b.iter(|| jit.compile(black_box(&prog)).expect("compile"))
+        });
     }
     g.finish();
 }
 
 /// The spotlight fragment kernel over 4096 blocks (32768 fragments) of a plausible scene.
 fn spotlight(c: &mut Criterion) {
-    let (_, vs, fs) = shaders().into_iter().find(|s| s.0 == "spotlight_pixel").expect("spotlight");
+    let (_, vs, fs) = shaders()
+        .into_iter()
+        .find(|s| s.0 == "spotlight_pixel")
+        .expect("spotlight");
     let prog = link(&vs, &fs);
     let jit = uncached();
     let p = jit.compile(&prog).expect("compile");
@@ -116,13 +137,21 @@ fn spotlight(c: &mut Criterion) {
         samplers: std::ptr::null(),
     };
     let stats = p.stats();
-    println!("spotlight_pixel fragment kernel: {} CLIF instructions per 8 fragments ({:.1} per fragment)", stats.fragment_insts, stats.fragment_insts as f64 / 8.0);
+    println!(
+        "spotlight_pixel fragment kernel: {} CLIF instructions per 8 fragments ({:.1} per fragment)",
+        stats.fragment_insts,
+        stats.fragment_insts as f64 / 8.0
+    );
     let blocks = 4096;
     let mut g = c.benchmark_group("spotlight_fragment");
     g.throughput(Throughput::Elements(blocks as u64 * 8));
     g.bench_function("jit", |b| {
         let _ftz = raster::fpenv::FtzGuard::new();
-        let mut tc = ThreadCtx { loop_budget: i64::MAX, status: 0, reserved: 0 };
+        let mut tc = ThreadCtx {
+            loop_budget: i64::MAX,
+            status: 0,
+            reserved: 0,
+        };
         let mut quad = FragQuad::default();
         b.iter(|| {
             for i in 0..blocks {
@@ -137,7 +166,11 @@ fn spotlight(c: &mut Criterion) {
     });
     // The interpreter on the same inputs (2x2 quads, f32): a sample of 256 blocks, scaled.
     let words: Vec<u32> = block.iter().map(|f| f.to_bits()).collect();
-    let ienv = Env { uniforms: &words, sampler: &EchoSampler, limits: Limits::default() };
+    let ienv = Env {
+        uniforms: &words,
+        sampler: &EchoSampler,
+        limits: Limits::default(),
+    };
     let iblocks = 256;
     g.throughput(Throughput::Elements(iblocks as u64 * 8));
     g.bench_function("interpreter", |b| {
@@ -150,7 +183,9 @@ fn spotlight(c: &mut Criterion) {
                         planes.iter().map(|p| p.at(fx, fy)).collect::<Vec<f32>>()
                     });
                     let quad = Quad::new((x + 2 * q) as f32, y as f32, lanes);
-                    black_box(interp::run_quad::<f32>(&prog.fragment, &ienv, &quad).expect("interp"));
+                    black_box(
+                        interp::run_quad::<f32>(&prog.fragment, &ienv, &quad).expect("interp"),
+                    );
                 }
             }
         })

@@ -43,7 +43,14 @@ pub(crate) fn key(p: &Program, opts: &JitOptions) -> String {
     format!(
         "tessera-jit {}\n{:?}\n{:?}\n{:?}\n{:?}\n{} {:?} {} {}",
         env!("CARGO_PKG_VERSION"),
-        (opts.opt_level, opts.regalloc, opts.precision, opts.verify, opts.keep_clif, opts.cpu),
+        (
+            opts.opt_level,
+            opts.regalloc,
+            opts.precision,
+            opts.verify,
+            opts.keep_clif,
+            opts.cpu
+        ),
         p.vertex,
         p.fragment,
         p.uniforms,
@@ -83,10 +90,12 @@ impl Cache {
         let hash = h.finish();
         let cell = {
             let mut inner = self.lock();
-            let found = inner
-                .map
-                .get(&hash)
-                .and_then(|bucket| bucket.iter().find(|(k, _)| **k == *key).map(|(_, c)| Arc::clone(c)));
+            let found = inner.map.get(&hash).and_then(|bucket| {
+                bucket
+                    .iter()
+                    .find(|(k, _)| **k == *key)
+                    .map(|(_, c)| Arc::clone(c))
+            });
             match found {
                 Some(c) => {
                     inner.stats.hits += 1;
@@ -96,7 +105,11 @@ impl Cache {
                     inner.stats.misses += 1;
                     let k: Arc<str> = key.into();
                     let c: Cell = Arc::new(OnceLock::new());
-                    inner.map.entry(hash).or_default().push((Arc::clone(&k), Arc::clone(&c)));
+                    inner
+                        .map
+                        .entry(hash)
+                        .or_default()
+                        .push((Arc::clone(&k), Arc::clone(&c)));
                     inner.order.push_back((hash, k));
                     while inner.order.len() > self.capacity {
                         if let Some((oh, ok)) = inner.order.pop_front() {

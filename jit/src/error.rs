@@ -47,10 +47,12 @@ impl fmt::Display for JitError {
                 write!(f, "the CPU lacks features the JIT needs: {what}")
             }
             JitError::Cranelift(what) => write!(f, "Cranelift error: {what}"),
-            JitError::UniformBlockTooShort { needed, given } => write!(
-                f,
-                "uniform block has {given} words, the program needs {needed}"
-            ),
+            JitError::UniformBlockTooShort { needed, given } => {
+                write!(
+                    f,
+                    "uniform block has {given} words, the program needs {needed}"
+                )
+            }
         }
     }
 }

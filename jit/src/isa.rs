@@ -104,12 +104,17 @@ pub(crate) fn target(opts: &JitOptions) -> Result<Target, JitError> {
             RegAlloc::SinglePass => "single_pass",
         },
     )?;
-    flags.set("enable_verifier", if opts.verify { "true" } else { "false" })?;
+    flags.set(
+        "enable_verifier",
+        if opts.verify { "true" } else { "false" },
+    )?;
     // Kernels are leaf-ish code called from Rust; nothing unwinds through them.
     flags.set("unwind_info", "false")?;
     let shared = settings::Flags::new(flags);
     let mut builder = match opts.cpu {
-        CpuLevel::Native => cranelift_native::builder().map_err(|e| JitError::MissingCpuFeatures(e.into()))?,
+        CpuLevel::Native => {
+            cranelift_native::builder().map_err(|e| JitError::MissingCpuFeatures(e.into()))?
+        }
         CpuLevel::Sse42 => {
             let mut b = cranelift_native::builder_with_options(false)
                 .map_err(|e| JitError::MissingCpuFeatures(e.into()))?;
@@ -172,6 +177,9 @@ pub(crate) fn jit_builder(isa: &OwnedTargetIsa) -> JITBuilder {
     jb.symbol("truncf", truncf as *const u8);
     jb.symbol("nearbyintf", nearbyintf as *const u8);
     jb.symbol("fmaf", fmaf as *const u8);
-    jb.symbol(crate::sample::SAMPLE_SYMBOL, crate::sample::sample_entry_ptr());
+    jb.symbol(
+        crate::sample::SAMPLE_SYMBOL,
+        crate::sample::sample_entry_ptr(),
+    );
     jb
 }

@@ -83,8 +83,15 @@ impl DerivedLayout {
         let mut layout = DerivedLayout::default();
         for (fi, f) in module.functions.iter().enumerate() {
             let fid = FuncId(fi as u32);
-            let Some(info) = uni.functions.get(fi) else { continue };
-            let class = |v: ValueId| info.values.get(v.0 as usize).copied().unwrap_or(Class::Varying);
+            let Some(info) = uni.functions.get(fi) else {
+                continue;
+            };
+            let class = |v: ValueId| {
+                info.values
+                    .get(v.0 as usize)
+                    .copied()
+                    .unwrap_or(Class::Varying)
+            };
             // A per-draw value is a root when something outside the prologue consumes it.
             let mut root = vec![false; f.insts.len()];
             let mut mark = |v: ValueId, consumer_per_draw: bool| {
@@ -122,7 +129,9 @@ impl DerivedLayout {
                 stack.push(v);
             }
             while let Some(v) = stack.pop() {
-                let Some(n) = needed.get_mut(v.0 as usize) else { continue };
+                let Some(n) = needed.get_mut(v.0 as usize) else {
+                    continue;
+                };
                 if *n {
                     continue;
                 }
@@ -163,7 +172,12 @@ fn is_direct_uniform(op: &Op) -> bool {
 /// Calls `f` on every value operand of `op` (including dynamic indices).
 pub(crate) fn for_each_operand(op: &Op, mut f: impl FnMut(ValueId)) {
     match op {
-        Op::ConstF(_) | Op::ConstI(_) | Op::ConstB(_) | Op::Param(_) | Op::Input(_) | Op::FragInput(_) => {}
+        Op::ConstF(_)
+        | Op::ConstI(_)
+        | Op::ConstB(_)
+        | Op::Param(_)
+        | Op::Input(_)
+        | Op::FragInput(_) => {}
         Op::Uniform { index, .. } | Op::Load { index, .. } => {
             if let Some(v) = index.value() {
                 f(v)

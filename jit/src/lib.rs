@@ -20,16 +20,18 @@
 //! per 8 lanes into Rust (`sample`); `min`/`max`/`clamp` lower to one `minps`/`maxps`.
 //! Defaults: `opt_level=none`, backtracking register allocation.
 //!
-//! Modules: [`layout`](crate) (ABI offsets, uniform and derived slots), `lower` (IR to CLIF),
-//! `math` (polynomials by precision tier), [`sample`] (textures), `cache`, `isa` (options and
-//! CPU features).
+//! Modules: `layout` (ABI offsets, uniform and derived slots), `lower` (IR to CLIF), `math`
+//! (polynomials by precision tier), [`sample`] (textures), `cache`, `isa` (options and CPU
+//! features). More in `docs/jit.md`; accuracy in `docs/accuracy.md`.
 //!
 //! Non-goals: vectors wider than 128 bits (Cranelift lowers none on x86-64), targets other
 //! than x86-64, an optimiser of its own (the front-end's `glsl::opt` does constant folding,
 //! inlining, unrolling, CSE and DCE), GLSL 1.30+ texture functions.
 //!
-//! Measured: the spotlight_pixel fragment kernel compiles from IR in about 1 ms and
-//! shades about 40 M fragments/s on one core (see `docs/jit.md` for the commands).
+//! Measured (one core of a shared 2-core Sapphire Rapids VM): the spotlight_pixel fragment
+//! kernel, 1302 CLIF instructions per 8 fragments, shades 110 M fragments/s, 205x the
+//! reference interpreter (`cargo test --release -p tessera-jit --test measure -- --ignored
+//! --nocapture`).
 
 #![warn(missing_docs)]
 
@@ -123,7 +125,9 @@ pub struct CompiledProgram {
 
 impl std::fmt::Debug for CompiledProgram {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("CompiledProgram").field("stats", &self.stats).finish_non_exhaustive()
+        f.debug_struct("CompiledProgram")
+            .field("stats", &self.stats)
+            .finish_non_exhaustive()
     }
 }
 
@@ -174,7 +178,11 @@ impl Jit {
     pub fn new(opts: JitOptions) -> Result<Self, JitError> {
         let target = isa::target(&opts)?;
         let cache = cache::Cache::new(opts.cache_capacity);
-        Ok(Jit { opts, target, cache })
+        Ok(Jit {
+            opts,
+            target,
+            cache,
+        })
     }
 
     /// The options.
@@ -185,7 +193,8 @@ impl Jit {
     /// Compiles `program` (or returns the cached result of an identical earlier request).
     pub fn compile(&self, program: &Program) -> Result<Arc<CompiledProgram>, JitError> {
         let key = cache::key(program, &self.opts);
-        self.cache.get_or_compile(key, || self.compile_uncached(program).map(Arc::new))
+        self.cache
+            .get_or_compile(key, || self.compile_uncached(program).map(Arc::new))
     }
 
     /// Cache counters.
@@ -258,9 +267,11 @@ impl Jit {
         let ptr = |id| jm.get_finalized_function(id);
         // SAFETY: the functions were declared with exactly these signatures (SystemV, the
         // parameter types of `raster::abi`'s kernel types and `PrologueFn`).
-        let vertex: VertexKernelFn = unsafe { std::mem::transmute::<*const u8, VertexKernelFn>(ptr(vs.kernel)) };
+        let vertex: VertexKernelFn =
+            unsafe { std::mem::transmute::<*const u8, VertexKernelFn>(ptr(vs.kernel)) };
         // SAFETY: as above.
-        let fragment: FragmentKernelFn = unsafe { std::mem::transmute::<*const u8, FragmentKernelFn>(ptr(fs.kernel)) };
+        let fragment: FragmentKernelFn =
+            unsafe { std::mem::transmute::<*const u8, FragmentKernelFn>(ptr(fs.kernel)) };
         let prologue = |id: Option<cranelift_module::FuncId>| {
             // SAFETY: as above, `(i64, i64) -> ()` is `PrologueFn`.
             id.map(|id| unsafe { std::mem::transmute::<*const u8, PrologueFn>(ptr(id)) })
@@ -280,7 +291,10 @@ impl Jit {
             })
             .collect();
         let derived_words = (dl_v.words + dl_f.words) as usize;
-        let clif = self.opts.keep_clif.then(|| format!("{}{}", vs.clif, fs.clif));
+        let clif = self
+            .opts
+            .keep_clif
+            .then(|| format!("{}{}", vs.clif, fs.clif));
         Ok(CompiledProgram {
             vertex,
             fragment,

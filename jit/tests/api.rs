@@ -41,12 +41,16 @@ fn clif_snapshot() {
     });
     let p = jit.compile(&program_of(parse(SMALL))).expect("compile");
     let clif = p.clif().expect("clif kept");
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/snapshots/small_fragment.clif");
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/snapshots/small_fragment.clif");
     if std::env::var_os("TESSERA_BLESS").is_some() {
         std::fs::write(&path, clif).expect("write snapshot");
     }
     let want = std::fs::read_to_string(&path).expect("snapshot exists (run with TESSERA_BLESS=1)");
-    assert!(want == clif, "CLIF changed; review and re-bless with TESSERA_BLESS=1\n{clif}");
+    assert!(
+        want == clif,
+        "CLIF changed; review and re-bless with TESSERA_BLESS=1\n{clif}"
+    );
 }
 
 #[test]
@@ -56,18 +60,26 @@ fn prologue_computes_per_draw_values_once() {
     // pow(u, 2) lives in the derived block; the kernel reads it.
     assert_eq!(p.derived_words(), 1);
     let mut derived = Vec::new();
-    p.prepare(&[3.0, 0.0, 0.0, 0.0], &mut derived).expect("prepare");
+    p.prepare(&[3.0, 0.0, 0.0, 0.0], &mut derived)
+        .expect("prepare");
     assert_eq!(derived, vec![9.0]);
     assert!(matches!(
         p.prepare(&[], &mut derived),
-        Err(tessera_jit::JitError::UniformBlockTooShort { needed: 4, given: 0 })
+        Err(tessera_jit::JitError::UniformBlockTooShort {
+            needed: 4,
+            given: 0
+        })
     ));
     let case = FragCase {
         x: 8,
         y: 4,
         mask: 0xff,
         front: true,
-        planes: vec![Plane { a: 1.0, dx: 1.0, dy: 4.0 }],
+        planes: vec![Plane {
+            a: 1.0,
+            dx: 1.0,
+            dy: 4.0,
+        }],
         point: [Plane::constant(0.0); 2],
     };
     let (q, st) = run_fragment(&p, &[3.0f32.to_bits(), 0, 0, 0], None, &case);
@@ -88,7 +100,10 @@ fn identical_programs_compile_once_across_threads() {
             std::thread::spawn(move || jit.compile(&prog).expect("compile"))
         })
         .collect();
-    let progs: Vec<_> = handles.into_iter().map(|h| h.join().expect("thread")).collect();
+    let progs: Vec<_> = handles
+        .into_iter()
+        .map(|h| h.join().expect("thread"))
+        .collect();
     for p in &progs[1..] {
         assert!(Arc::ptr_eq(&progs[0], p));
     }
@@ -161,11 +176,25 @@ fn invalid_modules_are_errors_not_panics() {
     // An input slot the module does not declare.
     m.functions[0].insts[0].op = glsl::ir::Op::Input(7);
     let err = jit().compile(&program_of(m)).expect_err("invalid");
-    assert!(matches!(err, tessera_jit::JitError::InvalidModule { .. }), "{err}");
+    assert!(
+        matches!(err, tessera_jit::JitError::InvalidModule { .. }),
+        "{err}"
+    );
     let mut m = parse(SMALL);
     m.stage = glsl::Stage::Vertex;
     m.functions[0].body.0.push(glsl::ir::Stmt::Discard);
-    let err = jit().compile(&program_of(m)).expect_err("discard in a vertex shader");
-    assert!(matches!(err, tessera_jit::JitError::InvalidModule { stage: "vertex", .. }), "{err}");
+    let err = jit()
+        .compile(&program_of(m))
+        .expect_err("discard in a vertex shader");
+    assert!(
+        matches!(
+            err,
+            tessera_jit::JitError::InvalidModule {
+                stage: "vertex",
+                ..
+            }
+        ),
+        "{err}"
+    );
     assert!(err.to_string().contains("vertex shader"), "{err}");
 }

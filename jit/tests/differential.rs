@@ -81,7 +81,13 @@ fn frag_case(rng: &mut Rng, n_in: usize) -> FragCase {
 }
 
 /// Runs `modules` seeds of one stage; returns the number of lanes compared.
-fn run_stage(jit: &Jit, stage: Stage, seeds: std::ops::Range<u64>, calls: usize, fused: bool) -> usize {
+fn run_stage(
+    jit: &Jit,
+    stage: Stage,
+    seeds: std::ops::Range<u64>,
+    calls: usize,
+    fused: bool,
+) -> usize {
     let mut lanes = 0;
     for seed in seeds {
         let mut rng = Rng::new(seed);
@@ -94,10 +100,15 @@ fn run_stage(jit: &Jit, stage: Stage, seeds: std::ops::Range<u64>, calls: usize,
         );
         exact_only(&mut m, fused);
         if let Err(e) = glsl::valid::validate(&m) {
-            panic!("seed {seed}: generated module invalid: {}\n{m}", glsl::valid::render(&e));
+            panic!(
+                "seed {seed}: generated module invalid: {}\n{m}",
+                glsl::valid::render(&e)
+            );
         }
         let prog = program_of(m.clone());
-        let p = jit.compile(&prog).unwrap_or_else(|e| panic!("seed {seed}: {e}\n{m}"));
+        let p = jit
+            .compile(&prog)
+            .unwrap_or_else(|e| panic!("seed {seed}: {e}\n{m}"));
         let table = test_table(&p);
         let mut uniforms = testgen::uniforms(&mut rng, &m, true);
         for (e, u) in m.uniforms.iter().enumerate() {
@@ -113,7 +124,9 @@ fn run_stage(jit: &Jit, stage: Stage, seeds: std::ops::Range<u64>, calls: usize,
                 let sampler = table.for_stage(0);
                 for call in 0..calls {
                     let case = frag_case(&mut rng, m.inputs.len());
-                    let Some(expect) = interp_fragment(&m, &uniforms, &sampler, &case) else { continue };
+                    let Some(expect) = interp_fragment(&m, &uniforms, &sampler, &case) else {
+                        continue;
+                    };
                     let (quad, status) = run_fragment(&p, &uniforms, Some(&table), &case);
                     assert_eq!(status, 0, "seed {seed}: loop limit\n{m}");
                     if let Err(e) = compare_fragment(&quad, &expect) {
@@ -124,11 +137,22 @@ fn run_stage(jit: &Jit, stage: Stage, seeds: std::ops::Range<u64>, calls: usize,
             }
             Stage::Vertex => {
                 let sampler = table.for_stage(0);
-                let verts: Vec<Vec<f32>> = (0..8 * calls).map(|_| testgen::vertex_inputs(&mut rng, &m, false)).collect();
-                let (outs, status) = run_vertex(&p, m.inputs.len(), m.outputs.len(), &uniforms, Some(&table), &verts);
+                let verts: Vec<Vec<f32>> = (0..8 * calls)
+                    .map(|_| testgen::vertex_inputs(&mut rng, &m, false))
+                    .collect();
+                let (outs, status) = run_vertex(
+                    &p,
+                    m.inputs.len(),
+                    m.outputs.len(),
+                    &uniforms,
+                    Some(&table),
+                    &verts,
+                );
                 assert_eq!(status, 0, "seed {seed}: loop limit\n{m}");
                 for (v, vin) in verts.iter().enumerate() {
-                    let Some(expect) = interp_vertex(&m, &uniforms, &sampler, vin) else { continue };
+                    let Some(expect) = interp_vertex(&m, &uniforms, &sampler, vin) else {
+                        continue;
+                    };
                     for (k, &e) in expect.iter().enumerate() {
                         let got = outs[v][k].to_bits();
                         if !same_bits(got, e) {

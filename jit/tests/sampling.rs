@@ -6,7 +6,8 @@ use std::sync::Arc;
 
 use glsl::ir::TexDim;
 use tessera_jit::sample::{
-    BoundTexture, CompareFunc, DepthMode, Filter, Image, Lod, SamplerState, TexTarget, TexelData, Texture, Wrap,
+    BoundTexture, CompareFunc, DepthMode, Filter, Image, Lod, SamplerState, TexTarget, TexelData,
+    Texture, Wrap,
 };
 use tessera_jit::{SamplerTable, SamplerUse};
 
@@ -32,7 +33,9 @@ fn rgba(texels: &[[f32; 4]], w: u32, h: u32, d: u32) -> Image {
 
 fn table(dim: TexDim, shadow: bool, tex: Texture, st: SamplerState) -> SamplerTable {
     let t = Arc::new(tex);
-    SamplerTable::new(&[use_of(dim, shadow)], |_| Some(BoundTexture::new(Arc::clone(&t), st)))
+    SamplerTable::new(&[use_of(dim, shadow)], |_| {
+        Some(BoundTexture::new(Arc::clone(&t), st))
+    })
 }
 
 /// Samples lane 0 with the given components (all lanes equal, so derivatives are zero).
@@ -52,12 +55,23 @@ fn strip(wrap: Wrap, filter: Filter) -> SamplerTable {
         border: [10.0, 0.0, 0.0, 1.0],
         ..SamplerState::default()
     };
-    table(TexDim::D2, false, Texture::new(TexTarget::D2, vec![rgba(&texels, 4, 1, 1)]).expect("tex"), st)
+    table(
+        TexDim::D2,
+        false,
+        Texture::new(TexTarget::D2, vec![rgba(&texels, 4, 1, 1)]).expect("tex"),
+        st,
+    )
 }
 
 #[test]
 fn nearest_wrap_modes() {
-    let red = |w, s: f32| one(&strip(w, Filter::Nearest), [s, 0.5, 0.0, 0.0], Lod::Explicit)[0];
+    let red = |w, s: f32| {
+        one(
+            &strip(w, Filter::Nearest),
+            [s, 0.5, 0.0, 0.0],
+            Lod::Explicit,
+        )[0]
+    };
     // REPEAT: s = 1.1 is texel 0, s = -0.1 texel 3.
     assert_eq!(red(Wrap::Repeat, 1.1), 1.0);
     assert_eq!(red(Wrap::Repeat, -0.1), 4.0);
@@ -91,7 +105,12 @@ fn mipmapped(filter: Filter) -> SamplerTable {
     let levels = (0..4)
         .map(|l| {
             let n = 8 >> l;
-            rgba(&vec![[l as f32 + 1.0, 0.0, 0.0, 1.0]; (n * n) as usize], n, n, 1)
+            rgba(
+                &vec![[l as f32 + 1.0, 0.0, 0.0, 1.0]; (n * n) as usize],
+                n,
+                n,
+                1,
+            )
         })
         .collect();
     let st = SamplerState {
@@ -99,7 +118,12 @@ fn mipmapped(filter: Filter) -> SamplerTable {
         mag_filter: Filter::Nearest,
         ..SamplerState::default()
     };
-    table(TexDim::D2, false, Texture::new(TexTarget::D2, levels).expect("tex"), st)
+    table(
+        TexDim::D2,
+        false,
+        Texture::new(TexTarget::D2, levels).expect("tex"),
+        st,
+    )
 }
 
 #[test]
@@ -122,10 +146,8 @@ fn implicit_lod_from_quad_derivatives() {
     // s steps 2/8 per pixel in x (2 texels at level 0): rho = 2, lambda = 1 -> level 1.
     let t = mipmapped(Filter::NearestMipmapNearest);
     let mut c = [[0.0f32; 8]; 4];
-    for l in 0..8 {
-        c[0][l] = 0.1 + 0.25 * (l & 3) as f32;
-        c[1][l] = 0.1 + 0.125 * (l >> 2) as f32;
-    }
+    c[0] = std::array::from_fn(|l| 0.1 + 0.25 * (l & 3) as f32);
+    c[1] = std::array::from_fn(|l| 0.1 + 0.125 * (l >> 2) as f32);
     let r = t.sample(0, &c, Lod::Implicit);
     assert_eq!(r[0], [2.0; 8]);
     // A bias of +1 moves every lane one level down the chain.
@@ -137,13 +159,20 @@ fn implicit_lod_from_quad_derivatives() {
 #[test]
 fn cube_face_selection() {
     // Face k has red = k (+X, -X, +Y, -Y, +Z, -Z).
-    let texels: Vec<[f32; 4]> = (0..6).flat_map(|f| std::iter::repeat_n([f as f32, 0.0, 0.0, 1.0], 4)).collect();
+    let texels: Vec<[f32; 4]> = (0..6)
+        .flat_map(|f| std::iter::repeat_n([f as f32, 0.0, 0.0, 1.0], 4))
+        .collect();
     let st = SamplerState {
         min_filter: Filter::Nearest,
         mag_filter: Filter::Nearest,
         ..SamplerState::default()
     };
-    let t = table(TexDim::Cube, false, Texture::new(TexTarget::Cube, vec![rgba(&texels, 2, 2, 6)]).expect("cube"), st);
+    let t = table(
+        TexDim::Cube,
+        false,
+        Texture::new(TexTarget::Cube, vec![rgba(&texels, 2, 2, 6)]).expect("cube"),
+        st,
+    );
     for (dir, face) in [
         ([1.0, 0.2, -0.3], 0.0),
         ([-1.0, 0.5, 0.5], 1.0),
@@ -152,7 +181,11 @@ fn cube_face_selection() {
         ([0.2, 0.1, 5.0], 4.0),
         ([0.2, 0.1, -5.0], 5.0),
     ] {
-        assert_eq!(one(&t, [dir[0], dir[1], dir[2], 0.0], Lod::Explicit)[0], face, "{dir:?}");
+        assert_eq!(
+            one(&t, [dir[0], dir[1], dir[2], 0.0], Lod::Explicit)[0],
+            face,
+            "{dir:?}"
+        );
     }
 }
 
@@ -160,14 +193,24 @@ fn cube_face_selection() {
 fn cube_face_coordinates_follow_table_3_21() {
     // +X face, direction (1, 0.2, -0.3): sc = -rz = 0.3, tc = -ry = -0.2, so (s, t) =
     // (0.65, 0.4): texel (2, 1) of a 4x4 face whose texel (x, y) has red = x, green = y.
-    let texels: Vec<[f32; 4]> = (0..6 * 16).map(|i| [(i % 4) as f32, ((i / 4) % 4) as f32, 0.0, 1.0]).collect();
+    let texels: Vec<[f32; 4]> = (0..6 * 16)
+        .map(|i| [(i % 4) as f32, ((i / 4) % 4) as f32, 0.0, 1.0])
+        .collect();
     let st = SamplerState {
         min_filter: Filter::Nearest,
         mag_filter: Filter::Nearest,
         ..SamplerState::default()
     };
-    let t = table(TexDim::Cube, false, Texture::new(TexTarget::Cube, vec![rgba(&texels, 4, 4, 6)]).expect("cube"), st);
-    assert_eq!(one(&t, [1.0, 0.2, -0.3, 0.0], Lod::Explicit), [2.0, 1.0, 0.0, 1.0]);
+    let t = table(
+        TexDim::Cube,
+        false,
+        Texture::new(TexTarget::Cube, vec![rgba(&texels, 4, 4, 6)]).expect("cube"),
+        st,
+    );
+    assert_eq!(
+        one(&t, [1.0, 0.2, -0.3, 0.0], Lod::Explicit),
+        [2.0, 1.0, 0.0, 1.0]
+    );
 }
 
 fn depth_table(mode: DepthMode, compare: Option<CompareFunc>) -> SamplerTable {
@@ -184,16 +227,30 @@ fn depth_table(mode: DepthMode, compare: Option<CompareFunc>) -> SamplerTable {
         depth_mode: mode,
         ..SamplerState::default()
     };
-    table(TexDim::D2, true, Texture::new(TexTarget::D2, vec![img]).expect("depth"), st)
+    table(
+        TexDim::D2,
+        true,
+        Texture::new(TexTarget::D2, vec![img]).expect("depth"),
+        st,
+    )
 }
 
 #[test]
 fn depth_comparison_and_texture_mode() {
     let t = depth_table(DepthMode::Luminance, Some(CompareFunc::LEqual));
-    assert_eq!(one(&t, [0.5, 0.5, 0.4, 0.0], Lod::Explicit), [1.0, 1.0, 1.0, 1.0]);
-    assert_eq!(one(&t, [0.5, 0.5, 0.6, 0.0], Lod::Explicit), [0.0, 0.0, 0.0, 1.0]);
+    assert_eq!(
+        one(&t, [0.5, 0.5, 0.4, 0.0], Lod::Explicit),
+        [1.0, 1.0, 1.0, 1.0]
+    );
+    assert_eq!(
+        one(&t, [0.5, 0.5, 0.6, 0.0], Lod::Explicit),
+        [0.0, 0.0, 0.0, 1.0]
+    );
     let t = depth_table(DepthMode::Alpha, Some(CompareFunc::Greater));
-    assert_eq!(one(&t, [0.5, 0.5, 0.6, 0.0], Lod::Explicit), [0.0, 0.0, 0.0, 1.0]);
+    assert_eq!(
+        one(&t, [0.5, 0.5, 0.6, 0.0], Lod::Explicit),
+        [0.0, 0.0, 0.0, 1.0]
+    );
     let t = depth_table(DepthMode::Intensity, None);
     assert_eq!(one(&t, [0.5, 0.5, 0.9, 0.0], Lod::Explicit), [0.5; 4]);
 }
@@ -202,17 +259,31 @@ fn depth_comparison_and_texture_mode() {
 fn incomplete_and_unbound_textures_sample_as_opaque_black() {
     // A mipmap filter with only level 0 of an 8x8 texture: incomplete.
     let img = rgba(&[[1.0; 4]; 64], 8, 8, 1);
-    let bt = BoundTexture::new(Arc::new(Texture::new(TexTarget::D2, vec![img]).expect("tex")), SamplerState::default());
+    let bt = BoundTexture::new(
+        Arc::new(Texture::new(TexTarget::D2, vec![img]).expect("tex")),
+        SamplerState::default(),
+    );
     assert!(!bt.is_complete());
     let t = SamplerTable::new(&[use_of(TexDim::D2, false)], |_| Some(bt.clone()));
-    assert_eq!(one(&t, [0.5, 0.5, 0.0, 0.0], Lod::Explicit), [0.0, 0.0, 0.0, 1.0]);
+    assert_eq!(
+        one(&t, [0.5, 0.5, 0.0, 0.0], Lod::Explicit),
+        [0.0, 0.0, 0.0, 1.0]
+    );
     let t = SamplerTable::new(&[use_of(TexDim::D2, false)], |_| None);
-    assert_eq!(one(&t, [0.5, 0.5, 0.0, 0.0], Lod::Explicit), [0.0, 0.0, 0.0, 1.0]);
+    assert_eq!(
+        one(&t, [0.5, 0.5, 0.0, 0.0], Lod::Explicit),
+        [0.0, 0.0, 0.0, 1.0]
+    );
     // A texture of the wrong target is not bound.
     let img3 = rgba(&[[1.0; 4]; 8], 2, 2, 2);
     let t3 = Arc::new(Texture::new(TexTarget::D3, vec![img3]).expect("3d"));
-    let t = SamplerTable::new(&[use_of(TexDim::D2, false)], |_| Some(BoundTexture::new(Arc::clone(&t3), SamplerState::default())));
-    assert_eq!(one(&t, [0.5, 0.5, 0.0, 0.0], Lod::Explicit), [0.0, 0.0, 0.0, 1.0]);
+    let t = SamplerTable::new(&[use_of(TexDim::D2, false)], |_| {
+        Some(BoundTexture::new(Arc::clone(&t3), SamplerState::default()))
+    });
+    assert_eq!(
+        one(&t, [0.5, 0.5, 0.0, 0.0], Lod::Explicit),
+        [0.0, 0.0, 0.0, 1.0]
+    );
 }
 
 #[test]
@@ -224,7 +295,12 @@ fn rectangle_textures_use_texel_coordinates() {
         wrap: [Wrap::ClampToEdge; 3],
         ..SamplerState::default()
     };
-    let t = table(TexDim::Rect, false, Texture::new(TexTarget::Rect, vec![rgba(&texels, 4, 2, 1)]).expect("rect"), st);
+    let t = table(
+        TexDim::Rect,
+        false,
+        Texture::new(TexTarget::Rect, vec![rgba(&texels, 4, 2, 1)]).expect("rect"),
+        st,
+    );
     assert_eq!(one(&t, [2.5, 1.5, 0.0, 0.0], Lod::Explicit)[0], 6.0);
     assert_eq!(one(&t, [9.0, -3.0, 0.0, 0.0], Lod::Explicit)[0], 3.0);
 }
@@ -241,8 +317,16 @@ fn rgba8_texels_are_normalised() {
         min_filter: Filter::Nearest,
         ..SamplerState::default()
     };
-    let t = table(TexDim::D2, false, Texture::new(TexTarget::D2, vec![img]).expect("tex"), st);
-    assert_eq!(one(&t, [0.5, 0.5, 0.0, 0.0], Lod::Explicit), [1.0, 0.0, 0.2, 0.4]);
+    let t = table(
+        TexDim::D2,
+        false,
+        Texture::new(TexTarget::D2, vec![img]).expect("tex"),
+        st,
+    );
+    assert_eq!(
+        one(&t, [0.5, 0.5, 0.0, 0.0], Lod::Explicit),
+        [1.0, 0.0, 0.2, 0.4]
+    );
 }
 
 #[test]
@@ -254,7 +338,9 @@ fn bad_texture_shapes_are_errors() {
 
 #[test]
 fn base_level_above_max_level_is_incomplete() {
-    let levels = (0..4).map(|l| rgba(&vec![[1.0; 4]; 64 >> (2 * l)], 8 >> l, 8 >> l, 1)).collect();
+    let levels = (0..4)
+        .map(|l| rgba(&vec![[1.0; 4]; 64 >> (2 * l)], 8 >> l, 8 >> l, 1))
+        .collect();
     let tex = Arc::new(Texture::new(TexTarget::D2, levels).expect("tex"));
     let st = SamplerState {
         base_level: 2,

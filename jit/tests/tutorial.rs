@@ -21,7 +21,10 @@ use raster::abi::Plane;
 
 fn shader_dir() -> PathBuf {
     let here = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    for up in [here.join("../../shared/tutorial/shaders"), PathBuf::from("/work/shared/tutorial/shaders")] {
+    for up in [
+        here.join("../../shared/tutorial/shaders"),
+        PathBuf::from("/work/shared/tutorial/shaders"),
+    ] {
         if up.is_dir() {
             return up;
         }
@@ -34,7 +37,12 @@ pub fn pairs() -> Vec<(String, String, String)> {
     let mut names: Vec<String> = std::fs::read_dir(&dir)
         .expect("shader dir")
         .filter_map(|e| e.ok())
-        .filter_map(|e| e.file_name().to_str().and_then(|n| n.strip_suffix(".vert")).map(String::from))
+        .filter_map(|e| {
+            e.file_name()
+                .to_str()
+                .and_then(|n| n.strip_suffix(".vert"))
+                .map(String::from)
+        })
         .collect();
     names.sort();
     names
@@ -119,13 +127,28 @@ fn tutorial_programs_compile_and_match_interpreter() {
         let vm = &prog.vertex;
         let block = uniforms(&mut rng, &prog);
         let verts: Vec<Vec<f32>> = (0..10_000)
-            .map(|_| (0..vm.inputs.len()).map(|_| (rng.below(2001) as f32 - 1000.0) / 500.0).collect())
+            .map(|_| {
+                (0..vm.inputs.len())
+                    .map(|_| (rng.below(2001) as f32 - 1000.0) / 500.0)
+                    .collect()
+            })
             .collect();
-        let (outs, st) = run_vertex(&p, vm.inputs.len(), vm.outputs.len(), &block, Some(&table), &verts);
+        let (outs, st) = run_vertex(
+            &p,
+            vm.inputs.len(),
+            vm.outputs.len(),
+            &block,
+            Some(&table),
+            &verts,
+        );
         assert_eq!(st, 0);
         let vs_sampler = table.for_stage(0);
         for (i, v) in verts.iter().enumerate() {
-            let env32 = Env { uniforms: &block, sampler: &vs_sampler, limits: Limits::default() };
+            let env32 = Env {
+                uniforms: &block,
+                sampler: &vs_sampler,
+                limits: Limits::default(),
+            };
             let e32 = interp::run_vertex::<f32>(vm, &env32, v).expect("interp");
             let e64 = interp::run_vertex::<f64>(vm, &env32, v).expect("interp");
             for k in 0..vm.outputs.len() {
@@ -136,7 +159,10 @@ fn tutorial_programs_compile_and_match_interpreter() {
                         ill += 1;
                         continue;
                     }
-                    panic!("{name}: vertex {i} output {k} ({}): JIT {got:e}, interpreter {want:e}\ninputs {v:?}\n{}", vm.outputs[k].name, vm);
+                    panic!(
+                        "{name}: vertex {i} output {k} ({}): JIT {got:e}, interpreter {want:e}\ninputs {v:?}\n{}",
+                        vm.outputs[k].name, vm
+                    );
                 }
             }
         }
@@ -150,14 +176,22 @@ fn tutorial_programs_compile_and_match_interpreter() {
                 mask: 0xff,
                 front: rng.chance(50),
                 planes: (0..fm.inputs.len())
-                    .map(|_| Plane { a: (rng.below(2001) as f32 - 1000.0) / 500.0, dx: (rng.below(9) as f32 - 4.0) / 64.0, dy: (rng.below(9) as f32 - 4.0) / 64.0 })
+                    .map(|_| Plane {
+                        a: (rng.below(2001) as f32 - 1000.0) / 500.0,
+                        dx: (rng.below(9) as f32 - 4.0) / 64.0,
+                        dy: (rng.below(9) as f32 - 4.0) / 64.0,
+                    })
                     .collect(),
                 point: [Plane::constant(0.0); 2],
             };
             let (quad, st) = run_fragment(&p, &block, Some(&table), &case);
             assert_eq!(st, 0);
             let qs = interp_quads(&case);
-            let env = Env { uniforms: &block, sampler: &fs_sampler, limits: Limits::default() };
+            let env = Env {
+                uniforms: &block,
+                sampler: &fs_sampler,
+                limits: Limits::default(),
+            };
             for (qi, q) in qs.iter().enumerate() {
                 let r32 = interp::run_quad::<f32>(fm, &env, q).expect("interp");
                 let r64 = interp::run_quad::<f64>(fm, &env, q).expect("interp");
@@ -182,5 +216,8 @@ fn tutorial_programs_compile_and_match_interpreter() {
         }
     }
     println!("{total} values compared, {ill} ill-conditioned");
-    assert!(ill * 1000 < total, "{ill} of {total} values ill-conditioned");
+    assert!(
+        ill * 1000 < total,
+        "{ill} of {total} values ill-conditioned"
+    );
 }

@@ -40,7 +40,10 @@ pub(crate) enum Flow {
 fn reduces(block: &ir::Block) -> bool {
     let mut r = false;
     visit_stmts(block, &mut |s| {
-        if matches!(s, Stmt::Break | Stmt::Continue | Stmt::Return | Stmt::Discard | Stmt::Call { .. }) {
+        if matches!(
+            s,
+            Stmt::Break | Stmt::Continue | Stmt::Return | Stmt::Discard | Stmt::Call { .. }
+        ) {
             r = true;
         }
     });
@@ -103,7 +106,11 @@ impl FnLower<'_, '_> {
                 // A uniform loop's breaks are taken by all its lanes or none (the analysis'
                 // definition); its continues only when no divergent statement encloses them.
                 let plain = lp.uniform && (brk || self.divergent == lp.div_level);
-                let (target, mask) = if brk { (lp.exit, lp.brk) } else { (lp.body_end, lp.cont) };
+                let (target, mask) = if brk {
+                    (lp.exit, lp.brk)
+                } else {
+                    (lp.body_end, lp.cont)
+                };
                 match (plain, mask) {
                     (false, Some(m)) => {
                         let exec = self.exec_now();
@@ -116,7 +123,9 @@ impl FnLower<'_, '_> {
                         self.full = false;
                         Ok(Flow::Dead)
                     }
-                    (false, None) => Err(self.err_invalid("divergent break in a loop analysed as uniform")),
+                    (false, None) => {
+                        Err(self.err_invalid("divergent break in a loop analysed as uniform"))
+                    }
                     (true, _) => {
                         self.b.ins().jump(target, &[]);
                         Ok(Flow::Closed)
@@ -159,7 +168,12 @@ impl FnLower<'_, '_> {
         self.info.control.get(i).copied().unwrap_or(false)
     }
 
-    fn lower_if(&mut self, cond: ir::ValueId, then_: &ir::Block, else_: &ir::Block) -> Result<Flow, JitError> {
+    fn lower_if(
+        &mut self,
+        cond: ir::ValueId,
+        then_: &ir::Block,
+        else_: &ir::Block,
+    ) -> Result<Flow, JitError> {
         let uniform = self.next_control();
         let c = self.val(cond)?;
         if uniform {
@@ -195,8 +209,14 @@ impl FnLower<'_, '_> {
                 None => self.ones(),
             };
             let m = self.vec(c, glsl::ir::ScalarType::Bool);
-            let tm = (self.b.ins().band(saved.0, m.0), self.b.ins().band(saved.1, m.1));
-            let em = (self.b.ins().band_not(saved.0, m.0), self.b.ins().band_not(saved.1, m.1));
+            let tm = (
+                self.b.ins().band(saved.0, m.0),
+                self.b.ins().band(saved.1, m.1),
+            );
+            let em = (
+                self.b.ins().band_not(saved.0, m.0),
+                self.b.ins().band_not(saved.1, m.1),
+            );
             let red = reduces(then_) || reduces(else_);
             // The lanes that leave the statement alive; an absent else-part passes its
             // lanes through untouched.
@@ -206,8 +226,11 @@ impl FnLower<'_, '_> {
             } else {
                 None
             };
-            let parts: Vec<(&ir::Block, super::Pair)> =
-                if else_.0.is_empty() { vec![(then_, tm)] } else { vec![(then_, tm), (else_, em)] };
+            let parts: Vec<(&ir::Block, super::Pair)> = if else_.0.is_empty() {
+                vec![(then_, tm)]
+            } else {
+                vec![(then_, tm), (else_, em)]
+            };
             self.divergent += 1;
             for (body, mask) in parts {
                 let run = self.b.create_block();
@@ -272,8 +295,16 @@ impl FnLower<'_, '_> {
         let body_end = self.b.create_block();
         let exit = self.b.create_block();
         let z = self.zeros();
-        let brk = if uniform { None } else { Some(self.new_mask(z)) };
-        let cont = if uniform && !has_continue(body) { None } else { Some(self.new_mask(z)) };
+        let brk = if uniform {
+            None
+        } else {
+            Some(self.new_mask(z))
+        };
+        let cont = if uniform && !has_continue(body) {
+            None
+        } else {
+            Some(self.new_mask(z))
+        };
         self.b.ins().jump(header, &[]);
         self.b.switch_to_block(header);
         if let Some(c) = cont {
@@ -348,7 +379,12 @@ impl FnLower<'_, '_> {
     /// A call of a non-inlined function: the callee gets the mask, the stage pointers, the
     /// shared globals and the alive mask by pointer, and writes its outs to a stack block
     /// that the caller stores into its variables under its own mask.
-    fn lower_call(&mut self, func: ir::FuncId, args: &[ir::ValueId], outs: &[(ir::VarRef, u32)]) -> Result<Flow, JitError> {
+    fn lower_call(
+        &mut self,
+        func: ir::FuncId,
+        args: &[ir::ValueId],
+        outs: &[(ir::VarRef, u32)],
+    ) -> Result<Flow, JitError> {
         let callee = *self
             .callees
             .get(&func)
@@ -368,7 +404,9 @@ impl FnLower<'_, '_> {
             4,
         ));
         let outs_ptr = self.b.ins().stack_addr(types::I64, out_ss, 0);
-        let alive_ss = self.b.create_sized_stack_slot(StackSlotData::new(StackSlotKind::ExplicitSlot, 32, 4));
+        let alive_ss =
+            self.b
+                .create_sized_stack_slot(StackSlotData::new(StackSlotKind::ExplicitSlot, 32, 4));
         let alive_ptr = self.b.ins().stack_addr(types::I64, alive_ss, 0);
         if let Some(alive) = self.alive {
             let a = self.get_mask(alive);
@@ -376,7 +414,9 @@ impl FnLower<'_, '_> {
             self.b.ins().store(self.mem.stack, a.1, alive_ptr, 16);
         }
         let budget = self.b.use_var(self.budget);
-        self.b.ins().store(self.mem.ctx, budget, self.tc, crate::layout::TC_BUDGET);
+        self.b
+            .ins()
+            .store(self.mem.ctx, budget, self.tc, crate::layout::TC_BUDGET);
         let exec = match self.exec_mask() {
             Some(m) => m,
             None => self.ones(),
@@ -408,7 +448,10 @@ impl FnLower<'_, '_> {
         }
         let call = self.b.ins().call(callee, &call_args);
         let status = self.b.inst_results(call)[0];
-        let nb = self.b.ins().load(types::I64, self.mem.ctx, self.tc, crate::layout::TC_BUDGET);
+        let nb = self
+            .b
+            .ins()
+            .load(types::I64, self.mem.ctx, self.tc, crate::layout::TC_BUDGET);
         self.b.def_var(self.budget, nb);
         let go = self.b.create_block();
         self.b.ins().brif(status, self.abort, &[], go, &[]);
@@ -416,13 +459,25 @@ impl FnLower<'_, '_> {
         self.b.switch_to_block(go);
         for (k, (var, slot)) in outs.iter().enumerate() {
             let t = cf.outs[k].2;
-            let lo = self.b.ins().load(vty(t), self.mem.stack, outs_ptr, k as i32 * V8_BYTES);
-            let hi = self.b.ins().load(vty(t), self.mem.stack, outs_ptr, k as i32 * V8_BYTES + 16);
+            let lo = self
+                .b
+                .ins()
+                .load(vty(t), self.mem.stack, outs_ptr, k as i32 * V8_BYTES);
+            let hi = self
+                .b
+                .ins()
+                .load(vty(t), self.mem.stack, outs_ptr, k as i32 * V8_BYTES + 16);
             self.store_var(*var, &ir::Index::Const(*slot), Val::V(lo, hi), t)?;
         }
         if let (Some(alive), Stage::Fragment) = (self.alive, self.sc.stage()) {
-            let lo = self.b.ins().load(types::I32X4, self.mem.stack, alive_ptr, 0);
-            let hi = self.b.ins().load(types::I32X4, self.mem.stack, alive_ptr, 16);
+            let lo = self
+                .b
+                .ins()
+                .load(types::I32X4, self.mem.stack, alive_ptr, 0);
+            let hi = self
+                .b
+                .ins()
+                .load(types::I32X4, self.mem.stack, alive_ptr, 16);
             self.set_mask(alive, (lo, hi));
             let e = self.exec_now();
             let ne = (self.b.ins().band(e.0, lo), self.b.ins().band(e.1, hi));
@@ -435,8 +490,15 @@ impl FnLower<'_, '_> {
 
 /// Whether parameter `i` of `func` is passed as a scalar (the analysis says every call passes
 /// a lane-invariant value).
-pub(crate) fn param_is_uniform(uni: &glsl::analysis::Uniformity, fid: ir::FuncId, f: &ir::Function, i: u32) -> bool {
-    let Some(info) = uni.functions.get(fid.0 as usize) else { return false };
+pub(crate) fn param_is_uniform(
+    uni: &glsl::analysis::Uniformity,
+    fid: ir::FuncId,
+    f: &ir::Function,
+    i: u32,
+) -> bool {
+    let Some(info) = uni.functions.get(fid.0 as usize) else {
+        return false;
+    };
     let mut class = None;
     for (k, inst) in f.insts.iter().enumerate() {
         if inst.op == ir::Op::Param(i) {

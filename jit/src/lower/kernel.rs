@@ -4,7 +4,9 @@
 use std::collections::{BTreeSet, HashMap};
 
 use cranelift_codegen::ir::condcodes::IntCC;
-use cranelift_codegen::ir::{types, AbiParam, InstBuilder, Signature, StackSlotData, StackSlotKind};
+use cranelift_codegen::ir::{
+    types, AbiParam, InstBuilder, Signature, StackSlotData, StackSlotKind,
+};
 use cranelift_codegen::isa::CallConv;
 use cranelift_codegen::Context;
 use cranelift_frontend::{FunctionBuilder, FunctionBuilderContext};
@@ -80,7 +82,9 @@ fn shared_globals(m: &ir::Module, funcs: &[FuncId]) -> Vec<bool> {
         if f == m.entry {
             continue;
         }
-        let Some(func) = m.functions.get(f.0 as usize) else { continue };
+        let Some(func) = m.functions.get(f.0 as usize) else {
+            continue;
+        };
         let mut mark = |v: &ir::VarRef| {
             if let ir::VarRef::Global(g) = v {
                 if let Some(s) = shared.get_mut(*g as usize) {
@@ -103,11 +107,16 @@ fn shared_globals(m: &ir::Module, funcs: &[FuncId]) -> Vec<bool> {
 }
 
 fn uses_textures(m: &ir::Module) -> bool {
-    m.functions.iter().any(|f| f.insts.iter().any(|i| matches!(i.op, Op::Texture(_))))
+    m.functions
+        .iter()
+        .any(|f| f.insts.iter().any(|i| matches!(i.op, Op::Texture(_))))
 }
 
 fn count_insts(f: &cranelift_codegen::ir::Function) -> usize {
-    f.layout.blocks().map(|b| f.layout.block_insts(b).count()).sum()
+    f.layout
+        .blocks()
+        .map(|b| f.layout.block_insts(b).count())
+        .sum()
 }
 
 /// Signature of the sampler entry point (`sample::sample_entry`).
@@ -166,7 +175,11 @@ pub(crate) fn compile_stage(
     for &f in &funcs {
         if f != m.entry {
             let func = &m.functions[f.0 as usize];
-            let id = jm.declare_function(&format!("{stage_name}_fn{}", f.0), Linkage::Local, &callee_sig(input.uni, f, func))?;
+            let id = jm.declare_function(
+                &format!("{stage_name}_fn{}", f.0),
+                Linkage::Local,
+                &callee_sig(input.uni, f, func),
+            )?;
             ids.insert(f, id);
         }
     }
@@ -179,19 +192,29 @@ pub(crate) fn compile_stage(
         Stage::Vertex => sig(&[types::I64; 3], &[]),
         Stage::Fragment => sig(&[types::I64; 4], &[]),
     };
-    let kernel = jm.declare_function(&format!("{stage_name}_kernel"), Linkage::Export, &kernel_sig)?;
+    let kernel = jm.declare_function(
+        &format!("{stage_name}_kernel"),
+        Linkage::Export,
+        &kernel_sig,
+    )?;
     let mut clif = String::new();
     let mut kernel_insts = 0;
 
-    let define = |jm: &mut JITModule, ctx: &mut Context, id: ClFuncId, name: &str, clif: &mut String| -> Result<usize, JitError> {
+    let define = |jm: &mut JITModule,
+                  ctx: &mut Context,
+                  id: ClFuncId,
+                  name: &str,
+                  clif: &mut String|
+     -> Result<usize, JitError> {
         let n = count_insts(&ctx.func);
         if input.keep_clif {
             clif.push_str(&format!("; {name}\n{}\n", ctx.func.display()));
         }
         jm.define_function(id, ctx).map_err(|e| match e {
-            cranelift_module::ModuleError::Compilation(ce) => {
-                JitError::Cranelift(format!("{name}: {}", cranelift_codegen::print_errors::pretty_error(&ctx.func, ce)))
-            }
+            cranelift_module::ModuleError::Compilation(ce) => JitError::Cranelift(format!(
+                "{name}: {}",
+                cranelift_codegen::print_errors::pretty_error(&ctx.func, ce)
+            )),
             other => JitError::Cranelift(format!("{name}: {other}")),
         })?;
         jm.clear_context(ctx);
@@ -216,13 +239,23 @@ pub(crate) fn compile_stage(
             let b = FunctionBuilder::new(&mut ctx.func, fctx);
             build_callee(b, &sc, f, jm, &ids, sample)?;
         }
-        kernel_insts += define(jm, ctx, ids[&f], &format!("{stage_name}_fn{}", f.0), &mut clif)?;
+        kernel_insts += define(
+            jm,
+            ctx,
+            ids[&f],
+            &format!("{stage_name}_fn{}", f.0),
+            &mut clif,
+        )?;
     }
 
     let mut prologue = None;
     let mut prologue_insts = 0;
     if input.derived.words > 0 {
-        let id = jm.declare_function(&format!("{stage_name}_prologue"), Linkage::Export, &sig(&[types::I64; 2], &[]))?;
+        let id = jm.declare_function(
+            &format!("{stage_name}_prologue"),
+            Linkage::Export,
+            &sig(&[types::I64; 2], &[]),
+        )?;
         ctx.func.signature = sig(&[types::I64; 2], &[]);
         {
             let b = FunctionBuilder::new(&mut ctx.func, fctx);
@@ -240,7 +273,12 @@ pub(crate) fn compile_stage(
     })
 }
 
-fn declare_refs(fl: &mut FnLower, jm: &mut JITModule, ids: &HashMap<FuncId, ClFuncId>, sample: Option<ClFuncId>) {
+fn declare_refs(
+    fl: &mut FnLower,
+    jm: &mut JITModule,
+    ids: &HashMap<FuncId, ClFuncId>,
+    sample: Option<ClFuncId>,
+) {
     for (&f, &id) in ids {
         let r = jm.declare_func_in_func(id, fl.b.func);
         fl.callees.insert(f, r);
@@ -251,20 +289,38 @@ fn declare_refs(fl: &mut FnLower, jm: &mut JITModule, ids: &HashMap<FuncId, ClFu
 /// Loads the uniform and derived block pointers and the loop budget.
 fn load_env(fl: &mut FnLower) {
     let flags = fl.mem.uniform;
-    fl.uniforms = fl.b.ins().load(types::I64, flags, fl.env, layout::ENV_UNIFORMS);
-    fl.derived = fl.b.ins().load(types::I64, flags, fl.env, layout::ENV_DERIVED);
-    let budget = fl.b.ins().load(types::I64, fl.mem.ctx, fl.tc, layout::TC_BUDGET);
+    fl.uniforms =
+        fl.b.ins()
+            .load(types::I64, flags, fl.env, layout::ENV_UNIFORMS);
+    fl.derived =
+        fl.b.ins()
+            .load(types::I64, flags, fl.env, layout::ENV_DERIVED);
+    let budget =
+        fl.b.ins()
+            .load(types::I64, fl.mem.ctx, fl.tc, layout::TC_BUDGET);
     fl.b.def_var(fl.budget, budget);
 }
 
 /// Per-lane position data of the 4x2 block at `quad` for primitive `prim`.
-fn fragment_io(fl: &mut FnLower, prim: cranelift_codegen::ir::Value, quad: cranelift_codegen::ir::Value) -> StageIo {
+fn fragment_io(
+    fl: &mut FnLower,
+    prim: cranelift_codegen::ir::Value,
+    quad: cranelift_codegen::ir::Value,
+) -> StageIo {
     let fi = fl.mem.input;
     let qx = fl.b.ins().load(types::I32, fi, quad, layout::FQ_X);
     let qy = fl.b.ins().load(types::I32, fi, quad, layout::FQ_Y);
     let rx = fl.b.ins().load(types::I32, fi, prim, layout::FP_REF_X);
     let ry = fl.b.ins().load(types::I32, fi, prim, layout::FP_REF_Y);
-    let lanes = fl.vconst4(types::F32X4, [0.0f32.to_bits(), 1.0f32.to_bits(), 2.0f32.to_bits(), 3.0f32.to_bits()]);
+    let lanes = fl.vconst4(
+        types::F32X4,
+        [
+            0.0f32.to_bits(),
+            1.0f32.to_bits(),
+            2.0f32.to_bits(),
+            3.0f32.to_bits(),
+        ],
+    );
     let one = fl.vf(1.0);
     let splat_int = |fl: &mut FnLower, i| {
         let f = fl.b.ins().fcvt_from_sint(types::F32, i);
@@ -296,16 +352,22 @@ fn fragment_io(fl: &mut FnLower, prim: cranelift_codegen::ir::Value, quad: crane
 /// Sets `status |= STATUS_LOOP_LIMIT` and stores the budget back.
 fn emit_abort_state(fl: &mut FnLower) {
     let budget = fl.b.use_var(fl.budget);
-    fl.b.ins().store(fl.mem.ctx, budget, fl.tc, layout::TC_BUDGET);
-    let st = fl.b.ins().load(types::I32, fl.mem.ctx, fl.tc, layout::TC_STATUS);
-    let st = fl.b.ins().bor_imm_s(st, raster::abi::STATUS_LOOP_LIMIT as i64);
+    fl.b.ins()
+        .store(fl.mem.ctx, budget, fl.tc, layout::TC_BUDGET);
+    let st =
+        fl.b.ins()
+            .load(types::I32, fl.mem.ctx, fl.tc, layout::TC_STATUS);
+    let st =
+        fl.b.ins()
+            .bor_imm_s(st, raster::abi::STATUS_LOOP_LIMIT as i64);
     fl.b.ins().store(fl.mem.ctx, st, fl.tc, layout::TC_STATUS);
 }
 
 fn shared_block(fl: &mut FnLower, sc: &StageCtx) {
     let bytes = shared_globals_bytes(sc);
     if bytes > 0 {
-        let ss = fl.b.create_sized_stack_slot(StackSlotData::new(StackSlotKind::ExplicitSlot, bytes, 4));
+        let ss =
+            fl.b.create_sized_stack_slot(StackSlotData::new(StackSlotKind::ExplicitSlot, bytes, 4));
         fl.globals_ptr = Some(fl.b.ins().stack_addr(types::I64, ss, 0));
     }
 }
@@ -328,9 +390,13 @@ fn write_outputs(
 ) -> Result<(), JitError> {
     let flags = fl.mem.output;
     for (g, decl) in sc.module.globals.iter().enumerate() {
-        let VarKind::Output { base } = decl.kind else { continue };
+        let VarKind::Output { base } = decl.kind else {
+            continue;
+        };
         for k in 0..decl.len {
-            let Some((ptr, off)) = dest(base + k) else { continue };
+            let Some((ptr, off)) = dest(base + k) else {
+                continue;
+            };
             let t = sc
                 .module
                 .outputs
@@ -360,7 +426,16 @@ fn build_kernel(
     let params = b.block_params(entry).to_vec();
     let exit = b.create_block();
     let abort = b.create_block();
-    let mut fl = FnLower::new(b, sc, sc.module.entry, FnKind::Main, params[0], params[1], exit, abort)?;
+    let mut fl = FnLower::new(
+        b,
+        sc,
+        sc.module.entry,
+        FnKind::Main,
+        params[0],
+        params[1],
+        exit,
+        abort,
+    )?;
     load_env(&mut fl);
     declare_refs(&mut fl, jm, ids, sample);
     shared_block(&mut fl, sc);
@@ -383,17 +458,22 @@ fn build_kernel(
             fl.b.seal_block(exit);
             fl.b.switch_to_block(exit);
             let (colors, depth) = (input.color_outputs, input.depth_slot);
-            write_outputs(&mut fl, sc, |slot| layout::frag_output_offset(slot, colors, depth).map(|o| (quad, o)))?;
+            write_outputs(&mut fl, sc, |slot| {
+                layout::frag_output_offset(slot, colors, depth).map(|o| (quad, o))
+            })?;
             let alive = fl.alive.map(|a| fl.get_mask(a)).unwrap_or(ones);
             let lo = fl.b.ins().vhigh_bits(types::I32, alive.0);
             let hi = fl.b.ins().vhigh_bits(types::I32, alive.1);
             let hi = fl.b.ins().ishl_imm_u(hi, 4);
             let bits = fl.b.ins().bor(lo, hi);
-            let inm = fl.b.ins().load(types::I32, fl.mem.output, quad, layout::FQ_MASK);
+            let inm =
+                fl.b.ins()
+                    .load(types::I32, fl.mem.output, quad, layout::FQ_MASK);
             let outm = fl.b.ins().band(bits, inm);
             fl.b.ins().store(fl.mem.output, outm, quad, layout::FQ_MASK);
             let budget = fl.b.use_var(fl.budget);
-            fl.b.ins().store(fl.mem.ctx, budget, fl.tc, layout::TC_BUDGET);
+            fl.b.ins()
+                .store(fl.mem.ctx, budget, fl.tc, layout::TC_BUDGET);
             fl.b.ins().return_(&[]);
         }
         Stage::Vertex => {
@@ -403,7 +483,9 @@ fn build_kernel(
             let inputs = fl.b.ins().load(types::I64, fi, batch, layout::VB_INPUTS);
             let outputs = fl.b.ins().load(types::I64, fi, batch, layout::VB_OUTPUTS);
             let in_stride = fl.b.ins().load(types::I32, fi, batch, layout::VB_IN_STRIDE);
-            let out_stride = fl.b.ins().load(types::I32, fi, batch, layout::VB_OUT_STRIDE);
+            let out_stride =
+                fl.b.ins()
+                    .load(types::I32, fi, batch, layout::VB_OUT_STRIDE);
             let count = fl.b.ins().uextend(types::I64, count);
             let in_stride = fl.b.ins().uextend(types::I64, in_stride);
             let in_stride = fl.b.ins().ishl_imm_u(in_stride, 2);
@@ -445,7 +527,8 @@ fn build_kernel(
             fl.b.seal_block(done);
             fl.b.switch_to_block(done);
             let budget = fl.b.use_var(fl.budget);
-            fl.b.ins().store(fl.mem.ctx, budget, fl.tc, layout::TC_BUDGET);
+            fl.b.ins()
+                .store(fl.mem.ctx, budget, fl.tc, layout::TC_BUDGET);
             fl.b.ins().return_(&[]);
         }
     }
@@ -513,8 +596,10 @@ fn build_callee(
     for (i, &(local, slot, t)) in func.outs.iter().enumerate() {
         let v = fl.load_var(ir::VarRef::Local(local), &ir::Index::Const(slot), t)?;
         let (lo, hi) = fl.vec(v, t);
-        fl.b.ins().store(fl.mem.stack, lo, outs_ptr, i as i32 * V8_BYTES);
-        fl.b.ins().store(fl.mem.stack, hi, outs_ptr, i as i32 * V8_BYTES + 16);
+        fl.b.ins()
+            .store(fl.mem.stack, lo, outs_ptr, i as i32 * V8_BYTES);
+        fl.b.ins()
+            .store(fl.mem.stack, hi, outs_ptr, i as i32 * V8_BYTES + 16);
     }
     if let Some(alive) = fl.alive {
         let m = fl.get_mask(alive);
@@ -522,7 +607,8 @@ fn build_callee(
         fl.b.ins().store(fl.mem.stack, m.1, alive_ptr, 16);
     }
     let budget = fl.b.use_var(fl.budget);
-    fl.b.ins().store(fl.mem.ctx, budget, fl.tc, layout::TC_BUDGET);
+    fl.b.ins()
+        .store(fl.mem.ctx, budget, fl.tc, layout::TC_BUDGET);
     let ok = fl.b.ins().iconst(types::I32, 0);
     fl.b.ins().return_(&[ok]);
     fl.b.seal_block(abort);
@@ -544,12 +630,23 @@ fn build_prologue(mut b: FunctionBuilder, sc: &StageCtx, funcs: &[FuncId]) -> Re
     let p = b.block_params(entry).to_vec();
     let exit = b.create_block();
     let abort = b.create_block();
-    let mut fl = FnLower::new(b, sc, sc.module.entry, FnKind::Prologue, p[0], p[0], exit, abort)?;
+    let mut fl = FnLower::new(
+        b,
+        sc,
+        sc.module.entry,
+        FnKind::Prologue,
+        p[0],
+        p[0],
+        exit,
+        abort,
+    )?;
     fl.uniforms = p[0];
     fl.derived = p[1];
     for &f in funcs {
         fl.retarget(f)?;
-        let Some(needed) = sc.derived.needed.get(&f) else { continue };
+        let Some(needed) = sc.derived.needed.get(&f) else {
+            continue;
+        };
         let func = fl.func;
         let mut order = Vec::new();
         visit_stmts(&func.body, &mut |s| {
@@ -564,7 +661,8 @@ fn build_prologue(mut b: FunctionBuilder, sc: &StageCtx, funcs: &[FuncId]) -> Re
             if let Some(&slot) = sc.derived.values.get(&(f, v)) {
                 let x = fl.val(v)?;
                 let s = fl.scalar(x);
-                fl.b.ins().store(fl.mem.stack, s, fl.derived, slot as i32 * 4);
+                fl.b.ins()
+                    .store(fl.mem.stack, s, fl.derived, slot as i32 * 4);
             }
         }
     }

@@ -72,7 +72,12 @@ enum VarStore {
     /// One Cranelift variable (pair) per slot.
     Regs(Vec<SlotVar>),
     /// In memory at `base + offset`: 32 bytes per slot (varying) or 4 (uniform).
-    Mem { base: Value, offset: i32, uniform: bool, len: u32 },
+    Mem {
+        base: Value,
+        offset: i32,
+        uniform: bool,
+        len: u32,
+    },
 }
 
 /// Memory-operation flags with the JIT's alias regions.
@@ -99,13 +104,22 @@ impl MemKinds {
                 description: name.into(),
             }))
         };
-        let ro = MemFlagsData::new().with_notrap().with_readonly().with_can_move();
+        let ro = MemFlagsData::new()
+            .with_notrap()
+            .with_readonly()
+            .with_can_move();
         MemKinds {
             uniform: ro.with_alias_region(region(1, "uniforms")),
             input: ro.with_alias_region(region(2, "inputs")),
-            output: MemFlagsData::new().with_notrap().with_alias_region(region(3, "outputs")),
-            stack: MemFlagsData::new().with_notrap().with_alias_region(region(4, "stack")),
-            ctx: MemFlagsData::new().with_notrap().with_alias_region(region(5, "context")),
+            output: MemFlagsData::new()
+                .with_notrap()
+                .with_alias_region(region(3, "outputs")),
+            stack: MemFlagsData::new()
+                .with_notrap()
+                .with_alias_region(region(4, "stack")),
+            ctx: MemFlagsData::new()
+                .with_notrap()
+                .with_alias_region(region(5, "context")),
         }
     }
 }
@@ -262,18 +276,29 @@ impl<'a, 'b> FnLower<'a, 'b> {
         exit: Block,
         abort: Block,
     ) -> Result<Self, JitError> {
-        let func = sc.module.functions.get(fid.0 as usize).ok_or_else(|| JitError::InvalidModule {
-            stage: sc.stage_name,
-            what: format!("function {} does not exist", fid.0),
-        })?;
-        let info = sc.uni.functions.get(fid.0 as usize).ok_or_else(|| JitError::InvalidModule {
-            stage: sc.stage_name,
-            what: format!("no uniformity information for function {}", func.name),
-        })?;
+        let func =
+            sc.module
+                .functions
+                .get(fid.0 as usize)
+                .ok_or_else(|| JitError::InvalidModule {
+                    stage: sc.stage_name,
+                    what: format!("function {} does not exist", fid.0),
+                })?;
+        let info = sc
+            .uni
+            .functions
+            .get(fid.0 as usize)
+            .ok_or_else(|| JitError::InvalidModule {
+                stage: sc.stage_name,
+                what: format!("no uniformity information for function {}", func.name),
+            })?;
         if info.values.len() != func.insts.len() {
             return Err(JitError::InvalidModule {
                 stage: sc.stage_name,
-                what: format!("uniformity table of {} does not match its instructions", func.name),
+                what: format!(
+                    "uniformity table of {} does not match its instructions",
+                    func.name
+                ),
             });
         }
         let mem = MemKinds::new(b.func);
@@ -318,10 +343,22 @@ impl<'a, 'b> FnLower<'a, 'b> {
     /// Points the lowering at another IR function (the prologue walks them all in one CLIF
     /// function).
     pub fn retarget(&mut self, fid: FuncId) -> Result<(), JitError> {
-        let func = self.sc.module.functions.get(fid.0 as usize).ok_or_else(|| self.err_invalid("no such function"))?;
-        let info = self.sc.uni.functions.get(fid.0 as usize).ok_or_else(|| self.err_invalid("no uniformity info"))?;
+        let func = self
+            .sc
+            .module
+            .functions
+            .get(fid.0 as usize)
+            .ok_or_else(|| self.err_invalid("no such function"))?;
+        let info = self
+            .sc
+            .uni
+            .functions
+            .get(fid.0 as usize)
+            .ok_or_else(|| self.err_invalid("no uniformity info"))?;
         if info.values.len() != func.insts.len() {
-            return Err(self.err_invalid(format!("uniformity table of {} does not match", func.name)));
+            return Err(
+                self.err_invalid(format!("uniformity table of {} does not match", func.name))
+            );
         }
         self.fid = fid;
         self.func = func;
@@ -345,7 +382,11 @@ impl<'a, 'b> FnLower<'a, 'b> {
     }
 
     pub fn class(&self, v: ValueId) -> Class {
-        self.info.values.get(v.0 as usize).copied().unwrap_or(Class::Varying)
+        self.info
+            .values
+            .get(v.0 as usize)
+            .copied()
+            .unwrap_or(Class::Varying)
     }
 
     // ---- constants and shapes ----
@@ -401,7 +442,7 @@ impl<'a, 'b> FnLower<'a, 'b> {
         }
     }
 
-    pub fn to_int(&mut self, v: Value) -> Value {
+    pub fn int_bits(&mut self, v: Value) -> Value {
         match self.b.func.dfg.value_type(v) {
             types::F32X4 => self.b.ins().bitcast(types::I32X4, MemFlagsData::new(), v),
             types::F32 => self.b.ins().bitcast(types::I32, MemFlagsData::new(), v),
@@ -421,8 +462,8 @@ impl<'a, 'b> FnLower<'a, 'b> {
     /// `m ? t : f` per lane for any 32-bit lane type, as one `blendvps`.
     pub fn blend(&mut self, m: Value, t: Value, f: Value) -> Value {
         let ty = self.b.func.dfg.value_type(t);
-        let ti = self.to_int(t);
-        let fi = self.to_int(f);
+        let ti = self.int_bits(t);
+        let fi = self.int_bits(f);
         let r = self.b.ins().blendv(m, ti, fi);
         self.as_type(r, ty)
     }
@@ -447,7 +488,10 @@ impl<'a, 'b> FnLower<'a, 'b> {
     }
 
     pub fn new_mask(&mut self, init: Pair) -> MaskVar {
-        let m = MaskVar(self.b.declare_var(types::I32X4), self.b.declare_var(types::I32X4));
+        let m = MaskVar(
+            self.b.declare_var(types::I32X4),
+            self.b.declare_var(types::I32X4),
+        );
         self.set_mask(m, init);
         m
     }
@@ -476,7 +520,9 @@ impl<'a, 'b> FnLower<'a, 'b> {
     pub fn val(&self, v: ValueId) -> Result<Val, JitError> {
         match self.vals.get(v.0 as usize) {
             Some(Some(Lowered::One(x))) => Ok(*x),
-            Some(Some(Lowered::Vec4(_))) => Err(self.err_invalid(format!("v{} is a vec4 used as a scalar", v.0))),
+            Some(Some(Lowered::Vec4(_))) => {
+                Err(self.err_invalid(format!("v{} is a vec4 used as a scalar", v.0)))
+            }
             _ => Err(self.err_invalid(format!("v{} used before its definition", v.0))),
         }
     }
@@ -506,14 +552,28 @@ impl<'a, 'b> FnLower<'a, 'b> {
         let n_globals = self.sc.module.globals.len();
         let mut dyn_local = vec![false; func.locals.len()];
         let mut dyn_global = vec![false; n_globals];
-        let mut local_ty: Vec<Vec<Option<ScalarType>>> =
-            func.locals.iter().map(|d| vec![None; d.len as usize]).collect();
-        let mut global_ty: Vec<Vec<Option<ScalarType>>> =
-            self.sc.module.globals.iter().map(|d| vec![None; d.len as usize]).collect();
+        let mut local_ty: Vec<Vec<Option<ScalarType>>> = func
+            .locals
+            .iter()
+            .map(|d| vec![None; d.len as usize])
+            .collect();
+        let mut global_ty: Vec<Vec<Option<ScalarType>>> = self
+            .sc
+            .module
+            .globals
+            .iter()
+            .map(|d| vec![None; d.len as usize])
+            .collect();
         let mut note = |var: &ir::VarRef, index: &ir::Index, t: Option<ScalarType>| {
             let (dynflag, tys) = match var {
-                ir::VarRef::Local(l) => (dyn_local.get_mut(*l as usize), local_ty.get_mut(*l as usize)),
-                ir::VarRef::Global(g) => (dyn_global.get_mut(*g as usize), global_ty.get_mut(*g as usize)),
+                ir::VarRef::Local(l) => (
+                    dyn_local.get_mut(*l as usize),
+                    local_ty.get_mut(*l as usize),
+                ),
+                ir::VarRef::Global(g) => (
+                    dyn_global.get_mut(*g as usize),
+                    global_ty.get_mut(*g as usize),
+                ),
             };
             match index {
                 ir::Index::Const(k) => {
@@ -538,7 +598,9 @@ impl<'a, 'b> FnLower<'a, 'b> {
         let mut stores = Vec::new();
         crate::layout::visit_stmts(&func.body, &mut |s| match s {
             ir::Stmt::Store { var, index, value } => stores.push((*var, *index, *value)),
-            ir::Stmt::Call { outs, func: callee, .. } => {
+            ir::Stmt::Call {
+                outs, func: callee, ..
+            } => {
                 for (i, (var, slot)) in outs.iter().enumerate() {
                     let t = self
                         .sc
@@ -561,14 +623,18 @@ impl<'a, 'b> FnLower<'a, 'b> {
         }
         // Out slots are read back at return time, as the function's results.
         for (local, slot, t) in &func.outs {
-            if let Some(Some(s)) = local_ty.get_mut(*local as usize).map(|v| v.get_mut(*slot as usize)) {
+            if let Some(Some(s)) = local_ty
+                .get_mut(*local as usize)
+                .map(|v| v.get_mut(*slot as usize))
+            {
                 merge_ty(s, *t);
             }
         }
 
         self.locals.clear();
         for (i, decl) in func.locals.iter().enumerate() {
-            let uniform = self.info.locals.get(i).copied().unwrap_or(Class::Varying) != Class::Varying;
+            let uniform =
+                self.info.locals.get(i).copied().unwrap_or(Class::Varying) != Class::Varying;
             let store = if dyn_local[i] {
                 self.mem_var(decl.len, uniform)
             } else {
@@ -578,7 +644,14 @@ impl<'a, 'b> FnLower<'a, 'b> {
         }
         self.globals.clear();
         for (g, decl) in self.sc.module.globals.iter().enumerate() {
-            let uniform = self.sc.uni.globals.get(g).copied().unwrap_or(Class::Varying) != Class::Varying;
+            let uniform = self
+                .sc
+                .uni
+                .globals
+                .get(g)
+                .copied()
+                .unwrap_or(Class::Varying)
+                != Class::Varying;
             let shared = self.sc.shared_globals.get(g).copied().unwrap_or(false);
             let store = if shared {
                 match self.globals_ptr {
@@ -618,7 +691,11 @@ impl<'a, 'b> FnLower<'a, 'b> {
     }
 
     fn mem_var(&mut self, len: u32, uniform: bool) -> VarStore {
-        let cell = if uniform { 4 } else { crate::layout::V8_BYTES as u32 };
+        let cell = if uniform {
+            4
+        } else {
+            crate::layout::V8_BYTES as u32
+        };
         let ss = self.b.create_sized_stack_slot(cl::StackSlotData::new(
             cl::StackSlotKind::ExplicitSlot,
             len.max(1) * cell,
@@ -639,7 +716,12 @@ impl<'a, 'b> FnLower<'a, 'b> {
         let zi = self.vi(0);
         let sf = self.b.ins().f32const(0.0);
         let si = self.b.ins().iconst(types::I32, 0);
-        let stores: Vec<VarStore> = self.locals.iter().cloned().chain(self.globals.iter().flatten().cloned()).collect();
+        let stores: Vec<VarStore> = self
+            .locals
+            .iter()
+            .cloned()
+            .chain(self.globals.iter().flatten().cloned())
+            .collect();
         for store in stores {
             match store {
                 VarStore::Regs(slots) => {
@@ -655,7 +737,12 @@ impl<'a, 'b> FnLower<'a, 'b> {
                         }
                     }
                 }
-                VarStore::Mem { base, offset, uniform, len } => {
+                VarStore::Mem {
+                    base,
+                    offset,
+                    uniform,
+                    len,
+                } => {
                     // Shared globals are zeroed by their owner (main), not by every callee.
                     if self.kind == FnKind::Callee && Some(base) == self.globals_ptr {
                         continue;
@@ -663,10 +750,16 @@ impl<'a, 'b> FnLower<'a, 'b> {
                     let cell = if uniform { 4 } else { crate::layout::V8_BYTES };
                     for k in 0..len as i32 {
                         if uniform {
-                            self.b.ins().store(self.mem.stack, si, base, offset + k * cell);
+                            self.b
+                                .ins()
+                                .store(self.mem.stack, si, base, offset + k * cell);
                         } else {
-                            self.b.ins().store(self.mem.stack, zi, base, offset + k * cell);
-                            self.b.ins().store(self.mem.stack, zi, base, offset + k * cell + 16);
+                            self.b
+                                .ins()
+                                .store(self.mem.stack, zi, base, offset + k * cell);
+                            self.b
+                                .ins()
+                                .store(self.mem.stack, zi, base, offset + k * cell + 16);
                         }
                     }
                 }
@@ -691,7 +784,12 @@ impl<'a, 'b> FnLower<'a, 'b> {
     }
 
     /// Reads slot `index` of `var` as type `t`.
-    pub fn load_var(&mut self, var: ir::VarRef, index: &ir::Index, t: ScalarType) -> Result<Val, JitError> {
+    pub fn load_var(
+        &mut self,
+        var: ir::VarRef,
+        index: &ir::Index,
+        t: ScalarType,
+    ) -> Result<Val, JitError> {
         let store = self.var_store(var)?;
         let len = self.var_len(var);
         match (store, index) {
@@ -713,7 +811,15 @@ impl<'a, 'b> FnLower<'a, 'b> {
             (VarStore::Regs(_), ir::Index::Dynamic { .. }) => {
                 Err(self.err_invalid(format!("dynamic index of register variable {var:?}")))
             }
-            (VarStore::Mem { base, offset, uniform, .. }, index) => {
+            (
+                VarStore::Mem {
+                    base,
+                    offset,
+                    uniform,
+                    ..
+                },
+                index,
+            ) => {
                 let cell = if uniform { 4 } else { crate::layout::V8_BYTES };
                 let flags = self.mem.stack;
                 match self.slot_index(index, len)? {
@@ -741,7 +847,10 @@ impl<'a, 'b> FnLower<'a, 'b> {
                         let mut halves = [self.vconst_bits(vty(t), 0), self.vconst_bits(vty(t), 0)];
                         for lane in 0..8u8 {
                             let half = (lane / 4) as usize;
-                            let s = self.b.ins().extractlane(if half == 0 { slots.0 } else { slots.1 }, lane % 4);
+                            let s = self
+                                .b
+                                .ins()
+                                .extractlane(if half == 0 { slots.0 } else { slots.1 }, lane % 4);
                             let addr = self.cell_addr(base, offset, s, cell);
                             let lane_off = if uniform { 0 } else { lane as i32 * 4 };
                             let x = self.b.ins().load(sty(t), flags, addr, lane_off);
@@ -755,7 +864,13 @@ impl<'a, 'b> FnLower<'a, 'b> {
     }
 
     /// Writes `value` to slot `index` of `var` for the executing lanes.
-    pub fn store_var(&mut self, var: ir::VarRef, index: &ir::Index, value: Val, t: ScalarType) -> Result<(), JitError> {
+    pub fn store_var(
+        &mut self,
+        var: ir::VarRef,
+        index: &ir::Index,
+        value: Val,
+        t: ScalarType,
+    ) -> Result<(), JitError> {
         let store = self.var_store(var)?;
         let len = self.var_len(var);
         let mask = self.exec_mask();
@@ -786,7 +901,15 @@ impl<'a, 'b> FnLower<'a, 'b> {
             (VarStore::Regs(_), ir::Index::Dynamic { .. }) => {
                 Err(self.err_invalid(format!("dynamic index of register variable {var:?}")))
             }
-            (VarStore::Mem { base, offset, uniform, .. }, index) => {
+            (
+                VarStore::Mem {
+                    base,
+                    offset,
+                    uniform,
+                    ..
+                },
+                index,
+            ) => {
                 let cell = if uniform { 4 } else { crate::layout::V8_BYTES };
                 let flags = self.mem.stack;
                 let slot = self.slot_index(index, len)?;
@@ -805,7 +928,11 @@ impl<'a, 'b> FnLower<'a, 'b> {
                         None => self.ones(),
                     };
                     for lane in 0..8u8 {
-                        let (sl, vl, ml) = if lane < 4 { (slots.0, l, m.0) } else { (slots.1, h, m.1) };
+                        let (sl, vl, ml) = if lane < 4 {
+                            (slots.0, l, m.0)
+                        } else {
+                            (slots.1, h, m.1)
+                        };
                         let s = self.b.ins().extractlane(sl, lane % 4);
                         let addr = self.cell_addr(base, offset, s, cell);
                         let x = self.b.ins().extractlane(vl, lane % 4);
@@ -834,7 +961,10 @@ impl<'a, 'b> FnLower<'a, 'b> {
     /// used for uniform variables, whose index the analysis guarantees to be uniform).
     fn fixed_addr(&mut self, base: Value, offset: i32, slot: SlotIndex, cell: i32) -> Value {
         match slot {
-            SlotIndex::Const(k) => self.b.ins().iadd_imm_s(base, (offset + k as i32 * cell) as i64),
+            SlotIndex::Const(k) => self
+                .b
+                .ins()
+                .iadd_imm_s(base, (offset + k as i32 * cell) as i64),
             SlotIndex::Scalar(s) => self.cell_addr(base, offset, s, cell),
             SlotIndex::Lanes(s) => {
                 let s0 = self.b.ins().extractlane(s.0, 0);
@@ -865,7 +995,12 @@ impl<'a, 'b> FnLower<'a, 'b> {
                 }
                 Ok(SlotIndex::Const(k))
             }
-            ir::Index::Dynamic { index, count, stride, offset } => {
+            ir::Index::Dynamic {
+                index,
+                count,
+                stride,
+                offset,
+            } => {
                 let last = offset as u64 + (count.max(1) as u64 - 1) * stride as u64;
                 if count == 0 || last >= len as u64 {
                     return Err(self.err_invalid(format!(
@@ -912,7 +1047,11 @@ enum SlotIndex {
 }
 
 fn merge_ty(slot: &mut Option<ScalarType>, t: ScalarType) {
-    let t = if t == ScalarType::Bool { ScalarType::Int } else { t };
+    let t = if t == ScalarType::Bool {
+        ScalarType::Int
+    } else {
+        t
+    };
     *slot = match *slot {
         None => Some(t),
         Some(old) if old == t => Some(t),

@@ -2,7 +2,9 @@
 //! (`f32`/`i32`) when all operands are uniform, otherwise each `f32x4` half of a V8 in turn.
 
 use cranelift_codegen::ir::condcodes::{FloatCC, IntCC};
-use cranelift_codegen::ir::{types, InstBuilder, MemFlagsData, StackSlotData, StackSlotKind, Value};
+use cranelift_codegen::ir::{
+    types, InstBuilder, MemFlagsData, StackSlotData, StackSlotKind, Value,
+};
 use glsl::ir::{BinOp, FragInput, Index, Op, ScalarType, Stage, TexLod, UnOp, ValueId};
 
 use super::{le, sty, vty, FnKind, FnLower, Lowered, StageIo, Val};
@@ -14,14 +16,20 @@ impl FnLower<'_, '_> {
     /// Lowers the instruction defining `v` at the current position.
     pub fn lower_inst(&mut self, v: ValueId) -> Result<(), JitError> {
         let func = self.func;
-        let inst = func.insts.get(v.0 as usize).ok_or_else(|| self.err_invalid(format!("no instruction v{}", v.0)))?;
+        let inst = func
+            .insts
+            .get(v.0 as usize)
+            .ok_or_else(|| self.err_invalid(format!("no instruction v{}", v.0)))?;
         if self.kind != FnKind::Prologue {
             match self.sc.derived.kind(self.fid, v, self.class(v), &inst.op) {
                 PerDraw::Kernel => {}
                 PerDraw::Skip => return Ok(()),
                 PerDraw::Derived(slot) => {
                     let t = self.ty(v)?;
-                    let x = self.b.ins().load(sty(t), self.mem.uniform, self.derived, slot as i32 * 4);
+                    let x =
+                        self.b
+                            .ins()
+                            .load(sty(t), self.mem.uniform, self.derived, slot as i32 * 4);
                     self.set_val(v, Lowered::One(Val::S(x)));
                     return Ok(());
                 }
@@ -30,7 +38,9 @@ impl FnLower<'_, '_> {
         let out = match &inst.op {
             Op::ConstF(x) => Lowered::One(Val::S(self.b.ins().f32const(*x))),
             Op::ConstI(x) => Lowered::One(Val::S(self.b.ins().iconst(types::I32, *x as i64))),
-            Op::ConstB(x) => Lowered::One(Val::S(self.b.ins().iconst(types::I32, if *x { -1 } else { 0 }))),
+            Op::ConstB(x) => Lowered::One(Val::S(
+                self.b.ins().iconst(types::I32, if *x { -1 } else { 0 }),
+            )),
             Op::Param(i) => Lowered::One(
                 *self
                     .params
@@ -71,7 +81,10 @@ impl FnLower<'_, '_> {
             }
             Op::Extract(t, i) => {
                 let t4 = self.val4(*t)?;
-                Lowered::One(*t4.get(*i as usize).ok_or_else(|| self.err_invalid(format!("extract {i} of a vec4")))?)
+                Lowered::One(
+                    *t4.get(*i as usize)
+                        .ok_or_else(|| self.err_invalid(format!("extract {i} of a vec4")))?,
+                )
             }
             Op::Texture(t) => Lowered::Vec4(self.texture(t)?),
             // GLSL permits a constant noise; Mesa returns 0 too.
@@ -111,7 +124,12 @@ impl FnLower<'_, '_> {
         }
     }
 
-    fn map2_vec(&mut self, a: Val, b: Val, mut f: impl FnMut(&mut Self, Value, Value) -> Value) -> Val {
+    fn map2_vec(
+        &mut self,
+        a: Val,
+        b: Val,
+        mut f: impl FnMut(&mut Self, Value, Value) -> Value,
+    ) -> Val {
         match (a, b) {
             (Val::S(x), Val::S(y)) => {
                 let vx = self.b.ins().splat(types::F32X4, x);
@@ -130,7 +148,13 @@ impl FnLower<'_, '_> {
     }
 
     /// Applies `f` to two scalars, or to the halves after splatting the scalar side.
-    fn map2(&mut self, a: Val, b: Val, t: ScalarType, mut f: impl FnMut(&mut Self, Value, Value, bool) -> Value) -> Val {
+    fn map2(
+        &mut self,
+        a: Val,
+        b: Val,
+        t: ScalarType,
+        mut f: impl FnMut(&mut Self, Value, Value, bool) -> Value,
+    ) -> Val {
         match (a, b) {
             (Val::S(x), Val::S(y)) => Val::S(f(self, x, y, true)),
             _ => {
@@ -143,7 +167,13 @@ impl FnLower<'_, '_> {
         }
     }
 
-    fn map3(&mut self, a: Val, b: Val, c: Val, mut f: impl FnMut(&mut Self, Value, Value, Value, bool) -> Value) -> Val {
+    fn map3(
+        &mut self,
+        a: Val,
+        b: Val,
+        c: Val,
+        mut f: impl FnMut(&mut Self, Value, Value, Value, bool) -> Value,
+    ) -> Val {
         match (a, b, c) {
             (Val::S(x), Val::S(y), Val::S(z)) => Val::S(f(self, x, y, z, true)),
             _ => {
@@ -199,7 +229,13 @@ impl FnLower<'_, '_> {
         let mctx = self.sc.math;
         macro_rules! m {
             ($f:ident) => {
-                self.map1_vec(x, |me, v| Emit { b: &mut me.b, ctx: mctx }.$f(v))
+                self.map1_vec(x, |me, v| {
+                    Emit {
+                        b: &mut me.b,
+                        ctx: mctx,
+                    }
+                    .$f(v)
+                })
             };
         }
         Ok(match op {
@@ -246,7 +282,10 @@ impl FnLower<'_, '_> {
             UnOp::Acos => m!(acos),
             UnOp::Atan => m!(atan),
             UnOp::DFdx | UnOp::DFdy => self.derivative(op == UnOp::DFdx, x),
-            UnOp::IToF => self.map1(x, |me, v, s| me.b.ins().fcvt_from_sint(if s { types::F32 } else { types::F32X4 }, v)),
+            UnOp::IToF => self.map1(x, |me, v, s| {
+                me.b.ins()
+                    .fcvt_from_sint(if s { types::F32 } else { types::F32X4 }, v)
+            }),
             // x86 truncation (NaN and overflow give INT_MIN), one instruction; the scalar path
             // uses the same instruction so uniform and varying values agree.
             UnOp::FToI => self.map1(x, |me, v, s| {
@@ -261,7 +300,11 @@ impl FnLower<'_, '_> {
             UnOp::BToF => self.map1(x, |me, v, s| {
                 let one = me.ki(1.0f32.to_bits() as i32, s);
                 let r = me.b.ins().band(v, one);
-                me.b.ins().bitcast(if s { types::F32 } else { types::F32X4 }, MemFlagsData::new(), r)
+                me.b.ins().bitcast(
+                    if s { types::F32 } else { types::F32X4 },
+                    MemFlagsData::new(),
+                    r,
+                )
             }),
             UnOp::BToI => self.map1(x, |me, v, s| {
                 let one = me.ki(1, s);
@@ -305,7 +348,10 @@ impl FnLower<'_, '_> {
     /// A permutation of the four 32-bit lanes of `v`.
     pub fn shuffle32(&mut self, v: Value, lanes: [u8; 4]) -> Value {
         let ty = self.b.func.dfg.value_type(v);
-        let bytes: Vec<u8> = lanes.iter().flat_map(|&l| (0..4).map(move |k| l * 4 + k)).collect();
+        let bytes: Vec<u8> = lanes
+            .iter()
+            .flat_map(|&l| (0..4).map(move |k| l * 4 + k))
+            .collect();
         let imm = self.b.func.dfg.immediates.push(bytes.into());
         let vb = self.b.ins().bitcast(types::I8X16, le(), v);
         let s = self.b.ins().shuffle(vb, vb, imm);
@@ -360,8 +406,20 @@ impl FnLower<'_, '_> {
                     pmax(&mut me.b, a, b)
                 }
             }),
-            Pow => self.map2_vec(x, y, |me, a, b| Emit { b: &mut me.b, ctx: mctx }.pow(a, b)),
-            Atan2 => self.map2_vec(x, y, |me, a, b| Emit { b: &mut me.b, ctx: mctx }.atan2(a, b)),
+            Pow => self.map2_vec(x, y, |me, a, b| {
+                Emit {
+                    b: &mut me.b,
+                    ctx: mctx,
+                }
+                .pow(a, b)
+            }),
+            Atan2 => self.map2_vec(x, y, |me, a, b| {
+                Emit {
+                    b: &mut me.b,
+                    ctx: mctx,
+                }
+                .atan2(a, b)
+            }),
             IAdd => self.map2(x, y, ta, |me, a, b, _| me.b.ins().iadd(a, b)),
             ISub => self.map2(x, y, ta, |me, a, b, _| me.b.ins().isub(a, b)),
             IMul => self.map2(x, y, ta, |me, a, b, _| me.b.ins().imul(a, b)),
@@ -430,18 +488,32 @@ impl FnLower<'_, '_> {
             StageIo::Vertex { inputs } => {
                 let off = s as i32 * layout::V8_BYTES;
                 let lo = self.b.ins().load(types::F32X4, self.mem.input, inputs, off);
-                let hi = self.b.ins().load(types::F32X4, self.mem.input, inputs, off + 16);
+                let hi = self
+                    .b
+                    .ins()
+                    .load(types::F32X4, self.mem.input, inputs, off + 16);
                 (lo, hi)
             }
-            StageIo::Fragment { prim, fx, fy, inv_w, .. } => {
-                let planes = self.b.ins().load(types::I64, self.mem.input, prim, layout::FP_INPUTS);
+            StageIo::Fragment {
+                prim,
+                fx,
+                fy,
+                inv_w,
+                ..
+            } => {
+                let planes = self
+                    .b
+                    .ins()
+                    .load(types::I64, self.mem.input, prim, layout::FP_INPUTS);
                 let base = s as i32 * layout::PLANE_BYTES;
                 let (lo, hi) = self.plane_at(planes, base, fx, fy);
                 let lo = self.b.ins().fmul(lo, inv_w.0);
                 let hi = self.b.ins().fmul(hi, inv_w.1);
                 (lo, hi)
             }
-            StageIo::None => return Err(self.err_unsupported("a stage input in the per-draw prologue")),
+            StageIo::None => {
+                return Err(self.err_unsupported("a stage input in the per-draw prologue"))
+            }
         };
         Ok(match t {
             ScalarType::Float => Val::V(lo, hi),
@@ -461,10 +533,25 @@ impl FnLower<'_, '_> {
 
     /// `a + dx * fx + dy * fy` for the plane at `ptr + off`, in `raster::abi::Plane::at`'s
     /// order of operations.
-    pub fn plane_at(&mut self, ptr: Value, off: i32, fx: (Value, Value), fy: (Value, Value)) -> (Value, Value) {
-        let a = self.b.ins().load(types::F32, self.mem.input, ptr, off + layout::PLANE_A);
-        let dx = self.b.ins().load(types::F32, self.mem.input, ptr, off + layout::PLANE_DX);
-        let dy = self.b.ins().load(types::F32, self.mem.input, ptr, off + layout::PLANE_DY);
+    pub fn plane_at(
+        &mut self,
+        ptr: Value,
+        off: i32,
+        fx: (Value, Value),
+        fy: (Value, Value),
+    ) -> (Value, Value) {
+        let a = self
+            .b
+            .ins()
+            .load(types::F32, self.mem.input, ptr, off + layout::PLANE_A);
+        let dx = self
+            .b
+            .ins()
+            .load(types::F32, self.mem.input, ptr, off + layout::PLANE_DX);
+        let dy = self
+            .b
+            .ins()
+            .load(types::F32, self.mem.input, ptr, off + layout::PLANE_DY);
         let a = self.b.ins().splat(types::F32X4, a);
         let dx = self.b.ins().splat(types::F32X4, dx);
         let dy = self.b.ins().splat(types::F32X4, dy);
@@ -485,7 +572,16 @@ impl FnLower<'_, '_> {
     }
 
     fn frag_input(&mut self, f: FragInput) -> Result<Val, JitError> {
-        let StageIo::Fragment { prim, fx, fy, px, py, w, .. } = self.io else {
+        let StageIo::Fragment {
+            prim,
+            fx,
+            fy,
+            px,
+            py,
+            w,
+            ..
+        } = self.io
+        else {
             return Err(self.err_invalid("fragment input outside the fragment stage"));
         };
         Ok(match f {
@@ -501,17 +597,29 @@ impl FnLower<'_, '_> {
                 Val::V(lo, hi)
             }
             FragInput::FragCoord(3) => Val::V(w.0, w.1),
-            FragInput::FragCoord(c) => return Err(self.err_invalid(format!("gl_FragCoord component {c}"))),
+            FragInput::FragCoord(c) => {
+                return Err(self.err_invalid(format!("gl_FragCoord component {c}")))
+            }
             FragInput::FrontFacing => {
-                let ff = self.b.ins().load(types::I32, self.mem.input, prim, layout::FP_FRONT);
+                let ff = self
+                    .b
+                    .ins()
+                    .load(types::I32, self.mem.input, prim, layout::FP_FRONT);
                 let c = self.b.ins().icmp_imm_s(IntCC::NotEqual, ff, 0);
                 Val::S(self.b.ins().bmask(types::I32, c))
             }
             FragInput::PointCoord(c) if c < 2 => {
-                let (lo, hi) = self.plane_at(prim, layout::FP_POINT + c as i32 * layout::PLANE_BYTES, fx, fy);
+                let (lo, hi) = self.plane_at(
+                    prim,
+                    layout::FP_POINT + c as i32 * layout::PLANE_BYTES,
+                    fx,
+                    fy,
+                );
                 Val::V(lo, hi)
             }
-            FragInput::PointCoord(c) => return Err(self.err_invalid(format!("gl_PointCoord component {c}"))),
+            FragInput::PointCoord(c) => {
+                return Err(self.err_invalid(format!("gl_PointCoord component {c}")))
+            }
         })
     }
 
@@ -527,20 +635,40 @@ impl FnLower<'_, '_> {
         let len = e.components.saturating_mul(e.array_len);
         let base_off = e.offset as i32 * 4;
         let st = e.ty;
-        let (ty, load_ty) = (st, if st == ScalarType::Float { types::F32 } else { types::I32 });
+        let (ty, load_ty) = (
+            st,
+            if st == ScalarType::Float {
+                types::F32
+            } else {
+                types::I32
+            },
+        );
         let flags = self.mem.uniform;
         let u = self.uniforms;
         let raw = match *index {
             Index::Const(k) => {
                 if k >= len {
-                    return Err(self.err_invalid(format!("uniform slot {k} of {} out of range", e.name)));
+                    return Err(
+                        self.err_invalid(format!("uniform slot {k} of {} out of range", e.name))
+                    );
                 }
-                Val::S(self.b.ins().load(load_ty, flags, u, base_off + k as i32 * 4))
+                Val::S(
+                    self.b
+                        .ins()
+                        .load(load_ty, flags, u, base_off + k as i32 * 4),
+                )
             }
-            Index::Dynamic { index, count, stride, offset } => {
+            Index::Dynamic {
+                index,
+                count,
+                stride,
+                offset,
+            } => {
                 let last = offset as u64 + (count.max(1) as u64 - 1) * stride as u64;
                 if count == 0 || last >= len as u64 {
-                    return Err(self.err_invalid(format!("dynamic uniform index exceeds {}", e.name)));
+                    return Err(
+                        self.err_invalid(format!("dynamic uniform index exceeds {}", e.name))
+                    );
                 }
                 let iv = self.val(index)?;
                 let addr_of = |me: &mut Self, i: Value| {
@@ -560,11 +688,18 @@ impl FnLower<'_, '_> {
                         Val::S(self.b.ins().load(load_ty, flags, a, base_off))
                     }
                     Val::V(il, ih) => {
-                        let vt = vty(if st == ScalarType::Float { ScalarType::Float } else { ScalarType::Int });
+                        let vt = vty(if st == ScalarType::Float {
+                            ScalarType::Float
+                        } else {
+                            ScalarType::Int
+                        });
                         let mut halves = [self.vconst_bits(vt, 0), self.vconst_bits(vt, 0)];
                         for lane in 0..8u8 {
                             let h = (lane / 4) as usize;
-                            let i = self.b.ins().extractlane(if h == 0 { il } else { ih }, lane % 4);
+                            let i = self
+                                .b
+                                .ins()
+                                .extractlane(if h == 0 { il } else { ih }, lane % 4);
                             let a = addr_of(self, i);
                             let x = self.b.ins().load(load_ty, flags, a, base_off);
                             halves[h] = self.b.ins().insertlane(halves[h], x, lane % 4);
@@ -595,8 +730,14 @@ impl FnLower<'_, '_> {
             .samplers
             .get(t.sampler as usize)
             .ok_or_else(|| self.err_invalid(format!("sampler {} out of range", t.sampler)))?;
-        if slot.dim != t.dim || t.coords.len() != t.dim.coords() || t.shadow_ref.is_some() != slot.shadow {
-            return Err(self.err_invalid(format!("texture lookup does not match sampler {}", slot.name)));
+        if slot.dim != t.dim
+            || t.coords.len() != t.dim.coords()
+            || t.shadow_ref.is_some() != slot.shadow
+        {
+            return Err(self.err_invalid(format!(
+                "texture lookup does not match sampler {}",
+                slot.name
+            )));
         }
         let Some(callee) = self.sample_fn else {
             return Err(self.err_unsupported("texture lookup in the per-draw prologue"));
@@ -614,11 +755,16 @@ impl FnLower<'_, '_> {
         comps.extend(t.shadow_ref);
         comps.extend(lod);
         let mut args = Vec::with_capacity(11);
-        let samplers = self.b.ins().load(types::I64, self.mem.uniform, self.env, layout::ENV_SAMPLERS);
+        let samplers =
+            self.b
+                .ins()
+                .load(types::I64, self.mem.uniform, self.env, layout::ENV_SAMPLERS);
         args.push(samplers);
         let desc = crate::sample::descriptor(self.sc.sampler_base + t.sampler, mode);
         args.push(self.b.ins().iconst(types::I32, desc as i64));
-        let ss = self.b.create_sized_stack_slot(StackSlotData::new(StackSlotKind::ExplicitSlot, 128, 4));
+        let ss =
+            self.b
+                .create_sized_stack_slot(StackSlotData::new(StackSlotKind::ExplicitSlot, 128, 4));
         let out = self.b.ins().stack_addr(types::I64, ss, 0);
         args.push(out);
         let zero = self.vf(0.0);
@@ -639,8 +785,14 @@ impl FnLower<'_, '_> {
         self.b.ins().call(callee, &args);
         let mut r = [Val::S(zero); 4];
         for (c, item) in r.iter_mut().enumerate() {
-            let lo = self.b.ins().load(types::F32X4, self.mem.ctx, out, c as i32 * 32);
-            let hi = self.b.ins().load(types::F32X4, self.mem.ctx, out, c as i32 * 32 + 16);
+            let lo = self
+                .b
+                .ins()
+                .load(types::F32X4, self.mem.ctx, out, c as i32 * 32);
+            let hi = self
+                .b
+                .ins()
+                .load(types::F32X4, self.mem.ctx, out, c as i32 * 32 + 16);
             *item = Val::V(lo, hi);
         }
         Ok(r)

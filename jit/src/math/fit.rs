@@ -43,8 +43,8 @@ pub(crate) fn remez(p: &Problem) -> (Vec<f64>, f64) {
         let mut mat = vec![vec![0.0f64; m + 1]; m];
         for (j, &u) in pts.iter().enumerate() {
             let mut pw = 1.0;
-            for i in 0..=n {
-                mat[j][i] = pw;
+            for cell in mat[j].iter_mut().take(n + 1) {
+                *cell = pw;
                 pw *= u;
             }
             let sign = if j % 2 == 0 { 1.0 } else { -1.0 };
@@ -100,8 +100,9 @@ fn gauss(mut a: Vec<Vec<f64>>) -> Vec<f64> {
         for r in 0..n {
             if r != col {
                 let f = a[r][col] / a[col][col];
-                for c in col..=n {
-                    a[r][c] -= f * a[col][c];
+                let pivot = a[col].clone();
+                for (x, p) in a[r].iter_mut().zip(pivot).skip(col) {
+                    *x -= f * p;
                 }
             }
         }
@@ -115,9 +116,23 @@ pub(crate) fn problems() -> Vec<Problem> {
     let t_max = (SQRT_2 - 1.0) / (SQRT_2 + 1.0);
     vec![
         // 2^f, f in [-1/2, 1/2], relative.
-        Problem { name: "EXP2", degree: 6, a: -0.5, b: 0.5, f: |f| f.exp2(), w: |f| 1.0 / f.exp2() },
+        Problem {
+            name: "EXP2",
+            degree: 6,
+            a: -0.5,
+            b: 0.5,
+            f: |f| f.exp2(),
+            w: |f| 1.0 / f.exp2(),
+        },
         // e^r, r in [-ln2/2, ln2/2], relative.
-        Problem { name: "EXP", degree: 6, a: -LN_2 / 2.0, b: LN_2 / 2.0, f: |r| r.exp(), w: |r| 1.0 / r.exp() },
+        Problem {
+            name: "EXP",
+            degree: 6,
+            a: -LN_2 / 2.0,
+            b: LN_2 / 2.0,
+            f: |r| r.exp(),
+            w: |r| 1.0 / r.exp(),
+        },
         // log2 m = t * P(t^2), t = (m-1)/(m+1), m in [sqrt(1/2), sqrt 2), relative.
         Problem {
             name: "LOG2",
@@ -190,11 +205,15 @@ mod tests {
     fn stored_coefficients_are_the_fit() {
         for (p, table) in problems().iter().zip(crate::math::coeffs::TABLES) {
             let (c, err) = remez(p);
-            println!("{}: degree {}, weighted minimax error {err:e}", p.name, p.degree);
+            println!(
+                "{}: degree {}, weighted minimax error {err:e}",
+                p.name, p.degree
+            );
             assert_eq!(c.len(), table.len(), "{}", p.name);
             for (i, (&fit, &stored)) in c.iter().zip(table.iter()).enumerate() {
                 println!("    c{i} = {:?}", fit as f32);
-                let ulp = (stored.abs().to_bits() as i64 - (fit as f32).abs().to_bits() as i64).abs();
+                let ulp =
+                    (stored.abs().to_bits() as i64 - (fit as f32).abs().to_bits() as i64).abs();
                 assert!(ulp <= 1, "{} c{i}: stored {stored:e}, fit {fit:e}", p.name);
             }
         }

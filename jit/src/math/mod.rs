@@ -46,12 +46,30 @@ pub(crate) struct MathCtx {
     pub fma: bool,
 }
 
-/// f32 coefficients, lowest degree first (output of `fit.rs`, see its doc).
+/// f32 coefficients, lowest degree first (output of `fit.rs`, see its doc). Some land next to
+/// familiar constants (the linear term of 2^f is ln 2): they are the fit's values, not those.
+#[allow(clippy::approx_constant)]
 pub(crate) mod coeffs {
     /// 2^f on [-1/2, 1/2].
-    pub const EXP2: [f32; 7] = [1.0, 0.6931472, 0.24022646, 0.055503286, 0.009618489, 0.0013399931, 0.00015345812];
+    pub const EXP2: [f32; 7] = [
+        1.0,
+        0.6931472,
+        0.24022646,
+        0.055503286,
+        0.009618489,
+        0.0013399931,
+        0.00015345812,
+    ];
     /// e^r on [-ln2/2, ln2/2].
-    pub const EXP: [f32; 7] = [1.0, 1.0, 0.4999999, 0.1666642, 0.041668225, 0.008374816, 0.0013836846];
+    pub const EXP: [f32; 7] = [
+        1.0,
+        1.0,
+        0.4999999,
+        0.1666642,
+        0.041668225,
+        0.008374816,
+        0.0013836846,
+    ];
     /// log2 m = t P(t^2).
     pub const LOG2: [f32; 5] = [2.88539, 0.96179664, 0.57709056, 0.41135752, 0.3454898];
     /// ln m = t P(t^2).
@@ -61,9 +79,22 @@ pub(crate) mod coeffs {
     /// cos r = 1 - r^2/2 + r^4 P(r^2).
     pub const COS: [f32; 4] = [0.041666668, -0.0013888883, 2.479946e-5, -2.7205755e-7];
     /// atan z = z + z^3 P(z^2).
-    pub const ATAN: [f32; 5] = [-0.33333316, 0.19998471, -0.14243533, 0.10593814, -0.060782216];
+    pub const ATAN: [f32; 5] = [
+        -0.33333316,
+        0.19998471,
+        -0.14243533,
+        0.10593814,
+        -0.060782216,
+    ];
     /// asin s = s + s^3 P(s^2).
-    pub const ASIN: [f32; 6] = [0.1666666, 0.07500504, 0.044516955, 0.031807724, 0.014438586, 0.03751648];
+    pub const ASIN: [f32; 6] = [
+        0.1666666,
+        0.07500504,
+        0.044516955,
+        0.031807724,
+        0.014438586,
+        0.03751648,
+    ];
     /// The tables in the order of `fit::problems`.
     #[cfg(test)]
     pub const TABLES: [&[f32]; 8] = [&EXP2, &EXP, &LOG2, &LN, &SIN, &COS, &ATAN, &ASIN];
@@ -72,11 +103,11 @@ pub(crate) mod coeffs {
 // pi/2 in three parts; the first two have short mantissas so `k * part` is exact for
 // |k| < 2^15 even without FMA (Cody and Waite; the split is the one Cephes uses).
 const PIO2_A: f32 = 1.5703125;
-const PIO2_B: f32 = 4.837512969970703125e-4;
-const PIO2_C: f32 = 7.54978995489188216e-8;
-// ln 2 in two parts, the first exact in 9 bits.
-const LN2_A: f32 = 0.693359375;
-const LN2_B: f32 = -2.12194440e-4;
+const PIO2_B: f32 = f32::from_bits(0x39fd_a000); // 4.8375129699707031e-4
+const PIO2_C: f32 = f32::from_bits(0x33a2_2169); // 7.5497899548918821e-8
+                                                 // ln 2 in two parts, the first exact in 9 bits.
+const LN2_A: f32 = f32::from_bits(0x3f31_8000); // 0.693359375
+const LN2_B: f32 = f32::from_bits(0xb95e_8083); // -2.1219444e-4
 
 /// Emits math on `f32x4` values.
 pub(crate) struct Emit<'a, 'b> {
@@ -312,7 +343,10 @@ impl Emit<'_, '_> {
         let one = self.ci(1, types::I32X4);
         let odd = self.b.ins().band(q, one);
         let zero = self.ci(0, types::I32X4);
-        let swap = self.b.ins().icmp(cranelift_codegen::ir::condcodes::IntCC::NotEqual, odd, zero);
+        let swap = self
+            .b
+            .ins()
+            .icmp(cranelift_codegen::ir::condcodes::IntCC::NotEqual, odd, zero);
         let r = self.blend(swap, c, s);
         let two = self.ci(2, types::I32X4);
         let neg = self.b.ins().band(q, two);
@@ -336,7 +370,10 @@ impl Emit<'_, '_> {
         let one = self.ci(1, types::I32X4);
         let odd = self.b.ins().band(q, one);
         let zero = self.ci(0, types::I32X4);
-        let swap = self.b.ins().icmp(cranelift_codegen::ir::condcodes::IntCC::NotEqual, odd, zero);
+        let swap = self
+            .b
+            .ins()
+            .icmp(cranelift_codegen::ir::condcodes::IntCC::NotEqual, odd, zero);
         let num = self.blend(swap, c, s);
         let den = self.blend(swap, s, c);
         let t = self.b.ins().fdiv(num, den);

@@ -45,7 +45,10 @@ impl Filter {
     }
 
     fn linear_texels(self) -> bool {
-        matches!(self, Filter::Linear | Filter::LinearMipmapNearest | Filter::LinearMipmapLinear)
+        matches!(
+            self,
+            Filter::Linear | Filter::LinearMipmapNearest | Filter::LinearMipmapLinear
+        )
     }
 }
 
@@ -162,7 +165,11 @@ fn axis(s: f32, n: u32, wrap: Wrap, linear: bool, normalized: bool) -> (i64, i64
         (Wrap::MirroredRepeat, true) => {
             let f = s.floor();
             let fr = s - f;
-            let m = if (f as i64).rem_euclid(2) == 0 { fr } else { 1.0 - fr };
+            let m = if (f as i64).rem_euclid(2) == 0 {
+                fr
+            } else {
+                1.0 - fr
+            };
             m * nf
         }
         (Wrap::Clamp, true) => s.clamp(0.0, 1.0) * nf,
@@ -207,7 +214,14 @@ fn axis(s: f32, n: u32, wrap: Wrap, linear: bool, normalized: bool) -> (i64, i64
 
 /// Fetches texel (x, y, z) of `img`, or the border colour for index -1. Depth textures
 /// return the depth in R (compared against `cmp` when given).
-fn texel(img: &Image, x: i64, y: i64, z: i64, border: [f32; 4], cmp: Option<(CompareFunc, f32)>) -> [f32; 4] {
+fn texel(
+    img: &Image,
+    x: i64,
+    y: i64,
+    z: i64,
+    border: [f32; 4],
+    cmp: Option<(CompareFunc, f32)>,
+) -> [f32; 4] {
     let raw = if x < 0 || y < 0 || z < 0 {
         border
     } else {
@@ -249,7 +263,11 @@ fn filter_level(
     cmp: Option<(CompareFunc, f32)>,
 ) -> [f32; 4] {
     let normalized = dim != TexDim::Rect;
-    let wrap = if dim == TexDim::Cube { [super::Wrap::ClampToEdge; 3] } else { st.wrap };
+    let wrap = if dim == TexDim::Cube {
+        [super::Wrap::ClampToEdge; 3]
+    } else {
+        st.wrap
+    };
     let (x0, x1, ax) = axis(c[0], img.width, wrap[0], linear, normalized);
     let (y0, y1, ay) = if matches!(dim, TexDim::D1) {
         (0, 0, 0.0)
@@ -290,28 +308,49 @@ fn filter_level(
 }
 
 /// Samples one lane at level-of-detail `lambda` (already biased and clamped).
-fn sample_lane(bt: &BoundTexture, dim: TexDim, c: [f32; 3], layer: i64, lambda: f32, cmp: Option<(CompareFunc, f32)>) -> [f32; 4] {
+fn sample_lane(
+    bt: &BoundTexture,
+    dim: TexDim,
+    c: [f32; 3],
+    layer: i64,
+    lambda: f32,
+    cmp: Option<(CompareFunc, f32)>,
+) -> [f32; 4] {
     let st = &bt.state;
     let levels = bt.texture.levels();
     let base = st.base_level as usize;
     // Switch-over point c (GL 2.1 section 3.8.9).
     let c0 = if st.mag_filter == Filter::Linear
-        && matches!(st.min_filter, Filter::NearestMipmapNearest | Filter::NearestMipmapLinear)
-    {
+        && matches!(
+            st.min_filter,
+            Filter::NearestMipmapNearest | Filter::NearestMipmapLinear
+        ) {
         0.5
     } else {
         0.0
     };
     let img = |l: usize| &levels[l.min(levels.len() - 1)];
     if lambda <= c0 || !lambda.is_finite() && lambda < 0.0 {
-        return filter_level(img(base), dim, st, c, layer, st.mag_filter == Filter::Linear, cmp);
+        return filter_level(
+            img(base),
+            dim,
+            st,
+            c,
+            layer,
+            st.mag_filter == Filter::Linear,
+            cmp,
+        );
     }
     let q = bt.max_level;
     let linear = st.min_filter.linear_texels();
     match st.min_filter {
         Filter::Nearest | Filter::Linear => filter_level(img(base), dim, st, c, layer, linear, cmp),
         Filter::NearestMipmapNearest | Filter::LinearMipmapNearest => {
-            let d = if lambda <= 0.5 { base } else { (base as f32 + (lambda + 0.5).ceil() - 1.0) as usize };
+            let d = if lambda <= 0.5 {
+                base
+            } else {
+                (base as f32 + (lambda + 0.5).ceil() - 1.0) as usize
+            };
             filter_level(img(d.min(q)), dim, st, c, layer, linear, cmp)
         }
         Filter::NearestMipmapLinear | Filter::LinearMipmapLinear => {
@@ -356,7 +395,14 @@ fn implicit_lambda(dim: TexDim, c: [f32; 3], ddx: [f32; 3], ddy: [f32; 3], scale
 
 /// Samples one lane: coordinates (unused ones 0), the depth reference of a shadow lookup, and
 /// the LOD input (derivatives of the raw coordinates, or an explicit level).
-pub(crate) fn sample_one(dim: TexDim, shadow: bool, bound: Option<&BoundTexture>, c: [f32; 3], shadow_ref: Option<f32>, lod: LodInput) -> [f32; 4] {
+pub(crate) fn sample_one(
+    dim: TexDim,
+    shadow: bool,
+    bound: Option<&BoundTexture>,
+    c: [f32; 3],
+    shadow_ref: Option<f32>,
+    lod: LodInput,
+) -> [f32; 4] {
     let Some(bt) = bound.filter(|b| b.complete) else {
         return [0.0, 0.0, 0.0, 1.0];
     };
@@ -400,7 +446,14 @@ pub(crate) fn sample_one(dim: TexDim, shadow: bool, bound: Option<&BoundTexture>
 /// Samples 8 lanes (see `SamplerTable::sample`). Implicit-LOD derivatives are the coarse
 /// quad derivatives of `docs/kernel-abi.md` (dFdx per row, dFdy per column of each 2x2 quad),
 /// exactly what the reference interpreter hands its sampler.
-pub(crate) fn sample8(dim: TexDim, shadow: bool, bound: Option<&BoundTexture>, comps: &[[f32; 8]; 4], lod: Lod, out: &mut [[f32; 8]; 4]) {
+pub(crate) fn sample8(
+    dim: TexDim,
+    shadow: bool,
+    bound: Option<&BoundTexture>,
+    comps: &[[f32; 8]; 4],
+    lod: Lod,
+    out: &mut [[f32; 8]; 4],
+) {
     let n = dim.coords();
     let extra = n + shadow as usize;
     let coord = |l: usize| {
@@ -416,7 +469,10 @@ pub(crate) fn sample8(dim: TexDim, shadow: bool, bound: Option<&BoundTexture>, c
         let col = l & 3;
         let deriv = || {
             let (a, b, lo, hi) = (coord(left), coord(left + 1), coord(col), coord(col + 4));
-            ([0, 1, 2].map(|k| b[k] - a[k]), [0, 1, 2].map(|k| hi[k] - lo[k]))
+            (
+                [0, 1, 2].map(|k| b[k] - a[k]),
+                [0, 1, 2].map(|k| hi[k] - lo[k]),
+            )
         };
         let extra_v = if extra < 4 { comps[extra][l] } else { 0.0 };
         let li = match lod {
@@ -426,7 +482,11 @@ pub(crate) fn sample8(dim: TexDim, shadow: bool, bound: Option<&BoundTexture>, c
             }
             Lod::Bias => {
                 let (ddx, ddy) = deriv();
-                LodInput::Bias { ddx, ddy, bias: extra_v }
+                LodInput::Bias {
+                    ddx,
+                    ddy,
+                    bias: extra_v,
+                }
             }
             Lod::Explicit => LodInput::Explicit(extra_v),
         };

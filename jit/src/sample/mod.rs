@@ -120,7 +120,9 @@ pub enum TextureError {
 impl std::fmt::Display for TextureError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            TextureError::SizeMismatch { level } => write!(f, "level {level}: texel count does not match its size"),
+            TextureError::SizeMismatch { level } => {
+                write!(f, "level {level}: texel count does not match its size")
+            }
             TextureError::MixedFormats => f.write_str("levels have different formats"),
             TextureError::BadShape(s) => f.write_str(s),
         }
@@ -139,7 +141,9 @@ pub struct Texture {
 impl Texture {
     /// A texture with the given levels (level 0 first).
     pub fn new(target: TexTarget, levels: Vec<Image>) -> Result<Self, TextureError> {
-        let first = levels.first().ok_or(TextureError::BadShape("a texture needs at least one level"))?;
+        let first = levels
+            .first()
+            .ok_or(TextureError::BadShape("a texture needs at least one level"))?;
         for (i, l) in levels.iter().enumerate() {
             if l.width == 0 || l.height == 0 || l.depth == 0 {
                 return Err(TextureError::BadShape("zero-sized level"));
@@ -158,7 +162,9 @@ impl Texture {
                 TexTarget::Cube => l.depth == 6 && l.width == l.height,
             };
             if !ok {
-                return Err(TextureError::BadShape("level shape does not fit the target"));
+                return Err(TextureError::BadShape(
+                    "level shape does not fit the target",
+                ));
             }
         }
         Ok(Texture { target, levels })
@@ -229,7 +235,11 @@ impl BoundTexture {
                 want = (
                     (want.0 / 2).max(1),
                     (want.1 / 2).max(1),
-                    if texture.target == TexTarget::D3 { (want.2 / 2).max(1) } else { want.2 },
+                    if texture.target == TexTarget::D3 {
+                        (want.2 / 2).max(1)
+                    } else {
+                        want.2
+                    },
                 );
             }
         }
@@ -284,7 +294,10 @@ impl SamplerTable {
     /// Builds the table for `uses` (from `CompiledProgram::samplers`), asking `bind` for the
     /// texture and state of each; `None` (no texture, or one of another target) samples as
     /// (0, 0, 0, 1).
-    pub fn new(uses: &[SamplerUse], mut bind: impl FnMut(&SamplerUse) -> Option<BoundTexture>) -> Self {
+    pub fn new(
+        uses: &[SamplerUse],
+        mut bind: impl FnMut(&SamplerUse) -> Option<BoundTexture>,
+    ) -> Self {
         let entries = uses
             .iter()
             .map(|u| {
@@ -311,9 +324,7 @@ impl SamplerTable {
     pub fn sample(&self, index: usize, comps: &[[f32; 8]; 4], lod: Lod) -> [[f32; 8]; 4] {
         let mut out = [[0.0; 8]; 4];
         let Some(e) = self.entries.get(index) else {
-            for l in 0..8 {
-                out[3][l] = 1.0;
-            }
+            out[3] = [1.0; 8];
             return out;
         };
         filter::sample8(e.dim, e.shadow, e.bound.as_ref(), comps, lod, &mut out);
@@ -337,9 +348,18 @@ pub struct StageSampler<'a> {
 }
 
 impl glsl::interp::Sampler for StageSampler<'_> {
-    fn sample(&self, sampler: u32, dim: TexDim, coords: [f32; 3], shadow_ref: Option<f32>, lod: glsl::interp::LodInput) -> [f32; 4] {
+    fn sample(
+        &self,
+        sampler: u32,
+        dim: TexDim,
+        coords: [f32; 3],
+        shadow_ref: Option<f32>,
+        lod: glsl::interp::LodInput,
+    ) -> [f32; 4] {
         match self.table.entries.get(self.base + sampler as usize) {
-            Some(e) if e.dim == dim => filter::sample_one(e.dim, e.shadow, e.bound.as_ref(), coords, shadow_ref, lod),
+            Some(e) if e.dim == dim => {
+                filter::sample_one(e.dim, e.shadow, e.bound.as_ref(), coords, shadow_ref, lod)
+            }
             _ => [0.0, 0.0, 0.0, 1.0],
         }
     }
@@ -382,7 +402,12 @@ pub(crate) unsafe extern "C" fn sample_entry(
 ) {
     let lanes = |lo: __m128, hi: __m128| -> [f32; 8] {
         // SAFETY: __m128 and [f32; 4] have the same size and every bit pattern is a valid f32.
-        let (l, h): ([f32; 4], [f32; 4]) = unsafe { (std::mem::transmute(lo), std::mem::transmute(hi)) };
+        let (l, h): ([f32; 4], [f32; 4]) = unsafe {
+            (
+                std::mem::transmute::<__m128, [f32; 4]>(lo),
+                std::mem::transmute::<__m128, [f32; 4]>(hi),
+            )
+        };
         [l[0], l[1], l[2], l[3], h[0], h[1], h[2], h[3]]
     };
     let comps = [lanes(a0, a1), lanes(b0, b1), lanes(c0, c1), lanes(d0, d1)];

@@ -9,12 +9,18 @@ use glsl::ir::*;
 use glsl::Program;
 use raster::abi::{FragPrim, FragQuad, KernelEnv, Plane, ThreadCtx, VertexBatch};
 use raster::fpenv::FtzGuard;
-use tessera_jit::sample::{BoundTexture, CompareFunc, Filter, Image, SamplerState, TexTarget, TexelData, Texture, Wrap};
+use tessera_jit::sample::{
+    BoundTexture, CompareFunc, Filter, Image, SamplerState, TexTarget, TexelData, Texture, Wrap,
+};
 use tessera_jit::{CompiledProgram, Jit, JitOptions, SamplerTable};
 
 /// A JIT with the verifier on.
 pub fn jit_with(opts: JitOptions) -> Jit {
-    Jit::new(JitOptions { verify: true, ..opts }).expect("JIT for this CPU")
+    Jit::new(JitOptions {
+        verify: true,
+        ..opts
+    })
+    .expect("JIT for this CPU")
 }
 
 pub fn jit() -> Jit {
@@ -54,12 +60,27 @@ pub fn block_words(m: &Module) -> u32 {
 
 /// A program whose `stage` is `m` and whose other stage is empty.
 pub fn program_of(m: Module) -> Program {
-    let other = empty_module(if m.stage == Stage::Vertex { Stage::Fragment } else { Stage::Vertex }, &m.uniforms);
+    let other = empty_module(
+        if m.stage == Stage::Vertex {
+            Stage::Fragment
+        } else {
+            Stage::Vertex
+        },
+        &m.uniforms,
+    );
     let words = block_words(&m);
     let n_out = m.outputs.len() as u32;
     let uniforms = m.uniforms.clone();
-    let (vertex, fragment) = if m.stage == Stage::Vertex { (m, other) } else { (other, m) };
-    let color_outputs = if fragment.outputs.is_empty() { 0 } else { n_out.div_ceil(4).max(1) };
+    let (vertex, fragment) = if m.stage == Stage::Vertex {
+        (m, other)
+    } else {
+        (other, m)
+    };
+    let color_outputs = if fragment.outputs.is_empty() {
+        0
+    } else {
+        n_out.div_ceil(4).max(1)
+    };
     Program {
         vertex,
         fragment,
@@ -90,7 +111,12 @@ pub fn test_table(p: &CompiledProgram) -> SamplerTable {
             (0..w * h * d)
                 .map(|i| {
                     let v = i.wrapping_mul(2654435761).wrapping_add(seed);
-                    [(v >> 3) as u8, (v >> 11) as u8, (v >> 19) as u8, (v >> 27) as u8 * 16]
+                    [
+                        (v >> 3) as u8,
+                        (v >> 11) as u8,
+                        (v >> 19) as u8,
+                        (v >> 27) as u8 * 16,
+                    ]
                 })
                 .collect(),
         ),
@@ -116,12 +142,22 @@ pub fn test_table(p: &CompiledProgram) -> SamplerTable {
                 width: 4,
                 height: 4,
                 depth: 4,
-                data: TexelData::Rgba32F((0..64).map(|i| [i as f32 / 64.0, 1.0 - i as f32 / 64.0, 0.25, 1.0]).collect()),
+                data: TexelData::Rgba32F(
+                    (0..64)
+                        .map(|i| [i as f32 / 64.0, 1.0 - i as f32 / 64.0, 0.25, 1.0])
+                        .collect(),
+                ),
             }],
         )
         .expect("3D"),
     );
-    let cube = Arc::new(Texture::new(TexTarget::Cube, vec![rgba8(4, 4, 6, 7), rgba8(2, 2, 6, 9), rgba8(1, 1, 6, 11)]).expect("cube"));
+    let cube = Arc::new(
+        Texture::new(
+            TexTarget::Cube,
+            vec![rgba8(4, 4, 6, 7), rgba8(2, 2, 6, 9), rgba8(1, 1, 6, 11)],
+        )
+        .expect("cube"),
+    );
     SamplerTable::new(p.samplers(), |u| {
         let (t, st) = match (u.dim, u.shadow) {
             (TexDim::D2, false) => (
@@ -190,7 +226,12 @@ pub struct FragCase {
 }
 
 /// Runs the fragment kernel: (quad out, status).
-pub fn run_fragment(p: &CompiledProgram, uniforms: &[u32], table: Option<&SamplerTable>, c: &FragCase) -> (FragQuad, u32) {
+pub fn run_fragment(
+    p: &CompiledProgram,
+    uniforms: &[u32],
+    table: Option<&SamplerTable>,
+    c: &FragCase,
+) -> (FragQuad, u32) {
     let block: Vec<f32> = uniforms.iter().map(|&w| f32::from_bits(w)).collect();
     let mut derived = Vec::new();
     p.prepare(&block, &mut derived).expect("prepare");
@@ -237,7 +278,10 @@ pub fn interp_quads(c: &FragCase) -> [Quad; 2] {
         });
         let mut q = Quad::new((c.x + 2 * qi as i32) as f32, c.y as f32, inputs);
         q.front_facing = c.front;
-        q.coverage = lanes.iter().enumerate().fold(0u8, |m, (i, &l)| m | (((c.mask >> l) & 1) as u8) << i);
+        q.coverage = lanes
+            .iter()
+            .enumerate()
+            .fold(0u8, |m, (i, &l)| m | (((c.mask >> l) & 1) as u8) << i);
         for (i, &l) in lanes.iter().enumerate() {
             let (fx, fy) = ((l & 3) as f32, (l >> 2) as f32);
             q.point_coord[i] = [c.point[0].at(fx, fy), c.point[1].at(fx, fy)];
@@ -247,7 +291,12 @@ pub fn interp_quads(c: &FragCase) -> [Quad; 2] {
 }
 
 /// Runs the interpreter on both quads; `None` if it stopped (loop limit).
-pub fn interp_fragment(m: &Module, uniforms: &[u32], sampler: &dyn interp::Sampler, c: &FragCase) -> Option<[LaneResult<f32>; 8]> {
+pub fn interp_fragment(
+    m: &Module,
+    uniforms: &[u32],
+    sampler: &dyn interp::Sampler,
+    c: &FragCase,
+) -> Option<[LaneResult<f32>; 8]> {
     let env = Env {
         uniforms,
         sampler,
@@ -269,12 +318,16 @@ pub fn compare_fragment(quad: &FragQuad, expect: &[LaneResult<f32>; 8]) -> Resul
         match e {
             LaneResult::Helper | LaneResult::Discarded => {
                 if alive {
-                    return Err(format!("lane {l}: JIT kept a lane the interpreter has as {e:?}"));
+                    return Err(format!(
+                        "lane {l}: JIT kept a lane the interpreter has as {e:?}"
+                    ));
                 }
             }
             LaneResult::Shaded(outs) => {
                 if !alive {
-                    return Err(format!("lane {l}: JIT discarded a lane the interpreter shaded"));
+                    return Err(format!(
+                        "lane {l}: JIT discarded a lane the interpreter shaded"
+                    ));
                 }
                 for (k, o) in outs.iter().enumerate() {
                     let got = quad.color[k][l].to_bits();
@@ -293,7 +346,14 @@ pub fn compare_fragment(quad: &FragQuad, expect: &[LaneResult<f32>; 8]) -> Resul
 
 /// Runs the vertex kernel on `verts` (one input vector per vertex); returns the output slots
 /// per vertex and the status.
-pub fn run_vertex(p: &CompiledProgram, n_in: usize, n_out: usize, uniforms: &[u32], table: Option<&SamplerTable>, verts: &[Vec<f32>]) -> (Vec<Vec<f32>>, u32) {
+pub fn run_vertex(
+    p: &CompiledProgram,
+    n_in: usize,
+    n_out: usize,
+    uniforms: &[u32],
+    table: Option<&SamplerTable>,
+    verts: &[Vec<f32>],
+) -> (Vec<Vec<f32>>, u32) {
     let block: Vec<f32> = uniforms.iter().map(|&w| f32::from_bits(w)).collect();
     let mut derived = Vec::new();
     p.prepare(&block, &mut derived).expect("prepare");
@@ -327,17 +387,28 @@ pub fn run_vertex(p: &CompiledProgram, n_in: usize, n_out: usize, uniforms: &[u3
     // SAFETY: the batch's buffers hold `groups` groups of the declared strides.
     unsafe { (p.vertex)(&env, &mut tc, &batch) };
     let outs = (0..verts.len())
-        .map(|v| (0..n_out).map(|s| output[(v / 8) * n_out * 8 + s * 8 + v % 8]).collect())
+        .map(|v| {
+            (0..n_out)
+                .map(|s| output[(v / 8) * n_out * 8 + s * 8 + v % 8])
+                .collect()
+        })
         .collect();
     (outs, tc.status)
 }
 
 /// Interpreter outputs of one vertex as raw bits.
-pub fn interp_vertex(m: &Module, uniforms: &[u32], sampler: &dyn interp::Sampler, inputs: &[f32]) -> Option<Vec<u32>> {
+pub fn interp_vertex(
+    m: &Module,
+    uniforms: &[u32],
+    sampler: &dyn interp::Sampler,
+    inputs: &[f32],
+) -> Option<Vec<u32>> {
     let env = Env {
         uniforms,
         sampler,
         limits: Limits::default(),
     };
-    interp::run_vertex::<f32>(m, &env, inputs).ok().map(|o| o.iter().map(bits_of).collect())
+    interp::run_vertex::<f32>(m, &env, inputs)
+        .ok()
+        .map(|o| o.iter().map(bits_of).collect())
 }
