@@ -383,7 +383,7 @@ impl TutorialScene {
     /// The built-in uniforms a `width x height` rendering of this scene exposes, computed in
     /// `f64` from the GL input state and rounded once, following Mesa's rules (eye-space light
     /// position and spot direction transformed by the view matrix, `halfVector` as for an
-    /// infinite viewer, `spotCosCutoff` clamped to `>= 0`).
+    /// infinite viewer and in Mesa's `f32` arithmetic, `spotCosCutoff` clamped to `>= 0`).
     pub fn builtin_state(&self, width: u32, height: u32) -> BuiltinState {
         let projection = self.camera.projection(width, height);
         let view = self.camera.view();
@@ -391,9 +391,7 @@ impl TutorialScene {
         let mvp = math::mul(&projection, &modelview);
         // The scene's model-views are rotations and translations: never singular.
         let normal = math::normal_matrix(&modelview).unwrap_or([f64::NAN; 9]);
-        let eye_pos = math::transform(&view, self.light.position.map(f64::from));
-        let [x, y, z] = math::normalize([eye_pos[0], eye_pos[1], eye_pos[2]]);
-        let half = math::normalize([x, y, z + 1.0]);
+        let eye_pos = math::transform(&view, self.light.position.map(f64::from)).map(|x| x as f32);
         let (spot_dir, cutoff, exponent) = match self.light.spot {
             Some(s) => (
                 math::transform_dir(&view, s.direction.map(f64::from)),
@@ -408,8 +406,8 @@ impl TutorialScene {
             projection: projection.map(|x| x as f32),
             mvp: Some(mvp.map(|x| x as f32)),
             normal_matrix: normal.map(|x| x as f32),
-            light_position: eye_pos.map(|x| x as f32),
-            light_half_vector: [half[0] as f32, half[1] as f32, half[2] as f32, 1.0],
+            light_position: eye_pos,
+            light_half_vector: mesa_half_vector(eye_pos),
             light_spot_direction: spot_dir.map(|x| x as f32),
             light_spot_exponent: exponent,
             light_spot_cutoff: cutoff,
@@ -437,6 +435,26 @@ impl TutorialScene {
         };
         Ok((read(&self.vertex_shader)?, read(&self.fragment_shader)?))
     }
+}
+
+/// `gl_LightSource[n].halfVector` as Mesa computes it (`STATE_HALF_VECTOR` in
+/// `src/mesa/program/prog_statevars.c`): `normalize(normalize(eye position.xyz) + (0,0,1))`, `w = 1`,
+/// for every light, with `NORMALIZE_3FV`'s `f32` steps (squared length, `1/sqrtf`, multiply).
+///
+/// It is done in `f32` because the shaders raise it to `gl_FrontMaterial.shininess` (40): one ulp
+/// of difference moves thousands of pixels by 1/255.
+pub fn mesa_half_vector(eye_position: [f32; 4]) -> [f32; 4] {
+    fn normalize(v: [f32; 3]) -> [f32; 3] {
+        let len = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+        if len == 0.0 {
+            return v;
+        }
+        let inv = 1.0 / len.sqrt();
+        v.map(|x| x * inv)
+    }
+    let [x, y, z] = normalize([eye_position[0], eye_position[1], eye_position[2]]);
+    let [x, y, z] = normalize([x, y, z + 1.0]);
+    [x, y, z, 1.0]
 }
 
 /// A `probe_*` entry of `scene.json`: the built-ins llvmpipe exposed for one light and mesh.
@@ -1033,6 +1051,17 @@ mod tests {
             let mine = scene.builtin_state(probe.size, probe.size);
             let (d, at) = mine.max_difference(&probe.state);
             assert!(d <= 2e-7, "{}: {at} differs by {d}", probe.key);
+            // Mesa's f32 half-vector rule is reproduced to the bit.
+            assert_eq!(
+                mine.light_half_vector, probe.state.light_half_vector,
+                "{}",
+                probe.key
+            );
+            assert_eq!(
+                mine.light_position, probe.state.light_position,
+                "{}",
+                probe.key
+            );
         }
     }
 
