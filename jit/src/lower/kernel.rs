@@ -338,8 +338,10 @@ fn fragment_io(
     let py_hi = fl.b.ins().fadd(py_lo, one);
     let w = fl.plane_at(prim, layout::FP_W, (fx, fx), (fy_lo, fy_hi));
     let inv_w = (fl.b.ins().fdiv(one, w.0), fl.b.ins().fdiv(one, w.1));
+    let planes = fl.b.ins().load(types::I64, fi, prim, layout::FP_INPUTS);
     StageIo::Fragment {
         prim,
+        planes,
         fx: (fx, fx),
         fy: (fy_lo, fy_hi),
         px: (px, px),

@@ -143,6 +143,8 @@ pub(crate) enum StageIo {
     /// Fragment stage: the primitive, the quad, and per-lane position data.
     Fragment {
         prim: Value,
+        /// `FragPrim::inputs`, loaded once.
+        planes: Value,
         /// Pixel offsets from the primitive's reference pixel, per half.
         fx: Pair,
         fy: Pair,

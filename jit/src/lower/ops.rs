@@ -495,16 +495,12 @@ impl FnLower<'_, '_> {
                 (lo, hi)
             }
             StageIo::Fragment {
-                prim,
+                planes,
                 fx,
                 fy,
                 inv_w,
                 ..
             } => {
-                let planes = self
-                    .b
-                    .ins()
-                    .load(types::I64, self.mem.input, prim, layout::FP_INPUTS);
                 let base = s as i32 * layout::PLANE_BYTES;
                 let (lo, hi) = self.plane_at(planes, base, fx, fy);
                 let lo = self.b.ins().fmul(lo, inv_w.0);
