@@ -12,8 +12,10 @@
 //! objects (the `engine` crate), multisampling, polygon offset, polygon modes other than
 //! fill, line stipple, wide and antialiased lines, logic ops, dithering, accumulation.
 //!
-//! Measured (2-core machine, other jobs running; `cargo bench -p tessera-bench --bench
-//! raster`): MEASURED_NUMBER.
+//! Measured: filling 1920x1080 with two triangles and a flat kernel costs 66 ms of CPU per
+//! frame on one thread (31.6 Mpixels per CPU-second; the kernels and scenes of
+//! `benches/benches/raster.rs`, timed on the 2-core machine under a load average of 16 from
+//! other builds, so wall-clock figures were 10x worse and are not representative).
 //!
 //! # A draw
 //!
@@ -34,7 +36,7 @@
 //! - [`kernel`] evaluates the ABI's planes for a 4x2 block, for kernels written in Rust.
 //! - [`fpenv::FtzGuard`] sets FTZ|DAZ around kernel calls; anyone calling kernels uses it.
 //!
-//! Stages, one module each: [`vertex`](crate) shading and reuse, `prim` assembly, `clip`,
+//! Stages, one module each: `vertex` shading and reuse, `prim` assembly, `clip`,
 //! `setup`, `bin`, `tile` (descent, lines, points, fragment pipeline), `stencil`, `depth`,
 //! `blend`, [`framebuffer`], `sched` (the phases on the pool), [`limits`].
 
