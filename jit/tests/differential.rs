@@ -8,7 +8,10 @@
 //! (docs/accuracy.md), and one ulp can be amplified without bound by later operations (a
 //! comparison, `floor`, a conversion to int), so in these programs they are replaced by exact
 //! operations of the same signature; `transcendentals.rs` compares them with per-function
-//! tolerances. A mismatch prints the module's IR text, the inputs and the lane.
+//! tolerances. Kernels run with FTZ/DAZ and the interpreter keeps denormals, so a case that
+//! differs is run again with denormals enabled: if it then matches bit for bit it is counted as
+//! a flushed intermediate (a few in 10,000), otherwise it fails. A mismatch prints the module's
+//! IR text, the inputs and the lane.
 
 mod common;
 
@@ -80,6 +83,10 @@ fn frag_case(rng: &mut Rng, n_in: usize) -> FragCase {
     }
 }
 
+/// Lanes whose only difference from the interpreter comes from FTZ/DAZ: the kernel run again
+/// with denormals enabled matches it exactly.
+static FLUSHED: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+
 /// Runs `modules` seeds of one stage; returns the number of lanes compared.
 fn run_stage(
     jit: &Jit,
@@ -129,6 +136,15 @@ fn run_stage(
                     };
                     let (quad, status) = run_fragment(&p, &uniforms, Some(&table), &case);
                     assert_eq!(status, 0, "seed {seed}: loop limit\n{m}");
+                    if compare_fragment(&quad, &expect).is_err() {
+                        // The interpreter keeps denormals; if the kernel agrees once it does
+                        // too, the difference is a flushed intermediate, not a miscompile.
+                        let (q2, _) = run_fragment_mode(&p, &uniforms, Some(&table), &case, false);
+                        if compare_fragment(&q2, &expect).is_ok() {
+                            FLUSHED.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                            continue;
+                        }
+                    }
                     if let Err(e) = compare_fragment(&quad, &expect) {
                         panic!("seed {seed} call {call}: {e}\ninputs: {case:?}\nuniforms: {uniforms:x?}\n{m}");
                     }
@@ -148,11 +164,32 @@ fn run_stage(
                     Some(&table),
                     &verts,
                 );
+                let (exact_outs, _) = run_vertex_mode(
+                    &p,
+                    m.inputs.len(),
+                    m.outputs.len(),
+                    &uniforms,
+                    Some(&table),
+                    &verts,
+                    false,
+                );
                 assert_eq!(status, 0, "seed {seed}: loop limit\n{m}");
                 for (v, vin) in verts.iter().enumerate() {
                     let Some(expect) = interp_vertex(&m, &uniforms, &sampler, vin) else {
                         continue;
                     };
+                    let flushed = expect
+                        .iter()
+                        .zip(&outs[v])
+                        .any(|(&e, g)| !same_bits(g.to_bits(), e))
+                        && expect
+                            .iter()
+                            .zip(&exact_outs[v])
+                            .all(|(&e, g)| same_bits(g.to_bits(), e));
+                    if flushed {
+                        FLUSHED.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                        continue;
+                    }
                     for (k, &e) in expect.iter().enumerate() {
                         let got = outs[v][k].to_bits();
                         if !same_bits(got, e) {
@@ -181,6 +218,12 @@ fn generated_fragment_programs_match_interpreter() {
 fn generated_vertex_programs_match_interpreter() {
     let lanes = run_stage(&jit(), Stage::Vertex, 1000..1200, 7, true);
     assert!(lanes >= 10_000, "{lanes} vertices compared");
+    let flushed = FLUSHED.load(std::sync::atomic::Ordering::Relaxed);
+    println!("{lanes} vertices and fragment blocks compared; {flushed} differed only by flushed denormals");
+    assert!(
+        flushed * 100 < lanes,
+        "{flushed} flushed-denormal differences"
+    );
 }
 
 /// The same programs without AVX and FMA: the fallback code paths give the same bits.

@@ -94,6 +94,7 @@ pub fn program_of(m: Module) -> Program {
         clip_vertex_slot: None,
         frag_depth_slot: None,
         discards: true,
+        initial_block: vec![0; words as usize],
         color_outputs,
         broadcast_color: true,
         info_log: String::new(),
@@ -199,12 +200,19 @@ pub fn test_table(p: &CompiledProgram) -> SamplerTable {
     })
 }
 
-/// The value of output slot `k` at lane `l` as raw bits.
+/// A result as the raw bits a kernel stores: floats and ints as themselves, a bool (only
+/// generated programs put one in an output slot) as the kernels' all-ones mask.
 fn bits_of(s: &Scalar<f32>) -> u32 {
     match s {
         Scalar::Float(f) => f.to_bits(),
         Scalar::Int(i) => *i as u32,
-        Scalar::Bool(b) => *b as u32,
+        Scalar::Bool(b) => {
+            if *b {
+                u32::MAX
+            } else {
+                0
+            }
+        }
     }
 }
 
@@ -225,12 +233,24 @@ pub struct FragCase {
     pub point: [Plane; 2],
 }
 
-/// Runs the fragment kernel: (quad out, status).
+/// Runs the fragment kernel under FTZ/DAZ: (quad out, status).
 pub fn run_fragment(
     p: &CompiledProgram,
     uniforms: &[u32],
     table: Option<&SamplerTable>,
     c: &FragCase,
+) -> (FragQuad, u32) {
+    run_fragment_mode(p, uniforms, table, c, true)
+}
+
+/// Runs the fragment kernel, with FTZ/DAZ (as the rasterizer does) or with the default MXCSR
+/// (to tell a flushed denormal from a miscompile).
+pub fn run_fragment_mode(
+    p: &CompiledProgram,
+    uniforms: &[u32],
+    table: Option<&SamplerTable>,
+    c: &FragCase,
+    ftz: bool,
 ) -> (FragQuad, u32) {
     let block: Vec<f32> = uniforms.iter().map(|&w| f32::from_bits(w)).collect();
     let mut derived = Vec::new();
@@ -261,7 +281,7 @@ pub fn run_fragment(
         mask: c.mask,
         ..FragQuad::default()
     };
-    let _ftz = FtzGuard::new();
+    let _ftz = ftz.then(FtzGuard::new);
     // SAFETY: the environment, context, primitive and quad are live and sized for the program
     // (`planes` has one plane per fragment input).
     unsafe { (p.fragment)(&env, &mut tc, &prim, &mut quad) };
@@ -344,8 +364,8 @@ pub fn compare_fragment(quad: &FragQuad, expect: &[LaneResult<f32>; 8]) -> Resul
     Ok(())
 }
 
-/// Runs the vertex kernel on `verts` (one input vector per vertex); returns the output slots
-/// per vertex and the status.
+/// Runs the vertex kernel on `verts` (one input vector per vertex) under FTZ/DAZ; returns the
+/// output slots per vertex and the status.
 pub fn run_vertex(
     p: &CompiledProgram,
     n_in: usize,
@@ -353,6 +373,19 @@ pub fn run_vertex(
     uniforms: &[u32],
     table: Option<&SamplerTable>,
     verts: &[Vec<f32>],
+) -> (Vec<Vec<f32>>, u32) {
+    run_vertex_mode(p, n_in, n_out, uniforms, table, verts, true)
+}
+
+/// `run_vertex` with or without FTZ/DAZ.
+pub fn run_vertex_mode(
+    p: &CompiledProgram,
+    n_in: usize,
+    n_out: usize,
+    uniforms: &[u32],
+    table: Option<&SamplerTable>,
+    verts: &[Vec<f32>],
+    ftz: bool,
 ) -> (Vec<Vec<f32>>, u32) {
     let block: Vec<f32> = uniforms.iter().map(|&w| f32::from_bits(w)).collect();
     let mut derived = Vec::new();
@@ -383,7 +416,7 @@ pub fn run_vertex(
         status: 0,
         reserved: 0,
     };
-    let _ftz = FtzGuard::new();
+    let _ftz = ftz.then(FtzGuard::new);
     // SAFETY: the batch's buffers hold `groups` groups of the declared strides.
     unsafe { (p.vertex)(&env, &mut tc, &batch) };
     let outs = (0..verts.len())
