@@ -18,13 +18,7 @@ use tessera_jit::{Jit, JitOptions};
 use tessera_raster as raster;
 
 fn shaders() -> Vec<(String, String, String)> {
-    let dir = [
-        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/tutorial/shaders"),
-        PathBuf::from("/work/shared/tutorial/shaders"),
-    ]
-    .into_iter()
-    .find(|d| d.is_dir())
-    .expect("tutorial shaders");
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shaders/tutorial");
     let mut names: Vec<String> = std::fs::read_dir(&dir)
         .expect("dir")
         .filter_map(|e| {

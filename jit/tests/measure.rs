@@ -21,7 +21,7 @@ fn link(vs: &str, fs: &str) -> glsl::Program {
 }
 
 fn sources() -> Vec<(String, String, String)> {
-    let dir = std::path::PathBuf::from("/work/shared/tutorial/shaders");
+    let dir = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shaders/tutorial");
     let mut names: Vec<String> = std::fs::read_dir(&dir)
         .expect("dir")
         .filter_map(|e| {

@@ -20,16 +20,15 @@ use glsl::{LinkOptions, Stage};
 use raster::abi::Plane;
 
 fn shader_dir() -> PathBuf {
-    let here = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    for up in [
-        here.join("../../shared/tutorial/shaders"),
-        PathBuf::from("/work/shared/tutorial/shaders"),
-    ] {
-        if up.is_dir() {
-            return up;
-        }
-    }
-    panic!("tutorial shaders not found")
+    // The copy bundled with the repository (`shaders/tutorial`, identical to
+    // `shared/tutorial/shaders`).
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shaders/tutorial");
+    assert!(
+        dir.is_dir(),
+        "tutorial shaders not found at {}",
+        dir.display()
+    );
+    dir
 }
 
 pub fn pairs() -> Vec<(String, String, String)> {
