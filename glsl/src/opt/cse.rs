@@ -6,9 +6,7 @@
 //!
 //! `FMin`/`FMax` are not treated as commutative: with a NaN operand they return the second.
 
-use std::collections::HashMap;
-
-use super::util::{map_operands, map_stmt_operands, Writes};
+use super::util::{map_operands, map_stmt_operands, FastMap, Writes};
 use crate::ir::*;
 
 #[derive(Clone, PartialEq, Eq, Hash)]
@@ -49,12 +47,13 @@ fn commutative(op: BinOp) -> bool {
 pub fn eliminate_common_subexpressions(module: &mut Module) -> usize {
     let mut total = 0;
     for f in &mut module.functions {
+        let capacity = f.insts.len();
         let mut c = Cse {
             insts: &mut f.insts,
-            subst: HashMap::new(),
-            table: HashMap::new(),
+            subst: FastMap::default(),
+            table: FastMap::with_capacity_and_hasher(capacity, Default::default()),
             undo: Vec::new(),
-            versions: HashMap::new(),
+            versions: FastMap::default(),
             epoch: 0,
             replaced: 0,
         };
@@ -72,11 +71,11 @@ pub fn eliminate_common_subexpressions(module: &mut Module) -> usize {
 
 struct Cse<'a> {
     insts: &'a mut Vec<Inst>,
-    subst: HashMap<ValueId, ValueId>,
-    table: HashMap<(Key, Type), ValueId>,
+    subst: FastMap<ValueId, ValueId>,
+    table: FastMap<(Key, Type), ValueId>,
     /// Keys added in the current scopes, to remove when their block ends.
     undo: Vec<(Key, Type)>,
-    versions: HashMap<VarRef, u32>,
+    versions: FastMap<VarRef, u32>,
     /// Calls so far.
     epoch: u32,
     replaced: usize,

@@ -1,5 +1,5 @@
 //! Dead-code elimination: unused instructions (then the arena is compacted, in program order),
-//! stores no later load can observe (a backward liveness over variable slots), locals and
+//! `If`s with two empty arms, stores no later load can observe (a backward liveness over variable slots), locals and
 //! globals nobody reads, functions no longer reachable from the entry, and, for the linker,
 //! outputs the next stage does not consume.
 //!
@@ -23,7 +23,9 @@ pub fn eliminate_dead_code(module: &mut Module, live_outputs: Option<&[bool]>) -
             let stores = remove_dead_stores(f, &module.globals, &used, i == entry, live_outputs);
             let insts = remove_unused(f, &used);
             changed |= stores || insts;
-            if !stores {
+            // Removing either can make more of the other dead (a store's value, an `If`
+            // whose arms are now empty).
+            if !stores && !insts {
                 break;
             }
         }
@@ -36,7 +38,8 @@ pub fn eliminate_dead_code(module: &mut Module, live_outputs: Option<&[bool]>) -
 }
 
 /// Drops stores to output slots the next stage does not read (`live[slot]` false), turns
-/// output variables with no live slot into plain ones, and removes what became dead. The
+/// output variables with no live slot into plain ones, and removes what became dead (after
+/// forwarding stores to loads, so that reading an output back does not keep it). The
 /// output table keeps its numbering; a dropped slot is simply never written (it reads as 0).
 pub fn eliminate_dead_outputs(module: &mut Module, live: &[bool]) {
     for g in &mut module.globals {
@@ -47,6 +50,9 @@ pub fn eliminate_dead_outputs(module: &mut Module, live: &[bool]) {
             }
         }
     }
+    // Forward stores to loads first, so that a value read back from a dead output no longer
+    // keeps its store alive.
+    super::propagate(module);
     eliminate_dead_code(module, Some(live));
 }
 
@@ -432,6 +438,9 @@ impl Dse<'_> {
                     let e = self.block(else_, live, exits);
                     t.union(&e);
                     live = t;
+                    if then_.0.is_empty() && else_.0.is_empty() {
+                        keep[i] = false;
+                    }
                 }
                 Stmt::Loop { body, continuing } => {
                     let mut head = live.clone();

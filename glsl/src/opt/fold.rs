@@ -18,9 +18,7 @@
 //! through, a loop without a `Break`) is removed, as are stores of the value a slot already
 //! holds.
 
-use std::collections::HashMap;
-
-use super::util::{has_jump, map_operands, map_stmt_operands, Writes};
+use super::util::{has_jump, map_operands, map_stmt_operands, FastMap, Writes};
 use crate::interp::eval::{self, Scalar};
 use crate::ir::*;
 
@@ -60,14 +58,14 @@ enum Known {
 struct Mem {
     /// False after a statement that cannot fall through.
     reachable: bool,
-    slots: HashMap<(VarRef, u32), Known>,
+    slots: FastMap<(VarRef, u32), Known>,
 }
 
 impl Mem {
     fn entry() -> Self {
         Mem {
             reachable: true,
-            slots: HashMap::new(),
+            slots: FastMap::default(),
         }
     }
 

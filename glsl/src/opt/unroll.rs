@@ -15,9 +15,7 @@
 //! Also removed: loops that run exactly once by construction (`loop { ...; break }` with no
 //! other jump to the loop), such as the inliner's.
 
-use std::collections::HashMap;
-
-use super::util::{has_jump, size, Copier, Writes};
+use super::util::{has_jump, size, Copier, FastMap, Writes};
 use super::OptOptions;
 use crate::interp::eval::{self, Scalar};
 use crate::ir::*;
@@ -130,7 +128,7 @@ fn unroll(
     if counters.iter().any(|(v, _)| writes.may_write(*v)) || has_jump(&rest, true) {
         return None;
     }
-    let mut state = HashMap::new();
+    let mut state = FastMap::default();
     for &(var, k) in &counters {
         state.insert((var, k), initial_value(f, prev, var, k)?);
     }
@@ -142,7 +140,7 @@ fn unroll(
     let wrap = has_jump(&rest, false);
     let per_trip = prefix.len() + size(&rest) + size(continuing) + if wrap { 2 } else { 0 };
     loop {
-        let mut values = HashMap::new();
+        let mut values = FastMap::default();
         for s in prefix {
             if let Stmt::Inst(v) = s {
                 let x = sim.eval(*v, &values, &state)?;
@@ -158,7 +156,7 @@ fn unroll(
         if trips > opts.unroll_max_trips || trips * per_trip > opts.unroll_budget {
             return None;
         }
-        let mut values = HashMap::new();
+        let mut values = FastMap::default();
         for s in &continuing.0 {
             match s {
                 Stmt::Inst(v) => {
@@ -184,7 +182,7 @@ fn unroll(
     for _ in 0..trips {
         let mut copier = Copier {
             src: &src,
-            map: HashMap::new(),
+            map: FastMap::default(),
         };
         let mut keep = |_: &mut Copier, _: &mut Vec<Inst>, _: &Stmt, _: usize| None;
         out.extend(
@@ -252,7 +250,7 @@ struct Sim<'a> {
 
 impl Sim<'_> {
     /// A value computed in this region, or a constant defined before the loop.
-    fn operand(&self, v: ValueId, values: &HashMap<ValueId, Scalar<f32>>) -> Option<Scalar<f32>> {
+    fn operand(&self, v: ValueId, values: &FastMap<ValueId, Scalar<f32>>) -> Option<Scalar<f32>> {
         if let Some(x) = values.get(&v) {
             return Some(*x);
         }
@@ -267,8 +265,8 @@ impl Sim<'_> {
     fn eval(
         &self,
         v: ValueId,
-        values: &HashMap<ValueId, Scalar<f32>>,
-        state: &HashMap<(VarRef, u32), u64>,
+        values: &FastMap<ValueId, Scalar<f32>>,
+        state: &FastMap<(VarRef, u32), u64>,
     ) -> Option<Scalar<f32>> {
         let inst = self.insts.get(v.0 as usize)?;
         let o = |x: ValueId| self.operand(x, values);

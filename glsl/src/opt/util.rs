@@ -1,9 +1,51 @@
 //! Rewriting helpers shared by the passes: operand iteration and substitution, copying blocks
 //! with fresh values, sizes, and the set of variables a region may write.
 
-use std::collections::HashSet;
+use std::collections::{HashMap, HashSet};
+use std::hash::{BuildHasherDefault, Hasher};
 
 use crate::ir::*;
+
+/// A multiply-rotate hasher (FxHash's) for the passes' small integer keys: SipHash made
+/// common-subexpression elimination spend most of its time hashing.
+#[derive(Default)]
+pub(crate) struct FastHasher(u64);
+
+impl Hasher for FastHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for chunk in bytes.chunks(8) {
+            let mut w = [0u8; 8];
+            w[..chunk.len()].copy_from_slice(chunk);
+            self.write_u64(u64::from_le_bytes(w));
+        }
+    }
+    fn write_u64(&mut self, w: u64) {
+        self.0 = (self.0.rotate_left(5) ^ w).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+    }
+    fn write_u32(&mut self, w: u32) {
+        self.write_u64(w as u64)
+    }
+    fn write_u8(&mut self, w: u8) {
+        self.write_u64(w as u64)
+    }
+    fn write_usize(&mut self, w: usize) {
+        self.write_u64(w as u64)
+    }
+    fn write_isize(&mut self, w: isize) {
+        self.write_u64(w as u64)
+    }
+    fn write_i32(&mut self, w: i32) {
+        self.write_u64(w as u32 as u64)
+    }
+}
+
+/// A hash map with [`FastHasher`].
+pub(crate) type FastMap<K, V> = HashMap<K, V, BuildHasherDefault<FastHasher>>;
+/// A hash set with [`FastHasher`].
+pub(crate) type FastSet<K> = HashSet<K, BuildHasherDefault<FastHasher>>;
 
 /// Calls `f` on every operand of `op`.
 pub(crate) fn for_each_operand(op: &Op, mut f: impl FnMut(ValueId)) {
@@ -118,7 +160,7 @@ pub(crate) fn size(b: &Block) -> usize {
 /// when the region calls a function.
 #[derive(Default)]
 pub(crate) struct Writes {
-    pub vars: HashSet<VarRef>,
+    pub vars: FastSet<VarRef>,
     pub calls: bool,
 }
 
@@ -170,7 +212,7 @@ pub(crate) struct Copier<'a> {
     /// Where the copied instructions come from.
     pub src: &'a [Inst],
     /// Old value -> new value.
-    pub map: std::collections::HashMap<ValueId, ValueId>,
+    pub map: FastMap<ValueId, ValueId>,
 }
 
 impl<'a> Copier<'a> {
