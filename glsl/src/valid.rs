@@ -16,7 +16,7 @@
 //! Non-goals: semantic properties a valid module may lack (termination, a load reading the
 //! type last stored into a slot). Two resource limits are enforced so that everything after
 //! validation is free of stack overflows and huge allocations: block nesting depth
-//! ([`MAX_NESTING`]) and variable size ([`MAX_VAR_SLOTS`]).
+//! ([`MAX_NESTING`]) and the total size of the variables ([`MAX_VAR_SLOTS`]).
 
 use std::fmt;
 
@@ -25,7 +25,9 @@ use crate::ir::*;
 /// Deepest nesting of `If`/`Loop` blocks a valid function may have.
 pub const MAX_NESTING: usize = 256;
 
-/// Largest number of slots of one variable.
+/// Most variable slots a module may have, all globals and every function's locals together
+/// (each function has at most one activation at a time, so this bounds an invocation's
+/// storage).
 pub const MAX_VAR_SLOTS: u32 = 1 << 20;
 
 /// One violated invariant.
@@ -51,11 +53,8 @@ pub enum ErrorKind {
         /// The global.
         global: u32,
     },
-    /// A variable has more than [`MAX_VAR_SLOTS`] slots.
-    VarTooLarge {
-        /// The variable.
-        var: VarRef,
-    },
+    /// The module's variables have more than [`MAX_VAR_SLOTS`] slots together.
+    TooManySlots,
     /// A uniform entry has no slots or an offset that is not a multiple of 4.
     UniformLayout {
         /// The entry.
@@ -186,7 +185,10 @@ impl fmt::Display for ErrorKind {
             OutputRange { global } => {
                 write!(f, "output variable g{global} goes past the output table")
             }
-            VarTooLarge { var: v } => write!(f, "{} has more than {MAX_VAR_SLOTS} slots", var(v)),
+            TooManySlots => write!(
+                f,
+                "the variables have more than {MAX_VAR_SLOTS} slots together"
+            ),
             UniformLayout { entry } => {
                 write!(
                     f,
@@ -299,12 +301,10 @@ pub fn validate(module: &Module) -> Result<(), Vec<ValidationError>> {
         }
         Some(_) => {}
     }
+    if total_slots(module) > MAX_VAR_SLOTS as u64 {
+        module_error(ErrorKind::TooManySlots);
+    }
     for (g, decl) in module.globals.iter().enumerate() {
-        if decl.len > MAX_VAR_SLOTS {
-            module_error(ErrorKind::VarTooLarge {
-                var: VarRef::Global(g as u32),
-            });
-        }
         if let VarKind::Output { base } = decl.kind {
             if base as u64 + decl.len as u64 > module.outputs.len() as u64 {
                 module_error(ErrorKind::OutputRange { global: g as u32 });
@@ -341,6 +341,12 @@ pub fn validate(module: &Module) -> Result<(), Vec<ValidationError>> {
     } else {
         Err(errors)
     }
+}
+
+/// The slots of all of a module's variables, globals and every function's locals.
+pub fn total_slots(module: &Module) -> u64 {
+    let sum = |decls: &[VarDecl]| decls.iter().map(|d| d.len as u64).sum::<u64>();
+    sum(&module.globals) + module.functions.iter().map(|f| sum(&f.locals)).sum::<u64>()
 }
 
 /// Renders validation errors one per line, for panics and logs.
@@ -476,16 +482,6 @@ impl<'a> FunctionChecker<'a> {
                 .is_none_or(|l| *slot >= l.len)
             {
                 self.error(None, ErrorKind::OutSlot { out: i });
-            }
-        }
-        for (l, decl) in self.func.locals.iter().enumerate() {
-            if decl.len > MAX_VAR_SLOTS {
-                self.error(
-                    None,
-                    ErrorKind::VarTooLarge {
-                        var: VarRef::Local(l as u32),
-                    },
-                );
             }
         }
         let ctx = Ctx {

@@ -1,11 +1,57 @@
 //! The IR's text form: every file under `tests/ir/` round-trips exactly, the printed form of a
 //! small module is pinned (it is what snapshot tests and bug reports show), and mangled text
-//! gives errors with positions instead of panics.
+//! gives errors with positions instead of panics (and what still parses does not panic the
+//! validator, the analysis, the interpreter or the optimiser).
 
 use std::path::Path;
 
+use tessera_glsl::analysis::uniformity;
+use tessera_glsl::interp::{run_quad, run_vertex, EchoSampler, Env, Limits, Quad};
 use tessera_glsl::ir::*;
+use tessera_glsl::opt::{optimize, OptOptions};
 use tessera_glsl::text::parse_module;
+use tessera_glsl::valid::validate;
+
+/// Runs the validator, the analysis and the interpreter on any module, and the optimiser on
+/// valid ones; none of them may panic. Returns whether the module was valid.
+fn exercise(m: &Module) -> bool {
+    let valid = validate(m).is_ok();
+    uniformity(m);
+    let block = [0u32; 64];
+    let env = Env {
+        uniforms: &block,
+        sampler: &EchoSampler,
+        limits: Limits {
+            loop_iterations: 1000,
+            depth: 64,
+        },
+    };
+    let inputs = vec![0.5f32; m.inputs.len()];
+    let run = |m: &Module| match m.stage {
+        Stage::Vertex => run_vertex::<f32>(m, &env, &inputs).map(|_| ()),
+        Stage::Fragment => {
+            let q = Quad::new(
+                0.0,
+                0.0,
+                [
+                    inputs.clone(),
+                    inputs.clone(),
+                    inputs.clone(),
+                    inputs.clone(),
+                ],
+            );
+            run_quad::<f32>(m, &env, &q).map(|_| ())
+        }
+    };
+    let _ = run(m);
+    if valid {
+        let mut o = m.clone();
+        optimize(&mut o, &OptOptions::default());
+        assert!(validate(&o).is_ok(), "{o}");
+        let _ = run(&o);
+    }
+    valid
+}
 
 fn ir_files() -> Vec<(String, String)> {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/ir");
@@ -195,7 +241,7 @@ fn mangled_text_gives_errors_not_panics() {
         "4294967296",
     ];
     let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
-    let mut errors = 0;
+    let (mut errors, mut valid) = (0, 0);
     for (_, text) in ir_files() {
         let chars: Vec<char> = text.chars().collect();
         for _ in 0..1500 {
@@ -217,15 +263,19 @@ fn mangled_text_gives_errors_not_panics() {
                 }
             }
             let s: String = t.into_iter().collect();
-            if let Err(e) = parse_module(&s) {
-                errors += 1;
-                assert!(e.line >= 1 && e.col >= 1);
-                let lines = s.split('\n').count() as u32;
-                assert!(
-                    e.line <= lines,
-                    "error line {} beyond the input ({lines} lines): {e}",
-                    e.line
-                );
+            match parse_module(&s) {
+                Err(e) => {
+                    errors += 1;
+                    assert!(e.line >= 1 && e.col >= 1);
+                    let lines = s.split('\n').count() as u32;
+                    assert!(
+                        e.line <= lines,
+                        "error line {} beyond the input ({lines} lines): {e}",
+                        e.line
+                    );
+                }
+                // What parses must not panic anything downstream either, valid or not.
+                Ok(m) => valid += exercise(&m) as usize,
             }
         }
     }
@@ -233,4 +283,6 @@ fn mangled_text_gives_errors_not_panics() {
         errors > 1000,
         "mutations should mostly break the text ({errors})"
     );
+    println!("{errors} mutants rejected by the parser, {valid} still valid");
+    assert!(valid > 50, "some mutants should stay valid and reach the optimiser ({valid})");
 }

@@ -392,6 +392,14 @@ fn module_tables() {
         assert!(kinds.contains(&k), "{k:?} missing from {kinds:?}");
     }
     assert_eq!(m.stage, Stage::Fragment);
+    // Storage is bounded for the module as a whole.
+    let big = "module vertex\nentry f0\nglobal g0 \"a\" 600000\nfn f0 \"main\" () -> () {\n local l0 \"b\" 600000\n}";
+    let kinds: Vec<ErrorKind> = validate(&parse_module(big).unwrap())
+        .unwrap_err()
+        .into_iter()
+        .map(|e| e.kind)
+        .collect();
+    assert_eq!(kinds, vec![ErrorKind::TooManySlots]);
 }
 
 #[test]

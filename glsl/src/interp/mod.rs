@@ -322,17 +322,15 @@ struct Machine<'m, F> {
     _f: std::marker::PhantomData<F>,
 }
 
-fn var_bases(decls: &[VarDecl]) -> Result<(Vec<usize>, usize), InterpError> {
+/// First slot of each variable and the total (the module's size is checked in `new`).
+fn var_bases(decls: &[VarDecl]) -> (Vec<usize>, usize) {
     let mut bases = Vec::with_capacity(decls.len());
     let mut total = 0usize;
     for d in decls {
-        if d.len > crate::valid::MAX_VAR_SLOTS {
-            return invalid(format!("variable `{}` is too large", d.name));
-        }
         bases.push(total);
         total += d.len as usize;
     }
-    Ok((bases, total))
+    (bases, total)
 }
 
 impl<'m, F: Real> Machine<'m, F> {
@@ -343,7 +341,10 @@ impl<'m, F: Real> Machine<'m, F> {
         inputs: &'m [&'m [f32]],
         quad: Option<&'m Quad>,
     ) -> Result<Self, InterpError> {
-        let (global_base, total) = var_bases(&module.globals)?;
+        if crate::valid::total_slots(module) > crate::valid::MAX_VAR_SLOTS as u64 {
+            return invalid("the variables are too large");
+        }
+        let (global_base, total) = var_bases(&module.globals);
         Ok(Self {
             module,
             env,
@@ -408,7 +409,7 @@ impl<'m, F: Real> Machine<'m, F> {
             ));
         }
         self.enter()?;
-        let (local_base, total) = var_bases(&func.locals)?;
+        let (local_base, total) = var_bases(&func.locals);
         let mut frame = Frame {
             func,
             values: vec![Val::S(Scalar::Int(0)); func.insts.len() * self.lanes],

@@ -37,7 +37,17 @@ pub fn inline_calls(module: &mut Module, opts: &OptOptions) -> usize {
         let sz = size(&module.functions[f].body);
         let growth = sz.saturating_mul(sites.saturating_sub(1));
         let small = sz <= opts.inline_small;
-        if sites == 1 || small || growth <= remaining {
+        // Every inlined call gets its own copy of the callee's locals: stay well inside the
+        // validator's storage limit.
+        let local_slots: u64 = module.functions[f]
+            .locals
+            .iter()
+            .map(|l| l.len as u64 + 1)
+            .sum();
+        let slot_growth = local_slots.saturating_mul(sites as u64);
+        let room = crate::valid::MAX_VAR_SLOTS as u64 / 2;
+        let slots_ok = crate::valid::total_slots(module).saturating_add(slot_growth) <= room;
+        if slots_ok && (sites == 1 || small || growth <= remaining) {
             inlined[f] = true;
             remaining = remaining.saturating_sub(growth);
         }
