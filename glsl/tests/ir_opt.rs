@@ -836,3 +836,72 @@ fn inlining_handles_early_returns_in_loops() {
         );
     }
 }
+
+#[test]
+fn nested_loops_unroll_and_budgets_hold() {
+    // for (i = 0; i < 3; i++) for (j = 0; j <= i; j++) s += u[i] * u[j];  then  for (k = 0; k < N; k++) t += 1
+    let nested = |n: u32| {
+        format!(
+            "{V_HEAD}fn f0 \"main\" () -> () {{\n local l0 \"i\" 1\n local l1 \"j\" 1\n local l2 \"s\" 1\n local l3 \"k\" 1\n\
+             v0 = iconst 0 : i32\n store l0[0], v0\n v1 = fconst 0.0 : f32\n store l2[0], v1\n\
+             loop {{\n  v2 = load l0[0] : i32\n  v3 = iconst 3 : i32\n  v4 = ilt v2, v3 : bool\n  v5 = not v4 : bool\n  if v5 {{\n   break\n  }}\n\
+               v6 = iconst 0 : i32\n  store l1[0], v6\n\
+               loop {{\n   v7 = load l1[0] : i32\n   v8 = load l0[0] : i32\n   v9 = ile v7, v8 : bool\n   if v9 {{\n   }} else {{\n    break\n   }}\n\
+                 v10 = uniform e0[clamp(v8, 4) * 1 + 0] : f32\n   v11 = uniform e0[clamp(v7, 4) * 1 + 0] : f32\n   v12 = load l2[0] : f32\n\
+                 v13 = fma v10, v11, v12 : f32\n   store l2[0], v13\n\
+               }} continuing {{\n   v14 = load l1[0] : i32\n   v15 = iconst 1 : i32\n   v16 = iadd v14, v15 : i32\n   store l1[0], v16\n  }}\n\
+             }} continuing {{\n  v17 = load l0[0] : i32\n  v18 = iconst 1 : i32\n  v19 = iadd v17, v18 : i32\n  store l0[0], v19\n }}\n\
+             v20 = iconst 0 : i32\n store l3[0], v20\n\
+             loop {{\n  v21 = load l3[0] : i32\n  v22 = iconst {n} : i32\n  v23 = ilt v21, v22 : bool\n  v24 = not v23 : bool\n  if v24 {{\n   break\n  }}\n\
+               v25 = load l2[0] : f32\n  v26 = input 0 : f32\n  v27 = fadd v25, v26 : f32\n  store l2[0], v27\n\
+             }} continuing {{\n  v28 = load l3[0] : i32\n  v29 = iconst 1 : i32\n  v30 = iadd v28, v29 : i32\n  store l3[0], v30\n }}\n\
+             v31 = load l2[0] : f32\n store g0[0], v31\n}}\n"
+        )
+    };
+    let check = |m: &Module, o: &Module| {
+        for x in [0.5f32, -1.0] {
+            let u = [1.0f32, 2.0, 3.0, 0.0].map(f32::to_bits);
+            let env = Env {
+                uniforms: &u,
+                sampler: &EchoSampler,
+                limits: Limits::default(),
+            };
+            let a = run_vertex::<f32>(m, &env, &[x]).unwrap();
+            assert!(testgen::same_outputs(
+                &a,
+                &run_vertex::<f32>(o, &env, &[x]).unwrap()
+            ));
+        }
+    };
+    // Triangle sum 1*1 + 2*1 + 2*2 + 3*1 + 3*2 + 3*3 = 25, plus 5 * x: everything unrolls.
+    let (m, o) = optimized(&nested(5));
+    check(&m, &o);
+    let text = o.to_string();
+    assert!(!text.contains("loop") && !text.contains("clamp("), "{text}");
+    let env_u = [1.0f32, 2.0, 3.0, 0.0].map(f32::to_bits);
+    let env = Env {
+        uniforms: &env_u,
+        sampler: &EchoSampler,
+        limits: Limits::default(),
+    };
+    assert_eq!(
+        run_vertex::<f32>(&o, &env, &[1.0]).unwrap()[0],
+        Scalar::Float(30.0)
+    );
+    // 1000 trips is over the trip limit: that loop stays, the nested ones still unroll.
+    let (m, o) = optimized(&nested(1000));
+    check(&m, &o);
+    assert_eq!(o.to_string().matches("loop").count(), 1, "{o}");
+    // A tiny function budget stops unrolling altogether.
+    let small = parse_module(&nested(5)).unwrap();
+    let mut tight = small.clone();
+    opt::optimize(
+        &mut tight,
+        &OptOptions {
+            max_function_size: 40,
+            ..OptOptions::default()
+        },
+    );
+    assert!(tight.to_string().contains("loop"), "{tight}");
+    check(&small, &tight);
+}

@@ -63,6 +63,8 @@ pub struct OptOptions {
     pub unroll_budget: usize,
     /// Most iterations of a loop that is unrolled.
     pub unroll_max_trips: usize,
+    /// Unrolling stops growing a function beyond this many statements.
+    pub max_function_size: usize,
     /// Most rounds of propagation and unrolling.
     pub rounds: usize,
 }
@@ -74,6 +76,7 @@ impl Default for OptOptions {
             inline_small: 16,
             unroll_budget: 4096,
             unroll_max_trips: 256,
+            max_function_size: 32_768,
             rounds: 4,
         }
     }

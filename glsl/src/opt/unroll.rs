@@ -1,4 +1,6 @@
-//! Unrolling of loops with a constant trip count, innermost first, under a size budget.
+//! Unrolling of loops with a constant trip count, innermost first, under a size budget per
+//! loop ([`OptOptions::unroll_budget`], [`OptOptions::unroll_max_trips`]) and per function
+//! ([`OptOptions::max_function_size`]).
 //!
 //! A loop qualifies when it has the front-end's `for` shape: its body starts with pure
 //! instructions and `if c { break }` (or `if c {} else { break }`), its `continuing` block only
@@ -25,7 +27,8 @@ pub fn unroll_loops(module: &mut Module, opts: &OptOptions) -> usize {
     let mut count = 0;
     for f in &mut module.functions {
         let mut body = std::mem::take(&mut f.body);
-        let n = block(f, &mut body, opts);
+        let mut room = opts.max_function_size.saturating_sub(size(&body));
+        let n = block(f, &mut body, opts, &mut room);
         f.body = body;
         if n > 0 {
             // The replaced loops' own instructions are no longer placed.
@@ -36,7 +39,8 @@ pub fn unroll_loops(module: &mut Module, opts: &OptOptions) -> usize {
     count
 }
 
-fn block(f: &mut Function, b: &mut Block, opts: &OptOptions) -> usize {
+/// Unrolls in `b`; `room` is how many statements the function may still grow by.
+fn block(f: &mut Function, b: &mut Block, opts: &OptOptions, room: &mut usize) -> usize {
     let mut count = 0;
     let old = std::mem::take(&mut b.0);
     let mut out: Vec<Stmt> = Vec::with_capacity(old.len());
@@ -47,21 +51,24 @@ fn block(f: &mut Function, b: &mut Block, opts: &OptOptions) -> usize {
                 mut then_,
                 mut else_,
             } => {
-                count += block(f, &mut then_, opts);
-                count += block(f, &mut else_, opts);
+                count += block(f, &mut then_, opts, room);
+                count += block(f, &mut else_, opts, room);
                 out.push(Stmt::If { cond, then_, else_ });
             }
             Stmt::Loop {
                 mut body,
                 mut continuing,
             } => {
-                count += block(f, &mut body, opts);
-                count += block(f, &mut continuing, opts);
+                count += block(f, &mut body, opts, room);
+                count += block(f, &mut continuing, opts, room);
                 if let Some(flat) = runs_once(&body) {
                     out.extend(flat);
                     count += 1;
-                } else if let Some(copies) = unroll(f, &out, &body, &continuing, opts) {
-                    out.extend(copies);
+                } else if let Some(copies) = unroll(f, &out, &body, &continuing, opts, *room) {
+                    let before = 1 + size(&body) + size(&continuing);
+                    let copies = Block(copies);
+                    *room = room.saturating_sub(size(&copies).saturating_sub(before));
+                    out.extend(copies.0);
                     count += 1;
                 } else {
                     out.push(Stmt::Loop { body, continuing });
@@ -94,6 +101,7 @@ fn unroll(
     body: &Block,
     continuing: &Block,
     opts: &OptOptions,
+    room: usize,
 ) -> Option<Vec<Stmt>> {
     // The exit test: pure instructions, then `if c { break }`.
     let split = body.0.iter().position(|s| !matches!(s, Stmt::Inst(_)))?;
@@ -153,7 +161,8 @@ fn unroll(
             _ => return None,
         }
         trips += 1;
-        if trips > opts.unroll_max_trips || trips * per_trip > opts.unroll_budget {
+        let grown = trips * per_trip;
+        if trips > opts.unroll_max_trips || grown > opts.unroll_budget || grown > room {
             return None;
         }
         let mut values = FastMap::default();
