@@ -229,11 +229,18 @@ pub(super) fn build(
         needed.extend(back);
     }
     opt::optimize(&mut vl.module, &opts);
+    // A vertex output lives if the fragment stage reads any component of its element (a
+    // whole vec4 of gl_TexCoord[1], say): finer elimination would save little and surprise
+    // tools that inspect vertex outputs.
     let pipeline = ["gl_Position", "gl_PointSize", "gl_ClipVertex"];
+    let elements: HashSet<(&str, u32)> =
+        needed.iter().map(|k| (k.var.as_str(), k.element)).collect();
     let live: Vec<bool> = vl
         .outputs
         .iter()
-        .map(|k| needed.contains(k) || pipeline.contains(&k.var.as_str()))
+        .map(|k| {
+            elements.contains(&(k.var.as_str(), k.element)) || pipeline.contains(&k.var.as_str())
+        })
         .collect();
     opt::eliminate_dead_outputs(&mut vl.module, &live);
     // An attribute stays whole if any component is read.
