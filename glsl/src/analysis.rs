@@ -1,6 +1,5 @@
 //! Analyses over the IR that the JIT consumes: the uniformity classification (`docs/ir.md`,
-//! "Uniformity"), and which input slots a module reads (for the linker's dead-varying
-//! elimination).
+//! "Uniformity").
 //!
 //! [`uniformity`] is a monotone fixed point over the whole module: value and variable classes
 //! only rise (`Constant < PerDraw < Uniform < Varying`) and control statements only lose their
@@ -75,21 +74,6 @@ impl Class {
     pub fn join(self, other: Class) -> Class {
         self.max(other)
     }
-}
-
-/// Which input slots (`Module::inputs`) some reachable-or-not instruction of `module` reads.
-pub fn used_inputs(module: &Module) -> Vec<bool> {
-    let mut used = vec![false; module.inputs.len()];
-    for f in &module.functions {
-        for inst in &f.insts {
-            if let Op::Input(s) = inst.op {
-                if let Some(u) = used.get_mut(s as usize) {
-                    *u = true;
-                }
-            }
-        }
-    }
-    used
 }
 
 /// Exit kinds, as bits.

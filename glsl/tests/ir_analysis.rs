@@ -1,7 +1,7 @@
 //! Uniformity classification on small modules whose expected classes follow from the rules
 //! of `docs/ir.md` (and the refinements in `glsl::analysis`), worked out by hand.
 
-use tessera_glsl::analysis::{uniformity, used_inputs, Class, Class::*};
+use tessera_glsl::analysis::{uniformity, Class::*};
 use tessera_glsl::ir::Module;
 use tessera_glsl::text::parse_module;
 use tessera_glsl::valid::validate;
@@ -202,11 +202,4 @@ fn calls_that_discard_make_the_rest_divergent() {
     );
     let u = uniformity(&m);
     assert_eq!(u.functions[0].locals, vec![Varying]);
-}
-
-#[test]
-fn used_inputs_lists_read_slots() {
-    let m = module(&main_fn(0, "v0 = input 0 : f32\n store g0[0], v0"));
-    assert_eq!(used_inputs(&m), vec![true, false]);
-    assert_eq!(Class::PerDraw.join(Class::Uniform), Class::Uniform);
 }

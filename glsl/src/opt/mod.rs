@@ -14,7 +14,7 @@
 //! 6. [`eliminate_dead_code`]: instructions, stores, variables, functions.
 //!
 //! [`eliminate_dead_outputs`] is for the linker, once it knows which varyings the fragment
-//! stage reads ([`crate::analysis::used_inputs`]).
+//! stage reads.
 //!
 //! Every pass takes a valid module and leaves it valid; in debug builds [`optimize`] runs the
 //! validator after each pass and panics naming the pass that broke an invariant (a bug here,
