@@ -1,318 +1,58 @@
-//! Rasterizer throughput with kernels written in Rust (no JIT involved).
+//! Rasterizer throughput with kernels written in Rust (no JIT involved); the scenes are
+//! `raster/examples/scenes/mod.rs`, shared with the `raster_profile` example, which reports
+//! CPU time per frame (the number to trust on a loaded machine) and runs under callgrind.
 //!
 //! - `fill/*`: Mpixels/s filling 1920x1080 with two screen-sized triangles per frame, depth
 //!   test on, with a flat-colour kernel (rasterizer and framebuffer cost) and a spot-light
 //!   kernel (perspective-correct normal and position, diffuse, cone falloff, attenuation).
 //! - `torus/*`: Mtriangles/s for an indexed 200 000-triangle torus at 256x256 (most triangles
-//!   cover less than a pixel), vertex kernel = 4x4 transform of position and normal.
+//!   cover less than a pixel), vertex kernel = 4x4 transform of position and normal, flat
+//!   and spot-light fragment kernels.
 //!
-//! Each at 1 and 2 threads. Run: `cargo bench -p tessera-bench --bench raster`.
+//! Each at 1 and 2 threads; a frame is a depth clear and the draw. Run:
+//! `cargo bench -p tessera-bench --bench raster`.
+
+#[path = "../../raster/examples/scenes/mod.rs"]
+mod scenes;
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
-use std::ptr;
+use scenes::{Scene, Shading};
 use std::time::Duration;
-use tessera_raster::abi::{FragPrim, FragQuad, KernelEnv, ThreadCtx, VertexBatch, LANES};
-use tessera_raster::kernel::block_plane;
-use tessera_raster::state::{CompareFunc, DepthState, PrimitiveMode, RasterState, Rect};
-use tessera_raster::{
-    ColorFormat, DepthFormat, Draw, Elements, FragInput, FragmentKernel, Framebuffer, Program,
-    Renderer, VertexKernel, VertexOutputs,
-};
+use tessera_raster::Renderer;
 
-type V = [f32; LANES];
-
-/// Vertex kernel: inputs (position xyz, normal xyz); uniforms: column-major MVP (16 floats);
-/// outputs (clip xyzw, normal xyz, position xyz).
-unsafe extern "C" fn vs_transform(
-    env: *const KernelEnv,
-    _tc: *mut ThreadCtx,
-    batch: *const VertexBatch,
-) {
-    // SAFETY: the rasterizer passes a live batch with 6 input and 10 output slots per group,
-    // and the bench's uniform block of 16 floats.
-    let (b, m) = unsafe { (&*batch, std::slice::from_raw_parts((*env).uniforms, 16)) };
-    for g in 0..b.count as usize {
-        // SAFETY: as above; group g lies inside both arrays.
-        let (inp, out) = unsafe {
-            (
-                std::slice::from_raw_parts(b.inputs.add(g * b.in_stride as usize), 6 * LANES),
-                std::slice::from_raw_parts_mut(
-                    b.outputs.add(g * b.out_stride as usize),
-                    10 * LANES,
-                ),
-            )
-        };
-        for l in 0..LANES {
-            let p = [inp[l], inp[LANES + l], inp[2 * LANES + l]];
-            for r in 0..4 {
-                out[r * LANES + l] = m[r] * p[0] + m[4 + r] * p[1] + m[8 + r] * p[2] + m[12 + r];
-            }
-            for k in 0..3 {
-                out[(4 + k) * LANES + l] = inp[(3 + k) * LANES + l];
-                out[(7 + k) * LANES + l] = p[k];
-            }
-        }
-    }
-}
-
-/// Fragment kernel: a constant colour.
-unsafe extern "C" fn fs_flat(
-    _env: *const KernelEnv,
-    _tc: *mut ThreadCtx,
-    _prim: *const FragPrim,
-    quad: *mut FragQuad,
-) {
-    // SAFETY: the rasterizer passes a live quad.
-    let q = unsafe { &mut *quad };
-    q.color[0] = [0.2; LANES];
-    q.color[1] = [0.5; LANES];
-    q.color[2] = [0.8; LANES];
-    q.color[3] = [1.0; LANES];
-}
-
-/// Fragment kernel: a spot light over the interpolated normal (inputs 0-2) and position
-/// (inputs 3-5).
-unsafe extern "C" fn fs_spot(
-    _env: *const KernelEnv,
-    _tc: *mut ThreadCtx,
-    prim: *const FragPrim,
-    quad: *mut FragQuad,
-) {
-    // SAFETY: the rasterizer passes a live primitive with 6 input planes and a live quad.
-    let (p, q) = unsafe { (&*prim, &mut *quad) };
-    let planes = unsafe { std::slice::from_raw_parts(p.inputs, 6) };
-    let w = block_plane(&p.w_plane, p, q.x, q.y);
-    let inv_w: V = std::array::from_fn(|l| 1.0 / w[l]);
-    let var = |k: usize| -> V {
-        let v = block_plane(&planes[k], p, q.x, q.y);
-        std::array::from_fn(|l| v[l] * inv_w[l])
-    };
-    let (nx, ny, nz, px, py, pz) = (var(0), var(1), var(2), var(3), var(4), var(5));
-    let (light, spot_dir, cutoff) = ([0.3f32, 0.4, 2.0], [-0.1f32, -0.2, -0.97], 0.8f32);
-    for l in 0..LANES {
-        let n_len = 1.0 / (nx[l] * nx[l] + ny[l] * ny[l] + nz[l] * nz[l]).sqrt();
-        let (dx, dy, dz) = (light[0] - px[l], light[1] - py[l], light[2] - pz[l]);
-        let d2 = dx * dx + dy * dy + dz * dz;
-        let d_inv = 1.0 / d2.sqrt();
-        let (lx, ly, lz) = (dx * d_inv, dy * d_inv, dz * d_inv);
-        let diffuse = ((nx[l] * lx + ny[l] * ly + nz[l] * lz) * n_len).max(0.0);
-        let cos = -(lx * spot_dir[0] + ly * spot_dir[1] + lz * spot_dir[2]);
-        let c2 = cos * cos;
-        let falloff = if cos > cutoff { c2 * c2 * c2 * c2 } else { 0.0 };
-        let light = 0.1 + diffuse * falloff / (1.0 + 0.05 * d2);
-        q.color[0][l] = light;
-        q.color[1][l] = light * 0.9;
-        q.color[2][l] = light * 0.7;
-        q.color[3][l] = 1.0;
-    }
-}
-
-struct Mesh {
-    vertices: Vec<f32>,
-    indices: Vec<u32>,
-}
-
-/// Two triangles covering the screen: position z = 0 plane tilted towards the viewer.
-fn screen_quad() -> Mesh {
-    let mut vertices = Vec::new();
-    for (x, y) in [(-1.0f32, -1.0f32), (1.0, -1.0), (-1.0, 1.0), (1.0, 1.0)] {
-        vertices.extend_from_slice(&[x, y, 0.1 * x, 0.2 * x, 0.3 * y, 1.0]);
-    }
-    Mesh {
-        vertices,
-        indices: vec![0, 1, 2, 2, 1, 3],
-    }
-}
-
-/// A torus of `major * minor * 2` triangles.
-fn torus(major: usize, minor: usize) -> Mesh {
-    let (big, small) = (0.65f32, 0.3f32);
-    let mut vertices = Vec::with_capacity(major * minor * 6);
-    for i in 0..major {
-        let u = i as f32 / major as f32 * std::f32::consts::TAU;
-        for j in 0..minor {
-            let v = j as f32 / minor as f32 * std::f32::consts::TAU;
-            let (nx, ny, nz) = (v.cos() * u.cos(), v.cos() * u.sin(), v.sin());
-            vertices.extend_from_slice(&[
-                (big + small * v.cos()) * u.cos(),
-                (big + small * v.cos()) * u.sin(),
-                small * v.sin(),
-                nx,
-                ny,
-                nz,
-            ]);
-        }
-    }
-    let mut indices = Vec::with_capacity(major * minor * 6);
-    let id = |i: usize, j: usize| ((i % major) * minor + j % minor) as u32;
-    for i in 0..major {
-        for j in 0..minor {
-            indices.extend_from_slice(&[
-                id(i, j),
-                id(i + 1, j),
-                id(i + 1, j + 1),
-                id(i, j),
-                id(i + 1, j + 1),
-                id(i, j + 1),
-            ]);
-        }
-    }
-    Mesh { vertices, indices }
-}
-
-/// A rotation about x by 0.6 rad and a squeeze of z into the depth range, column-major.
-fn mvp() -> Vec<f32> {
-    let (c, s) = (0.6f32.cos(), 0.6f32.sin());
-    vec![
-        1.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        c,
-        s * 0.5,
-        0.0,
-        0.0,
-        -s,
-        c * 0.5,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        1.0,
-    ]
-}
-
-fn run(
-    r: &Renderer,
-    fb: &mut Framebuffer,
-    mesh: &Mesh,
-    program: &Program,
-    inputs: &[FragInput],
-    state: &RasterState,
-) {
-    fb.clear_depth(1.0, None);
-    let draw = Draw {
-        program,
-        vertices: &mesh.vertices,
-        elements: Elements::U32(&mesh.indices),
-        mode: PrimitiveMode::Triangles,
-        outputs: VertexOutputs {
-            position: 0,
-            point_size: None,
-            clip_vertex: None,
-        },
-        inputs,
-        state,
-        loop_budget: 1 << 20,
-    };
-    r.draw(fb, &draw).expect("bench draw");
-}
-
-fn program(fs: tessera_raster::abi::FragmentKernelFn, n_inputs: u32, uniforms: &[f32]) -> Program {
-    let env = KernelEnv {
-        uniforms: uniforms.as_ptr(),
-        derived: ptr::null(),
-        samplers: ptr::null(),
-    };
-    // SAFETY: the kernels above read 6 inputs / 16 uniforms and write 10 outputs, matching
-    // these counts; `uniforms` outlives every draw made with the program.
-    unsafe {
-        Program::new(
-            VertexKernel {
-                func: vs_transform,
-                n_inputs: 6,
-                n_outputs: 10,
-            },
-            FragmentKernel {
-                func: fs,
-                n_inputs,
-                color_outputs: 1,
-                writes_depth: false,
-                discards: false,
-                broadcast: true,
-            },
-            env,
-        )
-    }
-}
-
-fn bench(c: &mut Criterion) {
-    let identity: Vec<f32> = (0..16)
-        .map(|i| if i % 5 == 0 { 1.0 } else { 0.0 })
-        .collect();
-    let rotation = mvp();
-    let inputs: Vec<FragInput> = (4..10)
-        .map(|s| FragInput {
-            front: s,
-            ..FragInput::default()
-        })
-        .collect();
-    let depth = Some(DepthState {
-        func: CompareFunc::Less,
-        write: true,
-    });
-
-    let mut g = c.benchmark_group("fill");
+fn group(c: &mut Criterion, name: &str, scenes: &[Scene], per_frame: u64) {
+    let mut g = c.benchmark_group(name);
     g.sample_size(20)
         .measurement_time(Duration::from_secs(6))
         .warm_up_time(Duration::from_secs(1));
-    g.throughput(Throughput::Elements(1920 * 1080));
-    let quad = screen_quad();
-    let state = RasterState {
-        viewport: Rect::new(0, 0, 1920, 1080),
-        depth,
-        ..RasterState::default()
-    };
-    for (name, fs, n) in [
-        ("flat", fs_flat as tessera_raster::abi::FragmentKernelFn, 0),
-        ("spot", fs_spot, 6),
-    ] {
-        let p = program(fs, n, &identity);
+    g.throughput(Throughput::Elements(per_frame));
+    for scene in scenes {
+        let program = scene.program();
         for threads in [1, 2] {
-            let r = Renderer::new(threads).unwrap();
-            let mut fb = Framebuffer::new(
-                1920,
-                1080,
-                &[ColorFormat::Rgba8],
-                Some(DepthFormat::D24),
-                false,
-            )
-            .unwrap();
-            g.bench_with_input(BenchmarkId::new(name, threads), &threads, |b, _| {
-                b.iter(|| run(&r, &mut fb, &quad, &p, &inputs[..n as usize], &state))
+            let r = Renderer::new(threads).expect("a pool of 1 or 2 threads");
+            let mut fb = scene.framebuffer();
+            let id = BenchmarkId::new(scene.name.rsplit('/').next().unwrap_or(""), threads);
+            g.bench_with_input(id, &threads, |b, _| {
+                b.iter(|| {
+                    scene.clear(&mut fb);
+                    scene.draw(&r, &mut fb, &program)
+                })
             });
         }
     }
     g.finish();
+}
 
-    let mut g = c.benchmark_group("torus");
-    g.sample_size(20)
-        .measurement_time(Duration::from_secs(6))
-        .warm_up_time(Duration::from_secs(1));
-    let mesh = torus(500, 200);
-    g.throughput(Throughput::Elements(mesh.indices.len() as u64 / 3));
-    let state = RasterState {
-        viewport: Rect::new(0, 0, 256, 256),
-        depth,
-        ..RasterState::default()
-    };
-    let p = program(fs_spot, 6, &rotation);
-    for threads in [1, 2] {
-        let r = Renderer::new(threads).unwrap();
-        let mut fb = Framebuffer::new(
-            256,
-            256,
-            &[ColorFormat::Rgba8],
-            Some(DepthFormat::D24),
-            false,
-        )
-        .unwrap();
-        g.bench_with_input(BenchmarkId::new("200k", threads), &threads, |b, _| {
-            b.iter(|| run(&r, &mut fb, &mesh, &p, &inputs, &state))
-        });
-    }
-    g.finish();
+fn bench(c: &mut Criterion) {
+    group(
+        c,
+        "fill",
+        &[Scene::fill(Shading::Flat), Scene::fill(Shading::Spot)],
+        1920 * 1080,
+    );
+    let torus = [Scene::torus(Shading::Flat), Scene::torus(Shading::Spot)];
+    let triangles = torus[0].mesh.triangles() as u64;
+    group(c, "torus", &torus, triangles);
 }
 
 criterion_group!(benches, bench);

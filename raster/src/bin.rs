@@ -30,7 +30,10 @@ impl Chunk {
         let (tx1, ty1) = ((b.x1 - 1) >> TILE_ORDER, (b.y1 - 1) >> TILE_ORDER);
         for ty in ty0..=ty1 {
             for tx in tx0..=tx1 {
-                if let Coverage::Triangle(edges) = &prim.coverage {
+                // Only large triangles are tested against each tile; in one tile, the box
+                // already says it all.
+                let one_tile = tx0 == tx1 && ty0 == ty1;
+                if let (Coverage::Triangle(edges), false) = (&prim.coverage, one_tile) {
                     let (x, y) = (i64::from(tx * TILE_SIZE), i64::from(ty * TILE_SIZE));
                     let last = i64::from(TILE_SIZE - 1);
                     let outside = edges

@@ -43,6 +43,7 @@
 #![warn(missing_docs)]
 
 pub mod abi;
+mod block;
 mod bin;
 mod blend;
 mod clip;

@@ -326,9 +326,9 @@ fn execute(fb: &mut Framebuffer, draw: &Draw, order: TileOrder) -> Result<DrawSt
         return Ok(DrawStats::default());
     }
     let env = draw.program.env();
-    let shaded = vertex::shade(draw, env)?;
-
     let setup = build_setup(fb, draw, draw.state);
+    let shaded = vertex::shade(draw, env, setup.wants_post_vertices().then_some(&setup))?;
+
     let tiles_x = setup.tiles_x;
     let n_tiles = tiles_x as usize * fb.height().div_ceil(TILE_SIZE as u32) as usize;
     let per_chunk = PRIMS_PER_SETUP_TASK.max(n_prims.div_ceil(MAX_CHUNKS));
@@ -346,10 +346,13 @@ fn execute(fb: &mut Framebuffer, draw: &Draw, order: TileOrder) -> Result<DrawSt
         .collect();
 
     let fk = draw.program.fragment();
+    let targets = fb.targets();
+    let ops = build_ops(fb, draw);
     let job = Job {
-        targets: fb.targets(),
+        targets,
         chunks: &chunks,
-        ops: build_ops(fb, draw),
+        block_path: Job::block_path(&ops, &targets),
+        ops,
         kernel: fk.func,
         env,
         n_inputs: fk.n_inputs,

@@ -21,10 +21,39 @@ use crate::limits::{
 };
 use crate::prim::{self, Shape};
 use crate::state::{CullFace, PointOrigin, PointState, PrimitiveMode};
+
+const _: () = assert!(MASK_SIDE * MASK_SIDE <= 64, "a mask is one u64");
 use crate::vertex::Shaded;
 
 /// Half a pixel in fixed point: pixel `p`'s centre is at `p * FIXED_ONE + HALF`.
 const HALF: i64 = FIXED_ONE / 2;
+
+/// Triangles whose bounding box is at most this many pixels wide and high are rasterized by
+/// setup into a [`Coverage::Mask`]. Most triangles of dense meshes are that small, and for
+/// them evaluating the three edges at each pixel of the box is cheaper than any descent; a
+/// triangle that covers no pixel centre (a third of the 200k-triangle torus) then costs no
+/// planes, no binning and no tile work at all.
+pub(crate) const MASK_SIDE: i32 = 8;
+
+/// Outcode bit of a vertex with a non-finite position (above every clip equation's bit).
+const NOT_FINITE: u32 = 1 << 31;
+
+/// A shaded vertex after the window transform, computed once per vertex by the vertex
+/// stage for triangle draws without user clip planes. Triangles whose three vertices have
+/// `code == 0` need no clipping and take their window positions from here; the values are
+/// exactly those [`Setup::window`] computes, so both paths give identical primitives.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct PostVertex {
+    /// Window x and y in fixed point (meaningful when `code == 0`).
+    pub x: i32,
+    pub y: i32,
+    /// Clip outcode (bit `k`: outside equation `k`), or [`NOT_FINITE`].
+    pub code: u32,
+    /// Window depth, clamped to [0, 1].
+    pub z: f64,
+    /// `1 / w_clip`.
+    pub iw: f64,
+}
 
 /// A half-open pixel rectangle `[x0, x1) x [y0, y1)`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -79,6 +108,9 @@ pub(crate) struct Segment {
 #[derive(Clone, Copy, Debug)]
 pub(crate) enum Coverage {
     Triangle([Edge; 3]),
+    /// A triangle whose bounding box is at most [`MASK_SIDE`] pixels square, rasterized by
+    /// setup: bit `MASK_SIDE * j + i` is pixel `(bbox.x0 + i, bbox.y0 + j)`.
+    Mask(u64),
     Line(Segment),
     /// Every pixel of the bounding box (points).
     Rect,
@@ -177,6 +209,33 @@ fn snap(v: f64) -> i64 {
 }
 
 impl Setup {
+    /// Whether the vertex stage should compute [`PostVertex`]es for this draw: triangles
+    /// without user clip planes (their outcodes need per-vertex distances, and the clipped
+    /// path is rare enough that they go the general way).
+    pub fn wants_post_vertices(&self) -> bool {
+        prim::shape(self.mode) == Shape::Triangle && self.clip.n_user == 0
+    }
+
+    /// The window transform and outcode of a vertex at clip position `pos`.
+    #[inline]
+    pub fn post_vertex(&self, pos: [f32; 4]) -> PostVertex {
+        let v = ClipVertex {
+            pos: pos.map(f64::from),
+            ..ClipVertex::default()
+        };
+        let finite = v.pos.iter().all(|p| p.is_finite());
+        let code = self.clip.outcode(&v) | if finite { 0 } else { NOT_FINITE };
+        let (x, y, z, iw) = self.window(&v);
+        PostVertex {
+            // `snap` keeps fixed-point coordinates within ±2^24.
+            x: x as i32,
+            y: y as i32,
+            code,
+            z,
+            iw,
+        }
+    }
+
     /// Sets up primitives `range` into `chunk`.
     pub fn run(
         &self,
@@ -193,22 +252,72 @@ impl Setup {
             Shape::Line => 2,
             Shape::Triangle => 3,
         };
+        let post = shaded.post_vertices();
         chunk.prims.reserve(range.len());
         chunk.planes.reserve(range.len() * self.inputs.len());
         for i in range {
             let a = prim::get(self.mode, n_elem, i);
             chunk.stats.primitives += 1;
-            let before = chunk.prims.len();
-            if self.gather(shaded, elements, &a, nv, sc) {
+            let before = chunk.stats.primitives_rasterized;
+            let unclipped = post.and_then(|post| {
+                let v = [0, 1, 2].map(|k| shaded.vertex_of(elements, a.verts[k]));
+                let p = v.map(|v| &post[v as usize]);
+                (p[0].code | p[1].code | p[2].code == 0).then_some((v, p))
+            });
+            if let Some((v, p)) = unclipped {
+                self.unclipped_triangle(shaded, elements, &a, v, p, chunk);
+            } else if self.gather(shaded, elements, &a, nv, sc) {
                 match shape {
                     Shape::Point => self.point(sc, chunk),
                     Shape::Line => self.line(sc, chunk),
                     Shape::Triangle => self.polygon(sc, chunk),
                 }
             }
-            if chunk.prims.len() == before {
+            if chunk.stats.primitives_rasterized == before {
                 chunk.stats.primitives_dropped += 1;
             }
+        }
+    }
+
+    /// A triangle inside every clip plane, straight from the shaded vertices: what
+    /// `gather` and `polygon` do for it, without the copies into a clip polygon.
+    fn unclipped_triangle(
+        &self,
+        shaded: &Shaded,
+        elements: &Elements,
+        a: &prim::Assembled,
+        v: [u32; 3],
+        p: [&PostVertex; 3],
+        chunk: &mut Chunk,
+    ) {
+        let win = p.map(|q| (i64::from(q.x), i64::from(q.y), q.z, q.iw));
+        let area = cross(&win[0], &win[1], &win[2]);
+        if area == 0 {
+            return;
+        }
+        let front = (area > 0) == self.ccw_is_front;
+        if self.culled(front) {
+            return;
+        }
+        let provoking = shaded.vertex_of(elements, a.provoking);
+        let attr = |k: usize, s: usize| {
+            let slot = &self.slots[s];
+            let x = shaded.get(if slot.flat { provoking } else { v[k] }, slot.slot);
+            if slot.clamp {
+                saturate(x)
+            } else {
+                x
+            }
+        };
+        self.triangle(win, attr, front, self.two_side && !front, chunk);
+    }
+
+    fn culled(&self, front: bool) -> bool {
+        match self.cull {
+            Some(CullFace::FrontAndBack) => true,
+            Some(CullFace::Front) => front,
+            Some(CullFace::Back) => !front,
+            None => false,
         }
     }
 
@@ -319,37 +428,35 @@ impl Setup {
             return;
         }
         let front = (area > 0) == self.ccw_is_front;
-        match self.cull {
-            Some(CullFace::FrontAndBack) => return,
-            Some(CullFace::Front) if front => return,
-            Some(CullFace::Back) if !front => return,
-            _ => {}
+        if self.culled(front) {
+            return;
         }
         let back_inputs = self.two_side && !front;
         for i in 1..n - 1 {
-            self.triangle(poly, [0, i, i + 1], &win, front, back_inputs, chunk);
+            let idx = [0, i, i + 1];
+            let attr = |k: usize, s: usize| poly.attr(idx[k])[s];
+            self.triangle(idx.map(|k| win[k]), attr, front, back_inputs, chunk);
         }
     }
 
-    #[allow(clippy::too_many_arguments)]
+    /// Edge functions, bounding box, coverage and planes of one triangle in window space;
+    /// `attr(k, s)` is gathered slot `s` of vertex `k` (already clamped, and the provoking
+    /// vertex's value for flat slots).
     fn triangle(
         &self,
-        poly: &Polygon,
-        idx: [usize; 3],
-        win: &[(i64, i64, f64, f64); MAX_CLIPPED_VERTICES],
+        win: [(i64, i64, f64, f64); 3],
+        attr: impl Fn(usize, usize) -> f32,
         front: bool,
         back_inputs: bool,
         chunk: &mut Chunk,
     ) {
-        let [i0, mut i1, mut i2] = idx;
-        let area = cross(&win[i0], &win[i1], &win[i2]);
+        let area = cross(&win[0], &win[1], &win[2]);
         if area == 0 {
             return;
         }
-        if area < 0 {
-            std::mem::swap(&mut i1, &mut i2);
-        }
-        let v = [win[i0], win[i1], win[i2]];
+        // Counter-clockwise from here on, so that the inside of every edge is its left.
+        let ids = if area < 0 { [0, 2, 1] } else { [0, 1, 2] };
+        let v = ids.map(|k| win[k]);
         let mut edges = [Edge::default(); 3];
         for (k, e) in edges.iter_mut().enumerate() {
             let (xa, ya) = (v[k].0, v[k].1);
@@ -362,14 +469,8 @@ impl Setup {
                 c: dx * (HALF - ya) - dy * (HALF - xa) - i64::from(!top_left),
             };
         }
-        let (xmin, xmax) = (
-            v.iter().map(|p| p.0).min().unwrap_or(0),
-            v.iter().map(|p| p.0).max().unwrap_or(0),
-        );
-        let (ymin, ymax) = (
-            v.iter().map(|p| p.1).min().unwrap_or(0),
-            v.iter().map(|p| p.1).max().unwrap_or(0),
-        );
+        let (xmin, xmax) = (v[0].0.min(v[1].0).min(v[2].0), v[0].0.max(v[1].0).max(v[2].0));
+        let (ymin, ymax) = (v[0].1.min(v[1].1).min(v[2].1), v[0].1.max(v[1].1).max(v[2].1));
         let bbox = PixRect {
             x0: (floor_div(xmin - HALF - 1, FIXED_ONE) + 1) as i32,
             y0: (floor_div(ymin - HALF - 1, FIXED_ONE) + 1) as i32,
@@ -380,6 +481,17 @@ impl Setup {
         if bbox.is_empty() {
             return;
         }
+        let coverage = if bbox.x1 - bbox.x0 <= MASK_SIDE && bbox.y1 - bbox.y0 <= MASK_SIDE {
+            let mask = small_coverage(&edges, &bbox);
+            if mask == 0 {
+                // Rasterized here, and no pixel centre is inside.
+                chunk.stats.primitives_rasterized += 1;
+                return;
+            }
+            Coverage::Mask(mask)
+        } else {
+            Coverage::Triangle(edges)
+        };
         let (rx, ry) = (bbox.x0, bbox.y0);
         let to_px = |f: i64| f as f64 / FIXED_ONE as f64;
         let (x0, y0) = (to_px(v[0].0), to_px(v[0].1));
@@ -397,22 +509,21 @@ impl Setup {
                 dy: dy as f32,
             }
         };
-        let ids = [i0, i1, i2];
-        let iw = ids.map(|i| win[i].3);
+        let iw = v.map(|p| p.3);
         let w = plane(iw[0], iw[1], iw[2]);
-        let z = plane(win[i0].2, win[i1].2, win[i2].2);
+        let z = plane(v[0].2, v[1].2, v[2].2);
         let first_plane = chunk.planes.len() as u32;
         for inp in &self.inputs {
             let s = if back_inputs { inp.back } else { inp.front };
             let p = if inp.flat {
-                let c = poly.attr(i0)[s];
+                let c = attr(ids[0], s);
                 Plane {
                     a: c * w.a,
                     dx: c * w.dx,
                     dy: c * w.dy,
                 }
             } else {
-                let f = ids.map(|i| f64::from(poly.attr(i)[s]));
+                let f = ids.map(|k| f64::from(attr(k, s)));
                 plane(f[0] * iw[0], f[1] * iw[1], f[2] * iw[2])
             };
             chunk.planes.push(p);
@@ -420,7 +531,7 @@ impl Setup {
         chunk.push(
             Prim {
                 bbox,
-                coverage: Coverage::Triangle(edges),
+                coverage,
                 front,
                 ref_x: rx,
                 ref_y: ry,
@@ -597,6 +708,26 @@ impl Setup {
             self.tiles_x,
         );
     }
+}
+
+/// The coverage of a triangle within its (at most [`MASK_SIDE`]-square) bounding box, in
+/// the layout of [`Coverage::Mask`]: the edge functions stepped exactly, pixel by pixel.
+fn small_coverage(edges: &[Edge; 3], b: &PixRect) -> u64 {
+    let mut row = edges.map(|e| e.at(i64::from(b.x0), i64::from(b.y0)));
+    let mut mask = 0u64;
+    for j in 0..b.y1 - b.y0 {
+        let mut v = row;
+        for i in 0..b.x1 - b.x0 {
+            mask |= u64::from((v[0] | v[1] | v[2]) >= 0) << (MASK_SIDE * j + i);
+            for (vk, e) in v.iter_mut().zip(edges) {
+                *vk += e.a;
+            }
+        }
+        for (rk, e) in row.iter_mut().zip(edges) {
+            *rk += e.b;
+        }
+    }
+    mask
 }
 
 /// Twice the signed area of a window-space triangle, in fixed point squared.

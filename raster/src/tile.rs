@@ -5,6 +5,10 @@
 //! stencil and depth, the fragment kernel, alpha test, blending, colour mask, store.
 //!
 //! Nothing here allocates: a tile's state is a `FragQuad` and a 512-byte line bitmap.
+//!
+//! Two block paths: [`Job::block_path`] states (opaque geometry with 24-bit or no depth into
+//! RGBA8) move whole blocks with the vectorized `block` functions; everything else, and the
+//! blocks that cross the framebuffer's edge, goes one lane at a time.
 
 use crate::abi::{FragPrim, FragQuad, FragmentKernelFn, KernelEnv, ThreadCtx, LANES};
 use crate::bin::Chunk;
@@ -12,10 +16,11 @@ use crate::blend::blend;
 use crate::depth;
 use crate::draw::DrawStats;
 use crate::fpenv::FtzGuard;
-use crate::framebuffer::{depth_to_d24, saturate, unorm8, ColorTarget, DepthTarget, Targets};
+use crate::block;
+use crate::framebuffer::{saturate, unorm8, ColorTarget, DepthTarget, Targets};
 use crate::limits::{BLOCK_SIZE, FIXED_ONE, MAX_DRAW_BUFFERS, SUBTILE_SIZE, TILE_SIZE};
 use crate::setup::{Coverage, Edge, PixRect, Prim, Segment};
-use crate::state::{AlphaTest, BlendState, CompareFunc, DepthState};
+use crate::state::{AlphaTest, BlendState, DepthState};
 use crate::stencil::Face;
 
 /// The fragment pipeline of a draw, prepared once.
@@ -42,11 +47,36 @@ pub(crate) struct Job<'a> {
     pub targets: Targets,
     pub chunks: &'a [Chunk],
     pub ops: FragOps,
+    /// The whole-block path of [`TileRaster::shade`] applies (see [`Job::block_path`]).
+    pub block_path: bool,
     pub kernel: FragmentKernelFn,
     pub env: &'a KernelEnv,
     pub n_inputs: u32,
     pub loop_budget: i64,
     pub tiles_x: u32,
+}
+
+impl Job<'_> {
+    /// Whether every block can run through `block` functions: no stencil, depth absent or
+    /// 24-bit, no alpha test, no blending, all channels written, RGBA8 targets only, depth
+    /// from the plane. That is the common state of opaque geometry, and the one the
+    /// benchmarks measure; everything else takes the per-lane path.
+    pub fn block_path(ops: &FragOps, targets: &Targets) -> bool {
+        let depth_ok = match (&ops.depth, targets.depth) {
+            (None, _) => true,
+            (Some(_), DepthTarget::D24(_)) => true,
+            (Some(_), _) => false,
+        };
+        ops.stencil.is_none()
+            && ops.alpha.is_none()
+            && ops.blend.is_none()
+            && ops.color_mask == [true; 4]
+            && !ops.writes_depth
+            && depth_ok
+            && ops.writes[..ops.n_writes]
+                .iter()
+                .all(|&(buf, _)| matches!(targets.colors[buf], ColorTarget::Rgba8(_)))
+    }
 }
 
 /// Renders tile `tile`; returns its counters and kernel status bits.
@@ -90,6 +120,7 @@ pub(crate) fn render_tile(job: &Job, tile: usize) -> (DrawStats, u32) {
             };
             match &prim.coverage {
                 Coverage::Triangle(edges) => r.triangle(prim, &fp, edges, &clip),
+                Coverage::Mask(mask) => r.mask(prim, &fp, *mask, &clip),
                 Coverage::Line(seg) => r.line(prim, &fp, seg, &clip),
                 Coverage::Rect => r.full(prim, &fp, tx, ty, TILE_SIZE, &clip),
             }
@@ -114,6 +145,41 @@ fn rect_mask(x: i32, y: i32, clip: &PixRect) -> u32 {
     let cols = (0xfu32 >> (4 - hi)) & !((1u32 << lo) - 1);
     let row = |yy: i32| clip.y0 <= yy && yy < clip.y1;
     (if row(y) { cols } else { 0 }) | (if row(y + 1) { cols << 4 } else { 0 })
+}
+
+/// Per edge, the largest and smallest change of the edge function from a block's lower-left
+/// pixel over a block, per pixel of the block's side minus one: a block of side `s` at
+/// value `v` is outside the edge when `v + hi * (s - 1) < 0` and inside when
+/// `v + lo * (s - 1) >= 0`.
+struct TriBounds {
+    hi: [i64; 3],
+    lo: [i64; 3],
+}
+
+impl TriBounds {
+    fn new(edges: &[Edge; 3]) -> Self {
+        Self {
+            hi: edges.map(|e| e.a.max(0) + e.b.max(0)),
+            lo: edges.map(|e| e.a.min(0) + e.b.min(0)),
+        }
+    }
+}
+
+/// Bit `4 * j + i`: pixel `(x + i, y + j)` is inside all three edges. Written as a fixed
+/// loop over the 16 pixels with the inside test as a sign bit, which LLVM vectorizes.
+#[inline]
+fn coverage_4x4(edges: &[Edge; 3], x: i32, y: i32) -> u32 {
+    let v = edges.map(|e| e.at(i64::from(x), i64::from(y)));
+    let mut mask = 0u32;
+    for bit in 0..16 {
+        let (i, j) = (i64::from(bit & 3), i64::from(bit >> 2));
+        let mut any_negative = 0i64;
+        for k in 0..3 {
+            any_negative |= v[k] + edges[k].a * i + edges[k].b * j;
+        }
+        mask |= u32::from(any_negative >= 0) << bit;
+    }
+    mask
 }
 
 /// Whether point `(px, py)` lies in the diamond of pixel `(i, j)`, perturbed as GL 2.1
@@ -168,17 +234,20 @@ fn diamond_exit(s: &Segment, i: i64, y_major: bool) -> Option<i64> {
 }
 
 impl TileRaster<'_> {
+    /// Starts the descent at the smallest aligned block (4, 16 or 64) that holds the
+    /// primitive's part of the tile, so that small triangles skip the upper levels.
     fn triangle(&mut self, prim: &Prim, fp: &FragPrim, edges: &[Edge; 3], clip: &PixRect) {
-        self.descend(
-            prim,
-            fp,
-            edges,
-            self.tile.x0,
-            self.tile.y0,
-            TILE_SIZE,
-            0,
-            clip,
-        );
+        let differ = (clip.x0 ^ (clip.x1 - 1)) | (clip.y0 ^ (clip.y1 - 1));
+        let size = if differ < BLOCK_SIZE {
+            BLOCK_SIZE
+        } else if differ < SUBTILE_SIZE {
+            SUBTILE_SIZE
+        } else {
+            TILE_SIZE
+        };
+        let bounds = TriBounds::new(edges);
+        let (x, y) = (clip.x0 & !(size - 1), clip.y0 & !(size - 1));
+        self.descend(prim, fp, edges, &bounds, x, y, size, 0, clip);
     }
 
     /// Visits the `size`-square block at `(x, y)`; bit `k` of `inside` says edge `k` is
@@ -189,6 +258,7 @@ impl TileRaster<'_> {
         prim: &Prim,
         fp: &FragPrim,
         edges: &[Edge; 3],
+        bounds: &TriBounds,
         x: i32,
         y: i32,
         size: i32,
@@ -201,40 +271,37 @@ impl TileRaster<'_> {
                 continue;
             }
             let v = e.at(i64::from(x), i64::from(y));
-            if v + (e.a.max(0) + e.b.max(0)) * last < 0 {
+            if v + bounds.hi[k] * last < 0 {
                 return;
             }
-            if v + (e.a.min(0) + e.b.min(0)) * last >= 0 {
+            if v + bounds.lo[k] * last >= 0 {
                 inside |= 1 << k;
             }
         }
         if inside == 0b111 {
             self.full(prim, fp, x, y, size, clip);
         } else if size == BLOCK_SIZE {
-            self.partial_block(prim, fp, edges, x, y, inside, clip);
+            self.partial_block(prim, fp, edges, x, y, clip);
         } else {
             let sub = if size == TILE_SIZE {
                 SUBTILE_SIZE
             } else {
                 BLOCK_SIZE
             };
-            let mut sy = y;
-            while sy < y + size {
-                if sy + sub > clip.y0 && sy < clip.y1 {
-                    let mut sx = x;
-                    while sx < x + size {
-                        if sx + sub > clip.x0 && sx < clip.x1 {
-                            self.descend(prim, fp, edges, sx, sy, sub, inside, clip);
-                        }
-                        sx += sub;
-                    }
+            let mut sy = y.max(clip.y0 & !(sub - 1));
+            while sy < (y + size).min(clip.y1) {
+                let mut sx = x.max(clip.x0 & !(sub - 1));
+                while sx < (x + size).min(clip.x1) {
+                    self.descend(prim, fp, edges, bounds, sx, sy, sub, inside, clip);
+                    sx += sub;
                 }
                 sy += sub;
             }
         }
     }
 
-    /// A 4x4 block that some edge crosses: evaluate the edges per pixel.
+    /// A 4x4 block that some edge crosses: the edges at all 16 pixels (edges known to
+    /// contain the block pass everywhere, so they need no special case).
     #[allow(clippy::too_many_arguments)]
     fn partial_block(
         &mut self,
@@ -243,22 +310,9 @@ impl TileRaster<'_> {
         edges: &[Edge; 3],
         x: i32,
         y: i32,
-        inside: u32,
         clip: &PixRect,
     ) {
-        let mut mask16 = 0xffffu32;
-        for (k, e) in edges.iter().enumerate() {
-            if inside & (1 << k) != 0 {
-                continue;
-            }
-            let v0 = e.at(i64::from(x), i64::from(y));
-            let mut m = 0u32;
-            for bit in 0..16 {
-                let v = v0 + e.a * i64::from(bit & 3) + e.b * i64::from(bit >> 2);
-                m |= u32::from(v >= 0) << bit;
-            }
-            mask16 &= m;
-        }
+        let mask16 = coverage_4x4(edges, x, y);
         for half in 0..2 {
             let by = y + 2 * half;
             let mask = (mask16 >> (8 * half)) & 0xff & rect_mask(x, by, clip);
@@ -268,22 +322,58 @@ impl TileRaster<'_> {
         }
     }
 
-    /// Every pixel of the block that lies in `clip`.
-    #[allow(clippy::too_many_arguments)]
+    /// Every pixel of the `size`-square block at `(x, y)` that lies in `clip`.
     fn full(&mut self, prim: &Prim, fp: &FragPrim, x: i32, y: i32, size: i32, clip: &PixRect) {
-        let y_end = (y + size).min(clip.y1);
-        let x_end = (x + size).min(clip.x1);
-        let mut by = y.max(clip.y0 & !1);
-        while by < y_end {
-            let mut bx = x.max(clip.x0 & !3);
-            while bx < x_end {
-                let mask = rect_mask(bx, by, clip);
-                if mask != 0 {
-                    self.shade(prim, fp, bx, by, mask);
-                }
+        let (xs, xe) = (x.max(clip.x0), (x + size).min(clip.x1));
+        let (ys, ye) = (y.max(clip.y0), (y + size).min(clip.y1));
+        let mut by = ys & !1;
+        while by < ye {
+            // Rows of the block pair inside the rectangle: low nibble row `by`, high `by + 1`.
+            let rows = (if by >= ys { 0x0f } else { 0 }) | (if by + 1 < ye { 0xf0 } else { 0 });
+            let mut bx = xs & !3;
+            while bx < xe {
+                let lo = (xs - bx).max(0);
+                let hi = (xe - bx).min(4);
+                let cols = (0xfu32 >> (4 - hi)) & !((1u32 << lo) - 1);
+                self.shade(prim, fp, bx, by, rows & (cols * 0x11));
                 bx += 4;
             }
             by += 2;
+        }
+    }
+
+    /// A primitive whose coverage setup found: `mask` bit `8 * j + i` is pixel
+    /// `(bbox.x0 + i, bbox.y0 + j)`.
+    fn mask(&mut self, prim: &Prim, fp: &FragPrim, mask: u64, clip: &PixRect) {
+        let shift = prim.bbox.x0 - self.tile.x0;
+        let y_start = clip.y0 & !1;
+        // At most 8 rows plus one for the alignment of the first pair.
+        let mut rows = [0u64; 10];
+        for y in clip.y0..clip.y1 {
+            let bits = (mask >> (8 * (y - prim.bbox.y0))) & 0xff;
+            // Bits that leave the tile on either side fall off the word.
+            rows[(y - y_start) as usize] = if shift >= 0 {
+                bits << shift
+            } else {
+                bits >> -shift
+            };
+        }
+        self.emit_rows(prim, fp, &rows[..(clip.y1 - y_start) as usize], y_start);
+    }
+
+    /// Shades the 4x2 blocks of a coverage bitmap: `rows[r]` bit `c` is pixel
+    /// `(tile.x0 + c, y0 + r)`, with `y0` even.
+    fn emit_rows(&mut self, prim: &Prim, fp: &FragPrim, rows: &[u64], y0: i32) {
+        for (pair, r) in rows.chunks(2).zip((y0..).step_by(2)) {
+            let lo = pair[0];
+            let hi = pair.get(1).copied().unwrap_or(0);
+            let mut cols = lo | hi;
+            while cols != 0 {
+                let c = cols.trailing_zeros() & !3;
+                let mask = ((lo >> c) & 0xf) | (((hi >> c) & 0xf) << 4);
+                self.shade(prim, fp, self.tile.x0 + c as i32, r, mask as u32);
+                cols &= !(0xfu64 << c);
+            }
         }
     }
 
@@ -308,44 +398,26 @@ impl TileRaster<'_> {
                 }
             }
         }
-        let mut r = (clip.y0 - self.tile.y0) & !1;
-        while r < clip.y1 - self.tile.y0 {
-            let pair = rows[r as usize] | rows[r as usize + 1];
-            let mut cols = pair;
-            while cols != 0 {
-                let c = (cols.trailing_zeros() as i32) & !3;
-                let lo = (rows[r as usize] >> c) & 0xf;
-                let hi = (rows[r as usize + 1] >> c) & 0xf;
-                self.shade(
-                    prim,
-                    fp,
-                    self.tile.x0 + c,
-                    self.tile.y0 + r,
-                    (lo | (hi << 4)) as u32,
-                );
-                cols &= !(0xfu64 << c);
-            }
-            r += 2;
-        }
+        let first = ((clip.y0 - self.tile.y0) & !1) as usize;
+        let end = (clip.y1 - self.tile.y0) as usize;
+        self.emit_rows(prim, fp, &rows[first..end], self.tile.y0 + first as i32);
     }
 
     /// Runs one covered 4x2 block through the fragment pipeline.
-    fn shade(&mut self, prim: &Prim, fp: &FragPrim, x: i32, y: i32, mut mask: u32) {
+    #[inline]
+    fn shade(&mut self, prim: &Prim, fp: &FragPrim, x: i32, y: i32, mask: u32) {
+        let t = &self.job.targets;
+        if self.job.block_path && x as usize + 4 <= t.width && y as usize + 2 <= t.height {
+            self.shade_block(prim, fp, x, y, mask);
+        } else {
+            self.shade_lanes(prim, fp, x, y, mask);
+        }
+    }
+
+    /// The kernel call, with its counters.
+    #[inline]
+    fn run_kernel(&mut self, fp: &FragPrim, x: i32, y: i32, mask: u32) -> u32 {
         let job = self.job;
-        let ops = &job.ops;
-        let t = &job.targets;
-        let lane_index = |l: usize| pixel_index(t, x, y, l);
-        let (fx, fy) = ((x - prim.ref_x) as f32, (y - prim.ref_y) as f32);
-        let mut z = [0.0f32; LANES];
-        for (l, zl) in z.iter_mut().enumerate() {
-            *zl = prim.z.at(fx + (l & 3) as f32, fy + (l >> 2) as f32);
-        }
-        if ops.early {
-            mask = self.stencil_depth(mask, &z, prim.front, x, y);
-            if mask == 0 {
-                return;
-            }
-        }
         self.quad.x = x;
         self.quad.y = y;
         self.quad.mask = mask;
@@ -353,7 +425,75 @@ impl TileRaster<'_> {
         // setup stored at `fp.inputs`, and writes only `self.quad`.
         unsafe { (job.kernel)(job.env, &mut self.tc, fp, &mut self.quad) };
         self.stats.fragment_calls += 1;
-        mask &= self.quad.mask;
+        mask & self.quad.mask
+    }
+
+    /// [`Job::block_path`] for a block inside the framebuffer: depth and colour move as
+    /// whole blocks (two rows of four pixels), with no per-lane branch.
+    fn shade_block(&mut self, prim: &Prim, fp: &FragPrim, x: i32, y: i32, mut mask: u32) {
+        let job = self.job;
+        let ops = &job.ops;
+        let t = &job.targets;
+        let base = y as usize * t.width + x as usize;
+        let depth = match (&ops.depth, t.depth) {
+            // SAFETY: the block lies inside the buffer (checked by `shade`) and inside this
+            // task's tile, which no other task touches.
+            (Some(d), DepthTarget::D24(p)) => Some((d, unsafe { p.add(base) })),
+            _ => None,
+        };
+        let z = block::plane(
+            &prim.z,
+            (x - prim.ref_x) as f32,
+            (y - prim.ref_y) as f32,
+        );
+        if ops.early {
+            if let Some((d, p)) = depth {
+                // SAFETY: as above.
+                mask = unsafe { block::depth_d24(d.func, d.write, p, t.width, mask, &z) };
+                if mask == 0 {
+                    return;
+                }
+            }
+        }
+        mask = self.run_kernel(fp, x, y, mask);
+        if !ops.early {
+            if let Some((d, p)) = depth {
+                // SAFETY: as above.
+                mask = unsafe { block::depth_d24(d.func, d.write, p, t.width, mask, &z) };
+            }
+        }
+        if mask == 0 {
+            return;
+        }
+        self.stats.fragments += u64::from(mask.count_ones());
+        for &(buf, out) in &ops.writes[..ops.n_writes] {
+            if let ColorTarget::Rgba8(p) = t.colors[buf] {
+                let px = block::rgba8(&self.quad.color[out * 4..out * 4 + 4]);
+                // SAFETY: as above, for the colour buffer; `[u8; 4]` pixels are one word.
+                unsafe { block::store_masked(p.add(base).cast::<u32>(), t.width, &px, mask) };
+            }
+        }
+    }
+
+    /// The general path, one lane at a time: every state and format, and blocks that
+    /// cross the framebuffer's edge.
+    fn shade_lanes(&mut self, prim: &Prim, fp: &FragPrim, x: i32, y: i32, mut mask: u32) {
+        let job = self.job;
+        let ops = &job.ops;
+        let t = &job.targets;
+        let lane_index = |l: usize| pixel_index(t, x, y, l);
+        let mut z = block::plane(
+            &prim.z,
+            (x - prim.ref_x) as f32,
+            (y - prim.ref_y) as f32,
+        );
+        if ops.early {
+            mask = self.stencil_depth(mask, &z, prim.front, x, y);
+            if mask == 0 {
+                return;
+            }
+        }
+        mask = self.run_kernel(fp, x, y, mask);
         if !ops.early {
             if let Some(at) = &ops.alpha {
                 let alpha = &self.quad.color[3];
@@ -374,29 +514,6 @@ impl TileRaster<'_> {
         self.stats.fragments += u64::from(mask.count_ones());
         for &(buf, out) in &ops.writes[..ops.n_writes] {
             let color = &self.quad.color[out * 4..out * 4 + 4];
-            if let (ColorTarget::Rgba8(p), None, [true, true, true, true]) =
-                (t.colors[buf], &ops.blend, ops.color_mask)
-            {
-                // The common case without per-pixel branches: convert all lanes, store the
-                // covered ones.
-                let px: [[u8; 4]; LANES] = std::array::from_fn(|l| {
-                    [
-                        unorm8(color[0][l]),
-                        unorm8(color[1][l]),
-                        unorm8(color[2][l]),
-                        unorm8(color[3][l]),
-                    ]
-                });
-                let mut m = mask;
-                while m != 0 {
-                    let l = m.trailing_zeros() as usize;
-                    m &= m - 1;
-                    // SAFETY: lane `l` is covered, so its pixel is inside the framebuffer and
-                    // inside this task's tile, which no other task touches.
-                    unsafe { *p.add(lane_index(l)) = px[l] };
-                }
-                continue;
-            }
             let mut m = mask;
             while m != 0 {
                 let l = m.trailing_zeros() as usize;
@@ -414,7 +531,7 @@ impl TileRaster<'_> {
         }
     }
 
-    /// The stencil and depth tests of the lanes in `mask`; returns the lanes that pass.
+/// The stencil and depth tests of the lanes in `mask`; returns the lanes that pass.
     fn stencil_depth(&self, mut mask: u32, z: &[f32; LANES], front: bool, x: i32, y: i32) -> u32 {
         let ops = &self.job.ops;
         if ops.stencil.is_none() && ops.depth.is_none() {
@@ -423,7 +540,10 @@ impl TileRaster<'_> {
         let t = &self.job.targets;
         if let (None, Some(d), DepthTarget::D24(p)) = (&ops.stencil, &ops.depth, t.depth) {
             if x as usize + 4 <= t.width && y as usize + 2 <= t.height {
-                return depth_block_d24(d, p, t.width, pixel_index(t, x, y, 0), mask, z);
+                // SAFETY: the block lies inside the buffer and inside this task's tile.
+                let p = unsafe { p.add(pixel_index(t, x, y, 0)) };
+                // SAFETY: as above.
+                return unsafe { block::depth_d24(d.func, d.write, p, t.width, mask, z) };
             }
         }
         let mut m = mask;
@@ -460,55 +580,6 @@ impl TileRaster<'_> {
         }
         mask
     }
-}
-
-/// The depth test of a whole 4x2 block inside a 24-bit buffer, without stencil: all eight
-/// stored values are loaded, compared with one function and rewritten where covered and
-/// passing. Returns the lanes in `mask` that pass.
-#[inline]
-fn depth_block_d24(
-    d: &DepthState,
-    p: *mut u32,
-    width: usize,
-    base: usize,
-    mask: u32,
-    z: &[f32; LANES],
-) -> u32 {
-    let zf = z.map(depth_to_d24);
-    let mut stored = [0u32; LANES];
-    // SAFETY: the caller checked that the block lies inside the buffer, so rows `base` and
-    // `base + width` hold four pixels each; the block is inside this task's tile.
-    unsafe {
-        std::ptr::copy_nonoverlapping(p.add(base), stored.as_mut_ptr(), 4);
-        std::ptr::copy_nonoverlapping(p.add(base + width), stored.as_mut_ptr().add(4), 4);
-    }
-    fn bits(zf: &[u32; LANES], stored: &[u32; LANES], f: impl Fn(u32, u32) -> bool) -> u32 {
-        (0..LANES).fold(0, |m, l| m | (u32::from(f(zf[l], stored[l])) << l))
-    }
-    let pass = mask
-        & match d.func {
-            CompareFunc::Never => 0,
-            CompareFunc::Less => bits(&zf, &stored, |a, b| a < b),
-            CompareFunc::Equal => bits(&zf, &stored, |a, b| a == b),
-            CompareFunc::Lequal => bits(&zf, &stored, |a, b| a <= b),
-            CompareFunc::Greater => bits(&zf, &stored, |a, b| a > b),
-            CompareFunc::Notequal => bits(&zf, &stored, |a, b| a != b),
-            CompareFunc::Gequal => bits(&zf, &stored, |a, b| a >= b),
-            CompareFunc::Always => 0xff,
-        };
-    if d.write && pass != 0 {
-        for l in 0..LANES {
-            if pass & (1 << l) != 0 {
-                stored[l] = zf[l];
-            }
-        }
-        // SAFETY: as above.
-        unsafe {
-            std::ptr::copy_nonoverlapping(stored.as_ptr(), p.add(base), 4);
-            std::ptr::copy_nonoverlapping(stored.as_ptr().add(4), p.add(base + width), 4);
-        }
-    }
-    pass
 }
 
 /// Buffer index of lane `l` of the block at `(x, y)`.

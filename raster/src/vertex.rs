@@ -9,6 +9,8 @@ use crate::abi::{KernelEnv, ThreadCtx, VertexBatch, LANES, STATUS_LOOP_LIMIT};
 use crate::draw::{Draw, DrawError, Elements};
 use crate::fpenv::FtzGuard;
 use crate::limits::VERTEX_GROUPS_PER_TASK;
+use crate::setup::{PostVertex, Setup};
+use std::mem::MaybeUninit;
 use rayon::prelude::*;
 
 /// How an element position finds its shaded vertex.
@@ -25,6 +27,9 @@ pub(crate) struct Shaded {
     outputs: Vec<f32>,
     stride: usize,
     map: VertexMap,
+    /// Window positions and outcodes per shaded vertex (padding lanes included), when setup
+    /// asked for them.
+    post: Option<Vec<PostVertex>>,
     /// Number of real (not padding) shaded vertices.
     pub count: usize,
 }
@@ -37,6 +42,12 @@ impl Shaded {
             VertexMap::Dense { base } => elements.get(e) - base,
             VertexMap::Sparse { map, .. } => map[e],
         }
+    }
+
+    /// The post-transform vertices, indexed by shaded vertex, if computed.
+    #[inline]
+    pub fn post_vertices(&self) -> Option<&[PostVertex]> {
+        self.post.as_deref()
     }
 
     /// Output slot `slot` of shaded vertex `v`.
@@ -79,8 +90,13 @@ fn index_range(elements: &Elements, vertex_count: usize) -> Result<(u32, u32), D
 }
 
 /// Shades the draw's vertices (the caller validated slot counts and element count, and
-/// that `elements` is not empty).
-pub(crate) fn shade(draw: &Draw, env: &KernelEnv) -> Result<Shaded, DrawError> {
+/// that `elements` is not empty); with `setup`, also computes each vertex's
+/// [`PostVertex`] in the same task, while its outputs are in cache.
+pub(crate) fn shade(
+    draw: &Draw,
+    env: &KernelEnv,
+    setup: Option<&Setup>,
+) -> Result<Shaded, DrawError> {
     let vk = draw.program.vertex();
     let n_in = vk.n_inputs as usize;
     // Without inputs any index is valid: the kernel reads nothing per vertex.
@@ -118,47 +134,86 @@ pub(crate) fn shade(draw: &Draw, env: &KernelEnv) -> Result<Shaded, DrawError> {
     let n_out = vk.n_outputs as usize;
     let stride = n_out * LANES;
     let groups = count.div_ceil(LANES);
-    let mut outputs = vec![0.0f32; groups * stride];
-    let task_floats = VERTEX_GROUPS_PER_TASK * stride;
-    let status = outputs
-        .par_chunks_mut(task_floats)
-        .enumerate()
-        .map(|(task, out)| {
-            let first_group = task * VERTEX_GROUPS_PER_TASK;
-            let n_groups = out.len() / stride;
-            // Gather the task's vertices into the kernel's SoA layout; padding lanes copy the
-            // last real vertex so they compute finite values.
-            let mut input = vec![0.0f32; n_groups * n_in * LANES];
-            for g in 0..n_groups {
-                for l in 0..LANES {
-                    let v = ((first_group + g) * LANES + l).min(count - 1);
-                    let src = &draw.vertices[source(v) * n_in..][..n_in];
-                    for (s, &x) in src.iter().enumerate() {
-                        input[g * n_in * LANES + s * LANES + l] = x;
-                    }
+    let position = draw.outputs.position as usize;
+    // Each task initializes its own part of both arrays (in parallel, and just before the
+    // kernel writes there), so neither is zeroed by one thread up front.
+    let mut outputs: Vec<f32> = Vec::with_capacity(groups * stride);
+    let mut post: Vec<PostVertex> = Vec::with_capacity(if setup.is_some() {
+        groups * LANES
+    } else {
+        0
+    });
+    let task = |task: usize, out: &mut [MaybeUninit<f32>], post: &mut [MaybeUninit<PostVertex>]| {
+        let first_group = task * VERTEX_GROUPS_PER_TASK;
+        let n_groups = out.len() / stride;
+        // Gather the task's vertices into the kernel's SoA layout; padding lanes copy the
+        // last real vertex so they compute finite values.
+        let mut input = vec![0.0f32; n_groups * n_in * LANES];
+        for g in 0..n_groups {
+            for l in 0..LANES {
+                let v = ((first_group + g) * LANES + l).min(count - 1);
+                let src = &draw.vertices[source(v) * n_in..][..n_in];
+                for (s, &x) in src.iter().enumerate() {
+                    input[g * n_in * LANES + s * LANES + l] = x;
                 }
             }
-            let batch = VertexBatch {
-                inputs: input.as_ptr(),
-                outputs: out.as_mut_ptr(),
-                count: n_groups as u32,
-                in_stride: (n_in * LANES) as u32,
-                out_stride: stride as u32,
-                reserved: 0,
-            };
-            let mut tc = ThreadCtx {
-                loop_budget: draw.loop_budget,
-                status: 0,
-                reserved: 0,
-            };
+        }
+        out.fill(MaybeUninit::new(0.0));
+        // SAFETY: every element was just initialized.
+        let out: &mut [f32] = unsafe { &mut *(out as *mut [MaybeUninit<f32>] as *mut [f32]) };
+        let batch = VertexBatch {
+            inputs: input.as_ptr(),
+            outputs: out.as_mut_ptr(),
+            count: n_groups as u32,
+            in_stride: (n_in * LANES) as u32,
+            out_stride: stride as u32,
+            reserved: 0,
+        };
+        let mut tc = ThreadCtx {
+            loop_budget: draw.loop_budget,
+            status: 0,
+            reserved: 0,
+        };
+        {
             let _ftz = FtzGuard::new();
             // SAFETY: `Program::new`'s contract: the kernel reads `n_inputs` slots of the
             // `n_groups` groups at `input` and writes `n_outputs` slots of as many groups in
             // `out`, both of which are that large; `env` and `tc` are live for the call.
             unsafe { (vk.func)(env, &mut tc, &batch) };
-            tc.status
-        })
-        .reduce(|| 0, |a, b| a | b);
+        }
+        if let Some(setup) = setup {
+            for (i, p) in post.iter_mut().enumerate() {
+                let (g, l) = (i / LANES, i % LANES);
+                let pos = std::array::from_fn(|j| out[g * stride + (position + j) * LANES + l]);
+                p.write(setup.post_vertex(pos));
+            }
+        }
+        tc.status
+    };
+    let task_floats = VERTEX_GROUPS_PER_TASK * stride;
+    let out_parts = outputs.spare_capacity_mut()[..groups * stride].par_chunks_mut(task_floats);
+    let status = if setup.is_some() {
+        let post_parts = post.spare_capacity_mut()[..groups * LANES]
+            .par_chunks_mut(VERTEX_GROUPS_PER_TASK * LANES);
+        out_parts
+            .zip(post_parts)
+            .enumerate()
+            .map(|(t, (out, post))| task(t, out, post))
+            .reduce(|| 0, |a, b| a | b)
+    } else {
+        out_parts
+            .enumerate()
+            .map(|(t, out)| task(t, out, &mut []))
+            .reduce(|| 0, |a, b| a | b)
+    };
+    // SAFETY: the tasks above initialized every element of both arrays: the chunks cover
+    // `groups * stride` outputs and (with a setup) `groups * LANES` post vertices.
+    unsafe {
+        outputs.set_len(groups * stride);
+        if setup.is_some() {
+            post.set_len(groups * LANES);
+        }
+    }
     if status & STATUS_LOOP_LIMIT != 0 {
         return Err(DrawError::LoopLimit);
     }
@@ -166,6 +221,7 @@ pub(crate) fn shade(draw: &Draw, env: &KernelEnv) -> Result<Shaded, DrawError> {
         outputs,
         stride,
         map,
+        post: setup.map(|_| post),
         count,
     })
 }

@@ -1,0 +1,336 @@
+//! Whole-block operations on a 4x2 block (the kernel's 8 lanes): plane evaluation, the
+//! 24-bit depth conversion and test, and the RGBA8 conversion and store.
+//!
+//! Why a module of its own: these run once per block of every primitive, and written as
+//! fixed 8-lane loops without lane-dependent branches LLVM turns each into a handful of SSE2
+//! instructions (baseline x86-64, no runtime detection needed). Each function computes
+//! exactly what its scalar reference does (`Plane::at`, `depth_to_d24`, `unorm8`); the tests
+//! compare them lane by lane, exhaustively where the input space allows. None of them uses
+//! a fused multiply-add, so results do not depend on the CPU.
+//!
+//! Memory layout: a block is two rows of four pixels; row 0 at `p`, row 1 at `p + stride`.
+
+use crate::abi::{Plane, LANES};
+use crate::state::CompareFunc;
+
+/// Lane `l`'s column offset in the block.
+const COL: [f32; LANES] = [0.0, 1.0, 2.0, 3.0, 0.0, 1.0, 2.0, 3.0];
+/// Lane `l`'s row offset in the block.
+const ROW: [f32; LANES] = [0.0, 0.0, 0.0, 0.0, 1.0, 1.0, 1.0, 1.0];
+
+/// `plane` at the 8 lanes of the block whose lane 0 is `(fx, fy)` pixels from the plane's
+/// reference pixel: lane `l` is exactly `plane.at(fx + (l & 3), fy + (l >> 2))` (the offsets
+/// are small integers, so adding them to `fx`, `fy` is exact).
+#[inline]
+pub(crate) fn plane(p: &Plane, fx: f32, fy: f32) -> [f32; LANES] {
+    let mut out = [0.0; LANES];
+    for l in 0..LANES {
+        out[l] = p.a + p.dx * (fx + COL[l]) + p.dy * (fy + ROW[l]);
+    }
+    out
+}
+
+/// `c` clamped to [0, 1] with NaN mapped to 0, as `framebuffer::saturate`.
+#[inline(always)]
+#[allow(clippy::manual_clamp)]
+fn saturate(c: f32) -> f32 {
+    c.max(0.0).min(1.0)
+}
+
+/// GL's 24-bit depth conversion `round(clamp(z) * (2^24 - 1))` of 8 lanes, equal to
+/// `framebuffer::depth_to_d24` lane by lane but in f32 only.
+///
+/// With `s = clamp(z)`, `Z = s * 2^24` is exact, `n = trunc(Z)` and `f = Z - n` too, and the
+/// product wanted is `Z - s = n + (f - s)` with `f - s` in (-1, 1): it rounds to `n + 1` when
+/// `f - s >= 1/2`, to `n - 1` when `f - s < -1/2` and to `n` otherwise. `f - 1/2` and
+/// `f + 1/2` are exact (for `Z >= 1`, `f` is a multiple of 2^-23 below 1; for `Z < 1` the
+/// tests are decided by sign alone), so both comparisons are exact.
+#[inline]
+pub(crate) fn d24(z: &[f32; LANES]) -> [u32; LANES] {
+    let mut out = [0u32; LANES];
+    for l in 0..LANES {
+        let s = saturate(z[l]);
+        let big = s * 16_777_216.0;
+        // SAFETY: `big` is in [0, 2^24], which i32 holds (NaN became 0 in `saturate`).
+        let n: i32 = unsafe { big.to_int_unchecked() };
+        let f = big - n as f32;
+        let up = i32::from(f - 0.5 >= s);
+        let down = i32::from(f + 0.5 < s);
+        out[l] = (n + up - down) as u32;
+    }
+    out
+}
+
+/// GL's RGBA8 conversion `round(clamp(c) * 255)` of 8 lanes, equal to
+/// `framebuffer::unorm8`: truncate, then add one when the (exact) remainder is at least 1/2.
+#[inline(always)]
+fn unorm8(c: &[f32; LANES]) -> [u32; LANES] {
+    let mut out = [0u32; LANES];
+    for l in 0..LANES {
+        let v = saturate(c[l]) * 255.0;
+        // SAFETY: `v` is in [0, 255].
+        let t: i32 = unsafe { v.to_int_unchecked() };
+        out[l] = (t + i32::from(v - t as f32 >= 0.5)) as u32;
+    }
+    out
+}
+
+/// The 8 pixels of a colour output (`color[k][l]` = channel `k` of lane `l`) as RGBA8 words
+/// in memory order (R in the lowest byte on little-endian targets, as `[u8; 4]` stores it).
+#[inline]
+pub(crate) fn rgba8(color: &[[f32; LANES]]) -> [u32; LANES] {
+    let (r, g, b, a) = (
+        unorm8(&color[0]),
+        unorm8(&color[1]),
+        unorm8(&color[2]),
+        unorm8(&color[3]),
+    );
+    let mut out = [0u32; LANES];
+    for l in 0..LANES {
+        out[l] = u32::to_le(r[l] | g[l] << 8 | b[l] << 16 | a[l] << 24);
+    }
+    out
+}
+
+/// Lane masks: all ones where bit `l` of `mask` is set.
+#[inline(always)]
+fn lanes(mask: u32) -> [u32; LANES] {
+    let mut out = [0u32; LANES];
+    for (l, o) in out.iter_mut().enumerate() {
+        *o = 0u32.wrapping_sub((mask >> l) & 1);
+    }
+    out
+}
+
+/// Bit `l` set where `f(a[l], b[l])`.
+#[inline(always)]
+fn bits(a: &[i32; LANES], b: &[i32; LANES], f: impl Fn(i32, i32) -> bool) -> u32 {
+    let mut m = 0;
+    for l in 0..LANES {
+        m |= u32::from(f(a[l], b[l])) << l;
+    }
+    m
+}
+
+/// Loads a block of 32-bit pixels.
+///
+/// # Safety
+/// Both rows of four words at `p` and `p + stride` must be readable.
+#[inline(always)]
+unsafe fn load(p: *const u32, stride: usize) -> [u32; LANES] {
+    // SAFETY: forwarded to the caller; rows may be unaligned (RGBA8 buffers are byte arrays).
+    let (lo, hi) = unsafe {
+        (
+            std::ptr::read_unaligned(p.cast::<[u32; 4]>()),
+            std::ptr::read_unaligned(p.add(stride).cast::<[u32; 4]>()),
+        )
+    };
+    [lo[0], lo[1], lo[2], lo[3], hi[0], hi[1], hi[2], hi[3]]
+}
+
+/// Stores a block of 32-bit pixels.
+///
+/// # Safety
+/// Both rows of four words at `p` and `p + stride` must be writable and owned by the caller.
+#[inline(always)]
+unsafe fn store(p: *mut u32, stride: usize, v: &[u32; LANES]) {
+    // SAFETY: forwarded to the caller.
+    unsafe {
+        std::ptr::write_unaligned(p.cast::<[u32; 4]>(), [v[0], v[1], v[2], v[3]]);
+        std::ptr::write_unaligned(p.add(stride).cast::<[u32; 4]>(), [v[4], v[5], v[6], v[7]]);
+    }
+}
+
+/// The depth test of the lanes in `mask` against a 24-bit buffer block at `p`, writing the
+/// passing lanes when `write`. Returns the lanes that pass.
+///
+/// # Safety
+/// The block (rows at `p` and `p + stride`, four pixels each) must lie inside the buffer and
+/// belong to the calling tile task.
+#[inline]
+pub(crate) unsafe fn depth_d24(
+    func: CompareFunc,
+    write: bool,
+    p: *mut u32,
+    stride: usize,
+    mask: u32,
+    z: &[f32; LANES],
+) -> u32 {
+    let zf = d24(z);
+    // SAFETY: forwarded to the caller.
+    let stored = unsafe { load(p, stride) };
+    // Stored and incoming values are below 2^24, so signed comparisons (which SSE2 has)
+    // order them as unsigned ones would.
+    let (a, b) = (zf.map(|v| v as i32), stored.map(|v| v as i32));
+    let pass = mask
+        & match func {
+            CompareFunc::Never => 0,
+            CompareFunc::Less => bits(&a, &b, |a, b| a < b),
+            CompareFunc::Equal => bits(&a, &b, |a, b| a == b),
+            CompareFunc::Lequal => bits(&a, &b, |a, b| a <= b),
+            CompareFunc::Greater => bits(&a, &b, |a, b| a > b),
+            CompareFunc::Notequal => bits(&a, &b, |a, b| a != b),
+            CompareFunc::Gequal => bits(&a, &b, |a, b| a >= b),
+            CompareFunc::Always => 0xff,
+        };
+    if write && pass != 0 {
+        let m = lanes(pass);
+        let mut out = [0u32; LANES];
+        for l in 0..LANES {
+            out[l] = (zf[l] & m[l]) | (stored[l] & !m[l]);
+        }
+        // SAFETY: forwarded to the caller.
+        unsafe { store(p, stride, &out) };
+    }
+    pass
+}
+
+/// Stores the lanes in `mask` of an RGBA8 block (from [`rgba8`]) at `p`; a full mask is two
+/// plain row stores, otherwise the block is merged with what is there.
+///
+/// # Safety
+/// As for [`depth_d24`], for the colour buffer.
+#[inline]
+pub(crate) unsafe fn store_masked(p: *mut u32, stride: usize, px: &[u32; LANES], mask: u32) {
+    if mask == 0xff {
+        // SAFETY: forwarded to the caller.
+        unsafe { store(p, stride, px) };
+        return;
+    }
+    // SAFETY: forwarded to the caller.
+    let old = unsafe { load(p, stride) };
+    let m = lanes(mask);
+    let mut out = [0u32; LANES];
+    for l in 0..LANES {
+        out[l] = (px[l] & m[l]) | (old[l] & !m[l]);
+    }
+    // SAFETY: forwarded to the caller.
+    unsafe { store(p, stride, &out) };
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::framebuffer::{depth_to_d24, unorm8 as unorm8_ref};
+
+    /// Every f32 from 0 to 1 (about 1.07e9 values), eight at a time, plus values outside
+    /// [0, 1], infinities and NaN.
+    #[test]
+    fn d24_equals_the_reference_for_every_depth() {
+        let one = 1.0f32.to_bits();
+        let mut bits = 0u32;
+        while bits <= one {
+            let z: [f32; LANES] = std::array::from_fn(|l| f32::from_bits((bits + l as u32).min(one)));
+            let got = d24(&z);
+            for l in 0..LANES {
+                if got[l] != depth_to_d24(z[l]) {
+                    panic!("{} -> {} (want {})", z[l], got[l], depth_to_d24(z[l]));
+                }
+            }
+            bits += LANES as u32;
+        }
+        let odd = [-0.0, -1e-30, -2.0, 1.0000001, 3e38, f32::INFINITY, f32::NEG_INFINITY, f32::NAN];
+        let got = d24(&odd);
+        for l in 0..LANES {
+            assert_eq!(got[l], depth_to_d24(odd[l]), "{}", odd[l]);
+        }
+    }
+
+    #[test]
+    fn rgba8_equals_the_reference_near_every_half_step() {
+        let mut values = vec![f32::NAN, f32::INFINITY, -f32::INFINITY, -0.0, -1.0, 2.0];
+        for k in 0..=255u32 {
+            for ulps in -3i32..=3 {
+                let half = (k as f32 + 0.5) / 255.0;
+                values.push(f32::from_bits((half.to_bits() as i32 + ulps) as u32));
+                values.push(k as f32 / 255.0);
+            }
+        }
+        for chunk in values.chunks(LANES) {
+            let mut c = [[0.0f32; LANES]; 4];
+            for (l, &v) in chunk.iter().enumerate() {
+                c[0][l] = v;
+                c[1][l] = 1.0 - v;
+                c[2][l] = v * 0.5;
+                c[3][l] = -v;
+            }
+            let got = rgba8(&c);
+            for l in 0..chunk.len() {
+                let want = [c[0][l], c[1][l], c[2][l], c[3][l]].map(unorm8_ref);
+                assert_eq!(got[l].to_le_bytes(), want, "{:?}", c.map(|ch| ch[l]));
+            }
+        }
+    }
+
+    #[test]
+    fn plane_equals_plane_at() {
+        let p = Plane {
+            a: 0.3,
+            dx: 1.7e-3,
+            dy: -2.9e-2,
+        };
+        for (fx, fy) in [(0.0, 0.0), (4.0, 2.0), (8188.0, 8190.0), (-12.0, 3.0)] {
+            let got = plane(&p, fx, fy);
+            for l in 0..LANES {
+                let want = p.at(fx + (l & 3) as f32, fy + (l >> 2) as f32);
+                assert_eq!(got[l].to_bits(), want.to_bits());
+            }
+        }
+    }
+
+    #[test]
+    fn depth_test_follows_each_function_and_writes_only_passing_lanes() {
+        type Reference = fn(u32, u32) -> bool;
+        let funcs: [(CompareFunc, Reference); 8] = [
+            (CompareFunc::Never, |_, _| false),
+            (CompareFunc::Less, |a, b| a < b),
+            (CompareFunc::Equal, |a, b| a == b),
+            (CompareFunc::Lequal, |a, b| a <= b),
+            (CompareFunc::Greater, |a, b| a > b),
+            (CompareFunc::Notequal, |a, b| a != b),
+            (CompareFunc::Gequal, |a, b| a >= b),
+            (CompareFunc::Always, |_, _| true),
+        ];
+        let z = [0.0, 0.25, 0.5, 0.75, 1.0, 0.5, 0.3, 0.9];
+        // Three rows of six pixels; the block is at column 1 of rows 0 and 1.
+        let stored: Vec<u32> = (0..18).map(|i| depth_to_d24(i as f32 / 17.0)).collect();
+        for (func, reference) in funcs {
+            for write in [false, true] {
+                for mask in [0xff, 0b1010_0110, 0] {
+                    let mut buf = stored.clone();
+                    let pass =
+                        unsafe { depth_d24(func, write, buf.as_mut_ptr().add(1), 6, mask, &z) };
+                    for l in 0..LANES {
+                        let i = (l >> 2) * 6 + 1 + (l & 3);
+                        let want = mask & (1 << l) != 0 && reference(depth_to_d24(z[l]), stored[i]);
+                        assert_eq!(pass & (1 << l) != 0, want, "{func:?} lane {l}");
+                        let new = if want && write { depth_to_d24(z[l]) } else { stored[i] };
+                        assert_eq!(buf[i], new, "{func:?} lane {l}");
+                    }
+                    let outside = [0, 5, 6, 11, 12, 13, 14, 15, 16, 17];
+                    assert!(outside.iter().all(|&i| buf[i] == stored[i]));
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn masked_store_touches_only_covered_lanes() {
+        let px: [u32; LANES] = std::array::from_fn(|l| 0x1000 + l as u32);
+        for mask in [0xff, 0x81, 0x3c, 0] {
+            let mut buf = vec![7u32; 12];
+            unsafe { store_masked(buf.as_mut_ptr().add(1), 5, &px, mask) };
+            for (i, &v) in buf.iter().enumerate() {
+                let lane = match (i / 5, i % 5) {
+                    (r @ 0..=1, c @ 1..=4) => Some(r * 4 + c - 1),
+                    _ => None,
+                };
+                let want = match lane {
+                    Some(l) if mask & (1 << l) != 0 => px[l],
+                    _ => 7,
+                };
+                assert_eq!(v, want, "mask {mask:#x} index {i}");
+            }
+        }
+    }
+}
