@@ -905,3 +905,27 @@ fn nested_loops_unroll_and_budgets_hold() {
     assert!(tight.to_string().contains("loop"), "{tight}");
     check(&small, &tight);
 }
+
+#[test]
+fn a_long_dead_chain_goes_in_one_sweep() {
+    // 3000 links of `t[k % 2] = t[(k + 1) % 2] + 1` that nothing reads at the end.
+    let mut f = Ir::default();
+    let one = f.v("fconst 1.0 : f32");
+    for k in 0..3000 {
+        let v = f.v(&format!("load l0[{}] : f32", (k + 1) % 2));
+        let w = f.f("fadd", &[&v, &one]);
+        f.line(&format!("store l0[{}], {w}", k % 2));
+    }
+    let x = f.v("input 0 : f32");
+    f.line(&format!("store g0[0], {x}"));
+    let text = format!(
+        "{V_HEAD}fn f0 \"main\" () -> () {{\n  local l0 \"t\" 2\n{}\n}}\n",
+        f.body()
+    );
+    let mut m = parse_module(&text).unwrap();
+    let t = std::time::Instant::now();
+    opt::eliminate_dead_code(&mut m, None);
+    println!("dead chain of 3000 links removed in {:?}", t.elapsed());
+    assert_eq!(m.functions[0].insts.len(), 1, "{m}");
+    assert!(m.functions[0].locals.is_empty());
+}

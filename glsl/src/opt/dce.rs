@@ -18,16 +18,17 @@ pub fn eliminate_dead_code(module: &mut Module, live_outputs: Option<&[bool]>) -
     let mut changed = remove_unreachable_functions(module);
     let entry = module.entry.0 as usize;
     for (i, f) in module.functions.iter_mut().enumerate() {
+        // One backward pass removes a whole straight-line chain of dead stores and values;
+        // another pass is needed only where a loop's reads were over-estimated.
         loop {
-            let used = used_values(f);
-            let stores = remove_dead_stores(f, &module.globals, &used, i == entry, live_outputs);
-            let insts = remove_unused(f, &used);
-            changed |= stores || insts;
-            // Removing either can make more of the other dead (a store's value, an `If`
-            // whose arms are now empty).
-            if !stores && !insts {
+            let estimate = used_values(f);
+            let removed =
+                remove_dead_stores(f, &module.globals, &estimate, i == entry, live_outputs);
+            changed |= removed;
+            if !removed {
                 break;
             }
+            compact(f);
         }
     }
     changed |= remove_unread_globals(module);
@@ -302,15 +303,20 @@ struct Exits {
 struct Dse<'a> {
     layout: Layout,
     f_insts: &'a [Inst],
-    used: &'a [bool],
+    /// An over-estimate of the needed values (every store counted), for a loop's reads.
+    estimate: &'a [bool],
+    /// The values needed by the statements after the current point, found on the way back.
+    used: Vec<bool>,
     all_globals: Live,
     changed: bool,
 }
 
+/// Removes the stores and instructions nothing observable needs, in one backward walk;
+/// returns whether anything was removed (the arena then needs compacting).
 fn remove_dead_stores(
     f: &mut Function,
     globals: &[VarDecl],
-    used: &[bool],
+    estimate: &[bool],
     is_entry: bool,
     live_outputs: Option<&[bool]>,
 ) -> bool {
@@ -344,7 +350,8 @@ fn remove_dead_stores(
     let mut d = Dse {
         layout,
         f_insts: &f.insts,
-        used,
+        estimate,
+        used: vec![false; f.insts.len()],
         all_globals,
         changed: false,
     };
@@ -360,24 +367,24 @@ fn remove_dead_stores(
 }
 
 impl Dse<'_> {
-    /// The variable and index of `v` if it is a load whose value is needed.
-    fn used_load(&self, v: ValueId) -> Option<(VarRef, &Index)> {
-        if !self.used.get(v.0 as usize).copied().unwrap_or(true) {
-            return None;
-        }
-        match &self.f_insts.get(v.0 as usize)?.op {
-            Op::Load { var, index } => Some((*var, index)),
-            _ => None,
+    fn mark(&mut self, v: ValueId) {
+        if let Some(u) = self.used.get_mut(v.0 as usize) {
+            *u = true;
         }
     }
 
-    /// Slots the region may read (through used loads or calls).
+    /// Slots the region may read (through loads of the estimate, or calls).
     fn reads(&self, b: &Block, into: &mut Live) {
         for s in &b.0 {
             match s {
                 Stmt::Inst(v) => {
-                    if let Some((var, index)) = self.used_load(*v) {
-                        into.set_var(&self.layout, var, index);
+                    let needed = self.estimate.get(v.0 as usize).copied().unwrap_or(true);
+                    if let Some(Op::Load { var, index }) =
+                        self.f_insts.get(v.0 as usize).map(|i| &i.op)
+                    {
+                        if needed {
+                            into.set_var(&self.layout, *var, index);
+                        }
                     }
                 }
                 Stmt::Call { .. } => into.union(&self.all_globals),
@@ -405,41 +412,55 @@ impl Dse<'_> {
         })
     }
 
-    /// Removes dead stores from `b`, given the slots live after it; returns those live before.
+    /// Removes dead stores and unneeded instructions from `b`, given the slots live after it;
+    /// returns those live before.
     fn block(&mut self, b: &mut Block, after: Live, exits: &Exits) -> Live {
         let mut live = after;
         let mut keep = vec![true; b.0.len()];
         for (i, s) in b.0.iter_mut().enumerate().rev() {
             match s {
                 Stmt::Inst(v) => {
-                    if let Some((var, index)) = self.used_load(*v) {
-                        live.set_var(&self.layout, var, index);
+                    let insts = self.f_insts;
+                    match insts.get(v.0 as usize) {
+                        Some(inst) if self.used.get(v.0 as usize).copied().unwrap_or(true) => {
+                            for_each_operand(&inst.op, |o| self.mark(o));
+                            if let Op::Load { var, index } = &inst.op {
+                                live.set_var(&self.layout, *var, index);
+                            }
+                        }
+                        Some(_) => keep[i] = false,
+                        None => {}
                     }
                 }
-                Stmt::Store { var, index, .. } => match *index {
-                    Index::Const(k) => {
-                        if live.get(&self.layout, *var, k) {
+                Stmt::Store { var, index, value } => {
+                    let needed = match *index {
+                        Index::Const(k) => {
+                            let l = live.get(&self.layout, *var, k);
                             live.clear(&self.layout, *var, k);
-                        } else {
-                            keep[i] = false;
+                            l
                         }
-                    }
-                    Index::Dynamic { .. } => {
-                        let any = self
+                        Index::Dynamic { .. } => self
                             .layout
-                            .any_slot(*var, index, |k| live.get(&self.layout, *var, k));
-                        if !any {
-                            keep[i] = false;
+                            .any_slot(*var, index, |k| live.get(&self.layout, *var, k)),
+                    };
+                    if needed {
+                        self.mark(*value);
+                        if let Some(v) = index.value() {
+                            self.mark(v);
                         }
+                    } else {
+                        keep[i] = false;
                     }
-                },
-                Stmt::If { then_, else_, .. } => {
+                }
+                Stmt::If { cond, then_, else_ } => {
                     let mut t = self.block(then_, live.clone(), exits);
                     let e = self.block(else_, live, exits);
                     t.union(&e);
                     live = t;
                     if then_.0.is_empty() && else_.0.is_empty() {
                         keep[i] = false;
+                    } else {
+                        self.mark(*cond);
                     }
                 }
                 Stmt::Loop { body, continuing } => {
@@ -463,11 +484,14 @@ impl Dse<'_> {
                 Stmt::Continue => live = exits.cont.clone(),
                 Stmt::Return => live = exits.ret.clone(),
                 Stmt::Discard => live = self.layout.empty(),
-                Stmt::Call { outs, .. } => {
+                Stmt::Call { args, outs, .. } => {
                     for (var, slot) in outs.iter() {
                         live.clear(&self.layout, *var, *slot);
                     }
                     live.union(&self.all_globals);
+                    for a in args.iter() {
+                        self.mark(*a);
+                    }
                 }
             }
         }

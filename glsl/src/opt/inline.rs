@@ -23,6 +23,16 @@ pub fn inline_calls(module: &mut Module, opts: &OptOptions) -> usize {
     let mut inlined = vec![false; n];
     let mut remaining = opts.inline_budget;
     let mut count = 0;
+    // A function's call sites do not change before it is decided: its callers come later in
+    // the order, and the bodies inlined into earlier functions only call earlier functions.
+    let mut sites = vec![0usize; n];
+    for &g in &order {
+        for c in calls(&module.functions[g].body) {
+            if let Some(s) = sites.get_mut(c) {
+                *s += 1;
+            }
+        }
+    }
     for &f in &order {
         // Inline the callees already chosen into `f`; they are final, being earlier in the order.
         let mut body = std::mem::take(&mut module.functions[f].body);
@@ -33,7 +43,7 @@ pub fn inline_calls(module: &mut Module, opts: &OptOptions) -> usize {
         if f == module.entry.0 as usize {
             continue;
         }
-        let sites = call_sites(module, &order, f);
+        let sites = sites[f];
         let sz = size(&module.functions[f].body);
         let growth = sz.saturating_mul(sites.saturating_sub(1));
         let small = sz <= opts.inline_small;
@@ -114,19 +124,6 @@ fn calls(b: &Block) -> Vec<usize> {
     }
     walk(b, &mut out);
     out
-}
-
-/// Static call sites of `f` in reachable functions.
-fn call_sites(module: &Module, reachable: &[usize], f: usize) -> usize {
-    reachable
-        .iter()
-        .map(|&g| {
-            calls(&module.functions[g].body)
-                .iter()
-                .filter(|&&c| c == f)
-                .count()
-        })
-        .sum()
 }
 
 /// Replaces the calls to inlined functions in `body` (of `func`); returns how many.
