@@ -607,11 +607,6 @@ impl Context {
         &self.current
     }
 
-    /// The vertex array state.
-    pub fn vertex_arrays(&self) -> &Arrays {
-        &self.arrays
-    }
-
     /// `glEnableVertexAttribArray`.
     pub fn enable_vertex_attrib_array(&mut self, index: GLuint) {
         self.set_generic_enabled(index, true);

@@ -40,8 +40,9 @@
 //! [`Context::current_executable`] (the linked IR program for the JIT and the block for
 //! `KernelEnv::uniforms`), fetches vertices with [`Context::fetch_vertices`] /
 //! [`Context::fetch_immediate`] into the kernel ABI's layout, binds the textures that the
-//! program's samplers name ([`Context::bound_texture`]), and rasterizes with
-//! [`Context::raster_state`]. Reading pixels back will convert the rasterizer's framebuffer
+//! program's samplers name ([`Context::sampler_texture`]), and rasterizes with
+//! [`Context::raster_state`] and [`Context::draw_config`] (back colours, point size source,
+//! clip planes). Reading pixels back will convert the rasterizer's framebuffer
 //! to an `image::RgbaImage`.
 //!
 //! Once the draw path lands, rendering a lit torus and reading the pixels takes about ten
@@ -92,4 +93,5 @@ pub use context::Context;
 pub use error::GlError;
 pub use fetch::{VertexInputs, VertexRange};
 pub use pack::Executable;
+pub use prepare::DrawConfig;
 pub use texture::format::Pixels;

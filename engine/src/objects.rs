@@ -657,14 +657,14 @@ impl Context {
             }
         }
         let previous = std::mem::replace(&mut self.objects.current, program);
-        if previous != program
-            && self
-                .objects
-                .programs
-                .get(&previous)
-                .is_some_and(|p| p.delete_pending)
-        {
-            self.objects.destroy_program(previous);
+        if previous == program {
+            return;
+        }
+        match self.objects.programs.get_mut(&previous) {
+            Some(p) if p.delete_pending => self.objects.destroy_program(previous),
+            // The executable a failed relink left in use is no longer reachable.
+            Some(p) if !p.link_status => p.linked = None,
+            _ => {}
         }
     }
 

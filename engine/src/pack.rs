@@ -1,8 +1,9 @@
 //! State packing: a linked program's uniform block, and the rewriting of the built-in state
 //! entries it reads when that state changed.
 //!
-//! The block is `Program::block_words` f32 words, 16-byte aligned. User entries are written
-//! by the `glUniform*` calls directly (ints and bools as i32 bits). State entries
+//! The block is `Program::block_words` f32 words, 16-byte aligned, initialised from
+//! `Program::initial_block`. User entries are written by the `glUniform*` calls directly
+//! (ints and bools as i32 bits). State entries
 //! (`UniformSource::State`) are listed once per program at link ([`StateSlot`]), each with
 //! the state groups it depends on; [`Executable::pack`] rewrites only the slots whose
 //! groups changed since the block was last packed. Packing allocates nothing.
@@ -61,9 +62,15 @@ pub struct Executable {
 }
 
 impl Executable {
+    /// The executable of a freshly linked program: the block starts as the linker left it
+    /// (GLSL 1.20 uniform initialisers, zero elsewhere), which is what `glLinkProgram`
+    /// resets user uniforms to.
     pub(crate) fn new(program: Program) -> Self {
         let state = state_slots(&program);
-        let block = AlignedF32::zeroed(program.block_words as usize);
+        let mut block = AlignedF32::zeroed(program.block_words as usize);
+        for (w, &bits) in block.as_mut_slice().iter_mut().zip(&program.initial_block) {
+            *w = f32::from_bits(bits);
+        }
         Self {
             program: Arc::new(program),
             block,

@@ -102,12 +102,88 @@ impl Context {
         Some(self.objects.programs.get(&cur)?.linked.as_ref()?.current())
     }
 
-    /// The build log of program 0's fixed-function program for `key`, if building it failed
-    /// (the log of a generator or front-end bug; applications never cause one).
+    /// The build log of program 0's fixed-function program for `key` if building it failed
+    /// (a generator or front-end bug; applications never cause one); `None` if it was built
+    /// or never needed.
     pub fn fixed_function_log(&self, key: &FixedKey) -> Option<&str> {
         match self.fixed.programs.get(key)? {
             Err(log) => Some(log),
             Ok(_) => None,
         }
+    }
+}
+
+/// The pipeline choices of a draw that depend on both the program and GL state, as the
+/// rasterizer needs them (GL 2.1 sections 2.15.5, 2.12, 3.4).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DrawConfig {
+    /// Back-facing primitives take the back colours: two-sided lighting for a generated
+    /// vertex stage, `GL_VERTEX_PROGRAM_TWO_SIDE` for an application's vertex shader.
+    pub back_colors: bool,
+    /// The point size comes from the vertex stage's `gl_PointSize` (a generated stage writes
+    /// it when distance attenuation is on; an application's shader under
+    /// `GL_VERTEX_PROGRAM_POINT_SIZE`); otherwise from `glPointSize`.
+    pub shader_point_size: bool,
+    /// The enabled user clip planes, in eye coordinates, tested against `gl_ClipVertex`.
+    pub clip_planes: [Option<[f32; 4]>; tessera_glsl::state::limits::MAX_CLIP_PLANES as usize],
+}
+
+impl Context {
+    /// Whether the current program's vertex stage is generated (program 0, or a program
+    /// without a vertex shader).
+    pub fn vertex_stage_is_fixed_function(&self) -> bool {
+        let cur = self.objects.current;
+        match self.objects.programs.get(&cur).and_then(|p| p.linked.as_ref()) {
+            Some(l) => l.missing.vertex,
+            None => true,
+        }
+    }
+
+    /// The draw configuration for the current program and state.
+    pub fn draw_config(&self) -> DrawConfig {
+        let fixed = self.vertex_stage_is_fixed_function();
+        let t = &self.transform;
+        DrawConfig {
+            back_colors: if fixed {
+                self.lighting.enabled && self.lighting.two_side
+            } else {
+                self.raster.program_two_side
+            },
+            shader_point_size: if fixed {
+                self.raster.point.attenuated()
+            } else {
+                self.raster.program_point_size
+            },
+            clip_planes: std::array::from_fn(|i| t.clip_enabled[i].then_some(t.clip_planes[i])),
+        }
+    }
+
+    /// The texture sampler `sampler` of `stage` of `exe` reads: the object bound, for the
+    /// sampler's dimensionality, to the texture unit its uniform holds. The caller treats an
+    /// incomplete object ([`crate::texture::object::TextureObject::is_complete`]) as (0, 0, 0, 1).
+    pub fn sampler_texture(
+        &self,
+        exe: &Executable,
+        stage: tessera_glsl::Stage,
+        sampler: u32,
+    ) -> Option<&crate::texture::object::TextureObject> {
+        use crate::texture::object::TexTarget;
+        use tessera_glsl::ir::TexDim;
+        let p = &exe.program;
+        let module = match stage {
+            tessera_glsl::Stage::Vertex => &p.vertex,
+            tessera_glsl::Stage::Fragment => &p.fragment,
+        };
+        let s = module.samplers.get(sampler as usize)?;
+        let e = p.uniforms.get(s.unit_entry as usize)?;
+        let unit = exe.uniform_block().get((e.offset + s.element * e.components) as usize)?.to_bits();
+        let target = match s.dim {
+            TexDim::D1 => TexTarget::D1,
+            TexDim::D2 => TexTarget::D2,
+            TexDim::D3 => TexTarget::D3,
+            TexDim::Cube => TexTarget::Cube,
+            TexDim::Rect => TexTarget::Rect,
+        };
+        Some(self.textures.bound(unit as usize, target))
     }
 }

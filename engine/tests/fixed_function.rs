@@ -238,6 +238,11 @@ impl Sampler for NoTextures {
 /// `glBegin`/`glEnd`, returning every vertex's outputs.
 fn run_vertices(ctx: &mut Context) -> (Module, Vec<Vec<interp::Scalar<f32>>>) {
     ctx.prepare_draw().expect("prepare_draw");
+    let key = FixedKey {
+        vertex: Some(ctx.fixed_vertex_key(false)),
+        fragment: Some(ctx.fixed_fragment_key(true)),
+    };
+    assert_eq!(ctx.fixed_function_log(&key), None, "program 0 built for this key");
     let prim = ctx.take_immediate_primitive().expect("a primitive");
     let exe = ctx.current_executable().expect("executable");
     let mut inputs = VertexInputs::default();

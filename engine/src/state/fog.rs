@@ -79,11 +79,6 @@ impl Fog {
 }
 
 impl Context {
-    /// The fog state.
-    pub fn fog_state(&self) -> &Fog {
-        &self.fog
-    }
-
     /// `glFogf`.
     pub fn fog_f(&mut self, pname: GLenum, param: GLfloat) {
         if pname == gl::FOG_COLOR {

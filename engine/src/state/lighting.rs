@@ -258,11 +258,6 @@ fn light_param_len(pname: GLenum) -> Option<usize> {
 }
 
 impl Context {
-    /// The lighting state, for the draw path and the fixed-function generator.
-    pub fn lighting_state(&self) -> &Lighting {
-        &self.lighting
-    }
-
     fn light_index(light: GLenum) -> Option<usize> {
         let i = light.wrapping_sub(gl::LIGHT0);
         (i < MAX_LIGHTS).then_some(i as usize)

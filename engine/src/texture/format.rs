@@ -74,11 +74,6 @@ impl Storage {
         }
     }
 
-    /// Whether values are clamped to [0, 1] when stored.
-    pub fn clamps(self) -> bool {
-        !matches!(self, Storage::Float16 | Storage::Float32)
-    }
-
     /// `v` as it reads back after storage.
     pub fn quantize(self, v: f32) -> f32 {
         match self {
