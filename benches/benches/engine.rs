@@ -89,7 +89,7 @@ fn fetch(c: &mut Criterion) {
         b.iter(|| {
             ctx.fetch_vertices(&program, VertexRange::Range { first: 0, count: vertices }, &mut inputs)
                 .expect("fetch");
-            black_box(inputs.groups)
+            black_box(inputs.vertices)
         })
     });
 }

@@ -388,15 +388,19 @@ impl Context {
         }
     }
 
-    /// `glEnd`: the primitive is complete and is handed to the draw path.
+    /// `glEnd`: the primitive is complete and is drawn (errors as for `glDrawArrays`, the
+    /// cause in [`Context::last_draw_failure`]).
     pub fn end(&mut self) {
         match self.immediate.take() {
-            Some(imm) => self.submitted = Some(imm.prim),
+            Some(imm) => {
+                self.draw_immediate(&imm.prim);
+                self.submitted = Some(imm.prim);
+            }
             None => self.record(GlError::InvalidOperation),
         }
     }
 
-    /// The primitive of the last `glEnd`, taken (the draw integration renders it there).
+    /// The primitive of the last `glEnd` (already drawn), taken, for inspection.
     pub fn take_immediate_primitive(&mut self) -> Option<ImmediatePrimitive> {
         self.submitted.take()
     }

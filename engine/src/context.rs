@@ -13,6 +13,7 @@ use crate::fixed::FixedCache;
 use crate::gl::{self, GLboolean, GLenum};
 use crate::matrix::Transform;
 use crate::objects::Objects;
+use crate::output::Output;
 use crate::state::fog::Fog;
 use crate::state::lighting::Lighting;
 use crate::state::raster::{Hints, RasterState};
@@ -44,6 +45,7 @@ pub struct Context {
     pub(crate) current: Current,
     pub(crate) gens: Generations,
     pub(crate) fixed: FixedCache,
+    pub(crate) output: Output,
 }
 
 impl Default for Context {
@@ -53,8 +55,10 @@ impl Default for Context {
 }
 
 impl Context {
-    /// A context in GL's initial state. The viewport and scissor box are (0, 0, 0, 0) until
-    /// the application (or the framebuffer integration) sets them.
+    /// A context in GL's initial state with no surface: draws are validated and prepared
+    /// (errors, state packing, fixed-function generation) but rasterize nothing, and the
+    /// viewport and scissor box are (0, 0, 0, 0). [`Context::with_framebuffer`] makes one
+    /// that renders.
     pub fn new() -> Self {
         Self {
             error: None,
@@ -73,6 +77,7 @@ impl Context {
             current: Current::default(),
             gens: Generations::default(),
             fixed: FixedCache::default(),
+            output: Output::default(),
         }
     }
 

@@ -1,13 +1,14 @@
-//! Vertex fetch: builds the vertex kernel's input for a draw, in the layout of
-//! `tessera_raster::abi::VertexBatch` (structure of arrays in groups of 8: input slot `s` of
-//! lane `l` in group `g` at `inputs[g * in_stride + s * 8 + l]`, `in_stride = n_inputs * 8`).
+//! Vertex fetch: builds the vertex attributes of a draw in the layout `tessera_raster::Draw`
+//! takes (`n_inputs` floats per vertex: slot `s` of vertex `v` at `data[v * n_inputs + s]`,
+//! slots being the vertex module's flat inputs). The rasterizer gathers them into the
+//! kernel's 8-lane groups itself, after it has decided which vertices an element list
+//! reuses, so the fetch converts each vertex once and never pads.
 //!
 //! Each active attribute of the program is fed by its array when enabled, else by the
 //! current value. Integer arrays are converted per GL 2.1 table 2.9 when normalised (normals
 //! and colours always are), missing components default to (0, 0, 0, 1). Generic attribute 0
 //! aliases the vertex position: its array, when enabled, takes precedence over
-//! `glVertexPointer` (section 2.8). Padding lanes of the last group repeat the last vertex,
-//! as the kernel ABI requires.
+//! `glVertexPointer` (section 2.8).
 
 use tessera_glsl::program::{ActiveAttribute, BuiltinAttrib, Program};
 
@@ -17,9 +18,6 @@ use crate::context::Context;
 use crate::error::GlError;
 use crate::gl::{self, GLenum, GLsizei};
 use tessera_glsl::state::limits::{MAX_TEXTURE_COORDS, MAX_VERTEX_ATTRIBS};
-
-/// Lanes per group (`tessera_raster::abi::LANES`).
-pub const LANES: usize = 8;
 
 /// Which vertices a draw reads from the arrays.
 #[derive(Clone, Copy, Debug)]
@@ -64,56 +62,35 @@ impl VertexRange<'_> {
 /// Fetched vertex inputs, reusable across draws (the buffer only grows).
 #[derive(Clone, Debug, Default)]
 pub struct VertexInputs {
-    /// `groups * in_stride` floats, 16-byte aligned.
+    /// `vertices * n_inputs` floats, 16-byte aligned.
     pub data: AlignedF32,
-    /// Number of real vertices.
+    /// Number of vertices.
     pub vertices: u32,
-    /// Number of 8-vertex groups.
-    pub groups: u32,
-    /// Floats per group.
-    pub in_stride: u32,
+    /// Floats per vertex (the vertex module's input slot count).
+    pub n_inputs: u32,
 }
 
 impl VertexInputs {
     fn prepare(&mut self, vertices: usize, n_inputs: usize) -> Result<(), GlError> {
-        let groups = vertices.div_ceil(LANES);
-        let stride = n_inputs * LANES;
-        let total = groups.checked_mul(stride).ok_or(GlError::OutOfMemory)?;
+        let total = vertices
+            .checked_mul(n_inputs)
+            .ok_or(GlError::OutOfMemory)?;
         self.data
             .try_reset(total)
             .map_err(|_| GlError::OutOfMemory)?;
         self.vertices = u32::try_from(vertices).map_err(|_| GlError::OutOfMemory)?;
-        self.groups = groups as u32;
-        self.in_stride = stride as u32;
+        self.n_inputs = n_inputs as u32;
         Ok(())
     }
 
     fn put(&mut self, v: usize, slot: usize, value: f32) {
-        let stride = self.in_stride as usize;
-        self.data.as_mut_slice()[(v / LANES) * stride + slot * LANES + v % LANES] = value;
-    }
-
-    /// Copies the last real vertex into the padding lanes of the last group.
-    fn pad(&mut self) {
-        let n = self.vertices as usize;
-        if n == 0 || n.is_multiple_of(LANES) {
-            return;
-        }
-        let stride = self.in_stride as usize;
-        let g = (n - 1) / LANES;
-        let last = (n - 1) % LANES;
-        let d = self.data.as_mut_slice();
-        for s in 0..stride / LANES {
-            let base = g * stride + s * LANES;
-            let v = d[base + last];
-            d[base + last + 1..base + LANES].fill(v);
-        }
+        let n = self.n_inputs as usize;
+        self.data.as_mut_slice()[v * n + slot] = value;
     }
 
     /// Input slot `slot` of vertex `v` (for tests and debugging).
     pub fn get(&self, v: usize, slot: usize) -> f32 {
-        let stride = self.in_stride as usize;
-        self.data.as_slice()[(v / LANES) * stride + slot * LANES + v % LANES]
+        self.data.as_slice()[v * self.n_inputs as usize + slot]
     }
 }
 
@@ -311,7 +288,6 @@ impl Context {
                 }
             }
         }
-        out.pad();
         Ok(())
     }
 
@@ -373,7 +349,6 @@ impl Context {
                 }
             }
         }
-        out.pad();
         Ok(())
     }
 

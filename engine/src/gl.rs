@@ -314,7 +314,13 @@ pub const PACK_IMAGE_HEIGHT: GLenum = 0x806C;
 pub const UNPACK_SKIP_IMAGES: GLenum = 0x806D;
 pub const UNPACK_IMAGE_HEIGHT: GLenum = 0x806E;
 
+// glClear masks.
+pub const DEPTH_BUFFER_BIT: GLbitfield = 0x0000_0100;
+pub const STENCIL_BUFFER_BIT: GLbitfield = 0x0000_0400;
+pub const COLOR_BUFFER_BIT: GLbitfield = 0x0000_4000;
+
 // Pixel formats.
+pub const STENCIL_INDEX: GLenum = 0x1901;
 pub const DEPTH_COMPONENT: GLenum = 0x1902;
 pub const RED: GLenum = 0x1903;
 pub const GREEN: GLenum = 0x1904;

@@ -93,6 +93,16 @@ impl Linked {
         &self.primary
     }
 
+    /// [`Linked::current`], mutable (the draw path caches compiled kernels in it).
+    pub(crate) fn current_mut(&mut self) -> &mut Executable {
+        if self.current_key != self.primary_key {
+            if let Some(Ok(v)) = self.variants.get_mut(&self.current_key) {
+                return &mut v.exe;
+            }
+        }
+        &mut self.primary
+    }
+
     /// Selects (building if needed) the executable for `key` and brings its user uniforms
     /// up to date. `Err` carries the link log of a failed variant build (cached, so a
     /// failing key is not rebuilt at every draw).

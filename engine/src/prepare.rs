@@ -102,6 +102,16 @@ impl Context {
         Some(self.objects.programs.get(&cur)?.linked.as_ref()?.current())
     }
 
+    /// [`Context::current_executable`], mutable.
+    pub(crate) fn current_executable_mut(&mut self) -> Option<&mut Executable> {
+        let cur = self.objects.current;
+        if cur == 0 {
+            let key = self.fixed.current.as_ref()?;
+            return self.fixed.programs.get_mut(key)?.as_mut().ok();
+        }
+        Some(self.objects.programs.get_mut(&cur)?.linked.as_mut()?.current_mut())
+    }
+
     /// The build log of program 0's fixed-function program for `key` if building it failed
     /// (a generator or front-end bug; applications never cause one); `None` if it was built
     /// or never needed.

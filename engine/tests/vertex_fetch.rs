@@ -96,14 +96,9 @@ fn immediate_mode_captures_the_current_attributes() {
         attr(&prog, &inputs, 2, "gl_Vertex"),
         vec![5.0, 6.0, 7.0, 8.0]
     );
-    // Padding lanes repeat the last vertex.
-    assert_eq!(inputs.groups, 1);
-    for lane in 3..8 {
-        assert_eq!(
-            attr(&prog, &inputs, lane, "gl_Vertex"),
-            vec![5.0, 6.0, 7.0, 8.0]
-        );
-    }
+    // One vertex per glVertex, no padding (the rasterizer groups vertices itself).
+    assert_eq!(inputs.vertices, 3);
+    assert_eq!(inputs.data.len(), 3 * prog.vertex.inputs.len());
 }
 
 #[test]
@@ -409,7 +404,7 @@ fn generic_attribute_zero_aliases_the_vertex_position() {
 }
 
 #[test]
-fn soa_layout_over_many_groups() {
+fn vertex_major_layout_for_the_rasterizer() {
     let (mut ctx, p, prog) = setup();
     let n = 21usize;
     let pos: Vec<f32> = (0..n * 4).map(|i| i as f32).collect();
@@ -429,10 +424,9 @@ fn soa_layout_over_many_groups() {
         &mut inputs,
     )
     .expect("fetch");
-    assert_eq!((inputs.vertices, inputs.groups), (21, 3));
     let n_inputs = prog.vertex.inputs.len();
-    assert_eq!(inputs.in_stride as usize, n_inputs * 8);
-    assert_eq!(inputs.data.len(), 3 * n_inputs * 8);
+    assert_eq!((inputs.vertices, inputs.n_inputs as usize), (21, n_inputs));
+    assert_eq!(inputs.data.len(), 21 * n_inputs);
     assert_eq!(inputs.data.as_ptr() as usize % 16, 0, "16-byte aligned");
     let vert = prog
         .attributes
@@ -440,15 +434,11 @@ fn soa_layout_over_many_groups() {
         .find(|a| a.name == "gl_Vertex")
         .expect("gl_Vertex");
     let raw = inputs.data.as_slice();
-    for v in 0..24 {
-        let src = v.min(n - 1);
-        let (g, l) = (v / 8, v % 8);
+    // tessera_raster::Draw::vertices: slot s of vertex v at v * n_inputs + s.
+    for v in 0..n {
         for c in 0..4 {
             let slot = vert.first_slot as usize + c;
-            assert_eq!(
-                raw[g * inputs.in_stride as usize + slot * 8 + l],
-                (src * 4 + c) as f32
-            );
+            assert_eq!(raw[v * n_inputs + slot], (v * 4 + c) as f32);
         }
     }
     // The buffer is reused: a smaller draw does not reallocate.

@@ -1,5 +1,11 @@
 //! Texture objects: their images, completeness (GL 2.1 section 3.8.10) and mipmap generation.
 
+use std::sync::{Arc, OnceLock};
+
+use tessera_jit::sample::{
+    Image as SamplerImage, TexTarget as SamplerTarget, TexelData, Texture as SamplerTexture,
+};
+
 use super::format::{BaseFormat, Storage};
 use super::params::SamplerParams;
 use crate::error::GlError;
@@ -125,6 +131,17 @@ pub struct TextureObject {
     pub params: SamplerParams,
     /// `faces[f][level]`.
     pub(crate) faces: Vec<Vec<Option<TexImage>>>,
+    /// The complete levels converted for the JIT's sampler, built at the first draw that
+    /// samples them and dropped by every change of an image.
+    sampled: OnceLock<Option<Sampled>>,
+}
+
+/// Levels `base..=last` of a complete texture in the sampler's storage (level 0 of
+/// `texture` is `base`).
+#[derive(Clone, Debug)]
+pub(crate) struct Sampled {
+    pub levels: (usize, usize),
+    pub texture: Arc<SamplerTexture>,
 }
 
 impl TextureObject {
@@ -134,6 +151,7 @@ impl TextureObject {
             target: None,
             params: SamplerParams::new(false),
             faces: Vec::new(),
+            sampled: OnceLock::new(),
         };
         if let Some(target) = target {
             t.bind_target(target);
@@ -144,6 +162,7 @@ impl TextureObject {
     /// Fixes the target at the first bind.
     pub(crate) fn bind_target(&mut self, target: TexTarget) {
         self.target = Some(target);
+        self.sampled = OnceLock::new();
         self.params = SamplerParams::new(target == TexTarget::Rect);
         self.faces = (0..target.faces())
             .map(|_| vec![None; MAX_LEVELS])
@@ -156,10 +175,12 @@ impl TextureObject {
     }
 
     pub(crate) fn image_mut(&mut self, face: usize, level: usize) -> Option<&mut TexImage> {
+        self.sampled = OnceLock::new();
         self.faces.get_mut(face)?.get_mut(level)?.as_mut()
     }
 
     pub(crate) fn set_image(&mut self, face: usize, level: usize, image: TexImage) {
+        self.sampled = OnceLock::new();
         if let Some(slot) = self.faces.get_mut(face).and_then(|f| f.get_mut(level)) {
             *slot = Some(image);
         }
@@ -225,6 +246,59 @@ impl TextureObject {
     /// Whether the texture is complete.
     pub fn is_complete(&self) -> bool {
         self.complete_levels().is_some()
+    }
+
+    /// The complete levels in the JIT sampler's storage, with the range of levels they are
+    /// (`None` for an incomplete texture). Built once per change of the images; a change of
+    /// `GL_TEXTURE_BASE_LEVEL`/`_MAX_LEVEL` since then builds an uncached copy.
+    pub(crate) fn sampled(&self) -> Option<Sampled> {
+        let levels = self.complete_levels()?;
+        let cached = self.sampled.get_or_init(|| self.build_sampled(levels));
+        match cached {
+            Some(s) if s.levels == levels => Some(s.clone()),
+            _ => self.build_sampled(levels),
+        }
+    }
+
+    fn build_sampled(&self, (base, last): (usize, usize)) -> Option<Sampled> {
+        let target = match self.target? {
+            TexTarget::D1 => SamplerTarget::D1,
+            TexTarget::D2 => SamplerTarget::D2,
+            TexTarget::D3 => SamplerTarget::D3,
+            TexTarget::Cube => SamplerTarget::Cube,
+            TexTarget::Rect => SamplerTarget::Rect,
+        };
+        let mut levels = Vec::with_capacity(last - base + 1);
+        for level in base..=last {
+            let images: Vec<&TexImage> = (0..self.faces.len())
+                .map(|f| self.image(f, level))
+                .collect::<Option<_>>()?;
+            let first = images.first()?;
+            let texels = images.iter().flat_map(|i| i.texels.iter());
+            // Depth keeps f32; 8-bit formats are stored as bytes (their values are k / 255,
+            // which the sampler's byte conversion reproduces exactly) to quarter the memory
+            // the filters read; everything else stays f32.
+            let data = match first.storage {
+                Storage::Depth => TexelData::Depth(texels.map(|t| t[0]).collect()),
+                Storage::Unorm8 => TexelData::Rgba8(
+                    texels
+                        .map(|t| t.map(|c| (c.clamp(0.0, 1.0) * 255.0).round() as u8))
+                        .collect(),
+                ),
+                _ => TexelData::Rgba32F(texels.copied().collect()),
+            };
+            levels.push(SamplerImage {
+                width: first.width,
+                height: first.height,
+                depth: first.depth * images.len() as u32,
+                data,
+            });
+        }
+        let texture = SamplerTexture::new(target, levels).ok()?;
+        Some(Sampled {
+            levels: (base, last),
+            texture: Arc::new(texture),
+        })
     }
 
     /// Regenerates levels base + 1 up to 1x1(x1) (or `GL_TEXTURE_MAX_LEVEL`) from the base

@@ -1,0 +1,727 @@
+//! The draw path: `glDrawArrays`, `glDrawElements`, `glDrawRangeElements` and the primitive of
+//! `glEnd`, from GL's draw-time validation to the rasterizer.
+//!
+//! Per draw: [`Context::prepare_draw`] (executable selection and state packing), the
+//! executable's kernels (compiled by the context's [`Jit`] at its first draw and kept in the
+//! executable), the JIT's per-draw prologue over the packed uniform block, the sampler table
+//! from the texture objects the program's samplers name, the vertex fetch, and one
+//! `tessera_raster::Draw` with the fragment input map of the program's varying links and the
+//! raster state of the context. Nothing here allocates per draw once the scratch buffers have
+//! grown, except the sampler table and the clip-plane list (both a few entries).
+//!
+//! GL errors are recorded as GL says; a failure GL has no error for (a kernel that exceeds
+//! the loop budget, a program the JIT cannot compile) is kept as a message
+//! ([`Context::last_draw_failure`]) and returned by the `*_checked` calls.
+
+use std::sync::Arc;
+
+use tessera_glsl::program::Program;
+use tessera_glsl::Stage;
+use tessera_jit::sample::{
+    BoundTexture, CompareFunc as SCompare, DepthMode as SDepth, Filter, SamplerState,
+    SamplerTable, Wrap as SWrap,
+};
+use tessera_jit::{CompiledProgram, Jit, JitOptions};
+use tessera_raster::abi::KernelEnv;
+use tessera_raster::state as rs;
+use tessera_raster::{
+    Draw, Elements, FragInput, FragmentKernel, Framebuffer, VertexKernel, VertexOutputs,
+};
+
+use crate::attribs::{ImmediatePrimitive, Pointer, PrimitiveMode};
+use crate::context::Context;
+use crate::error::GlError;
+use crate::fetch::{VertexInputs, VertexRange};
+use crate::gl::{self, GLenum, GLint, GLsizei, GLuint};
+use crate::math::transform_plane;
+use crate::pack::Executable;
+use crate::state::raster::{
+    BlendEquation, BlendFactor, CompareFunc, Face, FrontFace, ShadeModel, StencilFace,
+    StencilOp,
+};
+use crate::texture::object::TextureObject;
+use crate::texture::params::{DepthMode, MagFilter, MinFilter, Wrap};
+
+/// Loop back-edges one kernel task may take by default (a task shades 512 vertices or one
+/// 64x64 tile): a thousand iterations for every fragment of a tile, and bounded time for an
+/// endless loop. [`Context::set_loop_budget`] changes it.
+pub const DEFAULT_LOOP_BUDGET: i64 = 1 << 24;
+
+/// Why a draw did not complete.
+enum Failure {
+    /// A GL error (recorded), with what caused it.
+    Gl(GlError, String),
+    /// Something GL has no error for.
+    Other(String),
+}
+
+impl Failure {
+    fn gl(e: GlError, why: impl Into<String>) -> Self {
+        Failure::Gl(e, why.into())
+    }
+
+    fn message(&self) -> String {
+        match self {
+            Failure::Gl(e, why) => format!("{e}: {why}"),
+            Failure::Other(m) => m.clone(),
+        }
+    }
+}
+
+/// Buffers a draw reuses, so that steady-state draws allocate nothing.
+#[derive(Debug, Default)]
+pub(crate) struct Scratch {
+    inputs: VertexInputs,
+    indices: Vec<u32>,
+    unique: Vec<u32>,
+    derived: Vec<f32>,
+    frag_inputs: Vec<FragInput>,
+}
+
+/// Which vertices a draw reads.
+enum Source<'a> {
+    /// `glDrawArrays`.
+    Arrays { first: u32, count: u32 },
+    /// `glDrawElements`: the indices are in `Scratch::indices`.
+    Elements,
+    /// `glEnd`.
+    Immediate(&'a ImmediatePrimitive),
+}
+
+impl Context {
+    /// `glDrawArrays`. Errors are recorded as GL says; [`Context::draw_arrays_checked`]
+    /// also reports failures GL has no error for.
+    pub fn draw_arrays(&mut self, mode: GLenum, first: GLint, count: GLsizei) {
+        let _ = self.draw_arrays_checked(mode, first, count);
+    }
+
+    /// `glDrawArrays`, returning `Err` with a message when the draw raised a GL error (which
+    /// is recorded as well) or failed for a reason GL has no error for: a kernel that
+    /// exceeded the loop budget ("loop iteration limit exceeded"), a program the JIT could
+    /// not compile.
+    pub fn draw_arrays_checked(
+        &mut self,
+        mode: GLenum,
+        first: GLint,
+        count: GLsizei,
+    ) -> Result<(), String> {
+        let r = self.validated_arrays(mode, first, count);
+        self.finish_draw(r)
+    }
+
+    fn validated_arrays(
+        &mut self,
+        mode: GLenum,
+        first: GLint,
+        count: GLsizei,
+    ) -> Result<(), Failure> {
+        let mode = parse_mode(mode)?;
+        if count < 0 || first < 0 {
+            return Err(Failure::gl(
+                GlError::InvalidValue,
+                format!("glDrawArrays with first {first} and count {count}"),
+            ));
+        }
+        self.run(
+            mode,
+            Source::Arrays {
+                first: first as u32,
+                count: count as u32,
+            },
+        )
+    }
+
+    /// `glDrawElements` with `GL_UNSIGNED_BYTE`, `_SHORT` or `_INT` indices, read from the
+    /// element array buffer at offset `Pointer::Offset` when one is bound, else from client
+    /// memory. Errors are recorded as GL says.
+    pub fn draw_elements(&mut self, mode: GLenum, count: GLsizei, ty: GLenum, indices: &Pointer) {
+        let _ = self.draw_elements_checked(mode, count, ty, indices);
+    }
+
+    /// [`Context::draw_elements`], returning failures as [`Context::draw_arrays_checked`]
+    /// does.
+    pub fn draw_elements_checked(
+        &mut self,
+        mode: GLenum,
+        count: GLsizei,
+        ty: GLenum,
+        indices: &Pointer,
+    ) -> Result<(), String> {
+        let r = self.validated_elements(mode, None, count, ty, indices);
+        self.finish_draw(r)
+    }
+
+    /// `glDrawRangeElements`: as [`Context::draw_elements`], with `end < start`
+    /// `GL_INVALID_VALUE`. Indices outside `start..=end` are drawn (GL leaves them
+    /// undefined).
+    pub fn draw_range_elements(
+        &mut self,
+        mode: GLenum,
+        start: GLuint,
+        end: GLuint,
+        count: GLsizei,
+        ty: GLenum,
+        indices: &Pointer,
+    ) {
+        let r = self.validated_elements(mode, Some((start, end)), count, ty, indices);
+        let _ = self.finish_draw(r);
+    }
+
+    fn validated_elements(
+        &mut self,
+        mode: GLenum,
+        range: Option<(GLuint, GLuint)>,
+        count: GLsizei,
+        ty: GLenum,
+        indices: &Pointer,
+    ) -> Result<(), Failure> {
+        let mode = parse_mode(mode)?;
+        if count < 0 {
+            return Err(Failure::gl(
+                GlError::InvalidValue,
+                format!("glDrawElements with count {count}"),
+            ));
+        }
+        if let Some((start, end)) = range {
+            if end < start {
+                return Err(Failure::gl(
+                    GlError::InvalidValue,
+                    format!("glDrawRangeElements with end {end} < start {start}"),
+                ));
+            }
+        }
+        if !matches!(ty, gl::UNSIGNED_BYTE | gl::UNSIGNED_SHORT | gl::UNSIGNED_INT) {
+            return Err(Failure::gl(
+                GlError::InvalidEnum,
+                format!("index type {ty:#x} is not GL_UNSIGNED_BYTE, _SHORT or _INT"),
+            ));
+        }
+        if self.immediate.is_some() {
+            return Err(inside_begin_end());
+        }
+        let mut list = std::mem::take(&mut self.output.scratch.indices);
+        let read = self.read_indices(count, ty, indices, &mut list);
+        self.output.scratch.indices = list;
+        read.map_err(|e| {
+            Failure::gl(
+                e,
+                "the indices lie outside their buffer, or the pointer kind does not match the \
+                 GL_ELEMENT_ARRAY_BUFFER binding",
+            )
+        })?;
+        self.run(mode, Source::Elements)
+    }
+
+    /// `glEnd`'s draw.
+    pub(crate) fn draw_immediate(&mut self, prim: &ImmediatePrimitive) {
+        let r = self.run(prim.mode, Source::Immediate(prim));
+        let _ = self.finish_draw(r);
+    }
+
+    /// Records the outcome of a draw.
+    fn finish_draw(&mut self, r: Result<(), Failure>) -> Result<(), String> {
+        match r {
+            Ok(()) => {
+                self.output.last_failure = None;
+                Ok(())
+            }
+            Err(f) => {
+                if let Failure::Gl(e, _) = f {
+                    self.record(e);
+                }
+                let m = f.message();
+                self.output.last_failure = Some(m.clone());
+                Err(m)
+            }
+        }
+    }
+
+    /// Why the last draw call (including `glEnd`) failed, if it did: the GL error it raised
+    /// and its cause, or a failure GL has no error for, such as
+    /// "loop iteration limit exceeded".
+    pub fn last_draw_failure(&self) -> Option<&str> {
+        self.output.last_failure.as_deref()
+    }
+
+    /// Loop back-edges each kernel task of a draw may take before the draw fails with
+    /// "loop iteration limit exceeded" (default [`DEFAULT_LOOP_BUDGET`]; a task shades up
+    /// to 512 vertices or one 64x64 tile). Values below 1 are taken as 1.
+    pub fn set_loop_budget(&mut self, budget: i64) {
+        self.output.loop_budget = budget.max(1);
+    }
+
+    /// The common path of every draw after its argument checks.
+    fn run(&mut self, mode: PrimitiveMode, source: Source) -> Result<(), Failure> {
+        if self.immediate.is_some() {
+            return Err(inside_begin_end());
+        }
+        let cur = self.objects.current;
+        if cur != 0
+            && self
+                .objects
+                .programs
+                .get(&cur)
+                .is_none_or(|p| p.linked.is_none())
+        {
+            return Err(Failure::gl(
+                GlError::InvalidOperation,
+                format!("the current program {cur} is not successfully linked"),
+            ));
+        }
+        self.prepare_draw().map_err(|e| {
+            Failure::gl(
+                e,
+                "two samplers of different types use one texture unit, or the generated \
+                 fixed-function stage failed to build",
+            )
+        })?;
+        let empty = match source {
+            Source::Arrays { count, .. } => count == 0 || !self.arrays_emit_vertices(),
+            Source::Elements => {
+                self.output.scratch.indices.is_empty() || !self.arrays_emit_vertices()
+            }
+            Source::Immediate(p) => p.vertex_count() == 0,
+        };
+        if empty || self.output.fb.is_none() {
+            return Ok(());
+        }
+        let compiled = self.compile_current()?;
+        let mut scratch = std::mem::take(&mut self.output.scratch);
+        let Some(mut fb) = self.output.fb.take() else {
+            return Ok(());
+        };
+        let r = self.rasterize(mode, source, &compiled, &mut scratch, &mut fb);
+        self.output.fb = Some(fb);
+        self.output.scratch = scratch;
+        r
+    }
+
+    /// The kernels of the current executable, compiling them on first use.
+    fn compile_current(&mut self) -> Result<Arc<CompiledProgram>, Failure> {
+        let jit = match &self.output.jit {
+            Some(j) => j.clone(),
+            None => {
+                let j = Jit::new(JitOptions::default())
+                    .map(Arc::new)
+                    .map_err(|e| Failure::Other(format!("the JIT cannot start: {e}")))?;
+                self.output.jit = Some(j.clone());
+                j
+            }
+        };
+        let exe = self
+            .current_executable_mut()
+            .ok_or_else(|| Failure::Other("no executable after draw preparation".into()))?;
+        let compiled = exe
+            .compiled
+            .get_or_insert_with(|| jit.compile(&exe.program).map_err(|e| e.to_string()));
+        match compiled {
+            Ok(c) => Ok(c.clone()),
+            Err(m) => Err(Failure::Other(format!("kernel build failed: {m}"))),
+        }
+    }
+
+    fn rasterize(
+        &self,
+        mode: PrimitiveMode,
+        source: Source,
+        compiled: &CompiledProgram,
+        scratch: &mut Scratch,
+        fb: &mut Framebuffer,
+    ) -> Result<(), Failure> {
+        let exe = self
+            .current_executable()
+            .ok_or_else(|| Failure::Other("no executable after draw preparation".into()))?;
+        let program: &Program = &exe.program;
+        compiled
+            .prepare(exe.uniform_block(), &mut scratch.derived)
+            .map_err(|e| Failure::Other(format!("uniform prologue: {e}")))?;
+        let mut bound = self.bound_samplers(exe).into_iter();
+        let samplers = SamplerTable::new(compiled.samplers(), |_| bound.next().flatten());
+
+        let fetch_error = |e: GlError| {
+            Failure::gl(
+                e,
+                "an enabled array is unset, or too short for the vertices drawn",
+            )
+        };
+        let elements = match source {
+            Source::Arrays { first, count } => {
+                self.fetch_vertices(
+                    program,
+                    VertexRange::Range { first, count },
+                    &mut scratch.inputs,
+                )
+                .map_err(fetch_error)?;
+                Elements::Range { first: 0, count }
+            }
+            Source::Immediate(prim) => {
+                self.fetch_immediate(program, prim, &mut scratch.inputs)
+                    .map_err(fetch_error)?;
+                Elements::Range {
+                    first: 0,
+                    count: prim.vertex_count() as u32,
+                }
+            }
+            Source::Elements => {
+                let ix = &mut scratch.indices;
+                let (lo, hi) = ix
+                    .iter()
+                    .fold((u32::MAX, 0), |(lo, hi), &i| (lo.min(i), hi.max(i)));
+                let span = (hi - lo) as usize + 1;
+                // Fetch each referenced vertex once: the index range when it is dense, else
+                // the sorted distinct indices, and renumber the elements to match.
+                if span <= 2 * ix.len() + 64 {
+                    self.fetch_vertices(
+                        program,
+                        VertexRange::Range {
+                            first: lo,
+                            count: span as u32,
+                        },
+                        &mut scratch.inputs,
+                    )
+                    .map_err(fetch_error)?;
+                    ix.iter_mut().for_each(|i| *i -= lo);
+                } else {
+                    let u = &mut scratch.unique;
+                    u.clear();
+                    u.extend_from_slice(ix);
+                    u.sort_unstable();
+                    u.dedup();
+                    self.fetch_vertices(program, VertexRange::Indices(u), &mut scratch.inputs)
+                        .map_err(fetch_error)?;
+                    for i in ix.iter_mut() {
+                        *i = u.binary_search(i).unwrap_or(0) as u32;
+                    }
+                }
+                Elements::U32(&scratch.indices)
+            }
+        };
+
+        if program.varyings.len() != program.fragment.inputs.len() {
+            return Err(Failure::Other(format!(
+                "the link maps {} varyings but the fragment stage reads {} inputs",
+                program.varyings.len(),
+                program.fragment.inputs.len()
+            )));
+        }
+        scratch.frag_inputs.clear();
+        scratch
+            .frag_inputs
+            .extend(program.varyings.iter().map(|v| FragInput {
+                front: v.front,
+                back: v.back,
+                color: v.is_color,
+                // GL_CLAMP_VERTEX_COLOR is TRUE in a GL 2.1 context.
+                clamp: v.is_color,
+            }));
+
+        let state = self.raster_for_draw(program, fb);
+        let env = KernelEnv {
+            uniforms: exe.uniform_block().as_ptr(),
+            derived: scratch.derived.as_ptr(),
+            samplers: samplers.as_ptr(),
+        };
+        let vertex = VertexKernel {
+            func: compiled.vertex,
+            n_inputs: program.vertex.inputs.len() as u32,
+            n_outputs: program.vertex.outputs.len() as u32,
+        };
+        let fragment = FragmentKernel {
+            func: compiled.fragment,
+            n_inputs: program.fragment.inputs.len() as u32,
+            color_outputs: program.color_outputs,
+            writes_depth: program.frag_depth_slot.is_some(),
+            discards: program.discards,
+            broadcast: program.broadcast_color,
+        };
+        // SAFETY: the kernels were compiled by the JIT from `program`, whose vertex module
+        // has exactly these input and output slot counts and whose fragment module reads
+        // `fragment.inputs.len()` planes (the ABI of docs/kernel-abi.md); `env` points at
+        // the packed block of `program.block_words` words, the prologue's output and the
+        // sampler table, all of which outlive the draw below.
+        let kernels = unsafe { tessera_raster::Program::new(vertex, fragment, env) };
+        let draw = Draw {
+            program: &kernels,
+            vertices: scratch.inputs.data.as_slice(),
+            elements,
+            mode: raster_mode(mode),
+            outputs: VertexOutputs {
+                position: program.position_slot,
+                point_size: program.point_size_slot,
+                clip_vertex: program.clip_vertex_slot,
+            },
+            inputs: &scratch.frag_inputs,
+            state: &state,
+            loop_budget: self.output.loop_budget,
+        };
+        let result = match &self.output.renderer {
+            Some(r) => r.draw(fb, &draw),
+            None => tessera_raster::draw(fb, &draw, None),
+        };
+        result
+            .map(|_| ())
+            .map_err(|e| Failure::Other(e.to_string()))
+    }
+
+    /// The texture and sampler state of every sampler of `exe`, in sampler-table order
+    /// (vertex stage first); `None` for an incomplete texture, which samples as (0, 0, 0, 1).
+    fn bound_samplers(&self, exe: &Executable) -> Vec<Option<BoundTexture>> {
+        let p = &exe.program;
+        let mut out = Vec::with_capacity(p.vertex.samplers.len() + p.fragment.samplers.len());
+        for (stage, module) in [(Stage::Vertex, &p.vertex), (Stage::Fragment, &p.fragment)] {
+            for (i, s) in module.samplers.iter().enumerate() {
+                let unit = p
+                    .uniforms
+                    .get(s.unit_entry as usize)
+                    .and_then(|e| {
+                        exe.uniform_block()
+                            .get((e.offset + s.element * e.components) as usize)
+                    })
+                    .map_or(0, |w| w.to_bits() as usize);
+                out.push(
+                    self.sampler_texture(exe, stage, i as u32)
+                        .and_then(|t| self.bind(t, unit)),
+                );
+            }
+        }
+        out
+    }
+
+    /// `texture` as the sampler sees it on texture unit `unit`.
+    fn bind(&self, texture: &TextureObject, unit: usize) -> Option<BoundTexture> {
+        let sampled = texture.sampled()?;
+        let p = &texture.params;
+        let unit_bias = self.textures.fixed.get(unit).map_or(0.0, |u| u.lod_bias);
+        let (base, last) = sampled.levels;
+        let state = SamplerState {
+            wrap: p.wrap.map(sampler_wrap),
+            min_filter: match p.min_filter {
+                MinFilter::Nearest => Filter::Nearest,
+                MinFilter::Linear => Filter::Linear,
+                MinFilter::NearestMipmapNearest => Filter::NearestMipmapNearest,
+                MinFilter::LinearMipmapNearest => Filter::LinearMipmapNearest,
+                MinFilter::NearestMipmapLinear => Filter::NearestMipmapLinear,
+                MinFilter::LinearMipmapLinear => Filter::LinearMipmapLinear,
+            },
+            mag_filter: match p.mag_filter {
+                MagFilter::Nearest => Filter::Nearest,
+                MagFilter::Linear => Filter::Linear,
+            },
+            border: p.border_color,
+            lod_bias: p.lod_bias + unit_bias,
+            min_lod: p.min_lod,
+            max_lod: p.max_lod,
+            // The sampler's level 0 is the base level (`TextureObject::sampled`), and GL's
+            // LOD range is relative to the base level, so this shift changes nothing.
+            base_level: 0,
+            max_level: (last - base) as u32,
+            compare: p.compare.then(|| sampler_compare(p.compare_func)),
+            depth_mode: match p.depth_mode {
+                DepthMode::Luminance => SDepth::Luminance,
+                DepthMode::Intensity => SDepth::Intensity,
+                DepthMode::Alpha => SDepth::Alpha,
+            },
+        };
+        let b = BoundTexture::new(sampled.texture, state);
+        b.is_complete().then_some(b)
+    }
+
+    /// The rasterizer's state for a draw of `program` into `fb`.
+    fn raster_for_draw(&self, program: &Program, fb: &Framebuffer) -> rs::RasterState {
+        let r = &self.raster;
+        let config = self.draw_config();
+        let rect = |v: [i32; 4]| rs::Rect::new(v[0], v[1], v[2], v[3]);
+        // Without gl_ClipVertex the planes apply to the clip-space position: carried there by
+        // the inverse projection (p_eye = P^-1 p_clip, so plane_clip = plane_eye P^-1), as
+        // Mesa does for vertex programs.
+        let inverse_projection = (program.clip_vertex_slot.is_none()
+            && config.clip_planes.iter().any(Option::is_some))
+        .then(|| *self.transform.projection.top().clone().inverse());
+        let clip_planes = config
+            .clip_planes
+            .iter()
+            .flatten()
+            .map(|&p| match &inverse_projection {
+                Some(inv) => transform_plane(p, inv),
+                None => p,
+            })
+            .collect();
+        rs::RasterState {
+            viewport: rect(r.viewport),
+            depth_range: rs::DepthRange {
+                near: r.depth_range[0],
+                far: r.depth_range[1],
+            },
+            cull: r.cull.then_some(match r.cull_face {
+                Face::Front => rs::CullFace::Front,
+                Face::Back => rs::CullFace::Back,
+                Face::FrontAndBack => rs::CullFace::FrontAndBack,
+            }),
+            front_face: match r.front_face {
+                FrontFace::Ccw => rs::FrontFace::Ccw,
+                FrontFace::Cw => rs::FrontFace::Cw,
+            },
+            shade_model: match r.shade_model {
+                ShadeModel::Smooth => rs::ShadeModel::Smooth,
+                ShadeModel::Flat => rs::ShadeModel::Flat,
+            },
+            two_side: config.back_colors,
+            clip_planes,
+            point: rs::PointState {
+                size: r.point.size,
+                program_size: config.shader_point_size,
+                sprite: r.point.sprite,
+                origin: if r.point.sprite_origin_lower_left {
+                    rs::PointOrigin::LowerLeft
+                } else {
+                    rs::PointOrigin::UpperLeft
+                },
+            },
+            scissor: r.scissor_test.then(|| rect(r.scissor)),
+            alpha_test: r.alpha_test.then_some(rs::AlphaTest {
+                func: compare(r.alpha_func),
+                reference: r.alpha_ref,
+            }),
+            // GL: without a stencil (depth) buffer the test always passes and nothing is
+            // written, which is the test disabled.
+            stencil: (r.stencil_test && fb.has_stencil()).then(|| rs::StencilState {
+                front: stencil_face(&r.stencil[0]),
+                back: stencil_face(&r.stencil[1]),
+            }),
+            depth: (r.depth_test && fb.depth_format().is_some()).then_some(rs::DepthState {
+                func: compare(r.depth_func),
+                write: r.depth_mask,
+            }),
+            blend: r.blend.then_some(rs::BlendState {
+                src_rgb: blend_factor(r.blend_src[0]),
+                dst_rgb: blend_factor(r.blend_dst[0]),
+                src_alpha: blend_factor(r.blend_src[1]),
+                dst_alpha: blend_factor(r.blend_dst[1]),
+                eq_rgb: blend_equation(r.blend_equation[0]),
+                eq_alpha: blend_equation(r.blend_equation[1]),
+                color: r.blend_color,
+            }),
+            color_mask: r.color_mask,
+            draw_buffers: 1,
+        }
+    }
+}
+
+fn inside_begin_end() -> Failure {
+    Failure::gl(GlError::InvalidOperation, "draw call between glBegin and glEnd")
+}
+
+fn parse_mode(mode: GLenum) -> Result<PrimitiveMode, Failure> {
+    PrimitiveMode::from_gl(mode).ok_or_else(|| {
+        Failure::gl(
+            GlError::InvalidEnum,
+            format!("mode {mode:#x} is not a primitive type"),
+        )
+    })
+}
+
+fn raster_mode(m: PrimitiveMode) -> rs::PrimitiveMode {
+    match m {
+        PrimitiveMode::Points => rs::PrimitiveMode::Points,
+        PrimitiveMode::Lines => rs::PrimitiveMode::Lines,
+        PrimitiveMode::LineLoop => rs::PrimitiveMode::LineLoop,
+        PrimitiveMode::LineStrip => rs::PrimitiveMode::LineStrip,
+        PrimitiveMode::Triangles => rs::PrimitiveMode::Triangles,
+        PrimitiveMode::TriangleStrip => rs::PrimitiveMode::TriangleStrip,
+        PrimitiveMode::TriangleFan => rs::PrimitiveMode::TriangleFan,
+        PrimitiveMode::Quads => rs::PrimitiveMode::Quads,
+        PrimitiveMode::QuadStrip => rs::PrimitiveMode::QuadStrip,
+        PrimitiveMode::Polygon => rs::PrimitiveMode::Polygon,
+    }
+}
+
+fn compare(f: CompareFunc) -> rs::CompareFunc {
+    match f {
+        CompareFunc::Never => rs::CompareFunc::Never,
+        CompareFunc::Less => rs::CompareFunc::Less,
+        CompareFunc::Equal => rs::CompareFunc::Equal,
+        CompareFunc::Lequal => rs::CompareFunc::Lequal,
+        CompareFunc::Greater => rs::CompareFunc::Greater,
+        CompareFunc::Notequal => rs::CompareFunc::Notequal,
+        CompareFunc::Gequal => rs::CompareFunc::Gequal,
+        CompareFunc::Always => rs::CompareFunc::Always,
+    }
+}
+
+fn sampler_compare(f: CompareFunc) -> SCompare {
+    match f {
+        CompareFunc::Never => SCompare::Never,
+        CompareFunc::Less => SCompare::Less,
+        CompareFunc::Equal => SCompare::Equal,
+        CompareFunc::Lequal => SCompare::LEqual,
+        CompareFunc::Greater => SCompare::Greater,
+        CompareFunc::Notequal => SCompare::NotEqual,
+        CompareFunc::Gequal => SCompare::GEqual,
+        CompareFunc::Always => SCompare::Always,
+    }
+}
+
+fn sampler_wrap(w: Wrap) -> SWrap {
+    match w {
+        Wrap::Clamp => SWrap::Clamp,
+        Wrap::ClampToEdge => SWrap::ClampToEdge,
+        Wrap::ClampToBorder => SWrap::ClampToBorder,
+        Wrap::Repeat => SWrap::Repeat,
+        Wrap::MirroredRepeat => SWrap::MirroredRepeat,
+    }
+}
+
+fn stencil_op(o: StencilOp) -> rs::StencilOp {
+    match o {
+        StencilOp::Keep => rs::StencilOp::Keep,
+        StencilOp::Zero => rs::StencilOp::Zero,
+        StencilOp::Replace => rs::StencilOp::Replace,
+        StencilOp::Incr => rs::StencilOp::Incr,
+        StencilOp::Decr => rs::StencilOp::Decr,
+        StencilOp::Invert => rs::StencilOp::Invert,
+        StencilOp::IncrWrap => rs::StencilOp::IncrWrap,
+        StencilOp::DecrWrap => rs::StencilOp::DecrWrap,
+    }
+}
+
+fn stencil_face(s: &StencilFace) -> rs::StencilFace {
+    rs::StencilFace {
+        func: compare(s.func),
+        reference: s.reference,
+        value_mask: s.value_mask,
+        write_mask: s.write_mask,
+        fail: stencil_op(s.fail),
+        depth_fail: stencil_op(s.depth_fail),
+        depth_pass: stencil_op(s.depth_pass),
+    }
+}
+
+fn blend_factor(f: BlendFactor) -> rs::BlendFactor {
+    match f {
+        BlendFactor::Zero => rs::BlendFactor::Zero,
+        BlendFactor::One => rs::BlendFactor::One,
+        BlendFactor::SrcColor => rs::BlendFactor::SrcColor,
+        BlendFactor::OneMinusSrcColor => rs::BlendFactor::OneMinusSrcColor,
+        BlendFactor::DstColor => rs::BlendFactor::DstColor,
+        BlendFactor::OneMinusDstColor => rs::BlendFactor::OneMinusDstColor,
+        BlendFactor::SrcAlpha => rs::BlendFactor::SrcAlpha,
+        BlendFactor::OneMinusSrcAlpha => rs::BlendFactor::OneMinusSrcAlpha,
+        BlendFactor::DstAlpha => rs::BlendFactor::DstAlpha,
+        BlendFactor::OneMinusDstAlpha => rs::BlendFactor::OneMinusDstAlpha,
+        BlendFactor::ConstantColor => rs::BlendFactor::ConstantColor,
+        BlendFactor::OneMinusConstantColor => rs::BlendFactor::OneMinusConstantColor,
+        BlendFactor::ConstantAlpha => rs::BlendFactor::ConstantAlpha,
+        BlendFactor::OneMinusConstantAlpha => rs::BlendFactor::OneMinusConstantAlpha,
+        BlendFactor::SrcAlphaSaturate => rs::BlendFactor::SrcAlphaSaturate,
+    }
+}
+
+fn blend_equation(e: BlendEquation) -> rs::BlendEquation {
+    match e {
+        BlendEquation::Add => rs::BlendEquation::Add,
+        BlendEquation::Subtract => rs::BlendEquation::Subtract,
+        BlendEquation::ReverseSubtract => rs::BlendEquation::ReverseSubtract,
+        BlendEquation::Min => rs::BlendEquation::Min,
+        BlendEquation::Max => rs::BlendEquation::Max,
+    }
+}
