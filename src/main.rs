@@ -1,16 +1,25 @@
 //! `tessera`: the command-line front of Tessera.
 //!
 //! - `tessera check [--stage vert|frag] FILE...`: compile shaders, print their info logs.
-//! - `tessera run PATH...`: run the conformance tests found under the paths.
+//! - `tessera run PATH...`: run the conformance tests found under the paths (piglit
+//!   `.shader_test` files and glslparsertests), in parallel, in this process.
+//! - `tessera render SCENE [--size WxH] [-o out.png] [--frames N] [--threads N]`: render a
+//!   scene file, print build and frame times.
+//! - `tessera merge FILE... -o OUT`: combine piglit results files (e.g. of shards).
 //! - `tessera` with no arguments: the bundled default job.
 
 mod check;
 mod run;
+mod runner;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand, ValueEnum};
+
+/// Counts each test's heap (see `runner::memory`), so a test over its budget is reported.
+#[global_allocator]
+static ALLOC: runner::memory::CountingAlloc = runner::memory::CountingAlloc;
 
 /// A CPU implementation of the OpenGL 2.x shading pipeline.
 #[derive(Parser, Debug)]
@@ -40,19 +49,132 @@ enum Command {
         #[arg(required = true)]
         files: Vec<PathBuf>,
     },
-    /// Run the conformance tests (piglit glslparsertest files) found under the paths.
+    /// Run the conformance tests found under the paths: piglit .shader_test files (as
+    /// shader_runner runs them) and glslparsertest .vert/.frag files.
     Run {
         /// Files or directories.
         #[arg(required = true)]
         paths: Vec<PathBuf>,
+        /// Suite root: test names, shards and expectation paths are relative to it
+        /// (default: the directory above `tests/` or `generated_tests/` on the first path).
+        #[arg(long)]
+        root: Option<PathBuf>,
+        /// Worker threads (default: one per CPU).
+        #[arg(short, long)]
+        jobs: Option<usize>,
+        /// Per-test timeout in seconds; a test over it is reported and the run goes on.
+        #[arg(long, default_value_t = 10.0)]
+        timeout: f64,
+        /// Per-test heap budget in MiB for tests without `rlimit` in [require].
+        #[arg(long, default_value_t = 2048)]
+        memory_budget: u64,
+        /// Run only shard K of N (by a stable hash of the path), e.g. `--shard 2/8`.
+        #[arg(long, value_name = "K/N")]
+        shard: Option<String>,
+        /// Known results (`path,status # reason` lines): the exit status is 0 exactly when
+        /// the run matches them.
+        #[arg(long, value_name = "FILE")]
+        expect: Option<PathBuf>,
+        /// Write piglit's results JSON (readable by `piglit summary`).
+        #[arg(long, value_name = "FILE")]
+        results: Option<PathBuf>,
+        /// Write JUnit XML.
+        #[arg(long, value_name = "FILE")]
+        junit: Option<PathBuf>,
+        /// Write, for each failing probe, a PNG of the frame and one marking the bad pixels.
+        #[arg(long, value_name = "DIR")]
+        save_failures: Option<PathBuf>,
+        /// Only one kind of test.
+        #[arg(long, value_enum)]
+        only: Option<KindArg>,
+        /// Print each failure's full log (compile logs, every failed probe, GL errors).
+        #[arg(short, long)]
+        verbose: bool,
+        /// No progress bar or progress lines.
+        #[arg(short, long)]
+        quiet: bool,
     },
+    /// Render a scene file (see docs/scenes.md) to a PNG; with --frames, time the frames.
+    Render {
+        /// The scene file (`.toml`).
+        scene: PathBuf,
+        /// Framebuffer size WxH (default: the scene's `size`).
+        #[arg(long, value_name = "WxH")]
+        size: Option<String>,
+        /// The PNG to write (default: <scene name>.png).
+        #[arg(short, long, value_name = "FILE")]
+        output: Option<PathBuf>,
+        /// Timed frames after one warm-up; prints build and frame times.
+        #[arg(long, value_name = "N")]
+        frames: Option<u32>,
+        /// Rasterizer threads (default: one per CPU).
+        #[arg(long, value_name = "N")]
+        threads: Option<usize>,
+    },
+    /// Combine piglit results files (e.g. the shards of one run) into one.
+    Merge {
+        /// Results files.
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+        /// The merged file.
+        #[arg(short, long, value_name = "FILE")]
+        output: PathBuf,
+    },
+}
+
+/// A kind of conformance test.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum KindArg {
+    /// piglit `.shader_test` files.
+    ShaderTest,
+    /// glslparsertest `.vert` / `.frag` files.
+    GlslParser,
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
         Some(Command::Check { stage, files }) => check::run(stage, &files),
-        Some(Command::Run { paths }) => run::run(&paths),
+        Some(Command::Run {
+            paths,
+            root,
+            jobs,
+            timeout,
+            memory_budget,
+            shard,
+            expect,
+            results,
+            junit,
+            save_failures,
+            only,
+            verbose,
+            quiet,
+        }) => run::run(run::RunArgs {
+            paths,
+            root,
+            jobs,
+            timeout,
+            memory_budget_mib: memory_budget,
+            shard,
+            expect,
+            results,
+            junit,
+            save_failures,
+            only: only.map(|k| match k {
+                KindArg::ShaderTest => runner::Kind::ShaderTest,
+                KindArg::GlslParser => runner::Kind::GlslParser,
+            }),
+            verbose,
+            quiet,
+        }),
+        Some(Command::Merge { files, output }) => run::merge(&files, &output),
+        Some(Command::Render {
+            scene,
+            size,
+            output,
+            frames,
+            threads,
+        }) => tessera::render::cli(&scene, size.as_deref(), output.as_deref(), frames, threads),
         None => check::run(None, &bundled_shaders()),
     }
 }

@@ -1,145 +1,232 @@
-//! `tessera run`: find conformance tests under the given paths, run them in parallel in this
-//! process, print one line per failing test and a summary line `N passed, N failed, N skipped`.
+//! `tessera run` and `tessera merge`: the command-line side of [`crate::runner`] (arguments,
+//! what is printed, exit status).
 //!
-//! Test kinds: piglit's glslparsertest files (`.vert`/`.frag` with a `[config]` comment block).
-//! Each test runs isolated: a panic inside the compiler becomes that test's failure (named as
-//! a crash) and the run goes on.
+//! Output of `run`: one line per test that did not pass or skip (`FAIL path: reason`,
+//! `CRASH ...`, `TIMEOUT ...`, `WARN ...`, marked `[expected]` when the expectation file lists
+//! it), then with `--expect` the differences from it, then the summary line
+//! `N passed, N failed (N crashed, N timed out), N skipped in T s`.
+//!
+//! Exit status: with `--expect`, 0 exactly when every result matches the file; without, 0
+//! when nothing failed. 2 for usage errors (no tests, unreadable files).
 
-use std::panic::{catch_unwind, AssertUnwindSafe};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::ExitCode;
-use std::time::Instant;
+use std::time::Duration;
 
-use rayon::prelude::*;
-use tessera_glsl::conformance;
+use crate::runner::expect::Expectations;
+use crate::runner::progress::Progress;
+use crate::runner::results::{self, Status};
+use crate::runner::shard::Shard;
+use crate::runner::{self, Kind, Options};
 
-/// The verdict of one test.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub enum Verdict {
-    /// The outcome matched the expectation.
-    Pass,
-    /// It did not; the reason says how.
-    Fail(String),
-    /// The test needs something this build does not provide.
-    Skip(String),
-    /// The code under test panicked.
-    Crash(String),
+/// Arguments of `tessera run`.
+#[derive(Debug)]
+pub struct RunArgs {
+    /// Files and directories.
+    pub paths: Vec<PathBuf>,
+    /// Suite root for names, shards and expectations (default: detected).
+    pub root: Option<PathBuf>,
+    /// Worker threads (default: the number of CPUs).
+    pub jobs: Option<usize>,
+    /// Per-test timeout in seconds.
+    pub timeout: f64,
+    /// Per-test heap budget in MiB (when the test has no `rlimit`).
+    pub memory_budget_mib: u64,
+    /// `K/N`.
+    pub shard: Option<String>,
+    /// Expectation file.
+    pub expect: Option<PathBuf>,
+    /// piglit results JSON to write.
+    pub results: Option<PathBuf>,
+    /// JUnit XML to write.
+    pub junit: Option<PathBuf>,
+    /// Directory for failing-probe PNGs.
+    pub save_failures: Option<PathBuf>,
+    /// Only this kind of test.
+    pub only: Option<Kind>,
+    /// Print the full log of each failure.
+    pub verbose: bool,
+    /// No progress output.
+    pub quiet: bool,
 }
 
-/// GLSL versions Tessera implements.
-const SUPPORTED_GLSL: [u32; 2] = [110, 120];
-
-/// Extensions a glslparsertest may require that Tessera provides.
-const SUPPORTED_EXTENSIONS: &[&str] = &["GL_ARB_texture_rectangle", "GL_ARB_draw_buffers"];
-
-/// Every test file under `paths` (files given directly are taken as they are), sorted.
-pub fn collect(paths: &[PathBuf]) -> Vec<PathBuf> {
-    let mut out = Vec::new();
-    for p in paths {
-        if p.is_dir() {
-            out.extend(conformance::collect(p));
-        } else {
-            out.push(p.clone());
-        }
-    }
-    out.sort();
-    out.dedup();
-    out
-}
-
-/// Runs one glslparsertest file.
-fn run_parser_test(path: &Path) -> Verdict {
-    let text = match std::fs::read(path) {
-        Ok(b) => String::from_utf8_lossy(&b).into_owned(),
-        Err(e) => return Verdict::Fail(format!("cannot read: {e}")),
-    };
-    let config = match conformance::parse_config(&text) {
-        Ok(c) => c,
-        Err(e) => return Verdict::Fail(format!("malformed test: {e}")),
-    };
-    if !SUPPORTED_GLSL.contains(&config.glsl_version) {
-        return Verdict::Skip(format!(
-            "GLSL {}.{:02} is not supported",
-            config.glsl_version / 100,
-            config.glsl_version % 100
-        ));
-    }
-    if let Some(ext) = config
-        .require_extensions
-        .iter()
-        .find(|e| !e.starts_with('!') && !SUPPORTED_EXTENSIONS.contains(&e.as_str()))
-    {
-        return Verdict::Skip(format!("{ext} is not supported"));
-    }
-    match conformance::run(path, &text) {
-        None => Verdict::Skip("not a test file".into()),
-        Some(Err(e)) => Verdict::Fail(format!("malformed test: {e}")),
-        Some(Ok(o)) if o.passed() => Verdict::Pass,
-        Some(Ok(o)) => {
-            let first = o.log.lines().find(|l| l.contains("error")).unwrap_or("");
-            Verdict::Fail(if o.config.expect_pass {
-                format!("expected to compile, but: {first}")
-            } else {
-                "expected a compile/link error, but it compiled".into()
-            })
-        }
-    }
-}
-
-/// Runs one test, turning a panic into a [`Verdict::Crash`].
-fn run_isolated(path: &Path) -> Verdict {
-    match catch_unwind(AssertUnwindSafe(|| run_parser_test(path))) {
-        Ok(v) => v,
-        Err(payload) => {
-            let msg = payload
-                .downcast_ref::<String>()
-                .cloned()
-                .or_else(|| payload.downcast_ref::<&str>().map(|s| s.to_string()))
-                .unwrap_or_else(|| "panic".into());
-            Verdict::Crash(msg)
-        }
-    }
+fn usage(msg: String) -> ExitCode {
+    eprintln!("tessera run: {msg}");
+    ExitCode::from(2)
 }
 
 /// The `run` command.
-pub fn run(paths: &[PathBuf]) -> ExitCode {
-    let files = collect(paths);
-    if files.is_empty() {
-        eprintln!("no tests found under the given paths");
-        return ExitCode::from(2);
+pub fn run(args: RunArgs) -> ExitCode {
+    let Some(first) = args.paths.first() else {
+        return usage("no paths given".into());
+    };
+    let root = args
+        .root
+        .clone()
+        .map(|r| std::path::absolute(&r).unwrap_or(r))
+        .unwrap_or_else(|| runner::default_root(first));
+    let shard = match args.shard.as_deref().map(Shard::parse).transpose() {
+        Ok(s) => s,
+        Err(e) => return usage(e),
+    };
+    if !(args.timeout > 0.0 && args.timeout.is_finite()) {
+        return usage(format!("--timeout must be a positive number of seconds, got {}", args.timeout));
     }
-    // Keep the default panic message off stderr for crashes we report ourselves.
-    let hook = std::panic::take_hook();
-    std::panic::set_hook(Box::new(|_| {}));
-    let start = Instant::now();
-    let verdicts: Vec<(PathBuf, Verdict)> = files
-        .par_iter()
-        .map(|p| (p.clone(), run_isolated(p)))
-        .collect();
-    std::panic::set_hook(hook);
+    let expectations = match &args.expect {
+        Some(p) => match std::fs::read_to_string(p) {
+            Ok(text) => match Expectations::parse(p, &text, &root) {
+                Ok(e) => Some(e),
+                Err(e) => return usage(e),
+            },
+            Err(e) => return usage(format!("{}: {e}", p.display())),
+        },
+        None => None,
+    };
+    let mut tests = match runner::discover(&args.paths, &root, args.only) {
+        Ok(t) => t,
+        Err(e) => return usage(e),
+    };
+    if tests.is_empty() {
+        return usage("no tests found under the given paths".into());
+    }
+    // An empty shard is normal (more shards than tests in a directory) and runs nothing.
+    if let Some(s) = shard {
+        tests.retain(|t| s.contains(&t.rel));
+    }
+    let opts = Options {
+        jobs: args
+            .jobs
+            .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get())),
+        timeout: Duration::from_secs_f64(args.timeout),
+        memory_budget: args.memory_budget_mib.saturating_mul(1 << 20),
+    };
+    let mut progress = Progress::new(tests.len(), args.quiet);
+    let run = match runner::run_tests(tests, &opts, |r| progress.finished(r.outcome.status)) {
+        Ok(r) => r,
+        Err(e) => {
+            progress.finish();
+            eprintln!("tessera run: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    progress.finish();
 
-    let (mut passed, mut failed, mut skipped) = (0, 0, 0);
-    for (path, v) in &verdicts {
-        match v {
-            Verdict::Pass => passed += 1,
-            Verdict::Skip(_) => skipped += 1,
-            Verdict::Fail(why) => {
-                failed += 1;
-                println!("FAIL {}: {why}", path.display());
-            }
-            Verdict::Crash(why) => {
-                failed += 1;
-                println!("CRASH {}: {why}", path.display());
+    for r in &run.results {
+        let label = match r.outcome.status {
+            Status::Pass | Status::Skip => continue,
+            Status::Fail => "FAIL",
+            Status::Warn => "WARN",
+            Status::Crash => "CRASH",
+            Status::Timeout => "TIMEOUT",
+        };
+        let known = expectations
+            .as_ref()
+            .and_then(|e| e.get(&r.rel))
+            .is_some_and(|e| e.status == r.outcome.status);
+        println!(
+            "{label} {}: {}{}",
+            r.rel,
+            r.outcome.reason,
+            if known { " [expected]" } else { "" }
+        );
+        if args.verbose && !r.outcome.log.is_empty() {
+            for l in r.outcome.log.lines() {
+                println!("    {l}");
             }
         }
     }
-    println!(
-        "{passed} passed, {failed} failed, {skipped} skipped ({:.2} s)",
-        start.elapsed().as_secs_f64()
-    );
-    if failed == 0 {
+
+    let mut ok = true;
+    let mut io_error = false;
+    if let Some(e) = &expectations {
+        let report = e.check(&run.results);
+        for m in &report.mismatches {
+            let what = if m.got == Status::Pass {
+                "unexpected pass".to_string()
+            } else {
+                format!("expected {}, got {}", m.expected, m.got)
+            };
+            println!("UNEXPECTED {}: {what}{}", m.rel, if m.reason.is_empty() { String::new() } else { format!(": {}", m.reason) });
+        }
+        if shard.is_none() && !report.unmatched.is_empty() {
+            println!(
+                "note: {} expectation entries match no test that ran (first: {})",
+                report.unmatched.len(),
+                report.unmatched[0]
+            );
+        }
+        ok = report.mismatches.is_empty();
+        println!(
+            "{} result(s) differ from {} ({} entries)",
+            report.mismatches.len(),
+            args.expect.as_ref().map(|p| p.display().to_string()).unwrap_or_default(),
+            e.len()
+        );
+    }
+    let counts = runner::counts(&run.results);
+    if expectations.is_none() {
+        ok = counts.failed() == 0;
+    }
+    if let Some(p) = &args.results {
+        let name = p
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "tessera".into());
+        if let Err(e) = results::write_json(p, &results::piglit_json(&run, &name)) {
+            eprintln!("tessera run: {e}");
+            io_error = true;
+        }
+    }
+    if let Some(p) = &args.junit {
+        if let Err(e) = std::fs::write(p, results::junit_xml(&run)) {
+            eprintln!("tessera run: {}: {e}", p.display());
+            io_error = true;
+        }
+    }
+    if let Some(dir) = &args.save_failures {
+        match runner::save_failures(&run, dir) {
+            Ok(files) if !files.is_empty() => {
+                println!("wrote {} PNG files to {}", files.len(), dir.display())
+            }
+            Ok(_) => {}
+            Err(e) => {
+                eprintln!("tessera run: {e}");
+                io_error = true;
+            }
+        }
+    }
+    let secs = run
+        .end
+        .duration_since(run.start)
+        .unwrap_or_default()
+        .as_secs_f64();
+    println!("{counts} in {secs:.2} s");
+    if io_error {
+        ExitCode::from(2)
+    } else if ok {
         ExitCode::SUCCESS
     } else {
         ExitCode::from(1)
     }
+}
+
+/// The `merge` command: combines results files into `out` and prints the summary line.
+pub fn merge(files: &[PathBuf], out: &PathBuf) -> ExitCode {
+    let merged = match runner::merge::merge(files) {
+        Ok(m) => m,
+        Err(e) => return usage_merge(e),
+    };
+    for d in &merged.duplicates {
+        eprintln!("tessera merge: `{d}' appears in several files; kept the last");
+    }
+    if let Err(e) = results::write_json(out, &merged.value) {
+        return usage_merge(e);
+    }
+    println!("{}", merged.counts);
+    ExitCode::SUCCESS
+}
+
+fn usage_merge(msg: String) -> ExitCode {
+    eprintln!("tessera merge: {msg}");
+    ExitCode::from(2)
 }

@@ -1,0 +1,518 @@
+//! The conformance test runner behind `tessera run`: piglit's `.shader_test` files (what
+//! shader_runner runs) and glslparsertest files, thousands of them, in one process.
+//!
+//! Pipeline: [`discover`] the test files under the given paths and name them as piglit does
+//! (relative to the suite root: `tests/spec/glsl-1.10/execution/foo.shader_test` is
+//! `spec@glsl-1.10@execution@foo`); keep one [`shard`]; run them on a thread pool
+//! ([`schedule`]), each in its own engine context ([`exec`]) and isolated (panics, timeouts,
+//! memory); report one line per failure, the summary `N passed, N failed, N skipped`,
+//! optionally piglit's results JSON and JUnit XML ([`results`]), PNGs of failing probes, and
+//! the comparison with an expectation file ([`expect`]).
+//!
+//! Modules: [`shader_test`] (the format, parsed to plain data; [`scan`] reads numbers like
+//! piglit's C code), [`exec`] (commands to engine calls), [`probe`] and [`textures`] (piglit's
+//! probe arithmetic and texture generators), [`glslparser`], [`merge`], [`progress`],
+//! [`memory`] (the counting allocator the binary installs).
+//!
+//! Non-goals: a test scheduler across machines (see `docs/running-suites.md` for CI matrices
+//! and Slurm arrays over `--shard`), GL features beyond 2.1 (tests needing them skip, as on a
+//! GL 2.1 driver), piglit's C-level tests.
+
+pub mod exec;
+pub mod expect;
+pub mod glslparser;
+pub mod memory;
+pub mod merge;
+pub mod probe;
+pub mod progress;
+pub mod results;
+pub mod scan;
+pub mod schedule;
+pub mod shader_test;
+pub mod shard;
+pub mod textures;
+
+use std::collections::{HashMap, HashSet};
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::time::{Duration, SystemTime};
+
+use tessera_engine::{gl, Context};
+
+use results::{Counts, Outcome, Run, Status, TestResult};
+use schedule::Cancel;
+use shader_test::Requirement;
+
+/// What the engine offers, asked once per process (as shader_runner asks its context).
+#[derive(Clone, Debug)]
+pub struct Capabilities {
+    /// `GL_VERSION` as 10 * major + minor.
+    pub gl_version: u32,
+    /// `GL_SHADING_LANGUAGE_VERSION` as 100 * major + minor.
+    pub glsl_version: u32,
+    extensions: HashSet<String>,
+    limits: HashMap<&'static str, i64>,
+}
+
+/// GL limits a `[require]` section may name, with their enumerants. shader_runner queries
+/// `GL_MAX_VERTEX_OUTPUT_COMPONENTS` only on GL 3.2 and `GL_NUM_PROGRAM_BINARY_FORMATS` only
+/// with `GL_ARB_get_program_binary`, so on GL 2.1 they are 0.
+const LIMITS: &[(&str, Option<gl::GLenum>)] = &[
+    ("GL_MAX_VERTEX_OUTPUT_COMPONENTS", None),
+    ("GL_NUM_PROGRAM_BINARY_FORMATS", None),
+    ("GL_MAX_FRAGMENT_UNIFORM_COMPONENTS", Some(gl::MAX_FRAGMENT_UNIFORM_COMPONENTS)),
+    ("GL_MAX_VERTEX_UNIFORM_COMPONENTS", Some(gl::MAX_VERTEX_UNIFORM_COMPONENTS)),
+    ("GL_MAX_VERTEX_ATTRIBS", Some(gl::MAX_VERTEX_ATTRIBS)),
+    ("GL_MAX_VARYING_COMPONENTS", Some(gl::MAX_VARYING_COMPONENTS)),
+    ("GL_MAX_VARYING_FLOATS", Some(gl::MAX_VARYING_FLOATS)),
+    ("GL_MAX_TEXTURE_IMAGE_UNITS", Some(gl::MAX_TEXTURE_IMAGE_UNITS)),
+    ("GL_MAX_VERTEX_TEXTURE_IMAGE_UNITS", Some(gl::MAX_VERTEX_TEXTURE_IMAGE_UNITS)),
+    ("GL_MAX_COMBINED_TEXTURE_IMAGE_UNITS", Some(gl::MAX_COMBINED_TEXTURE_IMAGE_UNITS)),
+    ("GL_MAX_TEXTURE_COORDS", Some(gl::MAX_TEXTURE_COORDS)),
+    ("GL_MAX_TEXTURE_UNITS", Some(gl::MAX_TEXTURE_UNITS)),
+    ("GL_MAX_TEXTURE_SIZE", Some(gl::MAX_TEXTURE_SIZE)),
+    ("GL_MAX_3D_TEXTURE_SIZE", Some(gl::MAX_3D_TEXTURE_SIZE)),
+    ("GL_MAX_CUBE_MAP_TEXTURE_SIZE", Some(gl::MAX_CUBE_MAP_TEXTURE_SIZE)),
+    ("GL_MAX_RECTANGLE_TEXTURE_SIZE", Some(gl::MAX_RECTANGLE_TEXTURE_SIZE)),
+    ("GL_MAX_DRAW_BUFFERS", Some(gl::MAX_DRAW_BUFFERS)),
+    ("GL_MAX_LIGHTS", Some(gl::MAX_LIGHTS)),
+    ("GL_MAX_CLIP_PLANES", Some(gl::MAX_CLIP_PLANES)),
+];
+
+impl Capabilities {
+    /// Asks a fresh engine context.
+    pub fn tessera() -> Self {
+        let mut ctx = Context::new();
+        let version = |s: Option<&str>, scale: u32| -> u32 {
+            let s = s.unwrap_or("");
+            let mut c = scan::Cursor::new(s);
+            match (c.scanf_int(), c.punct('.'), c.scanf_int()) {
+                (Some(maj), true, Some(min)) => (maj.max(0) as u32) * scale + min.max(0) as u32,
+                _ => 0,
+            }
+        };
+        let gl_version = version(ctx.get_string(gl::VERSION), 10);
+        let glsl_version = version(ctx.get_string(gl::SHADING_LANGUAGE_VERSION), 100);
+        let extensions = ctx
+            .get_string(gl::EXTENSIONS)
+            .unwrap_or("")
+            .split_whitespace()
+            .map(str::to_string)
+            .collect();
+        let limits = LIMITS
+            .iter()
+            .map(|&(name, pname)| {
+                let v = pname
+                    .and_then(|p| ctx.get_integerv(p).first().copied())
+                    .unwrap_or(0);
+                (name, i64::from(v))
+            })
+            .collect();
+        Self {
+            gl_version,
+            glsl_version,
+            extensions,
+            limits,
+        }
+    }
+
+    /// Whether `GL_EXTENSIONS` lists `name` (case-sensitive, as GL names are).
+    pub fn has_extension(&self, name: &str) -> bool {
+        self.extensions.contains(name)
+    }
+
+    /// The value of a limit by its GL name, if the runner knows it.
+    pub fn limit(&self, name: &str) -> Option<i64> {
+        self.limits.get(name).copied()
+    }
+}
+
+/// Checks `[require]` as shader_runner's `process_requirement` does: `Err` is the skip (or,
+/// for names no GL knows, the failure) with shader_runner's message. `Ok` carries the heap
+/// budget an `rlimit` line sets.
+pub fn check_requirements(
+    req: &shader_test::Require,
+    caps: &Capabilities,
+) -> Result<Option<u64>, Outcome> {
+    let skip = |m: String| Err(Outcome::new(Status::Skip, m));
+    let mut budget = None;
+    for r in &req.items {
+        match &r.item {
+            Requirement::Glsl(v) => {
+                if v.es || !v.cmp.holds(i64::from(caps.glsl_version), i64::from(v.num)) {
+                    return skip(format!(
+                        "Test requires GLSL{} {} {}.{:02}. Actual version GLSL {}.{:02}.",
+                        if v.es { " ES" } else { "" },
+                        v.cmp.as_str(),
+                        v.num / 100,
+                        v.num % 100,
+                        caps.glsl_version / 100,
+                        caps.glsl_version % 100
+                    ));
+                }
+            }
+            Requirement::Gl(v) => {
+                if v.es || v.core || !v.cmp.holds(i64::from(caps.gl_version), i64::from(v.num)) {
+                    return skip(format!(
+                        "Test requires GL{}{} {} {}.{}. Actual version is GL {}.{} (compatibility).",
+                        if v.es { " ES" } else { "" },
+                        if v.core { " CORE" } else { "" },
+                        v.cmp.as_str(),
+                        v.num / 10,
+                        v.num % 10,
+                        caps.gl_version / 10,
+                        caps.gl_version % 10
+                    ));
+                }
+            }
+            Requirement::Limit { name, cmp, value } => {
+                let Some(actual) = caps.limit(name) else {
+                    return Err(Outcome::new(
+                        Status::Fail,
+                        format!("line {}: unknown GL enum `{name}'", r.line),
+                    ));
+                };
+                if !cmp.holds(actual, *value) {
+                    return skip(format!(
+                        "Test requires {name} {} {value}. The driver supports {actual}.",
+                        cmp.as_str()
+                    ));
+                }
+            }
+            Requirement::Extension { name, present } => {
+                if caps.has_extension(name) != *present {
+                    return skip(if *present {
+                        format!("Test requires unsupported extension {name}")
+                    } else {
+                        format!("Test requires the absence of extension {name}")
+                    });
+                }
+            }
+            Requirement::Rlimit(bytes) => budget = Some(*bytes),
+            Requirement::Unsupported(what) => return skip(format!("Test requires {what}")),
+        }
+    }
+    Ok(budget)
+}
+
+/// The kind of a test file.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kind {
+    /// `.shader_test`.
+    ShaderTest,
+    /// A glslparsertest `.vert` / `.frag`.
+    GlslParser,
+}
+
+/// A test file found under the paths.
+#[derive(Clone, Debug)]
+pub struct TestFile {
+    /// Its path.
+    pub path: PathBuf,
+    /// The path relative to the suite root, `/`-separated.
+    pub rel: String,
+    /// piglit's name for it.
+    pub name: String,
+    /// What it is.
+    pub kind: Kind,
+}
+
+/// The suite root for `path`: the directory above the outermost `tests` or
+/// `generated_tests` directory on the path (piglit's layout, and this repository's), or the
+/// path itself (its directory, for a file).
+pub fn default_root(path: &Path) -> PathBuf {
+    let abs = std::path::absolute(path).unwrap_or_else(|_| path.to_path_buf());
+    let mut root = None;
+    for a in abs.ancestors() {
+        if matches!(
+            a.file_name().and_then(|n| n.to_str()),
+            Some("tests" | "generated_tests")
+        ) {
+            root = a.parent().map(Path::to_path_buf);
+        }
+    }
+    root.unwrap_or_else(|| {
+        if abs.is_dir() {
+            abs
+        } else {
+            abs.parent().map(Path::to_path_buf).unwrap_or(abs)
+        }
+    })
+}
+
+fn rel_path(path: &Path, root: &Path) -> String {
+    let abs = std::path::absolute(path).unwrap_or_else(|_| path.to_path_buf());
+    let rel = abs.strip_prefix(root).unwrap_or(&abs);
+    rel.components()
+        .map(|c| c.as_os_str().to_string_lossy())
+        .collect::<Vec<_>>()
+        .join("/")
+}
+
+/// piglit's test name for a root-relative path: without the leading `tests/` or
+/// `generated_tests/`, without `.shader_test`, `/` as `@`, lower case.
+pub fn test_name(rel: &str) -> String {
+    let r = rel
+        .strip_prefix("tests/")
+        .or_else(|| rel.strip_prefix("generated_tests/"))
+        .unwrap_or(rel);
+    let r = r.strip_suffix(".shader_test").unwrap_or(r);
+    r.replace('/', "@").to_lowercase()
+}
+
+fn kind_of(path: &Path) -> Option<Kind> {
+    match path.extension().and_then(|e| e.to_str()) {
+        Some("shader_test") => Some(Kind::ShaderTest),
+        Some("vert" | "frag") => Some(Kind::GlslParser),
+        _ => None,
+    }
+}
+
+/// The test files under `paths` (directories recursively; files as given), sorted by
+/// relative path. `.vert`/`.frag` files without a `[config]` block are shaders other tests
+/// use, not tests, and are left out. `only` keeps one kind.
+pub fn discover(paths: &[PathBuf], root: &Path, only: Option<Kind>) -> Result<Vec<TestFile>, String> {
+    let mut found = Vec::new();
+    for p in paths {
+        if p.is_dir() {
+            let mut stack = vec![p.clone()];
+            while let Some(d) = stack.pop() {
+                let rd = std::fs::read_dir(&d).map_err(|e| format!("{}: {e}", d.display()))?;
+                for e in rd.flatten() {
+                    let path = e.path();
+                    if path.is_dir() {
+                        stack.push(path);
+                    } else if let Some(k) = kind_of(&path) {
+                        found.push((path, k));
+                    }
+                }
+            }
+        } else if p.is_file() {
+            match kind_of(p) {
+                Some(k) => found.push((p.clone(), k)),
+                None => {
+                    return Err(format!(
+                        "{}: not a test file (.shader_test, .vert or .frag)",
+                        p.display()
+                    ))
+                }
+            }
+        } else {
+            return Err(format!("{}: no such file or directory", p.display()));
+        }
+    }
+    let mut tests: Vec<TestFile> = found
+        .into_iter()
+        .filter(|(_, k)| only.is_none_or(|o| o == *k))
+        .filter(|(path, k)| {
+            *k == Kind::ShaderTest
+                || std::fs::read(path)
+                    .map(|b| glslparser::is_test(&String::from_utf8_lossy(&b)))
+                    .unwrap_or(true)
+        })
+        .map(|(path, kind)| {
+            let rel = rel_path(&path, root);
+            TestFile {
+                name: test_name(&rel),
+                rel,
+                path,
+                kind,
+            }
+        })
+        .collect();
+    tests.sort_by(|a, b| a.rel.cmp(&b.rel));
+    tests.dedup_by(|a, b| a.rel == b.rel);
+    Ok(tests)
+}
+
+/// How to run.
+#[derive(Clone, Debug)]
+pub struct Options {
+    /// Worker threads.
+    pub jobs: usize,
+    /// Per-test time limit.
+    pub timeout: Duration,
+    /// Heap budget per test when its `[require]` has no `rlimit`.
+    pub memory_budget: u64,
+}
+
+/// Runs one file: the job of one worker.
+pub fn run_file(file: &TestFile, caps: &Capabilities, cancel: &Cancel) -> Outcome {
+    let text = match std::fs::read(&file.path) {
+        Ok(b) => String::from_utf8_lossy(&b).into_owned(),
+        Err(e) => return Outcome::new(Status::Fail, format!("cannot read: {e}")),
+    };
+    let at = |line: usize, msg: &str| format!("{}:{line}: {msg}", file.path.display());
+    match file.kind {
+        Kind::GlslParser => glslparser::run(&file.path, &text, caps),
+        Kind::ShaderTest => {
+            let req = match shader_test::parse_require(&text) {
+                Ok(r) => r,
+                Err(e) => return Outcome::new(Status::Fail, at(e.line, &e.message)),
+            };
+            let budget = match check_requirements(&req, caps) {
+                Ok(b) => b,
+                Err(o) => return o,
+            };
+            let test = match shader_test::parse(&text) {
+                Ok(t) => t,
+                Err(e) => return Outcome::new(Status::Fail, at(e.line, &e.message)),
+            };
+            let mut o = exec::run(&test, caps, cancel);
+            if o.budget.is_none() {
+                o.budget = budget;
+            }
+            o
+        }
+    }
+}
+
+/// Runs `tests`, calling `on_result` as each finishes; returns the run.
+pub fn run_tests(
+    tests: Vec<TestFile>,
+    opts: &Options,
+    mut on_result: impl FnMut(&TestResult),
+) -> Result<Run, String> {
+    let caps = Arc::new(Capabilities::tessera());
+    let tests = Arc::new(tests);
+    let start = SystemTime::now();
+    let mut results: Vec<TestResult> = Vec::with_capacity(tests.len());
+    let job_tests = Arc::clone(&tests);
+    let job_caps = Arc::clone(&caps);
+    let cfg = schedule::Config {
+        threads: opts.jobs,
+        timeout: opts.timeout,
+        stack_size: 64 << 20,
+    };
+    schedule::run(
+        tests.len(),
+        &cfg,
+        move |i, cancel| run_file(&job_tests[i], &job_caps, cancel),
+        |f| {
+            let t = &tests[f.index];
+            let mut outcome = f.outcome;
+            let budget = outcome.budget.unwrap_or(opts.memory_budget);
+            if let Some(peak) = f.peak_bytes {
+                if peak > budget && !matches!(outcome.status, Status::Crash | Status::Timeout) {
+                    outcome.status = Status::Fail;
+                    outcome.reason = format!(
+                        "memory budget exceeded: peak heap {} MiB > budget {} MiB",
+                        peak >> 20,
+                        budget >> 20
+                    );
+                }
+            }
+            let r = TestResult {
+                path: t.path.clone(),
+                rel: t.rel.clone(),
+                name: t.name.clone(),
+                outcome,
+                start: f.start,
+                duration: f.duration,
+                peak_bytes: f.peak_bytes,
+            };
+            on_result(&r);
+            results.push(r);
+        },
+    )?;
+    results.sort_by(|a, b| a.rel.cmp(&b.rel));
+    Ok(Run {
+        results,
+        start,
+        end: SystemTime::now(),
+    })
+}
+
+/// Writes the frame and failure-mask PNGs of each failed probe to `dir`, named after the
+/// test and the probe's line. Returns the files written.
+pub fn save_failures(run: &Run, dir: &Path) -> Result<Vec<PathBuf>, String> {
+    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let mut written = Vec::new();
+    for r in &run.results {
+        for f in &r.outcome.frames {
+            let frame = probe::Frame {
+                width: f.width,
+                height: f.height,
+                rgba: f.rgba.clone(),
+            };
+            let (shot, mask) = probe::failure_images(&frame, &f.bad);
+            let stem = r.name.replace('@', "__");
+            for (img, suffix) in [(shot, "frame"), (mask, "failed")] {
+                let p = dir.join(format!("{stem}.line{}.{suffix}.png", f.line));
+                img.save(&p).map_err(|e| format!("{}: {e}", p.display()))?;
+                written.push(p);
+            }
+        }
+    }
+    Ok(written)
+}
+
+/// Counts of a run.
+pub fn counts(results: &[TestResult]) -> Counts {
+    let mut c = Counts::default();
+    for r in results {
+        c.add(r.outcome.status);
+    }
+    c
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_follow_piglit() {
+        assert_eq!(
+            test_name("tests/spec/glsl-1.10/execution/Fs-Abs.shader_test"),
+            "spec@glsl-1.10@execution@fs-abs"
+        );
+        assert_eq!(
+            test_name("generated_tests/spec/glsl-1.10/compiler/a.vert"),
+            "spec@glsl-1.10@compiler@a.vert"
+        );
+        assert_eq!(test_name("shader_tests/x.shader_test"), "shader_tests@x");
+    }
+
+    #[test]
+    fn root_detection() {
+        assert_eq!(
+            default_root(Path::new("/usr/lib/piglit/tests/spec/glsl-1.10")),
+            PathBuf::from("/usr/lib/piglit")
+        );
+        assert_eq!(
+            default_root(Path::new("/usr/lib/piglit/generated_tests/spec/a.shader_test")),
+            PathBuf::from("/usr/lib/piglit")
+        );
+        assert_eq!(
+            rel_path(Path::new("/r/tests/a/b.shader_test"), Path::new("/r")),
+            "tests/a/b.shader_test"
+        );
+    }
+
+    #[test]
+    fn requirement_checks() {
+        let caps = Capabilities::tessera();
+        assert_eq!((caps.gl_version, caps.glsl_version), (21, 120));
+        let check = |text: &str| {
+            let req = shader_test::parse_require(text).expect("require");
+            check_requirements(&req, &caps)
+        };
+        assert_eq!(check("[require]\nGLSL >= 1.10\nGL >= 2.1\n").ok(), Some(None));
+        assert_eq!(check("[require]\nrlimit 1024\n").ok(), Some(Some(1024)));
+        let skip = |text: &str| match check(text) {
+            Err(o) => (o.status, o.reason),
+            Ok(_) => panic!("{text} should not pass"),
+        };
+        assert_eq!(
+            skip("[require]\nGLSL >= 1.30\n"),
+            (Status::Skip, "Test requires GLSL >= 1.30. Actual version GLSL 1.20.".into())
+        );
+        assert_eq!(skip("[require]\nGL >= 3.0\n").0, Status::Skip);
+        assert_eq!(skip("[require]\nGLSL ES >= 1.00\n").0, Status::Skip);
+        assert_eq!(skip("[require]\nGL_ARB_DRAW_BUFFERS\n").0, Status::Skip);
+        assert_eq!(skip("[require]\nGL_MAX_VARYING_COMPONENTS >= 100000\n").0, Status::Skip);
+        assert_eq!(skip("[require]\nINT GL_BOGUS >= 1\n").0, Status::Fail);
+        assert!(check("[require]\nGL_MAX_VARYING_COMPONENTS >= 16\n!GL_ARB_nonexistent\n").is_ok());
+        assert!(check("[require]\nGL_ARB_texture_rectangle\n").is_ok());
+    }
+}
