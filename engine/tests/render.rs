@@ -433,43 +433,68 @@ fn points_lines_and_every_primitive_mode() {
     let want: Vec<(u32, u32)> = (30..35).flat_map(|y| (30..35).map(move |x| (x, y))).collect();
     assert_eq!(covered(&ctx, BLACK), want);
 
-    // Each mode over the same six vertices, counted in primitives by distinct colours is
-    // too fragile; instead count covered pixels against the mode's analytic area.
-    let v = [
-        (-1.0, -1.0),
-        (0.0, -1.0),
-        (-1.0, 0.0),
-        (0.0, 0.0),
-        (-1.0, 1.0),
-        (0.0, 1.0),
-    ];
-    let pos: Vec<f32> = v.iter().flat_map(|&(x, y)| [x, y]).collect();
-    let area = |mode: u32| -> usize {
+    // The left half of the window as six vertices, v0..v5 = rows of the 2x3 grid
+    // (x in {-1, 0}, y in {-1, 0, 1}), drawn through index lists in each mode's order.
+    let pos = [-1.0f32, -1.0, 0.0, -1.0, -1.0, 0.0, 0.0, 0.0, -1.0, 1.0, 0.0, 1.0];
+    let area = |mode: u32, order: &[u8]| -> Vec<(u32, u32)> {
         let mut ctx = self::ctx();
         ctx.vertex_pointer(2, gl::FLOAT, 0, Pointer::floats(&pos));
         ctx.enable_client_state(gl::VERTEX_ARRAY);
         ctx.color_3f(1.0, 1.0, 1.0);
-        ctx.draw_arrays(mode, 0, 6);
+        let ix = Pointer::Client(ClientArray::from_slice(order));
+        ctx.draw_elements(mode, order.len() as i32, gl::UNSIGNED_BYTE, &ix);
+        draw_ok(&mut ctx);
+        covered(&ctx, BLACK)
+    };
+    let left_half = 32 * 64;
+    assert_eq!(area(gl::TRIANGLE_STRIP, &[0, 1, 2, 3, 4, 5]).len(), left_half);
+    assert_eq!(area(gl::QUAD_STRIP, &[0, 1, 2, 3, 4, 5]).len(), left_half);
+    assert_eq!(area(gl::QUADS, &[0, 1, 3, 2, 2, 3, 5, 4]).len(), left_half);
+    assert_eq!(area(gl::POLYGON, &[0, 1, 3, 5, 4]).len(), left_half);
+    assert_eq!(area(gl::TRIANGLE_FAN, &[0, 1, 3, 5, 4]).len(), left_half);
+    assert_eq!(area(gl::TRIANGLES, &[0, 1, 3, 0, 3, 2, 2, 3, 5, 2, 5, 4]).len(), left_half);
+    // Incomplete trailing primitives are dropped: the fourth vertex of GL_TRIANGLES and
+    // the seventh of GL_QUADS draw nothing more.
+    assert_eq!(area(gl::TRIANGLES, &[0, 1, 3, 5]).len(), area(gl::TRIANGLES, &[0, 1, 3]).len());
+    assert_eq!(area(gl::QUADS, &[0, 1, 3, 2, 4, 5]).len(), 32 * 32);
+    // Points: the vertices at window y = 64 are outside; the other four cover one pixel.
+    assert_eq!(
+        area(gl::POINTS, &[0, 1, 2, 3, 4, 5]),
+        vec![(0, 0), (32, 0), (0, 32), (32, 32)]
+    );
+
+    // A line from window (4, 10.5) to (60, 10.5): GL 2.1 3.4.1 applies the diamond-exit
+    // rule to the segment perturbed by (-e, -e^2), which starts inside pixel 3's diamond and
+    // ends inside pixel 59's, so row 10 is covered from x = 3 to 58. A strip, a loop and separate lines over a closed square differ only
+    // in which edges they draw.
+    let (y, x0, x1) = (10.5 / 32.0 - 1.0, 4.0 / 32.0 - 1.0, 60.0 / 32.0 - 1.0);
+    let mut ctx = self::ctx();
+    ctx.color_3f(1.0, 1.0, 1.0);
+    ctx.begin(gl::LINES);
+    ctx.vertex_2f(x0, y);
+    ctx.vertex_2f(x1, y);
+    ctx.end();
+    draw_ok(&mut ctx);
+    assert_eq!(covered(&ctx, BLACK), (3..59).map(|x| (x, 10)).collect::<Vec<_>>());
+    let square = [(8.5f32, 8.5f32), (40.5, 8.5), (40.5, 40.5), (8.5, 40.5)];
+    let lines = |mode: u32| -> usize {
+        let mut ctx = self::ctx();
+        ctx.color_3f(1.0, 1.0, 1.0);
+        ctx.begin(mode);
+        for (x, y) in square {
+            ctx.vertex_2f(x / 32.0 - 1.0, y / 32.0 - 1.0);
+        }
+        ctx.end();
         draw_ok(&mut ctx);
         covered(&ctx, BLACK).len()
     };
-    // The strip-like modes fill the left half (32 x 64 pixels).
-    assert_eq!(area(gl::TRIANGLE_STRIP), 32 * 64);
-    assert_eq!(area(gl::QUAD_STRIP), 32 * 64);
-    // GL_TRIANGLES: (v0 v1 v2) and (v3 v4 v5), two half squares of 32 x 32.
-    let t = area(gl::TRIANGLES);
-    assert!((2 * 496..=2 * 528).contains(&t), "{t}");
-    // GL_QUADS: v0 v1 v2 v3 is a bow tie (v2, v3 crossed), v4 v5 incomplete.
-    assert!(area(gl::QUADS) > 0);
-    // The fan around v0 and the polygon v0..v5 are the same shape.
-    assert_eq!(area(gl::TRIANGLE_FAN), area(gl::POLYGON));
-    // Lines are one pixel wide: a strip of 5 segments has roughly its length in pixels.
-    let strip = area(gl::LINE_STRIP);
-    let lines = area(gl::LINES);
-    let lp = area(gl::LINE_LOOP);
-    assert!(lines < strip && strip < lp, "{lines} {strip} {lp}");
-    assert!((60..=200).contains(&strip), "{strip}");
-    assert_eq!(area(gl::POINTS), 4, "only the vertices inside the window: (0, 0) corner ones");
+    // Each edge is 32 pixels long; edges share their end pixels at most.
+    let strip = lines(gl::LINE_STRIP);
+    let lp = lines(gl::LINE_LOOP);
+    let sep = lines(gl::LINES);
+    assert!((3 * 32 - 2..=3 * 32 + 1).contains(&strip), "{strip}");
+    assert!((4 * 32 - 4..=4 * 32).contains(&lp), "{lp}");
+    assert!((2 * 32..=2 * 32 + 2).contains(&sep), "{sep}");
 }
 
 #[test]
