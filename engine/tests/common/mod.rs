@@ -2,6 +2,8 @@
 
 #![allow(dead_code)] // each test binary uses a subset
 
+pub mod scene;
+
 use tessera_engine::{gl, Context};
 use tessera_glsl::state::{StateField, STATE_VARS};
 
