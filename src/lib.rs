@@ -4,4 +4,7 @@
 
 #![warn(missing_docs)]
 
+pub mod gallery;
 pub mod mesh;
+pub mod render;
+pub mod scene;

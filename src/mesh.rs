@@ -29,12 +29,23 @@
 //!   triangles as for the torus, CCW seen from `+z`. The scene uses [`FILL_QUAD_GRID`]` = 24`.
 //! - [`uv_sphere`] and [`cube`]: simple extra meshes in the same layout (not part of the tutorial
 //!   scenes); see their docs.
+//! - [`teapot`]: the Utah teapot as freeglut's `glutSolidTeapot` evaluates its Bézier patches
+//!   (the tutorial's own model), with [`teapot_transform`], the matrix GLUT multiplies on before
+//!   drawing it. Unlike the other meshes its faces are clockwise seen from outside, as GLUT's are.
+//! - [`load_obj`]: a Wavefront OBJ file (through `tobj`).
 //!
-//! Non-goals: mesh files, the Utah teapot (later), index compression, strips.
+//! Non-goals: index compression, strips, materials of OBJ files.
+
+mod obj;
+mod teapot;
 
 use std::error::Error;
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 use std::fmt;
+use std::path::PathBuf;
+
+pub use obj::load_obj;
+pub use teapot::{teapot, teapot_transform, TEAPOT_GRID, TEAPOT_PATCHES};
 
 /// Major radius `R` of the tutorial torus (`scene.json["mesh"]["R"]`).
 pub const TUTORIAL_TORUS_MAJOR: f64 = 1.0;
@@ -48,7 +59,8 @@ pub const FILL_QUAD_HALF_EXTENT: f64 = 3.0;
 /// Indexed triangle mesh with the four fixed-function vertex attributes.
 ///
 /// All attribute vectors have the same length; every index is below it; `indices.len()` is a
-/// multiple of 3. Triangles are front-facing when counter-clockwise seen from outside.
+/// multiple of 3. Triangles are front-facing when counter-clockwise seen from outside, except
+/// the teapot's (clockwise, as GLUT draws it).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Mesh {
     /// Object-space positions (`gl_Vertex.xyz`, `w = 1`).
@@ -136,6 +148,13 @@ pub enum MeshError {
         /// Number of triangles the request implies.
         triangles: u64,
     },
+    /// An OBJ file could not be read or used.
+    Obj {
+        /// The file.
+        path: PathBuf,
+        /// Why (the I/O error, `tobj`'s reason, or what is wrong with the contents).
+        message: String,
+    },
 }
 
 impl fmt::Display for MeshError {
@@ -154,6 +173,9 @@ impl fmt::Display for MeshError {
                 f,
                 "mesh of {vertices} vertices and {triangles} triangles exceeds 32-bit indices"
             ),
+            MeshError::Obj { path, message } => {
+                write!(f, "{}: OBJ file: {message}", path.display())
+            }
         }
     }
 }

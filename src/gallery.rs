@@ -1,0 +1,419 @@
+//! The gallery: every bundled scene rendered into a directory, a table of build and frame
+//! times, a comparison with the llvmpipe reference images, and `docs/gallery.md` showing the
+//! images side by side the way the tutorial compares them (shader against fixed function,
+//! torus against teapot). [`run`] is the scene half of the default job of `tessera` with no
+//! arguments.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use crate::render::{render, RenderOptions, RenderReport};
+use crate::scene::Scene;
+
+/// The directory of the bundled scenes (`scenes/tutorial` in the source tree).
+pub fn bundled_scene_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/tutorial")
+}
+
+/// The directory of the llvmpipe reference images (`tests/reference/llvmpipe`).
+pub fn reference_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/reference/llvmpipe")
+}
+
+/// The `.toml` scene files of `dir`, sorted by name.
+pub fn scene_files(dir: &Path) -> Result<Vec<PathBuf>, String> {
+    let rd = std::fs::read_dir(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let mut v: Vec<PathBuf> = rd
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    v.sort();
+    Ok(v)
+}
+
+/// How two RGBA8 images differ: per pixel, the largest absolute channel difference.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct ImageDiff {
+    /// Pixels compared.
+    pub pixels: u64,
+    /// Pixels that differ at all.
+    pub differing: u64,
+    /// Pixels differing by more than 1/255 in some channel.
+    pub over_1: u64,
+    /// Pixels differing by more than 2/255 in some channel.
+    pub over_2: u64,
+    /// The largest channel difference, in 1/255 steps.
+    pub max: u8,
+}
+
+/// Compares two images of the same size; `None` if the sizes differ.
+pub fn compare(a: &image::RgbaImage, b: &image::RgbaImage) -> Option<ImageDiff> {
+    if a.dimensions() != b.dimensions() {
+        return None;
+    }
+    let mut d = ImageDiff::default();
+    for (pa, pb) in a.pixels().zip(b.pixels()) {
+        let m = (0..4).map(|k| pa.0[k].abs_diff(pb.0[k])).max().unwrap_or(0);
+        d.pixels += 1;
+        d.differing += u64::from(m > 0);
+        d.over_1 += u64::from(m > 1);
+        d.over_2 += u64::from(m > 2);
+        d.max = d.max.max(m);
+    }
+    Some(d)
+}
+
+/// What the gallery does.
+#[derive(Clone, Debug)]
+pub struct GalleryOptions {
+    /// The scene files (normally [`scene_files`] of [`bundled_scene_dir`]).
+    pub scenes: Vec<PathBuf>,
+    /// Where the PNGs go (created if missing).
+    pub out_dir: PathBuf,
+    /// The Markdown page to write, if any; its image links are relative to its directory.
+    pub doc: Option<PathBuf>,
+    /// Reference images `<name>.png` to compare with, where they exist.
+    pub reference_dir: Option<PathBuf>,
+    /// Timed frames per scene after the warm-up.
+    pub frames: u32,
+    /// Rasterizer threads (`None`: the caller's pool).
+    pub threads: Option<usize>,
+}
+
+/// One rendered scene.
+#[derive(Debug)]
+pub struct GalleryEntry {
+    /// The scene's description.
+    pub description: String,
+    /// The PNG written.
+    pub png: PathBuf,
+    /// Times and image.
+    pub report: RenderReport,
+    /// Against the reference image of the same name, if there is one of the same size.
+    pub reference: Option<ImageDiff>,
+}
+
+/// The result of [`run`]: what rendered and what failed (scene file and message).
+#[derive(Debug, Default)]
+pub struct Gallery {
+    /// Rendered scenes, in file order.
+    pub entries: Vec<GalleryEntry>,
+    /// Scenes that failed.
+    pub failures: Vec<(PathBuf, String)>,
+}
+
+/// Renders every scene into `out_dir`, prints the table of build and frame times (and the
+/// reference comparison), and writes the Markdown page. A scene that fails is reported and
+/// the others still render; only I/O errors on the output are `Err`.
+pub fn run(opts: &GalleryOptions) -> Result<Gallery, String> {
+    std::fs::create_dir_all(&opts.out_dir)
+        .map_err(|e| format!("{}: {e}", opts.out_dir.display()))?;
+    let mut g = Gallery::default();
+    let render_opts = RenderOptions {
+        size: None,
+        frames: opts.frames,
+        threads: opts.threads,
+    };
+    for path in &opts.scenes {
+        let result = Scene::load(path)
+            .map_err(|e| e.to_string())
+            .and_then(|scene| {
+                let report = render(&scene, &render_opts).map_err(|e| e.to_string())?;
+                Ok((scene, report))
+            });
+        let (scene, report) = match result {
+            Ok(r) => r,
+            Err(e) => {
+                eprintln!("gallery: {e}");
+                g.failures.push((path.clone(), e));
+                continue;
+            }
+        };
+        let png = opts.out_dir.join(format!("{}.png", scene.name));
+        report
+            .image
+            .save(&png)
+            .map_err(|e| format!("{}: {e}", png.display()))?;
+        let reference = opts.reference_dir.as_ref().and_then(|dir| {
+            let r = image::open(dir.join(format!("{}.png", scene.name))).ok()?;
+            compare(&report.image, &r.to_rgba8())
+        });
+        g.entries.push(GalleryEntry {
+            description: scene.file.description.clone(),
+            png,
+            report,
+            reference,
+        });
+    }
+    print!("{}", table(&g));
+    if let Some(doc) = &opts.doc {
+        let text = markdown(&g, doc, opts);
+        if let Some(dir) = doc.parent() {
+            std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+        }
+        std::fs::write(doc, text).map_err(|e| format!("{}: {e}", doc.display()))?;
+        println!("wrote {}", doc.display());
+    }
+    Ok(g)
+}
+
+fn ms(d: Option<std::time::Duration>) -> String {
+    d.map_or("-".into(), |d| format!("{:.3}", d.as_secs_f64() * 1e3))
+}
+
+/// The plain-text table `run` prints.
+pub fn table(g: &Gallery) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "{:<28} {:>7} {:>9} {:>9} {:>9} {:>9} {:>8}  {:>18}",
+        "scene", "tris", "build ms", "median", "min", "max", "Mpix/s", "vs llvmpipe >1 >2 max"
+    );
+    for e in &g.entries {
+        let r = &e.report;
+        let reference = e.reference.map_or(String::new(), |d| {
+            format!("{:>6} {:>6} {:>3}", d.over_1, d.over_2, d.max)
+        });
+        let _ = writeln!(
+            s,
+            "{:<28} {:>7} {:>9.2} {:>9} {:>9} {:>9} {:>8}  {:>18}",
+            r.name,
+            r.triangles,
+            r.build_time().as_secs_f64() * 1e3,
+            ms(r.median()),
+            ms(r.min()),
+            ms(r.max()),
+            r.mpix_per_s().map_or("-".into(), |m| format!("{m:.1}")),
+            reference
+        );
+    }
+    for (p, e) in &g.failures {
+        let _ = writeln!(s, "FAILED {}: {e}", p.display());
+    }
+    s
+}
+
+/// The comparisons of the tutorial: a title and the scenes shown side by side.
+const COMPARISONS: &[(&str, &[&str])] = &[
+    (
+        "Per-vertex against per-pixel lighting: GL's fixed-function lighting, the per-vertex \
+         shaders, the per-pixel shader (directional light)",
+        &["ff_dirlight", "dirlight1", "dirlight2", "dirlight_pixel"],
+    ),
+    (
+        "Point light: fixed function (per vertex) against the per-pixel shader",
+        &["ff_pointlight", "pointlight_pixel"],
+    ),
+    (
+        "Spot light: fixed function (per vertex) against the per-pixel shader",
+        &["ff_spotlight", "spotlight_pixel", "fill_spotlight_quad"],
+    ),
+    (
+        "Texturing: GL_REPLACE against `texture_simple`, GL_MODULATE (with GL lighting) \
+         against `texture_modulate`",
+        &[
+            "ff_texture_replace",
+            "texture_simple",
+            "ff_texture_modulate",
+            "texture_modulate",
+        ],
+    ),
+    (
+        "Multitexturing",
+        &["multitex_add", "multitex_glow"],
+    ),
+    (
+        "Toon shading, three ways",
+        &["toon1", "toon2", "toon3"],
+    ),
+    (
+        "The first shaders",
+        &["hello", "color", "flatten", "wave"],
+    ),
+];
+
+/// A path to `target` relative to the directory of `doc` (both relative to the current
+/// directory or both absolute).
+fn relative_link(doc: &Path, target: &Path) -> String {
+    let abs = |p: &Path| {
+        if p.is_absolute() {
+            p.to_owned()
+        } else {
+            std::env::current_dir().unwrap_or_default().join(p)
+        }
+    };
+    let from = abs(doc.parent().unwrap_or(Path::new(".")));
+    let to = abs(target);
+    let (f, t): (Vec<_>, Vec<_>) = (from.components().collect(), to.components().collect());
+    let common = f.iter().zip(&t).take_while(|(a, b)| a == b).count();
+    let mut out = PathBuf::new();
+    for _ in common..f.len() {
+        out.push("..");
+    }
+    for c in &t[common..] {
+        out.push(c);
+    }
+    out.to_string_lossy().replace('\\', "/")
+}
+
+/// The Markdown page.
+fn markdown(g: &Gallery, doc: &Path, opts: &GalleryOptions) -> String {
+    let by_name = |n: &str| g.entries.iter().find(|e| e.report.name == n);
+    let img = |n: &str, width: u32| match by_name(n) {
+        Some(e) => format!(
+            "<img src=\"{}\" width=\"{width}\" alt=\"{n}\">",
+            relative_link(doc, &e.png)
+        ),
+        None => "(not rendered)".into(),
+    };
+    let mut s = String::new();
+    let _ = writeln!(s, "# Gallery: the tutorial, rendered by Tessera\n");
+    let _ = writeln!(
+        s,
+        "Written by `tessera::gallery::run` (the default job, `cargo run --release`): every scene \
+         of `scenes/tutorial/` rendered at its size (512x512) into `{}`, {} timed frames each \
+         after one warm-up. The images are the warm-up frame (animated `time` = its start \
+         value). Scene files are described in [scenes.md](scenes.md).\n",
+        relative_link(doc, &opts.out_dir),
+        opts.frames
+    );
+    for (title, names) in COMPARISONS {
+        let _ = writeln!(s, "## {title}\n");
+        for suffix in ["", "_teapot"] {
+            let row: Vec<String> = names
+                .iter()
+                .map(|n| format!("{n}{suffix}"))
+                .filter(|n| by_name(n).is_some())
+                .collect();
+            if row.is_empty() {
+                continue;
+            }
+            let _ = writeln!(s, "| {} |", row.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(" | "));
+            let _ = writeln!(s, "|{}", "---|".repeat(row.len()));
+            let _ = writeln!(
+                s,
+                "| {} |\n",
+                row.iter().map(|n| img(n, 200)).collect::<Vec<_>>().join(" | ")
+            );
+        }
+    }
+
+    let _ = writeln!(s, "## Torus against teapot, every scene\n");
+    let _ = writeln!(s, "| scene | torus | teapot |\n|---|---|---|");
+    for e in &g.entries {
+        let n = &e.report.name;
+        if n.ends_with("_teapot") {
+            continue;
+        }
+        let teapot = format!("{n}_teapot");
+        let _ = writeln!(
+            s,
+            "| `{n}`: {} | {} | {} |",
+            e.description.split_once(": ").map_or(e.description.as_str(), |d| d.1),
+            img(n, 160),
+            if by_name(&teapot).is_some() { img(&teapot, 160) } else { "-".into() }
+        );
+    }
+
+    let compared: Vec<&GalleryEntry> = g.entries.iter().filter(|e| e.reference.is_some()).collect();
+    if !compared.is_empty() {
+        let _ = writeln!(
+            s,
+            "\n## Against Mesa llvmpipe\n\nEach tutorial scene against \
+             `tests/reference/llvmpipe/<scene>.png` (llvmpipe, same `scene.json`, same size): \
+             pixels whose largest channel difference exceeds 1/255 and 2/255, and the largest \
+             difference. Two correct Mesa drivers (softpipe, llvmpipe) differ by at most 2/255 \
+             except 2-3 silhouette pixels and a few dozen checker-edge texels.\n"
+        );
+        let _ = writeln!(s, "| scene | pixels | differing | > 1/255 | > 2/255 | max |\n|---|---:|---:|---:|---:|---:|");
+        for e in compared {
+            if let Some(d) = e.reference {
+                let _ = writeln!(
+                    s,
+                    "| `{}` | {} | {} | {} | {} | {} |",
+                    e.report.name, d.pixels, d.differing, d.over_1, d.over_2, d.max
+                );
+            }
+        }
+    }
+
+    let _ = writeln!(
+        s,
+        "\n## Times\n\nBuild: GLSL compile + link and the first draw (JIT of the kernels). Frame: \
+         clear + draw + finish; Mpix/s = framebuffer pixels / median frame time. Threads: {}.\n",
+        opts.threads
+            .map_or_else(|| format!("{} (one per core)", rayon::current_num_threads()), |n| n.to_string())
+    );
+    let _ = writeln!(s, "| scene | triangles | build ms | median ms | min ms | max ms | Mpix/s |\n|---|---:|---:|---:|---:|---:|---:|");
+    for e in &g.entries {
+        let r = &e.report;
+        let _ = writeln!(
+            s,
+            "| `{}` | {} | {:.2} | {} | {} | {} | {} |",
+            r.name,
+            r.triangles,
+            r.build_time().as_secs_f64() * 1e3,
+            ms(r.median()),
+            ms(r.min()),
+            ms(r.max()),
+            r.mpix_per_s().map_or("-".into(), |m| format!("{m:.1}"))
+        );
+    }
+    for (p, e) in &g.failures {
+        let _ = writeln!(s, "\n**Failed:** `{}`: {}", p.display(), e.replace('\n', " "));
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn compare_counts_thresholds() {
+        let mut a = image::RgbaImage::new(4, 1);
+        let b = a.clone();
+        a.get_pixel_mut(0, 0).0 = [1, 0, 0, 0];
+        a.get_pixel_mut(1, 0).0 = [0, 2, 0, 0];
+        a.get_pixel_mut(2, 0).0 = [0, 0, 0, 9];
+        let d = compare(&a, &b).unwrap();
+        assert_eq!(
+            d,
+            ImageDiff {
+                pixels: 4,
+                differing: 3,
+                over_1: 2,
+                over_2: 1,
+                max: 9
+            }
+        );
+        assert!(compare(&a, &image::RgbaImage::new(1, 1)).is_none());
+    }
+
+    #[test]
+    fn links_are_relative_to_the_page() {
+        assert_eq!(
+            relative_link(Path::new("/r/docs/gallery.md"), Path::new("/r/out/a.png")),
+            "../out/a.png"
+        );
+        assert_eq!(
+            relative_link(Path::new("/r/gallery.md"), Path::new("/r/out/a.png")),
+            "out/a.png"
+        );
+    }
+
+    #[test]
+    fn every_comparison_names_a_bundled_scene() {
+        let files = scene_files(&bundled_scene_dir()).unwrap();
+        let names: Vec<String> = files
+            .iter()
+            .filter_map(|p| p.file_stem().map(|s| s.to_string_lossy().into_owned()))
+            .collect();
+        for (_, row) in COMPARISONS {
+            for n in *row {
+                assert!(names.iter().any(|m| m == n), "{n} is not a bundled scene");
+            }
+        }
+        assert_eq!(names.len(), 17 + 16 + 10);
+    }
+}

@@ -1,0 +1,344 @@
+//! Rendering a scene file: the `tessera render` command and the timing it reports.
+//!
+//! [`render`] makes a context with its own framebuffer and JIT, sets the scene up, measures the
+//! program build, renders one warm-up frame (whose image is the result) and then the timed
+//! frames. Times:
+//!
+//! - **build**: source to callable kernels, i.e. `glCompileShader` + `glLinkProgram` (the GLSL
+//!   front-end and linker; zero for fixed function) plus the first draw of one degenerate
+//!   triangle, which makes the engine JIT-compile the program's kernels (or, for fixed
+//!   function, generate and compile its GLSL) and rasterizes nothing;
+//! - **frame**: `glClear(COLOR|DEPTH)` + `glDrawElements` + `glFinish`, wall time;
+//! - **Mpix/s**: framebuffer pixels per median frame time.
+//!
+//! Animated uniforms take their frame-0 value in the warm-up frame and advance by one frame per
+//! timed frame, so the image never depends on `--frames`.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::{Duration, Instant};
+
+use tessera_engine::{gl, ClientArray, Context, ContextOptions, Pointer, Threads};
+
+use crate::scene::{Scene, SceneError};
+
+/// What went wrong rendering a scene.
+#[derive(Debug)]
+pub enum RenderError {
+    /// The scene could not be loaded or set up.
+    Scene(SceneError),
+    /// The context could not be made (size or thread pool).
+    Context(String),
+    /// A draw failed (a GL error or a failure GL has no error for).
+    Draw {
+        /// The scene file.
+        scene: PathBuf,
+        /// The engine's message.
+        message: String,
+    },
+    /// The image could not be written.
+    Write {
+        /// The output file.
+        path: PathBuf,
+        /// Why.
+        message: String,
+    },
+}
+
+impl std::fmt::Display for RenderError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            RenderError::Scene(e) => write!(f, "{e}"),
+            RenderError::Context(m) => write!(f, "cannot create the context: {m}"),
+            RenderError::Draw { scene, message } => {
+                write!(f, "{}: draw failed: {message}", scene.display())
+            }
+            RenderError::Write { path, message } => {
+                write!(f, "{}: cannot write the image: {message}", path.display())
+            }
+        }
+    }
+}
+
+impl std::error::Error for RenderError {}
+
+impl From<SceneError> for RenderError {
+    fn from(e: SceneError) -> Self {
+        RenderError::Scene(e)
+    }
+}
+
+/// How to render.
+#[derive(Clone, Debug, Default)]
+pub struct RenderOptions {
+    /// Framebuffer size; `None` takes the scene's `size`.
+    pub size: Option<(u32, u32)>,
+    /// Timed frames after the warm-up (0: only the warm-up frame).
+    pub frames: u32,
+    /// Rasterizer threads; `None` uses the caller's rayon pool (one thread per core).
+    pub threads: Option<usize>,
+}
+
+/// The result of [`render`].
+#[derive(Debug)]
+pub struct RenderReport {
+    /// Scene name (file stem).
+    pub name: String,
+    /// Framebuffer width.
+    pub width: u32,
+    /// Framebuffer height.
+    pub height: u32,
+    /// Triangles per frame.
+    pub triangles: usize,
+    /// `glCompileShader` + `glLinkProgram`.
+    pub compile_link: Duration,
+    /// The first draw (JIT compilation of the kernels).
+    pub kernels: Duration,
+    /// The warm-up frame (clear + draw + finish, kernels already built).
+    pub warm_up: Duration,
+    /// Each timed frame.
+    pub frames: Vec<Duration>,
+    /// The warm-up frame's image, top row first.
+    pub image: image::RgbaImage,
+    /// Non-fatal notes from the scene setup.
+    pub warnings: Vec<String>,
+}
+
+impl RenderReport {
+    /// Source to callable kernels: compile, link and the first (JIT) draw.
+    pub fn build_time(&self) -> Duration {
+        self.compile_link + self.kernels
+    }
+
+    /// The frame times sorted.
+    fn sorted(&self) -> Vec<Duration> {
+        let mut v = self.frames.clone();
+        v.sort();
+        v
+    }
+
+    /// Median frame time (the mean of the two middle ones for an even count); `None` without
+    /// timed frames.
+    pub fn median(&self) -> Option<Duration> {
+        let v = self.sorted();
+        let n = v.len();
+        match n {
+            0 => None,
+            _ if n % 2 == 1 => Some(v[n / 2]),
+            _ => Some((v[n / 2 - 1] + v[n / 2]) / 2),
+        }
+    }
+
+    /// Fastest frame.
+    pub fn min(&self) -> Option<Duration> {
+        self.frames.iter().min().copied()
+    }
+
+    /// Slowest frame.
+    pub fn max(&self) -> Option<Duration> {
+        self.frames.iter().max().copied()
+    }
+
+    /// Framebuffer megapixels per second at the median frame time.
+    pub fn mpix_per_s(&self) -> Option<f64> {
+        let m = self.median()?.as_secs_f64();
+        (m > 0.0).then(|| f64::from(self.width) * f64::from(self.height) / m / 1e6)
+    }
+}
+
+fn ms(d: Duration) -> f64 {
+    d.as_secs_f64() * 1e3
+}
+
+/// Renders `scene` (see the module docs).
+pub fn render(scene: &Scene, opts: &RenderOptions) -> Result<RenderReport, RenderError> {
+    let (width, height) = opts.size.unwrap_or_else(|| scene.size());
+    let threads = match opts.threads {
+        Some(n) => Threads::Own(n),
+        None => Threads::Caller,
+    };
+    let mut ctx = Context::with_options(ContextOptions {
+        threads,
+        ..ContextOptions::new(width, height)
+    })
+    .map_err(|e| RenderError::Context(e.to_string()))?;
+    let prepared = scene.setup(&mut ctx, width, height)?;
+    let draw_failed = |message: String| RenderError::Draw {
+        scene: scene.path.clone(),
+        message,
+    };
+
+    let degenerate = Pointer::Client(ClientArray::from_slice(&[0u32, 0, 0]));
+    let start = Instant::now();
+    ctx.draw_elements_checked(gl::TRIANGLES, 3, gl::UNSIGNED_INT, &degenerate)
+        .map_err(draw_failed)?;
+    let kernels = start.elapsed();
+
+    let indices = Pointer::Client(ClientArray::from_slice(&prepared.indices));
+    let count = i32::try_from(prepared.indices.len())
+        .map_err(|_| draw_failed("more than 2^31 - 1 indices".into()))?;
+    let frame = |ctx: &mut Context, k: u64| -> Result<Duration, RenderError> {
+        prepared.set_frame(ctx, k);
+        let start = Instant::now();
+        ctx.clear(gl::COLOR_BUFFER_BIT | gl::DEPTH_BUFFER_BIT);
+        ctx.draw_elements_checked(gl::TRIANGLES, count, gl::UNSIGNED_INT, &indices)
+            .map_err(draw_failed)?;
+        ctx.finish();
+        let t = start.elapsed();
+        match ctx.get_error() {
+            None => Ok(t),
+            Some(e) => Err(draw_failed(format!("GL error {e:?}"))),
+        }
+    };
+    let warm_up = frame(&mut ctx, 0)?;
+    let image = ctx.image();
+    let mut frames = Vec::with_capacity(opts.frames as usize);
+    for k in 1..=u64::from(opts.frames) {
+        frames.push(frame(&mut ctx, k)?);
+    }
+    Ok(RenderReport {
+        name: scene.name.clone(),
+        width,
+        height,
+        triangles: prepared.triangle_count(),
+        compile_link: prepared.build_time,
+        kernels,
+        warm_up,
+        frames,
+        image,
+        warnings: prepared.warnings,
+    })
+}
+
+/// Parses `WxH` (e.g. `512x512`).
+pub fn parse_size(s: &str) -> Result<(u32, u32), String> {
+    let bad = || format!("bad size `{s}`: expected WIDTHxHEIGHT, e.g. 512x512");
+    let (w, h) = s.split_once(['x', 'X']).ok_or_else(bad)?;
+    let w: u32 = w.trim().parse().map_err(|_| bad())?;
+    let h: u32 = h.trim().parse().map_err(|_| bad())?;
+    if w == 0 || h == 0 || w > crate::scene::MAX_SIZE || h > crate::scene::MAX_SIZE {
+        return Err(format!(
+            "bad size `{s}`: each side must be 1..={}",
+            crate::scene::MAX_SIZE
+        ));
+    }
+    Ok((w, h))
+}
+
+/// The `tessera render` command: renders `scene_path`, writes the PNG (default
+/// `<scene name>.png` in the current directory) and prints the times.
+pub fn cli(
+    scene_path: &Path,
+    size: Option<&str>,
+    output: Option<&Path>,
+    frames: Option<u32>,
+    threads: Option<usize>,
+) -> ExitCode {
+    let run = || -> Result<(), String> {
+        let size = size.map(parse_size).transpose()?;
+        let scene = Scene::load(scene_path).map_err(|e| e.to_string())?;
+        let opts = RenderOptions {
+            size,
+            frames: frames.unwrap_or(0),
+            threads,
+        };
+        let report = render(&scene, &opts).map_err(|e| e.to_string())?;
+        for w in &report.warnings {
+            eprintln!("warning: {w}");
+        }
+        let out = output
+            .map(Path::to_owned)
+            .unwrap_or_else(|| PathBuf::from(format!("{}.png", report.name)));
+        report.image.save(&out).map_err(|e| {
+            RenderError::Write {
+                path: out.clone(),
+                message: e.to_string(),
+            }
+            .to_string()
+        })?;
+        println!(
+            "{}: {}x{}, {} triangles, {}",
+            report.name,
+            report.width,
+            report.height,
+            report.triangles,
+            match threads {
+                Some(n) => format!("{n} rasterizer threads"),
+                None => format!("{} rasterizer threads", rayon::current_num_threads()),
+            }
+        );
+        println!(
+            "  build {:.2} ms (compile+link {:.2} ms, kernels {:.2} ms); warm-up frame {:.2} ms",
+            ms(report.build_time()),
+            ms(report.compile_link),
+            ms(report.kernels),
+            ms(report.warm_up)
+        );
+        if let (Some(med), Some(min), Some(max), Some(mpix)) = (
+            report.median(),
+            report.min(),
+            report.max(),
+            report.mpix_per_s(),
+        ) {
+            println!(
+                "  {} frames: median {:.3} ms, min {:.3} ms, max {:.3} ms; {:.1} Mpix/s",
+                report.frames.len(),
+                ms(med),
+                ms(min),
+                ms(max),
+                mpix
+            );
+        }
+        println!("  wrote {}", out.display());
+        Ok(())
+    };
+    match run() {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("tessera render: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sizes_parse_and_bad_ones_are_errors() {
+        assert_eq!(parse_size("512x256"), Ok((512, 256)));
+        assert_eq!(parse_size("64X64"), Ok((64, 64)));
+        for bad in ["512", "0x5", "ax5", "5x", "99999x1", "-1x4"] {
+            let e = parse_size(bad).unwrap_err();
+            assert!(e.contains(bad), "{e}");
+        }
+    }
+
+    fn report(frames: &[u64]) -> RenderReport {
+        RenderReport {
+            name: "t".into(),
+            width: 1000,
+            height: 1000,
+            triangles: 0,
+            compile_link: Duration::ZERO,
+            kernels: Duration::ZERO,
+            warm_up: Duration::ZERO,
+            frames: frames.iter().map(|&m| Duration::from_millis(m)).collect(),
+            image: image::RgbaImage::new(1, 1),
+            warnings: Vec::new(),
+        }
+    }
+
+    #[test]
+    fn statistics() {
+        let r = report(&[5, 1, 4, 2, 3]);
+        assert_eq!(r.median(), Some(Duration::from_millis(3)));
+        assert_eq!(r.min(), Some(Duration::from_millis(1)));
+        assert_eq!(r.max(), Some(Duration::from_millis(5)));
+        // 1e6 pixels in 3 ms.
+        assert!((r.mpix_per_s().unwrap() - 1000.0 / 3.0).abs() < 1e-9);
+        assert_eq!(report(&[4, 2]).median(), Some(Duration::from_millis(3)));
+        assert_eq!(report(&[]).median(), None);
+    }
+}
