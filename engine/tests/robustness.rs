@@ -1,7 +1,8 @@
 //! No argument makes a GL call panic, allocate without bound or leave the context unusable:
-//! a deterministic random walk over the API with valid, invalid and extreme arguments. After
-//! the walk the context must still render a fixed-function draw and report errors. `SEED=n`
-//! runs another walk (40 seeds were run clean when the test was written).
+//! a deterministic random walk over the API with valid, invalid and extreme arguments,
+//! including draws, clears and reads of a 16x16 framebuffer. After the walk the context must
+//! still render a fixed-function draw and report errors. `SEED=n` runs another walk (40
+//! seeds were run clean when the test was written, seeds 1-12 again once it drew).
 
 mod common;
 
@@ -433,6 +434,40 @@ fn step(ctx: &mut Context, r: &mut Rng, names: &mut Vec<u32>) {
             ctx.point_parameter_fv(e(r), &r.floats());
             ctx.hint(e(r), e(r));
         }
+        39 => {
+            let mode = if r.one_in(2) {
+                r.pick(&[gl::POINTS, gl::LINE_LOOP, gl::TRIANGLES, gl::QUAD_STRIP, gl::POLYGON])
+            } else {
+                e(r)
+            };
+            match r.next() % 5 {
+                0 => {
+                    let _ = ctx.draw_arrays_checked(mode, r.int(), r.pick(&[0, 1, 3, 4, 7, -1]));
+                }
+                1 => {
+                    let ix = if r.one_in(2) {
+                        Pointer::Offset(r.int() as usize)
+                    } else {
+                        Pointer::Client(ClientArray::from_slice(&[0u16, 1, 2, 3, 900]))
+                    };
+                    let ty = r.pick(&[gl::UNSIGNED_BYTE, gl::UNSIGNED_SHORT, gl::UNSIGNED_INT]);
+                    ctx.draw_elements(mode, r.pick(&[3, 4, 5, -1, 1 << 30]), ty, &ix);
+                }
+                2 => ctx.clear(r.int() as u32),
+                3 => {
+                    let (x, y, w, h) = (r.int(), r.int(), r.pick(&[0, 1, 5, -1]), r.pick(&[0, 2, -3]));
+                    let _ = ctx.read_pixels(x, y, w, h, e(r), e(r));
+                    let _ = ctx.read_pixels_rgba8(x as u32, y as u32, w as u32 & 7, h as u32 & 7);
+                }
+                _ => {
+                    ctx.begin(mode);
+                    for _ in 0..r.pick(&[0, 1, 3, 4]) {
+                        ctx.vertex_3f(r.float(), r.float(), r.float());
+                    }
+                    ctx.end();
+                }
+            }
+        }
         _ => {
             let _ = ctx.get_error();
         }
@@ -441,7 +476,7 @@ fn step(ctx: &mut Context, r: &mut Rng, names: &mut Vec<u32>) {
 
 #[test]
 fn a_random_walk_over_the_api_never_panics() {
-    let mut ctx = Context::new();
+    let mut ctx = Context::with_framebuffer(16, 16, true);
     let mut rng = Rng(std::env::var("SEED")
         .ok()
         .and_then(|s| s.parse().ok())
@@ -457,6 +492,37 @@ fn a_random_walk_over_the_api_never_panics() {
     ctx.use_program(0);
     let _ = ctx.get_error();
     assert_eq!(ctx.prepare_draw(), Ok(()));
+    // And still draws: a quad over the whole window in GL's default state, white.
+    for cap in [gl::SCISSOR_TEST, gl::STENCIL_TEST, gl::DEPTH_TEST, gl::ALPHA_TEST, gl::BLEND] {
+        ctx.disable(cap);
+    }
+    ctx.disable(gl::CULL_FACE);
+    for plane in 0..6 {
+        ctx.disable(gl::CLIP_PLANE0 + plane);
+    }
+    ctx.active_texture(gl::TEXTURE0);
+    ctx.disable(gl::LIGHTING);
+    ctx.disable(gl::FOG);
+    ctx.disable(gl::TEXTURE_2D);
+    ctx.disable(gl::TEXTURE_1D);
+    ctx.color_mask(true, true, true, true);
+    ctx.viewport(0, 0, 16, 16);
+    ctx.depth_range(0.0, 1.0);
+    ctx.matrix_mode(gl::PROJECTION);
+    ctx.load_identity();
+    ctx.matrix_mode(gl::MODELVIEW);
+    ctx.load_identity();
+    ctx.color_4f(1.0, 1.0, 1.0, 1.0);
+    ctx.clear_color(0.0, 0.0, 0.0, 0.0);
+    ctx.clear(gl::COLOR_BUFFER_BIT);
+    ctx.begin(gl::QUADS);
+    for (x, y) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
+        ctx.vertex_2f(x, y);
+    }
+    ctx.end();
+    assert_eq!(ctx.get_error(), None);
+    assert_eq!(ctx.last_draw_failure(), None);
+    assert_eq!(ctx.read_pixels_rgba8(8, 8, 1, 1), vec![255, 255, 255, 255]);
     ctx.enable(0xdead);
     assert_eq!(ctx.get_error(), Some(tessera_engine::GlError::InvalidEnum));
 }
