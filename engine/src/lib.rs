@@ -4,14 +4,15 @@
 //! methods (`ctx.uniform_4fv(loc, 1, &v)`, `ctx.light_fv(gl::LIGHT0, gl::POSITION, &p)`),
 //! GL's error model ([`Context::get_error`]), shader and program objects over the GLSL
 //! front-end (`tessera_glsl`), uniform storage in each program's packed uniform block, vertex
-//! arrays and immediate mode with the vertex fetch into the kernel's SoA layout, matrix
+//! arrays and immediate mode with the vertex fetch into the rasterizer's layout, matrix
 //! stacks, lights, materials, fog, texture objects and environments, the built-in uniform
 //! values derived from all that (`gl_NormalMatrix`, `gl_LightSource[i].halfVector`, ...), and
 //! fixed-function processing as generated GLSL.
 //!
 //! **Non-goals.** Display lists, evaluators, selection and feedback, colour-index mode,
-//! accumulation buffers, the imaging subset, `glBitmap`/`glDrawPixels`, GL 3.x, and any window
-//! system: rendering targets an offscreen framebuffer owned by the rasterizer.
+//! accumulation buffers, the imaging subset, `glBitmap`/`glDrawPixels`/`glCopyPixels`,
+//! framebuffer objects and render-to-texture, GL 3.x, and any window system: rendering
+//! targets the offscreen framebuffer the context owns.
 //!
 //! **GL subset covered** (every call validates its arguments as the specification says and
 //! records `GL_INVALID_ENUM`/`_VALUE`/`_OPERATION`, `GL_STACK_OVERFLOW`/`_UNDERFLOW` or
@@ -33,34 +34,44 @@
 //!   `ARB_texture_float`, sub-images, pixel storage, all sampler parameters, mipmap
 //!   generation, completeness, eight fixed-function units with environments (including
 //!   `GL_COMBINE`) and coordinate generation ([`texture`]);
-//! - queries: `glGet*v`, `glIsEnabled`, `glGetString` ([`query`]).
+//! - queries: `glGet*v`, `glIsEnabled`, `glGetString` ([`query`]);
+//! - drawing: `glDrawArrays`, `glDrawElements`, `glDrawRangeElements` and `glEnd` in every
+//!   primitive mode ([`draw`]), `glClear`, `glReadPixels`, the image and PNG ([`output`]).
 //!
-//! **Draw integration** (not in this crate yet): a draw calls [`Context::prepare_draw`] (which
-//! selects the executable and packs its uniform block), takes
-//! [`Context::current_executable`] (the linked IR program for the JIT and the block for
-//! `KernelEnv::uniforms`), fetches vertices with [`Context::fetch_vertices`] /
-//! [`Context::fetch_immediate`] into the kernel ABI's layout, binds the textures that the
-//! program's samplers name ([`Context::sampler_texture`]), and rasterizes with
-//! [`Context::raster_state`] and [`Context::draw_config`] (back colours, point size source,
-//! clip planes). Reading pixels back will convert the rasterizer's framebuffer
-//! to an `image::RgbaImage`.
+//! **Rendering.** [`Context::with_framebuffer`] makes a context current on an offscreen
+//! surface (RGBA8, optional 24-bit depth and 8-bit stencil; viewport and scissor box the
+//! whole surface). A draw selects and packs the executable ([`Context::prepare_draw`]),
+//! compiles it with the context's `tessera_jit::Jit` at its first use (the kernels are kept
+//! in the executable, and the JIT's cache shares identical programs), runs the per-draw
+//! uniform prologue, binds the textures the samplers name, fetches the vertices and hands
+//! one `tessera_raster::Draw` to the rasterizer. GL errors are recorded as in C; failures GL
+//! has no error for (a kernel exceeding the loop budget, a program the JIT rejects) are
+//! reported by [`Context::draw_arrays_checked`] and [`Context::last_draw_failure`].
 //!
-//! Once the draw path lands, rendering a lit torus and reading the pixels takes about ten
-//! lines (the example is not compiled yet because `draw_elements` and `read_pixels` do not
-//! exist):
+//! **Threads.** A context draws on the rayon pool of the calling thread by default
+//! ([`Threads::Caller`]: rayon's global pool, or the pool a caller runs it in, so hundreds
+//! of contexts can share one pool), or on a pool it owns ([`Threads::Own`], through
+//! [`Context::with_options`] or [`Context::set_threads`]). Results do not depend on the
+//! choice. Contexts can share one JIT (`ContextOptions::jit`), and with it its compile cache.
+//! A `Context` is `Send`: one thread uses it at a time, as a GL context is current on one
+//! thread.
 //!
-//! ```ignore
+//! Rendering a lit quad and reading its pixels:
+//!
+//! ```
 //! use tessera_engine::{gl, Context};
-//! let mut ctx = Context::new();
-//! ctx.viewport(0, 0, 256, 256);
-//! ctx.matrix_mode(gl::PROJECTION);
-//! ctx.glu_perspective(45.0, 1.0, 1.0, 100.0);
-//! ctx.matrix_mode(gl::MODELVIEW);
-//! ctx.glu_look_at(0.0, 0.0, 4.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0);
+//! let mut ctx = Context::with_framebuffer(64, 64, true);
 //! ctx.enable(gl::LIGHTING);
 //! ctx.enable(gl::LIGHT0);
-//! ctx.begin(gl::TRIANGLES); /* glNormal3f / glVertex3f ... */ ctx.end();
-//! let image: image::RgbaImage = ctx.read_pixels_rgba8(0, 0, 256, 256);
+//! ctx.clear(gl::COLOR_BUFFER_BIT | gl::DEPTH_BUFFER_BIT);
+//! ctx.begin(gl::QUADS);
+//! ctx.normal_3f(0.0, 0.0, 1.0);
+//! for (x, y) in [(-0.5, -0.5), (0.5, -0.5), (0.5, 0.5), (-0.5, 0.5)] { ctx.vertex_2f(x, y); }
+//! ctx.end();
+//! let rgba: Vec<u8> = ctx.read_pixels_rgba8(0, 0, 64, 64); // bottom row first
+//! // Light 0 from +z on the default material: 0.2 * 0.2 ambient + 0.8 diffuse = 0.84;
+//! // alpha is the diffuse material's, 1.
+//! assert_eq!(&rgba[(32 * 64 + 32) * 4..][..4], &[214, 214, 214, 255]);
 //! ```
 
 #![warn(missing_docs)]

@@ -739,6 +739,21 @@ fn switching_between_programs_and_fixed_function_in_one_frame() {
 }
 
 #[test]
+fn a_context_can_move_to_another_thread() {
+    fn send<T: Send>(t: T) -> T {
+        t
+    }
+    let mut ctx = send(ctx());
+    let handle = std::thread::spawn(move || {
+        ctx.color_3f(0.0, 1.0, 0.0);
+        quad(&mut ctx, -1.0, -1.0, 1.0, 1.0, 0.0);
+        ctx
+    });
+    let ctx = handle.join().expect("the thread drew");
+    assert_eq!(px(&ctx, 1, 1), [0, 255, 0, 255]);
+}
+
+#[test]
 fn threads_and_a_shared_jit_give_identical_images() {
     let render = |threads: Threads, jit: Option<std::sync::Arc<tessera_jit::Jit>>| {
         let mut ctx = Context::with_options(ContextOptions {
