@@ -1,11 +1,11 @@
-//! Criterion benchmarks of the engine's per-draw CPU work that does not involve the JIT or
-//! the rasterizer: draw preparation (executable selection and state packing, clean and after
-//! a matrix change), the vertex fetch of the tutorial torus (20 000 triangles, 10 206
-//! vertices) into the kernel's SoA layout, and uniform updates.
+//! Criterion benchmarks of the engine's per-draw CPU work: draw preparation (executable
+//! selection and state packing, clean and after a matrix change), the vertex fetch of the
+//! tutorial torus (20 000 triangles, 10 206 vertices) into the rasterizer's vertex layout,
+//! uniform updates, and the whole overhead of a tiny draw (preparation to rasterizer).
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
-use tessera_engine::{gl, Context, Pointer, VertexInputs, VertexRange};
+use tessera_engine::{gl, Context, ContextOptions, Pointer, Threads, VertexInputs, VertexRange};
 
 const TOON3_VS: &str = "varying vec3 normal;
 void main() { normal = gl_NormalMatrix * gl_Normal; gl_Position = ftransform(); }";
@@ -115,5 +115,57 @@ fn uniforms(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, prepare, fetch, uniforms);
+/// A whole tiny draw: `glDrawArrays` of one triangle covering 8 pixels of a 64x64 surface,
+/// through preparation, packing, the JIT's prologue, fetch and the rasterizer (kernels
+/// already compiled), on the calling thread's pool and on an owned one-thread pool; and the
+/// same triangle in immediate mode with fixed-function lighting after a matrix change.
+fn tiny_draw(c: &mut Criterion) {
+    let tri = [-1.0f32, -1.0, -0.875, -1.0, -1.0, -0.875];
+    for (label, threads) in [("caller's pool", Threads::Caller), ("own 1-thread pool", Threads::Own(1))] {
+        let mut ctx = Context::with_options(ContextOptions { threads, ..ContextOptions::new(64, 64) })
+            .expect("context");
+        let (vs, fs) = ("void main() { gl_Position = gl_Vertex; }", "uniform vec4 c; void main() { gl_FragColor = c; }");
+        let p = ctx.create_program();
+        for (ty, src) in [(gl::VERTEX_SHADER, vs), (gl::FRAGMENT_SHADER, fs)] {
+            let s = ctx.create_shader(ty);
+            ctx.shader_source(s, &[src]);
+            ctx.compile_shader(s);
+            ctx.attach_shader(p, s);
+        }
+        ctx.link_program(p);
+        ctx.use_program(p);
+        let loc = ctx.get_uniform_location(p, "c");
+        ctx.vertex_pointer(2, gl::FLOAT, 0, Pointer::floats(&tri));
+        ctx.enable_client_state(gl::VERTEX_ARRAY);
+        ctx.draw_arrays_checked(gl::TRIANGLES, 0, 3).expect("draw");
+        let mut k = 0.0f32;
+        c.bench_function(&format!("engine/tiny draw_arrays, uniform change ({label})"), |b| {
+            b.iter(|| {
+                k = (k + 0.01) % 1.0;
+                ctx.uniform_4f(loc, k, 0.0, 0.0, 1.0);
+                ctx.draw_arrays_checked(gl::TRIANGLES, 0, 3).expect("draw")
+            })
+        });
+    }
+    let mut ff = Context::with_framebuffer(64, 64, true);
+    ff.enable(gl::LIGHTING);
+    ff.enable(gl::LIGHT0);
+    let immediate = |ctx: &mut Context| {
+        ctx.begin(gl::TRIANGLES);
+        ctx.normal_3f(0.0, 0.0, 1.0);
+        for v in tri.chunks_exact(2) {
+            ctx.vertex_2f(v[0], v[1]);
+        }
+        ctx.end();
+    };
+    immediate(&mut ff);
+    c.bench_function("engine/tiny immediate-mode triangle, fixed function lit, after glRotatef", |b| {
+        b.iter(|| {
+            ff.rotate_f(0.001, 0.0, 0.0, 1.0);
+            immediate(&mut ff);
+        })
+    });
+}
+
+criterion_group!(benches, prepare, fetch, uniforms, tiny_draw);
 criterion_main!(benches);

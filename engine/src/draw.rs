@@ -18,8 +18,8 @@ use std::sync::Arc;
 use tessera_glsl::program::Program;
 use tessera_glsl::Stage;
 use tessera_jit::sample::{
-    BoundTexture, CompareFunc as SCompare, DepthMode as SDepth, Filter, SamplerState,
-    SamplerTable, Wrap as SWrap,
+    BoundTexture, CompareFunc as SCompare, DepthMode as SDepth, Filter, SamplerState, SamplerTable,
+    Wrap as SWrap,
 };
 use tessera_jit::{CompiledProgram, Jit, JitOptions};
 use tessera_raster::abi::KernelEnv;
@@ -36,8 +36,7 @@ use crate::gl::{self, GLenum, GLint, GLsizei, GLuint};
 use crate::math::transform_plane;
 use crate::pack::Executable;
 use crate::state::raster::{
-    BlendEquation, BlendFactor, CompareFunc, Face, FrontFace, ShadeModel, StencilFace,
-    StencilOp,
+    BlendEquation, BlendFactor, CompareFunc, Face, FrontFace, ShadeModel, StencilFace, StencilOp,
 };
 use crate::texture::object::TextureObject;
 use crate::texture::params::{DepthMode, MagFilter, MinFilter, Wrap};
@@ -190,7 +189,10 @@ impl Context {
                 ));
             }
         }
-        if !matches!(ty, gl::UNSIGNED_BYTE | gl::UNSIGNED_SHORT | gl::UNSIGNED_INT) {
+        if !matches!(
+            ty,
+            gl::UNSIGNED_BYTE | gl::UNSIGNED_SHORT | gl::UNSIGNED_INT
+        ) {
             return Err(Failure::gl(
                 GlError::InvalidEnum,
                 format!("index type {ty:#x} is not GL_UNSIGNED_BYTE, _SHORT or _INT"),
@@ -608,7 +610,10 @@ impl Context {
 }
 
 fn inside_begin_end() -> Failure {
-    Failure::gl(GlError::InvalidOperation, "draw call between glBegin and glEnd")
+    Failure::gl(
+        GlError::InvalidOperation,
+        "draw call between glBegin and glEnd",
+    )
 }
 
 fn parse_mode(mode: GLenum) -> Result<PrimitiveMode, Failure> {

@@ -72,9 +72,7 @@ pub struct VertexInputs {
 
 impl VertexInputs {
     fn prepare(&mut self, vertices: usize, n_inputs: usize) -> Result<(), GlError> {
-        let total = vertices
-            .checked_mul(n_inputs)
-            .ok_or(GlError::OutOfMemory)?;
+        let total = vertices.checked_mul(n_inputs).ok_or(GlError::OutOfMemory)?;
         self.data
             .try_reset(total)
             .map_err(|_| GlError::OutOfMemory)?;

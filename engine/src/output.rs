@@ -158,12 +158,9 @@ impl Context {
             depth_stencil,
             ..ContextOptions::new(clamp(width), clamp(height))
         };
-        match Self::with_options(opts) {
-            Ok(c) => c,
-            // Unreachable: the size is in range and `Threads::Caller` builds no pool. A
-            // context without a surface is still a working context.
-            Err(_) => Context::new(),
-        }
+        // Cannot fail: the size is in range and `Threads::Caller` builds no pool (were it
+        // to, a context without a surface is still a working context).
+        Self::with_options(opts).unwrap_or_default()
     }
 
     /// A context with a surface as [`Context::with_framebuffer`], with the thread choice and
@@ -258,10 +255,7 @@ impl Context {
             return out;
         };
         let (fw, fh) = (fb.width(), fb.height());
-        let (x1, y1) = (
-            x.saturating_add(w).min(fw),
-            y.saturating_add(h).min(fh),
-        );
+        let (x1, y1) = (x.saturating_add(w).min(fw), y.saturating_add(h).min(fh));
         if x >= x1 || y >= y1 {
             return out;
         }
@@ -298,7 +292,12 @@ impl Context {
     /// the surface.
     pub fn read_stencil(&self, x: u32, y: u32) -> Option<u8> {
         let rect = Rect::new(i32::try_from(x).ok()?, i32::try_from(y).ok()?, 1, 1);
-        self.output.fb.as_ref()?.read_stencil(rect)?.first().copied()
+        self.output
+            .fb
+            .as_ref()?
+            .read_stencil(rect)?
+            .first()
+            .copied()
     }
 
     /// `glReadPixels` in C's shape for the formats and types piglit reads: `GL_RGBA` or
@@ -420,7 +419,6 @@ impl Context {
 
     /// Writes [`Context::image`] to `path` as PNG.
     pub fn save_png(&self, path: impl AsRef<Path>) -> Result<(), image::ImageError> {
-        self.image()
-            .save_with_format(path, image::ImageFormat::Png)
+        self.image().save_with_format(path, image::ImageFormat::Png)
     }
 }

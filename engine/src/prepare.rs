@@ -109,7 +109,14 @@ impl Context {
             let key = self.fixed.current.as_ref()?;
             return self.fixed.programs.get_mut(key)?.as_mut().ok();
         }
-        Some(self.objects.programs.get_mut(&cur)?.linked.as_mut()?.current_mut())
+        Some(
+            self.objects
+                .programs
+                .get_mut(&cur)?
+                .linked
+                .as_mut()?
+                .current_mut(),
+        )
     }
 
     /// The build log of program 0's fixed-function program for `key` if building it failed
@@ -143,7 +150,12 @@ impl Context {
     /// without a vertex shader).
     pub fn vertex_stage_is_fixed_function(&self) -> bool {
         let cur = self.objects.current;
-        match self.objects.programs.get(&cur).and_then(|p| p.linked.as_ref()) {
+        match self
+            .objects
+            .programs
+            .get(&cur)
+            .and_then(|p| p.linked.as_ref())
+        {
             Some(l) => l.missing.vertex,
             None => true,
         }
@@ -186,7 +198,10 @@ impl Context {
         };
         let s = module.samplers.get(sampler as usize)?;
         let e = p.uniforms.get(s.unit_entry as usize)?;
-        let unit = exe.uniform_block().get((e.offset + s.element * e.components) as usize)?.to_bits();
+        let unit = exe
+            .uniform_block()
+            .get((e.offset + s.element * e.components) as usize)?
+            .to_bits();
         let target = match s.dim {
             TexDim::D1 => TexTarget::D1,
             TexDim::D2 => TexTarget::D2,

@@ -59,7 +59,11 @@ fn render_shader_scene(scene: &Value, name: &str, torus: &Mesh, quad: &Mesh) -> 
 fn tutorial_scenes_match_llvmpipe() {
     let scene = scene();
     let (torus, quad) = (Mesh::torus(), Mesh::fill_quad());
-    let mut names: Vec<&String> = scene["shaders"].as_object().expect("shaders").keys().collect();
+    let mut names: Vec<&String> = scene["shaders"]
+        .as_object()
+        .expect("shaders")
+        .keys()
+        .collect();
     names.sort();
     println!("scene                differing  >1/255  >2/255  max");
     let mut failures = Vec::new();
@@ -87,7 +91,10 @@ fn dirlight2_pair(scene: &Value, torus: &Mesh) -> (image::RgbaImage, image::Rgba
     torus.bind(&mut ff);
     torus.draw(&mut ff);
     let quad = Mesh::fill_quad();
-    (ff.image(), render_shader_scene(scene, "dirlight2", torus, &quad))
+    (
+        ff.image(),
+        render_shader_scene(scene, "dirlight2", torus, &quad),
+    )
 }
 
 #[test]
@@ -175,8 +182,16 @@ fn non_uniform_scale_lights_through_the_normal_matrix() {
     };
     // The modelview: view (translate -4 in z) * Rx(-55) * Rz(20) * S, built in f64.
     let (a, b) = ((-55.0f64).to_radians(), 20.0f64.to_radians());
-    let rx = [[1.0, 0.0, 0.0], [0.0, a.cos(), -a.sin()], [0.0, a.sin(), a.cos()]];
-    let rz = [[b.cos(), -b.sin(), 0.0], [b.sin(), b.cos(), 0.0], [0.0, 0.0, 1.0]];
+    let rx = [
+        [1.0, 0.0, 0.0],
+        [0.0, a.cos(), -a.sin()],
+        [0.0, a.sin(), a.cos()],
+    ];
+    let rz = [
+        [b.cos(), -b.sin(), 0.0],
+        [b.sin(), b.cos(), 0.0],
+        [0.0, 0.0, 1.0],
+    ];
     let mul = |m: [[f64; 3]; 3], n: [[f64; 3]; 3]| {
         let mut r = [[0.0; 3]; 3];
         for i in 0..3 {
@@ -219,7 +234,11 @@ fn non_uniform_scale_lights_through_the_normal_matrix() {
     let render = |vs: &str, colours: Option<&[f32]>| -> image::RgbaImage {
         let mut ctx = context(&scene, Light::Directional, true);
         prepare(&mut ctx);
-        let p = program(&mut ctx, Some(vs), Some("void main() { gl_FragColor = gl_Color; }"));
+        let p = program(
+            &mut ctx,
+            Some(vs),
+            Some("void main() { gl_FragColor = gl_Color; }"),
+        );
         ctx.use_program(p);
         torus.bind(&mut ctx);
         if let Some(c) = colours {

@@ -102,17 +102,29 @@ fn read_pixels_gl_style_and_the_image_are_bottom_up_and_top_down() {
     let rgb = ctx.read_pixels(0, 31, 2, 2, gl::RGB, gl::UNSIGNED_BYTE);
     assert_eq!(ctx.get_error(), None);
     // Rows padded to GL_PACK_ALIGNMENT 4: 6 bytes + 2 padding; row 31 red, row 32 black.
-    assert_eq!(rgb, vec![255, 0, 0, 255, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0]);
+    assert_eq!(
+        rgb,
+        vec![255, 0, 0, 255, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0]
+    );
     let f = ctx.read_pixels(-1, 0, 2, 1, gl::RGBA, gl::FLOAT);
     let floats: Vec<f32> = f
         .chunks_exact(4)
         .map(|b| f32::from_ne_bytes([b[0], b[1], b[2], b[3]]))
         .collect();
-    assert_eq!(floats, vec![0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0], "outside reads zero");
+    assert_eq!(
+        floats,
+        vec![0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0],
+        "outside reads zero"
+    );
     let d = ctx.read_pixels(5, 5, 1, 1, gl::DEPTH_COMPONENT, gl::FLOAT);
     // 0.5 stored in 24 bits is 8388608 / (2^24 - 1).
-    assert_eq!(f32::from_ne_bytes([d[0], d[1], d[2], d[3]]), (8388608.0f64 / 16777215.0) as f32);
-    assert!(ctx.read_pixels(0, 0, -1, 1, gl::RGBA, gl::UNSIGNED_BYTE).is_empty());
+    assert_eq!(
+        f32::from_ne_bytes([d[0], d[1], d[2], d[3]]),
+        (8388608.0f64 / 16777215.0) as f32
+    );
+    assert!(ctx
+        .read_pixels(0, 0, -1, 1, gl::RGBA, gl::UNSIGNED_BYTE)
+        .is_empty());
     assert_eq!(ctx.get_error(), Some(GlError::InvalidValue));
     ctx.read_pixels(0, 0, 1, 1, gl::LUMINANCE, gl::UNSIGNED_BYTE);
     assert_eq!(ctx.get_error(), Some(GlError::InvalidEnum));
@@ -122,7 +134,11 @@ fn read_pixels_gl_style_and_the_image_are_bottom_up_and_top_down() {
     assert!(no_depth.read_depth(0, 0).is_nan());
     let img = ctx.image();
     assert_eq!(img.dimensions(), (W, W));
-    assert_eq!(img.get_pixel(0, W - 1).0, [255, 0, 0, 255], "image row 0 is the top");
+    assert_eq!(
+        img.get_pixel(0, W - 1).0,
+        [255, 0, 0, 255],
+        "image row 0 is the top"
+    );
     assert_eq!(img.get_pixel(0, 0).0, BLACK);
     let path = std::env::temp_dir().join(format!("tessera-engine-{}.png", std::process::id()));
     ctx.save_png(&path).expect("png written");
@@ -189,8 +205,10 @@ fn perspective_correct_interpolation_through_a_user_shader() {
     let mut ctx = ctx();
     let p = program(
         &mut ctx,
-        Some("varying float v; attribute float a;
-              void main() { v = a; gl_Position = gl_Vertex; }"),
+        Some(
+            "varying float v; attribute float a;
+              void main() { v = a; gl_Position = gl_Vertex; }",
+        ),
         Some("varying float v; void main() { gl_FragColor = vec4(v, 0.0, 0.0, 1.0); }"),
     );
     ctx.use_program(p);
@@ -202,7 +220,14 @@ fn perspective_correct_interpolation_through_a_user_shader() {
     ];
     ctx.vertex_pointer(4, gl::FLOAT, 0, Pointer::floats(&pos));
     ctx.enable_client_state(gl::VERTEX_ARRAY);
-    ctx.vertex_attrib_pointer(a, 1, gl::FLOAT, false, 0, Pointer::floats(&[0.0, 1.0, 1.0, 0.0]));
+    ctx.vertex_attrib_pointer(
+        a,
+        1,
+        gl::FLOAT,
+        false,
+        0,
+        Pointer::floats(&[0.0, 1.0, 1.0, 0.0]),
+    );
     ctx.enable_vertex_attrib_array(a);
     ctx.draw_arrays(gl::QUADS, 0, 4);
     draw_ok(&mut ctx);
@@ -230,10 +255,18 @@ fn depth_test_keeps_the_nearest_and_writes_window_depth() {
             quad(&mut ctx, x0, -1.0, 1.0, 1.0, z);
         }
         draw_ok(&mut ctx);
-        assert_eq!(px(&ctx, 40, 40), [0, 255, 0, 255], "near quad wins (near first {near_first})");
+        assert_eq!(
+            px(&ctx, 40, 40),
+            [0, 255, 0, 255],
+            "near quad wins (near first {near_first})"
+        );
         // Window z = z_ndc / 2 + 1 / 2 with the default depth range, stored in 24 bits.
         assert!((ctx.read_depth(40, 40) - 0.25).abs() < 1e-6);
-        let only = if near_first { [0, 255, 0, 255] } else { [255, 0, 0, 255] };
+        let only = if near_first {
+            [0, 255, 0, 255]
+        } else {
+            [255, 0, 0, 255]
+        };
         assert_eq!(px(&ctx, 5, 40), only, "only the first quad covers x < 16");
     }
     // glDepthRange maps the same z elsewhere, and GL_GREATER inverts the test.
@@ -249,7 +282,11 @@ fn depth_test_keeps_the_nearest_and_writes_window_depth() {
     assert!((ctx.read_depth(1, 1) - (0.5 * 0.2 + 0.4) as f32).abs() < 1e-6);
     ctx.color_3f(1.0, 0.0, 0.0);
     quad(&mut ctx, -1.0, -1.0, 1.0, 1.0, 0.0);
-    assert_eq!(px(&ctx, 1, 1), [255, 255, 255, 255], "z 0.4 is not greater than 0.5");
+    assert_eq!(
+        px(&ctx, 1, 1),
+        [255, 255, 255, 255],
+        "z 0.4 is not greater than 0.5"
+    );
 }
 
 #[test]
@@ -269,7 +306,11 @@ fn blending_alpha_test_and_colour_mask() {
     ctx.alpha_func(gl::GREATER, 0.6);
     ctx.color_4f(0.0, 1.0, 0.0, 0.5);
     quad(&mut ctx, -1.0, -1.0, 1.0, 1.0, 0.0);
-    assert_eq!(px(&ctx, 30, 30), [128, 0, 128, 191], "alpha 0.5 fails GREATER 0.6");
+    assert_eq!(
+        px(&ctx, 30, 30),
+        [128, 0, 128, 191],
+        "alpha 0.5 fails GREATER 0.6"
+    );
     ctx.alpha_func(gl::LESS, 0.6);
     ctx.color_mask(false, true, false, false);
     quad(&mut ctx, -1.0, -1.0, 1.0, 1.0, 0.0);
@@ -332,24 +373,36 @@ fn culling_and_back_colours() {
     let mut ctx = self::ctx();
     let p = program(
         &mut ctx,
-        Some("void main() { gl_FrontColor = vec4(1.0, 0.0, 0.0, 1.0);
+        Some(
+            "void main() { gl_FrontColor = vec4(1.0, 0.0, 0.0, 1.0);
                              gl_BackColor = vec4(0.0, 1.0, 0.0, 1.0);
-                             gl_Position = gl_Vertex; }"),
+                             gl_Position = gl_Vertex; }",
+        ),
         Some("void main() { gl_FragColor = gl_Color; }"),
     );
     ctx.use_program(p);
     cw(&mut ctx);
     draw_ok(&mut ctx);
-    assert_eq!(px(&ctx, 5, 5), [255, 0, 0, 255], "front colour without two-side");
+    assert_eq!(
+        px(&ctx, 5, 5),
+        [255, 0, 0, 255],
+        "front colour without two-side"
+    );
     ctx.enable(gl::VERTEX_PROGRAM_TWO_SIDE);
     cw(&mut ctx);
     draw_ok(&mut ctx);
-    assert_eq!(px(&ctx, 5, 5), [0, 255, 0, 255], "back colour on a back face");
+    assert_eq!(
+        px(&ctx, 5, 5),
+        [0, 255, 0, 255],
+        "back colour on a back face"
+    );
     // gl_FrontFacing sees the same facing.
     let q = program(
         &mut ctx,
         None,
-        Some("void main() { gl_FragColor = gl_FrontFacing ? vec4(1.0) : vec4(0.0, 0.0, 1.0, 1.0); }"),
+        Some(
+            "void main() { gl_FragColor = gl_FrontFacing ? vec4(1.0) : vec4(0.0, 0.0, 1.0, 1.0); }",
+        ),
     );
     ctx.use_program(q);
     cw(&mut ctx);
@@ -364,7 +417,11 @@ fn culling_and_back_colours() {
     ctx.material_fv(gl::FRONT_AND_BACK, gl::DIFFUSE, &[0.0, 0.0, 0.0, 1.0]);
     cw(&mut ctx);
     draw_ok(&mut ctx);
-    assert_eq!(px(&ctx, 5, 5), [255, 0, 0, 255], "one-sided: front material");
+    assert_eq!(
+        px(&ctx, 5, 5),
+        [255, 0, 0, 255],
+        "one-sided: front material"
+    );
     ctx.light_model_i(gl::LIGHT_MODEL_TWO_SIDE, 1);
     cw(&mut ctx);
     draw_ok(&mut ctx);
@@ -399,8 +456,10 @@ fn user_clip_planes_for_fixed_function_and_shaders() {
     setup(&mut ctx);
     let p = program(
         &mut ctx,
-        Some("void main() { gl_ClipVertex = gl_ModelViewMatrix * gl_Vertex;
-                             gl_Position = ftransform(); }"),
+        Some(
+            "void main() { gl_ClipVertex = gl_ModelViewMatrix * gl_Vertex;
+                             gl_Position = ftransform(); }",
+        ),
         Some("void main() { gl_FragColor = vec4(1.0); }"),
     );
     ctx.use_program(p);
@@ -416,7 +475,10 @@ fn user_clip_planes_for_fixed_function_and_shaders() {
     );
     ctx.use_program(p);
     full(&mut ctx);
-    check(&mut ctx, "shader without gl_ClipVertex (planes carried to clip space)");
+    check(
+        &mut ctx,
+        "shader without gl_ClipVertex (planes carried to clip space)",
+    );
 }
 
 #[test]
@@ -430,12 +492,16 @@ fn points_lines_and_every_primitive_mode() {
     draw_ok(&mut ctx);
     // GL 2.1 3.3.1: an odd size puts the centre at (floor(32) + 1/2, ...), so the square
     // covers centres in [30, 35): pixels 30..=34.
-    let want: Vec<(u32, u32)> = (30..35).flat_map(|y| (30..35).map(move |x| (x, y))).collect();
+    let want: Vec<(u32, u32)> = (30..35)
+        .flat_map(|y| (30..35).map(move |x| (x, y)))
+        .collect();
     assert_eq!(covered(&ctx, BLACK), want);
 
     // The left half of the window as six vertices, v0..v5 = rows of the 2x3 grid
     // (x in {-1, 0}, y in {-1, 0, 1}), drawn through index lists in each mode's order.
-    let pos = [-1.0f32, -1.0, 0.0, -1.0, -1.0, 0.0, 0.0, 0.0, -1.0, 1.0, 0.0, 1.0];
+    let pos = [
+        -1.0f32, -1.0, 0.0, -1.0, -1.0, 0.0, 0.0, 0.0, -1.0, 1.0, 0.0, 1.0,
+    ];
     let area = |mode: u32, order: &[u8]| -> Vec<(u32, u32)> {
         let mut ctx = self::ctx();
         ctx.vertex_pointer(2, gl::FLOAT, 0, Pointer::floats(&pos));
@@ -447,15 +513,24 @@ fn points_lines_and_every_primitive_mode() {
         covered(&ctx, BLACK)
     };
     let left_half = 32 * 64;
-    assert_eq!(area(gl::TRIANGLE_STRIP, &[0, 1, 2, 3, 4, 5]).len(), left_half);
+    assert_eq!(
+        area(gl::TRIANGLE_STRIP, &[0, 1, 2, 3, 4, 5]).len(),
+        left_half
+    );
     assert_eq!(area(gl::QUAD_STRIP, &[0, 1, 2, 3, 4, 5]).len(), left_half);
     assert_eq!(area(gl::QUADS, &[0, 1, 3, 2, 2, 3, 5, 4]).len(), left_half);
     assert_eq!(area(gl::POLYGON, &[0, 1, 3, 5, 4]).len(), left_half);
     assert_eq!(area(gl::TRIANGLE_FAN, &[0, 1, 3, 5, 4]).len(), left_half);
-    assert_eq!(area(gl::TRIANGLES, &[0, 1, 3, 0, 3, 2, 2, 3, 5, 2, 5, 4]).len(), left_half);
+    assert_eq!(
+        area(gl::TRIANGLES, &[0, 1, 3, 0, 3, 2, 2, 3, 5, 2, 5, 4]).len(),
+        left_half
+    );
     // Incomplete trailing primitives are dropped: the fourth vertex of GL_TRIANGLES and
     // the seventh of GL_QUADS draw nothing more.
-    assert_eq!(area(gl::TRIANGLES, &[0, 1, 3, 5]).len(), area(gl::TRIANGLES, &[0, 1, 3]).len());
+    assert_eq!(
+        area(gl::TRIANGLES, &[0, 1, 3, 5]).len(),
+        area(gl::TRIANGLES, &[0, 1, 3]).len()
+    );
     assert_eq!(area(gl::QUADS, &[0, 1, 3, 2, 4, 5]).len(), 32 * 32);
     // Points: the vertices at window y = 64 are outside; the other four cover one pixel.
     assert_eq!(
@@ -475,7 +550,10 @@ fn points_lines_and_every_primitive_mode() {
     ctx.vertex_2f(x1, y);
     ctx.end();
     draw_ok(&mut ctx);
-    assert_eq!(covered(&ctx, BLACK), (3..59).map(|x| (x, 10)).collect::<Vec<_>>());
+    assert_eq!(
+        covered(&ctx, BLACK),
+        (3..59).map(|x| (x, 10)).collect::<Vec<_>>()
+    );
     let square = [(8.5f32, 8.5f32), (40.5, 8.5), (40.5, 40.5), (8.5, 40.5)];
     let lines = |mode: u32| -> usize {
         let mut ctx = self::ctx();
@@ -519,14 +597,23 @@ fn draw_elements_with_every_index_type_and_source() {
                 ctx.bind_buffer(gl::ELEMENT_ARRAY_BUFFER, b);
                 let mut data = vec![0u8; 4];
                 data.extend(bytes(ty));
-                ctx.buffer_data(gl::ELEMENT_ARRAY_BUFFER, data.len() as isize, Some(&data), gl::STATIC_DRAW);
+                ctx.buffer_data(
+                    gl::ELEMENT_ARRAY_BUFFER,
+                    data.len() as isize,
+                    Some(&data),
+                    gl::STATIC_DRAW,
+                );
                 Pointer::Offset(4)
             } else {
                 Pointer::Client(ClientArray::from_bytes(bytes(ty)))
             };
             ctx.draw_elements(gl::TRIANGLES, 6, ty, &ptr);
             draw_ok(&mut ctx);
-            assert_eq!(covered(&ctx, BLACK).len(), (W * W) as usize, "{ty:#x} buffer {buffer}");
+            assert_eq!(
+                covered(&ctx, BLACK).len(),
+                (W * W) as usize,
+                "{ty:#x} buffer {buffer}"
+            );
             // The first triangle alone is the lower-right half.
             ctx.clear(gl::COLOR_BUFFER_BIT);
             ctx.draw_range_elements(gl::TRIANGLES, 0, 2, 3, ty, &ptr);
@@ -557,14 +644,22 @@ fn draw_time_errors_are_recorded_and_never_panic() {
     let pos = [0.0f32; 8];
     ctx.vertex_pointer(2, gl::FLOAT, 0, Pointer::floats(&pos));
     ctx.enable_client_state(gl::VERTEX_ARRAY);
-    let cases: Vec<(Box<dyn Fn(&mut Context)>, GlError)> = vec![
-        (Box::new(|c| c.draw_arrays(0x7777, 0, 3)), GlError::InvalidEnum),
-        (Box::new(|c| c.draw_arrays(gl::TRIANGLES, 0, -1)), GlError::InvalidValue),
-        (Box::new(|c| c.draw_arrays(gl::TRIANGLES, 0, 5)), GlError::InvalidOperation),
+    type Case = (Box<dyn Fn(&mut Context)>, GlError);
+    let cases: Vec<Case> = vec![
         (
-            Box::new(|c| {
-                c.draw_elements(gl::TRIANGLES, 3, gl::FLOAT, &Pointer::floats(&[0.0; 3]))
-            }),
+            Box::new(|c| c.draw_arrays(0x7777, 0, 3)),
+            GlError::InvalidEnum,
+        ),
+        (
+            Box::new(|c| c.draw_arrays(gl::TRIANGLES, 0, -1)),
+            GlError::InvalidValue,
+        ),
+        (
+            Box::new(|c| c.draw_arrays(gl::TRIANGLES, 0, 5)),
+            GlError::InvalidOperation,
+        ),
+        (
+            Box::new(|c| c.draw_elements(gl::TRIANGLES, 3, gl::FLOAT, &Pointer::floats(&[0.0; 3]))),
             GlError::InvalidEnum,
         ),
         (
@@ -598,7 +693,11 @@ fn draw_time_errors_are_recorded_and_never_panic() {
     assert_eq!(ctx.get_error(), Some(GlError::InvalidOperation));
     // GL 2.1 2.15.3: a program in use whose relink failed keeps its executable in use, but
     // cannot be made current again.
-    let p = program(&mut ctx, None, Some("void main() { gl_FragColor = vec4(1.0); }"));
+    let p = program(
+        &mut ctx,
+        None,
+        Some("void main() { gl_FragColor = vec4(1.0); }"),
+    );
     ctx.use_program(p);
     ctx.draw_arrays(gl::TRIANGLES, 0, 3);
     draw_ok(&mut ctx);
@@ -625,12 +724,14 @@ fn a_shader_exceeding_the_loop_budget_fails_the_checked_draw() {
     let p = program(
         &mut ctx,
         None,
-        Some("uniform int n;
+        Some(
+            "uniform int n;
               void main() {
                   float c = 0.0;
                   for (int i = 0; i < n; i++) c += 0.001;
                   gl_FragColor = vec4(c);
-              }"),
+              }",
+        ),
     );
     ctx.use_program(p);
     let n = ctx.get_uniform_location(p, "n");
@@ -657,14 +758,18 @@ fn textures_sample_and_incomplete_ones_read_black() {
     let p = program(
         &mut ctx,
         Some("void main() { gl_TexCoord[0] = gl_MultiTexCoord0; gl_Position = gl_Vertex; }"),
-        Some("uniform sampler2D tex;
-              void main() { gl_FragColor = texture2D(tex, gl_TexCoord[0].st); }"),
+        Some(
+            "uniform sampler2D tex;
+              void main() { gl_FragColor = texture2D(tex, gl_TexCoord[0].st); }",
+        ),
     );
     ctx.use_program(p);
     let tex = ctx.gen_textures(1)[0];
     ctx.bind_texture(gl::TEXTURE_2D, tex);
     // 2x2 texels: red, green / blue, white; NEAREST.
-    let texels: [u8; 16] = [255, 0, 0, 255, 0, 255, 0, 255, 0, 0, 255, 255, 255, 255, 255, 255];
+    let texels: [u8; 16] = [
+        255, 0, 0, 255, 0, 255, 0, 255, 0, 0, 255, 255, 255, 255, 255, 255,
+    ];
     ctx.tex_image_2d(
         gl::TEXTURE_2D,
         0,
@@ -686,7 +791,11 @@ fn textures_sample_and_incomplete_ones_read_black() {
     };
     draw(&mut ctx);
     draw_ok(&mut ctx);
-    assert_eq!(px(&ctx, 5, 5), [0, 0, 0, 255], "default min filter needs mipmaps");
+    assert_eq!(
+        px(&ctx, 5, 5),
+        [0, 0, 0, 255],
+        "default min filter needs mipmaps"
+    );
     ctx.tex_parameter_i(gl::TEXTURE_2D, gl::TEXTURE_MIN_FILTER, gl::NEAREST as i32);
     ctx.tex_parameter_i(gl::TEXTURE_2D, gl::TEXTURE_MAG_FILTER, gl::NEAREST as i32);
     draw(&mut ctx);
@@ -787,6 +896,12 @@ fn threads_and_a_shared_jit_give_identical_images() {
     let b = render(Threads::Own(3), Some(jit.clone()));
     let c = render(Threads::Own(1), Some(jit.clone()));
     assert!(a == b && b == c);
-    assert!(a.pixels().any(|p| p.0 != [0, 0, 0, 0]), "something was drawn");
-    assert!(jit.cache_stats().hits >= 1, "the second context reused the first's kernels");
+    assert!(
+        a.pixels().any(|p| p.0 != [0, 0, 0, 0]),
+        "something was drawn"
+    );
+    assert!(
+        jit.cache_stats().hits >= 1,
+        "the second context reused the first's kernels"
+    );
 }

@@ -436,7 +436,13 @@ fn step(ctx: &mut Context, r: &mut Rng, names: &mut Vec<u32>) {
         }
         39 => {
             let mode = if r.one_in(2) {
-                r.pick(&[gl::POINTS, gl::LINE_LOOP, gl::TRIANGLES, gl::QUAD_STRIP, gl::POLYGON])
+                r.pick(&[
+                    gl::POINTS,
+                    gl::LINE_LOOP,
+                    gl::TRIANGLES,
+                    gl::QUAD_STRIP,
+                    gl::POLYGON,
+                ])
             } else {
                 e(r)
             };
@@ -455,7 +461,12 @@ fn step(ctx: &mut Context, r: &mut Rng, names: &mut Vec<u32>) {
                 }
                 2 => ctx.clear(r.int() as u32),
                 3 => {
-                    let (x, y, w, h) = (r.int(), r.int(), r.pick(&[0, 1, 5, -1]), r.pick(&[0, 2, -3]));
+                    let (x, y, w, h) = (
+                        r.int(),
+                        r.int(),
+                        r.pick(&[0, 1, 5, -1]),
+                        r.pick(&[0, 2, -3]),
+                    );
                     let _ = ctx.read_pixels(x, y, w, h, e(r), e(r));
                     let _ = ctx.read_pixels_rgba8(x as u32, y as u32, w as u32 & 7, h as u32 & 7);
                 }
@@ -493,7 +504,13 @@ fn a_random_walk_over_the_api_never_panics() {
     let _ = ctx.get_error();
     assert_eq!(ctx.prepare_draw(), Ok(()));
     // And still draws: a quad over the whole window in GL's default state, white.
-    for cap in [gl::SCISSOR_TEST, gl::STENCIL_TEST, gl::DEPTH_TEST, gl::ALPHA_TEST, gl::BLEND] {
+    for cap in [
+        gl::SCISSOR_TEST,
+        gl::STENCIL_TEST,
+        gl::DEPTH_TEST,
+        gl::ALPHA_TEST,
+        gl::BLEND,
+    ] {
         ctx.disable(cap);
     }
     ctx.disable(gl::CULL_FACE);

@@ -16,7 +16,11 @@ fn print_shader_info_log(ctx: &mut Context, obj: u32) -> Option<String> {
     let len = ctx.get_shader_iv(obj, gl::INFO_LOG_LENGTH)?;
     (len > 0).then(|| {
         let log = ctx.get_shader_info_log(obj);
-        assert_eq!(log.len() + 1, len as usize, "the length counts the terminating NUL");
+        assert_eq!(
+            log.len() + 1,
+            len as usize,
+            "the length counts the terminating NUL"
+        );
         println!("{log}");
         log
     })
@@ -89,12 +93,16 @@ fn set_shaders_with_the_info_log_printers() {
     for (dir, want) in [
         ([0.0, 0.0, 1.0, 0.0], [1.0, 0.5, 0.5, 1.0]),
         ([0.71414284, 0.0, 0.7, 0.0], [0.6, 0.3, 0.3, 1.0]),
-        ([0.0, 0.95393920, 0.3, 0.0], [0.4, 0.2, 0.2, 1.0]),
+        ([0.0, 0.9539392, 0.3, 0.0], [0.4, 0.2, 0.2, 1.0]),
     ] {
         ctx.light_fv(gl::LIGHT0, gl::POSITION, &dir);
         full_quad(&mut ctx);
         assert_eq!(ctx.last_draw_failure(), None);
-        assert!(near(px(&ctx, 16, 16), want), "{:?} vs {want:?}", px(&ctx, 16, 16));
+        assert!(
+            near(px(&ctx, 16, 16), want),
+            "{:?} vs {want:?}",
+            px(&ctx, 16, 16)
+        );
     }
     assert_eq!(ctx.get_error(), None);
 
@@ -107,10 +115,20 @@ fn set_shaders_with_the_info_log_printers() {
         &tutorial_source("toon3.frag"),
     );
     assert_eq!(ctx.get_shader_iv(v, gl::COMPILE_STATUS), Some(0));
-    assert!(logs[0].contains("undefinedThing") && logs[0].contains("0:3(32)"), "{logs:?}");
+    assert!(
+        logs[0].contains("undefinedThing") && logs[0].contains("0:3(32)"),
+        "{logs:?}"
+    );
     assert_eq!(ctx.get_program_iv(q, gl::LINK_STATUS), Some(0));
-    assert!(logs.len() >= 2 && !logs[1].is_empty(), "the link log: {logs:?}");
-    assert_eq!(ctx.get_error(), Some(GlError::InvalidOperation), "glUseProgram of it");
+    assert!(
+        logs.len() >= 2 && !logs[1].is_empty(),
+        "the link log: {logs:?}"
+    );
+    assert_eq!(
+        ctx.get_error(),
+        Some(GlError::InvalidOperation),
+        "glUseProgram of it"
+    );
     assert_eq!(ctx.get_integerv(gl::CURRENT_PROGRAM), vec![p as i32]);
 }
 
@@ -133,7 +151,9 @@ fn the_uniform_variables_example() {
     );
     let sc = [0.8f32, 0.2, 0.1, 0.5];
     let threshold = [0.05f32, 0.1];
-    let colors = [0.1f32, 0.0, 0.0, 0.1, 0.0, 0.1, 0.0, 0.1, 0.0, 0.0, 0.2, 0.2];
+    let colors = [
+        0.1f32, 0.0, 0.0, 0.1, 0.0, 0.1, 0.0, 0.1, 0.0, 0.0, 0.2, 0.2,
+    ];
     let loc1 = ctx.get_uniform_location(p, "specIntensity");
     ctx.uniform_1f(loc1, 0.5);
     let loc2 = ctx.get_uniform_location(p, "specColor");
@@ -154,7 +174,11 @@ fn the_uniform_variables_example() {
         c
     };
     let sc64 = sc.map(f64::from);
-    assert!(near(px(&ctx, 5, 5), want([0.05, 0.1], sc64)), "{:?}", px(&ctx, 5, 5));
+    assert!(
+        near(px(&ctx, 5, 5), want([0.05, 0.1], sc64)),
+        "{:?}",
+        px(&ctx, 5, 5)
+    );
 
     // The alternatives: specColor by glUniform4f, t by element locations.
     ctx.uniform_4f(loc2, 0.2, 0.4, 0.6, 0.8);
@@ -191,7 +215,10 @@ fn the_attribute_variables_example() {
             let want = (y as f64 + 0.5) / W as f64;
             for x in [0u32, 13, 31] {
                 let got = px(ctx, x, y);
-                assert!(near(got, [want, 0.0, 0.0, 1.0]), "{what} ({x}, {y}): {got:?} vs {want}");
+                assert!(
+                    near(got, [want, 0.0, 0.0, 1.0]),
+                    "{what} ({x}, {y}): {got:?} vs {want}"
+                );
             }
         }
     };
@@ -247,7 +274,11 @@ fn cleaning_up_with_detach_and_delete() {
     ctx.delete_shader(f);
     assert!(!ctx.is_shader(f));
     full_quad(&mut ctx);
-    assert_eq!(px(&ctx, 3, 3), [0, 255, 0, 255], "the linked program still renders");
+    assert_eq!(
+        px(&ctx, 3, 3),
+        [0, 255, 0, 255],
+        "the linked program still renders"
+    );
     ctx.delete_program(p);
     assert!(ctx.is_program(p), "in use: flagged");
     ctx.clear(gl::COLOR_BUFFER_BIT);

@@ -159,7 +159,9 @@ fn client_arrays_of_every_type_with_normalisation() {
         4,
         gl::UNSIGNED_BYTE,
         0,
-        Pointer::Client(ClientArray::from_bytes(vec![255u8, 0, 51, 255, 0, 255, 102, 0])),
+        Pointer::Client(ClientArray::from_bytes(vec![
+            255u8, 0, 51, 255, 0, 255, 102, 0,
+        ])),
     );
     ctx.enable_client_state(gl::COLOR_ARRAY);
     // Normals: signed bytes, (2c + 1) / 255.

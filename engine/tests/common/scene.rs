@@ -123,7 +123,6 @@ pub fn setup(ctx: &mut Context, scene: &Value, (w, h): (i32, i32), light: Light,
     assert_eq!(ctx.get_error(), None);
 }
 
-
 /// A mesh in the attribute layout of `scene.json` (`mesh.attributes`), with its triangles.
 pub struct Mesh {
     /// `gl_Vertex` xyz.
@@ -190,7 +189,10 @@ impl Mesh {
         let g = 24;
         let mut m = Self::grid(g, g, |i, j| {
             let (u, w) = (i as f64 / g as f64, j as f64 / g as f64);
-            ([3.0 * (2.0 * u - 1.0), 3.0 * (2.0 * w - 1.0), 0.0], [0.0, 0.0, 1.0])
+            (
+                [3.0 * (2.0 * u - 1.0), 3.0 * (2.0 * w - 1.0), 0.0],
+                [0.0, 0.0, 1.0],
+            )
         });
         m.colors.iter_mut().for_each(|c| *c = 1.0);
         m
@@ -216,7 +218,12 @@ impl Mesh {
     /// `glDrawElements(GL_TRIANGLES, ...)` of the whole mesh.
     pub fn draw(&self, ctx: &mut Context) {
         let ix = Pointer::Client(ClientArray::from_slice(&self.indices));
-        let r = ctx.draw_elements_checked(gl::TRIANGLES, self.indices.len() as i32, gl::UNSIGNED_INT, &ix);
+        let r = ctx.draw_elements_checked(
+            gl::TRIANGLES,
+            self.indices.len() as i32,
+            gl::UNSIGNED_INT,
+            &ix,
+        );
         assert_eq!(r, Ok(()));
     }
 }
