@@ -80,6 +80,23 @@ pub struct GalleryOptions {
     pub threads: Option<usize>,
 }
 
+impl GalleryOptions {
+    /// The default job's gallery: every bundled scene into `out/` of the source tree, the page
+    /// `docs/gallery.md`, compared with `tests/reference/llvmpipe`, 20 timed frames per scene
+    /// on the caller's rayon pool.
+    pub fn default_job() -> Result<GalleryOptions, String> {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+        Ok(GalleryOptions {
+            scenes: scene_files(&bundled_scene_dir())?,
+            out_dir: root.join("out"),
+            doc: Some(root.join("docs/gallery.md")),
+            reference_dir: Some(reference_dir()),
+            frames: 20,
+            threads: None,
+        })
+    }
+}
+
 /// One rendered scene.
 #[derive(Debug)]
 pub struct GalleryEntry {

@@ -4,7 +4,7 @@
 Every number comes from scene.json; run from anywhere: `python3 scenes/tutorial/generate.py`.
 Three families:
   <name>.toml          the 17 scenes of scene.json (16 shaders on the torus + fill_spotlight_quad),
-  <name>_teapot.toml   the same shaders on glutSolidTeapot(1.0) (GLUT's clockwise winding),
+  <name>_teapot.toml   the same shaders on glutSolidTeapot(0.85) (GLUT's clockwise winding),
   ff_<what>.toml       fixed-function counterparts the tutorial compares the shaders with
                        (per-vertex GL lighting vs the per-pixel shaders; GL_REPLACE and
                        GL_MODULATE texturing), on the torus and (ff_*_teapot) the teapot.
@@ -71,7 +71,8 @@ NU, NV = mesh["reference_grid"]
 GRID = int(re.search(r"as a (\d+)x\1 grid", mesh["fill_quad"]).group(1))
 TORUS_MODEL = [(-55.0, 1.0, 0.0, 0.0), (20.0, 0.0, 0.0, 1.0)]
 # The teapot is shown upright, a little from above and turned so that spout and handle show,
-# as in the tutorial's screenshots (GLUT's teapot is 3.0 x 1.575 units for size 1).
+# as in the tutorial's screenshots; size 0.85 keeps the spout inside the 45-degree view (GLUT's
+# teapot spans x = -1.5 .. 1.76 for size 1).
 TEAPOT_MODEL = [(20.0, 1.0, 0.0, 0.0), (-30.0, 0.0, 1.0, 0.0)]
 
 
@@ -97,7 +98,7 @@ def header(title, mesh_kind, model, front_face, extra_state=""):
     elif mesh_kind == "fill_quad":
         out.append(f"fill_quad = {{ grid = {GRID} }}")
     else:
-        out.append("teapot = { size = 1.0, grid = 7 }")
+        out.append("teapot = { size = 0.85, grid = 7 }")
     out.append("")
     out.append("[state]")
     out.append('enable = ["depth_test", "cull_face"' + extra_state + "]")

@@ -1,0 +1,41 @@
+//! The gallery over every bundled scene: all of them render, the page links only images that
+//! exist, and the tutorial scenes carry their llvmpipe comparison.
+//!
+//! `TESSERA_GALLERY=1` makes this test run the default job's gallery
+//! ([`GalleryOptions::default_job`]: images in `out/`, the page `docs/gallery.md`) instead of
+//! one in a temporary directory.
+
+use tessera::gallery::{self, GalleryOptions};
+
+#[test]
+fn gallery_renders_every_bundled_scene_and_links_existing_images() {
+    let mut opts = GalleryOptions::default_job().unwrap();
+    if std::env::var_os("TESSERA_GALLERY").is_none() {
+        let tmp = std::env::temp_dir().join(format!("tessera-gallery-{}", std::process::id()));
+        opts.out_dir = tmp.join("out");
+        opts.doc = Some(tmp.join("docs/gallery.md"));
+        opts.frames = 10;
+    }
+    let scenes = opts.scenes.clone();
+    let doc = opts.doc.clone().unwrap();
+    let g = gallery::run(&opts).unwrap();
+    assert!(g.failures.is_empty(), "{:?}", g.failures);
+    assert_eq!(g.entries.len(), scenes.len());
+    assert_eq!(g.entries.iter().filter(|e| e.reference.is_some()).count(), 17);
+    for e in &g.entries {
+        assert!(e.png.is_file());
+        assert_eq!(e.report.frames.len(), opts.frames as usize);
+    }
+
+    let page = std::fs::read_to_string(&doc).unwrap();
+    let dir = doc.parent().unwrap();
+    let mut links = 0;
+    for part in page.split("src=\"").skip(1) {
+        let link = &part[..part.find('"').unwrap()];
+        assert!(dir.join(link).is_file(), "{link} does not exist");
+        links += 1;
+    }
+    // Every scene in the torus/teapot table (43 images) plus the comparison rows.
+    assert!(links > 43, "{links} image links");
+    assert!(page.contains("| `fill_spotlight_quad` | 262144 |"), "reference table");
+}
