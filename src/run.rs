@@ -70,7 +70,10 @@ pub fn run(args: RunArgs) -> ExitCode {
         Err(e) => return usage(e),
     };
     if !(args.timeout > 0.0 && args.timeout.is_finite()) {
-        return usage(format!("--timeout must be a positive number of seconds, got {}", args.timeout));
+        return usage(format!(
+            "--timeout must be a positive number of seconds, got {}",
+            args.timeout
+        ));
     }
     let expectations = match &args.expect {
         Some(p) => match std::fs::read_to_string(p) {
@@ -146,7 +149,15 @@ pub fn run(args: RunArgs) -> ExitCode {
             } else {
                 format!("expected {}, got {}", m.expected, m.got)
             };
-            println!("UNEXPECTED {}: {what}{}", m.rel, if m.reason.is_empty() { String::new() } else { format!(": {}", m.reason) });
+            println!(
+                "UNEXPECTED {}: {what}{}",
+                m.rel,
+                if m.reason.is_empty() {
+                    String::new()
+                } else {
+                    format!(": {}", m.reason)
+                }
+            );
         }
         if shard.is_none() && !report.unmatched.is_empty() {
             println!(
@@ -159,7 +170,10 @@ pub fn run(args: RunArgs) -> ExitCode {
         println!(
             "{} result(s) differ from {} ({} entries)",
             report.mismatches.len(),
-            args.expect.as_ref().map(|p| p.display().to_string()).unwrap_or_default(),
+            args.expect
+                .as_ref()
+                .map(|p| p.display().to_string())
+                .unwrap_or_default(),
             e.len()
         );
     }

@@ -103,6 +103,7 @@ const BROKEN: &[(&str, &str, &[&str])] = &[
     ("parse-short-probe", "fail", &["parse-short-probe.shader_test:12:", "needs 6 numbers, found 3"]),
     ("parse-unknown-command", "fail", &["parse-unknown-command.shader_test:13:", "unknown command `frobnicate the framebuffer'"]),
     ("parse-unknown-section", "fail", &["parse-unknown-section.shader_test:6:", "[fragmnet shader]"]),
+    ("slow-draws", "timeout", &["timeout: still running after 20 s"]),
     ("probe-mismatch", "fail", &["line 12", "Probe color at (10,20)", "Expected: 1.000000 0.000000 0.000000 1.000000", "Observed: 0.000000 1.000000 0.000000 1.000000"]),
     ("unroll-explosion", "pass", &[]),
 ];
@@ -141,10 +142,15 @@ fn broken_suite_gets_each_verdict() {
     }
     let stdout = String::from_utf8_lossy(&o.stdout);
     assert!(stdout.contains("0 result(s) differ"), "{}", text(&o));
-    assert!(stdout.contains("3 passed, 11 failed, 2 skipped"), "{}", text(&o));
+    assert!(stdout.contains("3 passed, 12 failed (1 timed out), 2 skipped"), "{}", text(&o));
+    assert!(
+        stdout.contains("TIMEOUT tests/shader_tests_broken/slow-draws.shader_test"),
+        "{}",
+        text(&o)
+    );
 
     let x = std::fs::read_to_string(&junit).expect("junit");
-    assert!(x.contains("tests=\"16\" failures=\"11\" errors=\"0\" skipped=\"2\""), "{x}");
+    assert!(x.contains("tests=\"17\" failures=\"11\" errors=\"1\" skipped=\"2\""), "{x}");
     assert!(x.contains("name=\"probe-mismatch\""));
 
     // probe-mismatch has two failing probes: two frames and two masks.

@@ -20,7 +20,7 @@ use std::collections::HashMap;
 use std::fmt::Write as _;
 
 use tessera_engine::gl::{self, GLenum, GLint, GLuint};
-use tessera_engine::{Context, Pixels, Pointer};
+use tessera_engine::{Context, ContextOptions, Pixels, Pointer, Threads};
 
 use super::probe::{self, Frame, DEFAULT_TOLERANCE};
 use super::results::{FailedFrame, Outcome, Status};
@@ -30,11 +30,7 @@ use super::shader_test::{
     Stage, TexParam, TextureSpec, UniformSet, UniformTarget, UniformValue, VertexData,
 };
 use super::textures;
-// TEMP SHIM (not committed)
-mod shim { pub const COLOR_BUFFER_BIT: u32 = 0x4000; pub const DEPTH_BUFFER_BIT: u32 = 0x100; }
-trait Tmp { fn with_framebuffer(w: u32, h: u32, d: bool) -> Context; fn clear(&mut self, m: u32); fn draw_arrays_checked(&mut self, m: GLenum, f: GLint, c: GLint) -> Result<(), String>; fn read_pixels_rgba8(&mut self, x: u32, y: u32, w: u32, h: u32) -> Vec<u8>; fn read_depth(&mut self, x: u32, y: u32) -> f32; }
-impl Tmp for Context { fn with_framebuffer(_w: u32, _h: u32, _d: bool) -> Context { Context::new() } fn clear(&mut self, _m: u32) {} fn draw_arrays_checked(&mut self, _m: GLenum, _f: GLint, _c: GLint) -> Result<(), String> { Ok(()) } fn read_pixels_rgba8(&mut self, _x: u32, _y: u32, w: u32, h: u32) -> Vec<u8> { vec![0; (w*h*4) as usize] } fn read_depth(&mut self, _x: u32, _y: u32) -> f32 { 1.0 } }
-use super::Capabilities;
+use super::{Capabilities, Env};
 use tessera_glsl::conformance::PASSTHROUGH_VERTEX_SHADER;
 
 /// At most this many failed-probe frames are kept per test (each is width * height * 4
@@ -79,7 +75,7 @@ struct Exec<'a> {
 
 /// Runs the test. Never panics on any input (a panic inside the engine is caught by the
 /// scheduler and reported as a crash).
-pub fn run(test: &ShaderTest, caps: &Capabilities, cancel: &Cancel) -> Outcome {
+pub fn run(test: &ShaderTest, env: &Env, cancel: &Cancel) -> Outcome {
     if let Some(s) = &test.unsupported_stage {
         return Outcome::new(
             Status::Skip,
@@ -87,10 +83,22 @@ pub fn run(test: &ShaderTest, caps: &Capabilities, cancel: &Cancel) -> Outcome {
         );
     }
     let [width, height] = test.require.window;
+    // Draws run on the calling worker's pool (no pool per test) and compile with the run's
+    // one JIT, so a program another test already compiled comes from its cache.
+    let opts = ContextOptions {
+        depth_stencil: test.require.depth_buffer,
+        threads: Threads::Caller,
+        jit: env.jit.clone(),
+        ..ContextOptions::new(width, height)
+    };
+    let ctx = match Context::with_options(opts) {
+        Ok(c) => c,
+        Err(e) => return Outcome::new(Status::Fail, format!("cannot create the context: {e}")),
+    };
     let mut e = Exec {
         test,
-        caps,
-        ctx: Context::with_framebuffer(width, height, test.require.depth_buffer),
+        caps: &env.caps,
+        ctx,
         width,
         height,
         tolerance: DEFAULT_TOLERANCE,
@@ -108,6 +116,9 @@ pub fn run(test: &ShaderTest, caps: &Capabilities, cancel: &Cancel) -> Outcome {
         log: String::new(),
         frames: Vec::new(),
     };
+    for n in &test.notes {
+        let _ = writeln!(e.log, "note: line {}: {}", n.line, n.item);
+    }
     let stopped = e.execute(cancel).err();
     let mut out = Outcome::new(e.status, e.reason);
     if let Some(Stop(status, msg)) = stopped {
@@ -125,7 +136,8 @@ pub fn run(test: &ShaderTest, caps: &Capabilities, cancel: &Cancel) -> Outcome {
 
 impl Exec<'_> {
     fn execute(&mut self, cancel: &Cancel) -> Step {
-        self.ctx.viewport(0, 0, self.width as GLint, self.height as GLint);
+        self.ctx
+            .viewport(0, 0, self.width as GLint, self.height as GLint);
         self.compile_and_link()?;
         if let (true, Some(vd)) = (self.link_ok, &self.test.vertex_data) {
             self.program_must_be_in_use().map_err(|m| fail(m))?;
@@ -217,8 +229,10 @@ impl Exec<'_> {
         for &s in &objects {
             self.ctx.attach_shader(prog, s);
         }
-        self.ctx.bind_attrib_location(prog, ATTRIB_POS, "piglit_vertex");
-        self.ctx.bind_attrib_location(prog, ATTRIB_TEX, "piglit_texcoord");
+        self.ctx
+            .bind_attrib_location(prog, ATTRIB_POS, "piglit_vertex");
+        self.ctx
+            .bind_attrib_location(prog, ATTRIB_TEX, "piglit_texcoord");
         self.ctx.link_program(prog);
         self.program = prog;
         if self.ctx.get_program_iv(prog, gl::LINK_STATUS) == Some(1) {
@@ -269,7 +283,8 @@ impl Exec<'_> {
                     vd.line
                 )));
             }
-            let index = location as GLuint + col.matrix_column + col.array_index * col.matrix_columns;
+            let index =
+                location as GLuint + col.matrix_column + col.array_index * col.matrix_columns;
             self.ctx.vertex_attrib_pointer(
                 index,
                 col.components as GLint,
@@ -290,11 +305,11 @@ impl Exec<'_> {
         match &cmd.item {
             Command::ClearColor(c) => {
                 self.ctx.clear_color(c[0], c[1], c[2], c[3]);
-                self.clear_bits |= shim::COLOR_BUFFER_BIT;
+                self.clear_bits |= gl::COLOR_BUFFER_BIT;
             }
             Command::ClearDepth(d) => {
                 self.ctx.clear_depth(f64::from(*d));
-                self.clear_bits |= shim::DEPTH_BUFFER_BIT;
+                self.clear_bits |= gl::DEPTH_BUFFER_BIT;
             }
             Command::Clear => {
                 self.ctx.clear(self.clear_bits);
@@ -304,7 +319,7 @@ impl Exec<'_> {
                 if let Err(m) = self.program_must_be_in_use() {
                     self.failed(Status::Fail, line, m);
                 }
-                self.draw_rect(r);
+                self.draw_rect(r)?;
             }
             Command::DrawArrays { mode, first, count } => {
                 if let Err(m) = self.program_must_be_in_use() {
@@ -362,7 +377,8 @@ impl Exec<'_> {
                 if *plane < 0 || i64::from(*plane) >= max {
                     return Err(fail(format!("clip plane id {plane} out of range")));
                 }
-                self.ctx.clip_plane(gl::CLIP_PLANE0 + *plane as GLenum, equation);
+                self.ctx
+                    .clip_plane(gl::CLIP_PLANE0 + *plane as GLenum, equation);
             }
             Command::ShadeModel(m) => self.ctx.shade_model(*m),
             Command::Light {
@@ -430,7 +446,7 @@ impl Exec<'_> {
     /// `piglit_draw_rect_from_arrays`: a 4-vertex triangle strip, through the program's
     /// `piglit_vertex` / `piglit_texcoord` attributes if it has them, else through the
     /// fixed-function vertex and texture-coordinate arrays.
-    fn draw_rect(&mut self, r: &DrawRect) {
+    fn draw_rect(&mut self, r: &DrawRect) -> Step {
         let [mut x, mut y, mut w, mut h] = r.rect;
         if r.space == RectSpace::Window {
             // `-1.0 + 2.0 * (c[0] / piglit_width)`, in float as the C code computes it.
@@ -441,11 +457,26 @@ impl Exec<'_> {
             h = 2.0 * (h / ph);
         }
         let verts: [f32; 16] = [
-            x, y, 0.0, 1.0, x + w, y, 0.0, 1.0, x, y + h, 0.0, 1.0, x + w, y + h, 0.0, 1.0,
+            x,
+            y,
+            0.0,
+            1.0,
+            x + w,
+            y,
+            0.0,
+            1.0,
+            x,
+            y + h,
+            0.0,
+            1.0,
+            x + w,
+            y + h,
+            0.0,
+            1.0,
         ];
-        let tex = r.tex.map(|[tx, ty, tw, th]| {
-            [tx, ty, tx + tw, ty, tx, ty + th, tx + tw, ty + th]
-        });
+        let tex = r
+            .tex
+            .map(|[tx, ty, tw, th]| [tx, ty, tx + tw, ty, tx, ty + th, tx + tw, ty + th]);
         let current = self
             .ctx
             .get_integerv(gl::CURRENT_PROGRAM)
@@ -459,21 +490,24 @@ impl Exec<'_> {
             .first()
             .copied()
             .unwrap_or(0) as GLuint;
-        if fixed {
+        let drawn = if fixed {
             // Client arrays need no buffer bound (piglit would read them as offsets into a
             // bound [vertex data] buffer, which no test relies on).
             self.ctx.bind_buffer(gl::ARRAY_BUFFER, 0);
-            self.ctx.vertex_pointer(4, gl::FLOAT, 0, Pointer::floats(&verts));
+            self.ctx
+                .vertex_pointer(4, gl::FLOAT, 0, Pointer::floats(&verts));
             self.ctx.enable_client_state(gl::VERTEX_ARRAY);
             if let Some(t) = &tex {
-                self.ctx.tex_coord_pointer(2, gl::FLOAT, 0, Pointer::floats(t));
+                self.ctx
+                    .tex_coord_pointer(2, gl::FLOAT, 0, Pointer::floats(t));
                 self.ctx.enable_client_state(gl::TEXTURE_COORD_ARRAY);
             }
-            let _ = self.draw_arrays(gl::TRIANGLE_STRIP, 0, 4);
+            let drawn = self.draw_arrays(gl::TRIANGLE_STRIP, 0, 4);
             self.ctx.disable_client_state(gl::VERTEX_ARRAY);
             if tex.is_some() {
                 self.ctx.disable_client_state(gl::TEXTURE_COORD_ARRAY);
             }
+            drawn
         } else {
             let buf = self.ctx.gen_buffers(1).first().copied().unwrap_or(0);
             self.ctx.bind_buffer(gl::ARRAY_BUFFER, buf);
@@ -482,8 +516,12 @@ impl Exec<'_> {
                 bytes.extend(t.iter().flat_map(|f| f.to_ne_bytes()));
             }
             bytes.resize(16 * 4 + 8 * 4, 0);
-            self.ctx
-                .buffer_data(gl::ARRAY_BUFFER, bytes.len() as isize, Some(&bytes), gl::STATIC_DRAW);
+            self.ctx.buffer_data(
+                gl::ARRAY_BUFFER,
+                bytes.len() as isize,
+                Some(&bytes),
+                gl::STATIC_DRAW,
+            );
             self.ctx
                 .vertex_attrib_pointer(ATTRIB_POS, 4, gl::FLOAT, false, 0, Pointer::Offset(0));
             self.ctx.enable_vertex_attrib_array(ATTRIB_POS);
@@ -498,14 +536,16 @@ impl Exec<'_> {
                 );
                 self.ctx.enable_vertex_attrib_array(ATTRIB_TEX);
             }
-            let _ = self.draw_arrays(gl::TRIANGLE_STRIP, 0, 4);
+            let drawn = self.draw_arrays(gl::TRIANGLE_STRIP, 0, 4);
             self.ctx.disable_vertex_attrib_array(ATTRIB_POS);
             if tex.is_some() {
                 self.ctx.disable_vertex_attrib_array(ATTRIB_TEX);
             }
             self.ctx.delete_buffers(&[buf]);
-        }
+            drawn
+        };
         self.ctx.bind_buffer(gl::ARRAY_BUFFER, old_buf);
+        drawn
     }
 
     /// `glDrawArrays`. A draw the engine stops (a shader exceeding the loop budget) fails the
@@ -703,7 +743,11 @@ impl Exec<'_> {
             TextureSpec::Rgbw3D => {
                 ctx.bind_texture(gl::TEXTURE_3D, tex);
                 wrap(ctx, gl::TEXTURE_3D, gl::CLAMP_TO_EDGE);
-                ctx.tex_parameter_i(gl::TEXTURE_3D, gl::TEXTURE_WRAP_R, gl::CLAMP_TO_EDGE as GLint);
+                ctx.tex_parameter_i(
+                    gl::TEXTURE_3D,
+                    gl::TEXTURE_WRAP_R,
+                    gl::CLAMP_TO_EDGE as GLint,
+                );
                 nearest(ctx, gl::TEXTURE_3D, gl::NEAREST);
                 let data = textures::rgbw_3d();
                 ctx.tex_image_3d(
@@ -750,7 +794,11 @@ impl Exec<'_> {
                 ctx.bind_texture(gl::TEXTURE_2D, tex);
                 nearest(ctx, gl::TEXTURE_2D, gl::NEAREST);
                 wrap(ctx, gl::TEXTURE_2D, gl::CLAMP_TO_BORDER);
-                ctx.tex_parameter_fv(gl::TEXTURE_2D, gl::TEXTURE_BORDER_COLOR, &[1.0, 0.0, 0.0, 1.0]);
+                ctx.tex_parameter_fv(
+                    gl::TEXTURE_2D,
+                    gl::TEXTURE_BORDER_COLOR,
+                    &[1.0, 0.0, 0.0, 1.0],
+                );
                 let data = textures::checkerboard(width as usize, height as usize, black, white);
                 ctx.tex_image_2d(
                     gl::TEXTURE_2D,

@@ -196,7 +196,10 @@ mod tests {
         )
         .expect("parses");
         assert_eq!(e.len(), 4);
-        assert_eq!(e.get("tests/a.shader_test").map(|x| x.reason.as_str()), Some("NaN handling"));
+        assert_eq!(
+            e.get("tests/a.shader_test").map(|x| x.reason.as_str()),
+            Some("NaN handling")
+        );
         assert!(e.get("tests/b.shader_test").is_some());
         let rep = e.check(&[
             r("tests/a.shader_test", Status::Fail),

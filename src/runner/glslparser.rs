@@ -47,7 +47,10 @@ pub fn run(path: &std::path::Path, text: &str, caps: &Capabilities) -> Outcome {
         }
     }
     match conformance::run(path, text) {
-        None => Outcome::new(Status::Skip, "not a glslparsertest (no .vert/.frag extension)"),
+        None => Outcome::new(
+            Status::Skip,
+            "not a glslparsertest (no .vert/.frag extension)",
+        ),
         Some(Err(e)) => Outcome::new(Status::Fail, format!("malformed test: {e}")),
         Some(Ok(o)) if o.passed() => Outcome::pass(),
         Some(Ok(o)) => {
@@ -81,10 +84,16 @@ mod tests {
         assert_eq!(o.status, Status::Fail);
         assert!(o.reason.starts_with("expected to compile"), "{}", o.reason);
         let expect_fail = bad.replace("expect_result: pass", "expect_result: fail");
-        assert_eq!(run(Path::new("a.frag"), &expect_fail, &caps).status, Status::Pass);
+        assert_eq!(
+            run(Path::new("a.frag"), &expect_fail, &caps).status,
+            Status::Pass
+        );
         let v130 = ok.replace("1.10", "1.30");
         assert_eq!(run(Path::new("a.frag"), &v130, &caps).status, Status::Skip);
-        let ext = ok.replace("// [end config]", "// require_extensions: GL_ARB_nonexistent\n// [end config]");
+        let ext = ok.replace(
+            "// [end config]",
+            "// require_extensions: GL_ARB_nonexistent\n// [end config]",
+        );
         assert_eq!(run(Path::new("a.frag"), &ext, &caps).status, Status::Skip);
         assert!(is_test(ok) && !is_test("void main() {}"));
     }

@@ -84,7 +84,10 @@ mod tests {
     fn file(dir: &Path, name: &str, start: f64, tests: &[(&str, &str)]) -> std::path::PathBuf {
         let mut t = Map::new();
         for (n, r) in tests {
-            t.insert(n.to_string(), serde_json::json!({ "result": r, "out": "x" }));
+            t.insert(
+                n.to_string(),
+                serde_json::json!({ "result": r, "out": "x" }),
+            );
         }
         let v = serde_json::json!({
             "results_version": 10, "name": name, "info": {}, "options": {},
@@ -109,10 +112,15 @@ mod tests {
         assert_eq!(m.value["time_elapsed"]["start"], 90.0);
         assert_eq!(m.value["time_elapsed"]["end"], 105.0);
         assert!(m.value.get("totals").is_none());
-        assert_eq!(m.counts.to_string(), "0 passed, 2 failed (1 crashed), 1 skipped");
+        assert_eq!(
+            m.counts.to_string(),
+            "0 passed, 2 failed (1 crashed), 1 skipped"
+        );
         let bad = dir.join("bad.json");
         std::fs::write(&bad, "{\"results_version\": 10, \"tests\": {\"t\": {}}}").expect("write");
-        let err = merge(&[&bad]).err().expect("a test without a result is an error");
+        let err = merge(&[&bad])
+            .err()
+            .expect("a test without a result is an error");
         assert!(err.contains("no valid `result'"), "{err}");
         let none: [&Path; 0] = [];
         assert!(merge(&none).is_err());

@@ -38,6 +38,7 @@ use std::sync::Arc;
 use std::time::{Duration, SystemTime};
 
 use tessera_engine::{gl, Context};
+use tessera_jit::{Jit, JitOptions};
 
 use results::{Counts, Outcome, Run, Status, TestResult};
 use schedule::Cancel;
@@ -60,20 +61,44 @@ pub struct Capabilities {
 const LIMITS: &[(&str, Option<gl::GLenum>)] = &[
     ("GL_MAX_VERTEX_OUTPUT_COMPONENTS", None),
     ("GL_NUM_PROGRAM_BINARY_FORMATS", None),
-    ("GL_MAX_FRAGMENT_UNIFORM_COMPONENTS", Some(gl::MAX_FRAGMENT_UNIFORM_COMPONENTS)),
-    ("GL_MAX_VERTEX_UNIFORM_COMPONENTS", Some(gl::MAX_VERTEX_UNIFORM_COMPONENTS)),
+    (
+        "GL_MAX_FRAGMENT_UNIFORM_COMPONENTS",
+        Some(gl::MAX_FRAGMENT_UNIFORM_COMPONENTS),
+    ),
+    (
+        "GL_MAX_VERTEX_UNIFORM_COMPONENTS",
+        Some(gl::MAX_VERTEX_UNIFORM_COMPONENTS),
+    ),
     ("GL_MAX_VERTEX_ATTRIBS", Some(gl::MAX_VERTEX_ATTRIBS)),
-    ("GL_MAX_VARYING_COMPONENTS", Some(gl::MAX_VARYING_COMPONENTS)),
+    (
+        "GL_MAX_VARYING_COMPONENTS",
+        Some(gl::MAX_VARYING_COMPONENTS),
+    ),
     ("GL_MAX_VARYING_FLOATS", Some(gl::MAX_VARYING_FLOATS)),
-    ("GL_MAX_TEXTURE_IMAGE_UNITS", Some(gl::MAX_TEXTURE_IMAGE_UNITS)),
-    ("GL_MAX_VERTEX_TEXTURE_IMAGE_UNITS", Some(gl::MAX_VERTEX_TEXTURE_IMAGE_UNITS)),
-    ("GL_MAX_COMBINED_TEXTURE_IMAGE_UNITS", Some(gl::MAX_COMBINED_TEXTURE_IMAGE_UNITS)),
+    (
+        "GL_MAX_TEXTURE_IMAGE_UNITS",
+        Some(gl::MAX_TEXTURE_IMAGE_UNITS),
+    ),
+    (
+        "GL_MAX_VERTEX_TEXTURE_IMAGE_UNITS",
+        Some(gl::MAX_VERTEX_TEXTURE_IMAGE_UNITS),
+    ),
+    (
+        "GL_MAX_COMBINED_TEXTURE_IMAGE_UNITS",
+        Some(gl::MAX_COMBINED_TEXTURE_IMAGE_UNITS),
+    ),
     ("GL_MAX_TEXTURE_COORDS", Some(gl::MAX_TEXTURE_COORDS)),
     ("GL_MAX_TEXTURE_UNITS", Some(gl::MAX_TEXTURE_UNITS)),
     ("GL_MAX_TEXTURE_SIZE", Some(gl::MAX_TEXTURE_SIZE)),
     ("GL_MAX_3D_TEXTURE_SIZE", Some(gl::MAX_3D_TEXTURE_SIZE)),
-    ("GL_MAX_CUBE_MAP_TEXTURE_SIZE", Some(gl::MAX_CUBE_MAP_TEXTURE_SIZE)),
-    ("GL_MAX_RECTANGLE_TEXTURE_SIZE", Some(gl::MAX_RECTANGLE_TEXTURE_SIZE)),
+    (
+        "GL_MAX_CUBE_MAP_TEXTURE_SIZE",
+        Some(gl::MAX_CUBE_MAP_TEXTURE_SIZE),
+    ),
+    (
+        "GL_MAX_RECTANGLE_TEXTURE_SIZE",
+        Some(gl::MAX_RECTANGLE_TEXTURE_SIZE),
+    ),
     ("GL_MAX_DRAW_BUFFERS", Some(gl::MAX_DRAW_BUFFERS)),
     ("GL_MAX_LIGHTS", Some(gl::MAX_LIGHTS)),
     ("GL_MAX_CLIP_PLANES", Some(gl::MAX_CLIP_PLANES)),
@@ -124,6 +149,31 @@ impl Capabilities {
     /// The value of a limit by its GL name, if the runner knows it.
     pub fn limit(&self, name: &str) -> Option<i64> {
         self.limits.get(name).copied()
+    }
+}
+
+/// What every test of a run shares.
+pub struct Env {
+    /// What the engine offers.
+    pub caps: Capabilities,
+    /// One JIT for all contexts, so that identical programs in different tests compile
+    /// once; `None` when it cannot start, and each context then reports that at its draw.
+    pub jit: Option<Arc<Jit>>,
+}
+
+impl Env {
+    /// The engine's capabilities and a JIT with default options.
+    pub fn new() -> Self {
+        Self {
+            caps: Capabilities::tessera(),
+            jit: Jit::new(JitOptions::default()).ok().map(Arc::new),
+        }
+    }
+}
+
+impl Default for Env {
+    fn default() -> Self {
+        Self::new()
     }
 }
 
@@ -271,7 +321,11 @@ fn kind_of(path: &Path) -> Option<Kind> {
 /// The test files under `paths` (directories recursively; files as given), sorted by
 /// relative path. `.vert`/`.frag` files without a `[config]` block are shaders other tests
 /// use, not tests, and are left out. `only` keeps one kind.
-pub fn discover(paths: &[PathBuf], root: &Path, only: Option<Kind>) -> Result<Vec<TestFile>, String> {
+pub fn discover(
+    paths: &[PathBuf],
+    root: &Path,
+    only: Option<Kind>,
+) -> Result<Vec<TestFile>, String> {
     let mut found = Vec::new();
     for p in paths {
         if p.is_dir() {
@@ -337,7 +391,8 @@ pub struct Options {
 }
 
 /// Runs one file: the job of one worker.
-pub fn run_file(file: &TestFile, caps: &Capabilities, cancel: &Cancel) -> Outcome {
+pub fn run_file(file: &TestFile, env: &Env, cancel: &Cancel) -> Outcome {
+    let caps = &env.caps;
     let text = match std::fs::read(&file.path) {
         Ok(b) => String::from_utf8_lossy(&b).into_owned(),
         Err(e) => return Outcome::new(Status::Fail, format!("cannot read: {e}")),
@@ -358,7 +413,7 @@ pub fn run_file(file: &TestFile, caps: &Capabilities, cancel: &Cancel) -> Outcom
                 Ok(t) => t,
                 Err(e) => return Outcome::new(Status::Fail, at(e.line, &e.message)),
             };
-            let mut o = exec::run(&test, caps, cancel);
+            let mut o = exec::run(&test, env, cancel);
             if o.budget.is_none() {
                 o.budget = budget;
             }
@@ -373,12 +428,12 @@ pub fn run_tests(
     opts: &Options,
     mut on_result: impl FnMut(&TestResult),
 ) -> Result<Run, String> {
-    let caps = Arc::new(Capabilities::tessera());
+    let env = Arc::new(Env::new());
     let tests = Arc::new(tests);
     let start = SystemTime::now();
     let mut results: Vec<TestResult> = Vec::with_capacity(tests.len());
     let job_tests = Arc::clone(&tests);
-    let job_caps = Arc::clone(&caps);
+    let job_env = Arc::clone(&env);
     let cfg = schedule::Config {
         threads: opts.jobs,
         timeout: opts.timeout,
@@ -387,7 +442,7 @@ pub fn run_tests(
     schedule::run(
         tests.len(),
         &cfg,
-        move |i, cancel| run_file(&job_tests[i], &job_caps, cancel),
+        move |i, cancel| run_file(&job_tests[i], &job_env, cancel),
         |f| {
             let t = &tests[f.index];
             let mut outcome = f.outcome;
@@ -480,7 +535,9 @@ mod tests {
             PathBuf::from("/usr/lib/piglit")
         );
         assert_eq!(
-            default_root(Path::new("/usr/lib/piglit/generated_tests/spec/a.shader_test")),
+            default_root(Path::new(
+                "/usr/lib/piglit/generated_tests/spec/a.shader_test"
+            )),
             PathBuf::from("/usr/lib/piglit")
         );
         assert_eq!(
@@ -497,7 +554,10 @@ mod tests {
             let req = shader_test::parse_require(text).expect("require");
             check_requirements(&req, &caps)
         };
-        assert_eq!(check("[require]\nGLSL >= 1.10\nGL >= 2.1\n").ok(), Some(None));
+        assert_eq!(
+            check("[require]\nGLSL >= 1.10\nGL >= 2.1\n").ok(),
+            Some(None)
+        );
         assert_eq!(check("[require]\nrlimit 1024\n").ok(), Some(Some(1024)));
         let skip = |text: &str| match check(text) {
             Err(o) => (o.status, o.reason),
@@ -505,12 +565,18 @@ mod tests {
         };
         assert_eq!(
             skip("[require]\nGLSL >= 1.30\n"),
-            (Status::Skip, "Test requires GLSL >= 1.30. Actual version GLSL 1.20.".into())
+            (
+                Status::Skip,
+                "Test requires GLSL >= 1.30. Actual version GLSL 1.20.".into()
+            )
         );
         assert_eq!(skip("[require]\nGL >= 3.0\n").0, Status::Skip);
         assert_eq!(skip("[require]\nGLSL ES >= 1.00\n").0, Status::Skip);
         assert_eq!(skip("[require]\nGL_ARB_DRAW_BUFFERS\n").0, Status::Skip);
-        assert_eq!(skip("[require]\nGL_MAX_VARYING_COMPONENTS >= 100000\n").0, Status::Skip);
+        assert_eq!(
+            skip("[require]\nGL_MAX_VARYING_COMPONENTS >= 100000\n").0,
+            Status::Skip
+        );
         assert_eq!(skip("[require]\nINT GL_BOGUS >= 1\n").0, Status::Fail);
         assert!(check("[require]\nGL_MAX_VARYING_COMPONENTS >= 16\n!GL_ARB_nonexistent\n").is_ok());
         assert!(check("[require]\nGL_ARB_texture_rectangle\n").is_ok());

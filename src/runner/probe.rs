@@ -157,7 +157,12 @@ pub fn rect(
     }
     let mut message = first.unwrap_or_default();
     if bad.len() > 1 {
-        let _ = write!(message, "\n  ({} of {} pixels differ)", bad.len(), w as i64 * h as i64);
+        let _ = write!(
+            message,
+            "\n  ({} of {} pixels differ)",
+            bad.len(),
+            w as i64 * h as i64
+        );
     }
     if outside > 0 {
         if !message.is_empty() {
@@ -251,11 +256,16 @@ mod tests {
         // 0.5137 * 255 = 130.99 -> 130, within 3 of 128; 0.5177 * 255 -> 132, 4 off.
         assert!(rect(&f, [0, 0, 4, 4], &[0.5137, 0.5, 0.5], &t).is_ok());
         let e = rect(&f, [0, 0, 4, 4], &[0.5177, 0.5, 0.5], &t).unwrap_err();
-        assert!(e.message.starts_with("Probe color at (0,0)\n  Expected: 132 127 127\n  Observed: 128 128 128"));
+        assert!(e
+            .message
+            .starts_with("Probe color at (0,0)\n  Expected: 132 127 127\n  Observed: 128 128 128"));
         assert!(e.message.contains("16 of 16 pixels differ"));
         assert_eq!(e.bad.len(), 16);
         assert!(rect(&f, [0, 0, 0, 5], &[0.0; 4], &t).is_ok());
-        assert!(rect(&f, [2, 2, 4, 4], &[0.5, 0.5, 0.5], &t).unwrap_err().message.contains("outside"));
+        assert!(rect(&f, [2, 2, 4, 4], &[0.5, 0.5, 0.5], &t)
+            .unwrap_err()
+            .message
+            .contains("outside"));
     }
 
     #[test]
@@ -272,7 +282,10 @@ mod tests {
         // (float)0.4444444444444445 * 250 = 111.11 -> 111.
         assert_eq!(relative(0.444_444_45, 250), 111);
         assert_eq!(relative(1.0, 250), 249);
-        assert_eq!(relative_rect([0.0, 0.5, 0.5, 0.5], 250, 250), [0, 125, 125, 125]);
+        assert_eq!(
+            relative_rect([0.0, 0.5, 0.5, 0.5], 250, 250),
+            [0, 125, 125, 125]
+        );
     }
 
     #[test]

@@ -326,7 +326,12 @@ pub fn read_json(path: &Path) -> Result<Map<String, Value>, String> {
                 path.display()
             ))
         }
-        None => return Err(format!("{}: no results_version: not a piglit results file", path.display())),
+        None => {
+            return Err(format!(
+                "{}: no results_version: not a piglit results file",
+                path.display()
+            ))
+        }
     }
     if !matches!(map.get("tests"), Some(Value::Object(_))) {
         return Err(format!("{}: no `tests' object", path.display()));
@@ -428,7 +433,11 @@ mod tests {
         Run {
             results: vec![
                 result("spec@a@b", Status::Pass, ""),
-                result("spec@a@c", Status::Fail, "probe at (1,2): expected <1> & \"x\""),
+                result(
+                    "spec@a@c",
+                    Status::Fail,
+                    "probe at (1,2): expected <1> & \"x\"",
+                ),
                 result("spec@d", Status::Timeout, "timeout after 10 s"),
                 result("spec@e", Status::Skip, "GLSL 1.30"),
             ],

@@ -28,6 +28,11 @@ impl<'a> Cursor<'a> {
         self.rest
     }
 
+    /// Consumes the rest of the line (a command that takes it whole, or ignores it).
+    pub fn skip_rest(&mut self) {
+        self.rest = &self.rest[self.rest.len()..];
+    }
+
     /// Whether only whitespace is left.
     pub fn at_end(&self) -> bool {
         self.rest.trim().is_empty()
@@ -274,7 +279,11 @@ impl<'a> Cursor<'a> {
         if i < b.len() && (b[i] == b'+' || b[i] == b'-') {
             i += 1;
         }
-        let lower: String = s[i..].chars().take(8).collect::<String>().to_ascii_lowercase();
+        let lower: String = s[i..]
+            .chars()
+            .take(8)
+            .collect::<String>()
+            .to_ascii_lowercase();
         for word in ["infinity", "inf", "nan"] {
             if lower.starts_with(word) {
                 let len = i + word.len();

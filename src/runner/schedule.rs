@@ -245,7 +245,10 @@ where
                     index,
                     outcome: Outcome::new(
                         Status::Timeout,
-                        format!("timeout: still running after {} s", cfg.timeout.as_secs_f64()),
+                        format!(
+                            "timeout: still running after {} s",
+                            cfg.timeout.as_secs_f64()
+                        ),
                     ),
                     start: SystemTime::now() - ran,
                     duration: ran,

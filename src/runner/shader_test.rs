@@ -638,6 +638,9 @@ pub struct ShaderTest {
     pub vertex_data: Option<Located<VertexData>>,
     /// `[test]` commands.
     pub commands: Vec<Located<Command>>,
+    /// What shader_runner tolerates but a careful author would fix (text after a command's
+    /// values, a uniform given fewer values than its type has), for the test's log.
+    pub notes: Vec<Located<String>>,
 }
 
 /// Sections of a file, before their contents are interpreted.
@@ -694,10 +697,7 @@ fn require_section(sec: &Section) -> Result<Require, ParseError> {
                 return err(line, "INT requirement without an enum name");
             };
             limit(line, name, &mut c)?
-        } else if let Some(name) = NAMED_LIMITS
-            .iter()
-            .find(|n| Cursor::new(text).literal(n))
-        {
+        } else if let Some(name) = NAMED_LIMITS.iter().find(|n| Cursor::new(text).literal(n)) {
             c.literal(name);
             limit(line, name, &mut c)?
         } else if c.literal("GL_") || c.literal("!GL_") {
@@ -714,7 +714,10 @@ fn require_section(sec: &Section) -> Result<Require, ParseError> {
             let v = version(line, &mut c, 100)?;
             if v.cmp != Comparison::Ge {
                 // shader_runner inserts `#version` from this line, so only `>=` makes sense.
-                return err(line, "Unsupported GLSL version comparison (only >= is allowed)");
+                return err(
+                    line,
+                    "Unsupported GLSL version comparison (only >= is allowed)",
+                );
             }
             Requirement::Glsl(v)
         } else if c.literal("GL") {
@@ -762,7 +765,10 @@ const NAMED_LIMITS: &[&str] = &[
 
 fn limit(line: usize, name: &str, c: &mut Cursor) -> Result<Requirement, ParseError> {
     let Some(cmp) = Comparison::parse(c) else {
-        return err(line, format!("invalid comparison for {name} at `{}'", c.rest().trim()));
+        return err(
+            line,
+            format!("invalid comparison for {name} at `{}'", c.rest().trim()),
+        );
     };
     // shader_runner reads the value with atoi: digits after optional whitespace and sign.
     let value = c.scanf_int().map(i64::from).unwrap_or(0);
@@ -808,6 +814,7 @@ pub fn parse(text: &str) -> Result<ShaderTest, ParseError> {
     let mut unsupported_stage = None;
     let mut vertex_data = None;
     let mut commands = Vec::new();
+    let mut notes = Vec::new();
     for sec in &secs {
         match sec.name {
             "require" => require = Some(require_section(sec)?),
@@ -833,7 +840,7 @@ pub fn parse(text: &str) -> Result<ShaderTest, ParseError> {
             }
             "test" => {
                 for &(line, text) in &sec.body {
-                    if let Some(item) = command(line, text)? {
+                    if let Some(item) = command(line, text, &mut notes)? {
                         commands.push(Located { line, item });
                     }
                 }
@@ -873,6 +880,7 @@ pub fn parse(text: &str) -> Result<ShaderTest, ParseError> {
         unsupported_stage,
         vertex_data,
         commands,
+        notes,
     })
 }
 
@@ -984,8 +992,7 @@ fn column_header(line: usize, h: &str) -> Result<Column, ParseError> {
             ("mat", BaseType::Float, true, true),
             ("dmat", BaseType::Double, true, true),
         ];
-        let Some(&(prefix, base, sized, matrix)) =
-            table.iter().find(|(p, ..)| glsl.starts_with(p))
+        let Some(&(prefix, base, sized, matrix)) = table.iter().find(|(p, ..)| glsl.starts_with(p))
         else {
             return err(line, format!("unrecognized GLSL type `{glsl}'"));
         };
@@ -1036,8 +1043,18 @@ fn column_header(line: usize, h: &str) -> Result<Column, ParseError> {
 /// One value of a data row, appended in native byte order (what `glBufferData` receives).
 fn datum(line: usize, c: &mut Cursor, ty: DataType, out: &mut Vec<u8>) -> Result<(), ParseError> {
     let at = c.rest().trim().to_string();
-    let missing = || err(line, format!("[vertex data]: expected a {ty:?} value at `{at}'"));
-    let range = |what: &str| err(line, format!("[vertex data]: value out of range for {what}"));
+    let missing = || {
+        err(
+            line,
+            format!("[vertex data]: expected a {ty:?} value at `{at}'"),
+        )
+    };
+    let range = |what: &str| {
+        err(
+            line,
+            format!("[vertex data]: value out of range for {what}"),
+        )
+    };
     match ty {
         DataType::Float => match c.float() {
             Some(v) => out.extend_from_slice(&v.to_ne_bytes()),
@@ -1119,14 +1136,15 @@ fn strip_comment(text: &str) -> &str {
     text.split('#').next().unwrap_or("")
 }
 
-/// `n` floats, or an error naming what the command needs.
+/// `n` floats, or an error naming what the command needs. Text after them is left in the
+/// cursor: shader_runner's `sscanf` and `parse_floats` ignore it, and [`command`] notes it.
 fn floats(line: usize, c: &mut Cursor, n: usize, what: &str) -> Result<Vec<f32>, ParseError> {
     let v = c.floats(n);
     if v.len() < n {
-        return err(line, format!("`{what}' needs {n} numbers, found {}", v.len()));
-    }
-    if !c.at_end() {
-        return err(line, format!("`{what}': unexpected text `{}'", c.rest().trim()));
+        return err(
+            line,
+            format!("`{what}' needs {n} numbers, found {}", v.len()),
+        );
     }
     Ok(v)
 }
@@ -1151,7 +1169,10 @@ fn paren_f32(c: &mut Cursor, n: usize) -> Option<Vec<f32>> {
         }
         v.push(c.scanf_float()?);
     }
-    c.punct(')').then_some(v)
+    // sscanf has made all its conversions by then: a missing `)` goes unnoticed by
+    // shader_runner, so the text from there on is only noted.
+    c.punct(')');
+    Some(v)
 }
 
 fn paren_i32(c: &mut Cursor, n: usize) -> Option<Vec<i32>> {
@@ -1165,7 +1186,8 @@ fn paren_i32(c: &mut Cursor, n: usize) -> Option<Vec<i32>> {
         }
         v.push(c.scanf_int()?);
     }
-    c.punct(')').then_some(v)
+    c.punct(')');
+    Some(v)
 }
 
 /// GL enum names shader_runner's tables accept, per command.
@@ -1204,7 +1226,10 @@ const HINT_TARGETS: &[(&str, GLenum)] = &[
     ("GL_LINE_SMOOTH_HINT", gl::LINE_SMOOTH_HINT),
     ("GL_POLYGON_SMOOTH_HINT", gl::POLYGON_SMOOTH_HINT),
     ("GL_TEXTURE_COMPRESSION_HINT", gl::TEXTURE_COMPRESSION_HINT),
-    ("GL_FRAGMENT_SHADER_DERIVATIVE_HINT", gl::FRAGMENT_SHADER_DERIVATIVE_HINT),
+    (
+        "GL_FRAGMENT_SHADER_DERIVATIVE_HINT",
+        gl::FRAGMENT_SHADER_DERIVATIVE_HINT,
+    ),
 ];
 
 const HINT_MODES: &[(&str, GLenum)] = &[
@@ -1240,7 +1265,10 @@ const PRIMITIVES: &[(&str, GLenum)] = &[
     ("GL_LINES_ADJACENCY", gl_extra::LINES_ADJACENCY),
     ("GL_LINE_STRIP_ADJACENCY", gl_extra::LINE_STRIP_ADJACENCY),
     ("GL_TRIANGLES_ADJACENCY", gl_extra::TRIANGLES_ADJACENCY),
-    ("GL_TRIANGLE_STRIP_ADJACENCY", gl_extra::TRIANGLE_STRIP_ADJACENCY),
+    (
+        "GL_TRIANGLE_STRIP_ADJACENCY",
+        gl_extra::TRIANGLE_STRIP_ADJACENCY,
+    ),
     ("GL_PATCHES", gl_extra::PATCHES),
 ];
 
@@ -1274,7 +1302,11 @@ const TEXTURE_FORMATS: &[(&str, GLenum)] = &[
 ];
 
 /// One line of `[test]`; `None` for blank and comment lines.
-fn command(line: usize, raw: &str) -> Result<Option<Command>, ParseError> {
+fn command(
+    line: usize,
+    raw: &str,
+    notes: &mut Vec<Located<String>>,
+) -> Result<Option<Command>, ParseError> {
     let text = strip_comment(raw);
     if text.trim().is_empty() {
         return Ok(None);
@@ -1286,6 +1318,7 @@ fn command(line: usize, raw: &str) -> Result<Option<Command>, ParseError> {
     } else if c.literal("clear depth ") {
         Command::ClearDepth(floats(line, &mut c, 1, "clear depth")?[0])
     } else if trimmed == "clear" {
+        c.skip_rest();
         Command::Clear
     } else if c.literal("clip plane ") {
         let plane = c.scanf_int();
@@ -1435,7 +1468,7 @@ fn command(line: usize, raw: &str) -> Result<Option<Command>, ParseError> {
     } else if c.literal("texparameter ") {
         texparameter(line, &mut c)?
     } else if c.literal("uniform ") {
-        Command::Uniform(uniform(line, &mut c)?)
+        Command::Uniform(uniform(line, &mut c, notes)?)
     } else if c.literal("link error") {
         Command::LinkError
     } else if c.literal("link success") {
@@ -1445,6 +1478,15 @@ fn command(line: usize, raw: &str) -> Result<Option<Command>, ParseError> {
     } else {
         return err(line, format!("unknown command `{trimmed}'"));
     };
+    if !c.at_end() {
+        notes.push(Located {
+            line,
+            item: format!(
+                "text after the command's values ignored: `{}'",
+                c.rest().trim()
+            ),
+        });
+    }
     Ok(Some(cmd))
 }
 
@@ -1469,7 +1511,10 @@ fn relative_probe(line: usize, c: &mut Cursor, components: usize) -> Result<Comm
             expected: array(&e),
             warn: false,
         })),
-        _ => err(line, "`relative probe' needs (x, y) and a colour in parentheses"),
+        _ => err(
+            line,
+            "`relative probe' needs (x, y) and a colour in parentheses",
+        ),
     }
 }
 
@@ -1499,7 +1544,10 @@ fn texture(line: usize, c: &mut Cursor) -> Result<Command, ParseError> {
     let dims = |c: &mut Cursor, n: usize| -> Result<Vec<i32>, ParseError> {
         match paren_i32(c, n) {
             Some(v) if v.iter().all(|&d| d > 0) => Ok(v),
-            _ => err(line, format!("`texture {kind}' needs a size of {n} positive integers in parentheses")),
+            _ => err(
+                line,
+                format!("`texture {kind}' needs a size of {n} positive integers in parentheses"),
+            ),
         }
     };
     let (unit, spec) = match kind {
@@ -1549,7 +1597,12 @@ fn texture(line: usize, c: &mut Cursor) -> Result<Command, ParseError> {
                         white: array(&w),
                     },
                 ),
-                _ => return err(line, "`texture checkerboard' needs two colours (r, g, b, a)"),
+                _ => {
+                    return err(
+                        line,
+                        "`texture checkerboard' needs two colours (r, g, b, a)",
+                    )
+                }
             }
         }
         "shadow1D" => {
@@ -1581,7 +1634,12 @@ fn texture(line: usize, c: &mut Cursor) -> Result<Command, ParseError> {
                 },
             )
         }
-        other => return err(line, format!("unsupported texture command `texture {other}'")),
+        other => {
+            return err(
+                line,
+                format!("unsupported texture command `texture {other}'"),
+            )
+        }
     };
     if !c.at_end() {
         return err(line, format!("unexpected text `{}'", c.rest().trim()));
@@ -1592,7 +1650,10 @@ fn texture(line: usize, c: &mut Cursor) -> Result<Command, ParseError> {
 fn texparameter(line: usize, c: &mut Cursor) -> Result<Command, ParseError> {
     let target_word = c.word();
     let Some(target) = target_word.and_then(tex_target) else {
-        return err(line, format!("Bad texture target `{}'", target_word.unwrap_or("")));
+        return err(
+            line,
+            format!("Bad texture target `{}'", target_word.unwrap_or("")),
+        );
     };
     let name = c.word().unwrap_or("");
     let table: &[(&str, GLenum)] = match name {
@@ -1685,7 +1746,11 @@ fn texparameter(line: usize, c: &mut Cursor) -> Result<Command, ParseError> {
     }
 }
 
-fn uniform(line: usize, c: &mut Cursor) -> Result<UniformSet, ParseError> {
+fn uniform(
+    line: usize,
+    c: &mut Cursor,
+    notes: &mut Vec<Located<String>>,
+) -> Result<UniformSet, ParseError> {
     let (Some(ty), Some(name)) = (c.word(), c.word()) else {
         return err(line, "Invalid set uniform command: needs a type and a name");
     };
@@ -1697,17 +1762,39 @@ fn uniform(line: usize, c: &mut Cursor) -> Result<UniformSet, ParseError> {
     } else {
         UniformTarget::Name(name.to_string())
     };
-    let count = |c: &mut Cursor, n: usize| -> Result<Vec<f32>, ParseError> {
-        floats(line, c, n, &format!("uniform {ty}"))
+    // shader_runner's set_uniform does not check how many values parse_floats and
+    // parse_ints found, and passes its uninitialised rest to GL (piglit's own
+    // glsl-fs-mod writes `0.5 -1.5 1.5, 0.0` for a vec4). No value at all is an error here;
+    // a short list is padded with zeros and noted.
+    let short =
+        |found: usize, n: usize, notes: &mut Vec<Located<String>>| -> Result<(), ParseError> {
+            if found == 0 {
+                return err(line, format!("`uniform {ty}' needs {n} values, found none"));
+            }
+            if found < n {
+                notes.push(Located {
+                    line,
+                    item: format!("`uniform {ty}' has {found} of {n} values; the rest are 0"),
+                });
+            }
+            Ok(())
+        };
+    let count = |c: &mut Cursor,
+                 n: usize,
+                 notes: &mut Vec<Located<String>>|
+     -> Result<Vec<f32>, ParseError> {
+        let mut v = c.floats(n);
+        short(v.len(), n, notes)?;
+        v.resize(n, 0.0);
+        Ok(v)
     };
-    let ints = |c: &mut Cursor, n: usize| -> Result<Vec<i32>, ParseError> {
-        let v = c.ints(n);
-        if v.len() < n {
-            return err(line, format!("`uniform {ty}' needs {n} integers, found {}", v.len()));
-        }
-        if !c.at_end() {
-            return err(line, format!("`uniform {ty}': unexpected text `{}'", c.rest().trim()));
-        }
+    let ints = |c: &mut Cursor,
+                n: usize,
+                notes: &mut Vec<Located<String>>|
+     -> Result<Vec<i32>, ParseError> {
+        let mut v = c.ints(n);
+        short(v.len(), n, notes)?;
+        v.resize(n, 0);
         Ok(v)
     };
     let digit = |i: usize| ty.as_bytes().get(i).and_then(|&b| (b as char).to_digit(10));
@@ -1717,27 +1804,42 @@ fn uniform(line: usize, c: &mut Cursor) -> Result<UniformSet, ParseError> {
     };
     // The order of shader_runner's set_uniform: prefix matches, `int64_t` before `int`.
     let value = if ty.starts_with("float") {
-        UniformValue::Float(count(c, 1)?)
+        UniformValue::Float(count(c, 1, notes)?)
     } else if ty.starts_with("int64_t") || ty.starts_with("uint64_t") {
-        UniformValue::NeedsExtension("GL_ARB_gpu_shader_int64")
+        {
+            c.skip_rest();
+            UniformValue::NeedsExtension("GL_ARB_gpu_shader_int64")
+        }
     } else if ty.starts_with("int") {
-        UniformValue::Int(ints(c, 1)?)
+        UniformValue::Int(ints(c, 1, notes)?)
     } else if ty.starts_with("uint") || ty.starts_with("uvec") {
-        UniformValue::NeedsExtension("GL 3.0 or GL_EXT_gpu_shader4 (unsigned integers)")
+        {
+            c.skip_rest();
+            UniformValue::NeedsExtension("GL 3.0 or GL_EXT_gpu_shader4 (unsigned integers)")
+        }
     } else if ty.starts_with("double") || ty.starts_with("dvec") || ty.starts_with("dmat") {
-        UniformValue::NeedsExtension("GL 4.0 or GL_ARB_gpu_shader_fp64")
+        {
+            c.skip_rest();
+            UniformValue::NeedsExtension("GL 4.0 or GL_ARB_gpu_shader_fp64")
+        }
     } else if ty.starts_with("i64vec") || ty.starts_with("u64vec") {
-        UniformValue::NeedsExtension("GL_ARB_gpu_shader_int64")
+        {
+            c.skip_rest();
+            UniformValue::NeedsExtension("GL_ARB_gpu_shader_int64")
+        }
     } else if ty.starts_with("handle") {
-        UniformValue::NeedsExtension("GL_ARB_bindless_texture")
+        {
+            c.skip_rest();
+            UniformValue::NeedsExtension("GL_ARB_bindless_texture")
+        }
     } else if ty.starts_with("vec") {
         match vec_len(3) {
-            Some(n) => UniformValue::Float(count(c, n)?),
+            Some(n) => UniformValue::Float(count(c, n, notes)?),
             None => return err(line, format!("unknown uniform type `{ty}'")),
         }
     } else if ty.starts_with("ivec") {
         match vec_len(4) {
-            Some(n) => UniformValue::Int(ints(c, n)?),
+            Some(n) => UniformValue::Int(ints(c, n, notes)?),
             None => return err(line, format!("unknown uniform type `{ty}'")),
         }
     } else if ty.starts_with("mat") {
@@ -1751,7 +1853,7 @@ fn uniform(line: usize, c: &mut Cursor) -> Result<UniformSet, ParseError> {
             (Some(cols), Some(rows)) => UniformValue::Matrix {
                 cols,
                 rows,
-                values: count(c, cols * rows)?,
+                values: count(c, cols * rows, notes)?,
             },
             _ => return err(line, format!("unknown uniform type `{ty}'")),
         }
@@ -1785,7 +1887,10 @@ fn light(line: usize, c: &mut Cursor) -> Result<Command, ParseError> {
         }
         LightValues::Int(v)
     } else {
-        return err(line, format!("Invalid light value type `{}'", c.rest().trim()));
+        return err(
+            line,
+            format!("Invalid light value type `{}'", c.rest().trim()),
+        );
     };
     if !c.at_end() {
         return err(line, format!("unexpected text `{}'", c.rest().trim()));
@@ -1881,7 +1986,14 @@ link success
         );
         assert!(matches!(
             cmds[3],
-            Command::Uniform(UniformSet { value: UniformValue::Matrix { cols: 2, rows: 3, .. }, .. })
+            Command::Uniform(UniformSet {
+                value: UniformValue::Matrix {
+                    cols: 2,
+                    rows: 3,
+                    ..
+                },
+                ..
+            })
         ));
         assert_eq!(
             cmds[5],
@@ -1894,13 +2006,22 @@ link success
         assert_eq!(
             cmds[8],
             &Command::Probe(Probe {
-                region: ProbeRegion::Rect { rect: [0, 0, 10, 20] },
+                region: ProbeRegion::Rect {
+                    rect: [0, 0, 10, 20]
+                },
                 components: 4,
                 expected: [1.0, 0.0, 0.0, 1.0],
                 warn: false
             })
         );
-        assert!(matches!(cmds[10], Command::Probe(Probe { region: ProbeRegion::RelativeRect { .. }, components: 3, .. })));
+        assert!(matches!(
+            cmds[10],
+            Command::Probe(Probe {
+                region: ProbeRegion::RelativeRect { .. },
+                components: 3,
+                ..
+            })
+        ));
         assert!(matches!(cmds[12], Command::Probe(Probe { warn: true, .. })));
         assert_eq!(t.commands[0].line, 20);
         assert_eq!(cmds.last(), Some(&&Command::LinkSuccess));
@@ -1912,7 +2033,10 @@ link success
         assert_eq!(e.line, 4);
         assert!(e.message.contains("needs 4 numbers"), "{e}");
         let e = parse("[require]\nGLSL >= 1.10\n[test]\nfrobnicate\n").unwrap_err();
-        assert_eq!((e.line, e.message.as_str()), (4, "unknown command `frobnicate'"));
+        assert_eq!(
+            (e.line, e.message.as_str()),
+            (4, "unknown command `frobnicate'")
+        );
         let e = parse("[require]\nGLSL >= 1.10\n[fragmnet shader]\n").unwrap_err();
         assert_eq!(e.line, 3);
         let e = parse("[vertex shader]\n").unwrap_err();
@@ -1931,7 +2055,10 @@ link success
         assert_eq!(r.items.len(), 3);
         assert_eq!(
             r.items[2].item,
-            Requirement::Extension { name: "GL_ARB_bar".into(), present: false }
+            Requirement::Extension {
+                name: "GL_ARB_bar".into(),
+                present: false
+            }
         );
         assert!(parse("[require]\nGLSL >= 1.30\n[test]\nbogus\n").is_err());
     }
@@ -1983,8 +2110,21 @@ link success
             .collect();
         assert_eq!(v[0], UniformValue::Int(vec![16]));
         assert!(matches!(v[1], UniformValue::NeedsExtension(_)));
-        assert!(matches!(v[2], UniformValue::Matrix { cols: 4, rows: 4, .. }));
-        assert!(matches!(&t.commands[3].item, Command::Uniform(UniformSet { target: UniformTarget::Location(3), .. })));
+        assert!(matches!(
+            v[2],
+            UniformValue::Matrix {
+                cols: 4,
+                rows: 4,
+                ..
+            }
+        ));
+        assert!(matches!(
+            &t.commands[3].item,
+            Command::Uniform(UniformSet {
+                target: UniformTarget::Location(3),
+                ..
+            })
+        ));
         assert!(parse("[require]\nGLSL >= 1.10\n[test]\nuniform bool b 1\n").is_err());
         assert!(parse("[require]\nGLSL >= 1.10\n[test]\nuniform vec5 b 1\n").is_err());
     }
@@ -2001,12 +2141,23 @@ link success
     #[test]
     fn no_panic_on_garbage() {
         for text in [
-            "", "[", "[]", "[require", "[require]\nGL", "[require]\nGLSL >=", "[require]\nINT",
-            "[require]\nGL_MAX_VARYING_COMPONENTS", "[require]\nSIZE 1",
-            "[require]\n[test]\nprobe rect rgba (", "[require]\n[test]\ntexture rgbw 0 (",
-            "[require]\n[vertex data]\n/", "[require]\n[vertex data]\na/float/mat9",
-            "[require]\n[test]\nuniform mat", "[require]\n[test]\nlight",
-            "[require]\n[test]\ntexparameter 2D", "[require]\n[test]\nclip plane 0",
+            "",
+            "[",
+            "[]",
+            "[require",
+            "[require]\nGL",
+            "[require]\nGLSL >=",
+            "[require]\nINT",
+            "[require]\nGL_MAX_VARYING_COMPONENTS",
+            "[require]\nSIZE 1",
+            "[require]\n[test]\nprobe rect rgba (",
+            "[require]\n[test]\ntexture rgbw 0 (",
+            "[require]\n[vertex data]\n/",
+            "[require]\n[vertex data]\na/float/mat9",
+            "[require]\n[test]\nuniform mat",
+            "[require]\n[test]\nlight",
+            "[require]\n[test]\ntexparameter 2D",
+            "[require]\n[test]\nclip plane 0",
             "[require]\n\u{feff}\u{0}\n[test]\n\u{1F600}",
         ] {
             let _ = parse(text);

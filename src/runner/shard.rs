@@ -56,7 +56,9 @@ mod tests {
 
     #[test]
     fn shards_partition() {
-        let paths: Vec<String> = (0..1000).map(|i| format!("tests/spec/t{i}.shader_test")).collect();
+        let paths: Vec<String> = (0..1000)
+            .map(|i| format!("tests/spec/t{i}.shader_test"))
+            .collect();
         let shards: Vec<Shard> = (1..=7).map(|k| Shard { index: k, count: 7 }).collect();
         for p in &paths {
             assert_eq!(shards.iter().filter(|s| s.contains(p)).count(), 1);
