@@ -22,12 +22,17 @@ pub enum OptLevel {
     Speed,
 }
 
-/// Register allocator.
+/// Register allocator: the one choice that trades compile time against kernel speed
+/// (`docs/jit.md`, "Compile time").
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum RegAlloc {
-    /// regalloc2's backtracking allocator: fewer spills, most of the compile time.
+    /// regalloc2's backtracking allocator: fewer spills; about 75 % of the compile time.
     Backtracking,
-    /// The single-pass allocator: ~3.5x faster compiles, ~18 % slower kernels.
+    /// The single-pass allocator: compiles about 1.7x faster (the register allocator itself
+    /// 12x), but its kernels measured 1.4-2.8x slower (it spills every value live across a
+    /// block boundary and saves all callee-saved registers). It pays off for a program that
+    /// shades few 4x2 blocks in its life: the break-even measured on the tutorial programs
+    /// lies between 13,000 blocks (toon1) and 120,000 (hello).
     SinglePass,
 }
 
@@ -59,6 +64,18 @@ pub struct JitOptions {
     pub cpu: CpuLevel,
     /// Compiled programs kept in the cache; the oldest entry goes first. 0 disables caching.
     pub cache_capacity: usize,
+}
+
+impl JitOptions {
+    /// The defaults with the single-pass register allocator: for running many programs that
+    /// each shade few fragments, such as a conformance suite (a piglit draw of a 250x250
+    /// window is about 7,800 blocks, below the break-even of [`RegAlloc::SinglePass`]).
+    pub fn quick_compile() -> Self {
+        JitOptions {
+            regalloc: RegAlloc::SinglePass,
+            ..JitOptions::default()
+        }
+    }
 }
 
 impl Default for JitOptions {

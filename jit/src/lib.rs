@@ -59,6 +59,13 @@ pub use isa::{CpuLevel, JitOptions, OptLevel, RegAlloc};
 pub use math::Precision;
 pub use sample::{SamplerTable, SamplerUse};
 
+thread_local! {
+    /// A compiling thread's Cranelift contexts, taken while a compile runs (an error on the way
+    /// drops them, and the next compile starts afresh).
+    static SCRATCH: std::cell::Cell<Option<(Context, FunctionBuilderContext)>> =
+        const { std::cell::Cell::new(None) };
+}
+
 /// The prologue's signature: `(uniform block, derived block)`.
 type PrologueFn = unsafe extern "C" fn(*const f32, *mut f32);
 
@@ -226,8 +233,12 @@ impl Jit {
         let dl_v = layout::DerivedLayout::new(&program.vertex, &uni_v, 0);
         let dl_f = layout::DerivedLayout::new(&program.fragment, &uni_f, dl_v.words);
         let mut jm = JITModule::new(isa::jit_builder(&self.target.isa));
-        let mut ctx: Context = jm.make_context();
-        let mut fctx = FunctionBuilderContext::new();
+        // Cranelift's contexts keep their allocations (the register allocator's among them)
+        // between functions; reusing them across programs saves that setup on every compile.
+        let (mut ctx, mut fctx) = SCRATCH
+            .with(|s| s.take())
+            .unwrap_or_else(|| (jm.make_context(), FunctionBuilderContext::new()));
+        jm.clear_context(&mut ctx);
         let math = math::MathCtx {
             precision: self.opts.precision,
             fma: self.target.native_fma,
@@ -263,6 +274,7 @@ impl Jit {
                 keep_clif: self.opts.keep_clif,
             },
         )?;
+        SCRATCH.with(|s| s.set(Some((ctx, fctx))));
         jm.finalize_definitions()?;
         let ptr = |id| jm.get_finalized_function(id);
         // SAFETY: the functions were declared with exactly these signatures (SystemV, the

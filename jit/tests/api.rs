@@ -1,4 +1,5 @@
-//! The public API: caching (identical programs compile once, from many threads), typed
+//! The public API: caching (identical programs compile once, from many threads; constants
+//! compared by their bits), typed
 //! errors, the per-draw prologue, the loop budget, and a snapshot of the CLIF of a small
 //! kernel (regenerate with `TESSERA_BLESS=1 cargo test --release -p tessera-jit --test api`).
 
@@ -116,6 +117,49 @@ fn identical_programs_compile_once_across_threads() {
     });
     let pf = fast.compile(&prog).expect("compile");
     assert!(!Arc::ptr_eq(&progs[0], &pf));
+}
+
+/// The cache compares float constants by their bits: `1 / 0.0` and `1 / -0.0` are two programs
+/// (`==` on `f32` calls the constants equal), and each kernel gives its own infinity.
+#[test]
+fn the_cache_tells_signed_zeros_apart() {
+    let text = "module fragment
+entry f0
+global g0 \"out\" 1 output 0
+output 0 f32 \"r\"
+fn f0 \"main\" () -> () {
+  v0 = fconst 1.0 : f32
+  v1 = fconst 0.0 : f32
+  v2 = fdiv v0, v1 : f32
+  store g0[0], v2
+}
+";
+    let plus = program_of(parse(text));
+    let mut minus = plus.clone();
+    let inst = &mut minus.fragment.functions[0].insts[1];
+    assert_eq!(inst.op, glsl::ir::Op::ConstF(0.0));
+    inst.op = glsl::ir::Op::ConstF(-0.0);
+    let jit = jit();
+    let case = FragCase {
+        x: 0,
+        y: 0,
+        mask: 0xff,
+        front: true,
+        planes: vec![],
+        point: [Plane::constant(0.0); 2],
+    };
+    for (prog, want) in [
+        (&plus, f32::INFINITY),
+        (&minus, f32::NEG_INFINITY),
+        (&plus, f32::INFINITY),
+    ] {
+        let p = jit.compile(prog).expect("compile");
+        let (q, st) = run_fragment(&p, &[], None, &case);
+        assert_eq!(st, 0);
+        assert_eq!(q.color[0][0], want);
+    }
+    let s = jit.cache_stats();
+    assert_eq!((s.misses, s.hits, s.entries), (2, 1, 2));
 }
 
 #[test]

@@ -1,17 +1,73 @@
 //! Timing figures without criterion (the criterion versions are in `benches/benches/jit.rs`):
-//! `cargo test --release -p tessera-jit --test measure -- --ignored --nocapture`.
+//! `cargo test --release -p tessera-jit --test measure -- --ignored --nocapture --test-threads 1`.
 //! Ignored by default: timings are not pass/fail material on a shared machine.
+//!
+//! Compile times are reported as the median of repeated compiles, both as wall time and as the
+//! compiling thread's CPU time (`CLOCK_THREAD_CPUTIME_ID`), which other jobs on a loaded
+//! machine disturb much less than wall time.
 
+use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 use glsl::interp::{self, EchoSampler, Env, Limits, Quad};
 use glsl::{LinkOptions, Stage};
 use raster::abi::{FragPrim, FragQuad, KernelEnv, Plane, ThreadCtx};
-use tessera_jit::{Jit, JitOptions};
+use tessera_jit::{CompiledProgram, Jit, JitOptions, RegAlloc};
+
+const PIGLIT: &str = "/usr/lib/x86_64-linux-gnu/piglit";
 
 fn median(mut v: Vec<Duration>) -> Duration {
     v.sort();
     v[v.len() / 2]
+}
+
+/// `struct timespec` on x86-64 Linux (the only target of the JIT).
+#[repr(C)]
+struct Timespec {
+    tv_sec: i64,
+    tv_nsec: i64,
+}
+
+extern "C" {
+    fn clock_gettime(clock: i32, ts: *mut Timespec) -> i32;
+}
+
+/// `CLOCK_THREAD_CPUTIME_ID` on Linux.
+const CLOCK_THREAD_CPUTIME_ID: i32 = 3;
+
+/// CPU time of the calling thread so far.
+fn thread_cpu() -> Duration {
+    let mut ts = Timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: `ts` is a valid, writable timespec of the C layout.
+    let r = unsafe { clock_gettime(CLOCK_THREAD_CPUTIME_ID, &mut ts) };
+    assert_eq!(r, 0, "clock_gettime(CLOCK_THREAD_CPUTIME_ID)");
+    Duration::new(ts.tv_sec as u64, ts.tv_nsec as u32)
+}
+
+/// Median wall and thread-CPU time of `n` runs of `f`.
+fn timed(n: usize, mut f: impl FnMut()) -> (Duration, Duration) {
+    let mut wall = Vec::with_capacity(n);
+    let mut cpu = Vec::with_capacity(n);
+    for _ in 0..n {
+        let (t, c) = (Instant::now(), thread_cpu());
+        f();
+        cpu.push(thread_cpu().saturating_sub(c));
+        wall.push(t.elapsed());
+    }
+    (median(wall), median(cpu))
+}
+
+fn ms(d: Duration) -> f64 {
+    d.as_secs_f64() * 1e3
+}
+
+fn load_average() -> String {
+    std::fs::read_to_string("/proc/loadavg")
+        .map(|s| s.split_whitespace().take(3).collect::<Vec<_>>().join(" "))
+        .unwrap_or_else(|_| "?".into())
 }
 
 fn link(vs: &str, fs: &str) -> glsl::Program {
@@ -21,7 +77,7 @@ fn link(vs: &str, fs: &str) -> glsl::Program {
 }
 
 fn sources() -> Vec<(String, String, String)> {
-    let dir = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shaders/tutorial");
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shaders/tutorial");
     let mut names: Vec<String> = std::fs::read_dir(&dir)
         .expect("dir")
         .filter_map(|e| {
@@ -43,80 +99,163 @@ fn sources() -> Vec<(String, String, String)> {
         .collect()
 }
 
-#[test]
-#[ignore]
-fn compile_times() {
-    let jit = Jit::new(JitOptions {
+fn uncached(regalloc: RegAlloc) -> Jit {
+    Jit::new(JitOptions {
         cache_capacity: 0,
+        regalloc,
         ..JitOptions::default()
     })
-    .expect("jit");
-    let single = Jit::new(JitOptions {
-        cache_capacity: 0,
-        regalloc: tessera_jit::RegAlloc::SinglePass,
-        ..JitOptions::default()
-    })
-    .expect("jit");
-    println!("| program | CLIF insts (vs/fs/prologue) | GLSL -> kernels | IR -> kernels | IR -> kernels, single_pass |\n|---|---|---|---|---|");
-    let mut all = Vec::new();
-    for (name, vs, fs) in sources() {
-        let prog = link(&vs, &fs);
-        let p = jit.compile(&prog).expect("compile");
-        let s = p.stats();
-        let full = median(
-            (0..21)
-                .map(|_| {
-                    let t = Instant::now();
-                    jit.compile(&link(&vs, &fs)).expect("c");
-                    t.elapsed()
-                })
-                .collect(),
-        );
-        let ir = median(
-            (0..21)
-                .map(|_| {
-                    let t = Instant::now();
-                    jit.compile(&prog).expect("c");
-                    t.elapsed()
-                })
-                .collect(),
-        );
-        let sp = median(
-            (0..21)
-                .map(|_| {
-                    let t = Instant::now();
-                    single.compile(&prog).expect("c");
-                    t.elapsed()
-                })
-                .collect(),
-        );
-        all.push(full);
-        println!(
-            "| {name} | {}/{}/{} | {:.2} ms | {:.2} ms | {:.2} ms |",
-            s.vertex_insts,
-            s.fragment_insts,
-            s.prologue_insts,
-            full.as_secs_f64() * 1e3,
-            ir.as_secs_f64() * 1e3,
-            sp.as_secs_f64() * 1e3
-        );
-    }
-    println!(
-        "median over programs, GLSL -> kernels: {:.2} ms",
-        median(all).as_secs_f64() * 1e3
-    );
+    .expect("jit")
 }
 
 #[test]
 #[ignore]
-fn spotlight_fill_rate() {
+fn compile_times() {
+    let back = uncached(RegAlloc::Backtracking);
+    let single = uncached(RegAlloc::SinglePass);
+    println!("load average before: {}", load_average());
+    println!(
+        "| program | CLIF insts (vs/fs/prologue) | GLSL -> IR | IR -> kernels, backtracking | IR -> kernels, single_pass |\n|---|---|---|---|---|"
+    );
+    let (mut fe_all, mut bt_all, mut sp_all) = (Vec::new(), Vec::new(), Vec::new());
+    for (name, vs, fs) in sources() {
+        let prog = link(&vs, &fs);
+        let s = back.compile(&prog).expect("compile").stats();
+        let fe = timed(21, || {
+            std::hint::black_box(link(&vs, &fs));
+        });
+        let bt = timed(21, || {
+            back.compile(&prog).expect("c");
+        });
+        let sp = timed(21, || {
+            single.compile(&prog).expect("c");
+        });
+        fe_all.push(fe.1);
+        bt_all.push(bt.1);
+        sp_all.push(sp.1);
+        println!(
+            "| {name} | {}/{}/{} | {:.2} ms | {:.2} ms ({:.2} wall) | {:.2} ms ({:.2} wall) |",
+            s.vertex_insts,
+            s.fragment_insts,
+            s.prologue_insts,
+            ms(fe.1),
+            ms(bt.1),
+            ms(bt.0),
+            ms(sp.1),
+            ms(sp.0),
+        );
+    }
+    println!(
+        "median over the 16 programs (thread CPU time): GLSL -> IR {:.2} ms, IR -> kernels backtracking {:.2} ms, single_pass {:.2} ms",
+        ms(median(fe_all)),
+        ms(median(bt_all)),
+        ms(median(sp_all)),
+    );
+    println!("load average after: {}", load_average());
+}
+
+fn shader_tests(dir: &Path, out: &mut Vec<PathBuf>) {
+    for e in std::fs::read_dir(dir).into_iter().flatten().flatten() {
+        let p = e.path();
+        if p.is_dir() {
+            shader_tests(&p, out);
+        } else if p.extension().is_some_and(|x| x == "shader_test") {
+            out.push(p);
+        }
+    }
+}
+
+/// Every `step`-th piglit GLSL 1.10/1.20 `.shader_test` that builds, as a linked program.
+fn piglit_sample(step: usize) -> Vec<(String, glsl::Program)> {
+    let mut files = Vec::new();
+    for rel in [
+        "tests/spec/glsl-1.10",
+        "tests/spec/glsl-1.20",
+        "generated_tests/spec/glsl-1.10",
+        "generated_tests/spec/glsl-1.20",
+    ] {
+        shader_tests(&Path::new(PIGLIT).join(rel), &mut files);
+    }
+    files.sort();
+    files
+        .iter()
+        .step_by(step)
+        .filter_map(|p| {
+            let text = std::fs::read_to_string(p).ok()?;
+            let t = glsl::conformance::parse_shader_test(&text);
+            if t.other_stages || t.expect_link_error {
+                return None;
+            }
+            let prog = glsl::conformance::build_shader_test(&t).ok()?;
+            Some((p.display().to_string(), prog))
+        })
+        .collect()
+}
+
+#[test]
+#[ignore]
+fn piglit_compile_times() {
+    let progs = piglit_sample(10);
+    if progs.is_empty() {
+        eprintln!("piglit not found at {PIGLIT}: skipping");
+        return;
+    }
+    println!("load average before: {}", load_average());
+    println!(
+        "{} piglit shader_test programs (every 10th file that builds)",
+        progs.len()
+    );
+    for regalloc in [RegAlloc::Backtracking, RegAlloc::SinglePass] {
+        let jit = uncached(regalloc);
+        let mut cpu = Vec::new();
+        let mut insts = Vec::new();
+        let mut failed = 0;
+        let start = Instant::now();
+        for (_, p) in &progs {
+            match jit.compile(p) {
+                Ok(c) => {
+                    let s = c.stats();
+                    insts.push(s.vertex_insts + s.fragment_insts + s.prologue_insts);
+                    cpu.push(
+                        timed(5, || {
+                            jit.compile(p).expect("c");
+                        })
+                        .1,
+                    );
+                }
+                Err(_) => failed += 1,
+            }
+        }
+        let total: Duration = cpu.iter().sum();
+        insts.sort();
+        let mut sorted = cpu.clone();
+        sorted.sort();
+        println!(
+            "{regalloc:?}: median {:.3} ms, p90 {:.3} ms, max {:.3} ms, sum of medians {:.1} ms over {} programs ({} failed to compile), median CLIF insts {}, wall {:.1} s",
+            ms(median(cpu)),
+            ms(sorted[sorted.len() * 9 / 10]),
+            ms(sorted[sorted.len() - 1]),
+            ms(total),
+            sorted.len(),
+            failed,
+            insts[insts.len() / 2],
+            start.elapsed().as_secs_f64(),
+        );
+    }
+    println!("load average after: {}", load_average());
+}
+
+fn spotlight_setup() -> (glsl::Program, Vec<f32>) {
     let (_, vs, fs) = sources()
         .into_iter()
         .find(|s| s.0 == "spotlight_pixel")
         .expect("spotlight");
-    let prog = link(&vs, &fs);
-    let jit = Jit::new(JitOptions::default()).expect("jit");
-    let p = jit.compile(&prog).expect("compile");
+    spotlight_setup_for(&link(&vs, &fs))
+}
+
+/// Uniform values that keep the spotlight's branches busy.
+fn spotlight_setup_for(prog: &glsl::Program) -> (glsl::Program, Vec<f32>) {
+    let prog = prog.clone();
     let mut block = vec![0.0f32; prog.block_words as usize];
     for u in &prog.uniforms {
         for k in 0..(u.components * u.array_len) as usize {
@@ -129,16 +268,23 @@ fn spotlight_fill_rate() {
             };
         }
     }
-    let mut derived = Vec::new();
-    p.prepare(&block, &mut derived).expect("prepare");
-    let n_in = prog.fragment.inputs.len();
-    let planes: Vec<Plane> = (0..n_in)
+    (prog, block)
+}
+
+fn spotlight_planes(n: usize) -> Vec<Plane> {
+    (0..n)
         .map(|s| Plane {
             a: 0.3 + 0.05 * s as f32,
             dx: 0.001 * (s % 3) as f32,
             dy: -0.0007 * (s % 5) as f32,
         })
-        .collect();
+        .collect()
+}
+
+/// Best-of-15 fragments per second of `p`'s fragment kernel over 8192 blocks.
+fn fill_rate(p: &CompiledProgram, block: &[f32], planes: &[Plane]) -> f64 {
+    let mut derived = Vec::new();
+    p.prepare(block, &mut derived).expect("prepare");
     let prim = FragPrim {
         ref_x: 0,
         ref_y: 0,
@@ -146,7 +292,7 @@ fn spotlight_fill_rate() {
         z_plane: Plane::constant(0.5),
         point_coord: [Plane::constant(0.0); 2],
         inputs: planes.as_ptr(),
-        n_inputs: n_in as u32,
+        n_inputs: planes.len() as u32,
         front_facing: 1,
     };
     let env = KernelEnv {
@@ -175,7 +321,27 @@ fn spotlight_fill_rate() {
         best = best.min(t.elapsed().as_secs_f64());
     }
     std::hint::black_box(quad.color[0][0]);
-    let jit_rate = blocks as f64 * 8.0 / best;
+    blocks as f64 * 8.0 / best
+}
+
+#[test]
+#[ignore]
+fn spotlight_fill_rate() {
+    let (prog, block) = spotlight_setup();
+    let planes = spotlight_planes(prog.fragment.inputs.len());
+    println!("load average before: {}", load_average());
+    let mut rates = Vec::new();
+    for regalloc in [RegAlloc::Backtracking, RegAlloc::SinglePass] {
+        let p = uncached(regalloc).compile(&prog).expect("compile");
+        rates.push((regalloc, p.stats().fragment_insts, p));
+    }
+    // Interleave the rounds so that a change of machine load hits both allocators alike.
+    let mut best = vec![0.0f64; rates.len()];
+    for _ in 0..3 {
+        for (i, (_, _, p)) in rates.iter().enumerate() {
+            best[i] = best[i].max(fill_rate(p, &block, &planes));
+        }
+    }
     let words: Vec<u32> = block.iter().map(|f| f.to_bits()).collect();
     let ienv = Env {
         uniforms: &words,
@@ -202,17 +368,135 @@ fn spotlight_fill_rate() {
         ibest = ibest.min(t.elapsed().as_secs_f64());
     }
     let interp_rate = iblocks as f64 * 8.0 / ibest;
-    let s = p.stats();
+    for ((regalloc, insts, _), rate) in rates.iter().zip(&best) {
+        println!(
+            "spotlight_pixel fragment kernel, {regalloc:?}: {insts} CLIF instructions per 8-fragment call ({:.1} per fragment); {:.1} M fragments/s ({:.1} ns per block), {:.0}x the interpreter",
+            *insts as f64 / 8.0,
+            rate / 1e6,
+            8.0 / rate * 1e9,
+            rate / interp_rate
+        );
+    }
+    println!("interpreter: {:.3} M fragments/s", interp_rate / 1e6);
+    println!("load average after: {}", load_average());
+}
+
+/// Where the compile time goes: Cranelift's pass timings over the tutorial programs.
+#[test]
+#[ignore]
+fn pass_times() {
+    for regalloc in [RegAlloc::Backtracking, RegAlloc::SinglePass] {
+        let jit = uncached(regalloc);
+        let progs: Vec<_> = sources().iter().map(|(_, v, f)| link(v, f)).collect();
+        let _ = cranelift_codegen::timing::take_current();
+        let t = Instant::now();
+        let c0 = thread_cpu();
+        for _ in 0..10 {
+            for p in &progs {
+                jit.compile(p).expect("compile");
+            }
+        }
+        let cpu = thread_cpu() - c0;
+        println!(
+            "{regalloc:?}: 10 x 16 programs, {:.1} ms CPU ({:.1} ms wall)\n{}",
+            ms(cpu),
+            ms(t.elapsed()),
+            cranelift_codegen::timing::take_current()
+        );
+    }
+}
+
+/// CLIF opcode histogram of the tutorial programs (what the instruction count is made of).
+#[test]
+#[ignore]
+fn clif_histogram() {
+    let jit = Jit::new(JitOptions {
+        cache_capacity: 0,
+        keep_clif: true,
+        ..JitOptions::default()
+    })
+    .expect("jit");
+    let mut hist = std::collections::BTreeMap::<String, usize>::new();
+    for (name, v, f) in sources() {
+        let p = jit.compile(&link(&v, &f)).expect("compile");
+        let text = p.clif().expect("clif");
+        if let Ok(dir) = std::env::var("TESSERA_CLIF_DIR") {
+            std::fs::write(Path::new(&dir).join(format!("{name}.clif")), text).expect("write");
+        }
+        for line in text.lines() {
+            let l = line.trim();
+            let op = match l.split_once(" = ") {
+                Some((_, rhs)) => rhs.split_whitespace().next().unwrap_or(""),
+                None if l.starts_with("store")
+                    || l.starts_with("brif")
+                    || l.starts_with("jump") =>
+                {
+                    l.split_whitespace().next().unwrap_or("")
+                }
+                None => continue,
+            };
+            let op = op.split('.').next().unwrap_or(op);
+            if !op.is_empty() && !l.starts_with("region") && !l.starts_with("const") {
+                *hist.entry(op.to_string()).or_default() += 1;
+            }
+        }
+    }
+    let mut v: Vec<_> = hist.into_iter().collect();
+    v.sort_by(|a, b| b.1.cmp(&a.1));
+    for (op, n) in v.iter().take(40) {
+        println!("{op:>20} {n}");
+    }
+}
+
+/// A loop of compiles of one program, for `perf record` (`TESSERA_PROGRAM`, default `hello`).
+#[test]
+#[ignore]
+fn compile_loop() {
+    let name = std::env::var("TESSERA_PROGRAM").unwrap_or_else(|_| "hello".into());
+    let (_, v, f) = sources()
+        .into_iter()
+        .find(|s| s.0 == name)
+        .expect("program");
+    let prog = link(&v, &f);
+    let jit = uncached(RegAlloc::SinglePass);
+    let c0 = thread_cpu();
+    for _ in 0..2000 {
+        jit.compile(&prog).expect("compile");
+    }
     println!(
-        "spotlight_pixel fragment kernel: {} CLIF instructions per 8-fragment call ({:.1} per fragment)",
-        s.fragment_insts,
-        s.fragment_insts as f64 / 8.0
+        "{name}: {:.3} ms CPU per compile",
+        ms(thread_cpu() - c0) / 2000.0
     );
+}
+/// Fragment throughput of every tutorial program without textures, per allocator.
+#[test]
+#[ignore]
+fn fill_rates() {
+    println!("load average before: {}", load_average());
     println!(
-        "JIT: {:.1} M fragments/s ({:.1} ns per 8-fragment block); interpreter: {:.3} M fragments/s; ratio {:.0}x",
-        jit_rate / 1e6,
-        best / blocks as f64 * 1e9,
-        interp_rate / 1e6,
-        jit_rate / interp_rate
+        "| program | fs CLIF insts | backtracking | single_pass | ratio |\n|---|---|---|---|---|"
     );
+    for (name, v, f) in sources() {
+        let prog = link(&v, &f);
+        if !prog.fragment.samplers.is_empty() {
+            continue;
+        }
+        let (_, block) = spotlight_setup_for(&prog);
+        let planes = spotlight_planes(prog.fragment.inputs.len());
+        let bt = uncached(RegAlloc::Backtracking).compile(&prog).expect("c");
+        let sp = uncached(RegAlloc::SinglePass).compile(&prog).expect("c");
+        let (mut rb, mut rs) = (0.0f64, 0.0f64);
+        for _ in 0..3 {
+            rb = rb.max(fill_rate(&bt, &block, &planes));
+            rs = rs.max(fill_rate(&sp, &block, &planes));
+        }
+        println!(
+            "| {name} | {} | {:.0} M/s | {:.0} M/s | {:.2} |",
+            bt.stats().fragment_insts,
+            rb / 1e6,
+            rs / 1e6,
+            rb / rs
+        );
+    }
+    println!("load average after: {}", load_average());
 }

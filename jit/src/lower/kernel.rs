@@ -206,6 +206,7 @@ pub(crate) fn compile_stage(
                   name: &str,
                   clif: &mut String|
      -> Result<usize, JitError> {
+        super::dce::run(&mut ctx.func);
         let n = count_insts(&ctx.func);
         if input.keep_clif {
             clif.push_str(&format!("; {name}\n{}\n", ctx.func.display()));

@@ -11,8 +11,9 @@
 //! uniform control flow is plain branches.
 //!
 //! Sub-modules: `ops` (instructions), `flow` (statements and masks), `kernel` (the vertex,
-//! fragment, callee and prologue function frames).
+//! fragment, callee and prologue function frames), `dce` (dead-code elimination on the CLIF).
 
+mod dce;
 mod flow;
 mod kernel;
 mod ops;
