@@ -28,10 +28,13 @@
 //! than x86-64, an optimiser of its own (the front-end's `glsl::opt` does constant folding,
 //! inlining, unrolling, CSE and DCE), GLSL 1.30+ texture functions.
 //!
-//! Measured (one core of a shared 2-core Sapphire Rapids VM): the spotlight_pixel fragment
-//! kernel, 1302 CLIF instructions per 8 fragments, shades 110 M fragments/s, 205x the
-//! reference interpreter (`cargo test --release -p tessera-jit --test measure -- --ignored
-//! --nocapture`).
+//! Measured (thread CPU time on a shared 2-core Sapphire Rapids VM, load average 8-11;
+//! `docs/jit.md` has the tables and commands): IR to kernels takes 2.1 ms median for the
+//! tutorial programs with the default backtracking allocator and 1.0-1.1 ms with
+//! [`JitOptions::quick_compile`]; the median piglit shader_test program 0.87 / 0.54 ms. The
+//! spotlight_pixel fragment kernel, 1094 CLIF instructions per 8 fragments, shades 125 M
+//! fragments/s on one thread, 200-470x the reference interpreter (`cargo test --release -p
+//! tessera-jit --test measure -- --ignored --nocapture --test-threads 1`).
 
 #![warn(missing_docs)]
 
