@@ -235,18 +235,9 @@ const COMPARISONS: &[(&str, &[&str])] = &[
             "texture_modulate",
         ],
     ),
-    (
-        "Multitexturing",
-        &["multitex_add", "multitex_glow"],
-    ),
-    (
-        "Toon shading, three ways",
-        &["toon1", "toon2", "toon3"],
-    ),
-    (
-        "The first shaders",
-        &["hello", "color", "flatten", "wave"],
-    ),
+    ("Multitexturing", &["multitex_add", "multitex_glow"]),
+    ("Toon shading, three ways", &["toon1", "toon2", "toon3"]),
+    ("The first shaders", &["hello", "color", "flatten", "wave"]),
 ];
 
 /// A path to `target` relative to the directory of `doc` (both relative to the current
@@ -305,12 +296,22 @@ fn markdown(g: &Gallery, doc: &Path, opts: &GalleryOptions) -> String {
             if row.is_empty() {
                 continue;
             }
-            let _ = writeln!(s, "| {} |", row.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(" | "));
+            let _ = writeln!(
+                s,
+                "| {} |",
+                row.iter()
+                    .map(|n| format!("`{n}`"))
+                    .collect::<Vec<_>>()
+                    .join(" | ")
+            );
             let _ = writeln!(s, "|{}", "---|".repeat(row.len()));
             let _ = writeln!(
                 s,
                 "| {} |\n",
-                row.iter().map(|n| img(n, 200)).collect::<Vec<_>>().join(" | ")
+                row.iter()
+                    .map(|n| img(n, 200))
+                    .collect::<Vec<_>>()
+                    .join(" | ")
             );
         }
     }
@@ -326,9 +327,15 @@ fn markdown(g: &Gallery, doc: &Path, opts: &GalleryOptions) -> String {
         let _ = writeln!(
             s,
             "| `{n}`: {} | {} | {} |",
-            e.description.split_once(": ").map_or(e.description.as_str(), |d| d.1),
+            e.description
+                .split_once(": ")
+                .map_or(e.description.as_str(), |d| d.1),
             img(n, 160),
-            if by_name(&teapot).is_some() { img(&teapot, 160) } else { "-".into() }
+            if by_name(&teapot).is_some() {
+                img(&teapot, 160)
+            } else {
+                "-".into()
+            }
         );
     }
 
@@ -358,8 +365,10 @@ fn markdown(g: &Gallery, doc: &Path, opts: &GalleryOptions) -> String {
         s,
         "\n## Times\n\nBuild: GLSL compile + link and the first draw (JIT of the kernels). Frame: \
          clear + draw + finish; Mpix/s = framebuffer pixels / median frame time. Threads: {}.\n",
-        opts.threads
-            .map_or_else(|| format!("{} (one per core)", rayon::current_num_threads()), |n| n.to_string())
+        opts.threads.map_or_else(
+            || format!("{} (one per core)", rayon::current_num_threads()),
+            |n| n.to_string()
+        )
     );
     let _ = writeln!(s, "| scene | triangles | build ms | median ms | min ms | max ms | Mpix/s |\n|---|---:|---:|---:|---:|---:|---:|");
     for e in &g.entries {
@@ -377,7 +386,12 @@ fn markdown(g: &Gallery, doc: &Path, opts: &GalleryOptions) -> String {
         );
     }
     for (p, e) in &g.failures {
-        let _ = writeln!(s, "\n**Failed:** `{}`: {}", p.display(), e.replace('\n', " "));
+        let _ = writeln!(
+            s,
+            "\n**Failed:** `{}`: {}",
+            p.display(),
+            e.replace('\n', " ")
+        );
     }
     s
 }

@@ -42,7 +42,9 @@ fn render_scene(path: &Path, size: (u32, u32)) -> image::RgbaImage {
         frames: 0,
         threads: None,
     };
-    render(&scene, &opts).unwrap_or_else(|e| panic!("{e}")).image
+    render(&scene, &opts)
+        .unwrap_or_else(|e| panic!("{e}"))
+        .image
 }
 
 /// Largest number of pixels per scene allowed to differ from llvmpipe by more than 2/255, and
@@ -130,10 +132,7 @@ fn bundled_scenes_match_their_golden_images() {
             .unwrap_or_else(|e| panic!("{}: {e} (bless with TESSERA_BLESS=1)", golden.display()))
             .to_rgba8();
         let d = compare(&img, &want).expect("golden size");
-        println!(
-            "{name}: {} differing, max {}",
-            d.differing, d.max
-        );
+        println!("{name}: {} differing, max {}", d.differing, d.max);
         if d.differing > GOLDEN_MAX_DIFFERING || d.max > 1 {
             failures.push((name, d));
         }
@@ -183,4 +182,26 @@ fn wave_animates_with_frames_but_the_image_is_frame_zero() {
     assert_eq!(timed.frames.len(), 3);
     assert!(timed.median().is_some() && timed.mpix_per_s().unwrap() > 0.0);
     assert!(timed.kernels > std::time::Duration::ZERO);
+}
+
+#[test]
+fn animated_time_moves_the_wave() {
+    use tessera_engine::{gl, ClientArray, Context, Pointer};
+    let scene = Scene::load(root().join("scenes/tutorial/wave.toml")).unwrap();
+    let mut ctx = Context::with_framebuffer(128, 128, true);
+    let prepared = scene.setup(&mut ctx, 128, 128).unwrap();
+    let indices = Pointer::Client(ClientArray::from_slice(&prepared.indices));
+    let count = prepared.indices.len() as i32;
+    let mut frame = |k: u64| {
+        prepared.set_frame(&mut ctx, k);
+        ctx.clear(gl::COLOR_BUFFER_BIT | gl::DEPTH_BUFFER_BIT);
+        ctx.draw_elements_checked(gl::TRIANGLES, count, gl::UNSIGNED_INT, &indices)
+            .unwrap();
+        ctx.image()
+    };
+    let (a, b, a_again) = (frame(0), frame(157), frame(0));
+    // time = 100 + 157 moves the phase 5x + time/100 by 1.57 rad: the wave changes shape.
+    let d = compare(&a, &b).unwrap();
+    assert!(d.differing > 500, "{d:?}");
+    assert_eq!(a, a_again);
 }

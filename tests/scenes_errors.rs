@@ -62,7 +62,10 @@ fn good_scene_renders() {
 
 #[test]
 fn unknown_keys() {
-    let m = error_of("typo-top.toml", &format!("colour = [1.0, 0.0, 0.0, 1.0]\n{GOOD}"));
+    let m = error_of(
+        "typo-top.toml",
+        &format!("colour = [1.0, 0.0, 0.0, 1.0]\n{GOOD}"),
+    );
     assert_names(&m, "typo-top.toml", "colour");
     let m = error_of(
         "typo-light.toml",
@@ -85,9 +88,15 @@ fn unknown_keys() {
 
 #[test]
 fn bad_values() {
-    let m = error_of("bad-fovy.toml", &GOOD.replace("fovy = 45.0", "fovy = 200.0"));
+    let m = error_of(
+        "bad-fovy.toml",
+        &GOOD.replace("fovy = 45.0", "fovy = 200.0"),
+    );
     assert_names(&m, "bad-fovy.toml", "camera.perspective.fovy");
-    let m = error_of("bad-type.toml", &GOOD.replace("near = 1.0", "near = \"one\""));
+    let m = error_of(
+        "bad-type.toml",
+        &GOOD.replace("near = 1.0", "near = \"one\""),
+    );
     assert_names(&m, "bad-type.toml", "near");
     let m = error_of(
         "bad-enum.toml",
@@ -106,7 +115,10 @@ fn bad_values() {
         ),
     );
     assert_names(&m, "bad-unit.toml", "texture[0].unit");
-    let m = error_of("bad-size.toml", &GOOD.replace("size = [64, 64]", "size = [64, 100000]"));
+    let m = error_of(
+        "bad-size.toml",
+        &GOOD.replace("size = [64, 64]", "size = [64, 100000]"),
+    );
     assert_names(&m, "bad-size.toml", "size");
     let m = error_of("no-mesh.toml", &GOOD.replace("cube = { half = 0.5 }", ""));
     assert_names(&m, "no-mesh.toml", "mesh");
@@ -189,4 +201,23 @@ fn every_bundled_scene_loads_and_builds_its_mesh() {
             }
         }
     }
+}
+
+#[test]
+fn obj_mesh_renders() {
+    // A square pyramid, CCW seen from outside, without normals (computed by the loader).
+    write(
+        "pyramid.obj",
+        "v -0.5 -0.5 -0.5\nv 0.5 -0.5 -0.5\nv 0.5 -0.5 0.5\nv -0.5 -0.5 0.5\nv 0 0.5 0\n\
+         f 1 2 3 4\nf 4 3 5\nf 3 2 5\nf 2 1 5\nf 1 4 5\n",
+    );
+    let text = GOOD.replace("cube = { half = 0.5 }", "obj = \"pyramid.obj\"")
+        + "\n[state]\nenable = [\"depth_test\", \"cull_face\"]\n";
+    let path = write("pyramid.toml", &text);
+    let scene = Scene::load(&path).unwrap();
+    assert_eq!(scene.build_mesh().unwrap().triangle_count(), 6);
+    let r = render(&scene, &RenderOptions::default()).unwrap();
+    // The apex is in front of the centre; with back faces culled, the front faces still cover it.
+    assert_ne!(r.image.get_pixel(32, 30).0, [255, 255, 255, 255]);
+    assert_eq!(r.image.get_pixel(2, 2).0, [255, 255, 255, 255]);
 }

@@ -29,11 +29,10 @@ pub fn load_obj(path: &Path) -> Result<Mesh, MeshError> {
         single_index: true,
         ..tobj::LoadOptions::default()
     };
-    let (models, _materials) =
-        tobj::load_obj_buf(&mut bytes.as_slice(), &options, |_| {
-            Err(tobj::LoadError::OpenFileFailed)
-        })
-        .map_err(|e| fail(e.to_string()))?;
+    let (models, _materials) = tobj::load_obj_buf(&mut bytes.as_slice(), &options, |_| {
+        Err(tobj::LoadError::OpenFileFailed)
+    })
+    .map_err(|e| fail(e.to_string()))?;
 
     let mut mesh = Mesh::with_capacity(0, 0);
     let mut given_normals = true;
@@ -46,7 +45,11 @@ pub fn load_obj(path: &Path) -> Result<Mesh, MeshError> {
         let has_texcoords = m.texcoords.len() / 2 == count;
         let has_colors = m.vertex_color.len() == m.positions.len();
         for v in 0..count {
-            let p = [m.positions[3 * v], m.positions[3 * v + 1], m.positions[3 * v + 2]];
+            let p = [
+                m.positions[3 * v],
+                m.positions[3 * v + 1],
+                m.positions[3 * v + 2],
+            ];
             let n = if has_normals {
                 [m.normals[3 * v], m.normals[3 * v + 1], m.normals[3 * v + 2]]
             } else {
@@ -82,9 +85,8 @@ pub fn load_obj(path: &Path) -> Result<Mesh, MeshError> {
                     model.name
                 )));
             }
-            let global = u32::try_from(base + i).map_err(|_| {
-                fail("more vertices than 32-bit indices can address".to_string())
-            })?;
+            let global = u32::try_from(base + i)
+                .map_err(|_| fail("more vertices than 32-bit indices can address".to_string()))?;
             mesh.indices.push(global);
         }
     }
@@ -185,7 +187,11 @@ mod tests {
         );
         let m = load_obj(&path).unwrap();
         assert!(m.normals.iter().all(|n| *n == [0.0, 0.0, 1.0]));
-        let red = m.positions.iter().position(|p| *p == [0.0, 0.0, 0.0]).unwrap();
+        let red = m
+            .positions
+            .iter()
+            .position(|p| *p == [0.0, 0.0, 0.0])
+            .unwrap();
         assert_eq!(m.colors[red], [1.0, 0.0, 0.0, 1.0]);
     }
 

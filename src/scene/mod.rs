@@ -226,7 +226,10 @@ fn finite(key: &str, values: &[f64]) -> Result<(), Invalid> {
 }
 
 fn finite32(key: &str, values: &[f32]) -> Result<(), Invalid> {
-    finite(key, &values.iter().map(|&v| f64::from(v)).collect::<Vec<_>>())
+    finite(
+        key,
+        &values.iter().map(|&v| f64::from(v)).collect::<Vec<_>>(),
+    )
 }
 
 /// Checks what the TOML schema cannot: ranges, exactly-one choices, consistency.
@@ -246,14 +249,18 @@ fn validate(s: &SceneFile) -> Result<(), Invalid> {
     let c = &s.camera;
     match (c.perspective, c.ortho) {
         (Some(p), None) => {
+            // Finite from here on, so the comparisons below also hold for what NaN would fail.
             finite("camera.perspective", &[p.fovy, p.near, p.far])?;
-            if !(p.fovy > 0.0 && p.fovy < 180.0) {
-                return Err(bad("camera.perspective.fovy", "must be in (0, 180) degrees"));
+            if p.fovy <= 0.0 || p.fovy >= 180.0 {
+                return Err(bad(
+                    "camera.perspective.fovy",
+                    "must be in (0, 180) degrees",
+                ));
             }
-            if !(p.near > 0.0) {
+            if p.near <= 0.0 {
                 return Err(bad("camera.perspective.near", "must be > 0"));
             }
-            if !(p.far > p.near) {
+            if p.far <= p.near {
                 return Err(bad("camera.perspective.far", "must be > near"));
             }
         }
@@ -335,7 +342,10 @@ fn validate(s: &SceneFile) -> Result<(), Invalid> {
             return Err(bad(key("index"), format!("must be below {MAX_LIGHTS}")));
         }
         if std::mem::replace(&mut seen_lights[l.index as usize], true) {
-            return Err(bad(key("index"), format!("light {} is given twice", l.index)));
+            return Err(bad(
+                key("index"),
+                format!("light {} is given twice", l.index),
+            ));
         }
         for (f, v) in [
             ("ambient", l.ambient),
@@ -398,7 +408,10 @@ fn validate(s: &SceneFile) -> Result<(), Invalid> {
     for (i, t) in s.texture.iter().enumerate() {
         let key = |f: &str| format!("texture[{i}].{f}");
         if t.unit >= MAX_TEXTURE_UNITS {
-            return Err(bad(key("unit"), format!("must be below {MAX_TEXTURE_UNITS}")));
+            return Err(bad(
+                key("unit"),
+                format!("must be below {MAX_TEXTURE_UNITS}"),
+            ));
         }
         if std::mem::replace(&mut seen_units[t.unit as usize], true) {
             return Err(bad(key("unit"), format!("unit {} is given twice", t.unit)));
@@ -499,16 +512,20 @@ mod tests {
     #[test]
     fn bad_values_name_the_key_and_file() {
         let m = message(&MINIMAL.replace("near = 1.0", "near = -1.0"));
-        assert!(m.contains("camera.perspective.near") && m.contains("example.toml"), "{m}");
+        assert!(
+            m.contains("camera.perspective.near") && m.contains("example.toml"),
+            "{m}"
+        );
         let m = message(&MINIMAL.replace("fovy = 45.0", "fovy = \"wide\""));
         assert!(m.contains("fovy") && m.contains("example.toml"), "{m}");
         let m = message(&format!("{MINIMAL}\n[state]\ndepth_func = \"lesser\"\n"));
         assert!(m.contains("lesser") && m.contains("depth_func"), "{m}");
-        let m = message(&format!(
-            "{MINIMAL}\n[[light]]\nindex = 9\n"
-        ));
+        let m = message(&format!("{MINIMAL}\n[[light]]\nindex = 9\n"));
         assert!(m.contains("light[0].index"), "{m}");
-        let m = message(&MINIMAL.replace("cube = { half = 0.5 }", "cube = { half = 0.5 }\nteapot = { size = 1.0 }"));
+        let m = message(&MINIMAL.replace(
+            "cube = { half = 0.5 }",
+            "cube = { half = 0.5 }\nteapot = { size = 1.0 }",
+        ));
         assert!(m.contains("key `mesh`") && m.contains("has 2"), "{m}");
         let m = message(&format!(
             "{MINIMAL}\n[[texture]]\nunit = 0\nimage = {{ checkerboard = {{ size = [0, 8], square = 4, even = [0,0,0,255], odd = [255,255,255,255] }} }}\n"

@@ -178,7 +178,12 @@ impl Scene {
     /// Sets this scene up on `ctx` for a `width x height` viewport: mesh arrays, textures,
     /// program and uniforms, and all GL state, in the order of a GLUT program (see the module
     /// docs of [`crate::scene`] and `docs/scenes.md`). Frame 0's animated uniform values are set.
-    pub fn setup(&self, ctx: &mut Context, width: u32, height: u32) -> Result<Prepared, SceneError> {
+    pub fn setup(
+        &self,
+        ctx: &mut Context,
+        width: u32,
+        height: u32,
+    ) -> Result<Prepared, SceneError> {
         // Clear any error a previous user of the context left, so failures below are ours.
         while ctx.get_error().is_some() {}
         let mesh = self.build_mesh()?;
@@ -292,8 +297,15 @@ impl Scene {
         self.set_lights(ctx, LightMatrix::Identity)?;
         if let Some(l) = cam.look_at {
             ctx.glu_look_at(
-                l.eye[0], l.eye[1], l.eye[2], l.center[0], l.center[1], l.center[2], l.up[0],
-                l.up[1], l.up[2],
+                l.eye[0],
+                l.eye[1],
+                l.eye[2],
+                l.center[0],
+                l.center[1],
+                l.center[2],
+                l.up[0],
+                l.up[1],
+                l.up[2],
             );
         }
         self.set_lights(ctx, LightMatrix::View)?;
@@ -409,15 +421,27 @@ impl Scene {
                 Pixels::U8(&img.data),
             );
             self.check(ctx, "glTexImage2D")?;
-            ctx.tex_parameter_i(gl::TEXTURE_2D, gl::TEXTURE_MIN_FILTER, filter(t.min_filter) as GLint);
-            ctx.tex_parameter_i(gl::TEXTURE_2D, gl::TEXTURE_MAG_FILTER, filter(t.mag_filter) as GLint);
+            ctx.tex_parameter_i(
+                gl::TEXTURE_2D,
+                gl::TEXTURE_MIN_FILTER,
+                filter(t.min_filter) as GLint,
+            );
+            ctx.tex_parameter_i(
+                gl::TEXTURE_2D,
+                gl::TEXTURE_MAG_FILTER,
+                filter(t.mag_filter) as GLint,
+            );
             ctx.tex_parameter_i(gl::TEXTURE_2D, gl::TEXTURE_WRAP_S, wrap(t.wrap_s) as GLint);
             ctx.tex_parameter_i(gl::TEXTURE_2D, gl::TEXTURE_WRAP_T, wrap(t.wrap_t) as GLint);
             if !matches!(t.min_filter, Filter::Nearest | Filter::Linear) {
                 // A mipmapped filter needs the levels for the texture to be complete.
                 ctx.generate_mipmap(gl::TEXTURE_2D);
             }
-            ctx.tex_env_i(gl::TEXTURE_ENV, gl::TEXTURE_ENV_MODE, env_mode(t.env_mode) as GLint);
+            ctx.tex_env_i(
+                gl::TEXTURE_ENV,
+                gl::TEXTURE_ENV_MODE,
+                env_mode(t.env_mode) as GLint,
+            );
             if t.enabled {
                 ctx.enable(gl::TEXTURE_2D);
             }
@@ -428,10 +452,20 @@ impl Scene {
     }
 
     fn set_arrays(&self, ctx: &mut Context, mesh: &Mesh) -> Result<(), SceneError> {
-        ctx.vertex_pointer(3, gl::FLOAT, 0, Pointer::floats(mesh.positions.as_flattened()));
+        ctx.vertex_pointer(
+            3,
+            gl::FLOAT,
+            0,
+            Pointer::floats(mesh.positions.as_flattened()),
+        );
         ctx.normal_pointer(gl::FLOAT, 0, Pointer::floats(mesh.normals.as_flattened()));
         ctx.client_active_texture(gl::TEXTURE0);
-        ctx.tex_coord_pointer(2, gl::FLOAT, 0, Pointer::floats(mesh.texcoords.as_flattened()));
+        ctx.tex_coord_pointer(
+            2,
+            gl::FLOAT,
+            0,
+            Pointer::floats(mesh.texcoords.as_flattened()),
+        );
         ctx.color_pointer(4, gl::FLOAT, 0, Pointer::floats(mesh.colors.as_flattened()));
         ctx.enable_client_state(gl::VERTEX_ARRAY);
         ctx.enable_client_state(gl::NORMAL_ARRAY);
@@ -491,7 +525,10 @@ impl Scene {
         }
         let build_time = start.elapsed();
         ctx.use_program(program);
-        self.check(ctx, "glCreateShader / glCompileShader / glLinkProgram / glUseProgram")?;
+        self.check(
+            ctx,
+            "glCreateShader / glCompileShader / glLinkProgram / glUseProgram",
+        )?;
         Ok((program, build_time))
     }
 
@@ -506,7 +543,9 @@ impl Scene {
             }
             return Ok(());
         }
-        let count = ctx.get_program_iv(program, gl::ACTIVE_UNIFORMS).unwrap_or(0);
+        let count = ctx
+            .get_program_iv(program, gl::ACTIVE_UNIFORMS)
+            .unwrap_or(0);
         let active: Vec<_> = (0..count.max(0) as GLuint)
             .filter_map(|i| ctx.get_active_uniform(program, i))
             .collect();
@@ -536,9 +575,7 @@ impl Scene {
             };
             let ty = info.ty;
             if animated.is_some() && ty != GlType::Float as u32 {
-                return Err(invalid(
-                    "only `float` uniforms can be animated".to_string(),
-                ));
+                return Err(invalid("only `float` uniforms can be animated".to_string()));
             }
             set_typed_uniform(ctx, loc, ty, info.size, &values).map_err(invalid)?;
             self.check(ctx, "glUniform")?;
@@ -588,15 +625,20 @@ fn set_typed_uniform(
     };
     let n = values.len();
     let max = per * size.max(1) as usize;
-    if n % per != 0 || n == 0 || n > max {
+    if !n.is_multiple_of(per) || n == 0 || n > max {
         return Err(format!(
             "has {n} values; the uniform takes {per} per element, at most {max}"
         ));
     }
     let elements = (n / per) as i32;
     if int {
-        if values.iter().any(|v| v.fract() != 0.0 || v.abs() > f64::from(i32::MAX)) {
-            return Err("the uniform is an integer, bool or sampler: values must be integers".into());
+        if values
+            .iter()
+            .any(|v| v.fract() != 0.0 || v.abs() > f64::from(i32::MAX))
+        {
+            return Err(
+                "the uniform is an integer, bool or sampler: values must be integers".into(),
+            );
         }
         let v: Vec<i32> = values.iter().map(|&x| x as i32).collect();
         match per {
@@ -646,6 +688,7 @@ mod tests {
     use super::*;
 
     #[test]
+    #[allow(clippy::excessive_precision)] // scene.json's values as the file prints them
     fn tutorial_model_matrix_matches_scene_json() {
         // scene.json["matrices"]["512x512"]["model_torus"]: Rx(-55) * Rz(20), rounded to f32.
         let m = model_matrix(&[
@@ -653,8 +696,22 @@ mod tests {
             Transform::Rotate([20.0, 0.0, 0.0, 1.0]),
         ]);
         let want: [f32; 16] = [
-            0.939692616, 0.196174696, -0.280166507, 0.0, -0.342020154, 0.53898555, -0.769751132,
-            0.0, 0.0, 0.819152057, 0.57357645, 0.0, 0.0, 0.0, 0.0, 1.0,
+            0.939692616,
+            0.196174696,
+            -0.280166507,
+            0.0,
+            -0.342020154,
+            0.53898555,
+            -0.769751132,
+            0.0,
+            0.0,
+            0.819152057,
+            0.57357645,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            1.0,
         ];
         assert_eq!(m.map(|x| x as f32), want);
     }
