@@ -93,6 +93,10 @@ enum Command {
         /// No progress bar or progress lines.
         #[arg(short, long)]
         quiet: bool,
+        /// Print where the time went (parse, compile and link, draws, probes), summed over
+        /// the tests.
+        #[arg(long)]
+        profile: bool,
     },
     /// Render a scene file (see docs/scenes.md) to a PNG; with --frames, time the frames.
     Render {
@@ -149,6 +153,7 @@ fn main() -> ExitCode {
             only,
             verbose,
             quiet,
+            profile,
         }) => run::run(run::RunArgs {
             paths,
             root,
@@ -166,6 +171,7 @@ fn main() -> ExitCode {
             }),
             verbose,
             quiet,
+            profile,
         }),
         Some(Command::Merge { files, output }) => run::merge(&files, &output),
         Some(Command::Render {

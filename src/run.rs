@@ -48,6 +48,8 @@ pub struct RunArgs {
     pub verbose: bool,
     /// No progress output.
     pub quiet: bool,
+    /// Print the time per phase.
+    pub profile: bool,
 }
 
 fn usage(msg: String) -> ExitCode {
@@ -103,6 +105,7 @@ pub fn run(args: RunArgs) -> ExitCode {
         timeout: Duration::from_secs_f64(args.timeout),
         memory_budget: args.memory_budget_mib.saturating_mul(1 << 20),
     };
+    let opts_jobs = opts.jobs;
     let mut progress = Progress::new(tests.len(), args.quiet);
     let run = match runner::run_tests(tests, &opts, |r| progress.finished(r.outcome.status)) {
         Ok(r) => r,
@@ -214,6 +217,23 @@ pub fn run(args: RunArgs) -> ExitCode {
         .duration_since(run.start)
         .unwrap_or_default()
         .as_secs_f64();
+    if args.profile {
+        let mut p = results::Phases::default();
+        for r in &run.results {
+            p.add(&r.outcome.phases);
+        }
+        println!(
+            "time in tests (summed over {} threads): parse {:.2} s, GLSL compile and link {:.2} s, \
+             first draw of each program (JIT compile + raster) {:.2} s, other draws {:.2} s, \
+             probes {:.2} s",
+            opts_jobs,
+            p.parse.as_secs_f64(),
+            p.compile_link.as_secs_f64(),
+            p.first_draws.as_secs_f64(),
+            p.draws.as_secs_f64(),
+            p.probes.as_secs_f64()
+        );
+    }
     println!("{counts} in {secs:.2} s");
     if io_error {
         ExitCode::from(2)

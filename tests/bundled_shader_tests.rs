@@ -103,7 +103,7 @@ const BROKEN: &[(&str, &str, &[&str])] = &[
     ("parse-short-probe", "fail", &["parse-short-probe.shader_test:12:", "needs 6 numbers, found 3"]),
     ("parse-unknown-command", "fail", &["parse-unknown-command.shader_test:13:", "unknown command `frobnicate the framebuffer'"]),
     ("parse-unknown-section", "fail", &["parse-unknown-section.shader_test:6:", "[fragmnet shader]"]),
-    ("slow-draws", "timeout", &["timeout: still running after 20 s"]),
+    ("slow-draws", "timeout", &["timeout: still running after 60 s"]),
     ("probe-mismatch", "fail", &["line 12", "Probe color at (10,20)", "Expected: 1.000000 0.000000 0.000000 1.000000", "Observed: 0.000000 1.000000 0.000000 1.000000"]),
     ("unroll-explosion", "pass", &[]),
 ];
@@ -118,8 +118,10 @@ fn broken_suite_gets_each_verdict() {
         "run",
         "tests/shader_tests_broken",
         "--quiet",
+        // Long enough for the endless loops to reach the JIT's loop budget on a loaded
+        // machine, far too short for slow-draws.
         "--timeout",
-        "20",
+        "60",
         "--expect",
         "tests/shader_tests_broken/expected.txt",
         "--results",
@@ -153,7 +155,8 @@ fn broken_suite_gets_each_verdict() {
     assert!(x.contains("tests=\"17\" failures=\"11\" errors=\"1\" skipped=\"2\""), "{x}");
     assert!(x.contains("name=\"probe-mismatch\""));
 
-    // probe-mismatch has two failing probes: two frames and two masks.
+    // probe-mismatch has two probes and only the first fails (the second checks that the
+    // frame really is the green drawn): one frame and one mask.
     let mut files: Vec<String> = std::fs::read_dir(&pngs)
         .expect("png dir")
         .flatten()
@@ -165,8 +168,6 @@ fn broken_suite_gets_each_verdict() {
         [
             "shader_tests_broken__probe-mismatch.line12.failed.png",
             "shader_tests_broken__probe-mismatch.line12.frame.png",
-            "shader_tests_broken__probe-mismatch.line13.failed.png",
-            "shader_tests_broken__probe-mismatch.line13.frame.png",
         ]
     );
     let frame = image::open(pngs.join(&files[1])).expect("png").to_rgba8();

@@ -18,12 +18,13 @@
 
 use std::collections::HashMap;
 use std::fmt::Write as _;
+use std::time::Instant;
 
 use tessera_engine::gl::{self, GLenum, GLint, GLuint};
 use tessera_engine::{Context, ContextOptions, Pixels, Pointer, Threads};
 
 use super::probe::{self, Frame, DEFAULT_TOLERANCE};
-use super::results::{FailedFrame, Outcome, Status};
+use super::results::{FailedFrame, Outcome, Phases, Status};
 use super::schedule::Cancel;
 use super::shader_test::{
     BaseType, Command, DrawRect, LightValues, Located, Probe, ProbeRegion, RectSpace, ShaderTest,
@@ -63,6 +64,9 @@ struct Exec<'a> {
     prog_in_use: bool,
     link_log: String,
     link_error_expected: bool,
+    /// Programs drawn with so far (their first draw compiles them).
+    drawn_programs: Vec<GLuint>,
+    phases: Phases,
     vbo_rows: Option<usize>,
     textures: HashMap<u32, GLuint>,
     /// The framebuffer as last read; cleared by anything that draws.
@@ -108,6 +112,8 @@ pub fn run(test: &ShaderTest, env: &Env, cancel: &Cancel) -> Outcome {
         prog_in_use: false,
         link_log: String::new(),
         link_error_expected: false,
+        drawn_programs: Vec::new(),
+        phases: Phases::default(),
         vbo_rows: None,
         textures: HashMap::new(),
         frame: None,
@@ -130,6 +136,7 @@ pub fn run(test: &ShaderTest, env: &Env, cancel: &Cancel) -> Outcome {
         }
     }
     out.log = e.log;
+    out.phases = e.phases;
     out.frames = e.frames;
     out
 }
@@ -138,7 +145,10 @@ impl Exec<'_> {
     fn execute(&mut self, cancel: &Cancel) -> Step {
         self.ctx
             .viewport(0, 0, self.width as GLint, self.height as GLint);
-        self.compile_and_link()?;
+        let t0 = Instant::now();
+        let compiled = self.compile_and_link();
+        self.phases.compile_link = t0.elapsed();
+        compiled?;
         if let (true, Some(vd)) = (self.link_ok, &self.test.vertex_data) {
             self.program_must_be_in_use().map_err(|m| fail(m))?;
             self.setup_vertex_data(vd)?;
@@ -552,10 +562,21 @@ impl Exec<'_> {
     /// test; GL errors are only noted, as in GL.
     fn draw_arrays(&mut self, mode: GLenum, first: GLint, count: GLint) -> Step {
         self.frame = None;
-        match self.ctx.draw_arrays_checked(mode, first, count) {
-            Ok(()) => Ok(()),
-            Err(e) => Err(fail(e.to_string())),
+        let program = self
+            .ctx
+            .get_integerv(gl::CURRENT_PROGRAM)
+            .first()
+            .copied()
+            .unwrap_or(0) as GLuint;
+        let t0 = Instant::now();
+        let r = self.ctx.draw_arrays_checked(mode, first, count);
+        if self.drawn_programs.contains(&program) {
+            self.phases.draws += t0.elapsed();
+        } else {
+            self.phases.first_draws += t0.elapsed();
+            self.drawn_programs.push(program);
         }
+        r.map_err(fail)
     }
 
     fn uniform(&mut self, u: &UniformSet) -> Step {
@@ -610,39 +631,54 @@ impl Exec<'_> {
         Ok(())
     }
 
-    fn read_frame(&mut self) -> &Frame {
+    /// The framebuffer pixels of window rectangle `r`: from the frame read last if it holds
+    /// them (nothing drew since), else read now.
+    fn read_frame(&mut self, r: [i32; 4]) -> &Frame {
         let (w, h) = (self.width, self.height);
-        let ctx = &mut self.ctx;
-        self.frame.get_or_insert_with(|| Frame {
-            width: w,
-            height: h,
-            rgba: ctx.read_pixels_rgba8(0, 0, w, h),
-        })
+        let r = probe::clip(r, w, h);
+        let frame = match self.frame.take() {
+            Some(f) if f.covers(r) => f,
+            _ => Frame {
+                x0: r[0],
+                y0: r[1],
+                width: r[2],
+                height: r[3],
+                rgba: self.ctx.read_pixels_rgba8(r[0], r[1], r[2], r[3]),
+                fb_size: (w, h),
+            },
+        };
+        self.frame.insert(frame)
     }
 
     fn probe(&mut self, line: usize, p: &Probe) {
+        let t0 = Instant::now();
+        self.probe_inner(line, p);
+        self.phases.probes += t0.elapsed();
+    }
+
+    fn probe_inner(&mut self, line: usize, p: &Probe) {
         let (w, h) = (self.width, self.height);
         let tol = self.tolerance;
         let expected = &p.expected[..p.components];
-        let frame = self.read_frame();
-        let result: Result<(), probe::Mismatch> = match p.region {
-            ProbeRegion::Pixel { x, y } => probe::pixel(frame, x, y, expected, &tol),
-            ProbeRegion::RelativePixel { x, y } => probe::pixel(
-                frame,
-                probe::relative(x, w),
-                probe::relative(y, h),
-                expected,
-                &tol,
-            ),
-            ProbeRegion::Rect { rect } => probe::rect(frame, rect, expected, &tol),
-            ProbeRegion::RelativeRect { rect } => {
-                probe::rect(frame, probe::relative_rect(rect, w, h), expected, &tol)
+        let rect = match p.region {
+            ProbeRegion::Pixel { x, y } => [x, y, 1, 1],
+            ProbeRegion::RelativePixel { x, y } => {
+                [probe::relative(x, w), probe::relative(y, h), 1, 1]
             }
-            ProbeRegion::All => probe::rect(frame, [0, 0, w as i32, h as i32], expected, &tol),
+            ProbeRegion::Rect { rect } => rect,
+            ProbeRegion::RelativeRect { rect } => probe::relative_rect(rect, w, h),
+            ProbeRegion::All => [0, 0, w as i32, h as i32],
+        };
+        let frame = self.read_frame(rect);
+        let result: Result<(), probe::Mismatch> = match p.region {
+            ProbeRegion::Pixel { .. } | ProbeRegion::RelativePixel { .. } => {
+                probe::pixel(frame, rect[0], rect[1], expected, &tol)
+            }
+            _ => probe::rect(frame, rect, expected, &tol),
         };
         if let Err(m) = result {
             if self.frames.len() < MAX_FRAMES && !m.bad.is_empty() {
-                let rgba = self.read_frame().rgba.clone();
+                let rgba = self.read_frame([0, 0, w as i32, h as i32]).rgba.clone();
                 self.frames.push(FailedFrame {
                     line,
                     width: w,

@@ -393,6 +393,7 @@ pub struct Options {
 /// Runs one file: the job of one worker.
 pub fn run_file(file: &TestFile, env: &Env, cancel: &Cancel) -> Outcome {
     let caps = &env.caps;
+    let t0 = std::time::Instant::now();
     let text = match std::fs::read(&file.path) {
         Ok(b) => String::from_utf8_lossy(&b).into_owned(),
         Err(e) => return Outcome::new(Status::Fail, format!("cannot read: {e}")),
@@ -413,7 +414,9 @@ pub fn run_file(file: &TestFile, env: &Env, cancel: &Cancel) -> Outcome {
                 Ok(t) => t,
                 Err(e) => return Outcome::new(Status::Fail, at(e.line, &e.message)),
             };
+            let parse = t0.elapsed();
             let mut o = exec::run(&test, env, cancel);
+            o.phases.parse = parse;
             if o.budget.is_none() {
                 o.budget = budget;
             }
@@ -485,11 +488,7 @@ pub fn save_failures(run: &Run, dir: &Path) -> Result<Vec<PathBuf>, String> {
     let mut written = Vec::new();
     for r in &run.results {
         for f in &r.outcome.frames {
-            let frame = probe::Frame {
-                width: f.width,
-                height: f.height,
-                rgba: f.rgba.clone(),
-            };
+            let frame = probe::Frame::full(f.width, f.height, f.rgba.clone());
             let (shot, mask) = probe::failure_images(&frame, &f.bad);
             let stem = r.name.replace('@', "__");
             for (img, suffix) in [(shot, "frame"), (mask, "failed")] {

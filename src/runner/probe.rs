@@ -19,27 +19,72 @@ use std::fmt::Write as _;
 /// The default `piglit_tolerance`.
 pub const DEFAULT_TOLERANCE: [f32; 4] = [0.01; 4];
 
-/// An RGBA8 frame, bottom row first (GL's order).
+/// RGBA8 pixels of a rectangle of the framebuffer, bottom row first (GL's order). Probes
+/// read only the rectangle they look at: most piglit tests probe a few pixels after each
+/// draw, and reading the whole 250x250 frame each time was a tenth of the run.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Frame {
-    /// Width.
+    /// Window x of the first column.
+    pub x0: u32,
+    /// Window y of the first row.
+    pub y0: u32,
+    /// Width of the rectangle.
     pub width: u32,
-    /// Height.
+    /// Height of the rectangle.
     pub height: u32,
     /// `width * height * 4` bytes.
     pub rgba: Vec<u8>,
+    /// The framebuffer's size, for "outside the framebuffer" reports.
+    pub fb_size: (u32, u32),
 }
 
 impl Frame {
-    /// The pixel at GL window coordinates, if inside.
+    /// A whole `width` x `height` framebuffer.
+    pub fn full(width: u32, height: u32, rgba: Vec<u8>) -> Self {
+        Self {
+            x0: 0,
+            y0: 0,
+            width,
+            height,
+            rgba,
+            fb_size: (width, height),
+        }
+    }
+
+    /// Whether the frame holds every pixel of `[x, y, w, h]` (already inside the
+    /// framebuffer).
+    pub fn covers(&self, r: [u32; 4]) -> bool {
+        r[0] >= self.x0
+            && r[1] >= self.y0
+            && r[0] + r[2] <= self.x0 + self.width
+            && r[1] + r[3] <= self.y0 + self.height
+    }
+
+    /// The pixel at GL window coordinates, if the frame holds it.
     pub fn pixel(&self, x: i32, y: i32) -> Option<[u8; 4]> {
-        if x < 0 || y < 0 || x as u32 >= self.width || y as u32 >= self.height {
+        let (x, y) = (
+            i64::from(x) - i64::from(self.x0),
+            i64::from(y) - i64::from(self.y0),
+        );
+        if x < 0 || y < 0 || x >= i64::from(self.width) || y >= i64::from(self.height) {
             return None;
         }
         let i = (y as usize * self.width as usize + x as usize) * 4;
         let p = self.rgba.get(i..i + 4)?;
         Some([p[0], p[1], p[2], p[3]])
     }
+}
+
+/// `[x, y, w, h]` clipped to a `width` x `height` framebuffer (empty when outside).
+pub fn clip(r: [i32; 4], width: u32, height: u32) -> [u32; 4] {
+    let clamp = |v: i64, max: u32| v.clamp(0, i64::from(max)) as u32;
+    let (x0, y0) = (
+        clamp(i64::from(r[0]), width),
+        clamp(i64::from(r[1]), height),
+    );
+    let x1 = clamp(i64::from(r[0]) + i64::from(r[2].max(0)), width);
+    let y1 = clamp(i64::from(r[1]) + i64::from(r[3].max(0)), height);
+    [x0, y0, x1.saturating_sub(x0), y1.saturating_sub(y0)]
 }
 
 /// A failed probe: what was expected, what the first bad pixel held, and every bad pixel.
@@ -84,7 +129,7 @@ pub fn pixel(
         return Err(Mismatch {
             message: format!(
                 "Probe color at ({x},{y}) is outside the {}x{} framebuffer",
-                frame.width, frame.height
+                frame.fb_size.0, frame.fb_size.1
             ),
             bad: Vec::new(),
         });
@@ -171,7 +216,7 @@ pub fn rect(
         let _ = write!(
             message,
             "  {outside} probed pixels are outside the {}x{} framebuffer",
-            frame.width, frame.height
+            frame.fb_size.0, frame.fb_size.1
         );
     }
     Err(Mismatch { message, bad })
@@ -225,11 +270,33 @@ mod tests {
     use super::*;
 
     fn solid(w: u32, h: u32, c: [u8; 4]) -> Frame {
-        Frame {
-            width: w,
-            height: h,
-            rgba: c.repeat((w * h) as usize),
-        }
+        Frame::full(w, h, c.repeat((w * h) as usize))
+    }
+
+    #[test]
+    fn partial_frames_translate_and_clip() {
+        let mut f = solid(2, 1, [9, 9, 9, 9]);
+        f.rgba[4] = 7;
+        let f = Frame {
+            x0: 10,
+            y0: 20,
+            fb_size: (250, 250),
+            ..f
+        };
+        assert_eq!(f.pixel(11, 20), Some([7, 9, 9, 9]));
+        assert_eq!(f.pixel(9, 20), None);
+        assert!(f.covers([10, 20, 2, 1]) && !f.covers([10, 20, 3, 1]));
+        assert_eq!(clip([-5, 240, 20, 20], 250, 250), [0, 240, 15, 10]);
+        assert_eq!(clip([300, 0, 4, 4], 250, 250), [250, 0, 0, 4]);
+        assert_eq!(clip([0, 0, -4, 4], 250, 250), [0, 0, 0, 4]);
+        // A probe reaching past the edge reads the inside and reports the rest.
+        let e = rect(
+            &f,
+            [11, 20, 1, 1],
+            &[7.0 / 255.0, 0.0, 0.0],
+            &DEFAULT_TOLERANCE,
+        );
+        assert!(e.is_err());
     }
 
     #[test]

@@ -157,6 +157,36 @@ pub struct Outcome {
     pub frames: Vec<FailedFrame>,
     /// The heap budget the test declared (`rlimit`), if any.
     pub budget: Option<u64>,
+    /// Where its time went.
+    pub phases: Phases,
+}
+
+/// Wall time of a test by phase, for `tessera run --profile`. The JIT compiles a program at
+/// its first draw, so `first_draws` is JIT compile plus rasterization and `draws` (every
+/// later draw) is rasterization alone.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Phases {
+    /// Reading and parsing the file.
+    pub parse: std::time::Duration,
+    /// GLSL compile and link (the front-end, through the engine's GL calls).
+    pub compile_link: std::time::Duration,
+    /// The first draw of each program.
+    pub first_draws: std::time::Duration,
+    /// Other draws.
+    pub draws: std::time::Duration,
+    /// Framebuffer reads and probe comparisons.
+    pub probes: std::time::Duration,
+}
+
+impl Phases {
+    /// Adds `o` to `self`.
+    pub fn add(&mut self, o: &Phases) {
+        self.parse += o.parse;
+        self.compile_link += o.compile_link;
+        self.first_draws += o.first_draws;
+        self.draws += o.draws;
+        self.probes += o.probes;
+    }
 }
 
 impl Outcome {
@@ -173,6 +203,7 @@ impl Outcome {
             log: String::new(),
             frames: Vec::new(),
             budget: None,
+            phases: Phases::default(),
         }
     }
 }
