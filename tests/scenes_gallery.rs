@@ -21,7 +21,10 @@ fn gallery_renders_every_bundled_scene_and_links_existing_images() {
     let g = gallery::run(&opts).unwrap();
     assert!(g.failures.is_empty(), "{:?}", g.failures);
     assert_eq!(g.entries.len(), scenes.len());
-    assert_eq!(g.entries.iter().filter(|e| e.reference.is_some()).count(), 17);
+    assert_eq!(
+        g.entries.iter().filter(|e| e.reference.is_some()).count(),
+        17
+    );
     for e in &g.entries {
         assert!(e.png.is_file());
         assert_eq!(e.report.frames.len(), opts.frames as usize);
@@ -37,5 +40,8 @@ fn gallery_renders_every_bundled_scene_and_links_existing_images() {
     }
     // Every scene in the torus/teapot table (43 images) plus the comparison rows.
     assert!(links > 43, "{links} image links");
-    assert!(page.contains("| `fill_spotlight_quad` | 262144 |"), "reference table");
+    assert!(
+        page.contains("| `fill_spotlight_quad` | 262144 |"),
+        "reference table"
+    );
 }
