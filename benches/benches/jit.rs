@@ -1,6 +1,7 @@
 //! JIT benchmarks (criterion):
 //! - `compile/<tutorial>`: GLSL source to callable kernels (compile, link, JIT) for each of
-//!   the 16 tutorial programs, and `jit_only/<tutorial>`: IR to kernels alone;
+//!   the 16 tutorial programs, `jit_only/<tutorial>`: IR to kernels alone, and
+//!   `jit_only_single_pass/<tutorial>`: the same with `JitOptions::quick_compile()`;
 //! - `spotlight_fragment/jit` and `/interpreter`: fragments per second of the spotlight_pixel
 //!   fragment kernel on one thread against the reference interpreter on the same inputs.
 //!
@@ -54,6 +55,14 @@ fn uncached() -> Jit {
     .expect("jit")
 }
 
+fn uncached_quick() -> Jit {
+    Jit::new(JitOptions {
+        cache_capacity: 0,
+        ..JitOptions::quick_compile()
+    })
+    .expect("jit")
+}
+
 fn compile(c: &mut Criterion) {
     let jit = uncached();
     let mut g = c.benchmark_group("compile");
@@ -78,6 +87,15 @@ fn compile(c: &mut Criterion) {
         );
         g.bench_function(&name, |b| {
             b.iter(|| jit.compile(black_box(&prog)).expect("compile"))
+        });
+    }
+    g.finish();
+    let quick = uncached_quick();
+    let mut g = c.benchmark_group("jit_only_single_pass");
+    for (name, vs, fs) in shaders() {
+        let prog = link(&vs, &fs);
+        g.bench_function(&name, |b| {
+            b.iter(|| quick.compile(black_box(&prog)).expect("compile"))
         });
     }
     g.finish();

@@ -442,7 +442,7 @@ fn clif_histogram() {
         }
     }
     let mut v: Vec<_> = hist.into_iter().collect();
-    v.sort_by(|a, b| b.1.cmp(&a.1));
+    v.sort_by_key(|e| std::cmp::Reverse(e.1));
     for (op, n) in v.iter().take(40) {
         println!("{op:>20} {n}");
     }
