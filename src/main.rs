@@ -6,7 +6,8 @@
 //! - `tessera render SCENE [--size WxH] [-o out.png] [--frames N] [--threads N]`: render a
 //!   scene file, print build and frame times.
 //! - `tessera merge FILE... -o OUT`: combine piglit results files (e.g. of shards).
-//! - `tessera` with no arguments: the bundled default job.
+//! - `tessera` with no arguments: the bundled default job (the tutorial shaders compile, the
+//!   bundled `.shader_test` suite in `tests/shader_tests` runs).
 
 mod check;
 mod run;
@@ -181,7 +182,15 @@ fn main() -> ExitCode {
             frames,
             threads,
         }) => tessera::render::cli(&scene, size.as_deref(), output.as_deref(), frames, threads),
-        None => check::run(None, &bundled_shaders()),
+        None => {
+            let checked = check::run(None, &bundled_shaders());
+            if checked != ExitCode::SUCCESS {
+                return checked;
+            }
+            run::run(run::RunArgs::bundled(
+                PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/shader_tests"),
+            ))
+        }
     }
 }
 

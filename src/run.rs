@@ -52,6 +52,29 @@ pub struct RunArgs {
     pub profile: bool,
 }
 
+impl RunArgs {
+    /// The defaults of `tessera run DIR` (what `tessera` with no arguments runs on the
+    /// bundled suite).
+    pub fn bundled(dir: PathBuf) -> Self {
+        Self {
+            paths: vec![dir],
+            root: None,
+            jobs: None,
+            timeout: 10.0,
+            memory_budget_mib: 2048,
+            shard: None,
+            expect: None,
+            results: None,
+            junit: None,
+            save_failures: None,
+            only: None,
+            verbose: false,
+            quiet: false,
+            profile: false,
+        }
+    }
+}
+
 fn usage(msg: String) -> ExitCode {
     eprintln!("tessera run: {msg}");
     ExitCode::from(2)
