@@ -471,18 +471,10 @@ impl Context {
         let p = &exe.program;
         let mut out = Vec::with_capacity(p.vertex.samplers.len() + p.fragment.samplers.len());
         for (stage, module) in [(Stage::Vertex, &p.vertex), (Stage::Fragment, &p.fragment)] {
-            for (i, s) in module.samplers.iter().enumerate() {
-                let unit = p
-                    .uniforms
-                    .get(s.unit_entry as usize)
-                    .and_then(|e| {
-                        exe.uniform_block()
-                            .get((e.offset + s.element * e.components) as usize)
-                    })
-                    .map_or(0, |w| w.to_bits() as usize);
+            for i in 0..module.samplers.len() {
                 out.push(
-                    self.sampler_texture(exe, stage, i as u32)
-                        .and_then(|t| self.bind(t, unit)),
+                    self.sampler_binding(exe, stage, i as u32)
+                        .and_then(|(unit, t)| self.bind(t, unit)),
                 );
             }
         }

@@ -18,7 +18,7 @@ use tessera_glsl::{LinkOptions, Shader, Stage};
 use crate::context::Context;
 use crate::error::GlError;
 use crate::fixed::{
-    fragment_source, sampler_unit, vertex_source, FixedKey, Missing, RESERVED_PREFIX,
+    fragment_source, sampler_unit, vertex_source, FixedKey, KeyMap, Missing, RESERVED_PREFIX,
 };
 use crate::gl::{self, GLenum, GLint, GLuint};
 use crate::pack::Executable;
@@ -71,7 +71,7 @@ pub(crate) struct Linked {
     /// The executable linked at `glLinkProgram`; user uniform values live in its block.
     pub primary: Executable,
     pub primary_key: FixedKey,
-    pub variants: HashMap<FixedKey, Result<Variant, String>>,
+    pub variants: KeyMap<Result<Variant, String>>,
     /// The key the last prepared draw used.
     pub current_key: FixedKey,
     /// GL uniform locations: `locations[loc]`.
@@ -636,7 +636,7 @@ impl Context {
                     missing,
                     primary: exe,
                     primary_key: key.clone(),
-                    variants: HashMap::new(),
+                    variants: KeyMap::default(),
                     current_key: key,
                     locations: locs,
                     visible,

@@ -189,6 +189,16 @@ impl Context {
         stage: tessera_glsl::Stage,
         sampler: u32,
     ) -> Option<&crate::texture::object::TextureObject> {
+        self.sampler_binding(exe, stage, sampler).map(|(_, t)| t)
+    }
+
+    /// [`Context::sampler_texture`] with the texture unit it is bound to.
+    pub(crate) fn sampler_binding(
+        &self,
+        exe: &Executable,
+        stage: tessera_glsl::Stage,
+        sampler: u32,
+    ) -> Option<(usize, &crate::texture::object::TextureObject)> {
         use crate::texture::object::TexTarget;
         use tessera_glsl::ir::TexDim;
         let p = &exe.program;
@@ -209,6 +219,6 @@ impl Context {
             TexDim::Cube => TexTarget::Cube,
             TexDim::Rect => TexTarget::Rect,
         };
-        Some(self.textures.bound(unit as usize, target))
+        Some((unit as usize, self.textures.bound(unit as usize, target)))
     }
 }

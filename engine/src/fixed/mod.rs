@@ -22,6 +22,7 @@ pub use fragment::fragment_source;
 pub use vertex::vertex_source;
 
 use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hasher};
 
 use crate::context::Context;
 use crate::pack::Executable;
@@ -201,9 +202,54 @@ pub(crate) struct Missing {
 
 /// Linked fixed-function programs of program 0, by key. A failed build is cached too (its
 /// log), so a broken key is not recompiled at every draw.
+/// rustc's FxHash: a rotate, xor and multiply per word. A [`FixedKey`] is a few hundred
+/// bytes of plain fields, looked up up to three times per fixed-function draw, where SipHash
+/// cost about 2 us of a 15 us tiny draw. The keys come from the application's own state, so
+/// collision resistance buys nothing here.
+#[derive(Clone, Copy, Default)]
+pub(crate) struct FxHasher(u64);
+
+impl FxHasher {
+    #[inline]
+    fn add(&mut self, word: u64) {
+        self.0 = (self.0.rotate_left(5) ^ word).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+    }
+}
+
+impl Hasher for FxHasher {
+    fn write(&mut self, bytes: &[u8]) {
+        for chunk in bytes.chunks(8) {
+            let mut w = [0u8; 8];
+            w[..chunk.len()].copy_from_slice(chunk);
+            self.add(u64::from_le_bytes(w));
+        }
+    }
+    fn write_u8(&mut self, i: u8) {
+        self.add(u64::from(i));
+    }
+    fn write_u16(&mut self, i: u16) {
+        self.add(u64::from(i));
+    }
+    fn write_u32(&mut self, i: u32) {
+        self.add(u64::from(i));
+    }
+    fn write_u64(&mut self, i: u64) {
+        self.add(i);
+    }
+    fn write_usize(&mut self, i: usize) {
+        self.add(i as u64);
+    }
+    fn finish(&self) -> u64 {
+        self.0
+    }
+}
+
+/// A map keyed by [`FixedKey`]s.
+pub(crate) type KeyMap<V> = HashMap<FixedKey, V, BuildHasherDefault<FxHasher>>;
+
 #[derive(Debug, Default)]
 pub(crate) struct FixedCache {
-    pub programs: HashMap<FixedKey, Result<Executable, String>>,
+    pub programs: KeyMap<Result<Executable, String>>,
     /// The key the last prepared draw used.
     pub current: Option<FixedKey>,
 }
