@@ -4,12 +4,17 @@
 //! - `link/<program>`: compile both stages and link (lowering, optimisation, validation).
 //!
 //! Compile latency is what a shader-suite user waits for; the target is under 0.3 ms per
-//! shader. `cargo bench -p tessera-bench --bench frontend` (add `-- --quick` for a short run).
+//! shader. `cargo bench -p tessera-bench --bench frontend` (add `-- --quick` for a short run;
+//! `TESSERA_BENCH_CLOCK=cpu` measures the thread's CPU time, for loaded machines).
+
+mod common;
 
 use std::hint::black_box;
 use std::path::PathBuf;
 
-use criterion::{criterion_group, criterion_main, Criterion};
+use common::cpu_time::{self, ThreadCpuTime};
+use criterion::measurement::{Measurement, WallTime};
+use criterion::Criterion;
 use tessera_glsl::{self as glsl, diag::Diagnostics, LinkOptions, Stage};
 
 /// `(file name, stage, source)` of every bundled tutorial shader, sorted by name.
@@ -33,7 +38,7 @@ fn shaders() -> Vec<(String, Stage, String)> {
     v
 }
 
-fn parse(c: &mut Criterion) {
+fn parse<M: Measurement>(c: &mut Criterion<M>) {
     let mut g = c.benchmark_group("parse");
     for (name, _, source) in shaders() {
         g.bench_function(&name, |b| {
@@ -46,7 +51,7 @@ fn parse(c: &mut Criterion) {
     g.finish();
 }
 
-fn compile(c: &mut Criterion) {
+fn compile<M: Measurement>(c: &mut Criterion<M>) {
     let mut g = c.benchmark_group("compile");
     for (name, stage, source) in shaders() {
         g.bench_function(&name, |b| {
@@ -56,7 +61,7 @@ fn compile(c: &mut Criterion) {
     g.finish();
 }
 
-fn link(c: &mut Criterion) {
+fn link<M: Measurement>(c: &mut Criterion<M>) {
     let all = shaders();
     let mut g = c.benchmark_group("link");
     for (name, stage, vs) in &all {
@@ -79,5 +84,9 @@ fn link(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, parse, compile, link);
-criterion_main!(benches);
+fn main() {
+    cpu_time::run(
+        &[parse::<ThreadCpuTime>, compile::<ThreadCpuTime>, link::<ThreadCpuTime>],
+        &[parse::<WallTime>, compile::<WallTime>, link::<WallTime>],
+    );
+}

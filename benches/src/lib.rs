@@ -6,7 +6,10 @@
 //!   tutorial would, on llvmpipe, in process (the `mesa-ref` binary writes the reference images).
 //! - [`lavapipe`]: [`lavapipe::Lavapipe`], the same scenes through Vulkan on lavapipe, with the
 //!   shaders ported to GLSL 450 and the GL state in one uniform block.
-//! - [`renderer`]: the [`renderer::SceneRenderer`] trait both implement, for harnesses.
+//! - [`tessera`]: [`tessera::TesseraGl`], the same scenes through Tessera's Rust API, with the
+//!   same GL calls in the same order as on llvmpipe.
+//! - [`renderer`]: the [`renderer::SceneRenderer`] trait all three implement, for harnesses.
+//! - [`compare`]: the side-by-side harness (`tessera-bench compare`) and its report.
 //! - [`rgba`], [`stats`]: images (PNG, comparison) and timing statistics shared by the renderers.
 //!
 //! Mesa and the Vulkan loader are loaded at run time (`libloading`, `ash`), so this crate builds
@@ -14,6 +17,7 @@
 //!
 //! Non-goals: rendering anything but the tutorial scenes; Mesa drivers other than llvmpipe.
 
+pub mod compare;
 pub mod lavapipe;
 pub mod math;
 pub mod mesa;
@@ -21,3 +25,4 @@ pub mod renderer;
 pub mod rgba;
 pub mod scene;
 pub mod stats;
+pub mod tessera;

@@ -1,5 +1,5 @@
 //! The interface a benchmark harness drives: prepare a scene once, draw timed frames, read the
-//! image back. [`MesaGl`] and [`Lavapipe`] implement it; Tessera's renderer will too.
+//! image back. [`MesaGl`], [`Lavapipe`] and [`TesseraGl`] implement it.
 
 use std::error::Error;
 use std::time::Duration;
@@ -8,6 +8,7 @@ use crate::lavapipe::{self, Lavapipe};
 use crate::mesa::{self, MesaGl};
 use crate::rgba::RgbaImage;
 use crate::scene::TutorialScene;
+use crate::tessera::{self, TesseraError, TesseraGl};
 
 /// A renderer of [`TutorialScene`]s.
 pub trait SceneRenderer {
@@ -105,6 +106,39 @@ impl SceneRenderer for Lavapipe {
         p.set_time(time);
     }
     fn build_time(p: &lavapipe::Prepared<'_>) -> Duration {
+        p.build_time()
+    }
+}
+
+impl SceneRenderer for TesseraGl {
+    type Prepared<'a> = tessera::Prepared;
+    type Error = TesseraError;
+
+    fn describe(&self) -> String {
+        format!(
+            "Tessera {} | Cranelift JIT | {} threads",
+            env!("CARGO_PKG_VERSION"),
+            self.threads()
+        )
+    }
+    fn prepare<'a>(
+        &'a self,
+        scene: &TutorialScene,
+        width: u32,
+        height: u32,
+    ) -> Result<tessera::Prepared, TesseraError> {
+        TesseraGl::prepare(self, scene, width, height)
+    }
+    fn draw_frame(&self, p: &mut tessera::Prepared) -> Result<Duration, TesseraError> {
+        TesseraGl::draw_frame(self, p)
+    }
+    fn read_rgba(&self, p: &tessera::Prepared) -> Result<RgbaImage, TesseraError> {
+        Ok(TesseraGl::read_rgba(self, p))
+    }
+    fn set_time(p: &mut tessera::Prepared, time: f32) {
+        p.set_time(time);
+    }
+    fn build_time(p: &tessera::Prepared) -> Duration {
         p.build_time()
     }
 }
