@@ -78,6 +78,9 @@ pub struct GalleryOptions {
     pub frames: u32,
     /// Rasterizer threads (`None`: the caller's pool).
     pub threads: Option<usize>,
+    /// Where the page's own copies of the images go (256 pixels wide, so the page renders
+    /// from the repository without running the job); `None`: the page links `out_dir`.
+    pub doc_images: Option<PathBuf>,
 }
 
 impl GalleryOptions {
@@ -93,6 +96,7 @@ impl GalleryOptions {
             reference_dir: Some(reference_dir()),
             frames: 20,
             threads: None,
+            doc_images: Some(root.join("docs/gallery")),
         })
     }
 }
@@ -104,6 +108,8 @@ pub struct GalleryEntry {
     pub description: String,
     /// The PNG written.
     pub png: PathBuf,
+    /// The page's copy of it, when [`GalleryOptions::doc_images`] is set.
+    pub doc_png: Option<PathBuf>,
     /// Times and image.
     pub report: RenderReport,
     /// Against the reference image of the same name, if there is one of the same size.
@@ -151,6 +157,22 @@ pub fn run(opts: &GalleryOptions) -> Result<Gallery, String> {
             .image
             .save(&png)
             .map_err(|e| format!("{}: {e}", png.display()))?;
+        let doc_png = match &opts.doc_images {
+            Some(dir) => {
+                std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+                let (w, h) = report.image.dimensions();
+                let small = image::imageops::resize(
+                    &report.image,
+                    256,
+                    (256 * h / w.max(1)).max(1),
+                    image::imageops::FilterType::Triangle,
+                );
+                let p = dir.join(format!("{}.png", scene.name));
+                small.save(&p).map_err(|e| format!("{}: {e}", p.display()))?;
+                Some(p)
+            }
+            None => None,
+        };
         let reference = opts.reference_dir.as_ref().and_then(|dir| {
             let r = image::open(dir.join(format!("{}.png", scene.name))).ok()?;
             compare(&report.image, &r.to_rgba8())
@@ -158,6 +180,7 @@ pub fn run(opts: &GalleryOptions) -> Result<Gallery, String> {
         g.entries.push(GalleryEntry {
             description: scene.file.description.clone(),
             png,
+            doc_png,
             report,
             reference,
         });
@@ -270,7 +293,7 @@ fn markdown(g: &Gallery, doc: &Path, opts: &GalleryOptions) -> String {
     let img = |n: &str, width: u32| match by_name(n) {
         Some(e) => format!(
             "<img src=\"{}\" width=\"{width}\" alt=\"{n}\">",
-            relative_link(doc, &e.png)
+            relative_link(doc, e.doc_png.as_ref().unwrap_or(&e.png))
         ),
         None => "(not rendered)".into(),
     };

@@ -183,27 +183,21 @@ fn main() -> ExitCode {
             threads,
         }) => tessera::render::cli(&scene, size.as_deref(), output.as_deref(), frames, threads),
         None => {
-            let checked = check::run(None, &bundled_shaders());
-            if checked != ExitCode::SUCCESS {
-                return checked;
-            }
-            run::run(run::RunArgs::bundled(
+            // The gallery renders every bundled scene; a scene that fails is reported by it
+            // and the suite still runs.
+            let gallery = tessera::gallery::GalleryOptions::default_job()
+                .and_then(|opts| tessera::gallery::run(&opts));
+            let suite = run::run(run::RunArgs::bundled(
                 PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/shader_tests"),
-            ))
+            ));
+            match gallery {
+                Err(e) => {
+                    eprintln!("tessera: gallery: {e}");
+                    ExitCode::FAILURE
+                }
+                Ok(g) if !g.failures.is_empty() => ExitCode::FAILURE,
+                Ok(_) => suite,
+            }
         }
     }
-}
-
-/// The tutorial shaders shipped in the repository.
-fn bundled_shaders() -> Vec<PathBuf> {
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("shaders/tutorial");
-    let mut v: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .map(|rd| {
-            rd.filter_map(|e| e.ok().map(|e| e.path()))
-                .filter(|p| matches!(p.extension().and_then(|e| e.to_str()), Some("vert" | "frag")))
-                .collect()
-        })
-        .unwrap_or_default();
-    v.sort();
-    v
 }

@@ -2,7 +2,8 @@
 //! exist, and the tutorial scenes carry their llvmpipe comparison.
 //!
 //! `TESSERA_GALLERY=1` makes this test run the default job's gallery
-//! ([`GalleryOptions::default_job`]: images in `out/`, the page `docs/gallery.md`) instead of
+//! ([`GalleryOptions::default_job`]: images in `out/`, the page `docs/gallery.md` with its
+//! copies in `docs/gallery/`) instead of
 //! one in a temporary directory.
 
 use tessera::gallery::{self, GalleryOptions};
@@ -14,6 +15,7 @@ fn gallery_renders_every_bundled_scene_and_links_existing_images() {
         let tmp = std::env::temp_dir().join(format!("tessera-gallery-{}", std::process::id()));
         opts.out_dir = tmp.join("out");
         opts.doc = Some(tmp.join("docs/gallery.md"));
+        opts.doc_images = Some(tmp.join("docs/gallery"));
         opts.frames = 10;
     }
     let scenes = opts.scenes.clone();
@@ -27,6 +29,7 @@ fn gallery_renders_every_bundled_scene_and_links_existing_images() {
     );
     for e in &g.entries {
         assert!(e.png.is_file());
+        assert!(e.doc_png.as_ref().is_some_and(|p| p.is_file()));
         assert_eq!(e.report.frames.len(), opts.frames as usize);
     }
 
