@@ -168,7 +168,9 @@ pub fn run(opts: &GalleryOptions) -> Result<Gallery, String> {
                     image::imageops::FilterType::Triangle,
                 );
                 let p = dir.join(format!("{}.png", scene.name));
-                small.save(&p).map_err(|e| format!("{}: {e}", p.display()))?;
+                small
+                    .save(&p)
+                    .map_err(|e| format!("{}: {e}", p.display()))?;
                 Some(p)
             }
             None => None,

@@ -268,7 +268,7 @@ pub fn run(args: RunArgs) -> ExitCode {
 }
 
 /// The `merge` command: combines results files into `out` and prints the summary line.
-pub fn merge(files: &[PathBuf], out: &PathBuf) -> ExitCode {
+pub fn merge(files: &[PathBuf], out: &std::path::Path) -> ExitCode {
     let merged = match runner::merge::merge(files) {
         Ok(m) => m,
         Err(e) => return usage_merge(e),

@@ -66,10 +66,20 @@ fn results(path: &Path) -> BTreeMap<String, (String, String)> {
 fn tutorial_suite_passes() {
     let dir = scratch("bundled");
     let json = dir.join("r.json");
-    let o = tessera(&["run", "tests/shader_tests", "--quiet", "--results", json.to_str().unwrap_or("")]);
+    let o = tessera(&[
+        "run",
+        "tests/shader_tests",
+        "--quiet",
+        "--results",
+        json.to_str().unwrap_or(""),
+    ]);
     assert!(o.status.success(), "{}", text(&o));
     let stdout = String::from_utf8_lossy(&o.stdout);
-    assert!(stdout.contains("17 passed, 0 failed, 0 skipped"), "{}", text(&o));
+    assert!(
+        stdout.contains("17 passed, 0 failed, 0 skipped"),
+        "{}",
+        text(&o)
+    );
     let r = results(&json);
     assert_eq!(r.len(), 17);
     for (name, (result, out)) in &r {
@@ -83,28 +93,96 @@ fn tutorial_files_match_their_generator() {
     let script = repo().join("tests/shader_tests/gen/generate.py");
     match Command::new("python3").arg(&script).arg("--check").output() {
         Ok(o) => assert!(o.status.success(), "{}", text(&o)),
-        Err(e) => println!("skipped: python3 is not available ({e}); cannot check {}", script.display()),
+        Err(e) => println!(
+            "skipped: python3 is not available ({e}); cannot check {}",
+            script.display()
+        ),
     }
 }
 
 /// Each broken test, its verdict and words its reason must contain.
 const BROKEN: &[(&str, &str, &[&str])] = &[
     ("compile-error", "fail", &["Failed to compile FS"]),
-    ("endless-loop-fs", "fail", &["loop iteration limit exceeded"]),
-    ("endless-loop-vs", "fail", &["loop iteration limit exceeded"]),
+    (
+        "endless-loop-fs",
+        "fail",
+        &["loop iteration limit exceeded"],
+    ),
+    (
+        "endless-loop-vs",
+        "fail",
+        &["loop iteration limit exceeded"],
+    ),
     ("inline-explosion", "pass", &[]),
     ("link-error-expected", "pass", &[]),
     ("link-error-unexpected", "fail", &["Failed to link"]),
-    ("missing-uniform", "fail", &["line 11", "cannot get location of uniform \"colour\""]),
-    ("needs-geometry-shader", "skip", &["GL_ARB_geometry_shader4"]),
-    ("needs-glsl-130", "skip", &["GLSL >= 1.30", "Actual version GLSL 1.20"]),
-    ("parse-bad-vertex-data", "fail", &["parse-bad-vertex-data.shader_test:17:", "expected a Float value"]),
-    ("parse-no-require", "fail", &["parse-no-require.shader_test:1:", "[require] section missing"]),
-    ("parse-short-probe", "fail", &["parse-short-probe.shader_test:12:", "needs 6 numbers, found 3"]),
-    ("parse-unknown-command", "fail", &["parse-unknown-command.shader_test:13:", "unknown command `frobnicate the framebuffer'"]),
-    ("parse-unknown-section", "fail", &["parse-unknown-section.shader_test:6:", "[fragmnet shader]"]),
-    ("slow-draws", "timeout", &["timeout: still running after 60 s"]),
-    ("probe-mismatch", "fail", &["line 12", "Probe color at (10,20)", "Expected: 1.000000 0.000000 0.000000 1.000000", "Observed: 0.000000 1.000000 0.000000 1.000000"]),
+    (
+        "missing-uniform",
+        "fail",
+        &["line 11", "cannot get location of uniform \"colour\""],
+    ),
+    (
+        "needs-geometry-shader",
+        "skip",
+        &["GL_ARB_geometry_shader4"],
+    ),
+    (
+        "needs-glsl-130",
+        "skip",
+        &["GLSL >= 1.30", "Actual version GLSL 1.20"],
+    ),
+    (
+        "parse-bad-vertex-data",
+        "fail",
+        &[
+            "parse-bad-vertex-data.shader_test:17:",
+            "expected a Float value",
+        ],
+    ),
+    (
+        "parse-no-require",
+        "fail",
+        &[
+            "parse-no-require.shader_test:1:",
+            "[require] section missing",
+        ],
+    ),
+    (
+        "parse-short-probe",
+        "fail",
+        &[
+            "parse-short-probe.shader_test:12:",
+            "needs 6 numbers, found 3",
+        ],
+    ),
+    (
+        "parse-unknown-command",
+        "fail",
+        &[
+            "parse-unknown-command.shader_test:13:",
+            "unknown command `frobnicate the framebuffer'",
+        ],
+    ),
+    (
+        "parse-unknown-section",
+        "fail",
+        &["parse-unknown-section.shader_test:6:", "[fragmnet shader]"],
+    ),
+    (
+        "slow-draws",
+        "timeout",
+        &["timeout: still running after 60 s"],
+    ),
+    (
+        "probe-mismatch",
+        "fail",
+        &[
+            "line 12",
+            "Probe color at (10,20)",
+            "Expected: 1.000000 0.000000 0.000000 1.000000",
+            "Observed: 0.000000 1.000000 0.000000 1.000000",
+        ],
+    ),
     ("unroll-explosion", "pass", &[]),
 ];
 
@@ -136,7 +214,9 @@ fn broken_suite_gets_each_verdict() {
     assert_eq!(r.len(), BROKEN.len(), "{r:?}");
     for (file, want, words) in BROKEN {
         let name = format!("shader_tests_broken@{file}");
-        let (got, out) = r.get(&name).unwrap_or_else(|| panic!("no result for {name}"));
+        let (got, out) = r
+            .get(&name)
+            .unwrap_or_else(|| panic!("no result for {name}"));
         assert_eq!(got, want, "{name}: {out}");
         for w in *words {
             assert!(out.contains(w), "{name}: `{w}' not in\n{out}");
@@ -144,7 +224,11 @@ fn broken_suite_gets_each_verdict() {
     }
     let stdout = String::from_utf8_lossy(&o.stdout);
     assert!(stdout.contains("0 result(s) differ"), "{}", text(&o));
-    assert!(stdout.contains("3 passed, 12 failed (1 timed out), 2 skipped"), "{}", text(&o));
+    assert!(
+        stdout.contains("3 passed, 12 failed (1 timed out), 2 skipped"),
+        "{}",
+        text(&o)
+    );
     assert!(
         stdout.contains("TIMEOUT tests/shader_tests_broken/slow-draws.shader_test"),
         "{}",
@@ -152,7 +236,10 @@ fn broken_suite_gets_each_verdict() {
     );
 
     let x = std::fs::read_to_string(&junit).expect("junit");
-    assert!(x.contains("tests=\"17\" failures=\"11\" errors=\"1\" skipped=\"2\""), "{x}");
+    assert!(
+        x.contains("tests=\"17\" failures=\"11\" errors=\"1\" skipped=\"2\""),
+        "{x}"
+    );
     assert!(x.contains("name=\"probe-mismatch\""));
 
     // probe-mismatch has two probes and only the first fails (the second checks that the
@@ -198,13 +285,28 @@ fn mismatching_expectations_fail_the_run() {
     ]);
     assert_eq!(o.status.code(), Some(1), "{}", text(&o));
     let stdout = String::from_utf8_lossy(&o.stdout);
-    assert!(stdout.contains("UNEXPECTED tests/shader_tests_broken/link-error-expected.shader_test: unexpected pass"), "{}", text(&o));
+    assert!(
+        stdout.contains(
+            "UNEXPECTED tests/shader_tests_broken/link-error-expected.shader_test: unexpected pass"
+        ),
+        "{}",
+        text(&o)
+    );
     assert!(stdout.contains("UNEXPECTED tests/shader_tests_broken/probe-mismatch.shader_test: expected pass, got fail"), "{}", text(&o));
     let bad = dir.join("bad.txt");
     std::fs::write(&bad, "x.shader_test,sometimes\n").expect("write");
-    let o = tessera(&["run", "tests/shader_tests", "--expect", bad.to_str().unwrap_or("")]);
+    let o = tessera(&[
+        "run",
+        "tests/shader_tests",
+        "--expect",
+        bad.to_str().unwrap_or(""),
+    ]);
     assert_eq!(o.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&o.stderr).contains("bad.txt:1:"), "{}", text(&o));
+    assert!(
+        String::from_utf8_lossy(&o.stderr).contains("bad.txt:1:"),
+        "{}",
+        text(&o)
+    );
 }
 
 #[test]
@@ -230,19 +332,37 @@ fn shards_partition_and_merge() {
     let total = names.len();
     names.sort();
     names.dedup();
-    assert_eq!((total, names.len()), (17, 17), "shards overlap or miss tests");
+    assert_eq!(
+        (total, names.len()),
+        (17, 17),
+        "shards overlap or miss tests"
+    );
     let merged = dir.join("all.json");
     let mut args = vec!["merge"];
-    let paths: Vec<String> = files.iter().map(|p| p.to_string_lossy().into_owned()).collect();
+    let paths: Vec<String> = files
+        .iter()
+        .map(|p| p.to_string_lossy().into_owned())
+        .collect();
     args.extend(paths.iter().map(String::as_str));
     args.extend(["-o", merged.to_str().unwrap_or("")]);
     let o = tessera(&args);
     assert!(o.status.success(), "{}", text(&o));
-    assert_eq!(String::from_utf8_lossy(&o.stdout).trim(), "17 passed, 0 failed, 0 skipped");
+    assert_eq!(
+        String::from_utf8_lossy(&o.stdout).trim(),
+        "17 passed, 0 failed, 0 skipped"
+    );
     assert_eq!(results(&merged).len(), 17);
     // Shards are a function of the path only: a second run picks the same tests.
     let again = dir.join("again.json");
-    let o = tessera(&["run", "tests/shader_tests", "--quiet", "--shard", "2/3", "--results", again.to_str().unwrap_or("")]);
+    let o = tessera(&[
+        "run",
+        "tests/shader_tests",
+        "--quiet",
+        "--shard",
+        "2/3",
+        "--results",
+        again.to_str().unwrap_or(""),
+    ]);
     assert!(o.status.success(), "{}", text(&o));
     assert_eq!(
         results(&again).into_keys().collect::<Vec<_>>(),

@@ -34,7 +34,14 @@ fn glsl_110_matches_expectations() {
         .args(&dirs)
         // The two inline-explosion tests take about 2 s of CPU each; a generous timeout
         // keeps their verdict (a memory-budget failure) stable on a loaded machine.
-        .args(["--only", "shader-test", "--quiet", "--timeout", "120", "--root"])
+        .args([
+            "--only",
+            "shader-test",
+            "--quiet",
+            "--timeout",
+            "120",
+            "--root",
+        ])
         .arg(&piglit)
         .arg("--expect")
         .arg(repo.join("tests/expected-fails-shader-tests.txt"))

@@ -24,8 +24,16 @@ fn torus() -> (Vec<f32>, Vec<f32>) {
             let th = 2.0 * std::f64::consts::PI * i as f64 / nu as f64;
             let ph = 2.0 * std::f64::consts::PI * j as f64 / nv as f64;
             let r = 1.0 + 0.5 * ph.cos();
-            p.extend([(r * th.cos()) as f32, (r * th.sin()) as f32, (0.5 * ph.sin()) as f32]);
-            n.extend([(ph.cos() * th.cos()) as f32, (ph.cos() * th.sin()) as f32, ph.sin() as f32]);
+            p.extend([
+                (r * th.cos()) as f32,
+                (r * th.sin()) as f32,
+                (0.5 * ph.sin()) as f32,
+            ]);
+            n.extend([
+                (ph.cos() * th.cos()) as f32,
+                (ph.cos() * th.sin()) as f32,
+                ph.sin() as f32,
+            ]);
         }
     }
     (p, n)
@@ -35,7 +43,10 @@ fn torus() -> (Vec<f32>, Vec<f32>) {
 fn scene() -> (Context, u32) {
     let mut ctx = Context::new();
     let p = ctx.create_program();
-    for (ty, src) in [(gl::VERTEX_SHADER, TOON3_VS), (gl::FRAGMENT_SHADER, TOON3_FS)] {
+    for (ty, src) in [
+        (gl::VERTEX_SHADER, TOON3_VS),
+        (gl::FRAGMENT_SHADER, TOON3_FS),
+    ] {
         let s = ctx.create_shader(ty);
         ctx.shader_source(s, &[src]);
         ctx.compile_shader(s);
@@ -83,12 +94,23 @@ fn prepare(c: &mut Criterion) {
 fn fetch(c: &mut Criterion) {
     let (mut ctx, vertices) = scene();
     ctx.prepare_draw().expect("prepare");
-    let program = ctx.current_executable().expect("executable").program.clone();
+    let program = ctx
+        .current_executable()
+        .expect("executable")
+        .program
+        .clone();
     let mut inputs = VertexInputs::default();
     c.bench_function("engine/fetch torus 10206 vertices", |b| {
         b.iter(|| {
-            ctx.fetch_vertices(&program, VertexRange::Range { first: 0, count: vertices }, &mut inputs)
-                .expect("fetch");
+            ctx.fetch_vertices(
+                &program,
+                VertexRange::Range {
+                    first: 0,
+                    count: vertices,
+                },
+                &mut inputs,
+            )
+            .expect("fetch");
             black_box(inputs.vertices)
         })
     });
@@ -97,8 +119,15 @@ fn fetch(c: &mut Criterion) {
 fn uniforms(c: &mut Criterion) {
     let mut ctx = Context::new();
     let p = ctx.create_program();
-    let fs = "uniform vec4 colors[8]; uniform mat4 m; void main() { gl_FragColor = m * colors[3]; }";
-    for (ty, src) in [(gl::VERTEX_SHADER, "void main() { gl_Position = ftransform(); }"), (gl::FRAGMENT_SHADER, fs)] {
+    let fs =
+        "uniform vec4 colors[8]; uniform mat4 m; void main() { gl_FragColor = m * colors[3]; }";
+    for (ty, src) in [
+        (
+            gl::VERTEX_SHADER,
+            "void main() { gl_Position = ftransform(); }",
+        ),
+        (gl::FRAGMENT_SHADER, fs),
+    ] {
         let s = ctx.create_shader(ty);
         ctx.shader_source(s, &[src]);
         ctx.compile_shader(s);
@@ -109,7 +138,9 @@ fn uniforms(c: &mut Criterion) {
     let colors = ctx.get_uniform_location(p, "colors");
     let m = ctx.get_uniform_location(p, "m");
     let v = [0.5f32; 32];
-    c.bench_function("engine/glUniform4fv count 8", |b| b.iter(|| ctx.uniform_4fv(colors, 8, black_box(&v))));
+    c.bench_function("engine/glUniform4fv count 8", |b| {
+        b.iter(|| ctx.uniform_4fv(colors, 8, black_box(&v)))
+    });
     c.bench_function("engine/glUniformMatrix4fv transposed", |b| {
         b.iter(|| ctx.uniform_matrix_4fv(m, 1, true, black_box(&v[..16])))
     });
@@ -121,10 +152,19 @@ fn uniforms(c: &mut Criterion) {
 /// same triangle in immediate mode with fixed-function lighting after a matrix change.
 fn tiny_draw(c: &mut Criterion) {
     let tri = [-1.0f32, -1.0, -0.875, -1.0, -1.0, -0.875];
-    for (label, threads) in [("caller's pool", Threads::Caller), ("own 1-thread pool", Threads::Own(1))] {
-        let mut ctx = Context::with_options(ContextOptions { threads, ..ContextOptions::new(64, 64) })
-            .expect("context");
-        let (vs, fs) = ("void main() { gl_Position = gl_Vertex; }", "uniform vec4 c; void main() { gl_FragColor = c; }");
+    for (label, threads) in [
+        ("caller's pool", Threads::Caller),
+        ("own 1-thread pool", Threads::Own(1)),
+    ] {
+        let mut ctx = Context::with_options(ContextOptions {
+            threads,
+            ..ContextOptions::new(64, 64)
+        })
+        .expect("context");
+        let (vs, fs) = (
+            "void main() { gl_Position = gl_Vertex; }",
+            "uniform vec4 c; void main() { gl_FragColor = c; }",
+        );
         let p = ctx.create_program();
         for (ty, src) in [(gl::VERTEX_SHADER, vs), (gl::FRAGMENT_SHADER, fs)] {
             let s = ctx.create_shader(ty);
@@ -139,13 +179,16 @@ fn tiny_draw(c: &mut Criterion) {
         ctx.enable_client_state(gl::VERTEX_ARRAY);
         ctx.draw_arrays_checked(gl::TRIANGLES, 0, 3).expect("draw");
         let mut k = 0.0f32;
-        c.bench_function(&format!("engine/tiny draw_arrays, uniform change ({label})"), |b| {
-            b.iter(|| {
-                k = (k + 0.01) % 1.0;
-                ctx.uniform_4f(loc, k, 0.0, 0.0, 1.0);
-                ctx.draw_arrays_checked(gl::TRIANGLES, 0, 3).expect("draw")
-            })
-        });
+        c.bench_function(
+            &format!("engine/tiny draw_arrays, uniform change ({label})"),
+            |b| {
+                b.iter(|| {
+                    k = (k + 0.01) % 1.0;
+                    ctx.uniform_4f(loc, k, 0.0, 0.0, 1.0);
+                    ctx.draw_arrays_checked(gl::TRIANGLES, 0, 3).expect("draw")
+                })
+            },
+        );
     }
     let mut ff = Context::with_framebuffer(64, 64, true);
     ff.enable(gl::LIGHTING);
@@ -159,12 +202,15 @@ fn tiny_draw(c: &mut Criterion) {
         ctx.end();
     };
     immediate(&mut ff);
-    c.bench_function("engine/tiny immediate-mode triangle, fixed function lit, after glRotatef", |b| {
-        b.iter(|| {
-            ff.rotate_f(0.001, 0.0, 0.0, 1.0);
-            immediate(&mut ff);
-        })
-    });
+    c.bench_function(
+        "engine/tiny immediate-mode triangle, fixed function lit, after glRotatef",
+        |b| {
+            b.iter(|| {
+                ff.rotate_f(0.001, 0.0, 0.0, 1.0);
+                immediate(&mut ff);
+            })
+        },
+    );
 }
 
 criterion_group!(benches, prepare, fetch, uniforms, tiny_draw);

@@ -69,8 +69,7 @@ fn link<M: Measurement>(c: &mut Criterion<M>) {
             continue;
         }
         let program = name.trim_end_matches(".vert");
-        let Some((_, _, fs)) = all.iter().find(|(n, _, _)| n == &format!("{program}.frag"))
-        else {
+        let Some((_, _, fs)) = all.iter().find(|(n, _, _)| n == &format!("{program}.frag")) else {
             continue;
         };
         g.bench_function(program, |b| {
@@ -86,7 +85,11 @@ fn link<M: Measurement>(c: &mut Criterion<M>) {
 
 fn main() {
     cpu_time::run(
-        &[parse::<ThreadCpuTime>, compile::<ThreadCpuTime>, link::<ThreadCpuTime>],
+        &[
+            parse::<ThreadCpuTime>,
+            compile::<ThreadCpuTime>,
+            link::<ThreadCpuTime>,
+        ],
         &[parse::<WallTime>, compile::<WallTime>, link::<WallTime>],
     );
 }

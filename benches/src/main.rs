@@ -7,7 +7,8 @@
 //!
 //! Each thread count runs in a child process (`compare-phase`), because Mesa takes
 //! `LP_NUM_THREADS` once per process; the piglit suite comparison runs last, with 2 jobs.
-//! The report (Markdown, a PNG chart next to it, and the raw JSON) is written at the end.
+//! The report (Markdown, a PNG chart next to it, and the raw JSON) is written at the end;
+//! `tessera-bench report --json FILE` rewrites it from saved results.
 //! Mesa is needed at run time only: `apt-get install -y libegl1 libgl1-mesa-dri libegl-mesa0
 //! mesa-vulkan-drivers piglit`; without it, the missing renderers are named in the report.
 
@@ -48,6 +49,15 @@ enum Cmd {
         /// Directory holding scene.json and the shaders.
         #[arg(long, default_value_os_t = TutorialSet::default_dir())]
         tutorial: PathBuf,
+    },
+    /// Rewrite the report (Markdown and chart) from the JSON a `compare --json` run saved.
+    Report {
+        /// The saved results.
+        #[arg(long)]
+        json: PathBuf,
+        /// The Markdown report (the chart is written beside it as a PNG).
+        #[arg(long, default_value = "docs/benchmarks.md")]
+        out: PathBuf,
     },
     /// One thread count's workloads (run by `compare` in a child process).
     #[command(hide = true)]
@@ -120,11 +130,14 @@ fn run_compare(
         if quick {
             cmd.arg("--quick");
         }
-        let status = cmd.status().map_err(|e| format!("{}: {e}", exe.display()))?;
+        let status = cmd
+            .status()
+            .map_err(|e| format!("{}: {e}", exe.display()))?;
         if !status.success() {
             return Err(format!("the {t}-thread phase failed ({status})"));
         }
-        let text = std::fs::read_to_string(&file).map_err(|e| format!("{}: {e}", file.display()))?;
+        let text =
+            std::fs::read_to_string(&file).map_err(|e| format!("{}: {e}", file.display()))?;
         phases.push(serde_json::from_str(&text).map_err(|e| format!("{}: {e}", file.display()))?);
     }
     let suite = if no_suite {
@@ -161,6 +174,17 @@ fn run_compare(
             "docs/benchmarks.md"
         })
     });
+    write_report(&c, &out)?;
+    if let Some(j) = json {
+        let text = serde_json::to_string_pretty(&c).map_err(|e| e.to_string())?;
+        std::fs::write(&j, text).map_err(|e| format!("{}: {e}", j.display()))?;
+    }
+    let _ = std::fs::remove_dir_all(&tmp);
+    Ok(())
+}
+
+/// Writes the Markdown report at `out` and the chart beside it.
+fn write_report(c: &Comparison, out: &Path) -> Result<(), String> {
     if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     }
@@ -169,18 +193,20 @@ fn run_compare(
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
-    if let Err(e) = report::chart(&c, &chart) {
+    if let Err(e) = report::chart(c, &chart) {
         eprintln!("tessera-bench: chart not drawn: {e}");
     }
-    std::fs::write(&out, report::markdown(&c, &chart_name))
+    std::fs::write(out, report::markdown(c, &chart_name))
         .map_err(|e| format!("{}: {e}", out.display()))?;
     println!("wrote {} and {}", out.display(), chart.display());
-    if let Some(j) = json {
-        let text = serde_json::to_string_pretty(&c).map_err(|e| e.to_string())?;
-        std::fs::write(&j, text).map_err(|e| format!("{}: {e}", j.display()))?;
-    }
-    let _ = std::fs::remove_dir_all(&tmp);
     Ok(())
+}
+
+fn rewrite_report(json: &Path, out: &Path) -> Result<(), String> {
+    let text = std::fs::read_to_string(json).map_err(|e| format!("{}: {e}", json.display()))?;
+    let c: Comparison =
+        serde_json::from_str(&text).map_err(|e| format!("{}: {e}", json.display()))?;
+    write_report(&c, out)
 }
 
 fn main() -> ExitCode {
@@ -193,6 +219,7 @@ fn main() -> ExitCode {
             no_suite,
             tutorial,
         } => run_compare(quick, &threads, out, json, no_suite, &tutorial),
+        Cmd::Report { json, out } => rewrite_report(&json, &out),
         Cmd::ComparePhase {
             threads,
             quick,

@@ -121,8 +121,8 @@ impl SceneRenderer for TesseraGl {
             self.threads()
         )
     }
-    fn prepare<'a>(
-        &'a self,
+    fn prepare(
+        &self,
         scene: &TutorialScene,
         width: u32,
         height: u32,

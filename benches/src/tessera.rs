@@ -102,10 +102,20 @@ impl TesseraGl {
         }
         ctx.active_texture(gl::TEXTURE0);
 
-        ctx.vertex_pointer(3, gl::FLOAT, 0, Pointer::floats(mesh.positions.as_flattened()));
+        ctx.vertex_pointer(
+            3,
+            gl::FLOAT,
+            0,
+            Pointer::floats(mesh.positions.as_flattened()),
+        );
         ctx.normal_pointer(gl::FLOAT, 0, Pointer::floats(mesh.normals.as_flattened()));
         ctx.client_active_texture(gl::TEXTURE0);
-        ctx.tex_coord_pointer(2, gl::FLOAT, 0, Pointer::floats(mesh.texcoords.as_flattened()));
+        ctx.tex_coord_pointer(
+            2,
+            gl::FLOAT,
+            0,
+            Pointer::floats(mesh.texcoords.as_flattened()),
+        );
         ctx.color_pointer(4, gl::FLOAT, 0, Pointer::floats(mesh.colors.as_flattened()));
         for array in [
             gl::VERTEX_ARRAY,

@@ -13,7 +13,9 @@ fn header_values() -> Option<HashMap<String, u64>> {
             if words.next() != Some("#define") {
                 continue;
             }
-            let (Some(name), Some(value)) = (words.next(), words.next()) else { continue };
+            let (Some(name), Some(value)) = (words.next(), words.next()) else {
+                continue;
+            };
             let v = match value.strip_prefix("0x") {
                 Some(hex) => u64::from_str_radix(hex, 16).ok(),
                 None => value.parse().ok(),
@@ -35,8 +37,12 @@ fn enumerants_match_the_khronos_headers() {
     let source = include_str!("../src/gl.rs");
     let mut checked = 0;
     for line in source.lines() {
-        let Some(rest) = line.strip_prefix("pub const ") else { continue };
-        let Some((name, rest)) = rest.split_once(": GLenum = ") else { continue };
+        let Some(rest) = line.strip_prefix("pub const ") else {
+            continue;
+        };
+        let Some((name, rest)) = rest.split_once(": GLenum = ") else {
+            continue;
+        };
         let value = rest.trim_end_matches(';');
         let ours = match value.strip_prefix("0x") {
             Some(hex) => u64::from_str_radix(hex, 16).expect("hex"),

@@ -242,7 +242,11 @@ fn run_vertices(ctx: &mut Context) -> (Module, Vec<Vec<interp::Scalar<f32>>>) {
         vertex: Some(ctx.fixed_vertex_key(false)),
         fragment: Some(ctx.fixed_fragment_key(true)),
     };
-    assert_eq!(ctx.fixed_function_log(&key), None, "program 0 built for this key");
+    assert_eq!(
+        ctx.fixed_function_log(&key),
+        None,
+        "program 0 built for this key"
+    );
     let prim = ctx.take_immediate_primitive().expect("a primitive");
     let exe = ctx.current_executable().expect("executable");
     let mut inputs = VertexInputs::default();

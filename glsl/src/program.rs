@@ -55,14 +55,15 @@ impl GlType {
             FloatMat2x3 | FloatMat3x2 => 6,
             FloatMat2x4 | FloatMat4x2 => 8,
             FloatMat3x4 | FloatMat4x3 => 12,
-            Sampler1D | Sampler2D | Sampler3D | SamplerCube | Sampler1DShadow
-            | Sampler2DShadow | Sampler2DRect | Sampler2DRectShadow => 1,
+            Sampler1D | Sampler2D | Sampler3D | SamplerCube | Sampler1DShadow | Sampler2DShadow
+            | Sampler2DRect | Sampler2DRectShadow => 1,
         }
     }
 
     /// Whether this is a sampler type.
     pub fn is_sampler(self) -> bool {
-        (self as u32) >= GlType::Sampler1D as u32 && (self as u32) <= GlType::Sampler2DRectShadow as u32
+        (self as u32) >= GlType::Sampler1D as u32
+            && (self as u32) <= GlType::Sampler2DRectShadow as u32
     }
 }
 

@@ -220,12 +220,37 @@ use StateType::{Float, Mat3, Mat4, Vec4};
 /// Every built-in uniform state variable, in the order of the specification.
 pub const STATE_VARS: &[StateVarDesc] = &[
     plain(StateVar::ModelViewMatrix, "gl_ModelViewMatrix", Mat4, None),
-    plain(StateVar::ProjectionMatrix, "gl_ProjectionMatrix", Mat4, None),
-    plain(StateVar::ModelViewProjectionMatrix, "gl_ModelViewProjectionMatrix", Mat4, None),
-    plain(StateVar::TextureMatrix, "gl_TextureMatrix", Mat4, Some(MAX_TEXTURE_COORDS)),
+    plain(
+        StateVar::ProjectionMatrix,
+        "gl_ProjectionMatrix",
+        Mat4,
+        None,
+    ),
+    plain(
+        StateVar::ModelViewProjectionMatrix,
+        "gl_ModelViewProjectionMatrix",
+        Mat4,
+        None,
+    ),
+    plain(
+        StateVar::TextureMatrix,
+        "gl_TextureMatrix",
+        Mat4,
+        Some(MAX_TEXTURE_COORDS),
+    ),
     plain(StateVar::NormalMatrix, "gl_NormalMatrix", Mat3, None),
-    plain(StateVar::ModelViewMatrixInverse, "gl_ModelViewMatrixInverse", Mat4, None),
-    plain(StateVar::ProjectionMatrixInverse, "gl_ProjectionMatrixInverse", Mat4, None),
+    plain(
+        StateVar::ModelViewMatrixInverse,
+        "gl_ModelViewMatrixInverse",
+        Mat4,
+        None,
+    ),
+    plain(
+        StateVar::ProjectionMatrixInverse,
+        "gl_ProjectionMatrixInverse",
+        Mat4,
+        None,
+    ),
     plain(
         StateVar::ModelViewProjectionMatrixInverse,
         "gl_ModelViewProjectionMatrixInverse",
@@ -238,8 +263,18 @@ pub const STATE_VARS: &[StateVarDesc] = &[
         Mat4,
         Some(MAX_TEXTURE_COORDS),
     ),
-    plain(StateVar::ModelViewMatrixTranspose, "gl_ModelViewMatrixTranspose", Mat4, None),
-    plain(StateVar::ProjectionMatrixTranspose, "gl_ProjectionMatrixTranspose", Mat4, None),
+    plain(
+        StateVar::ModelViewMatrixTranspose,
+        "gl_ModelViewMatrixTranspose",
+        Mat4,
+        None,
+    ),
+    plain(
+        StateVar::ProjectionMatrixTranspose,
+        "gl_ProjectionMatrixTranspose",
+        Mat4,
+        None,
+    ),
     plain(
         StateVar::ModelViewProjectionMatrixTranspose,
         "gl_ModelViewProjectionMatrixTranspose",
@@ -284,8 +319,19 @@ pub const STATE_VARS: &[StateVarDesc] = &[
         DEPTH_RANGE,
         None,
     ),
-    plain(StateVar::ClipPlane, "gl_ClipPlane", Vec4, Some(MAX_CLIP_PLANES)),
-    strukt(StateVar::Point, "gl_Point", "gl_PointParameters", POINT, None),
+    plain(
+        StateVar::ClipPlane,
+        "gl_ClipPlane",
+        Vec4,
+        Some(MAX_CLIP_PLANES),
+    ),
+    strukt(
+        StateVar::Point,
+        "gl_Point",
+        "gl_PointParameters",
+        POINT,
+        None,
+    ),
     strukt(
         StateVar::FrontMaterial,
         "gl_FrontMaterial",
@@ -342,15 +388,60 @@ pub const STATE_VARS: &[StateVarDesc] = &[
         LIGHT_PRODUCT,
         Some(MAX_LIGHTS),
     ),
-    plain(StateVar::TextureEnvColor, "gl_TextureEnvColor", Vec4, Some(MAX_TEXTURE_UNITS)),
-    plain(StateVar::EyePlaneS, "gl_EyePlaneS", Vec4, Some(MAX_TEXTURE_COORDS)),
-    plain(StateVar::EyePlaneT, "gl_EyePlaneT", Vec4, Some(MAX_TEXTURE_COORDS)),
-    plain(StateVar::EyePlaneR, "gl_EyePlaneR", Vec4, Some(MAX_TEXTURE_COORDS)),
-    plain(StateVar::EyePlaneQ, "gl_EyePlaneQ", Vec4, Some(MAX_TEXTURE_COORDS)),
-    plain(StateVar::ObjectPlaneS, "gl_ObjectPlaneS", Vec4, Some(MAX_TEXTURE_COORDS)),
-    plain(StateVar::ObjectPlaneT, "gl_ObjectPlaneT", Vec4, Some(MAX_TEXTURE_COORDS)),
-    plain(StateVar::ObjectPlaneR, "gl_ObjectPlaneR", Vec4, Some(MAX_TEXTURE_COORDS)),
-    plain(StateVar::ObjectPlaneQ, "gl_ObjectPlaneQ", Vec4, Some(MAX_TEXTURE_COORDS)),
+    plain(
+        StateVar::TextureEnvColor,
+        "gl_TextureEnvColor",
+        Vec4,
+        Some(MAX_TEXTURE_UNITS),
+    ),
+    plain(
+        StateVar::EyePlaneS,
+        "gl_EyePlaneS",
+        Vec4,
+        Some(MAX_TEXTURE_COORDS),
+    ),
+    plain(
+        StateVar::EyePlaneT,
+        "gl_EyePlaneT",
+        Vec4,
+        Some(MAX_TEXTURE_COORDS),
+    ),
+    plain(
+        StateVar::EyePlaneR,
+        "gl_EyePlaneR",
+        Vec4,
+        Some(MAX_TEXTURE_COORDS),
+    ),
+    plain(
+        StateVar::EyePlaneQ,
+        "gl_EyePlaneQ",
+        Vec4,
+        Some(MAX_TEXTURE_COORDS),
+    ),
+    plain(
+        StateVar::ObjectPlaneS,
+        "gl_ObjectPlaneS",
+        Vec4,
+        Some(MAX_TEXTURE_COORDS),
+    ),
+    plain(
+        StateVar::ObjectPlaneT,
+        "gl_ObjectPlaneT",
+        Vec4,
+        Some(MAX_TEXTURE_COORDS),
+    ),
+    plain(
+        StateVar::ObjectPlaneR,
+        "gl_ObjectPlaneR",
+        Vec4,
+        Some(MAX_TEXTURE_COORDS),
+    ),
+    plain(
+        StateVar::ObjectPlaneQ,
+        "gl_ObjectPlaneQ",
+        Vec4,
+        Some(MAX_TEXTURE_COORDS),
+    ),
     strukt(StateVar::Fog, "gl_Fog", "gl_FogParameters", FOG, None),
 ];
 
@@ -407,7 +498,7 @@ mod tests {
     fn table_is_indexed_by_discriminant() {
         for (i, d) in STATE_VARS.iter().enumerate() {
             assert_eq!(d.var as usize, i, "{}", d.name);
-            assert!(d.ty.is_some() != !d.fields.is_empty(), "{}", d.name);
+            assert!(d.ty.is_some() == d.fields.is_empty(), "{}", d.name);
         }
     }
 

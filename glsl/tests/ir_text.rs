@@ -284,5 +284,8 @@ fn mangled_text_gives_errors_not_panics() {
         "mutations should mostly break the text ({errors})"
     );
     println!("{errors} mutants rejected by the parser, {valid} still valid");
-    assert!(valid > 50, "some mutants should stay valid and reach the optimiser ({valid})");
+    assert!(
+        valid > 50,
+        "some mutants should stay valid and reach the optimiser ({valid})"
+    );
 }

@@ -220,7 +220,8 @@ mod tests {
         let one = 1.0f32.to_bits();
         let mut bits = 0u32;
         while bits <= one {
-            let z: [f32; LANES] = std::array::from_fn(|l| f32::from_bits((bits + l as u32).min(one)));
+            let z: [f32; LANES] =
+                std::array::from_fn(|l| f32::from_bits((bits + l as u32).min(one)));
             let got = d24(&z);
             for l in 0..LANES {
                 if got[l] != depth_to_d24(z[l]) {
@@ -229,7 +230,16 @@ mod tests {
             }
             bits += LANES as u32;
         }
-        let odd = [-0.0, -1e-30, -2.0, 1.0000001, 3e38, f32::INFINITY, f32::NEG_INFINITY, f32::NAN];
+        let odd = [
+            -0.0,
+            -1e-30,
+            -2.0,
+            1.0000001,
+            3e38,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            f32::NAN,
+        ];
         let got = d24(&odd);
         for l in 0..LANES {
             assert_eq!(got[l], depth_to_d24(odd[l]), "{}", odd[l]);
@@ -271,9 +281,9 @@ mod tests {
         };
         for (fx, fy) in [(0.0, 0.0), (4.0, 2.0), (8188.0, 8190.0), (-12.0, 3.0)] {
             let got = plane(&p, fx, fy);
-            for l in 0..LANES {
+            for (l, g) in got.iter().enumerate() {
                 let want = p.at(fx + (l & 3) as f32, fy + (l >> 2) as f32);
-                assert_eq!(got[l].to_bits(), want.to_bits());
+                assert_eq!(g.to_bits(), want.to_bits());
             }
         }
     }
@@ -300,11 +310,15 @@ mod tests {
                     let mut buf = stored.clone();
                     let pass =
                         unsafe { depth_d24(func, write, buf.as_mut_ptr().add(1), 6, mask, &z) };
-                    for l in 0..LANES {
+                    for (l, &zl) in z.iter().enumerate().take(LANES) {
                         let i = (l >> 2) * 6 + 1 + (l & 3);
-                        let want = mask & (1 << l) != 0 && reference(depth_to_d24(z[l]), stored[i]);
+                        let want = mask & (1 << l) != 0 && reference(depth_to_d24(zl), stored[i]);
                         assert_eq!(pass & (1 << l) != 0, want, "{func:?} lane {l}");
-                        let new = if want && write { depth_to_d24(z[l]) } else { stored[i] };
+                        let new = if want && write {
+                            depth_to_d24(zl)
+                        } else {
+                            stored[i]
+                        };
                         assert_eq!(buf[i], new, "{func:?} lane {l}");
                     }
                     let outside = [0, 5, 6, 11, 12, 13, 14, 15, 16, 17];

@@ -43,9 +43,9 @@
 #![warn(missing_docs)]
 
 pub mod abi;
-mod block;
 mod bin;
 mod blend;
+mod block;
 mod clip;
 mod depth;
 pub mod draw;

@@ -469,8 +469,14 @@ impl Setup {
                 c: dx * (HALF - ya) - dy * (HALF - xa) - i64::from(!top_left),
             };
         }
-        let (xmin, xmax) = (v[0].0.min(v[1].0).min(v[2].0), v[0].0.max(v[1].0).max(v[2].0));
-        let (ymin, ymax) = (v[0].1.min(v[1].1).min(v[2].1), v[0].1.max(v[1].1).max(v[2].1));
+        let (xmin, xmax) = (
+            v[0].0.min(v[1].0).min(v[2].0),
+            v[0].0.max(v[1].0).max(v[2].0),
+        );
+        let (ymin, ymax) = (
+            v[0].1.min(v[1].1).min(v[2].1),
+            v[0].1.max(v[1].1).max(v[2].1),
+        );
         let bbox = PixRect {
             x0: (floor_div(xmin - HALF - 1, FIXED_ONE) + 1) as i32,
             y0: (floor_div(ymin - HALF - 1, FIXED_ONE) + 1) as i32,

@@ -13,10 +13,10 @@
 use crate::abi::{FragPrim, FragQuad, FragmentKernelFn, KernelEnv, ThreadCtx, LANES};
 use crate::bin::Chunk;
 use crate::blend::blend;
+use crate::block;
 use crate::depth;
 use crate::draw::DrawStats;
 use crate::fpenv::FtzGuard;
-use crate::block;
 use crate::framebuffer::{saturate, unorm8, ColorTarget, DepthTarget, Targets};
 use crate::limits::{BLOCK_SIZE, FIXED_ONE, MAX_DRAW_BUFFERS, SUBTILE_SIZE, TILE_SIZE};
 use crate::setup::{Coverage, Edge, PixRect, Prim, Segment};
@@ -441,11 +441,7 @@ impl TileRaster<'_> {
             (Some(d), DepthTarget::D24(p)) => Some((d, unsafe { p.add(base) })),
             _ => None,
         };
-        let z = block::plane(
-            &prim.z,
-            (x - prim.ref_x) as f32,
-            (y - prim.ref_y) as f32,
-        );
+        let z = block::plane(&prim.z, (x - prim.ref_x) as f32, (y - prim.ref_y) as f32);
         if ops.early {
             if let Some((d, p)) = depth {
                 // SAFETY: as above.
@@ -482,11 +478,7 @@ impl TileRaster<'_> {
         let ops = &job.ops;
         let t = &job.targets;
         let lane_index = |l: usize| pixel_index(t, x, y, l);
-        let mut z = block::plane(
-            &prim.z,
-            (x - prim.ref_x) as f32,
-            (y - prim.ref_y) as f32,
-        );
+        let mut z = block::plane(&prim.z, (x - prim.ref_x) as f32, (y - prim.ref_y) as f32);
         if ops.early {
             mask = self.stencil_depth(mask, &z, prim.front, x, y);
             if mask == 0 {
@@ -531,7 +523,7 @@ impl TileRaster<'_> {
         }
     }
 
-/// The stencil and depth tests of the lanes in `mask`; returns the lanes that pass.
+    /// The stencil and depth tests of the lanes in `mask`; returns the lanes that pass.
     fn stencil_depth(&self, mut mask: u32, z: &[f32; LANES], front: bool, x: i32, y: i32) -> u32 {
         let ops = &self.job.ops;
         if ops.stencil.is_none() && ops.depth.is_none() {

@@ -10,8 +10,8 @@ use crate::draw::{Draw, DrawError, Elements};
 use crate::fpenv::FtzGuard;
 use crate::limits::VERTEX_GROUPS_PER_TASK;
 use crate::setup::{PostVertex, Setup};
-use std::mem::MaybeUninit;
 use rayon::prelude::*;
+use std::mem::MaybeUninit;
 
 /// How an element position finds its shaded vertex.
 enum VertexMap {
@@ -138,11 +138,8 @@ pub(crate) fn shade(
     // Each task initializes its own part of both arrays (in parallel, and just before the
     // kernel writes there), so neither is zeroed by one thread up front.
     let mut outputs: Vec<f32> = Vec::with_capacity(groups * stride);
-    let mut post: Vec<PostVertex> = Vec::with_capacity(if setup.is_some() {
-        groups * LANES
-    } else {
-        0
-    });
+    let mut post: Vec<PostVertex> =
+        Vec::with_capacity(if setup.is_some() { groups * LANES } else { 0 });
     let task = |task: usize, out: &mut [MaybeUninit<f32>], post: &mut [MaybeUninit<PostVertex>]| {
         let first_group = task * VERTEX_GROUPS_PER_TASK;
         let n_groups = out.len() / stride;

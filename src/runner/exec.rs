@@ -150,7 +150,7 @@ impl Exec<'_> {
         self.phases.compile_link = t0.elapsed();
         compiled?;
         if let (true, Some(vd)) = (self.link_ok, &self.test.vertex_data) {
-            self.program_must_be_in_use().map_err(|m| fail(m))?;
+            self.program_must_be_in_use().map_err(fail)?;
             self.setup_vertex_data(vd)?;
         }
         for cmd in &self.test.commands {
@@ -711,7 +711,8 @@ impl Exec<'_> {
             return;
         }
         let observed = self.ctx.read_depth(x as u32, y as u32);
-        if !((observed - expected).abs() < 0.01) {
+        // NaN fails the probe too.
+        if (observed - expected).abs().partial_cmp(&0.01) != Some(std::cmp::Ordering::Less) {
             self.failed(
                 Status::Fail,
                 line,

@@ -162,11 +162,13 @@ pub struct Env {
 }
 
 impl Env {
-    /// The engine's capabilities and a JIT with default options.
+    /// The engine's capabilities and a JIT tuned for many small programs: a piglit draw
+    /// shades a few thousand 4x2 blocks, below the break-even of the backtracking allocator
+    /// (docs/jit.md), so the single-pass allocator's faster compile wins.
     pub fn new() -> Self {
         Self {
             caps: Capabilities::tessera(),
-            jit: Jit::new(JitOptions::default()).ok().map(Arc::new),
+            jit: Jit::new(JitOptions::quick_compile()).ok().map(Arc::new),
         }
     }
 }
@@ -180,6 +182,8 @@ impl Default for Env {
 /// Checks `[require]` as shader_runner's `process_requirement` does: `Err` is the skip (or,
 /// for names no GL knows, the failure) with shader_runner's message. `Ok` carries the heap
 /// budget an `rlimit` line sets.
+// The `Err` is the test's verdict, made once per test: boxing it would buy nothing.
+#[allow(clippy::result_large_err)]
 pub fn check_requirements(
     req: &shader_test::Require,
     caps: &Capabilities,
@@ -546,6 +550,7 @@ mod tests {
     }
 
     #[test]
+    #[allow(clippy::result_large_err)]
     fn requirement_checks() {
         let caps = Capabilities::tessera();
         assert_eq!((caps.gl_version, caps.glsl_version), (21, 120));

@@ -100,7 +100,7 @@ pub struct Mismatch {
 /// of range and NaN give `0x80000000`), then the low byte.
 pub fn float_to_ubyte(f: f32) -> u8 {
     let v = f * 255.0;
-    let i = if v.is_nan() || v >= 2_147_483_648.0 || v < -2_147_483_648.0 {
+    let i = if v.is_nan() || !(-2_147_483_648.0..2_147_483_648.0).contains(&v) {
         i32::MIN
     } else {
         v as i32
@@ -141,7 +141,7 @@ pub fn pixel(
         .iter()
         .zip(expected)
         .zip(tolerance)
-        .all(|((o, e), t)| !((o - e).abs() > *t));
+        .all(|((o, e), t)| (o - e).abs().partial_cmp(t) != Some(std::cmp::Ordering::Greater));
     if ok {
         return Ok(());
     }

@@ -336,7 +336,7 @@ impl<'a> Cursor<'a> {
 
 fn wrap_signed(v: u64, neg: bool) -> i64 {
     // strtoll saturates at the i64 range before the narrowing conversion wraps.
-    let clamped = if neg {
+    if neg {
         if v > i64::MAX as u64 {
             i64::MIN
         } else {
@@ -344,8 +344,7 @@ fn wrap_signed(v: u64, neg: bool) -> i64 {
         }
     } else {
         v.min(i64::MAX as u64) as i64
-    };
-    clamped
+    }
 }
 
 #[cfg(test)]

@@ -83,7 +83,9 @@ thread_local! {
 
 /// Replaces the panic hook for the duration of a run: the default hook would print every
 /// crash to stderr; this one records the location for the crash message instead.
-struct QuietPanics(Option<Box<dyn Fn(&std::panic::PanicHookInfo<'_>) + Send + Sync + 'static>>);
+type PanicHook = Box<dyn Fn(&std::panic::PanicHookInfo<'_>) + Send + Sync + 'static>;
+
+struct QuietPanics(Option<PanicHook>);
 
 impl QuietPanics {
     fn install() -> Self {

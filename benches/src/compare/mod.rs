@@ -472,25 +472,43 @@ pub fn run_phase(
                 None => format!("{} {:.2} ms", f.renderer, f.median_ms),
             })
             .collect();
-        progress(&format!("[{}t] {} {}: {}", threads, w.group, w.name, line.join(", ")));
+        progress(&format!(
+            "[{}t] {} {}: {}",
+            threads,
+            w.group,
+            w.name,
+            line.join(", ")
+        ));
         workloads.push(w);
     };
     for s in &torus_scenes {
         push(build(&benches, s, effort), &mut progress);
     }
     if let Some(fill) = small.iter().find(|s| s.name == "fill_spotlight_quad") {
-        push(frames(&benches, "fill", fill, (1920, 1080), effort), &mut progress);
+        push(
+            frames(&benches, "fill", fill, (1920, 1080), effort),
+            &mut progress,
+        );
     }
     for s in &torus_scenes {
-        push(frames(&benches, "scenes-256", s, (256, 256), effort), &mut progress);
+        push(
+            frames(&benches, "scenes-256", s, (256, 256), effort),
+            &mut progress,
+        );
     }
     if effort.full_hd_scenes {
         for s in &torus_scenes {
-            push(frames(&benches, "scenes-1080", s, (1920, 1080), effort), &mut progress);
+            push(
+                frames(&benches, "scenes-1080", s, (1920, 1080), effort),
+                &mut progress,
+            );
         }
     }
     if let Some(s) = big.iter().find(|s| s.name == "dirlight2") {
-        push(frames(&benches, "vertex", s, (256, 256), effort), &mut progress);
+        push(
+            frames(&benches, "vertex", s, (256, 256), effort),
+            &mut progress,
+        );
     }
     Ok(PhaseResult {
         threads,

@@ -45,7 +45,10 @@ pub struct SuiteResult {
 impl SuiteResult {
     /// shader_runner's wall time over Tessera's.
     pub fn speedup(&self) -> Option<f64> {
-        let (t, s) = (self.tessera.as_ref().ok()?, self.shader_runner.as_ref().ok()?);
+        let (t, s) = (
+            self.tessera.as_ref().ok()?,
+            self.shader_runner.as_ref().ok()?,
+        );
         (t.seconds > 0.0).then(|| s.seconds / t.seconds)
     }
 }
@@ -114,11 +117,15 @@ pub fn run_tessera(files: &[PathBuf], jobs: usize) -> Result<SuiteRun, String> {
         .rev()
         .find(|l| l.contains(" passed, "))
         .ok_or_else(|| format!("no summary line from {}", bin.display()))?;
+    // `N word` pairs; the last part goes on with ` in T s`.
     let count = |word: &str| -> usize {
         summary
             .split(',')
-            .find(|part| part.trim().ends_with(word))
-            .and_then(|part| part.split_whitespace().next()?.parse().ok())
+            .find_map(|part| {
+                let mut w = part.split_whitespace();
+                let n = w.next()?.parse().ok()?;
+                (w.next()? == word).then_some(n)
+            })
             .unwrap_or(0)
     };
     let passed = count("passed");
@@ -190,7 +197,9 @@ pub fn run(jobs: usize, stride: usize, sample_only: bool) -> Vec<SuiteResult> {
             name: "sample".into(),
             files: 0,
             jobs,
-            tessera: Err(format!("no .shader_test under {PIGLIT_DIR}: apt-get install -y piglit")),
+            tessera: Err(format!(
+                "no .shader_test under {PIGLIT_DIR}: apt-get install -y piglit"
+            )),
             shader_runner: Err("piglit is not installed".into()),
         }];
     }
