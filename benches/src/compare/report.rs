@@ -304,16 +304,6 @@ pub fn chart(c: &Comparison, path: &Path) -> Result<(), String> {
         .y_desc("speed-up (x)")
         .draw()
         .map_err(e)?;
-    // Group names under the bars, inside the plot (the x axis is a plain index).
-    chart
-        .draw_series(bars.iter().enumerate().map(|(i, b)| {
-            Text::new(
-                b.0.clone(),
-                (i as f64 + 0.18, 0.018),
-                ("sans-serif", 13).into_font().color(&WHITE),
-            )
-        }))
-        .map_err(e)?;
     let colours = [RGBColor(66, 110, 180), RGBColor(220, 120, 40)];
     chart
         .draw_series(bars.iter().enumerate().map(|(i, b)| {
@@ -337,6 +327,16 @@ pub fn chart(c: &Comparison, path: &Path) -> Result<(), String> {
             vec![(0.0, 1.0), (bars.len() as f64, 1.0)],
             BLACK.stroke_width(1),
         )))
+        .map_err(e)?;
+    // Group names on the bars, drawn last (the x axis is a plain index).
+    chart
+        .draw_series(bars.iter().enumerate().map(|(i, b)| {
+            Text::new(
+                b.0.clone(),
+                (i as f64 + 0.18, 0.018),
+                ("sans-serif", 13).into_font().color(&WHITE),
+            )
+        }))
         .map_err(e)?;
     root.present().map_err(e)?;
     Ok(())
