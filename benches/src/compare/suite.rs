@@ -117,10 +117,19 @@ pub fn run_tessera(files: &[PathBuf], jobs: usize) -> Result<SuiteRun, String> {
         .rev()
         .find(|l| l.contains(" passed, "))
         .ok_or_else(|| format!("no summary line from {}", bin.display()))?;
-    // `N word` pairs; the last part goes on with ` in T s`.
+    let (passed, failed, skipped) = parse_summary(summary);
+    Ok(SuiteRun {
+        seconds,
+        passed,
+        total: passed + failed + skipped,
+    })
+}
+
+/// The counts of `tessera run`'s summary line, `N passed, N failed, N skipped in T s`
+/// (a missing count is 0).
+fn parse_summary(line: &str) -> (usize, usize, usize) {
     let count = |word: &str| -> usize {
-        summary
-            .split(',')
+        line.split(',')
             .find_map(|part| {
                 let mut w = part.split_whitespace();
                 let n = w.next()?.parse().ok()?;
@@ -128,12 +137,7 @@ pub fn run_tessera(files: &[PathBuf], jobs: usize) -> Result<SuiteRun, String> {
             })
             .unwrap_or(0)
     };
-    let passed = count("passed");
-    Ok(SuiteRun {
-        seconds,
-        passed,
-        total: passed + count("failed") + count("skipped"),
-    })
+    (count("passed"), count("failed"), count("skipped"))
 }
 
 /// Runs piglit's `shader_runner FILE -auto -fbo` on llvmpipe for each file, `jobs` at a time.
@@ -222,4 +226,19 @@ pub fn run(jobs: usize, stride: usize, sample_only: bool) -> Vec<SuiteResult> {
             }
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::parse_summary;
+
+    #[test]
+    fn summary_counts_include_the_last_part_with_its_time() {
+        assert_eq!(
+            parse_summary("2004 passed, 1 failed, 4 skipped in 6.24 s"),
+            (2004, 1, 4)
+        );
+        assert_eq!(parse_summary("3 passed, 0 failed, 0 skipped"), (3, 0, 0));
+        assert_eq!(parse_summary("no counts here"), (0, 0, 0));
+    }
 }
