@@ -113,16 +113,22 @@ impl<'a, R: SceneRenderer> PreparedBench for Held<'a, R> {
 pub struct Driver<R> {
     name: &'static str,
     renderer: R,
+    /// Makes a copy whose next build starts from scratch (see [`Bench::fresh`]).
+    fresh: Option<fn(&R) -> Option<R>>,
 }
 
 impl<R: SceneRenderer> Driver<R> {
     /// Wraps `renderer` under `name`.
     pub fn new(name: &'static str, renderer: R) -> Self {
-        Driver { name, renderer }
+        Driver {
+            name,
+            renderer,
+            fresh: None,
+        }
     }
 }
 
-impl<R: SceneRenderer> Bench for Driver<R> {
+impl<R: SceneRenderer + 'static> Bench for Driver<R> {
     fn name(&self) -> &'static str {
         self.name
     }
@@ -144,36 +150,13 @@ impl<R: SceneRenderer> Bench for Driver<R> {
             prepared,
         }))
     }
-}
-
-/// Tessera as a [`Bench`]; [`Bench::fresh`] gives it a new JIT.
-pub struct TesseraBench(pub TesseraGl);
-
-impl Bench for TesseraBench {
-    fn name(&self) -> &'static str {
-        "tessera"
-    }
-    fn describe(&self) -> String {
-        self.0.describe()
-    }
-    fn prepare<'s>(
-        &'s self,
-        scene: &TutorialScene,
-        width: u32,
-        height: u32,
-    ) -> Result<Box<dyn PreparedBench + 's>, String> {
-        let prepared = self
-            .0
-            .prepare(scene, width, height)
-            .map_err(|e| e.to_string())?;
-        Ok(Box::new(Held {
-            renderer: &self.0,
-            prepared,
-        }))
-    }
     fn fresh(&self) -> Option<Box<dyn Bench>> {
-        let gl = TesseraGl::new(self.0.threads()).ok()?;
-        Some(Box::new(TesseraBench(gl)))
+        let renderer = (self.fresh?)(&self.renderer)?;
+        Some(Box::new(Driver {
+            name: self.name,
+            renderer,
+            fresh: self.fresh,
+        }))
     }
 }
 
@@ -183,7 +166,11 @@ pub fn renderers(threads: usize) -> (Vec<Box<dyn Bench>>, Vec<String>) {
     let mut benches: Vec<Box<dyn Bench>> = Vec::new();
     let mut missing = Vec::new();
     match TesseraGl::new(threads) {
-        Ok(gl) => benches.push(Box::new(TesseraBench(gl))),
+        // A fresh TesseraGl has a JIT with an empty cache.
+        Ok(gl) => benches.push(Box::new(Driver {
+            fresh: Some(|gl: &TesseraGl| TesseraGl::new(gl.threads()).ok()),
+            ..Driver::new("tessera", gl)
+        })),
         Err(e) => missing.push(format!("tessera: {e}")),
     }
     match MesaGl::new(threads) {
@@ -272,6 +259,37 @@ pub struct PhaseResult {
     pub seconds: f64,
 }
 
+impl Figure {
+    /// A figure of `renderer` about to be measured.
+    fn new(renderer: &str) -> Figure {
+        Figure {
+            renderer: renderer.into(),
+            median_ms: 0.0,
+            min_ms: f64::INFINITY,
+            max_ms: 0.0,
+            rounds_ms: Vec::new(),
+            vs_tessera: None,
+            error: None,
+        }
+    }
+
+    /// Records one round's median and its fastest and slowest sample.
+    fn record(&mut self, round: f64, min: f64, max: f64) {
+        self.rounds_ms.push(round);
+        self.min_ms = self.min_ms.min(min);
+        self.max_ms = self.max_ms.max(max);
+    }
+
+    /// Computes the median over rounds once all are recorded.
+    fn finish(&mut self) {
+        let mut r = self.rounds_ms.clone();
+        self.median_ms = median(&mut r).unwrap_or(0.0);
+        if !self.min_ms.is_finite() {
+            self.min_ms = 0.0;
+        }
+    }
+}
+
 fn median(v: &mut [f64]) -> Option<f64> {
     v.sort_by(f64::total_cmp);
     let n = v.len();
@@ -334,25 +352,15 @@ fn frames(
         match p {
             Ok((p, vs)) => {
                 figures.push(Figure {
-                    renderer: b.name().into(),
-                    median_ms: 0.0,
-                    min_ms: f64::INFINITY,
-                    max_ms: 0.0,
-                    rounds_ms: Vec::new(),
                     vs_tessera: vs,
-                    error: None,
+                    ..Figure::new(b.name())
                 });
                 prepared.push(Some(p));
             }
             Err(e) => {
                 figures.push(Figure {
-                    renderer: b.name().into(),
-                    median_ms: 0.0,
-                    min_ms: 0.0,
-                    max_ms: 0.0,
-                    rounds_ms: Vec::new(),
-                    vs_tessera: None,
                     error: Some(e),
+                    ..Figure::new(b.name())
                 });
                 prepared.push(None);
             }
@@ -371,20 +379,12 @@ fn frames(
                 }
             }
             if let Some(s) = FrameStats::of(&times) {
-                f.rounds_ms.push(ms(s.median));
-                f.min_ms = f.min_ms.min(ms(s.min));
-                f.max_ms = f.max_ms.max(ms(s.max));
+                f.record(ms(s.median), ms(s.min), ms(s.max));
             }
         }
         t += 1.0;
     }
-    for f in &mut figures {
-        let mut r = f.rounds_ms.clone();
-        f.median_ms = median(&mut r).unwrap_or(0.0);
-        if !f.min_ms.is_finite() {
-            f.min_ms = 0.0;
-        }
-    }
+    figures.iter_mut().for_each(Figure::finish);
     let triangles = scene.mesh.triangle_count();
     WorkloadResult {
         group: group.into(),
@@ -398,18 +398,7 @@ fn frames(
 /// Program build to first pixel: compile, link and the first draw (where llvmpipe
 /// JIT-compiles), each repetition from scratch, interleaved renderer by renderer.
 fn build(benches: &[Box<dyn Bench>], scene: &TutorialScene, effort: Effort) -> WorkloadResult {
-    let mut figures: Vec<Figure> = benches
-        .iter()
-        .map(|b| Figure {
-            renderer: b.name().into(),
-            median_ms: 0.0,
-            min_ms: f64::INFINITY,
-            max_ms: 0.0,
-            rounds_ms: Vec::new(),
-            vs_tessera: None,
-            error: None,
-        })
-        .collect();
+    let mut figures: Vec<Figure> = benches.iter().map(|b| Figure::new(b.name())).collect();
     for _ in 0..effort.builds.max(1) {
         for (b, f) in benches.iter().zip(&mut figures) {
             let fresh = b.fresh();
@@ -419,21 +408,13 @@ fn build(benches: &[Box<dyn Bench>], scene: &TutorialScene, effort: Effort) -> W
             match r {
                 Ok(_) => {
                     let d = ms(start.elapsed());
-                    f.rounds_ms.push(d);
-                    f.min_ms = f.min_ms.min(d);
-                    f.max_ms = f.max_ms.max(d);
+                    f.record(d, d, d);
                 }
                 Err(e) => f.error = Some(e),
             }
         }
     }
-    for f in &mut figures {
-        let mut r = f.rounds_ms.clone();
-        f.median_ms = median(&mut r).unwrap_or(0.0);
-        if !f.min_ms.is_finite() {
-            f.min_ms = 0.0;
-        }
-    }
+    figures.iter_mut().for_each(Figure::finish);
     WorkloadResult {
         group: "build".into(),
         name: scene.name.clone(),

@@ -61,6 +61,21 @@ pub fn group_speedup(phase: &PhaseResult, group: &str, rival: &str) -> Option<f6
     geomean(&v)
 }
 
+/// Tessera's speed-up over llvmpipe for a target's `group` in phase `p`: the suite's
+/// (the full run when there is one, else the sample) at the phase's job count, otherwise
+/// [`group_speedup`].
+fn target_speedup(c: &Comparison, p: &PhaseResult, group: &str) -> Option<f64> {
+    if group == "suite" {
+        c.suite
+            .iter()
+            .rev()
+            .find(|r| r.jobs == p.threads)
+            .and_then(|r| r.speedup())
+    } else {
+        group_speedup(p, group, "llvmpipe")
+    }
+}
+
 fn cell(v: Option<f64>, unit: &str) -> String {
     v.map_or("–".into(), |x| format!("{x:.2}{unit}"))
 }
@@ -144,15 +159,7 @@ pub fn markdown(c: &Comparison, chart: &str) -> String {
     for (group, what, target) in TARGETS {
         let mut row = format!("| {what} | ≥ {target}x |");
         for p in &c.phases {
-            let v = if group == "suite" {
-                c.suite
-                    .iter()
-                    .rev()
-                    .find(|r| r.jobs == p.threads)
-                    .and_then(|r| r.speedup())
-            } else {
-                group_speedup(p, group, "llvmpipe")
-            };
+            let v = target_speedup(c, p, group);
             let mark = match v {
                 Some(x) if x >= target => " (met)",
                 Some(_) => " (missed)",
@@ -269,15 +276,7 @@ pub fn chart(c: &Comparison, path: &Path) -> Result<(), String> {
     let mut bars: Vec<(String, usize, f64, f64)> = Vec::new();
     for (gi, (group, _, target)) in TARGETS.iter().enumerate() {
         for p in &c.phases {
-            let v = if *group == "suite" {
-                c.suite
-                    .iter()
-                    .rev()
-                    .find(|r| r.jobs == p.threads)
-                    .and_then(|r| r.speedup())
-            } else {
-                group_speedup(p, group, "llvmpipe")
-            };
+            let v = target_speedup(c, p, group);
             if let Some(v) = v {
                 bars.push((format!("{group} {}t", p.threads), gi, v, *target));
             }
