@@ -310,12 +310,21 @@ impl Context {
                 j
             }
         };
+        let precision = match self.objects.current {
+            0 => None,
+            cur => self.objects.programs.get(&cur).and_then(|p| p.precision),
+        }
+        .unwrap_or(self.output.precision);
         let exe = self
             .current_executable_mut()
             .ok_or_else(|| Failure::Other("no executable after draw preparation".into()))?;
-        let compiled = exe
-            .compiled
-            .get_or_insert_with(|| jit.compile(&exe.program).map_err(|e| e.to_string()));
+        if exe.compiled.as_ref().is_some_and(|(p, _)| *p != precision) {
+            exe.compiled = None;
+        }
+        let (_, compiled) = exe.compiled.get_or_insert_with(|| {
+            let r = jit.compile_with(&exe.program, precision);
+            (precision, r.map_err(|e| e.to_string()))
+        });
         match compiled {
             Ok(c) => Ok(c.clone()),
             Err(m) => Err(Failure::Other(format!("kernel build failed: {m}"))),

@@ -108,4 +108,5 @@ pub use fetch::{VertexInputs, VertexRange};
 pub use output::{ContextError, ContextOptions, Threads};
 pub use pack::Executable;
 pub use prepare::DrawConfig;
+pub use tessera_jit::Precision;
 pub use texture::format::Pixels;

@@ -14,6 +14,7 @@ use std::sync::Arc;
 use tessera_glsl::ir::UniformSource;
 use tessera_glsl::program::ActiveUniform;
 use tessera_glsl::{LinkOptions, Shader, Stage};
+use tessera_jit::Precision;
 
 use crate::context::Context;
 use crate::error::GlError;
@@ -153,6 +154,9 @@ pub(crate) struct ProgramObject {
     /// The executable(s) of the last successful link; kept after a failed relink while
     /// the program is current, as GL requires.
     pub linked: Option<Linked>,
+    /// The precision tier chosen for this program ([`Context::set_program_precision`]);
+    /// `None` follows the context's.
+    pub precision: Option<Precision>,
 }
 
 /// The shader and program namespace.

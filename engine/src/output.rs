@@ -10,7 +10,7 @@ use std::fmt;
 use std::path::Path;
 use std::sync::Arc;
 
-use tessera_jit::Jit;
+use tessera_jit::{Jit, Precision};
 use tessera_raster::limits::MAX_TARGET_SIZE;
 use tessera_raster::state::Rect;
 use tessera_raster::{ColorFormat, DepthFormat, Framebuffer, Renderer};
@@ -18,7 +18,7 @@ use tessera_raster::{ColorFormat, DepthFormat, Framebuffer, Renderer};
 use crate::context::Context;
 use crate::draw::{Scratch, DEFAULT_LOOP_BUDGET};
 use crate::error::GlError;
-use crate::gl::{self, GLbitfield, GLenum, GLint, GLsizei};
+use crate::gl::{self, GLbitfield, GLenum, GLint, GLsizei, GLuint};
 
 /// Where a context's draws run.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -46,6 +46,9 @@ pub struct ContextOptions {
     /// The JIT, shared with other contexts so that they share its compile cache; `None`
     /// creates one with default options at the first draw.
     pub jit: Option<Arc<Jit>>,
+    /// The precision tier of the context's programs (each program can choose its own with
+    /// [`Context::set_program_precision`]); it overrides the tier in the JIT's options.
+    pub precision: Precision,
 }
 
 impl ContextOptions {
@@ -58,6 +61,7 @@ impl ContextOptions {
             depth_stencil: true,
             threads: Threads::Caller,
             jit: None,
+            precision: Precision::Precise,
         }
     }
 }
@@ -70,6 +74,7 @@ impl fmt::Debug for ContextOptions {
             .field("depth_stencil", &self.depth_stencil)
             .field("threads", &self.threads)
             .field("shared_jit", &self.jit.is_some())
+            .field("precision", &self.precision)
             .finish()
     }
 }
@@ -109,6 +114,8 @@ pub(crate) struct Output {
     /// `Some` for [`Threads::Own`].
     pub renderer: Option<Renderer>,
     pub jit: Option<Arc<Jit>>,
+    /// The context's precision tier.
+    pub precision: Precision,
     pub scratch: Scratch,
     pub last_failure: Option<String>,
     pub loop_budget: i64,
@@ -120,6 +127,7 @@ impl Default for Output {
             fb: None,
             renderer: None,
             jit: None,
+            precision: Precision::Precise,
             scratch: Scratch::default(),
             last_failure: None,
             loop_budget: DEFAULT_LOOP_BUDGET,
@@ -182,6 +190,7 @@ impl Context {
         let mut ctx = Context::new();
         ctx.output.renderer = renderer(opts.threads)?;
         ctx.output.jit = opts.jit;
+        ctx.output.precision = opts.precision;
         ctx.output.fb = Some(fb);
         // The size was checked above, so it fits an i32.
         let (w, h) = (opts.width as i32, opts.height as i32);
@@ -199,6 +208,39 @@ impl Context {
     /// The JIT this context compiles with (created at the first draw if none was given).
     pub fn jit(&self) -> Option<&Arc<Jit>> {
         self.output.jit.as_ref()
+    }
+
+    /// The precision tier of programs that have not chosen their own, and of the
+    /// fixed-function programs.
+    pub fn precision(&self) -> Precision {
+        self.output.precision
+    }
+
+    /// Sets the context's precision tier; the next draw of each program recompiles it (or
+    /// takes the other tier's kernels from the JIT's cache).
+    pub fn set_precision(&mut self, precision: Precision) {
+        self.output.precision = precision;
+    }
+
+    /// The tier `program` chose, `None` when it follows the context's.
+    /// `GL_INVALID_VALUE`/`GL_INVALID_OPERATION` as `glGetProgramiv` for a bad name.
+    pub fn program_precision(&mut self, program: GLuint) -> Option<Precision> {
+        match self.objects.program(program) {
+            Ok(p) => p.precision,
+            Err(e) => {
+                self.record(e);
+                None
+            }
+        }
+    }
+
+    /// Chooses the tier of `program` (`None`: follow the context's), kept across relinks.
+    /// `GL_INVALID_VALUE` for a name that is no object, `GL_INVALID_OPERATION` for a shader.
+    pub fn set_program_precision(&mut self, program: GLuint, precision: Option<Precision>) {
+        match self.objects.program_mut(program) {
+            Ok(p) => p.precision = precision,
+            Err(e) => self.record(e),
+        }
     }
 
     /// The surface size, or `None` for a context made with [`Context::new`], which has no

@@ -13,7 +13,7 @@ use std::sync::Arc;
 use tessera_glsl::ir::UniformSource;
 use tessera_glsl::state::StateField;
 use tessera_glsl::Program;
-use tessera_jit::CompiledProgram;
+use tessera_jit::{CompiledProgram, Precision};
 
 use crate::aligned::AlignedF32;
 use crate::derived::{dependencies, write_field, StateView};
@@ -60,9 +60,10 @@ pub struct Executable {
     pub(crate) state: Vec<StateSlot>,
     /// The generation counter value of the last packing (0: never packed).
     pub(crate) packed_at: u64,
-    /// The JIT's kernels for `program`, compiled at the first draw (or why that failed, so
-    /// that a program the JIT rejects is not recompiled at every draw).
-    pub(crate) compiled: Option<Result<Arc<CompiledProgram>, String>>,
+    /// The JIT's kernels for `program` and the tier they were compiled with, compiled at the
+    /// first draw (or why that failed, so that a program the JIT rejects is not recompiled at
+    /// every draw).
+    pub(crate) compiled: Option<(Precision, Result<Arc<CompiledProgram>, String>)>,
 }
 
 impl Executable {

@@ -39,6 +39,7 @@
 #![warn(missing_docs)]
 
 mod cache;
+mod contract;
 mod error;
 mod isa;
 mod layout;
@@ -200,11 +201,27 @@ impl Jit {
         &self.opts
     }
 
-    /// Compiles `program` (or returns the cached result of an identical earlier request).
+    /// Compiles `program` with the options' precision tier (or returns the cached result of
+    /// an identical earlier request).
     pub fn compile(&self, program: &Program) -> Result<Arc<CompiledProgram>, JitError> {
-        let key = cache::key(program, &self.opts);
-        self.cache
-            .get_or_compile(key, || self.compile_uncached(program).map(Arc::new))
+        self.compile_with(program, self.opts.precision)
+    }
+
+    /// Compiles `program` with the precision tier `precision` in place of the options' one
+    /// (the tier is part of the cache key, so both tiers of a program can be cached).
+    pub fn compile_with(
+        &self,
+        program: &Program,
+        precision: Precision,
+    ) -> Result<Arc<CompiledProgram>, JitError> {
+        let opts = JitOptions {
+            precision,
+            ..self.opts.clone()
+        };
+        let key = cache::key(program, &opts);
+        self.cache.get_or_compile(key, || {
+            self.compile_uncached(program, precision).map(Arc::new)
+        })
     }
 
     /// Cache counters.
@@ -217,8 +234,22 @@ impl Jit {
         self.cache.clear()
     }
 
-    fn compile_uncached(&self, program: &Program) -> Result<CompiledProgram, JitError> {
+    fn compile_uncached(
+        &self,
+        program: &Program,
+        precision: Precision,
+    ) -> Result<CompiledProgram, JitError> {
         let start = Instant::now();
+        let contracted;
+        let program = if precision == Precision::Fast {
+            let mut p = program.clone();
+            contract::contract_fma(&mut p.vertex);
+            contract::contract_fma(&mut p.fragment);
+            contracted = p;
+            &contracted
+        } else {
+            program
+        };
         // The lowering relies on the validator's invariants (dominance, types, index ranges).
         for m in [&program.vertex, &program.fragment] {
             if let Err(e) = glsl::valid::validate(m) {
@@ -243,7 +274,7 @@ impl Jit {
             .unwrap_or_else(|| (jm.make_context(), FunctionBuilderContext::new()));
         jm.clear_context(&mut ctx);
         let math = math::MathCtx {
-            precision: self.opts.precision,
+            precision,
             fma: self.target.native_fma,
         };
         let n_vs = program.vertex.samplers.len() as u32;

@@ -190,6 +190,29 @@ pub(crate) fn problems() -> Vec<Problem> {
     ]
 }
 
+/// The problems behind the fast tier's tables (`math::coeffs::fast::TABLES`): the same
+/// targets and intervals at lower degrees.
+pub(crate) fn fast_problems() -> Vec<Problem> {
+    let degrees = [
+        ("EXP2", 3),
+        ("LOG2", 1),
+        ("SIN", 1),
+        ("COS", 1),
+        ("ATAN", 2),
+        ("ASIN", 2),
+    ];
+    let mut all = problems();
+    degrees
+        .iter()
+        .filter_map(|&(name, degree)| {
+            let i = all.iter().position(|p| p.name == name)?;
+            let mut p = all.swap_remove(i);
+            p.degree = degree;
+            Some(p)
+        })
+        .collect()
+}
+
 /// 2 atanh(t) = ln((1 + t) / (1 - t)).
 fn atanh2(t: f64) -> f64 {
     ((1.0 + t) / (1.0 - t)).ln()
@@ -203,7 +226,13 @@ mod tests {
     /// so a re-run that lands on the neighbouring float still passes).
     #[test]
     fn stored_coefficients_are_the_fit() {
-        for (p, table) in problems().iter().zip(crate::math::coeffs::TABLES) {
+        let precise = problems().into_iter().zip(crate::math::coeffs::TABLES);
+        let fast = fast_problems()
+            .into_iter()
+            .zip(crate::math::coeffs::fast::TABLES);
+        let all: Vec<_> = precise.chain(fast).collect();
+        assert_eq!(all.len(), 14, "a table without its problem");
+        for (p, table) in &all {
             let (c, err) = remez(p);
             println!(
                 "{}: degree {}, weighted minimax error {err:e}",

@@ -20,6 +20,10 @@
 //! | asin, acos | `|x| > 1/2`: `asin x = pi/2 - 2 asin(sqrt((1-|x|)/2))` | `s + s^3 P(s^2)`, degree 5 |
 //! | sqrt | `sqrtps` (correctly rounded) | |
 //! | inversesqrt | `1 / sqrtps` (two roundings, < 1 ulp) | |
+//!
+//! The [`Precision::Fast`] tier keeps the reductions with lower degrees (the `coeffs::fast`
+//! tables, fitted the same way), takes `exp`/`ln` through `exp2`/`log2`, drops the third part
+//! of pi/2 and the special-value fix-ups, and computes `inversesqrt` by Newton's method.
 
 #[cfg(test)]
 mod fit;
@@ -28,19 +32,57 @@ use cranelift_codegen::ir::condcodes::FloatCC;
 use cranelift_codegen::ir::{types, InstBuilder, MemFlagsData, Value};
 use cranelift_frontend::FunctionBuilder;
 
-/// Precision tier of the transcendental functions; part of the cache key.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+/// Precision tier of the generated code; part of the cache key. The measured error of every
+/// built-in per tier is in `docs/accuracy.md`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum Precision {
-    /// Errors within the GLSL precision requirements (the table in `docs/accuracy.md`).
+    /// Errors within the GLSL precision requirements, special values as C's libm; every
+    /// `a * b + c` rounds twice as written (the reference interpreter's f32 results, bit for
+    /// bit).
+    #[default]
     Precise,
-    /// Reserved for lower-degree polynomials; currently generates the same code as `Precise`.
+    /// For previews and benchmarks: lower-degree polynomials (errors of 1e-6 to 1e-4
+    /// relative), `exp`/`log` through `exp2`/`log2`, a two-part pi/2 in the trigonometric
+    /// reduction, `inversesqrt` (and so `normalize`) as a bit-trick seed with two Newton
+    /// steps (5e-6 relative), `a * b + c` contracted into one `fma`, and no special-value
+    /// fix-ups in `exp2`/`log2` (NaN and infinity inputs give unspecified finite or infinite
+    /// results; `log2(0)` is -127).
     Fast,
+}
+
+impl Precision {
+    /// The tier's name as the CLI and scene files spell it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Precision::Precise => "precise",
+            Precision::Fast => "fast",
+        }
+    }
+
+    /// Every tier, most accurate first.
+    pub const ALL: [Precision; 2] = [Precision::Precise, Precision::Fast];
+}
+
+impl std::fmt::Display for Precision {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for Precision {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        Precision::ALL
+            .into_iter()
+            .find(|p| p.name() == s)
+            .ok_or_else(|| format!("unknown precision tier `{s}` (expected `precise` or `fast`)"))
+    }
 }
 
 /// What the math emitter may use.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct MathCtx {
-    /// The tier; both tiers emit the same code today.
+    /// The tier.
     pub precision: Precision,
     /// `fma` is one instruction; otherwise multiply and add separately.
     pub fma: bool,
@@ -98,6 +140,26 @@ pub(crate) mod coeffs {
     /// The tables in the order of `fit::problems`.
     #[cfg(test)]
     pub const TABLES: [&[f32]; 8] = [&EXP2, &EXP, &LOG2, &LN, &SIN, &COS, &ATAN, &ASIN];
+
+    /// The fast tier's lower-degree fits of the same functions on the same intervals (`exp`
+    /// and `ln` go through `exp2` and `log2` there).
+    pub mod fast {
+        /// 2^f, degree 3 (7.5e-5 relative).
+        pub const EXP2: [f32; 4] = [0.99992806, 0.69326097, 0.24261113, 0.05517167];
+        /// log2 m = t P(t^2), degree 1 (2.2e-5 relative).
+        pub const LOG2: [f32; 2] = [2.885326, 0.97912806];
+        /// sin r = r + r^3 P(r^2), degree 1 (1.9e-6 relative).
+        pub const SIN: [f32; 2] = [-0.1666339, 0.008163282];
+        /// cos r = 1 - r^2/2 + r^4 P(r^2), degree 1 (8.2e-8 relative).
+        pub const COS: [f32; 2] = [0.041661073, -0.0013648714];
+        /// atan z = z + z^3 P(z^2), degree 2 (6.5e-7 relative).
+        pub const ATAN: [f32; 3] = [-0.33325508, 0.19714144, -0.11225163];
+        /// asin s = s + s^3 P(s^2), degree 2 (1.7e-6 relative).
+        pub const ASIN: [f32; 3] = [0.16680126, 0.071899794, 0.064107306];
+        /// The tables in the order of `fit::fast_problems`.
+        #[cfg(test)]
+        pub const TABLES: [&[f32]; 6] = [&EXP2, &LOG2, &SIN, &COS, &ATAN, &ASIN];
+    }
 }
 
 // pi/2 in three parts; the first two have short mantissas so `k * part` is exact for
@@ -135,12 +197,13 @@ impl Emit<'_, '_> {
         }
     }
 
+    fn fast(&self) -> bool {
+        self.ctx.precision == Precision::Fast
+    }
+
     /// `P(u)` by Horner's rule, with the coefficient table of the precision tier.
-    fn poly(&mut self, u: Value, c: &[f32]) -> Value {
-        // The fast tier has no tables of its own yet: both tiers evaluate the precise ones.
-        let c = match self.ctx.precision {
-            Precision::Precise | Precision::Fast => c,
-        };
+    fn poly(&mut self, u: Value, precise: &[f32], fast: &[f32]) -> Value {
+        let c = if self.fast() { fast } else { precise };
         let mut acc = self.c(c[c.len() - 1]);
         for &ci in c[..c.len() - 1].iter().rev() {
             let k = self.c(ci);
@@ -208,15 +271,23 @@ impl Emit<'_, '_> {
         let xc = self.clamp(x, -151.0, 128.5);
         let n = self.b.ins().nearest(xc);
         let f = self.b.ins().fsub(xc, n);
-        let p = self.poly(f, &coeffs::EXP2);
+        let p = self.poly(f, &coeffs::EXP2, &coeffs::fast::EXP2);
         let (s1, s2) = self.pow2_split(n);
         let r = self.b.ins().fmul(p, s1);
         let r = self.b.ins().fmul(r, s2);
+        if self.fast() {
+            return r;
+        }
         self.keep_nan(x, r)
     }
 
     /// e^x.
     pub fn exp(&mut self, x: Value) -> Value {
+        if self.fast() {
+            let l2e = self.c(std::f32::consts::LOG2_E);
+            let t = self.b.ins().fmul(x, l2e);
+            return self.exp2(t);
+        }
         let xc = self.clamp(x, -104.0, 89.0);
         let l2e = self.c(std::f32::consts::LOG2_E);
         let t = self.b.ins().fmul(xc, l2e);
@@ -226,7 +297,7 @@ impl Emit<'_, '_> {
         let r = self.fma(nn, a, xc);
         let bb = self.c(LN2_B);
         let r = self.fma(nn, bb, r);
-        let p = self.poly(r, &coeffs::EXP);
+        let p = self.poly(r, &coeffs::EXP, &coeffs::EXP);
         let (s1, s2) = self.pow2_split(n);
         let y = self.b.ins().fmul(p, s1);
         let y = self.b.ins().fmul(y, s2);
@@ -276,16 +347,24 @@ impl Emit<'_, '_> {
     pub fn log2(&mut self, x: Value) -> Value {
         let (e, t) = self.log_reduce(x);
         let u = self.b.ins().fmul(t, t);
-        let p = self.poly(u, &coeffs::LOG2);
+        let p = self.poly(u, &coeffs::LOG2, &coeffs::fast::LOG2);
         let r = self.fma(t, p, e);
+        if self.fast() {
+            return r;
+        }
         self.log_specials(x, r)
     }
 
     /// ln x.
     pub fn ln(&mut self, x: Value) -> Value {
+        if self.fast() {
+            let l = self.log2(x);
+            let ln2 = self.c(std::f32::consts::LN_2);
+            return self.b.ins().fmul(l, ln2);
+        }
         let (e, t) = self.log_reduce(x);
         let u = self.b.ins().fmul(t, t);
-        let p = self.poly(u, &coeffs::LN);
+        let p = self.poly(u, &coeffs::LN, &coeffs::LN);
         let tp = self.b.ins().fmul(t, p);
         let b = self.c(LN2_B);
         let r = self.fma(e, b, tp);
@@ -317,13 +396,14 @@ impl Emit<'_, '_> {
         let (a, b, c) = (self.c(PIO2_A), self.c(PIO2_B), self.c(PIO2_C));
         let r = self.fma(nk, a, x);
         let r = self.fma(nk, b, r);
-        let r = self.fma(nk, c, r);
+        // The fast tier's reduction stops at two parts: an absolute error of |k| 7.5e-8.
+        let r = if self.fast() { r } else { self.fma(nk, c, r) };
         let q = self.b.ins().x86_cvtt2dq(types::I32X4, k);
         let u = self.b.ins().fmul(r, r);
-        let ps = self.poly(u, &coeffs::SIN);
+        let ps = self.poly(u, &coeffs::SIN, &coeffs::fast::SIN);
         let ru = self.b.ins().fmul(r, u);
         let s = self.fma(ru, ps, r);
-        let pc = self.poly(u, &coeffs::COS);
+        let pc = self.poly(u, &coeffs::COS, &coeffs::fast::COS);
         let mhalf = self.c(-0.5);
         let one = self.c(1.0);
         let c0 = self.fma(u, mhalf, one);
@@ -404,7 +484,7 @@ impl Emit<'_, '_> {
         }
         let z = self.b.ins().fdiv(num, den);
         let u = self.b.ins().fmul(z, z);
-        let p = self.poly(u, &coeffs::ATAN);
+        let p = self.poly(u, &coeffs::ATAN, &coeffs::fast::ATAN);
         let zu = self.b.ins().fmul(z, u);
         let r = self.fma(zu, p, z);
         self.b.ins().fadd(y0, r)
@@ -450,7 +530,7 @@ impl Emit<'_, '_> {
         let z = self.blend(big, zb, zs);
         let sq = self.b.ins().sqrt(z);
         let s = self.blend(big, sq, a);
-        let p = self.poly(z, &coeffs::ASIN);
+        let p = self.poly(z, &coeffs::ASIN, &coeffs::fast::ASIN);
         let sz = self.b.ins().fmul(s, z);
         (big, self.fma(sz, p, s))
     }
@@ -487,8 +567,26 @@ impl Emit<'_, '_> {
         self.blend(big, bigr, small)
     }
 
-    /// 1 / sqrt x.
+    /// 1 / sqrt x; in the fast tier the bit-trick seed `0x5f375a86 - (bits >> 1)` (Lomont's
+    /// constant, 3.4e-2 relative) refined by two Newton steps `y (3/2 - x/2 y^2)` to 4.7e-6,
+    /// in 9 cheap instructions against the 26-cycle latency of `sqrtps` + `divps`.
     pub fn inversesqrt(&mut self, x: Value) -> Value {
+        if self.fast() {
+            let xb = self.bits(x);
+            let half_bits = self.b.ins().ushr_imm_u(xb, 1);
+            let magic = self.ci(0x5f37_5a86, types::I32X4);
+            let yb = self.b.ins().isub(magic, half_bits);
+            let mut y = self.float(yb);
+            let mhalf = self.c(-0.5);
+            let xh = self.b.ins().fmul(x, mhalf);
+            let three_halves = self.c(1.5);
+            for _ in 0..2 {
+                let yy = self.b.ins().fmul(y, y);
+                let t = self.fma(xh, yy, three_halves);
+                y = self.b.ins().fmul(y, t);
+            }
+            return y;
+        }
         let s = self.b.ins().sqrt(x);
         let one = self.c(1.0);
         self.b.ins().fdiv(one, s)
