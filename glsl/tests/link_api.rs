@@ -432,3 +432,41 @@ fn texture_lookups_project_and_pass_the_lod() {
     assert_eq!(vec("d"), vec("e"));
     assert_eq!(vec("e")[3], 1000.0 * slot("ss[2]"));
 }
+
+/// GLSL 1.20 initialised uniforms stay active even when no stage reads them, as in Mesa
+/// (piglit's `uniform-initializer/*-set-by-API` sets one and expects a location), with their
+/// initial value in the block; uninitialised unread ones are still dropped.
+#[test]
+fn initialised_uniforms_stay_active_when_unread() {
+    let p = build(
+        &["#version 120\nvoid main() { gl_Position = gl_Vertex; }"],
+        &[
+            "#version 120\nuniform float uf = 5.5; uniform mat2 um = mat2(1.0, 2.0, 3.0, 4.0);\n\
+           uniform float arr[2] = float[2](7.0, 8.0); uniform float unused;\n\
+           void main() { gl_FragColor = vec4(1.0); }",
+        ],
+    );
+    let names: Vec<&str> = p.active_uniforms.iter().map(|u| u.name.as_str()).collect();
+    for n in ["uf", "um", "arr[0]"] {
+        assert!(names.contains(&n), "{n} missing from {names:?}");
+    }
+    assert!(!names.contains(&"unused"), "{names:?}");
+    let entry = |n: &str| {
+        let u = p
+            .active_uniforms
+            .iter()
+            .find(|u| u.name == n)
+            .expect("active");
+        &p.uniforms[u.entry as usize]
+    };
+    let word = |off: u32| f32::from_bits(p.initial_block[off as usize]);
+    assert_eq!(word(entry("uf").offset), 5.5);
+    let m = entry("um").offset;
+    assert_eq!(
+        [word(m), word(m + 1), word(m + 2), word(m + 3)],
+        [1.0, 2.0, 3.0, 4.0]
+    );
+    let a = entry("arr[0]");
+    assert_eq!(a.array_len, 2);
+    assert_eq!([word(a.offset), word(a.offset + 1)], [7.0, 8.0]);
+}

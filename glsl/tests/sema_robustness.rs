@@ -70,9 +70,9 @@ fn deep_nesting_is_an_error_not_a_crash() {
 
 #[test]
 fn long_flat_chains_compile() {
-    // 500 additions nest 500 deep in a left-associated tree (the parser's limit is 512
+    // 1000 additions nest 1000 deep in a left-associated tree (the parser's limit is 1024
     // operators); this must still compile, lower and optimise on a 2 MiB stack.
-    let sum = vec!["u"; 500].join(" + ");
+    let sum = vec!["u"; 1000].join(" + ");
     let src = format!("uniform float u; void main() {{ gl_FragColor = vec4({sum}); }}");
     let log = run(Stage::Fragment, src);
     assert!(!log.contains("error"), "{log}");

@@ -202,6 +202,16 @@ pub(super) fn build(
     let mut table = UniformTable::default();
     let mut vl = lower_stage(vplan, &mut table);
     let mut fl = lower_stage(fplan, &mut table);
+    for plan in [vplan, fplan] {
+        for hir in &plan.shaders {
+            for &v in &hir.globals {
+                let var = hir.var(v);
+                if var.kind == crate::sema::hir::VarKind::Uniform && var.init.is_some() {
+                    table.declare(&var.name, &var.ty, &hir.types);
+                }
+            }
+        }
+    }
     for e in vl.errors.drain(..).chain(fl.errors.drain(..)) {
         diags.push(e);
     }
@@ -281,7 +291,9 @@ pub(super) fn build(
     }
 
     // Uniform entries still referenced, shrunk to the elements used, laid out 16-byte aligned.
-    let (uniforms, leaves, block_words) = layout_uniforms(&mut vl.module, &mut fl.module, &table);
+    let initialised = initialised_uniforms([vplan, fplan]);
+    let (uniforms, leaves, block_words) =
+        layout_uniforms(&mut vl.module, &mut fl.module, &table, &initialised);
     for (m, limit, name) in [
         (&vl.module, limits::MAX_VERTEX_UNIFORM_COMPONENTS, "vertex"),
         (
@@ -380,10 +392,37 @@ fn slot_of(vl: &mut Lowered, k: &IoSlot) -> u32 {
 /// indices to the highest element read + 1, assigns 16-byte-aligned offsets, and renumbers
 /// the references in both modules. Returns the entries, their display information and the
 /// block size in words.
+/// The names of the user uniforms declared with an initialiser (GLSL 1.20).
+fn initialised_uniforms(plans: [&StagePlan<'_>; 2]) -> HashSet<String> {
+    let mut names = HashSet::new();
+    for plan in plans {
+        for hir in &plan.shaders {
+            for &v in &hir.globals {
+                let var = hir.var(v);
+                if var.kind == crate::sema::hir::VarKind::Uniform && var.init.is_some() {
+                    names.insert(var.name.clone());
+                }
+            }
+        }
+    }
+    names
+}
+
+/// Whether uniform entry `entry` (`s.f[2].g`, say) belongs to a uniform in `roots`.
+fn under_root(entry: &str, roots: &HashSet<String>) -> bool {
+    let root = entry.find(['.', '[']).map_or(entry, |i| &entry[..i]);
+    roots.contains(root)
+}
+
+/// Keeps the entries the stages read, and the initialised ones even when unread: Mesa keeps
+/// those active (their initialiser is applied at link time), so piglit's
+/// `uniform-initializer/*-set-by-API` tests set one the shader never reads and expect a
+/// location.
 fn layout_uniforms(
     vs: &mut Module,
     fs: &mut Module,
     table: &UniformTable,
+    initialised: &HashSet<String>,
 ) -> (Vec<UniformEntry>, Vec<Option<UserLeaf>>, u32) {
     let n = table.entries.len();
     // Per entry: highest element read at a constant index, and whether any read is dynamic.
@@ -419,11 +458,13 @@ fn layout_uniforms(
     let mut leaves = Vec::new();
     let mut offset = 0u32;
     for (i, e) in table.entries.iter().enumerate() {
-        if max_elem[i].is_none() && !dynamic[i] {
+        let unread = max_elem[i].is_none() && !dynamic[i];
+        let user = table.leaves.get(i).is_some_and(|l| l.is_some());
+        if unread && !(user && under_root(&e.name, initialised)) {
             continue;
         }
         let mut e = e.clone();
-        if !dynamic[i] {
+        if !dynamic[i] && !unread {
             e.array_len = max_elem[i].map_or(1, |m| m + 1).min(e.array_len);
         }
         e.offset = offset;

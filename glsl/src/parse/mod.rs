@@ -42,8 +42,9 @@ pub const MAX_NESTING: u32 = 128;
 
 /// The deepest expression tree the parser builds. Flat chains such as `a + b + c + ...` or
 /// `!!!x` are not nesting for the parser, but they make deep trees that later passes walk
-/// recursively; this bounds them (generated shaders sum a few dozen terms at most).
-pub const MAX_EXPR_DEPTH: u32 = 512;
+/// recursively; this bounds them (piglit's generated `op-selection-bool-bvec4-bvec4` sums 512
+/// terms, so the bound leaves room above that).
+pub const MAX_EXPR_DEPTH: u32 = 1024;
 
 /// Preprocesses, lexes and parses the source strings of one shader.
 ///

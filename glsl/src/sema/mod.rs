@@ -37,9 +37,10 @@ use crate::ir::Stage;
 use std::sync::Arc;
 
 /// The deepest nesting of expressions and statements the checker and the lowering accept.
-/// Each level costs a few hundred bytes of stack in each pass; 1000 levels stay far below the
-/// 2 MiB of a default thread.
-pub const MAX_DEPTH: u32 = 1000;
+/// Each level costs a few hundred bytes of stack in each pass; 1200 levels (the parser's
+/// deepest expression tree plus its deepest statement nesting, 1024 + 128, fit) stay below the
+/// 2 MiB of a default thread (`sema_robustness::long_flat_chains_compile` checks 1000).
+pub const MAX_DEPTH: u32 = 1200;
 
 /// A compiled shader object: its info log, whether it compiled, and what the linker needs.
 #[derive(Clone, Debug)]

@@ -78,6 +78,26 @@ impl UniformTable {
         i
     }
 
+    /// Creates the entries of user uniform `name` of type `ty` whether or not a stage reads
+    /// it (for initialised uniforms, which stay active). Arrays of structures are left to
+    /// their first use.
+    pub(crate) fn declare(&mut self, name: &str, ty: &Type, types: &Types) {
+        match ty {
+            Type::Struct(id) => {
+                for f in &types.get(*id).fields {
+                    self.declare(&format!("{name}.{}", f.name), &f.ty, types);
+                }
+            }
+            Type::Array(e, Some(n)) if !matches!(**e, Type::Struct(_) | Type::Array(..)) => {
+                self.user(&format!("{name}[]"), e, vec![*n], true);
+            }
+            Type::Array(..) => {}
+            basic => {
+                self.user(name, basic, Vec::new(), false);
+            }
+        }
+    }
+
     /// The entry of user uniform leaf `name` (`s[].f`), created on first use.
     fn user(&mut self, name: &str, leaf: &Type, dims: Vec<u32>, basic_array: bool) -> u32 {
         if let Some(&i) = self.by_name.get(name) {
