@@ -12,7 +12,7 @@ use std::time::{Duration, Instant};
 use glsl::interp::{self, EchoSampler, Env, Limits, Quad};
 use glsl::{LinkOptions, Stage};
 use raster::abi::{FragPrim, FragQuad, KernelEnv, Plane, ThreadCtx};
-use tessera_jit::{CompiledProgram, Jit, JitOptions, RegAlloc};
+use tessera_jit::{CompiledProgram, Jit, JitOptions, Precision, RegAlloc};
 
 const PIGLIT: &str = "/usr/lib/x86_64-linux-gnu/piglit";
 
@@ -331,9 +331,15 @@ fn spotlight_fill_rate() {
     let planes = spotlight_planes(prog.fragment.inputs.len());
     println!("load average before: {}", load_average());
     let mut rates = Vec::new();
-    for regalloc in [RegAlloc::Backtracking, RegAlloc::SinglePass] {
-        let p = uncached(regalloc).compile(&prog).expect("compile");
-        rates.push((regalloc, p.stats().fragment_insts, p));
+    for (regalloc, tier) in [
+        (RegAlloc::Backtracking, Precision::Precise),
+        (RegAlloc::Backtracking, Precision::Fast),
+        (RegAlloc::SinglePass, Precision::Precise),
+    ] {
+        let p = uncached(regalloc)
+            .compile_with(&prog, tier)
+            .expect("compile");
+        rates.push(((regalloc, tier), p.stats().fragment_insts, p));
     }
     // Interleave the rounds so that a change of machine load hits both allocators alike.
     let mut best = vec![0.0f64; rates.len()];
