@@ -414,6 +414,18 @@ impl FnLower<'_, '_> {
                 .pow(a, b)
             }),
             Atan2 => self.map2_vec(x, y, |me, a, b| {
+                // GLSL leaves atan(0, 0) undefined; the routine's min/max would be 0 / 0 =
+                // NaN. Where both are zero, x becomes +-1 (its sign bit kept): C's atan2 on
+                // signed zeros (+-0 or +-pi), the value the front-end folds the call to.
+                let zero = me.kf(0.0, false);
+                let yz = me.b.ins().fcmp(FloatCC::Equal, a, zero);
+                let xz = me.b.ins().fcmp(FloatCC::Equal, b, zero);
+                let both = me.b.ins().band(yz, xz);
+                let one = me.ki(1.0f32.to_bits() as i32, false);
+                let one_there = me.b.ins().band(both, one);
+                let xb = me.b.ins().bitcast(types::I32X4, MemFlagsData::new(), b);
+                let xb = me.b.ins().bor(xb, one_there);
+                let b = me.b.ins().bitcast(types::F32X4, MemFlagsData::new(), xb);
                 Emit {
                     b: &mut me.b,
                     ctx: mctx,
