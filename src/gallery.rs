@@ -81,6 +81,9 @@ pub struct GalleryOptions {
     /// Where the page's own copies of the images go (256 pixels wide, so the page renders
     /// from the repository without running the job); `None`: the page links `out_dir`.
     pub doc_images: Option<PathBuf>,
+    /// The JIT precision tier for every scene in place of the scene's own `precision`
+    /// (`None`: each scene's, see [`crate::render::RenderOptions::precision`]).
+    pub precision: Option<tessera_engine::Precision>,
 }
 
 impl GalleryOptions {
@@ -97,6 +100,7 @@ impl GalleryOptions {
             frames: 20,
             threads: None,
             doc_images: Some(root.join("docs/gallery")),
+            precision: None,
         })
     }
 }
@@ -136,6 +140,7 @@ pub fn run(opts: &GalleryOptions) -> Result<Gallery, String> {
         size: None,
         frames: opts.frames,
         threads: opts.threads,
+        precision: opts.precision,
     };
     for path in &opts.scenes {
         let result = Scene::load(path)
@@ -310,6 +315,12 @@ fn markdown(g: &Gallery, doc: &Path, opts: &GalleryOptions) -> String {
         relative_link(doc, &opts.out_dir),
         opts.frames
     );
+    if let Some(p) = opts.precision {
+        let _ = writeln!(
+            s,
+            "Every scene was rendered with the JIT's `{p}` precision tier (`--precision {p}`).\n"
+        );
+    }
     for (title, names) in COMPARISONS {
         let _ = writeln!(s, "## {title}\n");
         for suffix in ["", "_teapot"] {

@@ -1,6 +1,8 @@
 //! `tessera`: the command-line front of Tessera.
 //!
-//! - `tessera check [--stage vert|frag] FILE...`: compile shaders, print their info logs.
+//! - `tessera check [--stage vert|frag] FILE...`: compile shaders, print their info logs;
+//!   with `--report [--precision precise|fast|all] [--json]`, link a vertex+fragment pair, a
+//!   `.shader_test` or a scene's program and report what it uses and what the JIT makes of it.
 //! - `tessera run PATH...`: run the conformance tests found under the paths (piglit
 //!   `.shader_test` files and glslparsertests), in parallel, in this process.
 //! - `tessera render SCENE [--size WxH] [-o out.png] [--frames N] [--threads N]`: render a
@@ -8,8 +10,13 @@
 //! - `tessera merge FILE... -o OUT`: combine piglit results files (e.g. of shards).
 //! - `tessera` with no arguments: the bundled default job (the tutorial shaders compile, the
 //!   bundled `.shader_test` suite in `tests/shader_tests` runs).
+//!
+//! `run`, `render`, `check` and the default job take `--precision precise|fast`, the JIT's
+//! precision tier (default precise; for `render`, the scene's `precision` key unless the flag
+//! is given).
 
 mod check;
+mod report;
 mod run;
 mod runner;
 
@@ -17,6 +24,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand, ValueEnum};
+use tessera_engine::Precision;
 
 /// Counts each test's heap (see `runner::memory`), so a test over its budget is reported.
 #[global_allocator]
@@ -24,10 +32,59 @@ static ALLOC: runner::memory::CountingAlloc = runner::memory::CountingAlloc;
 
 /// A CPU implementation of the OpenGL 2.x shading pipeline.
 #[derive(Parser, Debug)]
-#[command(name = "tessera", version, about)]
+#[command(
+    name = "tessera",
+    version,
+    about,
+    args_conflicts_with_subcommands = true
+)]
 struct Cli {
     #[command(subcommand)]
     command: Option<Command>,
+    /// Precision tier of the default job (no subcommand): the bundled suite runs with it
+    /// (default precise), the gallery's scenes with it in place of their own `precision`.
+    #[arg(long, value_enum)]
+    precision: Option<PrecisionArg>,
+}
+
+/// A JIT precision tier on the command line.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum PrecisionArg {
+    /// Within the GLSL precision requirements (the default).
+    Precise,
+    /// Lower-degree polynomials and fused multiply-adds, for previews and benchmarks.
+    Fast,
+}
+
+impl From<PrecisionArg> for Precision {
+    fn from(p: PrecisionArg) -> Self {
+        match p {
+            PrecisionArg::Precise => Precision::Precise,
+            PrecisionArg::Fast => Precision::Fast,
+        }
+    }
+}
+
+/// The tiers `tessera check --report` compiles for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum TiersArg {
+    /// The precise tier.
+    Precise,
+    /// The fast tier.
+    Fast,
+    /// Both, side by side.
+    All,
+}
+
+impl TiersArg {
+    /// The tiers, most accurate first.
+    pub fn tiers(self) -> Vec<Precision> {
+        match self {
+            TiersArg::Precise => vec![Precision::Precise],
+            TiersArg::Fast => vec![Precision::Fast],
+            TiersArg::All => Precision::ALL.to_vec(),
+        }
+    }
 }
 
 /// The pipeline stage of a shader file.
@@ -41,12 +98,24 @@ pub enum StageArg {
 
 #[derive(Subcommand, Debug)]
 enum Command {
-    /// Compile shader files and print each info log; exit status 1 if any fails.
+    /// Compile shader files and print each info log; exit status 1 if any fails. With
+    /// --report, link them and report what the program uses and what the JIT generates.
     Check {
         /// Stage of every file (default: from the extension, `.vert` or `.frag`).
-        #[arg(long, value_enum)]
+        #[arg(long, value_enum, conflicts_with = "report")]
         stage: Option<StageArg>,
-        /// Shader source files.
+        /// Link and report, per program: packed uniforms, varyings, attributes, built-ins,
+        /// samplers, early depth, and CLIF instructions per fragment and per vertex. FILES is
+        /// a vertex+fragment pair, a `.shader_test` or a scene `.toml`.
+        #[arg(long)]
+        report: bool,
+        /// The JIT tiers to report (default: all, side by side).
+        #[arg(long, value_enum, requires = "report")]
+        precision: Option<TiersArg>,
+        /// The report as JSON.
+        #[arg(long, requires = "report")]
+        json: bool,
+        /// Shader source files (or, with --report, a `.shader_test` or a scene file).
         #[arg(required = true)]
         files: Vec<PathBuf>,
     },
@@ -98,6 +167,13 @@ enum Command {
         /// the tests.
         #[arg(long)]
         profile: bool,
+        /// The JIT's precision tier; recorded in the results file and the summary line.
+        #[arg(long, value_enum, default_value_t = PrecisionArg::Precise)]
+        precision: PrecisionArg,
+        /// Add each test's program report (what `tessera check --report` prints, for the
+        /// run's tier) to the results file.
+        #[arg(long, requires = "results")]
+        report: bool,
     },
     /// Render a scene file (see docs/scenes.md) to a PNG; with --frames, time the frames.
     Render {
@@ -115,6 +191,9 @@ enum Command {
         /// Rasterizer threads (default: one per CPU).
         #[arg(long, value_name = "N")]
         threads: Option<usize>,
+        /// The JIT's precision tier (default: the scene's `precision`, else precise).
+        #[arg(long, value_enum)]
+        precision: Option<PrecisionArg>,
     },
     /// Combine piglit results files (e.g. the shards of one run) into one.
     Merge {
@@ -139,7 +218,19 @@ pub enum KindArg {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
-        Some(Command::Check { stage, files }) => check::run(stage, &files),
+        Some(Command::Check {
+            stage,
+            report,
+            precision,
+            json,
+            files,
+        }) => {
+            if report {
+                report::cli(&files, precision.unwrap_or(TiersArg::All).tiers(), json)
+            } else {
+                check::run(stage, &files)
+            }
+        }
         Some(Command::Run {
             paths,
             root,
@@ -155,6 +246,8 @@ fn main() -> ExitCode {
             verbose,
             quiet,
             profile,
+            precision,
+            report,
         }) => run::run(run::RunArgs {
             paths,
             root,
@@ -173,6 +266,8 @@ fn main() -> ExitCode {
             verbose,
             quiet,
             profile,
+            precision: precision.into(),
+            report,
         }),
         Some(Command::Merge { files, output }) => run::merge(&files, &output),
         Some(Command::Render {
@@ -181,15 +276,28 @@ fn main() -> ExitCode {
             output,
             frames,
             threads,
-        }) => tessera::render::cli(&scene, size.as_deref(), output.as_deref(), frames, threads),
+            precision,
+        }) => tessera::render::cli(
+            &scene,
+            size.as_deref(),
+            output.as_deref(),
+            frames,
+            threads,
+            precision.map(Precision::from),
+        ),
         None => {
             // The gallery renders every bundled scene; a scene that fails is reported by it
             // and the suite still runs.
+            let precision = cli.precision.map(Precision::from);
             let gallery = tessera::gallery::GalleryOptions::default_job()
+                .map(|opts| tessera::gallery::GalleryOptions { precision, ..opts })
                 .and_then(|opts| tessera::gallery::run(&opts));
-            let suite = run::run(run::RunArgs::bundled(
-                PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/shader_tests"),
-            ));
+            let suite = run::run(run::RunArgs {
+                precision: precision.unwrap_or_default(),
+                ..run::RunArgs::bundled(
+                    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/shader_tests"),
+                )
+            });
             match gallery {
                 Err(e) => {
                     eprintln!("tessera: gallery: {e}");

@@ -18,7 +18,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::{Duration, Instant};
 
-use tessera_engine::{gl, ClientArray, Context, ContextOptions, Pointer, Threads};
+use tessera_engine::{gl, ClientArray, Context, ContextOptions, Pointer, Precision, Threads};
 
 use crate::scene::{Scene, SceneError};
 
@@ -77,6 +77,15 @@ pub struct RenderOptions {
     pub frames: u32,
     /// Rasterizer threads; `None` uses the caller's rayon pool (one thread per core).
     pub threads: Option<usize>,
+    /// The JIT precision tier, in place of the scene's own `precision` key; `None` takes the
+    /// scene's (precise if it has none). See [`effective_precision`].
+    pub precision: Option<Precision>,
+}
+
+/// The tier a scene renders with: the explicit choice (`--precision`) if any, else the scene
+/// file's `precision`, else precise.
+pub fn effective_precision(scene: &Scene, explicit: Option<Precision>) -> Precision {
+    explicit.or(scene.precision()).unwrap_or_default()
 }
 
 /// The result of [`render`].
@@ -90,6 +99,8 @@ pub struct RenderReport {
     pub height: u32,
     /// Triangles per frame.
     pub triangles: usize,
+    /// The JIT precision tier the frames were shaded with.
+    pub precision: Precision,
     /// `glCompileShader` + `glLinkProgram`.
     pub compile_link: Duration,
     /// The first draw (JIT compilation of the kernels).
@@ -157,8 +168,10 @@ pub fn render(scene: &Scene, opts: &RenderOptions) -> Result<RenderReport, Rende
         Some(n) => Threads::Own(n),
         None => Threads::Caller,
     };
+    let precision = effective_precision(scene, opts.precision);
     let mut ctx = Context::with_options(ContextOptions {
         threads,
+        precision,
         ..ContextOptions::new(width, height)
     })
     .map_err(|e| RenderError::Context(e.to_string()))?;
@@ -201,6 +214,7 @@ pub fn render(scene: &Scene, opts: &RenderOptions) -> Result<RenderReport, Rende
         width,
         height,
         triangles: prepared.triangle_count(),
+        precision,
         compile_link: prepared.build_time,
         kernels,
         warm_up,
@@ -233,6 +247,7 @@ pub fn cli(
     output: Option<&Path>,
     frames: Option<u32>,
     threads: Option<usize>,
+    precision: Option<Precision>,
 ) -> ExitCode {
     let run = || -> Result<(), String> {
         let size = size.map(parse_size).transpose()?;
@@ -241,6 +256,7 @@ pub fn cli(
             size,
             frames: frames.unwrap_or(0),
             threads,
+            precision,
         };
         let report = render(&scene, &opts).map_err(|e| e.to_string())?;
         for w in &report.warnings {
@@ -257,7 +273,7 @@ pub fn cli(
             .to_string()
         })?;
         println!(
-            "{}: {}x{}, {} triangles, {}",
+            "{}: {}x{}, {} triangles, {}, precision {}",
             report.name,
             report.width,
             report.height,
@@ -265,7 +281,8 @@ pub fn cli(
             match threads {
                 Some(n) => format!("{n} rasterizer threads"),
                 None => format!("{} rasterizer threads", rayon::current_num_threads()),
-            }
+            },
+            report.precision
         );
         println!(
             "  build {:.2} ms (compile+link {:.2} ms, kernels {:.2} ms); warm-up frame {:.2} ms",
@@ -321,6 +338,7 @@ mod tests {
             width: 1000,
             height: 1000,
             triangles: 0,
+            precision: Precision::Precise,
             compile_link: Duration::ZERO,
             kernels: Duration::ZERO,
             warm_up: Duration::ZERO,

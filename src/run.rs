@@ -4,7 +4,7 @@
 //! Output of `run`: one line per test that did not pass or skip (`FAIL path: reason`,
 //! `CRASH ...`, `TIMEOUT ...`, `WARN ...`, marked `[expected]` when the expectation file lists
 //! it), then with `--expect` the differences from it, then the summary line
-//! `N passed, N failed (N crashed, N timed out), N skipped in T s`.
+//! `N passed, N failed (N crashed, N timed out), N skipped in T s, precision <tier>`.
 //!
 //! Exit status: with `--expect`, 0 exactly when every result matches the file; without, 0
 //! when nothing failed. 2 for usage errors (no tests, unreadable files).
@@ -50,6 +50,10 @@ pub struct RunArgs {
     pub quiet: bool,
     /// Print the time per phase.
     pub profile: bool,
+    /// The JIT precision tier.
+    pub precision: tessera_jit::Precision,
+    /// Add each test's program report to the results file.
+    pub report: bool,
 }
 
 impl RunArgs {
@@ -71,6 +75,8 @@ impl RunArgs {
             verbose: false,
             quiet: false,
             profile: false,
+            precision: tessera_jit::Precision::Precise,
+            report: false,
         }
     }
 }
@@ -127,6 +133,8 @@ pub fn run(args: RunArgs) -> ExitCode {
             .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get())),
         timeout: Duration::from_secs_f64(args.timeout),
         memory_budget: args.memory_budget_mib.saturating_mul(1 << 20),
+        precision: args.precision,
+        report: args.report,
     };
     let opts_jobs = opts.jobs;
     let mut progress = Progress::new(tests.len(), args.quiet);
@@ -257,7 +265,7 @@ pub fn run(args: RunArgs) -> ExitCode {
             p.probes.as_secs_f64()
         );
     }
-    println!("{counts} in {secs:.2} s");
+    println!("{counts} in {secs:.2} s, precision {}", args.precision);
     if io_error {
         ExitCode::from(2)
     } else if ok {
@@ -279,7 +287,10 @@ pub fn merge(files: &[PathBuf], out: &std::path::Path) -> ExitCode {
     if let Err(e) = results::write_json(out, &merged.value) {
         return usage_merge(e);
     }
-    println!("{}", merged.counts);
+    match &merged.precision {
+        Some(p) => println!("{}, precision {p}", merged.counts),
+        None => println!("{}", merged.counts),
+    }
     ExitCode::SUCCESS
 }
 

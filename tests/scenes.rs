@@ -41,6 +41,7 @@ fn render_scene(path: &Path, size: (u32, u32)) -> image::RgbaImage {
         size: Some(size),
         frames: 0,
         threads: None,
+        precision: None,
     };
     render(&scene, &opts)
         .unwrap_or_else(|e| panic!("{e}"))
@@ -151,6 +152,7 @@ fn thread_counts_give_identical_images() {
             size: Some((256, 256)),
             frames: 0,
             threads: Some(threads),
+            precision: None,
         };
         render(&scene, &opts).unwrap().image
     };
@@ -166,6 +168,7 @@ fn wave_animates_with_frames_but_the_image_is_frame_zero() {
             size: Some((128, 128)),
             frames: 0,
             threads: None,
+            precision: None,
         },
     )
     .unwrap();
@@ -175,6 +178,7 @@ fn wave_animates_with_frames_but_the_image_is_frame_zero() {
             size: Some((128, 128)),
             frames: 3,
             threads: None,
+            precision: None,
         },
     )
     .unwrap();

@@ -32,6 +32,15 @@ pub struct FragmentKernel {
     pub broadcast: bool,
 }
 
+/// Whether a draw runs the stencil and depth tests before the fragment kernel (and shades
+/// only the fragments that pass), as the tile pipeline does: only when the kernel can neither
+/// discard nor write `gl_FragDepth` and the alpha test is off, since each of those decides a
+/// fragment's fate, or its depth, after shading. Tools that report on a program (`tessera
+/// check --report`) call this too, so their answer is the rasterizer's.
+pub fn early_fragment_tests(discards: bool, writes_depth: bool, alpha_test: bool) -> bool {
+    !discards && !writes_depth && !alpha_test
+}
+
 /// A linked pair of kernels with the environment they run in.
 #[derive(Clone, Copy, Debug)]
 pub struct Program {

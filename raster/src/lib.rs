@@ -62,8 +62,8 @@ mod tile;
 mod vertex;
 
 pub use draw::{
-    Draw, DrawError, DrawStats, Elements, FragInput, FragmentKernel, Program, VertexKernel,
-    VertexOutputs,
+    early_fragment_tests, Draw, DrawError, DrawStats, Elements, FragInput, FragmentKernel, Program,
+    VertexKernel, VertexOutputs,
 };
 pub use framebuffer::{ColorFormat, DepthFormat, Framebuffer, FramebufferError};
 pub use sched::{draw, Renderer, TileOrder};

@@ -277,7 +277,11 @@ fn build_ops(fb: &Framebuffer, draw: &Draw) -> FragOps {
         }
     }
     FragOps {
-        early: !fk.discards && !fk.writes_depth && st.alpha_test.is_none(),
+        early: crate::draw::early_fragment_tests(
+            fk.discards,
+            fk.writes_depth,
+            st.alpha_test.is_some(),
+        ),
         alpha: st.alpha_test.map(|mut a| {
             a.reference = saturate(a.reference);
             a

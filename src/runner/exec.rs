@@ -27,8 +27,8 @@ use super::probe::{self, Frame, DEFAULT_TOLERANCE};
 use super::results::{FailedFrame, Outcome, Phases, Status};
 use super::schedule::Cancel;
 use super::shader_test::{
-    BaseType, Command, DrawRect, LightValues, Located, Probe, ProbeRegion, RectSpace, ShaderTest,
-    Stage, TexParam, TextureSpec, UniformSet, UniformTarget, UniformValue, VertexData,
+    BaseType, Command, DrawRect, LightValues, Located, Probe, ProbeRegion, RectSpace, Shader,
+    ShaderTest, Stage, TexParam, TextureSpec, UniformSet, UniformTarget, UniformValue, VertexData,
 };
 use super::textures;
 use super::{Capabilities, Env};
@@ -41,6 +41,34 @@ const MAX_FRAMES: usize = 8;
 /// shader_runner's attribute locations for `draw rect` (`PIGLIT_ATTRIB_POS`, `_TEX`).
 const ATTRIB_POS: GLuint = 0;
 const ATTRIB_TEX: GLuint = 1;
+
+/// The `glBindAttribLocation` calls shader_runner makes before linking.
+pub const ATTRIB_BINDINGS: [(&str, GLuint); 2] = [
+    ("piglit_vertex", ATTRIB_POS),
+    ("piglit_texcoord", ATTRIB_TEX),
+];
+
+/// The source strings shader_runner passes to `glShaderSource` for `shader`: a `#version`
+/// line from `[require]` as a separate first string unless the text has its own, and the
+/// passthrough vertex shader for `[vertex shader passthrough]`. `Err` when `[require]` names
+/// no GLSL version.
+pub fn shader_strings(test: &ShaderTest, shader: &Shader) -> Result<Vec<String>, String> {
+    let Some(v) = test.require.glsl_version() else {
+        return Err("GLSL version requirement missing".into());
+    };
+    let source = shader
+        .source
+        .as_deref()
+        .unwrap_or(PASSTHROUGH_VERTEX_SHADER);
+    Ok(if source.contains("#version ") {
+        vec![source.to_string()]
+    } else {
+        vec![
+            format!("#version {}{}\n", v.num, if v.es { " es" } else { "" }),
+            source.to_string(),
+        ]
+    })
+}
 
 /// Ends the test at once with this status and message (`piglit_report_result`).
 struct Stop(Status, String);
@@ -93,6 +121,7 @@ pub fn run(test: &ShaderTest, env: &Env, cancel: &Cancel) -> Outcome {
         depth_stencil: test.require.depth_buffer,
         threads: Threads::Caller,
         jit: env.jit.clone(),
+        precision: env.precision,
         ..ContextOptions::new(width, height)
     };
     let ctx = match Context::with_options(opts) {
@@ -206,24 +235,16 @@ impl Exec<'_> {
         if shaders.is_empty() {
             return Ok(());
         }
-        let version = self.test.require.glsl_version();
         let mut objects = Vec::new();
         for s in shaders {
-            let Some(v) = version else {
-                return Err(fail("GLSL version requirement missing"));
-            };
+            let strings = shader_strings(self.test, s).map_err(fail)?;
             let (ty, short) = match s.stage {
                 Stage::Vertex => (gl::VERTEX_SHADER, "VS"),
                 Stage::Fragment => (gl::FRAGMENT_SHADER, "FS"),
             };
-            let source = s.source.as_deref().unwrap_or(PASSTHROUGH_VERTEX_SHADER);
             let shader = self.ctx.create_shader(ty);
-            if source.contains("#version ") {
-                self.ctx.shader_source(shader, &[source]);
-            } else {
-                let first = format!("#version {}{}\n", v.num, if v.es { " es" } else { "" });
-                self.ctx.shader_source(shader, &[&first, source]);
-            }
+            let strs: Vec<&str> = strings.iter().map(String::as_str).collect();
+            self.ctx.shader_source(shader, &strs);
             self.ctx.compile_shader(shader);
             if self.ctx.get_shader_iv(shader, gl::COMPILE_STATUS) != Some(1) {
                 let info = self.ctx.get_shader_info_log(shader);
@@ -239,10 +260,9 @@ impl Exec<'_> {
         for &s in &objects {
             self.ctx.attach_shader(prog, s);
         }
-        self.ctx
-            .bind_attrib_location(prog, ATTRIB_POS, "piglit_vertex");
-        self.ctx
-            .bind_attrib_location(prog, ATTRIB_TEX, "piglit_texcoord");
+        for (name, location) in ATTRIB_BINDINGS {
+            self.ctx.bind_attrib_location(prog, location, name);
+        }
         self.ctx.link_program(prog);
         self.program = prog;
         if self.ctx.get_program_iv(prog, gl::LINK_STATUS) == Some(1) {

@@ -5,12 +5,16 @@
 //! one and is reported, since shards of one run never overlap. `time_elapsed` spans all
 //! inputs; `name`, `info` and `options` come from the first file. Unknown fields of the
 //! inputs are kept, so merging piglit's own results loses nothing.
+//!
+//! Results of different JIT precision tiers (`tessera_precision`) are never merged: a file
+//! mixing them would say nothing true about either tier. A file without the key (piglit's own,
+//! or from a Tessera before the tiers) merges with any tier.
 
 use std::path::Path;
 
 use serde_json::{Map, Value};
 
-use super::results::{read_json, Counts, Status};
+use super::results::{read_json, Counts, Status, PRECISION_KEY};
 
 /// The merged results, and the tests found in more than one input.
 pub struct Merged {
@@ -20,6 +24,8 @@ pub struct Merged {
     pub duplicates: Vec<String>,
     /// Counts of the merged tests.
     pub counts: Counts,
+    /// The precision tier of the inputs that name one.
+    pub precision: Option<String>,
 }
 
 /// Merges the files.
@@ -28,8 +34,29 @@ pub fn merge(files: &[impl AsRef<Path>]) -> Result<Merged, String> {
     let mut tests = Map::new();
     let mut duplicates = Vec::new();
     let (mut start, mut end) = (f64::INFINITY, f64::NEG_INFINITY);
+    let mut precision: Option<(String, &Path)> = None;
     for f in files {
         let mut m = read_json(f.as_ref())?;
+        if let Some(v) = m.get(PRECISION_KEY) {
+            let Some(tier) = v.as_str() else {
+                return Err(format!(
+                    "{}: `{PRECISION_KEY}' is not a string",
+                    f.as_ref().display()
+                ));
+            };
+            match &precision {
+                Some((first, from)) if first != tier => {
+                    return Err(format!(
+                        "cannot merge results of different precision tiers: {} ran with \
+                         `{first}', {} with `{tier}'",
+                        from.display(),
+                        f.as_ref().display()
+                    ))
+                }
+                Some(_) => {}
+                None => precision = Some((tier.to_string(), f.as_ref())),
+            }
+        }
         if let Some(t) = m.get("time_elapsed") {
             if let Some(s) = t.get("start").and_then(Value::as_f64) {
                 start = start.min(s);
@@ -67,6 +94,9 @@ pub fn merge(files: &[impl AsRef<Path>]) -> Result<Merged, String> {
             .ok_or_else(|| format!("test `{name}' has no valid `result'"))?;
         counts.add(status);
     }
+    if let Some((tier, _)) = &precision {
+        out.insert(PRECISION_KEY.into(), Value::from(tier.as_str()));
+    }
     out.insert("tests".into(), Value::Object(tests));
     duplicates.sort();
     duplicates.dedup();
@@ -74,6 +104,7 @@ pub fn merge(files: &[impl AsRef<Path>]) -> Result<Merged, String> {
         value: Value::Object(out),
         duplicates,
         counts,
+        precision: precision.map(|(t, _)| t),
     })
 }
 
@@ -122,6 +153,27 @@ mod tests {
             .err()
             .expect("a test without a result is an error");
         assert!(err.contains("no valid `result'"), "{err}");
+        let tiered = |name: &str, tier: &str| {
+            let p = file(&dir, name, 100.0, &[(name, "pass")]);
+            let mut v: Value =
+                serde_json::from_str(&std::fs::read_to_string(&p).expect("read")).expect("json");
+            v[PRECISION_KEY] = Value::from(tier);
+            std::fs::write(&p, v.to_string()).expect("write");
+            p
+        };
+        let (f1, f2, p1) = (
+            tiered("f1", "fast"),
+            tiered("f2", "fast"),
+            tiered("p1", "precise"),
+        );
+        let m = merge(&[&f1, &a, &f2]).expect("same tier, and one file without a tier");
+        assert_eq!(m.value[PRECISION_KEY], "fast");
+        assert_eq!(m.precision.as_deref(), Some("fast"));
+        let err = merge(&[&f1, &p1]).err().expect("mixed tiers are refused");
+        assert!(
+            err.contains("different precision tiers") && err.contains("p1.json"),
+            "{err}"
+        );
         let none: [&Path; 0] = [];
         assert!(merge(&none).is_err());
         let _ = std::fs::remove_dir_all(&dir);

@@ -38,7 +38,7 @@ use std::sync::Arc;
 use std::time::{Duration, SystemTime};
 
 use tessera_engine::{gl, Context};
-use tessera_jit::{Jit, JitOptions};
+use tessera_jit::{Jit, JitOptions, Precision};
 
 use results::{Counts, Outcome, Run, Status, TestResult};
 use schedule::Cancel;
@@ -159,23 +159,29 @@ pub struct Env {
     /// One JIT for all contexts, so that identical programs in different tests compile
     /// once; `None` when it cannot start, and each context then reports that at its draw.
     pub jit: Option<Arc<Jit>>,
+    /// The precision tier of every context.
+    pub precision: Precision,
+    /// Whether each `.shader_test` gets a program report ([`crate::report`]) in its outcome.
+    pub report: bool,
 }
 
 impl Env {
     /// The engine's capabilities and a JIT tuned for many small programs: a piglit draw
     /// shades a few thousand 4x2 blocks, below the break-even of the backtracking allocator
     /// (docs/jit.md), so the single-pass allocator's faster compile wins.
-    pub fn new() -> Self {
+    pub fn new(precision: Precision, report: bool) -> Self {
         Self {
             caps: Capabilities::tessera(),
             jit: Jit::new(JitOptions::quick_compile()).ok().map(Arc::new),
+            precision,
+            report,
         }
     }
 }
 
 impl Default for Env {
     fn default() -> Self {
-        Self::new()
+        Self::new(Precision::Precise, false)
     }
 }
 
@@ -392,6 +398,10 @@ pub struct Options {
     pub timeout: Duration,
     /// Heap budget per test when its `[require]` has no `rlimit`.
     pub memory_budget: u64,
+    /// The JIT precision tier of every test's context.
+    pub precision: Precision,
+    /// Attach a program report to each `.shader_test` result.
+    pub report: bool,
 }
 
 /// Runs one file: the job of one worker.
@@ -421,11 +431,27 @@ pub fn run_file(file: &TestFile, env: &Env, cancel: &Cancel) -> Outcome {
             let parse = t0.elapsed();
             let mut o = exec::run(&test, env, cancel);
             o.phases.parse = parse;
+            if env.report && !test.shaders.is_empty() {
+                o.report = Some(test_report(file, &test, env));
+            }
             if o.budget.is_none() {
                 o.budget = budget;
             }
             o
         }
+    }
+}
+
+/// The program report of a test for the run's tier, as JSON (an `error` object when the
+/// program does not build, or the JIT did not start).
+fn test_report(file: &TestFile, test: &shader_test::ShaderTest, env: &Env) -> serde_json::Value {
+    let built = crate::report::Input::from_shader_test(&file.rel, test).and_then(|input| {
+        let jit = env.jit.as_deref().ok_or("the JIT did not start")?;
+        crate::report::build(&input, &[env.precision], jit)
+    });
+    match built {
+        Ok(r) => serde_json::to_value(r).unwrap_or(serde_json::Value::Null),
+        Err(e) => serde_json::json!({ "error": e }),
     }
 }
 
@@ -435,7 +461,7 @@ pub fn run_tests(
     opts: &Options,
     mut on_result: impl FnMut(&TestResult),
 ) -> Result<Run, String> {
-    let env = Arc::new(Env::new());
+    let env = Arc::new(Env::new(opts.precision, opts.report));
     let tests = Arc::new(tests);
     let start = SystemTime::now();
     let mut results: Vec<TestResult> = Vec::with_capacity(tests.len());
@@ -482,6 +508,7 @@ pub fn run_tests(
         results,
         start,
         end: SystemTime::now(),
+        precision: opts.precision,
     })
 }
 

@@ -6,6 +6,10 @@
 //! from test name (groups joined by `@`, lower case) to a `TestResult` with `result` (`pass`,
 //! `fail`, `skip`, `warn`, `crash`, `timeout`), `out`, `err`, `time`, `command`, `returncode`
 //! and empty `subtests`, `pid`, `dmesg`. Totals are left out: piglit computes them on load.
+//!
+//! Tessera's additions, under keys piglit ignores: `tessera_precision` (the JIT tier, at the
+//! top level and in each test, so a merged or extracted result still says which tier made it),
+//! `tessera_peak_heap_bytes` and, with `tessera run --report`, `tessera_report` per test.
 
 use std::fmt;
 use std::path::{Path, PathBuf};
@@ -13,6 +17,7 @@ use std::time::{Duration, SystemTime, UNIX_EPOCH};
 
 use serde::Serialize;
 use serde_json::{Map, Value};
+use tessera_jit::Precision;
 
 /// The piglit results format version written and read.
 pub const RESULTS_VERSION: u64 = 10;
@@ -159,6 +164,8 @@ pub struct Outcome {
     pub budget: Option<u64>,
     /// Where its time went.
     pub phases: Phases,
+    /// The program report (`tessera run --report`), as JSON.
+    pub report: Option<Value>,
 }
 
 /// Wall time of a test by phase, for `tessera run --profile`. The JIT compiles a program at
@@ -204,6 +211,7 @@ impl Outcome {
             frames: Vec::new(),
             budget: None,
             phases: Phases::default(),
+            report: None,
         }
     }
 }
@@ -236,6 +244,8 @@ pub struct Run {
     pub start: SystemTime,
     /// Wall-clock end.
     pub end: SystemTime,
+    /// The JIT precision tier the tests ran with.
+    pub precision: Precision,
 }
 
 fn unix(t: SystemTime) -> f64 {
@@ -272,7 +282,15 @@ struct JsonTest {
     /// Not piglit's: the test's peak heap, when measured (piglit ignores unknown keys).
     #[serde(skip_serializing_if = "Option::is_none")]
     tessera_peak_heap_bytes: Option<u64>,
+    /// Not piglit's: the JIT precision tier.
+    tessera_precision: &'static str,
+    /// Not piglit's: the program report, with `--report`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    tessera_report: Option<Value>,
 }
+
+/// The top-level key naming the precision tier of a results file.
+pub const PRECISION_KEY: &str = "tessera_precision";
 
 /// The run as piglit's results JSON.
 pub fn piglit_json(run: &Run, name: &str) -> Value {
@@ -290,7 +308,10 @@ pub fn piglit_json(run: &Run, name: &str) -> Value {
         }
         let t = JsonTest {
             ty: "TestResult",
-            command: format!("tessera run {}", r.path.display()),
+            command: match run.precision {
+                Precision::Precise => format!("tessera run {}", r.path.display()),
+                p => format!("tessera run --precision {p} {}", r.path.display()),
+            },
             environment: "",
             err: "",
             out,
@@ -312,6 +333,8 @@ pub fn piglit_json(run: &Run, name: &str) -> Value {
             images: None,
             pid: Vec::new(),
             tessera_peak_heap_bytes: r.peak_bytes,
+            tessera_precision: run.precision.name(),
+            tessera_report: r.outcome.report.clone(),
         };
         tests.insert(
             r.name.clone(),
@@ -330,6 +353,7 @@ pub fn piglit_json(run: &Run, name: &str) -> Value {
         "info": info,
         "options": { "profile": [], "platform": "tessera" },
         "time_elapsed": { "start": unix(run.start), "end": unix(run.end), "__type__": "TimeAttribute" },
+        PRECISION_KEY: run.precision.name(),
         "tests": tests,
     })
 }
@@ -474,6 +498,7 @@ mod tests {
             ],
             start: UNIX_EPOCH + Duration::from_secs(100),
             end: UNIX_EPOCH + Duration::from_secs(102),
+            precision: Precision::Fast,
         }
     }
 
@@ -488,6 +513,11 @@ mod tests {
         assert_eq!(v["tests"]["spec@a@b"]["time"]["end"], 100.25);
         assert_eq!(v["tests"]["spec@a@b"]["subtests"]["__type__"], "Subtests");
         assert_eq!(v["time_elapsed"]["end"], 102.0);
+        assert_eq!(v[PRECISION_KEY], "fast");
+        assert_eq!(v["tests"]["spec@d"][PRECISION_KEY], "fast");
+        assert!(v["tests"]["spec@d"]["command"]
+            .as_str()
+            .is_some_and(|c| c.starts_with("tessera run --precision fast ")));
     }
 
     #[test]

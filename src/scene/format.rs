@@ -24,6 +24,10 @@ pub struct SceneFile {
     /// `glClearDepth`.
     #[serde(default = "default_clear_depth")]
     pub clear_depth: f64,
+    /// The JIT precision tier of the scene's program (`None`: precise); `tessera render
+    /// --precision` overrides it.
+    #[serde(default)]
+    pub precision: Option<PrecisionSpec>,
     /// Projection and view.
     pub camera: Camera,
     /// The model transform, multiplied on after the view.
@@ -51,6 +55,25 @@ pub struct SceneFile {
     /// Capabilities and per-fragment state.
     #[serde(default)]
     pub state: State,
+}
+
+/// `precision`: a JIT precision tier, spelled as on the command line.
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum PrecisionSpec {
+    /// [`tessera_engine::Precision::Precise`].
+    Precise,
+    /// [`tessera_engine::Precision::Fast`].
+    Fast,
+}
+
+impl From<PrecisionSpec> for tessera_engine::Precision {
+    fn from(p: PrecisionSpec) -> Self {
+        match p {
+            PrecisionSpec::Precise => tessera_engine::Precision::Precise,
+            PrecisionSpec::Fast => tessera_engine::Precision::Fast,
+        }
+    }
 }
 
 fn default_size() -> [u32; 2] {

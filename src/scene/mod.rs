@@ -186,6 +186,11 @@ impl Scene {
         built.map_err(|e| self.error(SceneErrorKind::Mesh(e)))
     }
 
+    /// The precision tier the scene asks for with its `precision` key, if any.
+    pub fn precision(&self) -> Option<tessera_engine::Precision> {
+        self.file.precision.map(Into::into)
+    }
+
     /// The frame size: `size` from the file unless overridden.
     pub fn size(&self) -> (u32, u32) {
         (self.file.size[0], self.file.size[1])
@@ -533,6 +538,24 @@ mod tests {
         assert!(m.contains("texture[0].image.checkerboard.size"), "{m}");
         let m = message(&format!("size = [512, 0]\n{MINIMAL}"));
         assert!(m.contains("`size`"), "{m}");
+    }
+
+    #[test]
+    fn precision_key_takes_the_cli_spellings() {
+        use tessera_engine::Precision;
+        assert_eq!(load(MINIMAL).unwrap().precision(), None);
+        let s = load(&format!("precision = \"fast\"\n{MINIMAL}")).unwrap();
+        assert_eq!(s.precision(), Some(Precision::Fast));
+        let s = load(&format!("precision = \"precise\"\n{MINIMAL}")).unwrap();
+        assert_eq!(s.precision(), Some(Precision::Precise));
+        let m = message(&format!("precision = \"fastest\"\n{MINIMAL}"));
+        assert!(
+            m.starts_with("dir/example.toml:")
+                && m.contains("line 1")
+                && m.contains("fastest")
+                && m.contains("expected `precise` or `fast`"),
+            "{m}"
+        );
     }
 
     #[test]
