@@ -22,7 +22,7 @@ use tessera_jit::sample::{
     Wrap as SWrap,
 };
 use tessera_jit::{CompiledProgram, Jit, JitOptions};
-use tessera_raster::abi::KernelEnv;
+use tessera_raster::abi::{FragmentKernelFn, KernelEnv, VertexKernelFn};
 use tessera_raster::state as rs;
 use tessera_raster::{
     Draw, Elements, FragInput, FragmentKernel, Framebuffer, VertexKernel, VertexOutputs,
@@ -35,6 +35,7 @@ use crate::fetch::{VertexInputs, VertexRange};
 use crate::gl::{self, GLenum, GLint, GLsizei, GLuint};
 use crate::math::transform_plane;
 use crate::pack::Executable;
+use crate::reference::{self, RefEnv};
 use crate::state::raster::{
     BlendEquation, BlendFactor, CompareFunc, Face, FrontFace, ShadeModel, StencilFace, StencilOp,
 };
@@ -427,18 +428,32 @@ impl Context {
             }));
 
         let state = self.raster_for_draw(program, fb);
+        let reference = self.output.reference.then(|| RefEnv {
+            program,
+            words: exe.uniform_block().iter().map(|f| f.to_bits()).collect(),
+            samplers: &samplers,
+        });
+        let (vertex_fn, fragment_fn): (VertexKernelFn, FragmentKernelFn) = match &reference {
+            Some(_) => (reference::vertex, reference::fragment),
+            None => (compiled.vertex, compiled.fragment),
+        };
         let env = KernelEnv {
             uniforms: exe.uniform_block().as_ptr(),
-            derived: scratch.derived.as_ptr(),
+            // The reference kernels find their interpreter state where the JIT's kernels
+            // find their prologue values.
+            derived: match &reference {
+                Some(r) => (r as *const RefEnv).cast(),
+                None => scratch.derived.as_ptr(),
+            },
             samplers: samplers.as_ptr(),
         };
         let vertex = VertexKernel {
-            func: compiled.vertex,
+            func: vertex_fn,
             n_inputs: program.vertex.inputs.len() as u32,
             n_outputs: program.vertex.outputs.len() as u32,
         };
         let fragment = FragmentKernel {
-            func: compiled.fragment,
+            func: fragment_fn,
             n_inputs: program.fragment.inputs.len() as u32,
             color_outputs: program.color_outputs,
             writes_depth: program.frag_depth_slot.is_some(),

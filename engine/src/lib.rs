@@ -97,6 +97,7 @@ pub mod output;
 pub mod pack;
 mod prepare;
 pub mod query;
+pub mod reference;
 pub mod state;
 pub mod texture;
 pub mod uniforms;

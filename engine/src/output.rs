@@ -116,6 +116,8 @@ pub(crate) struct Output {
     pub jit: Option<Arc<Jit>>,
     /// The context's precision tier.
     pub precision: Precision,
+    /// Draws shade on the reference interpreter (`crate::reference`).
+    pub reference: bool,
     pub scratch: Scratch,
     pub last_failure: Option<String>,
     pub loop_budget: i64,
@@ -128,6 +130,7 @@ impl Default for Output {
             renderer: None,
             jit: None,
             precision: Precision::Precise,
+            reference: false,
             scratch: Scratch::default(),
             last_failure: None,
             loop_budget: DEFAULT_LOOP_BUDGET,
