@@ -32,8 +32,12 @@ pub const GUARD_BAND: f64 = 32768.0;
 pub const COORD_LIMIT: f64 = 2.0 * GUARD_BAND;
 
 /// Clipped vertices must have `w` at least this large: it keeps `1/w` finite and the guard
-/// band planes (which scale with `w`) meaningful for vertices at the eye.
-pub const MIN_CLIP_W: f64 = 1e-20;
+/// band planes (which scale with `w`) meaningful for vertices at the eye. It is an absolute
+/// bound, so it must stay below any `w` a whole scene may legitimately have: clip
+/// coordinates scaled by 1e-30 are the same points and must draw the same pixels (test
+/// `tests/extremes/coords-tiny.shader_test`). At 1e-33, `1/w` and the attribute planes
+/// (`a/w`, f32 in the kernel) stay finite for attributes up to about 3e5.
+pub const MIN_CLIP_W: f64 = 1e-33;
 
 /// User clip planes (`GL_MAX_CLIP_PLANES`).
 pub const MAX_CLIP_PLANES: usize = 8;

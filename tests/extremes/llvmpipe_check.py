@@ -20,6 +20,7 @@ import tempfile
 RUNNER = "/usr/lib/x86_64-linux-gnu/piglit/bin/shader_runner"
 HERE = os.path.dirname(os.path.abspath(__file__))
 PROBE = re.compile(r"^(probe (?:all )?rgba?)\s+(.*)$")
+RELATIVE = re.compile(r"^relative probe rgba? \(([^)]*)\) \(([^)]*)\)")
 
 
 def run(path):
@@ -41,6 +42,11 @@ def main():
             m = PROBE.match(line)
             if line.startswith("# "):
                 comment = line[2:]
+            r = RELATIVE.match(line)
+            if r:
+                probes.append((n, comment, r.group(2).replace(",", " ")))
+                out.append("relative probe rgba (%s) (9, 9, 9, 9)" % r.group(1))
+                continue
             if not m:
                 out.append(line)
                 continue
