@@ -161,7 +161,11 @@ fn axis(s: f32, n: u32, wrap: Wrap, linear: bool, normalized: bool) -> (i64, i64
     let nf = n as f32;
     let ni = n as i64;
     let u = match (wrap, normalized) {
-        (Wrap::Repeat, true) => s * nf,
+        // GL 2.1 3.8.7: REPEAT ignores the integer part of s. Dropping it before scaling
+        // keeps the fraction's bits: s * n for s = 1e10 is off by whole texels in f32
+        // (3e10 is a multiple of 2048 away from an integer multiple of 3), and for
+        // s = 1e30 the texel index would saturate.
+        (Wrap::Repeat, true) => (s - s.floor()) * nf,
         (Wrap::MirroredRepeat, true) => {
             let f = s.floor();
             let fr = s - f;
