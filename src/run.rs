@@ -287,10 +287,7 @@ pub fn merge(files: &[PathBuf], out: &std::path::Path) -> ExitCode {
     if let Err(e) = results::write_json(out, &merged.value) {
         return usage_merge(e);
     }
-    match &merged.precision {
-        Some(p) => println!("{}, precision {p}", merged.counts),
-        None => println!("{}", merged.counts),
-    }
+    println!("{}", merged.counts);
     ExitCode::SUCCESS
 }
 
