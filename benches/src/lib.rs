@@ -9,6 +9,7 @@
 //! - [`tessera`]: [`tessera::TesseraGl`], the same scenes through Tessera's Rust API, with the
 //!   same GL calls in the same order as on llvmpipe.
 //! - [`renderer`]: the [`renderer::SceneRenderer`] trait all three implement, for harnesses.
+//! - [`accuracy`]: the precision tiers measured (`tessera-bench accuracy`, `docs/accuracy.md`).
 //! - [`compare`]: the side-by-side harness (`tessera-bench compare`) and its report.
 //! - [`rgba`], [`stats`]: images (PNG, comparison) and timing statistics shared by the renderers.
 //!
@@ -17,6 +18,7 @@
 //!
 //! Non-goals: rendering anything but the tutorial scenes; Mesa drivers other than llvmpipe.
 
+pub mod accuracy;
 pub mod compare;
 pub mod lavapipe;
 pub mod math;

@@ -16,6 +16,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 
 use clap::{Parser, Subcommand};
+use tessera_bench::accuracy::{self, trade::TradeEffort};
 use tessera_bench::compare::report::{self, Comparison};
 use tessera_bench::compare::{self, suite, Effort, PhaseResult};
 use tessera_bench::scene::TutorialSet;
@@ -58,6 +59,25 @@ enum Cmd {
         /// The Markdown report (the chart is written beside it as a PNG).
         #[arg(long, default_value = "docs/benchmarks.md")]
         out: PathBuf,
+    },
+    /// Measure the precision tiers (built-in errors, the scenes' speed/error trade, piglit
+    /// counts) and write docs/accuracy.md, docs/accuracy.json and docs/accuracy.png.
+    Accuracy {
+        /// Fewer samples, small frames, no piglit run (under a minute).
+        #[arg(long)]
+        quick: bool,
+        /// Skip the tutorial scenes.
+        #[arg(long)]
+        no_trade: bool,
+        /// Skip the piglit runs.
+        #[arg(long)]
+        no_piglit: bool,
+        /// The Markdown report (JSON and plot beside it).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Directory holding scene.json and the shaders.
+        #[arg(long, default_value_os_t = TutorialSet::default_dir())]
+        tutorial: PathBuf,
     },
     /// One thread count's workloads (run by `compare` in a child process).
     #[command(hide = true)]
@@ -209,6 +229,62 @@ fn rewrite_report(json: &Path, out: &Path) -> Result<(), String> {
     write_report(&c, out)
 }
 
+fn run_accuracy(
+    quick: bool,
+    no_trade: bool,
+    no_piglit: bool,
+    out: Option<PathBuf>,
+    tutorial: PathBuf,
+) -> Result<(), String> {
+    let trade = (!no_trade).then_some(if quick {
+        TradeEffort {
+            timing_size: (256, 256),
+            frames: 5,
+            reference_size: (64, 64),
+        }
+    } else {
+        TradeEffort {
+            timing_size: (1920, 1080),
+            frames: 15,
+            reference_size: (256, 256),
+        }
+    });
+    let opts = accuracy::Options {
+        samples: if quick { 1 << 14 } else { 1 << 18 },
+        trade,
+        piglit: !no_piglit && !quick,
+        tutorial,
+    };
+    let a = accuracy::run(&opts, machine(), utc_now(), |l| println!("{l}"))?;
+    let out = out.unwrap_or_else(|| {
+        PathBuf::from(if quick {
+            "out/accuracy-quick.md"
+        } else {
+            "docs/accuracy.md"
+        })
+    });
+    if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    }
+    let mut command = "cargo run --release -p tessera-bench -- accuracy".to_string();
+    if quick {
+        command.push_str(" --quick");
+    }
+    if !a.trade.is_empty() {
+        let png = out.with_extension("png");
+        if let Err(e) = accuracy::plot(&a, &png) {
+            eprintln!("tessera-bench: plot not drawn: {e}");
+        }
+    }
+    let json = out.with_extension("json");
+    let text = serde_json::to_string_pretty(&a).map_err(|e| e.to_string())?;
+    std::fs::write(&json, text).map_err(|e| format!("{}: {e}", json.display()))?;
+    std::fs::write(&out, accuracy::markdown(&a, &command))
+        .map_err(|e| format!("{}: {e}", out.display()))?;
+    println!("wrote {}, {}", out.display(), json.display());
+    Ok(())
+}
+
 fn main() -> ExitCode {
     let r = match Cli::parse().command {
         Cmd::Compare {
@@ -220,6 +296,13 @@ fn main() -> ExitCode {
             tutorial,
         } => run_compare(quick, &threads, out, json, no_suite, &tutorial),
         Cmd::Report { json, out } => rewrite_report(&json, &out),
+        Cmd::Accuracy {
+            quick,
+            no_trade,
+            no_piglit,
+            out,
+            tutorial,
+        } => run_accuracy(quick, no_trade, no_piglit, out, tutorial),
         Cmd::ComparePhase {
             threads,
             quick,

@@ -269,6 +269,17 @@ pub struct Prepared {
 }
 
 impl Prepared {
+    /// Chooses the JIT's precision tier for the following frames.
+    pub fn set_precision(&mut self, precision: tessera_engine::Precision) {
+        self.ctx.set_precision(precision);
+    }
+
+    /// Shades the following frames on the reference interpreter in f64 (about 100x slower;
+    /// for accuracy measurements on small images).
+    pub fn set_reference_shading(&mut self, on: bool) {
+        self.ctx.set_reference_shading(on);
+    }
+
     /// Sets the `time` uniform for the following frames (scenes without it ignore it).
     pub fn set_time(&mut self, time: f32) {
         self.time = time;

@@ -251,7 +251,8 @@ pub fn markdown(c: &Comparison, chart: &str) -> String {
 }
 
 /// Registers a TrueType font for the chart's text (plotters' `ab_glyph` needs one).
-fn register_font() -> Result<(), String> {
+/// Registers DejaVu Sans as plotters' `sans-serif` (once per process is enough).
+pub(crate) fn register_font() -> Result<(), String> {
     const CANDIDATES: [&str; 3] = [
         "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
         "/usr/share/fonts/TTF/DejaVuSans.ttf",

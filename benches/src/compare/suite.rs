@@ -97,6 +97,15 @@ pub fn tessera_binary() -> Result<PathBuf, String> {
 
 /// Runs `tessera run --jobs N FILES...` and reads its summary line.
 pub fn run_tessera(files: &[PathBuf], jobs: usize) -> Result<SuiteRun, String> {
+    run_tessera_with(files, jobs, &[])
+}
+
+/// [`run_tessera`] with further options for `tessera run` (`--precision fast`, say).
+pub fn run_tessera_with(
+    files: &[PathBuf],
+    jobs: usize,
+    options: &[&str],
+) -> Result<SuiteRun, String> {
     let bin = tessera_binary()?;
     let start = Instant::now();
     let out = Command::new(&bin)
@@ -105,6 +114,7 @@ pub fn run_tessera(files: &[PathBuf], jobs: usize) -> Result<SuiteRun, String> {
         .arg(jobs.to_string())
         .arg("--root")
         .arg(PIGLIT_DIR)
+        .args(options)
         .args(files)
         .stdin(Stdio::null())
         .output()

@@ -162,6 +162,11 @@ pub(crate) mod coeffs {
     }
 }
 
+// The largest reduced argument the trigonometric polynomials see: pi/4 plus the slack of
+// `k = nearest(f32(x 2/pi))`, up to half an ulp of `x 2/pi` times pi/2, which is at most
+// pi/4 while |x 2/pi| < 2^24 (the clamp only bites beyond that).
+const TRIG_R_MAX: f32 = 1.5708;
+
 // pi/2 in three parts; the first two have short mantissas so `k * part` is exact for
 // |k| < 2^15 even without FMA (Cody and Waite; the split is the one Cephes uses).
 const PIO2_A: f32 = 1.5703125;
@@ -232,6 +237,15 @@ impl Emit<'_, '_> {
         let hi = self.c(hi);
         let x = pmax(self.b, x, lo);
         pmin(self.b, x, hi)
+    }
+
+    /// `x` limited to `[lo, hi]`, NaN staying NaN (two compares and blends).
+    fn clamp_keep_nan(&mut self, x: Value, lo: f32, hi: f32) -> Value {
+        let (lo, hi) = (self.c(lo), self.c(hi));
+        let above = self.b.ins().fcmp(FloatCC::GreaterThan, x, hi);
+        let x = self.blend(above, hi, x);
+        let below = self.b.ins().fcmp(FloatCC::LessThan, x, lo);
+        self.blend(below, lo, x)
     }
 
     /// `x ^ sign` where `sign` holds sign bits.
@@ -398,6 +412,11 @@ impl Emit<'_, '_> {
         let r = self.fma(nk, b, r);
         // The fast tier's reduction stops at two parts: an absolute error of |k| 7.5e-8.
         let r = if self.fast() { r } else { self.fma(nk, c, r) };
+        // Beyond |x 2/pi| = 2^24 the f32 `k` is no longer the nearest integer and `r` can be
+        // far outside [-pi/4, pi/4], where the polynomials explode (sin(1e10) came out as
+        // 2e20). Bounding `r` keeps every result in [-1, 1] (accuracy is gone there anyway:
+        // the reduction is not Payne-Hanek); NaN (from infinite or NaN x) passes through.
+        let r = self.clamp_keep_nan(r, -TRIG_R_MAX, TRIG_R_MAX);
         let q = self.b.ins().x86_cvtt2dq(types::I32X4, k);
         let u = self.b.ins().fmul(r, r);
         let ps = self.poly(u, &coeffs::SIN, &coeffs::fast::SIN);
@@ -431,7 +450,10 @@ impl Emit<'_, '_> {
         let two = self.ci(2, types::I32X4);
         let neg = self.b.ins().band(q, two);
         let sign = self.b.ins().ishl_imm_u(neg, 30);
-        self.xor_sign(r, sign)
+        let r = self.xor_sign(r, sign);
+        // Past |x| = 2^24 pi/2 the reduced argument reaches pi/2, where the polynomials
+        // overshoot 1 slightly (by 2e-6, or 3e-3 in the fast tier).
+        self.clamp_keep_nan(r, -1.0, 1.0)
     }
 
     /// sin x.
