@@ -110,9 +110,12 @@ fn light_face(s: &mut String, l: &LightingKey, face: usize) {
                 line!(s, "        float d = length(VP);");
                 line!(s, "        VP = VP / d;");
                 if *attenuation {
+                    // GL allows all three coefficients to be 0: 1 / 0 = inf would turn the
+                    // terms that are 0 (inf * 0) into NaN and the whole colour with them.
+                    // The largest float saturates the others and keeps those at 0.
                     line!(
                         s,
-                        "        float att = 1.0 / ({ls}.constantAttenuation + d * ({ls}.linearAttenuation + d * {ls}.quadraticAttenuation));"
+                        "        float att = min(1.0 / ({ls}.constantAttenuation + d * ({ls}.linearAttenuation + d * {ls}.quadraticAttenuation)), 3.4028235e38);"
                     );
                 } else {
                     line!(s, "        float att = 1.0;");

@@ -1,0 +1,701 @@
+//! The stability suite at numerical extremes (`tests/extremes/README.md` lists every case
+//! with its promise, what the GLSL 1.20 / GL 2.1 specifications say and what llvmpipe does).
+//!
+//! - The `.shader_test` files of `tests/extremes/` through the `tessera` binary, as a user
+//!   runs them: every file passes under the precise tier; under the fast tier the results
+//!   are those `tests/extremes/expected-fast.txt` lists.
+//! - What piglit's shader_runner cannot set up, through the engine API: GL lighting state
+//!   at its extremes (fixed function and the tutorial's per-pixel shaders, against GL 2.1
+//!   lighting computed in f64 here), depth ranges, every wrap mode at +-1e10 and mipmapped
+//!   1x1 and non-power-of-two textures under huge LOD biases. Each runs under both
+//!   precision tiers (`Precision::ALL`).
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+use tessera_engine::{gl, Context, Pixels, Precision};
+
+fn repo() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn tessera(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_tessera"))
+        .args(args)
+        .current_dir(repo())
+        .output()
+        .expect("run tessera")
+}
+
+fn text(o: &Output) -> String {
+    format!(
+        "status {:?}\nstdout:\n{}\nstderr:\n{}",
+        o.status.code(),
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    )
+}
+
+/// The number of `.shader_test` files in `tests/extremes/`.
+fn shader_test_count() -> usize {
+    std::fs::read_dir(repo().join("tests/extremes"))
+        .expect("tests/extremes")
+        .filter_map(Result::ok)
+        .filter(|e| e.path().extension().is_some_and(|x| x == "shader_test"))
+        .count()
+}
+
+/// Every `.shader_test` of `tests/extremes/` passes under the precise tier (the default):
+/// the promises written in each file's header hold.
+#[test]
+fn shader_tests_pass_under_the_precise_tier() {
+    let n = shader_test_count();
+    assert!(n >= 16, "only {n} shader tests in tests/extremes");
+    let o = tessera(&["run", "tests/extremes", "--quiet", "-v", "--timeout", "60"]);
+    assert!(o.status.success(), "{}", text(&o));
+    let want = format!("{n} passed, 0 failed, 0 skipped");
+    assert!(
+        String::from_utf8_lossy(&o.stdout).contains(&want),
+        "expected `{want}`\n{}",
+        text(&o)
+    );
+}
+
+/// Under the fast tier every file passes except those `expected-fast.txt` lists, which
+/// must fail (the fast tier's looser promises, and one fast-tier bug; see the README).
+#[test]
+fn shader_tests_under_the_fast_tier_match_expected_fast() {
+    let o = tessera(&[
+        "run",
+        "tests/extremes",
+        "--quiet",
+        "-v",
+        "--timeout",
+        "60",
+        "--precision",
+        "fast",
+        "--expect",
+        "tests/extremes/expected-fast.txt",
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(out.contains("precision fast"), "{}", text(&o));
+    assert!(out.contains(" 0 skipped"), "{}", text(&o));
+}
+
+// ---------------------------------------------------------------------------------------
+// Drawing and probing through the engine.
+
+/// Window side of the engine tests.
+const W: u32 = 64;
+
+fn ctx(p: Precision) -> Context {
+    let mut ctx = Context::with_framebuffer(W, W, true);
+    ctx.set_precision(p);
+    ctx.clear_color(0.0, 0.0, 0.0, 1.0);
+    ctx.clear(gl::COLOR_BUFFER_BIT | gl::DEPTH_BUFFER_BIT);
+    ctx
+}
+
+fn px(ctx: &Context, x: u32, y: u32) -> [u8; 4] {
+    let v = ctx.read_pixels_rgba8(x, y, 1, 1);
+    [v[0], v[1], v[2], v[3]]
+}
+
+fn draw_ok(ctx: &mut Context, what: &str) {
+    assert_eq!(ctx.last_draw_failure(), None, "{what}");
+    assert_eq!(ctx.get_error(), None, "{what}");
+}
+
+/// NDC coordinate of the centre of pixel `i`.
+fn centre(i: u32) -> f32 {
+    ((i as f64 + 0.5) / W as f64 * 2.0 - 1.0) as f32
+}
+
+/// Compiles and links a program; panics with the logs on failure.
+fn program(ctx: &mut Context, vs: &str, fs: &str) -> u32 {
+    let p = ctx.create_program();
+    for (ty, src) in [(gl::VERTEX_SHADER, vs), (gl::FRAGMENT_SHADER, fs)] {
+        let s = ctx.create_shader(ty);
+        ctx.shader_source(s, &[src]);
+        ctx.compile_shader(s);
+        assert_eq!(
+            ctx.get_shader_iv(s, gl::COMPILE_STATUS),
+            Some(1),
+            "{}",
+            ctx.get_shader_info_log(s)
+        );
+        ctx.attach_shader(p, s);
+    }
+    ctx.link_program(p);
+    assert_eq!(
+        ctx.get_program_iv(p, gl::LINK_STATUS),
+        Some(1),
+        "{}",
+        ctx.get_program_info_log(p)
+    );
+    p
+}
+
+fn tutorial(name: &str) -> String {
+    let path = repo().join("shaders/tutorial").join(name);
+    std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+/// The 8-bit value GL stores for colour component `v` (clamped, rounded).
+fn unorm8(v: f64) -> u8 {
+    (v.clamp(0.0, 1.0) * 255.0).round() as u8
+}
+
+fn assert_rgba(what: &str, got: [u8; 4], want: [f64; 4], tol: u8) {
+    let w = want.map(unorm8);
+    let ok = got.iter().zip(&w).all(|(&g, &w)| g.abs_diff(w) <= tol);
+    assert!(
+        ok,
+        "{what}: got {got:?}, want {w:?} (from {want:?}, tolerance {tol}/255)"
+    );
+}
+
+/// Tolerance in 1/255 steps: the precise tier's results differ from the f64 reference by
+/// f32 rounding only (one step where the reference falls near a rounding boundary); the
+/// fast tier's polynomials (up to 1e-4 relative, times 128 through a pow(x, 128)) allow 2.
+fn tolerance(p: Precision) -> u8 {
+    match p {
+        Precision::Precise => 1,
+        Precision::Fast => 2,
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// Lighting: GL 2.1 equation 2.1 in f64.
+
+type V3 = [f64; 3];
+
+fn dot(a: V3, b: V3) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+fn sub(a: V3, b: V3) -> V3 {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+fn add(a: V3, b: V3) -> V3 {
+    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
+}
+
+fn len(a: V3) -> f64 {
+    dot(a, a).sqrt()
+}
+
+fn unit(a: V3) -> V3 {
+    let l = len(a);
+    [a[0] / l, a[1] / l, a[2] / l]
+}
+
+/// One light's state, in eye coordinates.
+#[derive(Clone, Copy, Debug)]
+struct Light {
+    ambient: V3,
+    diffuse: V3,
+    specular: V3,
+    position: [f64; 4],
+    spot_direction: V3,
+    spot_exponent: f64,
+    spot_cutoff: f64,
+    attenuation: V3,
+}
+
+const LIGHT: Light = Light {
+    ambient: [0.2, 0.15, 0.1],
+    diffuse: [1.0, 0.9, 0.8],
+    specular: [0.9, 0.9, 1.0],
+    position: [0.2, 0.3, 0.8, 1.0],
+    spot_direction: [0.0, 0.0, -1.0],
+    spot_exponent: 0.0,
+    spot_cutoff: 180.0,
+    attenuation: [1.0, 0.0, 0.0],
+};
+
+/// Material (front), alpha 1.
+#[derive(Clone, Copy, Debug)]
+struct Material {
+    ambient: V3,
+    diffuse: V3,
+    specular: V3,
+    shininess: f64,
+}
+
+const MATERIAL: Material = Material {
+    ambient: [0.3, 0.2, 0.1],
+    diffuse: [0.8, 0.6, 0.4],
+    specular: [0.5, 0.4, 0.3],
+    shininess: 20.0,
+};
+
+/// GL's default light model ambient.
+const MODEL_AMBIENT: V3 = [0.2, 0.2, 0.2];
+
+/// Mesa's `gl_LightSource[i].spotCosCutoff`: cos(cutoff) rounded to f32, at least 0.
+fn spot_cos_cutoff(l: &Light) -> f64 {
+    (l.spot_cutoff.to_radians().cos() as f32).max(0.0) as f64
+}
+
+/// `gl_LightSource[i].halfVector`: Mesa's infinite-viewer half vector,
+/// normalize(normalize(P.xyz) + (0, 0, 1)), also for positional lights.
+fn half_vector(l: &Light) -> V3 {
+    let p = unit([l.position[0], l.position[1], l.position[2]]);
+    unit(add(p, [0.0, 0.0, 1.0]))
+}
+
+/// The fixed-function colour (GL 2.1 eq. 2.1, infinite viewer, one light) of a vertex at
+/// eye position `v` with eye normal `n`, clamped. Where GL leaves it open, the values this
+/// suite promises: a light at the vertex (VP undefined) keeps its ambient term and loses
+/// its diffuse and specular terms (n . VP taken as 0), and a spot light there contributes
+/// nothing; a zero normal gives n . VP = 0; with every attenuation coefficient 0 the
+/// attenuation is the largest f32 (1/0 would make inf * 0 = NaN of the terms that are 0),
+/// so every term that is not 0 saturates.
+fn fixed_function(v: V3, n: V3, l: &Light, m: &Material) -> [f64; 4] {
+    let mut c = [0.0; 3];
+    for k in 0..3 {
+        c[k] = m.ambient[k] * MODEL_AMBIENT[k];
+    }
+    let p = l.position;
+    let to = sub([p[0] / p[3], p[1] / p[3], p[2] / p[3]], v);
+    let d = len(to);
+    let k = l.attenuation;
+    let att = (1.0 / (k[0] + k[1] * d + k[2] * d * d)).min(f32::MAX as f64);
+    let at_light = d == 0.0;
+    let vp = if at_light { [0.0; 3] } else { unit(to) };
+    let spot = if l.spot_cutoff == 180.0 {
+        1.0
+    } else if at_light {
+        0.0
+    } else {
+        let s = -dot(vp, unit(l.spot_direction));
+        if s >= spot_cos_cutoff(l) {
+            if l.spot_exponent == 0.0 {
+                1.0
+            } else {
+                s.powf(l.spot_exponent)
+            }
+        } else {
+            0.0
+        }
+    };
+    let ndotl = dot(n, vp).max(0.0);
+    let h = unit(add(vp, [0.0, 0.0, 1.0]));
+    let spec = if ndotl > 0.0 {
+        if m.shininess == 0.0 {
+            1.0
+        } else {
+            dot(n, h).max(0.0).powf(m.shininess)
+        }
+    } else {
+        0.0
+    };
+    for k in 0..3 {
+        let a = m.ambient[k] * l.ambient[k];
+        let dd = ndotl * m.diffuse[k] * l.diffuse[k];
+        let s = spec * m.specular[k] * l.specular[k];
+        // att * spot is at most FLT_MAX: the terms that are 0 stay 0.
+        let f = att * spot;
+        c[k] += if a + dd == 0.0 { 0.0 } else { f * (a + dd) };
+        c[k] += if s == 0.0 { 0.0 } else { f * s };
+    }
+    [c[0], c[1], c[2], 1.0].map(|x| x.clamp(0.0, 1.0))
+}
+
+/// `pointlight_pixel` / `spotlight_pixel` of the tutorial at one point (points take their
+/// vertex's varyings: no interpolation), in f64 as the shaders compute it: per vertex
+/// normal = normalize(N), lightDir = normalize(L - V), dist = |L - V|; per fragment n =
+/// normalize(normal), NdotL = max(n . normalize(lightDir), 0), and if NdotL > 0 (and, for
+/// the spot shader, spotEffect > spotCosCutoff) the attenuated ambient, diffuse and
+/// specular terms (pow(max(n . H, 0), shininess), H the built-in half vector).
+/// The NaN of normalize(0) (promised by glsl-normalize-zero.shader_test) reaches
+/// max(NaN, 0), which is 0 here (GLSL's max is `x < y ? y : x`; Tessera and llvmpipe
+/// give 0): the lit terms drop and only the global ambient term remains. pow(0, 0) = 1
+/// (glsl-pow-edges.shader_test). An infinite attenuation makes every lit term that is not 0
+/// infinite: 1 after the clamp (all of them are positive here).
+fn tutorial_pixel(v: V3, n: V3, l: &Light, m: &Material, spot_shader: bool) -> [f64; 4] {
+    let mut c = [0.0; 4];
+    for k in 0..3 {
+        c[k] = MODEL_AMBIENT[k] * m.ambient[k];
+    }
+    c[3] = 1.0;
+    let nn = unit(n);
+    let p = l.position;
+    let aux = sub([p[0], p[1], p[2]], v);
+    let dist = len(aux);
+    let ld = unit(aux);
+    let ndotl = dot(nn, ld);
+    // NaN > 0 is false: max(NaN, 0) = 0.
+    let ndotl = if ndotl > 0.0 { ndotl } else { 0.0 };
+    if ndotl > 0.0 {
+        let mut spot = 1.0;
+        if spot_shader {
+            let se = dot(unit(l.spot_direction), unit([-ld[0], -ld[1], -ld[2]]));
+            if se <= spot_cos_cutoff(l) {
+                return c.map(|x| x.clamp(0.0, 1.0));
+            }
+            spot = if l.spot_exponent == 0.0 {
+                1.0
+            } else {
+                se.powf(l.spot_exponent)
+            };
+        }
+        let k = l.attenuation;
+        let att = spot / (k[0] + k[1] * dist + k[2] * dist * dist);
+        let ndoth = dot(nn, half_vector(l)).max(0.0);
+        let specf = if m.shininess == 0.0 {
+            1.0
+        } else {
+            ndoth.powf(m.shininess)
+        };
+        for k in 0..3 {
+            let d = m.diffuse[k] * l.diffuse[k];
+            let a = m.ambient[k] * l.ambient[k];
+            let s = m.specular[k] * l.specular[k] * specf;
+            c[k] += att * (d * ndotl + a) + att * s;
+        }
+        // diffuse.a * NdotL + ambient.a, and the specular alpha: 1 + ... only grows.
+        c[3] += att * (ndotl + 1.0) + att * specf;
+    }
+    c.map(|x| if x.is_nan() { 0.0 } else { x.clamp(0.0, 1.0) })
+}
+
+/// Loads a light and the material into GL state. The light's position and spot
+/// direction go through the current modelview, which is the identity here.
+fn set_lighting(ctx: &mut Context, l: &Light, m: &Material) {
+    let f4 = |v: V3| [v[0] as f32, v[1] as f32, v[2] as f32, 1.0];
+    ctx.light_fv(gl::LIGHT0, gl::AMBIENT, &f4(l.ambient));
+    ctx.light_fv(gl::LIGHT0, gl::DIFFUSE, &f4(l.diffuse));
+    ctx.light_fv(gl::LIGHT0, gl::SPECULAR, &f4(l.specular));
+    ctx.light_fv(gl::LIGHT0, gl::POSITION, &l.position.map(|x| x as f32));
+    ctx.light_fv(
+        gl::LIGHT0,
+        gl::SPOT_DIRECTION,
+        &l.spot_direction.map(|x| x as f32),
+    );
+    ctx.light_f(gl::LIGHT0, gl::SPOT_EXPONENT, l.spot_exponent as f32);
+    ctx.light_f(gl::LIGHT0, gl::SPOT_CUTOFF, l.spot_cutoff as f32);
+    ctx.light_f(gl::LIGHT0, gl::CONSTANT_ATTENUATION, l.attenuation[0] as f32);
+    ctx.light_f(gl::LIGHT0, gl::LINEAR_ATTENUATION, l.attenuation[1] as f32);
+    ctx.light_f(gl::LIGHT0, gl::QUADRATIC_ATTENUATION, l.attenuation[2] as f32);
+    ctx.material_fv(gl::FRONT_AND_BACK, gl::AMBIENT, &f4(m.ambient));
+    ctx.material_fv(gl::FRONT_AND_BACK, gl::DIFFUSE, &f4(m.diffuse));
+    ctx.material_fv(gl::FRONT_AND_BACK, gl::SPECULAR, &f4(m.specular));
+    ctx.material_f(gl::FRONT_AND_BACK, gl::SHININESS, m.shininess as f32);
+    assert_eq!(ctx.get_error(), None, "lighting state {l:?} {m:?}");
+}
+
+/// The points the lighting tests draw: pixel (x, y), eye z (identity matrices: eye
+/// coordinates are NDC) and object normal. The depths differ, so a light at one point
+/// lights the others from above or below; the last normal faces away from the usual light.
+const POINTS: [(u32, u32, f64, V3); 9] = [
+    (5, 7, -0.3, [0.0, 0.0, 1.0]),
+    (20, 40, 0.1, [0.0, 0.0, 1.0]),
+    (33, 33, 0.0, [0.0, 0.0, 1.0]),
+    (50, 12, 0.4, [0.0, 0.0, 1.0]),
+    (60, 58, -0.6, [0.0, 0.0, 1.0]),
+    (41, 22, -0.2, [0.3, -0.2, 0.93]),
+    (12, 52, -0.1, [-0.5, 0.1, 0.86]),
+    (28, 9, 0.3, [0.0, 0.6, 0.8]),
+    (45, 45, -0.4, [0.0, 0.0, -1.0]),
+];
+
+/// Points for the spot light just above z = 0 looking along +x: near y = 0, so that the
+/// spot factor (cos)^128 spans 0 to 0.9 for x > 0; x < 0 is outside a 90-degree cone.
+const SPOT_POINTS: [(u32, u32, f64, V3); 9] = [
+    (40, 32, 0.0, [0.0, 0.0, 1.0]),
+    (50, 31, 0.0, [0.0, 0.0, 1.0]),
+    (60, 32, -0.02, [0.0, 0.0, 1.0]),
+    (63, 33, 0.01, [0.0, 0.0, 1.0]),
+    (45, 36, 0.0, [0.2, 0.0, 0.98]),
+    (34, 32, -0.1, [0.0, 0.0, 1.0]),
+    (32, 32, 0.0, [0.0, 0.0, 1.0]),
+    (10, 32, 0.0, [0.0, 0.0, 1.0]),
+    (20, 30, -0.3, [0.0, 0.0, 1.0]),
+];
+
+/// Eye position of a point.
+fn eye_of(x: u32, y: u32, z: f64) -> V3 {
+    [centre(x) as f64, centre(y) as f64, z]
+}
+
+/// How the lighting is evaluated.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Shading {
+    /// GL's fixed-function pipeline (the engine's generated shaders).
+    Fixed,
+    /// The tutorial's `pointlight_pixel` shaders.
+    PointPixel,
+    /// The tutorial's `spotlight_pixel` shaders.
+    SpotPixel,
+}
+
+const PATHS: [Shading; 3] = [Shading::Fixed, Shading::PointPixel, Shading::SpotPixel];
+
+/// Draws `points` (pixel, object normal) as GL_POINTS with light `l` and material `m` on
+/// `path` under precision `prec`, after `setup` (matrices, GL_NORMALIZE), and checks each
+/// pixel against `reference(eye position, eye normal)`.
+#[allow(clippy::too_many_arguments)]
+fn check_lighting(
+    what: &str,
+    prec: Precision,
+    path: Shading,
+    l: &Light,
+    m: &Material,
+    points: &[(u32, u32, f64, V3)],
+    setup: impl Fn(&mut Context),
+    reference: impl Fn(V3, V3) -> [f64; 4],
+) {
+    let mut ctx = ctx(prec);
+    set_lighting(&mut ctx, l, m);
+    ctx.enable(gl::LIGHTING);
+    ctx.enable(gl::LIGHT0);
+    match path {
+        Shading::Fixed => {}
+        Shading::PointPixel | Shading::SpotPixel => {
+            let base = if path == Shading::PointPixel {
+                "pointlight_pixel"
+            } else {
+                "spotlight_pixel"
+            };
+            let p = program(
+                &mut ctx,
+                &tutorial(&format!("{base}.vert")),
+                &tutorial(&format!("{base}.frag")),
+            );
+            ctx.use_program(p);
+        }
+    }
+    setup(&mut ctx);
+    ctx.begin(gl::POINTS);
+    for &(x, y, z, n) in points {
+        ctx.normal_3f(n[0] as f32, n[1] as f32, n[2] as f32);
+        ctx.vertex_3f(centre(x), centre(y), z as f32);
+    }
+    ctx.end();
+    draw_ok(&mut ctx, what);
+    for &(x, y, z, n) in points {
+        let want = reference(eye_of(x, y, z), n);
+        assert!(want.iter().all(|c| c.is_finite()), "{what}: reference {want:?}");
+        assert_rgba(
+            &format!("{what}, {path:?}, {prec}, point at ({x}, {y}) normal {n:?}"),
+            px(&ctx, x, y),
+            want,
+            tolerance(prec),
+        );
+    }
+}
+
+/// The reference of `path` for light `l` and material `m`.
+fn reference_of(path: Shading, l: Light, m: Material) -> impl Fn(V3, V3) -> [f64; 4] {
+    move |v, n| match path {
+        Shading::Fixed => fixed_function(v, n, &l, &m),
+        Shading::PointPixel => tutorial_pixel(v, n, &l, &m, false),
+        Shading::SpotPixel => tutorial_pixel(v, n, &l, &m, true),
+    }
+}
+
+/// Shininess 0 (every lit point gets the full specular term: x^0 = 1, also for
+/// n . h = 0, as the fixed-function generator's `ff_pow` and GLSL's pow(x, 0) = 1 do) and
+/// 128 (GL's largest, a narrow highlight), fixed function and per-pixel, both tiers,
+/// within 1/255 (precise) or 2/255 (fast) of GL's equation in f64.
+#[test]
+fn shininess_0_and_128() {
+    for prec in Precision::ALL {
+        for shininess in [0.0, 128.0] {
+            let m = Material {
+                shininess,
+                ..MATERIAL
+            };
+            for path in PATHS {
+                check_lighting(
+                    &format!("shininess {shininess}"),
+                    prec,
+                    path,
+                    &LIGHT,
+                    &m,
+                    &POINTS,
+                    |_| {},
+                    reference_of(path, LIGHT, m),
+                );
+            }
+        }
+    }
+}
+
+/// Spot exponent 128 (GL's largest) with a cutoff of 90 degrees (the widest cone; Mesa's
+/// spotCosCutoff = max(cos 90, 0) = 6e-17 in f32) and 180 (not a spot light: the exponent
+/// is ignored). The light sits just above the plane looking along +x, so points with
+/// x > 0 are inside the 90-degree cone (with (cos)^128 from 0 to 0.9) and points with
+/// x < 0 outside. Both tiers, 1/255 (precise) or 2/255 (fast).
+#[test]
+fn spot_exponent_128_cutoff_90_and_180() {
+    for prec in Precision::ALL {
+        for cutoff in [90.0, 180.0] {
+            let l = Light {
+                position: [0.0, 0.0, 0.05, 1.0],
+                spot_direction: [1.0, 0.0, 0.0],
+                spot_exponent: 128.0,
+                spot_cutoff: cutoff,
+                ..LIGHT
+            };
+            for path in PATHS {
+                check_lighting(
+                    &format!("spot exponent 128, cutoff {cutoff}"),
+                    prec,
+                    path,
+                    &l,
+                    &MATERIAL,
+                    &SPOT_POINTS,
+                    |_| {},
+                    reference_of(path, l, MATERIAL),
+                );
+            }
+        }
+    }
+}
+
+/// Every attenuation coefficient 0 (GL allows it; 1 / 0 is infinite): no NaN. Fixed
+/// function: every term that is not 0 saturates, the others stay 0 (the attenuation is
+/// the largest f32, see `fixed_function`), so a point facing the light is white where
+/// all terms are positive. Per-pixel: the shader's own arithmetic, inf * (positive terms)
+/// = inf, 1 after the clamp. Both tiers.
+#[test]
+fn attenuation_all_zero() {
+    for prec in Precision::ALL {
+        // A light ambient of 0 in green: inf * 0 where nothing else lights that channel.
+        let l = Light {
+            attenuation: [0.0, 0.0, 0.0],
+            ambient: [0.2, 0.0, 0.1],
+            ..LIGHT
+        };
+        for path in PATHS {
+            check_lighting(
+                "attenuation 0 0 0",
+                prec,
+                path,
+                &l,
+                &MATERIAL,
+                &POINTS,
+                |_| {},
+                reference_of(path, l, MATERIAL),
+            );
+        }
+    }
+}
+
+/// A positional light exactly at a vertex (distance 0, direction 0 / 0): no NaN. Fixed
+/// function: the vertex keeps the global ambient and the light's attenuated ambient term
+/// (1 / k0), the diffuse and specular terms drop; a spot light there contributes nothing.
+/// Per-pixel: lightDir = normalize(0) = NaN, max(NaN, 0) = 0, only the global ambient
+/// term. The other points are lit normally. Both tiers.
+#[test]
+fn light_at_the_vertex() {
+    for prec in Precision::ALL {
+        for spot in [false, true] {
+            let (x, y, z, _) = POINTS[2];
+            let v = eye_of(x, y, z);
+            let l = Light {
+                position: [v[0], v[1], v[2], 1.0],
+                attenuation: [0.5, 0.2, 0.1],
+                spot_cutoff: if spot { 60.0 } else { 180.0 },
+                spot_exponent: if spot { 2.0 } else { 0.0 },
+                ..LIGHT
+            };
+            for path in PATHS {
+                check_lighting(
+                    &format!("light at the vertex, spot {spot}"),
+                    prec,
+                    path,
+                    &l,
+                    &MATERIAL,
+                    &POINTS,
+                    |_| {},
+                    reference_of(path, l, MATERIAL),
+                );
+            }
+        }
+    }
+}
+
+/// A zero normal, with and without GL_NORMALIZE: no NaN. Fixed function: n . VP = 0, so
+/// only the ambient terms remain (GL's equation as written; with GL_NORMALIZE,
+/// normalize(0) = NaN and max(NaN, 0) = 0 give the same). Per-pixel: normal = NaN, the
+/// global ambient term only. Both tiers.
+#[test]
+fn zero_normal() {
+    let zero: Vec<(u32, u32, f64, V3)> = POINTS
+        .iter()
+        .map(|&(x, y, z, _)| (x, y, z, [0.0; 3]))
+        .collect();
+    for prec in Precision::ALL {
+        for normalize in [false, true] {
+            for path in PATHS {
+                check_lighting(
+                    &format!("zero normal, GL_NORMALIZE {normalize}"),
+                    prec,
+                    path,
+                    &LIGHT,
+                    &MATERIAL,
+                    &zero,
+                    |ctx| {
+                        if normalize {
+                            ctx.enable(gl::NORMALIZE);
+                        }
+                    },
+                    |v, n| match path {
+                        Shading::Fixed => fixed_function(v, n, &LIGHT, &MATERIAL),
+                        // Only the global ambient term.
+                        _ => {
+                            let a = MATERIAL.ambient;
+                            [
+                                a[0] * MODEL_AMBIENT[0],
+                                a[1] * MODEL_AMBIENT[1],
+                                a[2] * MODEL_AMBIENT[2],
+                                1.0,
+                            ]
+                        }
+                    },
+                );
+            }
+        }
+    }
+}
+
+/// A non-invertible modelview (glScale(1, 1, 0)): gl_NormalMatrix has no inverse to come
+/// from. Promise: it is the identity (Mesa's rule: `_math_matrix_analyse` falls back to
+/// the identity inverse), so normals pass unchanged; eye positions are flattened to
+/// z = 0, and the light, set before the scale, is unchanged. No NaN,
+/// no crash, the same colours as with an identity modelview. With GL_NORMALIZE too. Both
+/// tiers.
+#[test]
+fn singular_modelview() {
+    for prec in Precision::ALL {
+        for normalize in [false, true] {
+            for path in PATHS {
+                check_lighting(
+                    &format!("glScale(1, 1, 0), GL_NORMALIZE {normalize}"),
+                    prec,
+                    path,
+                    &LIGHT,
+                    &MATERIAL,
+                    &POINTS,
+                    |ctx| {
+                        ctx.matrix_mode(gl::MODELVIEW);
+                        ctx.scale_f(1.0, 1.0, 0.0);
+                        if normalize {
+                            ctx.enable(gl::NORMALIZE);
+                        }
+                    },
+                    {
+                        let r = reference_of(path, LIGHT, MATERIAL);
+                        move |v: V3, n: V3| r([v[0], v[1], 0.0], n)
+                    },
+                );
+            }
+        }
+    }
+}
