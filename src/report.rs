@@ -750,6 +750,16 @@ pub fn cli(files: &[PathBuf], tiers: Vec<Precision>, json: bool) -> ExitCode {
             return ExitCode::from(2);
         }
     };
+    // The first compile in a process pays one-time costs (code memory, lazily built tables)
+    // several times a small program's compile: compiling the first program once on a JIT
+    // whose results are thrown away keeps them out of the times reported.
+    if let (Some(first), Ok(warm)) = (inputs.first(), Jit::new(JitOptions::default())) {
+        if let Ok(p) = link(first) {
+            for &t in &tiers {
+                let _ = warm.compile_with(&p, t);
+            }
+        }
+    }
     let mut ok = true;
     let mut reports = Vec::new();
     for input in &inputs {

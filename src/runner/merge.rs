@@ -24,8 +24,6 @@ pub struct Merged {
     pub duplicates: Vec<String>,
     /// Counts of the merged tests.
     pub counts: Counts,
-    /// The precision tier of the inputs that name one.
-    pub precision: Option<String>,
 }
 
 /// Merges the files.
@@ -104,7 +102,6 @@ pub fn merge(files: &[impl AsRef<Path>]) -> Result<Merged, String> {
         value: Value::Object(out),
         duplicates,
         counts,
-        precision: precision.map(|(t, _)| t),
     })
 }
 
@@ -168,7 +165,6 @@ mod tests {
         );
         let m = merge(&[&f1, &a, &f2]).expect("same tier, and one file without a tier");
         assert_eq!(m.value[PRECISION_KEY], "fast");
-        assert_eq!(m.precision.as_deref(), Some("fast"));
         let err = merge(&[&f1, &p1]).err().expect("mixed tiers are refused");
         assert!(
             err.contains("different precision tiers") && err.contains("p1.json"),
