@@ -378,9 +378,17 @@ fn set_lighting(ctx: &mut Context, l: &Light, m: &Material) {
     );
     ctx.light_f(gl::LIGHT0, gl::SPOT_EXPONENT, l.spot_exponent as f32);
     ctx.light_f(gl::LIGHT0, gl::SPOT_CUTOFF, l.spot_cutoff as f32);
-    ctx.light_f(gl::LIGHT0, gl::CONSTANT_ATTENUATION, l.attenuation[0] as f32);
+    ctx.light_f(
+        gl::LIGHT0,
+        gl::CONSTANT_ATTENUATION,
+        l.attenuation[0] as f32,
+    );
     ctx.light_f(gl::LIGHT0, gl::LINEAR_ATTENUATION, l.attenuation[1] as f32);
-    ctx.light_f(gl::LIGHT0, gl::QUADRATIC_ATTENUATION, l.attenuation[2] as f32);
+    ctx.light_f(
+        gl::LIGHT0,
+        gl::QUADRATIC_ATTENUATION,
+        l.attenuation[2] as f32,
+    );
     ctx.material_fv(gl::FRONT_AND_BACK, gl::AMBIENT, &f4(m.ambient));
     ctx.material_fv(gl::FRONT_AND_BACK, gl::DIFFUSE, &f4(m.diffuse));
     ctx.material_fv(gl::FRONT_AND_BACK, gl::SPECULAR, &f4(m.specular));
@@ -479,7 +487,10 @@ fn check_lighting(
     draw_ok(&mut ctx, what);
     for &(x, y, z, n) in points {
         let want = reference(eye_of(x, y, z), n);
-        assert!(want.iter().all(|c| c.is_finite()), "{what}: reference {want:?}");
+        assert!(
+            want.iter().all(|c| c.is_finite()),
+            "{what}: reference {want:?}"
+        );
         assert_rgba(
             &format!("{what}, {path:?}, {prec}, point at ({x}, {y}) normal {n:?}"),
             px(&ctx, x, y),
@@ -696,6 +707,420 @@ fn singular_modelview() {
                     },
                 );
             }
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// Depth range.
+
+/// Draws a quad over pixel columns [x0, x1) at NDC depth `z`.
+fn column_quad(ctx: &mut Context, x0: u32, x1: u32, z: f32) {
+    let (l, r) = (
+        x0 as f32 / W as f32 * 2.0 - 1.0,
+        x1 as f32 / W as f32 * 2.0 - 1.0,
+    );
+    ctx.begin(gl::QUADS);
+    ctx.vertex_3f(l, -1.0, z);
+    ctx.vertex_3f(r, -1.0, z);
+    ctx.vertex_3f(r, 1.0, z);
+    ctx.vertex_3f(l, 1.0, z);
+    ctx.end();
+}
+
+/// The value a 24-bit depth buffer stores for window depth `d` (GL 2.1 2.12.1).
+fn depth24(d: f64) -> f64 {
+    let max = f64::from((1u32 << 24) - 1);
+    (d.clamp(0.0, 1.0) * max).round() / max
+}
+
+/// glDepthRange(0, 0), (1, 1), (1, 0) (reversed) and (0, 1), with quads at NDC z = -1 and
+/// 1 (on the near and far planes, which clipping keeps: -w <= z <= w is inclusive), -0.5
+/// and 0.5. GL 2.1 (2.12.1) defines every case: window z = n + (f - n)(z + 1) / 2.
+/// Promise (both tiers, exact to the 24-bit buffer's step): the stored depth is that value,
+/// `gl_FragCoord.z` is the same (red = its 8-bit value), `gl_DepthRange.diff` is f - n
+/// (green = diff / 2 + 1/2), and with the reversed range GL_LESS keeps the quad farther in
+/// NDC.
+#[test]
+fn depth_range_edges() {
+    const VS: &str = "void main() { gl_Position = gl_Vertex; }";
+    const FS: &str = "void main() {\n\
+        gl_FragColor = vec4(gl_FragCoord.z, gl_DepthRange.diff * 0.5 + 0.5, 0.0, 1.0);\n\
+        }";
+    let zs = [-1.0f32, -0.5, 0.5, 1.0];
+    for prec in Precision::ALL {
+        for (n, f) in [(0.0, 0.0), (1.0, 1.0), (1.0, 0.0), (0.0, 1.0)] {
+            let what = format!("glDepthRange({n}, {f}), {prec}");
+            let mut ctx = ctx(prec);
+            let p = program(&mut ctx, VS, FS);
+            ctx.use_program(p);
+            ctx.enable(gl::DEPTH_TEST);
+            ctx.depth_func(gl::ALWAYS);
+            ctx.depth_range(n, f);
+            for (i, &z) in zs.iter().enumerate() {
+                column_quad(&mut ctx, i as u32 * 16, i as u32 * 16 + 16, z);
+            }
+            draw_ok(&mut ctx, &what);
+            for (i, &z) in zs.iter().enumerate() {
+                let (x, y) = (i as u32 * 16 + 8, 30);
+                let want = n + (f - n) * (f64::from(z) + 1.0) / 2.0;
+                let got = f64::from(ctx.read_depth(x, y));
+                assert!(
+                    (got - depth24(want)).abs() <= 1e-7,
+                    "{what}: z = {z}: depth {got}, want {want}"
+                );
+                assert_rgba(
+                    &format!("{what}: z = {z}: gl_FragCoord.z, gl_DepthRange.diff"),
+                    px(&ctx, x, y),
+                    [want, (f - n) * 0.5 + 0.5, 0.0, 1.0],
+                    1,
+                );
+            }
+        }
+        // Reversed: the quad at NDC 0.5 lands at depth 0.25, in front of the one at -0.5.
+        let mut ctx = ctx(prec);
+        ctx.enable(gl::DEPTH_TEST);
+        ctx.depth_func(gl::LESS);
+        ctx.depth_range(1.0, 0.0);
+        ctx.color_3f(1.0, 0.0, 0.0);
+        column_quad(&mut ctx, 0, W, -0.5);
+        ctx.color_3f(0.0, 1.0, 0.0);
+        column_quad(&mut ctx, 0, W, 0.5);
+        draw_ok(&mut ctx, "reversed range");
+        assert_eq!(px(&ctx, 20, 20), [0, 255, 0, 255], "reversed range, {prec}");
+        // glDepthRange(0, 0) with GL_LESS: the second quad ties at 0 and fails.
+        let mut ctx = ctx_with_range(prec, 0.0, 0.0);
+        ctx.color_3f(1.0, 0.0, 0.0);
+        column_quad(&mut ctx, 0, W, 0.5);
+        ctx.color_3f(0.0, 1.0, 0.0);
+        column_quad(&mut ctx, 0, W, -0.5);
+        draw_ok(&mut ctx, "range (0, 0)");
+        assert_eq!(px(&ctx, 20, 20), [255, 0, 0, 255], "range (0, 0), {prec}");
+    }
+}
+
+fn ctx_with_range(prec: Precision, n: f64, f: f64) -> Context {
+    let mut ctx = ctx(prec);
+    ctx.enable(gl::DEPTH_TEST);
+    ctx.depth_func(gl::LESS);
+    ctx.depth_range(n, f);
+    ctx
+}
+
+// ---------------------------------------------------------------------------------------
+// Textures.
+
+/// The wrap modes of GL 2.1 with their names.
+const WRAPS: [(u32, &str); 5] = [
+    (gl::REPEAT, "REPEAT"),
+    (gl::CLAMP, "CLAMP"),
+    (gl::CLAMP_TO_EDGE, "CLAMP_TO_EDGE"),
+    (gl::CLAMP_TO_BORDER, "CLAMP_TO_BORDER"),
+    (gl::MIRRORED_REPEAT, "MIRRORED_REPEAT"),
+];
+
+const BORDER: [f64; 4] = [0.2, 0.4, 0.6, 0.8];
+
+/// Texels (index along s, or None for the border colour) and weights GL 2.1 (3.8.7, 3.8.8)
+/// gives coordinate `s` on an axis of `n` texels, in f64: REPEAT and MIRRORED_REPEAT
+/// act on the fractional part (the integer part is ignored), the clamps clamp s first;
+/// LINEAR takes floor(u - 1/2) and the next texel, REPEAT wraps their indices, CLAMP and
+/// CLAMP_TO_BORDER read the border outside [0, n), the others clamp the index.
+fn gl_axis(s: f64, n: usize, wrap: u32, linear: bool) -> Vec<(Option<usize>, f64)> {
+    let nf = n as f64;
+    let s = match wrap {
+        gl::REPEAT => s - s.floor(),
+        gl::MIRRORED_REPEAT => {
+            let f = s.floor();
+            if f.rem_euclid(2.0) == 0.0 {
+                s - f
+            } else {
+                1.0 - (s - f)
+            }
+        }
+        gl::CLAMP => s.clamp(0.0, 1.0),
+        gl::CLAMP_TO_EDGE => s.clamp(0.5 / nf, 1.0 - 0.5 / nf),
+        _ => s.clamp(-0.5 / nf, 1.0 + 0.5 / nf),
+    };
+    let u = s * nf;
+    let fix = |i: i64| -> Option<usize> {
+        match wrap {
+            gl::REPEAT => Some(i.rem_euclid(n as i64) as usize),
+            gl::CLAMP | gl::CLAMP_TO_BORDER => (0..n as i64).contains(&i).then_some(i as usize),
+            _ => Some(i.clamp(0, n as i64 - 1) as usize),
+        }
+    };
+    if linear {
+        let v = u - 0.5;
+        let i0 = v.floor();
+        let a = v - i0;
+        vec![(fix(i0 as i64), 1.0 - a), (fix(i0 as i64 + 1), a)]
+    } else {
+        let mut i = u.floor() as i64;
+        // CLAMP with NEAREST: s = 1 is the last texel, not the border.
+        if wrap == gl::CLAMP && i == n as i64 {
+            i -= 1;
+        }
+        vec![(fix(i), 1.0)]
+    }
+}
+
+/// A fragment shader sampling unit 0 at the uniform coordinate `st` (zero derivatives:
+/// lambda = -inf, the magnification filter).
+const SAMPLE_AT_FS: &str = "uniform sampler2D tex;\n\
+    uniform vec2 st;\n\
+    void main() { gl_FragColor = texture2D(tex, st); }";
+
+const PASS_VS: &str = "varying vec2 tc;\n\
+    void main() { gl_Position = gl_Vertex; tc = gl_MultiTexCoord0.xy; }";
+
+/// Draws the window-filling quad with texture coordinates [0, 1]^2.
+fn textured_window(ctx: &mut Context) {
+    ctx.begin(gl::QUADS);
+    for (x, y) in [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)] {
+        ctx.tex_coord_2f(x, y);
+        ctx.vertex_2f(x * 2.0 - 1.0, y * 2.0 - 1.0);
+    }
+    ctx.end();
+}
+
+/// Every wrap mode (REPEAT, CLAMP, CLAMP_TO_EDGE, CLAMP_TO_BORDER, MIRRORED_REPEAT) with
+/// NEAREST and LINEAR at s = +-1e10 and +-1e30 (integers in f32), on a 3x2 texture (a
+/// non-power-of-two width: red, green, blue in row 0) at t = 1/4, the centre of row 0.
+/// GL 2.1 defines every case (`gl_axis`). Promise (both tiers): GL's result within 1/255:
+/// REPEAT and MIRRORED_REPEAT sample s = 0 (NEAREST red; LINEAR REPEAT half blue, half
+/// red; LINEAR MIRRORED_REPEAT red), CLAMP blends with the border under LINEAR,
+/// CLAMP_TO_EDGE gives the edge texel, CLAMP_TO_BORDER the border colour.
+#[test]
+fn wrap_modes_at_huge_coordinates() {
+    let texels: [[u8; 4]; 6] = [
+        [255, 0, 0, 255],
+        [0, 255, 0, 255],
+        [0, 0, 255, 255],
+        [255, 255, 255, 255],
+        [255, 255, 255, 255],
+        [255, 255, 255, 255],
+    ];
+    let bytes: Vec<u8> = texels.concat();
+    let colour = |i: Option<usize>| -> [f64; 4] {
+        match i {
+            Some(i) => texels[i].map(|c| f64::from(c) / 255.0),
+            None => BORDER,
+        }
+    };
+    for prec in Precision::ALL {
+        let mut ctx = ctx(prec);
+        let p = program(&mut ctx, PASS_VS, SAMPLE_AT_FS);
+        ctx.use_program(p);
+        let tex = ctx.gen_textures(1)[0];
+        ctx.bind_texture(gl::TEXTURE_2D, tex);
+        ctx.tex_image_2d(
+            gl::TEXTURE_2D,
+            0,
+            gl::RGBA8 as i32,
+            3,
+            2,
+            0,
+            gl::RGBA,
+            gl::UNSIGNED_BYTE,
+            Pixels::U8(&bytes),
+        );
+        ctx.tex_parameter_fv(
+            gl::TEXTURE_2D,
+            gl::TEXTURE_BORDER_COLOR,
+            &BORDER.map(|c| c as f32),
+        );
+        ctx.tex_parameter_i(gl::TEXTURE_2D, gl::TEXTURE_WRAP_T, gl::CLAMP_TO_EDGE as i32);
+        let st = ctx.get_uniform_location(p, "st");
+        for (wrap, wrap_name) in WRAPS {
+            ctx.tex_parameter_i(gl::TEXTURE_2D, gl::TEXTURE_WRAP_S, wrap as i32);
+            for (filter, linear) in [(gl::NEAREST, false), (gl::LINEAR, true)] {
+                ctx.tex_parameter_i(gl::TEXTURE_2D, gl::TEXTURE_MIN_FILTER, filter as i32);
+                ctx.tex_parameter_i(gl::TEXTURE_2D, gl::TEXTURE_MAG_FILTER, filter as i32);
+                for s in [1e10f32, -1e10, 1e30, -1e30] {
+                    ctx.uniform_2f(st, s, 0.25);
+                    textured_window(&mut ctx);
+                    let what = format!("{wrap_name}, linear {linear}, s = {s:e}, {prec}");
+                    draw_ok(&mut ctx, &what);
+                    let mut want = [0.0; 4];
+                    for (i, w) in gl_axis(f64::from(s), 3, wrap, linear) {
+                        let c = colour(i);
+                        for k in 0..4 {
+                            want[k] += w * c[k];
+                        }
+                    }
+                    assert_rgba(&what, px(&ctx, 32, 32), want, 1);
+                    assert_rgba(&what, px(&ctx, 3, 60), want, 1);
+                }
+            }
+        }
+    }
+}
+
+/// Uploads a solid RGBA8 image of `w` x `h` as `level` of the bound 2D texture.
+fn solid_level(ctx: &mut Context, level: i32, w: i32, h: i32, c: [u8; 4]) {
+    let bytes: Vec<u8> = std::iter::repeat(c)
+        .take((w * h) as usize)
+        .flatten()
+        .collect();
+    ctx.tex_image_2d(
+        gl::TEXTURE_2D,
+        level,
+        gl::RGBA8 as i32,
+        w,
+        h,
+        0,
+        gl::RGBA,
+        gl::UNSIGNED_BYTE,
+        Pixels::U8(&bytes),
+    );
+}
+
+const BIAS_FS: &str = "uniform sampler2D tex;\n\
+    uniform float bias;\n\
+    varying vec2 tc;\n\
+    void main() { gl_FragColor = texture2D(tex, tc, bias); }";
+
+/// The level GL 2.1 (3.8.8) selects with NEAREST_MIPMAP_NEAREST for lambda, with the
+/// minification/magnification switch at c = 0 (GL_NEAREST magnification) and q levels.
+fn gl_level(lambda: f64, last: usize) -> usize {
+    let lambda = lambda.clamp(-1000.0, 1000.0);
+    if lambda <= 0.0 {
+        0
+    } else {
+        ((lambda + 0.5).ceil() - 1.0).clamp(0.0, last as f64) as usize
+    }
+}
+
+/// A mipmapped non-power-of-two texture (5x3, 2x1, 1x1: red, green, blue) under
+/// NEAREST_MIPMAP_NEAREST over the 64x64 window (rho = 5/64: lambda = log2(5/64) + bias),
+/// with biases -1e30, 0, 4.2, 5, 6.5 and 1e30; then GL_LINEAR_MIPMAP_LINEAR at +-1e30, and
+/// glGenerateMipmap's levels of a solid 5x3 image at bias 1e30. GL 2.1 / GL 2.0 NPOT
+/// defines all of it (level sizes floor(w / 2^i)). Promise (both tiers): the level GL
+/// selects (`gl_level`), exact colours; a bias of 1e30 clamps to the last level, -1e30
+/// magnifies level 0, no NaN.
+#[test]
+fn npot_mipmaps_under_huge_lod_bias() {
+    let colours = [[255, 0, 0, 255], [0, 255, 0, 255], [0, 0, 255, 255]];
+    for prec in Precision::ALL {
+        let mut ctx = ctx(prec);
+        let p = program(&mut ctx, PASS_VS, BIAS_FS);
+        ctx.use_program(p);
+        let bias = ctx.get_uniform_location(p, "bias");
+        let tex = ctx.gen_textures(1)[0];
+        ctx.bind_texture(gl::TEXTURE_2D, tex);
+        for (level, (w, h)) in [(5, 3), (2, 1), (1, 1)].into_iter().enumerate() {
+            solid_level(&mut ctx, level as i32, w, h, colours[level]);
+        }
+        ctx.tex_parameter_i(
+            gl::TEXTURE_2D,
+            gl::TEXTURE_MIN_FILTER,
+            gl::NEAREST_MIPMAP_NEAREST as i32,
+        );
+        ctx.tex_parameter_i(gl::TEXTURE_2D, gl::TEXTURE_MAG_FILTER, gl::NEAREST as i32);
+        for b in [-1e30f32, 0.0, 4.2, 5.0, 6.5, 1e30] {
+            ctx.uniform_1f(bias, b);
+            textured_window(&mut ctx);
+            let what = format!("5x3 mipmaps, bias {b:e}, {prec}");
+            draw_ok(&mut ctx, &what);
+            let level = gl_level((5.0f64 / 64.0).log2() + f64::from(b), 2);
+            for (x, y) in [(1, 1), (31, 40), (62, 20)] {
+                assert_eq!(px(&ctx, x, y), colours[level], "{what}: level {level}");
+            }
+        }
+        ctx.tex_parameter_i(
+            gl::TEXTURE_2D,
+            gl::TEXTURE_MIN_FILTER,
+            gl::LINEAR_MIPMAP_LINEAR as i32,
+        );
+        ctx.tex_parameter_i(gl::TEXTURE_2D, gl::TEXTURE_MAG_FILTER, gl::LINEAR as i32);
+        for (b, want) in [(1e30f32, colours[2]), (-1e30, colours[0])] {
+            ctx.uniform_1f(bias, b);
+            textured_window(&mut ctx);
+            let what = format!("5x3 mipmaps, LINEAR_MIPMAP_LINEAR, bias {b:e}, {prec}");
+            draw_ok(&mut ctx, &what);
+            assert_eq!(px(&ctx, 31, 40), want, "{what}");
+        }
+        solid_level(&mut ctx, 0, 5, 3, [10, 200, 30, 255]);
+        ctx.generate_mipmap(gl::TEXTURE_2D);
+        assert_eq!(ctx.get_error(), None, "glGenerateMipmap on 5x3");
+        ctx.uniform_1f(bias, 1e30);
+        textured_window(&mut ctx);
+        draw_ok(&mut ctx, "generated levels");
+        assert_eq!(
+            px(&ctx, 31, 40),
+            [10, 200, 30, 255],
+            "generated levels, {prec}"
+        );
+    }
+}
+
+/// A 1x1 texture, complete under every minification filter (its one level is the whole
+/// pyramid), with LINEAR_MIPMAP_LINEAR, biases +-1e30 and coordinates +-1e10 under every
+/// wrap mode. GL 2.1 defines it: the texel itself, except that CLAMP (LINEAR) and
+/// CLAMP_TO_BORDER blend in or return the border (`gl_axis` on both axes). Promise (both
+/// tiers): those values within 1/255; glGenerateMipmap on it changes nothing.
+#[test]
+fn one_by_one_texture_with_mipmaps() {
+    let texel = [64u8, 128, 192, 255];
+    let texel_f = texel.map(|c| f64::from(c) / 255.0);
+    for prec in Precision::ALL {
+        let mut ctx = ctx(prec);
+        let p = program(&mut ctx, PASS_VS, SAMPLE_AT_FS);
+        ctx.use_program(p);
+        let st = ctx.get_uniform_location(p, "st");
+        let tex = ctx.gen_textures(1)[0];
+        ctx.bind_texture(gl::TEXTURE_2D, tex);
+        solid_level(&mut ctx, 0, 1, 1, texel);
+        ctx.generate_mipmap(gl::TEXTURE_2D);
+        assert_eq!(ctx.get_error(), None, "glGenerateMipmap on 1x1");
+        ctx.tex_parameter_fv(
+            gl::TEXTURE_2D,
+            gl::TEXTURE_BORDER_COLOR,
+            &BORDER.map(|c| c as f32),
+        );
+        for (filter, linear) in [
+            (gl::NEAREST_MIPMAP_NEAREST, false),
+            (gl::LINEAR_MIPMAP_LINEAR, true),
+        ] {
+            ctx.tex_parameter_i(gl::TEXTURE_2D, gl::TEXTURE_MIN_FILTER, filter as i32);
+            let mag = if linear { gl::LINEAR } else { gl::NEAREST };
+            ctx.tex_parameter_i(gl::TEXTURE_2D, gl::TEXTURE_MAG_FILTER, mag as i32);
+            for (wrap, wrap_name) in WRAPS {
+                ctx.tex_parameter_i(gl::TEXTURE_2D, gl::TEXTURE_WRAP_S, wrap as i32);
+                ctx.tex_parameter_i(gl::TEXTURE_2D, gl::TEXTURE_WRAP_T, wrap as i32);
+                for (s, t) in [(0.5f32, 0.5f32), (1e10, -1e10), (-1e10, 0.5), (1e30, 1e30)] {
+                    ctx.uniform_2f(st, s, t);
+                    textured_window(&mut ctx);
+                    let what = format!("1x1, {wrap_name}, linear {linear}, ({s:e}, {t:e}), {prec}");
+                    draw_ok(&mut ctx, &what);
+                    let mut want = [0.0; 4];
+                    for (i, wi) in gl_axis(f64::from(s), 1, wrap, linear) {
+                        for (j, wj) in gl_axis(f64::from(t), 1, wrap, linear) {
+                            let c = match (i, j) {
+                                (Some(_), Some(_)) => texel_f,
+                                _ => BORDER,
+                            };
+                            for k in 0..4 {
+                                want[k] += wi * wj * c[k];
+                            }
+                        }
+                    }
+                    assert_rgba(&what, px(&ctx, 20, 44), want, 1);
+                }
+            }
+        }
+        // Huge biases through texture2D(s, c, bias) on the one-level pyramid.
+        let p = program(&mut ctx, PASS_VS, BIAS_FS);
+        ctx.use_program(p);
+        let bias = ctx.get_uniform_location(p, "bias");
+        ctx.tex_parameter_i(gl::TEXTURE_2D, gl::TEXTURE_WRAP_S, gl::REPEAT as i32);
+        ctx.tex_parameter_i(gl::TEXTURE_2D, gl::TEXTURE_WRAP_T, gl::REPEAT as i32);
+        for b in [1e30f32, -1e30] {
+            ctx.uniform_1f(bias, b);
+            textured_window(&mut ctx);
+            draw_ok(&mut ctx, "1x1 bias");
+            assert_eq!(px(&ctx, 50, 10), texel, "1x1, bias {b:e}, {prec}");
         }
     }
 }

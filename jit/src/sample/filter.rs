@@ -169,7 +169,9 @@ fn axis(s: f32, n: u32, wrap: Wrap, linear: bool, normalized: bool) -> (i64, i64
         (Wrap::MirroredRepeat, true) => {
             let f = s.floor();
             let fr = s - f;
-            let m = if (f as i64).rem_euclid(2) == 0 {
+            // The parity of floor(s) in f32 (exact): `as i64` saturates for |s| >= 2^63,
+            // and i64::MAX is odd.
+            let m = if f.rem_euclid(2.0) == 0.0 {
                 fr
             } else {
                 1.0 - fr
