@@ -37,10 +37,12 @@ def main():
         verdict = re.findall(r'PIGLIT: \{"result": "([a-z]+)" \}', run(f))
         print("== %s: llvmpipe %s" % (os.path.basename(f), verdict[-1] if verdict else "crash"))
         probes, out = [], []
-        comment = ""
+        comment, in_test = "", False
         for n, line in enumerate(lines, 1):
+            if line.startswith("["):
+                in_test = line.strip() == "[test]"
             m = PROBE.match(line)
-            if line.startswith("# "):
+            if in_test and line.startswith("# "):
                 comment = line[2:]
             r = RELATIVE.match(line)
             if r:
