@@ -445,7 +445,8 @@ const PATHS: [Shading; 3] = [Shading::Fixed, Shading::PointPixel, Shading::SpotP
 
 /// Draws `points` (pixel, object normal) as GL_POINTS with light `l` and material `m` on
 /// `path` under precision `prec`, after `setup` (matrices, GL_NORMALIZE), and checks each
-/// pixel against `reference(eye position, eye normal)`.
+/// pixel against `reference(eye position, eye normal)`. With `TESSERA_EXTREMES_DUMP` set
+/// it prints every pixel, for `tests/extremes/llvmpipe_lighting.py`.
 #[allow(clippy::too_many_arguments)]
 fn check_lighting(
     what: &str,
@@ -485,7 +486,15 @@ fn check_lighting(
     }
     ctx.end();
     draw_ok(&mut ctx, what);
+    let dump = std::env::var_os("TESSERA_EXTREMES_DUMP").is_some();
     for &(x, y, z, n) in points {
+        if dump {
+            let c = px(&ctx, x, y);
+            println!(
+                "DUMP {prec}|{what}|{path:?}|{x},{y}|{} {} {} {}",
+                c[0], c[1], c[2], c[3]
+            );
+        }
         let want = reference(eye_of(x, y, z), n);
         assert!(
             want.iter().all(|c| c.is_finite()),
