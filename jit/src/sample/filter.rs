@@ -155,6 +155,25 @@ pub(crate) fn cube_face(rx: f32, ry: f32, rz: f32) -> (usize, f32, f32) {
     (face, (sc / ma + 1.0) * 0.5, (tc / ma + 1.0) * 0.5)
 }
 
+/// `x.floor()` without the libm call that `f32::floor` is on a baseline x86-64 target (8 %
+/// of a textured frame): below 2^23 in magnitude through an integer conversion, above it
+/// every f32 is integral already (and infinities and NaN pass through).
+#[inline]
+fn floor(x: f32) -> f32 {
+    if x.abs() < 8_388_608.0 {
+        let t = x as i32 as f32;
+        let f = if t > x { t - 1.0 } else { t };
+        // Keeps floor(-0) = -0.
+        if f == 0.0 {
+            f.copysign(x)
+        } else {
+            f
+        }
+    } else {
+        x
+    }
+}
+
 /// Texel coordinate(s) along one axis: `(i0, i1, weight of i1)`; an index of -1 means
 /// "border texel". `u` is in texels already for rectangle textures.
 fn axis(s: f32, n: u32, wrap: Wrap, linear: bool, normalized: bool) -> (i64, i64, f32) {
@@ -165,9 +184,9 @@ fn axis(s: f32, n: u32, wrap: Wrap, linear: bool, normalized: bool) -> (i64, i64
         // keeps the fraction's bits: s * n for s = 1e10 is off by whole texels in f32
         // (3e10 is a multiple of 2048 away from an integer multiple of 3), and for
         // s = 1e30 the texel index would saturate.
-        (Wrap::Repeat, true) => (s - s.floor()) * nf,
+        (Wrap::Repeat, true) => (s - floor(s)) * nf,
         (Wrap::MirroredRepeat, true) => {
-            let f = s.floor();
+            let f = floor(s);
             let fr = s - f;
             // The parity of floor(s) in f32 (exact): `as i64` saturates for |s| >= 2^63,
             // and i64::MAX is odd.
@@ -189,7 +208,19 @@ fn axis(s: f32, n: u32, wrap: Wrap, linear: bool, normalized: bool) -> (i64, i64
     };
     let fix = |i: i64| -> i64 {
         match wrap {
-            Wrap::Repeat if normalized => i.rem_euclid(ni),
+            // The reduced coordinate keeps `i` within one period of [0, n); the division
+            // of `rem_euclid` is for anything else.
+            Wrap::Repeat if normalized => {
+                if (0..ni).contains(&i) {
+                    i
+                } else if (-ni..0).contains(&i) {
+                    i + ni
+                } else if (ni..2 * ni).contains(&i) {
+                    i - ni
+                } else {
+                    i.rem_euclid(ni)
+                }
+            }
             Wrap::Clamp | Wrap::ClampToBorder => {
                 if i < 0 || i >= ni {
                     -1
@@ -205,11 +236,11 @@ fn axis(s: f32, n: u32, wrap: Wrap, linear: bool, normalized: bool) -> (i64, i64
     }
     if linear {
         let v = u - 0.5;
-        let f = v.floor();
+        let f = floor(v);
         let i0 = f as i64;
         (fix(i0), fix(i0 + 1), v - f)
     } else {
-        let mut i = u.floor() as i64;
+        let mut i = floor(u) as i64;
         // CLAMP with NEAREST: s = 1 maps to the last texel, not the border.
         if wrap == Wrap::Clamp && i == ni {
             i = ni - 1;
@@ -449,6 +480,21 @@ pub(crate) fn sample_one(
     }
 }
 
+/// `bt` and whether it filters linearly, when no level of detail can change what a lookup of
+/// `dim` returns: a complete colour texture (not cube, not shadow) whose minification filter
+/// reads only the base level with the same texel filter as magnification. Then both sides of
+/// GL's switch-over point (section 3.8.9) sample the base level alike.
+fn lod_free(bt: &BoundTexture, dim: TexDim, shadow: bool) -> Option<(&BoundTexture, bool)> {
+    let st = &bt.state;
+    let linear = st.mag_filter == Filter::Linear;
+    let same = matches!(
+        (st.min_filter, linear),
+        (Filter::Nearest, false) | (Filter::Linear, true)
+    );
+    (bt.complete && same && !shadow && dim != TexDim::Cube && !bt.texture.is_depth())
+        .then_some((bt, linear))
+}
+
 /// Samples 8 lanes (see `SamplerTable::sample`). Implicit-LOD derivatives are the coarse
 /// quad derivatives of `docs/kernel-abi.md` (dFdx per row, dFdy per column of each 2x2 quad),
 /// exactly what the reference interpreter hands its sampler.
@@ -469,6 +515,20 @@ pub(crate) fn sample8(
         }
         c
     };
+    if let Some((bt, linear)) = bound.and_then(|b| lod_free(b, dim, shadow)) {
+        // The level of detail cannot change the result: skip the derivatives, the
+        // logarithm and the per-lane dispatch (they were a third of a textured frame).
+        let st = &bt.state;
+        let levels = bt.texture.levels();
+        let img = &levels[(st.base_level as usize).min(levels.len() - 1)];
+        for l in 0..8 {
+            let t = filter_level(img, dim, st, coord(l), 0, linear, None);
+            for k in 0..4 {
+                out[k][l] = t[k];
+            }
+        }
+        return;
+    }
     for l in 0..8 {
         let c = coord(l);
         let left = (l & 4) | (l & 2);
