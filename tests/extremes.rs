@@ -147,6 +147,18 @@ fn unorm8(v: f64) -> u8 {
     (v.clamp(0.0, 1.0) * 255.0).round() as u8
 }
 
+/// With `TESSERA_EXTREMES_DUMP` set, prints a probed pixel as
+/// `DUMP tier|case|path|x,y|r g b a`, the lines `tests/extremes/llvmpipe_lighting.py`
+/// compares with llvmpipe's.
+fn dump(prec: Precision, case: &str, path: &str, (x, y): (u32, u32), c: [u8; 4]) {
+    if std::env::var_os("TESSERA_EXTREMES_DUMP").is_some() {
+        println!(
+            "DUMP {prec}|{case}|{path}|{x},{y}|{} {} {} {}",
+            c[0], c[1], c[2], c[3]
+        );
+    }
+}
+
 fn assert_rgba(what: &str, got: [u8; 4], want: [f64; 4], tol: u8) {
     let w = want.map(unorm8);
     let ok = got.iter().zip(&w).all(|(&g, &w)| g.abs_diff(w) <= tol);
@@ -486,15 +498,8 @@ fn check_lighting(
     }
     ctx.end();
     draw_ok(&mut ctx, what);
-    let dump = std::env::var_os("TESSERA_EXTREMES_DUMP").is_some();
     for &(x, y, z, n) in points {
-        if dump {
-            let c = px(&ctx, x, y);
-            println!(
-                "DUMP {prec}|{what}|{path:?}|{x},{y}|{} {} {} {}",
-                c[0], c[1], c[2], c[3]
-            );
-        }
+        dump(prec, what, &format!("{path:?}"), (x, y), px(&ctx, x, y));
         let want = reference(eye_of(x, y, z), n);
         assert!(
             want.iter().all(|c| c.is_finite()),
@@ -772,6 +777,8 @@ fn depth_range_edges() {
             draw_ok(&mut ctx, &what);
             for (i, &z) in zs.iter().enumerate() {
                 let (x, y) = (i as u32 * 16 + 8, 30);
+                let case = format!("glDepthRange({n}, {f}): z = {z}");
+                dump(prec, &case, "Shader", (x, y), px(&ctx, x, y));
                 let want = n + (f - n) * (f64::from(z) + 1.0) / 2.0;
                 let got = f64::from(ctx.read_depth(x, y));
                 assert!(
@@ -949,8 +956,10 @@ fn wrap_modes_at_huge_coordinates() {
                 for s in [1e10f32, -1e10, 1e30, -1e30] {
                     ctx.uniform_2f(st, s, 0.25);
                     textured_window(&mut ctx);
-                    let what = format!("{wrap_name}, linear {linear}, s = {s:e}, {prec}");
+                    let case = format!("{wrap_name}, linear {linear}, s = {s:e}");
+                    let what = format!("{case}, {prec}");
                     draw_ok(&mut ctx, &what);
+                    dump(prec, &case, "Shader", (32, 32), px(&ctx, 32, 32));
                     let mut want = [0.0; 4];
                     for (i, w) in gl_axis(f64::from(s), 3, wrap, linear) {
                         let c = colour(i);
@@ -1003,8 +1012,10 @@ fn gl_level(lambda: f64, last: usize) -> usize {
 
 /// A mipmapped non-power-of-two texture (5x3, 2x1, 1x1: red, green, blue) under
 /// NEAREST_MIPMAP_NEAREST over the 64x64 window (rho = 5/64: lambda = log2(5/64) + bias),
-/// with biases -1e30, 0, 4.2, 5, 6.5 and 1e30; then GL_LINEAR_MIPMAP_LINEAR at +-1e30, and
-/// glGenerateMipmap's levels of a solid 5x3 image at bias 1e30. GL 2.1 / GL 2.0 NPOT
+/// with biases -1e30, 0, 4.7, 5, 6.5 and 1e30 (lambda -1e30, -3.7, 1.02, 1.32, 2.82, 1e30:
+/// away from the level boundaries, so that an approximated rho, which GL allows, selects
+/// the same level); then GL_LINEAR_MIPMAP_LINEAR at +-1e30, and glGenerateMipmap's levels
+/// of a solid 5x3 image at bias 1e30. GL 2.1 / GL 2.0 NPOT
 /// defines all of it (level sizes floor(w / 2^i)). Promise (both tiers): the level GL
 /// selects (`gl_level`), exact colours; a bias of 1e30 clamps to the last level, -1e30
 /// magnifies level 0, no NaN.
@@ -1027,11 +1038,13 @@ fn npot_mipmaps_under_huge_lod_bias() {
             gl::NEAREST_MIPMAP_NEAREST as i32,
         );
         ctx.tex_parameter_i(gl::TEXTURE_2D, gl::TEXTURE_MAG_FILTER, gl::NEAREST as i32);
-        for b in [-1e30f32, 0.0, 4.2, 5.0, 6.5, 1e30] {
+        for b in [-1e30f32, 0.0, 4.7, 5.0, 6.5, 1e30] {
             ctx.uniform_1f(bias, b);
             textured_window(&mut ctx);
-            let what = format!("5x3 mipmaps, bias {b:e}, {prec}");
+            let case = format!("5x3 mipmaps, bias {b:e}");
+            let what = format!("{case}, {prec}");
             draw_ok(&mut ctx, &what);
+            dump(prec, &case, "Shader", (31, 40), px(&ctx, 31, 40));
             let level = gl_level((5.0f64 / 64.0).log2() + f64::from(b), 2);
             for (x, y) in [(1, 1), (31, 40), (62, 20)] {
                 assert_eq!(px(&ctx, x, y), colours[level], "{what}: level {level}");
@@ -1046,8 +1059,10 @@ fn npot_mipmaps_under_huge_lod_bias() {
         for (b, want) in [(1e30f32, colours[2]), (-1e30, colours[0])] {
             ctx.uniform_1f(bias, b);
             textured_window(&mut ctx);
-            let what = format!("5x3 mipmaps, LINEAR_MIPMAP_LINEAR, bias {b:e}, {prec}");
+            let case = format!("5x3 mipmaps, LINEAR_MIPMAP_LINEAR, bias {b:e}");
+            let what = format!("{case}, {prec}");
             draw_ok(&mut ctx, &what);
+            dump(prec, &case, "Shader", (31, 40), px(&ctx, 31, 40));
             assert_eq!(px(&ctx, 31, 40), want, "{what}");
         }
         solid_level(&mut ctx, 0, 5, 3, [10, 200, 30, 255]);
@@ -1056,6 +1071,13 @@ fn npot_mipmaps_under_huge_lod_bias() {
         ctx.uniform_1f(bias, 1e30);
         textured_window(&mut ctx);
         draw_ok(&mut ctx, "generated levels");
+        dump(
+            prec,
+            "generated levels",
+            "Shader",
+            (31, 40),
+            px(&ctx, 31, 40),
+        );
         assert_eq!(
             px(&ctx, 31, 40),
             [10, 200, 30, 255],
@@ -1101,8 +1123,10 @@ fn one_by_one_texture_with_mipmaps() {
                 for (s, t) in [(0.5f32, 0.5f32), (1e10, -1e10), (-1e10, 0.5), (1e30, 1e30)] {
                     ctx.uniform_2f(st, s, t);
                     textured_window(&mut ctx);
-                    let what = format!("1x1, {wrap_name}, linear {linear}, ({s:e}, {t:e}), {prec}");
+                    let case = format!("1x1, {wrap_name}, linear {linear}, ({s:e}, {t:e})");
+                    let what = format!("{case}, {prec}");
                     draw_ok(&mut ctx, &what);
+                    dump(prec, &case, "Shader", (20, 44), px(&ctx, 20, 44));
                     let mut want = [0.0; 4];
                     for (i, wi) in gl_axis(f64::from(s), 1, wrap, linear) {
                         for (j, wj) in gl_axis(f64::from(t), 1, wrap, linear) {

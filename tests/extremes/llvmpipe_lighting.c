@@ -1,7 +1,8 @@
-/* The lighting cases of tests/extremes.rs on Mesa's llvmpipe (a manual check, not a test).
+/* The engine-API cases of tests/extremes.rs on Mesa's llvmpipe (a manual check, not a test).
  *
  * Renders the same points with the same GL state as the Rust tests (fixed function and the
- * tutorial's pointlight_pixel / spotlight_pixel shaders) into a 64x64 RGBA8 + D24S8
+ * tutorial's pointlight_pixel / spotlight_pixel shaders; then the depth-range, wrap-mode,
+ * mipmap and 1x1 texture cases) into a 64x64 RGBA8 + D24S8
  * framebuffer object of a GL compatibility context on EGL's surfaceless platform, and
  * prints one line per point: `case|path|x,y|r g b a`. llvmpipe_lighting.py compiles and
  * runs it and compares the lines with Tessera's (TESSERA_EXTREMES_DUMP=1 makes the Rust
@@ -70,6 +71,225 @@ static char *slurp(const char *dir, const char *name) {
     s[n] = 0;
     fclose(f);
     return s;
+}
+
+static GLuint compile_link(const char *vs, const char *fs) {
+    GLuint p = glCreateProgram();
+    const GLenum types[2] = {GL_VERTEX_SHADER, GL_FRAGMENT_SHADER};
+    const char *src[2] = {vs, fs};
+    for (int i = 0; i < 2; i++) {
+        GLuint s = glCreateShader(types[i]);
+        glShaderSource(s, 1, &src[i], NULL);
+        glCompileShader(s);
+        GLint ok = 0;
+        glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
+        if (!ok) {
+            char log[4096];
+            glGetShaderInfoLog(s, sizeof log, NULL, log);
+            fprintf(stderr, "%s\n%s\n", src[i], log);
+            exit(1);
+        }
+        glAttachShader(p, s);
+    }
+    glLinkProgram(p);
+    return p;
+}
+
+static void print_px(const char *what, int x, int y) {
+    unsigned char c[4];
+    glReadPixels(x, y, 1, 1, GL_RGBA, GL_UNSIGNED_BYTE, c);
+    printf("%s|Shader|%d,%d|%d %d %d %d\n", what, x, y, c[0], c[1], c[2], c[3]);
+}
+
+static void reset(void) {
+    glUseProgram(0);
+    glDisable(GL_LIGHTING);
+    glDisable(GL_NORMALIZE);
+    glMatrixMode(GL_PROJECTION);
+    glLoadIdentity();
+    glMatrixMode(GL_MODELVIEW);
+    glLoadIdentity();
+    glDepthRange(0, 1);
+    glDisable(GL_DEPTH_TEST);
+    glClearColor(0, 0, 0, 1);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+}
+
+static void column_quad(int x0, int x1, float z) {
+    float l = (float)x0 / W * 2 - 1, r = (float)x1 / W * 2 - 1;
+    glBegin(GL_QUADS);
+    glVertex3f(l, -1, z);
+    glVertex3f(r, -1, z);
+    glVertex3f(r, 1, z);
+    glVertex3f(l, 1, z);
+    glEnd();
+}
+
+static void textured_window(void) {
+    const float c[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+    glBegin(GL_QUADS);
+    for (int i = 0; i < 4; i++) {
+        glTexCoord2f(c[i][0], c[i][1]);
+        glVertex2f(c[i][0] * 2 - 1, c[i][1] * 2 - 1);
+    }
+    glEnd();
+}
+
+static const char *PASS_VS =
+    "varying vec2 tc;\n"
+    "void main() { gl_Position = gl_Vertex; tc = gl_MultiTexCoord0.xy; }";
+static const char *SAMPLE_AT_FS =
+    "uniform sampler2D tex;\nuniform vec2 st;\n"
+    "void main() { gl_FragColor = texture2D(tex, st); }";
+static const char *BIAS_FS =
+    "uniform sampler2D tex;\nuniform float bias;\nvarying vec2 tc;\n"
+    "void main() { gl_FragColor = texture2D(tex, tc, bias); }";
+static const float BORDER[4] = {0.2f, 0.4f, 0.6f, 0.8f};
+static const GLenum WRAPS[5] = {GL_REPEAT, GL_CLAMP, GL_CLAMP_TO_EDGE, GL_CLAMP_TO_BORDER,
+                                GL_MIRRORED_REPEAT};
+static const char *WRAP_NAMES[5] = {"REPEAT", "CLAMP", "CLAMP_TO_EDGE", "CLAMP_TO_BORDER",
+                                    "MIRRORED_REPEAT"};
+
+static void solid_level(int level, int w, int h, const unsigned char c[4]) {
+    unsigned char *b = malloc(w * h * 4);
+    for (int i = 0; i < w * h; i++) memcpy(b + 4 * i, c, 4);
+    glTexImage2D(GL_TEXTURE_2D, level, GL_RGBA8, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, b);
+    free(b);
+}
+
+/* tests/extremes.rs: depth_range_edges. */
+static void depth_cases(void) {
+    const double ranges[4][2] = {{0, 0}, {1, 1}, {1, 0}, {0, 1}};
+    const float zs[4] = {-1, -0.5f, 0.5f, 1};
+    const char *zn[4] = {"-1", "-0.5", "0.5", "1"};
+    GLuint p = compile_link("void main() { gl_Position = gl_Vertex; }",
+                            "void main() {\n"
+                            "gl_FragColor = vec4(gl_FragCoord.z, gl_DepthRange.diff * 0.5 + 0.5,"
+                            " 0.0, 1.0);\n}");
+    for (int r = 0; r < 4; r++) {
+        reset();
+        glUseProgram(p);
+        glEnable(GL_DEPTH_TEST);
+        glDepthFunc(GL_ALWAYS);
+        glDepthRange(ranges[r][0], ranges[r][1]);
+        for (int i = 0; i < 4; i++) column_quad(i * 16, i * 16 + 16, zs[i]);
+        for (int i = 0; i < 4; i++) {
+            char what[128];
+            snprintf(what, sizeof what, "glDepthRange(%g, %g): z = %s", ranges[r][0],
+                     ranges[r][1], zn[i]);
+            print_px(what, i * 16 + 8, 30);
+        }
+    }
+}
+
+/* tests/extremes.rs: wrap_modes_at_huge_coordinates. */
+static void wrap_cases(void) {
+    const unsigned char texels[24] = {255, 0, 0, 255, 0, 255, 0, 255, 0, 0, 255, 255,
+                                      255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255};
+    const float ss[4] = {1e10f, -1e10f, 1e30f, -1e30f};
+    const char *sn[4] = {"1e10", "-1e10", "1e30", "-1e30"};
+    reset();
+    GLuint p = compile_link(PASS_VS, SAMPLE_AT_FS);
+    glUseProgram(p);
+    GLuint tex;
+    glGenTextures(1, &tex);
+    glBindTexture(GL_TEXTURE_2D, tex);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, 3, 2, 0, GL_RGBA, GL_UNSIGNED_BYTE, texels);
+    glTexParameterfv(GL_TEXTURE_2D, GL_TEXTURE_BORDER_COLOR, BORDER);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    GLint st = glGetUniformLocation(p, "st");
+    for (int w = 0; w < 5; w++) {
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, WRAPS[w]);
+        for (int lin = 0; lin < 2; lin++) {
+            GLint f = lin ? GL_LINEAR : GL_NEAREST;
+            glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, f);
+            glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, f);
+            for (int i = 0; i < 4; i++) {
+                glUniform2f(st, ss[i], 0.25f);
+                textured_window();
+                char what[128];
+                snprintf(what, sizeof what, "%s, linear %s, s = %s", WRAP_NAMES[w],
+                         lin ? "true" : "false", sn[i]);
+                print_px(what, 32, 32);
+            }
+        }
+    }
+}
+
+/* tests/extremes.rs: npot_mipmaps_under_huge_lod_bias. */
+static void mipmap_cases(void) {
+    const unsigned char colours[3][4] = {{255, 0, 0, 255}, {0, 255, 0, 255}, {0, 0, 255, 255}};
+    const float biases[6] = {-1e30f, 0, 4.7f, 5, 6.5f, 1e30f};
+    const char *bn[6] = {"-1e30", "0e0", "4.7e0", "5e0", "6.5e0", "1e30"};
+    reset();
+    GLuint p = compile_link(PASS_VS, BIAS_FS);
+    glUseProgram(p);
+    GLint bias = glGetUniformLocation(p, "bias");
+    GLuint tex;
+    glGenTextures(1, &tex);
+    glBindTexture(GL_TEXTURE_2D, tex);
+    solid_level(0, 5, 3, colours[0]);
+    solid_level(1, 2, 1, colours[1]);
+    solid_level(2, 1, 1, colours[2]);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST_MIPMAP_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    char what[128];
+    for (int i = 0; i < 6; i++) {
+        glUniform1f(bias, biases[i]);
+        textured_window();
+        snprintf(what, sizeof what, "5x3 mipmaps, bias %s", bn[i]);
+        print_px(what, 31, 40);
+    }
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    for (int i = 0; i < 2; i++) {
+        glUniform1f(bias, i ? -1e30f : 1e30f);
+        textured_window();
+        snprintf(what, sizeof what, "5x3 mipmaps, LINEAR_MIPMAP_LINEAR, bias %s",
+                 i ? "-1e30" : "1e30");
+        print_px(what, 31, 40);
+    }
+    const unsigned char g[4] = {10, 200, 30, 255};
+    solid_level(0, 5, 3, g);
+    glGenerateMipmap(GL_TEXTURE_2D);
+    glUniform1f(bias, 1e30f);
+    textured_window();
+    print_px("generated levels", 31, 40);
+}
+
+/* tests/extremes.rs: one_by_one_texture_with_mipmaps. */
+static void one_by_one_cases(void) {
+    const unsigned char texel[4] = {64, 128, 192, 255};
+    const float st[4][2] = {{0.5f, 0.5f}, {1e10f, -1e10f}, {-1e10f, 0.5f}, {1e30f, 1e30f}};
+    const char *stn[4] = {"(5e-1, 5e-1)", "(1e10, -1e10)", "(-1e10, 5e-1)", "(1e30, 1e30)"};
+    reset();
+    GLuint p = compile_link(PASS_VS, SAMPLE_AT_FS);
+    glUseProgram(p);
+    GLint loc = glGetUniformLocation(p, "st");
+    GLuint tex;
+    glGenTextures(1, &tex);
+    glBindTexture(GL_TEXTURE_2D, tex);
+    solid_level(0, 1, 1, texel);
+    glGenerateMipmap(GL_TEXTURE_2D);
+    glTexParameterfv(GL_TEXTURE_2D, GL_TEXTURE_BORDER_COLOR, BORDER);
+    for (int lin = 0; lin < 2; lin++) {
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER,
+                        lin ? GL_LINEAR_MIPMAP_LINEAR : GL_NEAREST_MIPMAP_NEAREST);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, lin ? GL_LINEAR : GL_NEAREST);
+        for (int w = 0; w < 5; w++) {
+            glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, WRAPS[w]);
+            glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, WRAPS[w]);
+            for (int i = 0; i < 4; i++) {
+                glUniform2f(loc, st[i][0], st[i][1]);
+                textured_window();
+                char what[128];
+                snprintf(what, sizeof what, "1x1, %s, linear %s, %s", WRAP_NAMES[w],
+                         lin ? "true" : "false", stn[i]);
+                print_px(what, 20, 44);
+            }
+        }
+    }
 }
 
 static GLuint program(const char *dir, const char *base) {
@@ -231,5 +451,9 @@ int main(int argc, char **argv) {
     run(dir, "glScale(1, 1, 0), GL_NORMALIZE false", &LIGHT, 20, POINTS, 0, SCALE_Z0);
     run(dir, "glScale(1, 1, 0), GL_NORMALIZE true", &LIGHT, 20, POINTS, 0,
         SCALE_Z0_NORMALIZE);
+    depth_cases();
+    wrap_cases();
+    mipmap_cases();
+    one_by_one_cases();
     return 0;
 }
