@@ -305,14 +305,14 @@ fn fixed_function(v: V3, n: V3, l: &Light, m: &Material) -> [f64; 4] {
     } else {
         0.0
     };
-    for k in 0..3 {
+    for (k, ck) in c.iter_mut().enumerate() {
         let a = m.ambient[k] * l.ambient[k];
         let dd = ndotl * m.diffuse[k] * l.diffuse[k];
         let s = spec * m.specular[k] * l.specular[k];
         // att * spot is at most FLT_MAX: the terms that are 0 stay 0.
         let f = att * spot;
-        c[k] += if a + dd == 0.0 { 0.0 } else { f * (a + dd) };
-        c[k] += if s == 0.0 { 0.0 } else { f * s };
+        *ck += if a + dd == 0.0 { 0.0 } else { f * (a + dd) };
+        *ck += if s == 0.0 { 0.0 } else { f * s };
     }
     [c[0], c[1], c[2], 1.0].map(|x| x.clamp(0.0, 1.0))
 }
@@ -363,11 +363,11 @@ fn tutorial_pixel(v: V3, n: V3, l: &Light, m: &Material, spot_shader: bool) -> [
         } else {
             ndoth.powf(m.shininess)
         };
-        for k in 0..3 {
+        for (k, ck) in c.iter_mut().take(3).enumerate() {
             let d = m.diffuse[k] * l.diffuse[k];
             let a = m.ambient[k] * l.ambient[k];
             let s = m.specular[k] * l.specular[k] * specf;
-            c[k] += att * (d * ndotl + a) + att * s;
+            *ck += att * (d * ndotl + a) + att * s;
         }
         // diffuse.a * NdotL + ambient.a, and the specular alpha: 1 + ... only grows.
         c[3] += att * (ndotl + 1.0) + att * specf;
@@ -977,10 +977,7 @@ fn wrap_modes_at_huge_coordinates() {
 
 /// Uploads a solid RGBA8 image of `w` x `h` as `level` of the bound 2D texture.
 fn solid_level(ctx: &mut Context, level: i32, w: i32, h: i32, c: [u8; 4]) {
-    let bytes: Vec<u8> = std::iter::repeat(c)
-        .take((w * h) as usize)
-        .flatten()
-        .collect();
+    let bytes: Vec<u8> = std::iter::repeat_n(c, (w * h) as usize).flatten().collect();
     ctx.tex_image_2d(
         gl::TEXTURE_2D,
         level,
