@@ -167,3 +167,66 @@ fn reference_shading_evaluates_in_double_precision() {
     }
     assert!(max_diff(&reference, &jit) > 10, "f32 loses t's low bits");
 }
+
+/// Small triangles leave one 2x2 quad of most 4x2 blocks empty, and the JIT then skips that
+/// quad's lookups; the image must still be the reference's, for a lookup at per-pixel
+/// coordinates and for one at uniform coordinates (whose result the kernel reads from lane 0).
+#[test]
+fn skipped_quads_do_not_change_the_image() {
+    let fs = "uniform sampler2D tex; uniform vec2 at; varying vec2 uv;
+        void main() {
+            vec4 a = texture2D(tex, uv * 0.6 + 0.5);
+            // A uniform variable assigned under a uniform condition: kept as one scalar.
+            vec4 b = vec4(0.0);
+            if (at.x > 0.0) b = texture2D(tex, at);
+            gl_FragColor = a * 0.5 + b * 0.5;
+        }";
+    let image = |reference: bool| {
+        let mut ctx = Context::with_framebuffer(W, W, true);
+        let p = program(
+            &mut ctx,
+            Some("varying vec2 uv; void main() { uv = gl_Vertex.xy; gl_Position = gl_Vertex; }"),
+            Some(fs),
+        );
+        ctx.use_program(p);
+        let at = ctx.get_uniform_location(p, "at");
+        ctx.uniform_2f(at, 0.3, 0.7);
+        let tex = ctx.gen_textures(1)[0];
+        ctx.bind_texture(gl::TEXTURE_2D, tex);
+        let texels: Vec<u8> = (0..8 * 8 * 4).map(|i| (i * 53 % 256) as u8).collect();
+        ctx.tex_image_2d(
+            gl::TEXTURE_2D,
+            0,
+            gl::RGBA as i32,
+            8,
+            8,
+            0,
+            gl::RGBA,
+            gl::UNSIGNED_BYTE,
+            tessera_engine::Pixels::U8(&texels),
+        );
+        ctx.tex_parameter_i(gl::TEXTURE_2D, gl::TEXTURE_MIN_FILTER, gl::LINEAR as i32);
+        ctx.set_reference_shading(reference);
+        ctx.begin(gl::TRIANGLES);
+        // Triangles of about one pixel on a jittered grid.
+        let step = 2.0 / W as f32;
+        for j in 0..W {
+            for i in 0..W {
+                let (x, y) = (-1.0 + i as f32 * step, -1.0 + j as f32 * step);
+                let d = step * (0.3 + 0.5 * (((i * 7 + j * 3) % 5) as f32 / 5.0));
+                ctx.vertex_2f(x, y);
+                ctx.vertex_2f(x + d * 1.7, y + d * 0.4);
+                ctx.vertex_2f(x + d * 0.2, y + d * 1.6);
+            }
+        }
+        ctx.end();
+        assert_eq!(ctx.last_draw_failure(), None);
+        ctx.read_pixels_rgba8(0, 0, W, W)
+    };
+    let (r, j) = (image(true), image(false));
+    assert!(
+        r.chunks(4).filter(|p| p[3] != 0).count() > 100,
+        "the triangles drew"
+    );
+    assert!(max_diff(&r, &j) <= 1);
+}

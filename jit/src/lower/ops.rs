@@ -86,7 +86,11 @@ impl FnLower<'_, '_> {
                         .ok_or_else(|| self.err_invalid(format!("extract {i} of a vec4")))?,
                 )
             }
-            Op::Texture(t) => Lowered::Vec4(self.texture(t)?),
+            Op::Texture(t) => {
+                let varying =
+                    self.info.values.get(v.0 as usize) == Some(&glsl::analysis::Class::Varying);
+                Lowered::Vec4(self.texture(t, varying)?)
+            }
             // GLSL permits a constant noise; Mesa returns 0 too.
             Op::Noise { .. } => Lowered::One(Val::S(self.b.ins().f32const(0.0))),
         };
@@ -731,7 +735,9 @@ impl FnLower<'_, '_> {
 
     /// One call into the sampler per 8 lanes; coordinates travel in xmm registers and the
     /// four channels come back through a 128-byte stack cell read with 16-byte loads.
-    fn texture(&mut self, t: &glsl::ir::Texture) -> Result<[Val; 4], JitError> {
+    /// A lookup; `varying`: its result may differ per lane (else the kernel reads lane 0 of
+    /// it as the value of every lane, so every lane must be computed).
+    fn texture(&mut self, t: &glsl::ir::Texture, varying: bool) -> Result<[Val; 4], JitError> {
         let slot = self
             .sc
             .module
@@ -769,7 +775,27 @@ impl FnLower<'_, '_> {
                 .load(types::I64, self.mem.uniform, self.env, layout::ENV_SAMPLERS);
         args.push(samplers);
         let desc = crate::sample::descriptor(self.sc.sampler_base + t.sampler, mode);
-        args.push(self.b.ins().iconst(types::I32, desc as i64));
+        let mut desc = self.b.ins().iconst(types::I32, desc as i64);
+        if fragment && varying {
+            // Tell the sampler which 2x2 quad of the block covers no pixel: its lookups are
+            // unobservable (FragQuad::mask still holds the coverage the kernel was given).
+            let quad = self.stage_ptrs.1;
+            let cov = self
+                .b
+                .ins()
+                .load(types::I32, self.mem.output, quad, layout::FQ_MASK);
+            for (bit, lanes) in [(0, 0x33), (1, 0xcc)] {
+                let m = self.b.ins().band_imm_u(cov, lanes);
+                let empty = self.b.ins().icmp_imm_u(IntCC::Equal, m, 0);
+                let empty = self.b.ins().uextend(types::I32, empty);
+                let skip = self
+                    .b
+                    .ins()
+                    .ishl_imm_u(empty, i64::from(crate::sample::SKIP_QUAD_SHIFT + bit));
+                desc = self.b.ins().bor(desc, skip);
+            }
+        }
+        args.push(desc);
         let ss =
             self.b
                 .create_sized_stack_slot(StackSlotData::new(StackSlotKind::ExplicitSlot, 128, 4));

@@ -165,7 +165,7 @@ pub(crate) mod coeffs {
 // The largest reduced argument the trigonometric polynomials see: pi/4 plus the slack of
 // `k = nearest(f32(x 2/pi))`, up to half an ulp of `x 2/pi` times pi/2, which is at most
 // pi/4 while |x 2/pi| < 2^24 (the clamp only bites beyond that).
-const TRIG_R_MAX: f32 = 1.5708;
+const TRIG_R_MAX: f32 = std::f32::consts::FRAC_PI_2 + 1e-4;
 
 // pi/2 in three parts; the first two have short mantissas so `k * part` is exact for
 // |k| < 2^15 even without FMA (Cody and Waite; the split is the one Cephes uses).
@@ -591,7 +591,8 @@ impl Emit<'_, '_> {
 
     /// 1 / sqrt x; in the fast tier the bit-trick seed `0x5f375a86 - (bits >> 1)` (Lomont's
     /// constant, 3.4e-2 relative) refined by two Newton steps `y (3/2 - x/2 y^2)` to 4.7e-6,
-    /// in 9 cheap instructions against the 26-cycle latency of `sqrtps` + `divps`.
+    /// in 13 cheap instructions against the 26-cycle latency of `sqrtps` + `divps`, with
+    /// inversesqrt(0) = inf and inversesqrt(inf) = 0 as in the precise tier.
     pub fn inversesqrt(&mut self, x: Value) -> Value {
         if self.fast() {
             let xb = self.bits(x);
@@ -603,11 +604,18 @@ impl Emit<'_, '_> {
             let xh = self.b.ins().fmul(x, mhalf);
             let three_halves = self.c(1.5);
             for _ in 0..2 {
-                let yy = self.b.ins().fmul(y, y);
-                let t = self.fma(xh, yy, three_halves);
+                // (x y) y, not x (y y): y^2 is below the normal range (and flushed to zero)
+                // for x above 1e38.
+                let xy = self.b.ins().fmul(xh, y);
+                let t = self.fma(xy, y, three_halves);
                 y = self.b.ins().fmul(y, t);
             }
-            return y;
+            // The precise tier's values at the ends, so that normalize(0) is NaN in both.
+            let (zero, inf) = (self.c(0.0), self.c(f32::INFINITY));
+            let at_zero = self.b.ins().fcmp(FloatCC::Equal, x, zero);
+            let y = self.blend(at_zero, inf, y);
+            let at_inf = self.b.ins().fcmp(FloatCC::Equal, x, inf);
+            return self.blend(at_inf, zero, y);
         }
         let s = self.b.ins().sqrt(x);
         let one = self.c(1.0);

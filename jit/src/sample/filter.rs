@@ -480,6 +480,99 @@ pub(crate) fn sample_one(
     }
 }
 
+/// `c / 255` for every byte: the unorm8 conversion of [`texel`], without a division.
+static UNORM8: [f32; 256] = {
+    let mut t = [0.0f32; 256];
+    let mut i = 0;
+    while i < 256 {
+        t[i] = i as f32 / 255.0;
+        i += 1;
+    }
+    t
+};
+
+/// The wrap modes [`bilinear_rgba8`] handles itself.
+#[derive(Clone, Copy)]
+enum Axis2 {
+    Repeat,
+    ClampToEdge,
+}
+
+impl Axis2 {
+    fn of(w: Wrap) -> Option<Axis2> {
+        match w {
+            Wrap::Repeat => Some(Axis2::Repeat),
+            Wrap::ClampToEdge => Some(Axis2::ClampToEdge),
+            _ => None,
+        }
+    }
+
+    /// [`axis`] for LINEAR filtering of normalised coordinates, specialised: the same
+    /// arithmetic, so the same texels and weights.
+    #[inline]
+    fn linear(self, s: f32, n: u32) -> (usize, usize, f32) {
+        let nf = n as f32;
+        let u = match self {
+            Axis2::Repeat => (s - floor(s)) * nf,
+            Axis2::ClampToEdge => s.clamp(0.5 / nf, 1.0 - 0.5 / nf) * nf,
+        };
+        if !u.is_finite() {
+            return (0, 0, 0.0);
+        }
+        let v = u - 0.5;
+        let f = floor(v);
+        let i0 = f as i64;
+        let last = n as i64 - 1;
+        let (a, b) = match self {
+            Axis2::Repeat => (
+                if i0 < 0 { i0 + n as i64 } else { i0.min(last) },
+                if i0 + 1 > last {
+                    i0 + 1 - n as i64
+                } else {
+                    (i0 + 1).max(0)
+                },
+            ),
+            Axis2::ClampToEdge => (i0.clamp(0, last), (i0 + 1).clamp(0, last)),
+        };
+        (a.clamp(0, last) as usize, b.clamp(0, last) as usize, v - f)
+    }
+}
+
+/// Bilinear lookup of a 2D RGBA8 level with REPEAT or CLAMP_TO_EDGE wrapping: what
+/// [`filter_level`] computes for it, in the same order of operations (bit for bit), without
+/// its generality (a third of the cost of a lookup).
+#[inline]
+fn bilinear_rgba8(
+    img: &Image,
+    texels: &[[u8; 4]],
+    wrap: (Axis2, Axis2),
+    s: f32,
+    t: f32,
+) -> [f32; 4] {
+    let (x0, x1, ax) = wrap.0.linear(s, img.width);
+    let (y0, y1, ay) = wrap.1.linear(t, img.height);
+    let w = img.width as usize;
+    let mut acc = [0.0f32; 4];
+    for (y, wy) in [(y0, 1.0 - ay), (y1, ay)] {
+        if wy == 0.0 {
+            continue;
+        }
+        for (x, wx) in [(x0, 1.0 - ax), (x1, ax)] {
+            if wx == 0.0 {
+                continue;
+            }
+            let Some(tx) = texels.get(y * w + x) else {
+                continue;
+            };
+            let wt = wx * wy * 1.0;
+            for k in 0..4 {
+                acc[k] += wt * UNORM8[tx[k] as usize];
+            }
+        }
+    }
+    acc
+}
+
 /// `bt` and whether it filters linearly, when no level of detail can change what a lookup of
 /// `dim` returns: a complete colour texture (not cube, not shadow) whose minification filter
 /// reads only the base level with the same texel filter as magnification. Then both sides of
@@ -504,8 +597,11 @@ pub(crate) fn sample8(
     bound: Option<&BoundTexture>,
     comps: &[[f32; 8]; 4],
     lod: Lod,
+    quads: u32,
     out: &mut [[f32; 8]; 4],
 ) {
+    // Lane l belongs to quad (l >> 1) & 1.
+    let wanted = |l: usize| quads & (1 << ((l >> 1) & 1)) != 0;
     let n = dim.coords();
     let extra = n + shadow as usize;
     let coord = |l: usize| {
@@ -521,7 +617,18 @@ pub(crate) fn sample8(
         let st = &bt.state;
         let levels = bt.texture.levels();
         let img = &levels[(st.base_level as usize).min(levels.len() - 1)];
-        for l in 0..8 {
+        if let (TexDim::D2, TexelData::Rgba8(texels), true) = (dim, &img.data, linear) {
+            if let (Some(ws), Some(wt)) = (Axis2::of(st.wrap[0]), Axis2::of(st.wrap[1])) {
+                for l in (0..8).filter(|&l| wanted(l)) {
+                    let t = bilinear_rgba8(img, texels, (ws, wt), comps[0][l], comps[1][l]);
+                    for k in 0..4 {
+                        out[k][l] = t[k];
+                    }
+                }
+                return;
+            }
+        }
+        for l in (0..8).filter(|&l| wanted(l)) {
             let t = filter_level(img, dim, st, coord(l), 0, linear, None);
             for k in 0..4 {
                 out[k][l] = t[k];
@@ -529,7 +636,7 @@ pub(crate) fn sample8(
         }
         return;
     }
-    for l in 0..8 {
+    for l in (0..8).filter(|&l| wanted(l)) {
         let c = coord(l);
         let left = (l & 4) | (l & 2);
         let col = l & 3;

@@ -31,10 +31,15 @@ pub(crate) const LOD_BIAS: u32 = 1;
 /// A per-lane explicit level (the `*Lod` functions, and level 0 in the vertex stage).
 pub(crate) const LOD_EXPLICIT: u32 = 2;
 
-/// Packs a sampler-table index and an LOD mode into the entry point's `desc` argument.
+/// Packs a sampler-table index and an LOD mode into the entry point's `desc` argument; the
+/// kernel may add [`SKIP_QUAD_SHIFT`] bits at run time.
 pub(crate) fn descriptor(index: u32, mode: u32) -> u32 {
-    (index & 0x00ff_ffff) | (mode << 24)
+    (index & 0xffff) | (mode << 24)
 }
+
+/// Bits 16 and 17 of `desc`: quad 0 (lanes 0, 1, 4, 5) or quad 1 (lanes 2, 3, 6, 7) covers no
+/// pixel, so nothing can observe its lookups (derivatives never cross quads).
+pub(crate) const SKIP_QUAD_SHIFT: u32 = 16;
 
 /// Texture targets.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -322,12 +327,33 @@ impl SamplerTable {
     /// `lod` says how the level of detail is chosen. With [`Lod::Implicit`]/[`Lod::Bias`] the
     /// lanes must be a 4x2 block in kernel-ABI order. Returns RGBA per lane.
     pub fn sample(&self, index: usize, comps: &[[f32; 8]; 4], lod: Lod) -> [[f32; 8]; 4] {
+        self.sample_quads(index, comps, lod, 0b11)
+    }
+
+    /// [`Self::sample`] for the 2x2 quads in `quads` only (bit 0: lanes 0, 1, 4, 5; bit 1:
+    /// lanes 2, 3, 6, 7); the other lanes read 0. A quad that covers no pixel needs no
+    /// lookups: small triangles leave one of the two empty in most blocks.
+    pub fn sample_quads(
+        &self,
+        index: usize,
+        comps: &[[f32; 8]; 4],
+        lod: Lod,
+        quads: u32,
+    ) -> [[f32; 8]; 4] {
         let mut out = [[0.0; 8]; 4];
         let Some(e) = self.entries.get(index) else {
             out[3] = [1.0; 8];
             return out;
         };
-        filter::sample8(e.dim, e.shadow, e.bound.as_ref(), comps, lod, &mut out);
+        filter::sample8(
+            e.dim,
+            e.shadow,
+            e.bound.as_ref(),
+            comps,
+            lod,
+            quads,
+            &mut out,
+        );
         out
     }
 
@@ -418,7 +444,10 @@ pub(crate) unsafe extern "C" fn sample_entry(
     };
     // SAFETY: the caller guarantees `table` is null or live.
     let result = match unsafe { table.as_ref() } {
-        Some(t) => t.sample((desc & 0x00ff_ffff) as usize, &comps, lod),
+        Some(t) => {
+            let quads = !(desc >> SKIP_QUAD_SHIFT) & 0b11;
+            t.sample_quads((desc & 0xffff) as usize, &comps, lod, quads)
+        }
         None => {
             let mut r = [[0.0; 8]; 4];
             r[3] = [1.0; 8];
