@@ -200,6 +200,11 @@ fn broken_suite_gets_each_verdict() {
         // machine, far too short for slow-draws.
         "--timeout",
         "60",
+        // One file at a time: a file's draw waiting for its tiles may run a stolen tile of
+        // slow-draws (seconds each), which once pushed endless-loop-fs past the timeout on a
+        // loaded machine.
+        "--jobs",
+        "1",
         "--expect",
         "tests/shader_tests_broken/expected.txt",
         "--results",
