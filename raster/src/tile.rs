@@ -165,19 +165,26 @@ impl TriBounds {
     }
 }
 
-/// Bit `4 * j + i`: pixel `(x + i, y + j)` is inside all three edges. Written as a fixed
-/// loop over the 16 pixels with the inside test as a sign bit, which LLVM vectorizes.
+/// Bit `4 * j + i`: pixel `(x + i, y + j)` is inside all three edges.
 #[inline]
 fn coverage_4x4(edges: &[Edge; 3], x: i32, y: i32) -> u32 {
-    let v = edges.map(|e| e.at(i64::from(x), i64::from(y)));
-    let mut mask = 0u32;
-    for bit in 0..16 {
-        let (i, j) = (i64::from(bit & 3), i64::from(bit >> 2));
-        let mut any_negative = 0i64;
-        for k in 0..3 {
-            any_negative |= v[k] + edges[k].a * i + edges[k].b * j;
+    // The OR of the three edge values at each pixel is negative when any of them is. Written
+    // as whole-array adds (no multiply, no per-bit branch) so that it vectorises: the scalar
+    // per-pixel loop was a third of a simple scene's frame.
+    let mut any_negative = [0i64; 16];
+    for e in edges {
+        let v = e.at(i64::from(x), i64::from(y));
+        let col = [v, v + e.a, v + 2 * e.a, v + 3 * e.a];
+        for (j, row) in any_negative.chunks_exact_mut(4).enumerate() {
+            let dy = e.b * j as i64;
+            for (acc, c) in row.iter_mut().zip(col) {
+                *acc |= c + dy;
+            }
         }
-        mask |= u32::from(any_negative >= 0) << bit;
+    }
+    let mut mask = 0u32;
+    for (bit, &n) in any_negative.iter().enumerate() {
+        mask |= (((!n as u64) >> 63) as u32) << bit;
     }
     mask
 }
