@@ -1,6 +1,6 @@
 //! The speed/accuracy trade of the precision tiers on the 17 tutorial scenes: frame time per
-//! tier (one thread, tiers interleaved frame by frame so that a change of machine load hits
-//! both alike), and image error per tier against the precise image and against an f64
+//! tier (one thread, one context, the tier switched frame by frame so that a change of machine
+//! load hits both alike), and image error per tier against the precise image and against an f64
 //! reference render (the same scene drawn with [`tessera_engine::Context::set_reference_shading`]:
 //! the program on the reference interpreter in f64, everything else shared).
 
@@ -87,22 +87,28 @@ pub fn measure(
     let mut rows = Vec::new();
     for scene in &set.scenes {
         let (w, h) = effort.timing_size;
-        let mut prepared: Vec<_> = Precision::ALL
-            .iter()
-            .map(|&t| {
-                let mut p = renderer.prepare(scene, w, h).map_err(err)?;
-                p.set_precision(t);
-                renderer.draw_frame(&mut p).map_err(err)?;
-                Ok(p)
-            })
-            .collect::<Result<_, String>>()?;
-        let mut times: Vec<Vec<Duration>> = vec![Vec::new(); prepared.len()];
+        // One context, the tier switched between frames (the JIT caches both programs), so
+        // that the tiers share the framebuffer and the caches it lives in.
+        let mut p = renderer.prepare(scene, w, h).map_err(err)?;
+        for &t in &Precision::ALL {
+            p.set_precision(t);
+            renderer.draw_frame(&mut p).map_err(err)?;
+        }
+        let mut times: Vec<Vec<Duration>> = vec![Vec::new(); Precision::ALL.len()];
         for _ in 0..effort.frames {
-            for (p, t) in prepared.iter_mut().zip(&mut times) {
-                t.push(renderer.draw_frame(p).map_err(err)?);
+            for (&t, times) in Precision::ALL.iter().zip(&mut times) {
+                p.set_precision(t);
+                times.push(renderer.draw_frame(&mut p).map_err(err)?);
             }
         }
-        let images: Vec<RgbaImage> = prepared.iter().map(|p| renderer.read_rgba(p)).collect();
+        let images: Vec<RgbaImage> = Precision::ALL
+            .iter()
+            .map(|&t| {
+                p.set_precision(t);
+                renderer.draw_frame(&mut p).map_err(err)?;
+                Ok(renderer.read_rgba(&p))
+            })
+            .collect::<Result<_, String>>()?;
 
         let (rw, rh) = effort.reference_size;
         let small = |tier: Precision, reference: bool| -> Result<RgbaImage, String> {
