@@ -9,7 +9,7 @@ shader_runner cannot set GL light state, so the vertex stage computes the same v
 the scene's light as constants; the fragment stage reads GL's default light 0 (cutoff 180, so
 every pixel takes the full spot-light path, the costliest case).
 
-    python3 benches/sanity/llvmpipe_fill.py [--runs 5]
+    python3 benches/sanity/llvmpipe_fill.py [--runs 5] [--sync]
 
 Needs `apt-get install -y piglit libgl1-mesa-dri libegl-mesa0`.
 """
@@ -46,7 +46,7 @@ void main()
 """
 
 
-def shader_test(frames: int) -> str:
+def shader_test(frames: int, sync: bool) -> str:
     frag = (REPO / "shaders/tutorial/spotlight_pixel.frag").read_text()
     rows = []
     for j in range(GRID):
@@ -56,6 +56,10 @@ def shader_test(frames: int) -> str:
             for x, y in [(x0, y0), (x1, y0), (x1, y1), (x0, y0), (x1, y1), (x0, y1)]:
                 rows.append(f"{x:.6f} {y:.6f}")
     frame = f"clear\ndraw arrays GL_TRIANGLES 0 {6 * GRID * GRID}\n"
+    if sync:
+        # A one-pixel read-back ends each frame, as the harness's glFinish does; without it
+        # llvmpipe overlaps one frame's setup with the previous frame's tiles.
+        frame += "probe rgba 0 0 0.831373 0.831373 0.831373 1.0\n"
     return (
         f"[require]\nGLSL >= 1.10\nSIZE {W} {H}\n\n[vertex shader]\n{VERTEX}\n"
         f"[fragment shader]\n{frag}\n[vertex data]\npos/float/2\n" + "\n".join(rows) + "\n\n"
@@ -78,20 +82,23 @@ def timed(path: Path, threads: int) -> float:
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--runs", type=int, default=5)
+    ap.add_argument("--sync", action="store_true",
+                    help="wait for every frame (a one-pixel read-back), as the harness does")
     args = ap.parse_args()
     if not Path(SHADER_RUNNER).exists():
         sys.exit("shader_runner not found: apt-get install -y piglit libgl1-mesa-dri libegl-mesa0")
     with tempfile.TemporaryDirectory() as d:
         one, many = Path(d, "fill1.shader_test"), Path(d, "fill101.shader_test")
-        one.write_text(shader_test(1))
-        many.write_text(shader_test(101))
+        one.write_text(shader_test(1, args.sync))
+        many.write_text(shader_test(101, args.sync))
         for threads in (1, 2):
             a, b = [], []
             for _ in range(args.runs):
                 a.append(timed(one, threads))
                 b.append(timed(many, threads))
             ms = (statistics.median(b) - statistics.median(a)) / 100 * 1e3
-            print(f"llvmpipe via shader_runner, {threads} thread(s): {ms:.1f} ms per "
+            mode = "each frame waited for" if args.sync else "frames pipelined"
+            print(f"llvmpipe via shader_runner ({mode}), {threads} thread(s): {ms:.1f} ms per "
                   f"{W}x{H} frame, {W * H / ms / 1e3:.1f} Mpix/s (median of {args.runs} runs)")
 
 
