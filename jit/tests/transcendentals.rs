@@ -411,7 +411,7 @@ fn fast_tier_stays_within_its_budgets_and_trig_stays_bounded() {
             let verts: Vec<Vec<f32>> = xs.iter().map(|&x| vec![x, 0.0]).collect();
             let (outs, _) = run_vertex(&p, 2, 1, &[], None, &verts);
             for (x, o) in xs.iter().zip(&outs) {
-                if !(o[0].abs() <= 1.0) {
+                if o[0].is_nan() || o[0].abs() > 1.0 {
                     failures.push(format!("{tier} {op}({x:e}) = {} is not in [-1, 1]", o[0]));
                 }
             }

@@ -217,7 +217,7 @@ pub fn builtins() -> Vec<Builtin> {
             gen: |r| [vec4(|| uniform(r, -PI, PI)), [0.0; 4], [0.0; 4]],
             exact: |a| map1(a, f64::sin),
             comps: 4,
-            terms: Some(|a| a[0].map(|x| d(x).abs().max(1e-30).min(1.0))),
+            terms: Some(|a| a[0].map(|x| d(x).abs().clamp(1e-30, 1.0))),
             required: TRIG_REQ,
             specials: with(
                 n_specials(),
@@ -845,9 +845,12 @@ pub fn builtins() -> Vec<Builtin> {
     ]
 }
 
-/// Compiles `r = expr` as a vertex program and returns it with the vertex output slots of
-/// `r.x..r.w` and the input slots of `a`, `b`, `c`.
-fn program(expr: &str) -> Result<(Program, [u32; 4], [Option<u32>; 3]), String> {
+/// A compiled measurement program: the vertex output slots of `r.x..r.w` and the input slots
+/// of `a`, `b`, `c` (`None` when the expression does not read it).
+type Harness = (Program, [u32; 4], [Option<u32>; 3]);
+
+/// Compiles `r = expr` as a vertex program.
+fn program(expr: &str) -> Result<Harness, String> {
     let vs = format!(
         "#version 120\nattribute vec4 a, b, c;\nvarying vec4 r;\n\
          void main() {{ gl_Position = vec4(0.0); r = {expr}; }}\n"

@@ -155,7 +155,7 @@ pub(crate) mod coeffs {
         /// atan z = z + z^3 P(z^2), degree 2 (6.5e-7 relative).
         pub const ATAN: [f32; 3] = [-0.33325508, 0.19714144, -0.11225163];
         /// asin s = s + s^3 P(s^2), degree 2 (1.7e-6 relative).
-        pub const ASIN: [f32; 3] = [0.16680126, 0.071899794, 0.064107306];
+        pub const ASIN: [f32; 3] = [0.16680126, 0.071899794, 0.064_107_31];
         /// The tables in the order of `fit::fast_problems`.
         #[cfg(test)]
         pub const TABLES: [&[f32]; 6] = [&EXP2, &LOG2, &SIN, &COS, &ATAN, &ASIN];
