@@ -10,31 +10,10 @@
 //!   1x1 and non-power-of-two textures under huge LOD biases. Each runs under both
 //!   precision tiers (`Precision::ALL`).
 
-use std::path::Path;
-use std::process::{Command, Output};
-
 use tessera_engine::{gl, Context, Pixels, Precision};
 
-fn repo() -> &'static Path {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-}
-
-fn tessera(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_tessera"))
-        .args(args)
-        .current_dir(repo())
-        .output()
-        .expect("run tessera")
-}
-
-fn text(o: &Output) -> String {
-    format!(
-        "status {:?}\nstdout:\n{}\nstderr:\n{}",
-        o.status.code(),
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
-    )
-}
+mod common;
+use common::*;
 
 /// The number of `.shader_test` files in `tests/extremes/`.
 fn shader_test_count() -> usize {

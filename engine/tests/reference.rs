@@ -36,6 +36,25 @@ fn render(fs: &str, reference: bool, precision: Precision) -> Vec<u8> {
     ctx.read_pixels_rgba8(0, 0, W, W)
 }
 
+/// Binds an 8x8 RGBA8 texture of bytes `i * step mod 256`, LINEAR filtered, on unit 0.
+fn bind_texture(ctx: &mut Context, step: usize) {
+    let tex = ctx.gen_textures(1)[0];
+    ctx.bind_texture(gl::TEXTURE_2D, tex);
+    let texels: Vec<u8> = (0..8 * 8 * 4).map(|i| (i * step % 256) as u8).collect();
+    ctx.tex_image_2d(
+        gl::TEXTURE_2D,
+        0,
+        gl::RGBA as i32,
+        8,
+        8,
+        0,
+        gl::RGBA,
+        gl::UNSIGNED_BYTE,
+        tessera_engine::Pixels::U8(&texels),
+    );
+    ctx.tex_parameter_i(gl::TEXTURE_2D, gl::TEXTURE_MIN_FILTER, gl::LINEAR as i32);
+}
+
 fn max_diff(a: &[u8], b: &[u8]) -> u8 {
     a.iter()
         .zip(b)
@@ -122,21 +141,7 @@ fn reference_shading_samples_textures_like_the_jit() {
             Some(fs),
         );
         ctx.use_program(p);
-        let tex = ctx.gen_textures(1)[0];
-        ctx.bind_texture(gl::TEXTURE_2D, tex);
-        let texels: Vec<u8> = (0..8 * 8 * 4).map(|i| (i * 37 % 256) as u8).collect();
-        ctx.tex_image_2d(
-            gl::TEXTURE_2D,
-            0,
-            gl::RGBA as i32,
-            8,
-            8,
-            0,
-            gl::RGBA,
-            gl::UNSIGNED_BYTE,
-            tessera_engine::Pixels::U8(&texels),
-        );
-        ctx.tex_parameter_i(gl::TEXTURE_2D, gl::TEXTURE_MIN_FILTER, gl::LINEAR as i32);
+        bind_texture(&mut ctx, 37);
         ctx.set_reference_shading(reference);
         ctx.begin(gl::QUADS);
         for (x, y) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
@@ -191,21 +196,7 @@ fn skipped_quads_do_not_change_the_image() {
         ctx.use_program(p);
         let at = ctx.get_uniform_location(p, "at");
         ctx.uniform_2f(at, 0.3, 0.7);
-        let tex = ctx.gen_textures(1)[0];
-        ctx.bind_texture(gl::TEXTURE_2D, tex);
-        let texels: Vec<u8> = (0..8 * 8 * 4).map(|i| (i * 53 % 256) as u8).collect();
-        ctx.tex_image_2d(
-            gl::TEXTURE_2D,
-            0,
-            gl::RGBA as i32,
-            8,
-            8,
-            0,
-            gl::RGBA,
-            gl::UNSIGNED_BYTE,
-            tessera_engine::Pixels::U8(&texels),
-        );
-        ctx.tex_parameter_i(gl::TEXTURE_2D, gl::TEXTURE_MIN_FILTER, gl::LINEAR as i32);
+        bind_texture(&mut ctx, 53);
         ctx.set_reference_shading(reference);
         ctx.begin(gl::TRIANGLES);
         // Triangles of about one pixel on a jittered grid.

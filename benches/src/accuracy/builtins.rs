@@ -22,6 +22,30 @@ use tessera_raster::fpenv::FtzGuard;
 /// Inputs of one evaluation: up to three vec4 attributes.
 pub type Args = [[f32; 4]; 3];
 
+/// How one argument's components are drawn.
+#[derive(Clone, Copy, Debug)]
+pub enum Range {
+    /// Unused (0).
+    None,
+    /// Uniform on `[lo, hi]`.
+    Uniform(f64, f64),
+    /// Log-uniform on `[lo, hi]`, `lo > 0`.
+    Log(f64, f64),
+    /// Log-uniform magnitude on `[lo, hi]`, either sign.
+    SignedLog(f64, f64),
+}
+
+impl Range {
+    fn draw(self, rng: &mut Rng) -> f32 {
+        match self {
+            Range::None => 0.0,
+            Range::Uniform(lo, hi) => uniform(rng, lo, hi),
+            Range::Log(lo, hi) => log_uniform(rng, lo, hi),
+            Range::SignedLog(lo, hi) => signed_log(rng, lo, hi),
+        }
+    }
+}
+
 /// How a function's error is scaled into ulp.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Scale {
@@ -39,8 +63,8 @@ pub struct Builtin {
     pub glsl: &'static str,
     /// The domain, for the table.
     pub domain: &'static str,
-    /// Draws one sample of the inputs.
-    pub gen: fn(&mut Rng) -> Args,
+    /// How each argument is sampled (all four components alike).
+    pub ranges: [Range; 3],
     /// The exact (f64) result components; unused components may be anything finite.
     pub exact: fn(&Args) -> [f64; 4],
     /// How many result components are meaningful.
@@ -106,10 +130,6 @@ fn signed_log(rng: &mut Rng, lo: f64, hi: f64) -> f32 {
     } else {
         -m
     }
-}
-
-fn vec4(mut f: impl FnMut() -> f32) -> [f32; 4] {
-    [f(), f(), f(), f()]
 }
 
 fn d(x: f32) -> f64 {
@@ -192,7 +212,7 @@ pub fn builtins() -> Vec<Builtin> {
             name: "radians",
             glsl: "radians(a)",
             domain: "[-1e4, 1e4]",
-            gen: |r| [vec4(|| uniform(r, -1e4, 1e4)), [0.0; 4], [0.0; 4]],
+            ranges: [Range::Uniform(-1e4, 1e4), Range::None, Range::None],
             exact: |a| map1(a, |x| x * PI / 180.0),
             comps: 4,
             terms: None,
@@ -203,7 +223,7 @@ pub fn builtins() -> Vec<Builtin> {
             name: "degrees",
             glsl: "degrees(a)",
             domain: "[-100, 100]",
-            gen: |r| [vec4(|| uniform(r, -100.0, 100.0)), [0.0; 4], [0.0; 4]],
+            ranges: [Range::Uniform(-100.0, 100.0), Range::None, Range::None],
             exact: |a| map1(a, |x| x * 180.0 / PI),
             comps: 4,
             terms: None,
@@ -214,7 +234,7 @@ pub fn builtins() -> Vec<Builtin> {
             name: "sin",
             glsl: "sin(a)",
             domain: "[-pi, pi]",
-            gen: |r| [vec4(|| uniform(r, -PI, PI)), [0.0; 4], [0.0; 4]],
+            ranges: [Range::Uniform(-PI, PI), Range::None, Range::None],
             exact: |a| map1(a, f64::sin),
             comps: 4,
             terms: Some(|a| a[0].map(|x| d(x).abs().clamp(1e-30, 1.0))),
@@ -233,7 +253,7 @@ pub fn builtins() -> Vec<Builtin> {
             name: "sin (large)",
             glsl: "sin(a)",
             domain: "[-1e4, 1e4]",
-            gen: |r| [vec4(|| uniform(r, -1e4, 1e4)), [0.0; 4], [0.0; 4]],
+            ranges: [Range::Uniform(-1e4, 1e4), Range::None, Range::None],
             exact: |a| map1(a, f64::sin),
             comps: 4,
             terms: Some(|_| [1.0; 4]),
@@ -244,7 +264,7 @@ pub fn builtins() -> Vec<Builtin> {
             name: "cos",
             glsl: "cos(a)",
             domain: "[-pi, pi]",
-            gen: |r| [vec4(|| uniform(r, -PI, PI)), [0.0; 4], [0.0; 4]],
+            ranges: [Range::Uniform(-PI, PI), Range::None, Range::None],
             exact: |a| map1(a, f64::cos),
             comps: 4,
             terms: Some(|_| [1.0; 4]),
@@ -255,7 +275,7 @@ pub fn builtins() -> Vec<Builtin> {
             name: "tan",
             glsl: "tan(a)",
             domain: "[-1.5, 1.5]",
-            gen: |r| [vec4(|| uniform(r, -1.5, 1.5)), [0.0; 4], [0.0; 4]],
+            ranges: [Range::Uniform(-1.5, 1.5), Range::None, Range::None],
             exact: |a| map1(a, f64::tan),
             comps: 4,
             terms: None,
@@ -266,7 +286,7 @@ pub fn builtins() -> Vec<Builtin> {
             name: "asin",
             glsl: "asin(a)",
             domain: "[-1, 1]",
-            gen: |r| [vec4(|| uniform(r, -1.0, 1.0)), [0.0; 4], [0.0; 4]],
+            ranges: [Range::Uniform(-1.0, 1.0), Range::None, Range::None],
             exact: |a| map1(a, f64::asin),
             comps: 4,
             terms: None,
@@ -280,7 +300,7 @@ pub fn builtins() -> Vec<Builtin> {
             name: "acos",
             glsl: "acos(a)",
             domain: "[-1, 1]",
-            gen: |r| [vec4(|| uniform(r, -1.0, 1.0)), [0.0; 4], [0.0; 4]],
+            ranges: [Range::Uniform(-1.0, 1.0), Range::None, Range::None],
             exact: |a| map1(a, f64::acos),
             comps: 4,
             terms: None,
@@ -294,7 +314,7 @@ pub fn builtins() -> Vec<Builtin> {
             name: "atan",
             glsl: "atan(a)",
             domain: "\\|x\\| in [1e-4, 1e4], log-uniform",
-            gen: |r| [vec4(|| signed_log(r, 1e-4, 1e4)), [0.0; 4], [0.0; 4]],
+            ranges: [Range::SignedLog(1e-4, 1e4), Range::None, Range::None],
             exact: |a| map1(a, f64::atan),
             comps: 4,
             terms: None,
@@ -305,13 +325,11 @@ pub fn builtins() -> Vec<Builtin> {
             name: "atan(y, x)",
             glsl: "atan(a, b)",
             domain: "y, x in [-100, 100]",
-            gen: |r| {
-                [
-                    vec4(|| uniform(r, -100.0, 100.0)),
-                    vec4(|| uniform(r, -100.0, 100.0)),
-                    [0.0; 4],
-                ]
-            },
+            ranges: [
+                Range::Uniform(-100.0, 100.0),
+                Range::Uniform(-100.0, 100.0),
+                Range::None,
+            ],
             exact: |a| map2(a, f64::atan2),
             comps: 4,
             terms: None,
@@ -329,13 +347,11 @@ pub fn builtins() -> Vec<Builtin> {
             name: "pow",
             glsl: "pow(a, b)",
             domain: "x in [1e-3, 1e3] log-uniform, y in [-8, 8]",
-            gen: |r| {
-                [
-                    vec4(|| log_uniform(r, 1e-3, 1e3)),
-                    vec4(|| uniform(r, -8.0, 8.0)),
-                    [0.0; 4],
-                ]
-            },
+            ranges: [
+                Range::Log(1e-3, 1e3),
+                Range::Uniform(-8.0, 8.0),
+                Range::None,
+            ],
             exact: |a| map2(a, f64::powf),
             comps: 4,
             terms: None,
@@ -356,7 +372,7 @@ pub fn builtins() -> Vec<Builtin> {
             name: "exp",
             glsl: "exp(a)",
             domain: "[-87, 88]",
-            gen: |r| [vec4(|| uniform(r, -87.0, 88.0)), [0.0; 4], [0.0; 4]],
+            ranges: [Range::Uniform(-87.0, 88.0), Range::None, Range::None],
             exact: |a| map1(a, f64::exp),
             comps: 4,
             terms: None,
@@ -373,7 +389,7 @@ pub fn builtins() -> Vec<Builtin> {
             name: "log",
             glsl: "log(a)",
             domain: "[1e-30, 1e30], log-uniform",
-            gen: |r| [vec4(|| log_uniform(r, 1e-30, 1e30)), [0.0; 4], [0.0; 4]],
+            ranges: [Range::Log(1e-30, 1e30), Range::None, Range::None],
             exact: |a| map1(a, f64::ln),
             comps: 4,
             terms: Some(|a| a[0].map(|x| d(x).ln().abs().max(0.5))),
@@ -384,7 +400,7 @@ pub fn builtins() -> Vec<Builtin> {
             name: "exp2",
             glsl: "exp2(a)",
             domain: "[-126, 127]",
-            gen: |r| [vec4(|| uniform(r, -126.0, 127.0)), [0.0; 4], [0.0; 4]],
+            ranges: [Range::Uniform(-126.0, 127.0), Range::None, Range::None],
             exact: |a| map1(a, f64::exp2),
             comps: 4,
             terms: None,
@@ -401,7 +417,7 @@ pub fn builtins() -> Vec<Builtin> {
             name: "log2",
             glsl: "log2(a)",
             domain: "[1e-30, 1e30], log-uniform",
-            gen: |r| [vec4(|| log_uniform(r, 1e-30, 1e30)), [0.0; 4], [0.0; 4]],
+            ranges: [Range::Log(1e-30, 1e30), Range::None, Range::None],
             exact: |a| map1(a, f64::log2),
             comps: 4,
             terms: Some(|a| a[0].map(|x| d(x).log2().abs().max(0.5))),
@@ -412,7 +428,7 @@ pub fn builtins() -> Vec<Builtin> {
             name: "sqrt",
             glsl: "sqrt(a)",
             domain: "[1e-30, 1e30], log-uniform",
-            gen: |r| [vec4(|| log_uniform(r, 1e-30, 1e30)), [0.0; 4], [0.0; 4]],
+            ranges: [Range::Log(1e-30, 1e30), Range::None, Range::None],
             exact: |a| map1(a, f64::sqrt),
             comps: 4,
             terms: None,
@@ -423,7 +439,7 @@ pub fn builtins() -> Vec<Builtin> {
             name: "inversesqrt",
             glsl: "inversesqrt(a)",
             domain: "[1e-30, 1e30], log-uniform",
-            gen: |r| [vec4(|| log_uniform(r, 1e-30, 1e30)), [0.0; 4], [0.0; 4]],
+            ranges: [Range::Log(1e-30, 1e30), Range::None, Range::None],
             exact: |a| map1(a, |x| 1.0 / x.sqrt()),
             comps: 4,
             terms: None,
@@ -434,7 +450,7 @@ pub fn builtins() -> Vec<Builtin> {
             name: "abs",
             glsl: "abs(a)",
             domain: "[-1e4, 1e4]",
-            gen: |r| [vec4(|| uniform(r, -1e4, 1e4)), [0.0; 4], [0.0; 4]],
+            ranges: [Range::Uniform(-1e4, 1e4), Range::None, Range::None],
             exact: |a| map1(a, f64::abs),
             comps: 4,
             terms: None,
@@ -445,7 +461,7 @@ pub fn builtins() -> Vec<Builtin> {
             name: "sign",
             glsl: "sign(a)",
             domain: "[-1e4, 1e4]",
-            gen: |r| [vec4(|| uniform(r, -1e4, 1e4)), [0.0; 4], [0.0; 4]],
+            ranges: [Range::Uniform(-1e4, 1e4), Range::None, Range::None],
             exact: |a| {
                 map1(a, |x| {
                     if x > 0.0 {
@@ -466,7 +482,7 @@ pub fn builtins() -> Vec<Builtin> {
             name: "floor",
             glsl: "floor(a)",
             domain: "[-1e4, 1e4]",
-            gen: |r| [vec4(|| uniform(r, -1e4, 1e4)), [0.0; 4], [0.0; 4]],
+            ranges: [Range::Uniform(-1e4, 1e4), Range::None, Range::None],
             exact: |a| map1(a, f64::floor),
             comps: 4,
             terms: Some(|a| a[0].map(|x| d(x).abs().max(1.0))),
@@ -477,7 +493,7 @@ pub fn builtins() -> Vec<Builtin> {
             name: "ceil",
             glsl: "ceil(a)",
             domain: "[-1e4, 1e4]",
-            gen: |r| [vec4(|| uniform(r, -1e4, 1e4)), [0.0; 4], [0.0; 4]],
+            ranges: [Range::Uniform(-1e4, 1e4), Range::None, Range::None],
             exact: |a| map1(a, f64::ceil),
             comps: 4,
             terms: Some(|a| a[0].map(|x| d(x).abs().max(1.0))),
@@ -488,7 +504,7 @@ pub fn builtins() -> Vec<Builtin> {
             name: "fract",
             glsl: "fract(a)",
             domain: "[-1e4, 1e4]",
-            gen: |r| [vec4(|| uniform(r, -1e4, 1e4)), [0.0; 4], [0.0; 4]],
+            ranges: [Range::Uniform(-1e4, 1e4), Range::None, Range::None],
             exact: |a| map1(a, |x| x - x.floor()),
             comps: 4,
             terms: Some(|a| a[0].map(|x| d(x).abs().max(1.0))),
@@ -499,13 +515,11 @@ pub fn builtins() -> Vec<Builtin> {
             name: "mod",
             glsl: "mod(a, b)",
             domain: "x in [-100, 100], y in [0.1, 10]",
-            gen: |r| {
-                [
-                    vec4(|| uniform(r, -100.0, 100.0)),
-                    vec4(|| uniform(r, 0.1, 10.0)),
-                    [0.0; 4],
-                ]
-            },
+            ranges: [
+                Range::Uniform(-100.0, 100.0),
+                Range::Uniform(0.1, 10.0),
+                Range::None,
+            ],
             exact: |a| map2(a, |x, y| x - y * (x / y).floor()),
             comps: 4,
             terms: Some(|a| a[0].map(|x| d(x).abs().max(1.0))),
@@ -520,13 +534,11 @@ pub fn builtins() -> Vec<Builtin> {
             name: "min",
             glsl: "min(a, b)",
             domain: "[-1e4, 1e4]",
-            gen: |r| {
-                [
-                    vec4(|| uniform(r, -1e4, 1e4)),
-                    vec4(|| uniform(r, -1e4, 1e4)),
-                    [0.0; 4],
-                ]
-            },
+            ranges: [
+                Range::Uniform(-1e4, 1e4),
+                Range::Uniform(-1e4, 1e4),
+                Range::None,
+            ],
             exact: |a| map2(a, f64::min),
             comps: 4,
             terms: None,
@@ -540,13 +552,11 @@ pub fn builtins() -> Vec<Builtin> {
             name: "max",
             glsl: "max(a, b)",
             domain: "[-1e4, 1e4]",
-            gen: |r| {
-                [
-                    vec4(|| uniform(r, -1e4, 1e4)),
-                    vec4(|| uniform(r, -1e4, 1e4)),
-                    [0.0; 4],
-                ]
-            },
+            ranges: [
+                Range::Uniform(-1e4, 1e4),
+                Range::Uniform(-1e4, 1e4),
+                Range::None,
+            ],
             exact: |a| map2(a, f64::max),
             comps: 4,
             terms: None,
@@ -560,13 +570,11 @@ pub fn builtins() -> Vec<Builtin> {
             name: "clamp",
             glsl: "clamp(a, b, b + c)",
             domain: "x in [-100, 100], lo in [-50, 50], hi = lo + [0, 50]",
-            gen: |r| {
-                [
-                    vec4(|| uniform(r, -100.0, 100.0)),
-                    vec4(|| uniform(r, -50.0, 50.0)),
-                    vec4(|| uniform(r, 0.0, 50.0)),
-                ]
-            },
+            ranges: [
+                Range::Uniform(-100.0, 100.0),
+                Range::Uniform(-50.0, 50.0),
+                Range::Uniform(0.0, 50.0),
+            ],
             exact: |a| {
                 [0, 1, 2, 3].map(|i| {
                     let hi = (a[1][i] + a[2][i]) as f64;
@@ -585,13 +593,11 @@ pub fn builtins() -> Vec<Builtin> {
             name: "mix",
             glsl: "mix(a, b, c)",
             domain: "x, y in [-100, 100], a in [0, 1]",
-            gen: |r| {
-                [
-                    vec4(|| uniform(r, -100.0, 100.0)),
-                    vec4(|| uniform(r, -100.0, 100.0)),
-                    vec4(|| uniform(r, 0.0, 1.0)),
-                ]
-            },
+            ranges: [
+                Range::Uniform(-100.0, 100.0),
+                Range::Uniform(-100.0, 100.0),
+                Range::Uniform(0.0, 1.0),
+            ],
             exact: |a| map3(a, |x, y, t| x * (1.0 - t) + y * t),
             comps: 4,
             terms: Some(|a| [0, 1, 2, 3].map(|i| d(a[0][i]).abs().max(d(a[1][i]).abs()))),
@@ -605,13 +611,11 @@ pub fn builtins() -> Vec<Builtin> {
             name: "step",
             glsl: "step(a, b)",
             domain: "[-10, 10]",
-            gen: |r| {
-                [
-                    vec4(|| uniform(r, -10.0, 10.0)),
-                    vec4(|| uniform(r, -10.0, 10.0)),
-                    [0.0; 4],
-                ]
-            },
+            ranges: [
+                Range::Uniform(-10.0, 10.0),
+                Range::Uniform(-10.0, 10.0),
+                Range::None,
+            ],
             exact: |a| map2(a, |e, x| if x < e { 0.0 } else { 1.0 }),
             comps: 4,
             terms: None,
@@ -625,13 +629,11 @@ pub fn builtins() -> Vec<Builtin> {
             name: "smoothstep",
             glsl: "smoothstep(a, a + b, c)",
             domain: "e0 in [-10, 10], e1 = e0 + [0.01, 10], x in [-20, 20]",
-            gen: |r| {
-                [
-                    vec4(|| uniform(r, -10.0, 10.0)),
-                    vec4(|| uniform(r, 0.01, 10.0)),
-                    vec4(|| uniform(r, -20.0, 20.0)),
-                ]
-            },
+            ranges: [
+                Range::Uniform(-10.0, 10.0),
+                Range::Uniform(0.01, 10.0),
+                Range::Uniform(-20.0, 20.0),
+            ],
             exact: |a| {
                 [0, 1, 2, 3].map(|i| {
                     let e0 = d(a[0][i]);
@@ -658,7 +660,7 @@ pub fn builtins() -> Vec<Builtin> {
             name: "length",
             glsl: "vec4(length(a.xyz))",
             domain: "components in [-100, 100]",
-            gen: |r| [vec4(|| uniform(r, -100.0, 100.0)), [0.0; 4], [0.0; 4]],
+            ranges: [Range::Uniform(-100.0, 100.0), Range::None, Range::None],
             exact: |a| [dot3(xyz(a[0]), xyz(a[0])).sqrt(); 4],
             comps: 1,
             terms: None,
@@ -673,13 +675,11 @@ pub fn builtins() -> Vec<Builtin> {
             name: "distance",
             glsl: "vec4(distance(a.xyz, b.xyz))",
             domain: "components in [-100, 100]",
-            gen: |r| {
-                [
-                    vec4(|| uniform(r, -100.0, 100.0)),
-                    vec4(|| uniform(r, -100.0, 100.0)),
-                    [0.0; 4],
-                ]
-            },
+            ranges: [
+                Range::Uniform(-100.0, 100.0),
+                Range::Uniform(-100.0, 100.0),
+                Range::None,
+            ],
             exact: |a| {
                 let (p, q) = (xyz(a[0]), xyz(a[1]));
                 let v = [p[0] - q[0], p[1] - q[1], p[2] - q[2]];
@@ -699,13 +699,11 @@ pub fn builtins() -> Vec<Builtin> {
             name: "dot",
             glsl: "vec4(dot(a, b))",
             domain: "vec4 components in [-100, 100]",
-            gen: |r| {
-                [
-                    vec4(|| uniform(r, -100.0, 100.0)),
-                    vec4(|| uniform(r, -100.0, 100.0)),
-                    [0.0; 4],
-                ]
-            },
+            ranges: [
+                Range::Uniform(-100.0, 100.0),
+                Range::Uniform(-100.0, 100.0),
+                Range::None,
+            ],
             exact: |a| [(0..4).map(|i| d(a[0][i]) * d(a[1][i])).sum(); 4],
             comps: 1,
             terms: Some(|a| {
@@ -720,13 +718,11 @@ pub fn builtins() -> Vec<Builtin> {
             name: "cross",
             glsl: "vec4(cross(a.xyz, b.xyz), 0.0)",
             domain: "components in [-100, 100]",
-            gen: |r| {
-                [
-                    vec4(|| uniform(r, -100.0, 100.0)),
-                    vec4(|| uniform(r, -100.0, 100.0)),
-                    [0.0; 4],
-                ]
-            },
+            ranges: [
+                Range::Uniform(-100.0, 100.0),
+                Range::Uniform(-100.0, 100.0),
+                Range::None,
+            ],
             exact: |a| {
                 let (x, y) = (xyz(a[0]), xyz(a[1]));
                 [
@@ -754,7 +750,7 @@ pub fn builtins() -> Vec<Builtin> {
             name: "normalize",
             glsl: "vec4(normalize(a.xyz), 0.0)",
             domain: "components in [-100, 100]",
-            gen: |r| [vec4(|| uniform(r, -100.0, 100.0)), [0.0; 4], [0.0; 4]],
+            ranges: [Range::Uniform(-100.0, 100.0), Range::None, Range::None],
             exact: |a| {
                 let n = normalized(xyz(a[0]));
                 [n[0], n[1], n[2], 0.0]
@@ -772,13 +768,11 @@ pub fn builtins() -> Vec<Builtin> {
             name: "faceforward",
             glsl: "vec4(faceforward(a.xyz, b.xyz, c.xyz), 0.0)",
             domain: "components in [-10, 10]",
-            gen: |r| {
-                [
-                    vec4(|| uniform(r, -10.0, 10.0)),
-                    vec4(|| uniform(r, -10.0, 10.0)),
-                    vec4(|| uniform(r, -10.0, 10.0)),
-                ]
-            },
+            ranges: [
+                Range::Uniform(-10.0, 10.0),
+                Range::Uniform(-10.0, 10.0),
+                Range::Uniform(-10.0, 10.0),
+            ],
             exact: |a| {
                 let (n, i, nref) = (xyz(a[0]), xyz(a[1]), xyz(a[2]));
                 let s = if dot3(nref, i) < 0.0 { 1.0 } else { -1.0 };
@@ -793,13 +787,11 @@ pub fn builtins() -> Vec<Builtin> {
             name: "reflect",
             glsl: "vec4(reflect(a.xyz, normalize(b.xyz)), 0.0)",
             domain: "I in [-10, 10]^3, N normalised",
-            gen: |r| {
-                [
-                    vec4(|| uniform(r, -10.0, 10.0)),
-                    vec4(|| uniform(r, -10.0, 10.0)),
-                    [0.0; 4],
-                ]
-            },
+            ranges: [
+                Range::Uniform(-10.0, 10.0),
+                Range::Uniform(-10.0, 10.0),
+                Range::None,
+            ],
             exact: |a| {
                 let (i, n) = (xyz(a[0]), normalized(xyz(a[1])));
                 let k = 2.0 * dot3(n, i);
@@ -814,13 +806,11 @@ pub fn builtins() -> Vec<Builtin> {
             name: "refract",
             glsl: "vec4(refract(normalize(a.xyz), normalize(b.xyz), c.x), 0.0)",
             domain: "I, N normalised, eta in [0.5, 2]",
-            gen: |r| {
-                [
-                    vec4(|| uniform(r, -10.0, 10.0)),
-                    vec4(|| uniform(r, -10.0, 10.0)),
-                    vec4(|| uniform(r, 0.5, 2.0)),
-                ]
-            },
+            ranges: [
+                Range::Uniform(-10.0, 10.0),
+                Range::Uniform(-10.0, 10.0),
+                Range::Uniform(0.5, 2.0),
+            ],
             exact: |a| {
                 let (i, n, eta) = (normalized(xyz(a[0])), normalized(xyz(a[1])), d(a[2][0]));
                 let dn = dot3(n, i);
@@ -958,7 +948,9 @@ fn fmt_args(a: &Args) -> String {
 pub fn measure(jit: &Jit, f: &Builtin, n: usize, seed: u64) -> Result<Measured, String> {
     let (p, outs, ins) = program(f.glsl)?;
     let mut rng = Rng::new(seed);
-    let samples: Vec<Args> = (0..n).map(|_| (f.gen)(&mut rng)).collect();
+    let samples: Vec<Args> = (0..n)
+        .map(|_| f.ranges.map(|r| [0; 4].map(|_| r.draw(&mut rng))))
+        .collect();
     let mut errors = Vec::new();
     for tier in Precision::ALL {
         let got = run(jit, &p, tier, outs, ins, &samples)?;
