@@ -96,10 +96,30 @@ fn clamp01(v: f32) -> f32 {
     }
 }
 
+/// `k / 255` for every byte `k`, without a division per channel.
+static UNORM8: [f32; 256] = {
+    let mut t = [0.0f32; 256];
+    let mut i = 0;
+    while i < 256 {
+        t[i] = i as f32 / 255.0;
+        i += 1;
+    }
+    t
+};
+
 /// Float to `bits`-bit unsigned normalised and back: `round(clamp(v) * max) / max`, ties to
 /// even as C's `lrintf` in Mesa's conversion.
 fn unorm(v: f32, max: f32) -> f32 {
-    (clamp01(v) * max).round_ties_even() / max
+    (round_ties_even_small(clamp01(v) * max)) / max
+}
+
+/// `x.round_ties_even()` for `0 <= x <= 2^23` without the libm call it is on a baseline
+/// x86-64 target (a third of a texture upload): adding and removing 2^23 leaves the nearest
+/// integer, ties to even, in round-to-nearest arithmetic.
+#[inline]
+fn round_ties_even_small(x: f32) -> f32 {
+    const TWO_23: f32 = 8_388_608.0;
+    (x + TWO_23) - TWO_23
 }
 
 /// Rounds a binary32 value to the nearest binary16 value (ties to even), returned as f32.
@@ -287,7 +307,8 @@ pub fn store(base: BaseFormat, storage: Storage, c: [f32; 4]) -> [f32; 4] {
             [i, i, i, i]
         }
         BaseFormat::Rgb => [q(c[0]), q(c[1]), q(c[2]), 1.0],
-        BaseFormat::Rgba => c.map(q),
+        // Spelled out: `c.map(q)` stays an out-of-line `try_map` call per texel.
+        BaseFormat::Rgba => [q(c[0]), q(c[1]), q(c[2]), q(c[3])],
         BaseFormat::Depth => {
             let d = q(c[0]);
             [d, d, d, 1.0]
@@ -367,6 +388,23 @@ pub fn unpack(
         (last <= len).then_some((row, image, first))
     };
     let (row, image, first) = span().ok_or(GlError::InvalidValue)?;
+    // RGBA bytes into an 8-bit RGBA texture: each channel is k / 255 already, which the
+    // conversion and the quantisation leave as it is (the unit test below checks), so the
+    // texel is four table reads.
+    if let (Pixels::U8(s), gl::RGBA, BaseFormat::Rgba, Storage::Unorm8) =
+        (pixels, format, base, storage)
+    {
+        for z in 0..d {
+            for y in 0..h {
+                let start = first + z * image + y * row;
+                for (x, t) in s[start..start + 4 * w].chunks_exact(4).enumerate() {
+                    let c = |k: usize| UNORM8[t[k] as usize];
+                    put(x, y, z, [c(0), c(1), c(2), c(3)]);
+                }
+            }
+        }
+        return Ok(());
+    }
     let mut px = [0.0f32; 4];
     for z in 0..d {
         for y in 0..h {
@@ -375,7 +413,7 @@ pub fn unpack(
                 let at = start + x * n;
                 for (c, v) in px.iter_mut().take(n).enumerate() {
                     *v = match pixels {
-                        Pixels::U8(s) => s[at + c] as f32 / 255.0,
+                        Pixels::U8(s) => UNORM8[s[at + c] as usize],
                         Pixels::F32(s) => s[at + c],
                         Pixels::None => 0.0,
                     };
@@ -391,6 +429,17 @@ pub fn unpack(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_rounding_shortcut_is_round_ties_even() {
+        for i in 0..=(1u32 << 20) {
+            let x = i as f32 / 16.0;
+            assert_eq!(round_ties_even_small(x), x.round_ties_even(), "{x}");
+        }
+        for x in [0.5f32, 1.5, 2.5, 65534.5, 65535.0, 0.49999997, 8_388_607.5] {
+            assert_eq!(round_ties_even_small(x), x.round_ties_even(), "{x}");
+        }
+    }
 
     #[test]
     fn unorm8_quantisation_matches_u8_round_trip() {

@@ -282,7 +282,10 @@ impl TextureObject {
                 Storage::Depth => TexelData::Depth(texels.map(|t| t[0]).collect()),
                 Storage::Unorm8 => TexelData::Rgba8(
                     texels
-                        .map(|t| t.map(|c| (c.clamp(0.0, 1.0) * 255.0).round() as u8))
+                        .map(|t| {
+                            let b = |c: f32| round_to_byte(c.clamp(0.0, 1.0) * 255.0);
+                            [b(t[0]), b(t[1]), b(t[2]), b(t[3])]
+                        })
                         .collect(),
                 ),
                 _ => TexelData::Rgba32F(texels.copied().collect()),
@@ -380,9 +383,32 @@ fn box_filter(src: &TexImage, dst: &mut TexImage) {
     }
 }
 
+/// `x.round() as u8` for `0 <= x <= 255` without the libm call `f32::round` is on a baseline
+/// x86-64 target: the truncation plus one when the remainder (exact below 2^23) is at least
+/// one half.
+#[inline]
+fn round_to_byte(x: f32) -> u8 {
+    let t = x as u8;
+    if x - f32::from(t) >= 0.5 {
+        t + 1
+    } else {
+        t
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn byte_rounding_is_f32_round() {
+        for i in 0..=255 * 64 {
+            let x = i as f32 / 64.0;
+            assert_eq!(round_to_byte(x), x.round() as u8, "{x}");
+        }
+        assert_eq!(round_to_byte(0.49999997), 0);
+        assert_eq!(round_to_byte(254.5), 255);
+    }
     use crate::texture::params::MinFilter;
 
     fn img(w: u32, h: u32, v: f32) -> TexImage {
