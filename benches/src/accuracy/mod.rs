@@ -41,8 +41,8 @@ pub struct BuiltinRow {
 pub struct PiglitCount {
     /// The tier.
     pub tier: String,
-    /// Tests passed, or why the run failed.
-    pub result: Result<(usize, usize), String>,
+    /// Tests passed, tests run and the run's wall time in seconds, or why the run failed.
+    pub result: Result<(usize, usize, f64), String>,
 }
 
 /// Everything one run measured.
@@ -132,7 +132,7 @@ pub fn run(
                 ))
             } else {
                 run_tessera_with(&files, 2, &["--precision", tier.name()])
-                    .map(|r| (r.passed, r.total))
+                    .map(|r| (r.passed, r.total, r.seconds))
             };
             progress(&format!("piglit generated tests, {tier}: {result:?}"));
             piglit.push(PiglitCount {
@@ -313,14 +313,17 @@ pub fn markdown(a: &Accuracy, command: &str) -> String {
              tolerances, plus interpolation, variable indexing, uniform initialisers and \
              outerProduct). llvmpipe passes all of them.\n"
         );
-        let _ = writeln!(s, "| tier | passed | of |\n|---|---|---|");
+        let _ = writeln!(
+            s,
+            "| tier | passed | of | wall time (2 jobs) |\n|---|---|---|---|"
+        );
         for p in &a.piglit {
             match &p.result {
-                Ok((passed, total)) => {
-                    let _ = writeln!(s, "| {} | {passed} | {total} |", p.tier);
+                Ok((passed, total, secs)) => {
+                    let _ = writeln!(s, "| {} | {passed} | {total} | {secs:.2} s |", p.tier);
                 }
                 Err(e) => {
-                    let _ = writeln!(s, "| {} | not run: {e} | |", p.tier);
+                    let _ = writeln!(s, "| {} | not run: {e} | | |", p.tier);
                 }
             }
         }
