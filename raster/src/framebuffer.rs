@@ -247,6 +247,12 @@ impl Framebuffer {
         match self.colors.get_mut(buffer) {
             Some(ColorBuffer::Rgba8(px)) => {
                 let v = rgba.map(unorm8);
+                if mask == [true; 4] {
+                    // The common case as whole-row fills (a vectorised store loop, where the
+                    // per-channel mask test was 10 % of a simple scene's frame).
+                    rows.into_iter().for_each(|r| px[r].fill(v));
+                    return;
+                }
                 for row in rows {
                     for p in &mut px[row] {
                         for k in 0..4 {
@@ -258,6 +264,10 @@ impl Framebuffer {
                 }
             }
             Some(ColorBuffer::Rgba32f(px)) => {
+                if mask == [true; 4] {
+                    rows.into_iter().for_each(|r| px[r].fill(rgba));
+                    return;
+                }
                 for row in rows {
                     for p in &mut px[row] {
                         for k in 0..4 {
