@@ -204,6 +204,20 @@ const INV_TRIG_REQ: &str = "4096 ulp";
 const EXACT: &str = "exact (correctly rounded)";
 const INHERITED: &str = "inherited from its formula";
 
+/// The fields most entries of [`builtins`] share: four meaningful components, ulp of the
+/// result, no special inputs.
+const BASE: Builtin = Builtin {
+    name: "",
+    glsl: "",
+    domain: "",
+    ranges: [Range::None; 3],
+    exact: |_| [0.0; 4],
+    comps: 4,
+    terms: None,
+    required: "",
+    specials: Vec::new(),
+};
+
 /// Every float built-in of GLSL 1.20 sections 8.1-8.4 with its domain and f64 formula.
 pub fn builtins() -> Vec<Builtin> {
     let n_specials = unary_specials;
@@ -214,10 +228,9 @@ pub fn builtins() -> Vec<Builtin> {
             domain: "[-1e4, 1e4]",
             ranges: [Range::Uniform(-1e4, 1e4), Range::None, Range::None],
             exact: |a| map1(a, |x| x * PI / 180.0),
-            comps: 4,
-            terms: None,
             required: INHERITED,
             specials: n_specials(),
+            ..BASE
         },
         Builtin {
             name: "degrees",
@@ -225,10 +238,9 @@ pub fn builtins() -> Vec<Builtin> {
             domain: "[-100, 100]",
             ranges: [Range::Uniform(-100.0, 100.0), Range::None, Range::None],
             exact: |a| map1(a, |x| x * 180.0 / PI),
-            comps: 4,
-            terms: None,
             required: INHERITED,
             specials: n_specials(),
+            ..BASE
         },
         Builtin {
             name: "sin",
@@ -236,7 +248,6 @@ pub fn builtins() -> Vec<Builtin> {
             domain: "[-pi, pi]",
             ranges: [Range::Uniform(-PI, PI), Range::None, Range::None],
             exact: |a| map1(a, f64::sin),
-            comps: 4,
             terms: Some(|a| a[0].map(|x| d(x).abs().clamp(1e-30, 1.0))),
             required: TRIG_REQ,
             specials: with(
@@ -248,6 +259,7 @@ pub fn builtins() -> Vec<Builtin> {
                     ("1e30", one(1e30)),
                 ],
             ),
+            ..BASE
         },
         Builtin {
             name: "sin (large)",
@@ -255,10 +267,9 @@ pub fn builtins() -> Vec<Builtin> {
             domain: "[-1e4, 1e4]",
             ranges: [Range::Uniform(-1e4, 1e4), Range::None, Range::None],
             exact: |a| map1(a, f64::sin),
-            comps: 4,
             terms: Some(|_| [1.0; 4]),
             required: "(outside the required range)",
-            specials: Vec::new(),
+            ..BASE
         },
         Builtin {
             name: "cos",
@@ -266,10 +277,10 @@ pub fn builtins() -> Vec<Builtin> {
             domain: "[-pi, pi]",
             ranges: [Range::Uniform(-PI, PI), Range::None, Range::None],
             exact: |a| map1(a, f64::cos),
-            comps: 4,
             terms: Some(|_| [1.0; 4]),
             required: TRIG_REQ,
             specials: with(n_specials(), &[("1e6", one(1e6)), ("1e30", one(1e30))]),
+            ..BASE
         },
         Builtin {
             name: "tan",
@@ -277,10 +288,9 @@ pub fn builtins() -> Vec<Builtin> {
             domain: "[-1.5, 1.5]",
             ranges: [Range::Uniform(-1.5, 1.5), Range::None, Range::None],
             exact: |a| map1(a, f64::tan),
-            comps: 4,
-            terms: None,
             required: "inherited from sin / cos",
             specials: with(n_specials(), &[("pi/2", one(std::f32::consts::FRAC_PI_2))]),
+            ..BASE
         },
         Builtin {
             name: "asin",
@@ -288,13 +298,12 @@ pub fn builtins() -> Vec<Builtin> {
             domain: "[-1, 1]",
             ranges: [Range::Uniform(-1.0, 1.0), Range::None, Range::None],
             exact: |a| map1(a, f64::asin),
-            comps: 4,
-            terms: None,
             required: INV_TRIG_REQ,
             specials: with(
                 n_specials(),
                 &[("1", one(1.0)), ("2 (undefined)", one(2.0))],
             ),
+            ..BASE
         },
         Builtin {
             name: "acos",
@@ -302,13 +311,12 @@ pub fn builtins() -> Vec<Builtin> {
             domain: "[-1, 1]",
             ranges: [Range::Uniform(-1.0, 1.0), Range::None, Range::None],
             exact: |a| map1(a, f64::acos),
-            comps: 4,
-            terms: None,
             required: INV_TRIG_REQ,
             specials: with(
                 n_specials(),
                 &[("-1", one(-1.0)), ("2 (undefined)", one(2.0))],
             ),
+            ..BASE
         },
         Builtin {
             name: "atan",
@@ -316,10 +324,9 @@ pub fn builtins() -> Vec<Builtin> {
             domain: "\\|x\\| in [1e-4, 1e4], log-uniform",
             ranges: [Range::SignedLog(1e-4, 1e4), Range::None, Range::None],
             exact: |a| map1(a, f64::atan),
-            comps: 4,
-            terms: None,
             required: INV_TRIG_REQ,
             specials: n_specials(),
+            ..BASE
         },
         Builtin {
             name: "atan(y, x)",
@@ -331,8 +338,6 @@ pub fn builtins() -> Vec<Builtin> {
                 Range::None,
             ],
             exact: |a| map2(a, f64::atan2),
-            comps: 4,
-            terms: None,
             required: INV_TRIG_REQ,
             specials: vec![
                 ("(0, 0) (undefined)", two(0.0, 0.0)),
@@ -342,6 +347,7 @@ pub fn builtins() -> Vec<Builtin> {
                 ("(1e38, 1e-38)", two(1e38, 1e-38)),
                 ("(Inf, Inf)", two(f32::INFINITY, f32::INFINITY)),
             ],
+            ..BASE
         },
         Builtin {
             name: "pow",
@@ -353,8 +359,6 @@ pub fn builtins() -> Vec<Builtin> {
                 Range::None,
             ],
             exact: |a| map2(a, f64::powf),
-            comps: 4,
-            terms: None,
             required: "inherited from exp2(y log2 x)",
             specials: vec![
                 ("(0, 0) (undefined)", two(0.0, 0.0)),
@@ -367,6 +371,7 @@ pub fn builtins() -> Vec<Builtin> {
                 ("(0.5, 128)", two(0.5, 128.0)),
                 ("(10, 40) (overflow)", two(10.0, 40.0)),
             ],
+            ..BASE
         },
         Builtin {
             name: "exp",
@@ -374,8 +379,6 @@ pub fn builtins() -> Vec<Builtin> {
             domain: "[-87, 88]",
             ranges: [Range::Uniform(-87.0, 88.0), Range::None, Range::None],
             exact: |a| map1(a, f64::exp),
-            comps: 4,
-            terms: None,
             required: EXP_REQ,
             specials: with(
                 n_specials(),
@@ -384,6 +387,7 @@ pub fn builtins() -> Vec<Builtin> {
                     ("-104 (underflow)", one(-104.0)),
                 ],
             ),
+            ..BASE
         },
         Builtin {
             name: "log",
@@ -391,10 +395,10 @@ pub fn builtins() -> Vec<Builtin> {
             domain: "[1e-30, 1e30], log-uniform",
             ranges: [Range::Log(1e-30, 1e30), Range::None, Range::None],
             exact: |a| map1(a, f64::ln),
-            comps: 4,
             terms: Some(|a| a[0].map(|x| d(x).ln().abs().max(0.5))),
             required: LOG_REQ,
             specials: with(n_specials(), &[("-1 (undefined)", one(-1.0))]),
+            ..BASE
         },
         Builtin {
             name: "exp2",
@@ -402,8 +406,6 @@ pub fn builtins() -> Vec<Builtin> {
             domain: "[-126, 127]",
             ranges: [Range::Uniform(-126.0, 127.0), Range::None, Range::None],
             exact: |a| map1(a, f64::exp2),
-            comps: 4,
-            terms: None,
             required: EXP_REQ,
             specials: with(
                 n_specials(),
@@ -412,6 +414,7 @@ pub fn builtins() -> Vec<Builtin> {
                     ("-150 (underflow)", one(-150.0)),
                 ],
             ),
+            ..BASE
         },
         Builtin {
             name: "log2",
@@ -419,10 +422,10 @@ pub fn builtins() -> Vec<Builtin> {
             domain: "[1e-30, 1e30], log-uniform",
             ranges: [Range::Log(1e-30, 1e30), Range::None, Range::None],
             exact: |a| map1(a, f64::log2),
-            comps: 4,
             terms: Some(|a| a[0].map(|x| d(x).log2().abs().max(0.5))),
             required: LOG_REQ,
             specials: with(n_specials(), &[("-1 (undefined)", one(-1.0))]),
+            ..BASE
         },
         Builtin {
             name: "sqrt",
@@ -430,10 +433,9 @@ pub fn builtins() -> Vec<Builtin> {
             domain: "[1e-30, 1e30], log-uniform",
             ranges: [Range::Log(1e-30, 1e30), Range::None, Range::None],
             exact: |a| map1(a, f64::sqrt),
-            comps: 4,
-            terms: None,
             required: "inherited from 1 / inversesqrt",
             specials: with(n_specials(), &[("-1 (undefined)", one(-1.0))]),
+            ..BASE
         },
         Builtin {
             name: "inversesqrt",
@@ -441,10 +443,9 @@ pub fn builtins() -> Vec<Builtin> {
             domain: "[1e-30, 1e30], log-uniform",
             ranges: [Range::Log(1e-30, 1e30), Range::None, Range::None],
             exact: |a| map1(a, |x| 1.0 / x.sqrt()),
-            comps: 4,
-            terms: None,
             required: "2 ulp",
             specials: with(n_specials(), &[("-1 (undefined)", one(-1.0))]),
+            ..BASE
         },
         Builtin {
             name: "abs",
@@ -452,10 +453,9 @@ pub fn builtins() -> Vec<Builtin> {
             domain: "[-1e4, 1e4]",
             ranges: [Range::Uniform(-1e4, 1e4), Range::None, Range::None],
             exact: |a| map1(a, f64::abs),
-            comps: 4,
-            terms: None,
             required: EXACT,
             specials: n_specials(),
+            ..BASE
         },
         Builtin {
             name: "sign",
@@ -473,10 +473,9 @@ pub fn builtins() -> Vec<Builtin> {
                     }
                 })
             },
-            comps: 4,
-            terms: None,
             required: EXACT,
             specials: n_specials(),
+            ..BASE
         },
         Builtin {
             name: "floor",
@@ -484,10 +483,10 @@ pub fn builtins() -> Vec<Builtin> {
             domain: "[-1e4, 1e4]",
             ranges: [Range::Uniform(-1e4, 1e4), Range::None, Range::None],
             exact: |a| map1(a, f64::floor),
-            comps: 4,
             terms: Some(|a| a[0].map(|x| d(x).abs().max(1.0))),
             required: EXACT,
             specials: n_specials(),
+            ..BASE
         },
         Builtin {
             name: "ceil",
@@ -495,10 +494,10 @@ pub fn builtins() -> Vec<Builtin> {
             domain: "[-1e4, 1e4]",
             ranges: [Range::Uniform(-1e4, 1e4), Range::None, Range::None],
             exact: |a| map1(a, f64::ceil),
-            comps: 4,
             terms: Some(|a| a[0].map(|x| d(x).abs().max(1.0))),
             required: EXACT,
             specials: n_specials(),
+            ..BASE
         },
         Builtin {
             name: "fract",
@@ -506,10 +505,10 @@ pub fn builtins() -> Vec<Builtin> {
             domain: "[-1e4, 1e4]",
             ranges: [Range::Uniform(-1e4, 1e4), Range::None, Range::None],
             exact: |a| map1(a, |x| x - x.floor()),
-            comps: 4,
             terms: Some(|a| a[0].map(|x| d(x).abs().max(1.0))),
             required: INHERITED,
             specials: n_specials(),
+            ..BASE
         },
         Builtin {
             name: "mod",
@@ -521,7 +520,6 @@ pub fn builtins() -> Vec<Builtin> {
                 Range::None,
             ],
             exact: |a| map2(a, |x, y| x - y * (x / y).floor()),
-            comps: 4,
             terms: Some(|a| a[0].map(|x| d(x).abs().max(1.0))),
             required: "inherited from x - y floor(x / y)",
             specials: vec![
@@ -529,6 +527,7 @@ pub fn builtins() -> Vec<Builtin> {
                 ("(-1, 3)", two(-1.0, 3.0)),
                 ("(1e38, 3)", two(1e38, 3.0)),
             ],
+            ..BASE
         },
         Builtin {
             name: "min",
@@ -540,13 +539,12 @@ pub fn builtins() -> Vec<Builtin> {
                 Range::None,
             ],
             exact: |a| map2(a, f64::min),
-            comps: 4,
-            terms: None,
             required: EXACT,
             specials: vec![
                 ("(NaN, 1)", two(f32::NAN, 1.0)),
                 ("(1, NaN)", two(1.0, f32::NAN)),
             ],
+            ..BASE
         },
         Builtin {
             name: "max",
@@ -558,13 +556,12 @@ pub fn builtins() -> Vec<Builtin> {
                 Range::None,
             ],
             exact: |a| map2(a, f64::max),
-            comps: 4,
-            terms: None,
             required: EXACT,
             specials: vec![
                 ("(NaN, 1)", two(f32::NAN, 1.0)),
                 ("(1, NaN)", two(1.0, f32::NAN)),
             ],
+            ..BASE
         },
         Builtin {
             name: "clamp",
@@ -581,13 +578,12 @@ pub fn builtins() -> Vec<Builtin> {
                     d(a[0][i]).max(d(a[1][i])).min(hi)
                 })
             },
-            comps: 4,
-            terms: None,
             required: EXACT,
             specials: vec![(
                 "lo > hi (undefined): clamp(0, 1, 1 - 2)",
                 [splat(0.0), splat(1.0), splat(-2.0)],
             )],
+            ..BASE
         },
         Builtin {
             name: "mix",
@@ -599,13 +595,13 @@ pub fn builtins() -> Vec<Builtin> {
                 Range::Uniform(0.0, 1.0),
             ],
             exact: |a| map3(a, |x, y, t| x * (1.0 - t) + y * t),
-            comps: 4,
             terms: Some(|a| [0, 1, 2, 3].map(|i| d(a[0][i]).abs().max(d(a[1][i]).abs()))),
             required: "inherited from x (1 - a) + y a",
             specials: vec![(
                 "(1e38, -1e38, 0.5)",
                 [splat(1e38), splat(-1e38), splat(0.5)],
             )],
+            ..BASE
         },
         Builtin {
             name: "step",
@@ -617,13 +613,12 @@ pub fn builtins() -> Vec<Builtin> {
                 Range::None,
             ],
             exact: |a| map2(a, |e, x| if x < e { 0.0 } else { 1.0 }),
-            comps: 4,
-            terms: None,
             required: EXACT,
             specials: vec![
                 ("(0, -0)", two(0.0, -0.0)),
                 ("(0, NaN)", two(0.0, f32::NAN)),
             ],
+            ..BASE
         },
         Builtin {
             name: "smoothstep",
@@ -642,7 +637,6 @@ pub fn builtins() -> Vec<Builtin> {
                     t * t * (3.0 - 2.0 * t)
                 })
             },
-            comps: 4,
             terms: Some(|_| [1.0; 4]),
             required: INHERITED,
             specials: vec![
@@ -655,6 +649,7 @@ pub fn builtins() -> Vec<Builtin> {
                     [splat(1.0), splat(-0.8), splat(0.5)],
                 ),
             ],
+            ..BASE
         },
         Builtin {
             name: "length",
@@ -663,13 +658,13 @@ pub fn builtins() -> Vec<Builtin> {
             ranges: [Range::Uniform(-100.0, 100.0), Range::None, Range::None],
             exact: |a| [dot3(xyz(a[0]), xyz(a[0])).sqrt(); 4],
             comps: 1,
-            terms: None,
             required: "inherited from sqrt(dot(x, x))",
             specials: vec![
                 ("0 vector", one(0.0)),
                 ("(1e20, 1e20, 1e20) (overflow)", one(1e20)),
                 ("(1e-20, ...) (underflow)", one(1e-20)),
             ],
+            ..BASE
         },
         Builtin {
             name: "distance",
@@ -779,9 +774,8 @@ pub fn builtins() -> Vec<Builtin> {
                 [s * n[0], s * n[1], s * n[2], 0.0]
             },
             comps: 3,
-            terms: None,
             required: EXACT,
-            specials: Vec::new(),
+            ..BASE
         },
         Builtin {
             name: "reflect",
@@ -800,7 +794,7 @@ pub fn builtins() -> Vec<Builtin> {
             comps: 3,
             terms: Some(|a| [xyz(a[0]).iter().fold(1.0f64, |m, x| m.max(x.abs())) * 3.0; 4]),
             required: "inherited from I - 2 dot(N, I) N",
-            specials: Vec::new(),
+            ..BASE
         },
         Builtin {
             name: "refract",
@@ -830,7 +824,7 @@ pub fn builtins() -> Vec<Builtin> {
             comps: 3,
             terms: Some(|a| [d(a[2][0]).max(1.0) * 2.0; 4]),
             required: "inherited from its formula",
-            specials: Vec::new(),
+            ..BASE
         },
     ]
 }

@@ -13,6 +13,7 @@
 
 use crate::error::GlError;
 use crate::gl::{self, GLenum};
+use tessera_jit::sample::UNORM8;
 
 /// The base internal format: which components a texture has (table 3.15).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -95,17 +96,6 @@ fn clamp01(v: f32) -> f32 {
         0.0
     }
 }
-
-/// `k / 255` for every byte `k`, without a division per channel.
-static UNORM8: [f32; 256] = {
-    let mut t = [0.0f32; 256];
-    let mut i = 0;
-    while i < 256 {
-        t[i] = i as f32 / 255.0;
-        i += 1;
-    }
-    t
-};
 
 /// Float to `bits`-bit unsigned normalised and back: `round(clamp(v) * max) / max`, ties to
 /// even as C's `lrintf` in Mesa's conversion.

@@ -480,8 +480,9 @@ pub(crate) fn sample_one(
     }
 }
 
-/// `c / 255` for every byte: the unorm8 conversion of [`texel`], without a division.
-static UNORM8: [f32; 256] = {
+/// `k / 255` for every byte `k` (exactly `k as f32 / 255.0`): the unorm8 conversion of the
+/// texel fetch without a division per channel; the engine's texture upload uses it too.
+pub static UNORM8: [f32; 256] = {
     let mut t = [0.0f32; 256];
     let mut i = 0;
     while i < 256 {

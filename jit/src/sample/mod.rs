@@ -20,7 +20,9 @@ use std::sync::Arc;
 
 use glsl::ir::TexDim;
 
-pub use filter::{lod_from_derivatives, CompareFunc, DepthMode, Filter, SamplerState, Wrap};
+pub use filter::{
+    lod_from_derivatives, CompareFunc, DepthMode, Filter, SamplerState, Wrap, UNORM8,
+};
 
 /// Name under which the JIT imports [`sample_entry`].
 pub(crate) const SAMPLE_SYMBOL: &str = "tessera_sample";
