@@ -414,18 +414,24 @@ pub fn plot(a: &Accuracy, path: &Path) -> Result<(), String> {
         .draw()
         .map_err(e)?;
     let colours = [RGBColor(66, 110, 180), RGBColor(220, 120, 40)];
-    for (i, tier) in Precision::ALL.iter().enumerate() {
+    // The most accurate tier last, as rings, so that points which coincide stay visible.
+    for (i, tier) in Precision::ALL.iter().enumerate().rev() {
         let c = colours[i % colours.len()];
+        let style = if i == 0 {
+            c.stroke_width(2)
+        } else {
+            c.filled()
+        };
         chart
             .draw_series(
                 points
                     .iter()
                     .filter(|p| p.0 == i)
-                    .map(|p| Circle::new((p.1, p.2), 5, c.filled())),
+                    .map(move |p| Circle::new((p.1, p.2), 6, style)),
             )
             .map_err(e)?
             .label(tier.name())
-            .legend(move |(x, y)| Circle::new((x, y), 5, c.filled()));
+            .legend(move |(x, y)| Circle::new((x, y), 6, style));
     }
     chart
         .configure_series_labels()
