@@ -448,6 +448,28 @@ pub fn builtins() -> Vec<Builtin> {
             ..BASE
         },
         Builtin {
+            name: "x / y (operator)",
+            glsl: "a / b",
+            domain: "x in [-100, 100], \\|y\\| in [1e-3, 1e3] log-uniform",
+            ranges: [
+                Range::Uniform(-100.0, 100.0),
+                Range::SignedLog(1e-3, 1e3),
+                Range::None,
+            ],
+            exact: |a| map2(a, |x, y| x / y),
+            required: "2.5 ulp",
+            specials: vec![
+                ("(1, 0)", two(1.0, 0.0)),
+                ("(1, -0)", two(1.0, -0.0)),
+                ("(0, 0) (undefined)", two(0.0, 0.0)),
+                ("(1, Inf)", two(1.0, f32::INFINITY)),
+                ("(-1, Inf)", two(-1.0, f32::INFINITY)),
+                ("(1e38, 1e-3) (overflow)", two(1e38, 1e-3)),
+                ("(1, 1e-40) (denormal)", two(1.0, 1e-40)),
+            ],
+            ..BASE
+        },
+        Builtin {
             name: "abs",
             glsl: "abs(a)",
             domain: "[-1e4, 1e4]",
