@@ -53,6 +53,11 @@
 //! of contexts can share one pool), or on a pool it owns ([`Threads::Own`], through
 //! [`Context::with_options`] or [`Context::set_threads`]). Results do not depend on the
 //! choice. Contexts can share one JIT (`ContextOptions::jit`), and with it its compile cache.
+//!
+//! **Precision.** Programs compile at the context's [`Precision`] tier
+//! ([`ContextOptions::precision`], [`Context::set_precision`]) or their own
+//! ([`Context::set_program_precision`]); [`Context::set_reference_shading`] runs them on the
+//! reference interpreter in f64 instead (module [`reference`]), the yardstick of the tiers.
 //! A `Context` is `Send`: one thread uses it at a time, as a GL context is current on one
 //! thread.
 //!
