@@ -57,7 +57,7 @@
 //! **Precision.** Programs compile at the context's [`Precision`] tier
 //! ([`ContextOptions::precision`], [`Context::set_precision`]) or their own
 //! ([`Context::set_program_precision`]); [`Context::set_reference_shading`] runs them on the
-//! reference interpreter in f64 instead (module [`reference`]), the yardstick of the tiers.
+//! reference interpreter in f64 instead (module [`mod@reference`]), the yardstick of the tiers.
 //! A `Context` is `Send`: one thread uses it at a time, as a GL context is current on one
 //! thread.
 //!

@@ -12,7 +12,7 @@
 //! batch's input slots and writes every output slot, the fragment kernel evaluates the two
 //! 2x2 quads of a 4x2 block in lockstep (helpers included, for derivatives) and writes the
 //! colour outputs, `gl_FragDepth` and the surviving mask. `KernelEnv::derived` carries a
-//! [`RefEnv`] instead of the JIT's prologue values.
+//! `RefEnv` instead of the JIT's prologue values.
 
 use tessera_glsl::interp::{self, Env, LaneResult, Limits, Quad, Scalar};
 use tessera_glsl::Program;
