@@ -4,7 +4,7 @@ use glsl::ir::TexDim;
 
 use glsl::interp::LodInput;
 
-use super::{BoundTexture, Image, Lod, TexelData};
+use super::{BoundTexture, Entry, Image, Lod, TexelData};
 
 /// Texture wrap modes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -493,8 +493,8 @@ pub static UNORM8: [f32; 256] = {
 };
 
 /// The wrap modes [`bilinear_rgba8`] handles itself.
-#[derive(Clone, Copy)]
-enum Axis2 {
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Axis2 {
     Repeat,
     ClampToEdge,
 }
@@ -508,8 +508,9 @@ impl Axis2 {
         }
     }
 
-    /// [`axis`] for LINEAR filtering of normalised coordinates, specialised: the same
-    /// arithmetic, so the same texels and weights.
+    /// [`axis`] for LINEAR filtering of normalised coordinates, specialised to the mode (5-8 %
+    /// of a textured frame against the general function): the same arithmetic, so the same
+    /// texels and weights.
     #[inline]
     fn linear(self, s: f32, n: u32) -> (usize, usize, f32) {
         let nf = n as f32;
@@ -522,26 +523,24 @@ impl Axis2 {
         }
         let v = u - 0.5;
         let f = floor(v);
+        // u lies in [0, n], so i0 in [-1, n - 1]: REPEAT wraps at most one texel either way.
         let i0 = f as i64;
         let last = n as i64 - 1;
         let (a, b) = match self {
             Axis2::Repeat => (
-                if i0 < 0 { i0 + n as i64 } else { i0.min(last) },
-                if i0 + 1 > last {
-                    i0 + 1 - n as i64
-                } else {
-                    (i0 + 1).max(0)
-                },
+                if i0 < 0 { last } else { i0 },
+                if i0 >= last { 0 } else { i0 + 1 },
             ),
             Axis2::ClampToEdge => (i0.clamp(0, last), (i0 + 1).clamp(0, last)),
         };
-        (a.clamp(0, last) as usize, b.clamp(0, last) as usize, v - f)
+        (a as usize, b as usize, v - f)
     }
 }
 
 /// Bilinear lookup of a 2D RGBA8 level with REPEAT or CLAMP_TO_EDGE wrapping: what
 /// [`filter_level`] computes for it, in the same order of operations (bit for bit), without
-/// its generality (a third of the cost of a lookup).
+/// its dispatch on dimension, wrap mode and texel format, and with the unorm8 conversion as a
+/// table read.
 #[inline]
 fn bilinear_rgba8(
     img: &Image,
@@ -565,7 +564,7 @@ fn bilinear_rgba8(
             let Some(tx) = texels.get(y * w + x) else {
                 continue;
             };
-            let wt = wx * wy * 1.0;
+            let wt = wx * wy;
             for k in 0..4 {
                 acc[k] += wt * UNORM8[tx[k] as usize];
             }
@@ -574,33 +573,64 @@ fn bilinear_rgba8(
     acc
 }
 
-/// `bt` and whether it filters linearly, when no level of detail can change what a lookup of
-/// `dim` returns: a complete colour texture (not cube, not shadow) whose minification filter
-/// reads only the base level with the same texel filter as magnification. Then both sides of
-/// GL's switch-over point (section 3.8.9) sample the base level alike.
-fn lod_free(bt: &BoundTexture, dim: TexDim, shadow: bool) -> Option<(&BoundTexture, bool)> {
+/// How [`sample8`] serves one sampler-table entry, decided once per draw from the bound
+/// texture and its state (per block it would be the same answer every time).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Path {
+    /// Derivatives, LOD and GL's full level selection per lane.
+    General,
+    /// No level of detail can change the lookup: a complete colour texture (not cube, not
+    /// shadow) whose minification filter reads only the base level with the same texel
+    /// filter as magnification, so both sides of GL's switch-over point (section 3.8.9)
+    /// sample the base level alike; `linear` is that filter.
+    LodFree {
+        /// LINEAR (else NEAREST).
+        linear: bool,
+    },
+    /// [`Path::LodFree`] with LINEAR filtering of a 2D RGBA8 base level wrapped with these
+    /// modes along s and t: [`bilinear_rgba8`].
+    Bilinear8(Axis2, Axis2),
+}
+
+/// The path of an entry of dimension `dim` (a shadow sampler when `shadow`) bound to `bound`.
+pub(crate) fn path(bound: Option<&BoundTexture>, dim: TexDim, shadow: bool) -> Path {
+    let Some(bt) = bound else {
+        return Path::General;
+    };
     let st = &bt.state;
     let linear = st.mag_filter == Filter::Linear;
     let same = matches!(
         (st.min_filter, linear),
         (Filter::Nearest, false) | (Filter::Linear, true)
     );
-    (bt.complete && same && !shadow && dim != TexDim::Cube && !bt.texture.is_depth())
-        .then_some((bt, linear))
+    if !(bt.complete && same && !shadow && dim != TexDim::Cube && !bt.texture.is_depth()) {
+        return Path::General;
+    }
+    let levels = bt.texture.levels();
+    let base = &levels[(st.base_level as usize).min(levels.len() - 1)];
+    match (
+        dim,
+        &base.data,
+        linear,
+        Axis2::of(st.wrap[0]),
+        Axis2::of(st.wrap[1]),
+    ) {
+        (TexDim::D2, TexelData::Rgba8(_), true, Some(ws), Some(wt)) => Path::Bilinear8(ws, wt),
+        _ => Path::LodFree { linear },
+    }
 }
 
 /// Samples 8 lanes (see `SamplerTable::sample`). Implicit-LOD derivatives are the coarse
 /// quad derivatives of `docs/kernel-abi.md` (dFdx per row, dFdy per column of each 2x2 quad),
 /// exactly what the reference interpreter hands its sampler.
 pub(crate) fn sample8(
-    dim: TexDim,
-    shadow: bool,
-    bound: Option<&BoundTexture>,
+    e: &Entry,
     comps: &[[f32; 8]; 4],
     lod: Lod,
     quads: u32,
     out: &mut [[f32; 8]; 4],
 ) {
+    let (dim, shadow, bound, path) = (e.dim, e.shadow, e.bound.as_ref(), e.path);
     // Lane l belongs to quad (l >> 1) & 1.
     let wanted = |l: usize| quads & (1 << ((l >> 1) & 1)) != 0;
     let n = dim.coords();
@@ -612,25 +642,24 @@ pub(crate) fn sample8(
         }
         c
     };
-    if let Some((bt, linear)) = bound.and_then(|b| lod_free(b, dim, shadow)) {
+    let lod_free = match path {
+        Path::General => None,
+        Path::LodFree { linear } => Some(linear),
+        Path::Bilinear8(..) => Some(true),
+    };
+    if let (Some(linear), Some(bt)) = (lod_free, bound) {
         // The level of detail cannot change the result: skip the derivatives, the
         // logarithm and the per-lane dispatch (they were a third of a textured frame).
         let st = &bt.state;
         let levels = bt.texture.levels();
         let img = &levels[(st.base_level as usize).min(levels.len() - 1)];
-        if let (TexDim::D2, TexelData::Rgba8(texels), true) = (dim, &img.data, linear) {
-            if let (Some(ws), Some(wt)) = (Axis2::of(st.wrap[0]), Axis2::of(st.wrap[1])) {
-                for l in (0..8).filter(|&l| wanted(l)) {
-                    let t = bilinear_rgba8(img, texels, (ws, wt), comps[0][l], comps[1][l]);
-                    for k in 0..4 {
-                        out[k][l] = t[k];
-                    }
-                }
-                return;
-            }
-        }
         for l in (0..8).filter(|&l| wanted(l)) {
-            let t = filter_level(img, dim, st, coord(l), 0, linear, None);
+            let t = match (path, &img.data) {
+                (Path::Bilinear8(ws, wt), TexelData::Rgba8(texels)) => {
+                    bilinear_rgba8(img, texels, (ws, wt), comps[0][l], comps[1][l])
+                }
+                _ => filter_level(img, dim, st, coord(l), 0, linear, None),
+            };
             for k in 0..4 {
                 out[k][l] = t[k];
             }
@@ -668,6 +697,59 @@ pub(crate) fn sample8(
         let t = sample_one(dim, shadow, bound, c, r, li);
         for k in 0..4 {
             out[k][l] = t[k];
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The specialised bilinear path gives what the general `filter_level` gives, bit for bit,
+    /// for both of its wrap modes, odd and power-of-two sizes, and coordinates from inside the
+    /// texture to far outside it (integers, halves, huge values).
+    #[test]
+    fn bilinear_rgba8_is_filter_level() {
+        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            seed
+        };
+        for (w, h) in [(1, 1), (2, 2), (5, 3), (64, 32)] {
+            let texels: Vec<[u8; 4]> = (0..w * h)
+                .map(|_| next().to_le_bytes()[..4].try_into().unwrap_or([0; 4]))
+                .collect();
+            let img = Image {
+                width: w,
+                height: h,
+                depth: 1,
+                data: TexelData::Rgba8(texels.clone()),
+            };
+            for wrap in [Axis2::Repeat, Axis2::ClampToEdge] {
+                let st = SamplerState {
+                    wrap: [match wrap {
+                        Axis2::Repeat => Wrap::Repeat,
+                        Axis2::ClampToEdge => Wrap::ClampToEdge,
+                    }; 3],
+                    min_filter: Filter::Linear,
+                    ..SamplerState::default()
+                };
+                let mut coords = vec![0.0f32, 1.0, -1.0, 0.5, 1e10, -1e10, 1e30, f32::NAN];
+                coords.extend((0..400).map(|_| (next() as i64 as f64 / 2f64.powi(60)) as f32));
+                for &s in &coords {
+                    for &t in coords.iter().step_by(7) {
+                        let want = filter_level(&img, TexDim::D2, &st, [s, t, 0.0], 0, true, None);
+                        let got = bilinear_rgba8(&img, &texels, (wrap, wrap), s, t);
+                        assert_eq!(
+                            got.map(f32::to_bits),
+                            want.map(f32::to_bits),
+                            "{w}x{h} {wrap:?} at ({s}, {t})"
+                        );
+                    }
+                }
+            }
         }
     }
 }

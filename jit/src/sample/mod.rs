@@ -287,6 +287,7 @@ struct Entry {
     dim: TexDim,
     shadow: bool,
     bound: Option<BoundTexture>,
+    path: filter::Path,
 }
 
 /// The per-draw sampler table: one entry per [`SamplerUse`] of the program. The engine
@@ -312,6 +313,7 @@ impl SamplerTable {
                 Entry {
                     dim: u.dim,
                     shadow: u.shadow,
+                    path: filter::path(bound.as_ref(), u.dim, u.shadow),
                     bound,
                 }
             })
@@ -347,15 +349,7 @@ impl SamplerTable {
             out[3] = [1.0; 8];
             return out;
         };
-        filter::sample8(
-            e.dim,
-            e.shadow,
-            e.bound.as_ref(),
-            comps,
-            lod,
-            quads,
-            &mut out,
-        );
+        filter::sample8(e, comps, lod, quads, &mut out);
         out
     }
 
