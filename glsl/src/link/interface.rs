@@ -202,16 +202,7 @@ pub(super) fn build(
     let mut table = UniformTable::default();
     let mut vl = lower_stage(vplan, &mut table);
     let mut fl = lower_stage(fplan, &mut table);
-    for plan in [vplan, fplan] {
-        for hir in &plan.shaders {
-            for &v in &hir.globals {
-                let var = hir.var(v);
-                if var.kind == crate::sema::hir::VarKind::Uniform && var.init.is_some() {
-                    table.declare(&var.name, &var.ty, &hir.types);
-                }
-            }
-        }
-    }
+    let initialised = declare_initialised_uniforms([vplan, fplan], &mut table);
     for e in vl.errors.drain(..).chain(fl.errors.drain(..)) {
         diags.push(e);
     }
@@ -291,7 +282,6 @@ pub(super) fn build(
     }
 
     // Uniform entries still referenced, shrunk to the elements used, laid out 16-byte aligned.
-    let initialised = initialised_uniforms([vplan, fplan]);
     let (uniforms, leaves, block_words) =
         layout_uniforms(&mut vl.module, &mut fl.module, &table, &initialised);
     for (m, limit, name) in [
@@ -388,18 +378,19 @@ fn slot_of(vl: &mut Lowered, k: &IoSlot) -> u32 {
     base
 }
 
-/// Drops the uniform entries no module references, shrinks arrays read only at constant
-/// indices to the highest element read + 1, assigns 16-byte-aligned offsets, and renumbers
-/// the references in both modules. Returns the entries, their display information and the
-/// block size in words.
-/// The names of the user uniforms declared with an initialiser (GLSL 1.20).
-fn initialised_uniforms(plans: [&StagePlan<'_>; 2]) -> HashSet<String> {
+/// Creates the table entries of every user uniform declared with an initialiser (GLSL 1.20),
+/// read or not, and returns their names.
+fn declare_initialised_uniforms(
+    plans: [&StagePlan<'_>; 2],
+    table: &mut UniformTable,
+) -> HashSet<String> {
     let mut names = HashSet::new();
     for plan in plans {
         for hir in &plan.shaders {
             for &v in &hir.globals {
                 let var = hir.var(v);
                 if var.kind == crate::sema::hir::VarKind::Uniform && var.init.is_some() {
+                    table.declare(&var.name, &var.ty, &hir.types);
                     names.insert(var.name.clone());
                 }
             }
@@ -414,10 +405,14 @@ fn under_root(entry: &str, roots: &HashSet<String>) -> bool {
     roots.contains(root)
 }
 
-/// Keeps the entries the stages read, and the initialised ones even when unread: Mesa keeps
-/// those active (their initialiser is applied at link time), so piglit's
-/// `uniform-initializer/*-set-by-API` tests set one the shader never reads and expect a
-/// location.
+/// Drops the uniform entries no module references, shrinks arrays read only at constant
+/// indices to the highest element read + 1, assigns 16-byte-aligned offsets, and renumbers
+/// the references in both modules. Returns the entries, their display information and the
+/// block size in words.
+///
+/// Initialised uniforms are kept even when unread: Mesa keeps those active (their
+/// initialiser is applied at link time), so piglit's `uniform-initializer/*-set-by-API` tests
+/// set one the shader never reads and expect a location.
 fn layout_uniforms(
     vs: &mut Module,
     fs: &mut Module,
