@@ -219,7 +219,7 @@ pub struct AttributeRow {
 #[derive(Clone, Debug, Serialize)]
 pub struct SamplerRow {
     /// `vertex` or `fragment`.
-    pub stage: &'static str,
+    pub stage: String,
     /// GL name.
     pub name: String,
     /// `1d`, `2d`, `3d`, `cube`, `rect`.
@@ -352,13 +352,6 @@ fn dim_name(d: TexDim) -> &'static str {
     }
 }
 
-fn stage_name(s: Stage) -> &'static str {
-    match s {
-        Stage::Vertex => "vertex",
-        Stage::Fragment => "fragment",
-    }
-}
-
 /// `gl_TexCoord[0].s` -> `gl_TexCoord[0]`: the variable of a flat slot name.
 fn base_name(slot: &str) -> &str {
     match slot.rfind('.') {
@@ -416,7 +409,7 @@ pub fn link(input: &Input) -> Result<Program, String> {
             return Err(format!(
                 "{}: {} shader failed to compile:\n{}",
                 s.origin,
-                stage_name(s.stage),
+                s.stage,
                 shader.info_log.trim_end()
             ));
         }
@@ -428,7 +421,7 @@ pub fn link(input: &Input) -> Result<Program, String> {
                 "{}: no {} shader: the report needs both stages (the engine generates a \
                  fixed-function stage at draw time from GL state)",
                 input.name,
-                stage_name(stage)
+                stage
             ));
         }
     }
@@ -524,7 +517,7 @@ pub fn build(input: &Input, tiers: &[Precision], jit: &Jit) -> Result<Report, St
         .iter()
         .flat_map(|m| {
             m.samplers.iter().map(|s| SamplerRow {
-                stage: stage_name(m.stage),
+                stage: m.stage.to_string(),
                 name: s.name.clone(),
                 dim: dim_name(s.dim),
                 shadow: s.shadow,
