@@ -107,6 +107,15 @@ pub struct ImageDiff {
     pub max: u8,
     /// The first pixel `(x, y)` (top-down) where `max` occurs, if any pixel differs.
     pub max_at: Option<(u32, u32)>,
+    /// Sum over every channel of every pixel of the absolute difference, in 1/255 steps.
+    pub channel_sum: u64,
+}
+
+impl ImageDiff {
+    /// The mean absolute difference per channel, in 1/255 steps.
+    pub fn mean_channel(&self) -> f64 {
+        self.channel_sum as f64 / (4 * self.pixels.max(1)) as f64
+    }
 }
 
 /// Compares two images; `None` when their sizes differ.
@@ -121,6 +130,7 @@ pub fn compare(a: &RgbaImage, b: &RgbaImage) -> Option<ImageDiff> {
         over_2: 0,
         max: 0,
         max_at: None,
+        channel_sum: 0,
     };
     for (i, (pa, pb)) in a
         .data
@@ -128,12 +138,9 @@ pub fn compare(a: &RgbaImage, b: &RgbaImage) -> Option<ImageDiff> {
         .zip(b.data.chunks_exact(4))
         .enumerate()
     {
-        let d = pa
-            .iter()
-            .zip(pb)
-            .map(|(x, y)| x.abs_diff(*y))
-            .max()
-            .unwrap_or(0);
+        let channels = pa.iter().zip(pb).map(|(x, y)| x.abs_diff(*y));
+        diff.channel_sum += channels.clone().map(u64::from).sum::<u64>();
+        let d = channels.max().unwrap_or(0);
         diff.differing += u64::from(d > 0);
         diff.over_1 += u64::from(d > 1);
         diff.over_2 += u64::from(d > 2);
@@ -175,6 +182,8 @@ mod tests {
             (d.pixels, d.over_1, d.over_2, d.max, d.max_at),
             (4, 2, 1, 5, Some((0, 1)))
         );
+        assert_eq!(d.channel_sum, 1 + 2 + 5);
+        assert_eq!(d.mean_channel(), 8.0 / 16.0);
         let c = RgbaImage {
             width: 4,
             height: 1,

@@ -9,7 +9,7 @@ use std::time::Duration;
 use serde::{Deserialize, Serialize};
 use tessera_engine::Precision;
 
-use crate::rgba::RgbaImage;
+use crate::rgba::{self, RgbaImage};
 use crate::scene::TutorialSet;
 use crate::stats::FrameStats;
 use crate::tessera::TesseraGl;
@@ -23,20 +23,11 @@ pub struct ChannelDiff {
     pub mean: f64,
 }
 
-/// The difference of `a` and `b`; `None` when their sizes differ.
+/// The difference of `a` and `b` (from [`rgba::compare`]); `None` when their sizes differ.
 pub fn channel_diff(a: &RgbaImage, b: &RgbaImage) -> Option<ChannelDiff> {
-    if (a.width, a.height) != (b.width, b.height) || a.data.len() != b.data.len() {
-        return None;
-    }
-    let (mut max, mut sum) = (0u8, 0u64);
-    for (x, y) in a.data.iter().zip(&b.data) {
-        let d = x.abs_diff(*y);
-        max = max.max(d);
-        sum += u64::from(d);
-    }
-    Some(ChannelDiff {
-        max,
-        mean: sum as f64 / a.data.len().max(1) as f64,
+    rgba::compare(a, b).map(|d| ChannelDiff {
+        max: d.max,
+        mean: d.mean_channel(),
     })
 }
 
