@@ -420,8 +420,7 @@ pub fn link(input: &Input) -> Result<Program, String> {
             return Err(format!(
                 "{}: no {} shader: the report needs both stages (the engine generates a \
                  fixed-function stage at draw time from GL state)",
-                input.name,
-                stage
+                input.name, stage
             ));
         }
     }
