@@ -13,24 +13,35 @@ fn unorm8(v: f64) -> u8 {
     (v.clamp(0.0, 1.0) * 255.0).round() as u8
 }
 
-/// Draws a full-window quad with `fs`, with the given shading, and reads the window back.
-fn render(fs: &str, reference: bool, precision: Precision) -> Vec<u8> {
-    let mut ctx = Context::with_framebuffer(W, W, true);
-    ctx.clear(gl::COLOR_BUFFER_BIT | gl::DEPTH_BUFFER_BIT);
+/// Links the pass-through vertex stage (`uv` = the vertex's xy) with `fs` and uses it.
+fn uv_program(ctx: &mut Context, fs: &str) -> u32 {
     let p = program(
-        &mut ctx,
+        ctx,
         Some("varying vec2 uv; void main() { uv = gl_Vertex.xy; gl_Position = gl_Vertex; }"),
         Some(fs),
     );
     ctx.use_program(p);
-    ctx.set_precision(precision);
-    ctx.set_reference_shading(reference);
-    assert!(ctx.reference_shading() == reference);
+    p
+}
+
+/// A quad covering the window, in immediate mode.
+fn full_window_quad(ctx: &mut Context) {
     ctx.begin(gl::QUADS);
     for (x, y) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
         ctx.vertex_2f(x, y);
     }
     ctx.end();
+}
+
+/// Draws a full-window quad with `fs`, with the given shading, and reads the window back.
+fn render(fs: &str, reference: bool, precision: Precision) -> Vec<u8> {
+    let mut ctx = Context::with_framebuffer(W, W, true);
+    ctx.clear(gl::COLOR_BUFFER_BIT | gl::DEPTH_BUFFER_BIT);
+    uv_program(&mut ctx, fs);
+    ctx.set_precision(precision);
+    ctx.set_reference_shading(reference);
+    assert!(ctx.reference_shading() == reference);
+    full_window_quad(&mut ctx);
     assert_eq!(ctx.last_draw_failure(), None);
     assert_eq!(ctx.get_error(), None);
     ctx.read_pixels_rgba8(0, 0, W, W)
@@ -135,19 +146,10 @@ fn reference_shading_samples_textures_like_the_jit() {
         void main() { gl_FragColor = texture2D(tex, uv * 0.7 + 0.5) * 0.9 + 0.05; }";
     let image = |reference: bool| {
         let mut ctx = Context::with_framebuffer(W, W, true);
-        let p = program(
-            &mut ctx,
-            Some("varying vec2 uv; void main() { uv = gl_Vertex.xy; gl_Position = gl_Vertex; }"),
-            Some(fs),
-        );
-        ctx.use_program(p);
+        uv_program(&mut ctx, fs);
         bind_texture(&mut ctx, 37);
         ctx.set_reference_shading(reference);
-        ctx.begin(gl::QUADS);
-        for (x, y) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
-            ctx.vertex_2f(x, y);
-        }
-        ctx.end();
+        full_window_quad(&mut ctx);
         assert_eq!(ctx.last_draw_failure(), None);
         ctx.read_pixels_rgba8(0, 0, W, W)
     };
@@ -188,12 +190,7 @@ fn skipped_quads_do_not_change_the_image() {
         }";
     let image = |reference: bool| {
         let mut ctx = Context::with_framebuffer(W, W, true);
-        let p = program(
-            &mut ctx,
-            Some("varying vec2 uv; void main() { uv = gl_Vertex.xy; gl_Position = gl_Vertex; }"),
-            Some(fs),
-        );
-        ctx.use_program(p);
+        let p = uv_program(&mut ctx, fs);
         let at = ctx.get_uniform_location(p, "at");
         ctx.uniform_2f(at, 0.3, 0.7);
         bind_texture(&mut ctx, 53);

@@ -399,6 +399,7 @@ fn round_to_byte(x: f32) -> u8 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::texture::params::MinFilter;
 
     #[test]
     fn byte_rounding_is_f32_round() {
@@ -409,7 +410,6 @@ mod tests {
         assert_eq!(round_to_byte(0.49999997), 0);
         assert_eq!(round_to_byte(254.5), 255);
     }
-    use crate::texture::params::MinFilter;
 
     fn img(w: u32, h: u32, v: f32) -> TexImage {
         let mut i = TexImage::new((w, h, 1), gl::RGBA8, BaseFormat::Rgba, Storage::Unorm8).unwrap();
