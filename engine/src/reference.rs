@@ -128,6 +128,7 @@ pub(crate) unsafe extern "C" fn fragment(
     };
     // SAFETY: the primitive has at least as many planes as the module reads (the ABI).
     let planes = unsafe { std::slice::from_raw_parts(prim.inputs, m.inputs.len()) };
+    let colors = 4 * p.color_outputs.min(MAX_COLOR_OUTPUTS as u32) as usize;
     let mut alive = 0u32;
     for half in 0..2usize {
         // Quad lane q is kernel lane {0, 1, 4, 5}[q] + 2 * half (docs/kernel-abi.md).
@@ -177,7 +178,6 @@ pub(crate) unsafe extern "C" fn fragment(
                 continue;
             };
             alive |= 1 << l;
-            let colors = 4 * p.color_outputs.min(MAX_COLOR_OUTPUTS as u32) as usize;
             for (s, o) in outs.iter().enumerate() {
                 if Some(s as u32) == p.frag_depth_slot {
                     fq.depth[l] = float(o);
