@@ -967,12 +967,21 @@ pub fn measure(jit: &Jit, f: &Builtin, n: usize, seed: u64) -> Result<Measured, 
     let samples: Vec<Args> = (0..n)
         .map(|_| f.ranges.map(|r| [0; 4].map(|_| r.draw(&mut rng))))
         .collect();
+    // The special inputs ride along in the same batch: one compile and one run per tier.
+    let batch: Vec<Args> = samples
+        .iter()
+        .copied()
+        .chain(f.specials.iter().map(|s| s.1))
+        .collect();
     let mut errors = Vec::new();
+    let mut special_results = Vec::new();
     for tier in Precision::ALL {
-        let got = run(jit, &p, tier, outs, ins, &samples)?;
+        let all = run(jit, &p, tier, outs, ins, &batch)?;
+        let (got, special) = all.split_at(samples.len());
+        special_results.push(special.to_vec());
         let mut e = Errors::default();
         let (mut sum_abs, mut sum_ulp) = (0.0, 0.0);
-        for (args, g) in samples.iter().zip(&got) {
+        for (args, g) in samples.iter().zip(got) {
             let exact = (f.exact)(args);
             let terms = f.terms.map(|t| t(args));
             for k in 0..f.comps {
@@ -1006,22 +1015,17 @@ pub fn measure(jit: &Jit, f: &Builtin, n: usize, seed: u64) -> Result<Measured, 
         e.mean_ulp = sum_ulp / counted;
         errors.push(e);
     }
-    let mut specials = Vec::new();
-    if !f.specials.is_empty() {
-        let args: Vec<Args> = f.specials.iter().map(|s| s.1).collect();
-        let per_tier: Vec<Vec<[f32; 4]>> = Precision::ALL
-            .iter()
-            .map(|&t| run(jit, &p, t, outs, ins, &args))
-            .collect::<Result<_, _>>()?;
-        for (i, (label, a)) in f.specials.iter().enumerate() {
-            specials.push(Special {
-                function: f.name.to_string(),
-                input: label.to_string(),
-                exact: (f.exact)(a)[0],
-                got: per_tier.iter().map(|r| r[i][0]).collect(),
-            });
-        }
-    }
+    let specials = f
+        .specials
+        .iter()
+        .enumerate()
+        .map(|(i, (label, a))| Special {
+            function: f.name.to_string(),
+            input: label.to_string(),
+            exact: (f.exact)(a)[0],
+            got: special_results.iter().map(|r| r[i][0]).collect(),
+        })
+        .collect();
     Ok(Measured { errors, specials })
 }
 
