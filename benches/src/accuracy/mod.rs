@@ -18,7 +18,7 @@ use plotters::prelude::*;
 use serde::{Deserialize, Serialize};
 use tessera_engine::Precision;
 
-use crate::compare::suite::{run_tessera_with, PIGLIT_DIR};
+use crate::compare::suite::{collect, run_tessera_with, PIGLIT_DIR};
 use crate::scene::TutorialSet;
 use builtins::{Errors, Special};
 use trade::{SceneTrade, TradeEffort};
@@ -155,22 +155,9 @@ pub fn run(
 
 /// The `.shader_test` files of piglit's generated GLSL 1.10 and 1.20 tests.
 fn generated_tests() -> Vec<PathBuf> {
-    fn walk(d: &Path, out: &mut Vec<PathBuf>) {
-        let Ok(entries) = std::fs::read_dir(d) else {
-            return;
-        };
-        for e in entries.flatten() {
-            let p = e.path();
-            if p.is_dir() {
-                walk(&p, out);
-            } else if p.extension().is_some_and(|x| x == "shader_test") {
-                out.push(p);
-            }
-        }
-    }
     let mut files = Vec::new();
     for v in ["glsl-1.10", "glsl-1.20"] {
-        walk(
+        collect(
             &Path::new(PIGLIT_DIR).join("generated_tests/spec").join(v),
             &mut files,
         );

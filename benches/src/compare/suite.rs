@@ -63,7 +63,8 @@ pub fn corpus() -> Vec<PathBuf> {
     files
 }
 
-fn collect(dir: &Path, out: &mut Vec<PathBuf>) {
+/// Appends every `.shader_test` under `dir` (recursively) to `out`.
+pub(crate) fn collect(dir: &Path, out: &mut Vec<PathBuf>) {
     let Ok(entries) = std::fs::read_dir(dir) else {
         return;
     };
