@@ -428,6 +428,7 @@ pub fn link(input: &Input) -> Result<Program, String> {
     let options = LinkOptions {
         attrib_bindings: input.bindings.clone(),
         generated_stage: None,
+        ..LinkOptions::default()
     };
     tessera_glsl::link(&refs, &options)
         .map_err(|log| format!("{}: link failed:\n{}", input.name, log.trim_end()))

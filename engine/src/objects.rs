@@ -297,6 +297,7 @@ pub(crate) fn build_executable(
             (false, true) => Some(Stage::Fragment),
             _ => None,
         },
+        ..LinkOptions::default()
     };
     let program = tessera_glsl::link(&shaders, &options)?;
     let mut exe = Executable::new(program);

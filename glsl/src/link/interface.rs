@@ -223,13 +223,18 @@ pub(super) fn build(
     let mut keep: Vec<u32> = used_inputs(&fl.module).into_iter().collect();
     keep.sort_unstable();
     compact_inputs(&mut fl, &keep);
+    // GL's varying limit counts what the shaders read, before the propagation below.
+    let varying_floats = fl.inputs.len() as u32;
+    opt::optimize(&mut vl.module, &opts);
+    if !options.keep_per_draw_varyings {
+        propagate_per_draw_varyings(&vl, &mut fl, &opts);
+    }
     let mut needed: HashSet<IoSlot> = HashSet::new();
     for k in &fl.inputs {
         let (front, back, _) = sources(k);
         needed.insert(front);
         needed.extend(back);
     }
-    opt::optimize(&mut vl.module, &opts);
     // A vertex output lives if the fragment stage reads any component of its element (a
     // whole vec4 of gl_TexCoord[1], say): finer elimination would save little and surprise
     // tools that inspect vertex outputs.
@@ -273,7 +278,6 @@ pub(super) fn build(
             is_color,
         });
     }
-    let varying_floats = fl.inputs.len() as u32;
     if varying_floats > limits::MAX_VARYING_FLOATS {
         diags.push(Diagnostic::link_error(format!(
             "too many varying components ({varying_floats} > gl_MaxVaryingFloats = {})",
@@ -355,6 +359,33 @@ pub(super) fn build(
         broadcast_color,
         info_log: diags.render(),
     })
+}
+
+/// Moves the user varyings whose vertex value is per-draw into the fragment stage
+/// ([`opt::propagate_per_draw_varyings`]) and drops the fragment inputs that leaves unread.
+/// Built-in varyings stay: the colours are clamped, flat-shaded and two-sided, and point
+/// sprites replace texture coordinates, none of which a fragment-stage copy would see.
+fn propagate_per_draw_varyings(vl: &Lowered, fl: &mut Lowered, opts: &OptOptions) {
+    let links: Vec<(u32, u32)> = fl
+        .inputs
+        .iter()
+        .enumerate()
+        .filter_map(|(i, k)| {
+            let (front, back, is_color) = sources(k);
+            if back.is_some() || is_color || k.var.starts_with("gl_") {
+                return None;
+            }
+            let output = vl.outputs.iter().position(|o| *o == front)?;
+            Some((i as u32, output as u32))
+        })
+        .collect();
+    if opt::propagate_per_draw_varyings(&vl.module, &mut fl.module, &links).is_empty() {
+        return;
+    }
+    opt::optimize(&mut fl.module, opts);
+    let mut keep: Vec<u32> = used_inputs(&fl.module).into_iter().collect();
+    keep.sort_unstable();
+    compact_inputs(fl, &keep);
 }
 
 /// The vertex output slot of `k`, adding a never-written (zero) output when the vertex

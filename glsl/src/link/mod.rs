@@ -38,6 +38,10 @@ pub struct LinkOptions {
     /// The stage whose shader the caller generated to stand in for fixed-function processing
     /// (the application attached no shader of that stage).
     pub generated_stage: Option<Stage>,
+    /// Keep varyings whose vertex value is per-draw as varyings instead of moving their
+    /// computation into the fragment stage ([`crate::opt::propagate_per_draw_varyings`]): for
+    /// tests that compare the two.
+    pub keep_per_draw_varyings: bool,
 }
 
 /// Links shaders into a program, or returns the link info log.

@@ -14,7 +14,8 @@
 //! 6. [`eliminate_dead_code`]: instructions, stores, variables, functions.
 //!
 //! [`eliminate_dead_outputs`] is for the linker, once it knows which varyings the fragment
-//! stage reads.
+//! stage reads, and so is [`propagate_per_draw_varyings`], which turns varyings the vertex
+//! stage computes from uniforms alone into fragment-stage expressions.
 //!
 //! Every pass takes a valid module and leaves it valid; in debug builds [`optimize`] runs the
 //! validator after each pass and panics naming the pass that broke an invariant (a bug here,
@@ -41,12 +42,14 @@ mod fold;
 mod inline;
 mod unroll;
 mod util;
+mod varyings;
 
 pub use cse::eliminate_common_subexpressions;
 pub use dce::{eliminate_dead_code, eliminate_dead_outputs};
 pub use fold::propagate;
 pub use inline::inline_calls;
 pub use unroll::unroll_loops;
+pub use varyings::propagate_per_draw_varyings;
 
 use crate::ir::Module;
 
