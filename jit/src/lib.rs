@@ -154,6 +154,9 @@ impl CompiledProgram {
         }
         derived.clear();
         derived.resize(self.derived_words, 0.0);
+        // The kernels flush denormals (docs/kernel-abi.md); the per-draw part of their
+        // arithmetic must too, or a value would depend on whether it was hoisted.
+        let _ftz = raster::fpenv::FtzGuard::new();
         for p in self.prologues.iter().flatten() {
             // SAFETY: the prologue reads only uniform words below `block_words` (indices are
             // clamped) and writes only derived words below `derived_words`; both slices are
