@@ -6,7 +6,8 @@
 //! arithmetic, so it never changes a result. The algebraic rewrites hold for every input,
 //! including signed zeros, infinities and NaN (up to NaN payloads): `x * 1`, `x / 1`,
 //! `x + -0`, `x - +0` -> `x`; `-0 - x` and `x * -1` -> `-x`; `fma(a, b, -0)` -> `a * b`;
-//! `fma(a, 1, c)` -> `a + c`; double negations, `min(x, x)`, integer identities (`x - x`,
+//! `fma(a, 1, c)` -> `a + c`; `(-a) * (-b)` -> `a * b` (so `normalize(-v)` shares
+//! `dot(v, v)` and its inverse square root with `normalize(v)` after CSE); double negations, `min(x, x)`, integer identities (`x - x`,
 //! `x * 0`, `x / -1`, comparisons of a value with itself), boolean identities, `select` with a
 //! constant or negated condition or equal arms. `x + 0`, `x * 0` and `x - x` on floats are
 //! not applied (wrong for `-0`, NaN or infinities).
@@ -409,6 +410,12 @@ impl Prop<'_> {
                 BEq if is_b(a, false) => Some(New(Op::Unary(Not, b))),
                 BNe if is_b(b, true) => Some(New(Op::Unary(Not, a))),
                 BNe if is_b(a, true) => Some(New(Op::Unary(Not, b))),
+                FMul => match (self.op_of(a)?, self.op_of(b)?) {
+                    (Op::Unary(FNeg, x), Op::Unary(FNeg, y)) => {
+                        Some(New(Op::Binary(FMul, *x, *y)))
+                    }
+                    _ => None,
+                },
                 _ => None,
             },
             Op::Unary(op, a) => {
