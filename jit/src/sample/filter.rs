@@ -537,6 +537,102 @@ impl Axis2 {
     }
 }
 
+/// [`floor`] in float arithmetic only, so that a loop over lanes vectorises: adding and
+/// subtracting 2^23 (with the sign of `x`) rounds a float below 2^23 in magnitude to the
+/// nearest integer exactly, and the nearer integer is the floor unless it is above `x`. The
+/// same value as [`floor`] for every input, signed zeros, infinities and NaN included.
+#[inline]
+fn floor_select(x: f32) -> f32 {
+    let m = 8_388_608.0f32.copysign(x);
+    let r = (x + m) - m;
+    let f = if r > x { r - 1.0 } else { r };
+    let f = if f == 0.0 { f.copysign(x) } else { f };
+    if x.abs() < 8_388_608.0 {
+        f
+    } else {
+        x
+    }
+}
+
+impl Axis2 {
+    /// [`Axis2::linear`] for 8 lanes, without branches or integer conversions so that it
+    /// vectorises: the same arithmetic lane by lane, so the same texels and weights. The
+    /// texel indices come back as floats holding integers in `[0, n - 1]`; `f32::clamp` is
+    /// spelled as its two comparisons, which keep NaN as it does.
+    #[inline]
+    fn linear8(self, s: &[f32; 8], n: u32) -> ([f32; 8], [f32; 8], [f32; 8]) {
+        let nf = n as f32;
+        let (lo, hi) = (0.5 / nf, 1.0 - 0.5 / nf);
+        let mut u = [0.0f32; 8];
+        match self {
+            Axis2::Repeat => {
+                for l in 0..8 {
+                    u[l] = (s[l] - floor_select(s[l])) * nf;
+                }
+            }
+            Axis2::ClampToEdge => {
+                for l in 0..8 {
+                    let c = if s[l] < lo { lo } else { s[l] };
+                    u[l] = if c > hi { hi } else { c } * nf;
+                }
+            }
+        }
+        // Texture sizes are far below 2^24, so these integers are exact in f32.
+        let last = nf - 1.0;
+        let (mut a, mut b, mut w) = ([0.0f32; 8], [0.0f32; 8], [0.0f32; 8]);
+        for l in 0..8 {
+            let finite = u[l].is_finite();
+            let v = u[l] - 0.5;
+            let f = floor_select(v);
+            let (i0, i1) = match self {
+                Axis2::Repeat => (
+                    if f < 0.0 { last } else { f },
+                    if f >= last { 0.0 } else { f + 1.0 },
+                ),
+                Axis2::ClampToEdge => (f.max(0.0).min(last), (f + 1.0).max(0.0).min(last)),
+            };
+            a[l] = if finite { i0 } else { 0.0 };
+            b[l] = if finite { i1 } else { 0.0 };
+            w[l] = if finite { v - f } else { 0.0 };
+        }
+        (a, b, w)
+    }
+}
+
+/// [`bilinear_rgba8`] for the lanes set in `lanes` (the others are left alone): the texel
+/// coordinates of all 8 lanes at once ([`Axis2::linear8`]), then per lane the four texels
+/// converted and weighted four channels at a time. The same sums in the same order as
+/// `bilinear_rgba8`, which skips zero weights: adding their `+0` products changes no bit,
+/// as the sum starts at `+0` and every product is non-negative.
+fn bilinear8_rgba8(
+    img: &Image,
+    texels: &[[u8; 4]],
+    (ws, wt): (Axis2, Axis2),
+    (s, t): (&[f32; 8], &[f32; 8]),
+    lanes: u32,
+    out: &mut [[f32; 8]; 4],
+) {
+    let (x0, x1, ax) = ws.linear8(s, img.width);
+    let (y0, y1, ay) = wt.linear8(t, img.height);
+    let w = img.width as usize;
+    for l in (0..8).filter(|&l| lanes & (1 << l) != 0) {
+        let mut acc = [0.0f32; 4];
+        for (y, wy) in [(y0[l], 1.0 - ay[l]), (y1[l], ay[l])] {
+            for (x, wx) in [(x0[l], 1.0 - ax[l]), (x1[l], ax[l])] {
+                let i = y as usize * w + x as usize;
+                let tx = texels.get(i).copied().unwrap_or([0; 4]);
+                let wt = wx * wy;
+                for k in 0..4 {
+                    acc[k] += wt * UNORM8[tx[k] as usize];
+                }
+            }
+        }
+        for k in 0..4 {
+            out[k][l] = acc[k];
+        }
+    }
+}
+
 /// Bilinear lookup of a 2D RGBA8 level with REPEAT or CLAMP_TO_EDGE wrapping: what
 /// [`filter_level`] computes for it, in the same order of operations (bit for bit), without
 /// its dispatch on dimension, wrap mode and texel format, and with the unorm8 conversion as a
@@ -653,6 +749,11 @@ pub(crate) fn sample8(
         let st = &bt.state;
         let levels = bt.texture.levels();
         let img = &levels[(st.base_level as usize).min(levels.len() - 1)];
+        if let (Path::Bilinear8(ws, wt), TexelData::Rgba8(texels)) = (path, &img.data) {
+            let lanes = (0..8).filter(|&l| wanted(l)).fold(0, |m, l| m | 1 << l);
+            bilinear8_rgba8(img, texels, (ws, wt), (&comps[0], &comps[1]), lanes, out);
+            return;
+        }
         for l in (0..8).filter(|&l| wanted(l)) {
             let t = match (path, &img.data) {
                 (Path::Bilinear8(ws, wt), TexelData::Rgba8(texels)) => {
@@ -705,6 +806,36 @@ pub(crate) fn sample8(
 mod tests {
     use super::*;
 
+    /// The vectorisable floor is the scalar one, bit for bit, around every power of two (where
+    /// the rounding trick could go wrong), at halves, signed zeros, subnormals and non-finite
+    /// values.
+    #[test]
+    fn floor_select_is_floor() {
+        let mut xs = vec![
+            0.0f32, -0.0, 0.5, -0.5, 1.5, -1.5, 1e-45, -1e-45, 1e-38, -1e-38,
+        ];
+        xs.extend([
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            f32::NAN,
+            f32::MAX,
+            f32::MIN,
+        ]);
+        for e in -30..40 {
+            let p = 2f32.powi(e);
+            for x in [p, p.next_up(), p.next_down(), p + 0.5, p - 0.5, p * 1.5] {
+                xs.extend([x, -x]);
+            }
+        }
+        for x in xs {
+            assert_eq!(
+                floor_select(x).to_bits(),
+                floor(x).to_bits(),
+                "floor({x:e})"
+            );
+        }
+    }
+
     /// The specialised bilinear path gives what the general `filter_level` gives, bit for bit,
     /// for both of its wrap modes, odd and power-of-two sizes, and coordinates from inside the
     /// texture to far outside it (integers, halves, huge values).
@@ -747,6 +878,34 @@ mod tests {
                             want.map(f32::to_bits),
                             "{w}x{h} {wrap:?} at ({s}, {t})"
                         );
+                        // The 8-lane path, with the lookup in a lane chosen by the
+                        // coordinates and the other lanes on other coordinates.
+                        let lane = (s.to_bits() ^ t.to_bits()) as usize % 8;
+                        let mut ss = [0.25, 1e30, -3.5, f32::NAN, 0.0, -0.0, 7.75, 1e-30];
+                        let mut ts = ss;
+                        ts.reverse();
+                        (ss[lane], ts[lane]) = (s, t);
+                        let mut out = [[-1.0; 8]; 4];
+                        bilinear8_rgba8(&img, &texels, (wrap, wrap), (&ss, &ts), 0xff, &mut out);
+                        for l in 0..8 {
+                            let want = filter_level(
+                                &img,
+                                TexDim::D2,
+                                &st,
+                                [ss[l], ts[l], 0.0],
+                                0,
+                                true,
+                                None,
+                            );
+                            let got = [0, 1, 2, 3].map(|k| out[k][l]);
+                            assert_eq!(
+                                got.map(f32::to_bits),
+                                want.map(f32::to_bits),
+                                "8 lanes, {w}x{h} {wrap:?} at ({}, {}) in lane {l}",
+                                ss[l],
+                                ts[l]
+                            );
+                        }
                     }
                 }
             }
