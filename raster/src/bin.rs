@@ -22,6 +22,16 @@ pub(crate) struct Chunk {
 }
 
 impl Chunk {
+    /// Empties the chunk for another draw, keeping its allocations.
+    pub fn clear(&mut self) {
+        self.prims.clear();
+        self.planes.clear();
+        self.pairs.clear();
+        self.bin_offsets.clear();
+        self.bin_prims.clear();
+        self.stats = DrawStats::default();
+    }
+
     /// Adds a primitive and bins it into the tiles of its bounding box that it may touch.
     pub fn push(&mut self, prim: Prim, tiles_x: u32) {
         let id = self.prims.len() as u32;
@@ -52,7 +62,9 @@ impl Chunk {
 
     /// Sorts the pairs into per-tile lists (a stable counting sort keeps primitive order).
     pub fn finish(&mut self, n_tiles: usize) {
-        let mut offsets = vec![0u32; n_tiles + 1];
+        let offsets = &mut self.bin_offsets;
+        offsets.clear();
+        offsets.resize(n_tiles + 1, 0);
         for &(t, _) in &self.pairs {
             offsets[t as usize + 1] += 1;
         }
@@ -60,14 +72,13 @@ impl Chunk {
             offsets[t + 1] += offsets[t];
         }
         let mut fill = offsets.clone();
-        let mut prims = vec![0u32; self.pairs.len()];
+        self.bin_prims.clear();
+        self.bin_prims.resize(self.pairs.len(), 0);
         for &(t, p) in &self.pairs {
-            prims[fill[t as usize] as usize] = p;
+            self.bin_prims[fill[t as usize] as usize] = p;
             fill[t as usize] += 1;
         }
-        self.pairs = Vec::new();
-        self.bin_offsets = offsets;
-        self.bin_prims = prims;
+        self.pairs.clear();
     }
 
     /// The primitives binned to `tile`, in order.

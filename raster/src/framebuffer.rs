@@ -105,6 +105,10 @@ pub struct Framebuffer {
     colors: Vec<ColorBuffer>,
     depth: Option<DepthBuffer>,
     stencil: Option<Vec<u8>>,
+    /// Setup chunks of the last draw, emptied, for the next draw into this framebuffer to
+    /// fill: a draw of 20 000 triangles otherwise maps, zeroes and unmaps megabytes of fresh
+    /// pages every time (5-8 % of a small frame in page faults).
+    pub(crate) spare_chunks: Vec<crate::bin::Chunk>,
 }
 
 impl fmt::Debug for Framebuffer {
@@ -151,6 +155,7 @@ impl Framebuffer {
                 DepthFormat::F32 => DepthBuffer::F32(vec![0.0; n]),
             }),
             stencil: stencil.then(|| vec![0; n]),
+            spare_chunks: Vec::new(),
         })
     }
 

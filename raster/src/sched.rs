@@ -337,17 +337,18 @@ fn execute(fb: &mut Framebuffer, draw: &Draw, order: TileOrder) -> Result<DrawSt
     let n_tiles = tiles_x as usize * fb.height().div_ceil(TILE_SIZE as u32) as usize;
     let per_chunk = PRIMS_PER_SETUP_TASK.max(n_prims.div_ceil(MAX_CHUNKS));
     let n_attr = setup.slots.len();
-    let chunks: Vec<Chunk> = (0..n_prims.div_ceil(per_chunk))
-        .into_par_iter()
-        .map(|c| {
-            let range = c * per_chunk..((c + 1) * per_chunk).min(n_prims);
-            let mut chunk = Chunk::default();
-            let mut scratch = Scratch::new(n_attr);
-            setup.run(&shaded, &draw.elements, range, &mut scratch, &mut chunk);
-            chunk.finish(n_tiles);
-            chunk
-        })
+    let n_chunks = n_prims.div_ceil(per_chunk);
+    let mut spare = std::mem::take(&mut fb.spare_chunks);
+    let mut chunks: Vec<Chunk> = (0..n_chunks)
+        .map(|_| spare.pop().unwrap_or_default())
         .collect();
+    chunks.par_iter_mut().enumerate().for_each(|(c, chunk)| {
+        let range = c * per_chunk..((c + 1) * per_chunk).min(n_prims);
+        chunk.clear();
+        let mut scratch = Scratch::new(n_attr);
+        setup.run(&shaded, &draw.elements, range, &mut scratch, chunk);
+        chunk.finish(n_tiles);
+    });
 
     let fk = draw.program.fragment();
     let targets = fb.targets();
@@ -379,6 +380,8 @@ fn execute(fb: &mut Framebuffer, draw: &Draw, order: TileOrder) -> Result<DrawSt
         stats.add(&c.stats);
     }
     stats.vertices_shaded = shaded.count as u64;
+    chunks.append(&mut spare);
+    fb.spare_chunks = chunks;
     if status & crate::abi::STATUS_LOOP_LIMIT != 0 {
         return Err(DrawError::LoopLimit);
     }
