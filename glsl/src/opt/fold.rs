@@ -411,9 +411,7 @@ impl Prop<'_> {
                 BNe if is_b(b, true) => Some(New(Op::Unary(Not, a))),
                 BNe if is_b(a, true) => Some(New(Op::Unary(Not, b))),
                 FMul => match (self.op_of(a)?, self.op_of(b)?) {
-                    (Op::Unary(FNeg, x), Op::Unary(FNeg, y)) => {
-                        Some(New(Op::Binary(FMul, *x, *y)))
-                    }
+                    (Op::Unary(FNeg, x), Op::Unary(FNeg, y)) => Some(New(Op::Binary(FMul, *x, *y))),
                     _ => None,
                 },
                 _ => None,
