@@ -1,5 +1,6 @@
 //! Analyses over the IR that the JIT consumes: the uniformity classification (`docs/ir.md`,
-//! "Uniformity").
+//! "Uniformity"), and whether helper lanes' texture results can be observed
+//! ([`helpers_observe_textures`]).
 //!
 //! [`uniformity`] is a monotone fixed point over the whole module: value and variable classes
 //! only rise (`Constant < PerDraw < Uniform < Varying`) and control statements only lose their
@@ -32,6 +33,81 @@
 //! (release build).
 
 use crate::ir::*;
+use crate::opt::util::for_each_operand;
+use std::collections::HashSet;
+
+/// Whether a texture result in a helper lane (a pixel of the 2x2 quad that the primitive
+/// does not cover) can change what a covered lane outputs. Helper lanes are written nowhere,
+/// so their values reach other lanes only through derivatives: a `dFdx`/`dFdy`, or the
+/// implicit level of detail of a lookup, of a value computed from a texture result (a
+/// dependent read). When this is false, the kernel may skip the lookups of helper lanes.
+///
+/// Flow-insensitive over variables (a variable that ever holds a value computed from a
+/// texture result counts as always holding one) and conservative about calls: a module with
+/// more than one function, or a vertex module, answers true / false without looking further
+/// (the vertex stage has no helper lanes).
+pub fn helpers_observe_textures(module: &Module) -> bool {
+    if module.stage != Stage::Fragment {
+        return false;
+    }
+    if module.functions.len() != 1 {
+        return true;
+    }
+    let f = module.main();
+    let mut from_texture = vec![false; f.insts.len()];
+    let mut vars: HashSet<VarRef> = HashSet::new();
+    let operand_tainted = |op: &Op, t: &[bool]| {
+        let mut any = false;
+        for_each_operand(op, |v| any |= t.get(v.0 as usize).copied().unwrap_or(true));
+        any
+    };
+    // Values only become tainted, so this reaches a fixed point; each round is one walk.
+    loop {
+        let mut changed = false;
+        let mut todo: Vec<&Block> = vec![&f.body];
+        while let Some(b) = todo.pop() {
+            for stmt in &b.0 {
+                match stmt {
+                    Stmt::Inst(v) => {
+                        let op = &f.inst(*v).op;
+                        let t = matches!(op, Op::Texture(_))
+                            || operand_tainted(op, &from_texture)
+                            || matches!(op, Op::Load { var, .. } if vars.contains(var));
+                        if t && !from_texture[v.0 as usize] {
+                            from_texture[v.0 as usize] = true;
+                            changed = true;
+                        }
+                    }
+                    Stmt::Store { var, value, .. } => {
+                        if from_texture[value.0 as usize] && vars.insert(*var) {
+                            changed = true;
+                        }
+                    }
+                    Stmt::If { then_, else_, .. } => {
+                        todo.push(then_);
+                        todo.push(else_);
+                    }
+                    Stmt::Loop { body, continuing } => {
+                        todo.push(body);
+                        todo.push(continuing);
+                    }
+                    _ => {}
+                }
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
+    f.insts.iter().any(|inst| match &inst.op {
+        Op::Unary(UnOp::DFdx | UnOp::DFdy, _) => operand_tainted(&inst.op, &from_texture),
+        Op::Texture(t) => {
+            matches!(t.lod, TexLod::Implicit | TexLod::Bias(_))
+                && operand_tainted(&inst.op, &from_texture)
+        }
+        _ => false,
+    })
+}
 
 /// How a value or variable varies across the lanes of a kernel call.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]

@@ -203,3 +203,45 @@ fn calls_that_discard_make_the_rest_divergent() {
     let u = uniformity(&m);
     assert_eq!(u.functions[0].locals, vec![Varying]);
 }
+
+/// `helpers_observe_textures`, on linked GLSL: the derivative or implicit level of detail of a
+/// value computed from a texture result makes helper lanes' lookups observable; anything else
+/// does not.
+#[test]
+fn helper_lanes_observe_textures_only_through_derivatives() {
+    use tessera_glsl::analysis::helpers_observe_textures;
+    use tessera_glsl::{compile, link, LinkOptions, Stage};
+    let vs = "varying vec2 c;\nvoid main() { c = gl_Vertex.xy; gl_Position = gl_Vertex; }\n";
+    let cases = [
+        ("plain lookups", "gl_FragColor = texture2D(s, c) + texture2D(t, c * 2.0);", false),
+        ("derivative of the coordinates", "gl_FragColor = texture2D(s, c) * dFdx(c.x);", false),
+        ("derivative of a result", "gl_FragColor = vec4(dFdx(texture2D(s, c).x));", true),
+        ("dependent read", "gl_FragColor = texture2D(t, texture2D(s, c).xy);", true),
+        ("dependent read, biased", "gl_FragColor = texture2D(t, c, texture2D(s, c).x);", true),
+        (
+            "through a variable",
+            "vec2 d = c;\n if (c.x > 0.5) d = texture2D(s, c).xy;\n gl_FragColor = vec4(fwidth(d.y));",
+            true,
+        ),
+        (
+            "result used without derivatives",
+            "vec4 a = texture2D(s, c);\n if (a.x > 0.5) discard;\n gl_FragColor = a * c.x;",
+            false,
+        ),
+    ];
+    for (name, body, expected) in cases {
+        let fs =
+            format!("uniform sampler2D s, t;\nvarying vec2 c;\nvoid main()\n{{\n {body}\n}}\n");
+        let v = compile(Stage::Vertex, &[vs]);
+        let f = compile(Stage::Fragment, &[&fs]);
+        assert!(v.ok && f.ok, "{name}: {}\n{}", v.info_log, f.info_log);
+        let p = link(&[&v, &f], &LinkOptions::default()).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert_eq!(
+            helpers_observe_textures(&p.fragment),
+            expected,
+            "{name}\n{}",
+            p.fragment
+        );
+        assert!(!helpers_observe_textures(&p.vertex), "{name}: vertex stage");
+    }
+}

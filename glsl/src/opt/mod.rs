@@ -41,7 +41,7 @@ mod dce;
 mod fold;
 mod inline;
 mod unroll;
-mod util;
+pub(crate) mod util;
 mod varyings;
 
 pub use cse::eliminate_common_subexpressions;

@@ -168,6 +168,7 @@ pub(crate) fn compile_stage(
         shared_globals: &shared,
         math: input.math,
         sampler_base: input.sampler_base,
+        helpers_observe_textures: glsl::analysis::helpers_observe_textures(m),
         stage_name,
         frontend: jm.isa().frontend_config(),
     };

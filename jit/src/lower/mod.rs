@@ -187,6 +187,8 @@ pub(crate) struct StageCtx<'a> {
     pub math: MathCtx,
     /// Index of this stage's first sampler in the draw's sampler table.
     pub sampler_base: u32,
+    /// [`glsl::analysis::helpers_observe_textures`] of the module.
+    pub helpers_observe_textures: bool,
     pub stage_name: &'static str,
     /// Pointer width and call conventions, for `FunctionBuilder::finalize`.
     pub frontend: cranelift_codegen::isa::TargetFrontendConfig,

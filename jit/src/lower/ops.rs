@@ -777,23 +777,35 @@ impl FnLower<'_, '_> {
         let desc = crate::sample::descriptor(self.sc.sampler_base + t.sampler, mode);
         let mut desc = self.b.ins().iconst(types::I32, desc as i64);
         if fragment && varying {
-            // Tell the sampler which 2x2 quad of the block covers no pixel: its lookups are
-            // unobservable (FragQuad::mask still holds the coverage the kernel was given).
+            // Tell the sampler which lanes' lookups nothing can observe (FragQuad::mask still
+            // holds the coverage the kernel was given): the uncovered ones, or, when helper
+            // lanes' texture results feed derivatives, the 2x2 quads that cover no pixel
+            // (derivatives never cross quads).
             let quad = self.stage_ptrs.1;
             let cov = self
                 .b
                 .ins()
                 .load(types::I32, self.mem.output, quad, layout::FQ_MASK);
-            for (bit, lanes) in [(0, 0x33), (1, 0xcc)] {
-                let m = self.b.ins().band_imm_u(cov, lanes);
-                let empty = self.b.ins().icmp_imm_u(IntCC::Equal, m, 0);
-                let empty = self.b.ins().uextend(types::I32, empty);
-                let skip = self
-                    .b
-                    .ins()
-                    .ishl_imm_u(empty, i64::from(crate::sample::SKIP_QUAD_SHIFT + bit));
-                desc = self.b.ins().bor(desc, skip);
-            }
+            let skip = if self.sc.helpers_observe_textures {
+                let none = self.b.ins().iconst(types::I32, 0);
+                let mut skip = none;
+                for lanes in [0x33, 0xcc] {
+                    let m = self.b.ins().band_imm_u(cov, lanes);
+                    let empty = self.b.ins().icmp_imm_u(IntCC::Equal, m, 0);
+                    let all = self.b.ins().iconst(types::I32, lanes);
+                    let s = self.b.ins().select(empty, all, none);
+                    skip = self.b.ins().bor(skip, s);
+                }
+                skip
+            } else {
+                let not = self.b.ins().bnot(cov);
+                self.b.ins().band_imm_u(not, 0xff)
+            };
+            let skip = self
+                .b
+                .ins()
+                .ishl_imm_u(skip, i64::from(crate::sample::SKIP_LANES_SHIFT));
+            desc = self.b.ins().bor(desc, skip);
         }
         args.push(desc);
         let ss =

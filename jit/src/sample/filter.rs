@@ -723,12 +723,11 @@ pub(crate) fn sample8(
     e: &Entry,
     comps: &[[f32; 8]; 4],
     lod: Lod,
-    quads: u32,
+    lanes: u32,
     out: &mut [[f32; 8]; 4],
 ) {
     let (dim, shadow, bound, path) = (e.dim, e.shadow, e.bound.as_ref(), e.path);
-    // Lane l belongs to quad (l >> 1) & 1.
-    let wanted = |l: usize| quads & (1 << ((l >> 1) & 1)) != 0;
+    let wanted = |l: usize| lanes & (1 << l) != 0;
     let n = dim.coords();
     let extra = n + shadow as usize;
     let coord = |l: usize| {
@@ -750,7 +749,6 @@ pub(crate) fn sample8(
         let levels = bt.texture.levels();
         let img = &levels[(st.base_level as usize).min(levels.len() - 1)];
         if let (Path::Bilinear8(ws, wt), TexelData::Rgba8(texels)) = (path, &img.data) {
-            let lanes = (0..8).filter(|&l| wanted(l)).fold(0, |m, l| m | 1 << l);
             bilinear8_rgba8(img, texels, (ws, wt), (&comps[0], &comps[1]), lanes, out);
             return;
         }

@@ -34,14 +34,14 @@ pub(crate) const LOD_BIAS: u32 = 1;
 pub(crate) const LOD_EXPLICIT: u32 = 2;
 
 /// Packs a sampler-table index and an LOD mode into the entry point's `desc` argument; the
-/// kernel may add [`SKIP_QUAD_SHIFT`] bits at run time.
+/// kernel may add [`SKIP_LANES_SHIFT`] bits at run time.
 pub(crate) fn descriptor(index: u32, mode: u32) -> u32 {
     (index & 0xffff) | (mode << 24)
 }
 
-/// Bits 16 and 17 of `desc`: quad 0 (lanes 0, 1, 4, 5) or quad 1 (lanes 2, 3, 6, 7) covers no
-/// pixel, so nothing can observe its lookups (derivatives never cross quads).
-pub(crate) const SKIP_QUAD_SHIFT: u32 = 16;
+/// Bits 16-23 of `desc`: lanes whose lookups nothing can observe (see
+/// [`SamplerTable::sample_lanes`]), which the sampler skips.
+pub(crate) const SKIP_LANES_SHIFT: u32 = 16;
 
 /// Texture targets.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -331,25 +331,27 @@ impl SamplerTable {
     /// `lod` says how the level of detail is chosen. With [`Lod::Implicit`]/[`Lod::Bias`] the
     /// lanes must be a 4x2 block in kernel-ABI order. Returns RGBA per lane.
     pub fn sample(&self, index: usize, comps: &[[f32; 8]; 4], lod: Lod) -> [[f32; 8]; 4] {
-        self.sample_quads(index, comps, lod, 0b11)
+        self.sample_lanes(index, comps, lod, 0xff)
     }
 
-    /// [`Self::sample`] for the 2x2 quads in `quads` only (bit 0: lanes 0, 1, 4, 5; bit 1:
-    /// lanes 2, 3, 6, 7); the other lanes read 0. A quad that covers no pixel needs no
-    /// lookups: small triangles leave one of the two empty in most blocks.
-    pub fn sample_quads(
+    /// [`Self::sample`] for the lanes set in `lanes` only (bit `l` = lane `l`); the other
+    /// lanes read 0. The kernels leave out the lanes nothing can observe: pixels the primitive
+    /// does not cover, unless the program takes derivatives of texture results
+    /// ([`glsl::analysis::helpers_observe_textures`]), and then whole 2x2 quads that cover no
+    /// pixel. The coordinates of every lane are still read for implicit levels of detail.
+    pub fn sample_lanes(
         &self,
         index: usize,
         comps: &[[f32; 8]; 4],
         lod: Lod,
-        quads: u32,
+        lanes: u32,
     ) -> [[f32; 8]; 4] {
         let mut out = [[0.0; 8]; 4];
         let Some(e) = self.entries.get(index) else {
             out[3] = [1.0; 8];
             return out;
         };
-        filter::sample8(e, comps, lod, quads, &mut out);
+        filter::sample8(e, comps, lod, lanes, &mut out);
         out
     }
 
@@ -441,8 +443,8 @@ pub(crate) unsafe extern "C" fn sample_entry(
     // SAFETY: the caller guarantees `table` is null or live.
     let result = match unsafe { table.as_ref() } {
         Some(t) => {
-            let quads = !(desc >> SKIP_QUAD_SHIFT) & 0b11;
-            t.sample_quads((desc & 0xffff) as usize, &comps, lod, quads)
+            let lanes = !(desc >> SKIP_LANES_SHIFT) & 0xff;
+            t.sample_lanes((desc & 0xffff) as usize, &comps, lod, lanes)
         }
         None => {
             let mut r = [[0.0; 8]; 4];
