@@ -21,11 +21,11 @@ use tessera_jit::sample::{
     BoundTexture, CompareFunc as SCompare, DepthMode as SDepth, Filter, SamplerState, SamplerTable,
     Wrap as SWrap,
 };
-use tessera_jit::{CompiledProgram, Jit, JitOptions};
+use tessera_jit::{CompiledProgram, Jit, JitOptions, RegAlloc};
 use tessera_raster::abi::{FragmentKernelFn, KernelEnv, VertexKernelFn};
 use tessera_raster::state as rs;
 use tessera_raster::{
-    Draw, Elements, FragInput, FragmentKernel, Framebuffer, VertexKernel, VertexOutputs,
+    Draw, DrawStats, Elements, FragInput, FragmentKernel, Framebuffer, VertexKernel, VertexOutputs,
 };
 
 use crate::attribs::{ImmediatePrimitive, Pointer, PrimitiveMode};
@@ -34,7 +34,7 @@ use crate::error::GlError;
 use crate::fetch::{VertexInputs, VertexRange};
 use crate::gl::{self, GLenum, GLint, GLsizei, GLuint};
 use crate::math::transform_plane;
-use crate::pack::Executable;
+use crate::pack::{Executable, Kernels};
 use crate::reference::{self, RefEnv};
 use crate::state::raster::{
     BlendEquation, BlendFactor, CompareFunc, Face, FrontFace, ShadeModel, StencilFace, StencilOp,
@@ -296,10 +296,20 @@ impl Context {
         let r = self.rasterize(mode, source, &compiled, &mut scratch, &mut fb);
         self.output.fb = Some(fb);
         self.output.scratch = scratch;
-        r
+        let stats = r?;
+        if let Some(exe) = self.current_executable_mut() {
+            if exe.compiled.as_ref().is_some_and(|k| k.quick) {
+                exe.quick_work += stats.fragment_calls + stats.vertices_shaded.div_ceil(8);
+            }
+        }
+        Ok(())
     }
 
-    /// The kernels of the current executable, compiling them on first use.
+    /// The kernels of the current executable, compiling them on first use: with the JIT's
+    /// single-pass twin ([`Jit::single_pass`]) first when the context's JIT uses the
+    /// backtracking allocator, and again with the context's JIT once the program has done
+    /// [`crate::pack::TIER_UP_WORK`] blocks of work (both kernels compute the same values;
+    /// only their speed differs).
     fn compile_current(&mut self) -> Result<Arc<CompiledProgram>, Failure> {
         let jit = match &self.output.jit {
             Some(j) => j.clone(),
@@ -319,16 +329,33 @@ impl Context {
         let exe = self
             .current_executable_mut()
             .ok_or_else(|| Failure::Other("no executable after draw preparation".into()))?;
-        if exe.compiled.as_ref().is_some_and(|(p, _)| *p != precision) {
-            exe.compiled = None;
-        }
-        let (_, compiled) = exe.compiled.get_or_insert_with(|| {
-            let r = jit.compile_with(&exe.program, precision);
-            (precision, r.map_err(|e| e.to_string()))
+        let first = exe
+            .compiled
+            .as_ref()
+            .is_none_or(|k| k.precision != precision);
+        let tier_up = exe.compiled.as_ref().is_some_and(|k| {
+            k.quick && k.result.is_ok() && exe.quick_work >= crate::pack::TIER_UP_WORK
         });
-        match compiled {
-            Ok(c) => Ok(c.clone()),
-            Err(m) => Err(Failure::Other(format!("kernel build failed: {m}"))),
+        if first || tier_up {
+            // Without a single-pass twin every program is simply compiled once, fully.
+            let quick = (first && jit.options().regalloc == RegAlloc::Backtracking)
+                .then(|| jit.single_pass())
+                .flatten();
+            let result = quick
+                .unwrap_or(&jit)
+                .compile_with(&exe.program, precision)
+                .map_err(|e| e.to_string());
+            exe.compiled = Some(Kernels {
+                precision,
+                quick: quick.is_some(),
+                result,
+            });
+            exe.quick_work = 0;
+        }
+        match exe.compiled.as_ref().map(|k| &k.result) {
+            Some(Ok(c)) => Ok(c.clone()),
+            Some(Err(m)) => Err(Failure::Other(format!("kernel build failed: {m}"))),
+            None => Err(Failure::Other("no kernels after compiling".into())),
         }
     }
 
@@ -339,7 +366,7 @@ impl Context {
         compiled: &CompiledProgram,
         scratch: &mut Scratch,
         fb: &mut Framebuffer,
-    ) -> Result<(), Failure> {
+    ) -> Result<DrawStats, Failure> {
         let exe = self
             .current_executable()
             .ok_or_else(|| Failure::Other("no executable after draw preparation".into()))?;
@@ -484,9 +511,7 @@ impl Context {
             Some(r) => r.draw(fb, &draw),
             None => tessera_raster::draw(fb, &draw, None),
         };
-        result
-            .map(|_| ())
-            .map_err(|e| Failure::Other(e.to_string()))
+        result.map_err(|e| Failure::Other(e.to_string()))
     }
 
     /// The texture and sampler state of every sampler of `exe`, in sampler-table order

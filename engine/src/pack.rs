@@ -60,11 +60,32 @@ pub struct Executable {
     pub(crate) state: Vec<StateSlot>,
     /// The generation counter value of the last packing (0: never packed).
     pub(crate) packed_at: u64,
-    /// The JIT's kernels for `program` and the tier they were compiled with, compiled at the
-    /// first draw (or why that failed, so that a program the JIT rejects is not recompiled at
-    /// every draw).
-    pub(crate) compiled: Option<(Precision, Result<Arc<CompiledProgram>, String>)>,
+    /// The JIT's kernels for `program`, compiled at the first draw (or why that failed, so
+    /// that a program the JIT rejects is not recompiled at every draw).
+    pub(crate) compiled: Option<Kernels>,
+    /// Work done with quick kernels since they were built: 4x2 fragment blocks plus groups
+    /// of 8 vertices. Past [`TIER_UP_WORK`] the program is rebuilt with the full allocator.
+    pub(crate) quick_work: u64,
 }
+
+/// An executable's kernels and how they were built.
+#[derive(Clone, Debug)]
+pub(crate) struct Kernels {
+    /// The precision tier.
+    pub precision: Precision,
+    /// Built by the single-pass register allocator (`JitOptions::quick_compile`), to be
+    /// rebuilt once the program has shaded [`TIER_UP_WORK`] blocks.
+    pub quick: bool,
+    /// The kernels, or the JIT's message.
+    pub result: Result<Arc<CompiledProgram>, String>,
+}
+
+/// Blocks (4x2 fragments, or 8 vertices) after which quick kernels are rebuilt with the
+/// backtracking allocator. The single-pass allocator compiles about twice as fast but its
+/// kernels run 1.4-2.8x slower; the break-even measured on the tutorial programs lies between
+/// 13,000 blocks (toon1) and 120,000 (hello), `docs/jit.md`. A piglit draw of 250x250 pixels
+/// is about 7,800 blocks and never tiers up; a 1920x1080 frame is 259,200.
+pub(crate) const TIER_UP_WORK: u64 = 20_000;
 
 impl Executable {
     /// The executable of a freshly linked program: the block starts as the linker left it
@@ -82,6 +103,7 @@ impl Executable {
             state,
             packed_at: 0,
             compiled: None,
+            quick_work: 0,
         }
     }
 

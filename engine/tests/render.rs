@@ -900,8 +900,57 @@ fn threads_and_a_shared_jit_give_identical_images() {
         a.pixels().any(|p| p.0 != [0, 0, 0, 0]),
         "something was drawn"
     );
+    // The first compile of each context goes through the JIT's single-pass twin (tier-up).
+    let twin = jit.single_pass().expect("the single-pass twin");
     assert!(
-        jit.cache_stats().hits >= 1,
+        jit.cache_stats().hits + twin.cache_stats().hits >= 1,
         "the second context reused the first's kernels"
     );
+}
+
+/// Tier-up: a program's first kernels come from the JIT's single-pass twin; once it has
+/// shaded 20,000 blocks the next draw recompiles it with the backtracking JIT. Both give the
+/// same image (the kernels compute the same values; only the register allocation differs).
+#[test]
+fn programs_tier_up_to_the_full_allocator_with_the_same_image() {
+    let jit = std::sync::Arc::new(tessera_jit::Jit::new(Default::default()).expect("jit"));
+    let mut ctx = Context::with_options(ContextOptions {
+        jit: Some(jit.clone()),
+        ..ContextOptions::new(512, 512)
+    })
+    .expect("context");
+    let p = program(
+        &mut ctx,
+        Some("varying vec2 v; void main() { v = gl_Vertex.xy; gl_Position = gl_Vertex; }"),
+        Some(
+            "varying vec2 v; void main() {
+               gl_FragColor = vec4(fract(v * 7.3), pow(abs(v.x * v.y), 0.3), 1.0); }",
+        ),
+    );
+    ctx.use_program(p);
+    let twin = jit.single_pass().expect("the single-pass twin");
+    let mut frame = |ctx: &mut Context| {
+        ctx.clear(gl::COLOR_BUFFER_BIT);
+        // 512x512 pixels are 32,768 blocks: one draw crosses the threshold.
+        quad(ctx, -1.0, -1.0, 1.0, 1.0, 0.0);
+        draw_ok(ctx);
+        ctx.image()
+    };
+    let quick = frame(&mut ctx);
+    assert_eq!(
+        (twin.cache_stats().misses, jit.cache_stats().misses),
+        (1, 0)
+    );
+    let full = frame(&mut ctx);
+    assert_eq!(
+        (twin.cache_stats().misses, jit.cache_stats().misses),
+        (1, 1)
+    );
+    let again = frame(&mut ctx);
+    assert_eq!(jit.cache_stats().misses, 1, "no compile after the tier-up");
+    assert!(
+        quick == full && full == again,
+        "the tiers drew different images"
+    );
+    assert!(quick.pixels().any(|p| p.0[0] != 0), "something was drawn");
 }

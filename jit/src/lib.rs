@@ -47,7 +47,7 @@ mod lower;
 mod math;
 pub mod sample;
 
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 use std::time::{Duration, Instant};
 
 use cranelift_codegen::Context;
@@ -79,6 +79,8 @@ pub struct Jit {
     opts: JitOptions,
     target: isa::Target,
     cache: cache::Cache,
+    /// [`Jit::single_pass`], made on first use.
+    single_pass: OnceLock<Option<Box<Jit>>>,
 }
 
 /// Sizes of what was generated.
@@ -196,12 +198,33 @@ impl Jit {
             opts,
             target,
             cache,
+            single_pass: OnceLock::new(),
         })
     }
 
     /// The options.
     pub fn options(&self) -> &JitOptions {
         &self.opts
+    }
+
+    /// A JIT with these options but the single-pass register allocator, for first compiles
+    /// that a caller replaces with this JIT's once a program has done enough work (the
+    /// engine's tier-up): `self` if that is already the allocator, otherwise a twin made on
+    /// first use and kept, so that everyone sharing this JIT shares the twin's cache too.
+    /// `None` if the twin cannot be built.
+    pub fn single_pass(&self) -> Option<&Jit> {
+        if self.opts.regalloc == RegAlloc::SinglePass {
+            return Some(self);
+        }
+        self.single_pass
+            .get_or_init(|| {
+                let opts = JitOptions {
+                    regalloc: RegAlloc::SinglePass,
+                    ..self.opts.clone()
+                };
+                Jit::new(opts).ok().map(Box::new)
+            })
+            .as_deref()
     }
 
     /// Compiles `program` with the options' precision tier (or returns the cached result of
