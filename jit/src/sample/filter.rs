@@ -612,23 +612,33 @@ fn bilinear8_rgba8(
     lanes: u32,
     out: &mut [[f32; 8]; 4],
 ) {
+    use std::arch::x86_64::*;
     let (x0, x1, ax) = ws.linear8(s, img.width);
     let (y0, y1, ay) = wt.linear8(t, img.height);
     let w = img.width as usize;
     for l in (0..8).filter(|&l| lanes & (1 << l) != 0) {
-        let mut acc = [0.0f32; 4];
-        for (y, wy) in [(y0[l], 1.0 - ay[l]), (y1[l], ay[l])] {
-            for (x, wx) in [(x0[l], 1.0 - ax[l]), (x1[l], ax[l])] {
-                let i = y as usize * w + x as usize;
-                let tx = texels.get(i).copied().unwrap_or([0; 4]);
-                let wt = wx * wy;
-                for k in 0..4 {
-                    acc[k] += wt * UNORM8[tx[k] as usize];
+        let mut a = [0.0f32; 4];
+        // SAFETY: SSE2 is part of x86-64, the only target of this crate; `a` has room for the
+        // four floats `_mm_storeu_ps` writes, with no alignment requirement.
+        unsafe {
+            let zero = _mm_setzero_si128();
+            let mut acc = _mm_setzero_ps();
+            for (y, wy) in [(y0[l], 1.0 - ay[l]), (y1[l], ay[l])] {
+                for (x, wx) in [(x0[l], 1.0 - ax[l]), (x1[l], ax[l])] {
+                    let i = y as usize * w + x as usize;
+                    let tx = texels.get(i).copied().unwrap_or([0; 4]);
+                    // The four channels at once: bytes to i32 to f32, then k / 255 by a
+                    // correctly rounded division, which is exactly UNORM8[k].
+                    let bytes = _mm_cvtsi32_si128(i32::from_le_bytes(tx));
+                    let ints = _mm_unpacklo_epi16(_mm_unpacklo_epi8(bytes, zero), zero);
+                    let c = _mm_div_ps(_mm_cvtepi32_ps(ints), _mm_set1_ps(255.0));
+                    acc = _mm_add_ps(acc, _mm_mul_ps(_mm_set1_ps(wx * wy), c));
                 }
             }
+            _mm_storeu_ps(a.as_mut_ptr(), acc);
         }
         for k in 0..4 {
-            out[k][l] = acc[k];
+            out[k][l] = a[k];
         }
     }
 }
