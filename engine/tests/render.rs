@@ -929,7 +929,7 @@ fn programs_tier_up_to_the_full_allocator_with_the_same_image() {
     );
     ctx.use_program(p);
     let twin = jit.single_pass().expect("the single-pass twin");
-    let mut frame = |ctx: &mut Context| {
+    let frame = |ctx: &mut Context| {
         ctx.clear(gl::COLOR_BUFFER_BIT);
         // 512x512 pixels are 32,768 blocks: one draw crosses the threshold.
         quad(ctx, -1.0, -1.0, 1.0, 1.0, 0.0);

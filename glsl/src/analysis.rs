@@ -78,10 +78,10 @@ pub fn helpers_observe_textures(module: &Module) -> bool {
                             changed = true;
                         }
                     }
-                    Stmt::Store { var, value, .. } => {
-                        if from_texture[value.0 as usize] && vars.insert(*var) {
-                            changed = true;
-                        }
+                    Stmt::Store { var, value, .. }
+                        if from_texture[value.0 as usize] && vars.insert(*var) =>
+                    {
+                        changed = true;
                     }
                     Stmt::If { then_, else_, .. } => {
                         todo.push(then_);
