@@ -345,11 +345,18 @@ impl Context {
                 .unwrap_or(&jit)
                 .compile_with(&exe.program, precision)
                 .map_err(|e| e.to_string());
-            exe.compiled = Some(Kernels {
-                precision,
-                quick: quick.is_some(),
-                result,
-            });
+            match (result, exe.compiled.as_mut()) {
+                // A full compile that fails after the quick one worked keeps the quick
+                // kernels (and stops trying): slower is better than a draw that fails.
+                (Err(_), Some(k)) if tier_up => k.quick = false,
+                (result, _) => {
+                    exe.compiled = Some(Kernels {
+                        precision,
+                        quick: quick.is_some(),
+                        result,
+                    })
+                }
+            }
             exe.quick_work = 0;
         }
         match exe.compiled.as_ref().map(|k| &k.result) {
