@@ -73,8 +73,9 @@ pub struct Executable {
 pub(crate) struct Kernels {
     /// The precision tier.
     pub precision: Precision,
-    /// Built by the single-pass register allocator (`JitOptions::quick_compile`), to be
-    /// rebuilt once the program has shaded [`TIER_UP_WORK`] blocks.
+    /// Built by the single-pass register allocator (`JitOptions::quick_compile`) and to be
+    /// rebuilt once the program has shaded [`TIER_UP_WORK`] blocks (false for full kernels,
+    /// and for quick ones whose rebuild failed, which are kept).
     pub quick: bool,
     /// The kernels, or the JIT's message.
     pub result: Result<Arc<CompiledProgram>, String>,
