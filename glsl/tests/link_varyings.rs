@@ -259,3 +259,14 @@ fn built_in_varyings_stay() {
     assert_eq!(propagated.fragment.inputs, kept.fragment.inputs);
     assert_eq!(varyings(&propagated), ["gl_Color", "gl_TexCoord[0]"]);
 }
+
+#[test]
+fn a_propagation_that_would_exceed_the_fragment_uniform_limit_is_not_made() {
+    // 12,000 vertex uniform components and 6,000 fragment ones link in GL; copying `v`'s
+    // computation into the fragment stage would make that stage read 18,000 (> 16,384).
+    let vs = "uniform vec4 a[3000];\nvarying vec4 v;\nvoid main()\n{\n\tv = a[0] + a[2999];\n\tgl_Position = gl_Vertex;\n}\n";
+    let fs = "uniform vec4 b[1500];\nvarying vec4 v;\nvoid main()\n{\n\tgl_FragColor = v + b[0] + b[1499];\n}\n";
+    let (propagated, kept) = links(vs, fs);
+    assert_eq!(varyings(&propagated), ["v"]);
+    assert_eq!(propagated.fragment.inputs, kept.fragment.inputs);
+}

@@ -296,19 +296,7 @@ pub(super) fn build(
             "fragment",
         ),
     ] {
-        let mut entries: HashSet<u32> = HashSet::new();
-        for f in &m.functions {
-            for v in placed(f) {
-                if let Op::Uniform { entry, .. } = f.inst(v).op {
-                    entries.insert(entry);
-                }
-            }
-        }
-        let n: u32 = entries
-            .iter()
-            .filter_map(|&e| uniforms.get(e as usize))
-            .map(|e| e.components * e.array_len)
-            .sum();
+        let n = uniform_components(m, &uniforms);
         if n > limit {
             diags.push(Diagnostic::link_error(format!(
                 "too many {name} shader uniform components ({n} > {limit})"
@@ -379,13 +367,38 @@ fn propagate_per_draw_varyings(vl: &Lowered, fl: &mut Lowered, opts: &OptOptions
             Some((i as u32, output as u32))
         })
         .collect();
+    let before = fl.module.clone();
     if opt::propagate_per_draw_varyings(&vl.module, &mut fl.module, &links).is_empty() {
         return;
     }
     opt::optimize(&mut fl.module, opts);
+    // The copies read the vertex stage's uniforms: a program GL accepts must not go over the
+    // fragment stage's uniform limit because of them.
+    let limit = limits::MAX_FRAGMENT_UNIFORM_COMPONENTS;
+    if uniform_components(&fl.module, &fl.module.uniforms) > limit {
+        fl.module = before;
+        return;
+    }
     let mut keep: Vec<u32> = used_inputs(&fl.module).into_iter().collect();
     keep.sort_unstable();
     compact_inputs(fl, &keep);
+}
+
+/// Uniform components `m` reads: the whole entries (`uniforms`) its placed instructions use.
+fn uniform_components(m: &Module, uniforms: &[UniformEntry]) -> u32 {
+    let mut entries: HashSet<u32> = HashSet::new();
+    for f in &m.functions {
+        for v in placed(f) {
+            if let Op::Uniform { entry, .. } = f.inst(v).op {
+                entries.insert(entry);
+            }
+        }
+    }
+    entries
+        .iter()
+        .filter_map(|&e| uniforms.get(e as usize))
+        .map(|e| e.components * e.array_len)
+        .sum()
 }
 
 /// The vertex output slot of `k`, adding a never-written (zero) output when the vertex
