@@ -260,8 +260,15 @@ impl Setup {
             chunk.stats.primitives += 1;
             let before = chunk.stats.primitives_rasterized;
             let unclipped = post.and_then(|post| {
-                let v = [0, 1, 2].map(|k| shaded.vertex_of(elements, a.verts[k]));
-                let p = v.map(|v| &post[v as usize]);
+                // Arrays spelled out: `[T; 3]::map` was not inlined here and cost about 9 %
+                // of a vertex-bound frame in its closure calls.
+                let vertex = |k: usize| shaded.vertex_of(elements, a.verts[k]);
+                let v = [vertex(0), vertex(1), vertex(2)];
+                let p = [
+                    &post[v[0] as usize],
+                    &post[v[1] as usize],
+                    &post[v[2] as usize],
+                ];
                 (p[0].code | p[1].code | p[2].code == 0).then_some((v, p))
             });
             if let Some((v, p)) = unclipped {
@@ -290,7 +297,8 @@ impl Setup {
         p: [&PostVertex; 3],
         chunk: &mut Chunk,
     ) {
-        let win = p.map(|q| (i64::from(q.x), i64::from(q.y), q.z, q.iw));
+        let win = |q: &PostVertex| (i64::from(q.x), i64::from(q.y), q.z, q.iw);
+        let win = [win(p[0]), win(p[1]), win(p[2])];
         let area = cross(&win[0], &win[1], &win[2]);
         if area == 0 {
             return;
@@ -456,7 +464,7 @@ impl Setup {
         }
         // Counter-clockwise from here on, so that the inside of every edge is its left.
         let ids = if area < 0 { [0, 2, 1] } else { [0, 1, 2] };
-        let v = ids.map(|k| win[k]);
+        let v = [win[ids[0]], win[ids[1]], win[ids[2]]];
         let mut edges = [Edge::default(); 3];
         for (k, e) in edges.iter_mut().enumerate() {
             let (xa, ya) = (v[k].0, v[k].1);
@@ -515,7 +523,7 @@ impl Setup {
                 dy: dy as f32,
             }
         };
-        let iw = v.map(|p| p.3);
+        let iw = [v[0].3, v[1].3, v[2].3];
         let w = plane(iw[0], iw[1], iw[2]);
         let z = plane(v[0].2, v[1].2, v[2].2);
         let first_plane = chunk.planes.len() as u32;
@@ -529,7 +537,11 @@ impl Setup {
                     dy: c * w.dy,
                 }
             } else {
-                let f = ids.map(|k| f64::from(attr(k, s)));
+                let f = [
+                    f64::from(attr(ids[0], s)),
+                    f64::from(attr(ids[1], s)),
+                    f64::from(attr(ids[2], s)),
+                ];
                 plane(f[0] * iw[0], f[1] * iw[1], f[2] * iw[2])
             };
             chunk.planes.push(p);
