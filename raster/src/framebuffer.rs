@@ -109,6 +109,8 @@ pub struct Framebuffer {
     /// fill: a draw of 20 000 triangles otherwise maps, zeroes and unmaps megabytes of fresh
     /// pages every time (5-8 % of a small frame in page faults).
     pub(crate) spare_chunks: Vec<crate::bin::Chunk>,
+    /// The vertex buffers of the last draw, likewise.
+    pub(crate) spare_vertices: crate::vertex::SpareVertices,
 }
 
 impl fmt::Debug for Framebuffer {
@@ -156,6 +158,7 @@ impl Framebuffer {
             }),
             stencil: stencil.then(|| vec![0; n]),
             spare_chunks: Vec::new(),
+            spare_vertices: Default::default(),
         })
     }
 

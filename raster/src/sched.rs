@@ -331,7 +331,8 @@ fn execute(fb: &mut Framebuffer, draw: &Draw, order: TileOrder) -> Result<DrawSt
     }
     let env = draw.program.env();
     let setup = build_setup(fb, draw, draw.state);
-    let shaded = vertex::shade(draw, env, setup.wants_post_vertices().then_some(&setup))?;
+    let post = setup.wants_post_vertices().then_some(&setup);
+    let shaded = vertex::shade(draw, env, post, &mut fb.spare_vertices)?;
 
     let tiles_x = setup.tiles_x;
     let n_tiles = tiles_x as usize * fb.height().div_ceil(TILE_SIZE as u32) as usize;
@@ -382,6 +383,7 @@ fn execute(fb: &mut Framebuffer, draw: &Draw, order: TileOrder) -> Result<DrawSt
     stats.vertices_shaded = shaded.count as u64;
     chunks.append(&mut spare);
     fb.spare_chunks = chunks;
+    fb.spare_vertices = shaded.into_spare();
     if status & crate::abi::STATUS_LOOP_LIMIT != 0 {
         return Err(DrawError::LoopLimit);
     }

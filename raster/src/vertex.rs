@@ -34,7 +34,24 @@ pub(crate) struct Shaded {
     pub count: usize,
 }
 
+/// The buffers of the last draw's [`Shaded`], emptied, for the next draw into the same
+/// framebuffer: 100,000 vertices are megabytes of fresh pages otherwise (page faults and their
+/// zeroing were 6 % of a vertex-bound frame).
+#[derive(Default)]
+pub(crate) struct SpareVertices {
+    outputs: Vec<f32>,
+    post: Vec<PostVertex>,
+}
+
 impl Shaded {
+    /// Gives the buffers back for the next draw.
+    pub fn into_spare(self) -> SpareVertices {
+        SpareVertices {
+            outputs: self.outputs,
+            post: self.post.unwrap_or_default(),
+        }
+    }
+
     /// The shaded vertex of element position `e`.
     #[inline]
     pub fn vertex_of(&self, elements: &Elements, e: usize) -> u32 {
@@ -96,6 +113,7 @@ pub(crate) fn shade(
     draw: &Draw,
     env: &KernelEnv,
     setup: Option<&Setup>,
+    spare: &mut SpareVertices,
 ) -> Result<Shaded, DrawError> {
     let vk = draw.program.vertex();
     let n_in = vk.n_inputs as usize;
@@ -137,9 +155,12 @@ pub(crate) fn shade(
     let position = draw.outputs.position as usize;
     // Each task initializes its own part of both arrays (in parallel, and just before the
     // kernel writes there), so neither is zeroed by one thread up front.
-    let mut outputs: Vec<f32> = Vec::with_capacity(groups * stride);
-    let mut post: Vec<PostVertex> =
-        Vec::with_capacity(if setup.is_some() { groups * LANES } else { 0 });
+    let mut outputs = std::mem::take(&mut spare.outputs);
+    outputs.clear();
+    outputs.reserve(groups * stride);
+    let mut post = std::mem::take(&mut spare.post);
+    post.clear();
+    post.reserve(if setup.is_some() { groups * LANES } else { 0 });
     let task = |task: usize, out: &mut [MaybeUninit<f32>], post: &mut [MaybeUninit<PostVertex>]| {
         let first_group = task * VERTEX_GROUPS_PER_TASK;
         let n_groups = out.len() / stride;
