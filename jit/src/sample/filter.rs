@@ -492,51 +492,6 @@ pub static UNORM8: [f32; 256] = {
     t
 };
 
-/// The wrap modes [`bilinear_rgba8`] handles itself.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) enum Axis2 {
-    Repeat,
-    ClampToEdge,
-}
-
-impl Axis2 {
-    fn of(w: Wrap) -> Option<Axis2> {
-        match w {
-            Wrap::Repeat => Some(Axis2::Repeat),
-            Wrap::ClampToEdge => Some(Axis2::ClampToEdge),
-            _ => None,
-        }
-    }
-
-    /// [`axis`] for LINEAR filtering of normalised coordinates, specialised to the mode (5-8 %
-    /// of a textured frame against the general function): the same arithmetic, so the same
-    /// texels and weights.
-    #[inline]
-    fn linear(self, s: f32, n: u32) -> (usize, usize, f32) {
-        let nf = n as f32;
-        let u = match self {
-            Axis2::Repeat => (s - floor(s)) * nf,
-            Axis2::ClampToEdge => s.clamp(0.5 / nf, 1.0 - 0.5 / nf) * nf,
-        };
-        if !u.is_finite() {
-            return (0, 0, 0.0);
-        }
-        let v = u - 0.5;
-        let f = floor(v);
-        // u lies in [0, n], so i0 in [-1, n - 1]: REPEAT wraps at most one texel either way.
-        let i0 = f as i64;
-        let last = n as i64 - 1;
-        let (a, b) = match self {
-            Axis2::Repeat => (
-                if i0 < 0 { last } else { i0 },
-                if i0 >= last { 0 } else { i0 + 1 },
-            ),
-            Axis2::ClampToEdge => (i0.clamp(0, last), (i0 + 1).clamp(0, last)),
-        };
-        (a as usize, b as usize, v - f)
-    }
-}
-
 /// [`floor`] in float arithmetic only, so that a loop over lanes vectorises: adding and
 /// subtracting 2^23 (with the sign of `x`) rounds a float below 2^23 in magnitude to the
 /// nearest integer exactly, and the nearer integer is the floor unless it is above `x`. The
@@ -554,11 +509,27 @@ fn floor_select(x: f32) -> f32 {
     }
 }
 
+/// The wrap modes [`bilinear8_rgba8`] handles itself.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Axis2 {
+    Repeat,
+    ClampToEdge,
+}
+
 impl Axis2 {
-    /// [`Axis2::linear`] for 8 lanes, without branches or integer conversions so that it
-    /// vectorises: the same arithmetic lane by lane, so the same texels and weights. The
-    /// texel indices come back as floats holding integers in `[0, n - 1]`; `f32::clamp` is
-    /// spelled as its two comparisons, which keep NaN as it does.
+    fn of(w: Wrap) -> Option<Axis2> {
+        match w {
+            Wrap::Repeat => Some(Axis2::Repeat),
+            Wrap::ClampToEdge => Some(Axis2::ClampToEdge),
+            _ => None,
+        }
+    }
+
+    /// [`axis`] for LINEAR filtering of normalised coordinates of 8 lanes, specialised to the
+    /// mode and without branches or integer conversions so that it vectorises: the same
+    /// arithmetic lane by lane, so the same texels and weights. The texel indices come back
+    /// as floats holding integers in `[0, n - 1]` (0 and weight 0 for a non-finite
+    /// coordinate); `f32::clamp` is spelled as its two comparisons, which keep NaN as it does.
     #[inline]
     fn linear8(self, s: &[f32; 8], n: u32) -> ([f32; 8], [f32; 8], [f32; 8]) {
         let nf = n as f32;
@@ -599,11 +570,13 @@ impl Axis2 {
     }
 }
 
-/// [`bilinear_rgba8`] for the lanes set in `lanes` (the others are left alone): the texel
-/// coordinates of all 8 lanes at once ([`Axis2::linear8`]), then per lane the four texels
-/// converted and weighted four channels at a time. The same sums in the same order as
-/// `bilinear_rgba8`, which skips zero weights: adding their `+0` products changes no bit,
-/// as the sum starts at `+0` and every product is non-negative.
+/// Bilinear lookup of a 2D RGBA8 level with REPEAT or CLAMP_TO_EDGE wrapping for the lanes
+/// set in `lanes` (the others are left alone): what [`filter_level`] computes for them, bit
+/// for bit, without its dispatch on dimension, wrap mode and texel format. The texel
+/// coordinates of all 8 lanes come at once ([`Axis2::linear8`]), then per lane the four
+/// texels are converted and weighted four channels at a time, in `filter_level`'s order;
+/// it skips zero weights, but adding their `+0` products changes no bit, as the sum starts
+/// at `+0` and every product is non-negative.
 fn bilinear8_rgba8(
     img: &Image,
     texels: &[[u8; 4]],
@@ -643,42 +616,6 @@ fn bilinear8_rgba8(
     }
 }
 
-/// Bilinear lookup of a 2D RGBA8 level with REPEAT or CLAMP_TO_EDGE wrapping: what
-/// [`filter_level`] computes for it, in the same order of operations (bit for bit), without
-/// its dispatch on dimension, wrap mode and texel format, and with the unorm8 conversion as a
-/// table read.
-#[inline]
-fn bilinear_rgba8(
-    img: &Image,
-    texels: &[[u8; 4]],
-    wrap: (Axis2, Axis2),
-    s: f32,
-    t: f32,
-) -> [f32; 4] {
-    let (x0, x1, ax) = wrap.0.linear(s, img.width);
-    let (y0, y1, ay) = wrap.1.linear(t, img.height);
-    let w = img.width as usize;
-    let mut acc = [0.0f32; 4];
-    for (y, wy) in [(y0, 1.0 - ay), (y1, ay)] {
-        if wy == 0.0 {
-            continue;
-        }
-        for (x, wx) in [(x0, 1.0 - ax), (x1, ax)] {
-            if wx == 0.0 {
-                continue;
-            }
-            let Some(tx) = texels.get(y * w + x) else {
-                continue;
-            };
-            let wt = wx * wy;
-            for k in 0..4 {
-                acc[k] += wt * UNORM8[tx[k] as usize];
-            }
-        }
-    }
-    acc
-}
-
 /// How [`sample8`] serves one sampler-table entry, decided once per draw from the bound
 /// texture and its state (per block it would be the same answer every time).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -694,7 +631,7 @@ pub(crate) enum Path {
         linear: bool,
     },
     /// [`Path::LodFree`] with LINEAR filtering of a 2D RGBA8 base level wrapped with these
-    /// modes along s and t: [`bilinear_rgba8`].
+    /// modes along s and t: [`bilinear8_rgba8`].
     Bilinear8(Axis2, Axis2),
 }
 
@@ -763,12 +700,7 @@ pub(crate) fn sample8(
             return;
         }
         for l in (0..8).filter(|&l| wanted(l)) {
-            let t = match (path, &img.data) {
-                (Path::Bilinear8(ws, wt), TexelData::Rgba8(texels)) => {
-                    bilinear_rgba8(img, texels, (ws, wt), comps[0][l], comps[1][l])
-                }
-                _ => filter_level(img, dim, st, coord(l), 0, linear, None),
-            };
+            let t = filter_level(img, dim, st, coord(l), 0, linear, None);
             for k in 0..4 {
                 out[k][l] = t[k];
             }
@@ -844,11 +776,11 @@ mod tests {
         }
     }
 
-    /// The specialised bilinear path gives what the general `filter_level` gives, bit for bit,
-    /// for both of its wrap modes, odd and power-of-two sizes, and coordinates from inside the
-    /// texture to far outside it (integers, halves, huge values).
+    /// The specialised 8-lane bilinear path gives what the general `filter_level` gives, bit
+    /// for bit, in every lane, for both of its wrap modes, odd and power-of-two sizes, and
+    /// coordinates from inside the texture to far outside it (integers, halves, huge values).
     #[test]
-    fn bilinear_rgba8_is_filter_level() {
+    fn bilinear8_rgba8_is_filter_level() {
         let mut seed = 0x9e37_79b9_7f4a_7c15u64;
         let mut next = || {
             seed ^= seed << 13;
@@ -879,15 +811,8 @@ mod tests {
                 coords.extend((0..400).map(|_| (next() as i64 as f64 / 2f64.powi(60)) as f32));
                 for &s in &coords {
                     for &t in coords.iter().step_by(7) {
-                        let want = filter_level(&img, TexDim::D2, &st, [s, t, 0.0], 0, true, None);
-                        let got = bilinear_rgba8(&img, &texels, (wrap, wrap), s, t);
-                        assert_eq!(
-                            got.map(f32::to_bits),
-                            want.map(f32::to_bits),
-                            "{w}x{h} {wrap:?} at ({s}, {t})"
-                        );
-                        // The 8-lane path, with the lookup in a lane chosen by the
-                        // coordinates and the other lanes on other coordinates.
+                        // The lookup in a lane chosen by the coordinates, the other lanes
+                        // on other coordinates.
                         let lane = (s.to_bits() ^ t.to_bits()) as usize % 8;
                         let mut ss = [0.25, 1e30, -3.5, f32::NAN, 0.0, -0.0, 7.75, 1e-30];
                         let mut ts = ss;
