@@ -18,14 +18,14 @@
 //! enclosing one), so copying it to the top of a fragment function keeps every definition
 //! before its uses. Uniform entries mean the same in both stages (one table per program).
 
-use super::util::{for_each_operand, map_operands, map_stmt_operands, FastMap};
+use super::util::{for_each_operand, map_operands, map_stmt_operands, Copier, FastMap, FastSet};
 use crate::ir::*;
 
 /// For each `(fragment input slot, vertex output slot)` in `links` whose vertex output is
 /// per-draw (module docs), replaces every fragment read of the input by a copy of the vertex
-/// computation, placed at the top of each fragment function that reads it. Returns the
-/// fragment input slots replaced; they are then unread, for the caller to compact away.
-pub fn propagate_per_draw_varyings(vs: &Module, fs: &mut Module, links: &[(u32, u32)]) -> Vec<u32> {
+/// computation, placed at the top of each fragment function that reads it. Returns whether
+/// any input was replaced (those are then unread, for the caller to compact away).
+pub fn propagate_per_draw_varyings(vs: &Module, fs: &mut Module, links: &[(u32, u32)]) -> bool {
     let roots = per_draw_outputs(vs);
     let main = vs.main();
     let chosen: FastMap<u32, ValueId> = links
@@ -37,14 +37,12 @@ pub fn propagate_per_draw_varyings(vs: &Module, fs: &mut Module, links: &[(u32, 
         })
         .collect();
     if chosen.is_empty() {
-        return Vec::new();
+        return false;
     }
     for f in &mut fs.functions {
         substitute(f, &main.insts, &chosen);
     }
-    let mut replaced: Vec<u32> = chosen.into_keys().collect();
-    replaced.sort_unstable();
-    replaced
+    true
 }
 
 /// The per-draw vertex outputs: output slot -> the value stored to it (in the entry function).
@@ -129,9 +127,9 @@ fn visit_stores(b: &Block, f: &mut impl FnMut(VarRef, &Index)) {
 /// Whether `v` is computed from constants and uniforms by pure arithmetic only.
 fn is_per_draw(f: &Function, v: ValueId) -> bool {
     let mut todo = vec![v];
-    let mut seen = FastMap::default();
+    let mut seen = FastSet::default();
     while let Some(v) = todo.pop() {
-        if seen.insert(v, ()).is_some() {
+        if !seen.insert(v) {
             continue;
         }
         match &f.inst(v).op {
@@ -162,11 +160,14 @@ fn substitute(f: &mut Function, src: &[Inst], chosen: &FastMap<u32, ValueId>) {
     if reads.is_empty() {
         return;
     }
-    let mut copied: FastMap<ValueId, ValueId> = FastMap::default();
+    let mut copier = Copier {
+        src,
+        map: FastMap::default(),
+    };
     let mut prologue = Vec::new();
     let mut replace: FastMap<ValueId, ValueId> = FastMap::default();
     for (read, root) in reads {
-        let new = copy_tree(src, root, &mut f.insts, &mut copied, &mut prologue);
+        let new = copy_tree(&mut copier, root, &mut f.insts, &mut prologue);
         replace.insert(read, new);
     }
     let map = |v: ValueId| replace.get(&v).copied().unwrap_or(v);
@@ -178,39 +179,29 @@ fn substitute(f: &mut Function, src: &[Inst], chosen: &FastMap<u32, ValueId>) {
     f.body.0 = prologue;
 }
 
-/// Copies the tree of `root` (from `src`) into `dst`, operands first, each value once;
-/// appends the `Inst` statements placing the copies to `placed`.
+/// Copies the tree of `root` (from the copier's source arena) into `dst`, operands first,
+/// each value once (the copier's map remembers them); appends the `Inst` statements placing
+/// the copies to `placed`.
 fn copy_tree(
-    src: &[Inst],
+    copier: &mut Copier<'_>,
     root: ValueId,
     dst: &mut Vec<Inst>,
-    copied: &mut FastMap<ValueId, ValueId>,
     placed: &mut Vec<Stmt>,
 ) -> ValueId {
     // Post-order without recursion: a value is copied once all its operands are.
     let mut stack = vec![(root, false)];
     while let Some((v, expanded)) = stack.pop() {
-        if copied.contains_key(&v) {
+        if copier.map.contains_key(&v) {
             continue;
         }
-        let op = &src[v.0 as usize].op;
-        if !expanded {
+        if expanded {
+            placed.push(Stmt::Inst(copier.inst(dst, v)));
+        } else {
             stack.push((v, true));
-            for_each_operand(op, |o| {
-                if !copied.contains_key(&o) {
-                    stack.push((o, false))
-                }
-            });
-            continue;
+            for_each_operand(&copier.src[v.0 as usize].op, |o| stack.push((o, false)));
         }
-        let mut inst = src[v.0 as usize].clone();
-        map_operands(&mut inst.op, |o| copied[&o]);
-        let new = ValueId(dst.len() as u32);
-        dst.push(inst);
-        placed.push(Stmt::Inst(new));
-        copied.insert(v, new);
     }
-    copied[&root]
+    copier.value(root)
 }
 
 /// Applies `map` to the operands of every statement in `b`, at any depth.
