@@ -127,6 +127,13 @@ fn compact_inputs(l: &mut Lowered, keep: &[u32]) {
     l.attributes = attrs;
 }
 
+/// Keeps the input slots that `l`'s placed instructions read, renumbered.
+fn compact_to_read_inputs(l: &mut Lowered) {
+    let mut keep: Vec<u32> = used_inputs(&l.module).into_iter().collect();
+    keep.sort_unstable();
+    compact_inputs(l, &keep);
+}
+
 /// Renumbers the output variables of `l` contiguously (after dead outputs were demoted).
 fn compact_outputs(l: &mut Lowered) {
     let outputs = std::mem::take(&mut l.module.outputs);
@@ -220,9 +227,7 @@ pub(super) fn build(
 
     // Fragment stage first: what it reads decides which vertex outputs live.
     opt::optimize(&mut fl.module, &opts);
-    let mut keep: Vec<u32> = used_inputs(&fl.module).into_iter().collect();
-    keep.sort_unstable();
-    compact_inputs(&mut fl, &keep);
+    compact_to_read_inputs(&mut fl);
     // GL's varying limit counts what the shaders read, before the propagation below.
     let varying_floats = fl.inputs.len() as u32;
     opt::optimize(&mut vl.module, &opts);
@@ -368,7 +373,7 @@ fn propagate_per_draw_varyings(vl: &Lowered, fl: &mut Lowered, opts: &OptOptions
         })
         .collect();
     let before = fl.module.clone();
-    if opt::propagate_per_draw_varyings(&vl.module, &mut fl.module, &links).is_empty() {
+    if !opt::propagate_per_draw_varyings(&vl.module, &mut fl.module, &links) {
         return;
     }
     opt::optimize(&mut fl.module, opts);
@@ -379,9 +384,7 @@ fn propagate_per_draw_varyings(vl: &Lowered, fl: &mut Lowered, opts: &OptOptions
         fl.module = before;
         return;
     }
-    let mut keep: Vec<u32> = used_inputs(&fl.module).into_iter().collect();
-    keep.sort_unstable();
-    compact_inputs(fl, &keep);
+    compact_to_read_inputs(fl);
 }
 
 /// Uniform components `m` reads: the whole entries (`uniforms`) its placed instructions use.

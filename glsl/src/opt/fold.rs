@@ -7,9 +7,9 @@
 //! including signed zeros, infinities and NaN (up to NaN payloads): `x * 1`, `x / 1`,
 //! `x + -0`, `x - +0` -> `x`; `-0 - x` and `x * -1` -> `-x`; `fma(a, b, -0)` -> `a * b`;
 //! `fma(a, 1, c)` -> `a + c`; `(-a) * (-b)` -> `a * b` (so `normalize(-v)` shares
-//! `dot(v, v)` and its inverse square root with `normalize(v)` after CSE); double negations, `min(x, x)`, integer identities (`x - x`,
-//! `x * 0`, `x / -1`, comparisons of a value with itself), boolean identities, `select` with a
-//! constant or negated condition or equal arms. `x + 0`, `x * 0` and `x - x` on floats are
+//! `dot(v, v)` and its inverse square root with `normalize(v)` after CSE); double negations,
+//! `min(x, x)`, integer identities (`x - x`, `x * 0`, `x / -1`, comparisons of a value with
+//! itself), boolean identities, `select` with a constant or negated condition or equal arms. `x + 0`, `x * 0` and `x - x` on floats are
 //! not applied (wrong for `-0`, NaN or infinities).
 //!
 //! The walk keeps, per variable slot, what it is known to hold (a constant or an earlier
