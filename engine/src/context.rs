@@ -94,6 +94,13 @@ impl Context {
         }
     }
 
+    /// Records `e` as a GL call would (unless an unread error is pending): for bindings
+    /// that detect an error outside the engine, such as a panic caught at a C boundary or
+    /// an entry point the engine does not provide.
+    pub fn record_error(&mut self, e: GlError) {
+        self.record(e);
+    }
+
     /// Whether a `glBegin` is open.
     pub fn in_begin_end(&self) -> bool {
         self.immediate.is_some()

@@ -38,8 +38,12 @@ pub struct ContextOptions {
     pub width: u32,
     /// Framebuffer height in pixels (1 to 8192).
     pub height: u32,
-    /// Whether the framebuffer has a 24-bit depth and an 8-bit stencil buffer.
-    pub depth_stencil: bool,
+    /// The colour buffer's format.
+    pub color: ColorFormat,
+    /// The depth buffer's format, `None` for none.
+    pub depth: Option<DepthFormat>,
+    /// Whether the framebuffer has an 8-bit stencil buffer.
+    pub stencil: bool,
     /// Where draws run.
     pub threads: Threads,
     /// The JIT, shared with other contexts so that they share its compile cache; `None`
@@ -51,13 +55,15 @@ pub struct ContextOptions {
 }
 
 impl ContextOptions {
-    /// A `width` x `height` surface with depth and stencil, drawn on the caller's pool, with
-    /// a JIT of its own.
+    /// A `width` x `height` RGBA8 surface with 24-bit depth and 8-bit stencil, drawn on the
+    /// caller's pool, with a JIT of its own.
     pub fn new(width: u32, height: u32) -> Self {
         Self {
             width,
             height,
-            depth_stencil: true,
+            color: ColorFormat::Rgba8,
+            depth: Some(DepthFormat::D24),
+            stencil: true,
             threads: Threads::Caller,
             jit: None,
             precision: Precision::Precise,
@@ -70,7 +76,9 @@ impl fmt::Debug for ContextOptions {
         f.debug_struct("ContextOptions")
             .field("width", &self.width)
             .field("height", &self.height)
-            .field("depth_stencil", &self.depth_stencil)
+            .field("color", &self.color)
+            .field("depth", &self.depth)
+            .field("stencil", &self.stencil)
             .field("threads", &self.threads)
             .field("shared_jit", &self.jit.is_some())
             .field("precision", &self.precision)
@@ -147,6 +155,20 @@ impl fmt::Debug for Output {
     }
 }
 
+/// A surface holding GL's clear values (black, depth 1, stencil 0).
+fn surface(
+    width: u32,
+    height: u32,
+    color: ColorFormat,
+    depth: Option<DepthFormat>,
+    stencil: bool,
+) -> Result<Framebuffer, ContextError> {
+    let mut fb = Framebuffer::new(width, height, &[color], depth, stencil)
+        .map_err(|_| ContextError::BadSize { width, height })?;
+    fb.clear_depth(1.0, None);
+    Ok(fb)
+}
+
 fn renderer(threads: Threads) -> Result<Option<Renderer>, ContextError> {
     match threads {
         Threads::Caller => Ok(None),
@@ -165,7 +187,8 @@ impl Context {
     pub fn with_framebuffer(width: u32, height: u32, depth_stencil: bool) -> Context {
         let clamp = |v: u32| v.clamp(1, MAX_TARGET_SIZE);
         let opts = ContextOptions {
-            depth_stencil,
+            depth: depth_stencil.then_some(DepthFormat::D24),
+            stencil: depth_stencil,
             ..ContextOptions::new(clamp(width), clamp(height))
         };
         // Cannot fail: the size is in range and `Threads::Caller` builds no pool (were it
@@ -176,19 +199,13 @@ impl Context {
     /// A context with a surface as [`Context::with_framebuffer`], with the thread choice and
     /// an optional shared JIT.
     pub fn with_options(opts: ContextOptions) -> Result<Context, ContextError> {
-        let mut fb = Framebuffer::new(
+        let fb = surface(
             opts.width,
             opts.height,
-            &[ColorFormat::Rgba8],
-            opts.depth_stencil.then_some(DepthFormat::D24),
-            opts.depth_stencil,
-        )
-        .map_err(|_| ContextError::BadSize {
-            width: opts.width,
-            height: opts.height,
-        })?;
-        // A new surface holds GL's clear values (black, depth 1, stencil 0).
-        fb.clear_depth(1.0, None);
+            opts.color,
+            opts.depth,
+            opts.stencil,
+        )?;
         let mut ctx = Context::new();
         ctx.output.renderer = renderer(opts.threads)?;
         ctx.output.jit = opts.jit;
@@ -199,6 +216,38 @@ impl Context {
         ctx.viewport(0, 0, w, h);
         ctx.scissor(0, 0, w, h);
         Ok(ctx)
+    }
+
+    /// Gives the surface a new size and colour format, keeping its depth and stencil
+    /// buffers' formats; its contents are GL's clear values (black, depth 1, stencil 0), as
+    /// a new window's are. The viewport and scissor box keep their values, as GL leaves
+    /// them to the application. `BadSize` (and no change) outside 1..=8192; a context
+    /// without a surface gets one with 24-bit depth and 8-bit stencil.
+    pub fn resize_surface(
+        &mut self,
+        width: u32,
+        height: u32,
+        color: ColorFormat,
+    ) -> Result<(), ContextError> {
+        let (depth, stencil) = match &self.output.fb {
+            Some(fb) => (fb.depth_format(), fb.has_stencil()),
+            None => (Some(DepthFormat::D24), true),
+        };
+        self.output.fb = Some(surface(width, height, color, depth, stencil)?);
+        Ok(())
+    }
+
+    /// The surface, for bindings that present it in their own layout (an OSMesa buffer):
+    /// its colour, depth and stencil buffers are read and written through the
+    /// `tessera_raster::Framebuffer` accessors. `None` without a surface.
+    pub fn surface(&self) -> Option<&Framebuffer> {
+        self.output.fb.as_ref()
+    }
+
+    /// [`Context::surface`] for writing (loading an application's image into the colour
+    /// buffer before it draws over it).
+    pub fn surface_mut(&mut self) -> Option<&mut Framebuffer> {
+        self.output.fb.as_mut()
     }
 
     /// Changes where this context's draws run (building the pool for [`Threads::Own`]).

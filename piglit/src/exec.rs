@@ -21,7 +21,7 @@ use std::fmt::Write as _;
 use std::time::Instant;
 
 use tessera_engine::gl::{self, GLenum, GLint, GLuint};
-use tessera_engine::{Context, ContextOptions, Pixels, Pointer, Threads};
+use tessera_engine::{Context, ContextOptions, DepthFormat, Pixels, Pointer, Threads};
 
 use super::probe::{self, Frame, DEFAULT_TOLERANCE};
 use super::results::{FailedFrame, Outcome, Phases, Status};
@@ -119,7 +119,8 @@ pub fn run(test: &ShaderTest, env: &Env, cancel: &Cancel) -> Outcome {
     // Draws run on the calling worker's pool (no pool per test) and compile with the run's
     // one JIT, so a program another test already compiled comes from its cache.
     let opts = ContextOptions {
-        depth_stencil: test.require.depth_buffer,
+        depth: test.require.depth_buffer.then_some(DepthFormat::D24),
+        stencil: test.require.depth_buffer,
         threads: Threads::Caller,
         jit: env.jit.clone(),
         precision: env.precision,

@@ -17,6 +17,33 @@ pub enum ColorFormat {
     Rgba32f,
 }
 
+/// A colour buffer's pixels ([`Framebuffer::color_pixels`]).
+#[derive(Clone, Copy, Debug)]
+pub enum ColorPixels<'a> {
+    /// [`ColorFormat::Rgba8`].
+    Rgba8(&'a [[u8; 4]]),
+    /// [`ColorFormat::Rgba32f`].
+    Rgba32f(&'a [[f32; 4]]),
+}
+
+/// A colour buffer's pixels for writing ([`Framebuffer::color_pixels_mut`]).
+#[derive(Debug)]
+pub enum ColorPixelsMut<'a> {
+    /// [`ColorFormat::Rgba8`].
+    Rgba8(&'a mut [[u8; 4]]),
+    /// [`ColorFormat::Rgba32f`].
+    Rgba32f(&'a mut [[f32; 4]]),
+}
+
+/// The depth buffer's values ([`Framebuffer::depth_pixels`]).
+#[derive(Clone, Copy, Debug)]
+pub enum DepthPixels<'a> {
+    /// [`DepthFormat::D24`]: the 24-bit value in the low bits.
+    D24(&'a [u32]),
+    /// [`DepthFormat::F32`].
+    F32(&'a [f32]),
+}
+
 /// Storage format of the depth buffer.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum DepthFormat {
@@ -432,6 +459,36 @@ impl Framebuffer {
     }
 
     /// Raw pointers to the buffers for the tile tasks of one draw.
+    /// The pixels of colour buffer `buffer`, `width` per row, bottom row first: the whole
+    /// buffer at once, for a caller that converts it to its own layout (an OSMesa buffer).
+    pub fn color_pixels(&self, buffer: usize) -> Option<ColorPixels<'_>> {
+        Some(match self.colors.get(buffer)? {
+            ColorBuffer::Rgba8(px) => ColorPixels::Rgba8(px),
+            ColorBuffer::Rgba32f(px) => ColorPixels::Rgba32f(px),
+        })
+    }
+
+    /// Colour buffer `buffer` for writing, as [`Framebuffer::color_pixels`] lays it out.
+    pub fn color_pixels_mut(&mut self, buffer: usize) -> Option<ColorPixelsMut<'_>> {
+        Some(match self.colors.get_mut(buffer)? {
+            ColorBuffer::Rgba8(px) => ColorPixelsMut::Rgba8(px),
+            ColorBuffer::Rgba32f(px) => ColorPixelsMut::Rgba32f(px),
+        })
+    }
+
+    /// The whole depth buffer, laid out as [`Framebuffer::color_pixels`].
+    pub fn depth_pixels(&self) -> Option<DepthPixels<'_>> {
+        Some(match self.depth.as_ref()? {
+            DepthBuffer::D24(d) => DepthPixels::D24(d),
+            DepthBuffer::F32(d) => DepthPixels::F32(d),
+        })
+    }
+
+    /// The whole stencil buffer, laid out as [`Framebuffer::color_pixels`].
+    pub fn stencil_pixels(&self) -> Option<&[u8]> {
+        self.stencil.as_deref()
+    }
+
     pub(crate) fn targets(&mut self) -> Targets {
         let mut colors = [ColorTarget::None; MAX_DRAW_BUFFERS];
         for (slot, buf) in colors.iter_mut().zip(&mut self.colors) {

@@ -65,6 +65,9 @@ pub use draw::{
     early_fragment_tests, Draw, DrawError, DrawStats, Elements, FragInput, FragmentKernel, Program,
     VertexKernel, VertexOutputs,
 };
-pub use framebuffer::{ColorFormat, DepthFormat, Framebuffer, FramebufferError};
+pub use framebuffer::{
+    ColorFormat, ColorPixels, ColorPixelsMut, DepthFormat, DepthPixels, Framebuffer,
+    FramebufferError,
+};
 pub use pipeline_state::RasterState;
 pub use sched::{draw, Renderer, TileOrder};

@@ -249,6 +249,42 @@ impl PixelLayout {
     }
 }
 
+impl PixelLayout {
+    /// The bytes a `w x h x d` client image of `format` and `ty` spans under this layout
+    /// (from its first byte to the end of its last pixel, skips included), for bindings that
+    /// receive a bare pointer; `None` for a format or type GL does not define or a size
+    /// that overflows. Zero for an empty image.
+    pub fn client_len(
+        &self,
+        (w, h, d): (usize, usize, usize),
+        format: GLenum,
+        ty: GLenum,
+    ) -> Option<usize> {
+        let (n, size) = match ty {
+            gl::BYTE | gl::UNSIGNED_BYTE => (format_components(format)?, 1),
+            gl::SHORT | gl::UNSIGNED_SHORT => (format_components(format)?, 2),
+            gl::INT | gl::UNSIGNED_INT | gl::FLOAT => (format_components(format)?, 4),
+            // Packed types: one element per pixel.
+            0x8032 | 0x8362 => (1, 1), // UNSIGNED_BYTE_3_3_2, _2_3_3_REV
+            0x8363 | 0x8364 | 0x8033 | 0x8365 | 0x8034 | 0x8366 => (1, 2),
+            0x8035 | 0x8367 | 0x8036 | 0x8368 => (1, 4),
+            _ => return None,
+        };
+        if w == 0 || h == 0 || d == 0 {
+            return Some(0);
+        }
+        let (row, image) = self.addressing(w, h, n, size)?;
+        let skip = |v: i32, unit: usize| (v.max(0) as usize).checked_mul(unit);
+        let elems = skip(self.skip_images, image)?
+            .checked_add(skip(self.skip_rows, row)?)?
+            .checked_add(skip(self.skip_pixels, n)?)?
+            .checked_add((d - 1).checked_mul(image)?)?
+            .checked_add((h - 1).checked_mul(row)?)?
+            .checked_add(w.checked_mul(n)?)?;
+        elems.checked_mul(size)
+    }
+}
+
 /// Components per pixel of an external format, or `None` if the format is not accepted.
 pub fn format_components(format: GLenum) -> Option<usize> {
     Some(match format {

@@ -1,0 +1,343 @@
+//! Vertex arrays, draws, clears, read-back and the points where the image reaches the
+//! caller's buffer (`glFinish`, `glFlush`).
+//!
+//! A C vertex array is a bare address read at draw time, while the engine takes arrays as
+//! bytes. The entry points keep each `gl*Pointer` call's arguments ([`ClientArrays`]); at a
+//! draw, every enabled array that points into client memory is copied for the vertices the
+//! draw reads (`first + count`, or up to the largest index of a `glDrawElements`) and handed
+//! to the engine with the same size, type and stride. Arrays in buffer objects are passed as
+//! offsets once, at the pointer call.
+
+use std::ffi::c_void;
+
+use tessera_engine::gl as e;
+use tessera_engine::{ClientArray, Context, GlError, Pointer};
+
+use super::{out, slice};
+use crate::osmesa::OsContext;
+use crate::types::*;
+
+/// Which array a pointer call set.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Slot {
+    Vertex,
+    Normal,
+    Color,
+    SecondaryColor,
+    FogCoord,
+    TexCoord(usize),
+    Generic(u32),
+}
+
+/// The arguments of one `gl*Pointer` call.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct ArrayPointer {
+    size: GLint,
+    ty: GLenum,
+    normalized: GLboolean,
+    stride: GLsizei,
+    ptr: *const c_void,
+    /// Whether it was given with no array buffer bound (an address, not an offset).
+    client: bool,
+}
+
+/// The pointer calls of a context, by slot.
+#[derive(Debug, Default)]
+pub(crate) struct ClientArrays {
+    slots: Vec<(Slot, ArrayPointer)>,
+}
+
+impl ClientArrays {
+    fn set(&mut self, slot: Slot, p: ArrayPointer) {
+        match self.slots.iter_mut().find(|(s, _)| *s == slot) {
+            Some(e) => e.1 = p,
+            None => self.slots.push((slot, p)),
+        }
+    }
+
+    /// The address last given for `slot` (`glGetPointerv`).
+    pub(crate) fn pointer(&self, slot: Slot) -> *const c_void {
+        self.slots
+            .iter()
+            .find(|(s, _)| *s == slot)
+            .map_or(std::ptr::null(), |(_, p)| p.ptr)
+    }
+}
+
+fn type_size(ty: GLenum) -> usize {
+    match ty {
+        e::BYTE | e::UNSIGNED_BYTE => 1,
+        e::SHORT | e::UNSIGNED_SHORT => 2,
+        e::DOUBLE => 8,
+        _ => 4,
+    }
+}
+
+fn engine_pointer(c: &mut Context, slot: Slot, p: &ArrayPointer, ptr: Pointer) {
+    match slot {
+        Slot::Vertex => c.vertex_pointer(p.size, p.ty, p.stride, ptr),
+        Slot::Normal => c.normal_pointer(p.ty, p.stride, ptr),
+        Slot::Color => c.color_pointer(p.size, p.ty, p.stride, ptr),
+        Slot::SecondaryColor => c.secondary_color_pointer(p.size, p.ty, p.stride, ptr),
+        Slot::FogCoord => c.fog_coord_pointer(p.ty, p.stride, ptr),
+        Slot::TexCoord(unit) => {
+            let active = c.get_integerv(e::CLIENT_ACTIVE_TEXTURE).first().copied();
+            c.client_active_texture(e::TEXTURE0 + unit as GLenum);
+            c.tex_coord_pointer(p.size, p.ty, p.stride, ptr);
+            if let Some(a) = active {
+                c.client_active_texture(a as GLenum);
+            }
+        }
+        Slot::Generic(i) => {
+            c.vertex_attrib_pointer(i, p.size, p.ty, p.normalized != 0, p.stride, ptr)
+        }
+    }
+}
+
+/// A pointer call: the engine gets an offset now when an array buffer is bound, and the
+/// bytes at each draw otherwise (an empty array until then, so that its size, type and
+/// stride are validated and queryable now).
+fn set_pointer(
+    os: &mut OsContext,
+    slot: Slot,
+    size: GLint,
+    ty: GLenum,
+    normalized: GLboolean,
+    stride: GLsizei,
+    ptr: *const c_void,
+) {
+    let c = &mut os.gl;
+    let bound = c
+        .get_integerv(e::ARRAY_BUFFER_BINDING)
+        .first()
+        .copied()
+        .unwrap_or(0)
+        != 0;
+    let p = ArrayPointer {
+        size,
+        ty,
+        normalized,
+        stride,
+        ptr,
+        client: !bound,
+    };
+    let engine_ptr = if bound {
+        Pointer::Offset(ptr as usize)
+    } else {
+        Pointer::Client(ClientArray::from_bytes(Vec::new()))
+    };
+    let before = c.get_error();
+    engine_pointer(c, slot, &p, engine_ptr);
+    let failed = c.get_error();
+    if let Some(err) = before.or(failed) {
+        c.record_error(err);
+    }
+    if failed.is_none() {
+        os.arrays.set(slot, p);
+    }
+}
+
+/// Whether the array in `slot` is enabled.
+fn enabled(c: &mut Context, slot: Slot) -> bool {
+    let cap = match slot {
+        Slot::Vertex => e::VERTEX_ARRAY,
+        Slot::Normal => e::NORMAL_ARRAY,
+        Slot::Color => e::COLOR_ARRAY,
+        Slot::SecondaryColor => e::SECONDARY_COLOR_ARRAY,
+        Slot::FogCoord => e::FOG_COORD_ARRAY,
+        Slot::TexCoord(unit) => {
+            let active = c.get_integerv(e::CLIENT_ACTIVE_TEXTURE).first().copied();
+            c.client_active_texture(e::TEXTURE0 + unit as GLenum);
+            let on = c.is_enabled(e::TEXTURE_COORD_ARRAY);
+            if let Some(a) = active {
+                c.client_active_texture(a as GLenum);
+            }
+            return on;
+        }
+        Slot::Generic(i) => {
+            return c
+                .get_vertex_attrib_iv(i, e::VERTEX_ATTRIB_ARRAY_ENABLED)
+                .first()
+                .copied()
+                .unwrap_or(0)
+                != 0
+        }
+    };
+    c.is_enabled(cap)
+}
+
+/// Hands the engine the client bytes of every enabled client array for `vertices`
+/// vertices (indices `0..vertices`).
+fn upload_client_arrays(os: &mut OsContext, vertices: usize) {
+    let c = &mut os.gl;
+    let pending = c.get_error();
+    // The engine takes client bytes only with no array buffer bound, as GL reads an
+    // address then; the binding at the draw does not change what the pointer call meant.
+    let array_buffer = c
+        .get_integerv(e::ARRAY_BUFFER_BINDING)
+        .first()
+        .copied()
+        .unwrap_or(0);
+    if array_buffer != 0 {
+        c.bind_buffer(e::ARRAY_BUFFER, 0);
+    }
+    for (slot, p) in &os.arrays.slots {
+        if !p.client || p.ptr.is_null() || !enabled(c, *slot) {
+            continue;
+        }
+        let elem = usize::try_from(p.size).unwrap_or(0) * type_size(p.ty);
+        let stride = if p.stride > 0 {
+            p.stride as usize
+        } else {
+            elem
+        };
+        let len = match vertices {
+            0 => 0,
+            n => (n - 1).saturating_mul(stride).saturating_add(elem),
+        };
+        // SAFETY: an enabled client array addresses the vertices a draw reads (GL's
+        // contract for the application).
+        let bytes: &[u8] = unsafe { slice(p.ptr.cast::<u8>(), len) };
+        engine_pointer(
+            c,
+            *slot,
+            p,
+            Pointer::Client(ClientArray::from_bytes(bytes.to_vec())),
+        );
+    }
+    if array_buffer != 0 {
+        c.bind_buffer(e::ARRAY_BUFFER, array_buffer as GLuint);
+    }
+    // The re-issued pointer calls were validated when they were first made.
+    let _ = c.get_error();
+    if let Some(err) = pending {
+        c.record_error(err);
+    }
+}
+
+/// The index pointer of `glDrawElements`: an offset with an element buffer bound, else
+/// `count` indices copied from client memory.
+fn index_pointer(c: &mut Context, count: GLsizei, ty: GLenum, indices: *const c_void) -> Pointer {
+    let bound = c
+        .get_integerv(e::ELEMENT_ARRAY_BUFFER_BINDING)
+        .first()
+        .copied()
+        .unwrap_or(0)
+        != 0;
+    if bound {
+        return Pointer::Offset(indices as usize);
+    }
+    let len = usize::try_from(count).unwrap_or(0) * type_size(ty);
+    // SAFETY: client indices address `count` values (GL's contract).
+    let bytes: &[u8] = unsafe { slice(indices.cast::<u8>(), len) };
+    Pointer::Client(ClientArray::from_bytes(bytes.to_vec()))
+}
+
+fn draw_elements(
+    os: &mut OsContext,
+    mode: GLenum,
+    range: Option<(GLuint, GLuint)>,
+    count: GLsizei,
+    ty: GLenum,
+    indices: *const c_void,
+) {
+    let ptr = index_pointer(&mut os.gl, count, ty, indices);
+    let mut idx = Vec::new();
+    let vertices = match os.gl.read_indices(count, ty, &ptr, &mut idx) {
+        Ok(()) => idx.iter().max().map_or(0, |&m| m as usize + 1),
+        Err(_) => 0,
+    };
+    upload_client_arrays(os, vertices);
+    match range {
+        Some((start, end)) => os.gl.draw_range_elements(mode, start, end, count, ty, &ptr),
+        None => os.gl.draw_elements(mode, count, ty, &ptr),
+    }
+}
+
+fn draw_arrays(os: &mut OsContext, mode: GLenum, first: GLint, count: GLsizei) {
+    if first >= 0 && count > 0 {
+        upload_client_arrays(os, first as usize + count as usize);
+    }
+    os.gl.draw_arrays(mode, first, count);
+}
+
+entries! {
+    fn glVertexPointer(size: GLint, type_: GLenum, stride: GLsizei, ptr: *const c_void) = os |o| set_pointer(o, Slot::Vertex, size, type_, 0, stride, ptr);
+    fn glNormalPointer(type_: GLenum, stride: GLsizei, ptr: *const c_void) = os |o| set_pointer(o, Slot::Normal, 3, type_, 1, stride, ptr);
+    fn glColorPointer(size: GLint, type_: GLenum, stride: GLsizei, ptr: *const c_void) = os |o| set_pointer(o, Slot::Color, size, type_, 1, stride, ptr);
+    fn glSecondaryColorPointer(size: GLint, type_: GLenum, stride: GLsizei, ptr: *const c_void) = os |o| set_pointer(o, Slot::SecondaryColor, size, type_, 1, stride, ptr);
+    fn glFogCoordPointer(type_: GLenum, stride: GLsizei, ptr: *const c_void) = os |o| set_pointer(o, Slot::FogCoord, 1, type_, 0, stride, ptr);
+    fn glTexCoordPointer(size: GLint, type_: GLenum, stride: GLsizei, ptr: *const c_void) = os |o| {
+        let unit = o.gl.get_integerv(e::CLIENT_ACTIVE_TEXTURE).first().map_or(0, |&u| (u as GLenum).wrapping_sub(e::TEXTURE0) as usize);
+        set_pointer(o, Slot::TexCoord(unit), size, type_, 0, stride, ptr)
+    };
+    fn glVertexAttribPointer(index: GLuint, size: GLint, type_: GLenum, normalized: GLboolean, stride: GLsizei, pointer: *const c_void) = os |o| set_pointer(o, Slot::Generic(index), size, type_, normalized, stride, pointer);
+    fn glEnableClientState(cap: GLenum) = gl |c| c.enable_client_state(cap);
+    fn glDisableClientState(cap: GLenum) = gl |c| c.disable_client_state(cap);
+    fn glClientActiveTexture(texture: GLenum) = gl |c| c.client_active_texture(texture);
+    fn glEnableVertexAttribArray(index: GLuint) = gl |c| c.enable_vertex_attrib_array(index);
+    fn glDisableVertexAttribArray(index: GLuint) = gl |c| c.disable_vertex_attrib_array(index);
+    fn glGetVertexAttribfv(index: GLuint, pname: GLenum, params: *mut GLfloat) = gl |c| out(params, &c.get_vertex_attrib_fv(index, pname));
+    fn glGetVertexAttribiv(index: GLuint, pname: GLenum, params: *mut GLint) = gl |c| out(params, &c.get_vertex_attrib_iv(index, pname));
+    fn glGetVertexAttribdv(index: GLuint, pname: GLenum, params: *mut GLdouble) = gl |c| {
+        let v: Vec<f64> = c.get_vertex_attrib_fv(index, pname).into_iter().map(f64::from).collect();
+        out(params, &v)
+    };
+    fn glGetVertexAttribPointerv(index: GLuint, pname: GLenum, pointer: *mut *mut c_void) = os |o| {
+        // GL_VERTEX_ATTRIB_ARRAY_POINTER.
+        if pname != 0x8645 {
+            return o.gl.record_error(GlError::InvalidEnum);
+        }
+        if index >= 16 {
+            return o.gl.record_error(GlError::InvalidValue);
+        }
+        out(pointer, &[o.arrays.pointer(Slot::Generic(index)).cast_mut()])
+    };
+    fn glGetPointerv(pname: GLenum, params: *mut *mut c_void) = os |o| {
+        let slot = match pname {
+            0x808E => Slot::Vertex,
+            0x808F => Slot::Normal,
+            0x8090 => Slot::Color,
+            0x845D => Slot::SecondaryColor,
+            0x8456 => Slot::FogCoord,
+            0x8092 => {
+                let unit = o.gl.get_integerv(e::CLIENT_ACTIVE_TEXTURE).first().map_or(0, |&u| (u as GLenum).wrapping_sub(e::TEXTURE0) as usize);
+                Slot::TexCoord(unit)
+            }
+            _ => return o.gl.record_error(GlError::InvalidEnum),
+        };
+        out(params, &[o.arrays.pointer(slot).cast_mut()])
+    };
+
+    fn glDrawArrays(mode: GLenum, first: GLint, count: GLsizei) = os |o| draw_arrays(o, mode, first, count);
+    fn glDrawElements(mode: GLenum, count: GLsizei, type_: GLenum, indices: *const c_void) = os |o| draw_elements(o, mode, None, count, type_, indices);
+    fn glDrawRangeElements(mode: GLenum, start: GLuint, end: GLuint, count: GLsizei, type_: GLenum, indices: *const c_void) = os |o| draw_elements(o, mode, Some((start, end)), count, type_, indices);
+    fn glMultiDrawArrays(mode: GLenum, first: *const GLint, count: *const GLsizei, primcount: GLsizei) = os |o| {
+        if primcount < 0 {
+            return o.gl.record_error(GlError::InvalidValue);
+        }
+        let (firsts, counts): (&[GLint], &[GLsizei]) = (slice(first, primcount), slice(count, primcount));
+        for (&f, &n) in firsts.iter().zip(counts) {
+            draw_arrays(o, mode, f, n);
+        }
+    };
+    fn glMultiDrawElements(mode: GLenum, count: *const GLsizei, type_: GLenum, indices: *const *const c_void, primcount: GLsizei) = os |o| {
+        if primcount < 0 {
+            return o.gl.record_error(GlError::InvalidValue);
+        }
+        let (counts, lists): (&[GLsizei], &[*const c_void]) = (slice(count, primcount), slice(indices, primcount));
+        for (&n, &ptr) in counts.iter().zip(lists) {
+            draw_elements(o, mode, None, n, type_, ptr);
+        }
+    };
+
+    fn glClear(mask: GLbitfield) = gl |c| c.clear(mask);
+    fn glFinish() = os |o| { o.gl.finish(); o.present() };
+    fn glFlush() = os |o| { o.gl.flush(); o.present() };
+    fn glReadPixels(x: GLint, y: GLint, width: GLsizei, height: GLsizei, format: GLenum, type_: GLenum, pixels: *mut c_void) = gl |c| {
+        let data = c.read_pixels(x, y, width, height, format, type_);
+        if !data.is_empty() {
+            out(pixels.cast::<u8>(), &data)
+        }
+    };
+}

@@ -1,0 +1,32 @@
+//! Errors, state queries and strings.
+
+use std::ffi::CString;
+use std::sync::OnceLock;
+
+use super::out;
+use crate::types::*;
+
+/// The NUL-terminated copy of each `glGetString` answer, made once: the engine's strings
+/// are constants, and C callers keep the pointer.
+fn c_string(name: GLenum, s: &'static str) -> *const GLubyte {
+    static STRINGS: [OnceLock<CString>; 5] = [const { OnceLock::new() }; 5];
+    // GL_VENDOR, GL_RENDERER, GL_VERSION, GL_EXTENSIONS are 0x1F00..=0x1F03; the shading
+    // language version is 0x8B8C.
+    let i = match name {
+        0x1F00..=0x1F03 => (name - 0x1F00) as usize,
+        _ => 4,
+    };
+    STRINGS[i]
+        .get_or_init(|| CString::new(s).unwrap_or_default())
+        .as_ptr()
+        .cast()
+}
+
+entries! {
+    fn glGetError() -> GLenum = gl |c| c.get_error().map_or(0, |e| e.as_enum());
+    fn glGetString(name: GLenum) -> *const GLubyte = gl |c| c.get_string(name).map_or(std::ptr::null(), |s| c_string(name, s));
+    fn glGetBooleanv(pname: GLenum, params: *mut GLboolean) = gl |c| out(params, &c.get_booleanv(pname).into_iter().map(u8::from).collect::<Vec<_>>());
+    fn glGetIntegerv(pname: GLenum, params: *mut GLint) = gl |c| out(params, &c.get_integerv(pname));
+    fn glGetFloatv(pname: GLenum, params: *mut GLfloat) = gl |c| out(params, &c.get_floatv(pname));
+    fn glGetDoublev(pname: GLenum, params: *mut GLdouble) = gl |c| out(params, &c.get_doublev(pname));
+}

@@ -1,0 +1,46 @@
+//! `tessera-osmesa`: a drop-in `libOSMesa.so.8` over the Tessera engine.
+//!
+//! **Role.** Programs written in C, C++ or Python that render offscreen load `libOSMesa.so.8`
+//! by name (PyOpenGL, MuJoCo, GLFW, Wine, batch renderers linked against it); Mesa removed
+//! OSMesa in 25.1. This crate is a `cdylib` with that SONAME that exports the 13 functions
+//! of Mesa 22.3's `GL/osmesa.h` ([`osmesa`]) and every GL 1.0-2.1 entry point (the 551 names
+//! of `symbols/gl21-entry-points.txt`, plus the `ARB_framebuffer_object`,
+//! `EXT_framebuffer_object` and `ARB_vertex_buffer_object` names of `symbols/exports.txt`),
+//! and nothing else. It translates C calls (pointers, counts, out-parameters) into
+//! `tessera_engine::Context` calls and does nothing else: GL's semantics live in the engine.
+//!
+//! **Layout.** `current` holds each thread's current context and the wrapper every entry
+//! point runs in (no context: nothing happens; a panic: one line on stderr and a GL error,
+//! never an unwind into C). `buffer` converts between the engine's surface and the
+//! caller's buffer. `gl/` has the hand-written bindings by area. The build script generates,
+//! from `symbols/gl.sig` (the prototypes of the Debian headers), an entry point that records
+//! `GL_INVALID_OPERATION` for each name not bound yet ([`NOT_IMPLEMENTED`] lists them), a
+//! compile-time check of every hand-written signature against the header, and the table
+//! `OSMesaGetProcAddress` searches.
+//!
+//! **Non-goals.** Colour-index contexts, GL 3.x and core profiles (`OSMesaCreateContextAttribs`
+//! returns NULL for them), Mesa's post-processing filters. See docs/osmesa.md for what
+//! differs from Mesa.
+
+// Every entry point is `unsafe extern "C"`: its safety contract is the GL specification's
+// (pointer arguments address as many values as the call reads), not repeated 600 times.
+#![allow(clippy::missing_safety_doc)]
+#![allow(non_snake_case)]
+
+mod buffer;
+mod current;
+mod gl;
+pub mod osmesa;
+pub mod types;
+
+pub use gl::*;
+pub use osmesa::*;
+use types::*;
+
+include!(concat!(env!("OUT_DIR"), "/exports.rs"));
+
+/// A function's address in the export table.
+pub(crate) struct Proc(pub(crate) *const std::ffi::c_void);
+
+// SAFETY: the addresses of functions are immutable and valid from every thread.
+unsafe impl Sync for Proc {}
