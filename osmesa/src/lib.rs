@@ -44,3 +44,47 @@ pub(crate) struct Proc(pub(crate) *const std::ffi::c_void);
 
 // SAFETY: the addresses of functions are immutable and valid from every thread.
 unsafe impl Sync for Proc {}
+
+#[cfg(test)]
+mod tests {
+    /// docs/osmesa.md lists exactly the entry points that only record "not implemented".
+    #[test]
+    fn docs_list_the_entry_points_that_are_not_implemented() {
+        let doc = include_str!("../../docs/osmesa.md");
+        let (_, rest) = doc
+            .split_once("<!-- not-implemented:begin -->")
+            .expect("begin marker");
+        let (list, _) = rest
+            .split_once("<!-- not-implemented:end -->")
+            .expect("end marker");
+        let documented: Vec<&str> = list
+            .lines()
+            .filter_map(|l| l.trim().strip_prefix("- `")?.strip_suffix('`'))
+            .collect();
+        let mut actual = super::NOT_IMPLEMENTED.to_vec();
+        actual.sort_unstable();
+        let mut sorted = documented.clone();
+        sorted.sort_unstable();
+        assert_eq!(sorted, actual, "update the list in docs/osmesa.md");
+    }
+
+    /// `OSMesaGetProcAddress` searches the table by binary search: sorted, no duplicates,
+    /// every name of `symbols/` present.
+    #[test]
+    fn the_export_table_is_sorted_and_complete() {
+        let names: Vec<&str> = super::EXPORTS.iter().map(|e| e.0).collect();
+        assert!(names.windows(2).all(|w| w[0] < w[1]));
+        let listed = include_str!("../symbols/exports.txt")
+            .split_whitespace()
+            .chain(
+                include_str!("../symbols/extensions.txt")
+                    .lines()
+                    .filter(|l| !l.starts_with('#'))
+                    .flat_map(str::split_whitespace),
+            );
+        for n in listed {
+            assert!(names.binary_search(&n).is_ok(), "{n} is not exported");
+        }
+        assert_eq!(names.len(), 768);
+    }
+}

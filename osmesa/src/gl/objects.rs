@@ -219,3 +219,58 @@ fn get_sub_data(
     let dst = unsafe { std::slice::from_raw_parts_mut(data.cast::<u8>(), size as usize) };
     c.get_buffer_sub_data(target, offset, dst);
 }
+
+/// `GL_OBJECT_TYPE_ARB`, `GL_OBJECT_SUBTYPE_ARB` and the values ARB_shader_objects
+/// answers with.
+const OBJECT_TYPE_ARB: GLenum = 0x8B4E;
+const OBJECT_SUBTYPE_ARB: GLenum = 0x8B4F;
+const PROGRAM_OBJECT_ARB: GLenum = 0x8B40;
+const SHADER_OBJECT_ARB: GLenum = 0x8B48;
+const SHADER_TYPE: GLenum = 0x8B4F;
+
+/// `glGetObjectParameterivARB`: a shader's or a program's parameter, by what `obj` is.
+fn object_parameter(c: &mut Context, obj: GLhandleARB, pname: GLenum) -> Option<GLint> {
+    if c.is_shader(obj) {
+        match pname {
+            OBJECT_TYPE_ARB => Some(SHADER_OBJECT_ARB as GLint),
+            // OBJECT_SUBTYPE_ARB has the value of SHADER_TYPE.
+            _ => c.get_shader_iv(
+                obj,
+                if pname == OBJECT_SUBTYPE_ARB {
+                    SHADER_TYPE
+                } else {
+                    pname
+                },
+            ),
+        }
+    } else if c.is_program(obj) {
+        match pname {
+            OBJECT_TYPE_ARB => Some(PROGRAM_OBJECT_ARB as GLint),
+            _ => c.get_program_iv(obj, pname),
+        }
+    } else {
+        c.record_error(GlError::InvalidValue);
+        None
+    }
+}
+
+entries! {
+    fn glDeleteObjectARB(obj: GLhandleARB) = gl |c| if c.is_shader(obj) { c.delete_shader(obj) } else { c.delete_program(obj) };
+    fn glGetHandleARB(pname: GLenum) -> GLhandleARB = gl |c| {
+        if pname != PROGRAM_OBJECT_ARB {
+            c.record_error(GlError::InvalidEnum);
+            return 0;
+        }
+        // GL_CURRENT_PROGRAM.
+        c.get_integerv(0x8B8D).first().map_or(0, |&p| p as GLhandleARB)
+    };
+    fn glGetObjectParameterivARB(obj: GLhandleARB, pname: GLenum, params: *mut GLint) = gl |c| if let Some(v) = object_parameter(c, obj, pname) { out1(params, v) };
+    fn glGetObjectParameterfvARB(obj: GLhandleARB, pname: GLenum, params: *mut GLfloat) = gl |c| if let Some(v) = object_parameter(c, obj, pname) { out1(params, v as GLfloat) };
+    fn glGetInfoLogARB(obj: GLhandleARB, maxLength: GLsizei, length: *mut GLsizei, infoLog: *mut GLchar) = gl |c| {
+        if maxLength < 0 {
+            return c.record_error(GlError::InvalidValue);
+        }
+        let log = if c.is_shader(obj) { c.get_shader_info_log(obj) } else { c.get_program_info_log(obj) };
+        out_str(&log, maxLength, length, infoLog)
+    };
+}

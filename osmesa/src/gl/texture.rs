@@ -52,7 +52,7 @@ unsafe fn texels<'a>(
         .unwrap_or(0);
     if ty == GL_FLOAT {
         let n = len / 4;
-        if (p as usize) % std::mem::align_of::<f32>() == 0 {
+        if (p as usize).is_multiple_of(std::mem::align_of::<f32>()) {
             // SAFETY: per the contract; aligned.
             return Texels::Borrowed(Pixels::F32(unsafe { slice(p.cast::<f32>(), n) }));
         }
