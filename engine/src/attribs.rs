@@ -306,22 +306,66 @@ pub(crate) mod imm {
 
 /// A primitive specified between `glBegin` and `glEnd`: each vertex carries the value of
 /// every attribute current when it was emitted.
+///
+/// Vertices store only a prefix of the [`imm`] layout, `width` floats: position, normal,
+/// colours and fog always, texture coordinates and generic attributes only up to the last
+/// one set between `glBegin` and `glEnd`. The rest cannot change within the primitive and
+/// is kept once, in `tail`. A typical `glColor`/`glNormal`/`glVertex` stream copies 64 bytes
+/// per vertex instead of the whole 448-byte layout.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ImmediatePrimitive {
     /// The `glBegin` mode.
     pub mode: PrimitiveMode,
     pub(crate) data: Vec<f32>,
+    /// Floats stored per vertex (a prefix of the layout, ending at an attribute boundary).
+    pub(crate) width: usize,
+    /// Layout floats `width..imm::STRIDE`, the same for every vertex.
+    pub(crate) tail: Vec<f32>,
 }
 
 impl ImmediatePrimitive {
     /// Number of vertices.
     pub fn vertex_count(&self) -> usize {
-        self.data.len() / imm::STRIDE
+        self.data.len() / self.width
+    }
+
+    /// Layout float `at` of vertex `v`.
+    pub(crate) fn value(&self, v: usize, at: usize) -> f32 {
+        if at < self.width {
+            self.data[v * self.width + at]
+        } else {
+            self.tail[at - self.width]
+        }
     }
 
     fn field(&self, v: usize, at: usize, n: usize) -> &[f32] {
-        let base = v * imm::STRIDE + at;
-        &self.data[base..base + n]
+        if at < self.width {
+            let base = v * self.width + at;
+            &self.data[base..base + n]
+        } else {
+            &self.tail[at - self.width..at - self.width + n]
+        }
+    }
+
+    /// Stores layout floats up to `end` per vertex (widening the prefix and re-laying the
+    /// vertices emitted so far, which held the tail's values there).
+    fn widen(&mut self, end: usize) -> Result<(), GlError> {
+        if end <= self.width {
+            return Ok(());
+        }
+        let n = self.vertex_count();
+        let grown = end - self.width;
+        let mut data = Vec::new();
+        data.try_reserve_exact(n * end)
+            .map_err(|_| GlError::OutOfMemory)?;
+        for v in self.data.chunks_exact(self.width) {
+            data.extend_from_slice(v);
+            data.extend_from_slice(&self.tail[..grown]);
+        }
+        self.data = data;
+        self.tail.drain(..grown);
+        self.width = end;
+        Ok(())
     }
 
     /// Position of vertex `v` (x, y, z, w).
@@ -377,10 +421,16 @@ impl Context {
         }
         match PrimitiveMode::from_gl(mode) {
             Some(mode) => {
+                let c = &self.current;
+                let mut tail = Vec::with_capacity(imm::STRIDE - imm::TEX);
+                c.tex_coord.iter().for_each(|t| tail.extend_from_slice(t));
+                c.generic.iter().for_each(|g| tail.extend_from_slice(g));
                 self.immediate = Some(Immediate {
                     prim: ImmediatePrimitive {
                         mode,
                         data: Vec::new(),
+                        width: imm::TEX,
+                        tail,
                     },
                 })
             }
@@ -412,8 +462,9 @@ impl Context {
         let Some(imm) = self.immediate.as_mut() else {
             return;
         };
+        let width = imm.prim.width;
         let d = &mut imm.prim.data;
-        if d.try_reserve(imm::STRIDE).is_err() {
+        if d.try_reserve(width).is_err() {
             return self.record(GlError::OutOfMemory);
         }
         d.extend_from_slice(&position);
@@ -421,11 +472,26 @@ impl Context {
         d.extend_from_slice(&c.color);
         d.extend_from_slice(&c.secondary_color);
         d.push(c.fog_coord);
-        for t in &c.tex_coord {
-            d.extend_from_slice(t);
+        let stored = |at: usize| at < width;
+        for (u, t) in c.tex_coord.iter().enumerate() {
+            if stored(imm::TEX + 4 * u) {
+                d.extend_from_slice(t);
+            }
         }
-        for g in &c.generic {
-            d.extend_from_slice(g);
+        for (i, g) in c.generic.iter().enumerate() {
+            if stored(imm::GENERIC_BASE + 4 * i) {
+                d.extend_from_slice(g);
+            }
+        }
+    }
+
+    /// After a current attribute whose layout floats end at `end` changed: inside
+    /// `glBegin`/`glEnd` the primitive stores it per vertex from now on.
+    fn attribute_changed(&mut self, end: usize) {
+        if let Some(imm) = self.immediate.as_mut() {
+            if let Err(e) = imm.prim.widen(end) {
+                self.record(e);
+            }
         }
     }
 
@@ -499,21 +565,25 @@ impl Context {
     /// `glTexCoord1f` (set 0).
     pub fn tex_coord_1f(&mut self, s: GLfloat) {
         self.current.tex_coord[0] = [s, 0.0, 0.0, 1.0];
+        self.attribute_changed(imm::TEX + 4);
     }
 
     /// `glTexCoord2f`.
     pub fn tex_coord_2f(&mut self, s: GLfloat, t: GLfloat) {
         self.current.tex_coord[0] = [s, t, 0.0, 1.0];
+        self.attribute_changed(imm::TEX + 4);
     }
 
     /// `glTexCoord3f`.
     pub fn tex_coord_3f(&mut self, s: GLfloat, t: GLfloat, r: GLfloat) {
         self.current.tex_coord[0] = [s, t, r, 1.0];
+        self.attribute_changed(imm::TEX + 4);
     }
 
     /// `glTexCoord4f`.
     pub fn tex_coord_4f(&mut self, s: GLfloat, t: GLfloat, r: GLfloat, q: GLfloat) {
         self.current.tex_coord[0] = [s, t, r, q];
+        self.attribute_changed(imm::TEX + 4);
     }
 
     /// `glMultiTexCoord4f`: `GL_INVALID_ENUM` beyond `GL_MAX_TEXTURE_COORDS`.
@@ -527,7 +597,10 @@ impl Context {
     ) {
         let unit = target.wrapping_sub(gl::TEXTURE0) as usize;
         match self.current.tex_coord.get_mut(unit) {
-            Some(tc) => *tc = [s, t, r, q],
+            Some(tc) => {
+                *tc = [s, t, r, q];
+                self.attribute_changed(imm::TEX + 4 * (unit + 1));
+            }
             None => self.record(GlError::InvalidEnum),
         }
     }
@@ -569,6 +642,7 @@ impl Context {
             return self.emit_vertex([x, y, z, w]);
         }
         self.current.generic[index as usize] = [x, y, z, w];
+        self.attribute_changed(imm::GENERIC_BASE + 4 * (index as usize + 1));
     }
 
     /// `glVertexAttrib1f`.

@@ -330,13 +330,12 @@ impl Context {
                     _ => 4,
                 };
                 for vtx in 0..n {
-                    let base = vtx * imm::STRIDE + at;
                     for r in 0..rows {
                         if first + r >= n_inputs {
                             break;
                         }
                         let v = if r < stored {
-                            prim.data[base + r]
+                            prim.value(vtx, at + r)
                         } else if r == 3 {
                             1.0
                         } else {

@@ -543,3 +543,30 @@ fn pointer_argument_errors() {
     assert!(ctx.gen_buffers(-1).is_empty());
     assert_eq!(ctx.get_error(), Some(GlError::InvalidValue));
 }
+
+/// A texture coordinate or generic attribute first set in the middle of a primitive: the
+/// vertices before it keep the value current when they were emitted, those after take the
+/// new one (the primitive starts storing the attribute per vertex at that point).
+#[test]
+fn attributes_first_set_inside_begin_end_apply_from_the_next_vertex() {
+    let mut ctx = Context::new();
+    ctx.tex_coord_2f(0.25, 0.5);
+    ctx.begin(gl::POINTS);
+    ctx.vertex_2f(0.0, 0.0);
+    ctx.multi_tex_coord_2f(gl::TEXTURE0 + 3, 7.0, 8.0);
+    ctx.vertex_2f(1.0, 0.0);
+    ctx.vertex_attrib_4f(5, 1.0, 2.0, 3.0, 4.0);
+    ctx.tex_coord_2f(0.75, 1.0);
+    ctx.vertex_2f(2.0, 0.0);
+    ctx.end();
+    let p = ctx.take_immediate_primitive().expect("primitive");
+    assert_eq!(p.vertex_count(), 3);
+    assert_eq!(p.tex_coord(0, 0), &[0.25, 0.5, 0.0, 1.0]);
+    assert_eq!(p.tex_coord(1, 0), &[0.25, 0.5, 0.0, 1.0]);
+    assert_eq!(p.tex_coord(2, 0), &[0.75, 1.0, 0.0, 1.0]);
+    assert_eq!(p.tex_coord(0, 3), &[0.0, 0.0, 0.0, 1.0]);
+    assert_eq!(p.tex_coord(1, 3), &[7.0, 8.0, 0.0, 1.0]);
+    assert_eq!(p.generic(1, 5), &[0.0, 0.0, 0.0, 1.0]);
+    assert_eq!(p.generic(2, 5), &[1.0, 2.0, 3.0, 4.0]);
+    assert_eq!(p.position(2), &[2.0, 0.0, 0.0, 1.0]);
+}
