@@ -329,19 +329,19 @@ impl Context {
                     imm::FOG => 1,
                     _ => 4,
                 };
-                for vtx in 0..n {
-                    for r in 0..rows {
-                        if first + r >= n_inputs {
-                            break;
-                        }
-                        let v = if r < stored {
-                            prim.value(vtx, at + r)
-                        } else if r == 3 {
-                            1.0
-                        } else {
-                            0.0
-                        };
-                        out.put(vtx, first + r, v);
+                for r in 0..rows.min(n_inputs.saturating_sub(first)) {
+                    let slot = first + r;
+                    if r >= stored {
+                        let v = if r == 3 { 1.0 } else { 0.0 };
+                        (0..n).for_each(|vtx| out.put(vtx, slot, v));
+                    } else if at + r < prim.width {
+                        let column = prim.data.iter().skip(at + r).step_by(prim.width);
+                        column
+                            .enumerate()
+                            .for_each(|(vtx, &v)| out.put(vtx, slot, v));
+                    } else {
+                        let v = prim.value(0, at + r);
+                        (0..n).for_each(|vtx| out.put(vtx, slot, v));
                     }
                 }
             }
