@@ -10,6 +10,7 @@ use std::sync::Arc;
 use crate::context::Context;
 use crate::error::GlError;
 use crate::gl::{self, GLboolean, GLenum, GLfloat, GLint, GLsizei, GLuint};
+use crate::lists::slot;
 use crate::macros::gl_enum;
 use tessera_glsl::uniform_state::limits::{MAX_TEXTURE_COORDS, MAX_VERTEX_ATTRIBS};
 
@@ -372,6 +373,9 @@ pub(crate) struct Immediate {
 impl Context {
     /// `glBegin`.
     pub fn begin(&mut self, mode: GLenum) {
+        if self.lists.compiling() && !self.compile_begin(mode) {
+            return;
+        }
         if self.immediate.is_some() {
             return self.record(GlError::InvalidOperation);
         }
@@ -391,6 +395,9 @@ impl Context {
     /// `glEnd`: the primitive is complete and is drawn (errors as for `glDrawArrays`, the
     /// cause in [`Context::last_draw_failure`]).
     pub fn end(&mut self) {
+        if self.lists.compiling() && !self.compile_end() {
+            return;
+        }
         match self.immediate.take() {
             Some(imm) => {
                 self.draw_immediate(&imm.prim);
@@ -408,6 +415,14 @@ impl Context {
     /// Emits a vertex at `position` with the current attributes (inside `glBegin` only;
     /// GL leaves a vertex outside undefined, here it is ignored).
     fn emit_vertex(&mut self, position: [f32; 4]) {
+        if self.lists.compiling() && !self.compile_attrib(slot::POSITION, position) {
+            return;
+        }
+        self.push_vertex(position);
+    }
+
+    /// [`Self::emit_vertex`] after its display-list line.
+    fn push_vertex(&mut self, position: [f32; 4]) {
         let c = &self.current;
         let Some(imm) = self.immediate.as_mut() else {
             return;
@@ -456,6 +471,9 @@ impl Context {
 
     /// `glColor4f`. Under `GL_COLOR_MATERIAL` the tracked material colours follow.
     pub fn color_4f(&mut self, r: GLfloat, g: GLfloat, b: GLfloat, a: GLfloat) {
+        if self.lists.compiling() && !self.compile_attrib(slot::COLOR, [r, g, b, a]) {
+            return;
+        }
         self.current.color = [r, g, b, a];
         self.sync_color_material();
     }
@@ -483,11 +501,17 @@ impl Context {
 
     /// `glSecondaryColor3f`.
     pub fn secondary_color_3f(&mut self, r: GLfloat, g: GLfloat, b: GLfloat) {
+        if self.lists.compiling() && !self.compile_attrib(slot::SECONDARY, [r, g, b, 1.0]) {
+            return;
+        }
         self.current.secondary_color = [r, g, b, 1.0];
     }
 
     /// `glNormal3f`.
     pub fn normal_3f(&mut self, x: GLfloat, y: GLfloat, z: GLfloat) {
+        if self.lists.compiling() && !self.compile_attrib(slot::NORMAL, [x, y, z, 1.0]) {
+            return;
+        }
         self.current.normal = [x, y, z];
     }
 
@@ -498,21 +522,33 @@ impl Context {
 
     /// `glTexCoord1f` (set 0).
     pub fn tex_coord_1f(&mut self, s: GLfloat) {
+        if self.lists.compiling() && !self.compile_attrib(slot::tex(0), [s, 0.0, 0.0, 1.0]) {
+            return;
+        }
         self.current.tex_coord[0] = [s, 0.0, 0.0, 1.0];
     }
 
     /// `glTexCoord2f`.
     pub fn tex_coord_2f(&mut self, s: GLfloat, t: GLfloat) {
+        if self.lists.compiling() && !self.compile_attrib(slot::tex(0), [s, t, 0.0, 1.0]) {
+            return;
+        }
         self.current.tex_coord[0] = [s, t, 0.0, 1.0];
     }
 
     /// `glTexCoord3f`.
     pub fn tex_coord_3f(&mut self, s: GLfloat, t: GLfloat, r: GLfloat) {
+        if self.lists.compiling() && !self.compile_attrib(slot::tex(0), [s, t, r, 1.0]) {
+            return;
+        }
         self.current.tex_coord[0] = [s, t, r, 1.0];
     }
 
     /// `glTexCoord4f`.
     pub fn tex_coord_4f(&mut self, s: GLfloat, t: GLfloat, r: GLfloat, q: GLfloat) {
+        if self.lists.compiling() && !self.compile_attrib(slot::tex(0), [s, t, r, q]) {
+            return;
+        }
         self.current.tex_coord[0] = [s, t, r, q];
     }
 
@@ -526,6 +562,15 @@ impl Context {
         q: GLfloat,
     ) {
         let unit = target.wrapping_sub(gl::TEXTURE0) as usize;
+        if self.lists.compiling() {
+            let go_on = match unit < TEX_UNITS {
+                true => self.compile_attrib(slot::tex(unit), [s, t, r, q]),
+                false => self.compile_error(GlError::InvalidEnum),
+            };
+            if !go_on {
+                return;
+            }
+        }
         match self.current.tex_coord.get_mut(unit) {
             Some(tc) => *tc = [s, t, r, q],
             None => self.record(GlError::InvalidEnum),
@@ -549,6 +594,9 @@ impl Context {
 
     /// `glFogCoordf`.
     pub fn fog_coord_f(&mut self, c: GLfloat) {
+        if self.lists.compiling() && !self.compile_attrib(slot::FOG, [c, 0.0, 0.0, 1.0]) {
+            return;
+        }
         self.current.fog_coord = c;
     }
 
@@ -562,11 +610,20 @@ impl Context {
         z: GLfloat,
         w: GLfloat,
     ) {
+        if self.lists.compiling() {
+            let go_on = match index < MAX_VERTEX_ATTRIBS {
+                true => self.compile_attrib(slot::generic(index as usize), [x, y, z, w]),
+                false => self.compile_error(GlError::InvalidValue),
+            };
+            if !go_on {
+                return;
+            }
+        }
         if index >= MAX_VERTEX_ATTRIBS {
             return self.record(GlError::InvalidValue);
         }
         if index == 0 && self.immediate.is_some() {
-            return self.emit_vertex([x, y, z, w]);
+            return self.push_vertex([x, y, z, w]);
         }
         self.current.generic[index as usize] = [x, y, z, w];
     }

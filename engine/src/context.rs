@@ -4,7 +4,8 @@
 //! Mesa's `main/` spreads `gl_context`): [`crate::objects`] (shaders and programs),
 //! [`crate::uniforms`], [`crate::attribs`] (current values, immediate mode, vertex arrays),
 //! [`crate::buffer`], [`crate::matrix`], [`crate::fixed_state`] (lighting, fog, raster state),
-//! [`crate::texture`], [`crate::query`].
+//! [`crate::texture`], [`crate::query`], [`crate::lists`] (display lists, and the line that
+//! compiles each call into one), [`crate::share`].
 
 use crate::attribs::{Arrays, Current, Immediate, ImmediatePrimitive};
 use crate::buffer::Buffers;
@@ -15,9 +16,11 @@ use crate::fixed_state::lighting::Lighting;
 use crate::fixed_state::raster::{Hints, RasterState};
 use crate::fixed_state::{Generations, Group};
 use crate::gl::{self, GLboolean, GLenum};
+use crate::lists::{compiled, ListState};
 use crate::matrix::Transform;
 use crate::objects::Objects;
 use crate::options::Output;
+use crate::share::ShareGroup;
 use crate::texture::{PixelStore, Textures};
 use tessera_glsl::uniform_state::limits::{MAX_CLIP_PLANES, MAX_LIGHTS};
 
@@ -46,6 +49,8 @@ pub struct Context {
     pub(crate) gens: Generations,
     pub(crate) fixed: FixedCache,
     pub(crate) output: Output,
+    pub(crate) lists: ListState,
+    pub(crate) share: ShareGroup,
 }
 
 impl Default for Context {
@@ -78,6 +83,8 @@ impl Context {
             gens: Generations::default(),
             fixed: FixedCache::default(),
             output: Output::default(),
+            lists: ListState::default(),
+            share: ShareGroup::default(),
         }
     }
 
@@ -139,6 +146,7 @@ impl Context {
     }
 
     fn set_capability(&mut self, cap: GLenum, on: bool) {
+        compiled!(self, move |c| c.set_capability(cap, on));
         if !self.check_outside_begin_end() {
             return;
         }

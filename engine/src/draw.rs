@@ -105,6 +105,9 @@ impl Context {
         first: GLint,
         count: GLsizei,
     ) -> Result<(), String> {
+        if self.lists.compiling() && !self.compile_draw_arrays(mode, first, count) {
+            return Ok(());
+        }
         let r = self.validated_arrays(mode, first, count);
         self.finish_draw(r)
     }
@@ -147,6 +150,9 @@ impl Context {
         ty: GLenum,
         indices: &Pointer,
     ) -> Result<(), String> {
+        if self.lists.compiling() && !self.compile_draw_elements(mode, None, count, ty, indices) {
+            return Ok(());
+        }
         let r = self.validated_elements(mode, None, count, ty, indices);
         self.finish_draw(r)
     }
@@ -163,7 +169,11 @@ impl Context {
         ty: GLenum,
         indices: &Pointer,
     ) {
-        let r = self.validated_elements(mode, Some((start, end)), count, ty, indices);
+        let range = Some((start, end));
+        if self.lists.compiling() && !self.compile_draw_elements(mode, range, count, ty, indices) {
+            return;
+        }
+        let r = self.validated_elements(mode, range, count, ty, indices);
         let _ = self.finish_draw(r);
     }
 

@@ -217,6 +217,27 @@ impl Context {
         }
     }
 
+    /// Element `index` of array `spec` as four floats, missing components (0, 0, 0, 1);
+    /// `GL_INVALID_OPERATION` when it lies outside the data. For display lists, which read
+    /// the arrays of a draw when it is compiled.
+    pub(crate) fn array_element_value(
+        &self,
+        spec: &ArraySpec,
+        index: u64,
+    ) -> Result<[f32; 4], GlError> {
+        let (bytes, offset) = self.array_bytes(spec)?;
+        match spec.ty {
+            AttribType::Byte => element::<i8>(bytes, offset, spec, index),
+            AttribType::UnsignedByte => element::<u8>(bytes, offset, spec, index),
+            AttribType::Short => element::<i16>(bytes, offset, spec, index),
+            AttribType::UnsignedShort => element::<u16>(bytes, offset, spec, index),
+            AttribType::Int => element::<i32>(bytes, offset, spec, index),
+            AttribType::UnsignedInt => element::<u32>(bytes, offset, spec, index),
+            AttribType::Float => element::<f32>(bytes, offset, spec, index),
+            AttribType::Double => element::<f64>(bytes, offset, spec, index),
+        }
+    }
+
     /// Fills `out` with the inputs of `program`'s vertex stage for the vertices of `range`.
     /// An enabled array that is unset, or too short for an index, is `GL_INVALID_OPERATION`
     /// (C would read out of bounds).
@@ -388,6 +409,27 @@ impl Context {
         }));
         Ok(())
     }
+}
+
+/// Element `index` of an array of `T` (see [`Context::array_element_value`]).
+fn element<T: Component>(
+    bytes: &[u8],
+    offset: usize,
+    spec: &ArraySpec,
+    index: u64,
+) -> Result<[f32; 4], GlError> {
+    let size = spec.size as usize;
+    // In u128: offsets and strides come from the application.
+    let start = offset as u128 + index as u128 * spec.effective_stride() as u128;
+    if start + (size * T::SIZE) as u128 > bytes.len() as u128 {
+        return Err(GlError::InvalidOperation);
+    }
+    let start = start as usize;
+    let mut value = [0.0, 0.0, 0.0, 1.0];
+    for (c, dst) in value.iter_mut().take(size).enumerate() {
+        *dst = T::read(&bytes[start + c * T::SIZE..]).to_f32(spec.normalized);
+    }
+    Ok(value)
 }
 
 /// One array feeding `slots` consecutive input slots.

@@ -11,6 +11,7 @@ use tessera_raster::pipeline_state::Rect;
 use crate::context::Context;
 use crate::error::GlError;
 use crate::gl::{self, GLbitfield, GLenum, GLint, GLsizei};
+use crate::lists::compiled;
 
 impl Context {
     /// The surface size, or `None` for a context made with [`Context::new`], which has no
@@ -25,6 +26,7 @@ impl Context {
     /// through the colour, depth and front stencil write masks. Other bits are
     /// `GL_INVALID_VALUE`; inside `glBegin`/`glEnd` `GL_INVALID_OPERATION`.
     pub fn clear(&mut self, mask: GLbitfield) {
+        compiled!(self, move |c| c.clear(mask));
         if !self.check_outside_begin_end() {
             return;
         }

@@ -160,6 +160,18 @@ pub const INT: GLenum = 0x1404;
 pub const UNSIGNED_INT: GLenum = 0x1405;
 pub const FLOAT: GLenum = 0x1406;
 pub const DOUBLE: GLenum = 0x140A;
+// `GL_2_BYTES`, `GL_3_BYTES`, `GL_4_BYTES` (a Rust name cannot start with a digit).
+pub const TWO_BYTES: GLenum = 0x1407;
+pub const THREE_BYTES: GLenum = 0x1408;
+pub const FOUR_BYTES: GLenum = 0x1409;
+
+// Display lists.
+pub const COMPILE: GLenum = 0x1300;
+pub const COMPILE_AND_EXECUTE: GLenum = 0x1301;
+pub const LIST_MODE: GLenum = 0x0B30;
+pub const MAX_LIST_NESTING: GLenum = 0x0B31;
+pub const LIST_BASE: GLenum = 0x0B32;
+pub const LIST_INDEX: GLenum = 0x0B33;
 
 // Matrices.
 pub const MATRIX_MODE: GLenum = 0x0BA0;

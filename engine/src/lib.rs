@@ -9,7 +9,7 @@
 //! values derived from all that (`gl_NormalMatrix`, `gl_LightSource[i].halfVector`, ...), and
 //! fixed-function processing as generated GLSL.
 //!
-//! **Non-goals.** Display lists, evaluators, selection and feedback, colour-index mode,
+//! **Non-goals.** Evaluators, selection and feedback, colour-index mode,
 //! accumulation buffers, the imaging subset, `glBitmap`/`glDrawPixels`/`glCopyPixels`,
 //! framebuffer objects and render-to-texture, GL 3.x, and any window system: rendering
 //! targets the offscreen framebuffer the context owns.
@@ -34,6 +34,8 @@
 //!   `ARB_texture_float`, sub-images, pixel storage, all sampler parameters, mipmap
 //!   generation, completeness, eight fixed-function units with environments (including
 //!   `GL_COMBINE`) and coordinate generation ([`texture`]);
+//! - display lists: every compiled call, geometry gathered into vertex arrays, nesting,
+//!   `glCallLists` of every type ([`lists`]); share groups ([`share`]);
 //! - queries: `glGet*v`, `glIsEnabled`, `glGetString` ([`query`]);
 //! - drawing: `glDrawArrays`, `glDrawElements`, `glDrawRangeElements` and `glEnd` in every
 //!   primitive mode ([`draw`]), `glClear`, `glReadPixels`, the image and PNG ([`framebuffer`]); context creation and options ([`options`]).
@@ -97,6 +99,7 @@ pub mod fixed;
 pub mod fixed_state;
 pub mod framebuffer;
 pub mod gl;
+pub mod lists;
 pub mod math;
 pub mod matrix;
 pub mod objects;
@@ -105,6 +108,7 @@ pub mod pack;
 mod prepare;
 pub mod query;
 pub mod reference;
+pub mod share;
 pub mod texture;
 pub mod uniforms;
 
@@ -115,5 +119,6 @@ pub use fetch::{VertexInputs, VertexRange};
 pub use options::{ContextError, ContextOptions, Threads, MAX_SURFACE_SIZE};
 pub use pack::Executable;
 pub use prepare::DrawConfig;
+pub use share::ShareGroup;
 pub use tessera_jit::Precision;
 pub use texture::format::Pixels;

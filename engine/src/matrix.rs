@@ -7,6 +7,7 @@ use crate::context::Context;
 use crate::error::GlError;
 use crate::fixed_state::Group;
 use crate::gl::{self, GLdouble, GLenum, GLfloat};
+use crate::lists::compiled;
 use crate::math::{transform_plane, Matrix};
 use tessera_glsl::uniform_state::limits::{MAX_CLIP_PLANES, MAX_TEXTURE_COORDS};
 
@@ -138,6 +139,7 @@ impl Context {
 
     /// `glMatrixMode`.
     pub fn matrix_mode(&mut self, mode: GLenum) {
+        compiled!(self, move |c| c.matrix_mode(mode));
         if !self.check_outside_begin_end() {
             return;
         }
@@ -151,6 +153,7 @@ impl Context {
 
     /// `glPushMatrix`: `GL_STACK_OVERFLOW` when the stack is full.
     pub fn push_matrix(&mut self) {
+        compiled!(self, move |c| c.push_matrix());
         if !self.check_outside_begin_end() {
             return;
         }
@@ -168,6 +171,7 @@ impl Context {
 
     /// `glPopMatrix`: `GL_STACK_UNDERFLOW` when only one matrix is left.
     pub fn pop_matrix(&mut self) {
+        compiled!(self, move |c| c.pop_matrix());
         if !self.check_outside_begin_end() {
             return;
         }
@@ -185,78 +189,117 @@ impl Context {
 
     /// `glLoadIdentity`.
     pub fn load_identity(&mut self) {
+        compiled!(self, move |c| c.load_identity());
         self.edit_matrix(|m| m.set_identity());
     }
 
     /// `glLoadMatrixf` (column-major).
     pub fn load_matrix_f(&mut self, m: &[GLfloat; 16]) {
+        compiled!(self, {
+            let m = *m;
+            move |c| c.load_matrix_f(&m)
+        });
         self.edit_matrix(|t| t.load(m));
     }
 
     /// `glLoadMatrixd` (column-major; converted to single precision).
     pub fn load_matrix_d(&mut self, m: &[GLdouble; 16]) {
+        compiled!(self, {
+            let m = *m;
+            move |c| c.load_matrix_d(&m)
+        });
         let f = m.map(|v| v as f32);
         self.load_matrix_f(&f);
     }
 
     /// `glMultMatrixf`: current = current * m.
     pub fn mult_matrix_f(&mut self, m: &[GLfloat; 16]) {
+        compiled!(self, {
+            let m = *m;
+            move |c| c.mult_matrix_f(&m)
+        });
         self.edit_matrix(|t| t.mul_cols(m));
     }
 
     /// `glMultMatrixd`.
     pub fn mult_matrix_d(&mut self, m: &[GLdouble; 16]) {
+        compiled!(self, {
+            let m = *m;
+            move |c| c.mult_matrix_d(&m)
+        });
         let f = m.map(|v| v as f32);
         self.mult_matrix_f(&f);
     }
 
     /// `glLoadTransposeMatrixf` (row-major).
     pub fn load_transpose_matrix_f(&mut self, m: &[GLfloat; 16]) {
+        compiled!(self, {
+            let m = *m;
+            move |c| c.load_transpose_matrix_f(&m)
+        });
         self.load_matrix_f(&crate::math::transpose(m));
     }
 
     /// `glLoadTransposeMatrixd`.
     pub fn load_transpose_matrix_d(&mut self, m: &[GLdouble; 16]) {
+        compiled!(self, {
+            let m = *m;
+            move |c| c.load_transpose_matrix_d(&m)
+        });
         self.load_matrix_f(&crate::math::transpose(&m.map(|v| v as f32)));
     }
 
     /// `glMultTransposeMatrixf`.
     pub fn mult_transpose_matrix_f(&mut self, m: &[GLfloat; 16]) {
+        compiled!(self, {
+            let m = *m;
+            move |c| c.mult_transpose_matrix_f(&m)
+        });
         self.mult_matrix_f(&crate::math::transpose(m));
     }
 
     /// `glMultTransposeMatrixd`.
     pub fn mult_transpose_matrix_d(&mut self, m: &[GLdouble; 16]) {
+        compiled!(self, {
+            let m = *m;
+            move |c| c.mult_transpose_matrix_d(&m)
+        });
         self.mult_matrix_f(&crate::math::transpose(&m.map(|v| v as f32)));
     }
 
     /// `glRotatef`: `angle` degrees about the axis (x, y, z), normalised as GL requires.
     pub fn rotate_f(&mut self, angle: GLfloat, x: GLfloat, y: GLfloat, z: GLfloat) {
+        compiled!(self, move |c| c.rotate_f(angle, x, y, z));
         self.edit_matrix(|m| m.rotate(angle, x, y, z));
     }
 
     /// `glRotated` (computed in single precision, as Mesa does).
     pub fn rotate_d(&mut self, angle: GLdouble, x: GLdouble, y: GLdouble, z: GLdouble) {
+        compiled!(self, move |c| c.rotate_d(angle, x, y, z));
         self.rotate_f(angle as f32, x as f32, y as f32, z as f32);
     }
 
     /// `glTranslatef`.
     pub fn translate_f(&mut self, x: GLfloat, y: GLfloat, z: GLfloat) {
+        compiled!(self, move |c| c.translate_f(x, y, z));
         self.edit_matrix(|m| m.translate(x, y, z));
     }
 
     /// `glTranslated`.
     pub fn translate_d(&mut self, x: GLdouble, y: GLdouble, z: GLdouble) {
+        compiled!(self, move |c| c.translate_d(x, y, z));
         self.translate_f(x as f32, y as f32, z as f32);
     }
 
     /// `glScalef`.
     pub fn scale_f(&mut self, x: GLfloat, y: GLfloat, z: GLfloat) {
+        compiled!(self, move |c| c.scale_f(x, y, z));
         self.edit_matrix(|m| m.scale(x, y, z));
     }
 
     /// `glScaled`.
     pub fn scale_d(&mut self, x: GLdouble, y: GLdouble, z: GLdouble) {
+        compiled!(self, move |c| c.scale_d(x, y, z));
         self.scale_f(x as f32, y as f32, z as f32);
     }
 
@@ -270,6 +313,7 @@ impl Context {
         near: GLdouble,
         far: GLdouble,
     ) {
+        compiled!(self, move |c| c.ortho(left, right, bottom, top, near, far));
         if left == right || bottom == top || near == far {
             if self.check_outside_begin_end() {
                 self.record(GlError::InvalidValue);
@@ -290,6 +334,8 @@ impl Context {
         near: GLdouble,
         far: GLdouble,
     ) {
+        compiled!(self, move |c| c
+            .frustum(left, right, bottom, top, near, far));
         if !(near > 0.0) || !(far > 0.0) || near == far || left == right || bottom == top {
             if self.check_outside_begin_end() {
                 self.record(GlError::InvalidValue);
@@ -309,6 +355,7 @@ impl Context {
         near: GLdouble,
         far: GLdouble,
     ) {
+        compiled!(self, move |c| c.glu_perspective(fovy, aspect, near, far));
         let radians = fovy / 2.0 * std::f64::consts::PI / 180.0;
         let delta_z = far - near;
         let sine = radians.sin();
@@ -340,6 +387,9 @@ impl Context {
         up_y: GLdouble,
         up_z: GLdouble,
     ) {
+        compiled!(self, move |c| c.glu_look_at(
+            eye_x, eye_y, eye_z, center_x, center_y, center_z, up_x, up_y, up_z
+        ));
         fn normalize(v: &mut [f32; 3]) {
             let r = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
             if r == 0.0 {
@@ -384,12 +434,17 @@ impl Context {
         bottom: GLdouble,
         top: GLdouble,
     ) {
+        compiled!(self, move |c| c.glu_ortho_2d(left, right, bottom, top));
         self.ortho(left, right, bottom, top, -1.0, 1.0);
     }
 
     /// `glClipPlane`: the plane is transformed to eye space by the inverse of the current
     /// modelview matrix now (`p_eye = p * M^-1`).
     pub fn clip_plane(&mut self, plane: GLenum, equation: &[GLdouble; 4]) {
+        compiled!(self, {
+            let equation = *equation;
+            move |c| c.clip_plane(plane, &equation)
+        });
         if !self.check_outside_begin_end() {
             return;
         }

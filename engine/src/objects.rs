@@ -22,6 +22,7 @@ use crate::fixed::{
     fragment_source, sampler_unit, vertex_source, FixedKey, KeyMap, Missing, RESERVED_PREFIX,
 };
 use crate::gl::{self, GLenum, GLint, GLuint};
+use crate::lists::compiled;
 use crate::pack::Executable;
 use crate::uniforms::Location;
 use tessera_glsl::uniform_state::limits::MAX_VERTEX_ATTRIBS;
@@ -661,6 +662,7 @@ impl Context {
     /// `glUseProgram`: 0 selects fixed-function processing; an unlinked program is
     /// `GL_INVALID_OPERATION`. Leaving a program flagged for deletion frees it.
     pub fn use_program(&mut self, program: GLuint) {
+        compiled!(self, move |c| c.use_program(program));
         if !self.check_outside_begin_end() {
             return;
         }

@@ -14,6 +14,7 @@ use tessera_raster::{ColorFormat, DepthFormat, Framebuffer, Renderer};
 use crate::context::Context;
 use crate::draw::{Scratch, DEFAULT_LOOP_BUDGET};
 use crate::gl::GLuint;
+use crate::share::ShareGroup;
 
 /// The largest surface side a context accepts ([`Context::with_options`]), the rasterizer's
 /// target limit (`GL_MAX_VIEWPORT_DIMS`).
@@ -48,6 +49,9 @@ pub struct ContextOptions {
     /// The precision tier of the context's programs (each program can choose its own with
     /// [`Context::set_program_precision`]); it overrides the tier in the JIT's options.
     pub precision: Precision,
+    /// The share group to join (`OSMesaCreateContext`'s `sharelist`): the context sees the
+    /// group's display lists ([`crate::share`]). `None`: a group of its own.
+    pub share: Option<ShareGroup>,
 }
 
 impl ContextOptions {
@@ -61,6 +65,7 @@ impl ContextOptions {
             threads: Threads::Caller,
             jit: None,
             precision: Precision::Precise,
+            share: None,
         }
     }
 }
@@ -74,6 +79,7 @@ impl fmt::Debug for ContextOptions {
             .field("threads", &self.threads)
             .field("shared_jit", &self.jit.is_some())
             .field("precision", &self.precision)
+            .field("share", &self.share)
             .finish()
     }
 }
@@ -193,6 +199,7 @@ impl Context {
         ctx.output.renderer = renderer(opts.threads)?;
         ctx.output.jit = opts.jit;
         ctx.output.precision = opts.precision;
+        ctx.share = opts.share.unwrap_or_default();
         ctx.output.fb = Some(fb);
         // The size was checked above, so it fits an i32.
         let (w, h) = (opts.width as i32, opts.height as i32);

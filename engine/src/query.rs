@@ -255,9 +255,10 @@ impl Context {
             gl::PACK_SWAP_BYTES => Bools(vec![self.pixel_store.pack_swap_bytes]),
             gl::PACK_LSB_FIRST => Bools(vec![self.pixel_store.pack_lsb_first]),
 
-            cap => match self.client_capability(cap) {
-                Some(v) => Bools(vec![v]),
-                None => Bools(vec![self.capability(cap)?]),
+            cap => match (self.list_query(cap), self.client_capability(cap)) {
+                (Some(v), _) => one(v),
+                (_, Some(v)) => Bools(vec![v]),
+                _ => Bools(vec![self.capability(cap)?]),
             },
         })
     }

@@ -18,6 +18,7 @@ use tessera_glsl::program::GlType;
 use crate::context::Context;
 use crate::error::GlError;
 use crate::gl::{GLboolean, GLfloat, GLint, GLsizei, GLuint};
+use crate::lists::compiled;
 use crate::objects::Linked;
 use crate::pack::Executable;
 use tessera_glsl::uniform_state::limits::MAX_COMBINED_TEXTURE_IMAGE_UNITS;
@@ -326,6 +327,7 @@ impl Context {
 
     /// `glUniform1f`.
     pub fn uniform_1f(&mut self, location: GLint, v0: GLfloat) {
+        compiled!(self, move |c| c.uniform_1f(location, v0));
         self.uniform(
             location,
             1,
@@ -336,6 +338,7 @@ impl Context {
 
     /// `glUniform2f`.
     pub fn uniform_2f(&mut self, location: GLint, v0: GLfloat, v1: GLfloat) {
+        compiled!(self, move |c| c.uniform_2f(location, v0, v1));
         self.uniform(
             location,
             1,
@@ -346,6 +349,7 @@ impl Context {
 
     /// `glUniform3f`.
     pub fn uniform_3f(&mut self, location: GLint, v0: GLfloat, v1: GLfloat, v2: GLfloat) {
+        compiled!(self, move |c| c.uniform_3f(location, v0, v1, v2));
         self.uniform(
             location,
             1,
@@ -363,6 +367,7 @@ impl Context {
         v2: GLfloat,
         v3: GLfloat,
     ) {
+        compiled!(self, move |c| c.uniform_4f(location, v0, v1, v2, v3));
         self.uniform(
             location,
             1,
@@ -373,6 +378,7 @@ impl Context {
 
     /// `glUniform1i` (also samplers: the value is a texture unit).
     pub fn uniform_1i(&mut self, location: GLint, v0: GLint) {
+        compiled!(self, move |c| c.uniform_1i(location, v0));
         self.uniform(
             location,
             1,
@@ -383,6 +389,7 @@ impl Context {
 
     /// `glUniform2i`.
     pub fn uniform_2i(&mut self, location: GLint, v0: GLint, v1: GLint) {
+        compiled!(self, move |c| c.uniform_2i(location, v0, v1));
         self.uniform(
             location,
             1,
@@ -393,6 +400,7 @@ impl Context {
 
     /// `glUniform3i`.
     pub fn uniform_3i(&mut self, location: GLint, v0: GLint, v1: GLint, v2: GLint) {
+        compiled!(self, move |c| c.uniform_3i(location, v0, v1, v2));
         self.uniform(
             location,
             1,
@@ -403,6 +411,7 @@ impl Context {
 
     /// `glUniform4i`.
     pub fn uniform_4i(&mut self, location: GLint, v0: GLint, v1: GLint, v2: GLint, v3: GLint) {
+        compiled!(self, move |c| c.uniform_4i(location, v0, v1, v2, v3));
         self.uniform(
             location,
             1,
@@ -413,6 +422,10 @@ impl Context {
 
     /// `glUniform1fv`: `count` elements from `v`.
     pub fn uniform_1fv(&mut self, location: GLint, count: GLsizei, v: &[GLfloat]) {
+        compiled!(self, {
+            let v = v.to_vec();
+            move |c| c.uniform_1fv(location, count, &v)
+        });
         self.uniform(
             location,
             count,
@@ -423,6 +436,10 @@ impl Context {
 
     /// `glUniform2fv`.
     pub fn uniform_2fv(&mut self, location: GLint, count: GLsizei, v: &[GLfloat]) {
+        compiled!(self, {
+            let v = v.to_vec();
+            move |c| c.uniform_2fv(location, count, &v)
+        });
         self.uniform(
             location,
             count,
@@ -433,6 +450,10 @@ impl Context {
 
     /// `glUniform3fv`.
     pub fn uniform_3fv(&mut self, location: GLint, count: GLsizei, v: &[GLfloat]) {
+        compiled!(self, {
+            let v = v.to_vec();
+            move |c| c.uniform_3fv(location, count, &v)
+        });
         self.uniform(
             location,
             count,
@@ -443,6 +464,10 @@ impl Context {
 
     /// `glUniform4fv`.
     pub fn uniform_4fv(&mut self, location: GLint, count: GLsizei, v: &[GLfloat]) {
+        compiled!(self, {
+            let v = v.to_vec();
+            move |c| c.uniform_4fv(location, count, &v)
+        });
         self.uniform(
             location,
             count,
@@ -453,6 +478,10 @@ impl Context {
 
     /// `glUniform1iv` (also sampler arrays).
     pub fn uniform_1iv(&mut self, location: GLint, count: GLsizei, v: &[GLint]) {
+        compiled!(self, {
+            let v = v.to_vec();
+            move |c| c.uniform_1iv(location, count, &v)
+        });
         self.uniform(
             location,
             count,
@@ -463,6 +492,10 @@ impl Context {
 
     /// `glUniform2iv`.
     pub fn uniform_2iv(&mut self, location: GLint, count: GLsizei, v: &[GLint]) {
+        compiled!(self, {
+            let v = v.to_vec();
+            move |c| c.uniform_2iv(location, count, &v)
+        });
         self.uniform(
             location,
             count,
@@ -473,6 +506,10 @@ impl Context {
 
     /// `glUniform3iv`.
     pub fn uniform_3iv(&mut self, location: GLint, count: GLsizei, v: &[GLint]) {
+        compiled!(self, {
+            let v = v.to_vec();
+            move |c| c.uniform_3iv(location, count, &v)
+        });
         self.uniform(
             location,
             count,
@@ -483,6 +520,10 @@ impl Context {
 
     /// `glUniform4iv`.
     pub fn uniform_4iv(&mut self, location: GLint, count: GLsizei, v: &[GLint]) {
+        compiled!(self, {
+            let v = v.to_vec();
+            move |c| c.uniform_4iv(location, count, &v)
+        });
         self.uniform(
             location,
             count,
@@ -520,6 +561,10 @@ impl Context {
         transpose: GLboolean,
         v: &[GLfloat],
     ) {
+        compiled!(self, {
+            let v = v.to_vec();
+            move |c| c.uniform_matrix_2fv(location, count, transpose, &v)
+        });
         self.uniform_matrix(2, 2, location, count, transpose, v);
     }
 
@@ -531,6 +576,10 @@ impl Context {
         transpose: GLboolean,
         v: &[GLfloat],
     ) {
+        compiled!(self, {
+            let v = v.to_vec();
+            move |c| c.uniform_matrix_3fv(location, count, transpose, &v)
+        });
         self.uniform_matrix(3, 3, location, count, transpose, v);
     }
 
@@ -542,6 +591,10 @@ impl Context {
         transpose: GLboolean,
         v: &[GLfloat],
     ) {
+        compiled!(self, {
+            let v = v.to_vec();
+            move |c| c.uniform_matrix_4fv(location, count, transpose, &v)
+        });
         self.uniform_matrix(4, 4, location, count, transpose, v);
     }
 
@@ -553,6 +606,10 @@ impl Context {
         transpose: GLboolean,
         v: &[GLfloat],
     ) {
+        compiled!(self, {
+            let v = v.to_vec();
+            move |c| c.uniform_matrix_2x3fv(location, count, transpose, &v)
+        });
         self.uniform_matrix(2, 3, location, count, transpose, v);
     }
 
@@ -564,6 +621,10 @@ impl Context {
         transpose: GLboolean,
         v: &[GLfloat],
     ) {
+        compiled!(self, {
+            let v = v.to_vec();
+            move |c| c.uniform_matrix_3x2fv(location, count, transpose, &v)
+        });
         self.uniform_matrix(3, 2, location, count, transpose, v);
     }
 
@@ -575,6 +636,10 @@ impl Context {
         transpose: GLboolean,
         v: &[GLfloat],
     ) {
+        compiled!(self, {
+            let v = v.to_vec();
+            move |c| c.uniform_matrix_2x4fv(location, count, transpose, &v)
+        });
         self.uniform_matrix(2, 4, location, count, transpose, v);
     }
 
@@ -586,6 +651,10 @@ impl Context {
         transpose: GLboolean,
         v: &[GLfloat],
     ) {
+        compiled!(self, {
+            let v = v.to_vec();
+            move |c| c.uniform_matrix_4x2fv(location, count, transpose, &v)
+        });
         self.uniform_matrix(4, 2, location, count, transpose, v);
     }
 
@@ -597,6 +666,10 @@ impl Context {
         transpose: GLboolean,
         v: &[GLfloat],
     ) {
+        compiled!(self, {
+            let v = v.to_vec();
+            move |c| c.uniform_matrix_3x4fv(location, count, transpose, &v)
+        });
         self.uniform_matrix(3, 4, location, count, transpose, v);
     }
 
@@ -608,6 +681,10 @@ impl Context {
         transpose: GLboolean,
         v: &[GLfloat],
     ) {
+        compiled!(self, {
+            let v = v.to_vec();
+            move |c| c.uniform_matrix_4x3fv(location, count, transpose, &v)
+        });
         self.uniform_matrix(4, 3, location, count, transpose, v);
     }
 

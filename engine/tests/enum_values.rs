@@ -48,6 +48,13 @@ fn enumerants_match_the_khronos_headers() {
             Some(hex) => u64::from_str_radix(hex, 16).expect("hex"),
             None => value.parse().expect("decimal"),
         };
+        // The names Rust cannot spell as GL does.
+        let name = match name {
+            "TWO_BYTES" => "2_BYTES",
+            "THREE_BYTES" => "3_BYTES",
+            "FOUR_BYTES" => "4_BYTES",
+            n => n,
+        };
         let theirs = ["", "_ARB", "_EXT"]
             .iter()
             .find_map(|sfx| headers.get(&format!("GL_{name}{sfx}")))

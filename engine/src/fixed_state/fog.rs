@@ -4,6 +4,7 @@ use crate::context::Context;
 use crate::error::GlError;
 use crate::fixed_state::Group;
 use crate::gl::{self, GLenum, GLfloat, GLint};
+use crate::lists::compiled;
 use crate::macros::gl_enum;
 
 gl_enum! {
@@ -81,6 +82,7 @@ impl Fog {
 impl Context {
     /// `glFogf`.
     pub fn fog_f(&mut self, pname: GLenum, param: GLfloat) {
+        compiled!(self, move |c| c.fog_f(pname, param));
         if pname == gl::FOG_COLOR {
             return self.record(GlError::InvalidEnum);
         }
@@ -90,6 +92,10 @@ impl Context {
     /// `glFogfv`. Enumerant parameters (`GL_FOG_MODE`, `GL_FOG_COORD_SRC`) are passed as
     /// their numeric value, as in C.
     pub fn fog_fv(&mut self, pname: GLenum, params: &[GLfloat]) {
+        compiled!(self, {
+            let params = params.to_vec();
+            move |c| c.fog_fv(pname, &params)
+        });
         if !self.check_outside_begin_end() {
             return;
         }
@@ -135,11 +141,16 @@ impl Context {
 
     /// `glFogi`.
     pub fn fog_i(&mut self, pname: GLenum, param: GLint) {
+        compiled!(self, move |c| c.fog_i(pname, param));
         self.fog_f(pname, param as f32);
     }
 
     /// `glFogiv`: the colour is converted per GL's signed-integer rule.
     pub fn fog_iv(&mut self, pname: GLenum, params: &[GLint]) {
+        compiled!(self, {
+            let params = params.to_vec();
+            move |c| c.fog_iv(pname, &params)
+        });
         let f: Vec<f32> = params
             .iter()
             .take(4)

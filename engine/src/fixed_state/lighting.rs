@@ -9,6 +9,7 @@ use crate::context::Context;
 use crate::error::GlError;
 use crate::fixed_state::Group;
 use crate::gl::{self, GLenum, GLfloat, GLint};
+use crate::lists::{compiled, compiled_in_begin};
 use crate::macros::gl_enum;
 use crate::math::{normalize3, transform_direction, transform_point};
 use tessera_glsl::uniform_state::limits::MAX_LIGHTS;
@@ -265,6 +266,7 @@ impl Context {
 
     /// `glLightf`: the scalar parameters only (`GL_INVALID_ENUM` for the vector ones).
     pub fn light_f(&mut self, light: GLenum, pname: GLenum, param: GLfloat) {
+        compiled!(self, move |c| c.light_f(light, pname, param));
         if light_param_len(pname).is_some_and(|n| n > 1) {
             return self.record(GlError::InvalidEnum);
         }
@@ -274,6 +276,10 @@ impl Context {
     /// `glLightfv`. `GL_POSITION` is transformed by the current modelview matrix and
     /// `GL_SPOT_DIRECTION` by its upper 3x3, now.
     pub fn light_fv(&mut self, light: GLenum, pname: GLenum, params: &[GLfloat]) {
+        compiled!(self, {
+            let params = params.to_vec();
+            move |c| c.light_fv(light, pname, &params)
+        });
         if !self.check_outside_begin_end() {
             return;
         }
@@ -320,11 +326,16 @@ impl Context {
 
     /// `glLighti`.
     pub fn light_i(&mut self, light: GLenum, pname: GLenum, param: GLint) {
+        compiled!(self, move |c| c.light_i(light, pname, param));
         self.light_f(light, pname, param as f32);
     }
 
     /// `glLightiv`: colours are converted per GL's signed-integer rule, the rest as numbers.
     pub fn light_iv(&mut self, light: GLenum, pname: GLenum, params: &[GLint]) {
+        compiled!(self, {
+            let params = params.to_vec();
+            move |c| c.light_iv(light, pname, &params)
+        });
         let mut f = [0.0f32; 4];
         let n = params.len().min(4);
         for (d, &s) in f.iter_mut().zip(&params[..n]) {
@@ -363,6 +374,7 @@ impl Context {
 
     /// `glLightModelf`.
     pub fn light_model_f(&mut self, pname: GLenum, param: GLfloat) {
+        compiled!(self, move |c| c.light_model_f(pname, param));
         if pname == gl::LIGHT_MODEL_AMBIENT {
             return self.record(GlError::InvalidEnum);
         }
@@ -371,6 +383,10 @@ impl Context {
 
     /// `glLightModelfv`.
     pub fn light_model_fv(&mut self, pname: GLenum, params: &[GLfloat]) {
+        compiled!(self, {
+            let params = params.to_vec();
+            move |c| c.light_model_fv(pname, &params)
+        });
         if !self.check_outside_begin_end() {
             return;
         }
@@ -406,11 +422,16 @@ impl Context {
 
     /// `glLightModeli`.
     pub fn light_model_i(&mut self, pname: GLenum, param: GLint) {
+        compiled!(self, move |c| c.light_model_i(pname, param));
         self.light_model_f(pname, param as f32);
     }
 
     /// `glLightModeliv`.
     pub fn light_model_iv(&mut self, pname: GLenum, params: &[GLint]) {
+        compiled!(self, {
+            let params = params.to_vec();
+            move |c| c.light_model_iv(pname, &params)
+        });
         let f: Vec<f32> = params
             .iter()
             .take(4)
@@ -427,6 +448,7 @@ impl Context {
 
     /// `glMaterialf`: `GL_SHININESS` only.
     pub fn material_f(&mut self, face: GLenum, pname: GLenum, param: GLfloat) {
+        compiled_in_begin!(self, move |c| c.material_f(face, pname, param));
         if pname != gl::SHININESS {
             return self.record(GlError::InvalidEnum);
         }
@@ -436,6 +458,10 @@ impl Context {
     /// `glMaterialfv` (allowed between `glBegin` and `glEnd`). Parameters that
     /// `GL_COLOR_MATERIAL` currently tracks are left alone, as in Mesa.
     pub fn material_fv(&mut self, face: GLenum, pname: GLenum, params: &[GLfloat]) {
+        compiled_in_begin!(self, {
+            let params = params.to_vec();
+            move |c| c.material_fv(face, pname, &params)
+        });
         let Some(faces) = material_faces(face) else {
             return self.record(GlError::InvalidEnum);
         };
@@ -487,11 +513,16 @@ impl Context {
 
     /// `glMateriali`.
     pub fn material_i(&mut self, face: GLenum, pname: GLenum, param: GLint) {
+        compiled_in_begin!(self, move |c| c.material_i(face, pname, param));
         self.material_f(face, pname, param as f32);
     }
 
     /// `glMaterialiv`.
     pub fn material_iv(&mut self, face: GLenum, pname: GLenum, params: &[GLint]) {
+        compiled_in_begin!(self, {
+            let params = params.to_vec();
+            move |c| c.material_iv(face, pname, &params)
+        });
         let f: Vec<f32> = params
             .iter()
             .take(4)
@@ -530,6 +561,7 @@ impl Context {
     /// `glColorMaterial`. While `GL_COLOR_MATERIAL` is enabled the selected material
     /// colours follow the current colour from now on.
     pub fn color_material(&mut self, face: GLenum, mode: GLenum) {
+        compiled!(self, move |c| c.color_material(face, mode));
         if !self.check_outside_begin_end() {
             return;
         }

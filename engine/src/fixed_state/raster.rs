@@ -6,6 +6,7 @@ use crate::context::Context;
 use crate::error::GlError;
 use crate::fixed_state::Group;
 use crate::gl::{self, GLboolean, GLenum, GLfloat, GLint, GLsizei, GLuint};
+use crate::lists::compiled;
 use crate::macros::gl_enum;
 
 /// Largest viewport width and height (`GL_MAX_VIEWPORT_DIMS`); larger requests are clamped.
@@ -431,6 +432,7 @@ impl Context {
 
     /// `glDepthFunc`.
     pub fn depth_func(&mut self, func: GLenum) {
+        compiled!(self, move |c| c.depth_func(func));
         if self.check_outside_begin_end() {
             match CompareFunc::from_gl(func) {
                 Some(f) => self.raster.depth_func = f,
@@ -441,6 +443,7 @@ impl Context {
 
     /// `glDepthMask`.
     pub fn depth_mask(&mut self, flag: GLboolean) {
+        compiled!(self, move |c| c.depth_mask(flag));
         if self.check_outside_begin_end() {
             self.raster.depth_mask = flag;
         }
@@ -448,6 +451,7 @@ impl Context {
 
     /// `glStencilFunc`: both faces.
     pub fn stencil_func(&mut self, func: GLenum, reference: GLint, mask: GLuint) {
+        compiled!(self, move |c| c.stencil_func(func, reference, mask));
         self.stencil_func_separate(gl::FRONT_AND_BACK, func, reference, mask);
     }
 
@@ -459,6 +463,8 @@ impl Context {
         reference: GLint,
         mask: GLuint,
     ) {
+        compiled!(self, move |c| c
+            .stencil_func_separate(face, func, reference, mask));
         if !self.check_outside_begin_end() {
             return;
         }
@@ -475,6 +481,7 @@ impl Context {
 
     /// `glStencilOp`: both faces.
     pub fn stencil_op(&mut self, fail: GLenum, depth_fail: GLenum, depth_pass: GLenum) {
+        compiled!(self, move |c| c.stencil_op(fail, depth_fail, depth_pass));
         self.stencil_op_separate(gl::FRONT_AND_BACK, fail, depth_fail, depth_pass);
     }
 
@@ -486,6 +493,8 @@ impl Context {
         depth_fail: GLenum,
         depth_pass: GLenum,
     ) {
+        compiled!(self, move |c| c
+            .stencil_op_separate(face, fail, depth_fail, depth_pass));
         if !self.check_outside_begin_end() {
             return;
         }
@@ -508,11 +517,13 @@ impl Context {
 
     /// `glStencilMask`: both faces.
     pub fn stencil_mask(&mut self, mask: GLuint) {
+        compiled!(self, move |c| c.stencil_mask(mask));
         self.stencil_mask_separate(gl::FRONT_AND_BACK, mask);
     }
 
     /// `glStencilMaskSeparate`.
     pub fn stencil_mask_separate(&mut self, face: GLenum, mask: GLuint) {
+        compiled!(self, move |c| c.stencil_mask_separate(face, mask));
         if !self.check_outside_begin_end() {
             return;
         }
@@ -526,6 +537,7 @@ impl Context {
 
     /// `glBlendFunc`.
     pub fn blend_func(&mut self, src: GLenum, dst: GLenum) {
+        compiled!(self, move |c| c.blend_func(src, dst));
         self.blend_func_separate(src, dst, src, dst);
     }
 
@@ -537,6 +549,8 @@ impl Context {
         src_alpha: GLenum,
         dst_alpha: GLenum,
     ) {
+        compiled!(self, move |c| c
+            .blend_func_separate(src_rgb, dst_rgb, src_alpha, dst_alpha));
         if !self.check_outside_begin_end() {
             return;
         }
@@ -559,11 +573,13 @@ impl Context {
 
     /// `glBlendEquation`.
     pub fn blend_equation(&mut self, mode: GLenum) {
+        compiled!(self, move |c| c.blend_equation(mode));
         self.blend_equation_separate(mode, mode);
     }
 
     /// `glBlendEquationSeparate`.
     pub fn blend_equation_separate(&mut self, rgb: GLenum, alpha: GLenum) {
+        compiled!(self, move |c| c.blend_equation_separate(rgb, alpha));
         if !self.check_outside_begin_end() {
             return;
         }
@@ -575,6 +591,7 @@ impl Context {
 
     /// `glBlendColor` (clamped to [0, 1], as GL 2.1 specifies).
     pub fn blend_color(&mut self, r: GLfloat, g: GLfloat, b: GLfloat, a: GLfloat) {
+        compiled!(self, move |c| c.blend_color(r, g, b, a));
         if self.check_outside_begin_end() {
             self.raster.blend_color = [r, g, b, a].map(clamp01);
         }
@@ -582,6 +599,7 @@ impl Context {
 
     /// `glColorMask`.
     pub fn color_mask(&mut self, r: GLboolean, g: GLboolean, b: GLboolean, a: GLboolean) {
+        compiled!(self, move |c| c.color_mask(r, g, b, a));
         if self.check_outside_begin_end() {
             self.raster.color_mask = [r, g, b, a];
         }
@@ -589,6 +607,7 @@ impl Context {
 
     /// `glAlphaFunc` (the reference is clamped to [0, 1]).
     pub fn alpha_func(&mut self, func: GLenum, reference: GLfloat) {
+        compiled!(self, move |c| c.alpha_func(func, reference));
         if !self.check_outside_begin_end() {
             return;
         }
@@ -603,6 +622,7 @@ impl Context {
 
     /// `glCullFace`.
     pub fn cull_face(&mut self, mode: GLenum) {
+        compiled!(self, move |c| c.cull_face(mode));
         if !self.check_outside_begin_end() {
             return;
         }
@@ -614,6 +634,7 @@ impl Context {
 
     /// `glFrontFace`.
     pub fn front_face(&mut self, mode: GLenum) {
+        compiled!(self, move |c| c.front_face(mode));
         if !self.check_outside_begin_end() {
             return;
         }
@@ -625,6 +646,7 @@ impl Context {
 
     /// `glShadeModel`.
     pub fn shade_model(&mut self, mode: GLenum) {
+        compiled!(self, move |c| c.shade_model(mode));
         if !self.check_outside_begin_end() {
             return;
         }
@@ -636,6 +658,7 @@ impl Context {
 
     /// `glPointSize`: sizes <= 0 are `GL_INVALID_VALUE`.
     pub fn point_size(&mut self, size: GLfloat) {
+        compiled!(self, move |c| c.point_size(size));
         if !self.check_outside_begin_end() {
             return;
         }
@@ -649,6 +672,7 @@ impl Context {
     /// `glPointParameterf`: the scalar parameters only (`GL_INVALID_ENUM` for
     /// `GL_POINT_DISTANCE_ATTENUATION`, like the other scalar forms of vector parameters).
     pub fn point_parameter_f(&mut self, pname: GLenum, param: GLfloat) {
+        compiled!(self, move |c| c.point_parameter_f(pname, param));
         if pname == gl::POINT_DISTANCE_ATTENUATION {
             return self.record(GlError::InvalidEnum);
         }
@@ -657,6 +681,10 @@ impl Context {
 
     /// `glPointParameterfv`.
     pub fn point_parameter_fv(&mut self, pname: GLenum, params: &[GLfloat]) {
+        compiled!(self, {
+            let params = params.to_vec();
+            move |c| c.point_parameter_fv(pname, &params)
+        });
         if !self.check_outside_begin_end() {
             return;
         }
@@ -699,17 +727,23 @@ impl Context {
 
     /// `glPointParameteri`.
     pub fn point_parameter_i(&mut self, pname: GLenum, param: GLint) {
+        compiled!(self, move |c| c.point_parameter_i(pname, param));
         self.point_parameter_f(pname, param as f32);
     }
 
     /// `glPointParameteriv`.
     pub fn point_parameter_iv(&mut self, pname: GLenum, params: &[GLint]) {
+        compiled!(self, {
+            let params = params.to_vec();
+            move |c| c.point_parameter_iv(pname, &params)
+        });
         let f: Vec<f32> = params.iter().take(3).map(|&v| v as f32).collect();
         self.point_parameter_fv(pname, &f);
     }
 
     /// `glLineWidth`: widths <= 0 are `GL_INVALID_VALUE`.
     pub fn line_width(&mut self, width: GLfloat) {
+        compiled!(self, move |c| c.line_width(width));
         if !self.check_outside_begin_end() {
             return;
         }
@@ -721,6 +755,7 @@ impl Context {
 
     /// `glPolygonMode`. GL 2.1 accepts `GL_FRONT`, `GL_BACK` and `GL_FRONT_AND_BACK`.
     pub fn polygon_mode(&mut self, face: GLenum, mode: GLenum) {
+        compiled!(self, move |c| c.polygon_mode(face, mode));
         if !self.check_outside_begin_end() {
             return;
         }
@@ -734,6 +769,7 @@ impl Context {
 
     /// `glPolygonOffset`.
     pub fn polygon_offset(&mut self, factor: GLfloat, units: GLfloat) {
+        compiled!(self, move |c| c.polygon_offset(factor, units));
         if self.check_outside_begin_end() {
             self.raster.offset_factor = factor;
             self.raster.offset_units = units;
@@ -742,6 +778,7 @@ impl Context {
 
     /// `glScissor`: a negative width or height is `GL_INVALID_VALUE`.
     pub fn scissor(&mut self, x: GLint, y: GLint, width: GLsizei, height: GLsizei) {
+        compiled!(self, move |c| c.scissor(x, y, width, height));
         if !self.check_outside_begin_end() {
             return;
         }
@@ -754,6 +791,7 @@ impl Context {
     /// `glViewport`: a negative width or height is `GL_INVALID_VALUE`; larger than
     /// `GL_MAX_VIEWPORT_DIMS` is clamped.
     pub fn viewport(&mut self, x: GLint, y: GLint, width: GLsizei, height: GLsizei) {
+        compiled!(self, move |c| c.viewport(x, y, width, height));
         if !self.check_outside_begin_end() {
             return;
         }
@@ -770,6 +808,7 @@ impl Context {
 
     /// `glDepthRange` (both clamped to [0, 1]).
     pub fn depth_range(&mut self, near: f64, far: f64) {
+        compiled!(self, move |c| c.depth_range(near, far));
         if self.check_outside_begin_end() {
             self.raster.depth_range = [clamp01d(near), clamp01d(far)];
             self.bump(Group::DepthRange);
@@ -778,6 +817,7 @@ impl Context {
 
     /// `glClearColor` (clamped to [0, 1]).
     pub fn clear_color(&mut self, r: GLfloat, g: GLfloat, b: GLfloat, a: GLfloat) {
+        compiled!(self, move |c| c.clear_color(r, g, b, a));
         if self.check_outside_begin_end() {
             self.raster.clear_color = [r, g, b, a].map(clamp01);
         }
@@ -785,6 +825,7 @@ impl Context {
 
     /// `glClearDepth` (clamped to [0, 1]).
     pub fn clear_depth(&mut self, depth: f64) {
+        compiled!(self, move |c| c.clear_depth(depth));
         if self.check_outside_begin_end() {
             self.raster.clear_depth = clamp01d(depth);
         }
@@ -792,6 +833,7 @@ impl Context {
 
     /// `glClearStencil`.
     pub fn clear_stencil(&mut self, s: GLint) {
+        compiled!(self, move |c| c.clear_stencil(s));
         if self.check_outside_begin_end() {
             self.raster.clear_stencil = s;
         }
@@ -799,6 +841,7 @@ impl Context {
 
     /// `glHint`.
     pub fn hint(&mut self, target: GLenum, mode: GLenum) {
+        compiled!(self, move |c| c.hint(target, mode));
         if !self.check_outside_begin_end() {
             return;
         }

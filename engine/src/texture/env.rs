@@ -6,6 +6,7 @@ use crate::context::Context;
 use crate::error::GlError;
 use crate::fixed_state::Group;
 use crate::gl::{self, GLdouble, GLenum, GLfloat, GLint};
+use crate::lists::compiled;
 use crate::macros::gl_enum;
 use crate::math::transform_plane;
 use tessera_glsl::uniform_state::limits::MAX_TEXTURE_UNITS;
@@ -341,6 +342,7 @@ fn coord_index(coord: GLenum) -> Option<usize> {
 impl Context {
     /// `glTexEnvf` (enumerant values passed numerically).
     pub fn tex_env_f(&mut self, target: GLenum, pname: GLenum, param: GLfloat) {
+        compiled!(self, move |c| c.tex_env_f(target, pname, param));
         if pname == gl::TEXTURE_ENV_COLOR {
             return self.record(GlError::InvalidEnum);
         }
@@ -350,6 +352,10 @@ impl Context {
     /// `glTexEnvfv`: targets `GL_TEXTURE_ENV`, `GL_TEXTURE_FILTER_CONTROL`
     /// (`GL_TEXTURE_LOD_BIAS`) and `GL_POINT_SPRITE` (`GL_COORD_REPLACE`).
     pub fn tex_env_fv(&mut self, target: GLenum, pname: GLenum, params: &[GLfloat]) {
+        compiled!(self, {
+            let params = params.to_vec();
+            move |c| c.tex_env_fv(target, pname, &params)
+        });
         if !self.check_outside_begin_end() {
             return;
         }
@@ -376,11 +382,16 @@ impl Context {
 
     /// `glTexEnvi`.
     pub fn tex_env_i(&mut self, target: GLenum, pname: GLenum, param: GLint) {
+        compiled!(self, move |c| c.tex_env_i(target, pname, param));
         self.tex_env_f(target, pname, param as f32);
     }
 
     /// `glTexEnviv` (the colour by GL's signed-integer rule).
     pub fn tex_env_iv(&mut self, target: GLenum, pname: GLenum, params: &[GLint]) {
+        compiled!(self, {
+            let params = params.to_vec();
+            move |c| c.tex_env_iv(target, pname, &params)
+        });
         let f: Vec<f32> = params
             .iter()
             .take(4)
@@ -414,6 +425,7 @@ impl Context {
 
     /// `glTexGenf`: `GL_TEXTURE_GEN_MODE` only.
     pub fn tex_gen_f(&mut self, coord: GLenum, pname: GLenum, param: GLfloat) {
+        compiled!(self, move |c| c.tex_gen_f(coord, pname, param));
         if pname != gl::TEXTURE_GEN_MODE {
             return self.record(GlError::InvalidEnum);
         }
@@ -423,6 +435,10 @@ impl Context {
     /// `glTexGenfv`. `GL_EYE_PLANE` is transformed by the inverse of the current modelview
     /// matrix now; `GL_SPHERE_MAP` is only for s and t, the cube-map modes not for q.
     pub fn tex_gen_fv(&mut self, coord: GLenum, pname: GLenum, params: &[GLfloat]) {
+        compiled!(self, {
+            let params = params.to_vec();
+            move |c| c.tex_gen_fv(coord, pname, &params)
+        });
         if !self.check_outside_begin_end() {
             return;
         }
@@ -470,17 +486,26 @@ impl Context {
 
     /// `glTexGeni`.
     pub fn tex_gen_i(&mut self, coord: GLenum, pname: GLenum, param: GLint) {
+        compiled!(self, move |c| c.tex_gen_i(coord, pname, param));
         self.tex_gen_f(coord, pname, param as f32);
     }
 
     /// `glTexGeniv`.
     pub fn tex_gen_iv(&mut self, coord: GLenum, pname: GLenum, params: &[GLint]) {
+        compiled!(self, {
+            let params = params.to_vec();
+            move |c| c.tex_gen_iv(coord, pname, &params)
+        });
         let f: Vec<f32> = params.iter().take(4).map(|&v| v as f32).collect();
         self.tex_gen_fv(coord, pname, &f);
     }
 
     /// `glTexGendv`.
     pub fn tex_gen_dv(&mut self, coord: GLenum, pname: GLenum, params: &[GLdouble]) {
+        compiled!(self, {
+            let params = params.to_vec();
+            move |c| c.tex_gen_dv(coord, pname, &params)
+        });
         let f: Vec<f32> = params.iter().take(4).map(|&v| v as f32).collect();
         self.tex_gen_fv(coord, pname, &f);
     }

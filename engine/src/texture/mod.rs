@@ -16,6 +16,7 @@ use std::collections::HashMap;
 use crate::context::Context;
 use crate::error::{GlError, GlResult};
 use crate::gl::{self, GLenum, GLfloat, GLint, GLsizei, GLuint};
+use crate::lists::{compiled, OwnedPixels};
 use env::FixedUnit;
 use format::{check_upload, internal_format, unpack, PixelLayout, Pixels};
 use object::{image_target, TexImage, TexTarget, TextureObject, MAX_LEVELS};
@@ -190,6 +191,7 @@ struct Upload<'a> {
 impl Context {
     /// `glActiveTexture`.
     pub fn active_texture(&mut self, texture: GLenum) {
+        compiled!(self, move |c| c.active_texture(texture));
         if !self.check_outside_begin_end() {
             return;
         }
@@ -226,6 +228,7 @@ impl Context {
     /// `glGenTextures` did not return); binding an object to a target other than its first
     /// one is `GL_INVALID_OPERATION`.
     pub fn bind_texture(&mut self, target: GLenum, name: GLuint) {
+        compiled!(self, move |c| c.bind_texture(target, name));
         if !self.check_outside_begin_end() {
             return;
         }
@@ -309,6 +312,23 @@ impl Context {
         ty: GLenum,
         pixels: Pixels,
     ) {
+        compiled!(self, {
+            let (pixels, store) = (OwnedPixels::new(&pixels), self.pixel_store);
+            move |c| {
+                c.unpacked(store, |c| {
+                    c.tex_image_1d(
+                        target,
+                        level,
+                        internal_format,
+                        width,
+                        border,
+                        format,
+                        ty,
+                        pixels.get(),
+                    )
+                })
+            }
+        });
         let up = Upload {
             dims: 1,
             target,
@@ -335,6 +355,24 @@ impl Context {
         ty: GLenum,
         pixels: Pixels,
     ) {
+        compiled!(self, {
+            let (pixels, store) = (OwnedPixels::new(&pixels), self.pixel_store);
+            move |c| {
+                c.unpacked(store, |c| {
+                    c.tex_image_2d(
+                        target,
+                        level,
+                        internal_format,
+                        width,
+                        height,
+                        border,
+                        format,
+                        ty,
+                        pixels.get(),
+                    )
+                })
+            }
+        });
         let up = Upload {
             dims: 2,
             target,
@@ -362,6 +400,25 @@ impl Context {
         ty: GLenum,
         pixels: Pixels,
     ) {
+        compiled!(self, {
+            let (pixels, store) = (OwnedPixels::new(&pixels), self.pixel_store);
+            move |c| {
+                c.unpacked(store, |c| {
+                    c.tex_image_3d(
+                        target,
+                        level,
+                        internal_format,
+                        width,
+                        height,
+                        depth,
+                        border,
+                        format,
+                        ty,
+                        pixels.get(),
+                    )
+                })
+            }
+        });
         let up = Upload {
             dims: 3,
             target,
@@ -386,6 +443,14 @@ impl Context {
         ty: GLenum,
         pixels: Pixels,
     ) {
+        compiled!(self, {
+            let (pixels, store) = (OwnedPixels::new(&pixels), self.pixel_store);
+            move |c| {
+                c.unpacked(store, |c| {
+                    c.tex_sub_image_1d(target, level, xoffset, width, format, ty, pixels.get())
+                })
+            }
+        });
         let up = Upload {
             dims: 1,
             target,
@@ -412,6 +477,24 @@ impl Context {
         ty: GLenum,
         pixels: Pixels,
     ) {
+        compiled!(self, {
+            let (pixels, store) = (OwnedPixels::new(&pixels), self.pixel_store);
+            move |c| {
+                c.unpacked(store, |c| {
+                    c.tex_sub_image_2d(
+                        target,
+                        level,
+                        xoffset,
+                        yoffset,
+                        width,
+                        height,
+                        format,
+                        ty,
+                        pixels.get(),
+                    )
+                })
+            }
+        });
         let up = Upload {
             dims: 2,
             target,
@@ -440,6 +523,26 @@ impl Context {
         ty: GLenum,
         pixels: Pixels,
     ) {
+        compiled!(self, {
+            let (pixels, store) = (OwnedPixels::new(&pixels), self.pixel_store);
+            move |c| {
+                c.unpacked(store, |c| {
+                    c.tex_sub_image_3d(
+                        target,
+                        level,
+                        xoffset,
+                        yoffset,
+                        zoffset,
+                        width,
+                        height,
+                        depth,
+                        format,
+                        ty,
+                        pixels.get(),
+                    )
+                })
+            }
+        });
         let up = Upload {
             dims: 3,
             target,
@@ -659,6 +762,7 @@ impl Context {
 
     /// `glTexParameterf`.
     pub fn tex_parameter_f(&mut self, target: GLenum, pname: GLenum, param: GLfloat) {
+        compiled!(self, move |c| c.tex_parameter_f(target, pname, param));
         if pname == gl::TEXTURE_BORDER_COLOR {
             return self.record(GlError::InvalidEnum);
         }
@@ -667,6 +771,10 @@ impl Context {
 
     /// `glTexParameterfv`.
     pub fn tex_parameter_fv(&mut self, target: GLenum, pname: GLenum, params: &[GLfloat]) {
+        compiled!(self, {
+            let params = params.to_vec();
+            move |c| c.tex_parameter_fv(target, pname, &params)
+        });
         if !self.check_outside_begin_end() {
             return;
         }
@@ -681,11 +789,16 @@ impl Context {
 
     /// `glTexParameteri`.
     pub fn tex_parameter_i(&mut self, target: GLenum, pname: GLenum, param: GLint) {
+        compiled!(self, move |c| c.tex_parameter_i(target, pname, param));
         self.tex_parameter_f(target, pname, param as f32);
     }
 
     /// `glTexParameteriv` (the border colour by GL's signed-integer rule).
     pub fn tex_parameter_iv(&mut self, target: GLenum, pname: GLenum, params: &[GLint]) {
+        compiled!(self, {
+            let params = params.to_vec();
+            move |c| c.tex_parameter_iv(target, pname, &params)
+        });
         let f: Vec<f32> = params
             .iter()
             .take(4)

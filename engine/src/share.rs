@@ -1,0 +1,67 @@
+//! Share groups: the GL objects several contexts see under one set of names.
+//!
+//! `OSMesaCreateContext(format, sharelist)` (like `glXCreateContext`) makes a context that
+//! shares objects with another. What a group shares lives behind a [`ShareGroup`], a
+//! cloneable handle every member holds; everything else (bindings, the current program, all
+//! other state) stays in each [`Context`]. Contexts of one group run on different threads at
+//! once, so the shared part is behind a mutex, locked once per call that touches it and
+//! never across a call back into the context (executing a display list clones the list out
+//! of the store first, so a list that deletes or calls lists cannot deadlock).
+//!
+//! A context made without [`ContextOptions::share`](crate::ContextOptions::share) has a
+//! group of its own; the lock is then never contended.
+//!
+//! Shared here: display lists ([`crate::lists`]). Texture, buffer, shader and program
+//! objects are still kept per context (see the crate's lead notes).
+
+use std::sync::{Arc, Mutex, MutexGuard};
+
+use crate::context::Context;
+use crate::lists::ListStore;
+
+/// A handle on the objects a group of contexts shares. Clone it into
+/// [`ContextOptions::share`](crate::ContextOptions::share) to make a context of the group.
+#[derive(Clone, Default)]
+pub struct ShareGroup(Arc<Shared>);
+
+/// The namespaces of a group.
+#[derive(Default)]
+pub(crate) struct Shared {
+    lists: Mutex<ListStore>,
+}
+
+impl std::fmt::Debug for ShareGroup {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("ShareGroup")
+            .field("contexts", &Arc::strong_count(&self.0))
+            .finish()
+    }
+}
+
+impl ShareGroup {
+    /// A group of its own, for a context that shares nothing.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Whether `self` and `other` are handles on the same group.
+    pub fn same_group(&self, other: &ShareGroup) -> bool {
+        Arc::ptr_eq(&self.0, &other.0)
+    }
+
+    /// The display lists, locked. A panic while another thread held the lock leaves the
+    /// store as that call left it (each store operation is one insertion or removal), so a
+    /// poisoned lock is taken over rather than propagated.
+    pub(crate) fn lists(&self) -> MutexGuard<'_, ListStore> {
+        self.0.lists.lock().unwrap_or_else(|p| p.into_inner())
+    }
+}
+
+impl Context {
+    /// The share group of this context: pass a clone in
+    /// [`ContextOptions::share`](crate::ContextOptions::share) to make a context that shares
+    /// this one's display lists.
+    pub fn share_group(&self) -> ShareGroup {
+        self.share.clone()
+    }
+}
