@@ -804,8 +804,10 @@ impl Context {
             self.execute_node(n);
         }
         if g.count > 0 {
-            let mut arrays = Arrays::default();
-            arrays.vertex = float_array(4, g.positions.clone());
+            let mut arrays = Arrays {
+                vertex: float_array(4, g.positions.clone()),
+                ..Arrays::default()
+            };
             for (s, first, data) in &g.columns {
                 let size = slot::size(*s);
                 let data = if *first == 0 {
