@@ -11,13 +11,16 @@
 //! A context made without [`ContextOptions::share`](crate::ContextOptions::share) has a
 //! group of its own; the lock is then never contended.
 //!
-//! Shared here: display lists ([`crate::lists`]). Texture, buffer, shader and program
-//! objects are still kept per context (see the crate's lead notes).
+//! Shared here: display lists ([`crate::lists`]) and texture objects ([`crate::texture`]).
+//! Buffer, shader and program objects are still kept per context.
 
+use std::collections::HashMap;
 use std::sync::{Arc, Mutex, MutexGuard};
 
 use crate::context::Context;
+use crate::gl::GLuint;
 use crate::lists::ListStore;
+use crate::texture::object::TextureObject;
 
 /// A handle on the objects a group of contexts shares. Clone it into
 /// [`ContextOptions::share`](crate::ContextOptions::share) to make a context of the group.
@@ -28,6 +31,16 @@ pub struct ShareGroup(Arc<Shared>);
 #[derive(Default)]
 pub(crate) struct Shared {
     lists: Mutex<ListStore>,
+    textures: Mutex<TextureNames>,
+}
+
+/// The named texture objects of a group; bindings hold the objects themselves
+/// ([`crate::texture`]).
+#[derive(Default)]
+pub(crate) struct TextureNames {
+    pub objects: HashMap<GLuint, Arc<TextureObject>>,
+    /// Where `glGenTextures` looks for an unused name next (0 is skipped).
+    pub next_name: GLuint,
 }
 
 impl std::fmt::Debug for ShareGroup {
@@ -54,6 +67,11 @@ impl ShareGroup {
     /// poisoned lock is taken over rather than propagated.
     pub(crate) fn lists(&self) -> MutexGuard<'_, ListStore> {
         self.0.lists.lock().unwrap_or_else(|p| p.into_inner())
+    }
+
+    /// The texture objects, locked (a poisoned lock as for [`ShareGroup::lists`]).
+    pub(crate) fn textures(&self) -> MutexGuard<'_, TextureNames> {
+        self.0.textures.lock().unwrap_or_else(|p| p.into_inner())
     }
 }
 

@@ -5,18 +5,28 @@
 //! carry fixed-function state ([`env::FixedUnit`]: enables, environment, coordinate
 //! generation). Images are stored as f32 RGBA ([`format`] explains the representation);
 //! borders (`border = 1`) are stripped at specification, as Mesa's gallium drivers do.
+//!
+//! Sharing: the named objects live in the context's share group ([`crate::share`]) as
+//! `Arc`s, and each binding holds the object it bound, so a draw reads its textures without
+//! a lock and an object deleted while bound lives on in the bindings. An edit takes the
+//! group's reference out for the duration ([`BoundMut`]), so that an object no other
+//! context has bound is edited in place, and puts the edited object back. Another context
+//! that has the object bound sees the edit when it binds the object again (GL 2.1 leaves
+//! the timing to the implementation; later versions require exactly that rebind). The
+//! default objects (name 0) are each context's own.
 
 pub mod env;
 pub mod format;
 pub mod object;
 pub mod params;
 
-use std::collections::HashMap;
+use std::sync::{Arc, MutexGuard};
 
 use crate::context::Context;
 use crate::error::{GlError, GlResult};
 use crate::gl::{self, GLenum, GLfloat, GLint, GLsizei, GLuint};
 use crate::lists::{compiled, OwnedPixels};
+use crate::share::{ShareGroup, TextureNames};
 use env::FixedUnit;
 use format::{check_upload, internal_format, unpack, PixelLayout, Pixels};
 use object::{image_target, TexImage, TexTarget, TextureObject, MAX_LEVELS};
@@ -57,10 +67,10 @@ pub(crate) struct Textures {
     active: usize,
     /// `units[u][target]`: the bound name (0 = the default object).
     units: Vec<[GLuint; 5]>,
+    /// `bound[u][target]`: the object bound by a nonzero name.
+    bound: Vec<[Option<Arc<TextureObject>>; 5]>,
     pub fixed: Vec<FixedUnit>,
-    objects: HashMap<GLuint, TextureObject>,
     defaults: [TextureObject; 5],
-    next_name: GLuint,
     /// `GL_COLOR_SUM`.
     pub color_sum: bool,
 }
@@ -70,10 +80,9 @@ impl Default for Textures {
         Self {
             active: 0,
             units: vec![[0; 5]; MAX_COMBINED_TEXTURE_IMAGE_UNITS as usize],
+            bound: vec![Default::default(); MAX_COMBINED_TEXTURE_IMAGE_UNITS as usize],
             fixed: vec![FixedUnit::default(); MAX_TEXTURE_UNITS as usize],
-            objects: HashMap::new(),
             defaults: TexTarget::ALL.map(|t| TextureObject::new(Some(t))),
-            next_name: 1,
             color_sum: false,
         }
     }
@@ -87,13 +96,14 @@ impl Textures {
 
     /// The object bound to `target` on `unit`.
     pub fn bound(&self, unit: usize, target: TexTarget) -> &TextureObject {
-        let name = self.units.get(unit).map_or(0, |u| u[target.index()]);
-        if name != 0 {
-            if let Some(t) = self.objects.get(&name) {
-                return t;
-            }
+        match self
+            .bound
+            .get(unit)
+            .and_then(|u| u[target.index()].as_deref())
+        {
+            Some(t) => t,
+            None => &self.defaults[target.index()],
         }
-        &self.defaults[target.index()]
     }
 
     /// The name bound to `target` on `unit` (0 for the default object).
@@ -101,11 +111,48 @@ impl Textures {
         self.units.get(unit).map_or(0, |u| u[target.index()])
     }
 
-    fn bound_mut(&mut self, target: TexTarget) -> &mut TextureObject {
-        let name = self.units[self.active][target.index()];
-        match self.objects.get_mut(&name) {
-            Some(t) if name != 0 => t,
-            _ => &mut self.defaults[target.index()],
+    /// The object bound to `target` on the active unit, for an edit that the group sees
+    /// when the guard drops.
+    fn bound_mut<'a>(&'a mut self, target: TexTarget, share: &'a ShareGroup) -> BoundMut<'a> {
+        let (unit, t) = (self.active, target.index());
+        let name = self.units[unit][t];
+        let Some(obj) = self.bound[unit][t].clone() else {
+            return BoundMut {
+                textures: self,
+                unit,
+                target: t,
+                group: None,
+                others: Vec::new(),
+            };
+        };
+        let mut names = share.textures();
+        // The group's reference, if the name still names this object (another context may
+        // have deleted it, or deleted it and made a new object under the name).
+        let ours = names
+            .objects
+            .get(&name)
+            .is_some_and(|o| Arc::ptr_eq(o, &obj));
+        if ours {
+            names.objects.remove(&name);
+        }
+        // This context's other bindings of the object let go of it too, so that it is
+        // unique unless another context has it bound.
+        let mut others = Vec::new();
+        for (u, unit_bound) in self.bound.iter_mut().enumerate() {
+            for (i, b) in unit_bound.iter_mut().enumerate() {
+                if (u, i) != (unit, t) && b.as_ref().is_some_and(|o| Arc::ptr_eq(o, &obj)) {
+                    *b = None;
+                    others.push((u, i));
+                }
+            }
+        }
+        drop(obj);
+        BoundMut {
+            textures: self,
+            unit,
+            target: t,
+            group: Some((names, ours.then_some(name))),
+            others,
         }
     }
 
@@ -162,6 +209,53 @@ impl Textures {
     }
 }
 
+/// An edit of a bound texture object ([`Textures::bound_mut`]): derefs to the object, and
+/// puts it back into the group and into this context's other bindings when dropped.
+pub(crate) struct BoundMut<'a> {
+    textures: &'a mut Textures,
+    unit: usize,
+    target: usize,
+    /// The group's lock, and the name to put the object back under (`None` when the name
+    /// no longer names it); `None` for a default object.
+    group: Option<(MutexGuard<'a, TextureNames>, Option<GLuint>)>,
+    others: Vec<(usize, usize)>,
+}
+
+impl std::ops::Deref for BoundMut<'_> {
+    type Target = TextureObject;
+    fn deref(&self) -> &TextureObject {
+        self.textures.bound(self.unit, TexTarget::ALL[self.target])
+    }
+}
+
+impl std::ops::DerefMut for BoundMut<'_> {
+    fn deref_mut(&mut self) -> &mut TextureObject {
+        let t = &mut *self.textures;
+        match t.bound[self.unit][self.target].as_mut() {
+            // Unique unless another context has it bound: then this edit is on a copy.
+            Some(obj) => Arc::make_mut(obj),
+            None => &mut t.defaults[self.target],
+        }
+    }
+}
+
+impl Drop for BoundMut<'_> {
+    fn drop(&mut self) {
+        let Some((names, name)) = self.group.as_mut() else {
+            return;
+        };
+        let Some(obj) = self.textures.bound[self.unit][self.target].clone() else {
+            return;
+        };
+        for &(u, i) in &self.others {
+            self.textures.bound[u][i] = Some(obj.clone());
+        }
+        if let Some(name) = name {
+            names.objects.insert(*name, obj);
+        }
+    }
+}
+
 enum CapSlot {
     Target(usize),
     Gen(usize),
@@ -211,14 +305,15 @@ impl Context {
         if !self.check_outside_begin_end() {
             return Vec::new();
         }
-        let t = &mut self.textures;
+        let mut t = self.share.textures();
         let mut names = Vec::with_capacity(n as usize);
         for _ in 0..n {
             while t.objects.contains_key(&t.next_name) || t.next_name == 0 {
                 t.next_name = t.next_name.wrapping_add(1);
             }
-            t.objects.insert(t.next_name, TextureObject::new(None));
-            names.push(t.next_name);
+            let name = t.next_name;
+            t.objects.insert(name, Arc::new(TextureObject::new(None)));
+            names.push(name);
             t.next_name = t.next_name.wrapping_add(1);
         }
         names
@@ -235,21 +330,29 @@ impl Context {
         let Some(target) = TexTarget::from_gl(target) else {
             return self.record(GlError::InvalidEnum);
         };
-        let t = &mut self.textures;
-        if name != 0 {
-            let obj = t
-                .objects
-                .entry(name)
-                .or_insert_with(|| TextureObject::new(None));
-            match obj.target {
-                None => obj.bind_target(target),
-                Some(existing) if existing != target => {
-                    return self.record(GlError::InvalidOperation)
+        let obj = match name {
+            0 => None,
+            _ => {
+                let mut names = self.share.textures();
+                let obj = names
+                    .objects
+                    .entry(name)
+                    .or_insert_with(|| Arc::new(TextureObject::new(None)));
+                match obj.target {
+                    // Never bound, so held by the group alone: set in place.
+                    None => Arc::make_mut(obj).bind_target(target),
+                    Some(existing) if existing != target => {
+                        drop(names);
+                        return self.record(GlError::InvalidOperation);
+                    }
+                    Some(_) => {}
                 }
-                Some(_) => {}
+                Some(obj.clone())
             }
-        }
+        };
+        let t = &mut self.textures;
         t.units[t.active][target.index()] = name;
+        t.bound[t.active][target.index()] = obj;
     }
 
     /// `glDeleteTextures`: bindings of deleted objects revert to 0; name 0 and unused names
@@ -258,15 +361,18 @@ impl Context {
         if !self.check_outside_begin_end() {
             return;
         }
+        let mut group = self.share.textures();
         let t = &mut self.textures;
         for &name in names {
-            if name == 0 || t.objects.remove(&name).is_none() {
+            if name == 0 || group.objects.remove(&name).is_none() {
                 continue;
             }
-            for unit in t.units.iter_mut() {
-                for b in unit.iter_mut() {
+            // Only this context's bindings revert; other contexts keep the object.
+            for (unit, objs) in t.units.iter_mut().zip(t.bound.iter_mut()) {
+                for (b, o) in unit.iter_mut().zip(objs.iter_mut()) {
                     if *b == name {
                         *b = 0;
+                        *o = None;
                     }
                 }
             }
@@ -275,7 +381,8 @@ impl Context {
 
     /// `glIsTexture`: true for a name that has been bound.
     pub fn is_texture(&self, name: GLuint) -> bool {
-        self.textures
+        self.share
+            .textures()
             .objects
             .get(&name)
             .is_some_and(|t| t.target.is_some())
@@ -649,7 +756,7 @@ impl Context {
                 }
             },
         )?;
-        let obj = self.textures.bound_mut(target);
+        let mut obj = self.textures.bound_mut(target, &self.share);
         obj.set_image(face, level, image);
         if obj.params.generate_mipmap
             && target != TexTarget::Rect
@@ -691,7 +798,7 @@ impl Context {
         let layout = self.pixel_store.unpack;
         let swapped = self.swapped_pixels(&up.pixels);
         let pixels = swapped.as_ref().map_or(up.pixels, |v| Pixels::F32(v));
-        let obj = self.textures.bound_mut(target);
+        let mut obj = self.textures.bound_mut(target, &self.share);
         let image = obj
             .image_mut(face, level)
             .ok_or(GlError::InvalidOperation)?;
@@ -740,7 +847,7 @@ impl Context {
         let Some(t) = TexTarget::from_gl(target).filter(|&t| t != TexTarget::Rect) else {
             return self.record(GlError::InvalidEnum);
         };
-        let obj = self.textures.bound_mut(t);
+        let obj = self.textures.bound(self.textures.active, t);
         if t == TexTarget::Cube {
             let base = usize::try_from(obj.params.base_level).unwrap_or(MAX_LEVELS);
             let first = obj
@@ -755,7 +862,8 @@ impl Context {
                 return self.record(GlError::InvalidOperation);
             }
         }
-        if let Err(e) = obj.generate_mipmaps() {
+        let r = self.textures.bound_mut(t, &self.share).generate_mipmaps();
+        if let Err(e) = r {
             self.record(e);
         }
     }
@@ -781,8 +889,12 @@ impl Context {
         let Some(t) = TexTarget::from_gl(target) else {
             return self.record(GlError::InvalidEnum);
         };
-        let obj = self.textures.bound_mut(t);
-        if let Err(e) = obj.params.set(pname, params, t == TexTarget::Rect) {
+        let r = (self.textures.bound_mut(t, &self.share).params).set(
+            pname,
+            params,
+            t == TexTarget::Rect,
+        );
+        if let Err(e) = r {
             self.record(e);
         }
     }
