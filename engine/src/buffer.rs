@@ -1,6 +1,14 @@
 //! Buffer objects (`ARB_vertex_buffer_object`, core in GL 1.5) for vertex and index data.
+//!
+//! Sharing: the named objects live in the context's share group ([`crate::share`]); each
+//! context keeps the objects it has bound (and that its arrays may source) in its own map,
+//! which draws read without a lock. An edit of a bound buffer takes the group's reference
+//! out for the duration so that an object no other context holds is edited in place, and
+//! puts the result back; another context holding the object sees the edit when it binds the
+//! name again, as for textures ([`crate::texture`]).
 
 use std::collections::HashMap;
+use std::sync::Arc;
 
 use crate::context::Context;
 use crate::error::GlError;
@@ -13,11 +21,20 @@ pub(crate) struct BufferObject {
     pub usage: GLenum,
 }
 
-/// The buffer objects and the two binding points of GL 2.1.
+impl BufferObject {
+    /// A new object: no data, `GL_STATIC_DRAW`.
+    fn new() -> Self {
+        Self {
+            data: Vec::new(),
+            usage: gl::STATIC_DRAW,
+        }
+    }
+}
+
+/// The buffer objects this context has bound, and the two binding points of GL 2.1.
 #[derive(Debug)]
 pub(crate) struct Buffers {
-    pub objects: HashMap<GLuint, BufferObject>,
-    next_name: GLuint,
+    pub objects: HashMap<GLuint, Arc<BufferObject>>,
     /// `GL_ARRAY_BUFFER_BINDING`.
     pub array: GLuint,
     /// `GL_ELEMENT_ARRAY_BUFFER_BINDING`.
@@ -28,7 +45,6 @@ impl Default for Buffers {
     fn default() -> Self {
         Self {
             objects: HashMap::new(),
-            next_name: 1,
             array: 0,
             element: 0,
         }
@@ -51,11 +67,12 @@ impl Buffers {
 
     /// The object bound to `target`: `GL_INVALID_ENUM` for a bad target,
     /// `GL_INVALID_OPERATION` when 0 is bound.
-    fn bound_mut(&mut self, target: GLenum) -> Result<&mut BufferObject, GlError> {
+    fn bound(&self, target: GLenum) -> Result<&BufferObject, GlError> {
         let name = self.binding(target)?;
         self.objects
-            .get_mut(&name)
+            .get(&name)
             .filter(|_| name != 0)
+            .map(|b| &**b)
             .ok_or(GlError::InvalidOperation)
     }
 }
@@ -85,20 +102,15 @@ impl Context {
         if !self.check_outside_begin_end() {
             return Vec::new();
         }
-        let b = &mut self.buffers;
+        let mut b = self.share.buffers();
         let mut names = Vec::with_capacity(n as usize);
         for _ in 0..n {
             while b.next_name == 0 || b.objects.contains_key(&b.next_name) {
                 b.next_name = b.next_name.wrapping_add(1);
             }
-            b.objects.insert(
-                b.next_name,
-                BufferObject {
-                    data: Vec::new(),
-                    usage: gl::STATIC_DRAW,
-                },
-            );
-            names.push(b.next_name);
+            let name = b.next_name;
+            b.objects.insert(name, Arc::new(BufferObject::new()));
+            names.push(name);
             b.next_name = b.next_name.wrapping_add(1);
         }
         names
@@ -118,11 +130,44 @@ impl Context {
         };
         *slot = name;
         if name != 0 {
-            b.objects.entry(name).or_insert_with(|| BufferObject {
-                data: Vec::new(),
-                usage: gl::STATIC_DRAW,
-            });
+            // The group's current object: edits other contexts made become visible here.
+            let obj = self
+                .share
+                .buffers()
+                .objects
+                .entry(name)
+                .or_insert_with(|| Arc::new(BufferObject::new()))
+                .clone();
+            b.objects.insert(name, obj);
         }
+    }
+
+    /// Edits the buffer bound to `target` (see the module documentation).
+    fn edit_bound(
+        &mut self,
+        target: GLenum,
+        edit: impl FnOnce(&mut BufferObject) -> Result<(), GlError>,
+    ) -> Result<(), GlError> {
+        let name = self.buffers.binding(target)?;
+        let obj = self
+            .buffers
+            .objects
+            .get_mut(&name)
+            .filter(|_| name != 0)
+            .ok_or(GlError::InvalidOperation)?;
+        let mut group = self.share.buffers();
+        let ours = group
+            .objects
+            .get(&name)
+            .is_some_and(|o| Arc::ptr_eq(o, obj));
+        if ours {
+            group.objects.remove(&name);
+        }
+        let r = edit(Arc::make_mut(obj));
+        if ours {
+            group.objects.insert(name, obj.clone());
+        }
+        r
     }
 
     /// `glDeleteBuffers`: bound buffers are unbound, and vertex arrays that sourced them
@@ -132,9 +177,11 @@ impl Context {
             return;
         }
         for &name in names {
-            if name == 0 || self.buffers.objects.remove(&name).is_none() {
+            if name == 0 || self.share.buffers().objects.remove(&name).is_none() {
                 continue;
             }
+            // Other contexts keep the object while they have it bound.
+            self.buffers.objects.remove(&name);
             if self.buffers.array == name {
                 self.buffers.array = 0;
             }
@@ -147,7 +194,7 @@ impl Context {
 
     /// `glIsBuffer`.
     pub fn is_buffer(&self, name: GLuint) -> bool {
-        name != 0 && self.buffers.objects.contains_key(&name)
+        name != 0 && self.share.buffers().objects.contains_key(&name)
     }
 
     /// `glBufferData`: `size` bytes, initialised from `data` if given (which must hold at
@@ -183,12 +230,13 @@ impl Context {
             Some(d) => store.extend_from_slice(&d[..size]),
             None => store.resize(size, 0),
         }
-        match self.buffers.bound_mut(target) {
-            Ok(b) => {
-                b.data = store;
-                b.usage = usage;
-            }
-            Err(e) => self.record(e),
+        let r = self.edit_bound(target, |b| {
+            b.data = store;
+            b.usage = usage;
+            Ok(())
+        });
+        if let Err(e) = r {
+            self.record(e);
         }
     }
 
@@ -197,23 +245,27 @@ impl Context {
         if !self.check_outside_begin_end() {
             return;
         }
-        let b = match self.buffers.bound_mut(target) {
-            Ok(b) => b,
-            Err(e) => return self.record(e),
-        };
-        let Some(range) = usize::try_from(offset)
-            .ok()
-            .and_then(|o| Some(o..o.checked_add(data.len())?))
-            .filter(|r| r.end <= b.data.len())
-        else {
-            return self.record(GlError::InvalidValue);
-        };
-        b.data[range].copy_from_slice(data);
+        let r = self.buffers.bound(target).and_then(|b| {
+            usize::try_from(offset)
+                .ok()
+                .and_then(|o| Some(o..o.checked_add(data.len())?))
+                .filter(|r| r.end <= b.data.len())
+                .ok_or(GlError::InvalidValue)
+        });
+        let r = r.and_then(|range| {
+            self.edit_bound(target, |b| {
+                b.data[range].copy_from_slice(data);
+                Ok(())
+            })
+        });
+        if let Err(e) = r {
+            self.record(e);
+        }
     }
 
     /// `glGetBufferSubData`: fills `out` from `offset`.
     pub fn get_buffer_sub_data(&mut self, target: GLenum, offset: GLintptr, out: &mut [u8]) {
-        let b = match self.buffers.bound_mut(target) {
+        let b = match self.buffers.bound(target) {
             Ok(b) => b,
             Err(e) => return self.record(e),
         };
@@ -228,7 +280,7 @@ impl Context {
 
     /// `glGetBufferParameteriv` (`GL_BUFFER_SIZE`, `GL_BUFFER_USAGE`).
     pub fn get_buffer_parameter_iv(&mut self, target: GLenum, pname: GLenum) -> Option<GLint> {
-        let r = self.buffers.bound_mut(target).and_then(|b| match pname {
+        let r = self.buffers.bound(target).and_then(|b| match pname {
             gl::BUFFER_SIZE => Ok(GLint::try_from(b.data.len()).unwrap_or(GLint::MAX)),
             gl::BUFFER_USAGE => Ok(b.usage as GLint),
             _ => Err(GlError::InvalidEnum),

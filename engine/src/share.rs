@@ -11,12 +11,14 @@
 //! A context made without [`ContextOptions::share`](crate::ContextOptions::share) has a
 //! group of its own; the lock is then never contended.
 //!
-//! Shared here: display lists ([`crate::lists`]) and texture objects ([`crate::texture`]).
-//! Buffer, shader and program objects are still kept per context.
+//! Shared here: display lists ([`crate::lists`]), texture objects ([`crate::texture`]) and
+//! buffer objects ([`crate::buffer`]). Shader and program objects are still kept per
+//! context.
 
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex, MutexGuard};
 
+use crate::buffer::BufferObject;
 use crate::context::Context;
 use crate::gl::GLuint;
 use crate::lists::ListStore;
@@ -32,6 +34,15 @@ pub struct ShareGroup(Arc<Shared>);
 pub(crate) struct Shared {
     lists: Mutex<ListStore>,
     textures: Mutex<TextureNames>,
+    buffers: Mutex<BufferNames>,
+}
+
+/// The named buffer objects of a group ([`crate::buffer`]).
+#[derive(Default)]
+pub(crate) struct BufferNames {
+    pub objects: HashMap<GLuint, Arc<BufferObject>>,
+    /// Where `glGenBuffers` looks for an unused name next (0 is skipped).
+    pub next_name: GLuint,
 }
 
 /// The named texture objects of a group; bindings hold the objects themselves
@@ -67,6 +78,11 @@ impl ShareGroup {
     /// poisoned lock is taken over rather than propagated.
     pub(crate) fn lists(&self) -> MutexGuard<'_, ListStore> {
         self.0.lists.lock().unwrap_or_else(|p| p.into_inner())
+    }
+
+    /// The buffer objects, locked (a poisoned lock as for [`ShareGroup::lists`]).
+    pub(crate) fn buffers(&self) -> MutexGuard<'_, BufferNames> {
+        self.0.buffers.lock().unwrap_or_else(|p| p.into_inner())
     }
 
     /// The texture objects, locked (a poisoned lock as for [`ShareGroup::lists`]).
