@@ -15,10 +15,12 @@ use crate::error::GlError;
 use crate::gl::{self, GLenum, GLint, GLintptr, GLsizei, GLsizeiptr, GLuint};
 
 /// A buffer object's data store.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug)]
 pub(crate) struct BufferObject {
     pub data: Vec<u8>,
     pub usage: GLenum,
+    /// The object's identity across its copy-on-write copies ([`crate::share`]).
+    id: u64,
 }
 
 impl BufferObject {
@@ -27,6 +29,7 @@ impl BufferObject {
         Self {
             data: Vec::new(),
             usage: gl::STATIC_DRAW,
+            id: crate::share::new_object_id(),
         }
     }
 }
@@ -142,31 +145,38 @@ impl Context {
         }
     }
 
-    /// Edits the buffer bound to `target` (see the module documentation).
+    /// Edits the buffer bound to `target` (see the module documentation): the group's
+    /// latest version of it while the name still names it, so that edits made through
+    /// several contexts add up, else this context's own.
     fn edit_bound(
         &mut self,
         target: GLenum,
         edit: impl FnOnce(&mut BufferObject) -> Result<(), GlError>,
     ) -> Result<(), GlError> {
         let name = self.buffers.binding(target)?;
-        let obj = self
-            .buffers
-            .objects
-            .get_mut(&name)
-            .filter(|_| name != 0)
-            .ok_or(GlError::InvalidOperation)?;
-        let mut group = self.share.buffers();
-        let ours = group
-            .objects
-            .get(&name)
-            .is_some_and(|o| Arc::ptr_eq(o, obj));
-        if ours {
-            group.objects.remove(&name);
+        let own = match name {
+            0 => None,
+            n => self.buffers.objects.remove(&n),
         }
-        let r = edit(Arc::make_mut(obj));
-        if ours {
+        .ok_or(GlError::InvalidOperation)?;
+        let mut group = self.share.buffers();
+        let latest = match group.objects.get(&name) {
+            Some(o) if o.id == own.id => group.objects.remove(&name),
+            _ => None,
+        };
+        let publish = latest.is_some();
+        let mut obj = match latest {
+            Some(l) => {
+                drop(own);
+                l
+            }
+            None => own,
+        };
+        let r = edit(Arc::make_mut(&mut obj));
+        if publish {
             group.objects.insert(name, obj.clone());
         }
+        self.buffers.objects.insert(name, obj);
         r
     }
 
@@ -245,18 +255,14 @@ impl Context {
         if !self.check_outside_begin_end() {
             return;
         }
-        let r = self.buffers.bound(target).and_then(|b| {
-            usize::try_from(offset)
+        let r = self.edit_bound(target, |b| {
+            let range = usize::try_from(offset)
                 .ok()
                 .and_then(|o| Some(o..o.checked_add(data.len())?))
                 .filter(|r| r.end <= b.data.len())
-                .ok_or(GlError::InvalidValue)
-        });
-        let r = r.and_then(|range| {
-            self.edit_bound(target, |b| {
-                b.data[range].copy_from_slice(data);
-                Ok(())
-            })
+                .ok_or(GlError::InvalidValue)?;
+            b.data[range].copy_from_slice(data);
+            Ok(())
         });
         if let Err(e) = r {
             self.record(e);

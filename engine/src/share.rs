@@ -16,6 +16,7 @@
 //! context.
 
 use std::collections::HashMap;
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Arc, Mutex, MutexGuard};
 
 use crate::buffer::BufferObject;
@@ -52,6 +53,14 @@ pub(crate) struct TextureNames {
     pub objects: HashMap<GLuint, Arc<TextureObject>>,
     /// Where `glGenTextures` looks for an unused name next (0 is skipped).
     pub next_name: GLuint,
+}
+
+/// A new object identity. Objects are edited copy-on-write, and every copy keeps the
+/// identity of the object it copies, so that an edit can tell whether the object a name
+/// names in the group is still the one a context has bound.
+pub(crate) fn new_object_id() -> u64 {
+    static NEXT: AtomicU64 = AtomicU64::new(1);
+    NEXT.fetch_add(1, Ordering::Relaxed)
 }
 
 impl std::fmt::Debug for ShareGroup {

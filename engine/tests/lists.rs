@@ -943,3 +943,200 @@ fn timing_list_vs_vbo_vs_immediate() {
 fn pixels_of(c: &Context, size: u32) -> Vec<u8> {
     c.read_pixels_rgba8(0, 0, size, size)
 }
+
+/// A context of `group`'s share group.
+fn shared_with(group: &Context) -> Context {
+    let mut opts = ContextOptions::new(W, W);
+    opts.share = Some(group.share_group());
+    Context::with_options(opts).expect("context")
+}
+
+/// Draws a full-viewport quad textured with the 2D texture bound, nearest filtering.
+fn textured_quad(c: &mut Context) {
+    c.tex_parameter_i(gl::TEXTURE_2D, gl::TEXTURE_MIN_FILTER, gl::NEAREST as i32);
+    c.enable(gl::TEXTURE_2D);
+    c.begin(gl::QUADS);
+    for (s, t) in [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)] {
+        c.tex_coord_2f(s, t);
+        c.vertex_2f(s * 2.0 - 1.0, t * 2.0 - 1.0);
+    }
+    c.end();
+}
+
+fn upload_1x1(c: &mut Context, rgba: [u8; 4]) {
+    c.tex_image_2d(
+        gl::TEXTURE_2D,
+        0,
+        gl::RGBA as i32,
+        1,
+        1,
+        0,
+        gl::RGBA,
+        gl::UNSIGNED_BYTE,
+        Pixels::U8(&rgba),
+    );
+}
+
+#[test]
+fn a_share_group_shares_texture_and_buffer_objects_across_threads() {
+    let mut a = ctx();
+    let mut b = shared_with(&a);
+    let mut outsider = ctx();
+    // A texture and a vertex buffer made in a, used by b on another thread.
+    let tex = a.gen_textures(1)[0];
+    a.bind_texture(gl::TEXTURE_2D, tex);
+    upload_1x1(&mut a, [0, 255, 0, 255]);
+    let buf = a.gen_buffers(1)[0];
+    let tri: Vec<u8> = [-1.0f32, -1.0, 1.0, -1.0, -1.0, 1.0]
+        .iter()
+        .flat_map(|v| v.to_ne_bytes())
+        .collect();
+    a.bind_buffer(gl::ARRAY_BUFFER, buf);
+    a.buffer_data(gl::ARRAY_BUFFER, 24, Some(&tri), gl::STATIC_DRAW);
+    assert!(b.is_texture(tex) && b.is_buffer(buf));
+    assert!(!outsider.is_texture(tex) && !outsider.is_buffer(buf));
+    // Names come from one namespace: b's next names are new in a too.
+    let (tex2, buf2) = (b.gen_textures(1)[0], b.gen_buffers(1)[0]);
+    assert_ne!(tex2, tex);
+    assert_ne!(buf2, buf);
+    // Bindings are per context: b has nothing bound yet.
+    assert_eq!(b.get_integerv(gl::TEXTURE_BINDING_2D), vec![0]);
+    assert_eq!(b.get_integerv(gl::ARRAY_BUFFER_BINDING), vec![0]);
+    let pb = std::thread::spawn(move || {
+        b.bind_texture(gl::TEXTURE_2D, tex);
+        textured_quad(&mut b);
+        let quad = px(&b, 3, 3);
+        b.disable(gl::TEXTURE_2D);
+        b.clear(gl::COLOR_BUFFER_BIT);
+        b.bind_buffer(gl::ARRAY_BUFFER, buf);
+        b.vertex_pointer(2, gl::FLOAT, 0, Pointer::Offset(0));
+        b.enable_client_state(gl::VERTEX_ARRAY);
+        // Magenta: the texels below are GL_MODULATEd by it from here on.
+        b.color_3f(1.0, 0.0, 1.0);
+        b.draw_arrays(gl::TRIANGLES, 0, 3);
+        assert_eq!(b.get_error(), None);
+        (quad, px(&b, 2, 2), px(&b, W - 2, W - 2), b)
+    });
+    // Meanwhile a draws with the same texture.
+    textured_quad(&mut a);
+    assert_eq!(px(&a, 3, 3), [0, 255, 0, 255]);
+    let (quad, inside, outside, mut b) = pb.join().expect("thread b");
+    assert_eq!(quad, [0, 255, 0, 255], "b sampled a's texture");
+    assert_eq!(inside, [255, 0, 255, 255], "b drew a's buffer");
+    assert_eq!(
+        outside,
+        [0, 0, 0, 0],
+        "outside the triangle: the clear colour"
+    );
+    // An edit in a is seen by b when b binds the object again.
+    upload_1x1(&mut a, [0, 0, 255, 255]);
+    b.clear(gl::COLOR_BUFFER_BIT);
+    b.bind_texture(gl::TEXTURE_2D, tex);
+    textured_quad(&mut b);
+    assert_eq!(px(&b, 3, 3), [0, 0, 255, 255]);
+    // Deleting frees the names for the group; an object b still has bound lives on there.
+    a.delete_textures(&[tex]);
+    a.delete_buffers(&[buf]);
+    assert!(!b.is_texture(tex) && !b.is_buffer(buf));
+    assert_eq!(
+        a.get_integerv(gl::TEXTURE_BINDING_2D),
+        vec![0],
+        "a's binding reverts"
+    );
+    assert_eq!(
+        b.get_integerv(gl::TEXTURE_BINDING_2D),
+        vec![tex as i32],
+        "b's stays"
+    );
+    b.clear(gl::COLOR_BUFFER_BIT);
+    textured_quad(&mut b);
+    assert_eq!(
+        px(&b, 3, 3),
+        [0, 0, 255, 255],
+        "the deleted texture still draws in b"
+    );
+    b.disable(gl::TEXTURE_2D);
+    b.draw_arrays(gl::TRIANGLES, 0, 3);
+    assert_eq!(
+        b.get_error(),
+        None,
+        "the deleted buffer still sources b's array"
+    );
+    // Edits of the object b still holds stay in b.
+    upload_1x1(&mut b, [255, 255, 0, 255]);
+    b.color_3f(1.0, 1.0, 1.0); // GL_MODULATE by white: the texel itself
+    b.clear(gl::COLOR_BUFFER_BIT);
+    b.enable(gl::TEXTURE_2D);
+    textured_quad(&mut b);
+    assert_eq!(px(&b, 3, 3), [255, 255, 0, 255]);
+    assert!(!a.is_texture(tex));
+    // Binding the freed name makes a new, empty object, in the group.
+    b.bind_texture(gl::TEXTURE_2D, tex);
+    assert!(a.is_texture(tex));
+    assert_eq!(
+        b.get_tex_level_parameter_iv(gl::TEXTURE_2D, 0, gl::TEXTURE_WIDTH),
+        Some(0)
+    );
+    assert_eq!(a.get_error(), None);
+    assert_eq!(b.get_error(), None);
+    assert_eq!(outsider.get_error(), None);
+}
+
+#[test]
+fn a_texture_bound_to_two_units_of_one_context_stays_one_object() {
+    let mut c = ctx();
+    let t = c.gen_textures(1)[0];
+    c.active_texture(gl::TEXTURE1);
+    c.bind_texture(gl::TEXTURE_2D, t);
+    c.active_texture(gl::TEXTURE0);
+    c.bind_texture(gl::TEXTURE_2D, t);
+    upload_1x1(&mut c, [10, 20, 30, 255]);
+    c.active_texture(gl::TEXTURE1);
+    // The image given through unit 0 is the image of unit 1's binding.
+    assert_eq!(
+        c.get_tex_level_parameter_iv(gl::TEXTURE_2D, 0, gl::TEXTURE_WIDTH),
+        Some(1)
+    );
+    assert_eq!(c.get_error(), None);
+}
+
+#[test]
+fn edits_of_a_shared_object_through_two_contexts_add_up() {
+    let mut a = ctx();
+    let mut b = shared_with(&a);
+    let t = a.gen_textures(1)[0];
+    a.bind_texture(gl::TEXTURE_2D, t);
+    b.bind_texture(gl::TEXTURE_2D, t);
+    b.tex_parameter_i(gl::TEXTURE_2D, gl::TEXTURE_MIN_FILTER, gl::NEAREST as i32);
+    upload_1x1(&mut a, [1, 2, 3, 4]);
+    let mut c = shared_with(&a);
+    c.bind_texture(gl::TEXTURE_2D, t);
+    assert_eq!(
+        c.get_tex_parameter_iv(gl::TEXTURE_2D, gl::TEXTURE_MIN_FILTER),
+        vec![gl::NEAREST as i32],
+        "b's parameter"
+    );
+    assert_eq!(
+        c.get_tex_level_parameter_iv(gl::TEXTURE_2D, 0, gl::TEXTURE_WIDTH),
+        Some(1),
+        "a's image"
+    );
+    // The same for a buffer: b's sub-data edits the store a gave.
+    let buf = a.gen_buffers(1)[0];
+    a.bind_buffer(gl::ARRAY_BUFFER, buf);
+    b.bind_buffer(gl::ARRAY_BUFFER, buf);
+    a.buffer_data(gl::ARRAY_BUFFER, 8, None, gl::DYNAMIC_DRAW);
+    b.buffer_sub_data(gl::ARRAY_BUFFER, 4, &[9, 8, 7, 6]);
+    assert_eq!(b.get_error(), None);
+    c.bind_buffer(gl::ARRAY_BUFFER, buf);
+    let mut out = [0u8; 8];
+    c.get_buffer_sub_data(gl::ARRAY_BUFFER, 0, &mut out);
+    assert_eq!(out, [0, 0, 0, 0, 9, 8, 7, 6]);
+    assert_eq!(
+        c.get_buffer_parameter_iv(gl::ARRAY_BUFFER, gl::BUFFER_USAGE),
+        Some(gl::DYNAMIC_DRAW as i32)
+    );
+    for x in [&mut a, &mut b, &mut c] {
+        assert_eq!(x.get_error(), None);
+    }
+}

@@ -116,7 +116,7 @@ impl Textures {
     fn bound_mut<'a>(&'a mut self, target: TexTarget, share: &'a ShareGroup) -> BoundMut<'a> {
         let (unit, t) = (self.active, target.index());
         let name = self.units[unit][t];
-        let Some(obj) = self.bound[unit][t].clone() else {
+        let Some(id) = self.bound[unit][t].as_ref().map(|o| o.id) else {
             return BoundMut {
                 textures: self,
                 unit,
@@ -126,32 +126,34 @@ impl Textures {
             };
         };
         let mut names = share.textures();
-        // The group's reference, if the name still names this object (another context may
-        // have deleted it, or deleted it and made a new object under the name).
-        let ours = names
-            .objects
-            .get(&name)
-            .is_some_and(|o| Arc::ptr_eq(o, &obj));
-        if ours {
-            names.objects.remove(&name);
-        }
-        // This context's other bindings of the object let go of it too, so that it is
-        // unique unless another context has it bound.
+        // The edit applies to the group's latest version of the object, if the name still
+        // names it (another context may have deleted it, or made a new object under the
+        // name), so that edits made through several contexts add up.
+        let latest = match names.objects.get(&name) {
+            Some(o) if o.id == id => names.objects.remove(&name),
+            _ => None,
+        };
+        // This context's bindings of the object let go of it, so that it is unique unless
+        // another context has it bound.
+        let mut own = None;
         let mut others = Vec::new();
         for (u, unit_bound) in self.bound.iter_mut().enumerate() {
             for (i, b) in unit_bound.iter_mut().enumerate() {
-                if (u, i) != (unit, t) && b.as_ref().is_some_and(|o| Arc::ptr_eq(o, &obj)) {
-                    *b = None;
-                    others.push((u, i));
+                if b.as_ref().is_some_and(|o| o.id == id) {
+                    own = b.take();
+                    if (u, i) != (unit, t) {
+                        others.push((u, i));
+                    }
                 }
             }
         }
-        drop(obj);
+        let publish = latest.is_some().then_some(name);
+        self.bound[unit][t] = latest.or(own);
         BoundMut {
             textures: self,
             unit,
             target: t,
-            group: Some((names, ours.then_some(name))),
+            group: Some((names, publish)),
             others,
         }
     }

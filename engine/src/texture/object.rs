@@ -134,6 +134,8 @@ pub struct TextureObject {
     /// The complete levels converted for the JIT's sampler, built at the first draw that
     /// samples them and dropped by every change of an image.
     sampled: OnceLock<Option<Sampled>>,
+    /// The object's identity across its copy-on-write copies ([`crate::share`]).
+    pub(crate) id: u64,
 }
 
 /// Levels `base..=last` of a complete texture in the sampler's storage (level 0 of
@@ -152,6 +154,7 @@ impl TextureObject {
             params: SamplerParams::new(false),
             faces: Vec::new(),
             sampled: OnceLock::new(),
+            id: crate::share::new_object_id(),
         };
         if let Some(target) = target {
             t.bind_target(target);
