@@ -35,7 +35,7 @@ impl BufferObject {
 }
 
 /// The buffer objects this context has bound, and the two binding points of GL 2.1.
-#[derive(Debug)]
+#[derive(Debug, Default)]
 pub(crate) struct Buffers {
     pub objects: HashMap<GLuint, Arc<BufferObject>>,
     /// `GL_ARRAY_BUFFER_BINDING`.
@@ -44,15 +44,6 @@ pub(crate) struct Buffers {
     pub element: GLuint,
 }
 
-impl Default for Buffers {
-    fn default() -> Self {
-        Self {
-            objects: HashMap::new(),
-            array: 0,
-            element: 0,
-        }
-    }
-}
 
 impl Buffers {
     /// The data of buffer `name`, if it exists.
