@@ -47,16 +47,28 @@ unsafe impl Sync for Proc {}
 
 #[cfg(test)]
 mod tests {
-    /// docs/osmesa.md lists exactly the entry points that only record "not implemented".
+    /// docs/osmesa.md lists exactly the entry points that only record "not implemented"
+    /// (`TESSERA_BLESS=1` rewrites the list).
     #[test]
     fn docs_list_the_entry_points_that_are_not_implemented() {
-        let doc = include_str!("../../docs/osmesa.md");
-        let (_, rest) = doc
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../docs/osmesa.md");
+        let doc = std::fs::read_to_string(path).expect("docs/osmesa.md");
+        let (head, rest) = doc
             .split_once("<!-- not-implemented:begin -->")
             .expect("begin marker");
-        let (list, _) = rest
+        let (list, tail) = rest
             .split_once("<!-- not-implemented:end -->")
             .expect("end marker");
+        if std::env::var("TESSERA_BLESS").is_ok_and(|v| v == "1") {
+            let mut names = super::NOT_IMPLEMENTED.to_vec();
+            names.sort_unstable();
+            let items: String = names.iter().map(|n| format!("- `{n}`\n")).collect();
+            let text = format!(
+                "{head}<!-- not-implemented:begin -->\n{items}<!-- not-implemented:end -->{tail}"
+            );
+            std::fs::write(path, text).expect("write docs/osmesa.md");
+            return;
+        }
         let documented: Vec<&str> = list
             .lines()
             .filter_map(|l| l.trim().strip_prefix("- `")?.strip_suffix('`'))

@@ -13,6 +13,7 @@ use std::ptr;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Arc, OnceLock};
 
+use tessera_engine::share::ShareGroup;
 use tessera_engine::{ColorFormat, Context, ContextOptions, DepthFormat, MAX_SURFACE_SIZE};
 use tessera_jit::{Jit, JitOptions};
 
@@ -102,6 +103,8 @@ pub struct OsContext {
     owner: AtomicU64,
     /// What `OSMesaGetDepthBuffer` last returned, kept alive for the caller.
     pub(crate) depth_values: Vec<u32>,
+    /// The context's share group, for contexts created with this one as their sharelist.
+    group: ShareGroup,
     /// The `gl*Pointer` calls, for the draws and `glGetPointerv`.
     pub(crate) arrays: crate::gl::ClientArrays,
 }
@@ -153,7 +156,9 @@ fn create(a: Attribs, share: *mut OsContext) -> *mut OsContext {
         }
         return ptr::null_mut();
     }
-    let _ = share;
+    // SAFETY: a non-null sharelist is a live handle (the contract of the create calls); its
+    // group handle is set at creation and never changes, so reading it races with nothing.
+    let group = (!share.is_null()).then(|| unsafe { (*share).group.clone() });
     // 1..=24 bits of depth are a 24-bit buffer, more a 32-bit float one: GL's bit counts
     // are minimums, and the rasterizer has these two depth formats.
     let depth = match a.depth_bits {
@@ -167,12 +172,15 @@ fn create(a: Attribs, share: *mut OsContext) -> *mut OsContext {
         depth,
         stencil,
         jit: jit(),
+        share: group,
         ..ContextOptions::new(1, 1)
     };
     let Ok(gl) = Context::with_options(opts) else {
         return ptr::null_mut();
     };
+    let group = gl.share_group();
     Box::into_raw(Box::new(OsContext {
+        group,
         gl,
         format: a.format,
         bound: None,

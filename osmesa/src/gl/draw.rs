@@ -254,6 +254,64 @@ fn draw_elements(
     }
 }
 
+/// `glArrayElement`: when every enabled array is in client memory, element `i` of each is
+/// handed to the engine as element 0 (one element copied per call, not `i + 1`); with an
+/// array in a buffer object, the client arrays are handed over up to element `i`.
+fn array_element(os: &mut OsContext, i: GLint) {
+    let Ok(index) = usize::try_from(i) else {
+        return os.gl.array_element(i);
+    };
+    let mut all_client = true;
+    let mut enabled_slots = Vec::new();
+    for (slot, p) in &os.arrays.slots {
+        if enabled(&mut os.gl, *slot) {
+            all_client &= p.client;
+            enabled_slots.push(*slot);
+        }
+    }
+    if !all_client || enabled_slots.is_empty() {
+        upload_client_arrays(os, index + 1);
+        return os.gl.array_element(i);
+    }
+    let pending = os.gl.get_error();
+    let array_buffer = os
+        .gl
+        .get_integerv(e::ARRAY_BUFFER_BINDING)
+        .first()
+        .copied()
+        .unwrap_or(0);
+    if array_buffer != 0 {
+        os.gl.bind_buffer(e::ARRAY_BUFFER, 0);
+    }
+    for (slot, p) in &os.arrays.slots {
+        if !enabled_slots.contains(slot) || p.ptr.is_null() {
+            continue;
+        }
+        let elem = usize::try_from(p.size).unwrap_or(0) * type_size(p.ty);
+        let stride = if p.stride > 0 {
+            p.stride as usize
+        } else {
+            elem
+        };
+        // SAFETY: an enabled client array addresses element `i` (GL's contract).
+        let bytes: &[u8] = unsafe { slice(p.ptr.cast::<u8>().wrapping_add(index * stride), elem) };
+        engine_pointer(
+            &mut os.gl,
+            *slot,
+            p,
+            Pointer::Client(ClientArray::from_bytes(bytes.to_vec())),
+        );
+    }
+    if array_buffer != 0 {
+        os.gl.bind_buffer(e::ARRAY_BUFFER, array_buffer as GLuint);
+    }
+    let _ = os.gl.get_error();
+    if let Some(err) = pending {
+        os.gl.record_error(err);
+    }
+    os.gl.array_element(0);
+}
+
 fn draw_arrays(os: &mut OsContext, mode: GLenum, first: GLint, count: GLsizei) {
     if first >= 0 && count > 0 {
         upload_client_arrays(os, first as usize + count as usize);
@@ -310,6 +368,7 @@ entries! {
     };
 
     fn glDrawArrays(mode: GLenum, first: GLint, count: GLsizei) = os |o| draw_arrays(o, mode, first, count);
+    fn glArrayElement(i: GLint) = os |o| array_element(o, i);
     fn glDrawElements(mode: GLenum, count: GLsizei, type_: GLenum, indices: *const c_void) = os |o| draw_elements(o, mode, None, count, type_, indices);
     fn glDrawRangeElements(mode: GLenum, start: GLuint, end: GLuint, count: GLsizei, type_: GLenum, indices: *const c_void) = os |o| draw_elements(o, mode, Some((start, end)), count, type_, indices);
     fn glMultiDrawArrays(mode: GLenum, first: *const GLint, count: *const GLsizei, primcount: GLsizei) = os |o| {

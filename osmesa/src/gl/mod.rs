@@ -27,6 +27,7 @@ macro_rules! entries {
 }
 
 mod draw;
+mod lists;
 mod objects;
 mod query;
 mod state;
@@ -34,6 +35,7 @@ mod texture;
 mod vertex;
 
 pub use draw::*;
+pub use lists::*;
 pub use objects::*;
 pub use query::*;
 pub use state::*;
