@@ -278,6 +278,24 @@ pub struct Current {
     pub generic: [[f32; 4]; GENERIC],
 }
 
+impl Current {
+    /// Appends a vertex at `position` with these attributes in the immediate-mode layout
+    /// ([`ImmediatePrimitive`]); also the raster position's vertex.
+    pub(crate) fn push_vertex(&self, d: &mut Vec<f32>, position: [f32; 4]) {
+        d.extend_from_slice(&position);
+        d.extend_from_slice(&self.normal);
+        d.extend_from_slice(&self.color);
+        d.extend_from_slice(&self.secondary_color);
+        d.push(self.fog_coord);
+        for t in &self.tex_coord {
+            d.extend_from_slice(t);
+        }
+        for g in &self.generic {
+            d.extend_from_slice(g);
+        }
+    }
+}
+
 impl Default for Current {
     fn default() -> Self {
         Self {
@@ -416,17 +434,7 @@ impl Context {
         if d.try_reserve(imm::STRIDE).is_err() {
             return self.record(GlError::OutOfMemory);
         }
-        d.extend_from_slice(&position);
-        d.extend_from_slice(&c.normal);
-        d.extend_from_slice(&c.color);
-        d.extend_from_slice(&c.secondary_color);
-        d.push(c.fog_coord);
-        for t in &c.tex_coord {
-            d.extend_from_slice(t);
-        }
-        for g in &c.generic {
-            d.extend_from_slice(g);
-        }
+        c.push_vertex(d, position);
     }
 
     /// `glVertex2f`.

@@ -46,6 +46,7 @@ pub struct Context {
     pub(crate) gens: Generations,
     pub(crate) fixed: FixedCache,
     pub(crate) output: Output,
+    pub(crate) pixel: crate::pixel::PixelState,
 }
 
 impl Default for Context {
@@ -78,6 +79,7 @@ impl Context {
             gens: Generations::default(),
             fixed: FixedCache::default(),
             output: Output::default(),
+            pixel: crate::pixel::PixelState::default(),
         }
     }
 

@@ -523,7 +523,7 @@ impl Context {
 
     /// The texture and sampler state of every sampler of `exe`, in sampler-table order
     /// (vertex stage first); `None` for an incomplete texture, which samples as (0, 0, 0, 1).
-    fn bound_samplers(&self, exe: &Executable) -> Vec<Option<BoundTexture>> {
+    pub(crate) fn bound_samplers(&self, exe: &Executable) -> Vec<Option<BoundTexture>> {
         let p = &exe.program;
         let mut out = Vec::with_capacity(p.vertex.samplers.len() + p.fragment.samplers.len());
         for (stage, module) in [(Stage::Vertex, &p.vertex), (Stage::Fragment, &p.fragment)] {
@@ -577,7 +577,7 @@ impl Context {
     }
 
     /// The rasterizer's state for a draw of `program` into `fb`.
-    fn raster_for_draw(&self, program: &Program, fb: &Framebuffer) -> rs::RasterState {
+    pub(crate) fn raster_for_draw(&self, program: &Program, fb: &Framebuffer) -> rs::RasterState {
         let r = &self.raster;
         let config = self.draw_config();
         let rect = |v: [i32; 4]| rs::Rect::new(v[0], v[1], v[2], v[3]);

@@ -10,7 +10,7 @@ use tessera_raster::pipeline_state::Rect;
 
 use crate::context::Context;
 use crate::error::GlError;
-use crate::gl::{self, GLbitfield, GLenum, GLint, GLsizei};
+use crate::gl::{self, GLbitfield};
 
 impl Context {
     /// The surface size, or `None` for a context made with [`Context::new`], which has no
@@ -20,19 +20,23 @@ impl Context {
     }
 
     /// `glClear`: the buffers of `mask` (`GL_COLOR_BUFFER_BIT`, `GL_DEPTH_BUFFER_BIT`,
-    /// `GL_STENCIL_BUFFER_BIT`; `GL_ACCUM_BUFFER_BIT` is accepted, there is no accumulation
-    /// buffer) take the clear values, inside the scissor box when the scissor test is on,
+    /// `GL_STENCIL_BUFFER_BIT`, `GL_ACCUM_BUFFER_BIT` when there is an accumulation buffer)
+    /// take the clear values, inside the scissor box when the scissor test is on,
     /// through the colour, depth and front stencil write masks. Other bits are
     /// `GL_INVALID_VALUE`; inside `glBegin`/`glEnd` `GL_INVALID_OPERATION`.
     pub fn clear(&mut self, mask: GLbitfield) {
         if !self.check_outside_begin_end() {
             return;
         }
-        const ACCUM_BUFFER_BIT: GLbitfield = 0x200;
-        let known =
-            gl::COLOR_BUFFER_BIT | gl::DEPTH_BUFFER_BIT | gl::STENCIL_BUFFER_BIT | ACCUM_BUFFER_BIT;
+        let known = gl::COLOR_BUFFER_BIT
+            | gl::DEPTH_BUFFER_BIT
+            | gl::STENCIL_BUFFER_BIT
+            | gl::ACCUM_BUFFER_BIT;
         if mask & !known != 0 {
             return self.record(GlError::InvalidValue);
+        }
+        if mask & gl::ACCUM_BUFFER_BIT != 0 {
+            self.clear_accum_buffer();
         }
         let r = &self.raster;
         let Some(fb) = self.output.fb.as_mut() else {
@@ -110,110 +114,6 @@ impl Context {
             .read_stencil(rect)?
             .first()
             .copied()
-    }
-
-    /// `glReadPixels` in C's shape for the formats and types piglit reads: `GL_RGBA` or
-    /// `GL_RGB` as `GL_UNSIGNED_BYTE` or `GL_FLOAT`, `GL_DEPTH_COMPONENT` as `GL_FLOAT`,
-    /// `GL_STENCIL_INDEX` as `GL_UNSIGNED_BYTE`. Returns the bytes (floats in native byte
-    /// order), rows bottom first, each row padded to `GL_PACK_ALIGNMENT`; pixels outside the
-    /// surface read as zero. Negative sizes are `GL_INVALID_VALUE`, other formats and types
-    /// `GL_INVALID_ENUM`, a missing depth or stencil buffer (or no surface)
-    /// `GL_INVALID_OPERATION`; on error the result is empty.
-    pub fn read_pixels(
-        &mut self,
-        x: GLint,
-        y: GLint,
-        width: GLsizei,
-        height: GLsizei,
-        format: GLenum,
-        ty: GLenum,
-    ) -> Vec<u8> {
-        match self.try_read_pixels(x, y, width, height, format, ty) {
-            Ok(v) => v,
-            Err(e) => {
-                self.record(e);
-                Vec::new()
-            }
-        }
-    }
-
-    fn try_read_pixels(
-        &self,
-        x: GLint,
-        y: GLint,
-        width: GLsizei,
-        height: GLsizei,
-        format: GLenum,
-        ty: GLenum,
-    ) -> Result<Vec<u8>, GlError> {
-        if self.immediate.is_some() {
-            return Err(GlError::InvalidOperation);
-        }
-        if width < 0 || height < 0 {
-            return Err(GlError::InvalidValue);
-        }
-        let (channels, float) = match (format, ty) {
-            (gl::RGBA, gl::UNSIGNED_BYTE) => (4, false),
-            (gl::RGBA, gl::FLOAT) => (4, true),
-            (gl::RGB, gl::UNSIGNED_BYTE) => (3, false),
-            (gl::RGB, gl::FLOAT) => (3, true),
-            (gl::DEPTH_COMPONENT, gl::FLOAT) => (1, true),
-            (gl::STENCIL_INDEX, gl::UNSIGNED_BYTE) => (1, false),
-            _ => return Err(GlError::InvalidEnum),
-        };
-        let fb = self.output.fb.as_ref().ok_or(GlError::InvalidOperation)?;
-        if format == gl::DEPTH_COMPONENT && fb.depth_format().is_none()
-            || format == gl::STENCIL_INDEX && !fb.has_stencil()
-        {
-            return Err(GlError::InvalidOperation);
-        }
-        let (w, h) = (width as usize, height as usize);
-        let pixel = channels * if float { 4 } else { 1 };
-        let align = self.pixel_store.pack.alignment.clamp(1, 8) as usize;
-        let row = (w * pixel).div_ceil(align) * align;
-        let total = row.checked_mul(h).ok_or(GlError::OutOfMemory)?;
-        let mut out = Vec::new();
-        out.try_reserve_exact(total)
-            .map_err(|_| GlError::OutOfMemory)?;
-        out.resize(total, 0);
-        // The part of the rectangle inside the surface, read in one piece.
-        let x0 = i64::from(x).max(0);
-        let y0 = i64::from(y).max(0);
-        let x1 = (i64::from(x) + w as i64).min(i64::from(fb.width()));
-        let y1 = (i64::from(y) + h as i64).min(i64::from(fb.height()));
-        if x0 >= x1 || y0 >= y1 {
-            return Ok(out);
-        }
-        let rect = Rect::new(x0 as i32, y0 as i32, (x1 - x0) as i32, (y1 - y0) as i32);
-        let iw = (x1 - x0) as usize;
-        let bytes: Vec<u8> = match (format, float) {
-            (gl::DEPTH_COMPONENT, _) => fb
-                .read_depth(rect)
-                .unwrap_or_default()
-                .iter()
-                .flat_map(|d| d.to_ne_bytes())
-                .collect(),
-            (gl::STENCIL_INDEX, _) => fb.read_stencil(rect).unwrap_or_default(),
-            (_, true) => fb
-                .read_rgba_f32(0, rect)
-                .unwrap_or_default()
-                .chunks_exact(4)
-                .flat_map(|c| c[..channels].iter().flat_map(|v| v.to_ne_bytes()))
-                .collect(),
-            (_, false) => fb
-                .read_rgba8(0, rect)
-                .unwrap_or_default()
-                .chunks_exact(4)
-                .flat_map(|c| c[..channels].to_vec())
-                .collect(),
-        };
-        let src_row = iw * pixel;
-        let dx = (x0 - i64::from(x)) as usize * pixel;
-        for (j, src) in bytes.chunks_exact(src_row).enumerate() {
-            let at = (j + (y0 - i64::from(y)) as usize) * row + dx;
-            out[at..at + src_row].copy_from_slice(src);
-        }
-        Ok(out)
     }
 
     /// The colour buffer as an image, top row first (a 1x1 black image for a context

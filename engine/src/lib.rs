@@ -102,6 +102,7 @@ pub mod matrix;
 pub mod objects;
 pub mod options;
 pub mod pack;
+pub mod pixel;
 mod prepare;
 pub mod query;
 pub mod reference;

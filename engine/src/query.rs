@@ -72,6 +72,15 @@ fn one(v: impl Into<i64>) -> Value {
 impl Context {
     fn query(&mut self, pname: GLenum) -> Result<Value, GlError> {
         use Value::*;
+        if let Some(v) = self.pixel_query(pname) {
+            use crate::pixel::PixelValue as P;
+            return Ok(match v {
+                P::Bool(b) => Bools(vec![b]),
+                P::Int(i) => Ints(vec![i]),
+                P::Floats(f) => Floats(f),
+                P::Color(c) => Normalized(c),
+            });
+        }
         let r = &self.raster;
         let e = |v: GLenum| one(v);
         Ok(match pname {

@@ -1,0 +1,354 @@
+//! `glDrawPixels` (GL 2.1 section 3.6.4), `glBitmap` (3.7) and `glCopyPixels` (4.3.3): the
+//! image is unpacked ([`super::codec`]), transferred ([`super::transfer`]) and drawn as
+//! fragments at the raster position ([`super::fragments`]).
+
+use tessera_raster::pipeline_state::Rect;
+
+use super::codec::{self, Format, Groups, Store, Type};
+use super::fragments::{Ops, PerPixel, PixelRect};
+use crate::context::Context;
+use crate::error::GlError;
+use crate::gl::{self, GLenum, GLfloat, GLint, GLsizei};
+
+/// What a rectangle of pixels becomes before it is drawn.
+pub(crate) enum Transferred {
+    /// Colours, clamped.
+    Color(Vec<[f32; 4]>),
+    /// Depths, clamped.
+    Depth(Vec<f32>),
+    /// Stencil values, masked to the 8-bit buffer.
+    Stencil(Vec<u8>),
+}
+
+impl Context {
+    /// `glDrawPixels`: a `width x height` image of `format`/`type` from `pixels` (under the
+    /// unpack `glPixelStore` state), transferred and zoomed, drawn at the raster position as
+    /// fragments: colour formats and `GL_COLOR_INDEX` (through the `I_TO_*` maps) with the
+    /// raster position's depth, `GL_DEPTH_COMPONENT` with the raster colour, both through
+    /// every per-fragment operation; `GL_STENCIL_INDEX` written to the stencil buffer under
+    /// the scissor test and stencil write mask only. Nothing is drawn while the raster
+    /// position is invalid.
+    ///
+    /// Errors: negative sizes `GL_INVALID_VALUE`; an unknown format or type, or `GL_BITMAP`
+    /// with a non-index format, `GL_INVALID_ENUM`; a packed type whose component count does
+    /// not match the format, a depth or stencil format without that buffer (or without a
+    /// surface), or a call inside `glBegin`/`glEnd` `GL_INVALID_OPERATION`; a slice shorter
+    /// than the image's span `GL_INVALID_VALUE`.
+    pub fn draw_pixels(
+        &mut self,
+        width: GLsizei,
+        height: GLsizei,
+        format: GLenum,
+        ty: GLenum,
+        pixels: &[u8],
+    ) {
+        let r = self.try_draw_pixels(width, height, format, ty, pixels);
+        super::record_result(self, r);
+    }
+
+    fn try_draw_pixels(
+        &mut self,
+        width: GLsizei,
+        height: GLsizei,
+        format: GLenum,
+        ty: GLenum,
+        pixels: &[u8],
+    ) -> Result<(), GlError> {
+        if self.in_begin_end() {
+            return Err(GlError::InvalidOperation);
+        }
+        if width < 0 || height < 0 {
+            return Err(GlError::InvalidValue);
+        }
+        let (f, t) = codec::parse(format, ty)?;
+        self.check_buffer_for(f)?;
+        if !self.pixel.raster.valid {
+            return Ok(());
+        }
+        let (w, h) = (width as usize, height as usize);
+        let ps = &self.pixel_store;
+        let store = Store {
+            layout: &ps.unpack,
+            swap_bytes: ps.unpack_swap_bytes,
+            lsb_first: ps.unpack_lsb_first,
+        };
+        let groups = codec::unpack(&store, (w, h), f, t, pixels)?;
+        let image = self.transfer_groups(f, groups);
+        let rp = &self.pixel.raster;
+        let origin = [rp.window[0], rp.window[1]];
+        let zoom = self.pixel.zoom;
+        self.draw_transferred(origin, zoom, (w, h), &image, None)
+    }
+
+    /// `GL_INVALID_OPERATION` for a depth or stencil format without that buffer.
+    fn check_buffer_for(&self, f: Format) -> Result<(), GlError> {
+        let fb = self.output.fb.as_ref();
+        let missing = match f {
+            Format::Depth => fb.is_none_or(|fb| fb.depth_format().is_none()),
+            Format::Stencil => fb.is_none_or(|fb| !fb.has_stencil()),
+            _ => false,
+        };
+        if missing {
+            Err(GlError::InvalidOperation)
+        } else {
+            Ok(())
+        }
+    }
+
+    /// Applies the pixel transfer operations to unpacked groups of format `f`.
+    fn transfer_groups(&self, f: Format, groups: Groups) -> Transferred {
+        let t = &self.pixel.transfer;
+        let maps = &self.pixel.maps;
+        match (f, groups) {
+            (Format::Stencil, Groups::Index(v)) => Transferred::Stencil(
+                v.into_iter()
+                    .map(|i| (t.stencil(maps, i) & 0xff) as u8)
+                    .collect(),
+            ),
+            (_, Groups::Index(v)) => Transferred::Color(
+                v.into_iter()
+                    .map(|i| t.index_to_color(maps, i))
+                    .collect(),
+            ),
+            (_, Groups::Depth(v)) => {
+                Transferred::Depth(v.into_iter().map(|d| t.depth(d)).collect())
+            }
+            (_, Groups::Color(v)) => Transferred::Color(
+                v.into_iter().map(|c| t.color(maps, c)).collect(),
+            ),
+        }
+    }
+
+    /// Draws a transferred image at `origin` with `zoom`; `inside` marks the pixels that
+    /// make fragments (all when `None`).
+    fn draw_transferred(
+        &mut self,
+        origin: [f32; 2],
+        zoom: [f32; 2],
+        size: (usize, usize),
+        image: &Transferred,
+        inside: Option<&[bool]>,
+    ) -> Result<(), GlError> {
+        let rp = self.pixel.raster.clone();
+        let mut rect = PixelRect {
+            origin,
+            zoom,
+            size,
+            color: PerPixel::Constant(rp.color),
+            depth: PerPixel::Constant(rp.window[2].clamp(0.0, 1.0)),
+            keep: inside,
+        };
+        match image {
+            Transferred::Color(c) => {
+                rect.color = PerPixel::Image(c);
+                self.draw_pixel_rect(&rect, Ops::All)
+            }
+            Transferred::Depth(d) => {
+                rect.depth = PerPixel::Image(d);
+                self.draw_pixel_rect(&rect, Ops::All)
+            }
+            Transferred::Stencil(s) => {
+                // One pass per distinct value: the rasterizer writes stencil values only
+                // through the stencil operations, whose reference is one per draw.
+                let mut seen = [false; 256];
+                for &v in s.iter() {
+                    seen[v as usize] = true;
+                }
+                for value in (0..256).filter(|&v| seen[v]) {
+                    let keep: Vec<bool> = s
+                        .iter()
+                        .enumerate()
+                        .map(|(k, &v)| v as usize == value && inside.is_none_or(|i| i[k]))
+                        .collect();
+                    let pass = PixelRect {
+                        keep: Some(&keep),
+                        ..rect
+                    };
+                    self.draw_pixel_rect(&pass, Ops::Stencil(value as u8))?;
+                }
+                Ok(())
+            }
+        }
+    }
+
+    /// `glBitmap`: the ones of a `width x height` bitmap (unpacked as `GL_COLOR_INDEX`,
+    /// `GL_BITMAP` under the unpack state) become fragments of the raster colour and depth
+    /// with the lower left corner at `floor(raster - origin)`, unzoomed; then the raster
+    /// position moves by (`xmove`, `ymove`). While the raster position is invalid nothing
+    /// happens, the move included (section 3.7). `bitmap` may be empty when the size is 0
+    /// (a pure move). Negative sizes are `GL_INVALID_VALUE`, a short slice too; inside
+    /// `glBegin`/`glEnd` `GL_INVALID_OPERATION`.
+    #[allow(clippy::too_many_arguments)] // glBitmap's own parameters
+    pub fn bitmap(
+        &mut self,
+        width: GLsizei,
+        height: GLsizei,
+        xorig: GLfloat,
+        yorig: GLfloat,
+        xmove: GLfloat,
+        ymove: GLfloat,
+        bitmap: &[u8],
+    ) {
+        let r = self.try_bitmap(width, height, [xorig, yorig], [xmove, ymove], bitmap);
+        super::record_result(self, r);
+    }
+
+    fn try_bitmap(
+        &mut self,
+        width: GLsizei,
+        height: GLsizei,
+        orig: [f32; 2],
+        step: [f32; 2],
+        bitmap: &[u8],
+    ) -> Result<(), GlError> {
+        if self.in_begin_end() {
+            return Err(GlError::InvalidOperation);
+        }
+        if width < 0 || height < 0 {
+            return Err(GlError::InvalidValue);
+        }
+        if !self.pixel.raster.valid {
+            return Ok(());
+        }
+        let (w, h) = (width as usize, height as usize);
+        if w > 0 && h > 0 {
+            let ps = &self.pixel_store;
+            let store = Store {
+                layout: &ps.unpack,
+                swap_bytes: ps.unpack_swap_bytes,
+                lsb_first: ps.unpack_lsb_first,
+            };
+            let Groups::Index(bits) =
+                codec::unpack(&store, (w, h), Format::ColorIndex, Type::Bitmap, bitmap)?
+            else {
+                return Err(GlError::InvalidOperation);
+            };
+            let keep: Vec<bool> = bits.iter().map(|&b| b != 0).collect();
+            let rp = self.pixel.raster.clone();
+            let rect = PixelRect {
+                origin: [
+                    (rp.window[0] - orig[0]).floor(),
+                    (rp.window[1] - orig[1]).floor(),
+                ],
+                zoom: [1.0, 1.0],
+                size: (w, h),
+                color: PerPixel::Constant(rp.color),
+                depth: PerPixel::Constant(rp.window[2].clamp(0.0, 1.0)),
+                keep: Some(&keep),
+            };
+            self.draw_pixel_rect(&rect, Ops::All)?;
+        }
+        let rp = &mut self.pixel.raster;
+        rp.window[0] += step[0];
+        rp.window[1] += step[1];
+        Ok(())
+    }
+
+    /// `glCopyPixels`: the `width x height` rectangle at window (x, y) of the colour
+    /// (`GL_COLOR`), depth (`GL_DEPTH`) or stencil (`GL_STENCIL`) buffer, transferred as
+    /// `glReadPixels` then `glDrawPixels` would (without unpacking), drawn at the raster
+    /// position with the zoom. Source pixels outside the surface make no fragments. An
+    /// unknown type is `GL_INVALID_ENUM`, negative sizes `GL_INVALID_VALUE`, a missing depth
+    /// or stencil buffer `GL_INVALID_OPERATION`, as is a call inside `glBegin`/`glEnd`.
+    pub fn copy_pixels(
+        &mut self,
+        x: GLint,
+        y: GLint,
+        width: GLsizei,
+        height: GLsizei,
+        ty: GLenum,
+    ) {
+        let r = self.try_copy_pixels(x, y, width, height, ty);
+        super::record_result(self, r);
+    }
+
+    fn try_copy_pixels(
+        &mut self,
+        x: GLint,
+        y: GLint,
+        width: GLsizei,
+        height: GLsizei,
+        ty: GLenum,
+    ) -> Result<(), GlError> {
+        if self.in_begin_end() {
+            return Err(GlError::InvalidOperation);
+        }
+        if width < 0 || height < 0 {
+            return Err(GlError::InvalidValue);
+        }
+        let f = match ty {
+            gl::COLOR => Format::Color(&[]),
+            gl::DEPTH => Format::Depth,
+            gl::STENCIL => Format::Stencil,
+            _ => return Err(GlError::InvalidEnum),
+        };
+        self.check_buffer_for(f)?;
+        if !self.pixel.raster.valid || self.output.fb.is_none() {
+            return Ok(());
+        }
+        let (w, h) = (width as usize, height as usize);
+        let (groups, inside) = self.read_region(x, y, w, h, f);
+        let image = self.transfer_groups(f, groups);
+        let rp = &self.pixel.raster;
+        let origin = [rp.window[0], rp.window[1]];
+        let zoom = self.pixel.zoom;
+        self.draw_transferred(origin, zoom, (w, h), &image, Some(&inside))
+    }
+
+    /// The `w x h` rectangle at (x, y) of the buffer `f` names (`Format::Color` for the
+    /// colour buffer, as RGBA), before transfer, with a mask of the pixels inside the
+    /// surface (the others read as zero).
+    pub(crate) fn read_region(
+        &self,
+        x: GLint,
+        y: GLint,
+        w: usize,
+        h: usize,
+        f: Format,
+    ) -> (Groups, Vec<bool>) {
+        let n = w * h;
+        let mut inside = vec![false; n];
+        let mut groups = match f {
+            Format::Depth => Groups::Depth(vec![0.0; n]),
+            Format::Stencil | Format::ColorIndex => Groups::Index(vec![0; n]),
+            Format::Color(_) => Groups::Color(vec![[0.0; 4]; n]),
+        };
+        let Some(fb) = self.output.fb.as_ref() else {
+            return (groups, inside);
+        };
+        let x0 = i64::from(x).max(0);
+        let y0 = i64::from(y).max(0);
+        let x1 = (i64::from(x) + w as i64).min(i64::from(fb.width()));
+        let y1 = (i64::from(y) + h as i64).min(i64::from(fb.height()));
+        if x0 >= x1 || y0 >= y1 {
+            return (groups, inside);
+        }
+        let rect = Rect::new(x0 as i32, y0 as i32, (x1 - x0) as i32, (y1 - y0) as i32);
+        let iw = (x1 - x0) as usize;
+        let dx = (x0 - i64::from(x)) as usize;
+        let dy = (y0 - i64::from(y)) as usize;
+        let at = |k: usize| (k / iw + dy) * w + dx + k % iw;
+        match &mut groups {
+            Groups::Depth(out) => {
+                for (k, d) in fb.read_depth(rect).unwrap_or_default().into_iter().enumerate() {
+                    out[at(k)] = d;
+                    inside[at(k)] = true;
+                }
+            }
+            Groups::Index(out) => {
+                for (k, s) in fb.read_stencil(rect).unwrap_or_default().into_iter().enumerate() {
+                    out[at(k)] = i64::from(s);
+                    inside[at(k)] = true;
+                }
+            }
+            Groups::Color(out) => {
+                let px = fb.read_rgba_f32(0, rect).unwrap_or_default();
+                for (k, c) in px.chunks_exact(4).enumerate() {
+                    out[at(k)] = [c[0], c[1], c[2], c[3]];
+                    inside[at(k)] = true;
+                }
+            }
+        }
+        (groups, inside)
+    }
+}
