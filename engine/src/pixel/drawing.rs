@@ -74,10 +74,18 @@ impl Context {
         };
         let groups = codec::unpack(&store, (w, h), f, t, pixels)?;
         let image = self.transfer_groups(f, groups);
-        let rp = &self.pixel.raster;
-        let origin = [rp.window[0], rp.window[1]];
+        let origin = self.rectangle_origin();
         let zoom = self.pixel.zoom;
         self.draw_transferred(origin, zoom, (w, h), &image, None)
+    }
+
+    /// The window position of a pixel rectangle's corner: the raster position rounded to
+    /// the nearest integers, as Mesa does (`IROUND` in `_mesa_DrawPixels` and
+    /// `_mesa_CopyPixels`); section 3.6.5 places it at the raster position itself, which
+    /// only a fractional raster position tells apart.
+    fn rectangle_origin(&self) -> [f32; 2] {
+        let w = self.pixel.raster.window;
+        [(w[0] + 0.5).floor(), (w[1] + 0.5).floor()]
     }
 
     /// `GL_INVALID_OPERATION` for a depth or stencil format without that buffer.
@@ -289,8 +297,7 @@ impl Context {
         let (w, h) = (width as usize, height as usize);
         let (groups, inside) = self.read_region(x, y, w, h, f);
         let image = self.transfer_groups(f, groups);
-        let rp = &self.pixel.raster;
-        let origin = [rp.window[0], rp.window[1]];
+        let origin = self.rectangle_origin();
         let zoom = self.pixel.zoom;
         self.draw_transferred(origin, zoom, (w, h), &image, Some(&inside))
     }

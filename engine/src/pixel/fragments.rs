@@ -6,9 +6,12 @@
 //! fragment kernel (both written here, in Rust, over the kernel ABI) that gives each
 //! fragment the colour and depth of the image pixel whose zoomed rectangle holds the
 //! fragment's centre (GL 2.1 section 3.6.5: pixel (i, j) covers the centres in
-//! `[x_rp + Z_x i, x_rp + Z_x (i + 1)) x [y_rp + Z_y j, y_rp + Z_y (j + 1))`). Which centres
-//! on the quad's own edges are covered is the polygon rule of the rasterizer, as Mesa's
-//! drivers draw the same textured quad. The per-fragment operations are the rasterizer's.
+//! `[x_rp + Z_x i, x_rp + Z_x (i + 1)) x [y_rp + Z_y j, y_rp + Z_y (j + 1))`, with the
+//! raster position rounded to integers as Mesa does). Which centres on the quad's own edges
+//! are covered is the polygon rule of the rasterizer, as Mesa's drivers draw the same
+//! textured quad; a centre exactly on an inner boundary takes the pixel above it here, while
+//! llvmpipe's interpolated texture coordinate lands on either side. The per-fragment
+//! operations are the rasterizer's.
 
 use tessera_raster::abi::{FragPrim, FragQuad, KernelEnv, ThreadCtx, VertexBatch, LANES};
 use tessera_raster::pipeline_state as rs;

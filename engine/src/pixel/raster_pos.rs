@@ -9,7 +9,10 @@
 //! view volume and the enabled client clip planes, divided and mapped by the viewport and
 //! depth range, like any vertex.
 
+use std::sync::Arc;
+
 use tessera_glsl::interp::{self, Env, Limits, Scalar};
+use tessera_glsl::Stage;
 use tessera_jit::sample::{SamplerTable, SamplerUse};
 
 use crate::attribs::{ImmediatePrimitive, PrimitiveMode};
@@ -76,6 +79,18 @@ fn slots4(outputs: &[tessera_glsl::ir::OutputSlot], values: &[f32], prefix: &str
         .position(|o| o.name.strip_prefix(prefix).is_some_and(|r| r.starts_with('.')))?;
     let v = values.get(at..at + 4)?;
     Some([v[0], v[1], v[2], v[3]])
+}
+
+/// The fragment shader the raster position's generated vertex stage is linked with: it
+/// reads every output the raster position keeps, so that the link keeps them all (the linker
+/// drops vertex outputs no fragment input reads). It is never run.
+fn raster_pos_fragment() -> String {
+    let tex: String = (0..TEX_SETS)
+        .map(|u| format!(" + gl_TexCoord[{u}]"))
+        .collect();
+    format!(
+        "void main() {{ gl_FragColor = gl_Color + gl_SecondaryColor + vec4(gl_FogFragCoord){tex}; }}"
+    )
 }
 
 impl Context {
@@ -315,12 +330,13 @@ impl Context {
                 .is_some_and(|l| !l.missing.vertex)
     }
 
-    /// The fixed-function program key of the raster position: every texture coordinate set
-    /// and the fog coordinate are written.
+    /// The fixed-function program key of the raster position: the generated vertex stage
+    /// writing every texture coordinate set and the fog coordinate, linked with
+    /// [`raster_pos_fragment`] (no generated fragment stage).
     fn raster_pos_key(&self) -> FixedKey {
         FixedKey {
             vertex: Some(self.fixed_vertex_key(true)),
-            fragment: Some(self.fixed_fragment_key(true)),
+            fragment: None,
         }
     }
 
@@ -342,13 +358,14 @@ impl Context {
             .programs
             .entry(key.clone())
             .or_insert_with(|| {
+                let fragment = tessera_glsl::compile(Stage::Fragment, &[&raster_pos_fragment()]);
                 build_executable(
-                    &[],
+                    &[Arc::new(fragment)],
                     &key,
                     &[],
                     Missing {
                         vertex: true,
-                        fragment: true,
+                        fragment: false,
                     },
                 )
             })
