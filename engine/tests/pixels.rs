@@ -68,7 +68,10 @@ fn raster_pos_of_a_known_matrix() {
     c.color_4f(0.25, 0.5, 0.75, 1.0);
     c.tex_coord_4f(0.1, 0.2, 0.3, 0.4);
     c.raster_pos_2i(0, 0);
-    assert_eq!(c.get_floatv(gl::CURRENT_RASTER_COLOR), [0.25, 0.5, 0.75, 1.0]);
+    assert_eq!(
+        c.get_floatv(gl::CURRENT_RASTER_COLOR),
+        [0.25, 0.5, 0.75, 1.0]
+    );
     assert_eq!(
         c.get_floatv(gl::CURRENT_RASTER_TEXTURE_COORDS),
         [0.1, 0.2, 0.3, 0.4]
@@ -99,7 +102,10 @@ fn raster_pos_outside_the_view_volume_is_invalid_and_bitmaps_then_do_nothing() {
     c.window_pos_3f(4.5, 6.0, 2.0);
     assert_eq!(c.get_booleanv(gl::CURRENT_RASTER_POSITION_VALID), [true]);
     // z is clamped to [0, 1] before the depth range.
-    assert_eq!(c.get_floatv(gl::CURRENT_RASTER_POSITION), [4.5, 6.0, 1.0, 1.0]);
+    assert_eq!(
+        c.get_floatv(gl::CURRENT_RASTER_POSITION),
+        [4.5, 6.0, 1.0, 1.0]
+    );
 }
 
 #[test]
@@ -152,8 +158,14 @@ fn raster_pos_through_a_vertex_shader() {
     c.use_program(p);
     c.raster_pos_2f(1.0, -1.0);
     // (0.5, -0.5) in NDC on the 32x32 viewport.
-    assert_eq!(c.get_floatv(gl::CURRENT_RASTER_POSITION), [24.0, 8.0, 0.5, 1.0]);
-    assert_eq!(c.get_floatv(gl::CURRENT_RASTER_COLOR), [0.5, 0.25, 1.0, 0.75]);
+    assert_eq!(
+        c.get_floatv(gl::CURRENT_RASTER_POSITION),
+        [24.0, 8.0, 0.5, 1.0]
+    );
+    assert_eq!(
+        c.get_floatv(gl::CURRENT_RASTER_COLOR),
+        [0.5, 0.25, 1.0, 0.75]
+    );
     assert_eq!(c.get_floatv(gl::CURRENT_RASTER_DISTANCE), [7.0]);
     c.active_texture(gl::TEXTURE1);
     assert_eq!(
@@ -363,7 +375,13 @@ fn draw_pixels_fragments_go_through_the_fragment_operations() {
     c.scissor(1, 0, 1, 1);
     c.color_mask(true, false, true, true);
     c.window_pos_2i(0, 0);
-    c.draw_pixels(2, 1, gl::RGBA, gl::UNSIGNED_BYTE, &[9, 9, 9, 9, 10, 20, 30, 40]);
+    c.draw_pixels(
+        2,
+        1,
+        gl::RGBA,
+        gl::UNSIGNED_BYTE,
+        &[9, 9, 9, 9, 10, 20, 30, 40],
+    );
     assert_eq!(px(&c, 1, 0), [10, 0, 30, 40]);
     assert_ne!(px(&c, 0, 0)[0], 9);
 }
@@ -376,7 +394,7 @@ fn depth_and_stencil_rectangles() {
     let bytes: Vec<u8> = depths.iter().flat_map(|d| d.to_ne_bytes()).collect();
     c.color_4f(0.0, 1.0, 0.0, 1.0);
     c.window_pos_2i(1, 1); // the raster colour is taken now
-    // Depth is written only with the depth test on (section 4.1.6).
+                           // Depth is written only with the depth test on (section 4.1.6).
     c.enable(gl::DEPTH_TEST);
     c.depth_func(gl::ALWAYS);
     c.draw_pixels(2, 2, gl::DEPTH_COMPONENT, gl::FLOAT, &bytes);
@@ -393,7 +411,13 @@ fn depth_and_stencil_rectangles() {
     c.stencil_func(gl::NEVER, 0, 0xff);
     c.stencil_mask(0x0f);
     c.window_pos_2i(10, 10);
-    c.draw_pixels(3, 1, gl::STENCIL_INDEX, gl::UNSIGNED_BYTE, &[0x12, 0x34, 0xff]);
+    c.draw_pixels(
+        3,
+        1,
+        gl::STENCIL_INDEX,
+        gl::UNSIGNED_BYTE,
+        &[0x12, 0x34, 0xff],
+    );
     assert_eq!(c.read_stencil(10, 10), Some(0x02));
     assert_eq!(c.read_stencil(11, 10), Some(0x04));
     assert_eq!(c.read_stencil(12, 10), Some(0x0f));
@@ -437,7 +461,10 @@ fn pixel_transfer_scale_bias_and_maps() {
     c.pixel_map_uiv(gl::PIXEL_MAP_I_TO_A, 4, &[0, 0, 0, u32::MAX]);
     c.draw_pixels(1, 1, gl::COLOR_INDEX, gl::UNSIGNED_BYTE, &[7]);
     assert_eq!(px(&c, 0, 0), [255, 255, 0, 255]);
-    assert_eq!(c.get_pixel_mapfv(gl::PIXEL_MAP_I_TO_R), [0.0, 0.0, 0.0, 1.0]);
+    assert_eq!(
+        c.get_pixel_mapfv(gl::PIXEL_MAP_I_TO_R),
+        [0.0, 0.0, 0.0, 1.0]
+    );
     assert_eq!(c.get_pixel_mapusv(gl::PIXEL_MAP_I_TO_G), [0, 0, 0, 65535]);
     assert_eq!(c.get_integerv(gl::PIXEL_MAP_I_TO_A_SIZE), [4]);
     assert_eq!(c.get_error(), None);
@@ -481,7 +508,10 @@ fn bitmap_of_a_known_glyph() {
             assert_eq!(px(&c, x, y), want, "({x}, {y})");
         }
     }
-    assert_eq!(c.get_floatv(gl::CURRENT_RASTER_POSITION)[..2], [16.75, 4.25]);
+    assert_eq!(
+        c.get_floatv(gl::CURRENT_RASTER_POSITION)[..2],
+        [16.75, 4.25]
+    );
     // GL_UNPACK_LSB_FIRST reverses the bit order: 0x01 is the first pixel.
     let mut c = ctx();
     c.pixel_store_i(gl::UNPACK_LSB_FIRST, 1);
@@ -504,7 +534,13 @@ fn bitmap_of_a_known_glyph() {
 fn two_pixels() -> Context {
     let mut c = ctx();
     c.window_pos_2i(0, 0);
-    c.draw_pixels(2, 1, gl::RGBA, gl::UNSIGNED_BYTE, &[255, 128, 0, 64, 0, 51, 204, 255]);
+    c.draw_pixels(
+        2,
+        1,
+        gl::RGBA,
+        gl::UNSIGNED_BYTE,
+        &[255, 128, 0, 64, 0, 51, 204, 255],
+    );
     c
 }
 
@@ -561,9 +597,7 @@ fn read_pixels_every_format_and_type() {
                     match ty {
                         gl::UNSIGNED_BYTE => want.push(unorm(v, 8) as u8),
                         gl::BYTE => want.push(snorm(v, 8) as i8 as u8),
-                        gl::UNSIGNED_SHORT => {
-                            want.extend((unorm(v, 16) as u16).to_ne_bytes())
-                        }
+                        gl::UNSIGNED_SHORT => want.extend((unorm(v, 16) as u16).to_ne_bytes()),
                         gl::SHORT => want.extend((snorm(v, 16) as i16).to_ne_bytes()),
                         gl::UNSIGNED_INT => want.extend(unorm(v, 32).to_ne_bytes()),
                         gl::INT => want.extend((snorm(v, 32) as i32).to_ne_bytes()),
@@ -605,17 +639,63 @@ fn read_pixels_packed_types() {
         (gl::RGB, gl::UNSIGNED_BYTE_2_3_3_REV, &[3, 3, 2], true, 1),
         (gl::RGB, gl::UNSIGNED_SHORT_5_6_5, &[5, 6, 5], false, 2),
         (gl::RGB, gl::UNSIGNED_SHORT_5_6_5_REV, &[5, 6, 5], true, 2),
-        (gl::RGBA, gl::UNSIGNED_SHORT_4_4_4_4, &[4, 4, 4, 4], false, 2),
-        (gl::RGBA, gl::UNSIGNED_SHORT_4_4_4_4_REV, &[4, 4, 4, 4], true, 2),
-        (gl::RGBA, gl::UNSIGNED_SHORT_5_5_5_1, &[5, 5, 5, 1], false, 2),
-        (gl::RGBA, gl::UNSIGNED_SHORT_1_5_5_5_REV, &[5, 5, 5, 1], true, 2),
+        (
+            gl::RGBA,
+            gl::UNSIGNED_SHORT_4_4_4_4,
+            &[4, 4, 4, 4],
+            false,
+            2,
+        ),
+        (
+            gl::RGBA,
+            gl::UNSIGNED_SHORT_4_4_4_4_REV,
+            &[4, 4, 4, 4],
+            true,
+            2,
+        ),
+        (
+            gl::RGBA,
+            gl::UNSIGNED_SHORT_5_5_5_1,
+            &[5, 5, 5, 1],
+            false,
+            2,
+        ),
+        (
+            gl::RGBA,
+            gl::UNSIGNED_SHORT_1_5_5_5_REV,
+            &[5, 5, 5, 1],
+            true,
+            2,
+        ),
         (gl::RGBA, gl::UNSIGNED_INT_8_8_8_8, &[8, 8, 8, 8], false, 4),
-        (gl::BGRA, gl::UNSIGNED_INT_8_8_8_8_REV, &[8, 8, 8, 8], true, 4),
-        (gl::RGBA, gl::UNSIGNED_INT_10_10_10_2, &[10, 10, 10, 2], false, 4),
-        (gl::RGBA, gl::UNSIGNED_INT_2_10_10_10_REV, &[10, 10, 10, 2], true, 4),
+        (
+            gl::BGRA,
+            gl::UNSIGNED_INT_8_8_8_8_REV,
+            &[8, 8, 8, 8],
+            true,
+            4,
+        ),
+        (
+            gl::RGBA,
+            gl::UNSIGNED_INT_10_10_10_2,
+            &[10, 10, 10, 2],
+            false,
+            4,
+        ),
+        (
+            gl::RGBA,
+            gl::UNSIGNED_INT_2_10_10_10_REV,
+            &[10, 10, 10, 2],
+            true,
+            4,
+        ),
     ];
     for (format, ty, widths, rev, size) in cases {
-        let order: [usize; 4] = if format == gl::BGRA { [2, 1, 0, 3] } else { [0, 1, 2, 3] };
+        let order: [usize; 4] = if format == gl::BGRA {
+            [2, 1, 0, 3]
+        } else {
+            [0, 1, 2, 3]
+        };
         let mut v: u64 = 0;
         let mut shift = if rev { 0 } else { 8 * size as u32 };
         for (k, &w) in widths.iter().enumerate() {
@@ -693,11 +773,35 @@ fn draw_pixels_unpacks_every_type() {
     let cases: Vec<(u32, u32, Vec<u8>)> = vec![
         (gl::RGBA, gl::UNSIGNED_BYTE, vec![255, 51, 204, 255]),
         (gl::BGRA, gl::UNSIGNED_BYTE, vec![204, 51, 255, 255]),
-        (gl::RGB, gl::UNSIGNED_SHORT, [65535u16, 13107, 52428].iter().flat_map(|v| v.to_ne_bytes()).collect()),
-        (gl::RGBA, gl::FLOAT, [1.0f32, 0.2, 0.8, 1.0].iter().flat_map(|v| v.to_ne_bytes()).collect()),
+        (
+            gl::RGB,
+            gl::UNSIGNED_SHORT,
+            [65535u16, 13107, 52428]
+                .iter()
+                .flat_map(|v| v.to_ne_bytes())
+                .collect(),
+        ),
+        (
+            gl::RGBA,
+            gl::FLOAT,
+            [1.0f32, 0.2, 0.8, 1.0]
+                .iter()
+                .flat_map(|v| v.to_ne_bytes())
+                .collect(),
+        ),
         (gl::RGBA, gl::BYTE, vec![127, 25, 102, 127]),
-        (gl::RGB, gl::UNSIGNED_SHORT_5_6_5, ((31u16 << 11) | (13 << 5) | 25).to_ne_bytes().to_vec()),
-        (gl::RGBA, gl::UNSIGNED_INT_8_8_8_8_REV, u32::from_le_bytes([255, 51, 204, 255]).to_ne_bytes().to_vec()),
+        (
+            gl::RGB,
+            gl::UNSIGNED_SHORT_5_6_5,
+            ((31u16 << 11) | (13 << 5) | 25).to_ne_bytes().to_vec(),
+        ),
+        (
+            gl::RGBA,
+            gl::UNSIGNED_INT_8_8_8_8_REV,
+            u32::from_le_bytes([255, 51, 204, 255])
+                .to_ne_bytes()
+                .to_vec(),
+        ),
     ];
     for (format, ty, data) in cases {
         let mut c = ctx();
@@ -707,8 +811,18 @@ fn draw_pixels_unpacks_every_type() {
         let got = px(&c, 0, 0);
         // Expected: each source component's value (per table 2.9) stored as 8 bits.
         let want: [u8; 4] = match (format, ty) {
-            (gl::RGBA, gl::BYTE) => [255, (25.0f64 / 127.0 * 255.0).round() as u8, (102.0f64 / 127.0 * 255.0).round() as u8, 255],
-            (gl::RGB, gl::UNSIGNED_SHORT_5_6_5) => [255, (13.0f64 / 63.0 * 255.0).round() as u8, (25.0f64 / 31.0 * 255.0).round() as u8, 255],
+            (gl::RGBA, gl::BYTE) => [
+                255,
+                (25.0f64 / 127.0 * 255.0).round() as u8,
+                (102.0f64 / 127.0 * 255.0).round() as u8,
+                255,
+            ],
+            (gl::RGB, gl::UNSIGNED_SHORT_5_6_5) => [
+                255,
+                (13.0f64 / 63.0 * 255.0).round() as u8,
+                (25.0f64 / 31.0 * 255.0).round() as u8,
+                255,
+            ],
             _ => [255, 51, 204, 255],
         };
         assert_eq!(got, want, "{format:#x}/{ty:#x}");
@@ -781,7 +895,7 @@ fn accumulation_arithmetic() {
     c.set_accum_bits(16);
     assert_eq!(c.get_integerv(gl::ACCUM_ALPHA_BITS), [16]);
     let q = |v: f32| (v * 32767.0).round() / 32767.0; // the 16-bit signed storage
-    // Two frames averaged: 0.5 * (51/255) + 0.5 * (153/255) = 0.4 -> 102.
+                                                      // Two frames averaged: 0.5 * (51/255) + 0.5 * (153/255) = 0.4 -> 102.
     c.window_pos_2i(0, 0);
     c.draw_pixels(1, 1, gl::RGBA, gl::UNSIGNED_BYTE, &[51, 0, 255, 255]);
     c.accum(gl::LOAD, 0.5);
@@ -824,8 +938,14 @@ fn pixel_state_queries() {
     assert_eq!(c.get_floatv(gl::ZOOM_Y), [-3.0]);
     assert_eq!(c.get_integerv(gl::MAX_PIXEL_MAP_TABLE), [256]);
     assert_eq!(c.get_integerv(gl::PIXEL_MAP_R_TO_R_SIZE), [1]);
-    assert_eq!(c.get_floatv(gl::CURRENT_RASTER_SECONDARY_COLOR), [0.0, 0.0, 0.0, 1.0]);
-    assert_eq!(c.get_floatv(gl::CURRENT_RASTER_POSITION), [0.0, 0.0, 0.0, 1.0]);
+    assert_eq!(
+        c.get_floatv(gl::CURRENT_RASTER_SECONDARY_COLOR),
+        [0.0, 0.0, 0.0, 1.0]
+    );
+    assert_eq!(
+        c.get_floatv(gl::CURRENT_RASTER_POSITION),
+        [0.0, 0.0, 0.0, 1.0]
+    );
     c.pixel_transfer_f(gl::DEPTH_SCALE, 2.0);
     assert_eq!(c.get_floatv(gl::DEPTH_SCALE), [2.0]);
     assert_eq!(c.get_error(), None);

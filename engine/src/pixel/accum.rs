@@ -109,10 +109,7 @@ impl Context {
         if self.in_begin_end() {
             return Err(GlError::InvalidOperation);
         }
-        if !matches!(
-            op,
-            gl::ACCUM | gl::LOAD | gl::RETURN | gl::MULT | gl::ADD
-        ) {
+        if !matches!(op, gl::ACCUM | gl::LOAD | gl::RETURN | gl::MULT | gl::ADD) {
             return Err(GlError::InvalidEnum);
         }
         if self.pixel.accum.bits == 0 {

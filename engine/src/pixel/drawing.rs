@@ -113,17 +113,15 @@ impl Context {
                     .map(|i| (t.stencil(maps, i) & 0xff) as u8)
                     .collect(),
             ),
-            (_, Groups::Index(v)) => Transferred::Color(
-                v.into_iter()
-                    .map(|i| t.index_to_color(maps, i))
-                    .collect(),
-            ),
+            (_, Groups::Index(v)) => {
+                Transferred::Color(v.into_iter().map(|i| t.index_to_color(maps, i)).collect())
+            }
             (_, Groups::Depth(v)) => {
                 Transferred::Depth(v.into_iter().map(|d| t.depth(d)).collect())
             }
-            (_, Groups::Color(v)) => Transferred::Color(
-                v.into_iter().map(|c| t.color(maps, c)).collect(),
-            ),
+            (_, Groups::Color(v)) => {
+                Transferred::Color(v.into_iter().map(|c| t.color(maps, c)).collect())
+            }
         }
     }
 
@@ -258,14 +256,7 @@ impl Context {
     /// position with the zoom. Source pixels outside the surface make no fragments. An
     /// unknown type is `GL_INVALID_ENUM`, negative sizes `GL_INVALID_VALUE`, a missing depth
     /// or stencil buffer `GL_INVALID_OPERATION`, as is a call inside `glBegin`/`glEnd`.
-    pub fn copy_pixels(
-        &mut self,
-        x: GLint,
-        y: GLint,
-        width: GLsizei,
-        height: GLsizei,
-        ty: GLenum,
-    ) {
+    pub fn copy_pixels(&mut self, x: GLint, y: GLint, width: GLsizei, height: GLsizei, ty: GLenum) {
         let r = self.try_copy_pixels(x, y, width, height, ty);
         super::record_result(self, r);
     }
@@ -337,13 +328,23 @@ impl Context {
         let at = |k: usize| (k / iw + dy) * w + dx + k % iw;
         match &mut groups {
             Groups::Depth(out) => {
-                for (k, d) in fb.read_depth(rect).unwrap_or_default().into_iter().enumerate() {
+                for (k, d) in fb
+                    .read_depth(rect)
+                    .unwrap_or_default()
+                    .into_iter()
+                    .enumerate()
+                {
                     out[at(k)] = d;
                     inside[at(k)] = true;
                 }
             }
             Groups::Index(out) => {
-                for (k, s) in fb.read_stencil(rect).unwrap_or_default().into_iter().enumerate() {
+                for (k, s) in fb
+                    .read_stencil(rect)
+                    .unwrap_or_default()
+                    .into_iter()
+                    .enumerate()
+                {
                     out[at(k)] = i64::from(s);
                     inside[at(k)] = true;
                 }

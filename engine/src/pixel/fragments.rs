@@ -15,7 +15,7 @@
 
 use tessera_raster::abi::{FragPrim, FragQuad, KernelEnv, ThreadCtx, VertexBatch, LANES};
 use tessera_raster::pipeline_state as rs;
-use tessera_raster::{Draw, Elements, Framebuffer, FragmentKernel, VertexKernel, VertexOutputs};
+use tessera_raster::{Draw, Elements, FragmentKernel, Framebuffer, VertexKernel, VertexOutputs};
 
 use crate::context::Context;
 use crate::error::GlError;
@@ -157,7 +157,12 @@ impl Context {
         Ok(())
     }
 
-    fn rasterize_rect(&self, rect: &PixelRect, ops: Ops, fb: &mut Framebuffer) -> Result<(), String> {
+    fn rasterize_rect(
+        &self,
+        rect: &PixelRect,
+        ops: Ops,
+        fb: &mut Framebuffer,
+    ) -> Result<(), String> {
         let program = &self
             .fixed_raster_pos_executable()
             .ok_or_else(|| "no fixed-function program for pixel rectangles".to_string())?
@@ -208,10 +213,22 @@ impl Context {
         let cx = |x: f32| 2.0 * x / fw as f32 - 1.0;
         let cy = |y: f32| 2.0 * y / fh as f32 - 1.0;
         let vertices = [
-            cx(x0), cy(y0), 0.0, 1.0, //
-            cx(x1), cy(y0), 0.0, 1.0, //
-            cx(x1), cy(y1), 0.0, 1.0, //
-            cx(x0), cy(y1), 0.0, 1.0,
+            cx(x0),
+            cy(y0),
+            0.0,
+            1.0, //
+            cx(x1),
+            cy(y0),
+            0.0,
+            1.0, //
+            cx(x1),
+            cy(y1),
+            0.0,
+            1.0, //
+            cx(x0),
+            cy(y1),
+            0.0,
+            1.0,
         ];
         let env = KernelEnv {
             uniforms: std::ptr::null(),

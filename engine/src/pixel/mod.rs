@@ -178,7 +178,9 @@ impl Context {
                 let u = self.textures.active_unit();
                 f(r.tex_coords.get(u).unwrap_or(&[0.0, 0.0, 0.0, 1.0]))
             }
-            gl::ACCUM_RED_BITS | gl::ACCUM_GREEN_BITS | gl::ACCUM_BLUE_BITS
+            gl::ACCUM_RED_BITS
+            | gl::ACCUM_GREEN_BITS
+            | gl::ACCUM_BLUE_BITS
             | gl::ACCUM_ALPHA_BITS => PixelValue::Int(p.accum.bits.into()),
             gl::ACCUM_CLEAR_VALUE => PixelValue::Color(p.accum.clear.map(f64::from).to_vec()),
             _ => return None,

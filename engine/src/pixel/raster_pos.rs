@@ -73,10 +73,16 @@ fn scalar(s: &Scalar<f64>) -> f32 {
 }
 
 /// The first output slot named `prefix` + component, and its 4 components.
-fn slots4(outputs: &[tessera_glsl::ir::OutputSlot], values: &[f32], prefix: &str) -> Option<[f32; 4]> {
-    let at = outputs
-        .iter()
-        .position(|o| o.name.strip_prefix(prefix).is_some_and(|r| r.starts_with('.')))?;
+fn slots4(
+    outputs: &[tessera_glsl::ir::OutputSlot],
+    values: &[f32],
+    prefix: &str,
+) -> Option<[f32; 4]> {
+    let at = outputs.iter().position(|o| {
+        o.name
+            .strip_prefix(prefix)
+            .is_some_and(|r| r.starts_with('.'))
+    })?;
     let v = values.get(at..at + 4)?;
     Some([v[0], v[1], v[2], v[3]])
 }
@@ -437,8 +443,7 @@ impl Context {
             sampler: &sampler,
             limits: Limits::default(),
         };
-        let outs: Vec<f32> = match interp::run_vertex::<f64>(&program.vertex, &env, vertex_inputs)
-        {
+        let outs: Vec<f32> = match interp::run_vertex::<f64>(&program.vertex, &env, vertex_inputs) {
             Ok(o) => o.iter().map(scalar).collect(),
             // A vertex shader that does not finish leaves no position: GL has no error for
             // that, and the raster position is then outside every view volume.
@@ -481,7 +486,10 @@ impl Context {
                     (transform_plane(plane, &inv), clip)
                 }
             };
-            (0..4).map(|k| f64::from(pl[k]) * f64::from(v[k])).sum::<f64>() >= 0.0
+            (0..4)
+                .map(|k| f64::from(pl[k]) * f64::from(v[k]))
+                .sum::<f64>()
+                >= 0.0
         });
         if !inside || !planes_pass {
             self.pixel.raster.valid = false;

@@ -50,22 +50,24 @@ impl Context {
         format: GLenum,
         ty: GLenum,
     ) -> Vec<u8> {
-        let r = self.read_pixels_shape(width, height, format, ty).and_then(|(f, t)| {
-            let ps = &self.pixel_store;
-            let store = Store {
-                layout: &ps.pack,
-                swap_bytes: ps.pack_swap_bytes,
-                lsb_first: ps.pack_lsb_first,
-            };
-            let (w, h) = (width as usize, height as usize);
-            let len = codec::image_bytes_rows(&store, w, h, f, t)?;
-            let mut out = Vec::new();
-            out.try_reserve_exact(len)
-                .map_err(|_| GlError::OutOfMemory)?;
-            out.resize(len, 0);
-            self.pack_region(x, y, w, h, f, t, &mut out)?;
-            Ok(out)
-        });
+        let r = self
+            .read_pixels_shape(width, height, format, ty)
+            .and_then(|(f, t)| {
+                let ps = &self.pixel_store;
+                let store = Store {
+                    layout: &ps.pack,
+                    swap_bytes: ps.pack_swap_bytes,
+                    lsb_first: ps.pack_lsb_first,
+                };
+                let (w, h) = (width as usize, height as usize);
+                let len = codec::image_bytes_rows(&store, w, h, f, t)?;
+                let mut out = Vec::new();
+                out.try_reserve_exact(len)
+                    .map_err(|_| GlError::OutOfMemory)?;
+                out.resize(len, 0);
+                self.pack_region(x, y, w, h, f, t, &mut out)?;
+                Ok(out)
+            });
         match r {
             Ok(v) => v,
             Err(e) => {
@@ -125,8 +127,12 @@ impl Context {
             return Err(GlError::InvalidValue);
         }
         let tr = &self.pixel.transfer;
-        if f == Format::Color(&[codec::Role::R, codec::Role::G, codec::Role::B, codec::Role::A])
-            && t == Type::parse(gl::UNSIGNED_BYTE)?
+        if f == Format::Color(&[
+            codec::Role::R,
+            codec::Role::G,
+            codec::Role::B,
+            codec::Role::A,
+        ]) && t == Type::parse(gl::UNSIGNED_BYTE)?
             && tr.color_is_identity()
         {
             return self.pack_rgba8(&store, x, y, w, h, out);

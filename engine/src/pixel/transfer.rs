@@ -191,7 +191,9 @@ impl Context {
         }
         let i = map_index(map)?;
         let n = usize::try_from(mapsize).map_err(|_| GlError::InvalidValue)?;
-        if n < 1 || n > MAX_PIXEL_MAP_TABLE || n > len || (i <= I_TO_R + 3 && !n.is_power_of_two())
+        if !(1..=MAX_PIXEL_MAP_TABLE).contains(&n)
+            || n > len
+            || (i <= I_TO_R + 3 && !n.is_power_of_two())
         {
             return Err(GlError::InvalidValue);
         }
