@@ -950,3 +950,90 @@ fn pixel_state_queries() {
     assert_eq!(c.get_floatv(gl::DEPTH_SCALE), [2.0]);
     assert_eq!(c.get_error(), None);
 }
+
+// ---------------------------------------------------------------------------------------
+// Texture images from the framebuffer and back.
+
+#[test]
+fn copy_tex_image_and_get_tex_image() {
+    let mut c = ctx();
+    c.window_pos_2i(3, 4);
+    c.draw_pixels(5, 4, gl::RGBA, gl::UNSIGNED_BYTE, &image());
+    let t = c.gen_textures(1)[0];
+    c.bind_texture(gl::TEXTURE_2D, t);
+    // The 4x2 block at (4, 5): image pixels i = 1..5, j = 1..3.
+    c.copy_tex_image_2d(gl::TEXTURE_2D, 0, gl::RGBA8, 4, 5, 4, 2, 0);
+    assert_eq!(c.get_error(), None);
+    let got = c.get_tex_image(gl::TEXTURE_2D, 0, gl::RGBA, gl::UNSIGNED_BYTE);
+    let want: Vec<u8> = (1..3)
+        .flat_map(|j| (1..5).flat_map(move |i| image_px(i, j)))
+        .collect();
+    assert_eq!(got, want);
+    // A sub-image from (3, 4) into texel (2, 1): two texels of image row 0.
+    c.copy_tex_sub_image_2d(gl::TEXTURE_2D, 0, 2, 1, 3, 4, 2, 1);
+    let got = c.get_tex_image(gl::TEXTURE_2D, 0, gl::BGRA, gl::UNSIGNED_BYTE);
+    let texel = |i: usize, j: usize| -> [u8; 4] {
+        let p = if j == 1 && i >= 2 {
+            image_px(i - 2, 0)
+        } else {
+            image_px(i + 1, j + 1)
+        };
+        [p[2], p[1], p[0], p[3]]
+    };
+    let want: Vec<u8> = (0..2)
+        .flat_map(|j| (0..4).flat_map(move |i| texel(i, j)))
+        .collect();
+    assert_eq!(got, want);
+    // A luminance copy reads back as L = R (table 6.1: G = B = 0, so L = R + G + B = R).
+    c.copy_tex_image_2d(gl::TEXTURE_2D, 0, gl::LUMINANCE8, 3, 4, 2, 1, 0);
+    let got = c.get_tex_image(gl::TEXTURE_2D, 0, gl::LUMINANCE, gl::FLOAT);
+    let want: Vec<u8> = [20.0f32 / 255.0, 60.0 / 255.0]
+        .iter()
+        .flat_map(|v| v.to_ne_bytes())
+        .collect();
+    assert_eq!(got, want);
+    let got = c.get_tex_image(gl::TEXTURE_2D, 0, gl::RGBA, gl::UNSIGNED_BYTE);
+    assert_eq!(got, [20, 0, 0, 255, 60, 0, 0, 255]);
+    // Depth copies need a depth texture format; colour formats of a depth texture are an
+    // error in glGetTexImage.
+    c.copy_tex_image_2d(gl::TEXTURE_2D, 0, gl::DEPTH_COMPONENT24, 0, 0, 1, 1, 0);
+    assert_eq!(c.get_error(), None);
+    assert_eq!(
+        c.get_tex_image(gl::TEXTURE_2D, 0, gl::DEPTH_COMPONENT, gl::FLOAT),
+        1.0f32.to_ne_bytes()
+    );
+    c.get_tex_image(gl::TEXTURE_2D, 0, gl::RGBA, gl::UNSIGNED_BYTE);
+    assert_eq!(c.get_error(), Some(GlError::InvalidOperation));
+    // Errors.
+    c.copy_tex_image_2d(gl::TEXTURE_2D, 0, 3, 0, 0, 1, 1, 0);
+    assert_eq!(c.get_error(), Some(GlError::InvalidValue));
+    c.copy_tex_image_2d(gl::TEXTURE_3D, 0, gl::RGBA8, 0, 0, 1, 1, 0);
+    assert_eq!(c.get_error(), Some(GlError::InvalidEnum));
+    c.copy_tex_sub_image_2d(gl::TEXTURE_2D, 0, 1, 0, 0, 0, 1, 1);
+    assert_eq!(c.get_error(), Some(GlError::InvalidValue));
+    c.get_tex_image(gl::TEXTURE_2D, 0, gl::STENCIL_INDEX, gl::UNSIGNED_BYTE);
+    assert_eq!(c.get_error(), Some(GlError::InvalidEnum));
+}
+
+#[test]
+fn compressed_textures_are_errors_without_formats() {
+    let mut c = ctx();
+    assert_eq!(c.get_integerv(gl::NUM_COMPRESSED_TEXTURE_FORMATS), [0]);
+    assert_eq!(
+        c.get_integerv(gl::COMPRESSED_TEXTURE_FORMATS),
+        Vec::<i32>::new()
+    );
+    c.compressed_tex_image_2d(gl::TEXTURE_2D, 0, 0x83F0, 4, 4, 0, &[0; 8]);
+    assert_eq!(c.get_error(), Some(GlError::InvalidEnum));
+    c.compressed_tex_sub_image_2d(gl::TEXTURE_2D, 0, 0, 0, 4, 4, 0x83F0, &[0; 8]);
+    assert_eq!(c.get_error(), Some(GlError::InvalidEnum));
+    let t = c.gen_textures(1)[0];
+    c.bind_texture(gl::TEXTURE_2D, t);
+    c.copy_tex_image_2d(gl::TEXTURE_2D, 0, gl::RGBA8, 0, 0, 1, 1, 0);
+    c.get_compressed_tex_image(gl::TEXTURE_2D, 0);
+    assert_eq!(c.get_error(), Some(GlError::InvalidOperation));
+    assert_eq!(
+        c.get_tex_level_parameter_iv(gl::TEXTURE_2D, 0, gl::TEXTURE_COMPRESSED),
+        Some(0)
+    );
+}

@@ -545,7 +545,7 @@ pub fn pack(
         let bits = 8 * size as u32;
         if signed {
             let max = ((1u64 << (bits - 1)) - 1) as f64;
-            ((f64::from(v) * max).round() as i64) as u32
+            ((f64::from(v).clamp(-1.0, 1.0) * max).round() as i64) as u32
         } else {
             let max = ((1u64 << bits) - 1) as f64;
             (f64::from(v).clamp(0.0, 1.0) * max).round() as u32

@@ -35,6 +35,7 @@ pub mod drawing;
 pub mod fragments;
 pub mod raster_pos;
 pub mod read;
+pub mod texcopy;
 pub mod transfer;
 
 use crate::context::Context;
@@ -182,6 +183,8 @@ impl Context {
             | gl::ACCUM_GREEN_BITS
             | gl::ACCUM_BLUE_BITS
             | gl::ACCUM_ALPHA_BITS => PixelValue::Int(p.accum.bits.into()),
+            gl::NUM_COMPRESSED_TEXTURE_FORMATS => PixelValue::Int(0),
+            gl::COMPRESSED_TEXTURE_FORMATS => PixelValue::Floats(Vec::new()),
             gl::ACCUM_CLEAR_VALUE => PixelValue::Color(p.accum.clear.map(f64::from).to_vec()),
             _ => return None,
         })

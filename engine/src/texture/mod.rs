@@ -100,7 +100,7 @@ impl Textures {
         self.units.get(unit).map_or(0, |u| u[target.index()])
     }
 
-    fn bound_mut(&mut self, target: TexTarget) -> &mut TextureObject {
+    pub(crate) fn bound_mut(&mut self, target: TexTarget) -> &mut TextureObject {
         let name = self.units[self.active][target.index()];
         match self.objects.get_mut(&name) {
             Some(t) if name != 0 => t,
@@ -167,7 +167,7 @@ enum CapSlot {
 }
 
 /// The largest size a level may have for a target.
-fn max_size(target: TexTarget) -> u32 {
+pub(crate) fn max_size(target: TexTarget) -> u32 {
     match target {
         TexTarget::D1 | TexTarget::D2 => MAX_TEXTURE_SIZE,
         TexTarget::D3 => MAX_3D_TEXTURE_SIZE,
@@ -453,7 +453,7 @@ impl Context {
     }
 
     /// The image target of an upload, checked against the call's dimensionality.
-    fn upload_target(dims: u8, target: GLenum) -> GlResult<(TexTarget, usize)> {
+    pub(crate) fn upload_target(dims: u8, target: GLenum) -> GlResult<(TexTarget, usize)> {
         let (t, face) = image_target(target).ok_or(GlError::InvalidEnum)?;
         let ok = match dims {
             1 => t == TexTarget::D1,
@@ -467,7 +467,7 @@ impl Context {
         }
     }
 
-    fn check_level(target: TexTarget, level: GLint) -> GlResult<usize> {
+    pub(crate) fn check_level(target: TexTarget, level: GLint) -> GlResult<usize> {
         let max_level = max_size(target).ilog2() as i32;
         if level < 0 || level > max_level || (target == TexTarget::Rect && level != 0) {
             return Err(GlError::InvalidValue);
@@ -767,6 +767,9 @@ impl Context {
                 }
                 gl::TEXTURE_INTENSITY_SIZE => bits(base == Some(B::Intensity)),
                 gl::TEXTURE_DEPTH_SIZE => bits(base == Some(B::Depth)),
+                // No compressed internal format exists.
+                gl::TEXTURE_COMPRESSED => 0,
+                gl::TEXTURE_COMPRESSED_IMAGE_SIZE => return Err(GlError::InvalidOperation),
                 _ => return Err(GlError::InvalidEnum),
             })
         })();
