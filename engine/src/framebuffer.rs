@@ -1,4 +1,5 @@
-//! The context's surface: `glClear`, `glReadPixels` and the image/PNG output.
+//! The context's surface: `glClear`, the read-backs of tests and tools (`glReadPixels`
+//! itself is [`crate::pixel::read`]) and the image/PNG output.
 //!
 //! The framebuffer is one RGBA8 colour buffer with an optional 24-bit depth and 8-bit stencil
 //! buffer, stored bottom row first as GL's window coordinates are. Draws complete before

@@ -10,9 +10,9 @@
 //! fixed-function processing as generated GLSL.
 //!
 //! **Non-goals.** Display lists, evaluators, selection and feedback, colour-index mode,
-//! accumulation buffers, the imaging subset, `glBitmap`/`glDrawPixels`/`glCopyPixels`,
-//! framebuffer objects and render-to-texture, GL 3.x, and any window system: rendering
-//! targets the offscreen framebuffer the context owns.
+//! the imaging subset, compressed texture formats, framebuffer objects and render-to-texture,
+//! GL 3.x, and any window system: rendering targets the offscreen framebuffer the context
+//! owns.
 //!
 //! **GL subset covered** (every call validates its arguments as the specification says and
 //! records `GL_INVALID_ENUM`/`_VALUE`/`_OPERATION`, `GL_STACK_OVERFLOW`/`_UNDERFLOW` or
@@ -36,7 +36,11 @@
 //!   `GL_COMBINE`) and coordinate generation ([`texture`]);
 //! - queries: `glGet*v`, `glIsEnabled`, `glGetString` ([`query`]);
 //! - drawing: `glDrawArrays`, `glDrawElements`, `glDrawRangeElements` and `glEnd` in every
-//!   primitive mode ([`draw`]), `glClear`, `glReadPixels`, the image and PNG ([`framebuffer`]); context creation and options ([`options`]).
+//!   primitive mode ([`draw`]), `glClear`, the image and PNG ([`framebuffer`]); context creation and options ([`options`]);
+//! - pixels: the raster position (`glRasterPos`, `glWindowPos`), `glDrawPixels`, `glBitmap`,
+//!   `glCopyPixels`, `glReadPixels` with every format and type, pixel transfer and maps,
+//!   `glPixelZoom`, `glRect`, `glCopyTexImage`/`glCopyTexSubImage`, `glGetTexImage`, and the
+//!   accumulation buffer ([`pixel`]).
 //!
 //! **Rendering.** [`Context::with_framebuffer`] makes a context current on an offscreen
 //! surface (RGBA8, optional 24-bit depth and 8-bit stencil; viewport and scissor box the

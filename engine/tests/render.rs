@@ -126,7 +126,7 @@ fn read_pixels_gl_style_and_the_image_are_bottom_up_and_top_down() {
         .read_pixels(0, 0, -1, 1, gl::RGBA, gl::UNSIGNED_BYTE)
         .is_empty());
     assert_eq!(ctx.get_error(), Some(GlError::InvalidValue));
-    ctx.read_pixels(0, 0, 1, 1, gl::LUMINANCE, gl::UNSIGNED_BYTE);
+    ctx.read_pixels(0, 0, 1, 1, 0x1234, gl::UNSIGNED_BYTE);
     assert_eq!(ctx.get_error(), Some(GlError::InvalidEnum));
     let mut no_depth = Context::with_framebuffer(4, 4, false);
     no_depth.read_pixels(0, 0, 1, 1, gl::DEPTH_COMPONENT, gl::FLOAT);

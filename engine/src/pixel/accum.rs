@@ -122,7 +122,7 @@ impl Context {
         let index = |k: usize| (rect.y as usize + k / w) * stride + rect.x as usize + k % w;
         match op {
             gl::ACCUM | gl::LOAD => {
-                let (groups, _) = self.read_region(rect.x, rect.y, w, h, Format::Color(&[]));
+                let groups = self.read_region(rect.x, rect.y, w, h, Format::Color(&[]))?;
                 let Groups::Color(colors) = groups else {
                     return Ok(());
                 };

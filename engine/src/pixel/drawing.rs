@@ -76,7 +76,7 @@ impl Context {
         let image = self.transfer_groups(f, groups);
         let origin = self.rectangle_origin();
         let zoom = self.pixel.zoom;
-        self.draw_transferred(origin, zoom, (w, h), &image, None)
+        self.draw_transferred(origin, zoom, (w, h), &image)
     }
 
     /// The window position of a pixel rectangle's corner: the raster position rounded to
@@ -125,15 +125,13 @@ impl Context {
         }
     }
 
-    /// Draws a transferred image at `origin` with `zoom`; `inside` marks the pixels that
-    /// make fragments (all when `None`).
+    /// Draws a transferred image at `origin` with `zoom`.
     fn draw_transferred(
         &mut self,
         origin: [f32; 2],
         zoom: [f32; 2],
         size: (usize, usize),
         image: &Transferred,
-        inside: Option<&[bool]>,
     ) -> Result<(), GlError> {
         let rp = self.pixel.raster.clone();
         let mut rect = PixelRect {
@@ -142,7 +140,7 @@ impl Context {
             size,
             color: PerPixel::Constant(rp.color),
             depth: PerPixel::Constant(rp.window[2].clamp(0.0, 1.0)),
-            keep: inside,
+            keep: None,
         };
         match image {
             Transferred::Color(c) => {
@@ -161,11 +159,7 @@ impl Context {
                     seen[v as usize] = true;
                 }
                 for value in (0..256).filter(|&v| seen[v]) {
-                    let keep: Vec<bool> = s
-                        .iter()
-                        .enumerate()
-                        .map(|(k, &v)| v as usize == value && inside.is_none_or(|i| i[k]))
-                        .collect();
+                    let keep: Vec<bool> = s.iter().map(|&v| v as usize == value).collect();
                     let pass = PixelRect {
                         keep: Some(&keep),
                         ..rect
@@ -285,17 +279,33 @@ impl Context {
         if !self.pixel.raster.valid || self.output.fb.is_none() {
             return Ok(());
         }
-        let (w, h) = (width as usize, height as usize);
-        let (groups, inside) = self.read_region(x, y, w, h, f);
+        // Only the part of the source inside the surface is copied (its other pixels are
+        // undefined), moved by as much, zoomed, at the destination: Mesa's clipping.
+        let Some(fb) = self.output.fb.as_ref() else {
+            return Ok(());
+        };
+        let x0 = i64::from(x).max(0);
+        let y0 = i64::from(y).max(0);
+        let x1 = (i64::from(x) + i64::from(width)).min(i64::from(fb.width()));
+        let y1 = (i64::from(y) + i64::from(height)).min(i64::from(fb.height()));
+        if x0 >= x1 || y0 >= y1 {
+            return Ok(());
+        }
+        let (w, h) = ((x1 - x0) as usize, (y1 - y0) as usize);
+        let groups = self.read_region(x0 as i32, y0 as i32, w, h, f)?;
         let image = self.transfer_groups(f, groups);
-        let origin = self.rectangle_origin();
         let zoom = self.pixel.zoom;
-        self.draw_transferred(origin, zoom, (w, h), &image, Some(&inside))
+        let o = self.rectangle_origin();
+        let origin = [
+            o[0] + zoom[0] * (x0 - i64::from(x)) as f32,
+            o[1] + zoom[1] * (y0 - i64::from(y)) as f32,
+        ];
+        self.draw_transferred(origin, zoom, (w, h), &image)
     }
 
     /// The `w x h` rectangle at (x, y) of the buffer `f` names (`Format::Color` for the
-    /// colour buffer, as RGBA), before transfer, with a mask of the pixels inside the
-    /// surface (the others read as zero).
+    /// colour buffer, as RGBA), before transfer; pixels outside the surface read as zero.
+    /// `GL_OUT_OF_MEMORY` when the rectangle does not fit in memory.
     pub(crate) fn read_region(
         &self,
         x: GLint,
@@ -303,23 +313,22 @@ impl Context {
         w: usize,
         h: usize,
         f: Format,
-    ) -> (Groups, Vec<bool>) {
-        let n = w * h;
-        let mut inside = vec![false; n];
+    ) -> Result<Groups, GlError> {
+        let n = w.checked_mul(h).ok_or(GlError::OutOfMemory)?;
         let mut groups = match f {
-            Format::Depth => Groups::Depth(vec![0.0; n]),
-            Format::Stencil | Format::ColorIndex => Groups::Index(vec![0; n]),
-            Format::Color(_) => Groups::Color(vec![[0.0; 4]; n]),
+            Format::Depth => Groups::Depth(alloc(n, 0.0)?),
+            Format::Stencil | Format::ColorIndex => Groups::Index(alloc(n, 0)?),
+            Format::Color(_) => Groups::Color(alloc(n, [0.0; 4])?),
         };
         let Some(fb) = self.output.fb.as_ref() else {
-            return (groups, inside);
+            return Ok(groups);
         };
         let x0 = i64::from(x).max(0);
         let y0 = i64::from(y).max(0);
         let x1 = (i64::from(x) + w as i64).min(i64::from(fb.width()));
         let y1 = (i64::from(y) + h as i64).min(i64::from(fb.height()));
         if x0 >= x1 || y0 >= y1 {
-            return (groups, inside);
+            return Ok(groups);
         }
         let rect = Rect::new(x0 as i32, y0 as i32, (x1 - x0) as i32, (y1 - y0) as i32);
         let iw = (x1 - x0) as usize;
@@ -335,7 +344,6 @@ impl Context {
                     .enumerate()
                 {
                     out[at(k)] = d;
-                    inside[at(k)] = true;
                 }
             }
             Groups::Index(out) => {
@@ -346,17 +354,23 @@ impl Context {
                     .enumerate()
                 {
                     out[at(k)] = i64::from(s);
-                    inside[at(k)] = true;
                 }
             }
             Groups::Color(out) => {
                 let px = fb.read_rgba_f32(0, rect).unwrap_or_default();
                 for (k, c) in px.chunks_exact(4).enumerate() {
                     out[at(k)] = [c[0], c[1], c[2], c[3]];
-                    inside[at(k)] = true;
                 }
             }
         }
-        (groups, inside)
+        Ok(groups)
     }
+}
+
+/// `n` copies of `v`, or `GL_OUT_OF_MEMORY`.
+fn alloc<T: Clone>(n: usize, v: T) -> Result<Vec<T>, GlError> {
+    let mut out = Vec::new();
+    out.try_reserve_exact(n).map_err(|_| GlError::OutOfMemory)?;
+    out.resize(n, v);
+    Ok(out)
 }

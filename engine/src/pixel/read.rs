@@ -138,7 +138,7 @@ impl Context {
             return self.pack_rgba8(&store, x, y, w, h, out);
         }
         let maps = &self.pixel.maps;
-        let (groups, _) = self.read_region(x, y, w, h, f);
+        let groups = self.read_region(x, y, w, h, f)?;
         let groups = match groups {
             Groups::Color(v) => Groups::Color(v.into_iter().map(|c| tr.color(maps, c)).collect()),
             Groups::Depth(v) => Groups::Depth(v.into_iter().map(|d| tr.depth(d)).collect()),

@@ -53,7 +53,7 @@ impl Context {
         };
         let t = &self.pixel.transfer;
         let maps = &self.pixel.maps;
-        let (groups, _) = self.read_region(src.x, src.y, src.w, src.h, f);
+        let groups = self.read_region(src.x, src.y, src.w, src.h, f)?;
         Ok(match groups {
             Groups::Depth(v) => v
                 .into_iter()

@@ -40,7 +40,7 @@ pub struct PixelStore {
     pub unpack: PixelLayout,
     /// `GL_UNPACK_SWAP_BYTES`.
     pub unpack_swap_bytes: bool,
-    /// `GL_UNPACK_LSB_FIRST` (affects bitmaps only, which this API has none of).
+    /// `GL_UNPACK_LSB_FIRST` (bitmaps: `glBitmap`, and `GL_BITMAP` images).
     pub unpack_lsb_first: bool,
     /// `GL_PACK_*`, for `glReadPixels`.
     pub pack: PixelLayout,
