@@ -310,6 +310,11 @@ impl Context {
     /// backtracking allocator, and again with the context's JIT once the program has done
     /// [`crate::pack::TIER_UP_WORK`] blocks of work (both kernels compute the same values;
     /// only their speed differs).
+    /// [`Self::compile_current`] for the pixel path, with failures as messages.
+    pub(crate) fn compiled_current(&mut self) -> Result<Arc<CompiledProgram>, String> {
+        self.compile_current().map_err(|f| f.message())
+    }
+
     fn compile_current(&mut self) -> Result<Arc<CompiledProgram>, Failure> {
         let jit = match &self.output.jit {
             Some(j) => j.clone(),

@@ -1037,3 +1037,81 @@ fn compressed_textures_are_errors_without_formats() {
         Some(0)
     );
 }
+
+// ---------------------------------------------------------------------------------------
+// Pixel fragments are shaded like those of primitives.
+
+#[test]
+fn pixel_fragments_are_textured_fogged_and_shaded() {
+    let mut c = ctx();
+    // GL_MODULATE by a 1x1 texture of (0.5, 1, 1, 1) at the raster texture coordinates.
+    let t = c.gen_textures(1)[0];
+    c.bind_texture(gl::TEXTURE_2D, t);
+    c.tex_image_2d(
+        gl::TEXTURE_2D,
+        0,
+        gl::RGBA8 as i32,
+        1,
+        1,
+        0,
+        gl::RGBA,
+        gl::UNSIGNED_BYTE,
+        tessera_engine::Pixels::U8(&[128, 255, 255, 255]),
+    );
+    c.tex_parameter_i(gl::TEXTURE_2D, gl::TEXTURE_MIN_FILTER, gl::NEAREST as i32);
+    c.enable(gl::TEXTURE_2D);
+    c.window_pos_2i(0, 0);
+    c.draw_pixels(1, 1, gl::RGBA, gl::UNSIGNED_BYTE, &[200, 100, 50, 255]);
+    // 200/255 * 128/255 -> round(100.39) = 100.
+    let got = px(&c, 0, 0);
+    assert!(
+        got[0].abs_diff(100) <= 1 && got[1..] == [100, 50, 255],
+        "{got:?}"
+    );
+    c.disable(gl::TEXTURE_2D);
+    // Linear fog from 0 to 10 at the raster distance 5 (glWindowPos takes the fog
+    // coordinate under GL_FOG_COORD_SRC = GL_FOG_COORD): half the fog colour.
+    c.enable(gl::FOG);
+    c.fog_i(gl::FOG_MODE, gl::LINEAR as i32);
+    c.fog_f(gl::FOG_START, 0.0);
+    c.fog_f(gl::FOG_END, 10.0);
+    c.fog_fv(gl::FOG_COLOR, &[1.0, 1.0, 1.0, 1.0]);
+    c.fog_i(gl::FOG_COORD_SRC, gl::FOG_COORD as i32);
+    c.fog_coord_f(5.0);
+    c.window_pos_2i(1, 0);
+    assert_eq!(c.get_floatv(gl::CURRENT_RASTER_DISTANCE), [5.0]);
+    c.draw_pixels(1, 1, gl::RGBA, gl::UNSIGNED_BYTE, &[0, 0, 0, 255]);
+    let got = px(&c, 1, 0);
+    // f = (10 - 5) / 10: the colour is 0.5 * black + 0.5 * white, within one step.
+    assert!(got[..3].iter().all(|&v| v.abs_diff(128) <= 1), "{got:?}");
+    c.disable(gl::FOG);
+    // A fragment shader sees the pixel colour as gl_Color, and the bitmap's raster colour.
+    let s = c.create_shader(gl::FRAGMENT_SHADER);
+    c.shader_source(s, &["void main() { gl_FragColor = gl_Color.bgra; }"]);
+    c.compile_shader(s);
+    let p = c.create_program();
+    c.attach_shader(p, s);
+    c.link_program(p);
+    c.use_program(p);
+    c.window_pos_2i(2, 0);
+    c.draw_pixels(1, 1, gl::RGBA, gl::UNSIGNED_BYTE, &[10, 20, 30, 255]);
+    assert_eq!(px(&c, 2, 0), [30, 20, 10, 255]);
+    c.color_4f(1.0, 0.0, 0.0, 1.0);
+    c.window_pos_2i(3, 0);
+    c.bitmap(1, 1, 0.0, 0.0, 0.0, 0.0, &[0x80]);
+    assert_eq!(px(&c, 3, 0), [0, 0, 255, 255]);
+    assert_eq!(c.get_error(), None);
+}
+
+#[test]
+fn draw_pixels_of_a_large_image_is_fast_enough() {
+    // 512x512 through the shaded path: the time is printed, not asserted (the machine is
+    // shared), and the image must read back exactly.
+    let mut c = Context::with_framebuffer(512, 512, true);
+    let img: Vec<u8> = (0..512 * 512 * 4).map(|i| (i * 7 % 251) as u8).collect();
+    c.window_pos_2i(0, 0);
+    let t = std::time::Instant::now();
+    c.draw_pixels(512, 512, gl::RGBA, gl::UNSIGNED_BYTE, &img);
+    println!("512x512 glDrawPixels: {:?}", t.elapsed());
+    assert_eq!(c.read_pixels_rgba8(0, 0, 512, 512), img);
+}
