@@ -16,18 +16,26 @@
 //! - [`fragments`]: pixel rectangles and bitmaps become fragments through the rasterizer: one
 //!   screen-aligned quad over the (zoomed) rectangle, drawn with kernels written here that
 //!   look up each fragment's pixel (the zoom rule of section 3.6.5: the fragment whose centre
-//!   lies in the zoomed pixel's rectangle), so scissor, alpha, stencil and depth tests,
-//!   blending and the write masks are the rasterizer's, exactly as for primitives. Stencil
-//!   rectangles are drawn as one pass per distinct value with the stencil test set to
-//!   replace, the only path by which the rasterizer writes stencil values.
+//!   lies in the zoomed pixel's rectangle) and run the current fragment stage on it
+//!   (fixed-function texturing, colour sum and fog, or the application's shader) with the
+//!   raster position's texture coordinates, secondary colour and distance; scissor, alpha,
+//!   stencil and depth tests, blending and the write masks are the rasterizer's, exactly as
+//!   for primitives. Stencil rectangles are drawn as one pass per distinct value with the
+//!   stencil test set to replace, the only path by which the rasterizer writes stencil
+//!   values.
+//! - [`drawing`]: `glDrawPixels`, `glBitmap`, `glCopyPixels`.
 //! - [`read`]: `glReadPixels` (section 4.3.2).
+//! - [`texcopy`]: `glCopyTexImage`, `glCopyTexSubImage`, `glGetTexImage`, and the compressed
+//!   texture calls (no compressed format is advertised).
 //! - [`accum`]: `glAccum`, `glClearAccum` (section 4.2.4); `GL_RETURN` writes through the
 //!   fragment path with every test off, so that the colour write mask and the scissor apply.
 //!
-//! **Deviation.** Pixel fragments carry their colour and depth to the per-fragment
-//! operations directly: texturing, colour sum, fog and an application's fragment shader are
-//! not applied to them (GL applies them, with the raster position's texture coordinates and
-//! distance). Colour-index mode does not exist, so `GL_CURRENT_RASTER_INDEX` is 1.
+//! **Deviations.** Rectangles are placed at the raster position rounded to integers, as Mesa
+//! places them. Under an application's vertex shader the raster position's colours, texture
+//! coordinates and distance are the shader's outputs only where the fragment shader reads
+//! them (the linker drops the others; the current values are used instead). Colour-index
+//! mode does not exist, so `GL_CURRENT_RASTER_INDEX` is 1 and `GL_COLOR_INDEX` images are
+//! always mapped to RGBA.
 
 pub mod accum;
 pub mod codec;
@@ -138,8 +146,7 @@ impl Context {
     }
 
     /// The queries of this module's state for `glGet*` ([`crate::query`]): `None` for a
-    /// `pname` that is not one of them. Values are floats except the booleans (`Some(Err)`
-    /// never happens; the shape keeps the query table simple).
+    /// `pname` that is not one of them.
     pub(crate) fn pixel_query(&self, pname: GLenum) -> Option<PixelValue> {
         let p = &self.pixel;
         let t = &p.transfer;
