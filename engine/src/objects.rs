@@ -141,6 +141,33 @@ impl Linked {
     }
 }
 
+impl Linked {
+    /// The program's vertex shaders linked with `fragment` in place of its own fragment
+    /// stage, with the current user uniform values: the raster position's executable, which
+    /// must keep vertex outputs the program's fragment stage may not read.
+    pub(crate) fn with_fragment(&self, fragment: Arc<Shader>) -> Result<Executable, String> {
+        let shaders: Vec<Arc<Shader>> = self
+            .user
+            .iter()
+            .filter(|s| s.stage == Stage::Vertex)
+            .cloned()
+            .chain([fragment])
+            .collect();
+        let key = FixedKey {
+            vertex: None,
+            fragment: None,
+        };
+        let none = Missing {
+            vertex: false,
+            fragment: false,
+        };
+        let mut exe = build_executable(&shaders, &key, &self.attrib_bindings, none)?;
+        let shared = shared_user_entries(&self.primary, &exe);
+        copy_user_uniforms(&self.primary, &mut exe, &shared);
+        Ok(exe)
+    }
+}
+
 /// A program object.
 #[derive(Debug, Default)]
 pub(crate) struct ProgramObject {

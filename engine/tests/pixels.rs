@@ -136,12 +136,13 @@ fn lit_raster_colour_is_the_lighting_equation() {
 #[test]
 fn raster_pos_through_a_vertex_shader() {
     let mut c = ctx();
-    let vs = "void main() { gl_Position = vec4(gl_Vertex.xy * 0.5, 0.0, 1.0); \
+    let vs =
+        "uniform vec2 off; void main() { gl_Position = vec4(gl_Vertex.xy * 0.5 + off, 0.0, 1.0); \
               gl_FrontColor = vec4(0.5, 0.25, 1.0, 0.75); gl_TexCoord[1] = vec4(1, 2, 3, 4); \
               gl_FogFragCoord = 7.0; }";
-    // The fragment shader reads every varying checked: the linker drops vertex outputs no
-    // fragment input reads, and the raster position then keeps the current values.
-    let fs = "void main() { gl_FragColor = gl_Color + gl_TexCoord[1] + vec4(gl_FogFragCoord); }";
+    // The fragment shader reads none of the varyings checked but the colour: the raster
+    // position keeps them all the same.
+    let fs = "void main() { gl_FragColor = gl_Color; }";
     let p = {
         let s1 = c.create_shader(gl::VERTEX_SHADER);
         c.shader_source(s1, &[vs]);
@@ -171,6 +172,14 @@ fn raster_pos_through_a_vertex_shader() {
     assert_eq!(
         c.get_floatv(gl::CURRENT_RASTER_TEXTURE_COORDS),
         [1.0, 2.0, 3.0, 4.0]
+    );
+    // A new uniform value moves it: x = (0.5 + 0.25 + 1) * 16.
+    let loc = c.get_uniform_location(p, "off");
+    c.uniform_2f(loc, 0.25, 0.0);
+    c.raster_pos_2f(1.0, -1.0);
+    assert_eq!(
+        c.get_floatv(gl::CURRENT_RASTER_POSITION),
+        [28.0, 8.0, 0.5, 1.0]
     );
     assert_eq!(c.get_error(), None);
 }

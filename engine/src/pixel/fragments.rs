@@ -174,13 +174,14 @@ struct Shaded<'a> {
 }
 
 /// The source of the fragment input fed by vertex output `name` (`gl_FrontColor.x`,
-/// `gl_TexCoord[2].w`, ...).
+/// `gl_TexCoord[2].w`, or for a varying the vertex stage does not write
+/// `gl_TexCoord[2].3 (unwritten)`).
 fn input_source(name: &str, rp: &super::RasterPos) -> InputSource {
     let (base, comp) = name.rsplit_once('.').unwrap_or((name, "x"));
-    let c = match comp {
-        "y" => 1,
-        "z" => 2,
-        "w" => 3,
+    let c = match comp.chars().next() {
+        Some('y' | '1') => 1,
+        Some('z' | '2') => 2,
+        Some('w' | '3') => 3,
         _ => 0,
     };
     match base {

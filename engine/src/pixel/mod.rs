@@ -31,9 +31,7 @@
 //!   fragment path with every test off, so that the colour write mask and the scissor apply.
 //!
 //! **Deviations.** Rectangles are placed at the raster position rounded to integers, as Mesa
-//! places them. Under an application's vertex shader the raster position's colours, texture
-//! coordinates and distance are the shader's outputs only where the fragment shader reads
-//! them (the linker drops the others; the current values are used instead). Colour-index
+//! places them. Colour-index
 //! mode does not exist, so `GL_CURRENT_RASTER_INDEX` is 1 and `GL_COLOR_INDEX` images are
 //! always mapped to RGBA.
 
@@ -67,6 +65,8 @@ pub struct PixelState {
     pub raster: RasterPos,
     /// The accumulation buffer and its clear value.
     pub accum: Accum,
+    /// The raster position's executable under an application's vertex shader (cached).
+    pub shader_raster_pos: Option<raster_pos::ShaderRasterPos>,
 }
 
 impl Default for PixelState {
@@ -77,6 +77,7 @@ impl Default for PixelState {
             maps: PixelMaps::default(),
             raster: RasterPos::default(),
             accum: Accum::default(),
+            shader_raster_pos: None,
         }
     }
 }

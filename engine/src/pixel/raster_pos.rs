@@ -2,10 +2,12 @@
 //! a vertex, `glWindowPos*` sets it in window coordinates.
 //!
 //! `glRasterPos` runs the vertex stage the next draw would use on one vertex, on the
-//! reference interpreter: the current program's vertex shader, or the generated
+//! reference interpreter: the current program's vertex shaders, or the generated
 //! fixed-function stage (lighting, texture matrices and coordinate generation included),
 //! generated with every texture coordinate set and the fog coordinate written because the
-//! raster position keeps them whatever is enabled. Then the point is clip-tested against the
+//! raster position keeps them whatever is enabled. Either is linked with a fragment stage
+//! of its own that reads every built-in varying, since the linker drops vertex outputs no
+//! fragment input reads and the raster position keeps them all. Then the point is clip-tested against the
 //! view volume and the enabled client clip planes, divided and mapped by the viewport and
 //! depth range, like any vertex.
 
@@ -87,7 +89,21 @@ fn slots4(
     Some([v[0], v[1], v[2], v[3]])
 }
 
-/// The fragment shader the raster position's generated vertex stage is linked with: it
+/// The executable that transforms the raster position under an application's vertex
+/// shader, and what it was built from.
+#[derive(Clone, Debug)]
+pub struct ShaderRasterPos {
+    /// The program object.
+    program: u32,
+    /// Its linked primary program (a new link makes a new one).
+    primary: usize,
+    /// Its uniform generation when the values were copied.
+    uniform_gen: u64,
+    /// The program's vertex shaders with [`raster_pos_fragment`].
+    exe: Executable,
+}
+
+/// The fragment shader the raster position's vertex stage is linked with: it
 /// reads every output the raster position keeps, so that the link keeps them all (the linker
 /// drops vertex outputs no fragment input reads). It is never run.
 fn raster_pos_fragment() -> String {
@@ -389,6 +405,57 @@ impl Context {
         Ok(())
     }
 
+    /// Builds (when the program, its link or its uniform values changed) and packs the
+    /// executable of the current program's vertex shaders linked with
+    /// [`raster_pos_fragment`], kept in [`super::PixelState::shader_raster_pos`].
+    fn prepare_shader_raster_pos(&mut self) -> Result<(), GlError> {
+        let cur = self.objects.current;
+        let linked = self
+            .objects
+            .programs
+            .get(&cur)
+            .and_then(|p| p.linked.as_ref())
+            .ok_or(GlError::InvalidOperation)?;
+        let primary = Arc::as_ptr(&linked.primary.program) as usize;
+        let fresh = self.pixel.shader_raster_pos.as_ref().is_some_and(|c| {
+            c.program == cur && c.primary == primary && c.uniform_gen == linked.uniform_gen
+        });
+        if !fresh {
+            let fragment = tessera_glsl::compile(Stage::Fragment, &[&raster_pos_fragment()]);
+            let exe = linked
+                .with_fragment(Arc::new(fragment))
+                .map_err(|_| GlError::InvalidOperation)?;
+            self.pixel.shader_raster_pos = Some(ShaderRasterPos {
+                program: cur,
+                primary,
+                uniform_gen: linked.uniform_gen,
+                exe,
+            });
+        }
+        let Context {
+            transform,
+            lighting,
+            fog,
+            raster,
+            textures,
+            gens,
+            pixel,
+            ..
+        } = self;
+        let mut view = StateView {
+            transform,
+            lighting,
+            fog,
+            raster,
+            units: &textures.fixed,
+            gens,
+        };
+        if let Some(c) = pixel.shader_raster_pos.as_mut() {
+            c.exe.pack(&mut view);
+        }
+        Ok(())
+    }
+
     /// The program [`Context::prepare_fixed_raster_pos`] prepared.
     pub(crate) fn fixed_raster_pos_executable(&self) -> Option<&Executable> {
         self.fixed
@@ -403,8 +470,8 @@ impl Context {
         }
         let shader = self.raster_pos_uses_shader();
         let exe = if shader {
-            self.prepare_draw()?;
-            self.current_executable()
+            self.prepare_shader_raster_pos()?;
+            self.pixel.shader_raster_pos.as_ref().map(|c| &c.exe)
         } else {
             self.prepare_fixed_raster_pos()?;
             self.fixed_raster_pos_executable()
