@@ -19,10 +19,10 @@
 //! or the application's shader, with `gl_Color` the pixel's colour and the other built-in
 //! varyings the raster position's (secondary colour, texture coordinates, fog distance; user
 //! varyings are 0, GL leaves them undefined). The fragment kernel here runs the program's
-//! kernel once per covered lane of each 4x2 block, with constant input planes holding that
-//! lane's values: the inputs are constant over a pixel rectangle except the colour (and the
-//! depth of depth rectangles), and constant planes make every derivative 0, which is GL's
-//! level of detail for them. Stencil rectangles and `glAccum(GL_RETURN)` take no shading.
+//! kernel on each 4x2 block once per image pixel the block's lanes show (once for all of a
+//! bitmap's), with constant input planes holding that pixel's values: the inputs are
+//! constant over a pixel rectangle except the colour (and the depth of depth rectangles),
+//! and constant planes make every derivative 0, which is GL's level of detail for them. Stencil rectangles and `glAccum(GL_RETURN)` take no shading.
 
 use tessera_jit::sample::SamplerTable;
 use tessera_raster::abi::{
@@ -203,8 +203,8 @@ fn input_source(name: &str, rp: &super::RasterPos) -> InputSource {
     }
 }
 
-/// Shades the fragments of a [`PixelRect`] with the program's fragment kernel, one lane at a
-/// time (see the module documentation).
+/// Shades the fragments of a [`PixelRect`] with the program's fragment kernel, one call per
+/// group of lanes with equal inputs (see the module documentation).
 ///
 /// # Safety
 /// `env.derived` points to a live `Shaded` whose `inner` kernel implements the ABI for
@@ -226,15 +226,33 @@ unsafe extern "C" fn shaded_fragment(
             InputSource::Color(_) => Plane::constant(0.0),
         })
         .collect();
+    // The image pixel of each covered lane that makes a fragment.
+    let mut pixel = [usize::MAX; LANES];
+    for (l, p) in pixel.iter_mut().enumerate() {
+        if q.mask & (1 << l) != 0 {
+            let k = r.pixel_of(q.x + (l & 3) as i32, q.y + (l >> 2) as i32);
+            if r.keep.is_none_or(|keep| keep[k]) {
+                *p = k;
+            }
+        }
+    }
+    // Lanes with the same values share a call: all of them when colour and depth are
+    // constant (bitmaps), else those of one image pixel (zoomed rectangles).
+    let uniform = matches!(
+        (&r.color, &r.depth),
+        (PerPixel::Constant(_), PerPixel::Constant(_))
+    );
     let mut alive = 0u32;
+    let mut done = 0u32;
     for l in 0..LANES {
-        if q.mask & (1 << l) == 0 {
+        let k = pixel[l];
+        if k == usize::MAX || done & (1 << l) != 0 {
             continue;
         }
-        let k = r.pixel_of(q.x + (l & 3) as i32, q.y + (l >> 2) as i32);
-        if r.keep.is_some_and(|keep| !keep[k]) {
-            continue;
-        }
+        let group = (l..LANES)
+            .filter(|&m| pixel[m] != usize::MAX && (uniform || pixel[m] == k))
+            .fold(0u32, |g, m| g | 1 << m);
+        done |= group;
         let color = r.color.at(k);
         for (p, i) in planes.iter_mut().zip(&s.inputs) {
             if let InputSource::Color(c) = i {
@@ -255,20 +273,20 @@ unsafe extern "C" fn shaded_fragment(
         let mut one = FragQuad {
             x: q.x,
             y: q.y,
-            mask: 1 << l,
+            mask: group,
             ..FragQuad::default()
         };
         // SAFETY: `inner` implements the ABI for `planes.len()` inputs in `inner_env`,
         // whose pointers outlive the draw; `prim` and `one` live across the call.
         unsafe { (s.inner)(&s.inner_env, tc, &prim, &mut one) };
-        if one.mask & (1 << l) == 0 {
-            continue;
+        let shaded = one.mask & group;
+        alive |= shaded;
+        for m in (0..LANES).filter(|&m| shaded & (1 << m) != 0) {
+            for ch in 0..4 * s.color_outputs.min(MAX_COLOR_OUTPUTS) {
+                q.color[ch][m] = one.color[ch][m];
+            }
+            q.depth[m] = if s.writes_depth { one.depth[m] } else { depth };
         }
-        alive |= 1 << l;
-        for ch in 0..4 * s.color_outputs.min(MAX_COLOR_OUTPUTS) {
-            q.color[ch][l] = one.color[ch][l];
-        }
-        q.depth[l] = if s.writes_depth { one.depth[l] } else { depth };
     }
     q.mask &= alive;
 }
