@@ -1124,3 +1124,159 @@ fn draw_pixels_of_a_large_image_is_fast_enough() {
     println!("512x512 glDrawPixels: {:?}", t.elapsed());
     assert_eq!(c.read_pixels_rgba8(0, 0, 512, 512), img);
 }
+
+// ---------------------------------------------------------------------------------------
+// Robustness.
+
+#[test]
+fn random_pixel_calls_never_panic() {
+    // A fixed-seed xorshift drives every pixel entry point with valid and invalid formats,
+    // types, sizes, pack and unpack state, zoom, transfer and raster positions; the test
+    // passes when nothing panics (results are not checked, errors are drained).
+    let mut s = 0x9e37_79b9_7f4a_7c15u64;
+    let mut next = move || {
+        s ^= s << 13;
+        s ^= s >> 7;
+        s ^= s << 17;
+        s
+    };
+    let formats = [
+        gl::RED,
+        gl::GREEN,
+        gl::BLUE,
+        gl::ALPHA,
+        gl::RGB,
+        gl::BGR,
+        gl::RGBA,
+        gl::BGRA,
+        gl::LUMINANCE,
+        gl::LUMINANCE_ALPHA,
+        gl::COLOR_INDEX,
+        gl::STENCIL_INDEX,
+        gl::DEPTH_COMPONENT,
+        0x1234,
+    ];
+    let types = [
+        gl::BITMAP,
+        gl::UNSIGNED_BYTE,
+        gl::BYTE,
+        gl::UNSIGNED_SHORT,
+        gl::SHORT,
+        gl::UNSIGNED_INT,
+        gl::INT,
+        gl::FLOAT,
+        gl::UNSIGNED_BYTE_3_3_2,
+        gl::UNSIGNED_SHORT_5_6_5_REV,
+        gl::UNSIGNED_SHORT_4_4_4_4,
+        gl::UNSIGNED_INT_8_8_8_8_REV,
+        gl::UNSIGNED_INT_2_10_10_10_REV,
+        0x1234,
+    ];
+    let mut contexts = [
+        ctx(),
+        Context::with_framebuffer(5, 3, false),
+        Context::new(),
+    ];
+    contexts[0].set_accum_bits(16);
+    let data: Vec<u8> = (0..4096).map(|i| (i * 31 % 256) as u8).collect();
+    for _ in 0..20000 {
+        let c = &mut contexts[(next() % 3) as usize];
+        let pick = |v: u64, n: usize| (v % n as u64) as usize;
+        let f = formats[pick(next(), formats.len())];
+        let t = types[pick(next(), types.len())];
+        let w = (next() % 12) as i32 - 1;
+        let h = (next() % 12) as i32 - 1;
+        let x = (next() % 80) as i32 - 40;
+        let y = (next() % 80) as i32 - 40;
+        let len = pick(next(), data.len() + 1);
+        match next() % 14 {
+            0 => c.draw_pixels(w, h, f, t, &data[..len]),
+            1 => {
+                let mut out = vec![0u8; len];
+                c.read_pixels_into(x, y, w, h, f, t, &mut out);
+            }
+            2 => {
+                let _ = c.read_pixels(x, y, w, h, f, t);
+            }
+            3 => c.bitmap(
+                w,
+                h,
+                x as f32 * 0.3,
+                y as f32 * 0.7,
+                1.5,
+                -2.0,
+                &data[..len],
+            ),
+            4 => c.copy_pixels(
+                x,
+                y,
+                w * 3,
+                h * 3,
+                [gl::COLOR, gl::DEPTH, gl::STENCIL, 0][pick(next(), 4)],
+            ),
+            5 => c.pixel_zoom(
+                (next() % 9) as f32 * 0.75 - 3.0,
+                (next() % 9) as f32 * 0.5 - 2.0,
+            ),
+            6 => c.window_pos_3f(
+                x as f32 * 1.3,
+                y as f32 * 0.9,
+                (next() % 5) as f32 * 0.5 - 1.0,
+            ),
+            7 => c.raster_pos_4f(x as f32 * 0.05, y as f32 * 0.05, 0.0, (next() % 3) as f32),
+            8 => {
+                let p = [
+                    gl::PACK_ALIGNMENT,
+                    gl::UNPACK_ALIGNMENT,
+                    gl::PACK_ROW_LENGTH,
+                    gl::UNPACK_ROW_LENGTH,
+                    gl::PACK_SKIP_PIXELS,
+                    gl::UNPACK_SKIP_ROWS,
+                    gl::PACK_SWAP_BYTES,
+                    gl::UNPACK_LSB_FIRST,
+                ][pick(next(), 8)];
+                c.pixel_store_i(p, [1, 2, 4, 8, 0, 3, -1][pick(next(), 7)]);
+            }
+            9 => {
+                let p = [
+                    gl::INDEX_SHIFT,
+                    gl::INDEX_OFFSET,
+                    gl::RED_SCALE,
+                    gl::ALPHA_BIAS,
+                    gl::DEPTH_SCALE,
+                    gl::MAP_COLOR,
+                    gl::MAP_STENCIL,
+                ][pick(next(), 7)];
+                c.pixel_transfer_i(p, [-70, -3, 0, 1, 2, 65][pick(next(), 6)]);
+            }
+            10 => {
+                let m = gl::PIXEL_MAP_I_TO_I + (next() % 11) as u32;
+                let n = [0, 1, 2, 3, 4, 256, 257][pick(next(), 7)];
+                let v: Vec<f32> = (0..n.max(0)).map(|i| i as f32 * 0.37 - 3.0).collect();
+                c.pixel_map_fv(m, n as i32, &v);
+            }
+            11 => c.accum(
+                [gl::ACCUM, gl::LOAD, gl::RETURN, gl::MULT, gl::ADD, 0][pick(next(), 6)],
+                (next() % 7) as f32 * 0.5 - 1.5,
+            ),
+            12 => {
+                let tex = c.gen_textures(1)[0];
+                c.bind_texture(gl::TEXTURE_2D, tex);
+                c.copy_tex_image_2d(
+                    gl::TEXTURE_2D,
+                    (next() % 3) as i32,
+                    gl::RGBA8,
+                    x,
+                    y,
+                    w,
+                    h,
+                    (next() % 2) as i32,
+                );
+                let _ = c.get_tex_image(gl::TEXTURE_2D, 0, f, t);
+                c.copy_tex_sub_image_2d(gl::TEXTURE_2D, 0, x / 10, y / 10, x, y, w, h);
+            }
+            _ => c.rect_i(x, y, w, h),
+        }
+        let _ = c.get_error();
+    }
+}
