@@ -1253,7 +1253,7 @@ fn random_pixel_calls_never_panic() {
                 let m = gl::PIXEL_MAP_I_TO_I + (next() % 11) as u32;
                 let n = [0, 1, 2, 3, 4, 256, 257][pick(next(), 7)];
                 let v: Vec<f32> = (0..n.max(0)).map(|i| i as f32 * 0.37 - 3.0).collect();
-                c.pixel_map_fv(m, n as i32, &v);
+                c.pixel_map_fv(m, n, &v);
             }
             11 => c.accum(
                 [gl::ACCUM, gl::LOAD, gl::RETURN, gl::MULT, gl::ADD, 0][pick(next(), 6)],
