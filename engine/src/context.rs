@@ -51,6 +51,7 @@ pub struct Context {
     pub(crate) output: Output,
     pub(crate) lists: ListState,
     pub(crate) share: ShareGroup,
+    pub(crate) pixel: crate::pixel::PixelState,
 }
 
 impl Default for Context {
@@ -85,6 +86,7 @@ impl Context {
             output: Output::default(),
             lists: ListState::default(),
             share: ShareGroup::default(),
+            pixel: crate::pixel::PixelState::default(),
         }
     }
 
