@@ -61,20 +61,42 @@ static void camera(void)
     glRotatef(25, 1, 0, 0);
 }
 
+/* The floor as explicit triangles: GL leaves the split of a quad into triangles to the
+ * implementation, and with per-vertex spot lighting the diagonal shows. */
 static void floor_quad(void)
 {
-    int i, j;
+    int i, j, k;
     material(0.7f, 0.7f, 0.6f, 10);
-    glBegin(GL_QUADS);
+    glBegin(GL_TRIANGLES);
     glNormal3f(0, 1, 0);
     for (i = -4; i < 4; i++)
         for (j = -4; j < 4; j++) {
-            glVertex3f(i * 0.5f, -1, j * 0.5f);
-            glVertex3f(i * 0.5f, -1, (j + 1) * 0.5f);
-            glVertex3f((i + 1) * 0.5f, -1, (j + 1) * 0.5f);
-            glVertex3f((i + 1) * 0.5f, -1, j * 0.5f);
+            static const int corner[6][2] = {{0, 0}, {0, 1}, {1, 1}, {0, 0}, {1, 1}, {1, 0}};
+            for (k = 0; k < 6; k++)
+                glVertex3f((i + corner[k][0]) * 0.5f, -1, (j + corner[k][1]) * 0.5f);
         }
     glEnd();
+}
+
+/* A wall of quads lit by the directional light alone, with one normal: every vertex gets the
+ * same colour, so any split of the quads gives the same pixels. */
+static void wall(void)
+{
+    int i;
+    glDisable(GL_LIGHT1);
+    glDisable(GL_LIGHT2);
+    material(0.5f, 0.8f, 0.9f, 30);
+    glBegin(GL_QUADS);
+    glNormal3f(0.3f, 0.2f, 0.93f);
+    for (i = 0; i < 4; i++) {
+        glVertex3f(-2.0f + i * 0.5f, -0.2f, -2.5f);
+        glVertex3f(-1.5f + i * 0.5f, -0.2f, -2.5f);
+        glVertex3f(-1.5f + i * 0.5f, 1.2f, -2.5f);
+        glVertex3f(-2.0f + i * 0.5f, 1.2f, -2.5f);
+    }
+    glEnd();
+    glEnable(GL_LIGHT1);
+    glEnable(GL_LIGHT2);
 }
 
 static void torus(void)
@@ -141,6 +163,7 @@ static void lit_scene(const char *name)
     camera();
     lights();
     floor_quad();
+    wall();
     torus();
     cone_and_band();
     glFinish();

@@ -400,8 +400,8 @@ pub fn values(dir: &Path) -> Vec<(String, String)> {
         .collect()
 }
 
-/// An exception to "ours must print what Mesa prints" for the lines whose key starts with a
-/// prefix.
+/// An exception to "ours must print what Mesa prints" for the lines (`key value`) that start
+/// with a prefix.
 #[derive(Clone, Copy, Debug)]
 pub enum Rule {
     /// Ours must print exactly this value (Mesa's may differ), for the reason given.
@@ -410,20 +410,30 @@ pub enum Rule {
     Any(&'static str, &'static str),
     /// Space-separated numbers, each within this absolute difference of Mesa's.
     Within(&'static str, f64),
+    /// Lines only ours prints (Mesa refuses what they are about), for the reason given: left
+    /// out of the comparison, the test checks them itself.
+    OursOnly(&'static str, &'static str),
 }
 
 impl Rule {
     fn prefix(&self) -> &'static str {
         match self {
-            Rule::Ours(p, ..) | Rule::Any(p, _) | Rule::Within(p, _) => p,
+            Rule::Ours(p, ..) | Rule::Any(p, _) | Rule::Within(p, _) | Rule::OursOnly(p, _) => p,
         }
     }
 }
 
 /// Compares the `values.txt` of the two runs line by line under `rules` (the first rule whose
-/// prefix matches a key applies); returns one message per disagreement.
+/// prefix starts a line applies); returns one message per disagreement.
 pub fn compare_values(mesa_dir: &Path, ours_dir: &Path, rules: &[Rule]) -> Vec<String> {
-    let (mesa, ours) = (values(mesa_dir), values(ours_dir));
+    let only_ours = |(k, v): &(String, String)| {
+        let line = format!("{k} {v}");
+        rules
+            .iter()
+            .any(|r| matches!(r, Rule::OursOnly(..)) && line.starts_with(r.prefix()))
+    };
+    let mesa: Vec<_> = values(mesa_dir).into_iter().filter(|l| !only_ours(l)).collect();
+    let ours: Vec<_> = values(ours_dir).into_iter().filter(|l| !only_ours(l)).collect();
     let mut failures = Vec::new();
     if mesa.is_empty() {
         failures.push("Mesa's run wrote no values".to_string());
@@ -441,9 +451,10 @@ pub fn compare_values(mesa_dir: &Path, ours_dir: &Path, rules: &[Rule]) -> Vec<S
             ));
             break;
         }
-        let rule = rules.iter().find(|r| mk.starts_with(r.prefix()));
+        let line = format!("{mk} {mv}");
+        let rule = rules.iter().find(|r| line.starts_with(r.prefix()));
         let ok_value = match rule {
-            None => mv == ov,
+            None | Some(Rule::OursOnly(..)) => mv == ov,
             Some(Rule::Ours(_, want, _)) => ov == want,
             Some(Rule::Any(..)) => true,
             Some(Rule::Within(_, tol)) => numbers_within(mv, ov, *tol),
