@@ -518,6 +518,7 @@ fn robustness_run(bin: &Path, lib: Lib, seed: u64, calls: u32) -> Result<std::pa
         }
     };
     if status.success() {
+        support::check_library(&dir, lib);
         return Ok(dir);
     }
     let last = std::fs::read_to_string(dir.join("errors.txt"))

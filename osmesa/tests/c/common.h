@@ -39,6 +39,28 @@ static void die(const char *fmt, ...)
     exit(2);
 }
 
+/* Writes the path of the libOSMesa this process loaded to library.txt, so that the test can
+ * check that each run used the library it meant (LD_LIBRARY_PATH did its work). */
+static void record_library(void)
+{
+    char line[4608], path[4096];
+    FILE *maps = fopen("/proc/self/maps", "r"), *out;
+    snprintf(path, sizeof path, "%s/library.txt", g_out_dir);
+    out = fopen(path, "w");
+    if (!out)
+        die("cannot write %s", path);
+    while (maps && fgets(line, sizeof line, maps)) {
+        char *slash = strchr(line, '/');
+        if (slash && strstr(slash, "libOSMesa")) {
+            fputs(slash, out);
+            break;
+        }
+    }
+    if (maps)
+        fclose(maps);
+    fclose(out);
+}
+
 /* argv[1] is the output directory; values.txt is opened there. */
 static void start(int argc, char **argv)
 {
@@ -46,6 +68,7 @@ static void start(int argc, char **argv)
     if (argc < 2)
         die("usage: %s OUT_DIR [ARGS...]", argv[0]);
     g_out_dir = argv[1];
+    record_library();
     snprintf(path, sizeof path, "%s/values.txt", g_out_dir);
     g_values = fopen(path, "w");
     if (!g_values)

@@ -234,6 +234,26 @@ pub fn describe_exit(out: &Output) -> String {
     }
 }
 
+/// Checks the `library.txt` a run wrote (the libOSMesa it had mapped): Mesa's file for
+/// [`Lib::Mesa`], ours for [`Lib::Ours`]; otherwise the comparison would prove nothing.
+pub fn check_library(dir: &Path, lib: Lib) {
+    let setup = setup().expect("setup() succeeded before");
+    let text = std::fs::read_to_string(dir.join("library.txt")).unwrap_or_default();
+    let mapped = std::fs::canonicalize(text.trim()).unwrap_or_else(|_| PathBuf::from(text.trim()));
+    let want = match lib {
+        Lib::Mesa => std::fs::canonicalize(MESA_LIB).unwrap_or_else(|_| MESA_LIB.into()),
+        Lib::Ours => std::fs::canonicalize(&setup.ours_lib).unwrap_or_else(|_| setup.ours_lib.clone()),
+    };
+    assert_eq!(
+        mapped,
+        want,
+        "the {} run loaded {:?}, not {}",
+        lib.name(),
+        text.trim(),
+        want.display()
+    );
+}
+
 /// Runs `bin OUT_DIR args...` against `lib`; panics with its output when it does not exit 0.
 pub fn run(bin: &Path, test: &str, lib: Lib, args: &[&std::ffi::OsStr]) -> PathBuf {
     let dir = out_dir(test, lib);
@@ -252,6 +272,7 @@ pub fn run(bin: &Path, test: &str, lib: Lib, args: &[&std::ffi::OsStr]) -> PathB
         String::from_utf8_lossy(&out.stdout),
         String::from_utf8_lossy(&out.stderr)
     );
+    check_library(&dir, lib);
     dir
 }
 
