@@ -132,6 +132,7 @@ int main(int argc, char **argv)
         glGetIntegerv(GL_ALPHA_BITS, &bits[3]);
         value("create_context_bits", "depth %d stencil %d red %d alpha %d", bits[0], bits[1],
               bits[2], bits[3]);
+        check_error("glGetIntegerv of the bit depths");
     }
     integers("integers_default");
     depth_scene();
@@ -159,6 +160,7 @@ int main(int argc, char **argv)
               OSMesaMakeCurrent(nodepth, buf2, GL_UNSIGNED_BYTE, W, H));
         glGetIntegerv(GL_DEPTH_BITS, &bpv);
         value("no_depth_bits", "%d", bpv);
+        check_error("glGetIntegerv(GL_DEPTH_BITS)");
         value("no_depth_get_depth_buffer", "%d", OSMesaGetDepthBuffer(nodepth, &w, &h, &bpv, &d));
         value("no_depth_pointer_is_null", "%d", d == NULL);
     }

@@ -92,13 +92,14 @@ int main(int argc, char **argv)
           buffer_param(GL_ARRAY_BUFFER, GL_BUFFER_USAGE),
           buffer_param(GL_ARRAY_BUFFER, GL_BUFFER_ACCESS),
           buffer_param(GL_ARRAY_BUFFER, GL_BUFFER_MAPPED));
+    check_error("glGetBufferParameteriv");
     glEnableClientState(GL_VERTEX_ARRAY);
     glEnableClientState(GL_COLOR_ARRAY);
     glVertexPointer(3, GL_FLOAT, FLOATS * 4, (const void *)0);
     glColorPointer(4, GL_FLOAT, FLOATS * 4, (const void *)(3 * 4));
     glGetIntegerv(GL_VERTEX_ARRAY_BUFFER_BINDING, &bound);
     value("vertex_array_buffer_binding_is_buffer", "%d", bound == (GLint)bufs[0]);
-    check_error("array buffer");
+    check_error("glGetIntegerv(GL_VERTEX_ARRAY_BUFFER_BINDING)");
 
     /* Indices of each type: the element buffer holds the three index arrays back to back. */
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, bufs[1]);
@@ -125,6 +126,7 @@ int main(int argc, char **argv)
     /* glMapBuffer: darken every colour to a quarter, then unmap and draw. */
     mapped = glMapBuffer(GL_ARRAY_BUFFER, GL_READ_WRITE);
     value("mapped_pointer", "%d", mapped != NULL);
+    check_error("glMapBuffer");
     value("mapped_while_mapped", "%d access 0x%04x", buffer_param(GL_ARRAY_BUFFER, GL_BUFFER_MAPPED),
           buffer_param(GL_ARRAY_BUFFER, GL_BUFFER_ACCESS));
     if (mapped) {
