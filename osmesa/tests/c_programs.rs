@@ -98,7 +98,15 @@ fn vbos_with_draw_elements() {
     failures.extend(compare_images(
         &mesa,
         &ours,
-        &["uint", "ushort", "ubyte", "uint_offset", "range", "after_map", "two_buffers"],
+        &[
+            "uint",
+            "ushort",
+            "ubyte",
+            "uint_offset",
+            "range",
+            "after_map",
+            "two_buffers",
+        ],
         Tolerance(&[(1, 184), (2, 0)]),
     ));
     assert_none("vbo", &failures);
@@ -238,7 +246,11 @@ fn check_buffer(
     step: f64,
 ) -> Result<f64, String> {
     if bytes.len() != l.total {
-        return Err(format!("{name}: {} bytes, expected {}", bytes.len(), l.total));
+        return Err(format!(
+            "{name}: {} bytes, expected {}",
+            bytes.len(),
+            l.total
+        ));
     }
     let row_bytes = l.width * l.bpp;
     for (i, &b) in bytes.iter().enumerate() {
@@ -300,9 +312,8 @@ fn every_buffer_format_and_type() {
             ),
         ],
     );
-    let read = |dir: &Path, name: &str| {
-        std::fs::read(dir.join(format!("{name}.raw"))).unwrap_or_default()
-    };
+    let read =
+        |dir: &Path, name: &str| std::fs::read(dir.join(format!("{name}.raw"))).unwrap_or_default();
     let mesa_layouts = layouts(&mesa);
     let reference = |ty: &str, variant: &str| -> Option<Vec<Vec<f64>>> {
         let name = match ty {
@@ -324,8 +335,15 @@ fn every_buffer_format_and_type() {
                 failures.push(format!("{name}: no Mesa RGBA reference"));
                 continue;
             };
-            let step = if format == "rgb_565" { 1.0 / 31.0 } else { 1.0 / 255.0 };
-            match (check_buffer(&name, &l, &read(dir, &name), &rgba, order, step), lib) {
+            let step = if format == "rgb_565" {
+                1.0 / 31.0
+            } else {
+                1.0 / 255.0
+            };
+            match (
+                check_buffer(&name, &l, &read(dir, &name), &rgba, order, step),
+                lib,
+            ) {
                 (Ok(d), Lib::Ours) => {
                     checked += 1;
                     largest = largest.max(d);
@@ -391,7 +409,11 @@ fn gl_strings_and_get_proc_address() {
         &ours,
         &[
             Rule::Any("gl_version", "checked below"),
-            Rule::Ours("gl_shading_language_version", "1.20", "GLSL 1.20 is GL 2.1's"),
+            Rule::Ours(
+                "gl_shading_language_version",
+                "1.20",
+                "GLSL 1.20 is GL 2.1's",
+            ),
             Rule::Any("gl_vendor", implementation),
             Rule::Any("gl_renderer", implementation),
             Rule::Any("gl_extensions", "ours lists what the engine does"),
@@ -402,7 +424,12 @@ fn gl_strings_and_get_proc_address() {
         ],
     );
     let values = support::values(&ours);
-    let get = |key: &str| values.iter().find(|(k, _)| k == key).map(|(_, v)| v.as_str());
+    let get = |key: &str| {
+        values
+            .iter()
+            .find(|(k, _)| k == key)
+            .map(|(_, v)| v.as_str())
+    };
     match get("gl_version") {
         Some(v) if v.starts_with("2.1 ") => {}
         v => failures.push(format!("GL_VERSION {v:?} does not start with \"2.1 \"")),
@@ -430,10 +457,9 @@ fn exported_symbols_are_exactly_the_list() {
         Ok(o) if o.status.success() => o,
         _ => return support::missing::<()>("nm (binutils) is missing").unwrap_or(()),
     };
-    let listed = std::fs::read_to_string(
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("symbols/exports.txt"),
-    )
-    .expect("symbols/exports.txt");
+    let listed =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("symbols/exports.txt"))
+            .expect("symbols/exports.txt");
     let want: std::collections::BTreeSet<&str> = listed.lines().filter(|l| !l.is_empty()).collect();
     let text = String::from_utf8_lossy(&out.stdout);
     let mut got = std::collections::BTreeSet::new();
@@ -490,7 +516,12 @@ fn eight_threads_at_once_match_one_by_one() {
 /// Runs the robustness program once in a child process (so that a crash is a reported
 /// failure, not the end of the test run) with a time limit; `Err` describes a crash, a hang
 /// or a failed exit.
-fn robustness_run(bin: &Path, lib: Lib, seed: u64, calls: u32) -> Result<std::path::PathBuf, String> {
+fn robustness_run(
+    bin: &Path,
+    lib: Lib,
+    seed: u64,
+    calls: u32,
+) -> Result<std::path::PathBuf, String> {
     use std::process::{Command, Stdio};
     use std::time::{Duration, Instant};
     let dir = support::out_dir(&format!("robustness/seed{seed}"), lib);
@@ -512,7 +543,9 @@ fn robustness_run(bin: &Path, lib: Lib, seed: u64, calls: u32) -> Result<std::pa
             Ok(None) => {
                 let _ = child.kill();
                 let _ = child.wait();
-                return Err(format!("seed {seed}: still running after 60 s (a hang); killed"));
+                return Err(format!(
+                    "seed {seed}: still running after 60 s (a hang); killed"
+                ));
             }
             Err(e) => return Err(format!("seed {seed}: waiting: {e}")),
         }
@@ -566,8 +599,14 @@ fn random_call_sequences_do_not_break_the_library() {
         want.iter()
             .filter(|(k, v)| !got.iter().any(|(gk, gv)| gk == k && gv == v))
             .map(|(k, v)| {
-                let found = got.iter().find(|(gk, _)| gk == k).map(|(_, gv)| gv.as_str());
-                format!("seed {seed} ({}): {k} is {found:?}, expected {v}", lib.name())
+                let found = got
+                    .iter()
+                    .find(|(gk, _)| gk == k)
+                    .map(|(_, gv)| gv.as_str());
+                format!(
+                    "seed {seed} ({}): {k} is {found:?}, expected {v}",
+                    lib.name()
+                )
             })
             .collect()
     };
@@ -582,7 +621,8 @@ fn random_call_sequences_do_not_break_the_library() {
         match robustness_run(&bin, Lib::Ours, seed, CALLS) {
             Ok(ours) => {
                 failures.extend(check(&ours, seed, Lib::Ours));
-                let read = |d: &Path| std::fs::read_to_string(d.join("errors.txt")).unwrap_or_default();
+                let read =
+                    |d: &Path| std::fs::read_to_string(d.join("errors.txt")).unwrap_or_default();
                 let (m, o) = (read(&mesa), read(&ours));
                 disagreements.extend(
                     m.lines()

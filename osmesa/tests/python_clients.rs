@@ -13,7 +13,9 @@ use support::{assert_none, compare_images, compare_values, Lib, Rule, Tolerance}
 const SYSTEM_PYTHON: &str = "/usr/bin/python3";
 
 fn script(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/py").join(name)
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/py")
+        .join(name)
 }
 
 /// Runs `python script OUT_DIR` against `lib` with `env`; returns the output directory and
@@ -105,7 +107,10 @@ fn mujoco_python() -> Option<PathBuf> {
         return Some(python);
     }
     if let Ok(why) = std::fs::read_to_string(base.join("unavailable")) {
-        println!("skipped: PyPI mujoco could not be installed here: {}", why.trim());
+        println!(
+            "skipped: PyPI mujoco could not be installed here: {}",
+            why.trim()
+        );
         return None;
     }
     support::missing(&format!(
@@ -152,8 +157,18 @@ fn mujoco_renders_rgb_and_depth_expected_to_fail_without_fbos() {
             // Flipped: RGB within the scene tolerance of docs/testing.md (MuJoCo's shading is
             // fixed-function-like per-pixel lighting), depth within one grey step.
             let mut failures = compare_values(&mesa, &ours, &[Rule::Within("depth_centre", 1e-3)]);
-            failures.extend(compare_images(&mesa, &ours, &["rgb"], Tolerance(&[(1, 100), (2, 8)])));
-            failures.extend(compare_images(&mesa, &ours, &["depth"], Tolerance(&[(1, 8)])));
+            failures.extend(compare_images(
+                &mesa,
+                &ours,
+                &["rgb"],
+                Tolerance(&[(1, 100), (2, 8)]),
+            ));
+            failures.extend(compare_images(
+                &mesa,
+                &ours,
+                &["depth"],
+                Tolerance(&[(1, 8)]),
+            ));
             panic!(
                 "MuJoCo now renders with ours (an unexpected pass): flip this test from \
                  expected-failure to a comparison with Mesa's images. Comparison now: {failures:?}"

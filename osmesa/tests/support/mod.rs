@@ -242,7 +242,9 @@ pub fn check_library(dir: &Path, lib: Lib) {
     let mapped = std::fs::canonicalize(text.trim()).unwrap_or_else(|_| PathBuf::from(text.trim()));
     let want = match lib {
         Lib::Mesa => std::fs::canonicalize(MESA_LIB).unwrap_or_else(|_| MESA_LIB.into()),
-        Lib::Ours => std::fs::canonicalize(&setup.ours_lib).unwrap_or_else(|_| setup.ours_lib.clone()),
+        Lib::Ours => {
+            std::fs::canonicalize(&setup.ours_lib).unwrap_or_else(|_| setup.ours_lib.clone())
+        }
     };
     assert_eq!(
         mapped,
@@ -366,7 +368,12 @@ pub fn diff_images(mesa: &Image, ours: &Image, tol: Tolerance) -> Result<Differe
         .zip(ours.data.chunks_exact(4))
         .enumerate()
     {
-        let d = m.iter().zip(o).map(|(a, b)| a.abs_diff(*b)).max().unwrap_or(0);
+        let d = m
+            .iter()
+            .zip(o)
+            .map(|(a, b)| a.abs_diff(*b))
+            .max()
+            .unwrap_or(0);
         if d > largest {
             largest = d;
             at = (i % mesa.width, i / mesa.width);
@@ -391,7 +398,12 @@ pub fn diff_images(mesa: &Image, ours: &Image, tol: Tolerance) -> Result<Differe
 
 /// Compares `NAME.pam` of the two runs, printing the largest difference; `Err` names the
 /// image and what went over.
-pub fn compare_images(mesa_dir: &Path, ours_dir: &Path, names: &[&str], tol: Tolerance) -> Vec<String> {
+pub fn compare_images(
+    mesa_dir: &Path,
+    ours_dir: &Path,
+    names: &[&str],
+    tol: Tolerance,
+) -> Vec<String> {
     let mut failures = Vec::new();
     for name in names {
         let file = format!("{name}.pam");
@@ -453,8 +465,14 @@ pub fn compare_values(mesa_dir: &Path, ours_dir: &Path, rules: &[Rule]) -> Vec<S
             .iter()
             .any(|r| matches!(r, Rule::OursOnly(..)) && line.starts_with(r.prefix()))
     };
-    let mesa: Vec<_> = values(mesa_dir).into_iter().filter(|l| !only_ours(l)).collect();
-    let ours: Vec<_> = values(ours_dir).into_iter().filter(|l| !only_ours(l)).collect();
+    let mesa: Vec<_> = values(mesa_dir)
+        .into_iter()
+        .filter(|l| !only_ours(l))
+        .collect();
+    let ours: Vec<_> = values(ours_dir)
+        .into_iter()
+        .filter(|l| !only_ours(l))
+        .collect();
     let mut failures = Vec::new();
     if mesa.is_empty() {
         failures.push("Mesa's run wrote no values".to_string());
@@ -493,11 +511,12 @@ pub fn compare_values(mesa_dir: &Path, ours_dir: &Path, rules: &[Rule]) -> Vec<S
 }
 
 fn numbers_within(a: &str, b: &str, tol: f64) -> bool {
-    let parse = |s: &str| -> Option<Vec<f64>> {
-        s.split_whitespace().map(|w| w.parse().ok()).collect()
-    };
+    let parse =
+        |s: &str| -> Option<Vec<f64>> { s.split_whitespace().map(|w| w.parse().ok()).collect() };
     match (parse(a), parse(b)) {
-        (Some(x), Some(y)) => x.len() == y.len() && x.iter().zip(&y).all(|(p, q)| (p - q).abs() <= tol),
+        (Some(x), Some(y)) => {
+            x.len() == y.len() && x.iter().zip(&y).all(|(p, q)| (p - q).abs() <= tol)
+        }
         _ => a == b,
     }
 }
@@ -512,10 +531,6 @@ pub fn assert_none(test: &str, failures: &[String]) {
         let _ = writeln!(msg, "  {f}");
     }
     let setup = setup().expect("setup() succeeded before");
-    let _ = write!(
-        msg,
-        "outputs: {}",
-        setup.work.join(test).display()
-    );
+    let _ = write!(msg, "outputs: {}", setup.work.join(test).display());
     panic!("{msg}");
 }
