@@ -611,7 +611,7 @@ fn random_call_sequences_do_not_break_the_library() {
             .collect()
     };
     let mut failures = Vec::new();
-    let mut disagreements = Vec::new();
+    let mut disagreements = std::collections::BTreeMap::new();
     for seed in 1..=6 {
         let mesa = match robustness_run(&bin, Lib::Mesa, seed, CALLS) {
             Ok(d) => d,
@@ -624,12 +624,18 @@ fn random_call_sequences_do_not_break_the_library() {
                 let read =
                     |d: &Path| std::fs::read_to_string(d.join("errors.txt")).unwrap_or_default();
                 let (m, o) = (read(&mesa), read(&ours));
-                disagreements.extend(
-                    m.lines()
-                        .zip(o.lines())
-                        .filter(|(a, b)| a != b)
-                        .map(|(a, b)| format!("seed {seed}: Mesa `{a}`, ours `{b}`")),
-                );
+                for (a, b) in m.lines().zip(o.lines()).filter(|(a, b)| a != b) {
+                    // "index function error": grouped by function and the two errors.
+                    let (fa, fb): (Vec<&str>, Vec<&str>) =
+                        (a.split(' ').collect(), b.split(' ').collect());
+                    let key = format!(
+                        "{}: Mesa {}, ours {}",
+                        fa.get(1).unwrap_or(&"?"),
+                        fa.get(2).unwrap_or(&"?"),
+                        fb.get(2).unwrap_or(&"?")
+                    );
+                    *disagreements.entry(key).or_insert(0usize) += 1;
+                }
             }
             Err(e) => failures.push(e),
         }
@@ -640,13 +646,15 @@ fn random_call_sequences_do_not_break_the_library() {
             Err(e) => failures.push(e),
         }
     }
+    let mut groups: Vec<(usize, String)> = disagreements.into_iter().map(|(k, n)| (n, k)).collect();
+    groups.sort_by(|a, b| b.cmp(a));
     println!(
-        "{} of {} calls got another GL error than Mesa's; the first 30:",
-        disagreements.len(),
+        "{} of {} calls got another GL error than Mesa's; the largest groups:",
+        groups.iter().map(|g| g.0).sum::<usize>(),
         6 * CALLS
     );
-    for d in disagreements.iter().take(30) {
-        println!("  {d}");
+    for (n, k) in groups.iter().take(25) {
+        println!("  {n:5}  {k}");
     }
     assert_none("robustness", &failures);
 }

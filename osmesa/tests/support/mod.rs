@@ -16,8 +16,12 @@
 //!
 //! A missing tool (cc, Mesa's library or headers, python3 and its modules) skips the test with
 //! a message saying what is missing; under `CI=true`, where `.ci/run` installs them, it fails.
-//! `TESSERA_OSMESA_LIB=/path/libOSMesa.so.8` tests that library instead of ours (pointing it at
-//! Mesa's checks the test programs themselves: every comparison must then be exact).
+//! `TESSERA_OSMESA_LIB=/path/libOSMesa.so.8` tests that library instead of ours. Pointed at
+//! Mesa's own, it checks the test programs themselves: every comparison is then exact, except
+//! where a test expects ours to differ from Mesa (a 2.1 version, OSMESA_BGR, the refusals).
+//!
+//! `cargo test` builds and links the cdylib (`target/release/libOSMesa.so`) before it runs the
+//! tests; only when that file is missing does [`setup`] run `cargo build -p tessera-osmesa`.
 
 // Each test binary uses a part of this module.
 #![allow(dead_code)]
