@@ -658,3 +658,38 @@ fn random_call_sequences_do_not_break_the_library() {
     }
     assert_none("robustness", &failures);
 }
+
+/// Program 12: the legacy GL of batch renderers linked against libOSMesa (gfsview-batch,
+/// wb_command; gl2ps's EPS export uses feedback mode): display lists, feedback, polygon modes
+/// and offset, line stipple, the attribute stack, glDrawPixels/glBitmap/glCopyPixels, 1D and 3D
+/// textures, fog, clip planes, stencil. Rectangles, pixel rectangles and nearest texels on
+/// pixel edges are exact in both; fog and colours interpolate (one rounding step). Lines and
+/// points (GL_LINE/GL_POINT polygon modes, the stipple) may rasterize differently within GL's
+/// rules: 64 pixels beyond 2/255 in that image. Feedback values, raster positions, list
+/// queries and errors exactly.
+#[test]
+fn legacy_gl_of_batch_renderers() {
+    let Some((mesa, ours)) = both("legacy", &[]) else {
+        return;
+    };
+    let mut failures = compare_values(&mesa, &ours, &[]);
+    failures.extend(compare_images(
+        &mesa,
+        &ours,
+        &[
+            "list_compile_and_execute",
+            "list_call",
+            "draw_pixels_bitmap_copy",
+            "textures_1d_3d",
+            "fog_clip_stencil",
+        ],
+        Tolerance(&[(1, 0)]),
+    ));
+    failures.extend(compare_images(
+        &mesa,
+        &ours,
+        &["polygon_mode_offset_stipple"],
+        Tolerance(&[(2, 64)]),
+    ));
+    assert_none("legacy", &failures);
+}
