@@ -20,6 +20,10 @@ run-tessera: tutorial_setup $(TESSERA_LIB)
 	ln -sf $(abspath $(TESSERA_LIB)) $(LIBDIR)/libOSMesa.so.8
 	LD_LIBRARY_PATH=$(abspath $(LIBDIR)) ./tutorial_setup $(ROOT)/shaders/tutorial toon-tessera.ppm
 
+$(TESSERA_LIB):
+	@echo "$@ is missing: run cargo build --release -p tessera-osmesa at the repository root" >&2
+	@false
+
 clean:
 	rm -f tutorial_setup toon-mesa.ppm toon-tessera.ppm
 
