@@ -106,6 +106,38 @@ static void attribs(void)
         OSMesaDestroyContext(c);
 }
 
+/* OSMesaColorClamp(GL_FALSE) on a float buffer: fragment colours reach the buffer unclamped,
+ * as GL_CLAMP_FRAGMENT_COLOR_ARB = FALSE does; GL_TRUE (the default) clamps to [0, 1]. */
+static void color_clamp(void)
+{
+    float *buf = calloc(4 * 4, 4 * sizeof(float));
+    OSMesaContext c = OSMesaCreateContextExt(OSMESA_RGBA, 0, 0, 0, NULL);
+    GLuint p;
+    int clamp;
+    if (!buf || !c || !OSMesaMakeCurrent(c, buf, GL_FLOAT, 4, 4))
+        die("float context failed");
+    p = build_program("clamp", "void main() { gl_Position = ftransform(); }",
+                      "void main() { gl_FragColor = vec4(2.0, -1.0, 0.25, 1.5); }");
+    glUseProgram(p);
+    for (clamp = 1; clamp >= 0; clamp--) {
+        char key[32];
+        OSMesaColorClamp((GLboolean)clamp);
+        glBegin(GL_QUADS);
+        glVertex2f(-1, -1);
+        glVertex2f(1, -1);
+        glVertex2f(1, 1);
+        glVertex2f(-1, 1);
+        glEnd();
+        glFinish();
+        snprintf(key, sizeof key, "color_clamp_%d", clamp);
+        value(key, "%g %g %g %g", buf[0], buf[1], buf[2], buf[3]);
+    }
+    check_error("OSMesaColorClamp");
+    OSMesaMakeCurrent(NULL, NULL, 0, 0, 0);
+    OSMesaDestroyContext(c);
+    free(buf);
+}
+
 int main(int argc, char **argv)
 {
     unsigned char *buf = calloc(W * H, 4), *buf2 = calloc(W * H, 4);
@@ -177,6 +209,7 @@ int main(int argc, char **argv)
         value("shared_texture_visible", "%d", glIsTexture(tex));
     }
     attribs();
+    color_clamp();
     OSMesaMakeCurrent(NULL, NULL, 0, 0, 0);
     if (shared)
         OSMesaDestroyContext(shared);
