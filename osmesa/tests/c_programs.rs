@@ -693,3 +693,47 @@ fn legacy_gl_of_batch_renderers() {
     ));
     assert_none("legacy", &failures);
 }
+
+/// Program 13: a client that calls every GL function through OSMesaGetProcAddress (GLFW's
+/// OSMesa backend and glad-style loaders do), drawing four tutorial scenes at 128x128. The
+/// binary must import no `gl*` symbol (checked with `nm -u`), so the pointers are what is
+/// tested. Images: the scene tolerance of `docs/testing.md` scaled to 128x128 (25 pixels
+/// beyond 1/255, 2 beyond 2/255 for a toon band threshold or a silhouette).
+#[test]
+fn a_client_that_loads_every_function_by_proc_address() {
+    let dir = shader_dir();
+    let Some(bin) = compile("proc_loader") else {
+        return;
+    };
+    let imports: Vec<String> = match std::process::Command::new("nm")
+        .arg("-u")
+        .arg(&bin)
+        .output()
+    {
+        Ok(out) if out.status.success() => String::from_utf8_lossy(&out.stdout)
+            .lines()
+            .filter_map(|l| l.split_whitespace().last().map(str::to_string))
+            .filter(|n| n.starts_with("gl"))
+            .collect(),
+        _ => return support::missing::<()>("nm (binutils) is missing").unwrap_or(()),
+    };
+    assert!(
+        imports.is_empty(),
+        "proc_loader imports {imports:?} directly: the test would not go through the pointers"
+    );
+    let mesa = run(&bin, "proc_loader", Lib::Mesa, &[dir.as_os_str()]);
+    let ours = run(&bin, "proc_loader", Lib::Ours, &[dir.as_os_str()]);
+    let mut failures = compare_values(&mesa, &ours, &[]);
+    failures.extend(compare_images(
+        &mesa,
+        &ours,
+        &[
+            "toon3",
+            "dirlight_pixel",
+            "texture_modulate",
+            "multitex_add",
+        ],
+        Tolerance(&[(1, 25), (2, 2)]),
+    ));
+    assert_none("proc_loader", &failures);
+}
