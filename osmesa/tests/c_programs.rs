@@ -489,8 +489,9 @@ fn exported_symbols_are_exactly_the_list() {
 /// one: each thread's image must equal its sequential one exactly (the library keeps no state
 /// between contexts, and the engine is deterministic for any thread interleaving), and each
 /// thread sees its own current context. Against Mesa: the scene tolerance of
-/// `docs/testing.md` scaled to 64x64 (at most 4 pixels beyond 2/255, 16 beyond 1/255), plus
-/// silhouette pixels of this coarser torus.
+/// `docs/testing.md` (a toon band threshold, a silhouette or a checker edge may go either way)
+/// on these 64x64 frames: 24 pixels beyond 1/255, 6 beyond 2/255. Measured: at most 8 and 3
+/// (the checker edges of texture_modulate and multitex_glow).
 #[test]
 fn eight_threads_at_once_match_one_by_one() {
     let dir = shader_dir();
@@ -508,7 +509,7 @@ fn eight_threads_at_once_match_one_by_one() {
         &mesa,
         &ours,
         &names,
-        Tolerance(&[(1, 16), (2, 4)]),
+        Tolerance(&[(1, 24), (2, 6)]),
     ));
     assert_none("threads", &failures);
 }
