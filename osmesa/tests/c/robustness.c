@@ -120,7 +120,7 @@ static void client_arrays(void)
 /* One random call; returns its name. */
 static const char *call(void)
 {
-    switch (below(64)) {
+    switch (below(80)) {
     case 0: glEnable(e_()); return "glEnable";
     case 1: glDisable(e_()); return "glDisable";
     case 2: glBegin(e_()); return "glBegin";
@@ -206,6 +206,33 @@ static const char *call(void)
     case 60: glCallList(n_()); return "glCallList";
     case 61: glActiveTexture(e_()); return "glActiveTexture";
     case 62: glGetShaderiv(n_(), e_(), (GLint *)g_out); return "glGetShaderiv";
+    case 63: glLightfv(e_(), e_(), (const GLfloat *)g_in); return "glLightfv";
+    case 64: glMaterialfv(e_(), e_(), (const GLfloat *)g_in); return "glMaterialfv";
+    case 65: glGetLightfv(e_(), e_(), (GLfloat *)g_out); return "glGetLightfv";
+    case 66: glFogf(e_(), f_()); return "glFogf";
+    case 67: glStencilFunc(e_(), i_(), (GLuint)i_()); return "glStencilFunc";
+    case 68: glStencilOp(e_(), e_(), e_()); return "glStencilOp";
+    case 69: {
+        const GLdouble plane[4] = {f_(), f_(), f_(), f_()};
+        glClipPlane(e_(), plane);
+        return "glClipPlane";
+    }
+    case 70: glDepthRange(f_(), f_()); return "glDepthRange";
+    case 71: glPolygonOffset(f_(), f_()); return "glPolygonOffset";
+    case 72: glColorMask((GLboolean)below(2), (GLboolean)below(2), (GLboolean)below(2), 1); return "glColorMask";
+    case 73: glDeleteShader(n_()); return "glDeleteShader";
+    case 74: glDeleteProgram(n_()); return "glDeleteProgram";
+    case 75: glDetachShader(n_(), n_()); return "glDetachShader";
+    case 76: glGetUniformLocation(n_(), below(2) ? "u[1]" : "f"); return "glGetUniformLocation";
+    case 77: {
+        GLint size = 0;
+        GLenum type = 0;
+        glGetActiveUniform(n_(), (GLuint)PICK(NAMES), s_(), NULL, &size, &type, (GLchar *)g_out);
+        return "glGetActiveUniform";
+    }
+    case 78:
+        glCopyTexSubImage2D(e_(), below(3) ? 0 : s_(), s_(), s_(), s_(), s_(), s_(), s_());
+        return "glCopyTexSubImage2D";
     default: {
         GLsizei len = 0;
         glGetProgramInfoLog(n_(), s_(), &len, (GLchar *)g_out);
