@@ -515,8 +515,8 @@ fn eight_threads_at_once_match_one_by_one() {
 }
 
 /// Runs the robustness program once in a child process (so that a crash is a reported
-/// failure, not the end of the test run) with a time limit; `Err` describes a crash, a hang
-/// or a failed exit.
+/// failure, not the end of the test run) with a time limit; `Err` describes a crash, a hang,
+/// a failed exit or a panic our library caught.
 fn robustness_run(
     bin: &Path,
     lib: Lib,
@@ -553,6 +553,16 @@ fn robustness_run(
     };
     if status.success() {
         support::check_library(&dir, lib);
+        // Our library catches a panic at the C boundary and says so on stderr ("internal
+        // error in glName"): input must never reach one, so it fails the test too.
+        let stderr = std::fs::read_to_string(dir.join("stderr.txt")).unwrap_or_default();
+        if let Some(line) = stderr.lines().find(|l| l.contains("internal error")) {
+            return Err(format!(
+                "seed {seed} against {} library: {line} (reproduce: {} DIR {seed} {calls})",
+                lib.name(),
+                bin.display()
+            ));
+        }
         return Ok(dir);
     }
     let last = std::fs::read_to_string(dir.join("errors.txt"))
