@@ -279,6 +279,12 @@ pub fn run(bin: &Path, test: &str, lib: Lib, args: &[&std::ffi::OsStr]) -> PathB
         String::from_utf8_lossy(&out.stderr)
     );
     check_library(&dir, lib);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    // Our library catches a panic at the C boundary and reports it there; no call of a test
+    // program may reach one.
+    if let Some(line) = stderr.lines().find(|l| l.contains("internal error")) {
+        panic!("{} against {} library: {line}", bin.display(), lib.name());
+    }
     dir
 }
 
