@@ -669,3 +669,16 @@ pub const TEXTURE_COMPRESSED_IMAGE_SIZE: GLenum = 0x86A0;
 pub const TEXTURE_COMPRESSED: GLenum = 0x86A1;
 pub const NUM_COMPRESSED_TEXTURE_FORMATS: GLenum = 0x86A2;
 pub const COMPRESSED_TEXTURE_FORMATS: GLenum = 0x86A3;
+
+/// `GL_RED_BITS` ... `GL_STENCIL_BITS`: the framebuffer's bit depths.
+pub const RED_BITS: GLenum = 0x0D52;
+/// `GL_GREEN_BITS`.
+pub const GREEN_BITS: GLenum = 0x0D53;
+/// `GL_BLUE_BITS`.
+pub const BLUE_BITS: GLenum = 0x0D54;
+/// `GL_ALPHA_BITS`.
+pub const ALPHA_BITS: GLenum = 0x0D55;
+/// `GL_DEPTH_BITS`.
+pub const DEPTH_BITS: GLenum = 0x0D56;
+/// `GL_STENCIL_BITS`.
+pub const STENCIL_BITS: GLenum = 0x0D57;

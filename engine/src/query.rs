@@ -97,6 +97,26 @@ impl Context {
             gl::MAX_VARYING_FLOATS => one(limits::MAX_VARYING_FLOATS),
             gl::MAX_DRAW_BUFFERS => one(limits::MAX_DRAW_BUFFERS),
             gl::MAX_TEXTURE_SIZE => one(MAX_TEXTURE_SIZE),
+            gl::RED_BITS | gl::GREEN_BITS | gl::BLUE_BITS | gl::ALPHA_BITS => {
+                let fb = self.output.fb.as_ref();
+                match fb.and_then(|f| f.color_formats().first().copied()) {
+                    Some(tessera_raster::ColorFormat::Rgba8) => one(8),
+                    Some(tessera_raster::ColorFormat::Rgba32f) => one(32),
+                    None => one(0),
+                }
+            }
+            gl::DEPTH_BITS => match self.output.fb.as_ref().and_then(|f| f.depth_format()) {
+                Some(tessera_raster::DepthFormat::D24) => one(24),
+                Some(tessera_raster::DepthFormat::F32) => one(32),
+                None => one(0),
+            },
+            gl::STENCIL_BITS => one(
+                if self.output.fb.as_ref().is_some_and(|f| f.has_stencil()) {
+                    8
+                } else {
+                    0
+                },
+            ),
             gl::MAX_3D_TEXTURE_SIZE => one(MAX_3D_TEXTURE_SIZE),
             gl::MAX_CUBE_MAP_TEXTURE_SIZE => one(MAX_CUBE_MAP_TEXTURE_SIZE),
             gl::MAX_RECTANGLE_TEXTURE_SIZE => one(MAX_RECTANGLE_TEXTURE_SIZE),

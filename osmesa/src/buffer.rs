@@ -142,11 +142,12 @@ fn for_rows(height: usize, width: usize, f: impl Fn(usize) + Send + Sync) {
     }
 }
 
-/// Writes the surface into the caller's buffer.
+/// Writes the surface into the caller's buffer (float channels clamped to [0, 1] when
+/// `clamp`).
 ///
 /// # Safety
 /// `ptr` addresses `layout.height` rows of `layout.stride()` writable bytes.
-pub(crate) unsafe fn store(fb: &Framebuffer, layout: &Layout, ptr: *mut c_void) {
+pub(crate) unsafe fn store(fb: &Framebuffer, layout: &Layout, ptr: *mut c_void, clamp: bool) {
     let (w, h) = (fb.width() as usize, fb.height() as usize);
     if w != layout.width as usize || h != layout.height as usize {
         return;
@@ -196,7 +197,7 @@ pub(crate) unsafe fn store(fb: &Framebuffer, layout: &Layout, ptr: *mut c_void) 
                     let out = std::slice::from_raw_parts_mut(row.cast::<f32>(), n * order.len());
                     for (d, s) in out.chunks_exact_mut(order.len()).zip(&p[src]) {
                         for (k, &c) in order.iter().enumerate() {
-                            d[k] = s[c];
+                            d[k] = if clamp { s[c].clamp(0.0, 1.0) } else { s[c] };
                         }
                     }
                 }

@@ -90,6 +90,10 @@ pub struct OsContext {
     pub(crate) gl: Context,
     /// `OSMESA_RGBA`, ... as created.
     pub(crate) format: GLenum,
+    /// `OSMesaColorClamp`: clamp the colours of a float buffer when writing it.
+    pub(crate) clamp: bool,
+    /// Whether the context has an accumulation buffer (`accumBits` > 0).
+    accum: bool,
     /// The buffer of the last successful `OSMesaMakeCurrent`.
     pub(crate) bound: Option<Bound>,
     /// `OSMESA_ROW_LENGTH` in pixels (0: the buffer's width).
@@ -132,7 +136,7 @@ impl OsContext {
         if let (Some(b), Some(layout), Some(fb)) = (self.bound, self.layout(), self.gl.surface()) {
             // SAFETY: the caller promised `OSMesaMakeCurrent` a buffer of this layout that
             // stays valid while it is bound.
-            unsafe { buffer::store(fb, &layout, b.ptr) };
+            unsafe { buffer::store(fb, &layout, b.ptr, self.clamp) };
         }
     }
 }
@@ -183,6 +187,8 @@ fn create(a: Attribs, share: *mut OsContext) -> *mut OsContext {
         group,
         gl,
         format: a.format,
+        accum: a.accum_bits > 0,
+        clamp: false,
         bound: None,
         row_length: 0,
         y_up: true,
@@ -355,8 +361,14 @@ fn bind(os: &mut OsContext, ptr: *mut c_void, ty: PixelType, width: u32, height:
     let same = os.gl.surface().is_some_and(|fb| {
         fb.width() == width && fb.height() == height && fb.color_formats().first() == Some(&color)
     });
-    if !same && os.gl.resize_surface(width, height, color).is_err() {
-        return false;
+    if !same {
+        if os.gl.resize_surface(width, height, color).is_err() {
+            return false;
+        }
+        if os.accum {
+            // Sized as the new surface; 16 bits per channel whatever was asked, as Mesa's.
+            os.gl.set_accum_bits(16);
+        }
     }
     if !os.sized {
         let (w, h) = (width as GLint, height as GLint);
@@ -547,14 +559,12 @@ pub unsafe extern "C" fn OSMesaGetProcAddress(name: *const c_char) -> *const c_v
         .map_or(ptr::null(), |i| crate::EXPORTS[i].1 .0)
 }
 
-/// `OSMesaColorClamp`: whether fragment colours are clamped to [0, 1] before they are
-/// written. Tessera's contexts always clamp (GL 2.1 without `ARB_color_buffer_float`), so
-/// `GL_FALSE` is refused with a line on stderr; see docs/osmesa.md.
+/// `OSMesaColorClamp`: whether the colours written into a `GL_FLOAT` buffer of the current
+/// context are clamped to [0, 1] (off by default, as `GL/osmesa.h` says; the other buffer
+/// types hold [0, 1] by their range).
 #[no_mangle]
 pub extern "C" fn OSMesaColorClamp(enable: GLboolean) {
-    if enable == GL_FALSE {
-        eprintln!("libOSMesa (Tessera): OSMesaColorClamp(GL_FALSE) is not supported; colours stay clamped");
-    }
+    crate::current::with_os("OSMesaColorClamp", |os| os.clamp = enable != GL_FALSE)
 }
 
 /// `OSMesaPostprocess`: Mesa's post-processing filters (`pp_*`) are not provided; a

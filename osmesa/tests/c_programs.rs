@@ -388,6 +388,11 @@ fn depth_color_buffers_and_integers() {
                 "0",
                 "a GL 2.1 library refuses versions above 2.1",
             ),
+            Rule::Ours(
+                "color_clamp_1",
+                "1 0 0.25 1",
+                "OSMesaColorClamp(GL_TRUE) clamps, as osmesa.h says (Mesa 22.3 ignores it)",
+            ),
         ],
     );
     assert_none("buffers", &failures);
@@ -457,10 +462,22 @@ fn exported_symbols_are_exactly_the_list() {
         Ok(o) if o.status.success() => o,
         _ => return support::missing::<()>("nm (binutils) is missing").unwrap_or(()),
     };
-    let listed =
-        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("symbols/exports.txt"))
-            .expect("symbols/exports.txt");
-    let want: std::collections::BTreeSet<&str> = listed.lines().filter(|l| !l.is_empty()).collect();
+    // The GL 2.1 names and the framebuffer/buffer-object ones (exports.txt), and the entry
+    // points of the extensions GL_EXTENSIONS lists (extensions.txt, `#` lines are comments).
+    let read = |f: &str| {
+        std::fs::read_to_string(
+            Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("symbols")
+                .join(f),
+        )
+        .expect("symbols list")
+    };
+    let listed = format!("{}\n{}", read("exports.txt"), read("extensions.txt"));
+    let want: std::collections::BTreeSet<&str> = listed
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .flat_map(str::split_whitespace)
+        .collect();
     let text = String::from_utf8_lossy(&out.stdout);
     let mut got = std::collections::BTreeSet::new();
     let mut not_functions = Vec::new();

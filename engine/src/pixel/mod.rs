@@ -46,7 +46,7 @@ pub mod transfer;
 
 use crate::context::Context;
 use crate::error::GlError;
-use crate::gl::{self, GLdouble, GLenum, GLfloat, GLint, GLshort};
+use crate::gl::{self, GLdouble, GLenum, GLfloat, GLint, GLshort, GLsizei};
 
 pub use accum::Accum;
 pub use raster_pos::RasterPos;
@@ -79,6 +79,45 @@ impl Default for PixelState {
             accum: Accum::default(),
             shader_raster_pos: None,
         }
+    }
+}
+
+impl Context {
+    /// The bytes of client memory a `width x height` image of `format` and `ty` spans under
+    /// the unpack (`pack` false) or pack pixel store: what a binding that receives a bare
+    /// pointer hands over as a slice (`glDrawPixels`; `glBitmap` as `GL_COLOR_INDEX` of
+    /// `GL_BITMAP`; `glReadPixels`; `glGetTexImage` with the images' rows stacked). 0 for a
+    /// size, format or type GL rejects, which the call then reports.
+    pub fn client_image_len(
+        &self,
+        pack: bool,
+        width: GLsizei,
+        height: GLsizei,
+        format: GLenum,
+        ty: GLenum,
+    ) -> usize {
+        let (Ok(w), Ok(h), Ok((f, t))) = (
+            usize::try_from(width),
+            usize::try_from(height),
+            codec::parse(format, ty),
+        ) else {
+            return 0;
+        };
+        let ps = &self.pixel_store;
+        let store = if pack {
+            codec::Store {
+                layout: &ps.pack,
+                swap_bytes: ps.pack_swap_bytes,
+                lsb_first: ps.pack_lsb_first,
+            }
+        } else {
+            codec::Store {
+                layout: &ps.unpack,
+                swap_bytes: ps.unpack_swap_bytes,
+                lsb_first: ps.unpack_lsb_first,
+            }
+        };
+        codec::image_bytes(&store, w, h, f, t).unwrap_or(0)
     }
 }
 

@@ -393,10 +393,4 @@ entries! {
     fn glClear(mask: GLbitfield) = gl |c| c.clear(mask);
     fn glFinish() = os |o| { o.gl.finish(); o.present() };
     fn glFlush() = os |o| { o.gl.flush(); o.present() };
-    fn glReadPixels(x: GLint, y: GLint, width: GLsizei, height: GLsizei, format: GLenum, type_: GLenum, pixels: *mut c_void) = gl |c| {
-        let data = c.read_pixels(x, y, width, height, format, type_);
-        if !data.is_empty() {
-            out(pixels.cast::<u8>(), &data)
-        }
-    };
 }

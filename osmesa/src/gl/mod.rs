@@ -29,6 +29,7 @@ macro_rules! entries {
 mod draw;
 mod lists;
 mod objects;
+mod pixel;
 mod query;
 mod state;
 mod texture;
@@ -37,6 +38,7 @@ mod vertex;
 pub use draw::*;
 pub use lists::*;
 pub use objects::*;
+pub use pixel::*;
 pub use query::*;
 pub use state::*;
 pub use texture::*;

@@ -106,8 +106,8 @@ static void attribs(void)
         OSMesaDestroyContext(c);
 }
 
-/* OSMesaColorClamp(GL_FALSE) on a float buffer: fragment colours reach the buffer unclamped,
- * as GL_CLAMP_FRAGMENT_COLOR_ARB = FALSE does; GL_TRUE (the default) clamps to [0, 1]. */
+/* OSMesaColorClamp on a float buffer: GL_FALSE (the default, osmesa.h says) writes the
+ * fragment colours unclamped, GL_TRUE clamps them to [0, 1]. */
 static void color_clamp(void)
 {
     float *buf = calloc(4 * 4, 4 * sizeof(float));
