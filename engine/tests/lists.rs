@@ -1140,3 +1140,35 @@ fn edits_of_a_shared_object_through_two_contexts_add_up() {
         assert_eq!(x.get_error(), None);
     }
 }
+
+/// Pixel calls compile (§5.4): the raster position, a rectangle of pixels with the unpack
+/// state of the compilation, a rectangle, zoom and an accumulation-free pixel transfer. The
+/// list draws what the same calls draw made directly, and changing the unpack state after
+/// compiling does not change what the list draws.
+#[test]
+fn pixel_calls_compile_with_the_unpack_state_of_their_compilation() {
+    let image: Vec<u8> = (0..2 * 2 * 4).map(|i| (i * 16) as u8).collect();
+    let draw = |c: &mut Context| {
+        c.raster_pos_2f(-1.0, -1.0);
+        c.pixel_zoom(2.0, 2.0);
+        c.draw_pixels(2, 2, gl::RGBA, gl::UNSIGNED_BYTE, &image);
+        c.color_3f(0.0, 1.0, 0.0);
+        c.rect_f(0.0, 0.0, 0.5, 0.5);
+        c.pixel_zoom(1.0, 1.0);
+    };
+    let mut direct = ctx();
+    draw(&mut direct);
+    assert_eq!(direct.get_error(), None);
+    assert_ne!(pixels(&direct), pixels(&ctx()), "the calls draw");
+    let mut listed = ctx();
+    let l = listed.gen_lists(1);
+    listed.new_list(l, gl::COMPILE);
+    draw(&mut listed);
+    listed.end_list();
+    assert_eq!(pixels(&listed), pixels(&ctx()), "GL_COMPILE draws nothing");
+    listed.pixel_store_i(gl::UNPACK_ALIGNMENT, 8);
+    listed.pixel_store_i(gl::UNPACK_SKIP_PIXELS, 1);
+    listed.call_list(l);
+    assert_eq!(listed.get_error(), None);
+    assert_eq!(pixels(&listed), pixels(&direct));
+}

@@ -13,6 +13,7 @@ use super::fragments::{Ops, PerPixel, PixelRect};
 use crate::context::Context;
 use crate::error::GlError;
 use crate::gl::{self, GLenum, GLfloat};
+use crate::lists::compiled;
 
 /// Bits per channel of the accumulation buffer, when there is one.
 pub const ACCUM_BITS: u8 = 16;
@@ -54,6 +55,7 @@ impl Context {
 
     /// `glClearAccum`: the clear value, each component clamped to [-1, 1].
     pub fn clear_accum(&mut self, r: GLfloat, g: GLfloat, b: GLfloat, a: GLfloat) {
+        compiled!(self, move |c| c.clear_accum(r, g, b, a));
         if !self.check_outside_begin_end() {
             return;
         }
@@ -101,6 +103,7 @@ impl Context {
     /// `GL_INVALID_ENUM`; without an accumulation buffer, or inside `glBegin`/`glEnd`,
     /// `GL_INVALID_OPERATION`.
     pub fn accum(&mut self, op: GLenum, value: GLfloat) {
+        compiled!(self, move |c| c.accum(op, value));
         let r = self.try_accum(op, value);
         super::record_result(self, r);
     }

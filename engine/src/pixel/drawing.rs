@@ -9,6 +9,7 @@ use super::fragments::{Ops, PerPixel, PixelRect};
 use crate::context::Context;
 use crate::error::GlError;
 use crate::gl::{self, GLenum, GLfloat, GLint, GLsizei};
+use crate::lists::compiled;
 
 /// What a rectangle of pixels becomes before it is drawn.
 pub(crate) enum Transferred {
@@ -42,6 +43,10 @@ impl Context {
         ty: GLenum,
         pixels: &[u8],
     ) {
+        compiled!(self, {
+            let (pixels, store) = (pixels.to_vec(), self.pixel_store);
+            move |c| c.unpacked(store, |c| c.draw_pixels(width, height, format, ty, &pixels))
+        });
         let r = self.try_draw_pixels(width, height, format, ty, pixels);
         super::record_result(self, r);
     }
@@ -189,6 +194,14 @@ impl Context {
         ymove: GLfloat,
         bitmap: &[u8],
     ) {
+        compiled!(self, {
+            let (bitmap, store) = (bitmap.to_vec(), self.pixel_store);
+            move |c| {
+                c.unpacked(store, |c| {
+                    c.bitmap(width, height, xorig, yorig, xmove, ymove, &bitmap)
+                })
+            }
+        });
         let r = self.try_bitmap(width, height, [xorig, yorig], [xmove, ymove], bitmap);
         super::record_result(self, r);
     }
@@ -251,6 +264,7 @@ impl Context {
     /// unknown type is `GL_INVALID_ENUM`, negative sizes `GL_INVALID_VALUE`, a missing depth
     /// or stencil buffer `GL_INVALID_OPERATION`, as is a call inside `glBegin`/`glEnd`.
     pub fn copy_pixels(&mut self, x: GLint, y: GLint, width: GLsizei, height: GLsizei, ty: GLenum) {
+        compiled!(self, move |c| c.copy_pixels(x, y, width, height, ty));
         let r = self.try_copy_pixels(x, y, width, height, ty);
         super::record_result(self, r);
     }

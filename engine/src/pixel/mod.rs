@@ -47,6 +47,7 @@ pub mod transfer;
 use crate::context::Context;
 use crate::error::GlError;
 use crate::gl::{self, GLdouble, GLenum, GLfloat, GLint, GLshort, GLsizei};
+use crate::lists::compiled;
 
 pub use accum::Accum;
 pub use raster_pos::RasterPos;
@@ -124,6 +125,7 @@ impl Context {
 impl Context {
     /// `glPixelZoom`: any values (negative ones mirror the image).
     pub fn pixel_zoom(&mut self, xfactor: GLfloat, yfactor: GLfloat) {
+        compiled!(self, move |c| c.pixel_zoom(xfactor, yfactor));
         if !self.check_outside_begin_end() {
             return;
         }
@@ -139,6 +141,7 @@ impl Context {
     /// (x1, y2) at z = 0 and `glEnd` (GL 2.1 section 2.11), so it is lit, textured and
     /// clipped as that polygon; inside `glBegin`/`glEnd` `GL_INVALID_OPERATION`.
     pub fn rect_f(&mut self, x1: GLfloat, y1: GLfloat, x2: GLfloat, y2: GLfloat) {
+        compiled!(self, move |c| c.rect_f(x1, y1, x2, y2));
         if !self.check_outside_begin_end() {
             return;
         }

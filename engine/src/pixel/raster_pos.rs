@@ -25,6 +25,7 @@ use crate::fetch::VertexInputs;
 use crate::fixed::{FixedKey, Missing};
 use crate::fixed_state::fog::FogSource;
 use crate::gl::{GLdouble, GLfloat, GLint, GLshort};
+use crate::lists::compiled;
 use crate::math::transform_plane;
 use crate::objects::build_executable;
 use crate::pack::Executable;
@@ -120,6 +121,7 @@ impl Context {
     /// `glBegin`/`glEnd` `GL_INVALID_OPERATION`. A point outside the view volume or an
     /// enabled clip plane makes the position invalid (its other data are then kept).
     pub fn raster_pos_4f(&mut self, x: GLfloat, y: GLfloat, z: GLfloat, w: GLfloat) {
+        compiled!(self, move |c| c.raster_pos_4f(x, y, z, w));
         let r = self.try_raster_pos([x, y, z, w]);
         super::record_result(self, r);
     }
@@ -245,6 +247,7 @@ impl Context {
     /// `GL_FOG_COORD_SRC` = `GL_FOG_COORD`, else 0 (section 2.13). No transformation or
     /// lighting applies. Inside `glBegin`/`glEnd` `GL_INVALID_OPERATION`.
     pub fn window_pos_3f(&mut self, x: GLfloat, y: GLfloat, z: GLfloat) {
+        compiled!(self, move |c| c.window_pos_3f(x, y, z));
         if !self.check_outside_begin_end() {
             return;
         }

@@ -12,6 +12,7 @@ use super::codec::{self, Format, Groups, Store};
 use crate::context::Context;
 use crate::error::GlError;
 use crate::gl::{self, GLenum, GLint, GLsizei};
+use crate::lists::compiled;
 use crate::texture::format::{internal_format, store, BaseFormat};
 use crate::texture::max_size;
 use crate::texture::object::{image_target, TexImage, TexTarget};
@@ -79,6 +80,15 @@ impl Context {
         width: GLsizei,
         border: GLint,
     ) {
+        compiled!(self, move |c| c.copy_tex_image_1d(
+            target,
+            level,
+            internal_format,
+            x,
+            y,
+            width,
+            border
+        ));
         let r =
             self.try_copy_tex_image(1, target, level, internal_format, x, y, [width, 1], border);
         super::record_result(self, r);
@@ -102,6 +112,9 @@ impl Context {
         height: GLsizei,
         border: GLint,
     ) {
+        compiled!(self, move |c| {
+            c.copy_tex_image_2d(target, level, internal_format, x, y, width, height, border)
+        });
         let r = self.try_copy_tex_image(
             2,
             target,
@@ -189,6 +202,8 @@ impl Context {
         y: GLint,
         width: GLsizei,
     ) {
+        compiled!(self, move |c| c
+            .copy_tex_sub_image_1d(target, level, xoffset, x, y, width));
         let r = self.try_copy_tex_sub_image(1, target, level, [xoffset, 0, 0], x, y, [width, 1]);
         super::record_result(self, r);
     }
@@ -208,6 +223,9 @@ impl Context {
         width: GLsizei,
         height: GLsizei,
     ) {
+        compiled!(self, move |c| {
+            c.copy_tex_sub_image_2d(target, level, xoffset, yoffset, x, y, width, height)
+        });
         let r = self.try_copy_tex_sub_image(
             2,
             target,
@@ -234,6 +252,11 @@ impl Context {
         width: GLsizei,
         height: GLsizei,
     ) {
+        compiled!(self, move |c| {
+            c.copy_tex_sub_image_3d(
+                target, level, xoffset, yoffset, zoffset, x, y, width, height,
+            )
+        });
         let r = self.try_copy_tex_sub_image(
             3,
             target,

@@ -5,6 +5,7 @@
 use crate::context::Context;
 use crate::error::GlError;
 use crate::gl::{self, GLenum, GLfloat, GLint};
+use crate::lists::compiled;
 
 /// `GL_MAX_PIXEL_MAP_TABLE` (Mesa's value).
 pub const MAX_PIXEL_MAP_TABLE: usize = 256;
@@ -102,6 +103,7 @@ impl Context {
     /// `GL_INDEX_SHIFT`/`_OFFSET` take the value rounded; other names are
     /// `GL_INVALID_ENUM`.
     pub fn pixel_transfer_f(&mut self, pname: GLenum, param: GLfloat) {
+        compiled!(self, move |c| c.pixel_transfer_f(pname, param));
         if !self.check_outside_begin_end() {
             return;
         }
@@ -127,6 +129,7 @@ impl Context {
 
     /// `glPixelTransferi`.
     pub fn pixel_transfer_i(&mut self, pname: GLenum, param: GLint) {
+        compiled!(self, move |c| c.pixel_transfer_i(pname, param));
         match pname {
             // Exact for every integer (a float would round large shifts and offsets).
             gl::INDEX_SHIFT | gl::INDEX_OFFSET => {
@@ -150,12 +153,20 @@ impl Context {
     /// index-addressed map (`I_TO_*`, `S_TO_S`) whose size is not a power of two, or a slice
     /// shorter than `mapsize` `GL_INVALID_VALUE`.
     pub fn pixel_map_fv(&mut self, map: GLenum, mapsize: GLint, values: &[GLfloat]) {
+        compiled!(self, {
+            let values = values.to_vec();
+            move |c| c.pixel_map_fv(map, mapsize, &values)
+        });
         let r = self.set_pixel_map(map, mapsize, values.len(), |i| values[i], |v| v);
         super::record_result(self, r);
     }
 
     /// `glPixelMapuiv`: colour maps take `v / (2^32 - 1)`, index maps the value.
     pub fn pixel_map_uiv(&mut self, map: GLenum, mapsize: GLint, values: &[u32]) {
+        compiled!(self, {
+            let values = values.to_vec();
+            move |c| c.pixel_map_uiv(map, mapsize, &values)
+        });
         let r = self.set_pixel_map(
             map,
             mapsize,
@@ -168,6 +179,10 @@ impl Context {
 
     /// `glPixelMapusv`: colour maps take `v / 65535`, index maps the value.
     pub fn pixel_map_usv(&mut self, map: GLenum, mapsize: GLint, values: &[u16]) {
+        compiled!(self, {
+            let values = values.to_vec();
+            move |c| c.pixel_map_usv(map, mapsize, &values)
+        });
         let r = self.set_pixel_map(
             map,
             mapsize,
