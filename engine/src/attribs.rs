@@ -289,16 +289,17 @@ impl Current {
         d.extend_from_slice(&self.color);
         d.extend_from_slice(&self.secondary_color);
         d.push(self.fog_coord);
-        let stored = |at: usize| at < width;
-        for (u, t) in self.tex_coord.iter().enumerate() {
-            if stored(imm::TEX + 4 * u) {
-                d.extend_from_slice(t);
-            }
+        if width > imm::TEX {
+            let sets = ((width - imm::TEX) / 4).min(TEX_UNITS);
+            self.tex_coord[..sets]
+                .iter()
+                .for_each(|t| d.extend_from_slice(t));
         }
-        for (i, g) in self.generic.iter().enumerate() {
-            if stored(imm::GENERIC_BASE + 4 * i) {
-                d.extend_from_slice(g);
-            }
+        if width > imm::GENERIC_BASE {
+            let n = ((width - imm::GENERIC_BASE) / 4).min(GENERIC);
+            self.generic[..n]
+                .iter()
+                .for_each(|g| d.extend_from_slice(g));
         }
     }
 }

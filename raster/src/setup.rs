@@ -271,6 +271,19 @@ impl Setup {
                 ];
                 (p[0].code | p[1].code | p[2].code == 0).then_some((v, p))
             });
+            // All three vertices outside one clip plane: nothing of the triangle is
+            // visible (the trivial reject), so its attributes are not gathered for clipping.
+            let outside = post.is_some_and(|post| {
+                shape == Shape::Triangle && {
+                    let code =
+                        |k: usize| post[shaded.vertex_of(elements, a.verts[k]) as usize].code;
+                    code(0) & code(1) & code(2) != 0
+                }
+            });
+            if outside {
+                chunk.stats.primitives_dropped += 1;
+                continue;
+            }
             if let Some((v, p)) = unclipped {
                 self.unclipped_triangle(shaded, elements, &a, v, p, chunk);
             } else if self.gather(shaded, elements, &a, nv, sc) {
