@@ -6,6 +6,10 @@
 //! pixels as clipping at `±w`), and the user planes. Vertex attributes are interpolated
 //! linearly in clip space, which is what makes them perspective-correct afterwards.
 //!
+//! Edge flags (GL 2.1 section 2.14.8): a vertex's flag says whether the polygon edge that
+//! begins at it is a boundary edge. A cut edge keeps its flag on the part that remains, and
+//! the new edge along a clip plane is a boundary edge.
+//!
 //! Watertightness: an edge shared by two triangles is cut at the same point in both, because
 //! the intersection is always computed from the inside vertex towards the outside one.
 
@@ -23,11 +27,16 @@ pub(crate) struct ClipPlanes {
     pub n_user: usize,
 }
 
-/// A vertex being clipped: clip position and user-plane distances.
+/// A vertex being clipped: clip position, user-plane distances, and what polygons drawn as
+/// points or lines need of it.
 #[derive(Clone, Copy, Debug, Default)]
 pub(crate) struct ClipVertex {
     pub pos: [f64; 4],
     pub user: [f64; MAX_CLIP_PLANES],
+    /// The edge from this vertex to the next is a boundary edge.
+    pub edge: bool,
+    /// Point size, for polygons drawn as points.
+    pub point_size: f32,
 }
 
 impl ClipPlanes {
@@ -138,6 +147,7 @@ impl Polygon {
             v.user[k] = a.user[k] + t * (b.user[k] - a.user[k]);
         }
         let tf = t as f32;
+        v.point_size = a.point_size + tf * (b.point_size - a.point_size);
         let n_attr = self.n_attr;
         let dst = &mut self.attrs[self.n * n_attr..(self.n + 1) * n_attr];
         for ((d, &x), &y) in dst.iter_mut().zip(src.attr(inside)).zip(src.attr(outside)) {
@@ -174,8 +184,12 @@ pub(crate) fn clip_polygon(planes: &ClipPlanes, mask: u32, poly: &mut Polygon, t
             if in_i != in_j {
                 if in_i {
                     tmp.push_lerp(poly, i, j, di / (di - dj));
+                    // Leaving: the next edge runs along the clip plane.
+                    tmp.verts[tmp.n - 1].edge = true;
                 } else {
                     tmp.push_lerp(poly, j, i, dj / (dj - di));
+                    // Entering: the rest of edge i -> j follows.
+                    tmp.verts[tmp.n - 1].edge = poly.verts[i].edge;
                 }
                 if (3..=6).contains(&k) {
                     let v = &mut tmp.verts[tmp.n - 1].pos;

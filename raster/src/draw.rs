@@ -154,6 +154,10 @@ pub struct FragInput {
     pub color: bool,
     /// Clamped to [0, 1] per vertex before interpolation (`GL_CLAMP_VERTEX_COLOR`).
     pub clamp: bool,
+    /// Replaced, for points drawn as sprites ([`crate::pipeline_state::PointState::sprite`]),
+    /// by component `c` of `(s, t, 0, 1)`, where `(s, t)` is `gl_PointCoord`
+    /// (`GL_COORD_REPLACE` of a texture coordinate set).
+    pub sprite_coord: Option<u8>,
 }
 
 /// One draw call.
@@ -172,6 +176,10 @@ pub struct Draw<'a> {
     pub outputs: VertexOutputs,
     /// The fragment kernel's input slots.
     pub inputs: &'a [FragInput],
+    /// Per element position (`elements.len()` entries): whether the vertex there begins a
+    /// boundary edge of its polygon (`glEdgeFlag`), read for `Triangles`, `Quads` and `Polygon`
+    /// under a point or line [`RasterState::polygon_mode`]; `None` is all boundary.
+    pub edge_flags: Option<&'a [bool]>,
     /// Everything else.
     pub state: &'a RasterState,
     /// Loop back-edges each kernel task may take (one task shades a group of vertices or one

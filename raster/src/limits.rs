@@ -57,6 +57,8 @@ pub const MAX_DRAW_BUFFERS: usize = crate::abi::MAX_COLOR_OUTPUTS;
 
 /// Largest non-antialiased point size, in pixels (`GL_ALIASED_POINT_SIZE_RANGE`).
 pub const MAX_POINT_SIZE: f32 = 255.0;
+/// Largest line width, in pixels (`GL_ALIASED_LINE_WIDTH_RANGE`, `GL_LINE_WIDTH_RANGE`).
+pub const MAX_LINE_WIDTH: f32 = 255.0;
 
 /// Vertex groups of 8 shaded by one rayon task.
 pub const VERTEX_GROUPS_PER_TASK: usize = 64;

@@ -320,6 +320,9 @@ pub enum PointOrigin {
 /// Point rasterization state.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PointState {
+    /// `GL_POINT_SMOOTH`: a disc of diameter `size` whose coverage of each pixel multiplies
+    /// the fragment's alpha (not with [`PointState::sprite`], which draws squares).
+    pub smooth: bool,
     /// `glPointSize`.
     pub size: f32,
     /// `GL_VERTEX_PROGRAM_POINT_SIZE`: take the size from the vertex kernel's point-size
@@ -334,10 +337,77 @@ pub struct PointState {
 impl Default for PointState {
     fn default() -> Self {
         Self {
+            smooth: false,
             size: 1.0,
             program_size: false,
             sprite: false,
             origin: PointOrigin::UpperLeft,
+        }
+    }
+}
+
+/// `glPolygonMode` of one face: how its polygons are rasterized.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub enum PolygonMode {
+    /// The vertices that begin a boundary edge, as points.
+    Point,
+    /// The boundary edges, as lines.
+    Line,
+    /// The interior (GL's default).
+    #[default]
+    Fill,
+}
+
+/// `glPolygonOffset` and its three enables. The offset of a polygon is
+/// `factor * DZ + r * units`, where `DZ` is the larger of `|dz/dx|` and `|dz/dy|` of its
+/// window-space depth plane (GL 2.1 section 3.5.5 allows this for the exact gradient length;
+/// llvmpipe does the same) and `r` is the minimum resolvable difference of the depth buffer:
+/// `1 / (2^24 - 1)` (one step) for 24-bit depth, `2^(e - 23)` for float depth with `e` the
+/// exponent of the polygon's largest depth.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct PolygonOffset {
+    /// Multiplies the depth slope.
+    pub factor: f32,
+    /// Multiplies the minimum resolvable difference.
+    pub units: f32,
+    /// `GL_POLYGON_OFFSET_POINT`: polygons drawn as points are offset.
+    pub point: bool,
+    /// `GL_POLYGON_OFFSET_LINE`: polygons drawn as lines are offset.
+    pub line: bool,
+    /// `GL_POLYGON_OFFSET_FILL`: filled polygons are offset.
+    pub fill: bool,
+}
+
+/// `glLineStipple` with `GL_LINE_STIPPLE` on: fragment `n` of a line (counted from its first
+/// fragment, and on through the segments of a strip or loop) is drawn when bit
+/// `(n / factor) % 16` of `pattern` is set.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct LineStipple {
+    /// Repeat count of each bit, clamped to [1, 256] when used.
+    pub factor: u32,
+    /// The 16-bit pattern, least significant bit first.
+    pub pattern: u16,
+}
+
+/// Line rasterization state.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LineState {
+    /// `glLineWidth`, clamped to [1, [`crate::limits::MAX_LINE_WIDTH`]] when used; aliased
+    /// lines round it to an integer (GL 2.1 section 3.4.2.1).
+    pub width: f32,
+    /// `GL_LINE_SMOOTH`: the line is a `width`-wide rectangle whose coverage of each pixel
+    /// multiplies the fragment's alpha.
+    pub smooth: bool,
+    /// `GL_LINE_STIPPLE`.
+    pub stipple: Option<LineStipple>,
+}
+
+impl Default for LineState {
+    fn default() -> Self {
+        Self {
+            width: 1.0,
+            smooth: false,
+            stipple: None,
         }
     }
 }
@@ -363,6 +433,15 @@ pub struct RasterState {
     pub clip_planes: Vec<[f32; 4]>,
     /// Point size and sprites.
     pub point: PointState,
+    /// Line width, smoothing and stipple.
+    pub line: LineState,
+    /// `glPolygonMode` of front- and back-facing polygons.
+    pub polygon_mode: [PolygonMode; 2],
+    /// `glPolygonOffset`.
+    pub polygon_offset: PolygonOffset,
+    /// `GL_POLYGON_STIPPLE` and `glPolygonStipple`: a fragment of a filled polygon at window
+    /// `(x, y)` is drawn when bit `x % 32` of row `y % 32` is set.
+    pub polygon_stipple: Option<[u32; 32]>,
     /// `GL_SCISSOR_TEST` and `glScissor`.
     pub scissor: Option<Rect>,
     /// `GL_ALPHA_TEST` and `glAlphaFunc`.
@@ -390,6 +469,10 @@ impl Default for RasterState {
             two_side: false,
             clip_planes: Vec::new(),
             point: PointState::default(),
+            line: LineState::default(),
+            polygon_mode: [PolygonMode::Fill; 2],
+            polygon_offset: PolygonOffset::default(),
+            polygon_stipple: None,
             scissor: None,
             alpha_test: None,
             stencil: None,

@@ -92,6 +92,37 @@ pub(crate) fn get(mode: PrimitiveMode, n: usize, i: usize) -> Assembled {
     Assembled { verts, provoking }
 }
 
+/// Which edges of triangle `i` (edge `k` runs from `verts[k]` to `verts[(k + 1) % 3]`) are
+/// edges of the polygon it was split from, and whether the element flags (`glEdgeFlag`) mark
+/// them: GL 2.1 section 2.6.2 flags only the edges of separate triangles, separate quads and
+/// polygons; strips and fans have boundary edges only. The fan diagonals of quads and
+/// polygons are interior.
+#[inline]
+pub(crate) fn boundary_edges(mode: PrimitiveMode, n: usize, i: usize) -> ([bool; 3], bool) {
+    use PrimitiveMode::*;
+    match mode {
+        Triangles => ([true; 3], true),
+        Quads if i.is_multiple_of(2) => ([true, true, false], true),
+        Quads => ([false, true, true], true),
+        QuadStrip if i.is_multiple_of(2) => ([true, true, false], false),
+        QuadStrip => ([false, true, true], false),
+        Polygon => ([i == 0, true, i + 1 == count(mode, n)], true),
+        _ => ([true; 3], false),
+    }
+}
+
+/// Whether triangle `i` is the first of the polygon it was split from (where a polygon
+/// drawn as lines restarts its line stipple).
+#[inline]
+pub(crate) fn starts_polygon(mode: PrimitiveMode, i: usize) -> bool {
+    use PrimitiveMode::*;
+    match mode {
+        Quads | QuadStrip => i.is_multiple_of(2),
+        Polygon => i == 0,
+        _ => true,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -139,5 +170,32 @@ mod tests {
         );
         assert_eq!(all(QuadStrip, 3), vec![]);
         assert_eq!(all(Triangles, 2), vec![]);
+    }
+
+    // Every edge of the polygon (quad 0-1-2-3, pentagon 0-..-4) exactly once, none of the
+    // diagonals: the boundary edges of the triangles, as vertex pairs.
+    #[test]
+    fn boundary_edges_are_the_polygon_outline() {
+        let outline = |mode: PrimitiveMode, n: usize| -> Vec<(usize, usize)> {
+            let mut e = Vec::new();
+            for i in 0..count(mode, n) {
+                let a = get(mode, n, i);
+                let (b, _) = boundary_edges(mode, n, i);
+                for k in 0..3 {
+                    if b[k] {
+                        e.push((a.verts[k], a.verts[(k + 1) % 3]));
+                    }
+                }
+            }
+            e
+        };
+        assert_eq!(outline(Quads, 4), vec![(0, 1), (1, 2), (2, 3), (3, 0)]);
+        assert_eq!(
+            outline(Polygon, 5),
+            vec![(0, 1), (1, 2), (2, 3), (3, 4), (4, 0)]
+        );
+        // Quad strip quad 0 is the polygon 0-1-3-2.
+        assert_eq!(outline(QuadStrip, 4), vec![(0, 1), (1, 3), (3, 2), (2, 0)]);
+        assert_eq!(outline(Triangles, 3), vec![(0, 1), (1, 2), (2, 0)]);
     }
 }

@@ -9,12 +9,15 @@ use crate::clip::ClipPlanes;
 use crate::draw::{Draw, DrawError, DrawStats};
 use crate::framebuffer::{saturate, Framebuffer};
 use crate::limits::{
-    GUARD_BAND, MAX_CLIP_PLANES, MAX_DRAW_BUFFERS, MAX_DRAW_VERTICES, MAX_FRAGMENT_INPUTS,
+    GUARD_BAND, MAX_CLIP_PLANES, MAX_LINE_WIDTH, MAX_DRAW_BUFFERS, MAX_DRAW_VERTICES, MAX_FRAGMENT_INPUTS,
     MAX_VERTEX_SLOTS, MAX_VIEWPORT_SIZE, PRIMS_PER_SETUP_TASK, TILE_ORDER, TILE_SIZE,
 };
-use crate::pipeline_state::{FrontFace, RasterState, ShadeModel};
-use crate::prim;
-use crate::setup::{InputRef, PixRect, Scratch, Setup, SlotRef};
+use crate::framebuffer::DepthFormat;
+use crate::pipeline_state::{
+    FrontFace, LineStipple, PolygonMode, RasterState, ShadeModel,
+};
+use crate::prim::{self, Shape};
+use crate::setup::{DepthOffset, InputRef, PixRect, Scratch, Setup, SlotRef};
 use crate::stencil::Face;
 use crate::tile::{render_tile, FragOps, Job};
 use crate::vertex;
@@ -151,6 +154,15 @@ fn validate(draw: &Draw) -> Result<(), DrawError> {
     if draw.elements.len() > MAX_DRAW_VERTICES {
         return Err(DrawError::TooManyVertices(draw.elements.len()));
     }
+    if let Some(f) = draw.edge_flags {
+        if f.len() != draw.elements.len() {
+            return Err(DrawError::BadState(format!(
+                "{} edge flags for {} elements",
+                f.len(),
+                draw.elements.len()
+            )));
+        }
+    }
     let st = draw.state;
     if st.clip_planes.len() > MAX_CLIP_PLANES {
         return Err(DrawError::BadState(format!(
@@ -233,7 +245,12 @@ fn build_setup(fb: &Framebuffer, draw: &Draw, st: &RasterState) -> Setup {
                 }),
                 _ => front,
             };
-            InputRef { front, back, flat }
+            InputRef {
+                front,
+                back,
+                flat,
+                sprite: inp.sprite_coord,
+            }
         })
         .collect();
     let mut user_planes = [[0.0f64; 4]; MAX_CLIP_PLANES];
@@ -260,6 +277,20 @@ fn build_setup(fb: &Framebuffer, draw: &Draw, st: &RasterState) -> Setup {
         point_size: draw.outputs.point_size,
         clip_vertex: draw.outputs.clip_vertex,
         point: st.point,
+        line: st.line,
+        line_width: f64::from(st.line.width.clamp(1.0, MAX_LINE_WIDTH)).round() as i64,
+        // Only lines count fragments: points and filled polygons ignore the line stipple.
+        stippled: st.line.stipple.is_some()
+            && match prim::shape(draw.mode) {
+                Shape::Line => true,
+                Shape::Triangle => st.polygon_mode.contains(&PolygonMode::Line),
+                Shape::Point => false,
+            },
+        polygon_mode: st.polygon_mode,
+        depth_offset: DepthOffset {
+            state: st.polygon_offset,
+            float_depth: fb.depth_format() == Some(DepthFormat::F32),
+        },
         tiles_x: fb.width().div_ceil(TILE_SIZE as u32),
     }
 }
@@ -297,6 +328,7 @@ fn build_ops(fb: &Framebuffer, draw: &Draw) -> FragOps {
         writes,
         n_writes,
         writes_depth: fk.writes_depth,
+        color_outputs: fk.color_outputs as usize,
     }
 }
 
@@ -336,7 +368,12 @@ fn execute(fb: &mut Framebuffer, draw: &Draw, order: TileOrder) -> Result<DrawSt
 
     let tiles_x = setup.tiles_x;
     let n_tiles = tiles_x as usize * fb.height().div_ceil(TILE_SIZE as u32) as usize;
-    let per_chunk = PRIMS_PER_SETUP_TASK.max(n_prims.div_ceil(MAX_CHUNKS));
+    // A stippled draw's stipple counter runs through its primitives in order.
+    let per_chunk = if setup.stippled {
+        n_prims
+    } else {
+        PRIMS_PER_SETUP_TASK.max(n_prims.div_ceil(MAX_CHUNKS))
+    };
     let n_attr = setup.slots.len();
     let n_chunks = n_prims.div_ceil(per_chunk);
     let mut spare = std::mem::take(&mut fb.spare_chunks);
@@ -347,7 +384,14 @@ fn execute(fb: &mut Framebuffer, draw: &Draw, order: TileOrder) -> Result<DrawSt
         let range = c * per_chunk..((c + 1) * per_chunk).min(n_prims);
         chunk.clear();
         let mut scratch = Scratch::new(n_attr);
-        setup.run(&shaded, &draw.elements, range, &mut scratch, chunk);
+        setup.run(
+            &shaded,
+            &draw.elements,
+            draw.edge_flags,
+            range,
+            &mut scratch,
+            chunk,
+        );
         chunk.finish(n_tiles);
     });
 
@@ -364,6 +408,11 @@ fn execute(fb: &mut Framebuffer, draw: &Draw, order: TileOrder) -> Result<DrawSt
         n_inputs: fk.n_inputs,
         loop_budget: draw.loop_budget,
         tiles_x,
+        line_stipple: draw.state.line.stipple.unwrap_or(LineStipple {
+            factor: 1,
+            pattern: !0,
+        }),
+        polygon_stipple: draw.state.polygon_stipple,
     };
     let tiles = tile_sequence(n_tiles, order);
     let (mut stats, status) = tiles

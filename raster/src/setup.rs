@@ -6,6 +6,14 @@
 //! the FragPrim planes of `1/w`, `z` and `value/w`, computed in f64 about a reference pixel at
 //! the bounding box's lower-left corner and stored as f32.
 //!
+//! Polygons of a face whose [`PolygonMode`] is not fill skip the unclipped fast path: after
+//! clipping, facing and culling, the boundary edges (edge flags carried through clipping, the
+//! fan diagonals of quads and polygons excluded) become line primitives, or the vertices
+//! that begin them point primitives, with the polygon's facing, two-sided inputs and depth
+//! offset. Wide aliased lines are offset in the minor direction and replicated there (GL 2.1
+//! section 3.4.2.1); a stippled draw is set up in one task so that the stipple counter can
+//! run on through strips and polygon outlines in order.
+//!
 //! Fill convention (GL window coordinates, y up): a pixel is covered when its centre is
 //! strictly inside the triangle, or exactly on a *top* edge (horizontal, interior below) or a
 //! *left* edge (interior to its right). Two triangles sharing an edge see it with opposite
@@ -17,9 +25,12 @@ use crate::clip::{clip_polygon, clip_segment, ClipPlanes, ClipVertex, Polygon};
 use crate::draw::Elements;
 use crate::framebuffer::saturate;
 use crate::limits::{
-    COORD_LIMIT, FIXED_ONE, MAX_CLIPPED_VERTICES, MAX_CLIP_PLANES, MAX_POINT_SIZE, SUBPIXEL_BITS,
+    COORD_LIMIT, FIXED_ONE, MAX_CLIPPED_VERTICES, MAX_CLIP_PLANES, MAX_LINE_WIDTH, MAX_POINT_SIZE,
+    SUBPIXEL_BITS,
 };
-use crate::pipeline_state::{CullFace, PointOrigin, PointState, PrimitiveMode};
+use crate::pipeline_state::{
+    CullFace, LineState, PointOrigin, PointState, PolygonMode, PolygonOffset, PrimitiveMode,
+};
 use crate::prim::{self, Shape};
 
 const _: () = assert!(MASK_SIDE * MASK_SIDE <= 64, "a mask is one u64");
@@ -95,13 +106,45 @@ impl Edge {
     }
 }
 
-/// A width-1 segment in fixed point, rasterized by the diamond-exit rule.
+/// A window position: fixed-point x and y, depth, `1 / w_clip`.
+type Win = (i64, i64, f64, f64);
+
+/// An aliased segment in fixed point, rasterized by the diamond-exit rule; wider lines are
+/// this segment moved down (left, if y-major) by `(width - 1) / 2` pixels, and each of its
+/// fragments becomes `width` fragments up (right) from it.
 #[derive(Clone, Copy, Debug, Default)]
 pub(crate) struct Segment {
     pub xa: i64,
     pub ya: i64,
     pub xb: i64,
     pub yb: i64,
+    /// Fragments per major-axis position (the rounded line width).
+    pub width: i32,
+    pub stipple: Option<StippleRun>,
+}
+
+/// Where a stippled line's fragments fall in the stipple sequence: the fragment at major
+/// coordinate `m` is fragment number `counter + (m - first) * step`.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct StippleRun {
+    pub first: i32,
+    pub step: i32,
+    pub counter: u32,
+}
+
+/// An antialiased line: a rectangle `2 * half_len` by `2 * half_width` centred on
+/// `(cx, cy)` along the unit vector `(ux, uy)`, in window pixels.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct SmoothLine {
+    pub cx: f32,
+    pub cy: f32,
+    pub ux: f32,
+    pub uy: f32,
+    pub half_len: f32,
+    pub half_width: f32,
+    /// For a stippled line: the stipple counter at the line's start (the rectangle is a row
+    /// of 1-pixel-long pieces, piece `n` drawn by the pattern's bit for `counter + n`).
+    pub stipple: Option<u32>,
 }
 
 /// Which pixels of its bounding box a primitive covers.
@@ -112,8 +155,12 @@ pub(crate) enum Coverage {
     /// setup: bit `MASK_SIDE * j + i` is pixel `(bbox.x0 + i, bbox.y0 + j)`.
     Mask(u64),
     Line(Segment),
+    /// An antialiased line: coverage is the pixel's area inside the rectangle.
+    SmoothLine(SmoothLine),
     /// Every pixel of the bounding box (points).
     Rect,
+    /// An antialiased point: a disc of radius `r` about `(cx, cy)` (window pixels).
+    Disc { cx: f32, cy: f32, r: f32 },
 }
 
 /// A primitive ready for the tile rasterizer.
@@ -122,6 +169,8 @@ pub(crate) struct Prim {
     pub bbox: PixRect,
     pub coverage: Coverage,
     pub front: bool,
+    /// A filled polygon: the polygon stipple applies.
+    pub filled: bool,
     pub ref_x: i32,
     pub ref_y: i32,
     pub w: Plane,
@@ -146,6 +195,35 @@ pub(crate) struct InputRef {
     pub front: usize,
     pub back: usize,
     pub flat: bool,
+    /// `FragInput::sprite_coord`.
+    pub sprite: Option<u8>,
+}
+
+/// The polygon offset of a draw, with the depth buffer's minimum resolvable difference.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct DepthOffset {
+    pub state: PolygonOffset,
+    /// The depth buffer stores floats (`r` depends on the polygon's depth), else 24-bit.
+    pub float_depth: bool,
+}
+
+impl DepthOffset {
+    /// `factor * slope + r * units` for a polygon whose largest depth is `z_max`.
+    pub fn value(&self, slope: f64, z_max: f64) -> f64 {
+        let r = if self.float_depth {
+            // 2^(e - 23) for the exponent e of z_max (GL 4.x's rule for float buffers, which
+            // llvmpipe follows; GL 2.1 has none); zero depth takes the smallest normal's.
+            let e = if z_max > 0.0 {
+                z_max.log2().floor().max(-126.0)
+            } else {
+                -126.0
+            };
+            (e - 23.0).exp2()
+        } else {
+            1.0 / f64::from((1u32 << 24) - 1)
+        };
+        f64::from(self.state.factor) * slope + r * f64::from(self.state.units)
+    }
 }
 
 /// Per-draw constants of setup.
@@ -169,15 +247,24 @@ pub(crate) struct Setup {
     pub point_size: Option<u32>,
     pub clip_vertex: Option<u32>,
     pub point: PointState,
+    pub line: LineState,
+    /// The aliased line width: `line.width` rounded, at least 1.
+    pub line_width: i64,
+    /// Line stipple on: setup runs as one task, in primitive order.
+    pub stippled: bool,
+    /// Front and back.
+    pub polygon_mode: [PolygonMode; 2],
+    pub depth_offset: DepthOffset,
     pub tiles_x: u32,
 }
 
-/// Per-task scratch: two clipping buffers and the provoking vertex's attributes.
+/// Per-task scratch: two clipping buffers, the provoking vertex's attributes and the line
+/// stipple counter.
 pub(crate) struct Scratch {
     poly: Polygon,
     tmp: Polygon,
     flat: Vec<f32>,
-    point_size: f32,
+    stipple: u32,
 }
 
 impl Scratch {
@@ -186,7 +273,7 @@ impl Scratch {
             poly: Polygon::new(n_attr),
             tmp: Polygon::new(n_attr),
             flat: vec![0.0; n_attr],
-            point_size: 1.0,
+            stipple: 0,
         }
     }
 }
@@ -213,7 +300,12 @@ impl Setup {
     /// without user clip planes (their outcodes need per-vertex distances, and the clipped
     /// path is rare enough that they go the general way).
     pub fn wants_post_vertices(&self) -> bool {
-        prim::shape(self.mode) == Shape::Triangle && self.clip.n_user == 0
+        prim::shape(self.mode) == Shape::Triangle && self.clip.n_user == 0 && !self.unfilled()
+    }
+
+    /// Some face's polygons are drawn as points or lines.
+    fn unfilled(&self) -> bool {
+        self.polygon_mode != [PolygonMode::Fill; 2]
     }
 
     /// The window transform and outcode of a vertex at clip position `pos`.
@@ -236,11 +328,12 @@ impl Setup {
         }
     }
 
-    /// Sets up primitives `range` into `chunk`.
+    /// Sets up primitives `range` into `chunk`; `edge_flags` is [`crate::Draw::edge_flags`].
     pub fn run(
         &self,
         shaded: &Shaded,
         elements: &Elements,
+        edge_flags: Option<&[bool]>,
         range: std::ops::Range<usize>,
         sc: &mut Scratch,
         chunk: &mut Chunk,
@@ -274,10 +367,32 @@ impl Setup {
             if let Some((v, p)) = unclipped {
                 self.unclipped_triangle(shaded, elements, &a, v, p, chunk);
             } else if self.gather(shaded, elements, &a, nv, sc) {
+                // GL 2.1 section 3.4.2: the stipple restarts with each glBegin and each
+                // separate segment; a polygon outline restarts it with each polygon.
+                let restart = match shape {
+                    Shape::Line => self.mode == PrimitiveMode::Lines || i == 0,
+                    Shape::Triangle => prim::starts_polygon(self.mode, i),
+                    Shape::Point => false,
+                };
+                if restart {
+                    sc.stipple = 0;
+                }
                 match shape {
                     Shape::Point => self.point(sc, chunk),
                     Shape::Line => self.line(sc, chunk),
-                    Shape::Triangle => self.polygon(sc, chunk),
+                    Shape::Triangle => {
+                        if self.unfilled() {
+                            let (boundary, flagged) = prim::boundary_edges(self.mode, n_elem, i);
+                            for (k, v) in sc.poly.verts[..3].iter_mut().enumerate() {
+                                let flag = match edge_flags {
+                                    Some(f) if flagged => f.get(a.verts[k]).copied().unwrap_or(true),
+                                    _ => true,
+                                };
+                                v.edge = boundary[k] && flag;
+                            }
+                        }
+                        self.polygon(sc, chunk)
+                    }
                 }
             }
             if chunk.stats.primitives_rasterized == before {
@@ -340,6 +455,8 @@ impl Setup {
     ) -> bool {
         let poly = &mut sc.poly;
         poly.n = nv;
+        // Points, and the vertices of polygons that may be drawn as points, need their sizes.
+        let sizes = nv == 1 || self.polygon_mode.contains(&PolygonMode::Point);
         for k in 0..nv {
             let v = shaded.vertex_of(elements, a.verts[k]);
             let cv = &mut poly.verts[k];
@@ -348,6 +465,9 @@ impl Setup {
             }
             if !cv.pos.iter().all(|p| p.is_finite()) {
                 return false;
+            }
+            if sizes {
+                cv.point_size = self.point_size_of(shaded, v);
             }
             if self.clip.n_user > 0 {
                 let src = self.clip_vertex.unwrap_or(self.position);
@@ -379,19 +499,21 @@ impl Setup {
                 }
             }
         }
-        if nv == 1 {
-            let v = shaded.vertex_of(elements, a.verts[0]);
-            let size = match self.point_size {
-                Some(slot) if self.point.program_size => shaded.get(v, slot),
-                _ => self.point.size,
-            };
-            sc.point_size = if size.is_nan() {
-                1.0
-            } else {
-                size.clamp(1.0, MAX_POINT_SIZE)
-            };
-        }
         true
+    }
+
+    /// The size of the point at shaded vertex `v`: its `gl_PointSize` under
+    /// `GL_VERTEX_PROGRAM_POINT_SIZE`, else `glPointSize`; clamped to the supported range.
+    fn point_size_of(&self, shaded: &Shaded, v: u32) -> f32 {
+        let size = match self.point_size {
+            Some(slot) if self.point.program_size => shaded.get(v, slot),
+            _ => self.point.size,
+        };
+        if size.is_nan() {
+            1.0
+        } else {
+            size.clamp(1.0, MAX_POINT_SIZE)
+        }
     }
 
     /// Window position of a clip vertex: fixed-point x, y; depth; 1/w.
@@ -440,6 +562,36 @@ impl Setup {
             return;
         }
         let back_inputs = self.two_side && !front;
+        let mode = self.polygon_mode[usize::from(!front)];
+        if mode != PolygonMode::Fill {
+            let enabled = match mode {
+                PolygonMode::Point => self.depth_offset.state.point,
+                _ => self.depth_offset.state.line,
+            };
+            let z_offset = if enabled {
+                let z_max = win[..n].iter().fold(0.0f64, |m, w| m.max(w.2));
+                self.depth_offset.value(polygon_slope(&win[..n]), z_max)
+            } else {
+                0.0
+            };
+            for k in 0..n {
+                if !poly.verts[k].edge {
+                    continue;
+                }
+                if mode == PolygonMode::Point {
+                    let v = &poly.verts[k];
+                    let (attrs, size) = (poly.attr(k), v.point_size);
+                    self.emit_point(v, attrs, size, back_inputs, front, z_offset, chunk);
+                } else {
+                    let j = (k + 1) % n;
+                    let (aa, ab) = (poly.attr(k), poly.attr(j));
+                    let ends = (win[k], win[j]);
+                    let stipple = &mut sc.stipple;
+                    self.segment(ends, aa, ab, back_inputs, front, z_offset, stipple, chunk);
+                }
+            }
+            return;
+        }
         for i in 1..n - 1 {
             let idx = [0, i, i + 1];
             let attr = |k: usize, s: usize| poly.attr(idx[k])[s];
@@ -525,7 +677,12 @@ impl Setup {
         };
         let iw = [v[0].3, v[1].3, v[2].3];
         let w = plane(iw[0], iw[1], iw[2]);
-        let z = plane(v[0].2, v[1].2, v[2].2);
+        let mut z = plane(v[0].2, v[1].2, v[2].2);
+        if self.depth_offset.state.fill {
+            let slope = f64::from(z.dx.abs().max(z.dy.abs()));
+            let z_max = v[0].2.max(v[1].2).max(v[2].2);
+            z.a = (f64::from(z.a) + self.depth_offset.value(slope, z_max)) as f32;
+        }
         let first_plane = chunk.planes.len() as u32;
         for inp in &self.inputs {
             let s = if back_inputs { inp.back } else { inp.front };
@@ -551,6 +708,7 @@ impl Setup {
                 bbox,
                 coverage,
                 front,
+                filled: true,
                 ref_x: rx,
                 ref_y: ry,
                 w,
@@ -572,35 +730,118 @@ impl Setup {
         if (c0 | c1) != 0 && !clip_segment(&self.clip, c0 | c1, poly, &mut sc.tmp) {
             return;
         }
-        let (a, b) = (self.window(&poly.verts[0]), self.window(&poly.verts[1]));
-        let seg = Segment {
-            xa: a.0,
-            ya: a.1,
-            xb: b.0,
-            yb: b.1,
-        };
-        let (dx, dy) = (seg.xb - seg.xa, seg.yb - seg.ya);
+        let ends = (self.window(&poly.verts[0]), self.window(&poly.verts[1]));
+        let poly = &sc.poly;
+        let stipple = &mut sc.stipple;
+        self.segment(
+            ends,
+            poly.attr(0),
+            poly.attr(1),
+            false,
+            true,
+            0.0,
+            stipple,
+            chunk,
+        );
+    }
+
+    /// A line from `ends.0` to `ends.1` with the gathered attributes of its two ends:
+    /// aliased of the rounded width (diamond exit, replicated in the minor direction) or
+    /// antialiased, stippled from `*stipple` on (which it advances by its fragment count).
+    #[allow(clippy::too_many_arguments)]
+    fn segment(
+        &self,
+        ends: (Win, Win),
+        attr_a: &[f32],
+        attr_b: &[f32],
+        back_inputs: bool,
+        front: bool,
+        z_offset: f64,
+        stipple: &mut u32,
+        chunk: &mut Chunk,
+    ) {
+        let (a, b) = ends;
+        let (dx, dy) = (b.0 - a.0, b.1 - a.1);
         if dx == 0 && dy == 0 {
             return;
         }
-        // Fragments lie within one pixel of the segment's extent.
-        let bbox = PixRect {
-            x0: floor_div(seg.xa.min(seg.xb), FIXED_ONE) as i32 - 1,
-            y0: floor_div(seg.ya.min(seg.yb), FIXED_ONE) as i32 - 1,
-            x1: floor_div(seg.xa.max(seg.xb), FIXED_ONE) as i32 + 2,
-            y1: floor_div(seg.ya.max(seg.yb), FIXED_ONE) as i32 + 2,
-        }
-        .intersect(&self.rect);
+        let to_px = |f: i64| f as f64 / FIXED_ONE as f64;
+        let (coverage, bbox) = if self.line.smooth {
+            let width = f64::from(self.line.width).clamp(1.0, f64::from(MAX_LINE_WIDTH));
+            let (ax, ay, bx, by) = (to_px(a.0), to_px(a.1), to_px(b.0), to_px(b.1));
+            let len = (bx - ax).hypot(by - ay);
+            let reach = width / 2.0 + 1.0;
+            let bbox = PixRect {
+                x0: (ax.min(bx) - reach).floor() as i32,
+                y0: (ay.min(by) - reach).floor() as i32,
+                x1: (ax.max(bx) + reach).ceil() as i32,
+                y1: (ay.max(by) + reach).ceil() as i32,
+            };
+            let run = self.stippled.then(|| {
+                let start = *stipple;
+                *stipple = stipple.wrapping_add(len.ceil() as u32);
+                start
+            });
+            let line = SmoothLine {
+                cx: ((ax + bx) / 2.0) as f32,
+                cy: ((ay + by) / 2.0) as f32,
+                ux: ((bx - ax) / len) as f32,
+                uy: ((by - ay) / len) as f32,
+                half_len: (len / 2.0) as f32,
+                half_width: (width / 2.0) as f32,
+                stipple: run,
+            };
+            (Coverage::SmoothLine(line), bbox)
+        } else {
+            let w = self.line_width;
+            let y_major = dy.abs() > dx.abs();
+            // (w - 1) / 2 pixels is a whole number of sub-pixel steps (FIXED_ONE is even).
+            let shift = (w - 1) * FIXED_ONE / 2;
+            let (sx, sy) = if y_major { (shift, 0) } else { (0, shift) };
+            let mut seg = Segment {
+                xa: a.0 - sx,
+                ya: a.1 - sy,
+                xb: b.0 - sx,
+                yb: b.1 - sy,
+                width: w as i32,
+                stipple: None,
+            };
+            if self.stippled {
+                let (first, count) = crate::tile::produced_run(&seg, y_major);
+                seg.stipple = Some(StippleRun {
+                    first: first as i32,
+                    step: if y_major {
+                        (seg.yb - seg.ya).signum() as i32
+                    } else {
+                        (seg.xb - seg.xa).signum() as i32
+                    },
+                    counter: *stipple,
+                });
+                *stipple = stipple.wrapping_add(count);
+            }
+            // Fragments lie within one pixel of the segment's extent, and the replicated
+            // ones up to w - 1 further in the minor direction.
+            let (ex, ey) = if y_major { (w - 1, 0) } else { (0, w - 1) };
+            let bbox = PixRect {
+                x0: floor_div(seg.xa.min(seg.xb), FIXED_ONE) as i32 - 1,
+                y0: floor_div(seg.ya.min(seg.yb), FIXED_ONE) as i32 - 1,
+                x1: (floor_div(seg.xa.max(seg.xb), FIXED_ONE) + 2 + ex) as i32,
+                y1: (floor_div(seg.ya.max(seg.yb), FIXED_ONE) + 2 + ey) as i32,
+            };
+            (Coverage::Line(seg), bbox)
+        };
+        let bbox = bbox.intersect(&self.rect);
         if bbox.is_empty() {
             return;
         }
         let (rx, ry) = (bbox.x0, bbox.y0);
-        // t = ((p - a) . (b - a)) / |b - a|^2 at pixel centres (GL 2.1 eq. 3.5).
-        let (fdx, fdy) = (dx as f64 / FIXED_ONE as f64, dy as f64 / FIXED_ONE as f64);
+        // t = ((p - a) . (b - a)) / |b - a|^2 at pixel centres (GL 2.1 eq. 3.5), of the
+        // unshifted segment.
+        let (fdx, fdy) = (to_px(dx), to_px(dy));
         let len2 = fdx * fdx + fdy * fdy;
         let (px, py) = (
-            f64::from(rx) + 0.5 - seg.xa as f64 / FIXED_ONE as f64,
-            f64::from(ry) + 0.5 - seg.ya as f64 / FIXED_ONE as f64,
+            f64::from(rx) + 0.5 - to_px(a.0),
+            f64::from(ry) + 0.5 - to_px(a.1),
         );
         let (t0, tdx, tdy) = ((px * fdx + py * fdy) / len2, fdx / len2, fdy / len2);
         let plane = |fa: f64, fb: f64| -> Plane {
@@ -612,29 +853,28 @@ impl Setup {
             }
         };
         let w = plane(a.3, b.3);
-        let z = plane(a.2, b.2);
+        let z = plane(a.2 + z_offset, b.2 + z_offset);
         let first_plane = chunk.planes.len() as u32;
         for inp in &self.inputs {
+            let s = if back_inputs { inp.back } else { inp.front };
             let p = if inp.flat {
-                let c = poly.attr(0)[inp.front];
+                let c = attr_a[s];
                 Plane {
                     a: c * w.a,
                     dx: c * w.dx,
                     dy: c * w.dy,
                 }
             } else {
-                plane(
-                    f64::from(poly.attr(0)[inp.front]) * a.3,
-                    f64::from(poly.attr(1)[inp.front]) * b.3,
-                )
+                plane(f64::from(attr_a[s]) * a.3, f64::from(attr_b[s]) * b.3)
             };
             chunk.planes.push(p);
         }
         chunk.push(
             Prim {
                 bbox,
-                coverage: Coverage::Line(seg),
-                front: true,
+                coverage,
+                front,
+                filled: false,
                 ref_x: rx,
                 ref_y: ry,
                 w,
@@ -648,16 +888,39 @@ impl Setup {
 
     fn point(&self, sc: &mut Scratch, chunk: &mut Chunk) {
         let poly = &sc.poly;
-        if !self.clip.point_visible(&poly.verts[0]) {
+        let v = &poly.verts[0];
+        self.emit_point(v, poly.attr(0), v.point_size, false, true, 0.0, chunk);
+    }
+
+    /// A point at clip vertex `v` (dropped unless inside the view volume) of diameter
+    /// `size` with gathered attributes `attrs`.
+    #[allow(clippy::too_many_arguments)]
+    fn emit_point(
+        &self,
+        v: &ClipVertex,
+        attrs: &[f32],
+        size: f32,
+        back_inputs: bool,
+        front: bool,
+        z_offset: f64,
+        chunk: &mut Chunk,
+    ) {
+        if !self.clip.point_visible(v) {
             return;
         }
-        let (x, y, z, iw) = self.window(&poly.verts[0]);
+        let (x, y, z, iw) = self.window(v);
         let (xw, yw) = (x as f64 / FIXED_ONE as f64, y as f64 / FIXED_ONE as f64);
-        let size = f64::from(sc.point_size);
+        let size = f64::from(size);
+        let smooth = self.point.smooth && !self.point.sprite;
         let (x0, y0, side_x, side_y) = if self.point.sprite {
             // Pixels whose centres lie in the square [c - size/2, c + size/2), per axis.
             let lo = |c: f64| (c - size / 2.0 - 0.5).ceil();
             let hi = |c: f64| (c + size / 2.0 - 0.5).ceil();
+            (lo(xw), lo(yw), hi(xw) - lo(xw), hi(yw) - lo(yw))
+        } else if smooth {
+            // Every pixel the disc may touch.
+            let lo = |c: f64| (c - size / 2.0).floor();
+            let hi = |c: f64| (c + size / 2.0).ceil();
             (lo(xw), lo(yw), hi(xw) - lo(xw), hi(yw) - lo(yw))
         } else {
             // GL 2.1 section 3.3: the size is rounded; odd sizes centre on the pixel holding
@@ -707,19 +970,47 @@ impl Setup {
         let w = Plane::constant(iw as f32);
         let first_plane = chunk.planes.len() as u32;
         for inp in &self.inputs {
-            chunk.planes.push(Plane::constant(
-                (f64::from(poly.attr(0)[inp.front]) * iw) as f32,
-            ));
+            let p = match inp.sprite {
+                // `(s, t, 0, 1)` as value / w: the screen-linear planes times the constant 1/w.
+                Some(c) if self.point.sprite => match c {
+                    0 | 1 => {
+                        let q = point_coord[usize::from(c)];
+                        let iw = iw as f32;
+                        Plane {
+                            a: q.a * iw,
+                            dx: q.dx * iw,
+                            dy: q.dy * iw,
+                        }
+                    }
+                    2 => Plane::constant(0.0),
+                    _ => w,
+                },
+                _ => {
+                    let s = if back_inputs { inp.back } else { inp.front };
+                    Plane::constant((f64::from(attrs[s]) * iw) as f32)
+                }
+            };
+            chunk.planes.push(p);
         }
+        let coverage = if smooth {
+            Coverage::Disc {
+                cx: xw as f32,
+                cy: yw as f32,
+                r: (size / 2.0) as f32,
+            }
+        } else {
+            Coverage::Rect
+        };
         chunk.push(
             Prim {
                 bbox,
-                coverage: Coverage::Rect,
-                front: true,
+                coverage,
+                front,
+                filled: false,
                 ref_x: rx,
                 ref_y: ry,
                 w,
-                z: Plane::constant(z as f32),
+                z: Plane::constant((z + z_offset) as f32),
                 point_coord,
                 planes: first_plane,
             },
@@ -728,6 +1019,32 @@ impl Setup {
     }
 }
 
+/// The depth slope `max(|dz/dx|, |dz/dy|)` of a window-space polygon, from the first of
+/// its fan triangles with an area.
+fn polygon_slope(win: &[Win]) -> f64 {
+    for i in 1..win.len().saturating_sub(1) {
+        let slope = triangle_slope(&[win[0], win[i], win[i + 1]]);
+        if let Some(s) = slope {
+            return s;
+        }
+    }
+    0.0
+}
+
+/// `max(|dz/dx|, |dz/dy|)` of a triangle's depth plane, `None` if it has no area.
+fn triangle_slope(v: &[Win; 3]) -> Option<f64> {
+    let to_px = |f: i64| f as f64 / FIXED_ONE as f64;
+    let (ex1, ey1) = (to_px(v[1].0 - v[0].0), to_px(v[1].1 - v[0].1));
+    let (ex2, ey2) = (to_px(v[2].0 - v[0].0), to_px(v[2].1 - v[0].1));
+    let det = ex1 * ey2 - ex2 * ey1;
+    if det == 0.0 {
+        return None;
+    }
+    let (d1, d2) = (v[1].2 - v[0].2, v[2].2 - v[0].2);
+    let dzdx = (d1 * ey2 - d2 * ey1) / det;
+    let dzdy = (d2 * ex1 - d1 * ex2) / det;
+    Some(dzdx.abs().max(dzdy.abs()))
+}
 /// The coverage of a triangle within its (at most [`MASK_SIDE`]-square) bounding box, in
 /// the layout of [`Coverage::Mask`]: the edge functions stepped exactly, pixel by pixel.
 fn small_coverage(edges: &[Edge; 3], b: &PixRect) -> u64 {

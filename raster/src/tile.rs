@@ -4,6 +4,14 @@
 //! fragment pipeline in GL's order: (scissor, by the raster rectangle), early or late
 //! stencil and depth, the fragment kernel, alpha test, blending, colour mask, store.
 //!
+//! Wide aliased lines replicate each diamond-exit fragment in the minor direction; line
+//! stipple drops the fragments (whole columns of a wide line) whose count along the line
+//! selects a zero bit of the pattern; polygon stipple masks the blocks of filled polygons.
+//! Antialiased lines and points compute each pixel's coverage and multiply it into the alpha
+//! of every colour output after the kernel: lines exactly (the area of the pixel square
+//! inside the line's rectangle, by clipping the square), points by an 8x8 grid of samples
+//! per pixel (the fraction of sample positions inside the disc; a multiple of 1/64).
+//!
 //! Nothing here allocates: a tile's state is a `FragQuad` and a 512-byte line bitmap.
 //!
 //! Two block paths: [`Job::block_path`] states (opaque geometry with 24-bit or no depth into
@@ -19,8 +27,8 @@ use crate::draw::DrawStats;
 use crate::fpenv::FtzGuard;
 use crate::framebuffer::{saturate, unorm8, ColorTarget, DepthTarget, Targets};
 use crate::limits::{BLOCK_SIZE, FIXED_ONE, MAX_DRAW_BUFFERS, SUBTILE_SIZE, TILE_SIZE};
-use crate::pipeline_state::{AlphaTest, BlendState, DepthState};
-use crate::setup::{Coverage, Edge, PixRect, Prim, Segment};
+use crate::pipeline_state::{AlphaTest, BlendState, DepthState, LineStipple};
+use crate::setup::{Coverage, Edge, PixRect, Prim, Segment, SmoothLine};
 use crate::stencil::Face;
 
 /// The fragment pipeline of a draw, prepared once.
@@ -40,6 +48,8 @@ pub(crate) struct FragOps {
     pub writes: [(usize, usize); MAX_DRAW_BUFFERS],
     pub n_writes: usize,
     pub writes_depth: bool,
+    /// The kernel's colour outputs (antialiasing scales the alpha of each).
+    pub color_outputs: usize,
 }
 
 /// Everything a tile task needs, shared by all tiles of a draw.
@@ -54,6 +64,10 @@ pub(crate) struct Job<'a> {
     pub n_inputs: u32,
     pub loop_budget: i64,
     pub tiles_x: u32,
+    /// `GL_LINE_STIPPLE`'s pattern, for the lines setup gave a [`crate::setup::StippleRun`].
+    pub line_stipple: LineStipple,
+    /// `GL_POLYGON_STIPPLE`: row `y % 32`, bit `x % 32`, for filled polygons.
+    pub polygon_stipple: Option<[u32; 32]>,
 }
 
 impl Job<'_> {
@@ -123,6 +137,13 @@ pub(crate) fn render_tile(job: &Job, tile: usize) -> (DrawStats, u32) {
                 Coverage::Mask(mask) => r.mask(prim, &fp, *mask, &clip),
                 Coverage::Line(seg) => r.line(prim, &fp, seg, &clip),
                 Coverage::Rect => r.full(prim, &fp, tx, ty, TILE_SIZE, &clip),
+                Coverage::SmoothLine(line) => {
+                    let stipple = job.line_stipple;
+                    r.smooth(prim, &fp, &clip, |x, y| line_coverage(line, stipple, x, y))
+                }
+                Coverage::Disc { cx, cy, r: radius } => {
+                    r.smooth(prim, &fp, &clip, |x, y| disc_coverage(*cx, *cy, *radius, x, y))
+                }
             }
         }
     }
@@ -238,6 +259,102 @@ fn diamond_exit(s: &Segment, i: i64, y_major: bool) -> Option<i64> {
     };
     let crosses = xa.min(xb) <= c && c < xa.max(xb);
     ((crosses || inside(xa, ya)) && !inside(xb, yb)).then_some(j)
+}
+
+/// The first fragment of segment `s` in its direction of travel (the major coordinate of
+/// its column, or row if `y_major`) and how many major positions produce one (the produced
+/// positions are consecutive: every position strictly between the ends crosses its diamond).
+pub(crate) fn produced_run(s: &Segment, y_major: bool) -> (i64, u32) {
+    let (a, b) = if y_major { (s.ya, s.yb) } else { (s.xa, s.xb) };
+    let lo = a.min(b).div_euclid(FIXED_ONE) - 1;
+    let hi = a.max(b).div_euclid(FIXED_ONE) + 1;
+    let mut produced = (lo..=hi).filter(|&i| diamond_exit(s, i, y_major).is_some());
+    let (first, last) = match (produced.next(), produced.last()) {
+        (Some(f), Some(l)) => (f, l),
+        (Some(f), None) => (f, f),
+        _ => return (0, 0),
+    };
+    let count = (last - first + 1) as u32;
+    (if a <= b { first } else { last }, count)
+}
+
+/// Whether the stipple pattern draws fragment `n` of a line.
+#[inline]
+fn stipple_bit(p: LineStipple, n: u32) -> bool {
+    let factor = p.factor.clamp(1, 256);
+    (p.pattern >> ((n / factor) % 16)) & 1 != 0
+}
+
+/// The area of pixel `(x, y)`'s square inside the line's rectangle (and, stippled, inside its
+/// drawn 1-pixel pieces, by the piece under the pixel's centre).
+fn line_coverage(l: &SmoothLine, stipple: LineStipple, x: i32, y: i32) -> f32 {
+    let (px, py) = (x as f32 + 0.5 - l.cx, y as f32 + 0.5 - l.cy);
+    if let Some(counter) = l.stipple {
+        let along = px * l.ux + py * l.uy + l.half_len;
+        if along >= 0.0 && !stipple_bit(stipple, counter.wrapping_add(along as u32)) {
+            return 0.0;
+        }
+    }
+    // The pixel square about its centre (relative to the line's centre), clipped by the
+    // rectangle's four sides: |p . u| <= half_len, |p . n| <= half_width.
+    let mut poly = [[0.0f32; 2]; 8];
+    let mut tmp = [[0.0f32; 2]; 8];
+    let mut n = 4;
+    poly[..4].copy_from_slice(&[
+        [px - 0.5, py - 0.5],
+        [px + 0.5, py - 0.5],
+        [px + 0.5, py + 0.5],
+        [px - 0.5, py + 0.5],
+    ]);
+    let (nx, ny) = (-l.uy, l.ux);
+    let sides = [
+        (l.ux, l.uy, l.half_len),
+        (-l.ux, -l.uy, l.half_len),
+        (nx, ny, l.half_width),
+        (-nx, -ny, l.half_width),
+    ];
+    for (dx, dy, d) in sides {
+        let mut m = 0;
+        for i in 0..n {
+            let (p, q) = (poly[i], poly[(i + 1) % n]);
+            let (dp, dq) = (d - (p[0] * dx + p[1] * dy), d - (q[0] * dx + q[1] * dy));
+            if dp >= 0.0 {
+                tmp[m] = p;
+                m += 1;
+            }
+            if (dp >= 0.0) != (dq >= 0.0) && m < tmp.len() {
+                let t = dp / (dp - dq);
+                tmp[m] = [p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1])];
+                m += 1;
+            }
+        }
+        n = m;
+        poly = tmp;
+        if n < 3 {
+            return 0.0;
+        }
+    }
+    let mut area = 0.0;
+    for i in 0..n {
+        let (p, q) = (poly[i], poly[(i + 1) % n]);
+        area += p[0] * q[1] - q[0] * p[1];
+    }
+    (area / 2.0).abs().min(1.0)
+}
+
+/// The fraction of an 8x8 grid of sample positions of pixel `(x, y)` (at odd sixteenths)
+/// inside the disc of radius `r` about `(cx, cy)`.
+fn disc_coverage(cx: f32, cy: f32, r: f32, x: i32, y: i32) -> f32 {
+    let r2 = r * r;
+    let mut inside = 0u32;
+    for j in 0..8 {
+        let dy = y as f32 + (2 * j + 1) as f32 / 16.0 - cy;
+        for i in 0..8 {
+            let dx = x as f32 + (2 * i + 1) as f32 / 16.0 - cx;
+            inside += u32::from(dx * dx + dy * dy <= r2);
+        }
+    }
+    inside as f32 / 64.0
 }
 
 impl TileRaster<'_> {
@@ -393,15 +510,29 @@ impl TileRaster<'_> {
         } else {
             (clip.x0, clip.x1, clip.y0, clip.y1)
         };
+        let width = i64::from(seg.width.max(1));
         for i in major0..major1 {
-            if let Some(j) = diamond_exit(seg, i64::from(i), y_major) {
-                if j >= i64::from(minor0) && j < i64::from(minor1) {
-                    let (px, py) = if y_major {
-                        (j as i32, i)
-                    } else {
-                        (i, j as i32)
-                    };
-                    rows[(py - self.tile.y0) as usize] |= 1 << (px - self.tile.x0);
+            let Some(j) = diamond_exit(seg, i64::from(i), y_major) else {
+                continue;
+            };
+            if let Some(run) = &seg.stipple {
+                let n = (i - run.first) * run.step;
+                if !stipple_bit(self.job.line_stipple, run.counter.wrapping_add(n as u32)) {
+                    continue;
+                }
+            }
+            // The column (row, if y-major) of `width` fragments from j up, inside the clip.
+            let lo = j.max(i64::from(minor0));
+            let hi = (j + width).min(i64::from(minor1));
+            if lo >= hi {
+                continue;
+            }
+            if y_major {
+                let bits = (u64::MAX >> (64 - (hi - lo))) << (lo - i64::from(self.tile.x0));
+                rows[(i - self.tile.y0) as usize] |= bits;
+            } else {
+                for py in lo..hi {
+                    rows[(py - i64::from(self.tile.y0)) as usize] |= 1 << (i - self.tile.x0);
                 }
             }
         }
@@ -410,14 +541,53 @@ impl TileRaster<'_> {
         self.emit_rows(prim, fp, &rows[first..end], self.tile.y0 + first as i32);
     }
 
+    /// An antialiased primitive: each 4x2 block of `clip` with the coverage `cov(x, y)` of
+    /// its pixels.
+    fn smooth(
+        &mut self,
+        prim: &Prim,
+        fp: &FragPrim,
+        clip: &PixRect,
+        cov: impl Fn(i32, i32) -> f32,
+    ) {
+        let mut by = clip.y0 & !1;
+        while by < clip.y1 {
+            let mut bx = clip.x0 & !3;
+            while bx < clip.x1 {
+                let inside = rect_mask(bx, by, clip);
+                let mut c = [0.0f32; LANES];
+                let mut mask = 0;
+                for (l, cl) in c.iter_mut().enumerate() {
+                    if inside & (1 << l) != 0 {
+                        *cl = cov(bx + (l & 3) as i32, by + (l >> 2) as i32);
+                        mask |= u32::from(*cl > 0.0) << l;
+                    }
+                }
+                if mask != 0 {
+                    self.shade_lanes(prim, fp, bx, by, mask, Some(&c));
+                }
+                bx += 4;
+            }
+            by += 2;
+        }
+    }
+
     /// Runs one covered 4x2 block through the fragment pipeline.
     #[inline]
-    fn shade(&mut self, prim: &Prim, fp: &FragPrim, x: i32, y: i32, mask: u32) {
+    fn shade(&mut self, prim: &Prim, fp: &FragPrim, x: i32, y: i32, mut mask: u32) {
+        if let (Some(pattern), true) = (&self.job.polygon_stipple, prim.filled) {
+            // Rows y and y + 1 (y is even, so both in one 32-row period), columns x..x + 4.
+            let row = |r: i32| (pattern[(r & 31) as usize] >> (x & 31)) & 0xf;
+            mask &= row(y) | (row(y + 1) << 4);
+            if mask == 0 {
+                return;
+            }
+        }
         let t = &self.job.targets;
         if self.job.block_path && x as usize + 4 <= t.width && y as usize + 2 <= t.height {
             self.shade_block(prim, fp, x, y, mask);
         } else {
-            self.shade_lanes(prim, fp, x, y, mask);
+            self.shade_lanes(prim, fp, x, y, mask, None);
         }
     }
 
@@ -480,7 +650,16 @@ impl TileRaster<'_> {
 
     /// The general path, one lane at a time: every state and format, and blocks that
     /// cross the framebuffer's edge.
-    fn shade_lanes(&mut self, prim: &Prim, fp: &FragPrim, x: i32, y: i32, mut mask: u32) {
+    /// `coverage`, for antialiased primitives, multiplies each lane's alpha after the kernel.
+    fn shade_lanes(
+        &mut self,
+        prim: &Prim,
+        fp: &FragPrim,
+        x: i32,
+        y: i32,
+        mut mask: u32,
+        coverage: Option<&[f32; LANES]>,
+    ) {
         let job = self.job;
         let ops = &job.ops;
         let t = &job.targets;
@@ -493,6 +672,14 @@ impl TileRaster<'_> {
             }
         }
         mask = self.run_kernel(fp, x, y, mask);
+        if let Some(c) = coverage {
+            // GL 2.1 section 3.12: the coverage multiplies the fragment's alpha.
+            for out in 0..ops.color_outputs {
+                for (a, &cl) in self.quad.color[out * 4 + 3].iter_mut().zip(c) {
+                    *a *= cl;
+                }
+            }
+        }
         if !ops.early {
             if let Some(at) = &ops.alpha {
                 let alpha = &self.quad.color[3];
@@ -681,7 +868,13 @@ mod tests {
                         if xa == xb && ya == yb {
                             continue;
                         }
-                        let s = Segment { xa, ya, xb, yb };
+                        let s = Segment {
+                            xa,
+                            ya,
+                            xb,
+                            yb,
+                            ..Segment::default()
+                        };
                         let y_major = (yb - ya).abs() > (xb - xa).abs();
                         for i in 0..4 {
                             for j in 0..4 {

@@ -172,6 +172,7 @@ fn the_free_draw_function_matches_the_renderer() {
             count: s.vertex_count(),
         },
         mode: s.mode,
+        edge_flags: None,
         outputs: tessera_raster::VertexOutputs::default(),
         inputs: &s.inputs,
         state: &s.state,

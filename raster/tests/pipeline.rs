@@ -518,6 +518,7 @@ fn two_sided_colour_culling_and_front_face() {
             back: Some(5),
             color: true,
             clamp: true,
+            sprite_coord: None,
         }];
         let mut v = vec![(1.0, 1.0), (15.0, 1.0), (1.0, 15.0)];
         if !ccw_geometry {
@@ -613,6 +614,7 @@ fn point_sprites_have_point_coord_planes_and_program_size() {
             program_size: true,
             sprite: true,
             origin,
+            smooth: false,
         };
         let mut fb = f32_fb(32, 32);
         fb.clear_color(0, [-1.0; 4], [true; 4], None);

@@ -335,6 +335,7 @@ impl Scene {
             vertices: &self.mesh.vertices,
             elements: Elements::U32(&self.mesh.indices),
             mode: PrimitiveMode::Triangles,
+            edge_flags: None,
             outputs: VertexOutputs {
                 position: 0,
                 point_size: None,

@@ -185,6 +185,8 @@ pub struct Scene {
     pub broadcast: bool,
     pub point_size_slot: Option<u32>,
     pub clip_vertex_slot: Option<u32>,
+    /// Per element: the vertex begins a boundary edge (`Draw::edge_flags`).
+    pub edge_flags: Option<Vec<bool>>,
 }
 
 impl Scene {
@@ -214,6 +216,7 @@ impl Scene {
             broadcast: true,
             point_size_slot: None,
             clip_vertex_slot: None,
+            edge_flags: None,
         }
     }
 
@@ -294,6 +297,7 @@ impl Scene {
             vertices: &self.vertices,
             elements,
             mode: self.mode,
+            edge_flags: self.edge_flags.as_deref(),
             outputs: VertexOutputs {
                 position: 0,
                 point_size: self.point_size_slot,
