@@ -222,6 +222,8 @@ pub struct Arrays {
     pub tex_coord: [ArraySpec; TEX_UNITS],
     /// `glVertexAttribPointer` per generic attribute.
     pub generic: [ArraySpec; GENERIC],
+    /// `glEdgeFlagPointer` (one `GLboolean` byte per vertex).
+    pub edge_flag: ArraySpec,
     /// `glClientActiveTexture` - `GL_TEXTURE0`.
     pub client_active: usize,
 }
@@ -236,6 +238,10 @@ impl Default for Arrays {
             fog_coord: ArraySpec::new(1),
             tex_coord: std::array::from_fn(|_| ArraySpec::new(4)),
             generic: std::array::from_fn(|_| ArraySpec::new(4)),
+            edge_flag: ArraySpec {
+                ty: AttribType::UnsignedByte,
+                ..ArraySpec::new(1)
+            },
             client_active: 0,
         }
     }
@@ -249,6 +255,7 @@ impl Arrays {
             &mut self.color,
             &mut self.secondary_color,
             &mut self.fog_coord,
+            &mut self.edge_flag,
         ]
         .into_iter()
         .chain(self.tex_coord.iter_mut())
@@ -276,6 +283,8 @@ pub struct Current {
     pub fog_coord: f32,
     /// `GL_CURRENT_VERTEX_ATTRIB` per generic attribute, initially (0, 0, 0, 1).
     pub generic: [[f32; 4]; GENERIC],
+    /// `GL_EDGE_FLAG`, initially true.
+    pub edge_flag: bool,
 }
 
 impl Default for Current {
@@ -287,6 +296,7 @@ impl Default for Current {
             tex_coord: [[0.0, 0.0, 0.0, 1.0]; TEX_UNITS],
             fog_coord: 0.0,
             generic: [[0.0, 0.0, 0.0, 1.0]; GENERIC],
+            edge_flag: true,
         }
     }
 }
@@ -311,6 +321,8 @@ pub struct ImmediatePrimitive {
     /// The `glBegin` mode.
     pub mode: PrimitiveMode,
     pub(crate) data: Vec<f32>,
+    /// Per vertex: the current edge flag when it was emitted.
+    pub(crate) edge_flags: Vec<bool>,
 }
 
 impl ImmediatePrimitive {
@@ -381,6 +393,7 @@ impl Context {
                     prim: ImmediatePrimitive {
                         mode,
                         data: Vec::new(),
+                        edge_flags: Vec::new(),
                     },
                 })
             }
@@ -427,6 +440,17 @@ impl Context {
         for g in &c.generic {
             d.extend_from_slice(g);
         }
+        imm.prim.edge_flags.push(c.edge_flag);
+    }
+
+    /// `glEdgeFlag` (allowed between `glBegin` and `glEnd`).
+    pub fn edge_flag(&mut self, flag: GLboolean) {
+        self.current.edge_flag = flag;
+    }
+
+    /// `glEdgeFlagv`.
+    pub fn edge_flag_v(&mut self, flag: &[GLboolean; 1]) {
+        self.edge_flag(flag[0]);
     }
 
     /// `glVertex2f`.
@@ -641,6 +665,7 @@ impl Context {
             gl::SECONDARY_COLOR_ARRAY => &mut a.secondary_color,
             gl::FOG_COORD_ARRAY => &mut a.fog_coord,
             gl::TEXTURE_COORD_ARRAY => &mut a.tex_coord[a.client_active],
+            gl::EDGE_FLAG_ARRAY => &mut a.edge_flag,
             _ => return None,
         })
     }
@@ -846,6 +871,21 @@ impl Context {
             &[Float, Double],
             1,
             ty,
+            false,
+            stride,
+            ptr,
+        );
+    }
+
+    /// `glEdgeFlagPointer`: one `GLboolean` byte per vertex, `stride` bytes apart (0: packed).
+    pub fn edge_flag_pointer(&mut self, stride: GLsizei, ptr: Pointer) {
+        use AttribType::*;
+        self.set_pointer(
+            |a| &mut a.edge_flag,
+            &[1],
+            &[UnsignedByte],
+            1,
+            gl::UNSIGNED_BYTE,
             false,
             stride,
             ptr,

@@ -33,7 +33,8 @@ use crate::context::Context;
 use crate::error::GlError;
 use crate::fetch::{VertexInputs, VertexRange};
 use crate::fixed_state::raster::{
-    BlendEquation, BlendFactor, CompareFunc, Face, FrontFace, ShadeModel, StencilFace, StencilOp,
+    BlendEquation, BlendFactor, CompareFunc, Face, FrontFace, PolygonMode, ShadeModel, StencilFace,
+    StencilOp,
 };
 use crate::gl::{self, GLenum, GLint, GLsizei, GLuint};
 use crate::math::transform_plane;
@@ -76,6 +77,7 @@ pub(crate) struct Scratch {
     unique: Vec<u32>,
     derived: Vec<f32>,
     frag_inputs: Vec<FragInput>,
+    edge_flags: Vec<bool>,
 }
 
 /// Which vertices a draw reads.
@@ -390,6 +392,10 @@ impl Context {
                 "an enabled array is unset, or too short for the vertices drawn",
             )
         };
+        // Before the indices are renumbered for the fetch: the flags are per original index.
+        let edge_flags = self
+            .edge_flags(mode, &source, &scratch.indices, &mut scratch.edge_flags)
+            .map_err(fetch_error)?;
         let elements = match source {
             Source::Arrays { first, count } => {
                 self.fetch_vertices(
@@ -451,15 +457,23 @@ impl Context {
             )));
         }
         scratch.frag_inputs.clear();
-        scratch
-            .frag_inputs
-            .extend(program.varyings.iter().map(|v| FragInput {
+        let fixed_units = &self.textures.fixed;
+        scratch.frag_inputs.extend(program.varyings.iter().map(|v| {
+            FragInput {
                 front: v.front,
                 back: v.back,
                 color: v.is_color,
                 // GL_CLAMP_VERTEX_COLOR is TRUE in a GL 2.1 context.
                 clamp: v.is_color,
-            }));
+                sprite_coord: program
+                    .fragment
+                    .inputs
+                    .get(v.frag_slot as usize)
+                    .and_then(|i| tex_coord_component(&i.name))
+                    .filter(|&(unit, _)| fixed_units.get(unit).is_some_and(|u| u.coord_replace))
+                    .map(|(_, c)| c),
+            }
+        }));
 
         let state = self.raster_for_draw(program, fb);
         let reference = self.output.reference.then(|| RefEnv {
@@ -505,6 +519,7 @@ impl Context {
             vertices: scratch.inputs.data.as_slice(),
             elements,
             mode: raster_mode(mode),
+            edge_flags: edge_flags.then_some(scratch.edge_flags.as_slice()),
             outputs: VertexOutputs {
                 position: program.position_slot,
                 point_size: program.point_size_slot,
@@ -576,6 +591,54 @@ impl Context {
         b.is_complete().then_some(b)
     }
 
+    /// Fills `out` with the edge flag of each element of a draw whose polygons GL draws by
+    /// their edge flags (separate triangles, quads and polygons, some face not filled);
+    /// returns whether it did. The flags come from the immediate-mode vertices, the enabled
+    /// `GL_EDGE_FLAG_ARRAY` (a byte per vertex, nonzero = boundary), or the current flag.
+    fn edge_flags(
+        &self,
+        mode: PrimitiveMode,
+        source: &Source,
+        indices: &[u32],
+        out: &mut Vec<bool>,
+    ) -> Result<bool, GlError> {
+        let flagged = matches!(
+            mode,
+            PrimitiveMode::Triangles | PrimitiveMode::Quads | PrimitiveMode::Polygon
+        );
+        if !flagged || self.raster.polygon_mode == [PolygonMode::Fill; 2] {
+            return Ok(false);
+        }
+        out.clear();
+        if let Source::Immediate(p) = source {
+            out.extend_from_slice(&p.edge_flags);
+            return Ok(true);
+        }
+        let spec = &self.arrays.edge_flag;
+        let n = match source {
+            Source::Arrays { count, .. } => *count as usize,
+            _ => indices.len(),
+        };
+        if !spec.enabled {
+            out.resize(n, self.current.edge_flag);
+            return Ok(!self.current.edge_flag);
+        }
+        let (bytes, offset) = self.array_bytes(spec)?;
+        let stride = spec.effective_stride();
+        let index = |e: usize| match source {
+            Source::Arrays { first, .. } => *first as usize + e,
+            _ => indices[e] as usize,
+        };
+        for e in 0..n {
+            let at = (index(e) as u128 * stride as u128 + offset as u128).min(usize::MAX as u128);
+            match bytes.get(at as usize) {
+                Some(&b) => out.push(b != 0),
+                None => return Err(GlError::InvalidOperation),
+            }
+        }
+        Ok(true)
+    }
+
     /// The rasterizer's state for a draw of `program` into `fb`.
     fn raster_for_draw(&self, program: &Program, fb: &Framebuffer) -> rs::RasterState {
         let r = &self.raster;
@@ -618,6 +681,7 @@ impl Context {
             two_side: config.back_colors,
             clip_planes,
             point: rs::PointState {
+                smooth: r.point.smooth,
                 size: r.point.size,
                 program_size: config.shader_point_size,
                 sprite: r.point.sprite,
@@ -627,6 +691,27 @@ impl Context {
                     rs::PointOrigin::UpperLeft
                 },
             },
+            line: rs::LineState {
+                width: r.line_width,
+                smooth: r.line_smooth,
+                stipple: r.line_stipple.then_some(rs::LineStipple {
+                    factor: r.line_stipple_repeat as u32,
+                    pattern: r.line_stipple_pattern,
+                }),
+            },
+            polygon_mode: r.polygon_mode.map(|m| match m {
+                PolygonMode::Point => rs::PolygonMode::Point,
+                PolygonMode::Line => rs::PolygonMode::Line,
+                PolygonMode::Fill => rs::PolygonMode::Fill,
+            }),
+            polygon_offset: rs::PolygonOffset {
+                factor: r.offset_factor,
+                units: r.offset_units,
+                point: r.offset_enable[0],
+                line: r.offset_enable[1],
+                fill: r.offset_enable[2],
+            },
+            polygon_stipple: r.polygon_stipple.then_some(r.polygon_stipple_pattern),
             scissor: r.scissor_test.then(|| rect(r.scissor)),
             alpha_test: r.alpha_test.then_some(rs::AlphaTest {
                 func: compare(r.alpha_func),
@@ -655,6 +740,20 @@ impl Context {
             draw_buffers: 1,
         }
     }
+}
+
+/// `(unit, component)` of a fragment input slot named `gl_TexCoord[unit].c`.
+fn tex_coord_component(name: &str) -> Option<(usize, u8)> {
+    let rest = name.strip_prefix("gl_TexCoord[")?;
+    let (unit, c) = rest.split_once("].")?;
+    let c = match c {
+        "x" => 0,
+        "y" => 1,
+        "z" => 2,
+        "w" => 3,
+        _ => return None,
+    };
+    Some((unit.parse().ok()?, c))
 }
 
 fn inside_begin_end() -> Failure {

@@ -206,7 +206,10 @@ impl Context {
         }
     }
 
-    fn array_bytes<'a>(&'a self, spec: &'a ArraySpec) -> Result<(&'a [u8], usize), GlError> {
+    pub(crate) fn array_bytes<'a>(
+        &'a self,
+        spec: &'a ArraySpec,
+    ) -> Result<(&'a [u8], usize), GlError> {
         match &spec.source {
             ArraySource::Client(c) => Ok((c.bytes(), 0)),
             ArraySource::Buffer { name, offset } => {

@@ -107,6 +107,9 @@ pub const LINE_SMOOTH: GLenum = 0x0B20;
 pub const LINE_STIPPLE: GLenum = 0x0B24;
 pub const POLYGON_SMOOTH: GLenum = 0x0B41;
 pub const POLYGON_STIPPLE: GLenum = 0x0B42;
+pub const LINE_STIPPLE_PATTERN: GLenum = 0x0B25;
+pub const LINE_STIPPLE_REPEAT: GLenum = 0x0B26;
+pub const EDGE_FLAG: GLenum = 0x0B43;
 pub const CULL_FACE: GLenum = 0x0B44;
 pub const LIGHTING: GLenum = 0x0B50;
 pub const COLOR_MATERIAL: GLenum = 0x0B57;
@@ -148,6 +151,7 @@ pub const COLOR_ARRAY: GLenum = 0x8076;
 pub const INDEX_ARRAY: GLenum = 0x8077;
 pub const TEXTURE_COORD_ARRAY: GLenum = 0x8078;
 pub const EDGE_FLAG_ARRAY: GLenum = 0x8079;
+pub const EDGE_FLAG_ARRAY_STRIDE: GLenum = 0x808C;
 pub const FOG_COORD_ARRAY: GLenum = 0x8457;
 pub const SECONDARY_COLOR_ARRAY: GLenum = 0x845E;
 

@@ -133,6 +133,10 @@ impl Context {
                 gl::UPPER_LEFT
             }),
             gl::LINE_WIDTH => floats(&[r.line_width]),
+            gl::LINE_STIPPLE_PATTERN => one(i32::from(r.line_stipple_pattern)),
+            gl::LINE_STIPPLE_REPEAT => one(r.line_stipple_repeat),
+            gl::EDGE_FLAG => Bools(vec![self.current.edge_flag]),
+            gl::EDGE_FLAG_ARRAY_STRIDE => one(self.arrays.edge_flag.stride),
             gl::POLYGON_MODE => ints(&r.polygon_mode.map(|m| m.to_gl())),
             gl::POLYGON_OFFSET_FACTOR => floats(&[r.offset_factor]),
             gl::POLYGON_OFFSET_UNITS => floats(&[r.offset_units]),

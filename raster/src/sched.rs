@@ -7,15 +7,14 @@
 use crate::bin::Chunk;
 use crate::clip::ClipPlanes;
 use crate::draw::{Draw, DrawError, DrawStats};
+use crate::framebuffer::DepthFormat;
 use crate::framebuffer::{saturate, Framebuffer};
 use crate::limits::{
-    GUARD_BAND, MAX_CLIP_PLANES, MAX_LINE_WIDTH, MAX_DRAW_BUFFERS, MAX_DRAW_VERTICES, MAX_FRAGMENT_INPUTS,
-    MAX_VERTEX_SLOTS, MAX_VIEWPORT_SIZE, PRIMS_PER_SETUP_TASK, TILE_ORDER, TILE_SIZE,
+    GUARD_BAND, MAX_CLIP_PLANES, MAX_DRAW_BUFFERS, MAX_DRAW_VERTICES, MAX_FRAGMENT_INPUTS,
+    MAX_LINE_WIDTH, MAX_VERTEX_SLOTS, MAX_VIEWPORT_SIZE, PRIMS_PER_SETUP_TASK, TILE_ORDER,
+    TILE_SIZE,
 };
-use crate::framebuffer::DepthFormat;
-use crate::pipeline_state::{
-    FrontFace, LineStipple, PolygonMode, RasterState, ShadeModel,
-};
+use crate::pipeline_state::{FrontFace, LineStipple, PolygonMode, RasterState, ShadeModel};
 use crate::prim::{self, Shape};
 use crate::setup::{DepthOffset, InputRef, PixRect, Scratch, Setup, SlotRef};
 use crate::stencil::Face;

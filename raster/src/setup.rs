@@ -160,7 +160,11 @@ pub(crate) enum Coverage {
     /// Every pixel of the bounding box (points).
     Rect,
     /// An antialiased point: a disc of radius `r` about `(cx, cy)` (window pixels).
-    Disc { cx: f32, cy: f32, r: f32 },
+    Disc {
+        cx: f32,
+        cy: f32,
+        r: f32,
+    },
 }
 
 /// A primitive ready for the tile rasterizer.
@@ -385,7 +389,9 @@ impl Setup {
                             let (boundary, flagged) = prim::boundary_edges(self.mode, n_elem, i);
                             for (k, v) in sc.poly.verts[..3].iter_mut().enumerate() {
                                 let flag = match edge_flags {
-                                    Some(f) if flagged => f.get(a.verts[k]).copied().unwrap_or(true),
+                                    Some(f) if flagged => {
+                                        f.get(a.verts[k]).copied().unwrap_or(true)
+                                    }
                                     _ => true,
                                 };
                                 v.edge = boundary[k] && flag;

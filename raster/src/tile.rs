@@ -141,9 +141,9 @@ pub(crate) fn render_tile(job: &Job, tile: usize) -> (DrawStats, u32) {
                     let stipple = job.line_stipple;
                     r.smooth(prim, &fp, &clip, |x, y| line_coverage(line, stipple, x, y))
                 }
-                Coverage::Disc { cx, cy, r: radius } => {
-                    r.smooth(prim, &fp, &clip, |x, y| disc_coverage(*cx, *cy, *radius, x, y))
-                }
+                Coverage::Disc { cx, cy, r: radius } => r.smooth(prim, &fp, &clip, |x, y| {
+                    disc_coverage(*cx, *cy, *radius, x, y)
+                }),
             }
         }
     }

@@ -278,6 +278,16 @@ pub struct RasterState {
     pub line_width: f32,
     /// `GL_LINE_SMOOTH`.
     pub line_smooth: bool,
+    /// `GL_LINE_STIPPLE`.
+    pub line_stipple: bool,
+    /// `glLineStipple` factor, clamped to [1, 256].
+    pub line_stipple_repeat: i32,
+    /// `glLineStipple` pattern.
+    pub line_stipple_pattern: u16,
+    /// `GL_POLYGON_STIPPLE`.
+    pub polygon_stipple: bool,
+    /// `glPolygonStipple`: row `y` (bottom row first), bit `x` is window column `x % 32`.
+    pub polygon_stipple_pattern: [u32; 32],
     /// `GL_POLYGON_SMOOTH`.
     pub polygon_smooth: bool,
     /// `glPolygonMode` (front, back).
@@ -347,6 +357,11 @@ impl Default for RasterState {
             program_two_side: false,
             line_width: 1.0,
             line_smooth: false,
+            line_stipple: false,
+            line_stipple_repeat: 1,
+            line_stipple_pattern: 0xffff,
+            polygon_stipple: false,
+            polygon_stipple_pattern: [!0; 32],
             polygon_smooth: false,
             polygon_mode: [PolygonMode::Fill; 2],
             offset_factor: 0.0,
@@ -390,6 +405,40 @@ impl Default for Hints {
             generate_mipmap: HintMode::DontCare,
             texture_compression: HintMode::DontCare,
         }
+    }
+}
+
+/// Where the bits of a 32x32 `GL_BITMAP` image lie in client memory (GL 2.1 section 3.6.4:
+/// rows of `row_length` (or 32) bits, each starting at a multiple of the alignment; the
+/// skipped pixels are bits).
+struct BitmapLayout {
+    row_bytes: usize,
+    first_bit: usize,
+    lsb_first: bool,
+}
+
+impl BitmapLayout {
+    fn new(l: &crate::texture::format::PixelLayout, lsb_first: bool) -> Self {
+        let bits = if l.row_length > 0 { l.row_length } else { 32 } as usize;
+        let align = l.alignment.max(1) as usize;
+        let row_bytes = bits.div_ceil(8 * align) * align;
+        Self {
+            row_bytes,
+            first_bit: l.skip_rows.max(0) as usize * row_bytes * 8 + l.skip_pixels.max(0) as usize,
+            lsb_first,
+        }
+    }
+
+    /// Byte and bit (0 = least significant) of pixel `(x, y)`.
+    fn bit(&self, x: usize, y: usize) -> (usize, u32) {
+        let at = self.first_bit + y * self.row_bytes * 8 + x;
+        let bit = (at % 8) as u32;
+        (at / 8, if self.lsb_first { bit } else { 7 - bit })
+    }
+
+    /// One past the last byte the image touches.
+    fn end(&self) -> usize {
+        self.bit(31, 31).0 + 1
     }
 }
 
@@ -729,6 +778,58 @@ impl Context {
         };
         for &f in faces {
             self.raster.polygon_mode[f] = mode;
+        }
+    }
+
+    /// `glLineStipple`: the factor is clamped to [1, 256].
+    pub fn line_stipple(&mut self, factor: GLint, pattern: u16) {
+        if self.check_outside_begin_end() {
+            self.raster.line_stipple_repeat = factor.clamp(1, 256);
+            self.raster.line_stipple_pattern = pattern;
+        }
+    }
+
+    /// `glPolygonStipple`: a 32x32 `GL_BITMAP` image unpacked from `mask` under the
+    /// `GL_UNPACK_*` state (alignment, row length, skipped rows and pixels, `LSB_FIRST`; swap
+    /// bytes does not apply to bitmaps). A `mask` too short for the image is
+    /// `GL_INVALID_OPERATION` (GL reads client memory unchecked).
+    pub fn polygon_stipple(&mut self, mask: &[u8]) {
+        if !self.check_outside_begin_end() {
+            return;
+        }
+        let store = &self.pixel_store;
+        let layout = BitmapLayout::new(&store.unpack, store.unpack_lsb_first);
+        if layout.end() > mask.len() {
+            return self.record(GlError::InvalidOperation);
+        }
+        let mut rows = [0u32; 32];
+        for (y, row) in rows.iter_mut().enumerate() {
+            for x in 0..32 {
+                let (byte, bit) = layout.bit(x, y);
+                *row |= u32::from((mask[byte] >> bit) & 1) << x;
+            }
+        }
+        self.raster.polygon_stipple_pattern = rows;
+    }
+
+    /// `glGetPolygonStipple`: the pattern packed into `out` as a 32x32 `GL_BITMAP` under the
+    /// `GL_PACK_*` state; bits of `out` outside the image are left alone. `out` too short is
+    /// `GL_INVALID_OPERATION`.
+    pub fn get_polygon_stipple(&mut self, out: &mut [u8]) {
+        if !self.check_outside_begin_end() {
+            return;
+        }
+        let store = &self.pixel_store;
+        let layout = BitmapLayout::new(&store.pack, store.pack_lsb_first);
+        if layout.end() > out.len() {
+            return self.record(GlError::InvalidOperation);
+        }
+        for (y, row) in self.raster.polygon_stipple_pattern.iter().enumerate() {
+            for x in 0..32 {
+                let (byte, bit) = layout.bit(x, y);
+                let on = (row >> x) & 1 != 0;
+                out[byte] = (out[byte] & !(1 << bit)) | (u8::from(on) << bit);
+            }
         }
     }
 
