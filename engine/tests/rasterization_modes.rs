@@ -676,3 +676,195 @@ fn point_sprites_replace_texture_coordinates_per_unit() {
         }
     }
 }
+
+// ---------------------------------------------------------------------------------------
+// Against llvmpipe, where GL leaves the pixels to the implementation: the scenes of
+// `tools/rastermodes_ref.c`, whose images are in `tests/reference/llvmpipe/rastermodes/`
+// (regenerate with `tools/rastermodes_ref.sh`).
+
+/// A reference image: RGBA8, bottom row first.
+fn reference(name: &str) -> Vec<u8> {
+    let path = format!(
+        "{}/../tests/reference/llvmpipe/rastermodes/{name}.pam",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let bytes = std::fs::read(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
+    let header = b"ENDHDR\n";
+    let at = bytes
+        .windows(header.len())
+        .position(|w| w == header)
+        .unwrap_or_else(|| panic!("{path}: no PAM header"));
+    let data = bytes[at + header.len()..].to_vec();
+    assert_eq!(data.len(), (W * W * 4) as usize, "{path}");
+    data
+}
+
+/// The scenes of `tools/rastermodes_ref.c`, drawn the same way.
+fn reference_scene(name: &str) -> Context {
+    let mut ctx = ctx();
+    let segments = |ctx: &mut Context, l: &[[f32; 5]]| {
+        for s in l {
+            ctx.line_width(s[0]);
+            lines(ctx, gl::LINES, &[(s[1], s[2]), (s[3], s[4])]);
+        }
+    };
+    match name {
+        "wide_lines" => segments(
+            &mut ctx,
+            &[
+                [3.0, 4.5, 10.5, 44.5, 30.5],
+                [2.0, 10.3, 4.2, 25.7, 50.1],
+                [5.0, 30.2, 60.1, 60.6, 40.3],
+                [1.0, 2.7, 58.2, 22.1, 40.9],
+            ],
+        ),
+        "smooth_lines" => {
+            ctx.enable(gl::BLEND);
+            ctx.blend_func(gl::SRC_ALPHA, gl::ONE_MINUS_SRC_ALPHA);
+            ctx.enable(gl::LINE_SMOOTH);
+            segments(
+                &mut ctx,
+                &[
+                    [1.0, 4.5, 10.5, 44.5, 30.5],
+                    [1.5, 10.3, 4.2, 25.7, 50.1],
+                    [3.0, 30.2, 60.1, 60.6, 40.3],
+                    [2.0, 40.5, 4.0, 60.5, 20.0],
+                ],
+            );
+        }
+        "smooth_points" => {
+            ctx.enable(gl::BLEND);
+            ctx.blend_func(gl::SRC_ALPHA, gl::ONE_MINUS_SRC_ALPHA);
+            ctx.enable(gl::POINT_SMOOTH);
+            for [size, x, y] in [
+                [1.5, 8.3, 8.6],
+                [3.0, 20.5, 10.5],
+                [5.5, 40.2, 12.7],
+                [8.0, 12.0, 40.0],
+                [12.3, 44.4, 44.1],
+            ] {
+                ctx.point_size(size);
+                ctx.begin(gl::POINTS);
+                vertex(&mut ctx, x, y);
+                ctx.end();
+                draw_ok(&mut ctx);
+            }
+        }
+        "polygon_lines" => {
+            ctx.polygon_mode(gl::FRONT_AND_BACK, gl::LINE);
+            ctx.begin(gl::QUADS);
+            vertex(&mut ctx, 32.3, 4.1);
+            ctx.edge_flag(false);
+            vertex(&mut ctx, 58.7, 30.2);
+            ctx.edge_flag(true);
+            vertex(&mut ctx, 33.1, 57.9);
+            vertex(&mut ctx, 6.2, 31.4);
+            ctx.end();
+            ctx.begin(gl::TRIANGLES);
+            vertex(&mut ctx, 20.2, 20.7);
+            vertex(&mut ctx, 44.9, 24.3);
+            vertex(&mut ctx, 30.6, 44.8);
+            ctx.end();
+            draw_ok(&mut ctx);
+        }
+        _ => unreachable!("no scene {name}"),
+    }
+    ctx
+}
+
+/// Per-pixel red channel (the scenes are white on black) of ours and llvmpipe's.
+fn red_channels(name: &str) -> (Vec<u8>, Vec<u8>) {
+    let ours = reference_scene(name).read_pixels_rgba8(0, 0, W, W);
+    let theirs = reference(name);
+    let red = |v: &[u8]| v.chunks(4).map(|p| p[0]).collect::<Vec<_>>();
+    (red(&ours), red(&theirs))
+}
+
+/// For aliased scenes: pixels set in one image whose 3x3 neighbourhood in the other is
+/// empty (a fragment more than one pixel away from any of the other's), and pixels that
+/// differ at all.
+fn coverage_distance(a: &[u8], b: &[u8]) -> (usize, usize) {
+    let at = |v: &[u8], x: i32, y: i32| {
+        (0..W as i32).contains(&x)
+            && (0..W as i32).contains(&y)
+            && v[(y * W as i32 + x) as usize] != 0
+    };
+    let mut far = 0;
+    let mut differ = 0;
+    for y in 0..W as i32 {
+        for x in 0..W as i32 {
+            let (pa, pb) = (at(a, x, y), at(b, x, y));
+            differ += usize::from(pa != pb);
+            let near = |v: &[u8]| (-1..=1).any(|dy| (-1..=1).any(|dx| at(v, x + dx, y + dy)));
+            if (pa && !near(b)) || (pb && !near(a)) {
+                far += 1;
+            }
+        }
+    }
+    (far, differ)
+}
+
+#[test]
+fn aliased_lines_and_outlines_match_llvmpipe_to_a_pixel() {
+    // GL fixes the fragment count of each column (row) of a wide line and the diamond rule
+    // of its centre line, but llvmpipe draws wide lines as two triangles, so single pixels
+    // at the ends and where a column's centre lies near a diamond's boundary may move by one
+    // pixel. Measured when the test was written: 1 differing pixel in each scene (of 373 and
+    // 149 lit). Tolerance: no fragment of either image more than one pixel from the other's,
+    // and at most 4 differing pixels per scene (for another Mesa version's end pixels).
+    for name in ["wide_lines", "polygon_lines"] {
+        let (ours, theirs) = red_channels(name);
+        let (far, differ) = coverage_distance(&ours, &theirs);
+        let lit = theirs.iter().filter(|&&v| v != 0).count();
+        println!("{name}: {differ} of {lit} lit pixels differ, {far} more than a pixel away");
+        assert_eq!(far, 0, "{name}");
+        assert!(differ <= 4, "{name}: {differ} differ");
+    }
+}
+
+#[test]
+fn smooth_lines_match_llvmpipe_coverage() {
+    // GL defines smooth coverage as the area of the pixel inside the line's rectangle;
+    // Tessera computes that area exactly, llvmpipe approximates it (measured when the test
+    // was written: total coverage 275.37 against 276.68, largest pixel difference 0.075).
+    // Tolerance: the total within 2 % and every pixel within 0.125 (the measured difference
+    // and half of it again, for another Mesa version's rounding).
+    let (ours, theirs) = red_channels("smooth_lines");
+    let sum = |v: &[u8]| v.iter().map(|&c| f64::from(c) / 255.0).sum::<f64>();
+    let (so, st) = (sum(&ours), sum(&theirs));
+    let max = ours
+        .iter()
+        .zip(&theirs)
+        .map(|(&a, &b)| (f64::from(a) - f64::from(b)).abs() / 255.0)
+        .fold(0.0, f64::max);
+    println!(
+        "smooth_lines: coverage {so:.2} vs llvmpipe {st:.2}, largest pixel difference {max:.3}"
+    );
+    assert!((so - st).abs() <= 0.02 * st, "{so} vs {st}");
+    assert!(max <= 0.125, "{max}");
+}
+
+#[test]
+fn smooth_points_cover_what_llvmpipe_lights() {
+    // llvmpipe (Mesa 22.3.6) draws GL_POINT_SMOOTH points as aliased discs: a pixel is lit
+    // fully when its centre is inside, so per-pixel values cannot be compared with a
+    // coverage. What must agree: the pixels it lights have coverage here, the pixels fully
+    // inside the disc here are lit there, and the totals (both near the discs' area) within
+    // 5 % (measured when the test was written: 201.58 against 208.00, 3.1 %).
+    let (ours, theirs) = red_channels("smooth_points");
+    let sum = |v: &[u8]| v.iter().map(|&c| f64::from(c) / 255.0).sum::<f64>();
+    let (so, st) = (sum(&ours), sum(&theirs));
+    println!("smooth_points: coverage {so:.2} vs llvmpipe {st:.2}");
+    for (i, (&a, &b)) in ours.iter().zip(&theirs).enumerate() {
+        let (x, y) = (i as u32 % W, i as u32 / W);
+        assert!(
+            b == 0 || a > 0,
+            "({x}, {y}) lit by llvmpipe, coverage 0 here"
+        );
+        assert!(
+            a < 255 || b == 255,
+            "({x}, {y}) covered fully here, dark in llvmpipe"
+        );
+    }
+    assert!((so - st).abs() <= 0.05 * st, "{so} vs {st}");
+}
