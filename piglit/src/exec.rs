@@ -413,6 +413,9 @@ impl Exec<'_> {
                     .clip_plane(gl::CLIP_PLANE0 + *plane as GLenum, equation);
             }
             Command::ShadeModel(m) => self.ctx.shade_model(*m),
+            Command::PolygonMode { face, mode } => self.ctx.polygon_mode(*face, *mode),
+            Command::LineWidth(w) => self.ctx.line_width(*w),
+            Command::PointSize(size) => self.ctx.point_size(*size),
             Command::Light {
                 light,
                 pname,

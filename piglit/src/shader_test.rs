@@ -632,6 +632,17 @@ pub enum Command {
     },
     /// `depthfunc GL_X`.
     DepthFunc(GLenum),
+    /// `polygon mode GL_FACE GL_MODE`: `glPolygonMode`.
+    PolygonMode {
+        /// `GL_FRONT`, `GL_BACK` or `GL_FRONT_AND_BACK`.
+        face: GLenum,
+        /// `GL_POINT`, `GL_LINE` or `GL_FILL`.
+        mode: GLenum,
+    },
+    /// `line width w`: `glLineWidth`.
+    LineWidth(f32),
+    /// `point size s`: `glPointSize`.
+    PointSize(f32),
     /// `link success`: the program must have linked.
     LinkSuccess,
     /// `link error`: the program must have failed to link.
@@ -1383,6 +1394,18 @@ const HINT_TARGETS: &[(&str, GLenum)] = &[
     ),
 ];
 
+const POLYGON_FACES: &[(&str, GLenum)] = &[
+    ("GL_FRONT", gl::FRONT),
+    ("GL_BACK", gl::BACK),
+    ("GL_FRONT_AND_BACK", gl::FRONT_AND_BACK),
+];
+
+const POLYGON_MODES: &[(&str, GLenum)] = &[
+    ("GL_POINT", gl::POINT),
+    ("GL_LINE", gl::LINE),
+    ("GL_FILL", gl::FILL),
+];
+
 const HINT_MODES: &[(&str, GLenum)] = &[
     ("GL_FASTEST", gl::FASTEST),
     ("GL_NICEST", gl::NICEST),
@@ -1602,6 +1625,25 @@ fn command(
         all_probe(line, &mut c, 3, false)?
     } else if c.literal("tolerance") {
         Command::Tolerance(array(&floats(line, &mut c, 4, "tolerance")?))
+    } else if c.literal("polygon mode ") {
+        // Names GL 2.1 lacks (GL_FILL_RECTANGLE_NV) are malformed here, as shader_runner
+        // rejects enums it cannot look up.
+        match (
+            lookup(POLYGON_FACES, c.word()),
+            lookup(POLYGON_MODES, c.word()),
+        ) {
+            (Some(face), Some(mode)) => Command::PolygonMode { face, mode },
+            _ => {
+                return err(
+                    line,
+                    format!("Polygon mode command not understood at `{trimmed}'"),
+                )
+            }
+        }
+    } else if c.literal("line width ") {
+        Command::LineWidth(floats(line, &mut c, 1, "line width")?[0])
+    } else if c.literal("point size ") {
+        Command::PointSize(floats(line, &mut c, 1, "point size")?[0])
     } else if c.literal("shade model smooth") {
         Command::ShadeModel(gl::SMOOTH)
     } else if c.literal("shade model flat") {
@@ -2106,6 +2148,32 @@ shade model flat
 hint GL_FRAGMENT_SHADER_DERIVATIVE_HINT GL_NICEST
 link success
 ";
+
+    // shader_runner's rasterization commands (GL 2.1 names only).
+    #[test]
+    fn polygon_mode_line_width_point_size() {
+        let text = "[require]\nGLSL >= 1.10\n\n[test]\npolygon mode GL_FRONT_AND_BACK GL_LINE\n\
+                    polygon mode GL_BACK GL_POINT\nline width 2.5\npoint size 7\n";
+        let t = parse(text).expect("parses");
+        let cmds: Vec<&Command> = t.commands.iter().map(|c| &c.item).collect();
+        assert_eq!(
+            cmds,
+            [
+                &Command::PolygonMode {
+                    face: gl::FRONT_AND_BACK,
+                    mode: gl::LINE
+                },
+                &Command::PolygonMode {
+                    face: gl::BACK,
+                    mode: gl::POINT
+                },
+                &Command::LineWidth(2.5),
+                &Command::PointSize(7.0),
+            ]
+        );
+        let bad = "[require]\nGLSL >= 1.10\n\n[test]\npolygon mode GL_FRONT_AND_BACK GL_FILL_RECTANGLE_NV\n";
+        assert!(parse(bad).is_err());
+    }
 
     #[test]
     fn basic_file() {
