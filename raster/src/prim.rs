@@ -181,8 +181,8 @@ mod tests {
             for i in 0..count(mode, n) {
                 let a = get(mode, n, i);
                 let (b, _) = boundary_edges(mode, n, i);
-                for k in 0..3 {
-                    if b[k] {
+                for (k, &boundary) in b.iter().enumerate() {
+                    if boundary {
                         e.push((a.verts[k], a.verts[(k + 1) % 3]));
                     }
                 }

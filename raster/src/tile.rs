@@ -268,11 +268,10 @@ pub(crate) fn produced_run(s: &Segment, y_major: bool) -> (i64, u32) {
     let (a, b) = if y_major { (s.ya, s.yb) } else { (s.xa, s.xb) };
     let lo = a.min(b).div_euclid(FIXED_ONE) - 1;
     let hi = a.max(b).div_euclid(FIXED_ONE) + 1;
-    let mut produced = (lo..=hi).filter(|&i| diamond_exit(s, i, y_major).is_some());
-    let (first, last) = match (produced.next(), produced.last()) {
-        (Some(f), Some(l)) => (f, l),
-        (Some(f), None) => (f, f),
-        _ => return (0, 0),
+    let produced = |i: &i64| diamond_exit(s, *i, y_major).is_some();
+    let (Some(first), Some(last)) = ((lo..=hi).find(produced), (lo..=hi).rev().find(produced))
+    else {
+        return (0, 0);
     };
     let count = (last - first + 1) as u32;
     (if a <= b { first } else { last }, count)
