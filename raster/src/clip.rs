@@ -27,16 +27,11 @@ pub(crate) struct ClipPlanes {
     pub n_user: usize,
 }
 
-/// A vertex being clipped: clip position, user-plane distances, and what polygons drawn as
-/// points or lines need of it.
+/// A vertex being clipped: clip position and user-plane distances.
 #[derive(Clone, Copy, Debug, Default)]
 pub(crate) struct ClipVertex {
     pub pos: [f64; 4],
     pub user: [f64; MAX_CLIP_PLANES],
-    /// The edge from this vertex to the next is a boundary edge.
-    pub edge: bool,
-    /// Point size, for polygons drawn as points.
-    pub point_size: f32,
 }
 
 impl ClipPlanes {
@@ -106,10 +101,16 @@ impl ClipPlanes {
 const _: () = assert!(FIRST_USER_PLANE + MAX_CLIP_PLANES == MAX_CLIP_EQUATIONS);
 const _: () = assert!(MAX_CLIP_EQUATIONS <= 32);
 
-/// A convex polygon with `n_attr` attributes per vertex.
+/// A convex polygon with `n_attr` attributes per vertex, and what polygons drawn as points or
+/// lines need of each vertex (apart from `ClipVertex`, which the unclipped fast path builds
+/// for every vertex of a draw).
 pub(crate) struct Polygon {
     pub n: usize,
     pub verts: [ClipVertex; MAX_CLIPPED_VERTICES],
+    /// `edge[i]`: the edge from vertex `i` to the next is a boundary edge.
+    pub edge: [bool; MAX_CLIPPED_VERTICES],
+    /// Point sizes, for polygons drawn as points.
+    pub point_size: [f32; MAX_CLIPPED_VERTICES],
     pub attrs: Vec<f32>,
     pub n_attr: usize,
 }
@@ -119,6 +120,8 @@ impl Polygon {
         Self {
             n: 0,
             verts: [ClipVertex::default(); MAX_CLIPPED_VERTICES],
+            edge: [false; MAX_CLIPPED_VERTICES],
+            point_size: [1.0; MAX_CLIPPED_VERTICES],
             attrs: vec![0.0; n_attr * MAX_CLIPPED_VERTICES],
             n_attr,
         }
@@ -147,7 +150,8 @@ impl Polygon {
             v.user[k] = a.user[k] + t * (b.user[k] - a.user[k]);
         }
         let tf = t as f32;
-        v.point_size = a.point_size + tf * (b.point_size - a.point_size);
+        let (sa, sb) = (src.point_size[inside], src.point_size[outside]);
+        self.point_size[self.n] = sa + tf * (sb - sa);
         let n_attr = self.n_attr;
         let dst = &mut self.attrs[self.n * n_attr..(self.n + 1) * n_attr];
         for ((d, &x), &y) in dst.iter_mut().zip(src.attr(inside)).zip(src.attr(outside)) {
@@ -158,6 +162,8 @@ impl Polygon {
 
     fn push_copy(&mut self, src: &Polygon, i: usize) {
         self.verts[self.n] = src.verts[i];
+        self.edge[self.n] = src.edge[i];
+        self.point_size[self.n] = src.point_size[i];
         let n_attr = self.n_attr;
         self.attrs[self.n * n_attr..(self.n + 1) * n_attr].copy_from_slice(src.attr(i));
         self.n += 1;
@@ -185,11 +191,11 @@ pub(crate) fn clip_polygon(planes: &ClipPlanes, mask: u32, poly: &mut Polygon, t
                 if in_i {
                     tmp.push_lerp(poly, i, j, di / (di - dj));
                     // Leaving: the next edge runs along the clip plane.
-                    tmp.verts[tmp.n - 1].edge = true;
+                    tmp.edge[tmp.n - 1] = true;
                 } else {
                     tmp.push_lerp(poly, j, i, dj / (dj - di));
                     // Entering: the rest of edge i -> j follows.
-                    tmp.verts[tmp.n - 1].edge = poly.verts[i].edge;
+                    tmp.edge[tmp.n - 1] = poly.edge[i];
                 }
                 if (3..=6).contains(&k) {
                     let v = &mut tmp.verts[tmp.n - 1].pos;

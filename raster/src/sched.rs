@@ -286,6 +286,7 @@ fn build_setup(fb: &Framebuffer, draw: &Draw, st: &RasterState) -> Setup {
                 Shape::Point => false,
             },
         polygon_mode: st.polygon_mode,
+        polygon_stipple: st.polygon_stipple.is_some(),
         depth_offset: DepthOffset {
             state: st.polygon_offset,
             float_depth: fb.depth_format() == Some(DepthFormat::F32),
@@ -411,7 +412,7 @@ fn execute(fb: &mut Framebuffer, draw: &Draw, order: TileOrder) -> Result<DrawSt
             factor: 1,
             pattern: !0,
         }),
-        polygon_stipple: draw.state.polygon_stipple,
+        polygon_stipple: draw.state.polygon_stipple.unwrap_or([!0; 32]),
     };
     let tiles = tile_sequence(n_tiles, order);
     let (mut stats, status) = tiles

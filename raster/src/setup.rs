@@ -173,8 +173,8 @@ pub(crate) struct Prim {
     pub bbox: PixRect,
     pub coverage: Coverage,
     pub front: bool,
-    /// A filled polygon: the polygon stipple applies.
-    pub filled: bool,
+    /// A filled polygon of a draw with the polygon stipple on.
+    pub stippled: bool,
     pub ref_x: i32,
     pub ref_y: i32,
     pub w: Plane,
@@ -259,6 +259,8 @@ pub(crate) struct Setup {
     /// Front and back.
     pub polygon_mode: [PolygonMode; 2],
     pub depth_offset: DepthOffset,
+    /// `GL_POLYGON_STIPPLE` is on: filled polygons are marked `stippled`.
+    pub polygon_stipple: bool,
     pub tiles_x: u32,
 }
 
@@ -350,6 +352,7 @@ impl Setup {
             Shape::Triangle => 3,
         };
         let post = shaded.post_vertices();
+        let first_prim = chunk.prims.len();
         chunk.prims.reserve(range.len());
         chunk.planes.reserve(range.len() * self.inputs.len());
         for i in range {
@@ -386,16 +389,7 @@ impl Setup {
                     Shape::Line => self.line(sc, chunk),
                     Shape::Triangle => {
                         if self.unfilled() {
-                            let (boundary, flagged) = prim::boundary_edges(self.mode, n_elem, i);
-                            for (k, v) in sc.poly.verts[..3].iter_mut().enumerate() {
-                                let flag = match edge_flags {
-                                    Some(f) if flagged => {
-                                        f.get(a.verts[k]).copied().unwrap_or(true)
-                                    }
-                                    _ => true,
-                                };
-                                v.edge = boundary[k] && flag;
-                            }
+                            self.mark_edges(&a, i, n_elem, edge_flags, sc);
                         }
                         self.polygon(sc, chunk)
                     }
@@ -404,6 +398,30 @@ impl Setup {
             if chunk.stats.primitives_rasterized == before {
                 chunk.stats.primitives_dropped += 1;
             }
+        }
+        if self.depth_offset.state.fill {
+            self.offset_filled(&mut chunk.prims[first_prim..]);
+        }
+    }
+
+    /// Sets the edge flags of the gathered triangle `i`: its polygon's boundary edges that
+    /// the elements' flags do not turn off.
+    #[inline(never)]
+    fn mark_edges(
+        &self,
+        a: &prim::Assembled,
+        i: usize,
+        n_elem: usize,
+        edge_flags: Option<&[bool]>,
+        sc: &mut Scratch,
+    ) {
+        let (boundary, flagged) = prim::boundary_edges(self.mode, n_elem, i);
+        for (k, e) in sc.poly.edge[..3].iter_mut().enumerate() {
+            let flag = match edge_flags {
+                Some(f) if flagged => f.get(a.verts[k]).copied().unwrap_or(true),
+                _ => true,
+            };
+            *e = boundary[k] && flag;
         }
     }
 
@@ -473,7 +491,7 @@ impl Setup {
                 return false;
             }
             if sizes {
-                cv.point_size = self.point_size_of(shaded, v);
+                poly.point_size[k] = self.point_size_of(shaded, v);
             }
             if self.clip.n_user > 0 {
                 let src = self.clip_vertex.unwrap_or(self.position);
@@ -581,12 +599,12 @@ impl Setup {
                 0.0
             };
             for k in 0..n {
-                if !poly.verts[k].edge {
+                if !poly.edge[k] {
                     continue;
                 }
                 if mode == PolygonMode::Point {
                     let v = &poly.verts[k];
-                    let (attrs, size) = (poly.attr(k), v.point_size);
+                    let (attrs, size) = (poly.attr(k), poly.point_size[k]);
                     self.emit_point(v, attrs, size, back_inputs, front, z_offset, chunk);
                 } else {
                     let j = (k + 1) % n;
@@ -683,12 +701,7 @@ impl Setup {
         };
         let iw = [v[0].3, v[1].3, v[2].3];
         let w = plane(iw[0], iw[1], iw[2]);
-        let mut z = plane(v[0].2, v[1].2, v[2].2);
-        if self.depth_offset.state.fill {
-            let slope = f64::from(z.dx.abs().max(z.dy.abs()));
-            let z_max = v[0].2.max(v[1].2).max(v[2].2);
-            z.a = (f64::from(z.a) + self.depth_offset.value(slope, z_max)) as f32;
-        }
+        let z = plane(v[0].2, v[1].2, v[2].2);
         let first_plane = chunk.planes.len() as u32;
         for inp in &self.inputs {
             let s = if back_inputs { inp.back } else { inp.front };
@@ -714,7 +727,7 @@ impl Setup {
                 bbox,
                 coverage,
                 front,
-                filled: true,
+                stippled: self.polygon_stipple,
                 ref_x: rx,
                 ref_y: ry,
                 w,
@@ -724,6 +737,30 @@ impl Setup {
             },
             self.tiles_x,
         );
+    }
+
+    /// Adds the polygon offset to the depth planes of the filled triangles among `prims`,
+    /// after setup, so that the triangle path is the same with and without it. The largest
+    /// depth (which `r` depends on for float buffers) is taken at the centres of the
+    /// corner pixels of the bounding box: at least the largest at the vertices, at most
+    /// the next power of two for the triangles that reach no farther than their box.
+    #[cold]
+    #[inline(never)]
+    fn offset_filled(&self, prims: &mut [Prim]) {
+        for p in prims {
+            if !matches!(p.coverage, Coverage::Triangle(_) | Coverage::Mask(_)) {
+                continue;
+            }
+            let z = &mut p.z;
+            let (w, h) = (
+                (p.bbox.x1 - p.bbox.x0 - 1) as f32,
+                (p.bbox.y1 - p.bbox.y0 - 1) as f32,
+            );
+            let corners = [z.at(0.0, 0.0), z.at(w, 0.0), z.at(0.0, h), z.at(w, h)];
+            let z_max = corners.iter().fold(0.0f32, |m, &c| m.max(c)).min(1.0);
+            let slope = f64::from(z.dx.abs().max(z.dy.abs()));
+            z.a = (f64::from(z.a) + self.depth_offset.value(slope, f64::from(z_max))) as f32;
+        }
     }
 
     fn line(&self, sc: &mut Scratch, chunk: &mut Chunk) {
@@ -755,6 +792,7 @@ impl Setup {
     /// aliased of the rounded width (diamond exit, replicated in the minor direction) or
     /// antialiased, stippled from `*stipple` on (which it advances by its fragment count).
     #[allow(clippy::too_many_arguments)]
+    #[inline(never)]
     fn segment(
         &self,
         ends: (Win, Win),
@@ -880,7 +918,7 @@ impl Setup {
                 bbox,
                 coverage,
                 front,
-                filled: false,
+                stippled: false,
                 ref_x: rx,
                 ref_y: ry,
                 w,
@@ -895,12 +933,13 @@ impl Setup {
     fn point(&self, sc: &mut Scratch, chunk: &mut Chunk) {
         let poly = &sc.poly;
         let v = &poly.verts[0];
-        self.emit_point(v, poly.attr(0), v.point_size, false, true, 0.0, chunk);
+        self.emit_point(v, poly.attr(0), poly.point_size[0], false, true, 0.0, chunk);
     }
 
     /// A point at clip vertex `v` (dropped unless inside the view volume) of diameter
     /// `size` with gathered attributes `attrs`.
     #[allow(clippy::too_many_arguments)]
+    #[inline(never)]
     fn emit_point(
         &self,
         v: &ClipVertex,
@@ -1012,7 +1051,7 @@ impl Setup {
                 bbox,
                 coverage,
                 front,
-                filled: false,
+                stippled: false,
                 ref_x: rx,
                 ref_y: ry,
                 w,

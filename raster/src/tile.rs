@@ -66,8 +66,9 @@ pub(crate) struct Job<'a> {
     pub tiles_x: u32,
     /// `GL_LINE_STIPPLE`'s pattern, for the lines setup gave a [`crate::setup::StippleRun`].
     pub line_stipple: LineStipple,
-    /// `GL_POLYGON_STIPPLE`: row `y % 32`, bit `x % 32`, for filled polygons.
-    pub polygon_stipple: Option<[u32; 32]>,
+    /// `GL_POLYGON_STIPPLE`'s pattern (row `y % 32`, bit `x % 32`), for the primitives setup
+    /// marked `stippled`.
+    pub polygon_stipple: [u32; 32],
 }
 
 impl Job<'_> {
@@ -133,10 +134,15 @@ pub(crate) fn render_tile(job: &Job, tile: usize) -> (DrawStats, u32) {
                 front_facing: u32::from(prim.front),
             };
             match &prim.coverage {
-                Coverage::Triangle(edges) => r.triangle(prim, &fp, edges, &clip),
-                Coverage::Mask(mask) => r.mask(prim, &fp, *mask, &clip),
+                // The polygon stipple is chosen per primitive, not tested per block.
+                Coverage::Triangle(edges) if prim.stippled => {
+                    r.triangle::<true>(prim, &fp, edges, &clip)
+                }
+                Coverage::Triangle(edges) => r.triangle::<false>(prim, &fp, edges, &clip),
+                Coverage::Mask(mask) if prim.stippled => r.mask::<true>(prim, &fp, *mask, &clip),
+                Coverage::Mask(mask) => r.mask::<false>(prim, &fp, *mask, &clip),
                 Coverage::Line(seg) => r.line(prim, &fp, seg, &clip),
-                Coverage::Rect => r.full(prim, &fp, tx, ty, TILE_SIZE, &clip),
+                Coverage::Rect => r.full::<false>(prim, &fp, tx, ty, TILE_SIZE, &clip),
                 Coverage::SmoothLine(line) => {
                     let stipple = job.line_stipple;
                     r.smooth(prim, &fp, &clip, |x, y| line_coverage(line, stipple, x, y))
@@ -359,7 +365,13 @@ fn disc_coverage(cx: f32, cy: f32, r: f32, x: i32, y: i32) -> f32 {
 impl TileRaster<'_> {
     /// Starts the descent at the smallest aligned block (4, 16 or 64) that holds the
     /// primitive's part of the tile, so that small triangles skip the upper levels.
-    fn triangle(&mut self, prim: &Prim, fp: &FragPrim, edges: &[Edge; 3], clip: &PixRect) {
+    fn triangle<const STIPPLE: bool>(
+        &mut self,
+        prim: &Prim,
+        fp: &FragPrim,
+        edges: &[Edge; 3],
+        clip: &PixRect,
+    ) {
         let differ = (clip.x0 ^ (clip.x1 - 1)) | (clip.y0 ^ (clip.y1 - 1));
         let size = if differ < BLOCK_SIZE {
             BLOCK_SIZE
@@ -370,13 +382,13 @@ impl TileRaster<'_> {
         };
         let bounds = TriBounds::new(edges);
         let (x, y) = (clip.x0 & !(size - 1), clip.y0 & !(size - 1));
-        self.descend(prim, fp, edges, &bounds, x, y, size, 0, clip);
+        self.descend::<STIPPLE>(prim, fp, edges, &bounds, x, y, size, 0, clip);
     }
 
     /// Visits the `size`-square block at `(x, y)`; bit `k` of `inside` says edge `k` is
     /// already known to contain the whole block.
     #[allow(clippy::too_many_arguments)]
-    fn descend(
+    fn descend<const STIPPLE: bool>(
         &mut self,
         prim: &Prim,
         fp: &FragPrim,
@@ -402,9 +414,9 @@ impl TileRaster<'_> {
             }
         }
         if inside == 0b111 {
-            self.full(prim, fp, x, y, size, clip);
+            self.full::<STIPPLE>(prim, fp, x, y, size, clip);
         } else if size == BLOCK_SIZE {
-            self.partial_block(prim, fp, edges, x, y, clip);
+            self.partial_block::<STIPPLE>(prim, fp, edges, x, y, clip);
         } else {
             let sub = if size == TILE_SIZE {
                 SUBTILE_SIZE
@@ -415,7 +427,7 @@ impl TileRaster<'_> {
             while sy < (y + size).min(clip.y1) {
                 let mut sx = x.max(clip.x0 & !(sub - 1));
                 while sx < (x + size).min(clip.x1) {
-                    self.descend(prim, fp, edges, bounds, sx, sy, sub, inside, clip);
+                    self.descend::<STIPPLE>(prim, fp, edges, bounds, sx, sy, sub, inside, clip);
                     sx += sub;
                 }
                 sy += sub;
@@ -426,7 +438,7 @@ impl TileRaster<'_> {
     /// A 4x4 block that some edge crosses: the edges at all 16 pixels (edges known to
     /// contain the block pass everywhere, so they need no special case).
     #[allow(clippy::too_many_arguments)]
-    fn partial_block(
+    fn partial_block<const STIPPLE: bool>(
         &mut self,
         prim: &Prim,
         fp: &FragPrim,
@@ -440,13 +452,21 @@ impl TileRaster<'_> {
             let by = y + 2 * half;
             let mask = (mask16 >> (8 * half)) & 0xff & rect_mask(x, by, clip);
             if mask != 0 {
-                self.shade(prim, fp, x, by, mask);
+                self.shade::<STIPPLE>(prim, fp, x, by, mask);
             }
         }
     }
 
     /// Every pixel of the `size`-square block at `(x, y)` that lies in `clip`.
-    fn full(&mut self, prim: &Prim, fp: &FragPrim, x: i32, y: i32, size: i32, clip: &PixRect) {
+    fn full<const STIPPLE: bool>(
+        &mut self,
+        prim: &Prim,
+        fp: &FragPrim,
+        x: i32,
+        y: i32,
+        size: i32,
+        clip: &PixRect,
+    ) {
         let (xs, xe) = (x.max(clip.x0), (x + size).min(clip.x1));
         let (ys, ye) = (y.max(clip.y0), (y + size).min(clip.y1));
         let mut by = ys & !1;
@@ -458,7 +478,7 @@ impl TileRaster<'_> {
                 let lo = (xs - bx).max(0);
                 let hi = (xe - bx).min(4);
                 let cols = (0xfu32 >> (4 - hi)) & !((1u32 << lo) - 1);
-                self.shade(prim, fp, bx, by, rows & (cols * 0x11));
+                self.shade::<STIPPLE>(prim, fp, bx, by, rows & (cols * 0x11));
                 bx += 4;
             }
             by += 2;
@@ -467,7 +487,8 @@ impl TileRaster<'_> {
 
     /// A primitive whose coverage setup found: `mask` bit `8 * j + i` is pixel
     /// `(bbox.x0 + i, bbox.y0 + j)`.
-    fn mask(&mut self, prim: &Prim, fp: &FragPrim, mask: u64, clip: &PixRect) {
+    #[inline]
+    fn mask<const STIPPLE: bool>(&mut self, prim: &Prim, fp: &FragPrim, mask: u64, clip: &PixRect) {
         let shift = prim.bbox.x0 - self.tile.x0;
         let y_start = clip.y0 & !1;
         // At most 8 rows plus one for the alignment of the first pair.
@@ -481,12 +502,19 @@ impl TileRaster<'_> {
                 bits >> -shift
             };
         }
-        self.emit_rows(prim, fp, &rows[..(clip.y1 - y_start) as usize], y_start);
+        self.emit_rows::<STIPPLE>(prim, fp, &rows[..(clip.y1 - y_start) as usize], y_start);
     }
 
     /// Shades the 4x2 blocks of a coverage bitmap: `rows[r]` bit `c` is pixel
     /// `(tile.x0 + c, y0 + r)`, with `y0` even.
-    fn emit_rows(&mut self, prim: &Prim, fp: &FragPrim, rows: &[u64], y0: i32) {
+    #[inline]
+    fn emit_rows<const STIPPLE: bool>(
+        &mut self,
+        prim: &Prim,
+        fp: &FragPrim,
+        rows: &[u64],
+        y0: i32,
+    ) {
         for (pair, r) in rows.chunks(2).zip((y0..).step_by(2)) {
             let lo = pair[0];
             let hi = pair.get(1).copied().unwrap_or(0);
@@ -494,7 +522,7 @@ impl TileRaster<'_> {
             while cols != 0 {
                 let c = cols.trailing_zeros() & !3;
                 let mask = ((lo >> c) & 0xf) | (((hi >> c) & 0xf) << 4);
-                self.shade(prim, fp, self.tile.x0 + c as i32, r, mask as u32);
+                self.shade::<STIPPLE>(prim, fp, self.tile.x0 + c as i32, r, mask as u32);
                 cols &= !(0xfu64 << c);
             }
         }
@@ -537,7 +565,7 @@ impl TileRaster<'_> {
         }
         let first = ((clip.y0 - self.tile.y0) & !1) as usize;
         let end = (clip.y1 - self.tile.y0) as usize;
-        self.emit_rows(prim, fp, &rows[first..end], self.tile.y0 + first as i32);
+        self.emit_rows::<false>(prim, fp, &rows[first..end], self.tile.y0 + first as i32);
     }
 
     /// An antialiased primitive: each 4x2 block of `clip` with the coverage `cov(x, y)` of
@@ -573,8 +601,16 @@ impl TileRaster<'_> {
 
     /// Runs one covered 4x2 block through the fragment pipeline.
     #[inline]
-    fn shade(&mut self, prim: &Prim, fp: &FragPrim, x: i32, y: i32, mut mask: u32) {
-        if let (Some(pattern), true) = (&self.job.polygon_stipple, prim.filled) {
+    fn shade<const STIPPLE: bool>(
+        &mut self,
+        prim: &Prim,
+        fp: &FragPrim,
+        x: i32,
+        y: i32,
+        mut mask: u32,
+    ) {
+        if STIPPLE {
+            let pattern = &self.job.polygon_stipple;
             // Rows y and y + 1 (y is even, so both in one 32-row period), columns x..x + 4.
             let row = |r: i32| (pattern[(r & 31) as usize] >> (x & 31)) & 0xf;
             mask &= row(y) | (row(y + 1) << 4);
