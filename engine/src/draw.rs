@@ -682,7 +682,10 @@ impl Context {
             clip_planes,
             point: rs::PointState {
                 smooth: r.point.smooth,
-                size: r.point.size,
+                // GL 2.1 section 3.3: the derived size is clamped to [POINT_SIZE_MIN,
+                // POINT_SIZE_MAX] (a generated stage with attenuation clamps its gl_PointSize
+                // itself; a shader's size is not clamped by them).
+                size: r.point.size.max(r.point.size_min).min(r.point.size_max),
                 program_size: config.shader_point_size,
                 sprite: r.point.sprite,
                 origin: if r.point.sprite_origin_lower_left {

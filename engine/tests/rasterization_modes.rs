@@ -469,8 +469,17 @@ fn wide_points_and_program_point_size() {
     assert_eq!(points(3.0, (10.3, 10.7)), square_of(9, 9, 3));
     assert_eq!(points(2.6, (10.3, 10.7)), square_of(9, 9, 3));
     assert_eq!(points(4.0, (10.3, 10.7)), square_of(8, 9, 4));
+    // POINT_SIZE_MAX clamps glPointSize's size (the derived size of GL 2.1 section 3.3).
+    let mut ctx = self::ctx();
+    ctx.point_parameter_f(gl::POINT_SIZE_MAX, 3.0);
+    ctx.point_size(7.0);
+    ctx.begin(gl::POINTS);
+    vertex(&mut ctx, 10.3, 10.7);
+    ctx.end();
+    draw_ok(&mut ctx);
+    assert_eq!(covered(&ctx), square_of(9, 9, 3));
     // gl_PointSize under GL_VERTEX_PROGRAM_POINT_SIZE; glPointSize without it.
-    let mut ctx = ctx();
+    let mut ctx = self::ctx();
     let vs = "void main() { gl_Position = gl_Vertex; gl_PointSize = 5.0; }";
     let fs = "void main() { gl_FragColor = vec4(1.0); }";
     let p = program(&mut ctx, Some(vs), Some(fs));
@@ -867,4 +876,64 @@ fn smooth_points_cover_what_llvmpipe_lights() {
         );
     }
     assert!((so - st).abs() <= 0.05 * st, "{so} vs {st}");
+}
+
+#[test]
+fn fixed_function_sprites_texture_with_replaced_coordinates() {
+    // Program 0, texture unit 0 with 2x2 texels (red, green / blue, white; NEAREST),
+    // GL_MODULATE with white: with GL_COORD_REPLACE the 8x8 sprite about (20, 20) shows the
+    // whole texture, s left to right and t from the top (GL_UPPER_LEFT): its top-left
+    // quarter is texel (0, 0) red, top-right green, bottom-left blue, bottom-right white.
+    // Without it every fragment has the vertex's coordinate (0, 0): red.
+    let draw = |replace: bool| -> Context {
+        let mut ctx = self::ctx();
+        let tex = ctx.gen_textures(1)[0];
+        ctx.bind_texture(gl::TEXTURE_2D, tex);
+        let texels: [u8; 16] = [
+            255, 0, 0, 255, 0, 255, 0, 255, 0, 0, 255, 255, 255, 255, 255, 255,
+        ];
+        ctx.tex_image_2d(
+            gl::TEXTURE_2D,
+            0,
+            gl::RGBA as i32,
+            2,
+            2,
+            0,
+            gl::RGBA,
+            gl::UNSIGNED_BYTE,
+            tessera_engine::Pixels::U8(&texels),
+        );
+        ctx.tex_parameter_i(gl::TEXTURE_2D, gl::TEXTURE_MIN_FILTER, gl::NEAREST as i32);
+        ctx.tex_parameter_i(gl::TEXTURE_2D, gl::TEXTURE_MAG_FILTER, gl::NEAREST as i32);
+        ctx.enable(gl::TEXTURE_2D);
+        ctx.enable(gl::POINT_SPRITE);
+        ctx.tex_env_i(gl::POINT_SPRITE, gl::COORD_REPLACE, i32::from(replace));
+        ctx.point_size(8.0);
+        ctx.begin(gl::POINTS);
+        ctx.tex_coord_2f(0.0, 0.0);
+        vertex(&mut ctx, 20.0, 20.0);
+        ctx.end();
+        draw_ok(&mut ctx);
+        ctx
+    };
+    let px = |ctx: &Context, x: u32, y: u32| -> [u8; 4] {
+        let v = ctx.read_pixels_rgba8(x, y, 1, 1);
+        [v[0], v[1], v[2], v[3]]
+    };
+    let ctx = draw(true);
+    let (red, green, blue, white) = (
+        [255, 0, 0, 255],
+        [0, 255, 0, 255],
+        [0, 0, 255, 255],
+        [255, 255, 255, 255],
+    );
+    // Window rows 20..=23 are the top half of the sprite (t < 1/2 from the top).
+    assert_eq!(px(&ctx, 17, 22), red);
+    assert_eq!(px(&ctx, 22, 22), green);
+    assert_eq!(px(&ctx, 17, 17), blue);
+    assert_eq!(px(&ctx, 22, 17), white);
+    let ctx = draw(false);
+    for (x, y) in [(17, 22), (22, 22), (17, 17), (22, 17)] {
+        assert_eq!(px(&ctx, x, y), red, "({x}, {y})");
+    }
 }
