@@ -392,6 +392,9 @@ fn execute(fb: &mut Framebuffer, draw: &Draw, order: TileOrder) -> Result<DrawSt
             &mut scratch,
             chunk,
         );
+        if setup.depth_offset.state.fill {
+            setup.offset_filled(&mut chunk.prims);
+        }
         chunk.finish(n_tiles);
     });
 

@@ -352,7 +352,6 @@ impl Setup {
             Shape::Triangle => 3,
         };
         let post = shaded.post_vertices();
-        let first_prim = chunk.prims.len();
         chunk.prims.reserve(range.len());
         chunk.planes.reserve(range.len() * self.inputs.len());
         for i in range {
@@ -398,9 +397,6 @@ impl Setup {
             if chunk.stats.primitives_rasterized == before {
                 chunk.stats.primitives_dropped += 1;
             }
-        }
-        if self.depth_offset.state.fill {
-            self.offset_filled(&mut chunk.prims[first_prim..]);
         }
     }
 
@@ -739,14 +735,15 @@ impl Setup {
         );
     }
 
-    /// Adds the polygon offset to the depth planes of the filled triangles among `prims`,
-    /// after setup, so that the triangle path is the same with and without it. The largest
+    /// Adds the polygon offset to the depth planes of the filled triangles among `prims`
+    /// (called after [`Setup::run`] when `GL_POLYGON_OFFSET_FILL` is on), so that the
+    /// triangle path is the same with and without it. The largest
     /// depth (which `r` depends on for float buffers) is taken at the centres of the
     /// corner pixels of the bounding box: at least the largest at the vertices, at most
     /// the next power of two for the triangles that reach no farther than their box.
     #[cold]
     #[inline(never)]
-    fn offset_filled(&self, prims: &mut [Prim]) {
+    pub fn offset_filled(&self, prims: &mut [Prim]) {
         for p in prims {
             if !matches!(p.coverage, Coverage::Triangle(_) | Coverage::Mask(_)) {
                 continue;
