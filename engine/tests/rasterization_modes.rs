@@ -367,6 +367,25 @@ fn wide_aliased_lines_replicate_in_the_minor_direction() {
     lines(&mut ctx, gl::LINES, &[(10.5, 4.5), (10.5, 20.5)]);
     let want: Vec<_> = (4..20).flat_map(|y| (9..12).map(move |x| (x, y))).collect();
     assert_eq!(covered(&ctx), want);
+    // The segment is clipped to the view volume before it is widened (GL 2.1 sections
+    // 2.14 and 3.4.2.1): in a 32x32 viewport, a width-5 line at window y = 30.5 covers rows
+    // 28..=32, row 32 outside the viewport but inside the window; a line just above the
+    // viewport (y = 33.5) is clipped away entirely.
+    let mut ctx = self::ctx();
+    ctx.viewport(0, 0, 32, 32);
+    ctx.line_width(5.0);
+    let to_vp = |v: f32| v / 16.0 - 1.0;
+    ctx.begin(gl::LINES);
+    ctx.vertex_2f(to_vp(4.5), to_vp(30.5));
+    ctx.vertex_2f(to_vp(20.5), to_vp(30.5));
+    ctx.vertex_2f(to_vp(4.5), to_vp(33.5));
+    ctx.vertex_2f(to_vp(20.5), to_vp(33.5));
+    ctx.end();
+    draw_ok(&mut ctx);
+    let want: Vec<_> = (28..33)
+        .flat_map(|y| (4..20).map(move |x| (x, y)))
+        .collect();
+    assert_eq!(covered(&ctx), want);
     // A diagonal x-major line of width 3 is three fragments tall in every column.
     let mut ctx = self::ctx();
     ctx.line_width(3.0);

@@ -262,6 +262,7 @@ fn build_setup(fb: &Framebuffer, draw: &Draw, st: &RasterState) -> Setup {
         offset,
         rect: fb_rect.intersect(&scissor).intersect(&viewport),
         point_rect: fb_rect.intersect(&scissor),
+        viewport,
         clip: ClipPlanes {
             guard,
             n_user: st.clip_planes.len(),

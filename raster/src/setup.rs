@@ -240,6 +240,8 @@ pub(crate) struct Setup {
     pub rect: PixRect,
     /// Where points may (scissor, framebuffer: wide points may leave the viewport).
     pub point_rect: PixRect,
+    /// The viewport: lines wider than a pixel are cut to it before they are widened.
+    pub viewport: PixRect,
     pub clip: ClipPlanes,
     pub user_planes: [[f64; 4]; MAX_CLIP_PLANES],
     pub cull: Option<CullFace>,
@@ -806,8 +808,21 @@ impl Setup {
         if dx == 0 && dy == 0 {
             return;
         }
+        // GL clips the segment to the view volume and widens what remains, so a wide line's
+        // fragments may leave the viewport (not the scissor or the window). Width-1 lines
+        // keep the viewport as their raster rectangle, which gives the same pixels.
+        let wide = self.line.smooth || self.line_width > 1;
+        let (ca, cb, rect) = if wide {
+            match self.clip_to_viewport(a, b) {
+                Some((ca, cb)) => (ca, cb, self.point_rect),
+                None => return,
+            }
+        } else {
+            (a, b, self.rect)
+        };
         let to_px = |f: i64| f as f64 / FIXED_ONE as f64;
         let (coverage, bbox) = if self.line.smooth {
+            let (a, b) = (ca, cb);
             let width = f64::from(self.line.width).clamp(1.0, f64::from(MAX_LINE_WIDTH));
             let (ax, ay, bx, by) = (to_px(a.0), to_px(a.1), to_px(b.0), to_px(b.1));
             let len = (bx - ax).hypot(by - ay);
@@ -834,6 +849,7 @@ impl Setup {
             };
             (Coverage::SmoothLine(line), bbox)
         } else {
+            let (a, b) = (ca, cb);
             let w = self.line_width;
             let y_major = dy.abs() > dx.abs();
             // (w - 1) / 2 pixels is a whole number of sub-pixel steps (FIXED_ONE is even).
@@ -871,7 +887,7 @@ impl Setup {
             };
             (Coverage::Line(seg), bbox)
         };
-        let bbox = bbox.intersect(&self.rect);
+        let bbox = bbox.intersect(&rect);
         if bbox.is_empty() {
             return;
         }
@@ -931,6 +947,43 @@ impl Setup {
         let poly = &sc.poly;
         let v = &poly.verts[0];
         self.emit_point(v, poly.attr(0), poly.point_size[0], false, true, 0.0, chunk);
+    }
+
+    /// The part of the window-space segment `a`-`b` inside the viewport (Liang-Barsky on its
+    /// four sides, in sub-pixel units), or `None`; depth and `1/w` are left alone (the
+    /// attribute planes come from the whole segment).
+    fn clip_to_viewport(&self, a: Win, b: Win) -> Option<(Win, Win)> {
+        let f = FIXED_ONE as f64;
+        let v = &self.viewport;
+        let (ax, ay) = (a.0 as f64, a.1 as f64);
+        let (dx, dy) = ((b.0 - a.0) as f64, (b.1 - a.1) as f64);
+        let (mut t0, mut t1) = (0.0f64, 1.0f64);
+        for (p, q) in [
+            (-dx, ax - f64::from(v.x0) * f),
+            (dx, f64::from(v.x1) * f - ax),
+            (-dy, ay - f64::from(v.y0) * f),
+            (dy, f64::from(v.y1) * f - ay),
+        ] {
+            if p == 0.0 {
+                if q < 0.0 {
+                    return None;
+                }
+            } else if p < 0.0 {
+                t0 = t0.max(q / p);
+            } else {
+                t1 = t1.min(q / p);
+            }
+        }
+        if t0 >= t1 {
+            return None;
+        }
+        let at = |t: f64, e: Win| {
+            let x = (ax + t * dx).round() as i64;
+            let y = (ay + t * dy).round() as i64;
+            (x, y, e.2, e.3)
+        };
+        let (ca, cb) = (at(t0, a), at(t1, b));
+        (ca.0 != cb.0 || ca.1 != cb.1).then_some((ca, cb))
     }
 
     /// A point at clip vertex `v` (dropped unless inside the view volume) of diameter
