@@ -421,17 +421,23 @@ impl BitmapLayout {
     fn new(l: &crate::texture::format::PixelLayout, lsb_first: bool) -> Self {
         let bits = if l.row_length > 0 { l.row_length } else { 32 } as usize;
         let align = l.alignment.max(1) as usize;
-        let row_bytes = bits.div_ceil(8 * align) * align;
+        let row_bytes = bits.div_ceil(8 * align).saturating_mul(align);
+        // Saturating: absurd skips make `end` huge, which the callers refuse.
+        let skipped_rows =
+            (l.skip_rows.max(0) as usize).saturating_mul(row_bytes.saturating_mul(8));
         Self {
             row_bytes,
-            first_bit: l.skip_rows.max(0) as usize * row_bytes * 8 + l.skip_pixels.max(0) as usize,
+            first_bit: skipped_rows.saturating_add(l.skip_pixels.max(0) as usize),
             lsb_first,
         }
     }
 
     /// Byte and bit (0 = least significant) of pixel `(x, y)`.
     fn bit(&self, x: usize, y: usize) -> (usize, u32) {
-        let at = self.first_bit + y * self.row_bytes * 8 + x;
+        let at = self
+            .first_bit
+            .saturating_add(y.saturating_mul(self.row_bytes.saturating_mul(8)))
+            .saturating_add(x);
         let bit = (at % 8) as u32;
         (at / 8, if self.lsb_first { bit } else { 7 - bit })
     }
