@@ -569,6 +569,13 @@ fn polygon_stipple_is_window_aligned_and_unpacked_as_a_bitmap() {
         ctx.get_error(),
         Some(tessera_engine::GlError::InvalidOperation)
     );
+    ctx.pixel_store_i(gl::UNPACK_SKIP_ROWS, i32::MAX);
+    ctx.pixel_store_i(gl::UNPACK_ROW_LENGTH, i32::MAX);
+    ctx.polygon_stipple(&mask);
+    assert_eq!(
+        ctx.get_error(),
+        Some(tessera_engine::GlError::InvalidOperation)
+    );
 }
 
 /// Alpha of pixel (x, y), blended as SRC_ALPHA, ONE_MINUS_SRC_ALPHA in white over black:
