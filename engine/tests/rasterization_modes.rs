@@ -545,7 +545,8 @@ fn polygon_stipple_is_window_aligned_and_unpacked_as_a_bitmap() {
             .collect();
         assert_eq!(covered(&ctx), want, "offset ({dx}, {dy})");
     }
-    let mut back = vec![0u8; 128];
+    assert_eq!(ctx.polygon_stipple_len(false), 128);
+    let mut back = vec![0u8; ctx.polygon_stipple_len(true)];
     ctx.get_polygon_stipple(&mut back);
     assert_eq!(back, mask);
     // LSB first: the same bytes are the other checkerboard.

@@ -444,7 +444,7 @@ impl BitmapLayout {
 
     /// One past the last byte the image touches.
     fn end(&self) -> usize {
-        self.bit(31, 31).0 + 1
+        self.bit(31, 31).0.saturating_add(1)
     }
 }
 
@@ -816,6 +816,20 @@ impl Context {
             }
         }
         self.raster.polygon_stipple_pattern = rows;
+    }
+
+    /// The bytes `glPolygonStipple` reads (`pack` false) or `glGetPolygonStipple` writes
+    /// (`pack` true) under the current pixel-store state: the length of the client memory a C
+    /// binding hands to [`Context::polygon_stipple`] or [`Context::get_polygon_stipple`]
+    /// (saturated at `usize::MAX` for absurd skips, which those calls then refuse).
+    pub fn polygon_stipple_len(&self, pack: bool) -> usize {
+        let store = &self.pixel_store;
+        let layout = if pack {
+            BitmapLayout::new(&store.pack, store.pack_lsb_first)
+        } else {
+            BitmapLayout::new(&store.unpack, store.unpack_lsb_first)
+        };
+        layout.end()
     }
 
     /// `glGetPolygonStipple`: the pattern packed into `out` as a 32x32 `GL_BITMAP` under the
