@@ -363,8 +363,8 @@ pub enum PolygonMode {
 /// window-space depth plane (GL 2.1 section 3.5.5 allows this for the exact gradient length;
 /// llvmpipe does the same) and `r` is the minimum resolvable difference of the depth buffer:
 /// `1 / (2^24 - 1)` (one step) for 24-bit depth, `2^(e - 23)` for float depth with `e` the
-/// exponent of the polygon's largest depth (for filled triangles, the largest at the centres
-/// of their bounding box's corner pixels, which is at least that).
+/// exponent of the polygon's largest depth (for filled triangles approximated from the depth
+/// at their bounding box's corner pixels, see `Setup::offset_filled`).
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct PolygonOffset {
     /// Multiplies the depth slope.

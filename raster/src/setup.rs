@@ -739,10 +739,11 @@ impl Setup {
 
     /// Adds the polygon offset to the depth planes of the filled triangles among `prims`
     /// (called after [`Setup::run`] when `GL_POLYGON_OFFSET_FILL` is on), so that the
-    /// triangle path is the same with and without it. The largest
-    /// depth (which `r` depends on for float buffers) is taken at the centres of the
-    /// corner pixels of the bounding box: at least the largest at the vertices, at most
-    /// the next power of two for the triangles that reach no farther than their box.
+    /// triangle path is the same with and without it. The largest depth (which `r` depends
+    /// on for float buffers only) is approximated by the depth plane's largest value at the
+    /// centres of the bounding box's corner pixels, clamped to [0, 1]: within the plane's
+    /// slope times a pixel or so of the vertices' largest, so `r` may be one power of two
+    /// off where that depth is near a power of two.
     #[cold]
     #[inline(never)]
     pub fn offset_filled(&self, prims: &mut [Prim]) {

@@ -323,7 +323,9 @@ fn line_coverage(l: &SmoothLine, stipple: LineStipple, x: i32, y: i32) -> f32 {
         for i in 0..n {
             let (p, q) = (poly[i], poly[(i + 1) % n]);
             let (dp, dq) = (d - (p[0] * dx + p[1] * dy), d - (q[0] * dx + q[1] * dy));
-            if dp >= 0.0 {
+            // A convex polygon gains at most one vertex per side (8 in all); the bounds
+            // checks only guard against rounding making it look otherwise.
+            if dp >= 0.0 && m < tmp.len() {
                 tmp[m] = p;
                 m += 1;
             }
