@@ -10,6 +10,7 @@ use std::sync::Arc;
 use crate::context::Context;
 use crate::error::GlError;
 use crate::gl::{self, GLboolean, GLenum, GLfloat, GLint, GLsizei, GLuint};
+use crate::lists::slot;
 use crate::macros::gl_enum;
 use tessera_glsl::uniform_state::limits::{MAX_TEXTURE_COORDS, MAX_VERTEX_ATTRIBS};
 
@@ -287,6 +288,30 @@ pub struct Current {
     pub edge_flag: bool,
 }
 
+impl Current {
+    /// Appends a vertex at `position` with these attributes in the immediate-mode layout
+    /// ([`ImmediatePrimitive`]); also the raster position's vertex.
+    /// Only the first `width` floats of the layout are stored (`ImmediatePrimitive::width`).
+    pub(crate) fn push_vertex(&self, d: &mut Vec<f32>, position: [f32; 4], width: usize) {
+        d.extend_from_slice(&position);
+        d.extend_from_slice(&self.normal);
+        d.extend_from_slice(&self.color);
+        d.extend_from_slice(&self.secondary_color);
+        d.push(self.fog_coord);
+        let stored = |at: usize| at < width;
+        for (u, t) in self.tex_coord.iter().enumerate() {
+            if stored(imm::TEX + 4 * u) {
+                d.extend_from_slice(t);
+            }
+        }
+        for (i, g) in self.generic.iter().enumerate() {
+            if stored(imm::GENERIC_BASE + 4 * i) {
+                d.extend_from_slice(g);
+            }
+        }
+    }
+}
+
 impl Default for Current {
     fn default() -> Self {
         Self {
@@ -316,11 +341,21 @@ pub(crate) mod imm {
 
 /// A primitive specified between `glBegin` and `glEnd`: each vertex carries the value of
 /// every attribute current when it was emitted.
+///
+/// Vertices store only a prefix of the [`imm`] layout, `width` floats: position, normal,
+/// colours and fog always, texture coordinates and generic attributes only up to the last
+/// one set between `glBegin` and `glEnd`. The rest cannot change within the primitive and
+/// is kept once, in `tail`. A typical `glColor`/`glNormal`/`glVertex` stream copies 64 bytes
+/// per vertex instead of the whole 448-byte layout.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ImmediatePrimitive {
     /// The `glBegin` mode.
     pub mode: PrimitiveMode,
     pub(crate) data: Vec<f32>,
+    /// Floats stored per vertex (a prefix of the layout, ending at an attribute boundary).
+    pub(crate) width: usize,
+    /// Layout floats `width..imm::STRIDE`, the same for every vertex.
+    pub(crate) tail: Vec<f32>,
     /// Per vertex: the current edge flag when it was emitted.
     pub(crate) edge_flags: Vec<bool>,
 }
@@ -328,12 +363,46 @@ pub struct ImmediatePrimitive {
 impl ImmediatePrimitive {
     /// Number of vertices.
     pub fn vertex_count(&self) -> usize {
-        self.data.len() / imm::STRIDE
+        self.data.len() / self.width
+    }
+
+    /// Layout float `at` of vertex `v`.
+    pub(crate) fn value(&self, v: usize, at: usize) -> f32 {
+        if at < self.width {
+            self.data[v * self.width + at]
+        } else {
+            self.tail[at - self.width]
+        }
     }
 
     fn field(&self, v: usize, at: usize, n: usize) -> &[f32] {
-        let base = v * imm::STRIDE + at;
-        &self.data[base..base + n]
+        if at < self.width {
+            let base = v * self.width + at;
+            &self.data[base..base + n]
+        } else {
+            &self.tail[at - self.width..at - self.width + n]
+        }
+    }
+
+    /// Stores layout floats up to `end` per vertex (widening the prefix and re-laying the
+    /// vertices emitted so far, which held the tail's values there).
+    fn widen(&mut self, end: usize) -> Result<(), GlError> {
+        if end <= self.width {
+            return Ok(());
+        }
+        let n = self.vertex_count();
+        let grown = end - self.width;
+        let mut data = Vec::new();
+        data.try_reserve_exact(n * end)
+            .map_err(|_| GlError::OutOfMemory)?;
+        for v in self.data.chunks_exact(self.width) {
+            data.extend_from_slice(v);
+            data.extend_from_slice(&self.tail[..grown]);
+        }
+        self.data = data;
+        self.tail.drain(..grown);
+        self.width = end;
+        Ok(())
     }
 
     /// Position of vertex `v` (x, y, z, w).
@@ -384,15 +453,24 @@ pub(crate) struct Immediate {
 impl Context {
     /// `glBegin`.
     pub fn begin(&mut self, mode: GLenum) {
+        if self.lists.compiling() && !self.compile_begin(mode) {
+            return;
+        }
         if self.immediate.is_some() {
             return self.record(GlError::InvalidOperation);
         }
         match PrimitiveMode::from_gl(mode) {
             Some(mode) => {
+                let c = &self.current;
+                let mut tail = Vec::with_capacity(imm::STRIDE - imm::TEX);
+                c.tex_coord.iter().for_each(|t| tail.extend_from_slice(t));
+                c.generic.iter().for_each(|g| tail.extend_from_slice(g));
                 self.immediate = Some(Immediate {
                     prim: ImmediatePrimitive {
                         mode,
                         data: Vec::new(),
+                        width: imm::TEX,
+                        tail,
                         edge_flags: Vec::new(),
                     },
                 })
@@ -404,6 +482,9 @@ impl Context {
     /// `glEnd`: the primitive is complete and is drawn (errors as for `glDrawArrays`, the
     /// cause in [`Context::last_draw_failure`]).
     pub fn end(&mut self) {
+        if self.lists.compiling() && !self.compile_end() {
+            return;
+        }
         match self.immediate.take() {
             Some(imm) => {
                 self.draw_immediate(&imm.prim);
@@ -421,30 +502,42 @@ impl Context {
     /// Emits a vertex at `position` with the current attributes (inside `glBegin` only;
     /// GL leaves a vertex outside undefined, here it is ignored).
     fn emit_vertex(&mut self, position: [f32; 4]) {
+        if self.lists.compiling() && !self.compile_attrib(slot::POSITION, position) {
+            return;
+        }
+        self.push_vertex(position);
+    }
+
+    /// [`Self::emit_vertex`] after its display-list line.
+    fn push_vertex(&mut self, position: [f32; 4]) {
         let c = &self.current;
         let Some(imm) = self.immediate.as_mut() else {
             return;
         };
+        let width = imm.prim.width;
         let d = &mut imm.prim.data;
-        if d.try_reserve(imm::STRIDE).is_err() {
+        if d.try_reserve(width).is_err() {
             return self.record(GlError::OutOfMemory);
         }
-        d.extend_from_slice(&position);
-        d.extend_from_slice(&c.normal);
-        d.extend_from_slice(&c.color);
-        d.extend_from_slice(&c.secondary_color);
-        d.push(c.fog_coord);
-        for t in &c.tex_coord {
-            d.extend_from_slice(t);
-        }
-        for g in &c.generic {
-            d.extend_from_slice(g);
-        }
+        c.push_vertex(d, position, width);
         imm.prim.edge_flags.push(c.edge_flag);
     }
 
-    /// `glEdgeFlag` (allowed between `glBegin` and `glEnd`).
+    /// After a current attribute whose layout floats end at `end` changed: inside
+    /// `glBegin`/`glEnd` the primitive stores it per vertex from now on.
+    fn attribute_changed(&mut self, end: usize) {
+        if let Some(imm) = self.immediate.as_mut() {
+            if let Err(e) = imm.prim.widen(end) {
+                self.record(e);
+            }
+        }
+    }
+
+    /// `glEdgeFlag` (allowed between `glBegin` and `glEnd`). Compiled into a display list
+    /// inside a primitive, it takes effect before the primitive's draw (the list's arrays
+    /// carry no edge flags), so such a primitive's vertices share the last flag.
     pub fn edge_flag(&mut self, flag: GLboolean) {
+        crate::lists::compiled_in_begin!(self, move |c| c.edge_flag(flag));
         self.current.edge_flag = flag;
     }
 
@@ -480,6 +573,9 @@ impl Context {
 
     /// `glColor4f`. Under `GL_COLOR_MATERIAL` the tracked material colours follow.
     pub fn color_4f(&mut self, r: GLfloat, g: GLfloat, b: GLfloat, a: GLfloat) {
+        if self.lists.compiling() && !self.compile_attrib(slot::COLOR, [r, g, b, a]) {
+            return;
+        }
         self.current.color = [r, g, b, a];
         self.sync_color_material();
     }
@@ -507,11 +603,17 @@ impl Context {
 
     /// `glSecondaryColor3f`.
     pub fn secondary_color_3f(&mut self, r: GLfloat, g: GLfloat, b: GLfloat) {
+        if self.lists.compiling() && !self.compile_attrib(slot::SECONDARY, [r, g, b, 1.0]) {
+            return;
+        }
         self.current.secondary_color = [r, g, b, 1.0];
     }
 
     /// `glNormal3f`.
     pub fn normal_3f(&mut self, x: GLfloat, y: GLfloat, z: GLfloat) {
+        if self.lists.compiling() && !self.compile_attrib(slot::NORMAL, [x, y, z, 1.0]) {
+            return;
+        }
         self.current.normal = [x, y, z];
     }
 
@@ -522,22 +624,38 @@ impl Context {
 
     /// `glTexCoord1f` (set 0).
     pub fn tex_coord_1f(&mut self, s: GLfloat) {
+        if self.lists.compiling() && !self.compile_attrib(slot::tex(0), [s, 0.0, 0.0, 1.0]) {
+            return;
+        }
         self.current.tex_coord[0] = [s, 0.0, 0.0, 1.0];
+        self.attribute_changed(imm::TEX + 4);
     }
 
     /// `glTexCoord2f`.
     pub fn tex_coord_2f(&mut self, s: GLfloat, t: GLfloat) {
+        if self.lists.compiling() && !self.compile_attrib(slot::tex(0), [s, t, 0.0, 1.0]) {
+            return;
+        }
         self.current.tex_coord[0] = [s, t, 0.0, 1.0];
+        self.attribute_changed(imm::TEX + 4);
     }
 
     /// `glTexCoord3f`.
     pub fn tex_coord_3f(&mut self, s: GLfloat, t: GLfloat, r: GLfloat) {
+        if self.lists.compiling() && !self.compile_attrib(slot::tex(0), [s, t, r, 1.0]) {
+            return;
+        }
         self.current.tex_coord[0] = [s, t, r, 1.0];
+        self.attribute_changed(imm::TEX + 4);
     }
 
     /// `glTexCoord4f`.
     pub fn tex_coord_4f(&mut self, s: GLfloat, t: GLfloat, r: GLfloat, q: GLfloat) {
+        if self.lists.compiling() && !self.compile_attrib(slot::tex(0), [s, t, r, q]) {
+            return;
+        }
         self.current.tex_coord[0] = [s, t, r, q];
+        self.attribute_changed(imm::TEX + 4);
     }
 
     /// `glMultiTexCoord4f`: `GL_INVALID_ENUM` beyond `GL_MAX_TEXTURE_COORDS`.
@@ -550,8 +668,20 @@ impl Context {
         q: GLfloat,
     ) {
         let unit = target.wrapping_sub(gl::TEXTURE0) as usize;
+        if self.lists.compiling() {
+            let go_on = match unit < TEX_UNITS {
+                true => self.compile_attrib(slot::tex(unit), [s, t, r, q]),
+                false => self.compile_error(GlError::InvalidEnum),
+            };
+            if !go_on {
+                return;
+            }
+        }
         match self.current.tex_coord.get_mut(unit) {
-            Some(tc) => *tc = [s, t, r, q],
+            Some(tc) => {
+                *tc = [s, t, r, q];
+                self.attribute_changed(imm::TEX + 4 * (unit + 1));
+            }
             None => self.record(GlError::InvalidEnum),
         }
     }
@@ -573,6 +703,9 @@ impl Context {
 
     /// `glFogCoordf`.
     pub fn fog_coord_f(&mut self, c: GLfloat) {
+        if self.lists.compiling() && !self.compile_attrib(slot::FOG, [c, 0.0, 0.0, 1.0]) {
+            return;
+        }
         self.current.fog_coord = c;
     }
 
@@ -586,13 +719,23 @@ impl Context {
         z: GLfloat,
         w: GLfloat,
     ) {
+        if self.lists.compiling() {
+            let go_on = match index < MAX_VERTEX_ATTRIBS {
+                true => self.compile_attrib(slot::generic(index as usize), [x, y, z, w]),
+                false => self.compile_error(GlError::InvalidValue),
+            };
+            if !go_on {
+                return;
+            }
+        }
         if index >= MAX_VERTEX_ATTRIBS {
             return self.record(GlError::InvalidValue);
         }
         if index == 0 && self.immediate.is_some() {
-            return self.emit_vertex([x, y, z, w]);
+            return self.push_vertex([x, y, z, w]);
         }
         self.current.generic[index as usize] = [x, y, z, w];
+        self.attribute_changed(imm::GENERIC_BASE + 4 * (index as usize + 1));
     }
 
     /// `glVertexAttrib1f`.

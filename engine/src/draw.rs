@@ -107,6 +107,9 @@ impl Context {
         first: GLint,
         count: GLsizei,
     ) -> Result<(), String> {
+        if self.lists.compiling() && !self.compile_draw_arrays(mode, first, count) {
+            return Ok(());
+        }
         let r = self.validated_arrays(mode, first, count);
         self.finish_draw(r)
     }
@@ -149,6 +152,9 @@ impl Context {
         ty: GLenum,
         indices: &Pointer,
     ) -> Result<(), String> {
+        if self.lists.compiling() && !self.compile_draw_elements(mode, None, count, ty, indices) {
+            return Ok(());
+        }
         let r = self.validated_elements(mode, None, count, ty, indices);
         self.finish_draw(r)
     }
@@ -165,7 +171,11 @@ impl Context {
         ty: GLenum,
         indices: &Pointer,
     ) {
-        let r = self.validated_elements(mode, Some((start, end)), count, ty, indices);
+        let range = Some((start, end));
+        if self.lists.compiling() && !self.compile_draw_elements(mode, range, count, ty, indices) {
+            return;
+        }
+        let r = self.validated_elements(mode, range, count, ty, indices);
         let _ = self.finish_draw(r);
     }
 
@@ -312,6 +322,11 @@ impl Context {
     /// backtracking allocator, and again with the context's JIT once the program has done
     /// [`crate::pack::TIER_UP_WORK`] blocks of work (both kernels compute the same values;
     /// only their speed differs).
+    /// [`Self::compile_current`] for the pixel path, with failures as messages.
+    pub(crate) fn compiled_current(&mut self) -> Result<Arc<CompiledProgram>, String> {
+        self.compile_current().map_err(|f| f.message())
+    }
+
     fn compile_current(&mut self) -> Result<Arc<CompiledProgram>, Failure> {
         let jit = match &self.output.jit {
             Some(j) => j.clone(),
@@ -538,7 +553,7 @@ impl Context {
 
     /// The texture and sampler state of every sampler of `exe`, in sampler-table order
     /// (vertex stage first); `None` for an incomplete texture, which samples as (0, 0, 0, 1).
-    fn bound_samplers(&self, exe: &Executable) -> Vec<Option<BoundTexture>> {
+    pub(crate) fn bound_samplers(&self, exe: &Executable) -> Vec<Option<BoundTexture>> {
         let p = &exe.program;
         let mut out = Vec::with_capacity(p.vertex.samplers.len() + p.fragment.samplers.len());
         for (stage, module) in [(Stage::Vertex, &p.vertex), (Stage::Fragment, &p.fragment)] {
@@ -640,7 +655,7 @@ impl Context {
     }
 
     /// The rasterizer's state for a draw of `program` into `fb`.
-    fn raster_for_draw(&self, program: &Program, fb: &Framebuffer) -> rs::RasterState {
+    pub(crate) fn raster_for_draw(&self, program: &Program, fb: &Framebuffer) -> rs::RasterState {
         let r = &self.raster;
         let config = self.draw_config();
         let rect = |v: [i32; 4]| rs::Rect::new(v[0], v[1], v[2], v[3]);

@@ -22,6 +22,7 @@ use crate::fixed::{
     fragment_source, sampler_unit, vertex_source, FixedKey, KeyMap, Missing, RESERVED_PREFIX,
 };
 use crate::gl::{self, GLenum, GLint, GLuint};
+use crate::lists::compiled;
 use crate::pack::Executable;
 use crate::uniforms::Location;
 use tessera_glsl::uniform_state::limits::MAX_VERTEX_ATTRIBS;
@@ -138,6 +139,33 @@ impl Linked {
             Some(Err(log)) => Err(log.clone()),
             None => Err(String::new()),
         }
+    }
+}
+
+impl Linked {
+    /// The program's vertex shaders linked with `fragment` in place of its own fragment
+    /// stage, with the current user uniform values: the raster position's executable, which
+    /// must keep vertex outputs the program's fragment stage may not read.
+    pub(crate) fn with_fragment(&self, fragment: Arc<Shader>) -> Result<Executable, String> {
+        let shaders: Vec<Arc<Shader>> = self
+            .user
+            .iter()
+            .filter(|s| s.stage == Stage::Vertex)
+            .cloned()
+            .chain([fragment])
+            .collect();
+        let key = FixedKey {
+            vertex: None,
+            fragment: None,
+        };
+        let none = Missing {
+            vertex: false,
+            fragment: false,
+        };
+        let mut exe = build_executable(&shaders, &key, &self.attrib_bindings, none)?;
+        let shared = shared_user_entries(&self.primary, &exe);
+        copy_user_uniforms(&self.primary, &mut exe, &shared);
+        Ok(exe)
     }
 }
 
@@ -661,6 +689,7 @@ impl Context {
     /// `glUseProgram`: 0 selects fixed-function processing; an unlinked program is
     /// `GL_INVALID_OPERATION`. Leaving a program flagged for deletion frees it.
     pub fn use_program(&mut self, program: GLuint) {
+        compiled!(self, move |c| c.use_program(program));
         if !self.check_outside_begin_end() {
             return;
         }

@@ -72,6 +72,15 @@ fn one(v: impl Into<i64>) -> Value {
 impl Context {
     fn query(&mut self, pname: GLenum) -> Result<Value, GlError> {
         use Value::*;
+        if let Some(v) = self.pixel_query(pname) {
+            use crate::pixel::PixelValue as P;
+            return Ok(match v {
+                P::Bool(b) => Bools(vec![b]),
+                P::Int(i) => Ints(vec![i]),
+                P::Floats(f) => Floats(f),
+                P::Color(c) => Normalized(c),
+            });
+        }
         let r = &self.raster;
         let e = |v: GLenum| one(v);
         Ok(match pname {
@@ -259,9 +268,10 @@ impl Context {
             gl::PACK_SWAP_BYTES => Bools(vec![self.pixel_store.pack_swap_bytes]),
             gl::PACK_LSB_FIRST => Bools(vec![self.pixel_store.pack_lsb_first]),
 
-            cap => match self.client_capability(cap) {
-                Some(v) => Bools(vec![v]),
-                None => Bools(vec![self.capability(cap)?]),
+            cap => match (self.list_query(cap), self.client_capability(cap)) {
+                (Some(v), _) => one(v),
+                (_, Some(v)) => Bools(vec![v]),
+                _ => Bools(vec![self.capability(cap)?]),
             },
         })
     }

@@ -964,3 +964,39 @@ fn fixed_function_sprites_texture_with_replaced_coordinates() {
         assert_eq!(px(&ctx, x, y), red, "({x}, {y})");
     }
 }
+
+#[test]
+fn stipples_and_modes_compile_into_display_lists() {
+    // A list holds the stipple image as unpacked when it was compiled (GL 2.1 section 5.4),
+    // the line stipple and the polygon mode; executing it later, under other pixel-store
+    // state, draws as the direct calls would have.
+    let mut ctx = ctx();
+    let mut mask = Vec::new();
+    for y in 0..32 {
+        mask.extend([if y % 2 == 0 { 0xaa } else { 0x55 }; 4]);
+    }
+    let list = ctx.gen_lists(1);
+    ctx.new_list(list, gl::COMPILE);
+    ctx.polygon_stipple(&mask);
+    ctx.line_stipple(1, 0x00ff);
+    ctx.polygon_mode(gl::FRONT_AND_BACK, gl::LINE);
+    ctx.end_list();
+    assert_eq!(ctx.get_error(), None);
+    // Nothing changed yet (GL_COMPILE).
+    assert_eq!(ctx.get_integerv(gl::LINE_STIPPLE_PATTERN), vec![0xffff]);
+    ctx.pixel_store_i(gl::UNPACK_LSB_FIRST, 1);
+    ctx.call_list(list);
+    assert_eq!(ctx.get_integerv(gl::LINE_STIPPLE_PATTERN), vec![0x00ff]);
+    let mut back = vec![0u8; 128];
+    ctx.get_polygon_stipple(&mut back);
+    assert_eq!(back, mask);
+    // The outline of the square, stippled 8 on, 8 off from its first edge.
+    ctx.enable(gl::LINE_STIPPLE);
+    square(&mut ctx, [true, false, false, false]);
+    draw_ok(&mut ctx);
+    let want: Vec<_> = (0..32u32)
+        .filter(|n| n % 16 < 8)
+        .map(|n| (8 + n, 8))
+        .collect();
+    assert_eq!(covered(&ctx), want);
+}

@@ -6,6 +6,7 @@ use crate::context::Context;
 use crate::error::GlError;
 use crate::fixed_state::Group;
 use crate::gl::{self, GLboolean, GLenum, GLfloat, GLint, GLsizei, GLuint};
+use crate::lists::compiled;
 use crate::macros::gl_enum;
 
 /// Largest viewport width and height (`GL_MAX_VIEWPORT_DIMS`); larger requests are clamped.
@@ -486,6 +487,7 @@ impl Context {
 
     /// `glDepthFunc`.
     pub fn depth_func(&mut self, func: GLenum) {
+        compiled!(self, move |c| c.depth_func(func));
         if self.check_outside_begin_end() {
             match CompareFunc::from_gl(func) {
                 Some(f) => self.raster.depth_func = f,
@@ -496,6 +498,7 @@ impl Context {
 
     /// `glDepthMask`.
     pub fn depth_mask(&mut self, flag: GLboolean) {
+        compiled!(self, move |c| c.depth_mask(flag));
         if self.check_outside_begin_end() {
             self.raster.depth_mask = flag;
         }
@@ -503,6 +506,7 @@ impl Context {
 
     /// `glStencilFunc`: both faces.
     pub fn stencil_func(&mut self, func: GLenum, reference: GLint, mask: GLuint) {
+        compiled!(self, move |c| c.stencil_func(func, reference, mask));
         self.stencil_func_separate(gl::FRONT_AND_BACK, func, reference, mask);
     }
 
@@ -514,6 +518,8 @@ impl Context {
         reference: GLint,
         mask: GLuint,
     ) {
+        compiled!(self, move |c| c
+            .stencil_func_separate(face, func, reference, mask));
         if !self.check_outside_begin_end() {
             return;
         }
@@ -530,6 +536,7 @@ impl Context {
 
     /// `glStencilOp`: both faces.
     pub fn stencil_op(&mut self, fail: GLenum, depth_fail: GLenum, depth_pass: GLenum) {
+        compiled!(self, move |c| c.stencil_op(fail, depth_fail, depth_pass));
         self.stencil_op_separate(gl::FRONT_AND_BACK, fail, depth_fail, depth_pass);
     }
 
@@ -541,6 +548,8 @@ impl Context {
         depth_fail: GLenum,
         depth_pass: GLenum,
     ) {
+        compiled!(self, move |c| c
+            .stencil_op_separate(face, fail, depth_fail, depth_pass));
         if !self.check_outside_begin_end() {
             return;
         }
@@ -563,11 +572,13 @@ impl Context {
 
     /// `glStencilMask`: both faces.
     pub fn stencil_mask(&mut self, mask: GLuint) {
+        compiled!(self, move |c| c.stencil_mask(mask));
         self.stencil_mask_separate(gl::FRONT_AND_BACK, mask);
     }
 
     /// `glStencilMaskSeparate`.
     pub fn stencil_mask_separate(&mut self, face: GLenum, mask: GLuint) {
+        compiled!(self, move |c| c.stencil_mask_separate(face, mask));
         if !self.check_outside_begin_end() {
             return;
         }
@@ -581,6 +592,7 @@ impl Context {
 
     /// `glBlendFunc`.
     pub fn blend_func(&mut self, src: GLenum, dst: GLenum) {
+        compiled!(self, move |c| c.blend_func(src, dst));
         self.blend_func_separate(src, dst, src, dst);
     }
 
@@ -592,6 +604,8 @@ impl Context {
         src_alpha: GLenum,
         dst_alpha: GLenum,
     ) {
+        compiled!(self, move |c| c
+            .blend_func_separate(src_rgb, dst_rgb, src_alpha, dst_alpha));
         if !self.check_outside_begin_end() {
             return;
         }
@@ -614,11 +628,13 @@ impl Context {
 
     /// `glBlendEquation`.
     pub fn blend_equation(&mut self, mode: GLenum) {
+        compiled!(self, move |c| c.blend_equation(mode));
         self.blend_equation_separate(mode, mode);
     }
 
     /// `glBlendEquationSeparate`.
     pub fn blend_equation_separate(&mut self, rgb: GLenum, alpha: GLenum) {
+        compiled!(self, move |c| c.blend_equation_separate(rgb, alpha));
         if !self.check_outside_begin_end() {
             return;
         }
@@ -630,6 +646,7 @@ impl Context {
 
     /// `glBlendColor` (clamped to [0, 1], as GL 2.1 specifies).
     pub fn blend_color(&mut self, r: GLfloat, g: GLfloat, b: GLfloat, a: GLfloat) {
+        compiled!(self, move |c| c.blend_color(r, g, b, a));
         if self.check_outside_begin_end() {
             self.raster.blend_color = [r, g, b, a].map(clamp01);
         }
@@ -637,6 +654,7 @@ impl Context {
 
     /// `glColorMask`.
     pub fn color_mask(&mut self, r: GLboolean, g: GLboolean, b: GLboolean, a: GLboolean) {
+        compiled!(self, move |c| c.color_mask(r, g, b, a));
         if self.check_outside_begin_end() {
             self.raster.color_mask = [r, g, b, a];
         }
@@ -644,6 +662,7 @@ impl Context {
 
     /// `glAlphaFunc` (the reference is clamped to [0, 1]).
     pub fn alpha_func(&mut self, func: GLenum, reference: GLfloat) {
+        compiled!(self, move |c| c.alpha_func(func, reference));
         if !self.check_outside_begin_end() {
             return;
         }
@@ -658,6 +677,7 @@ impl Context {
 
     /// `glCullFace`.
     pub fn cull_face(&mut self, mode: GLenum) {
+        compiled!(self, move |c| c.cull_face(mode));
         if !self.check_outside_begin_end() {
             return;
         }
@@ -669,6 +689,7 @@ impl Context {
 
     /// `glFrontFace`.
     pub fn front_face(&mut self, mode: GLenum) {
+        compiled!(self, move |c| c.front_face(mode));
         if !self.check_outside_begin_end() {
             return;
         }
@@ -680,6 +701,7 @@ impl Context {
 
     /// `glShadeModel`.
     pub fn shade_model(&mut self, mode: GLenum) {
+        compiled!(self, move |c| c.shade_model(mode));
         if !self.check_outside_begin_end() {
             return;
         }
@@ -691,6 +713,7 @@ impl Context {
 
     /// `glPointSize`: sizes <= 0 are `GL_INVALID_VALUE`.
     pub fn point_size(&mut self, size: GLfloat) {
+        compiled!(self, move |c| c.point_size(size));
         if !self.check_outside_begin_end() {
             return;
         }
@@ -704,6 +727,7 @@ impl Context {
     /// `glPointParameterf`: the scalar parameters only (`GL_INVALID_ENUM` for
     /// `GL_POINT_DISTANCE_ATTENUATION`, like the other scalar forms of vector parameters).
     pub fn point_parameter_f(&mut self, pname: GLenum, param: GLfloat) {
+        compiled!(self, move |c| c.point_parameter_f(pname, param));
         if pname == gl::POINT_DISTANCE_ATTENUATION {
             return self.record(GlError::InvalidEnum);
         }
@@ -712,6 +736,10 @@ impl Context {
 
     /// `glPointParameterfv`.
     pub fn point_parameter_fv(&mut self, pname: GLenum, params: &[GLfloat]) {
+        compiled!(self, {
+            let params = params.to_vec();
+            move |c| c.point_parameter_fv(pname, &params)
+        });
         if !self.check_outside_begin_end() {
             return;
         }
@@ -754,17 +782,23 @@ impl Context {
 
     /// `glPointParameteri`.
     pub fn point_parameter_i(&mut self, pname: GLenum, param: GLint) {
+        compiled!(self, move |c| c.point_parameter_i(pname, param));
         self.point_parameter_f(pname, param as f32);
     }
 
     /// `glPointParameteriv`.
     pub fn point_parameter_iv(&mut self, pname: GLenum, params: &[GLint]) {
+        compiled!(self, {
+            let params = params.to_vec();
+            move |c| c.point_parameter_iv(pname, &params)
+        });
         let f: Vec<f32> = params.iter().take(3).map(|&v| v as f32).collect();
         self.point_parameter_fv(pname, &f);
     }
 
     /// `glLineWidth`: widths <= 0 are `GL_INVALID_VALUE`.
     pub fn line_width(&mut self, width: GLfloat) {
+        compiled!(self, move |c| c.line_width(width));
         if !self.check_outside_begin_end() {
             return;
         }
@@ -776,6 +810,7 @@ impl Context {
 
     /// `glPolygonMode`. GL 2.1 accepts `GL_FRONT`, `GL_BACK` and `GL_FRONT_AND_BACK`.
     pub fn polygon_mode(&mut self, face: GLenum, mode: GLenum) {
+        compiled!(self, move |c| c.polygon_mode(face, mode));
         if !self.check_outside_begin_end() {
             return;
         }
@@ -789,6 +824,7 @@ impl Context {
 
     /// `glLineStipple`: the factor is clamped to [1, 256].
     pub fn line_stipple(&mut self, factor: GLint, pattern: u16) {
+        compiled!(self, move |c| c.line_stipple(factor, pattern));
         if self.check_outside_begin_end() {
             self.raster.line_stipple_repeat = factor.clamp(1, 256);
             self.raster.line_stipple_pattern = pattern;
@@ -800,13 +836,27 @@ impl Context {
     /// bytes does not apply to bitmaps). A `mask` too short for the image is
     /// `GL_INVALID_OPERATION` (GL reads client memory unchecked).
     pub fn polygon_stipple(&mut self, mask: &[u8]) {
-        if !self.check_outside_begin_end() {
-            return;
+        // Unpacked now, also when compiled into a display list (GL 2.1 section 5.4: a list
+        // holds the image, not the pixel-store state).
+        let Some(rows) = self.unpack_polygon_stipple(mask) else {
+            return self.record(GlError::InvalidOperation);
+        };
+        compiled!(self, move |c| c.set_polygon_stipple(rows));
+        self.set_polygon_stipple(rows);
+    }
+
+    fn set_polygon_stipple(&mut self, rows: [u32; 32]) {
+        if self.check_outside_begin_end() {
+            self.raster.polygon_stipple_pattern = rows;
         }
+    }
+
+    /// The 32 rows of a `glPolygonStipple` image, `None` if `mask` is too short.
+    fn unpack_polygon_stipple(&self, mask: &[u8]) -> Option<[u32; 32]> {
         let store = &self.pixel_store;
         let layout = BitmapLayout::new(&store.unpack, store.unpack_lsb_first);
         if layout.end() > mask.len() {
-            return self.record(GlError::InvalidOperation);
+            return None;
         }
         let mut rows = [0u32; 32];
         for (y, row) in rows.iter_mut().enumerate() {
@@ -815,7 +865,7 @@ impl Context {
                 *row |= u32::from((mask[byte] >> bit) & 1) << x;
             }
         }
-        self.raster.polygon_stipple_pattern = rows;
+        Some(rows)
     }
 
     /// The bytes `glPolygonStipple` reads (`pack` false) or `glGetPolygonStipple` writes
@@ -855,6 +905,7 @@ impl Context {
 
     /// `glPolygonOffset`.
     pub fn polygon_offset(&mut self, factor: GLfloat, units: GLfloat) {
+        compiled!(self, move |c| c.polygon_offset(factor, units));
         if self.check_outside_begin_end() {
             self.raster.offset_factor = factor;
             self.raster.offset_units = units;
@@ -863,6 +914,7 @@ impl Context {
 
     /// `glScissor`: a negative width or height is `GL_INVALID_VALUE`.
     pub fn scissor(&mut self, x: GLint, y: GLint, width: GLsizei, height: GLsizei) {
+        compiled!(self, move |c| c.scissor(x, y, width, height));
         if !self.check_outside_begin_end() {
             return;
         }
@@ -875,6 +927,7 @@ impl Context {
     /// `glViewport`: a negative width or height is `GL_INVALID_VALUE`; larger than
     /// `GL_MAX_VIEWPORT_DIMS` is clamped.
     pub fn viewport(&mut self, x: GLint, y: GLint, width: GLsizei, height: GLsizei) {
+        compiled!(self, move |c| c.viewport(x, y, width, height));
         if !self.check_outside_begin_end() {
             return;
         }
@@ -891,6 +944,7 @@ impl Context {
 
     /// `glDepthRange` (both clamped to [0, 1]).
     pub fn depth_range(&mut self, near: f64, far: f64) {
+        compiled!(self, move |c| c.depth_range(near, far));
         if self.check_outside_begin_end() {
             self.raster.depth_range = [clamp01d(near), clamp01d(far)];
             self.bump(Group::DepthRange);
@@ -899,6 +953,7 @@ impl Context {
 
     /// `glClearColor` (clamped to [0, 1]).
     pub fn clear_color(&mut self, r: GLfloat, g: GLfloat, b: GLfloat, a: GLfloat) {
+        compiled!(self, move |c| c.clear_color(r, g, b, a));
         if self.check_outside_begin_end() {
             self.raster.clear_color = [r, g, b, a].map(clamp01);
         }
@@ -906,6 +961,7 @@ impl Context {
 
     /// `glClearDepth` (clamped to [0, 1]).
     pub fn clear_depth(&mut self, depth: f64) {
+        compiled!(self, move |c| c.clear_depth(depth));
         if self.check_outside_begin_end() {
             self.raster.clear_depth = clamp01d(depth);
         }
@@ -913,6 +969,7 @@ impl Context {
 
     /// `glClearStencil`.
     pub fn clear_stencil(&mut self, s: GLint) {
+        compiled!(self, move |c| c.clear_stencil(s));
         if self.check_outside_begin_end() {
             self.raster.clear_stencil = s;
         }
@@ -920,6 +977,7 @@ impl Context {
 
     /// `glHint`.
     pub fn hint(&mut self, target: GLenum, mode: GLenum) {
+        compiled!(self, move |c| c.hint(target, mode));
         if !self.check_outside_begin_end() {
             return;
         }
