@@ -223,6 +223,8 @@ pub struct Arrays {
     pub tex_coord: [ArraySpec; TEX_UNITS],
     /// `glVertexAttribPointer` per generic attribute.
     pub generic: [ArraySpec; GENERIC],
+    /// `glEdgeFlagPointer` (one `GLboolean` byte per vertex).
+    pub edge_flag: ArraySpec,
     /// `glClientActiveTexture` - `GL_TEXTURE0`.
     pub client_active: usize,
 }
@@ -237,6 +239,10 @@ impl Default for Arrays {
             fog_coord: ArraySpec::new(1),
             tex_coord: std::array::from_fn(|_| ArraySpec::new(4)),
             generic: std::array::from_fn(|_| ArraySpec::new(4)),
+            edge_flag: ArraySpec {
+                ty: AttribType::UnsignedByte,
+                ..ArraySpec::new(1)
+            },
             client_active: 0,
         }
     }
@@ -250,6 +256,7 @@ impl Arrays {
             &mut self.color,
             &mut self.secondary_color,
             &mut self.fog_coord,
+            &mut self.edge_flag,
         ]
         .into_iter()
         .chain(self.tex_coord.iter_mut())
@@ -277,6 +284,8 @@ pub struct Current {
     pub fog_coord: f32,
     /// `GL_CURRENT_VERTEX_ATTRIB` per generic attribute, initially (0, 0, 0, 1).
     pub generic: [[f32; 4]; GENERIC],
+    /// `GL_EDGE_FLAG`, initially true.
+    pub edge_flag: bool,
 }
 
 impl Current {
@@ -313,6 +322,7 @@ impl Default for Current {
             tex_coord: [[0.0, 0.0, 0.0, 1.0]; TEX_UNITS],
             fog_coord: 0.0,
             generic: [[0.0, 0.0, 0.0, 1.0]; GENERIC],
+            edge_flag: true,
         }
     }
 }
@@ -347,6 +357,8 @@ pub struct ImmediatePrimitive {
     pub(crate) width: usize,
     /// Layout floats `width..imm::STRIDE`, the same for every vertex.
     pub(crate) tail: Vec<f32>,
+    /// Per vertex: the current edge flag when it was emitted.
+    pub(crate) edge_flags: Vec<bool>,
 }
 
 impl ImmediatePrimitive {
@@ -460,6 +472,7 @@ impl Context {
                         data: Vec::new(),
                         width: imm::TEX,
                         tail,
+                        edge_flags: Vec::new(),
                     },
                 })
             }
@@ -508,6 +521,7 @@ impl Context {
             return self.record(GlError::OutOfMemory);
         }
         c.push_vertex(d, position, width);
+        imm.prim.edge_flags.push(c.edge_flag);
     }
 
     /// After a current attribute whose layout floats end at `end` changed: inside
@@ -518,6 +532,19 @@ impl Context {
                 self.record(e);
             }
         }
+    }
+
+    /// `glEdgeFlag` (allowed between `glBegin` and `glEnd`). Compiled into a display list
+    /// inside a primitive, it takes effect before the primitive's draw (the list's arrays
+    /// carry no edge flags), so such a primitive's vertices share the last flag.
+    pub fn edge_flag(&mut self, flag: GLboolean) {
+        crate::lists::compiled_in_begin!(self, move |c| c.edge_flag(flag));
+        self.current.edge_flag = flag;
+    }
+
+    /// `glEdgeFlagv`.
+    pub fn edge_flag_v(&mut self, flag: &[GLboolean; 1]) {
+        self.edge_flag(flag[0]);
     }
 
     /// `glVertex2f`.
@@ -782,6 +809,7 @@ impl Context {
             gl::SECONDARY_COLOR_ARRAY => &mut a.secondary_color,
             gl::FOG_COORD_ARRAY => &mut a.fog_coord,
             gl::TEXTURE_COORD_ARRAY => &mut a.tex_coord[a.client_active],
+            gl::EDGE_FLAG_ARRAY => &mut a.edge_flag,
             _ => return None,
         })
     }
@@ -987,6 +1015,21 @@ impl Context {
             &[Float, Double],
             1,
             ty,
+            false,
+            stride,
+            ptr,
+        );
+    }
+
+    /// `glEdgeFlagPointer`: one `GLboolean` byte per vertex, `stride` bytes apart (0: packed).
+    pub fn edge_flag_pointer(&mut self, stride: GLsizei, ptr: Pointer) {
+        use AttribType::*;
+        self.set_pointer(
+            |a| &mut a.edge_flag,
+            &[1],
+            &[UnsignedByte],
+            1,
+            gl::UNSIGNED_BYTE,
             false,
             stride,
             ptr,

@@ -6,6 +6,10 @@
 //! pixels as clipping at `±w`), and the user planes. Vertex attributes are interpolated
 //! linearly in clip space, which is what makes them perspective-correct afterwards.
 //!
+//! Edge flags (GL 2.1 section 2.14.8): a vertex's flag says whether the polygon edge that
+//! begins at it is a boundary edge. A cut edge keeps its flag on the part that remains, and
+//! the new edge along a clip plane is a boundary edge.
+//!
 //! Watertightness: an edge shared by two triangles is cut at the same point in both, because
 //! the intersection is always computed from the inside vertex towards the outside one.
 
@@ -97,10 +101,16 @@ impl ClipPlanes {
 const _: () = assert!(FIRST_USER_PLANE + MAX_CLIP_PLANES == MAX_CLIP_EQUATIONS);
 const _: () = assert!(MAX_CLIP_EQUATIONS <= 32);
 
-/// A convex polygon with `n_attr` attributes per vertex.
+/// A convex polygon with `n_attr` attributes per vertex, and what polygons drawn as points or
+/// lines need of each vertex (apart from `ClipVertex`, which the unclipped fast path builds
+/// for every vertex of a draw).
 pub(crate) struct Polygon {
     pub n: usize,
     pub verts: [ClipVertex; MAX_CLIPPED_VERTICES],
+    /// `edge[i]`: the edge from vertex `i` to the next is a boundary edge.
+    pub edge: [bool; MAX_CLIPPED_VERTICES],
+    /// Point sizes, for polygons drawn as points.
+    pub point_size: [f32; MAX_CLIPPED_VERTICES],
     pub attrs: Vec<f32>,
     pub n_attr: usize,
 }
@@ -110,6 +120,8 @@ impl Polygon {
         Self {
             n: 0,
             verts: [ClipVertex::default(); MAX_CLIPPED_VERTICES],
+            edge: [false; MAX_CLIPPED_VERTICES],
+            point_size: [1.0; MAX_CLIPPED_VERTICES],
             attrs: vec![0.0; n_attr * MAX_CLIPPED_VERTICES],
             n_attr,
         }
@@ -138,6 +150,8 @@ impl Polygon {
             v.user[k] = a.user[k] + t * (b.user[k] - a.user[k]);
         }
         let tf = t as f32;
+        let (sa, sb) = (src.point_size[inside], src.point_size[outside]);
+        self.point_size[self.n] = sa + tf * (sb - sa);
         let n_attr = self.n_attr;
         let dst = &mut self.attrs[self.n * n_attr..(self.n + 1) * n_attr];
         for ((d, &x), &y) in dst.iter_mut().zip(src.attr(inside)).zip(src.attr(outside)) {
@@ -148,6 +162,8 @@ impl Polygon {
 
     fn push_copy(&mut self, src: &Polygon, i: usize) {
         self.verts[self.n] = src.verts[i];
+        self.edge[self.n] = src.edge[i];
+        self.point_size[self.n] = src.point_size[i];
         let n_attr = self.n_attr;
         self.attrs[self.n * n_attr..(self.n + 1) * n_attr].copy_from_slice(src.attr(i));
         self.n += 1;
@@ -174,8 +190,12 @@ pub(crate) fn clip_polygon(planes: &ClipPlanes, mask: u32, poly: &mut Polygon, t
             if in_i != in_j {
                 if in_i {
                     tmp.push_lerp(poly, i, j, di / (di - dj));
+                    // Leaving: the next edge runs along the clip plane.
+                    tmp.edge[tmp.n - 1] = true;
                 } else {
                     tmp.push_lerp(poly, j, i, dj / (dj - di));
+                    // Entering: the rest of edge i -> j follows.
+                    tmp.edge[tmp.n - 1] = poly.edge[i];
                 }
                 if (3..=6).contains(&k) {
                     let v = &mut tmp.verts[tmp.n - 1].pos;

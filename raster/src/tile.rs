@@ -4,6 +4,14 @@
 //! fragment pipeline in GL's order: (scissor, by the raster rectangle), early or late
 //! stencil and depth, the fragment kernel, alpha test, blending, colour mask, store.
 //!
+//! Wide aliased lines replicate each diamond-exit fragment in the minor direction; line
+//! stipple drops the fragments (whole columns of a wide line) whose count along the line
+//! selects a zero bit of the pattern; polygon stipple masks the blocks of filled polygons.
+//! Antialiased lines and points compute each pixel's coverage and multiply it into the alpha
+//! of every colour output after the kernel: lines exactly (the area of the pixel square
+//! inside the line's rectangle, by clipping the square), points by an 8x8 grid of samples
+//! per pixel (the fraction of sample positions inside the disc; a multiple of 1/64).
+//!
 //! Nothing here allocates: a tile's state is a `FragQuad` and a 512-byte line bitmap.
 //!
 //! Two block paths: [`Job::block_path`] states (opaque geometry with 24-bit or no depth into
@@ -19,8 +27,8 @@ use crate::draw::DrawStats;
 use crate::fpenv::FtzGuard;
 use crate::framebuffer::{saturate, unorm8, ColorTarget, DepthTarget, Targets};
 use crate::limits::{BLOCK_SIZE, FIXED_ONE, MAX_DRAW_BUFFERS, SUBTILE_SIZE, TILE_SIZE};
-use crate::pipeline_state::{AlphaTest, BlendState, DepthState};
-use crate::setup::{Coverage, Edge, PixRect, Prim, Segment};
+use crate::pipeline_state::{AlphaTest, BlendState, DepthState, LineStipple};
+use crate::setup::{Coverage, Edge, PixRect, Prim, Segment, SmoothLine};
 use crate::stencil::Face;
 
 /// The fragment pipeline of a draw, prepared once.
@@ -40,6 +48,8 @@ pub(crate) struct FragOps {
     pub writes: [(usize, usize); MAX_DRAW_BUFFERS],
     pub n_writes: usize,
     pub writes_depth: bool,
+    /// The kernel's colour outputs (antialiasing scales the alpha of each).
+    pub color_outputs: usize,
 }
 
 /// Everything a tile task needs, shared by all tiles of a draw.
@@ -54,6 +64,11 @@ pub(crate) struct Job<'a> {
     pub n_inputs: u32,
     pub loop_budget: i64,
     pub tiles_x: u32,
+    /// `GL_LINE_STIPPLE`'s pattern, for the lines setup gave a [`crate::setup::StippleRun`].
+    pub line_stipple: LineStipple,
+    /// `GL_POLYGON_STIPPLE`'s pattern (row `y % 32`, bit `x % 32`), for the primitives setup
+    /// marked `stippled`.
+    pub polygon_stipple: [u32; 32],
 }
 
 impl Job<'_> {
@@ -119,10 +134,22 @@ pub(crate) fn render_tile(job: &Job, tile: usize) -> (DrawStats, u32) {
                 front_facing: u32::from(prim.front),
             };
             match &prim.coverage {
-                Coverage::Triangle(edges) => r.triangle(prim, &fp, edges, &clip),
-                Coverage::Mask(mask) => r.mask(prim, &fp, *mask, &clip),
+                // The polygon stipple is chosen per primitive, not tested per block.
+                Coverage::Triangle(edges) if prim.stippled => {
+                    r.triangle::<true>(prim, &fp, edges, &clip)
+                }
+                Coverage::Triangle(edges) => r.triangle::<false>(prim, &fp, edges, &clip),
+                Coverage::Mask(mask) if prim.stippled => r.mask::<true>(prim, &fp, *mask, &clip),
+                Coverage::Mask(mask) => r.mask::<false>(prim, &fp, *mask, &clip),
                 Coverage::Line(seg) => r.line(prim, &fp, seg, &clip),
-                Coverage::Rect => r.full(prim, &fp, tx, ty, TILE_SIZE, &clip),
+                Coverage::Rect => r.full::<false>(prim, &fp, tx, ty, TILE_SIZE, &clip),
+                Coverage::SmoothLine(line) => {
+                    let stipple = job.line_stipple;
+                    r.smooth(prim, &fp, &clip, |x, y| line_coverage(line, stipple, x, y))
+                }
+                Coverage::Disc { cx, cy, r: radius } => r.smooth(prim, &fp, &clip, |x, y| {
+                    disc_coverage(*cx, *cy, *radius, x, y)
+                }),
             }
         }
     }
@@ -240,10 +267,113 @@ fn diamond_exit(s: &Segment, i: i64, y_major: bool) -> Option<i64> {
     ((crosses || inside(xa, ya)) && !inside(xb, yb)).then_some(j)
 }
 
+/// The first fragment of segment `s` in its direction of travel (the major coordinate of
+/// its column, or row if `y_major`) and how many major positions produce one (the produced
+/// positions are consecutive: every position strictly between the ends crosses its diamond).
+pub(crate) fn produced_run(s: &Segment, y_major: bool) -> (i64, u32) {
+    let (a, b) = if y_major { (s.ya, s.yb) } else { (s.xa, s.xb) };
+    let lo = a.min(b).div_euclid(FIXED_ONE) - 1;
+    let hi = a.max(b).div_euclid(FIXED_ONE) + 1;
+    let produced = |i: &i64| diamond_exit(s, *i, y_major).is_some();
+    let (Some(first), Some(last)) = ((lo..=hi).find(produced), (lo..=hi).rev().find(produced))
+    else {
+        return (0, 0);
+    };
+    let count = (last - first + 1) as u32;
+    (if a <= b { first } else { last }, count)
+}
+
+/// Whether the stipple pattern draws fragment `n` of a line.
+#[inline]
+fn stipple_bit(p: LineStipple, n: u32) -> bool {
+    let factor = p.factor.clamp(1, 256);
+    (p.pattern >> ((n / factor) % 16)) & 1 != 0
+}
+
+/// The area of pixel `(x, y)`'s square inside the line's rectangle (and, stippled, inside its
+/// drawn 1-pixel pieces, by the piece under the pixel's centre).
+fn line_coverage(l: &SmoothLine, stipple: LineStipple, x: i32, y: i32) -> f32 {
+    let (px, py) = (x as f32 + 0.5 - l.cx, y as f32 + 0.5 - l.cy);
+    if let Some(counter) = l.stipple {
+        let along = px * l.ux + py * l.uy + l.half_len;
+        if along >= 0.0 && !stipple_bit(stipple, counter.wrapping_add(along as u32)) {
+            return 0.0;
+        }
+    }
+    // The pixel square about its centre (relative to the line's centre), clipped by the
+    // rectangle's four sides: |p . u| <= half_len, |p . n| <= half_width.
+    let mut poly = [[0.0f32; 2]; 8];
+    let mut tmp = [[0.0f32; 2]; 8];
+    let mut n = 4;
+    poly[..4].copy_from_slice(&[
+        [px - 0.5, py - 0.5],
+        [px + 0.5, py - 0.5],
+        [px + 0.5, py + 0.5],
+        [px - 0.5, py + 0.5],
+    ]);
+    let (nx, ny) = (-l.uy, l.ux);
+    let sides = [
+        (l.ux, l.uy, l.half_len),
+        (-l.ux, -l.uy, l.half_len),
+        (nx, ny, l.half_width),
+        (-nx, -ny, l.half_width),
+    ];
+    for (dx, dy, d) in sides {
+        let mut m = 0;
+        for i in 0..n {
+            let (p, q) = (poly[i], poly[(i + 1) % n]);
+            let (dp, dq) = (d - (p[0] * dx + p[1] * dy), d - (q[0] * dx + q[1] * dy));
+            // A convex polygon gains at most one vertex per side (8 in all); the bounds
+            // checks only guard against rounding making it look otherwise.
+            if dp >= 0.0 && m < tmp.len() {
+                tmp[m] = p;
+                m += 1;
+            }
+            if (dp >= 0.0) != (dq >= 0.0) && m < tmp.len() {
+                let t = dp / (dp - dq);
+                tmp[m] = [p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1])];
+                m += 1;
+            }
+        }
+        n = m;
+        poly = tmp;
+        if n < 3 {
+            return 0.0;
+        }
+    }
+    let mut area = 0.0;
+    for i in 0..n {
+        let (p, q) = (poly[i], poly[(i + 1) % n]);
+        area += p[0] * q[1] - q[0] * p[1];
+    }
+    (area / 2.0).abs().min(1.0)
+}
+
+/// The fraction of an 8x8 grid of sample positions of pixel `(x, y)` (at odd sixteenths)
+/// inside the disc of radius `r` about `(cx, cy)`.
+fn disc_coverage(cx: f32, cy: f32, r: f32, x: i32, y: i32) -> f32 {
+    let r2 = r * r;
+    let mut inside = 0u32;
+    for j in 0..8 {
+        let dy = y as f32 + (2 * j + 1) as f32 / 16.0 - cy;
+        for i in 0..8 {
+            let dx = x as f32 + (2 * i + 1) as f32 / 16.0 - cx;
+            inside += u32::from(dx * dx + dy * dy <= r2);
+        }
+    }
+    inside as f32 / 64.0
+}
+
 impl TileRaster<'_> {
     /// Starts the descent at the smallest aligned block (4, 16 or 64) that holds the
     /// primitive's part of the tile, so that small triangles skip the upper levels.
-    fn triangle(&mut self, prim: &Prim, fp: &FragPrim, edges: &[Edge; 3], clip: &PixRect) {
+    fn triangle<const STIPPLE: bool>(
+        &mut self,
+        prim: &Prim,
+        fp: &FragPrim,
+        edges: &[Edge; 3],
+        clip: &PixRect,
+    ) {
         let differ = (clip.x0 ^ (clip.x1 - 1)) | (clip.y0 ^ (clip.y1 - 1));
         let size = if differ < BLOCK_SIZE {
             BLOCK_SIZE
@@ -254,13 +384,13 @@ impl TileRaster<'_> {
         };
         let bounds = TriBounds::new(edges);
         let (x, y) = (clip.x0 & !(size - 1), clip.y0 & !(size - 1));
-        self.descend(prim, fp, edges, &bounds, x, y, size, 0, clip);
+        self.descend::<STIPPLE>(prim, fp, edges, &bounds, x, y, size, 0, clip);
     }
 
     /// Visits the `size`-square block at `(x, y)`; bit `k` of `inside` says edge `k` is
     /// already known to contain the whole block.
     #[allow(clippy::too_many_arguments)]
-    fn descend(
+    fn descend<const STIPPLE: bool>(
         &mut self,
         prim: &Prim,
         fp: &FragPrim,
@@ -286,9 +416,9 @@ impl TileRaster<'_> {
             }
         }
         if inside == 0b111 {
-            self.full(prim, fp, x, y, size, clip);
+            self.full::<STIPPLE>(prim, fp, x, y, size, clip);
         } else if size == BLOCK_SIZE {
-            self.partial_block(prim, fp, edges, x, y, clip);
+            self.partial_block::<STIPPLE>(prim, fp, edges, x, y, clip);
         } else {
             let sub = if size == TILE_SIZE {
                 SUBTILE_SIZE
@@ -299,7 +429,7 @@ impl TileRaster<'_> {
             while sy < (y + size).min(clip.y1) {
                 let mut sx = x.max(clip.x0 & !(sub - 1));
                 while sx < (x + size).min(clip.x1) {
-                    self.descend(prim, fp, edges, bounds, sx, sy, sub, inside, clip);
+                    self.descend::<STIPPLE>(prim, fp, edges, bounds, sx, sy, sub, inside, clip);
                     sx += sub;
                 }
                 sy += sub;
@@ -310,7 +440,7 @@ impl TileRaster<'_> {
     /// A 4x4 block that some edge crosses: the edges at all 16 pixels (edges known to
     /// contain the block pass everywhere, so they need no special case).
     #[allow(clippy::too_many_arguments)]
-    fn partial_block(
+    fn partial_block<const STIPPLE: bool>(
         &mut self,
         prim: &Prim,
         fp: &FragPrim,
@@ -324,13 +454,21 @@ impl TileRaster<'_> {
             let by = y + 2 * half;
             let mask = (mask16 >> (8 * half)) & 0xff & rect_mask(x, by, clip);
             if mask != 0 {
-                self.shade(prim, fp, x, by, mask);
+                self.shade::<STIPPLE>(prim, fp, x, by, mask);
             }
         }
     }
 
     /// Every pixel of the `size`-square block at `(x, y)` that lies in `clip`.
-    fn full(&mut self, prim: &Prim, fp: &FragPrim, x: i32, y: i32, size: i32, clip: &PixRect) {
+    fn full<const STIPPLE: bool>(
+        &mut self,
+        prim: &Prim,
+        fp: &FragPrim,
+        x: i32,
+        y: i32,
+        size: i32,
+        clip: &PixRect,
+    ) {
         let (xs, xe) = (x.max(clip.x0), (x + size).min(clip.x1));
         let (ys, ye) = (y.max(clip.y0), (y + size).min(clip.y1));
         let mut by = ys & !1;
@@ -342,7 +480,7 @@ impl TileRaster<'_> {
                 let lo = (xs - bx).max(0);
                 let hi = (xe - bx).min(4);
                 let cols = (0xfu32 >> (4 - hi)) & !((1u32 << lo) - 1);
-                self.shade(prim, fp, bx, by, rows & (cols * 0x11));
+                self.shade::<STIPPLE>(prim, fp, bx, by, rows & (cols * 0x11));
                 bx += 4;
             }
             by += 2;
@@ -351,7 +489,8 @@ impl TileRaster<'_> {
 
     /// A primitive whose coverage setup found: `mask` bit `8 * j + i` is pixel
     /// `(bbox.x0 + i, bbox.y0 + j)`.
-    fn mask(&mut self, prim: &Prim, fp: &FragPrim, mask: u64, clip: &PixRect) {
+    #[inline]
+    fn mask<const STIPPLE: bool>(&mut self, prim: &Prim, fp: &FragPrim, mask: u64, clip: &PixRect) {
         let shift = prim.bbox.x0 - self.tile.x0;
         let y_start = clip.y0 & !1;
         // At most 8 rows plus one for the alignment of the first pair.
@@ -365,12 +504,19 @@ impl TileRaster<'_> {
                 bits >> -shift
             };
         }
-        self.emit_rows(prim, fp, &rows[..(clip.y1 - y_start) as usize], y_start);
+        self.emit_rows::<STIPPLE>(prim, fp, &rows[..(clip.y1 - y_start) as usize], y_start);
     }
 
     /// Shades the 4x2 blocks of a coverage bitmap: `rows[r]` bit `c` is pixel
     /// `(tile.x0 + c, y0 + r)`, with `y0` even.
-    fn emit_rows(&mut self, prim: &Prim, fp: &FragPrim, rows: &[u64], y0: i32) {
+    #[inline]
+    fn emit_rows<const STIPPLE: bool>(
+        &mut self,
+        prim: &Prim,
+        fp: &FragPrim,
+        rows: &[u64],
+        y0: i32,
+    ) {
         for (pair, r) in rows.chunks(2).zip((y0..).step_by(2)) {
             let lo = pair[0];
             let hi = pair.get(1).copied().unwrap_or(0);
@@ -378,7 +524,7 @@ impl TileRaster<'_> {
             while cols != 0 {
                 let c = cols.trailing_zeros() & !3;
                 let mask = ((lo >> c) & 0xf) | (((hi >> c) & 0xf) << 4);
-                self.shade(prim, fp, self.tile.x0 + c as i32, r, mask as u32);
+                self.shade::<STIPPLE>(prim, fp, self.tile.x0 + c as i32, r, mask as u32);
                 cols &= !(0xfu64 << c);
             }
         }
@@ -393,31 +539,92 @@ impl TileRaster<'_> {
         } else {
             (clip.x0, clip.x1, clip.y0, clip.y1)
         };
+        let width = i64::from(seg.width.max(1));
         for i in major0..major1 {
-            if let Some(j) = diamond_exit(seg, i64::from(i), y_major) {
-                if j >= i64::from(minor0) && j < i64::from(minor1) {
-                    let (px, py) = if y_major {
-                        (j as i32, i)
-                    } else {
-                        (i, j as i32)
-                    };
-                    rows[(py - self.tile.y0) as usize] |= 1 << (px - self.tile.x0);
+            let Some(j) = diamond_exit(seg, i64::from(i), y_major) else {
+                continue;
+            };
+            if let Some(run) = &seg.stipple {
+                let n = (i - run.first) * run.step;
+                if !stipple_bit(self.job.line_stipple, run.counter.wrapping_add(n as u32)) {
+                    continue;
+                }
+            }
+            // The column (row, if y-major) of `width` fragments from j up, inside the clip.
+            let lo = j.max(i64::from(minor0));
+            let hi = (j + width).min(i64::from(minor1));
+            if lo >= hi {
+                continue;
+            }
+            if y_major {
+                let bits = (u64::MAX >> (64 - (hi - lo))) << (lo - i64::from(self.tile.x0));
+                rows[(i - self.tile.y0) as usize] |= bits;
+            } else {
+                for py in lo..hi {
+                    rows[(py - i64::from(self.tile.y0)) as usize] |= 1 << (i - self.tile.x0);
                 }
             }
         }
         let first = ((clip.y0 - self.tile.y0) & !1) as usize;
         let end = (clip.y1 - self.tile.y0) as usize;
-        self.emit_rows(prim, fp, &rows[first..end], self.tile.y0 + first as i32);
+        self.emit_rows::<false>(prim, fp, &rows[first..end], self.tile.y0 + first as i32);
+    }
+
+    /// An antialiased primitive: each 4x2 block of `clip` with the coverage `cov(x, y)` of
+    /// its pixels.
+    fn smooth(
+        &mut self,
+        prim: &Prim,
+        fp: &FragPrim,
+        clip: &PixRect,
+        cov: impl Fn(i32, i32) -> f32,
+    ) {
+        let mut by = clip.y0 & !1;
+        while by < clip.y1 {
+            let mut bx = clip.x0 & !3;
+            while bx < clip.x1 {
+                let inside = rect_mask(bx, by, clip);
+                let mut c = [0.0f32; LANES];
+                let mut mask = 0;
+                for (l, cl) in c.iter_mut().enumerate() {
+                    if inside & (1 << l) != 0 {
+                        *cl = cov(bx + (l & 3) as i32, by + (l >> 2) as i32);
+                        mask |= u32::from(*cl > 0.0) << l;
+                    }
+                }
+                if mask != 0 {
+                    self.shade_lanes(prim, fp, bx, by, mask, Some(&c));
+                }
+                bx += 4;
+            }
+            by += 2;
+        }
     }
 
     /// Runs one covered 4x2 block through the fragment pipeline.
     #[inline]
-    fn shade(&mut self, prim: &Prim, fp: &FragPrim, x: i32, y: i32, mask: u32) {
+    fn shade<const STIPPLE: bool>(
+        &mut self,
+        prim: &Prim,
+        fp: &FragPrim,
+        x: i32,
+        y: i32,
+        mut mask: u32,
+    ) {
+        if STIPPLE {
+            let pattern = &self.job.polygon_stipple;
+            // Rows y and y + 1 (y is even, so both in one 32-row period), columns x..x + 4.
+            let row = |r: i32| (pattern[(r & 31) as usize] >> (x & 31)) & 0xf;
+            mask &= row(y) | (row(y + 1) << 4);
+            if mask == 0 {
+                return;
+            }
+        }
         let t = &self.job.targets;
         if self.job.block_path && x as usize + 4 <= t.width && y as usize + 2 <= t.height {
             self.shade_block(prim, fp, x, y, mask);
         } else {
-            self.shade_lanes(prim, fp, x, y, mask);
+            self.shade_lanes(prim, fp, x, y, mask, None);
         }
     }
 
@@ -480,7 +687,16 @@ impl TileRaster<'_> {
 
     /// The general path, one lane at a time: every state and format, and blocks that
     /// cross the framebuffer's edge.
-    fn shade_lanes(&mut self, prim: &Prim, fp: &FragPrim, x: i32, y: i32, mut mask: u32) {
+    /// `coverage`, for antialiased primitives, multiplies each lane's alpha after the kernel.
+    fn shade_lanes(
+        &mut self,
+        prim: &Prim,
+        fp: &FragPrim,
+        x: i32,
+        y: i32,
+        mut mask: u32,
+        coverage: Option<&[f32; LANES]>,
+    ) {
         let job = self.job;
         let ops = &job.ops;
         let t = &job.targets;
@@ -493,6 +709,14 @@ impl TileRaster<'_> {
             }
         }
         mask = self.run_kernel(fp, x, y, mask);
+        if let Some(c) = coverage {
+            // GL 2.1 section 3.12: the coverage multiplies the fragment's alpha.
+            for out in 0..ops.color_outputs {
+                for (a, &cl) in self.quad.color[out * 4 + 3].iter_mut().zip(c) {
+                    *a *= cl;
+                }
+            }
+        }
         if !ops.early {
             if let Some(at) = &ops.alpha {
                 let alpha = &self.quad.color[3];
@@ -681,7 +905,13 @@ mod tests {
                         if xa == xb && ya == yb {
                             continue;
                         }
-                        let s = Segment { xa, ya, xb, yb };
+                        let s = Segment {
+                            xa,
+                            ya,
+                            xb,
+                            yb,
+                            ..Segment::default()
+                        };
                         let y_major = (yb - ya).abs() > (xb - xa).abs();
                         for i in 0..4 {
                             for j in 0..4 {

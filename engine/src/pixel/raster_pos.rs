@@ -486,6 +486,7 @@ impl Context {
             data: Vec::new(),
             width: imm::STRIDE,
             tail: Vec::new(),
+            edge_flags: Vec::new(),
         };
         self.current.push_vertex(&mut prim.data, obj, imm::STRIDE);
         let mut inputs = VertexInputs::default();
