@@ -242,9 +242,9 @@ fn zoom_by_two_and_minus_one_pixel_by_pixel() {
     }
 }
 
-/// Runs `llvmpipe_zoom.c` (compiled with `cc` against libOSMesa) for `scene`; `None` when
-/// the compiler or the library is missing.
-fn llvmpipe(scene: &str) -> Option<Vec<[u8; 4]>> {
+/// Runs `llvmpipe_zoom.c` (compiled with `cc` against libOSMesa) for `scene`: its output,
+/// or `None` when the compiler or the library is missing.
+fn llvmpipe_output(scene: &str) -> Option<String> {
     // Built once per test binary: the tests run in parallel and must not race on the file.
     static EXE: std::sync::OnceLock<Option<std::path::PathBuf>> = std::sync::OnceLock::new();
     let exe = EXE
@@ -264,7 +264,12 @@ fn llvmpipe(scene: &str) -> Option<Vec<[u8; 4]>> {
     if !out.status.success() {
         return None;
     }
-    let text = String::from_utf8(out.stdout).ok()?;
+    String::from_utf8(out.stdout).ok()
+}
+
+/// The 32x32 image `llvmpipe_zoom.c` prints for `scene`.
+fn llvmpipe(scene: &str) -> Option<Vec<[u8; 4]>> {
+    let text = llvmpipe_output(scene)?;
     let mut pixels = Vec::new();
     for line in text.lines() {
         for k in (0..line.len()).step_by(8) {
@@ -636,6 +641,97 @@ fn read_pixels_every_format_and_type() {
         }
     }
     assert_eq!(c.get_error(), None);
+}
+
+#[test]
+fn read_pixels_matches_llvmpipe_in_every_format_and_type() {
+    let Some(text) = llvmpipe_output("read") else {
+        println!("cc or libOSMesa missing: skipped");
+        return;
+    };
+    let mut c = two_pixels();
+    let mut accepted = std::collections::HashSet::new();
+    for line in text.lines() {
+        let mut words = line.split(' ');
+        let (Some(f), Some(t), Some(hex)) = (words.next(), words.next(), words.next()) else {
+            panic!("bad line {line}");
+        };
+        let (f, t) = (
+            u32::from_str_radix(f, 16).unwrap(),
+            u32::from_str_radix(t, 16).unwrap(),
+        );
+        accepted.insert((f, t));
+        let want: Vec<u8> = (0..hex.len())
+            .step_by(2)
+            .map(|k| u8::from_str_radix(&hex[k..k + 2], 16).unwrap())
+            .collect();
+        let got = c.read_pixels(0, 0, 2, 1, f, t);
+        assert_eq!(c.get_error(), None, "{f:#x}/{t:#x}");
+        let luminance = f == gl::LUMINANCE || f == gl::LUMINANCE_ALPHA;
+        if luminance && (t == gl::INT || t == gl::UNSIGNED_INT) {
+            // Not compared: llvmpipe's conversion of the clamped sum 1.0 overflows (0 for
+            // GL_UNSIGNED_INT, INT_MIN for GL_INT); read_pixels_every_format_and_type checks
+            // these against the specification's values.
+            continue;
+        }
+        if t == gl::FLOAT {
+            // Within one ulp: llvmpipe multiplies k by the f32 reciprocal of 255, tessera
+            // rounds k / 255 once (0.2 is 0x3e4ccccd here, 0x3e4cccce there).
+            for (g, w) in got.chunks_exact(4).zip(want.chunks_exact(4)) {
+                let bits = |b: &[u8]| u32::from_ne_bytes([b[0], b[1], b[2], b[3]]);
+                assert!(
+                    bits(g).abs_diff(bits(w)) <= 1,
+                    "{f:#x}/{t:#x}: {g:?} vs {w:?}"
+                );
+            }
+        } else if t == gl::UNSIGNED_INT_10_10_10_2 || t == gl::UNSIGNED_INT_2_10_10_10_REV {
+            // Within one step per 10-bit field: llvmpipe widens the stored 8 bits by bit
+            // replication ((k << 2) | (k >> 6): 51 -> 204), tessera rounds k / 255 * 1023 as
+            // section 4.3.2 says (51 -> 205). The 2-bit field agrees exactly.
+            for (g, w) in got.chunks_exact(4).zip(want.chunks_exact(4)) {
+                let (g, w) = (
+                    u32::from_ne_bytes([g[0], g[1], g[2], g[3]]),
+                    u32::from_ne_bytes([w[0], w[1], w[2], w[3]]),
+                );
+                let fields = |v: u32| -> [u32; 4] {
+                    if t == gl::UNSIGNED_INT_10_10_10_2 {
+                        [v >> 22, (v >> 12) & 0x3ff, (v >> 2) & 0x3ff, v & 3]
+                    } else {
+                        [v & 0x3ff, (v >> 10) & 0x3ff, (v >> 20) & 0x3ff, v >> 30]
+                    }
+                };
+                let (fg, fw) = (fields(g), fields(w));
+                for k in 0..4 {
+                    let tol = if k == 3 { 0 } else { 1 };
+                    assert!(
+                        fg[k].abs_diff(fw[k]) <= tol,
+                        "{f:#x}/{t:#x}: {fg:?} vs {fw:?}"
+                    );
+                }
+            }
+        } else {
+            // Exact: the stored k/255 converts to integers with the same rounding.
+            assert_eq!(got[..], want[..got.len()], "{f:#x}/{t:#x}");
+        }
+    }
+    // What Mesa rejects, tessera rejects: packed types with the wrong format.
+    for (f, t) in [
+        (gl::RGBA, gl::UNSIGNED_BYTE_3_3_2),
+        (gl::LUMINANCE, gl::UNSIGNED_SHORT_5_6_5),
+        (gl::RGB, gl::UNSIGNED_INT_8_8_8_8),
+    ] {
+        assert!(!accepted.contains(&(f, t)));
+        c.read_pixels(0, 0, 2, 1, f, t);
+        assert_eq!(
+            c.get_error(),
+            Some(GlError::InvalidOperation),
+            "{f:#x}/{t:#x}"
+        );
+    }
+    println!(
+        "{} format/type pairs llvmpipe accepts, compared as above",
+        accepted.len()
+    );
 }
 
 #[test]

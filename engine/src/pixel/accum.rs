@@ -131,7 +131,7 @@ impl Context {
                     let a = &mut buf[index(k)];
                     for ch in 0..4 {
                         let base = if op == gl::ACCUM { a[ch] } else { 0.0 };
-                        a[ch] = store(base + value * c[ch]);
+                        a[ch] = store(base + value * c[ch] as f32);
                     }
                 }
             }

@@ -310,11 +310,11 @@ pub fn rgba8_rows(store: &Store, w: usize) -> Result<(usize, usize), GlError> {
 #[derive(Clone, Debug, PartialEq)]
 pub enum Groups {
     /// RGBA groups (missing colour components 0, missing alpha 1, luminance in R, G and B).
-    Color(Vec<[f32; 4]>),
+    Color(Vec<[f64; 4]>),
     /// Colour or stencil indices.
     Index(Vec<i64>),
     /// Depth values, unclamped.
-    Depth(Vec<f32>),
+    Depth(Vec<f64>),
 }
 
 fn read_elem(bytes: &[u8], at: usize, size: usize, swap: bool) -> u32 {
@@ -344,17 +344,17 @@ fn write_elem(bytes: &mut [u8], at: usize, size: usize, swap: bool, v: u32) {
 }
 
 /// A scalar element as a normalised value (colour and depth components).
-fn normalized(raw: u32, size: usize, signed: bool, float: bool) -> f32 {
+fn normalized(raw: u32, size: usize, signed: bool, float: bool) -> f64 {
     if float {
-        return f32::from_bits(raw);
+        return f32::from_bits(raw).into();
     }
     let bits = 8 * size as u32;
     if signed {
         let v = (i64::from(raw) << (64 - bits)) >> (64 - bits);
         let max = ((1u64 << (bits - 1)) - 1) as f64;
-        ((v as f64) / max).max(-1.0) as f32
+        ((v as f64) / max).max(-1.0)
     } else {
-        (f64::from(raw) / ((1u64 << bits) - 1) as f64) as f32
+        f64::from(raw) / ((1u64 << bits) - 1) as f64
     }
 }
 
@@ -372,7 +372,7 @@ fn index(raw: u32, size: usize, signed: bool, float: bool) -> i64 {
 }
 
 /// The fields of a packed element, in component order.
-fn unpack_fields(raw: u32, size: usize, widths: &[u32], rev: bool) -> [f32; 4] {
+fn unpack_fields(raw: u32, size: usize, widths: &[u32], rev: bool) -> [f64; 4] {
     let mut out = [0.0; 4];
     let mut shift = if rev { 0 } else { 8 * size as u32 };
     for (k, &w) in widths.iter().enumerate() {
@@ -380,7 +380,7 @@ fn unpack_fields(raw: u32, size: usize, widths: &[u32], rev: bool) -> [f32; 4] {
             shift -= w;
         }
         let max = (1u32 << w) - 1;
-        out[k] = ((raw >> shift) & max) as f32 / max as f32;
+        out[k] = f64::from((raw >> shift) & max) / f64::from(max);
         if rev {
             shift += w;
         }
@@ -388,7 +388,7 @@ fn unpack_fields(raw: u32, size: usize, widths: &[u32], rev: bool) -> [f32; 4] {
     out
 }
 
-fn pack_fields(c: &[f32], size: usize, widths: &[u32], rev: bool) -> u32 {
+fn pack_fields(c: &[f64], size: usize, widths: &[u32], rev: bool) -> u32 {
     let mut v = 0u32;
     let mut shift = if rev { 0 } else { 8 * size as u32 };
     for (k, &w) in widths.iter().enumerate() {
@@ -396,7 +396,7 @@ fn pack_fields(c: &[f32], size: usize, widths: &[u32], rev: bool) -> u32 {
             shift -= w;
         }
         let max = (1u32 << w) - 1;
-        let f = (c[k].clamp(0.0, 1.0) * max as f32).round() as u32;
+        let f = (c[k].clamp(0.0, 1.0) * f64::from(max)).round() as u32;
         v |= (f & max) << shift;
         if rev {
             shift += w;
@@ -406,7 +406,7 @@ fn pack_fields(c: &[f32], size: usize, widths: &[u32], rev: bool) -> u32 {
 }
 
 /// An RGBA group from a pixel's components in format order.
-fn expand(roles: &[Role], comps: &[f32]) -> [f32; 4] {
+fn expand(roles: &[Role], comps: &[f64]) -> [f64; 4] {
     let mut c = [0.0, 0.0, 0.0, 1.0];
     for (r, &v) in roles.iter().zip(comps) {
         match r {
@@ -469,7 +469,7 @@ pub fn unpack(
             },
         ) => {
             let mut out = Vec::with_capacity(n);
-            let mut comps = [0.0f32; 4];
+            let mut comps = [0.0f64; 4];
             for j in 0..h {
                 for i in 0..w {
                     let at = a.at(i, j);
@@ -538,17 +538,17 @@ pub fn pack(
         return Err(GlError::InvalidValue);
     }
     let swap = store.swap_bytes;
-    let scalar = |v: f32, size: usize, signed: bool, float: bool| -> u32 {
+    let scalar = |v: f64, size: usize, signed: bool, float: bool| -> u32 {
         if float {
-            return v.to_bits();
+            return (v as f32).to_bits();
         }
         let bits = 8 * size as u32;
         if signed {
             let max = ((1u64 << (bits - 1)) - 1) as f64;
-            ((f64::from(v).clamp(-1.0, 1.0) * max).round() as i64) as u32
+            ((v.clamp(-1.0, 1.0) * max).round() as i64) as u32
         } else {
             let max = ((1u64 << bits) - 1) as f64;
-            (f64::from(v).clamp(0.0, 1.0) * max).round() as u32
+            (v.clamp(0.0, 1.0) * max).round() as u32
         }
     };
     match (format, ty, groups) {
@@ -568,7 +568,7 @@ pub fn pack(
             for j in 0..h {
                 for i in 0..w {
                     let c = v[j * w + i];
-                    let mut comps = [0.0f32; 4];
+                    let mut comps = [0.0f64; 4];
                     for (k, r) in roles.iter().enumerate() {
                         comps[k] = match r {
                             Role::R => c[0],

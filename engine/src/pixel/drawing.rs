@@ -113,15 +113,19 @@ impl Context {
                     .map(|i| (t.stencil(maps, i) & 0xff) as u8)
                     .collect(),
             ),
-            (_, Groups::Index(v)) => {
-                Transferred::Color(v.into_iter().map(|i| t.index_to_color(maps, i)).collect())
-            }
+            (_, Groups::Index(v)) => Transferred::Color(
+                v.into_iter()
+                    .map(|i| t.index_to_color(maps, i).map(|c| c as f32))
+                    .collect(),
+            ),
             (_, Groups::Depth(v)) => {
-                Transferred::Depth(v.into_iter().map(|d| t.depth(d)).collect())
+                Transferred::Depth(v.into_iter().map(|d| t.depth(d) as f32).collect())
             }
-            (_, Groups::Color(v)) => {
-                Transferred::Color(v.into_iter().map(|c| t.color(maps, c)).collect())
-            }
+            (_, Groups::Color(v)) => Transferred::Color(
+                v.into_iter()
+                    .map(|c| t.color(maps, c).map(|x| x as f32))
+                    .collect(),
+            ),
         }
     }
 
@@ -337,13 +341,23 @@ impl Context {
         let at = |k: usize| (k / iw + dy) * w + dx + k % iw;
         match &mut groups {
             Groups::Depth(out) => {
-                for (k, d) in fb
-                    .read_depth(rect)
-                    .unwrap_or_default()
-                    .into_iter()
-                    .enumerate()
-                {
-                    out[at(k)] = d;
+                // 24-bit values exactly (k / (2^24 - 1) in f64), so 32-bit packing is exact.
+                let d: Vec<f64> = match fb.depth_format() {
+                    Some(tessera_raster::DepthFormat::D24) => fb
+                        .read_depth_d24(rect)
+                        .unwrap_or_default()
+                        .into_iter()
+                        .map(|v| f64::from(v) / f64::from(tessera_raster::framebuffer::D24_MAX))
+                        .collect(),
+                    _ => fb
+                        .read_depth(rect)
+                        .unwrap_or_default()
+                        .into_iter()
+                        .map(f64::from)
+                        .collect(),
+                };
+                for (k, v) in d.into_iter().enumerate() {
+                    out[at(k)] = v;
                 }
             }
             Groups::Index(out) => {
@@ -357,9 +371,17 @@ impl Context {
                 }
             }
             Groups::Color(out) => {
-                let px = fb.read_rgba_f32(0, rect).unwrap_or_default();
-                for (k, c) in px.chunks_exact(4).enumerate() {
-                    out[at(k)] = [c[0], c[1], c[2], c[3]];
+                // 8-bit channels exactly (k / 255 in f64), so 16- and 32-bit packing is exact.
+                if fb.color_formats().first() == Some(&tessera_raster::ColorFormat::Rgba8) {
+                    let px = fb.read_rgba8(0, rect).unwrap_or_default();
+                    for (k, c) in px.chunks_exact(4).enumerate() {
+                        out[at(k)] = [0, 1, 2, 3].map(|i| f64::from(c[i]) / 255.0);
+                    }
+                } else {
+                    let px = fb.read_rgba_f32(0, rect).unwrap_or_default();
+                    for (k, c) in px.chunks_exact(4).enumerate() {
+                        out[at(k)] = [0, 1, 2, 3].map(|i| f64::from(c[i]));
+                    }
                 }
             }
         }

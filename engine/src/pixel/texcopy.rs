@@ -57,11 +57,11 @@ impl Context {
         Ok(match groups {
             Groups::Depth(v) => v
                 .into_iter()
-                .map(|d| store(base, storage, [t.depth(d), 0.0, 0.0, 1.0]))
+                .map(|d| store(base, storage, [t.depth(d) as f32, 0.0, 0.0, 1.0]))
                 .collect(),
             Groups::Color(v) => v
                 .into_iter()
-                .map(|c| store(base, storage, t.color(maps, c)))
+                .map(|c| store(base, storage, t.color(maps, c).map(|x| x as f32)))
                 .collect(),
             Groups::Index(_) => return Err(GlError::InvalidOperation),
         })
@@ -370,7 +370,7 @@ impl Context {
         }
         let (w, h, d) = (img.width as usize, img.height as usize, img.depth as usize);
         let groups = if f == Format::Depth {
-            Groups::Depth(img.texels.iter().map(|t| t[0]).collect())
+            Groups::Depth(img.texels.iter().map(|t| f64::from(t[0])).collect())
         } else {
             Groups::Color(
                 img.texels
@@ -383,6 +383,7 @@ impl Context {
                             BaseFormat::Rgb => [t[0], t[1], t[2], 1.0],
                             _ => *t,
                         };
+                        let c = c.map(f64::from);
                         if ty == codec::Type::parse(gl::FLOAT)? {
                             Ok(c)
                         } else {

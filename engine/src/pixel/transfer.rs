@@ -75,10 +75,10 @@ impl PixelMaps {
 
     /// A colour component through `R_TO_R` + `c`: entry `round(c * (size - 1))` of the
     /// clamped component.
-    fn by_color(&self, c: usize, v: f32) -> f32 {
+    fn by_color(&self, c: usize, v: f64) -> f64 {
         let t = &self.tables[R_TO_R + c];
-        let i = (v.clamp(0.0, 1.0) * (t.len() - 1) as f32 + 0.5) as usize;
-        t[i.min(t.len() - 1)]
+        let i = (v.clamp(0.0, 1.0) * (t.len() - 1) as f64 + 0.5) as usize;
+        t[i.min(t.len() - 1)].into()
     }
 }
 
@@ -262,9 +262,9 @@ impl Transfer {
 
     /// An RGBA group through scale and bias and, with `GL_MAP_COLOR`, the colour maps, then
     /// clamped to [0, 1] (the final conversion of section 3.6.5).
-    pub fn color(&self, maps: &PixelMaps, c: [f32; 4]) -> [f32; 4] {
+    pub fn color(&self, maps: &PixelMaps, c: [f64; 4]) -> [f64; 4] {
         std::array::from_fn(|k| {
-            let v = c[k] * self.scale[k] + self.bias[k];
+            let v = c[k] * f64::from(self.scale[k]) + f64::from(self.bias[k]);
             let v = if self.map_color {
                 maps.by_color(k, v)
             } else {
@@ -276,9 +276,9 @@ impl Transfer {
 
     /// A colour index through shift and offset, then the `I_TO_R..A` maps (RGBA mode always
     /// maps indices to colours).
-    pub fn index_to_color(&self, maps: &PixelMaps, index: i64) -> [f32; 4] {
+    pub fn index_to_color(&self, maps: &PixelMaps, index: i64) -> [f64; 4] {
         let i = self.shift_offset(index);
-        std::array::from_fn(|k| maps.by_index(I_TO_R + k, i).clamp(0.0, 1.0))
+        std::array::from_fn(|k| f64::from(maps.by_index(I_TO_R + k, i).clamp(0.0, 1.0)))
     }
 
     /// A stencil index through shift and offset and, with `GL_MAP_STENCIL`, the `S_TO_S` map.
@@ -303,7 +303,7 @@ impl Transfer {
     }
 
     /// A depth value through scale and bias, clamped to [0, 1].
-    pub fn depth(&self, d: f32) -> f32 {
-        (d * self.depth_scale + self.depth_bias).clamp(0.0, 1.0)
+    pub fn depth(&self, d: f64) -> f64 {
+        (d * f64::from(self.depth_scale) + f64::from(self.depth_bias)).clamp(0.0, 1.0)
     }
 }
