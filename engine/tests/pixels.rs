@@ -735,6 +735,39 @@ fn read_pixels_matches_llvmpipe_in_every_format_and_type() {
 }
 
 #[test]
+fn draw_pixels_matches_llvmpipe_in_every_format_and_type() {
+    let Some(text) = llvmpipe_output("unpack") else {
+        println!("cc or libOSMesa missing: skipped");
+        return;
+    };
+    let bytes: Vec<u8> = (0..64u32).map(|k| (k * 37 + 11) as u8).collect();
+    let floats: Vec<u8> = (0..16)
+        .flat_map(|k| (0.07f32 * k as f32).to_ne_bytes())
+        .collect();
+    let mut pairs = 0;
+    for line in text.lines() {
+        pairs += 1;
+        let w: Vec<&str> = line.split(' ').collect();
+        let (f, t) = (
+            u32::from_str_radix(w[0], 16).unwrap(),
+            u32::from_str_radix(w[1], 16).unwrap(),
+        );
+        let want: Vec<u8> = (0..16)
+            .step_by(2)
+            .map(|k| u8::from_str_radix(&w[2][k..k + 2], 16).unwrap())
+            .collect();
+        let mut c = ctx();
+        c.window_pos_2i(0, 0);
+        c.draw_pixels(2, 1, f, t, if t == gl::FLOAT { &floats } else { &bytes });
+        assert_eq!(c.get_error(), None, "{f:#x}/{t:#x}");
+        // Exact: both convert each component by table 2.9 (signed types by the
+        // max(c / (2^(b-1) - 1), -1) rule) and store round(c * 255).
+        assert_eq!(c.read_pixels_rgba8(0, 0, 2, 1), want, "{f:#x}/{t:#x}");
+    }
+    println!("{pairs} format/type pairs equal to llvmpipe's");
+}
+
+#[test]
 fn read_pixels_packed_types() {
     let mut c = two_pixels();
     // Each packed type of pixel (0, 0) = (1, 128/255, 0, 64/255) in RGBA (or RGB) order,

@@ -2,7 +2,9 @@
  * draw|copy: glDrawPixels and glCopyPixels with fractional zoom factors and raster
  * positions; prints the 32x32 RGBA8 result (bottom row first) as hex, one row a line.
  * read: glReadPixels of two known pixels in every colour format and type; prints
- * "format type hex" lines. */
+ * "format type hex" lines.
+ * unpack: glDrawPixels of two pixels of a fixed byte (or float) pattern in every colour
+ * format and type, read back as RGBA bytes; prints "format type hex" lines. */
 #define GL_GLEXT_PROTOTYPES
 #include <GL/osmesa.h>
 #include <GL/gl.h>
@@ -33,6 +35,38 @@ int main(int argc, char **argv) {
     glClearColor(0, 0, 0, 0);
     glClear(GL_COLOR_BUFFER_BIT);
     image(px);
+    if (argc > 1 && strcmp(argv[1], "unpack") == 0) {
+        static const GLenum formats[] = {GL_RED, GL_GREEN, GL_BLUE, GL_ALPHA, GL_RGB, GL_BGR,
+                                         GL_RGBA, GL_BGRA, GL_LUMINANCE, GL_LUMINANCE_ALPHA};
+        static const GLenum types[] = {GL_UNSIGNED_BYTE, GL_BYTE, GL_UNSIGNED_SHORT, GL_SHORT,
+                                       GL_UNSIGNED_INT, GL_INT, GL_FLOAT,
+                                       GL_UNSIGNED_BYTE_3_3_2, GL_UNSIGNED_BYTE_2_3_3_REV,
+                                       GL_UNSIGNED_SHORT_5_6_5, GL_UNSIGNED_SHORT_5_6_5_REV,
+                                       GL_UNSIGNED_SHORT_4_4_4_4, GL_UNSIGNED_SHORT_4_4_4_4_REV,
+                                       GL_UNSIGNED_SHORT_5_5_5_1, GL_UNSIGNED_SHORT_1_5_5_5_REV,
+                                       GL_UNSIGNED_INT_8_8_8_8, GL_UNSIGNED_INT_8_8_8_8_REV,
+                                       GL_UNSIGNED_INT_10_10_10_2, GL_UNSIGNED_INT_2_10_10_10_REV};
+        unsigned char bytes[64];
+        float floats[16];
+        for (int k = 0; k < 64; k++) bytes[k] = (unsigned char)(k * 37 + 11);
+        for (int k = 0; k < 16; k++) floats[k] = 0.07f * k;
+        glPixelStorei(GL_PACK_ALIGNMENT, 1);
+        for (unsigned f = 0; f < sizeof formats / sizeof *formats; f++)
+            for (unsigned t = 0; t < sizeof types / sizeof *types; t++) {
+                unsigned char out[8];
+                glClear(GL_COLOR_BUFFER_BIT);
+                while (glGetError() != GL_NO_ERROR) {}
+                glWindowPos2i(0, 0);
+                glDrawPixels(2, 1, formats[f], types[t],
+                             types[t] == GL_FLOAT ? (const void *)floats : (const void *)bytes);
+                if (glGetError() != GL_NO_ERROR) continue;
+                glReadPixels(0, 0, 2, 1, GL_RGBA, GL_UNSIGNED_BYTE, out);
+                printf("%x %x ", formats[f], types[t]);
+                for (int k = 0; k < 8; k++) printf("%02x", out[k]);
+                printf("\n");
+            }
+        return 0;
+    }
     if (argc > 1 && strcmp(argv[1], "read") == 0) {
         static const unsigned char two[8] = {255, 128, 0, 64, 0, 51, 204, 255};
         static const GLenum formats[] = {GL_RED, GL_GREEN, GL_BLUE, GL_ALPHA, GL_RGB, GL_BGR,
