@@ -1069,6 +1069,60 @@ fn accumulation_arithmetic() {
 }
 
 #[test]
+fn accumulation_matches_llvmpipe() {
+    let Some(text) = llvmpipe_output("accum") else {
+        println!("cc or libOSMesa missing: skipped");
+        return;
+    };
+    let a = [
+        51, 0, 255, 255, 10, 20, 30, 40, 200, 100, 50, 25, 255, 255, 255, 255,
+    ];
+    let b = [
+        153, 0, 0, 255, 250, 240, 230, 220, 1, 2, 3, 4, 128, 64, 32, 16,
+    ];
+    let mut c = ctx();
+    c.set_accum_bits(16);
+    let mut got = Vec::new();
+    c.clear_accum(0.1, -0.2, 0.3, 0.4);
+    c.clear(gl::ACCUM_BUFFER_BIT);
+    c.accum(gl::RETURN, 1.0);
+    got.push(c.read_pixels_rgba8(0, 0, 4, 1));
+    c.window_pos_2i(0, 0);
+    c.draw_pixels(4, 1, gl::RGBA, gl::UNSIGNED_BYTE, &a);
+    c.accum(gl::LOAD, 0.5);
+    c.draw_pixels(4, 1, gl::RGBA, gl::UNSIGNED_BYTE, &b);
+    c.accum(gl::ACCUM, 0.5);
+    c.accum(gl::RETURN, 1.0);
+    got.push(c.read_pixels_rgba8(0, 0, 4, 1));
+    // Every value stays in [-1, 1]: GL leaves overflow undefined (llvmpipe wraps, tessera
+    // clamps).
+    c.accum(gl::ADD, -0.25);
+    c.accum(gl::MULT, 0.75);
+    c.accum(gl::RETURN, 1.5);
+    got.push(c.read_pixels_rgba8(0, 0, 4, 1));
+    c.accum(gl::ACCUM, -0.3);
+    c.accum(gl::RETURN, 2.0);
+    got.push(c.read_pixels_rgba8(0, 0, 4, 1));
+    assert_eq!(c.get_error(), None);
+    let mut worst = 0;
+    for (line, g) in text.lines().zip(&got) {
+        let want: Vec<u8> = (0..line.len())
+            .step_by(2)
+            .map(|k| u8::from_str_radix(&line[k..k + 2], 16).unwrap())
+            .collect();
+        for (x, y) in g.iter().zip(&want) {
+            worst = worst.max(x.abs_diff(*y));
+        }
+        // One 8-bit step: both store 16-bit signed normalised values, but llvmpipe rounds
+        // the operations' intermediate results in its own order.
+        for (x, y) in g.iter().zip(&want) {
+            assert!(x.abs_diff(*y) <= 1, "{g:?} vs {want:?}");
+        }
+    }
+    println!("largest difference from llvmpipe: {worst} (of 255)");
+}
+
+#[test]
 fn pixel_state_queries() {
     let mut c = ctx();
     assert_eq!(c.get_floatv(gl::ZOOM_X), [1.0]);

@@ -4,7 +4,9 @@
  * read: glReadPixels of two known pixels in every colour format and type; prints
  * "format type hex" lines.
  * unpack: glDrawPixels of two pixels of a fixed byte (or float) pattern in every colour
- * format and type, read back as RGBA bytes; prints "format type hex" lines. */
+ * format and type, read back as RGBA bytes; prints "format type hex" lines.
+ * accum: a sequence of glAccum operations on a 4x1 strip; prints the strip's RGBA bytes
+ * after each glAccum(GL_RETURN), one line each. */
 #define GL_GLEXT_PROTOTYPES
 #include <GL/osmesa.h>
 #include <GL/gl.h>
@@ -29,12 +31,46 @@ static void image(unsigned char *px) {
 int main(int argc, char **argv) {
     static unsigned char buf[W * H * 4];
     unsigned char px[5 * 4 * 4];
-    OSMesaContext c = OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 0, NULL);
+    OSMesaContext c = OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 16, NULL);
     if (!c || !OSMesaMakeCurrent(c, buf, GL_UNSIGNED_BYTE, W, H)) return 1;
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
     glClearColor(0, 0, 0, 0);
     glClear(GL_COLOR_BUFFER_BIT);
     image(px);
+    if (argc > 1 && strcmp(argv[1], "accum") == 0) {
+        static const unsigned char a[16] = {51, 0, 255, 255, 10, 20, 30, 40,
+                                            200, 100, 50, 25, 255, 255, 255, 255};
+        static const unsigned char b[16] = {153, 0, 0, 255, 250, 240, 230, 220,
+                                            1, 2, 3, 4, 128, 64, 32, 16};
+        unsigned char out[16];
+        glClearAccum(0.1f, -0.2f, 0.3f, 0.4f);
+        glClear(GL_ACCUM_BUFFER_BIT);
+        glAccum(GL_RETURN, 1.0f);
+        glReadPixels(0, 0, 4, 1, GL_RGBA, GL_UNSIGNED_BYTE, out);
+        for (int k = 0; k < 16; k++) printf("%02x", out[k]);
+        printf("\n");
+        glWindowPos2i(0, 0);
+        glDrawPixels(4, 1, GL_RGBA, GL_UNSIGNED_BYTE, a);
+        glAccum(GL_LOAD, 0.5f);
+        glDrawPixels(4, 1, GL_RGBA, GL_UNSIGNED_BYTE, b);
+        glAccum(GL_ACCUM, 0.5f);
+        glAccum(GL_RETURN, 1.0f);
+        glReadPixels(0, 0, 4, 1, GL_RGBA, GL_UNSIGNED_BYTE, out);
+        for (int k = 0; k < 16; k++) printf("%02x", out[k]);
+        printf("\n");
+        glAccum(GL_ADD, -0.25f);
+        glAccum(GL_MULT, 0.75f);
+        glAccum(GL_RETURN, 1.5f);
+        glReadPixels(0, 0, 4, 1, GL_RGBA, GL_UNSIGNED_BYTE, out);
+        for (int k = 0; k < 16; k++) printf("%02x", out[k]);
+        printf("\n");
+        glAccum(GL_ACCUM, -0.3f);
+        glAccum(GL_RETURN, 2.0f);
+        glReadPixels(0, 0, 4, 1, GL_RGBA, GL_UNSIGNED_BYTE, out);
+        for (int k = 0; k < 16; k++) printf("%02x", out[k]);
+        printf("\n");
+        return 0;
+    }
     if (argc > 1 && strcmp(argv[1], "unpack") == 0) {
         static const GLenum formats[] = {GL_RED, GL_GREEN, GL_BLUE, GL_ALPHA, GL_RGB, GL_BGR,
                                          GL_RGBA, GL_BGRA, GL_LUMINANCE, GL_LUMINANCE_ALPHA};
