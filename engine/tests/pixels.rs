@@ -1463,3 +1463,24 @@ fn random_pixel_calls_never_panic() {
         let _ = c.get_error();
     }
 }
+
+#[test]
+fn bitmap_text_is_fast_enough() {
+    // A thousand 8x13 glyphs as GLUT's bitmap fonts draw them: the time is printed, not
+    // asserted (the machine is shared); the last glyph must be there.
+    let mut c = Context::with_framebuffer(800, 600, true);
+    c.pixel_store_i(gl::UNPACK_ALIGNMENT, 1); // as GLUT does
+    let glyph = [0xffu8; 13];
+    c.window_pos_2i(0, 10);
+    let t = std::time::Instant::now();
+    for i in 0..1000 {
+        if i % 90 == 0 {
+            c.window_pos_2i(0, 10 + 14 * (i / 90));
+        }
+        c.bitmap(8, 13, 0.0, 0.0, 9.0, 0.0, &glyph);
+    }
+    println!("1000 glBitmap glyphs: {:?}", t.elapsed());
+    // Glyph 999 is the 9th of row 11: x = 8 * 9 = 72, y = 10 + 14 * 11 = 164.
+    assert_eq!(px(&c, 72, 164), [255; 4]);
+    assert_eq!(c.get_error(), None);
+}
