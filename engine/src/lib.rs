@@ -9,10 +9,9 @@
 //! values derived from all that (`gl_NormalMatrix`, `gl_LightSource[i].halfVector`, ...), and
 //! fixed-function processing as generated GLSL.
 //!
-//! **Non-goals.** Display lists, evaluators, selection and feedback, colour-index mode,
-//! the imaging subset, compressed texture formats, framebuffer objects and render-to-texture,
-//! GL 3.x, and any window system: rendering targets the offscreen framebuffer the context
-//! owns.
+//! **Non-goals.** Evaluators, selection and feedback, colour-index mode, the imaging
+//! subset, compressed texture formats, framebuffer objects and render-to-texture, GL 3.x,
+//! and any window system: rendering targets the offscreen framebuffer the context owns.
 //!
 //! **GL subset covered** (every call validates its arguments as the specification says and
 //! records `GL_INVALID_ENUM`/`_VALUE`/`_OPERATION`, `GL_STACK_OVERFLOW`/`_UNDERFLOW` or
@@ -34,6 +33,8 @@
 //!   `ARB_texture_float`, sub-images, pixel storage, all sampler parameters, mipmap
 //!   generation, completeness, eight fixed-function units with environments (including
 //!   `GL_COMBINE`) and coordinate generation ([`texture`]);
+//! - display lists: every compiled call, geometry gathered into vertex arrays, nesting,
+//!   `glCallLists` of every type ([`lists`]); share groups ([`share`]);
 //! - queries: `glGet*v`, `glIsEnabled`, `glGetString` ([`query`]);
 //! - drawing: `glDrawArrays`, `glDrawElements`, `glDrawRangeElements` and `glEnd` in every
 //!   primitive mode ([`draw`]), `glClear`, the image and PNG ([`framebuffer`]); context creation and options ([`options`]);
@@ -101,6 +102,7 @@ pub mod fixed;
 pub mod fixed_state;
 pub mod framebuffer;
 pub mod gl;
+pub mod lists;
 pub mod math;
 pub mod matrix;
 pub mod objects;
@@ -110,6 +112,7 @@ pub mod pixel;
 mod prepare;
 pub mod query;
 pub mod reference;
+pub mod share;
 pub mod texture;
 pub mod uniforms;
 
@@ -120,5 +123,9 @@ pub use fetch::{VertexInputs, VertexRange};
 pub use options::{ContextError, ContextOptions, Threads, MAX_SURFACE_SIZE};
 pub use pack::Executable;
 pub use prepare::DrawConfig;
+pub use share::ShareGroup;
 pub use tessera_jit::Precision;
+pub use tessera_raster::{
+    ColorFormat, ColorPixels, ColorPixelsMut, DepthFormat, DepthPixels, Framebuffer,
+};
 pub use texture::format::Pixels;

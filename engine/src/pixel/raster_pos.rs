@@ -17,7 +17,7 @@ use tessera_glsl::interp::{self, Env, Limits, Scalar};
 use tessera_glsl::Stage;
 use tessera_jit::sample::{SamplerTable, SamplerUse};
 
-use crate::attribs::{ImmediatePrimitive, PrimitiveMode};
+use crate::attribs::{imm, ImmediatePrimitive, PrimitiveMode};
 use crate::context::Context;
 use crate::derived::StateView;
 use crate::error::GlError;
@@ -481,8 +481,10 @@ impl Context {
         let mut prim = ImmediatePrimitive {
             mode: PrimitiveMode::Points,
             data: Vec::new(),
+            width: imm::STRIDE,
+            tail: Vec::new(),
         };
-        self.current.push_vertex(&mut prim.data, obj);
+        self.current.push_vertex(&mut prim.data, obj, imm::STRIDE);
         let mut inputs = VertexInputs::default();
         self.fetch_immediate(program, &prim, &mut inputs)?;
         let n_in = program.vertex.inputs.len();

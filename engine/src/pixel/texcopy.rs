@@ -168,7 +168,7 @@ impl Context {
         let texels = self.copy_texels(src, base, storage)?;
         let mut image = TexImage::new((inner[0], inner[1], 1), internal, base, storage)?;
         image.texels = texels;
-        let obj = self.textures.bound_mut(t);
+        let mut obj = self.textures.bound_mut(t, &self.share);
         obj.set_image(face, level, image);
         if obj.params.generate_mipmap
             && t != TexTarget::Rect
@@ -282,7 +282,7 @@ impl Context {
         }
         let (w, h) = (size[0] as usize, size[1] as usize);
         let texels = self.copy_texels(Source { x, y, w, h }, base, storage)?;
-        let obj = self.textures.bound_mut(t);
+        let mut obj = self.textures.bound_mut(t, &self.share);
         let image = obj
             .image_mut(face, level)
             .ok_or(GlError::InvalidOperation)?;
