@@ -1066,6 +1066,16 @@ fn accumulation_arithmetic() {
     assert_eq!(got[3], 255);
     c.accum(0x1234, 1.0);
     assert_eq!(c.get_error(), Some(GlError::InvalidEnum));
+    // A resized surface keeps an accumulation buffer of its new size.
+    c.resize_surface(40, 8, tessera_raster::ColorFormat::Rgba8)
+        .unwrap();
+    c.clear_accum(0.5, 0.5, 0.5, 0.5);
+    c.clear(gl::ACCUM_BUFFER_BIT);
+    c.disable(gl::SCISSOR_TEST);
+    c.color_mask(true, true, true, true);
+    c.accum(gl::RETURN, 1.0);
+    assert_eq!(c.get_error(), None);
+    assert_eq!(px(&c, 39, 7), [(q(0.5) * 255.0).round() as u8; 4]);
 }
 
 #[test]

@@ -60,9 +60,26 @@ impl Context {
         self.pixel.accum.clear = [r, g, b, a].map(|v| v.clamp(-1.0, 1.0));
     }
 
+    /// Reallocates the accumulation buffer (cleared to 0, as a new buffer's contents are
+    /// undefined) when the surface changed size since it was made
+    /// ([`Context::resize_surface`]).
+    fn sync_accum_size(&mut self) {
+        let a = &mut self.pixel.accum;
+        if a.bits == 0 {
+            return;
+        }
+        let n = self
+            .output
+            .fb
+            .as_ref()
+            .map_or(0, |fb| fb.width() as usize * fb.height() as usize);
+        if a.buffer.len() != n {
+            a.buffer = vec![[0.0; 4]; n];
+        }
+    }
+
     /// The region `glClear` and `glAccum` work on: the surface, cut to the scissor box when
-    /// the scissor test is on; `None` when empty or without an accumulation buffer of the
-    /// surface's size.
+    /// the scissor test is on; `None` when empty or without an accumulation buffer.
     fn accum_region(&self) -> Option<(Rect, usize)> {
         let fb = self.output.fb.as_ref()?;
         let (fw, fh) = (fb.width() as i32, fb.height() as i32);
@@ -83,6 +100,7 @@ impl Context {
 
     /// `glClear(GL_ACCUM_BUFFER_BIT)`'s part: the region takes the clear value.
     pub(crate) fn clear_accum_buffer(&mut self) {
+        self.sync_accum_size();
         let Some((rect, stride)) = self.accum_region() else {
             return;
         };
@@ -115,6 +133,7 @@ impl Context {
         if self.pixel.accum.bits == 0 {
             return Err(GlError::InvalidOperation);
         }
+        self.sync_accum_size();
         let Some((rect, stride)) = self.accum_region() else {
             return Ok(());
         };
