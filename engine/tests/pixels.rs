@@ -242,9 +242,9 @@ fn zoom_by_two_and_minus_one_pixel_by_pixel() {
     }
 }
 
-/// Runs `llvmpipe_zoom.c` (compiled with `cc` against libOSMesa) for `scene`; `None` when
-/// the compiler or the library is missing.
-fn llvmpipe(scene: &str) -> Option<Vec<[u8; 4]>> {
+/// Runs `llvmpipe_zoom.c` (compiled with `cc` against libOSMesa) for `scene`: its output,
+/// or `None` when the compiler or the library is missing.
+fn llvmpipe_output(scene: &str) -> Option<String> {
     // Built once per test binary: the tests run in parallel and must not race on the file.
     static EXE: std::sync::OnceLock<Option<std::path::PathBuf>> = std::sync::OnceLock::new();
     let exe = EXE
@@ -264,7 +264,12 @@ fn llvmpipe(scene: &str) -> Option<Vec<[u8; 4]>> {
     if !out.status.success() {
         return None;
     }
-    let text = String::from_utf8(out.stdout).ok()?;
+    String::from_utf8(out.stdout).ok()
+}
+
+/// The 32x32 image `llvmpipe_zoom.c` prints for `scene`.
+fn llvmpipe(scene: &str) -> Option<Vec<[u8; 4]>> {
+    let text = llvmpipe_output(scene)?;
     let mut pixels = Vec::new();
     for line in text.lines() {
         for k in (0..line.len()).step_by(8) {
@@ -639,6 +644,130 @@ fn read_pixels_every_format_and_type() {
 }
 
 #[test]
+fn read_pixels_matches_llvmpipe_in_every_format_and_type() {
+    let Some(text) = llvmpipe_output("read") else {
+        println!("cc or libOSMesa missing: skipped");
+        return;
+    };
+    let mut c = two_pixels();
+    let mut accepted = std::collections::HashSet::new();
+    for line in text.lines() {
+        let mut words = line.split(' ');
+        let (Some(f), Some(t), Some(hex)) = (words.next(), words.next(), words.next()) else {
+            panic!("bad line {line}");
+        };
+        let (f, t) = (
+            u32::from_str_radix(f, 16).unwrap(),
+            u32::from_str_radix(t, 16).unwrap(),
+        );
+        accepted.insert((f, t));
+        let want: Vec<u8> = (0..hex.len())
+            .step_by(2)
+            .map(|k| u8::from_str_radix(&hex[k..k + 2], 16).unwrap())
+            .collect();
+        let got = c.read_pixels(0, 0, 2, 1, f, t);
+        assert_eq!(c.get_error(), None, "{f:#x}/{t:#x}");
+        let luminance = f == gl::LUMINANCE || f == gl::LUMINANCE_ALPHA;
+        if luminance && (t == gl::INT || t == gl::UNSIGNED_INT) {
+            // Not compared: llvmpipe's conversion of the clamped sum 1.0 overflows (0 for
+            // GL_UNSIGNED_INT, INT_MIN for GL_INT); read_pixels_every_format_and_type checks
+            // these against the specification's values.
+            continue;
+        }
+        if t == gl::FLOAT {
+            // Within one ulp: llvmpipe multiplies k by the f32 reciprocal of 255, tessera
+            // rounds k / 255 once (0.2 is 0x3e4ccccd here, 0x3e4cccce there).
+            for (g, w) in got.chunks_exact(4).zip(want.chunks_exact(4)) {
+                let bits = |b: &[u8]| u32::from_ne_bytes([b[0], b[1], b[2], b[3]]);
+                assert!(
+                    bits(g).abs_diff(bits(w)) <= 1,
+                    "{f:#x}/{t:#x}: {g:?} vs {w:?}"
+                );
+            }
+        } else if t == gl::UNSIGNED_INT_10_10_10_2 || t == gl::UNSIGNED_INT_2_10_10_10_REV {
+            // Within one step per 10-bit field: llvmpipe widens the stored 8 bits by bit
+            // replication ((k << 2) | (k >> 6): 51 -> 204), tessera rounds k / 255 * 1023 as
+            // section 4.3.2 says (51 -> 205). The 2-bit field agrees exactly.
+            for (g, w) in got.chunks_exact(4).zip(want.chunks_exact(4)) {
+                let (g, w) = (
+                    u32::from_ne_bytes([g[0], g[1], g[2], g[3]]),
+                    u32::from_ne_bytes([w[0], w[1], w[2], w[3]]),
+                );
+                let fields = |v: u32| -> [u32; 4] {
+                    if t == gl::UNSIGNED_INT_10_10_10_2 {
+                        [v >> 22, (v >> 12) & 0x3ff, (v >> 2) & 0x3ff, v & 3]
+                    } else {
+                        [v & 0x3ff, (v >> 10) & 0x3ff, (v >> 20) & 0x3ff, v >> 30]
+                    }
+                };
+                let (fg, fw) = (fields(g), fields(w));
+                for k in 0..4 {
+                    let tol = if k == 3 { 0 } else { 1 };
+                    assert!(
+                        fg[k].abs_diff(fw[k]) <= tol,
+                        "{f:#x}/{t:#x}: {fg:?} vs {fw:?}"
+                    );
+                }
+            }
+        } else {
+            // Exact: the stored k/255 converts to integers with the same rounding.
+            assert_eq!(got[..], want[..got.len()], "{f:#x}/{t:#x}");
+        }
+    }
+    // What Mesa rejects, tessera rejects: packed types with the wrong format.
+    for (f, t) in [
+        (gl::RGBA, gl::UNSIGNED_BYTE_3_3_2),
+        (gl::LUMINANCE, gl::UNSIGNED_SHORT_5_6_5),
+        (gl::RGB, gl::UNSIGNED_INT_8_8_8_8),
+    ] {
+        assert!(!accepted.contains(&(f, t)));
+        c.read_pixels(0, 0, 2, 1, f, t);
+        assert_eq!(
+            c.get_error(),
+            Some(GlError::InvalidOperation),
+            "{f:#x}/{t:#x}"
+        );
+    }
+    println!(
+        "{} format/type pairs llvmpipe accepts, compared as above",
+        accepted.len()
+    );
+}
+
+#[test]
+fn draw_pixels_matches_llvmpipe_in_every_format_and_type() {
+    let Some(text) = llvmpipe_output("unpack") else {
+        println!("cc or libOSMesa missing: skipped");
+        return;
+    };
+    let bytes: Vec<u8> = (0..64u32).map(|k| (k * 37 + 11) as u8).collect();
+    let floats: Vec<u8> = (0..16)
+        .flat_map(|k| (0.07f32 * k as f32).to_ne_bytes())
+        .collect();
+    let mut pairs = 0;
+    for line in text.lines() {
+        pairs += 1;
+        let w: Vec<&str> = line.split(' ').collect();
+        let (f, t) = (
+            u32::from_str_radix(w[0], 16).unwrap(),
+            u32::from_str_radix(w[1], 16).unwrap(),
+        );
+        let want: Vec<u8> = (0..16)
+            .step_by(2)
+            .map(|k| u8::from_str_radix(&w[2][k..k + 2], 16).unwrap())
+            .collect();
+        let mut c = ctx();
+        c.window_pos_2i(0, 0);
+        c.draw_pixels(2, 1, f, t, if t == gl::FLOAT { &floats } else { &bytes });
+        assert_eq!(c.get_error(), None, "{f:#x}/{t:#x}");
+        // Exact: both convert each component by table 2.9 (signed types by the
+        // max(c / (2^(b-1) - 1), -1) rule) and store round(c * 255).
+        assert_eq!(c.read_pixels_rgba8(0, 0, 2, 1), want, "{f:#x}/{t:#x}");
+    }
+    println!("{pairs} format/type pairs equal to llvmpipe's");
+}
+
+#[test]
 fn read_pixels_packed_types() {
     let mut c = two_pixels();
     // Each packed type of pixel (0, 0) = (1, 128/255, 0, 64/255) in RGBA (or RGB) order,
@@ -937,6 +1066,70 @@ fn accumulation_arithmetic() {
     assert_eq!(got[3], 255);
     c.accum(0x1234, 1.0);
     assert_eq!(c.get_error(), Some(GlError::InvalidEnum));
+    // A resized surface keeps an accumulation buffer of its new size.
+    c.resize_surface(40, 8, tessera_raster::ColorFormat::Rgba8)
+        .unwrap();
+    c.clear_accum(0.5, 0.5, 0.5, 0.5);
+    c.clear(gl::ACCUM_BUFFER_BIT);
+    c.disable(gl::SCISSOR_TEST);
+    c.color_mask(true, true, true, true);
+    c.accum(gl::RETURN, 1.0);
+    assert_eq!(c.get_error(), None);
+    assert_eq!(px(&c, 39, 7), [(q(0.5) * 255.0).round() as u8; 4]);
+}
+
+#[test]
+fn accumulation_matches_llvmpipe() {
+    let Some(text) = llvmpipe_output("accum") else {
+        println!("cc or libOSMesa missing: skipped");
+        return;
+    };
+    let a = [
+        51, 0, 255, 255, 10, 20, 30, 40, 200, 100, 50, 25, 255, 255, 255, 255,
+    ];
+    let b = [
+        153, 0, 0, 255, 250, 240, 230, 220, 1, 2, 3, 4, 128, 64, 32, 16,
+    ];
+    let mut c = ctx();
+    c.set_accum_bits(16);
+    let mut got = Vec::new();
+    c.clear_accum(0.1, -0.2, 0.3, 0.4);
+    c.clear(gl::ACCUM_BUFFER_BIT);
+    c.accum(gl::RETURN, 1.0);
+    got.push(c.read_pixels_rgba8(0, 0, 4, 1));
+    c.window_pos_2i(0, 0);
+    c.draw_pixels(4, 1, gl::RGBA, gl::UNSIGNED_BYTE, &a);
+    c.accum(gl::LOAD, 0.5);
+    c.draw_pixels(4, 1, gl::RGBA, gl::UNSIGNED_BYTE, &b);
+    c.accum(gl::ACCUM, 0.5);
+    c.accum(gl::RETURN, 1.0);
+    got.push(c.read_pixels_rgba8(0, 0, 4, 1));
+    // Every value stays in [-1, 1]: GL leaves overflow undefined (llvmpipe wraps, tessera
+    // clamps).
+    c.accum(gl::ADD, -0.25);
+    c.accum(gl::MULT, 0.75);
+    c.accum(gl::RETURN, 1.5);
+    got.push(c.read_pixels_rgba8(0, 0, 4, 1));
+    c.accum(gl::ACCUM, -0.3);
+    c.accum(gl::RETURN, 2.0);
+    got.push(c.read_pixels_rgba8(0, 0, 4, 1));
+    assert_eq!(c.get_error(), None);
+    let mut worst = 0;
+    for (line, g) in text.lines().zip(&got) {
+        let want: Vec<u8> = (0..line.len())
+            .step_by(2)
+            .map(|k| u8::from_str_radix(&line[k..k + 2], 16).unwrap())
+            .collect();
+        for (x, y) in g.iter().zip(&want) {
+            worst = worst.max(x.abs_diff(*y));
+        }
+        // One 8-bit step: both store 16-bit signed normalised values, but llvmpipe rounds
+        // the operations' intermediate results in its own order.
+        for (x, y) in g.iter().zip(&want) {
+            assert!(x.abs_diff(*y) <= 1, "{g:?} vs {want:?}");
+        }
+    }
+    println!("largest difference from llvmpipe: {worst} (of 255)");
 }
 
 #[test]
@@ -1279,4 +1472,25 @@ fn random_pixel_calls_never_panic() {
         }
         let _ = c.get_error();
     }
+}
+
+#[test]
+fn bitmap_text_is_fast_enough() {
+    // A thousand 8x13 glyphs as GLUT's bitmap fonts draw them: the time is printed, not
+    // asserted (the machine is shared); the last glyph must be there.
+    let mut c = Context::with_framebuffer(800, 600, true);
+    c.pixel_store_i(gl::UNPACK_ALIGNMENT, 1); // as GLUT does
+    let glyph = [0xffu8; 13];
+    c.window_pos_2i(0, 10);
+    let t = std::time::Instant::now();
+    for i in 0..1000 {
+        if i % 90 == 0 {
+            c.window_pos_2i(0, 10 + 14 * (i / 90));
+        }
+        c.bitmap(8, 13, 0.0, 0.0, 9.0, 0.0, &glyph);
+    }
+    println!("1000 glBitmap glyphs: {:?}", t.elapsed());
+    // Glyph 999 is the 9th of row 11: x = 8 * 9 = 72, y = 10 + 14 * 11 = 164.
+    assert_eq!(px(&c, 72, 164), [255; 4]);
+    assert_eq!(c.get_error(), None);
 }
