@@ -92,8 +92,6 @@ pub struct OsContext {
     pub(crate) format: GLenum,
     /// `OSMesaColorClamp`: clamp the colours of a float buffer when writing it.
     pub(crate) clamp: bool,
-    /// Whether the context has an accumulation buffer (`accumBits` > 0).
-    accum: bool,
     /// The buffer of the last successful `OSMesaMakeCurrent`.
     pub(crate) bound: Option<Bound>,
     /// `OSMESA_ROW_LENGTH` in pixels (0: the buffer's width).
@@ -179,15 +177,18 @@ fn create(a: Attribs, share: *mut OsContext) -> *mut OsContext {
         share: group,
         ..ContextOptions::new(1, 1)
     };
-    let Ok(gl) = Context::with_options(opts) else {
+    let Ok(mut gl) = Context::with_options(opts) else {
         return ptr::null_mut();
     };
+    if a.accum_bits > 0 {
+        // 16 bits per channel whatever was asked, as Mesa's; it follows the surface's size.
+        gl.set_accum_bits(16);
+    }
     let group = gl.share_group();
     Box::into_raw(Box::new(OsContext {
         group,
         gl,
         format: a.format,
-        accum: a.accum_bits > 0,
         clamp: false,
         bound: None,
         row_length: 0,
@@ -361,14 +362,8 @@ fn bind(os: &mut OsContext, ptr: *mut c_void, ty: PixelType, width: u32, height:
     let same = os.gl.surface().is_some_and(|fb| {
         fb.width() == width && fb.height() == height && fb.color_formats().first() == Some(&color)
     });
-    if !same {
-        if os.gl.resize_surface(width, height, color).is_err() {
-            return false;
-        }
-        if os.accum {
-            // Sized as the new surface; 16 bits per channel whatever was asked, as Mesa's.
-            os.gl.set_accum_bits(16);
-        }
+    if !same && os.gl.resize_surface(width, height, color).is_err() {
+        return false;
     }
     if !os.sized {
         let (w, h) = (width as GLint, height as GLint);

@@ -27,6 +27,7 @@ pub(crate) enum Slot {
     FogCoord,
     TexCoord(usize),
     Generic(u32),
+    EdgeFlag,
 }
 
 /// The arguments of one `gl*Pointer` call.
@@ -91,6 +92,7 @@ fn engine_pointer(c: &mut Context, slot: Slot, p: &ArrayPointer, ptr: Pointer) {
         Slot::Generic(i) => {
             c.vertex_attrib_pointer(i, p.size, p.ty, p.normalized != 0, p.stride, ptr)
         }
+        Slot::EdgeFlag => c.edge_flag_pointer(p.stride, ptr),
     }
 }
 
@@ -145,6 +147,7 @@ fn enabled(c: &mut Context, slot: Slot) -> bool {
         Slot::Color => e::COLOR_ARRAY,
         Slot::SecondaryColor => e::SECONDARY_COLOR_ARRAY,
         Slot::FogCoord => e::FOG_COORD_ARRAY,
+        Slot::EdgeFlag => e::EDGE_FLAG_ARRAY,
         Slot::TexCoord(unit) => {
             let active = c.get_integerv(e::CLIENT_ACTIVE_TEXTURE).first().copied();
             c.client_active_texture(e::TEXTURE0 + unit as GLenum);
@@ -330,6 +333,8 @@ entries! {
         set_pointer(o, Slot::TexCoord(unit), size, type_, 0, stride, ptr)
     };
     fn glVertexAttribPointer(index: GLuint, size: GLint, type_: GLenum, normalized: GLboolean, stride: GLsizei, pointer: *const c_void) = os |o| set_pointer(o, Slot::Generic(index), size, type_, normalized, stride, pointer);
+    // An edge flag is one GLboolean (an unsigned byte) per vertex.
+    fn glEdgeFlagPointer(stride: GLsizei, ptr: *const c_void) = os |o| set_pointer(o, Slot::EdgeFlag, 1, e::UNSIGNED_BYTE, 0, stride, ptr);
     fn glEnableClientState(cap: GLenum) = gl |c| c.enable_client_state(cap);
     fn glDisableClientState(cap: GLenum) = gl |c| c.disable_client_state(cap);
     fn glClientActiveTexture(texture: GLenum) = gl |c| c.client_active_texture(texture);
@@ -358,6 +363,7 @@ entries! {
             0x8090 => Slot::Color,
             0x845D => Slot::SecondaryColor,
             0x8456 => Slot::FogCoord,
+            0x8093 => Slot::EdgeFlag,
             0x8092 => {
                 let unit = o.gl.get_integerv(e::CLIENT_ACTIVE_TEXTURE).first().map_or(0, |&u| (u as GLenum).wrapping_sub(e::TEXTURE0) as usize);
                 Slot::TexCoord(unit)

@@ -97,6 +97,17 @@ entries! {
     fn glLineWidth(width: GLfloat) = gl |c| c.line_width(width);
     fn glPolygonMode(face: GLenum, mode: GLenum) = gl |c| c.polygon_mode(face, mode);
     fn glPolygonOffset(factor: GLfloat, units: GLfloat) = gl |c| c.polygon_offset(factor, units);
+    fn glLineStipple(factor: GLint, pattern: GLushort) = gl |c| c.line_stipple(factor, pattern);
+    fn glPolygonStipple(mask: *const GLubyte) = gl |c| {
+        let len = c.polygon_stipple_len(false);
+        c.polygon_stipple(slice(mask, len))
+    };
+    fn glGetPolygonStipple(mask: *mut GLubyte) = gl |c| {
+        let len = c.polygon_stipple_len(true);
+        if !mask.is_null() {
+            c.get_polygon_stipple(std::slice::from_raw_parts_mut(mask, len))
+        }
+    };
     fn glScissor(x: GLint, y: GLint, width: GLsizei, height: GLsizei) = gl |c| c.scissor(x, y, width, height);
     fn glViewport(x: GLint, y: GLint, width: GLsizei, height: GLsizei) = gl |c| c.viewport(x, y, width, height);
     fn glClearColor(red: GLclampf, green: GLclampf, blue: GLclampf, alpha: GLclampf) = gl |c| c.clear_color(red, green, blue, alpha);

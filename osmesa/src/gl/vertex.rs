@@ -38,6 +38,8 @@ fn norm<T: Norm>(v: T) -> f32 {
 entries! {
     fn glBegin(mode: GLenum) = gl |c| c.begin(mode);
     fn glEnd() = gl |c| c.end();
+    fn glEdgeFlag(flag: GLboolean) = gl |c| c.edge_flag(flag != 0);
+    fn glEdgeFlagv(flag: *const GLboolean) = gl |c| if let Some([f]) = arr::<_, 1>(flag) { c.edge_flag(f != 0) };
     fn glVertex2s(x: GLshort, y: GLshort) = gl |c| c.vertex_4f(x as f32, y as f32, 0.0, 1.0);
     fn glVertex2sv(v: *const GLshort) = gl |c| if let Some(v) = arr::<_, 2>(v) { c.vertex_4f(v[0] as f32, v[1] as f32, 0.0, 1.0) };
     fn glVertex2i(x: GLint, y: GLint) = gl |c| c.vertex_4f(x as f32, y as f32, 0.0, 1.0);
