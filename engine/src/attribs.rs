@@ -414,6 +414,7 @@ impl Context {
 
     /// Emits a vertex at `position` with the current attributes (inside `glBegin` only;
     /// GL leaves a vertex outside undefined, here it is ignored).
+    #[inline]
     fn emit_vertex(&mut self, position: [f32; 4]) {
         if self.lists.compiling() && !self.compile_attrib(slot::POSITION, position) {
             return;
@@ -445,16 +446,21 @@ impl Context {
     }
 
     /// `glVertex2f`.
+    // Inline: the per-vertex calls stay small enough for callers in other crates (the C
+    // entry points) with their display-list line.
+    #[inline]
     pub fn vertex_2f(&mut self, x: GLfloat, y: GLfloat) {
         self.emit_vertex([x, y, 0.0, 1.0]);
     }
 
     /// `glVertex3f`.
+    #[inline]
     pub fn vertex_3f(&mut self, x: GLfloat, y: GLfloat, z: GLfloat) {
         self.emit_vertex([x, y, z, 1.0]);
     }
 
     /// `glVertex4f`.
+    #[inline]
     pub fn vertex_4f(&mut self, x: GLfloat, y: GLfloat, z: GLfloat, w: GLfloat) {
         self.emit_vertex([x, y, z, w]);
     }
@@ -470,6 +476,7 @@ impl Context {
     }
 
     /// `glColor4f`. Under `GL_COLOR_MATERIAL` the tracked material colours follow.
+    #[inline]
     pub fn color_4f(&mut self, r: GLfloat, g: GLfloat, b: GLfloat, a: GLfloat) {
         if self.lists.compiling() && !self.compile_attrib(slot::COLOR, [r, g, b, a]) {
             return;
@@ -508,6 +515,7 @@ impl Context {
     }
 
     /// `glNormal3f`.
+    #[inline]
     pub fn normal_3f(&mut self, x: GLfloat, y: GLfloat, z: GLfloat) {
         if self.lists.compiling() && !self.compile_attrib(slot::NORMAL, [x, y, z, 1.0]) {
             return;
@@ -529,6 +537,7 @@ impl Context {
     }
 
     /// `glTexCoord2f`.
+    #[inline]
     pub fn tex_coord_2f(&mut self, s: GLfloat, t: GLfloat) {
         if self.lists.compiling() && !self.compile_attrib(slot::tex(0), [s, t, 0.0, 1.0]) {
             return;

@@ -44,7 +44,6 @@ pub(crate) struct Buffers {
     pub element: GLuint,
 }
 
-
 impl Buffers {
     /// The data of buffer `name`, if it exists.
     pub fn data(&self, name: GLuint) -> Option<&[u8]> {

@@ -146,8 +146,9 @@ impl ListStore {
 /// Per-context display-list state.
 #[derive(Default)]
 pub(crate) struct ListState {
-    /// The list between `glNewList` and `glEndList`.
-    building: Option<Building>,
+    /// The list between `glNewList` and `glEndList` (boxed: a context that compiles
+    /// nothing carries one pointer for it).
+    building: Option<Box<Building>>,
     /// `GL_LIST_BASE`.
     base: GLuint,
     /// How deeply `glCallList`s nest now (for `GL_MAX_LIST_NESTING`).
@@ -348,6 +349,10 @@ impl Context {
     /// executes it (the calls it makes in turn are not compiled: the recorded call makes
     /// them again when the list executes). Inside a compiled primitive a call that GL does
     /// not allow there (`in_begin` false) becomes a deferred `GL_INVALID_OPERATION`.
+    // Out of line: the recording lines sit at the top of every GL call, and only the
+    // check of `ListState::compiling` belongs on their path.
+    #[cold]
+    #[inline(never)]
     pub(crate) fn compile_call<F>(&mut self, call: F, in_begin: bool)
     where
         F: Fn(&mut Context) + Send + Sync + 'static,
@@ -362,6 +367,8 @@ impl Context {
 
     /// Records an error that the compiled call raises when the list executes (for calls
     /// whose arguments are checked before their recording line); returns whether to execute.
+    #[cold]
+    #[inline(never)]
     pub(crate) fn compile_error(&mut self, e: GlError) -> bool {
         self.compile_node(Node::Error(e), true)
     }
@@ -381,6 +388,8 @@ impl Context {
     /// The recording line of the vertex-attribute calls (`slot` 0 is a vertex): inside a
     /// compiled primitive the value joins its arrays, outside it is compiled as the call.
     /// Returns whether the caller goes on to execute it.
+    #[cold]
+    #[inline(never)]
     pub(crate) fn compile_attrib(&mut self, s: usize, v: [f32; 4]) -> bool {
         let Some(b) = self.lists.building.as_mut() else {
             return true;
@@ -401,6 +410,8 @@ impl Context {
     }
 
     /// The recording line of `glBegin`; returns whether to execute.
+    #[cold]
+    #[inline(never)]
     pub(crate) fn compile_begin(&mut self, mode: GLenum) -> bool {
         let Some(b) = self.lists.building.as_mut() else {
             return true;
@@ -414,6 +425,8 @@ impl Context {
     }
 
     /// The recording line of `glEnd`; returns whether to execute.
+    #[cold]
+    #[inline(never)]
     pub(crate) fn compile_end(&mut self) -> bool {
         let Some(b) = self.lists.building.as_mut() else {
             return true;
@@ -428,6 +441,8 @@ impl Context {
 
     /// The recording line of `glDrawArrays`; returns whether to execute. Arguments GL
     /// rejects are compiled as the call, which raises the error when the list executes.
+    #[cold]
+    #[inline(never)]
     pub(crate) fn compile_draw_arrays(
         &mut self,
         mode: GLenum,
@@ -447,6 +462,8 @@ impl Context {
 
     /// The recording line of `glDrawElements` and `glDrawRangeElements` (`range`); the
     /// indices are read now, from the element buffer bound now, as is the rest.
+    #[cold]
+    #[inline(never)]
     pub(crate) fn compile_draw_elements(
         &mut self,
         mode: GLenum,
@@ -630,12 +647,12 @@ impl Context {
         if self.lists.building.is_some() {
             return self.record(GlError::InvalidOperation);
         }
-        self.lists.building = Some(Building {
+        self.lists.building = Some(Box::new(Building {
             name: list,
             execute,
             nodes: Vec::new(),
             primitive: None,
-        });
+        }));
     }
 
     /// `glEndList`: stores the list under its name. `GL_INVALID_OPERATION` without a
