@@ -51,6 +51,7 @@ pub struct Context {
     pub(crate) output: Output,
     pub(crate) lists: ListState,
     pub(crate) share: ShareGroup,
+    pub(crate) pixel: crate::pixel::PixelState,
 }
 
 impl Default for Context {
@@ -85,6 +86,7 @@ impl Context {
             output: Output::default(),
             lists: ListState::default(),
             share: ShareGroup::default(),
+            pixel: crate::pixel::PixelState::default(),
         }
     }
 
@@ -99,6 +101,13 @@ impl Context {
         if self.error.is_none() {
             self.error = Some(e);
         }
+    }
+
+    /// Records `e` as a GL call would (unless an unread error is pending): for bindings
+    /// that detect an error outside the engine, such as a panic caught at a C boundary or
+    /// an entry point the engine does not provide.
+    pub fn record_error(&mut self, e: GlError) {
+        self.record(e);
     }
 
     /// Whether a `glBegin` is open.

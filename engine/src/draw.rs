@@ -320,6 +320,11 @@ impl Context {
     /// backtracking allocator, and again with the context's JIT once the program has done
     /// [`crate::pack::TIER_UP_WORK`] blocks of work (both kernels compute the same values;
     /// only their speed differs).
+    /// [`Self::compile_current`] for the pixel path, with failures as messages.
+    pub(crate) fn compiled_current(&mut self) -> Result<Arc<CompiledProgram>, String> {
+        self.compile_current().map_err(|f| f.message())
+    }
+
     fn compile_current(&mut self) -> Result<Arc<CompiledProgram>, Failure> {
         let jit = match &self.output.jit {
             Some(j) => j.clone(),
@@ -533,7 +538,7 @@ impl Context {
 
     /// The texture and sampler state of every sampler of `exe`, in sampler-table order
     /// (vertex stage first); `None` for an incomplete texture, which samples as (0, 0, 0, 1).
-    fn bound_samplers(&self, exe: &Executable) -> Vec<Option<BoundTexture>> {
+    pub(crate) fn bound_samplers(&self, exe: &Executable) -> Vec<Option<BoundTexture>> {
         let p = &exe.program;
         let mut out = Vec::with_capacity(p.vertex.samplers.len() + p.fragment.samplers.len());
         for (stage, module) in [(Stage::Vertex, &p.vertex), (Stage::Fragment, &p.fragment)] {
@@ -587,7 +592,7 @@ impl Context {
     }
 
     /// The rasterizer's state for a draw of `program` into `fb`.
-    fn raster_for_draw(&self, program: &Program, fb: &Framebuffer) -> rs::RasterState {
+    pub(crate) fn raster_for_draw(&self, program: &Program, fb: &Framebuffer) -> rs::RasterState {
         let r = &self.raster;
         let config = self.draw_config();
         let rect = |v: [i32; 4]| rs::Rect::new(v[0], v[1], v[2], v[3]);

@@ -9,10 +9,9 @@
 //! values derived from all that (`gl_NormalMatrix`, `gl_LightSource[i].halfVector`, ...), and
 //! fixed-function processing as generated GLSL.
 //!
-//! **Non-goals.** Evaluators, selection and feedback, colour-index mode,
-//! accumulation buffers, the imaging subset, `glBitmap`/`glDrawPixels`/`glCopyPixels`,
-//! framebuffer objects and render-to-texture, GL 3.x, and any window system: rendering
-//! targets the offscreen framebuffer the context owns.
+//! **Non-goals.** Evaluators, selection and feedback, colour-index mode, the imaging
+//! subset, compressed texture formats, framebuffer objects and render-to-texture, GL 3.x,
+//! and any window system: rendering targets the offscreen framebuffer the context owns.
 //!
 //! **GL subset covered** (every call validates its arguments as the specification says and
 //! records `GL_INVALID_ENUM`/`_VALUE`/`_OPERATION`, `GL_STACK_OVERFLOW`/`_UNDERFLOW` or
@@ -38,7 +37,11 @@
 //!   `glCallLists` of every type ([`lists`]); share groups ([`share`]);
 //! - queries: `glGet*v`, `glIsEnabled`, `glGetString` ([`query`]);
 //! - drawing: `glDrawArrays`, `glDrawElements`, `glDrawRangeElements` and `glEnd` in every
-//!   primitive mode ([`draw`]), `glClear`, `glReadPixels`, the image and PNG ([`framebuffer`]); context creation and options ([`options`]).
+//!   primitive mode ([`draw`]), `glClear`, the image and PNG ([`framebuffer`]); context creation and options ([`options`]);
+//! - pixels: the raster position (`glRasterPos`, `glWindowPos`), `glDrawPixels`, `glBitmap`,
+//!   `glCopyPixels`, `glReadPixels` with every format and type, pixel transfer and maps,
+//!   `glPixelZoom`, `glRect`, `glCopyTexImage`/`glCopyTexSubImage`, `glGetTexImage`, and the
+//!   accumulation buffer ([`pixel`]).
 //!
 //! **Rendering.** [`Context::with_framebuffer`] makes a context current on an offscreen
 //! surface (RGBA8, optional 24-bit depth and 8-bit stencil; viewport and scissor box the
@@ -105,6 +108,7 @@ pub mod matrix;
 pub mod objects;
 pub mod options;
 pub mod pack;
+pub mod pixel;
 mod prepare;
 pub mod query;
 pub mod reference;
@@ -121,4 +125,7 @@ pub use pack::Executable;
 pub use prepare::DrawConfig;
 pub use share::ShareGroup;
 pub use tessera_jit::Precision;
+pub use tessera_raster::{
+    ColorFormat, ColorPixels, ColorPixelsMut, DepthFormat, DepthPixels, Framebuffer,
+};
 pub use texture::format::Pixels;
