@@ -222,6 +222,8 @@ pub struct Arrays {
     pub tex_coord: [ArraySpec; TEX_UNITS],
     /// `glVertexAttribPointer` per generic attribute.
     pub generic: [ArraySpec; GENERIC],
+    /// `glIndexPointer`: colour-index state, never fetched in an RGBA context.
+    pub index: ArraySpec,
     /// `glClientActiveTexture` - `GL_TEXTURE0`.
     pub client_active: usize,
 }
@@ -236,6 +238,7 @@ impl Default for Arrays {
             fog_coord: ArraySpec::new(1),
             tex_coord: std::array::from_fn(|_| ArraySpec::new(4)),
             generic: std::array::from_fn(|_| ArraySpec::new(4)),
+            index: ArraySpec::new(1),
             client_active: 0,
         }
     }
@@ -249,6 +252,7 @@ impl Arrays {
             &mut self.color,
             &mut self.secondary_color,
             &mut self.fog_coord,
+            &mut self.index,
         ]
         .into_iter()
         .chain(self.tex_coord.iter_mut())
@@ -641,6 +645,7 @@ impl Context {
             gl::SECONDARY_COLOR_ARRAY => &mut a.secondary_color,
             gl::FOG_COORD_ARRAY => &mut a.fog_coord,
             gl::TEXTURE_COORD_ARRAY => &mut a.tex_coord[a.client_active],
+            gl::INDEX_ARRAY => &mut a.index,
             _ => return None,
         })
     }
@@ -692,7 +697,7 @@ impl Context {
 
     /// Validates and stores one array's format and pointer.
     #[allow(clippy::too_many_arguments)] // the fields of one array
-    fn set_pointer(
+    pub(crate) fn set_pointer(
         &mut self,
         which: impl FnOnce(&mut Arrays) -> &mut ArraySpec,
         sizes: &[i32],

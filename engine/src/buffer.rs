@@ -1,4 +1,10 @@
 //! Buffer objects (`ARB_vertex_buffer_object`, core in GL 1.5) for vertex and index data.
+//!
+//! A mapped buffer (`glMapBuffer`) hands out the address of its data store, which stays put
+//! until `glUnmapBuffer`: the store is a `Vec` that only `glBufferData` (which unmaps first,
+//! as the buffer's state is reset) and `glDeleteBuffers` (which unmaps too) replace. While a
+//! buffer is mapped, [`Buffers::data`] does not see it, so a draw that sources it records
+//! `GL_INVALID_OPERATION`, as GL 2.1 section 2.9.1 says.
 
 use std::collections::HashMap;
 
@@ -11,6 +17,11 @@ use crate::gl::{self, GLenum, GLint, GLintptr, GLsizei, GLsizeiptr, GLuint};
 pub(crate) struct BufferObject {
     pub data: Vec<u8>,
     pub usage: GLenum,
+    /// `GL_BUFFER_MAPPED`.
+    pub mapped: bool,
+    /// `GL_BUFFER_ACCESS`: `GL_READ_WRITE` initially and after `glBufferData`, else the
+    /// access of the last `glMapBuffer` (unmapping keeps it).
+    pub access: GLenum,
 }
 
 /// The buffer objects and the two binding points of GL 2.1.
@@ -36,9 +47,13 @@ impl Default for Buffers {
 }
 
 impl Buffers {
-    /// The data of buffer `name`, if it exists.
+    /// The data of buffer `name`, if it exists and is not mapped (GL forbids sourcing a
+    /// mapped buffer).
     pub fn data(&self, name: GLuint) -> Option<&[u8]> {
-        self.objects.get(&name).map(|b| b.data.as_slice())
+        self.objects
+            .get(&name)
+            .filter(|b| !b.mapped)
+            .map(|b| b.data.as_slice())
     }
 
     fn binding(&self, target: GLenum) -> Result<GLuint, GlError> {
@@ -96,6 +111,8 @@ impl Context {
                 BufferObject {
                     data: Vec::new(),
                     usage: gl::STATIC_DRAW,
+                    mapped: false,
+                    access: gl::READ_WRITE,
                 },
             );
             names.push(b.next_name);
@@ -121,6 +138,8 @@ impl Context {
             b.objects.entry(name).or_insert_with(|| BufferObject {
                 data: Vec::new(),
                 usage: gl::STATIC_DRAW,
+                mapped: false,
+                access: gl::READ_WRITE,
             });
         }
     }
@@ -187,6 +206,8 @@ impl Context {
             Ok(b) => {
                 b.data = store;
                 b.usage = usage;
+                b.mapped = false;
+                b.access = gl::READ_WRITE;
             }
             Err(e) => self.record(e),
         }
@@ -198,6 +219,7 @@ impl Context {
             return;
         }
         let b = match self.buffers.bound_mut(target) {
+            Ok(b) if b.mapped => return self.record(GlError::InvalidOperation),
             Ok(b) => b,
             Err(e) => return self.record(e),
         };
@@ -211,9 +233,10 @@ impl Context {
         b.data[range].copy_from_slice(data);
     }
 
-    /// `glGetBufferSubData`: fills `out` from `offset`.
+    /// `glGetBufferSubData`: fills `out` from `offset` (`GL_INVALID_OPERATION` while mapped).
     pub fn get_buffer_sub_data(&mut self, target: GLenum, offset: GLintptr, out: &mut [u8]) {
         let b = match self.buffers.bound_mut(target) {
+            Ok(b) if b.mapped => return self.record(GlError::InvalidOperation),
             Ok(b) => b,
             Err(e) => return self.record(e),
         };
@@ -226,12 +249,93 @@ impl Context {
         }
     }
 
-    /// `glGetBufferParameteriv` (`GL_BUFFER_SIZE`, `GL_BUFFER_USAGE`).
+    /// `glGetBufferParameteriv` (`GL_BUFFER_SIZE`, `GL_BUFFER_USAGE`, `GL_BUFFER_ACCESS`,
+    /// `GL_BUFFER_MAPPED`).
     pub fn get_buffer_parameter_iv(&mut self, target: GLenum, pname: GLenum) -> Option<GLint> {
         let r = self.buffers.bound_mut(target).and_then(|b| match pname {
             gl::BUFFER_SIZE => Ok(GLint::try_from(b.data.len()).unwrap_or(GLint::MAX)),
             gl::BUFFER_USAGE => Ok(b.usage as GLint),
+            gl::BUFFER_ACCESS => Ok(b.access as GLint),
+            gl::BUFFER_MAPPED => Ok(GLint::from(b.mapped)),
             _ => Err(GlError::InvalidEnum),
+        });
+        r.map_err(|e| self.record(e)).ok()
+    }
+}
+
+impl Context {
+    /// `glMapBuffer`: maps the data store of the buffer bound to `target` and returns its
+    /// address, valid until `glUnmapBuffer`, `glBufferData` or `glDeleteBuffers` of that
+    /// buffer (a binding hands it to C; Rust callers use [`Context::mapped_buffer_mut`]).
+    /// `None` on error: `GL_INVALID_ENUM` for a bad target or access, `GL_INVALID_OPERATION`
+    /// when 0 is bound or the buffer is already mapped. A zero-size store maps to a dangling,
+    /// non-null address that must not be read.
+    pub fn map_buffer(&mut self, target: GLenum, access: GLenum) -> Option<*mut u8> {
+        if !self.check_outside_begin_end() {
+            return None;
+        }
+        if let Err(e) = self.buffers.binding(target) {
+            self.record(e);
+            return None;
+        }
+        if !matches!(access, gl::READ_ONLY | gl::WRITE_ONLY | gl::READ_WRITE) {
+            self.record(GlError::InvalidEnum);
+            return None;
+        }
+        let r = match self.buffers.bound_mut(target) {
+            Ok(b) if b.mapped => Err(GlError::InvalidOperation),
+            Ok(b) => {
+                b.mapped = true;
+                b.access = access;
+                Ok(b.data.as_mut_ptr())
+            }
+            Err(e) => Err(e),
+        };
+        r.map_err(|e| self.record(e)).ok()
+    }
+
+    /// The data store of the mapped buffer bound to `target`, to read and write through
+    /// while it is mapped; `None` (no error: this is not a GL call) when nothing mapped is
+    /// bound there.
+    pub fn mapped_buffer_mut(&mut self, target: GLenum) -> Option<&mut [u8]> {
+        match self.buffers.bound_mut(target) {
+            Ok(b) if b.mapped => Some(b.data.as_mut_slice()),
+            _ => None,
+        }
+    }
+
+    /// `glUnmapBuffer`: true (the store is never corrupted here); false and
+    /// `GL_INVALID_OPERATION` when the buffer is not mapped or 0 is bound,
+    /// `GL_INVALID_ENUM` for a bad target.
+    pub fn unmap_buffer(&mut self, target: GLenum) -> bool {
+        if !self.check_outside_begin_end() {
+            return false;
+        }
+        let r = match self.buffers.bound_mut(target) {
+            Ok(b) if b.mapped => {
+                b.mapped = false;
+                Ok(())
+            }
+            Ok(_) => Err(GlError::InvalidOperation),
+            Err(e) => Err(e),
+        };
+        r.map_err(|e| self.record(e)).is_ok()
+    }
+
+    /// `glGetBufferPointerv` (`GL_BUFFER_MAP_POINTER`): the mapping's address, or null
+    /// when the buffer is not mapped; `None` on error (`GL_INVALID_ENUM` for a bad target or
+    /// name, `GL_INVALID_OPERATION` when 0 is bound).
+    pub fn get_buffer_pointer_v(&mut self, target: GLenum, pname: GLenum) -> Option<*mut u8> {
+        if pname != gl::BUFFER_MAP_POINTER {
+            self.record(GlError::InvalidEnum);
+            return None;
+        }
+        let r = self.buffers.bound_mut(target).map(|b| {
+            if b.mapped {
+                b.data.as_mut_ptr()
+            } else {
+                std::ptr::null_mut()
+            }
         });
         r.map_err(|e| self.record(e)).ok()
     }

@@ -46,6 +46,9 @@ pub struct Context {
     pub(crate) gens: Generations,
     pub(crate) fixed: FixedCache,
     pub(crate) output: Output,
+    pub(crate) color_ops: crate::color_ops::ColorOps,
+    pub(crate) queries: crate::queries::Queries,
+    pub(crate) attrib_stacks: crate::attrib_stack::AttribStacks,
 }
 
 impl Default for Context {
@@ -78,6 +81,9 @@ impl Context {
             gens: Generations::default(),
             fixed: FixedCache::default(),
             output: Output::default(),
+            color_ops: Default::default(),
+            queries: Default::default(),
+            attrib_stacks: Default::default(),
         }
     }
 
@@ -183,6 +189,8 @@ impl Context {
             gl::RESCALE_NORMAL => l.rescale_normal,
             gl::FOG => self.fog.enabled,
             gl::COLOR_SUM => self.textures.color_sum,
+            gl::COLOR_LOGIC_OP => self.color_ops.logic_op,
+            gl::INDEX_LOGIC_OP => self.color_ops.index_logic_op,
             c if c.wrapping_sub(gl::LIGHT0) < MAX_LIGHTS => {
                 l.lights[(c - gl::LIGHT0) as usize].enabled
             }
@@ -193,7 +201,7 @@ impl Context {
         })
     }
 
-    fn write_capability(&mut self, cap: GLenum, on: bool) -> Result<(), GlError> {
+    pub(crate) fn write_capability(&mut self, cap: GLenum, on: bool) -> Result<(), GlError> {
         let r = &mut self.raster;
         match cap {
             gl::DEPTH_TEST => r.depth_test = on,
@@ -223,6 +231,8 @@ impl Context {
             gl::RESCALE_NORMAL => self.lighting.rescale_normal = on,
             gl::FOG => self.fog.enabled = on,
             gl::COLOR_SUM => self.textures.color_sum = on,
+            gl::COLOR_LOGIC_OP => self.color_ops.logic_op = on,
+            gl::INDEX_LOGIC_OP => self.color_ops.index_logic_op = on,
             c if c.wrapping_sub(gl::LIGHT0) < MAX_LIGHTS => {
                 self.lighting.lights[(c - gl::LIGHT0) as usize].enabled = on;
                 self.bump(Group::Lights);

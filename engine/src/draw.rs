@@ -29,6 +29,7 @@ use tessera_raster::{
 };
 
 use crate::attribs::{ImmediatePrimitive, Pointer, PrimitiveMode};
+use crate::color_ops::LogicOp;
 use crate::context::Context;
 use crate::error::GlError;
 use crate::fetch::{VertexInputs, VertexRange};
@@ -297,6 +298,7 @@ impl Context {
         self.output.fb = Some(fb);
         self.output.scratch = scratch;
         let stats = r?;
+        self.queries.count(stats.fragments);
         if let Some(exe) = self.current_executable_mut() {
             if exe.compiled.as_ref().is_some_and(|k| k.quick) {
                 exe.quick_work += stats.fragment_calls + stats.vertices_shaded.div_ceil(8);
@@ -651,6 +653,10 @@ impl Context {
                 eq_alpha: blend_equation(r.blend_equation[1]),
                 color: r.blend_color,
             }),
+            logic_op: self
+                .color_ops
+                .logic_op
+                .then_some(logic_op(self.color_ops.logic_op_mode)),
             color_mask: r.color_mask,
             draw_buffers: 1,
         }
@@ -776,5 +782,26 @@ fn blend_equation(e: BlendEquation) -> rs::BlendEquation {
         BlendEquation::ReverseSubtract => rs::BlendEquation::ReverseSubtract,
         BlendEquation::Min => rs::BlendEquation::Min,
         BlendEquation::Max => rs::BlendEquation::Max,
+    }
+}
+
+fn logic_op(op: LogicOp) -> rs::LogicOp {
+    match op {
+        LogicOp::Clear => rs::LogicOp::Clear,
+        LogicOp::And => rs::LogicOp::And,
+        LogicOp::AndReverse => rs::LogicOp::AndReverse,
+        LogicOp::Copy => rs::LogicOp::Copy,
+        LogicOp::AndInverted => rs::LogicOp::AndInverted,
+        LogicOp::Noop => rs::LogicOp::Noop,
+        LogicOp::Xor => rs::LogicOp::Xor,
+        LogicOp::Or => rs::LogicOp::Or,
+        LogicOp::Nor => rs::LogicOp::Nor,
+        LogicOp::Equiv => rs::LogicOp::Equiv,
+        LogicOp::Invert => rs::LogicOp::Invert,
+        LogicOp::OrReverse => rs::LogicOp::OrReverse,
+        LogicOp::CopyInverted => rs::LogicOp::CopyInverted,
+        LogicOp::OrInverted => rs::LogicOp::OrInverted,
+        LogicOp::Nand => rs::LogicOp::Nand,
+        LogicOp::Set => rs::LogicOp::Set,
     }
 }

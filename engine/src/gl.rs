@@ -579,3 +579,113 @@ pub const SHADING_LANGUAGE_VERSION: GLenum = 0x8B8C;
 
 // Framebuffer sizes reported by queries.
 pub const SUBPIXEL_BITS: GLenum = 0x0D50;
+
+// Attribute stacks (glPushAttrib/glPushClientAttrib masks and depths).
+pub const CURRENT_BIT: GLbitfield = 0x0000_0001;
+pub const POINT_BIT: GLbitfield = 0x0000_0002;
+pub const LINE_BIT: GLbitfield = 0x0000_0004;
+pub const POLYGON_BIT: GLbitfield = 0x0000_0008;
+pub const POLYGON_STIPPLE_BIT: GLbitfield = 0x0000_0010;
+pub const PIXEL_MODE_BIT: GLbitfield = 0x0000_0020;
+pub const LIGHTING_BIT: GLbitfield = 0x0000_0040;
+pub const FOG_BIT: GLbitfield = 0x0000_0080;
+pub const ACCUM_BUFFER_BIT: GLbitfield = 0x0000_0200;
+pub const VIEWPORT_BIT: GLbitfield = 0x0000_0800;
+pub const TRANSFORM_BIT: GLbitfield = 0x0000_1000;
+pub const ENABLE_BIT: GLbitfield = 0x0000_2000;
+pub const HINT_BIT: GLbitfield = 0x0000_8000;
+pub const EVAL_BIT: GLbitfield = 0x0001_0000;
+pub const LIST_BIT: GLbitfield = 0x0002_0000;
+pub const TEXTURE_BIT: GLbitfield = 0x0004_0000;
+pub const SCISSOR_BIT: GLbitfield = 0x0008_0000;
+pub const MULTISAMPLE_BIT: GLbitfield = 0x2000_0000;
+pub const ALL_ATTRIB_BITS: GLbitfield = 0xFFFF_FFFF;
+pub const CLIENT_PIXEL_STORE_BIT: GLbitfield = 0x0000_0001;
+pub const CLIENT_VERTEX_ARRAY_BIT: GLbitfield = 0x0000_0002;
+pub const CLIENT_ALL_ATTRIB_BITS: GLbitfield = 0xFFFF_FFFF;
+pub const MAX_ATTRIB_STACK_DEPTH: GLenum = 0x0D35;
+pub const MAX_CLIENT_ATTRIB_STACK_DEPTH: GLenum = 0x0D3B;
+pub const ATTRIB_STACK_DEPTH: GLenum = 0x0BB0;
+pub const CLIENT_ATTRIB_STACK_DEPTH: GLenum = 0x0BB1;
+
+// Buffer mapping.
+pub const READ_ONLY: GLenum = 0x88B8;
+pub const WRITE_ONLY: GLenum = 0x88B9;
+pub const READ_WRITE: GLenum = 0x88BA;
+pub const BUFFER_ACCESS: GLenum = 0x88BB;
+pub const BUFFER_MAPPED: GLenum = 0x88BC;
+pub const BUFFER_MAP_POINTER: GLenum = 0x88BD;
+
+// Occlusion queries.
+pub const SAMPLES_PASSED: GLenum = 0x8914;
+pub const QUERY_COUNTER_BITS: GLenum = 0x8864;
+pub const CURRENT_QUERY: GLenum = 0x8865;
+pub const QUERY_RESULT: GLenum = 0x8866;
+pub const QUERY_RESULT_AVAILABLE: GLenum = 0x8867;
+
+// Logic ops.
+pub const LOGIC_OP_MODE: GLenum = 0x0BF0;
+pub const INDEX_LOGIC_OP: GLenum = 0x0BF1;
+pub const CLEAR: GLenum = 0x1500;
+pub const AND: GLenum = 0x1501;
+pub const AND_REVERSE: GLenum = 0x1502;
+pub const COPY: GLenum = 0x1503;
+pub const AND_INVERTED: GLenum = 0x1504;
+pub const NOOP: GLenum = 0x1505;
+pub const XOR: GLenum = 0x1506;
+pub const OR: GLenum = 0x1507;
+pub const NOR: GLenum = 0x1508;
+pub const EQUIV: GLenum = 0x1509;
+pub const OR_REVERSE: GLenum = 0x150B;
+pub const COPY_INVERTED: GLenum = 0x150C;
+pub const OR_INVERTED: GLenum = 0x150D;
+pub const NAND: GLenum = 0x150E;
+pub const SET: GLenum = 0x150F;
+
+// Colour-index state of an RGBA context.
+pub const CURRENT_INDEX: GLenum = 0x0B01;
+pub const INDEX_WRITEMASK: GLenum = 0x0C21;
+pub const INDEX_CLEAR_VALUE: GLenum = 0x0C20;
+pub const INDEX_ARRAY_TYPE: GLenum = 0x8085;
+pub const INDEX_ARRAY_STRIDE: GLenum = 0x8086;
+pub const INDEX_ARRAY_BUFFER_BINDING: GLenum = 0x8899;
+
+// Vertex array state queries.
+pub const VERTEX_ARRAY_SIZE: GLenum = 0x807A;
+pub const VERTEX_ARRAY_TYPE: GLenum = 0x807B;
+pub const VERTEX_ARRAY_STRIDE: GLenum = 0x807C;
+pub const NORMAL_ARRAY_TYPE: GLenum = 0x807E;
+pub const NORMAL_ARRAY_STRIDE: GLenum = 0x807F;
+pub const COLOR_ARRAY_SIZE: GLenum = 0x8081;
+pub const COLOR_ARRAY_TYPE: GLenum = 0x8082;
+pub const COLOR_ARRAY_STRIDE: GLenum = 0x8083;
+pub const TEXTURE_COORD_ARRAY_SIZE: GLenum = 0x8088;
+pub const TEXTURE_COORD_ARRAY_TYPE: GLenum = 0x8089;
+pub const TEXTURE_COORD_ARRAY_STRIDE: GLenum = 0x808A;
+pub const SECONDARY_COLOR_ARRAY_SIZE: GLenum = 0x845A;
+pub const SECONDARY_COLOR_ARRAY_TYPE: GLenum = 0x845B;
+pub const SECONDARY_COLOR_ARRAY_STRIDE: GLenum = 0x845C;
+pub const FOG_COORD_ARRAY_TYPE: GLenum = 0x8454;
+pub const FOG_COORD_ARRAY_STRIDE: GLenum = 0x8455;
+pub const VERTEX_ARRAY_BUFFER_BINDING: GLenum = 0x8896;
+pub const NORMAL_ARRAY_BUFFER_BINDING: GLenum = 0x8897;
+pub const COLOR_ARRAY_BUFFER_BINDING: GLenum = 0x8898;
+pub const TEXTURE_COORD_ARRAY_BUFFER_BINDING: GLenum = 0x889A;
+pub const SECONDARY_COLOR_ARRAY_BUFFER_BINDING: GLenum = 0x889C;
+pub const FOG_COORD_ARRAY_BUFFER_BINDING: GLenum = 0x889D;
+
+// glInterleavedArrays formats.
+pub const V2F: GLenum = 0x2A20;
+pub const V3F: GLenum = 0x2A21;
+pub const C4UB_V2F: GLenum = 0x2A22;
+pub const C4UB_V3F: GLenum = 0x2A23;
+pub const C3F_V3F: GLenum = 0x2A24;
+pub const N3F_V3F: GLenum = 0x2A25;
+pub const C4F_N3F_V3F: GLenum = 0x2A26;
+pub const T2F_V3F: GLenum = 0x2A27;
+pub const T4F_V4F: GLenum = 0x2A28;
+pub const T2F_C4UB_V3F: GLenum = 0x2A29;
+pub const T2F_C3F_V3F: GLenum = 0x2A2A;
+pub const T2F_N3F_V3F: GLenum = 0x2A2B;
+pub const T2F_C4F_N3F_V3F: GLenum = 0x2A2C;
+pub const T4F_C4F_N3F_V4F: GLenum = 0x2A2D;

@@ -34,7 +34,13 @@
 //!   `ARB_texture_float`, sub-images, pixel storage, all sampler parameters, mipmap
 //!   generation, completeness, eight fixed-function units with environments (including
 //!   `GL_COMBINE`) and coordinate generation ([`texture`]);
-//! - queries: `glGet*v`, `glIsEnabled`, `glGetString` ([`query`]);
+//! - queries: `glGet*v`, `glIsEnabled`, `glGetString` ([`query`]), the integer and double
+//!   forms of the parameter getters ([`getters`]), occlusion queries ([`queries`]);
+//! - attribute stacks: `glPushAttrib`/`glPopAttrib`, `glPushClientAttrib`/`glPopClientAttrib`
+//!   ([`attrib_stack`]);
+//! - buffer mapping (`glMapBuffer`, [`buffer`]), `glInterleavedArrays` and the multi-draws
+//!   ([`array_helpers`]), `glLogicOp` and the colour-index state of an RGBA context
+//!   ([`color_ops`]);
 //! - drawing: `glDrawArrays`, `glDrawElements`, `glDrawRangeElements` and `glEnd` in every
 //!   primitive mode ([`draw`]), `glClear`, `glReadPixels`, the image and PNG ([`framebuffer`]); context creation and options ([`options`]).
 //!
@@ -86,8 +92,11 @@
 mod macros;
 
 pub mod aligned;
+pub mod array_helpers;
+pub mod attrib_stack;
 pub mod attribs;
 pub mod buffer;
+pub mod color_ops;
 pub mod context;
 mod derived;
 pub mod draw;
@@ -96,6 +105,7 @@ pub mod fetch;
 pub mod fixed;
 pub mod fixed_state;
 pub mod framebuffer;
+pub mod getters;
 pub mod gl;
 pub mod math;
 pub mod matrix;
@@ -103,6 +113,7 @@ pub mod objects;
 pub mod options;
 pub mod pack;
 mod prepare;
+pub mod queries;
 pub mod query;
 pub mod reference;
 pub mod texture;

@@ -255,9 +255,12 @@ impl Context {
             gl::PACK_SWAP_BYTES => Bools(vec![self.pixel_store.pack_swap_bytes]),
             gl::PACK_LSB_FIRST => Bools(vec![self.pixel_store.pack_lsb_first]),
 
-            cap => match self.client_capability(cap) {
-                Some(v) => Bools(vec![v]),
-                None => Bools(vec![self.capability(cap)?]),
+            other => match self.rest_query(other) {
+                Some(v) => v,
+                None => match self.client_capability(other) {
+                    Some(v) => Bools(vec![v]),
+                    None => Bools(vec![self.capability(other)?]),
+                },
             },
         })
     }
@@ -346,5 +349,77 @@ impl Context {
             }
         };
         Some(s)
+    }
+}
+
+impl Context {
+    /// The attribute-stack, logic-op, colour-index and vertex-array parameters.
+    fn rest_query(&self, pname: GLenum) -> Option<Value> {
+        use crate::attrib_stack::{MAX_ATTRIB_STACK_DEPTH, MAX_CLIENT_ATTRIB_STACK_DEPTH};
+        use crate::attribs::{ArraySource, ArraySpec};
+        let a = &self.arrays;
+        let o = &self.color_ops;
+        let size = |s: &ArraySpec| one(s.size);
+        let ty = |s: &ArraySpec| one(s.ty.to_gl());
+        let stride = |s: &ArraySpec| one(s.stride);
+        let buffer = |s: &ArraySpec| match s.source {
+            ArraySource::Buffer { name, .. } => one(name),
+            _ => one(0),
+        };
+        let tex = a.tex_coord.get(a.client_active)?;
+        let (depth, client_depth) = self.attrib_stack_depths();
+        Some(match pname {
+            gl::ATTRIB_STACK_DEPTH => one(depth as i64),
+            gl::CLIENT_ATTRIB_STACK_DEPTH => one(client_depth as i64),
+            gl::MAX_ATTRIB_STACK_DEPTH => one(MAX_ATTRIB_STACK_DEPTH as i64),
+            gl::MAX_CLIENT_ATTRIB_STACK_DEPTH => one(MAX_CLIENT_ATTRIB_STACK_DEPTH as i64),
+            gl::LOGIC_OP_MODE => one(o.logic_op_mode.to_gl()),
+            gl::CURRENT_INDEX => floats(&[o.current_index]),
+            gl::INDEX_CLEAR_VALUE => floats(&[o.clear_index]),
+            gl::INDEX_WRITEMASK => one(o.index_mask as i32),
+            gl::VERTEX_ARRAY_SIZE => size(&a.vertex),
+            gl::VERTEX_ARRAY_TYPE => ty(&a.vertex),
+            gl::VERTEX_ARRAY_STRIDE => stride(&a.vertex),
+            gl::VERTEX_ARRAY_BUFFER_BINDING => buffer(&a.vertex),
+            gl::NORMAL_ARRAY_TYPE => ty(&a.normal),
+            gl::NORMAL_ARRAY_STRIDE => stride(&a.normal),
+            gl::NORMAL_ARRAY_BUFFER_BINDING => buffer(&a.normal),
+            gl::COLOR_ARRAY_SIZE => size(&a.color),
+            gl::COLOR_ARRAY_TYPE => ty(&a.color),
+            gl::COLOR_ARRAY_STRIDE => stride(&a.color),
+            gl::COLOR_ARRAY_BUFFER_BINDING => buffer(&a.color),
+            gl::SECONDARY_COLOR_ARRAY_SIZE => size(&a.secondary_color),
+            gl::SECONDARY_COLOR_ARRAY_TYPE => ty(&a.secondary_color),
+            gl::SECONDARY_COLOR_ARRAY_STRIDE => stride(&a.secondary_color),
+            gl::SECONDARY_COLOR_ARRAY_BUFFER_BINDING => buffer(&a.secondary_color),
+            gl::FOG_COORD_ARRAY_TYPE => ty(&a.fog_coord),
+            gl::FOG_COORD_ARRAY_STRIDE => stride(&a.fog_coord),
+            gl::FOG_COORD_ARRAY_BUFFER_BINDING => buffer(&a.fog_coord),
+            gl::TEXTURE_COORD_ARRAY_SIZE => size(tex),
+            gl::TEXTURE_COORD_ARRAY_TYPE => ty(tex),
+            gl::TEXTURE_COORD_ARRAY_STRIDE => stride(tex),
+            gl::TEXTURE_COORD_ARRAY_BUFFER_BINDING => buffer(tex),
+            gl::INDEX_ARRAY_TYPE => ty(&a.index),
+            gl::INDEX_ARRAY_STRIDE => stride(&a.index),
+            gl::INDEX_ARRAY_BUFFER_BINDING => buffer(&a.index),
+            _ => return None,
+        })
+    }
+
+    /// `glGetInteger64v` (GL 3.2, provided over the GL 2.1 state): as
+    /// [`Context::get_integerv`] without the 32-bit clamp, normalised values mapped to the
+    /// full 64-bit range (GL 3.2 equation 2.4).
+    pub fn get_integer64v(&mut self, pname: GLenum) -> Vec<i64> {
+        match self.query_or_record(pname) {
+            Some(Value::Bools(v)) => v.into_iter().map(i64::from).collect(),
+            Some(Value::Ints(v)) => v,
+            // `as` saturates: out-of-range floats become the extreme integers.
+            Some(Value::Floats(v)) => v.into_iter().map(|x| x.round() as i64).collect(),
+            Some(Value::Normalized(v)) => v
+                .into_iter()
+                .map(|x| (x * i64::MAX as f64) as i64)
+                .collect(),
+            None => Vec::new(),
+        }
     }
 }

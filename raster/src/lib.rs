@@ -10,7 +10,7 @@
 //! Non-goals: GLSL and Cranelift (kernels are `extern "C"` functions over the `#[repr(C)]`
 //! types of [`abi`]; this crate's tests write them in Rust), GL's state machine and texture
 //! objects (the `engine` crate), multisampling, polygon offset, polygon modes other than
-//! fill, line stipple, wide and antialiased lines, logic ops, dithering, accumulation.
+//! fill, line stipple, wide and antialiased lines, dithering, accumulation.
 //!
 //! Measured: filling 1920x1080 with two triangles and a flat kernel costs 66 ms of CPU per
 //! frame on one thread (31.6 Mpixels per CPU-second; the kernels and scenes of

@@ -274,6 +274,70 @@ pub enum BlendEquation {
     Max,
 }
 
+/// `glLogicOp`: the bitwise operation of source `s` and destination `d` that replaces
+/// blending on fixed-point colour buffers (GL 2.1 section 4.1.10, table 4.5).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum LogicOp {
+    /// 0.
+    Clear,
+    /// s & d.
+    And,
+    /// s & !d.
+    AndReverse,
+    /// s.
+    Copy,
+    /// !s & d.
+    AndInverted,
+    /// d.
+    Noop,
+    /// s ^ d.
+    Xor,
+    /// s | d.
+    Or,
+    /// !(s | d).
+    Nor,
+    /// !(s ^ d).
+    Equiv,
+    /// !d.
+    Invert,
+    /// s | !d.
+    OrReverse,
+    /// !s.
+    CopyInverted,
+    /// !s | d.
+    OrInverted,
+    /// !(s & d).
+    Nand,
+    /// All ones.
+    Set,
+}
+
+impl LogicOp {
+    /// The operation on one byte of source and destination.
+    #[inline]
+    pub fn apply(self, s: u8, d: u8) -> u8 {
+        use LogicOp::*;
+        match self {
+            Clear => 0,
+            And => s & d,
+            AndReverse => s & !d,
+            Copy => s,
+            AndInverted => !s & d,
+            Noop => d,
+            Xor => s ^ d,
+            Or => s | d,
+            Nor => !(s | d),
+            Equiv => !(s ^ d),
+            Invert => !d,
+            OrReverse => s | !d,
+            CopyInverted => !s,
+            OrInverted => !s | d,
+            Nand => !(s & d),
+            Set => 0xff,
+        }
+    }
+}
+
 /// Blending state (`glBlendFuncSeparate`, `glBlendEquationSeparate`, `glBlendColor`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BlendState {
@@ -373,6 +437,9 @@ pub struct RasterState {
     pub depth: Option<DepthState>,
     /// `GL_BLEND` and the blend functions.
     pub blend: Option<BlendState>,
+    /// `GL_COLOR_LOGIC_OP` and `glLogicOp`: on RGBA8 buffers it replaces blending; float
+    /// buffers blend as if it were off (logic ops are defined on fixed-point values only).
+    pub logic_op: Option<LogicOp>,
     /// `glColorMask` (R, G, B, A), for every draw buffer.
     pub color_mask: [bool; 4],
     /// Bit `i`: colour buffer `i` of the framebuffer is written (`glDrawBuffers`).
@@ -395,6 +462,7 @@ impl Default for RasterState {
             stencil: None,
             depth: None,
             blend: None,
+            logic_op: None,
             color_mask: [true; 4],
             draw_buffers: 1,
         }

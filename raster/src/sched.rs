@@ -292,6 +292,7 @@ fn build_ops(fb: &Framebuffer, draw: &Draw) -> FragOps {
             .map(|s| [Face::new(&s.front), Face::new(&s.back)]),
         depth: st.depth.filter(|_| fb.depth_format().is_some()),
         blend: st.blend,
+        logic_op: st.logic_op,
         blend_color_clamped: st.blend.map_or([0.0; 4], |b| b.color.map(saturate)),
         color_mask: st.color_mask,
         writes,

@@ -19,7 +19,7 @@ use crate::draw::DrawStats;
 use crate::fpenv::FtzGuard;
 use crate::framebuffer::{saturate, unorm8, ColorTarget, DepthTarget, Targets};
 use crate::limits::{BLOCK_SIZE, FIXED_ONE, MAX_DRAW_BUFFERS, SUBTILE_SIZE, TILE_SIZE};
-use crate::pipeline_state::{AlphaTest, BlendState, DepthState};
+use crate::pipeline_state::{AlphaTest, BlendState, DepthState, LogicOp};
 use crate::setup::{Coverage, Edge, PixRect, Prim, Segment};
 use crate::stencil::Face;
 
@@ -33,6 +33,8 @@ pub(crate) struct FragOps {
     pub stencil: Option<[Face; 2]>,
     pub depth: Option<DepthState>,
     pub blend: Option<BlendState>,
+    /// Replaces `blend` on RGBA8 targets.
+    pub logic_op: Option<LogicOp>,
     /// The blend constant clamped to [0, 1], for fixed-point buffers.
     pub blend_color_clamped: [f32; 4],
     pub color_mask: [bool; 4],
@@ -70,6 +72,7 @@ impl Job<'_> {
         ops.stencil.is_none()
             && ops.alpha.is_none()
             && ops.blend.is_none()
+            && ops.logic_op.is_none()
             && ops.color_mask == [true; 4]
             && !ops.writes_depth
             && depth_ok
@@ -590,12 +593,16 @@ fn pixel_index(t: &Targets, x: i32, y: i32, l: usize) -> usize {
 #[inline]
 fn store_rgba8(ops: &FragOps, dst: &mut [u8; 4], src: [f32; 4]) {
     let clamped = src.map(saturate);
-    let out = match &ops.blend {
-        Some(b) => {
+    let out = match (&ops.logic_op, &ops.blend) {
+        (Some(op), _) => {
+            let s = clamped.map(unorm8);
+            [0, 1, 2, 3].map(|k| op.apply(s[k], dst[k]))
+        }
+        (None, Some(b)) => {
             let d = dst.map(|c| f32::from(c) / 255.0);
             blend(b, &clamped, &d, &ops.blend_color_clamped).map(unorm8)
         }
-        None => clamped.map(unorm8),
+        (None, None) => clamped.map(unorm8),
     };
     if ops.color_mask == [true; 4] {
         *dst = out;

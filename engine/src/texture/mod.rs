@@ -100,6 +100,44 @@ impl Textures {
         self.units.get(unit).map_or(0, |u| u[target.index()])
     }
 
+    /// The names bound on every unit (index by [`TexTarget::index`]), for the attribute
+    /// stack.
+    pub(crate) fn bindings(&self) -> Vec<[GLuint; 5]> {
+        self.units.clone()
+    }
+
+    /// Restores bindings from [`Textures::bindings`] and the active unit; a name deleted
+    /// since binds the default object instead, as deletion does.
+    pub(crate) fn restore_bindings(&mut self, units: Vec<[GLuint; 5]>, active: usize) {
+        for (slot, saved) in self.units.iter_mut().zip(units) {
+            for (name, s) in slot.iter_mut().zip(saved) {
+                *name = if s == 0 || self.objects.contains_key(&s) {
+                    s
+                } else {
+                    0
+                };
+            }
+        }
+        self.active = active.min(self.units.len().saturating_sub(1));
+    }
+
+    /// The sampler state of object `name` of `target` (0: the target's default object).
+    pub(crate) fn params_mut(
+        &mut self,
+        name: GLuint,
+        target: TexTarget,
+    ) -> Option<&mut crate::texture::params::SamplerParams> {
+        if name == 0 {
+            return Some(&mut self.defaults[target.index()].params);
+        }
+        self.objects.get_mut(&name).map(|t| &mut t.params)
+    }
+
+    /// Texture object `name` (not 0), if it exists.
+    pub(crate) fn object_mut(&mut self, name: GLuint) -> Option<&mut TextureObject> {
+        self.objects.get_mut(&name).filter(|_| name != 0)
+    }
+
     fn bound_mut(&mut self, target: TexTarget) -> &mut TextureObject {
         let name = self.units[self.active][target.index()];
         match self.objects.get_mut(&name) {
