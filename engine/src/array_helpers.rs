@@ -99,11 +99,7 @@ impl Context {
         if !kind_ok {
             return self.record(GlError::InvalidOperation);
         }
-        let stride = if stride == 0 {
-            l.s as GLsizei
-        } else {
-            stride
-        };
+        let stride = if stride == 0 { l.s as GLsizei } else { stride };
         self.disable_client_state(gl::INDEX_ARRAY);
         if l.st > 0 {
             self.enable_client_state(gl::TEXTURE_COORD_ARRAY);
