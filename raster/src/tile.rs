@@ -594,10 +594,7 @@ fn pixel_index(t: &Targets, x: i32, y: i32, l: usize) -> usize {
 fn store_rgba8(ops: &FragOps, dst: &mut [u8; 4], src: [f32; 4]) {
     let clamped = src.map(saturate);
     let out = match (&ops.logic_op, &ops.blend) {
-        (Some(op), _) => {
-            let s = clamped.map(unorm8);
-            [0, 1, 2, 3].map(|k| op.apply(s[k], dst[k]))
-        }
+        (Some(op), _) => logic_op(*op, clamped, dst),
         (None, Some(b)) => {
             let d = dst.map(|c| f32::from(c) / 255.0);
             blend(b, &clamped, &d, &ops.blend_color_clamped).map(unorm8)
@@ -613,6 +610,14 @@ fn store_rgba8(ops: &FragOps, dst: &mut [u8; 4], src: [f32; 4]) {
             }
         }
     }
+}
+
+/// `op` on the source's 8-bit value and the stored one. Kept out of line: it is rare, and
+/// inlined it made the common paths of `shade` longer.
+#[inline(never)]
+fn logic_op(op: LogicOp, src: [f32; 4], dst: &[u8; 4]) -> [u8; 4] {
+    let s = src.map(unorm8);
+    [0, 1, 2, 3].map(|k| op.apply(s[k], dst[k]))
 }
 
 #[inline]
