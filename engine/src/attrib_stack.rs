@@ -3,7 +3,7 @@
 //!
 //! A push saves, for each group its mask names, one value of that group's type (`save`
 //! below); a pop restores them (`restore`) and marks the uniform groups the restored state
-//! feeds as changed ([`Context::bump`]), so derived built-in uniforms are repacked (the
+//! feeds as changed (`Context::bump`), so derived built-in uniforms are repacked (the
 //! fixed-function program key is recomputed from the state at every draw anyway). Each
 //! attribute group is one struct with its own `save`/`restore` pair, so a group gains a field
 //! by editing its struct alone.

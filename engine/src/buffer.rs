@@ -3,7 +3,7 @@
 //! A mapped buffer (`glMapBuffer`) hands out the address of its data store, which stays put
 //! until `glUnmapBuffer`: the store is a `Vec` that only `glBufferData` (which unmaps first,
 //! as the buffer's state is reset) and `glDeleteBuffers` (which unmaps too) replace. While a
-//! buffer is mapped, [`Buffers::data`] does not see it, so a draw that sources it records
+//! buffer is mapped, `Buffers::data` does not see it, so a draw that sources it records
 //! `GL_INVALID_OPERATION`, as GL 2.1 section 2.9.1 says.
 
 use std::collections::HashMap;
