@@ -18,9 +18,10 @@
 //! - `GL_LINE_BIT`: width, smooth enable. Not yet: the line stipple and its enable.
 //! - `GL_POLYGON_BIT`: cull enable and face, front face, polygon modes, smooth enable,
 //!   offset factor, units and the three offset enables. Not yet: the stipple enable.
-//! - `GL_POLYGON_STIPPLE_BIT`, `GL_PIXEL_MODE_BIT`, `GL_ACCUM_BUFFER_BIT`, `GL_LIST_BIT`:
-//!   accepted, nothing saved yet (the stipple pattern, pixel transfer/zoom/read buffer,
-//!   accumulation clear value and list base are not on main).
+//! - `GL_POLYGON_STIPPLE_BIT`, `GL_PIXEL_MODE_BIT`, `GL_ACCUM_BUFFER_BIT`: accepted,
+//!   nothing saved yet (the stipple pattern, pixel transfer/zoom/read buffer and
+//!   accumulation clear value are not on main).
+//! - `GL_LIST_BIT`: the list base.
 //! - `GL_EVAL_BIT`: accepted, nothing to save (the engine has no evaluators).
 //! - `GL_LIGHTING_BIT`: lighting enable, every light's parameters and enable, the light
 //!   model, both materials, colour-material enable, face and mode, shade model.
@@ -63,6 +64,7 @@ use crate::fixed_state::raster::{
 };
 use crate::fixed_state::Group;
 use crate::gl::{self, GLbitfield, GLenum, GLuint};
+use crate::lists::compiled;
 use crate::matrix::MatrixMode;
 use crate::texture::env::FixedUnit;
 use crate::texture::object::TexTarget;
@@ -131,6 +133,7 @@ enum Saved {
     Texture(Box<TextureGroup>),
     Scissor(ScissorGroup),
     Multisample(MultisampleGroup),
+    List(GLuint),
 }
 
 /// One saved client attribute group.
@@ -537,8 +540,9 @@ struct TextureGroup {
     active: usize,
     bindings: Vec<[GLuint; 5]>,
     units: Vec<FixedUnit>,
-    /// `(name, target, sampler state)` of every bound object, default objects included.
-    objects: Vec<(GLuint, TexTarget, SamplerParams)>,
+    /// `(unit, target, name, sampler state)` of every bound object (default objects
+    /// included), each once, with a unit it is bound on.
+    objects: Vec<(usize, TexTarget, GLuint, SamplerParams)>,
 }
 
 impl TextureGroup {
@@ -549,8 +553,8 @@ impl TextureGroup {
         for (unit, names) in bindings.iter().enumerate() {
             for target in TexTarget::ALL {
                 let name = names[target.index()];
-                if !objects.iter().any(|&(n, tt, _)| n == name && tt == target) {
-                    objects.push((name, target, t.bound(unit, target).params));
+                if !objects.iter().any(|&(_, tt, n, _)| n == name && tt == target) {
+                    objects.push((unit, target, name, t.bound(unit, target).params));
                 }
             }
         }
@@ -570,10 +574,11 @@ impl TextureGroup {
             saved.coord_replace = u.coord_replace;
             *u = saved;
         }
-        t.restore_bindings(self.bindings, self.active);
-        for (name, target, params) in self.objects {
-            if let Some(p) = t.params_mut(name, target) {
-                *p = params;
+        t.restore_bindings(self.bindings, self.active, &c.share);
+        for (unit, target, name, params) in self.objects {
+            // Objects deleted in between are gone; their units now bind the default.
+            if t.bound_name(unit, target) == name {
+                t.set_bound_params(unit, target, params, &c.share);
             }
         }
         c.bump(Group::TexEnv);
@@ -638,7 +643,7 @@ impl VertexArrayGroup {
     }
 
     fn restore(self, c: &mut Context) {
-        let live = |name: GLuint| name == 0 || c.buffers.objects.contains_key(&name);
+        let live = |name: GLuint| name == 0 || c.is_buffer(name);
         let mut arrays = self.arrays;
         let a = &mut arrays;
         let all = [
@@ -657,16 +662,18 @@ impl VertexArrayGroup {
                 spec.source = ArraySource::Unset;
             }
         }
-        c.buffers.array = if live(self.array_buffer) {
+        let array = if live(self.array_buffer) {
             self.array_buffer
         } else {
             0
         };
-        c.buffers.element = if live(self.element_buffer) {
+        let element = if live(self.element_buffer) {
             self.element_buffer
         } else {
             0
         };
+        c.buffers.array = array;
+        c.buffers.element = element;
         c.arrays = arrays;
     }
 }
@@ -676,6 +683,7 @@ impl Context {
     /// what each saves). `GL_STACK_OVERFLOW` when [`MAX_ATTRIB_STACK_DEPTH`] entries are
     /// pushed already.
     pub fn push_attrib(&mut self, mask: GLbitfield) {
+        compiled!(self, move |c| c.push_attrib(mask));
         if !self.check_outside_begin_end() {
             return;
         }
@@ -732,12 +740,16 @@ impl Context {
         if has(gl::MULTISAMPLE_BIT) {
             saved.push(Saved::Multisample(MultisampleGroup::save(self)));
         }
+        if has(gl::LIST_BIT) {
+            saved.push(Saved::List(self.lists.base));
+        }
         self.attrib_stacks.server.push(saved);
     }
 
     /// `glPopAttrib`: restores the groups of the last push. `GL_STACK_UNDERFLOW` when the
     /// stack is empty.
     pub fn pop_attrib(&mut self) {
+        compiled!(self, |c| c.pop_attrib());
         if !self.check_outside_begin_end() {
             return;
         }
@@ -762,6 +774,7 @@ impl Context {
                 Saved::Texture(g) => g.restore(self),
                 Saved::Scissor(g) => g.restore(self),
                 Saved::Multisample(g) => g.restore(self),
+                Saved::List(base) => self.lists.base = base,
             }
         }
     }

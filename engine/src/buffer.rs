@@ -1,19 +1,30 @@
 //! Buffer objects (`ARB_vertex_buffer_object`, core in GL 1.5) for vertex and index data.
 //!
-//! A mapped buffer (`glMapBuffer`) hands out the address of its data store, which stays put
-//! until `glUnmapBuffer`: the store is a `Vec` that only `glBufferData` (which unmaps first,
-//! as the buffer's state is reset) and `glDeleteBuffers` (which unmaps too) replace. While a
-//! buffer is mapped, `Buffers::data` does not see it, so a draw that sources it records
-//! `GL_INVALID_OPERATION`, as GL 2.1 section 2.9.1 says.
+//! Sharing: the named objects live in the context's share group ([`crate::share`]); each
+//! context keeps the objects it has bound (and that its arrays may source) in its own map,
+//! which draws read without a lock. An edit of a bound buffer takes the group's reference
+//! out for the duration so that an object no other context holds is edited in place, and
+//! puts the result back; another context holding the object sees the edit when it binds the
+//! name again, as for textures ([`crate::texture`]).
+//!
+//! Mapping: `glMapBuffer` hands out the address of the data store of this context's copy of
+//! the object, made unique first, and flags the group's version as mapped too. Until
+//! `glUnmapBuffer` publishes the copy back to the group, the copy stays in place: rebinding
+//! the name keeps it, and the calls that would replace it (`glBufferSubData`,
+//! `glGetBufferSubData`, drawing from it) are `GL_INVALID_OPERATION` as GL 2.1 section 2.9.1
+//! says; `glBufferData` and `glDeleteBuffers` unmap (the address is then invalid, as in GL).
+//! While a buffer is mapped `Buffers::data` does not see it, which is how draws that
+//! source it fail.
 
 use std::collections::HashMap;
+use std::sync::Arc;
 
 use crate::context::Context;
 use crate::error::GlError;
 use crate::gl::{self, GLenum, GLint, GLintptr, GLsizei, GLsizeiptr, GLuint};
 
 /// A buffer object's data store.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug)]
 pub(crate) struct BufferObject {
     pub data: Vec<u8>,
     pub usage: GLenum,
@@ -22,29 +33,33 @@ pub(crate) struct BufferObject {
     /// `GL_BUFFER_ACCESS`: `GL_READ_WRITE` initially and after `glBufferData`, else the
     /// access of the last `glMapBuffer` (unmapping keeps it).
     pub access: GLenum,
+    /// The object's identity across its copy-on-write copies ([`crate::share`]).
+    id: u64,
 }
 
-/// The buffer objects and the two binding points of GL 2.1.
-#[derive(Debug)]
+impl BufferObject {
+    /// A new object: no data, `GL_STATIC_DRAW`.
+    fn new() -> Self {
+        Self {
+            data: Vec::new(),
+            usage: gl::STATIC_DRAW,
+            mapped: false,
+            access: gl::READ_WRITE,
+            id: crate::share::new_object_id(),
+        }
+    }
+}
+
+/// The buffer objects this context has bound, and the two binding points of GL 2.1.
+#[derive(Debug, Default)]
 pub(crate) struct Buffers {
-    pub objects: HashMap<GLuint, BufferObject>,
-    next_name: GLuint,
+    pub objects: HashMap<GLuint, Arc<BufferObject>>,
     /// `GL_ARRAY_BUFFER_BINDING`.
     pub array: GLuint,
     /// `GL_ELEMENT_ARRAY_BUFFER_BINDING`.
     pub element: GLuint,
 }
 
-impl Default for Buffers {
-    fn default() -> Self {
-        Self {
-            objects: HashMap::new(),
-            next_name: 1,
-            array: 0,
-            element: 0,
-        }
-    }
-}
 
 impl Buffers {
     /// The data of buffer `name`, if it exists and is not mapped (GL forbids sourcing a
@@ -54,6 +69,11 @@ impl Buffers {
             .get(&name)
             .filter(|b| !b.mapped)
             .map(|b| b.data.as_slice())
+    }
+
+    /// Whether the object bound to `target` is mapped (false on any error).
+    fn bound_mapped(&self, target: GLenum) -> bool {
+        self.bound(target).is_ok_and(|b| b.mapped)
     }
 
     fn binding(&self, target: GLenum) -> Result<GLuint, GlError> {
@@ -66,11 +86,12 @@ impl Buffers {
 
     /// The object bound to `target`: `GL_INVALID_ENUM` for a bad target,
     /// `GL_INVALID_OPERATION` when 0 is bound.
-    fn bound_mut(&mut self, target: GLenum) -> Result<&mut BufferObject, GlError> {
+    fn bound(&self, target: GLenum) -> Result<&BufferObject, GlError> {
         let name = self.binding(target)?;
         self.objects
-            .get_mut(&name)
+            .get(&name)
             .filter(|_| name != 0)
+            .map(|b| &**b)
             .ok_or(GlError::InvalidOperation)
     }
 }
@@ -100,22 +121,15 @@ impl Context {
         if !self.check_outside_begin_end() {
             return Vec::new();
         }
-        let b = &mut self.buffers;
+        let mut b = self.share.buffers();
         let mut names = Vec::with_capacity(n as usize);
         for _ in 0..n {
             while b.next_name == 0 || b.objects.contains_key(&b.next_name) {
                 b.next_name = b.next_name.wrapping_add(1);
             }
-            b.objects.insert(
-                b.next_name,
-                BufferObject {
-                    data: Vec::new(),
-                    usage: gl::STATIC_DRAW,
-                    mapped: false,
-                    access: gl::READ_WRITE,
-                },
-            );
-            names.push(b.next_name);
+            let name = b.next_name;
+            b.objects.insert(name, Arc::new(BufferObject::new()));
+            names.push(name);
             b.next_name = b.next_name.wrapping_add(1);
         }
         names
@@ -134,14 +148,53 @@ impl Context {
             _ => return self.record(GlError::InvalidEnum),
         };
         *slot = name;
-        if name != 0 {
-            b.objects.entry(name).or_insert_with(|| BufferObject {
-                data: Vec::new(),
-                usage: gl::STATIC_DRAW,
-                mapped: false,
-                access: gl::READ_WRITE,
-            });
+        // This context's mapped copy stays until it is unmapped (its address is in use).
+        if name != 0 && !b.objects.get(&name).is_some_and(|o| o.mapped) {
+            // The group's current object: edits other contexts made become visible here.
+            let obj = self
+                .share
+                .buffers()
+                .objects
+                .entry(name)
+                .or_insert_with(|| Arc::new(BufferObject::new()))
+                .clone();
+            b.objects.insert(name, obj);
         }
+    }
+
+    /// Edits the buffer bound to `target` (see the module documentation): the group's
+    /// latest version of it while the name still names it, so that edits made through
+    /// several contexts add up, else this context's own.
+    fn edit_bound(
+        &mut self,
+        target: GLenum,
+        edit: impl FnOnce(&mut BufferObject) -> Result<(), GlError>,
+    ) -> Result<(), GlError> {
+        let name = self.buffers.binding(target)?;
+        let own = match name {
+            0 => None,
+            n => self.buffers.objects.remove(&n),
+        }
+        .ok_or(GlError::InvalidOperation)?;
+        let mut group = self.share.buffers();
+        let latest = match group.objects.get(&name) {
+            Some(o) if o.id == own.id => group.objects.remove(&name),
+            _ => None,
+        };
+        let publish = latest.is_some();
+        let mut obj = match latest {
+            Some(l) => {
+                drop(own);
+                l
+            }
+            None => own,
+        };
+        let r = edit(Arc::make_mut(&mut obj));
+        if publish {
+            group.objects.insert(name, obj.clone());
+        }
+        self.buffers.objects.insert(name, obj);
+        r
     }
 
     /// `glDeleteBuffers`: bound buffers are unbound, and vertex arrays that sourced them
@@ -151,9 +204,11 @@ impl Context {
             return;
         }
         for &name in names {
-            if name == 0 || self.buffers.objects.remove(&name).is_none() {
+            if name == 0 || self.share.buffers().objects.remove(&name).is_none() {
                 continue;
             }
+            // Other contexts keep the object while they have it bound.
+            self.buffers.objects.remove(&name);
             if self.buffers.array == name {
                 self.buffers.array = 0;
             }
@@ -166,7 +221,7 @@ impl Context {
 
     /// `glIsBuffer`.
     pub fn is_buffer(&self, name: GLuint) -> bool {
-        name != 0 && self.buffers.objects.contains_key(&name)
+        name != 0 && self.share.buffers().objects.contains_key(&name)
     }
 
     /// `glBufferData`: `size` bytes, initialised from `data` if given (which must hold at
@@ -202,14 +257,15 @@ impl Context {
             Some(d) => store.extend_from_slice(&d[..size]),
             None => store.resize(size, 0),
         }
-        match self.buffers.bound_mut(target) {
-            Ok(b) => {
-                b.data = store;
-                b.usage = usage;
-                b.mapped = false;
-                b.access = gl::READ_WRITE;
-            }
-            Err(e) => self.record(e),
+        let r = self.edit_bound(target, |b| {
+            b.data = store;
+            b.usage = usage;
+            b.mapped = false;
+            b.access = gl::READ_WRITE;
+            Ok(())
+        });
+        if let Err(e) = r {
+            self.record(e);
         }
     }
 
@@ -218,24 +274,26 @@ impl Context {
         if !self.check_outside_begin_end() {
             return;
         }
-        let b = match self.buffers.bound_mut(target) {
-            Ok(b) if b.mapped => return self.record(GlError::InvalidOperation),
-            Ok(b) => b,
-            Err(e) => return self.record(e),
-        };
-        let Some(range) = usize::try_from(offset)
-            .ok()
-            .and_then(|o| Some(o..o.checked_add(data.len())?))
-            .filter(|r| r.end <= b.data.len())
-        else {
-            return self.record(GlError::InvalidValue);
-        };
-        b.data[range].copy_from_slice(data);
+        if self.buffers.bound_mapped(target) {
+            return self.record(GlError::InvalidOperation);
+        }
+        let r = self.edit_bound(target, |b| {
+            let range = usize::try_from(offset)
+                .ok()
+                .and_then(|o| Some(o..o.checked_add(data.len())?))
+                .filter(|r| r.end <= b.data.len())
+                .ok_or(GlError::InvalidValue)?;
+            b.data[range].copy_from_slice(data);
+            Ok(())
+        });
+        if let Err(e) = r {
+            self.record(e);
+        }
     }
 
     /// `glGetBufferSubData`: fills `out` from `offset` (`GL_INVALID_OPERATION` while mapped).
     pub fn get_buffer_sub_data(&mut self, target: GLenum, offset: GLintptr, out: &mut [u8]) {
-        let b = match self.buffers.bound_mut(target) {
+        let b = match self.buffers.bound(target) {
             Ok(b) if b.mapped => return self.record(GlError::InvalidOperation),
             Ok(b) => b,
             Err(e) => return self.record(e),
@@ -252,7 +310,7 @@ impl Context {
     /// `glGetBufferParameteriv` (`GL_BUFFER_SIZE`, `GL_BUFFER_USAGE`, `GL_BUFFER_ACCESS`,
     /// `GL_BUFFER_MAPPED`).
     pub fn get_buffer_parameter_iv(&mut self, target: GLenum, pname: GLenum) -> Option<GLint> {
-        let r = self.buffers.bound_mut(target).and_then(|b| match pname {
+        let r = self.buffers.bound(target).and_then(|b| match pname {
             gl::BUFFER_SIZE => Ok(GLint::try_from(b.data.len()).unwrap_or(GLint::MAX)),
             gl::BUFFER_USAGE => Ok(b.usage as GLint),
             gl::BUFFER_ACCESS => Ok(b.access as GLint),
@@ -264,6 +322,19 @@ impl Context {
 }
 
 impl Context {
+    /// This context's object bound to `target`, unique (copied from the share group's if
+    /// shared), for the mapping calls; `GL_INVALID_ENUM` for a bad target,
+    /// `GL_INVALID_OPERATION` when 0 is bound.
+    fn bound_unique(&mut self, target: GLenum) -> Result<&mut BufferObject, GlError> {
+        let name = self.buffers.binding(target)?;
+        self.buffers
+            .objects
+            .get_mut(&name)
+            .filter(|_| name != 0)
+            .map(Arc::make_mut)
+            .ok_or(GlError::InvalidOperation)
+    }
+
     /// `glMapBuffer`: maps the data store of the buffer bound to `target` and returns its
     /// address, valid until `glUnmapBuffer`, `glBufferData` or `glDeleteBuffers` of that
     /// buffer (a binding hands it to C; Rust callers use [`Context::mapped_buffer_mut`]).
@@ -282,15 +353,18 @@ impl Context {
             self.record(GlError::InvalidEnum);
             return None;
         }
-        let r = match self.buffers.bound_mut(target) {
-            Ok(b) if b.mapped => Err(GlError::InvalidOperation),
-            Ok(b) => {
-                b.mapped = true;
-                b.access = access;
-                Ok(b.data.as_mut_ptr())
-            }
-            Err(e) => Err(e),
-        };
+        if self.buffers.bound_mapped(target) {
+            self.record(GlError::InvalidOperation);
+            return None;
+        }
+        // The group's latest version, flagged, becomes this context's; then this context's
+        // copy is made unique, so that its store is the mapping's alone.
+        let flagged = self.edit_bound(target, |b| {
+            b.mapped = true;
+            b.access = access;
+            Ok(())
+        });
+        let r = flagged.and_then(|()| self.bound_unique(target).map(|b| b.data.as_mut_ptr()));
         r.map_err(|e| self.record(e)).ok()
     }
 
@@ -298,28 +372,42 @@ impl Context {
     /// while it is mapped; `None` (no error: this is not a GL call) when nothing mapped is
     /// bound there.
     pub fn mapped_buffer_mut(&mut self, target: GLenum) -> Option<&mut [u8]> {
-        match self.buffers.bound_mut(target) {
-            Ok(b) if b.mapped => Some(b.data.as_mut_slice()),
-            _ => None,
+        if !self.buffers.bound_mapped(target) {
+            return None;
         }
+        self.bound_unique(target).ok().map(|b| b.data.as_mut_slice())
     }
 
     /// `glUnmapBuffer`: true (the store is never corrupted here); false and
     /// `GL_INVALID_OPERATION` when the buffer is not mapped or 0 is bound,
-    /// `GL_INVALID_ENUM` for a bad target.
+    /// `GL_INVALID_ENUM` for a bad target. The written store becomes the group's version.
     pub fn unmap_buffer(&mut self, target: GLenum) -> bool {
         if !self.check_outside_begin_end() {
             return false;
         }
-        let r = match self.buffers.bound_mut(target) {
-            Ok(b) if b.mapped => {
-                b.mapped = false;
-                Ok(())
-            }
+        let r = match self.buffers.bound(target) {
+            Ok(b) if b.mapped => Ok(()),
             Ok(_) => Err(GlError::InvalidOperation),
             Err(e) => Err(e),
         };
-        r.map_err(|e| self.record(e)).is_ok()
+        if let Err(e) = r {
+            self.record(e);
+            return false;
+        }
+        let Ok(name) = self.buffers.binding(target) else {
+            return false;
+        };
+        if let Some(own) = self.buffers.objects.get_mut(&name) {
+            Arc::make_mut(own).mapped = false;
+            let own = own.clone();
+            // Published where the group still holds this object under the name (another
+            // context may have deleted it, or made a new one under the name meanwhile).
+            let mut group = self.share.buffers();
+            if group.objects.get(&name).is_some_and(|o| o.id == own.id) {
+                group.objects.insert(name, own);
+            }
+        }
+        true
     }
 
     /// `glGetBufferPointerv` (`GL_BUFFER_MAP_POINTER`): the mapping's address, or null
@@ -330,13 +418,11 @@ impl Context {
             self.record(GlError::InvalidEnum);
             return None;
         }
-        let r = self.buffers.bound_mut(target).map(|b| {
-            if b.mapped {
-                b.data.as_mut_ptr()
-            } else {
-                std::ptr::null_mut()
-            }
-        });
+        let r = match self.buffers.bound(target) {
+            Ok(b) if b.mapped => self.bound_unique(target).map(|b| b.data.as_mut_ptr()),
+            Ok(_) => Ok(std::ptr::null_mut()),
+            Err(e) => Err(e),
+        };
         r.map_err(|e| self.record(e)).ok()
     }
 }

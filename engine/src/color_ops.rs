@@ -12,6 +12,7 @@ use crate::attribs::{AttribType, Pointer};
 use crate::context::Context;
 use crate::error::GlError;
 use crate::gl::{self, GLboolean, GLenum, GLfloat, GLsizei, GLuint};
+use crate::lists::{compiled, compiled_in_begin};
 use crate::macros::gl_enum;
 
 gl_enum! {
@@ -91,6 +92,7 @@ impl Context {
 
     /// `glLogicOp`.
     pub fn logic_op(&mut self, opcode: GLenum) {
+        compiled!(self, move |c| c.logic_op(opcode));
         if !self.check_outside_begin_end() {
             return;
         }
@@ -102,6 +104,7 @@ impl Context {
 
     /// `glIndexMask`.
     pub fn index_mask(&mut self, mask: GLuint) {
+        compiled!(self, move |c| c.index_mask(mask));
         if self.check_outside_begin_end() {
             self.color_ops.index_mask = mask;
         }
@@ -109,6 +112,7 @@ impl Context {
 
     /// `glClearIndex`.
     pub fn clear_index(&mut self, c: GLfloat) {
+        compiled!(self, move |ctx| ctx.clear_index(c));
         if self.check_outside_begin_end() {
             self.color_ops.clear_index = c;
         }
@@ -117,6 +121,7 @@ impl Context {
     /// `glIndexf` (and the other `glIndex*` forms, converted to float as GL does: the
     /// index is a value, not a normalised colour). Allowed between `glBegin` and `glEnd`.
     pub fn index_f(&mut self, c: GLfloat) {
+        compiled_in_begin!(self, move |ctx| ctx.index_f(c));
         self.color_ops.current_index = c;
     }
 
@@ -160,6 +165,10 @@ impl Context {
     /// texture; names that are 0 or not textures are skipped, as GL says. `priorities`
     /// shorter than `textures` is `GL_INVALID_VALUE`.
     pub fn prioritize_textures(&mut self, textures: &[GLuint], priorities: &[GLfloat]) {
+        if self.lists.compiling() {
+            let (t, p) = (textures.to_vec(), priorities.to_vec());
+            compiled!(self, move |c| c.prioritize_textures(&t, &p));
+        }
         if !self.check_outside_begin_end() {
             return;
         }
@@ -167,16 +176,15 @@ impl Context {
             return self.record(GlError::InvalidValue);
         }
         for (&name, &p) in textures.iter().zip(priorities) {
-            if let Some(t) = self.textures.object_mut(name) {
-                // NaN becomes 0, like every clamped GL value.
-                t.params.priority = if p >= 1.0 {
-                    1.0
-                } else if p > 0.0 {
-                    p
-                } else {
-                    0.0
-                };
-            }
+            // NaN becomes 0, like every clamped GL value.
+            let p = if p >= 1.0 {
+                1.0
+            } else if p > 0.0 {
+                p
+            } else {
+                0.0
+            };
+            self.textures.set_priority(name, p, &self.share);
         }
     }
 

@@ -106,6 +106,9 @@ impl Context {
         first: GLint,
         count: GLsizei,
     ) -> Result<(), String> {
+        if self.lists.compiling() && !self.compile_draw_arrays(mode, first, count) {
+            return Ok(());
+        }
         let r = self.validated_arrays(mode, first, count);
         self.finish_draw(r)
     }
@@ -148,6 +151,9 @@ impl Context {
         ty: GLenum,
         indices: &Pointer,
     ) -> Result<(), String> {
+        if self.lists.compiling() && !self.compile_draw_elements(mode, None, count, ty, indices) {
+            return Ok(());
+        }
         let r = self.validated_elements(mode, None, count, ty, indices);
         self.finish_draw(r)
     }
@@ -164,7 +170,11 @@ impl Context {
         ty: GLenum,
         indices: &Pointer,
     ) {
-        let r = self.validated_elements(mode, Some((start, end)), count, ty, indices);
+        let range = Some((start, end));
+        if self.lists.compiling() && !self.compile_draw_elements(mode, range, count, ty, indices) {
+            return;
+        }
+        let r = self.validated_elements(mode, range, count, ty, indices);
         let _ = self.finish_draw(r);
     }
 

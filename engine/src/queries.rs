@@ -18,6 +18,7 @@ use std::collections::HashMap;
 use crate::context::Context;
 use crate::error::GlError;
 use crate::gl::{self, GLboolean, GLenum, GLint, GLsizei, GLuint};
+use crate::lists::compiled;
 
 /// `GL_QUERY_COUNTER_BITS`: the count is a 64-bit integer.
 pub const QUERY_COUNTER_BITS: GLint = 64;
@@ -101,6 +102,7 @@ impl Context {
     /// `glBeginQuery(GL_SAMPLES_PASSED, id)`: `GL_INVALID_ENUM` for another target,
     /// `GL_INVALID_OPERATION` for id 0 or while a query is active.
     pub fn begin_query(&mut self, target: GLenum, id: GLuint) {
+        compiled!(self, move |c| c.begin_query(target, id));
         if !self.check_outside_begin_end() {
             return;
         }
@@ -117,6 +119,7 @@ impl Context {
     /// `glEndQuery(GL_SAMPLES_PASSED)`: the count becomes the query's result.
     /// `GL_INVALID_OPERATION` when no query is active.
     pub fn end_query(&mut self, target: GLenum) {
+        compiled!(self, move |c| c.end_query(target));
         if !self.check_outside_begin_end() {
             return;
         }

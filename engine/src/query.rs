@@ -255,12 +255,15 @@ impl Context {
             gl::PACK_SWAP_BYTES => Bools(vec![self.pixel_store.pack_swap_bytes]),
             gl::PACK_LSB_FIRST => Bools(vec![self.pixel_store.pack_lsb_first]),
 
-            other => match self.rest_query(other) {
-                Some(v) => v,
-                None => match self.client_capability(other) {
-                    Some(v) => Bools(vec![v]),
-                    None => Bools(vec![self.capability(other)?]),
-                },
+            other => match (
+                self.rest_query(other),
+                self.list_query(other),
+                self.client_capability(other),
+            ) {
+                (Some(v), _, _) => v,
+                (_, Some(v), _) => one(v),
+                (_, _, Some(v)) => Bools(vec![v]),
+                _ => Bools(vec![self.capability(other)?]),
             },
         })
     }

@@ -742,6 +742,14 @@ fn groups() -> Vec<GroupCase> {
             extra: no_extra,
         },
         GroupCase {
+            name: "list",
+            bit: gl::LIST_BIT,
+            first: |c| c.list_base(7),
+            second: |c| c.list_base(100),
+            pnames: &[gl::LIST_BASE],
+            extra: no_extra,
+        },
+        GroupCase {
             name: "multisample",
             bit: gl::MULTISAMPLE_BIT,
             first: |c| {
@@ -868,6 +876,45 @@ fn the_pushed_values_are_the_ones_set() {
         vec![gl::OR_INVERTED as i32]
     );
     assert_eq!(c.get_floatv(gl::CURRENT_INDEX), vec![9.5]);
+    no_error(&mut c);
+}
+
+#[test]
+fn attribute_stack_calls_are_compiled_into_display_lists() {
+    let mut c = ctx();
+    let list = c.gen_lists(1);
+    c.new_list(list, gl::COMPILE);
+    c.push_attrib(gl::LINE_BIT | gl::COLOR_BUFFER_BIT);
+    c.line_width(6.0);
+    c.logic_op(gl::NOR);
+    c.index_mask(3);
+    c.clear_index(2.0);
+    c.index_f(5.0);
+    c.pop_attrib();
+    c.logic_op(gl::AND);
+    c.end_list();
+    no_error(&mut c);
+    // Compiled, not executed.
+    assert_eq!(c.get_integerv(gl::ATTRIB_STACK_DEPTH), vec![0]);
+    assert_eq!(c.get_integerv(gl::LOGIC_OP_MODE), vec![gl::COPY as i32]);
+    assert_eq!(c.get_floatv(gl::CURRENT_INDEX), vec![1.0]);
+    c.call_list(list);
+    no_error(&mut c);
+    assert_eq!(c.get_floatv(gl::LINE_WIDTH), vec![1.0], "pushed and popped");
+    assert_eq!(c.get_integerv(gl::INDEX_WRITEMASK), vec![-1], "popped");
+    assert_eq!(c.get_integerv(gl::LOGIC_OP_MODE), vec![gl::AND as i32]);
+    assert_eq!(c.get_floatv(gl::CURRENT_INDEX), vec![5.0], "not in the pushed groups");
+    // Queries in a list count the list's draws.
+    let q = c.gen_queries(1)[0];
+    let draw = c.gen_lists(1);
+    c.new_list(draw, gl::COMPILE);
+    c.begin_query(gl::SAMPLES_PASSED, q);
+    quad(&mut c, -0.5, -0.5, 0.5, 0.5, 0.0);
+    c.end_query(gl::SAMPLES_PASSED);
+    c.end_list();
+    assert!(!c.is_query(q), "not begun while compiling");
+    c.call_list(draw);
+    assert_eq!(c.get_query_object_uiv(q, gl::QUERY_RESULT), Some(1024));
     no_error(&mut c);
 }
 
