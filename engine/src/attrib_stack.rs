@@ -553,7 +553,10 @@ impl TextureGroup {
         for (unit, names) in bindings.iter().enumerate() {
             for target in TexTarget::ALL {
                 let name = names[target.index()];
-                if !objects.iter().any(|&(_, tt, n, _)| n == name && tt == target) {
+                if !objects
+                    .iter()
+                    .any(|&(_, tt, n, _)| n == name && tt == target)
+                {
                     objects.push((unit, target, name, t.bound(unit, target).params));
                 }
             }

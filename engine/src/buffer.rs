@@ -58,8 +58,9 @@ pub(crate) struct Buffers {
     pub array: GLuint,
     /// `GL_ELEMENT_ARRAY_BUFFER_BINDING`.
     pub element: GLuint,
+    /// The buffers this context has mapped: their copies here are the mappings' stores.
+    mapped_here: Vec<GLuint>,
 }
-
 
 impl Buffers {
     /// The data of buffer `name`, if it exists and is not mapped (GL forbids sourcing a
@@ -149,7 +150,7 @@ impl Context {
         };
         *slot = name;
         // This context's mapped copy stays until it is unmapped (its address is in use).
-        if name != 0 && !b.objects.get(&name).is_some_and(|o| o.mapped) {
+        if name != 0 && !b.mapped_here.contains(&name) {
             // The group's current object: edits other contexts made become visible here.
             let obj = self
                 .share
@@ -209,6 +210,7 @@ impl Context {
             }
             // Other contexts keep the object while they have it bound.
             self.buffers.objects.remove(&name);
+            self.buffers.mapped_here.retain(|&n| n != name);
             if self.buffers.array == name {
                 self.buffers.array = 0;
             }
@@ -264,8 +266,12 @@ impl Context {
             b.access = gl::READ_WRITE;
             Ok(())
         });
-        if let Err(e) = r {
-            self.record(e);
+        match r {
+            Ok(()) => {
+                let name = self.buffers.binding(target).unwrap_or(0);
+                self.buffers.mapped_here.retain(|&n| n != name);
+            }
+            Err(e) => self.record(e),
         }
     }
 
@@ -365,6 +371,10 @@ impl Context {
             Ok(())
         });
         let r = flagged.and_then(|()| self.bound_unique(target).map(|b| b.data.as_mut_ptr()));
+        if r.is_ok() {
+            let name = self.buffers.binding(target).unwrap_or(0);
+            self.buffers.mapped_here.push(name);
+        }
         r.map_err(|e| self.record(e)).ok()
     }
 
@@ -375,7 +385,9 @@ impl Context {
         if !self.buffers.bound_mapped(target) {
             return None;
         }
-        self.bound_unique(target).ok().map(|b| b.data.as_mut_slice())
+        self.bound_unique(target)
+            .ok()
+            .map(|b| b.data.as_mut_slice())
     }
 
     /// `glUnmapBuffer`: true (the store is never corrupted here); false and
@@ -397,6 +409,7 @@ impl Context {
         let Ok(name) = self.buffers.binding(target) else {
             return false;
         };
+        self.buffers.mapped_here.retain(|&n| n != name);
         if let Some(own) = self.buffers.objects.get_mut(&name) {
             Arc::make_mut(own).mapped = false;
             let own = own.clone();

@@ -12,7 +12,7 @@
 mod common;
 
 use common::no_error;
-use tessera_engine::{gl, ClientArray, Context, GlError, Pixels, Pointer};
+use tessera_engine::{gl, ClientArray, Context, ContextOptions, GlError, Pixels, Pointer};
 
 const W: u32 = 64;
 const LIGHT1: u32 = gl::LIGHT0 + 1;
@@ -903,7 +903,11 @@ fn attribute_stack_calls_are_compiled_into_display_lists() {
     assert_eq!(c.get_floatv(gl::LINE_WIDTH), vec![1.0], "pushed and popped");
     assert_eq!(c.get_integerv(gl::INDEX_WRITEMASK), vec![-1], "popped");
     assert_eq!(c.get_integerv(gl::LOGIC_OP_MODE), vec![gl::AND as i32]);
-    assert_eq!(c.get_floatv(gl::CURRENT_INDEX), vec![5.0], "not in the pushed groups");
+    assert_eq!(
+        c.get_floatv(gl::CURRENT_INDEX),
+        vec![5.0],
+        "not in the pushed groups"
+    );
     // Queries in a list count the list's draws.
     let q = c.gen_queries(1)[0];
     let draw = c.gen_lists(1);
@@ -1322,6 +1326,57 @@ fn mapped_buffers_are_written_through_and_guarded() {
     c.delete_buffers(&[e]);
     assert!(!c.is_buffer(e));
     no_error(&mut c);
+}
+
+#[test]
+fn a_mapping_in_one_context_reaches_the_share_group_at_unmap() {
+    let mut a = ctx();
+    let mut opts = ContextOptions::new(W, W);
+    opts.share = Some(a.share_group());
+    let mut b = Context::with_options(opts).expect("context");
+    b.clear_color(0.0, 0.0, 0.0, 1.0);
+    b.clear(gl::COLOR_BUFFER_BIT);
+    let buf = a.gen_buffers(1)[0];
+    a.bind_buffer(gl::ARRAY_BUFFER, buf);
+    let off = [5.0f32, 5.0, 6.0, 5.0, 6.0, 6.0, 5.0, 6.0];
+    a.buffer_data(
+        gl::ARRAY_BUFFER,
+        32,
+        Some(&floats_to_bytes(&off)),
+        gl::DYNAMIC_DRAW,
+    );
+    a.map_buffer(gl::ARRAY_BUFFER, gl::READ_WRITE)
+        .expect("mapped");
+    // Rebinding the mapped name keeps the mapping (its address stays valid).
+    a.bind_buffer(gl::ARRAY_BUFFER, 0);
+    a.bind_buffer(gl::ARRAY_BUFFER, buf);
+    assert_eq!(
+        a.get_buffer_parameter_iv(gl::ARRAY_BUFFER, gl::BUFFER_MAPPED),
+        Some(1)
+    );
+    let centre = [-0.5f32, -0.5, 0.5, -0.5, 0.5, 0.5, -0.5, 0.5];
+    a.mapped_buffer_mut(gl::ARRAY_BUFFER)
+        .expect("store")
+        .copy_from_slice(&floats_to_bytes(&centre));
+    // The other context sees the object mapped (GL 2.1: the mapping is object state).
+    b.bind_buffer(gl::ARRAY_BUFFER, buf);
+    assert_eq!(
+        b.get_buffer_parameter_iv(gl::ARRAY_BUFFER, gl::BUFFER_MAPPED),
+        Some(1)
+    );
+    assert!(a.unmap_buffer(gl::ARRAY_BUFFER));
+    // After the unmap a rebinding context draws the written data.
+    b.bind_buffer(gl::ARRAY_BUFFER, buf);
+    assert_eq!(
+        b.get_buffer_parameter_iv(gl::ARRAY_BUFFER, gl::BUFFER_MAPPED),
+        Some(0)
+    );
+    b.vertex_pointer(2, gl::FLOAT, 0, Pointer::Offset(0));
+    b.enable_client_state(gl::VERTEX_ARRAY);
+    b.draw_arrays(gl::QUADS, 0, 4);
+    draw_ok(&mut b);
+    assert_eq!(px(&b, 32, 32), [255, 255, 255, 255]);
+    no_error(&mut a);
 }
 
 // ---------------------------------------------------------------------------------------

@@ -29,8 +29,8 @@ use crate::lists::{compiled, OwnedPixels};
 use crate::share::{ShareGroup, TextureNames};
 use env::FixedUnit;
 use format::{check_upload, internal_format, unpack, PixelLayout, Pixels};
-use params::SamplerParams;
 use object::{image_target, TexImage, TexTarget, TextureObject, MAX_LEVELS};
+use params::SamplerParams;
 use tessera_glsl::uniform_state::limits::{MAX_COMBINED_TEXTURE_IMAGE_UNITS, MAX_TEXTURE_UNITS};
 
 /// `GL_MAX_TEXTURE_SIZE` (1D and 2D). Texels are stored as f32 RGBA, so one largest image
