@@ -11,16 +11,19 @@
 //! What each group saves (the attribute column of the GL 2.1 state tables 6.5-6.36, for the
 //! state this engine has):
 //! - `GL_CURRENT_BIT`: every current attribute (colour, secondary colour, normal, texture
-//!   coordinates of all sets, fog coordinate, generic attributes) and `GL_CURRENT_INDEX`.
-//!   Not yet: the raster position and edge flag (no such state on main).
+//!   coordinates of all sets, fog coordinate, generic attributes), `GL_CURRENT_INDEX`, and
+//!   the current raster position with its validity, distance, colours and texture
+//!   coordinates. Not yet: the edge flag (no such state).
 //! - `GL_POINT_BIT`: size, smooth and sprite enables, size range, fade threshold,
 //!   attenuation, sprite origin, `GL_COORD_REPLACE` of every unit.
 //! - `GL_LINE_BIT`: width, smooth enable. Not yet: the line stipple and its enable.
 //! - `GL_POLYGON_BIT`: cull enable and face, front face, polygon modes, smooth enable,
 //!   offset factor, units and the three offset enables. Not yet: the stipple enable.
-//! - `GL_POLYGON_STIPPLE_BIT`, `GL_PIXEL_MODE_BIT`, `GL_ACCUM_BUFFER_BIT`: accepted,
-//!   nothing saved yet (the stipple pattern, pixel transfer/zoom/read buffer and
-//!   accumulation clear value are not on main).
+//! - `GL_POLYGON_STIPPLE_BIT`: accepted, nothing saved yet (the stipple pattern is not on
+//!   main).
+//! - `GL_PIXEL_MODE_BIT`: `glPixelTransfer` state and `glPixelZoom` (the pixel maps are
+//!   not in the group, as in Mesa; there is no read buffer state).
+//! - `GL_ACCUM_BUFFER_BIT`: the accumulation clear value.
 //! - `GL_LIST_BIT`: the list base.
 //! - `GL_EVAL_BIT`: accepted, nothing to save (the engine has no evaluators).
 //! - `GL_LIGHTING_BIT`: lighting enable, every light's parameters and enable, the light
@@ -66,6 +69,8 @@ use crate::fixed_state::Group;
 use crate::gl::{self, GLbitfield, GLenum, GLuint};
 use crate::lists::compiled;
 use crate::matrix::MatrixMode;
+use crate::pixel::raster_pos::RasterPos;
+use crate::pixel::transfer::Transfer;
 use crate::texture::env::FixedUnit;
 use crate::texture::object::TexTarget;
 use crate::texture::params::SamplerParams;
@@ -134,6 +139,8 @@ enum Saved {
     Scissor(ScissorGroup),
     Multisample(MultisampleGroup),
     List(GLuint),
+    PixelMode(Box<(Transfer, [f32; 2])>),
+    Accum([f32; 4]),
 }
 
 /// One saved client attribute group.
@@ -147,6 +154,7 @@ enum SavedClient {
 struct CurrentGroup {
     current: Current,
     index: f32,
+    raster: RasterPos,
 }
 
 impl CurrentGroup {
@@ -154,12 +162,14 @@ impl CurrentGroup {
         Self {
             current: c.current.clone(),
             index: c.color_ops.current_index,
+            raster: c.pixel.raster.clone(),
         }
     }
 
     fn restore(self, c: &mut Context) {
         c.current = self.current;
         c.color_ops.current_index = self.index;
+        c.pixel.raster = self.raster;
         // The tracked material follows the current colour (section 2.14.3).
         c.sync_color_material();
     }
@@ -746,6 +756,13 @@ impl Context {
         if has(gl::LIST_BIT) {
             saved.push(Saved::List(self.lists.base));
         }
+        if has(gl::PIXEL_MODE_BIT) {
+            let p = &self.pixel;
+            saved.push(Saved::PixelMode(Box::new((p.transfer.clone(), p.zoom))));
+        }
+        if has(gl::ACCUM_BUFFER_BIT) {
+            saved.push(Saved::Accum(self.pixel.accum.clear));
+        }
         self.attrib_stacks.server.push(saved);
     }
 
@@ -778,6 +795,8 @@ impl Context {
                 Saved::Scissor(g) => g.restore(self),
                 Saved::Multisample(g) => g.restore(self),
                 Saved::List(base) => self.lists.base = base,
+                Saved::PixelMode(g) => (self.pixel.transfer, self.pixel.zoom) = *g,
+                Saved::Accum(clear) => self.pixel.accum.clear = clear,
             }
         }
     }

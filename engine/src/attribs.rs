@@ -283,6 +283,30 @@ pub struct Current {
     pub generic: [[f32; 4]; GENERIC],
 }
 
+impl Current {
+    /// Appends a vertex at `position` with these attributes in the immediate-mode layout
+    /// ([`ImmediatePrimitive`]); also the raster position's vertex.
+    /// Only the first `width` floats of the layout are stored (`ImmediatePrimitive::width`).
+    pub(crate) fn push_vertex(&self, d: &mut Vec<f32>, position: [f32; 4], width: usize) {
+        d.extend_from_slice(&position);
+        d.extend_from_slice(&self.normal);
+        d.extend_from_slice(&self.color);
+        d.extend_from_slice(&self.secondary_color);
+        d.push(self.fog_coord);
+        let stored = |at: usize| at < width;
+        for (u, t) in self.tex_coord.iter().enumerate() {
+            if stored(imm::TEX + 4 * u) {
+                d.extend_from_slice(t);
+            }
+        }
+        for (i, g) in self.generic.iter().enumerate() {
+            if stored(imm::GENERIC_BASE + 4 * i) {
+                d.extend_from_slice(g);
+            }
+        }
+    }
+}
+
 impl Default for Current {
     fn default() -> Self {
         Self {
@@ -486,22 +510,7 @@ impl Context {
         if d.try_reserve(width).is_err() {
             return self.record(GlError::OutOfMemory);
         }
-        d.extend_from_slice(&position);
-        d.extend_from_slice(&c.normal);
-        d.extend_from_slice(&c.color);
-        d.extend_from_slice(&c.secondary_color);
-        d.push(c.fog_coord);
-        let stored = |at: usize| at < width;
-        for (u, t) in c.tex_coord.iter().enumerate() {
-            if stored(imm::TEX + 4 * u) {
-                d.extend_from_slice(t);
-            }
-        }
-        for (i, g) in c.generic.iter().enumerate() {
-            if stored(imm::GENERIC_BASE + 4 * i) {
-                d.extend_from_slice(g);
-            }
-        }
+        c.push_vertex(d, position, width);
     }
 
     /// After a current attribute whose layout floats end at `end` changed: inside

@@ -176,6 +176,7 @@ fn groups() -> Vec<GroupCase> {
                 c.fog_coord_f(5.0);
                 c.index_f(7.0);
                 c.vertex_attrib_4f(3, 1.0, 2.0, 3.0, 4.0);
+                c.window_pos_2f(3.0, 4.0);
             },
             second: |c| {
                 c.color_4f(0.9, 0.8, 0.7, 0.6);
@@ -185,6 +186,9 @@ fn groups() -> Vec<GroupCase> {
                 c.fog_coord_f(-5.0);
                 c.index_f(2.0);
                 c.vertex_attrib_4f(3, 5.0, 6.0, 7.0, 8.0);
+                c.window_pos_2f(9.0, 10.0);
+                c.color_4f(0.5, 0.5, 0.5, 0.5);
+                c.raster_pos_4f(0.0, 0.0, 2.0, 1.0);
             },
             pnames: &[
                 gl::CURRENT_COLOR,
@@ -193,6 +197,9 @@ fn groups() -> Vec<GroupCase> {
                 gl::CURRENT_TEXTURE_COORDS,
                 gl::CURRENT_FOG_COORD,
                 gl::CURRENT_INDEX,
+                gl::CURRENT_RASTER_POSITION,
+                gl::CURRENT_RASTER_POSITION_VALID,
+                gl::CURRENT_RASTER_COLOR,
             ],
             extra: |c| vec![c.get_vertex_attrib_fv(3, gl::CURRENT_VERTEX_ATTRIB)],
         },
@@ -739,6 +746,53 @@ fn groups() -> Vec<GroupCase> {
                 c.scissor(0, 0, 64, 64);
             },
             pnames: &[gl::SCISSOR_TEST, gl::SCISSOR_BOX],
+            extra: no_extra,
+        },
+        GroupCase {
+            name: "pixel mode",
+            bit: gl::PIXEL_MODE_BIT,
+            first: |c| {
+                c.pixel_transfer_f(gl::RED_SCALE, 2.0);
+                c.pixel_transfer_f(gl::ALPHA_SCALE, 0.5);
+                c.pixel_transfer_f(gl::RED_BIAS, 0.25);
+                c.pixel_transfer_f(gl::DEPTH_SCALE, 3.0);
+                c.pixel_transfer_f(gl::DEPTH_BIAS, -1.0);
+                c.pixel_transfer_f(gl::INDEX_SHIFT, 2.0);
+                c.pixel_transfer_f(gl::MAP_COLOR, 1.0);
+                c.pixel_transfer_f(gl::MAP_STENCIL, 1.0);
+                c.pixel_zoom(2.0, -3.0);
+            },
+            second: |c| {
+                c.pixel_transfer_f(gl::RED_SCALE, 1.0);
+                c.pixel_transfer_f(gl::ALPHA_SCALE, 1.0);
+                c.pixel_transfer_f(gl::RED_BIAS, 0.0);
+                c.pixel_transfer_f(gl::DEPTH_SCALE, 1.0);
+                c.pixel_transfer_f(gl::DEPTH_BIAS, 0.0);
+                c.pixel_transfer_f(gl::INDEX_SHIFT, 0.0);
+                c.pixel_transfer_f(gl::MAP_COLOR, 0.0);
+                c.pixel_transfer_f(gl::MAP_STENCIL, 0.0);
+                c.pixel_zoom(1.0, 1.0);
+            },
+            pnames: &[
+                gl::RED_SCALE,
+                gl::ALPHA_SCALE,
+                gl::RED_BIAS,
+                gl::DEPTH_SCALE,
+                gl::DEPTH_BIAS,
+                gl::INDEX_SHIFT,
+                gl::MAP_COLOR,
+                gl::MAP_STENCIL,
+                gl::ZOOM_X,
+                gl::ZOOM_Y,
+            ],
+            extra: no_extra,
+        },
+        GroupCase {
+            name: "accum buffer",
+            bit: gl::ACCUM_BUFFER_BIT,
+            first: |c| c.clear_accum(0.5, -0.25, 1.0, 0.0),
+            second: |c| c.clear_accum(0.0, 0.0, 0.0, 1.0),
+            pnames: &[gl::ACCUM_CLEAR_VALUE],
             extra: no_extra,
         },
         GroupCase {
@@ -1458,6 +1512,13 @@ fn occlusion_queries_count_the_fragments_that_pass() {
     c.color_4f(1.0, 1.0, 1.0, 0.25);
     assert_eq!(samples(&mut c, |c| quad(c, -1.0, -1.0, 1.0, 1.0, 0.0)), 0);
     c.disable(gl::ALPHA_TEST);
+    // glDrawPixels fragments count: a 5 x 3 image at the raster position.
+    c.window_pos_2f(10.0, 20.0);
+    let img = [255u8; 5 * 3 * 4];
+    let n = samples(&mut c, |c| {
+        c.draw_pixels(5, 3, gl::RGBA, gl::UNSIGNED_BYTE, &img)
+    });
+    assert_eq!(n, 15);
     // Draws outside a query are not counted; glClear is not a draw.
     let q = c.gen_queries(1)[0];
     quad(&mut c, -1.0, -1.0, 1.0, 1.0, 0.0);

@@ -52,7 +52,7 @@ pub struct PixelStore {
     pub unpack: PixelLayout,
     /// `GL_UNPACK_SWAP_BYTES`.
     pub unpack_swap_bytes: bool,
-    /// `GL_UNPACK_LSB_FIRST` (affects bitmaps only, which this API has none of).
+    /// `GL_UNPACK_LSB_FIRST` (bitmaps: `glBitmap`, and `GL_BITMAP` images).
     pub unpack_lsb_first: bool,
     /// `GL_PACK_*`, for `glReadPixels`.
     pub pack: PixelLayout,
@@ -177,7 +177,11 @@ impl Textures {
 
     /// The object bound to `target` on the active unit, for an edit that the group sees
     /// when the guard drops.
-    fn bound_mut<'a>(&'a mut self, target: TexTarget, share: &'a ShareGroup) -> BoundMut<'a> {
+    pub(crate) fn bound_mut<'a>(
+        &'a mut self,
+        target: TexTarget,
+        share: &'a ShareGroup,
+    ) -> BoundMut<'a> {
         let (unit, t) = (self.active, target.index());
         let name = self.units[unit][t];
         let Some(id) = self.bound[unit][t].as_ref().map(|o| o.id) else {
@@ -328,7 +332,7 @@ enum CapSlot {
 }
 
 /// The largest size a level may have for a target.
-fn max_size(target: TexTarget) -> u32 {
+pub(crate) fn max_size(target: TexTarget) -> u32 {
     match target {
         TexTarget::D1 | TexTarget::D2 => MAX_TEXTURE_SIZE,
         TexTarget::D3 => MAX_3D_TEXTURE_SIZE,
@@ -729,7 +733,7 @@ impl Context {
     }
 
     /// The image target of an upload, checked against the call's dimensionality.
-    fn upload_target(dims: u8, target: GLenum) -> GlResult<(TexTarget, usize)> {
+    pub(crate) fn upload_target(dims: u8, target: GLenum) -> GlResult<(TexTarget, usize)> {
         let (t, face) = image_target(target).ok_or(GlError::InvalidEnum)?;
         let ok = match dims {
             1 => t == TexTarget::D1,
@@ -743,7 +747,7 @@ impl Context {
         }
     }
 
-    fn check_level(target: TexTarget, level: GLint) -> GlResult<usize> {
+    pub(crate) fn check_level(target: TexTarget, level: GLint) -> GlResult<usize> {
         let max_level = max_size(target).ilog2() as i32;
         if level < 0 || level > max_level || (target == TexTarget::Rect && level != 0) {
             return Err(GlError::InvalidValue);
@@ -1058,6 +1062,9 @@ impl Context {
                 }
                 gl::TEXTURE_INTENSITY_SIZE => bits(base == Some(B::Intensity)),
                 gl::TEXTURE_DEPTH_SIZE => bits(base == Some(B::Depth)),
+                // No compressed internal format exists.
+                gl::TEXTURE_COMPRESSED => 0,
+                gl::TEXTURE_COMPRESSED_IMAGE_SIZE => return Err(GlError::InvalidOperation),
                 _ => return Err(GlError::InvalidEnum),
             })
         })();
