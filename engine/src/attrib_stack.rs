@@ -13,14 +13,13 @@
 //! - `GL_CURRENT_BIT`: every current attribute (colour, secondary colour, normal, texture
 //!   coordinates of all sets, fog coordinate, generic attributes), `GL_CURRENT_INDEX`, and
 //!   the current raster position with its validity, distance, colours and texture
-//!   coordinates. Not yet: the edge flag (no such state).
+//!   coordinates, and the edge flag.
 //! - `GL_POINT_BIT`: size, smooth and sprite enables, size range, fade threshold,
 //!   attenuation, sprite origin, `GL_COORD_REPLACE` of every unit.
-//! - `GL_LINE_BIT`: width, smooth enable. Not yet: the line stipple and its enable.
-//! - `GL_POLYGON_BIT`: cull enable and face, front face, polygon modes, smooth enable,
-//!   offset factor, units and the three offset enables. Not yet: the stipple enable.
-//! - `GL_POLYGON_STIPPLE_BIT`: accepted, nothing saved yet (the stipple pattern is not on
-//!   main).
+//! - `GL_LINE_BIT`: width, smooth and stipple enables, stipple pattern and repeat.
+//! - `GL_POLYGON_BIT`: cull enable and face, front face, polygon modes, smooth and stipple
+//!   enables, offset factor, units and the three offset enables.
+//! - `GL_POLYGON_STIPPLE_BIT`: the stipple pattern.
 //! - `GL_PIXEL_MODE_BIT`: `glPixelTransfer` state and `glPixelZoom` (the pixel maps are
 //!   not in the group, as in Mesa; there is no read buffer state).
 //! - `GL_ACCUM_BUFFER_BIT`: the accumulation clear value.
@@ -96,6 +95,7 @@ pub const ENABLE_CAPS: &[GLenum] = &[
     gl::FOG,
     gl::LIGHTING,
     gl::LINE_SMOOTH,
+    gl::LINE_STIPPLE,
     gl::MULTISAMPLE,
     gl::NORMALIZE,
     gl::POINT_SMOOTH,
@@ -104,6 +104,7 @@ pub const ENABLE_CAPS: &[GLenum] = &[
     gl::POLYGON_OFFSET_LINE,
     gl::POLYGON_OFFSET_FILL,
     gl::POLYGON_SMOOTH,
+    gl::POLYGON_STIPPLE,
     gl::RESCALE_NORMAL,
     gl::SAMPLE_ALPHA_TO_COVERAGE,
     gl::SCISSOR_TEST,
@@ -140,6 +141,7 @@ enum Saved {
     Multisample(MultisampleGroup),
     List(GLuint),
     PixelMode(Box<(Transfer, [f32; 2])>),
+    PolygonStipple(Box<[u32; 32]>),
     Accum([f32; 4]),
 }
 
@@ -203,19 +205,30 @@ impl PointGroup {
 struct LineGroup {
     width: f32,
     smooth: bool,
+    stipple: bool,
+    repeat: i32,
+    pattern: u16,
 }
 
 impl LineGroup {
     fn save(c: &Context) -> Self {
+        let r = &c.raster;
         Self {
-            width: c.raster.line_width,
-            smooth: c.raster.line_smooth,
+            width: r.line_width,
+            smooth: r.line_smooth,
+            stipple: r.line_stipple,
+            repeat: r.line_stipple_repeat,
+            pattern: r.line_stipple_pattern,
         }
     }
 
     fn restore(self, c: &mut Context) {
-        c.raster.line_width = self.width;
-        c.raster.line_smooth = self.smooth;
+        let r = &mut c.raster;
+        r.line_width = self.width;
+        r.line_smooth = self.smooth;
+        r.line_stipple = self.stipple;
+        r.line_stipple_repeat = self.repeat;
+        r.line_stipple_pattern = self.pattern;
     }
 }
 
@@ -226,6 +239,7 @@ struct PolygonGroup {
     front_face: FrontFace,
     mode: [PolygonMode; 2],
     smooth: bool,
+    stipple: bool,
     offset_factor: f32,
     offset_units: f32,
     offset_enable: [bool; 3],
@@ -240,6 +254,7 @@ impl PolygonGroup {
             front_face: r.front_face,
             mode: r.polygon_mode,
             smooth: r.polygon_smooth,
+            stipple: r.polygon_stipple,
             offset_factor: r.offset_factor,
             offset_units: r.offset_units,
             offset_enable: r.offset_enable,
@@ -253,6 +268,7 @@ impl PolygonGroup {
         r.front_face = self.front_face;
         r.polygon_mode = self.mode;
         r.polygon_smooth = self.smooth;
+        r.polygon_stipple = self.stipple;
         r.offset_factor = self.offset_factor;
         r.offset_units = self.offset_units;
         r.offset_enable = self.offset_enable;
@@ -756,6 +772,10 @@ impl Context {
         if has(gl::LIST_BIT) {
             saved.push(Saved::List(self.lists.base));
         }
+        if has(gl::POLYGON_STIPPLE_BIT) {
+            let pattern = self.raster.polygon_stipple_pattern;
+            saved.push(Saved::PolygonStipple(Box::new(pattern)));
+        }
         if has(gl::PIXEL_MODE_BIT) {
             let p = &self.pixel;
             saved.push(Saved::PixelMode(Box::new((p.transfer.clone(), p.zoom))));
@@ -797,6 +817,7 @@ impl Context {
                 Saved::List(base) => self.lists.base = base,
                 Saved::PixelMode(g) => (self.pixel.transfer, self.pixel.zoom) = *g,
                 Saved::Accum(clear) => self.pixel.accum.clear = clear,
+                Saved::PolygonStipple(p) => self.raster.polygon_stipple_pattern = *p,
             }
         }
     }

@@ -223,6 +223,8 @@ pub struct Arrays {
     pub tex_coord: [ArraySpec; TEX_UNITS],
     /// `glVertexAttribPointer` per generic attribute.
     pub generic: [ArraySpec; GENERIC],
+    /// `glEdgeFlagPointer` (one `GLboolean` byte per vertex).
+    pub edge_flag: ArraySpec,
     /// `glIndexPointer`: colour-index state, never fetched in an RGBA context.
     pub index: ArraySpec,
     /// `glClientActiveTexture` - `GL_TEXTURE0`.
@@ -239,6 +241,10 @@ impl Default for Arrays {
             fog_coord: ArraySpec::new(1),
             tex_coord: std::array::from_fn(|_| ArraySpec::new(4)),
             generic: std::array::from_fn(|_| ArraySpec::new(4)),
+            edge_flag: ArraySpec {
+                ty: AttribType::UnsignedByte,
+                ..ArraySpec::new(1)
+            },
             index: ArraySpec::new(1),
             client_active: 0,
         }
@@ -253,6 +259,7 @@ impl Arrays {
             &mut self.color,
             &mut self.secondary_color,
             &mut self.fog_coord,
+            &mut self.edge_flag,
             &mut self.index,
         ]
         .into_iter()
@@ -281,6 +288,8 @@ pub struct Current {
     pub fog_coord: f32,
     /// `GL_CURRENT_VERTEX_ATTRIB` per generic attribute, initially (0, 0, 0, 1).
     pub generic: [[f32; 4]; GENERIC],
+    /// `GL_EDGE_FLAG`, initially true.
+    pub edge_flag: bool,
 }
 
 impl Current {
@@ -293,16 +302,17 @@ impl Current {
         d.extend_from_slice(&self.color);
         d.extend_from_slice(&self.secondary_color);
         d.push(self.fog_coord);
-        let stored = |at: usize| at < width;
-        for (u, t) in self.tex_coord.iter().enumerate() {
-            if stored(imm::TEX + 4 * u) {
-                d.extend_from_slice(t);
-            }
+        if width > imm::TEX {
+            let sets = ((width - imm::TEX) / 4).min(TEX_UNITS);
+            self.tex_coord[..sets]
+                .iter()
+                .for_each(|t| d.extend_from_slice(t));
         }
-        for (i, g) in self.generic.iter().enumerate() {
-            if stored(imm::GENERIC_BASE + 4 * i) {
-                d.extend_from_slice(g);
-            }
+        if width > imm::GENERIC_BASE {
+            let n = ((width - imm::GENERIC_BASE) / 4).min(GENERIC);
+            self.generic[..n]
+                .iter()
+                .for_each(|g| d.extend_from_slice(g));
         }
     }
 }
@@ -316,6 +326,7 @@ impl Default for Current {
             tex_coord: [[0.0, 0.0, 0.0, 1.0]; TEX_UNITS],
             fog_coord: 0.0,
             generic: [[0.0, 0.0, 0.0, 1.0]; GENERIC],
+            edge_flag: true,
         }
     }
 }
@@ -350,6 +361,8 @@ pub struct ImmediatePrimitive {
     pub(crate) width: usize,
     /// Layout floats `width..imm::STRIDE`, the same for every vertex.
     pub(crate) tail: Vec<f32>,
+    /// Per vertex: the current edge flag when it was emitted.
+    pub(crate) edge_flags: Vec<bool>,
 }
 
 impl ImmediatePrimitive {
@@ -463,6 +476,7 @@ impl Context {
                         data: Vec::new(),
                         width: imm::TEX,
                         tail,
+                        edge_flags: Vec::new(),
                     },
                 })
             }
@@ -511,6 +525,7 @@ impl Context {
             return self.record(GlError::OutOfMemory);
         }
         c.push_vertex(d, position, width);
+        imm.prim.edge_flags.push(c.edge_flag);
     }
 
     /// After a current attribute whose layout floats end at `end` changed: inside
@@ -521,6 +536,19 @@ impl Context {
                 self.record(e);
             }
         }
+    }
+
+    /// `glEdgeFlag` (allowed between `glBegin` and `glEnd`). Compiled into a display list
+    /// inside a primitive, it takes effect before the primitive's draw (the list's arrays
+    /// carry no edge flags), so such a primitive's vertices share the last flag.
+    pub fn edge_flag(&mut self, flag: GLboolean) {
+        crate::lists::compiled_in_begin!(self, move |c| c.edge_flag(flag));
+        self.current.edge_flag = flag;
+    }
+
+    /// `glEdgeFlagv`.
+    pub fn edge_flag_v(&mut self, flag: &[GLboolean; 1]) {
+        self.edge_flag(flag[0]);
     }
 
     /// `glVertex2f`.
@@ -785,6 +813,7 @@ impl Context {
             gl::SECONDARY_COLOR_ARRAY => &mut a.secondary_color,
             gl::FOG_COORD_ARRAY => &mut a.fog_coord,
             gl::TEXTURE_COORD_ARRAY => &mut a.tex_coord[a.client_active],
+            gl::EDGE_FLAG_ARRAY => &mut a.edge_flag,
             gl::INDEX_ARRAY => &mut a.index,
             _ => return None,
         })
@@ -991,6 +1020,21 @@ impl Context {
             &[Float, Double],
             1,
             ty,
+            false,
+            stride,
+            ptr,
+        );
+    }
+
+    /// `glEdgeFlagPointer`: one `GLboolean` byte per vertex, `stride` bytes apart (0: packed).
+    pub fn edge_flag_pointer(&mut self, stride: GLsizei, ptr: Pointer) {
+        use AttribType::*;
+        self.set_pointer(
+            |a| &mut a.edge_flag,
+            &[1],
+            &[UnsignedByte],
+            1,
+            gl::UNSIGNED_BYTE,
             false,
             stride,
             ptr,

@@ -177,6 +177,7 @@ fn groups() -> Vec<GroupCase> {
                 c.index_f(7.0);
                 c.vertex_attrib_4f(3, 1.0, 2.0, 3.0, 4.0);
                 c.window_pos_2f(3.0, 4.0);
+                c.edge_flag(false);
             },
             second: |c| {
                 c.color_4f(0.9, 0.8, 0.7, 0.6);
@@ -189,6 +190,7 @@ fn groups() -> Vec<GroupCase> {
                 c.window_pos_2f(9.0, 10.0);
                 c.color_4f(0.5, 0.5, 0.5, 0.5);
                 c.raster_pos_4f(0.0, 0.0, 2.0, 1.0);
+                c.edge_flag(true);
             },
             pnames: &[
                 gl::CURRENT_COLOR,
@@ -200,6 +202,7 @@ fn groups() -> Vec<GroupCase> {
                 gl::CURRENT_RASTER_POSITION,
                 gl::CURRENT_RASTER_POSITION_VALID,
                 gl::CURRENT_RASTER_COLOR,
+                gl::EDGE_FLAG,
             ],
             extra: |c| vec![c.get_vertex_attrib_fv(3, gl::CURRENT_VERTEX_ATTRIB)],
         },
@@ -251,12 +254,22 @@ fn groups() -> Vec<GroupCase> {
             first: |c| {
                 c.line_width(2.5);
                 c.enable(gl::LINE_SMOOTH);
+                c.enable(gl::LINE_STIPPLE);
+                c.line_stipple(3, 0x0f0f);
             },
             second: |c| {
                 c.line_width(4.0);
                 c.disable(gl::LINE_SMOOTH);
+                c.disable(gl::LINE_STIPPLE);
+                c.line_stipple(1, 0xffff);
             },
-            pnames: &[gl::LINE_WIDTH, gl::LINE_SMOOTH],
+            pnames: &[
+                gl::LINE_WIDTH,
+                gl::LINE_SMOOTH,
+                gl::LINE_STIPPLE,
+                gl::LINE_STIPPLE_REPEAT,
+                gl::LINE_STIPPLE_PATTERN,
+            ],
             extra: no_extra,
         },
         GroupCase {
@@ -269,6 +282,7 @@ fn groups() -> Vec<GroupCase> {
                 c.polygon_mode(gl::FRONT, gl::LINE);
                 c.polygon_mode(gl::BACK, gl::POINT);
                 c.enable(gl::POLYGON_SMOOTH);
+                c.enable(gl::POLYGON_STIPPLE);
                 c.polygon_offset(1.5, 2.5);
                 c.enable(gl::POLYGON_OFFSET_POINT);
                 c.enable(gl::POLYGON_OFFSET_FILL);
@@ -279,6 +293,7 @@ fn groups() -> Vec<GroupCase> {
                 c.front_face(gl::CCW);
                 c.polygon_mode(gl::FRONT_AND_BACK, gl::FILL);
                 c.disable(gl::POLYGON_SMOOTH);
+                c.disable(gl::POLYGON_STIPPLE);
                 c.polygon_offset(-1.0, -2.0);
                 c.disable(gl::POLYGON_OFFSET_POINT);
                 c.enable(gl::POLYGON_OFFSET_LINE);
@@ -290,6 +305,7 @@ fn groups() -> Vec<GroupCase> {
                 gl::FRONT_FACE,
                 gl::POLYGON_MODE,
                 gl::POLYGON_SMOOTH,
+                gl::POLYGON_STIPPLE,
                 gl::POLYGON_OFFSET_FACTOR,
                 gl::POLYGON_OFFSET_UNITS,
                 gl::POLYGON_OFFSET_POINT,
@@ -747,6 +763,21 @@ fn groups() -> Vec<GroupCase> {
             },
             pnames: &[gl::SCISSOR_TEST, gl::SCISSOR_BOX],
             extra: no_extra,
+        },
+        GroupCase {
+            name: "polygon stipple",
+            bit: gl::POLYGON_STIPPLE_BIT,
+            first: |c| {
+                let mask: Vec<u8> = (0..128).map(|i| (i * 7) as u8).collect();
+                c.polygon_stipple(&mask);
+            },
+            second: |c| c.polygon_stipple(&[0xff; 128]),
+            pnames: &[],
+            extra: |c| {
+                let mut out = vec![0u8; 128];
+                c.get_polygon_stipple(&mut out);
+                vec![out.into_iter().map(f32::from).collect()]
+            },
         },
         GroupCase {
             name: "pixel mode",

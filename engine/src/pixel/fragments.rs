@@ -352,6 +352,10 @@ impl Context {
         state.cull = None;
         state.two_side = false;
         state.clip_planes = Vec::new();
+        // Pixel rectangles are not polygons: no polygon mode, offset or stipple.
+        state.polygon_mode = [rs::PolygonMode::Fill; 2];
+        state.polygon_offset = rs::PolygonOffset::default();
+        state.polygon_stipple = None;
         match ops {
             Ops::All => {}
             Ops::Stencil(value) => {
@@ -496,6 +500,7 @@ impl Context {
             vertices: &vertices,
             elements: Elements::Range { first: 0, count: 4 },
             mode: rs::PrimitiveMode::TriangleFan,
+            edge_flags: None,
             outputs: VertexOutputs {
                 position: 0,
                 point_size: None,
