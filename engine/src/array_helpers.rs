@@ -78,7 +78,7 @@ fn advanced(ptr: &Pointer, offset: usize) -> Pointer {
 impl Context {
     /// `glInterleavedArrays`: sets and enables the texture-coordinate (client-active set),
     /// colour, normal and vertex arrays of `format` over one block of data, disables the
-    /// ones it lacks and the index array (as Mesa does; there is no edge-flag array).
+    /// ones it lacks and the edge-flag and index arrays (as Mesa does).
     /// A `stride` of 0 is the format's element size. `GL_INVALID_ENUM` for an unknown
     /// format, `GL_INVALID_VALUE` for a negative stride, `GL_INVALID_OPERATION` when the
     /// pointer kind does not match the `GL_ARRAY_BUFFER` binding; nothing changes then.
@@ -100,6 +100,7 @@ impl Context {
             return self.record(GlError::InvalidOperation);
         }
         let stride = if stride == 0 { l.s as GLsizei } else { stride };
+        self.disable_client_state(gl::EDGE_FLAG_ARRAY);
         self.disable_client_state(gl::INDEX_ARRAY);
         if l.st > 0 {
             self.enable_client_state(gl::TEXTURE_COORD_ARRAY);

@@ -1865,6 +1865,7 @@ fn interleaved_arrays_match_the_same_data_in_separate_arrays() {
             let mut a = attribute_scene();
             // Arrays the format lacks are disabled by the call; the index array too.
             a.enable_client_state(gl::INDEX_ARRAY);
+            a.enable_client_state(gl::EDGE_FLAG_ARRAY);
             a.enable_client_state(gl::NORMAL_ARRAY);
             a.enable_client_state(gl::COLOR_ARRAY);
             a.enable_client_state(gl::TEXTURE_COORD_ARRAY);
@@ -1872,6 +1873,7 @@ fn interleaved_arrays_match_the_same_data_in_separate_arrays() {
             a.interleaved_arrays(format, given, ClientArray::from_bytes(bytes.clone()).into());
             no_error(&mut a);
             assert!(!a.is_enabled(gl::INDEX_ARRAY), "{name}");
+            assert!(!a.is_enabled(gl::EDGE_FLAG_ARRAY), "{name}");
             for (slot, (cap, size, ty, st)) in [
                 (
                     gl::TEXTURE_COORD_ARRAY,
