@@ -47,7 +47,8 @@
 //! - `GL_MULTISAMPLE_BIT`: `GL_MULTISAMPLE`, `GL_SAMPLE_ALPHA_TO_COVERAGE`.
 //! - client `GL_CLIENT_PIXEL_STORE_BIT`: pack and unpack pixel storage.
 //! - client `GL_CLIENT_VERTEX_ARRAY_BIT`: every array's enable, size, type, normalisation,
-//!   stride and pointer (with its buffer), the index array, the client-active texture, and
+//!   stride and pointer (with its buffer), the index and edge-flag arrays, the client-active
+//!   texture, and
 //!   the array and element-array buffer bindings.
 //!
 //! Buffer and texture names restored by a pop that were deleted in between are restored as
@@ -682,6 +683,7 @@ impl VertexArrayGroup {
             &mut a.secondary_color,
             &mut a.fog_coord,
             &mut a.index,
+            &mut a.edge_flag,
         ]
         .into_iter()
         .chain(a.tex_coord.iter_mut())
