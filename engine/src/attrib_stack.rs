@@ -48,8 +48,7 @@
 //! - client `GL_CLIENT_PIXEL_STORE_BIT`: pack and unpack pixel storage.
 //! - client `GL_CLIENT_VERTEX_ARRAY_BIT`: every array's enable, size, type, normalisation,
 //!   stride and pointer (with its buffer), the index and edge-flag arrays, the client-active
-//!   texture, and
-//!   the array and element-array buffer bindings.
+//!   texture, and the array and element-array buffer bindings.
 //!
 //! Buffer and texture names restored by a pop that were deleted in between are restored as
 //! 0 (and arrays that pointed into a deleted buffer as unset), as the deletion would have
