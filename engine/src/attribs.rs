@@ -225,6 +225,8 @@ pub struct Arrays {
     pub generic: [ArraySpec; GENERIC],
     /// `glEdgeFlagPointer` (one `GLboolean` byte per vertex).
     pub edge_flag: ArraySpec,
+    /// `glIndexPointer`: colour-index state, never fetched in an RGBA context.
+    pub index: ArraySpec,
     /// `glClientActiveTexture` - `GL_TEXTURE0`.
     pub client_active: usize,
 }
@@ -243,6 +245,7 @@ impl Default for Arrays {
                 ty: AttribType::UnsignedByte,
                 ..ArraySpec::new(1)
             },
+            index: ArraySpec::new(1),
             client_active: 0,
         }
     }
@@ -257,6 +260,7 @@ impl Arrays {
             &mut self.secondary_color,
             &mut self.fog_coord,
             &mut self.edge_flag,
+            &mut self.index,
         ]
         .into_iter()
         .chain(self.tex_coord.iter_mut())
@@ -819,6 +823,7 @@ impl Context {
             gl::FOG_COORD_ARRAY => &mut a.fog_coord,
             gl::TEXTURE_COORD_ARRAY => &mut a.tex_coord[a.client_active],
             gl::EDGE_FLAG_ARRAY => &mut a.edge_flag,
+            gl::INDEX_ARRAY => &mut a.index,
             _ => return None,
         })
     }
@@ -870,7 +875,7 @@ impl Context {
 
     /// Validates and stores one array's format and pointer.
     #[allow(clippy::too_many_arguments)] // the fields of one array
-    fn set_pointer(
+    pub(crate) fn set_pointer(
         &mut self,
         which: impl FnOnce(&mut Arrays) -> &mut ArraySpec,
         sizes: &[i32],

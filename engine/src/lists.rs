@@ -150,7 +150,7 @@ pub(crate) struct ListState {
     /// nothing carries one pointer for it).
     building: Option<Box<Building>>,
     /// `GL_LIST_BASE`.
-    base: GLuint,
+    pub(crate) base: GLuint,
     /// How deeply `glCallList`s nest now (for `GL_MAX_LIST_NESTING`).
     depth: u32,
     /// How many list executions and `GL_COMPILE_AND_EXECUTE` executions of a compiled call

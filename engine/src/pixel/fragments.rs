@@ -321,8 +321,10 @@ impl Context {
         };
         let result = self.rasterize_rect(rect, ops, compiled.as_deref(), &mut fb);
         self.output.fb = Some(fb);
-        if let Err(m) = result {
-            self.output.last_failure = Some(m);
+        match result {
+            // Pixel-rectangle fragments count for occlusion queries like any others.
+            Ok(fragments) => self.queries.count(fragments),
+            Err(m) => self.output.last_failure = Some(m),
         }
         Ok(())
     }
@@ -333,7 +335,7 @@ impl Context {
         ops: Ops,
         compiled: Option<&tessera_jit::CompiledProgram>,
         fb: &mut Framebuffer,
-    ) -> Result<(), String> {
+    ) -> Result<u64, String> {
         let exe = match compiled {
             Some(_) => self.current_executable(),
             None => self.fixed_raster_pos_executable(),
@@ -512,6 +514,6 @@ impl Context {
             Some(r) => r.draw(fb, &draw),
             None => tessera_raster::draw(fb, &draw, None),
         };
-        result.map(|_| ()).map_err(|e| e.to_string())
+        result.map(|s| s.fragments).map_err(|e| e.to_string())
     }
 }

@@ -30,6 +30,7 @@ use crate::share::{ShareGroup, TextureNames};
 use env::FixedUnit;
 use format::{check_upload, internal_format, unpack, PixelLayout, Pixels};
 use object::{image_target, TexImage, TexTarget, TextureObject, MAX_LEVELS};
+use params::SamplerParams;
 use tessera_glsl::uniform_state::limits::{MAX_COMBINED_TEXTURE_IMAGE_UNITS, MAX_TEXTURE_UNITS};
 
 /// `GL_MAX_TEXTURE_SIZE` (1D and 2D). Texels are stored as f32 RGBA, so one largest image
@@ -109,6 +110,69 @@ impl Textures {
     /// The name bound to `target` on `unit` (0 for the default object).
     pub fn bound_name(&self, unit: usize, target: TexTarget) -> GLuint {
         self.units.get(unit).map_or(0, |u| u[target.index()])
+    }
+
+    /// The names bound on every unit (index by [`TexTarget::index`]), for the attribute
+    /// stack.
+    pub(crate) fn bindings(&self) -> Vec<[GLuint; 5]> {
+        self.units.clone()
+    }
+
+    /// Restores bindings from [`Textures::bindings`] and the active unit, binding each
+    /// name's current object in the group as `glBindTexture` would; a name that no longer
+    /// names a texture of its target binds the default object instead, as deletion does.
+    pub(crate) fn restore_bindings(
+        &mut self,
+        units: Vec<[GLuint; 5]>,
+        active: usize,
+        share: &ShareGroup,
+    ) {
+        let names = share.textures();
+        for ((slot, bound), saved) in self.units.iter_mut().zip(&mut self.bound).zip(units) {
+            for (t, name) in saved.into_iter().enumerate() {
+                let obj = names
+                    .objects
+                    .get(&name)
+                    .filter(|o| name != 0 && o.target == Some(TexTarget::ALL[t]))
+                    .cloned();
+                slot[t] = if obj.is_some() { name } else { 0 };
+                bound[t] = obj;
+            }
+        }
+        self.active = active.min(self.units.len().saturating_sub(1));
+    }
+
+    /// Sets the sampler state of the object bound to `target` on `unit`, as
+    /// `glTexParameter` edits it (the group sees the edit).
+    pub(crate) fn set_bound_params(
+        &mut self,
+        unit: usize,
+        target: TexTarget,
+        params: SamplerParams,
+        share: &ShareGroup,
+    ) {
+        if unit >= self.units.len() {
+            return;
+        }
+        let active = std::mem::replace(&mut self.active, unit);
+        self.bound_mut(target, share).params = params;
+        self.active = active;
+    }
+
+    /// Sets `GL_TEXTURE_PRIORITY` of texture `name` (not 0), bound or not: the group's
+    /// object, and this context's bindings of it, take the edit.
+    pub(crate) fn set_priority(&mut self, name: GLuint, priority: f32, share: &ShareGroup) {
+        let mut names = share.textures();
+        let Some(obj) = names.objects.get_mut(&name).filter(|_| name != 0) else {
+            return;
+        };
+        Arc::make_mut(obj).params.priority = priority;
+        let (id, obj) = (obj.id, obj.clone());
+        for b in self.bound.iter_mut().flatten() {
+            if b.as_ref().is_some_and(|o| o.id == id) {
+                *b = Some(obj.clone());
+            }
+        }
     }
 
     /// The object bound to `target` on the active unit, for an edit that the group sees
