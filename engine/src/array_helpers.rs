@@ -63,6 +63,20 @@ fn layout(format: GLenum) -> Option<Layout> {
     })
 }
 
+/// Where `glInterleavedArrays(format, ..)` points each array: the byte offsets in an
+/// element of the texture coordinates, colour, normal and vertex (`None` for an array the
+/// format lacks); `None` for an unknown format. For bindings that keep the client address
+/// of each array themselves.
+pub fn interleaved_offsets(format: GLenum) -> Option<[Option<usize>; 4]> {
+    let l = layout(format)?;
+    Some([
+        (l.st > 0).then_some(0),
+        (l.sc > 0).then_some(l.pc),
+        l.en.then_some(l.pn),
+        Some(l.pv),
+    ])
+}
+
 /// `pointer + offset`: client bytes from `offset` on (a copy, which GL cannot tell from the
 /// original: client arrays are immutable here), or a larger buffer offset.
 fn advanced(ptr: &Pointer, offset: usize) -> Pointer {

@@ -125,11 +125,14 @@ impl Context {
         let mut b = self.share.buffers();
         let mut names = Vec::with_capacity(n as usize);
         for _ in 0..n {
-            while b.next_name == 0 || b.objects.contains_key(&b.next_name) {
+            while b.next_name == 0
+                || b.objects.contains_key(&b.next_name)
+                || b.reserved.contains(&b.next_name)
+            {
                 b.next_name = b.next_name.wrapping_add(1);
             }
             let name = b.next_name;
-            b.objects.insert(name, Arc::new(BufferObject::new()));
+            b.reserved.insert(name);
             names.push(name);
             b.next_name = b.next_name.wrapping_add(1);
         }
@@ -152,13 +155,14 @@ impl Context {
         // This context's mapped copy stays until it is unmapped (its address is in use).
         if name != 0 && !b.mapped_here.contains(&name) {
             // The group's current object: edits other contexts made become visible here.
-            let obj = self
-                .share
-                .buffers()
+            let mut names = self.share.buffers();
+            names.reserved.remove(&name);
+            let obj = names
                 .objects
                 .entry(name)
                 .or_insert_with(|| Arc::new(BufferObject::new()))
                 .clone();
+            drop(names);
             b.objects.insert(name, obj);
         }
     }
@@ -205,7 +209,12 @@ impl Context {
             return;
         }
         for &name in names {
-            if name == 0 || self.share.buffers().objects.remove(&name).is_none() {
+            let removed = {
+                let mut group = self.share.buffers();
+                let reserved = group.reserved.remove(&name);
+                group.objects.remove(&name).is_some() || reserved
+            };
+            if name == 0 || !removed {
                 continue;
             }
             // Other contexts keep the object while they have it bound.

@@ -42,6 +42,9 @@ pub(crate) struct Shared {
 #[derive(Default)]
 pub(crate) struct BufferNames {
     pub objects: HashMap<GLuint, Arc<BufferObject>>,
+    /// Names `glGenBuffers` returned that no bind has made objects yet (`glIsBuffer` is
+    /// false for them, as GL 2.1 section 2.9 says).
+    pub reserved: std::collections::HashSet<GLuint>,
     /// Where `glGenBuffers` looks for an unused name next (0 is skipped).
     pub next_name: GLuint,
 }

@@ -1,9 +1,11 @@
 //! The caller's colour buffer: its pixel types and layouts, and the conversions between it
 //! and the engine's surface (bottom row first, RGBA8 or RGBA32F).
 //!
-//! Conversions run once per `glFinish`/`glFlush`/release (store) and once per
-//! `OSMesaMakeCurrent` (load), rows in parallel on the rayon pool for large buffers: at
-//! 1920x1080 a store is about 1 ms on one core.
+//! An RGBA `GL_UNSIGNED_BYTE` buffer with `OSMESA_Y_UP` and no extra row length is the
+//! surface's own layout: the rasterizer draws straight into it (`Framebuffer::lend_rgba8`)
+//! and nothing is converted. Other layouts are converted once per `glFinish`/`glFlush`/
+//! release (store) and once per `OSMesaMakeCurrent` (load), rows in parallel on the rayon
+//! pool for large buffers: at 1920x1080 a store is about 1 ms on one core.
 
 use std::ffi::c_void;
 
@@ -85,6 +87,12 @@ pub(crate) struct Layout {
 }
 
 impl Layout {
+    /// Whether the buffer is laid out as the engine's RGBA8 surface (RGBA bytes, bottom row
+    /// first, no padding between rows), so that the rasterizer can draw into it directly.
+    pub(crate) fn is_surface_layout(&self) -> bool {
+        self.format == OSMESA_RGBA && self.ty == PixelType::U8 && self.y_up && self.row_length == self.width
+    }
+
     /// For each channel in memory order, the RGBA channel it holds.
     fn order(&self) -> &'static [usize] {
         match self.format {

@@ -109,6 +109,8 @@ pub struct OsContext {
     group: ShareGroup,
     /// The `gl*Pointer` calls, for the draws and `glGetPointerv`.
     pub(crate) arrays: crate::gl::ClientArrays,
+    /// Per `glPushClientAttrib`, the arrays it saved (`None` without the vertex-array bit).
+    pub(crate) client_stack: Vec<Option<crate::gl::ClientArrays>>,
 }
 
 impl OsContext {
@@ -129,9 +131,21 @@ impl OsContext {
         })
     }
 
-    /// Writes the image into the bound buffer (`glFinish`, `glFlush`, release, destroy).
+    /// Stops drawing into the caller's buffer (it keeps the last image): before the buffer
+    /// may go away, at release, and when its layout stops being the surface's.
+    pub(crate) fn unlend(&mut self) {
+        if let Some(fb) = self.gl.surface_mut() {
+            fb.reclaim_rgba8(0);
+        }
+    }
+
+    /// Writes the image into the bound buffer (`glFinish`, `glFlush`, release, destroy);
+    /// nothing to do when the rasterizer draws into it.
     pub(crate) fn present(&mut self) {
         if let (Some(b), Some(layout), Some(fb)) = (self.bound, self.layout(), self.gl.surface()) {
+            if fb.is_lent(0) {
+                return;
+            }
             // SAFETY: the caller promised `OSMesaMakeCurrent` a buffer of this layout that
             // stays valid while it is bound.
             unsafe { buffer::store(fb, &layout, b.ptr, self.clamp) };
@@ -197,6 +211,7 @@ fn create(a: Attribs, share: *mut OsContext) -> *mut OsContext {
         owner: AtomicU64::new(0),
         depth_values: Vec::new(),
         arrays: Default::default(),
+        client_stack: Vec::new(),
     }))
 }
 
@@ -378,8 +393,14 @@ fn bind(os: &mut OsContext, ptr: *mut c_void, ty: PixelType, width: u32, height:
         height,
     });
     if let (Some(layout), Some(fb)) = (os.layout(), os.gl.surface_mut()) {
-        // SAFETY: the caller's buffer has this layout (the contract of OSMesaMakeCurrent).
-        unsafe { buffer::load(fb, &layout, ptr) };
+        // SAFETY: the caller's buffer has this layout and stays valid while bound (the
+        // contract of OSMesaMakeCurrent); it is reclaimed at release and destruction.
+        let lent = layout.is_surface_layout() && unsafe { fb.lend_rgba8(0, ptr.cast()) };
+        if !lent {
+            fb.reclaim_rgba8(0);
+            // SAFETY: as above.
+            unsafe { buffer::load(fb, &layout, ptr) };
+        }
     }
     true
 }
@@ -392,6 +413,7 @@ fn release(ctx: *mut OsContext) {
     // SAFETY: the thread's current context is live and owned by this thread.
     let os = unsafe { &mut *ctx };
     guard("OSMesaMakeCurrent", (), || os.present());
+    os.unlend();
     os.owner.store(0, Ordering::Release);
     set_current(ptr::null_mut());
 }
@@ -408,10 +430,15 @@ pub extern "C" fn OSMesaGetCurrentContext() -> *mut OsContext {
 /// lengths are ignored with a line on stderr, as Mesa records an error no one can query.
 #[no_mangle]
 pub extern "C" fn OSMesaPixelStore(pname: GLint, value: GLint) {
-    crate::current::with_os("OSMesaPixelStore", |os| match pname {
-        OSMESA_ROW_LENGTH if value >= 0 => os.row_length = value as u32,
-        OSMESA_Y_UP => os.y_up = value != 0,
-        _ => eprintln!("libOSMesa (Tessera): OSMesaPixelStore({pname:#x}, {value}) is invalid"),
+    crate::current::with_os("OSMesaPixelStore", |os| {
+        match pname {
+            OSMESA_ROW_LENGTH if value >= 0 => os.row_length = value as u32,
+            OSMESA_Y_UP => os.y_up = value != 0,
+            _ => eprintln!("libOSMesa (Tessera): OSMesaPixelStore({pname:#x}, {value}) is invalid"),
+        }
+        if !os.layout().is_some_and(|l| l.is_surface_layout()) {
+            os.unlend();
+        }
     })
 }
 

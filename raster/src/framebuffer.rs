@@ -115,8 +115,42 @@ pub fn unorm8(c: f32) -> u8 {
 }
 
 enum ColorBuffer {
-    Rgba8(Vec<[u8; 4]>),
+    Rgba8(Rgba8Store),
     Rgba32f(Vec<[f32; 4]>),
+}
+
+/// The pixels of an RGBA8 colour buffer: owned, or memory an application lends so that the
+/// rasterizer draws straight into it ([`Framebuffer::lend_rgba8`]: an OSMesa buffer whose
+/// layout is the framebuffer's, which then needs no copy at each `glFinish`).
+enum Rgba8Store {
+    Owned(Vec<[u8; 4]>),
+    Lent(std::ptr::NonNull<[u8; 4]>, usize),
+}
+
+// SAFETY: lent memory is used only through the framebuffer that holds it, as owned memory
+// is; the lender guarantees it stays valid and unaliased while lent.
+unsafe impl Send for Rgba8Store {}
+
+impl std::ops::Deref for Rgba8Store {
+    type Target = [[u8; 4]];
+
+    fn deref(&self) -> &[[u8; 4]] {
+        match self {
+            Rgba8Store::Owned(v) => v,
+            // SAFETY: the lender's contract (`Framebuffer::lend_rgba8`).
+            Rgba8Store::Lent(p, n) => unsafe { std::slice::from_raw_parts(p.as_ptr(), *n) },
+        }
+    }
+}
+
+impl std::ops::DerefMut for Rgba8Store {
+    fn deref_mut(&mut self) -> &mut [[u8; 4]] {
+        match self {
+            Rgba8Store::Owned(v) => v,
+            // SAFETY: the lender's contract (`Framebuffer::lend_rgba8`).
+            Rgba8Store::Lent(p, n) => unsafe { std::slice::from_raw_parts_mut(p.as_ptr(), *n) },
+        }
+    }
 }
 
 enum DepthBuffer {
@@ -175,7 +209,7 @@ impl Framebuffer {
             colors: colors
                 .iter()
                 .map(|f| match f {
-                    ColorFormat::Rgba8 => ColorBuffer::Rgba8(vec![[0; 4]; n]),
+                    ColorFormat::Rgba8 => ColorBuffer::Rgba8(Rgba8Store::Owned(vec![[0; 4]; n])),
                     ColorFormat::Rgba32f => ColorBuffer::Rgba32f(vec![[0.0; 4]; n]),
                 })
                 .collect(),
@@ -474,6 +508,41 @@ impl Framebuffer {
             ColorBuffer::Rgba8(px) => ColorPixelsMut::Rgba8(px),
             ColorBuffer::Rgba32f(px) => ColorPixelsMut::Rgba32f(px),
         })
+    }
+
+    /// Makes `pixels` colour buffer `buffer`'s storage, content included: the rasterizer
+    /// then draws into the caller's memory, and what it holds is the buffer's image (as an
+    /// OSMesa buffer is). False, and no change, unless the buffer is RGBA8 and `pixels` is
+    /// non-null.
+    ///
+    /// # Safety
+    /// `pixels` addresses `width * height` writable pixels, laid out as
+    /// [`Framebuffer::color_pixels`] (bottom row first, no padding), that nothing else reads
+    /// or writes until [`Framebuffer::reclaim_rgba8`] or the framebuffer is dropped.
+    pub unsafe fn lend_rgba8(&mut self, buffer: usize, pixels: *mut [u8; 4]) -> bool {
+        let n = self.width as usize * self.height as usize;
+        let (Some(ColorBuffer::Rgba8(store)), Some(p)) =
+            (self.colors.get_mut(buffer), std::ptr::NonNull::new(pixels))
+        else {
+            return false;
+        };
+        *store = Rgba8Store::Lent(p, n);
+        true
+    }
+
+    /// Whether colour buffer `buffer` draws into lent memory.
+    pub fn is_lent(&self, buffer: usize) -> bool {
+        matches!(self.colors.get(buffer), Some(ColorBuffer::Rgba8(Rgba8Store::Lent(..))))
+    }
+
+    /// Copies lent storage back into memory the framebuffer owns (the lender leaves its
+    /// memory with the last image).
+    pub fn reclaim_rgba8(&mut self, buffer: usize) {
+        if let Some(ColorBuffer::Rgba8(store)) = self.colors.get_mut(buffer) {
+            if let Rgba8Store::Lent(..) = store {
+                *store = Rgba8Store::Owned(store.to_vec());
+            }
+        }
     }
 
     /// The whole depth buffer, laid out as [`Framebuffer::color_pixels`].

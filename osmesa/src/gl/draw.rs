@@ -43,7 +43,7 @@ pub(crate) struct ArrayPointer {
 }
 
 /// The pointer calls of a context, by slot.
-#[derive(Debug, Default)]
+#[derive(Clone, Debug, Default)]
 pub(crate) struct ClientArrays {
     slots: Vec<(Slot, ArrayPointer)>,
 }
@@ -315,6 +315,50 @@ fn array_element(os: &mut OsContext, i: GLint) {
     os.gl.array_element(0);
 }
 
+/// `glInterleavedArrays`: the engine sets the arrays up (its table 2.5) and this crate
+/// keeps each array's client address, as for the separate pointer calls.
+fn interleaved_arrays(os: &mut OsContext, format: GLenum, stride: GLsizei, ptr: *const c_void) {
+    let bound = os.gl.get_integerv(e::ARRAY_BUFFER_BINDING).first().copied().unwrap_or(0) != 0;
+    let engine_ptr = if bound {
+        Pointer::Offset(ptr as usize)
+    } else {
+        Pointer::Client(ClientArray::from_bytes(Vec::new()))
+    };
+    let pending = os.gl.get_error();
+    os.gl.interleaved_arrays(format, stride, engine_ptr);
+    let failed = os.gl.get_error();
+    if let Some(err) = pending.or(failed) {
+        os.gl.record_error(err);
+    }
+    let Some(offsets) = tessera_engine::array_helpers::interleaved_offsets(format) else {
+        return;
+    };
+    if failed.is_some() {
+        return;
+    }
+    // The sizes, types and stride the engine chose, read back by slot.
+    let get = |c: &mut Context, pname: GLenum| c.get_integerv(pname).first().copied().unwrap_or(0);
+    let unit = get(&mut os.gl, e::CLIENT_ACTIVE_TEXTURE) as GLenum;
+    let slots = [
+        (Slot::TexCoord(unit.wrapping_sub(e::TEXTURE0) as usize), 0x8088, 0x8089, 0x808A),
+        (Slot::Color, 0x8081, 0x8082, 0x8083),
+        (Slot::Normal, 0, 0x807E, 0x807F),
+        (Slot::Vertex, 0x807A, 0x807B, 0x807C),
+    ];
+    for ((slot, size, ty, stride), offset) in slots.into_iter().zip(offsets) {
+        let Some(offset) = offset else { continue };
+        let p = ArrayPointer {
+            size: if size == 0 { 3 } else { get(&mut os.gl, size) },
+            ty: get(&mut os.gl, ty) as GLenum,
+            normalized: GLboolean::from(slot == Slot::Color || slot == Slot::Normal),
+            stride: get(&mut os.gl, stride),
+            ptr: ptr.cast::<u8>().wrapping_add(offset).cast(),
+            client: !bound,
+        };
+        os.arrays.set(slot, p);
+    }
+}
+
 fn draw_arrays(os: &mut OsContext, mode: GLenum, first: GLint, count: GLsizei) {
     if first >= 0 && count > 0 {
         upload_client_arrays(os, first as usize + count as usize);
@@ -342,10 +386,7 @@ entries! {
     fn glDisableVertexAttribArray(index: GLuint) = gl |c| c.disable_vertex_attrib_array(index);
     fn glGetVertexAttribfv(index: GLuint, pname: GLenum, params: *mut GLfloat) = gl |c| out(params, &c.get_vertex_attrib_fv(index, pname));
     fn glGetVertexAttribiv(index: GLuint, pname: GLenum, params: *mut GLint) = gl |c| out(params, &c.get_vertex_attrib_iv(index, pname));
-    fn glGetVertexAttribdv(index: GLuint, pname: GLenum, params: *mut GLdouble) = gl |c| {
-        let v: Vec<f64> = c.get_vertex_attrib_fv(index, pname).into_iter().map(f64::from).collect();
-        out(params, &v)
-    };
+    fn glGetVertexAttribdv(index: GLuint, pname: GLenum, params: *mut GLdouble) = gl |c| out(params, &c.get_vertex_attrib_dv(index, pname));
     fn glGetVertexAttribPointerv(index: GLuint, pname: GLenum, pointer: *mut *mut c_void) = os |o| {
         // GL_VERTEX_ATTRIB_ARRAY_POINTER.
         if pname != 0x8645 {
@@ -382,19 +423,27 @@ entries! {
             return o.gl.record_error(GlError::InvalidValue);
         }
         let (firsts, counts): (&[GLint], &[GLsizei]) = (slice(first, primcount), slice(count, primcount));
-        for (&f, &n) in firsts.iter().zip(counts) {
-            draw_arrays(o, mode, f, n);
-        }
+        let end = firsts.iter().zip(counts).map(|(&f, &n)| f.max(0) as usize + n.max(0) as usize).max().unwrap_or(0);
+        upload_client_arrays(o, end);
+        o.gl.multi_draw_arrays(mode, firsts, counts)
     };
     fn glMultiDrawElements(mode: GLenum, count: *const GLsizei, type_: GLenum, indices: *const *const c_void, primcount: GLsizei) = os |o| {
         if primcount < 0 {
             return o.gl.record_error(GlError::InvalidValue);
         }
         let (counts, lists): (&[GLsizei], &[*const c_void]) = (slice(count, primcount), slice(indices, primcount));
-        for (&n, &ptr) in counts.iter().zip(lists) {
-            draw_elements(o, mode, None, n, type_, ptr);
+        let pointers: Vec<Pointer> = counts.iter().zip(lists).map(|(&n, &p)| index_pointer(&mut o.gl, n, type_, p)).collect();
+        let mut vertices = 0;
+        for (p, &n) in pointers.iter().zip(counts) {
+            let mut idx = Vec::new();
+            if o.gl.read_indices(n, type_, p, &mut idx).is_ok() {
+                vertices = vertices.max(idx.iter().max().map_or(0, |&m| m as usize + 1));
+            }
         }
+        upload_client_arrays(o, vertices);
+        o.gl.multi_draw_elements(mode, counts, type_, &pointers)
     };
+    fn glInterleavedArrays(format: GLenum, stride: GLsizei, pointer: *const c_void) = os |o| interleaved_arrays(o, format, stride, pointer);
 
     fn glClear(mask: GLbitfield) = gl |c| c.clear(mask);
     fn glFinish() = os |o| { o.gl.finish(); o.present() };

@@ -26,6 +26,7 @@ macro_rules! entries {
     };
 }
 
+mod core;
 mod draw;
 mod lists;
 mod objects;
@@ -35,6 +36,7 @@ mod state;
 mod texture;
 mod vertex;
 
+pub use core::*;
 pub use draw::*;
 pub use lists::*;
 pub use objects::*;

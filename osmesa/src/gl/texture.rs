@@ -107,7 +107,7 @@ entries! {
     fn glGetTexParameterfv(target: GLenum, pname: GLenum, params: *mut GLfloat) = gl |c| out(params, &c.get_tex_parameter_fv(target, pname));
     fn glGetTexParameteriv(target: GLenum, pname: GLenum, params: *mut GLint) = gl |c| out(params, &c.get_tex_parameter_iv(target, pname));
     fn glGetTexLevelParameteriv(target: GLenum, level: GLint, pname: GLenum, params: *mut GLint) = gl |c| if let Some(v) = c.get_tex_level_parameter_iv(target, level, pname) { out(params, &[v]) };
-    fn glGetTexLevelParameterfv(target: GLenum, level: GLint, pname: GLenum, params: *mut GLfloat) = gl |c| if let Some(v) = c.get_tex_level_parameter_iv(target, level, pname) { out(params, &[v as GLfloat]) };
+    fn glGetTexLevelParameterfv(target: GLenum, level: GLint, pname: GLenum, params: *mut GLfloat) = gl |c| if let Some(v) = c.get_tex_level_parameter_fv(target, level, pname) { out(params, &[v]) };
     fn glTexEnvf(target: GLenum, pname: GLenum, param: GLfloat) = gl |c| c.tex_env_f(target, pname, param);
     fn glTexEnvi(target: GLenum, pname: GLenum, param: GLint) = gl |c| c.tex_env_i(target, pname, param);
     fn glTexEnvfv(target: GLenum, pname: GLenum, params: *const GLfloat) = gl |c| c.tex_env_fv(target, pname, slice(params, tex_count(pname)));
