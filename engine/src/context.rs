@@ -9,6 +9,7 @@
 use crate::attribs::{Arrays, Current, Immediate, ImmediatePrimitive};
 use crate::buffer::Buffers;
 use crate::error::GlError;
+use crate::fbo::Fbos;
 use crate::fixed::FixedCache;
 use crate::fixed_state::fog::Fog;
 use crate::fixed_state::lighting::Lighting;
@@ -46,6 +47,7 @@ pub struct Context {
     pub(crate) gens: Generations,
     pub(crate) fixed: FixedCache,
     pub(crate) output: Output,
+    pub(crate) fbo: Fbos,
 }
 
 impl Default for Context {
@@ -78,6 +80,7 @@ impl Context {
             gens: Generations::default(),
             fixed: FixedCache::default(),
             output: Output::default(),
+            fbo: Fbos::default(),
         }
     }
 

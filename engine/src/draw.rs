@@ -278,6 +278,8 @@ impl Context {
                  fixed-function stage failed to build",
             )
         })?;
+        self.check_draw_framebuffer()
+            .map_err(|e| Failure::gl(e, "the draw framebuffer is incomplete"))?;
         let empty = match source {
             Source::Arrays { count, .. } => count == 0 || !self.arrays_emit_vertices(),
             Source::Elements => {
@@ -285,16 +287,19 @@ impl Context {
             }
             Source::Immediate(p) => p.vertex_count() == 0,
         };
-        if empty || self.output.fb.is_none() {
+        if empty || !self.has_draw_target() {
             return Ok(());
         }
         let compiled = self.compile_current()?;
-        let mut scratch = std::mem::take(&mut self.output.scratch);
-        let Some(mut fb) = self.output.fb.take() else {
+        let target = self
+            .take_draw_target()
+            .map_err(|e| Failure::gl(e, "the draw framebuffer is incomplete"))?;
+        let Some(mut target) = target else {
             return Ok(());
         };
-        let r = self.rasterize(mode, source, &compiled, &mut scratch, &mut fb);
-        self.output.fb = Some(fb);
+        let mut scratch = std::mem::take(&mut self.output.scratch);
+        let r = self.rasterize(mode, source, &compiled, &mut scratch, &mut target.fb);
+        self.put_draw_target(target);
         self.output.scratch = scratch;
         let stats = r?;
         if let Some(exe) = self.current_executable_mut() {
@@ -651,8 +656,14 @@ impl Context {
                 eq_alpha: blend_equation(r.blend_equation[1]),
                 color: r.blend_color,
             }),
-            color_mask: r.color_mask,
-            draw_buffers: 1,
+            // Colour buffers without alpha keep alpha 1 (`crate::fbo`).
+            color_mask: [
+                r.color_mask[0],
+                r.color_mask[1],
+                r.color_mask[2],
+                r.color_mask[3] && self.fbo.alpha_writes,
+            ],
+            draw_buffers: self.fbo.draw_mask,
         }
     }
 }

@@ -23,6 +23,9 @@ pub enum GlError {
     StackUnderflow = gl::STACK_UNDERFLOW,
     /// `GL_OUT_OF_MEMORY`: an allocation failed; the state is unchanged.
     OutOfMemory = gl::OUT_OF_MEMORY,
+    /// `GL_INVALID_FRAMEBUFFER_OPERATION` (`ARB_framebuffer_object`): a draw, clear, read
+    /// or blit with an incomplete framebuffer bound.
+    InvalidFramebufferOperation = gl::INVALID_FRAMEBUFFER_OPERATION,
 }
 
 impl GlError {
@@ -40,6 +43,7 @@ impl GlError {
             GlError::StackOverflow => "GL_STACK_OVERFLOW",
             GlError::StackUnderflow => "GL_STACK_UNDERFLOW",
             GlError::OutOfMemory => "GL_OUT_OF_MEMORY",
+            GlError::InvalidFramebufferOperation => "GL_INVALID_FRAMEBUFFER_OPERATION",
         }
     }
 }

@@ -34,15 +34,23 @@ impl Context {
         if mask & !known != 0 {
             return self.record(GlError::InvalidValue);
         }
-        let r = &self.raster;
-        let Some(fb) = self.output.fb.as_mut() else {
-            return;
+        // The draw framebuffer (`crate::fbo`): every draw buffer is cleared.
+        let mut target = match self.take_draw_target() {
+            Ok(Some(t)) => t,
+            Ok(None) => return,
+            Err(e) => return self.record(e),
         };
+        let r = &self.raster;
+        let fb = &mut target.fb;
         let scissor = r
             .scissor_test
             .then(|| Rect::new(r.scissor[0], r.scissor[1], r.scissor[2], r.scissor[3]));
         if mask & gl::COLOR_BUFFER_BIT != 0 {
-            fb.clear_color(0, r.clear_color, r.color_mask, scissor);
+            for buf in (0..fb.color_buffer_count()).filter(|b| target.mask & (1 << b) != 0) {
+                let mut m = r.color_mask;
+                m[3] &= target.alpha[buf];
+                fb.clear_color(buf, r.clear_color, m, scissor);
+            }
         }
         if mask & gl::DEPTH_BUFFER_BIT != 0 && r.depth_mask {
             fb.clear_depth(r.clear_depth, scissor);
@@ -50,6 +58,7 @@ impl Context {
         if mask & gl::STENCIL_BUFFER_BIT != 0 {
             fb.clear_stencil(r.clear_stencil, r.stencil[0].write_mask, scissor);
         }
+        self.put_draw_target(target);
     }
 
     /// `glFinish`. Draws complete before they return, so there is nothing to wait for.
@@ -128,7 +137,10 @@ impl Context {
         format: GLenum,
         ty: GLenum,
     ) -> Vec<u8> {
-        match self.try_read_pixels(x, y, width, height, format, ty) {
+        let read = self
+            .prepare_read()
+            .and_then(|()| self.try_read_pixels(x, y, width, height, format, ty));
+        match read {
             Ok(v) => v,
             Err(e) => {
                 self.record(e);
@@ -161,12 +173,17 @@ impl Context {
             (gl::STENCIL_INDEX, gl::UNSIGNED_BYTE) => (1, false),
             _ => return Err(GlError::InvalidEnum),
         };
-        let fb = self.output.fb.as_ref().ok_or(GlError::InvalidOperation)?;
+        // The read framebuffer and its read buffer (`crate::fbo`).
+        let (fb, buffer) = self.read_framebuffer()?;
         if format == gl::DEPTH_COMPONENT && fb.depth_format().is_none()
             || format == gl::STENCIL_INDEX && !fb.has_stencil()
         {
             return Err(GlError::InvalidOperation);
         }
+        let color = match format {
+            gl::RGBA | gl::RGB => buffer.ok_or(GlError::InvalidOperation)?,
+            _ => 0,
+        };
         let (w, h) = (width as usize, height as usize);
         let pixel = channels * if float { 4 } else { 1 };
         let align = self.pixel_store.pack.alignment.clamp(1, 8) as usize;
@@ -195,13 +212,13 @@ impl Context {
                 .collect(),
             (gl::STENCIL_INDEX, _) => fb.read_stencil(rect).unwrap_or_default(),
             (_, true) => fb
-                .read_rgba_f32(0, rect)
+                .read_rgba_f32(color, rect)
                 .unwrap_or_default()
                 .chunks_exact(4)
                 .flat_map(|c| c[..channels].iter().flat_map(|v| v.to_ne_bytes()))
                 .collect(),
             (_, false) => fb
-                .read_rgba8(0, rect)
+                .read_rgba8(color, rect)
                 .unwrap_or_default()
                 .chunks_exact(4)
                 .flat_map(|c| c[..channels].to_vec())

@@ -92,6 +92,7 @@ pub mod context;
 mod derived;
 pub mod draw;
 pub mod error;
+pub mod fbo;
 pub mod fetch;
 pub mod fixed;
 pub mod fixed_state;

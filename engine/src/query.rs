@@ -72,6 +72,9 @@ fn one(v: impl Into<i64>) -> Value {
 impl Context {
     fn query(&mut self, pname: GLenum) -> Result<Value, GlError> {
         use Value::*;
+        if let Some(v) = self.framebuffer_integer(pname) {
+            return Ok(Ints(v));
+        }
         let r = &self.raster;
         let e = |v: GLenum| one(v);
         Ok(match pname {

@@ -44,6 +44,15 @@ pub enum DepthPixels<'a> {
     F32(&'a [f32]),
 }
 
+/// The depth buffer's values for writing ([`Framebuffer::depth_pixels_mut`]).
+#[derive(Debug)]
+pub enum DepthPixelsMut<'a> {
+    /// [`DepthFormat::D24`]: the 24-bit value in the low bits.
+    D24(&'a mut [u32]),
+    /// [`DepthFormat::F32`].
+    F32(&'a mut [f32]),
+}
+
 /// Storage format of the depth buffer.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum DepthFormat {
@@ -487,6 +496,20 @@ impl Framebuffer {
     /// The whole stencil buffer, laid out as [`Framebuffer::color_pixels`].
     pub fn stencil_pixels(&self) -> Option<&[u8]> {
         self.stencil.as_deref()
+    }
+
+    /// The whole depth buffer for writing (a blit or a copy into a render target), laid out
+    /// as [`Framebuffer::color_pixels`].
+    pub fn depth_pixels_mut(&mut self) -> Option<DepthPixelsMut<'_>> {
+        Some(match self.depth.as_mut()? {
+            DepthBuffer::D24(d) => DepthPixelsMut::D24(d),
+            DepthBuffer::F32(d) => DepthPixelsMut::F32(d),
+        })
+    }
+
+    /// The whole stencil buffer for writing, laid out as [`Framebuffer::color_pixels`].
+    pub fn stencil_pixels_mut(&mut self) -> Option<&mut [u8]> {
+        self.stencil.as_deref_mut()
     }
 
     pub(crate) fn targets(&mut self) -> Targets {

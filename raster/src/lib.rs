@@ -66,7 +66,7 @@ pub use draw::{
     VertexKernel, VertexOutputs,
 };
 pub use framebuffer::{
-    ColorFormat, ColorPixels, ColorPixelsMut, DepthFormat, DepthPixels, Framebuffer,
+    ColorFormat, ColorPixels, ColorPixelsMut, DepthFormat, DepthPixels, DepthPixelsMut, Framebuffer,
     FramebufferError,
 };
 pub use pipeline_state::RasterState;

@@ -95,6 +95,16 @@ impl Textures {
         &self.defaults[target.index()]
     }
 
+    /// The texture object named `name` (not the defaults of name 0).
+    pub(crate) fn object(&self, name: GLuint) -> Option<&TextureObject> {
+        self.objects.get(&name)
+    }
+
+    /// [`Textures::object`] for writing.
+    pub(crate) fn object_mut(&mut self, name: GLuint) -> Option<&mut TextureObject> {
+        self.objects.get_mut(&name)
+    }
+
     /// The name bound to `target` on `unit` (0 for the default object).
     pub fn bound_name(&self, unit: usize, target: TexTarget) -> GLuint {
         self.units.get(unit).map_or(0, |u| u[target.index()])
@@ -254,6 +264,9 @@ impl Context {
     pub fn delete_textures(&mut self, names: &[GLuint]) {
         if !self.check_outside_begin_end() {
             return;
+        }
+        for &name in names {
+            self.detach_texture(name);
         }
         let t = &mut self.textures;
         for &name in names {
@@ -479,6 +492,7 @@ impl Context {
         if !self.check_outside_begin_end() {
             return;
         }
+        self.resolve_rendered_textures();
         if let Err(e) = self.try_tex_image(up, internal, border) {
             self.record(e);
         }
@@ -574,6 +588,7 @@ impl Context {
         if !self.check_outside_begin_end() {
             return;
         }
+        self.resolve_rendered_textures();
         if let Err(e) = self.try_tex_sub_image(up, offset) {
             self.record(e);
         }
@@ -637,6 +652,7 @@ impl Context {
         let Some(t) = TexTarget::from_gl(target).filter(|&t| t != TexTarget::Rect) else {
             return self.record(GlError::InvalidEnum);
         };
+        self.resolve_rendered_textures();
         let obj = self.textures.bound_mut(t);
         if t == TexTarget::Cube {
             let base = usize::try_from(obj.params.base_level).unwrap_or(MAX_LEVELS);

@@ -134,6 +134,9 @@ pub struct TextureObject {
     /// The complete levels converted for the JIT's sampler, built at the first draw that
     /// samples them and dropped by every change of an image.
     sampled: OnceLock<Option<Sampled>>,
+    /// Counts the changes of the images, so that a framebuffer object holding a copy of one
+    /// (`crate::fbo`) knows when its copy is stale.
+    pub(crate) generation: u64,
 }
 
 /// Levels `base..=last` of a complete texture in the sampler's storage (level 0 of
@@ -152,6 +155,7 @@ impl TextureObject {
             params: SamplerParams::new(false),
             faces: Vec::new(),
             sampled: OnceLock::new(),
+            generation: 0,
         };
         if let Some(target) = target {
             t.bind_target(target);
@@ -163,6 +167,7 @@ impl TextureObject {
     pub(crate) fn bind_target(&mut self, target: TexTarget) {
         self.target = Some(target);
         self.sampled = OnceLock::new();
+        self.generation = self.generation.wrapping_add(1);
         self.params = SamplerParams::new(target == TexTarget::Rect);
         self.faces = (0..target.faces())
             .map(|_| vec![None; MAX_LEVELS])
@@ -176,11 +181,13 @@ impl TextureObject {
 
     pub(crate) fn image_mut(&mut self, face: usize, level: usize) -> Option<&mut TexImage> {
         self.sampled = OnceLock::new();
+        self.generation = self.generation.wrapping_add(1);
         self.faces.get_mut(face)?.get_mut(level)?.as_mut()
     }
 
     pub(crate) fn set_image(&mut self, face: usize, level: usize, image: TexImage) {
         self.sampled = OnceLock::new();
+        self.generation = self.generation.wrapping_add(1);
         if let Some(slot) = self.faces.get_mut(face).and_then(|f| f.get_mut(level)) {
             *slot = Some(image);
         }
