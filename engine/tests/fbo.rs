@@ -814,3 +814,100 @@ fn errors_each_call_names() {
     assert_eq!(rgba8(&mut ctx, 0, 0, 1, 1)[0], [0, 0, 0, 0]);
     no_error(&mut ctx);
 }
+
+/// The blit cases of `tests/fbo/blit_cases.h`: source and destination rectangles, linear.
+fn blit_cases() -> Vec<([i32; 4], [i32; 4], bool)> {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fbo/blit_cases.h");
+    let text = std::fs::read_to_string(path).expect("blit_cases.h");
+    text.lines()
+        .filter(|l| l.starts_with('{'))
+        .map(|l| {
+            let v: Vec<i32> = l
+                .trim_matches(|c| "{},".contains(c))
+                .split(',')
+                .map(|n| n.trim().parse().expect("a number"))
+                .collect();
+            ([v[0], v[1], v[2], v[3]], [v[4], v[5], v[6], v[7]], v[8] != 0)
+        })
+        .collect()
+}
+
+/// llvmpipe's results of the cases (`tests/fbo/llvmpipe_blit.c` built with `cc` against
+/// the system's libOSMesa), or `None` where the compiler or the library is missing.
+fn llvmpipe_blits() -> Option<Vec<Vec<u8>>> {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fbo");
+    let exe = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("llvmpipe_blit");
+    let built = std::process::Command::new("cc")
+        .args(["-O1", "-I", dir, &format!("{dir}/llvmpipe_blit.c"), "-o"])
+        .arg(&exe)
+        .arg("-lOSMesa")
+        .status()
+        .is_ok_and(|s| s.success());
+    if !built {
+        eprintln!("skipped: cannot build tests/fbo/llvmpipe_blit.c against libOSMesa");
+        return None;
+    }
+    let out = std::process::Command::new(&exe).output().ok()?;
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8(out.stdout).ok()?;
+    Some(
+        text.lines()
+            .map(|l| {
+                (0..l.len() / 2)
+                    .map(|i| u8::from_str_radix(&l[2 * i..2 * i + 2], 16).expect("hex"))
+                    .collect()
+            })
+            .collect(),
+    )
+}
+
+#[test]
+fn scaled_mirrored_and_linear_blits_match_llvmpipe() {
+    let Some(reference) = llvmpipe_blits() else {
+        return;
+    };
+    let cases = blit_cases();
+    assert_eq!(reference.len(), cases.len());
+    let mut ctx = Context::with_framebuffer(16, 16, true);
+    let (_, dst) = blit_pair(&mut ctx);
+    for ((src, d, linear), want) in cases.iter().zip(&reference) {
+        ctx.clear(gl::COLOR_BUFFER_BIT);
+        let filter = if *linear { gl::LINEAR } else { gl::NEAREST };
+        ctx.blit_framebuffer(src[0], src[1], src[2], src[3], d[0], d[1], d[2], d[3], gl::COLOR_BUFFER_BIT, filter);
+        no_error(&mut ctx);
+        let got: Vec<u8> = read_dst(&mut ctx, dst).concat();
+        let diffs: Vec<i32> = got.iter().zip(want).map(|(&a, &b)| (i32::from(a) - i32::from(b)).abs()).collect();
+        let worst = diffs.iter().copied().max().unwrap_or(0);
+        let off = diffs.iter().filter(|&&d| d > 0).count();
+        eprintln!("blit {src:?} -> {d:?} linear {linear}: largest difference {worst}, {off} bytes differ");
+        // NEAREST copies bytes: exact, except where a pixel centre maps exactly onto a
+        // source pixel edge (s = src0 + (x + 0.5 - dst0) * scale is an integer): there
+        // llvmpipe's interpolated float coordinate falls just below the edge and it takes
+        // the pixel before, where GL's rule (pixel i covers [i, i + 1)) takes the one after.
+        // LINEAR: llvmpipe filters 8-bit texels with 8-bit fixed-point weights where we use
+        // f64, so interpolated bytes may differ by 1.
+        let tolerance = i32::from(*linear);
+        let on_edge = |a0: i32, a1: i32, b0: i32, b1: i32, p: usize| {
+            let s = f64::from(a0) + (p as f64 + 0.5 - f64::from(b0)) * f64::from(a1 - a0) / f64::from(b1 - b0);
+            s.fract() == 0.0
+        };
+        let mut ties = 0;
+        for (i, &dv) in diffs.iter().enumerate() {
+            let (x, y) = (i / 4 % 16, i / 64);
+            if !linear && dv > 0 && (on_edge(src[0], src[2], d[0], d[2], x) || on_edge(src[1], src[3], d[1], d[3], y)) {
+                ties += 1;
+                continue;
+            }
+            assert!(
+                dv <= tolerance,
+                "blit {src:?} -> {d:?}: pixel ({x}, {y}) channel {}: {} vs llvmpipe {}",
+                i % 4,
+                got[i],
+                want[i]
+            );
+        }
+        if ties > 0 {
+            eprintln!("  {ties} bytes differ at pixel-edge ties");
+        }
+    }
+}
