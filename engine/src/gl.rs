@@ -660,3 +660,4 @@ pub const SAMPLE_BUFFERS: GLenum = 0x80A8;
 pub const SAMPLES: GLenum = 0x80A9;
 pub const DEPTH: GLenum = 0x1801;
 pub const STENCIL: GLenum = 0x1802;
+pub const UNSIGNED_INT_24_8: GLenum = 0x84FA;

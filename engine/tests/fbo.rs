@@ -911,3 +911,56 @@ fn scaled_mirrored_and_linear_blits_match_llvmpipe() {
         }
     }
 }
+
+#[test]
+fn packed_depth_stencil_texture_as_a_shadow_map() {
+    // As MuJoCo makes its shadow map: a GL_DEPTH24_STENCIL8 texture allocated without data,
+    // the depth attachment of a framebuffer with no colour buffers, then sampled with
+    // depth comparison.
+    let opts = ContextOptions {
+        color: ColorFormat::Rgba32f,
+        ..ContextOptions::new(16, 16)
+    };
+    let mut ctx = Context::with_options(opts).unwrap();
+    let tex = ctx.gen_textures(1)[0];
+    ctx.bind_texture(gl::TEXTURE_2D, tex);
+    let (internal, format) = (gl::DEPTH24_STENCIL8 as i32, gl::DEPTH_STENCIL);
+    ctx.tex_image_2d(gl::TEXTURE_2D, 0, internal, 16, 16, 0, format, gl::UNSIGNED_INT_24_8, Pixels::None);
+    no_error(&mut ctx);
+    ctx.tex_parameter_i(gl::TEXTURE_2D, gl::TEXTURE_MIN_FILTER, gl::NEAREST as i32);
+    ctx.tex_parameter_i(gl::TEXTURE_2D, gl::TEXTURE_COMPARE_MODE, gl::COMPARE_R_TO_TEXTURE as i32);
+    ctx.tex_parameter_i(gl::TEXTURE_2D, gl::TEXTURE_COMPARE_FUNC, gl::LEQUAL as i32);
+    let fb = ctx.gen_framebuffers(1)[0];
+    ctx.bind_framebuffer(gl::FRAMEBUFFER, fb);
+    ctx.framebuffer_texture_2d(gl::FRAMEBUFFER, gl::DEPTH_ATTACHMENT, gl::TEXTURE_2D, tex, 0);
+    ctx.draw_buffer(gl::NONE);
+    ctx.read_buffer(gl::NONE);
+    assert_eq!(ctx.check_framebuffer_status(gl::FRAMEBUFFER), gl::FRAMEBUFFER_COMPLETE);
+    ctx.clear(gl::DEPTH_BUFFER_BIT);
+    ctx.enable(gl::DEPTH_TEST);
+    quad(&mut ctx, -1.0, -1.0, 0.0, 1.0, 0.5); // window depth 0.75
+    quad(&mut ctx, 0.0, -1.0, 1.0, 1.0, -0.5); // 0.25
+    ctx.disable(gl::DEPTH_TEST);
+    ctx.bind_framebuffer(gl::FRAMEBUFFER, 0);
+    let p = program(
+        &mut ctx,
+        Some("varying vec2 uv; void main() { uv = gl_MultiTexCoord0.xy; gl_Position = gl_Vertex; }"),
+        Some(
+            "uniform sampler2DShadow d; varying vec2 uv;
+             void main() { gl_FragColor = shadow2D(d, vec3(uv, 0.5)); }",
+        ),
+    );
+    ctx.use_program(p);
+    quad(&mut ctx, -1.0, -1.0, 1.0, 1.0, 0.0);
+    no_error(&mut ctx);
+    let r = |ctx: &mut Context, x: i32| {
+        let b = ctx.read_pixels(x, 8, 1, 1, gl::RGBA, gl::FLOAT);
+        f32::from_ne_bytes([b[0], b[1], b[2], b[3]])
+    };
+    // Exact: 0.5 <= 0.75 passes (1), 0.5 <= 0.25 fails (0), with NEAREST filtering.
+    assert_eq!(r(&mut ctx, 3), 1.0);
+    assert_eq!(r(&mut ctx, 12), 0.0);
+    // Data in the packed type has no slice form here.
+    ctx.tex_image_2d(gl::TEXTURE_2D, 0, internal, 1, 1, 0, format, gl::UNSIGNED_INT_24_8, Pixels::U8(&[0; 4]));
+    assert_eq!(ctx.get_error(), Some(GlError::InvalidEnum));
+}

@@ -175,6 +175,9 @@ pub fn internal_format(internal: i32) -> Option<(BaseFormat, Storage)> {
         | gl::DEPTH_COMPONENT16
         | gl::DEPTH_COMPONENT24
         | gl::DEPTH_COMPONENT32 => (Depth, Storage::Depth),
+        // EXT_packed_depth_stencil: the depth is kept, the stencil is not (see
+        // `check_upload`), so such a texture is a depth attachment, not a stencil one.
+        gl::DEPTH_STENCIL | gl::DEPTH24_STENCIL8 => (Depth, Storage::Depth),
         _ => return None,
     })
 }
@@ -289,6 +292,7 @@ impl PixelLayout {
 pub fn format_components(format: GLenum) -> Option<usize> {
     Some(match format {
         gl::RED | gl::GREEN | gl::BLUE | gl::ALPHA | gl::LUMINANCE | gl::DEPTH_COMPONENT => 1,
+        gl::DEPTH_STENCIL => 1,
         gl::LUMINANCE_ALPHA => 2,
         gl::RGB | gl::BGR => 3,
         gl::RGBA | gl::BGRA => 4,
@@ -351,6 +355,15 @@ pub fn check_upload(
     pixels: &Pixels,
 ) -> Result<(), GlError> {
     format_components(format).ok_or(GlError::InvalidEnum)?;
+    if format == gl::DEPTH_STENCIL {
+        // Allocation only (a render target for a shadow map): `GL_UNSIGNED_INT_24_8` has no
+        // slice form here, so data is `GL_INVALID_ENUM` as the other such types are.
+        return match (ty, pixels, base) {
+            (gl::UNSIGNED_INT_24_8, Pixels::None, BaseFormat::Depth) => Ok(()),
+            (gl::UNSIGNED_INT_24_8, Pixels::None, _) => Err(GlError::InvalidOperation),
+            _ => Err(GlError::InvalidEnum),
+        };
+    }
     match ty {
         gl::UNSIGNED_BYTE | gl::FLOAT => {}
         gl::BYTE | gl::SHORT | gl::UNSIGNED_SHORT | gl::INT | gl::UNSIGNED_INT => {
