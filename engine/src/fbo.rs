@@ -478,6 +478,12 @@ fn stored_color(base: BaseFormat, storage: Storage, v: [f32; 4]) -> [f32; 4] {
     }
 }
 
+/// Whether a depth texture image is `GL_DEPTH_STENCIL` (its texels keep the stencil index
+/// in A).
+fn packed_depth_stencil(img: &TexImage) -> bool {
+    matches!(img.internal_format, gl::DEPTH_STENCIL | gl::DEPTH24_STENCIL8)
+}
+
 /// The largest level of a texture target.
 fn max_level(target: TexTarget) -> usize {
     let size = match target {
@@ -1036,7 +1042,7 @@ impl Context {
                 let kind = match img.base {
                     BaseFormat::Depth => Kind::Depth {
                         format: DepthFormat::D24,
-                        stencil: false,
+                        stencil: packed_depth_stencil(img),
                     },
                     base => Kind::Color {
                         base,
@@ -1391,9 +1397,54 @@ impl Context {
                 }
             }
             gl::DOUBLEBUFFER | gl::STEREO => 0,
+            gl::RED_BITS..=gl::STENCIL_BITS => {
+                let bits = self.draw_framebuffer_bits();
+                i64::from(bits[(pname - gl::RED_BITS) as usize])
+            }
             _ => return None,
         };
         Some(vec![v])
+    }
+
+    /// `GL_RED_BITS` .. `GL_STENCIL_BITS` of the draw framebuffer: of draw buffer 0 (or
+    /// the first colour attachment) and the depth and stencil attachments.
+    fn draw_framebuffer_bits(&self) -> [GLint; 6] {
+        let f = &self.fbo;
+        let color = |k: Option<Kind>| k.map_or([0; 4], |k| {
+            let b = k.bits();
+            [b[0], b[1], b[2], b[3]]
+        });
+        let (c, d, s) = match f.framebuffers.get(&f.draw) {
+            Some(Some(o)) if f.draw != 0 => {
+                let info = |p: usize| o.attachments[p].and_then(|a| self.image_info(&a));
+                let first = color_buffer_index(o.draw_buffers[0])
+                    .ok()
+                    .flatten()
+                    .or_else(|| (0..COLORS).find(|&p| o.attachments[p].is_some()));
+                (
+                    color(first.and_then(info).map(|i| i.kind)),
+                    info(DEPTH).map_or(0, |i| i.kind.bits()[4]),
+                    info(STENCIL).map_or(0, |i| i.kind.bits()[5]),
+                )
+            }
+            _ => match self.output.fb.as_ref() {
+                Some(fb) => {
+                    let c = if fb.color_formats().first() == Some(&ColorFormat::Rgba32f) {
+                        32
+                    } else {
+                        8
+                    };
+                    let d = match fb.depth_format() {
+                        Some(DepthFormat::D24) => 24,
+                        Some(DepthFormat::F32) => 32,
+                        None => 0,
+                    };
+                    ([c; 4], d, if fb.has_stencil() { 8 } else { 0 })
+                }
+                None => ([0; 4], 0, 0),
+            },
+        };
+        [c[0], c[1], c[2], c[3], d, s]
     }
 
     // ---- shadows ----------------------------------------------------------------------------
@@ -1657,8 +1708,20 @@ impl Context {
 
     fn load_stencil(&self, image: &Image, fb: &mut Framebuffer) {
         let (w, h) = (fb.width() as usize, fb.height() as usize);
-        let (Some(dst), Some(src)) = (fb.stencil_pixels_mut(), self.renderbuffer_store(image))
-        else {
+        let Some(dst) = fb.stencil_pixels_mut() else {
+            return;
+        };
+        if let Some((img, first)) = self.texture_image(image) {
+            let iw = img.width as usize;
+            for y in 0..h.min(img.height as usize) {
+                for x in 0..w.min(iw) {
+                    // The index kept in A; `as` saturates, and the value is an integer.
+                    dst[y * w + x] = img.texels[first + y * iw + x][3] as u8;
+                }
+            }
+            return;
+        }
+        let Some(src) = self.renderbuffer_store(image) else {
             return;
         };
         let sw = src.width() as usize;
@@ -1738,11 +1801,13 @@ impl Context {
                 };
                 let (iw, ih) = (img.width as usize, img.height as usize);
                 let first = layer as usize * iw * ih;
+                let packed = packed_depth_stencil(img);
                 for y in 0..h.min(ih) {
                     for x in 0..w.min(iw) {
                         let d = depth_f32(get_depth(&src, y * w + x));
                         if let Some(t) = img.texels.get_mut(first + y * iw + x) {
-                            *t = [d, d, d, 1.0];
+                            // A packed depth-stencil texel keeps its stencil index in A.
+                            *t = [d, d, d, if packed { t[3] } else { 1.0 }];
                         }
                     }
                 }
@@ -1771,6 +1836,28 @@ impl Context {
         let Some(src) = fb.stencil_pixels() else {
             return;
         };
+        if let Image::Texture {
+            name, face, level, layer, ..
+        } = *image
+        {
+            let Some(img) = self
+                .textures
+                .object_mut(name)
+                .and_then(|t| t.image_mut(face, level))
+            else {
+                return;
+            };
+            let (iw, ih) = (img.width as usize, img.height as usize);
+            let first = layer as usize * iw * ih;
+            for y in 0..h.min(ih) {
+                for x in 0..w.min(iw) {
+                    if let Some(t) = img.texels.get_mut(first + y * iw + x) {
+                        t[3] = f32::from(src[y * w + x]);
+                    }
+                }
+            }
+            return;
+        }
         let Some(rb) = self.renderbuffer_store_mut(image) else {
             return;
         };

@@ -689,6 +689,10 @@ fn queries_and_attachment_parameters() {
     assert_eq!(ctx.get_integerv(gl::DRAW_BUFFER), vec![gl::FRONT as i32]);
     assert_eq!(ctx.get_integerv(gl::READ_BUFFER), vec![gl::FRONT as i32]);
     assert_eq!(ctx.get_booleanv(gl::DOUBLEBUFFER), vec![false]);
+    let bits = |ctx: &mut Context| -> Vec<i32> {
+        (gl::RED_BITS..=gl::STENCIL_BITS).map(|p| ctx.get_integerv(p)[0]).collect()
+    };
+    assert_eq!(bits(&mut ctx), vec![8, 8, 8, 8, 24, 8], "the surface");
     let rb = renderbuffer(&mut ctx, 0, gl::DEPTH24_STENCIL8, 3, 2);
     assert_eq!(ctx.get_integerv(gl::RENDERBUFFER_BINDING), vec![rb as i32]);
     let q = |ctx: &mut Context, p| ctx.get_renderbuffer_parameter_iv(gl::RENDERBUFFER, p);
@@ -701,6 +705,7 @@ fn queries_and_attachment_parameters() {
     assert_eq!(q(&mut ctx, gl::RENDERBUFFER_SAMPLES), Some(0));
     let fb = framebuffer(&mut ctx, &[(gl::DEPTH_STENCIL_ATTACHMENT, rb)]);
     assert_eq!(ctx.get_integerv(gl::FRAMEBUFFER_BINDING), vec![fb as i32]);
+    assert_eq!(bits(&mut ctx), vec![0, 0, 0, 0, 24, 8], "a depth-stencil renderbuffer");
     assert_eq!(ctx.get_integerv(gl::READ_FRAMEBUFFER_BINDING), vec![fb as i32]);
     assert_eq!(ctx.get_integerv(gl::DRAW_BUFFER), vec![gl::COLOR_ATTACHMENT0 as i32]);
     assert_eq!(ctx.get_integerv(gl::READ_BUFFER), vec![gl::COLOR_ATTACHMENT0 as i32]);
@@ -960,6 +965,27 @@ fn packed_depth_stencil_texture_as_a_shadow_map() {
     // Exact: 0.5 <= 0.75 passes (1), 0.5 <= 0.25 fails (0), with NEAREST filtering.
     assert_eq!(r(&mut ctx, 3), 1.0);
     assert_eq!(r(&mut ctx, 12), 0.0);
+    // The stencil half: rendered through the texture's framebuffer, kept in the texture
+    // when the framebuffer is deleted, and found again by a new one.
+    assert_eq!(ctx.get_tex_level_parameter_iv(gl::TEXTURE_2D, 0, gl::TEXTURE_STENCIL_SIZE), Some(8));
+    ctx.bind_framebuffer(gl::FRAMEBUFFER, fb);
+    ctx.framebuffer_texture_2d(gl::FRAMEBUFFER, gl::DEPTH_STENCIL_ATTACHMENT, gl::TEXTURE_2D, tex, 0);
+    assert_eq!(ctx.check_framebuffer_status(gl::FRAMEBUFFER), gl::FRAMEBUFFER_COMPLETE);
+    ctx.enable(gl::SCISSOR_TEST);
+    ctx.scissor(0, 0, 2, 2);
+    ctx.clear_stencil(3);
+    ctx.clear(gl::STENCIL_BUFFER_BIT);
+    ctx.disable(gl::SCISSOR_TEST);
+    ctx.delete_framebuffers(&[fb]);
+    let fb2 = ctx.gen_framebuffers(1)[0];
+    ctx.bind_framebuffer(gl::FRAMEBUFFER, fb2);
+    ctx.framebuffer_texture_2d(gl::FRAMEBUFFER, gl::DEPTH_STENCIL_ATTACHMENT, gl::TEXTURE_2D, tex, 0);
+    ctx.draw_buffer(gl::NONE);
+    ctx.read_buffer(gl::NONE);
+    assert_eq!(stencil_at(&mut ctx, 1, 1), 3);
+    assert_eq!(depth_at(&mut ctx, 1, 1), d24(0.75));
+    assert_eq!(depth_at(&mut ctx, 12, 1), d24(0.25));
+    no_error(&mut ctx);
     // Data in the packed type has no slice form here.
     ctx.tex_image_2d(gl::TEXTURE_2D, 0, internal, 1, 1, 0, format, gl::UNSIGNED_INT_24_8, Pixels::U8(&[0; 4]));
     assert_eq!(ctx.get_error(), Some(GlError::InvalidEnum));

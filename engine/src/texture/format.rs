@@ -175,8 +175,9 @@ pub fn internal_format(internal: i32) -> Option<(BaseFormat, Storage)> {
         | gl::DEPTH_COMPONENT16
         | gl::DEPTH_COMPONENT24
         | gl::DEPTH_COMPONENT32 => (Depth, Storage::Depth),
-        // EXT_packed_depth_stencil: the depth is kept, the stencil is not (see
-        // `check_upload`), so such a texture is a depth attachment, not a stencil one.
+        // EXT_packed_depth_stencil: allocated without data (`check_upload`); the stencil
+        // index a framebuffer object renders into it is kept in A (`crate::fbo`), which a
+        // depth lookup does not read.
         gl::DEPTH_STENCIL | gl::DEPTH24_STENCIL8 => (Depth, Storage::Depth),
         _ => return None,
     })

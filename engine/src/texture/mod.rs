@@ -783,6 +783,11 @@ impl Context {
                 }
                 gl::TEXTURE_INTENSITY_SIZE => bits(base == Some(B::Intensity)),
                 gl::TEXTURE_DEPTH_SIZE => bits(base == Some(B::Depth)),
+                // A GL_DEPTH_STENCIL image keeps an 8-bit stencil index (`crate::fbo`).
+                gl::TEXTURE_STENCIL_SIZE => match img.map(|i| i.internal_format) {
+                    Some(gl::DEPTH_STENCIL | gl::DEPTH24_STENCIL8) => 8,
+                    _ => 0,
+                },
                 _ => return Err(GlError::InvalidEnum),
             })
         })();
