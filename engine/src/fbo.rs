@@ -15,9 +15,13 @@
 //! a texture call on any texture (`glTexImage*`, `glTexSubImage*`, `glGenerateMipmap`),
 //! another framebuffer object sharing one of its images, a change of its attachments, or
 //! its deletion. A shadow map drawn with many draws is thus copied into its texture once,
-//! at the first draw that samples it. The cost is one copy of each attached image per
-//! flush or rebuild (about 1 ms for a 1024x1024 depth texture) and the memory of a second
-//! copy of every attached image.
+//! at the first draw that samples it. Measured on the 2-core development machine: 400 small
+//! draws into a 1024x1024 RGBA8 + depth-stencil renderbuffer object take the time they take
+//! on a surface of that size (within the noise, ~1 %); the flush of a 1024x1024 depth
+//! texture takes about 2 ms (and the sampler's conversion of the changed texture, in
+//! `crate::texture`, 2-4 ms more); the first build of a shadow costs the copy plus the page
+//! faults of first touching its memory (about 25 ms for 1024x1024 RGBA8 + depth-stencil).
+//! The memory cost is a second copy of every attached image.
 //!
 //! **Formats.** Colour images are stored in the shadow as RGBA8 (8-bit formats) or RGBA32F
 //! (16-bit, half and float formats, quantised to the format when flushed to their home);
@@ -39,8 +43,7 @@ use tessera_raster::framebuffer::{depth_to_d24, unorm8, D24_MAX};
 use tessera_raster::limits::{MAX_DRAW_BUFFERS, MAX_TARGET_SIZE};
 use tessera_raster::pipeline_state::Rect;
 use tessera_raster::{
-    ColorFormat, ColorPixels, ColorPixelsMut, DepthFormat, DepthPixels, DepthPixelsMut,
-    Framebuffer,
+    ColorFormat, ColorPixels, ColorPixelsMut, DepthFormat, DepthPixels, DepthPixelsMut, Framebuffer,
 };
 
 use crate::context::Context;
@@ -116,7 +119,9 @@ impl Kind {
         matches!(
             self,
             Kind::Color {
-                base: BaseFormat::Rgba | BaseFormat::Alpha | BaseFormat::LuminanceAlpha
+                base: BaseFormat::Rgba
+                    | BaseFormat::Alpha
+                    | BaseFormat::LuminanceAlpha
                     | BaseFormat::Intensity,
                 ..
             }
@@ -221,9 +226,7 @@ fn renderbuffer_kind(internal: GLenum) -> Option<Kind> {
             color(Rgb, Storage::Unorm8)
         }
         gl::RGB10 | gl::RGB12 | gl::RGB16 => color(Rgb, Storage::Unorm16),
-        gl::RGBA | gl::RGBA2 | gl::RGBA4 | gl::RGB5_A1 | gl::RGBA8 => {
-            color(Rgba, Storage::Unorm8)
-        }
+        gl::RGBA | gl::RGBA2 | gl::RGBA4 | gl::RGB5_A1 | gl::RGBA8 => color(Rgba, Storage::Unorm8),
         gl::RGB10_A2 | gl::RGBA12 | gl::RGBA16 => color(Rgba, Storage::Unorm16),
         gl::RGBA16F => color(Rgba, Storage::Float16),
         gl::RGB16F => color(Rgb, Storage::Float16),
@@ -478,10 +481,22 @@ fn stored_color(base: BaseFormat, storage: Storage, v: [f32; 4]) -> [f32; 4] {
     }
 }
 
+/// Copies the first `w` pixels of the first `h` rows between images `sw` and `dw` wide.
+fn copy_rows<T: Copy>(dst: &mut [T], dw: usize, src: &[T], sw: usize, (w, h): (usize, usize)) {
+    for y in 0..h {
+        if let (Some(d), Some(s)) = (dst.get_mut(y * dw..y * dw + w), src.get(y * sw..y * sw + w)) {
+            d.copy_from_slice(s);
+        }
+    }
+}
+
 /// Whether a depth texture image is `GL_DEPTH_STENCIL` (its texels keep the stencil index
 /// in A).
 fn packed_depth_stencil(img: &TexImage) -> bool {
-    matches!(img.internal_format, gl::DEPTH_STENCIL | gl::DEPTH24_STENCIL8)
+    matches!(
+        img.internal_format,
+        gl::DEPTH_STENCIL | gl::DEPTH24_STENCIL8
+    )
 }
 
 /// The largest level of a texture target.
@@ -671,13 +686,10 @@ impl Context {
             .filter_map(|(&n, o)| {
                 let o = o.as_ref()?;
                 let attached = o.attachments.iter().flatten().any(|i| i.same(image));
-                let shadowed = o.shadow.as_ref().is_some_and(|s| {
-                    s.key
-                        .images
-                        .iter()
-                        .flatten()
-                        .any(|(i, _)| i.same(image))
-                });
+                let shadowed = o
+                    .shadow
+                    .as_ref()
+                    .is_some_and(|s| s.key.images.iter().flatten().any(|(i, _)| i.same(image)));
                 (n != except && (attached || shadowed)).then_some(n)
             })
             .collect()
@@ -715,7 +727,8 @@ impl Context {
         if !self.check_outside_begin_end() {
             return;
         }
-        if let Err(e) = self.try_renderbuffer_storage(target, samples, internal_format, width, height)
+        if let Err(e) =
+            self.try_renderbuffer_storage(target, samples, internal_format, width, height)
         {
             self.record(e);
         }
@@ -781,7 +794,11 @@ impl Context {
     /// `_HEIGHT`, `_INTERNAL_FORMAT`, `_SAMPLES` and the component sizes of what is stored.
     /// `GL_INVALID_ENUM` for another target or parameter, `GL_INVALID_OPERATION` with 0
     /// bound; `None` on error.
-    pub fn get_renderbuffer_parameter_iv(&mut self, target: GLenum, pname: GLenum) -> Option<GLint> {
+    pub fn get_renderbuffer_parameter_iv(
+        &mut self,
+        target: GLenum,
+        pname: GLenum,
+    ) -> Option<GLint> {
         let r = (|| {
             if target != gl::RENDERBUFFER {
                 return Err(GlError::InvalidEnum);
@@ -976,7 +993,10 @@ impl Context {
             };
             let fits = match dims {
                 1 => tex_target == TexTarget::D1,
-                2 => matches!(tex_target, TexTarget::D2 | TexTarget::Rect | TexTarget::Cube),
+                2 => matches!(
+                    tex_target,
+                    TexTarget::D2 | TexTarget::Rect | TexTarget::Cube
+                ),
                 _ => tex_target == TexTarget::D3,
             };
             if !fits {
@@ -1002,7 +1022,11 @@ impl Context {
                 textarget,
                 face,
                 level,
-                layer: if tex_target == TexTarget::D3 { layer } else { 0 },
+                layer: if tex_target == TexTarget::D3 {
+                    layer
+                } else {
+                    0
+                },
             };
             self.attach(target, attachment, Some(image))
         })();
@@ -1090,9 +1114,8 @@ impl Context {
         if !any {
             return gl::FRAMEBUFFER_INCOMPLETE_MISSING_ATTACHMENT;
         }
-        let missing = |b: GLenum| {
-            matches!(color_buffer_index(b), Ok(Some(i)) if o.attachments[i].is_none())
-        };
+        let missing =
+            |b: GLenum| matches!(color_buffer_index(b), Ok(Some(i)) if o.attachments[i].is_none());
         if o.draw_buffers.iter().any(|&b| missing(b)) {
             return gl::FRAMEBUFFER_INCOMPLETE_DRAW_BUFFER;
         }
@@ -1233,14 +1256,15 @@ impl Context {
             (gl::FRAMEBUFFER_ATTACHMENT_TEXTURE_LEVEL, Image::Texture { level, .. }) => {
                 Ok(level as GLint)
             }
-            (gl::FRAMEBUFFER_ATTACHMENT_TEXTURE_CUBE_MAP_FACE, Image::Texture { textarget, .. }) => {
-                Ok(match textarget {
-                    gl::TEXTURE_CUBE_MAP_POSITIVE_X..=gl::TEXTURE_CUBE_MAP_NEGATIVE_Z => {
-                        textarget as GLint
-                    }
-                    _ => 0,
-                })
-            }
+            (
+                gl::FRAMEBUFFER_ATTACHMENT_TEXTURE_CUBE_MAP_FACE,
+                Image::Texture { textarget, .. },
+            ) => Ok(match textarget {
+                gl::TEXTURE_CUBE_MAP_POSITIVE_X..=gl::TEXTURE_CUBE_MAP_NEGATIVE_Z => {
+                    textarget as GLint
+                }
+                _ => 0,
+            }),
             (gl::FRAMEBUFFER_ATTACHMENT_TEXTURE_LAYER, Image::Texture { layer, .. }) => {
                 Ok(layer as GLint)
             }
@@ -1410,10 +1434,12 @@ impl Context {
     /// the first colour attachment) and the depth and stencil attachments.
     fn draw_framebuffer_bits(&self) -> [GLint; 6] {
         let f = &self.fbo;
-        let color = |k: Option<Kind>| k.map_or([0; 4], |k| {
-            let b = k.bits();
-            [b[0], b[1], b[2], b[3]]
-        });
+        let color = |k: Option<Kind>| {
+            k.map_or([0; 4], |k| {
+                let b = k.bits();
+                [b[0], b[1], b[2], b[3]]
+            })
+        };
         let (c, d, s) = match f.framebuffers.get(&f.draw) {
             Some(Some(o)) if f.draw != 0 => {
                 let info = |p: usize| o.attachments[p].and_then(|a| self.image_info(&a));
@@ -1553,8 +1579,7 @@ impl Context {
         let key = self
             .current_key(o)
             .ok_or(GlError::InvalidFramebufferOperation)?;
-        if o
-            .shadow
+        if o.shadow
             .as_ref()
             .is_some_and(|s| s.fb.is_some() && s.key == key)
         {
@@ -1673,7 +1698,19 @@ impl Context {
             }
         } else if let Some(src) = self.renderbuffer_store(image) {
             let sw = src.width() as usize;
-            let Some(px) = src.color_pixels(0) else { return };
+            let Some(px) = src.color_pixels(0) else {
+                return;
+            };
+            let rows = (w.min(sw), h.min(src.height() as usize));
+            match (&mut dst, &px) {
+                (ColorPixelsMut::Rgba8(d), ColorPixels::Rgba8(s)) => {
+                    return copy_rows(d, w, s, sw, rows);
+                }
+                (ColorPixelsMut::Rgba32f(d), ColorPixels::Rgba32f(s)) => {
+                    return copy_rows(d, w, s, sw, rows);
+                }
+                _ => {}
+            }
             for y in 0..h.min(src.height() as usize) {
                 for x in 0..w.min(sw) {
                     put_color(&mut dst, y * w + x, get_color(&px, y * sw + x));
@@ -1698,6 +1735,16 @@ impl Context {
         } else if let Some(src) = self.renderbuffer_store(image) {
             let sw = src.width() as usize;
             let Some(px) = src.depth_pixels() else { return };
+            let rows = (w.min(sw), h.min(src.height() as usize));
+            match (&mut dst, &px) {
+                (DepthPixelsMut::D24(d), DepthPixels::D24(s)) => {
+                    return copy_rows(d, w, s, sw, rows)
+                }
+                (DepthPixelsMut::F32(d), DepthPixels::F32(s)) => {
+                    return copy_rows(d, w, s, sw, rows)
+                }
+                _ => {}
+            }
             for y in 0..h.min(src.height() as usize) {
                 for x in 0..w.min(sw) {
                     put_depth(&mut dst, y * w + x, get_depth(&px, y * sw + x));
@@ -1725,11 +1772,10 @@ impl Context {
             return;
         };
         let sw = src.width() as usize;
-        let Some(px) = src.stencil_pixels() else { return };
-        let n = w.min(sw);
-        for y in 0..h.min(src.height() as usize) {
-            dst[y * w..y * w + n].copy_from_slice(&px[y * sw..y * sw + n]);
-        }
+        let Some(px) = src.stencil_pixels() else {
+            return;
+        };
+        copy_rows(dst, w, px, sw, (w.min(sw), h.min(src.height() as usize)));
     }
 
     fn store_color(&mut self, image: &Image, fb: &Framebuffer, buf: usize) {
@@ -1739,7 +1785,11 @@ impl Context {
         };
         match *image {
             Image::Texture {
-                name, face, level, layer, ..
+                name,
+                face,
+                level,
+                layer,
+                ..
             } => {
                 let Some(img) = self
                     .textures
@@ -1768,11 +1818,27 @@ impl Context {
                     return;
                 };
                 rb.generation = rb.generation.wrapping_add(1);
-                let Some(store) = rb.store.as_mut() else { return };
+                let Some(store) = rb.store.as_mut() else {
+                    return;
+                };
                 let (sw, sh) = (store.width() as usize, store.height() as usize);
                 let Some(mut dst) = store.color_pixels_mut(0) else {
                     return;
                 };
+                // RGBA in the shadow's own format needs no conversion.
+                let rows = (w.min(sw), h.min(sh));
+                match (&mut dst, &src, base, storage) {
+                    (ColorPixelsMut::Rgba8(d), ColorPixels::Rgba8(s), BaseFormat::Rgba, _) => {
+                        return copy_rows(d, sw, s, w, rows);
+                    }
+                    (
+                        ColorPixelsMut::Rgba32f(d),
+                        ColorPixels::Rgba32f(s),
+                        BaseFormat::Rgba,
+                        Storage::Float32,
+                    ) => return copy_rows(d, sw, s, w, rows),
+                    _ => {}
+                }
                 for y in 0..h.min(sh) {
                     for x in 0..w.min(sw) {
                         let v = stored_color(base, storage, get_color(&src, y * w + x));
@@ -1790,7 +1856,11 @@ impl Context {
         };
         match *image {
             Image::Texture {
-                name, face, level, layer, ..
+                name,
+                face,
+                level,
+                layer,
+                ..
             } => {
                 let Some(img) = self
                     .textures
@@ -1817,11 +1887,23 @@ impl Context {
                     return;
                 };
                 rb.generation = rb.generation.wrapping_add(1);
-                let Some(store) = rb.store.as_mut() else { return };
+                let Some(store) = rb.store.as_mut() else {
+                    return;
+                };
                 let (sw, sh) = (store.width() as usize, store.height() as usize);
                 let Some(mut dst) = store.depth_pixels_mut() else {
                     return;
                 };
+                let rows = (w.min(sw), h.min(sh));
+                match (&mut dst, &src) {
+                    (DepthPixelsMut::D24(d), DepthPixels::D24(s)) => {
+                        return copy_rows(d, sw, s, w, rows)
+                    }
+                    (DepthPixelsMut::F32(d), DepthPixels::F32(s)) => {
+                        return copy_rows(d, sw, s, w, rows)
+                    }
+                    _ => {}
+                }
                 for y in 0..h.min(sh) {
                     for x in 0..w.min(sw) {
                         put_depth(&mut dst, y * sw + x, get_depth(&src, y * w + x));
@@ -1837,7 +1919,11 @@ impl Context {
             return;
         };
         if let Image::Texture {
-            name, face, level, layer, ..
+            name,
+            face,
+            level,
+            layer,
+            ..
         } = *image
         {
             let Some(img) = self
@@ -1862,16 +1948,15 @@ impl Context {
             return;
         };
         rb.generation = rb.generation.wrapping_add(1);
-        let Some(store) = rb.store.as_mut() else { return };
+        let Some(store) = rb.store.as_mut() else {
+            return;
+        };
         let sw = store.width() as usize;
         let sh = store.height() as usize;
         let Some(dst) = store.stencil_pixels_mut() else {
             return;
         };
-        let n = w.min(sw);
-        for y in 0..h.min(sh) {
-            dst[y * sw..y * sw + n].copy_from_slice(&src[y * w..y * w + n]);
-        }
+        copy_rows(dst, sw, src, w, (w.min(sw), h.min(sh)));
     }
 
     // ---- targets of draws, clears and reads ------------------------------------------------
@@ -2135,7 +2220,14 @@ struct Blit<'a> {
 /// The destination pixels of a blit along one axis and the source coordinate of each
 /// pixel centre: `src0 + (x + 0.5 - dst0) * (src1 - src0) / (dst1 - dst0)`, which mirrors
 /// when exactly one of the rectangles is reversed.
-fn blit_axis(src0: GLint, src1: GLint, dst0: GLint, dst1: GLint, limit: u32, clip: (i64, i64)) -> Vec<(usize, f64)> {
+fn blit_axis(
+    src0: GLint,
+    src1: GLint,
+    dst0: GLint,
+    dst1: GLint,
+    limit: u32,
+    clip: (i64, i64),
+) -> Vec<(usize, f64)> {
     let (lo, hi) = (i64::from(dst0.min(dst1)), i64::from(dst0.max(dst1)));
     let (lo, hi) = (lo.max(0).max(clip.0), hi.min(i64::from(limit)).min(clip.1));
     if dst0 == dst1 {

@@ -2,7 +2,10 @@
 //!
 //! The framebuffer is one RGBA8 colour buffer with an optional 24-bit depth and 8-bit stencil
 //! buffer, stored bottom row first as GL's window coordinates are. Draws complete before
-//! the call returns, so `glFinish` has nothing to wait for.
+//! the call returns, so `glFinish` has nothing to wait for. `glClear` and `glReadPixels` use
+//! the bound draw and read framebuffers ([`crate::fbo`]); the other read-backs here
+//! ([`Context::read_pixels_rgba8`], [`Context::read_depth`], [`Context::read_stencil`],
+//! [`Context::image`]) always read the surface.
 
 use std::path::Path;
 

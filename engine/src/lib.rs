@@ -11,8 +11,8 @@
 //!
 //! **Non-goals.** Display lists, evaluators, selection and feedback, colour-index mode,
 //! accumulation buffers, the imaging subset, `glBitmap`/`glDrawPixels`/`glCopyPixels`,
-//! framebuffer objects and render-to-texture, GL 3.x, and any window system: rendering
-//! targets the offscreen framebuffer the context owns.
+//! GL 3.x, and any window system: rendering targets the offscreen framebuffer the context
+//! owns, or its framebuffer objects.
 //!
 //! **GL subset covered** (every call validates its arguments as the specification says and
 //! records `GL_INVALID_ENUM`/`_VALUE`/`_OPERATION`, `GL_STACK_OVERFLOW`/`_UNDERFLOW` or
@@ -34,6 +34,10 @@
 //!   `ARB_texture_float`, sub-images, pixel storage, all sampler parameters, mipmap
 //!   generation, completeness, eight fixed-function units with environments (including
 //!   `GL_COMBINE`) and coordinate generation ([`texture`]);
+//! - framebuffer objects (`ARB_framebuffer_object` on 2.1): renderbuffers, texture
+//!   attachments (render to texture), completeness, `glDrawBuffers`/`glReadBuffer` with
+//!   multiple render targets, `glBlitFramebuffer`, single-sample multisample renderbuffers
+//!   ([`fbo`]);
 //! - queries: `glGet*v`, `glIsEnabled`, `glGetString` ([`query`]);
 //! - drawing: `glDrawArrays`, `glDrawElements`, `glDrawRangeElements` and `glEnd` in every
 //!   primitive mode ([`draw`]), `glClear`, `glReadPixels`, the image and PNG ([`framebuffer`]); context creation and options ([`options`]).

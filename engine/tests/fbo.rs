@@ -61,7 +61,12 @@ fn framebuffer(ctx: &mut Context, attachments: &[(u32, u32)]) -> u32 {
 
 fn quad(ctx: &mut Context, x0: f32, y0: f32, x1: f32, y1: f32, z: f32) {
     ctx.begin(gl::QUADS);
-    for (x, y, s, t) in [(x0, y0, 0.0, 0.0), (x1, y0, 1.0, 0.0), (x1, y1, 1.0, 1.0), (x0, y1, 0.0, 1.0)] {
+    for (x, y, s, t) in [
+        (x0, y0, 0.0, 0.0),
+        (x1, y0, 1.0, 0.0),
+        (x1, y1, 1.0, 1.0),
+        (x0, y1, 0.0, 1.0),
+    ] {
         ctx.tex_coord_2f(s, t);
         ctx.vertex_3f(x, y, z);
     }
@@ -71,8 +76,22 @@ fn quad(ctx: &mut Context, x0: f32, y0: f32, x1: f32, y1: f32, z: f32) {
 fn texture_2d(ctx: &mut Context, internal: u32, format: u32, w: i32, h: i32) -> u32 {
     let t = ctx.gen_textures(1)[0];
     ctx.bind_texture(gl::TEXTURE_2D, t);
-    let ty = if format == gl::DEPTH_COMPONENT { gl::FLOAT } else { gl::UNSIGNED_BYTE };
-    ctx.tex_image_2d(gl::TEXTURE_2D, 0, internal as i32, w, h, 0, format, ty, Pixels::None);
+    let ty = if format == gl::DEPTH_COMPONENT {
+        gl::FLOAT
+    } else {
+        gl::UNSIGNED_BYTE
+    };
+    ctx.tex_image_2d(
+        gl::TEXTURE_2D,
+        0,
+        internal as i32,
+        w,
+        h,
+        0,
+        format,
+        ty,
+        Pixels::None,
+    );
     ctx.tex_parameter_i(gl::TEXTURE_2D, gl::TEXTURE_MIN_FILTER, gl::NEAREST as i32);
     ctx.tex_parameter_i(gl::TEXTURE_2D, gl::TEXTURE_MAG_FILTER, gl::NEAREST as i32);
     t
@@ -84,8 +103,17 @@ fn render_to_texture_then_sample_it() {
     let tex = texture_2d(&mut ctx, gl::RGBA8, gl::RGBA, 16, 16);
     let fb = ctx.gen_framebuffers(1)[0];
     ctx.bind_framebuffer(gl::FRAMEBUFFER, fb);
-    ctx.framebuffer_texture_2d(gl::FRAMEBUFFER, gl::COLOR_ATTACHMENT0, gl::TEXTURE_2D, tex, 0);
-    assert_eq!(ctx.check_framebuffer_status(gl::FRAMEBUFFER), gl::FRAMEBUFFER_COMPLETE);
+    ctx.framebuffer_texture_2d(
+        gl::FRAMEBUFFER,
+        gl::COLOR_ATTACHMENT0,
+        gl::TEXTURE_2D,
+        tex,
+        0,
+    );
+    assert_eq!(
+        ctx.check_framebuffer_status(gl::FRAMEBUFFER),
+        gl::FRAMEBUFFER_COMPLETE
+    );
     ctx.viewport(0, 0, 16, 16);
     ctx.clear_color(0.25, 0.5, 0.75, 1.0);
     ctx.clear(gl::COLOR_BUFFER_BIT);
@@ -146,7 +174,13 @@ fn depth_texture_written_by_a_draw_reads_back_and_samples_its_depth() {
     let tex = texture_2d(&mut ctx, gl::DEPTH_COMPONENT24, gl::DEPTH_COMPONENT, 16, 16);
     let fb = ctx.gen_framebuffers(1)[0];
     ctx.bind_framebuffer(gl::FRAMEBUFFER, fb);
-    ctx.framebuffer_texture_2d(gl::FRAMEBUFFER, gl::DEPTH_ATTACHMENT, gl::TEXTURE_2D, tex, 0);
+    ctx.framebuffer_texture_2d(
+        gl::FRAMEBUFFER,
+        gl::DEPTH_ATTACHMENT,
+        gl::TEXTURE_2D,
+        tex,
+        0,
+    );
     // Draw buffer 0 names the empty colour attachment 0 until it is set to GL_NONE.
     assert_eq!(
         ctx.check_framebuffer_status(gl::FRAMEBUFFER),
@@ -158,7 +192,10 @@ fn depth_texture_written_by_a_draw_reads_back_and_samples_its_depth() {
         gl::FRAMEBUFFER_INCOMPLETE_READ_BUFFER
     );
     ctx.read_buffer(gl::NONE);
-    assert_eq!(ctx.check_framebuffer_status(gl::FRAMEBUFFER), gl::FRAMEBUFFER_COMPLETE);
+    assert_eq!(
+        ctx.check_framebuffer_status(gl::FRAMEBUFFER),
+        gl::FRAMEBUFFER_COMPLETE
+    );
     ctx.clear_depth(1.0);
     ctx.clear(gl::DEPTH_BUFFER_BIT);
     ctx.enable(gl::DEPTH_TEST);
@@ -246,7 +283,11 @@ fn blits_copy_flip_and_scale_pixel_by_pixel() {
     for y in 0..16 {
         for x in 0..16 {
             let inside = (4..12).contains(&x) && (4..12).contains(&y);
-            let want = if inside { pattern(x - 4, y - 4) } else { [0; 4] };
+            let want = if inside {
+                pattern(x - 4, y - 4)
+            } else {
+                [0; 4]
+            };
             assert_eq!(out[y * 16 + x], want, "1:1 ({x}, {y})");
         }
     }
@@ -290,7 +331,11 @@ fn blits_copy_flip_and_scale_pixel_by_pixel() {
                 worst = worst.max(d);
                 // One step: the weights 1/4 and 3/4 put results exactly on a half step,
                 // where the f32 arithmetic of the blit may round either way.
-                assert!(d <= 1, "linear ({x}, {y})[{c}]: {:?} vs {want}", out[y * 16 + x]);
+                assert!(
+                    d <= 1,
+                    "linear ({x}, {y})[{c}]: {:?} vs {want}",
+                    out[y * 16 + x]
+                );
             }
         }
     }
@@ -323,7 +368,12 @@ fn blit_to_and_from_the_surface() {
     ctx.bind_framebuffer(gl::READ_FRAMEBUFFER, 0);
     let rb_fb = ctx.gen_framebuffers(1)[0];
     ctx.bind_framebuffer(gl::DRAW_FRAMEBUFFER, rb_fb);
-    ctx.framebuffer_renderbuffer(gl::DRAW_FRAMEBUFFER, gl::COLOR_ATTACHMENT0, gl::RENDERBUFFER, src_rb);
+    ctx.framebuffer_renderbuffer(
+        gl::DRAW_FRAMEBUFFER,
+        gl::COLOR_ATTACHMENT0,
+        gl::RENDERBUFFER,
+        src_rb,
+    );
     ctx.blit_framebuffer(0, 8, 8, 16, 1, 0, 9, 8, gl::COLOR_BUFFER_BIT, gl::NEAREST);
     ctx.bind_framebuffer(gl::READ_FRAMEBUFFER, rb_fb);
     assert_eq!(rgba8(&mut ctx, 3, 2, 1, 1)[0], pattern(2, 2));
@@ -337,7 +387,10 @@ fn depth_and_stencil_blits_copy_values_and_check_formats() {
     let src = framebuffer(&mut ctx, &[(gl::DEPTH_STENCIL_ATTACHMENT, ds)]);
     ctx.draw_buffer(gl::NONE);
     ctx.read_buffer(gl::NONE);
-    assert_eq!(ctx.check_framebuffer_status(gl::FRAMEBUFFER), gl::FRAMEBUFFER_COMPLETE);
+    assert_eq!(
+        ctx.check_framebuffer_status(gl::FRAMEBUFFER),
+        gl::FRAMEBUFFER_COMPLETE
+    );
     ctx.clear_depth(1.0);
     ctx.clear_stencil(0);
     ctx.clear(gl::DEPTH_BUFFER_BIT | gl::STENCIL_BUFFER_BIT);
@@ -383,7 +436,18 @@ fn depth_and_stencil_blits_copy_values_and_check_formats() {
     // Bad mask and filter.
     ctx.blit_framebuffer(0, 0, 8, 8, 0, 0, 8, 8, 0x8000, gl::NEAREST);
     assert_eq!(ctx.get_error(), Some(GlError::InvalidValue));
-    ctx.blit_framebuffer(0, 0, 8, 8, 0, 0, 8, 8, gl::COLOR_BUFFER_BIT, gl::LINEAR_MIPMAP_LINEAR);
+    ctx.blit_framebuffer(
+        0,
+        0,
+        8,
+        8,
+        0,
+        0,
+        8,
+        8,
+        gl::COLOR_BUFFER_BIT,
+        gl::LINEAR_MIPMAP_LINEAR,
+    );
     assert_eq!(ctx.get_error(), Some(GlError::InvalidEnum));
 }
 
@@ -392,10 +456,22 @@ fn single_sample_multisample_renderbuffers_resolve_by_blit() {
     let mut ctx = Context::with_framebuffer(8, 8, true);
     assert_eq!(ctx.get_integerv(gl::MAX_SAMPLES), vec![1]);
     let color = renderbuffer(&mut ctx, 1, gl::RGBA8, 8, 8);
-    assert_eq!(ctx.get_renderbuffer_parameter_iv(gl::RENDERBUFFER, gl::RENDERBUFFER_SAMPLES), Some(1));
+    assert_eq!(
+        ctx.get_renderbuffer_parameter_iv(gl::RENDERBUFFER, gl::RENDERBUFFER_SAMPLES),
+        Some(1)
+    );
     let ds = renderbuffer(&mut ctx, 1, gl::DEPTH24_STENCIL8, 8, 8);
-    let ms = framebuffer(&mut ctx, &[(gl::COLOR_ATTACHMENT0, color), (gl::DEPTH_STENCIL_ATTACHMENT, ds)]);
-    assert_eq!(ctx.check_framebuffer_status(gl::FRAMEBUFFER), gl::FRAMEBUFFER_COMPLETE);
+    let ms = framebuffer(
+        &mut ctx,
+        &[
+            (gl::COLOR_ATTACHMENT0, color),
+            (gl::DEPTH_STENCIL_ATTACHMENT, ds),
+        ],
+    );
+    assert_eq!(
+        ctx.check_framebuffer_status(gl::FRAMEBUFFER),
+        gl::FRAMEBUFFER_COMPLETE
+    );
     assert_eq!(ctx.get_integerv(gl::SAMPLES), vec![1]);
     assert_eq!(ctx.get_integerv(gl::SAMPLE_BUFFERS), vec![1]);
     ctx.clear_color(0.0, 0.0, 1.0, 1.0);
@@ -422,8 +498,16 @@ fn single_sample_multisample_renderbuffers_resolve_by_blit() {
     assert_eq!(ctx.get_error(), Some(GlError::InvalidOperation));
     // Mixing sample counts, and asking for more samples than GL_MAX_SAMPLES.
     ctx.bind_framebuffer(gl::FRAMEBUFFER, ms);
-    ctx.framebuffer_renderbuffer(gl::FRAMEBUFFER, gl::COLOR_ATTACHMENT1, gl::RENDERBUFFER, single);
-    assert_eq!(ctx.check_framebuffer_status(gl::FRAMEBUFFER), gl::FRAMEBUFFER_INCOMPLETE_MULTISAMPLE);
+    ctx.framebuffer_renderbuffer(
+        gl::FRAMEBUFFER,
+        gl::COLOR_ATTACHMENT1,
+        gl::RENDERBUFFER,
+        single,
+    );
+    assert_eq!(
+        ctx.check_framebuffer_status(gl::FRAMEBUFFER),
+        gl::FRAMEBUFFER_INCOMPLETE_MULTISAMPLE
+    );
     ctx.renderbuffer_storage_multisample(gl::RENDERBUFFER, 2, gl::RGBA8, 8, 8);
     assert_eq!(ctx.get_error(), Some(GlError::InvalidValue));
 }
@@ -431,51 +515,123 @@ fn single_sample_multisample_renderbuffers_resolve_by_blit() {
 #[test]
 fn completeness_rules() {
     let mut ctx = Context::with_framebuffer(8, 8, true);
-    assert_eq!(ctx.check_framebuffer_status(gl::FRAMEBUFFER), gl::FRAMEBUFFER_COMPLETE);
-    assert_eq!(Context::new().check_framebuffer_status(gl::FRAMEBUFFER), gl::FRAMEBUFFER_UNDEFINED);
+    assert_eq!(
+        ctx.check_framebuffer_status(gl::FRAMEBUFFER),
+        gl::FRAMEBUFFER_COMPLETE
+    );
+    assert_eq!(
+        Context::new().check_framebuffer_status(gl::FRAMEBUFFER),
+        gl::FRAMEBUFFER_UNDEFINED
+    );
     assert_eq!(ctx.check_framebuffer_status(gl::TEXTURE_2D), 0);
     assert_eq!(ctx.get_error(), Some(GlError::InvalidEnum));
 
     let fb = framebuffer(&mut ctx, &[]);
     let status = |ctx: &mut Context| ctx.check_framebuffer_status(gl::DRAW_FRAMEBUFFER);
-    assert_eq!(status(&mut ctx), gl::FRAMEBUFFER_INCOMPLETE_MISSING_ATTACHMENT);
+    assert_eq!(
+        status(&mut ctx),
+        gl::FRAMEBUFFER_INCOMPLETE_MISSING_ATTACHMENT
+    );
     // A renderbuffer without storage.
     let empty = ctx.gen_renderbuffers(1)[0];
     ctx.bind_renderbuffer(gl::RENDERBUFFER, empty);
-    ctx.framebuffer_renderbuffer(gl::FRAMEBUFFER, gl::COLOR_ATTACHMENT0, gl::RENDERBUFFER, empty);
+    ctx.framebuffer_renderbuffer(
+        gl::FRAMEBUFFER,
+        gl::COLOR_ATTACHMENT0,
+        gl::RENDERBUFFER,
+        empty,
+    );
     assert_eq!(status(&mut ctx), gl::FRAMEBUFFER_INCOMPLETE_ATTACHMENT);
     ctx.renderbuffer_storage(gl::RENDERBUFFER, gl::RGBA8, 8, 8);
     assert_eq!(status(&mut ctx), gl::FRAMEBUFFER_COMPLETE);
     // A colour format at the depth attachment, a depth format at a colour attachment.
     let color = renderbuffer(&mut ctx, 0, gl::RGB8, 4, 4);
-    ctx.framebuffer_renderbuffer(gl::FRAMEBUFFER, gl::DEPTH_ATTACHMENT, gl::RENDERBUFFER, color);
+    ctx.framebuffer_renderbuffer(
+        gl::FRAMEBUFFER,
+        gl::DEPTH_ATTACHMENT,
+        gl::RENDERBUFFER,
+        color,
+    );
     assert_eq!(status(&mut ctx), gl::FRAMEBUFFER_INCOMPLETE_ATTACHMENT);
     let depth = renderbuffer(&mut ctx, 0, gl::DEPTH_COMPONENT24, 4, 4);
-    ctx.framebuffer_renderbuffer(gl::FRAMEBUFFER, gl::DEPTH_ATTACHMENT, gl::RENDERBUFFER, depth);
+    ctx.framebuffer_renderbuffer(
+        gl::FRAMEBUFFER,
+        gl::DEPTH_ATTACHMENT,
+        gl::RENDERBUFFER,
+        depth,
+    );
     // Images of different sizes are allowed (ARB_framebuffer_object).
     assert_eq!(status(&mut ctx), gl::FRAMEBUFFER_COMPLETE);
-    ctx.framebuffer_renderbuffer(gl::FRAMEBUFFER, gl::COLOR_ATTACHMENT1, gl::RENDERBUFFER, depth);
+    ctx.framebuffer_renderbuffer(
+        gl::FRAMEBUFFER,
+        gl::COLOR_ATTACHMENT1,
+        gl::RENDERBUFFER,
+        depth,
+    );
     assert_eq!(status(&mut ctx), gl::FRAMEBUFFER_INCOMPLETE_ATTACHMENT);
     ctx.framebuffer_renderbuffer(gl::FRAMEBUFFER, gl::COLOR_ATTACHMENT1, gl::RENDERBUFFER, 0);
     // A stencil attachment needs stencil.
-    ctx.framebuffer_renderbuffer(gl::FRAMEBUFFER, gl::STENCIL_ATTACHMENT, gl::RENDERBUFFER, depth);
+    ctx.framebuffer_renderbuffer(
+        gl::FRAMEBUFFER,
+        gl::STENCIL_ATTACHMENT,
+        gl::RENDERBUFFER,
+        depth,
+    );
     assert_eq!(status(&mut ctx), gl::FRAMEBUFFER_INCOMPLETE_ATTACHMENT);
     let stencil = renderbuffer(&mut ctx, 0, gl::STENCIL_INDEX8, 4, 4);
-    ctx.framebuffer_renderbuffer(gl::FRAMEBUFFER, gl::STENCIL_ATTACHMENT, gl::RENDERBUFFER, stencil);
+    ctx.framebuffer_renderbuffer(
+        gl::FRAMEBUFFER,
+        gl::STENCIL_ATTACHMENT,
+        gl::RENDERBUFFER,
+        stencil,
+    );
     assert_eq!(status(&mut ctx), gl::FRAMEBUFFER_COMPLETE);
     // A texture level without an image, and a 3D slice beyond the depth.
     let tex = ctx.gen_textures(1)[0];
     ctx.bind_texture(gl::TEXTURE_2D, tex);
-    ctx.framebuffer_texture_2d(gl::FRAMEBUFFER, gl::COLOR_ATTACHMENT2, gl::TEXTURE_2D, tex, 0);
+    ctx.framebuffer_texture_2d(
+        gl::FRAMEBUFFER,
+        gl::COLOR_ATTACHMENT2,
+        gl::TEXTURE_2D,
+        tex,
+        0,
+    );
     assert_eq!(status(&mut ctx), gl::FRAMEBUFFER_INCOMPLETE_ATTACHMENT);
-    ctx.tex_image_2d(gl::TEXTURE_2D, 0, gl::RGBA as i32, 4, 4, 0, gl::RGBA, gl::UNSIGNED_BYTE, Pixels::None);
+    ctx.tex_image_2d(
+        gl::TEXTURE_2D,
+        0,
+        gl::RGBA as i32,
+        4,
+        4,
+        0,
+        gl::RGBA,
+        gl::UNSIGNED_BYTE,
+        Pixels::None,
+    );
     assert_eq!(status(&mut ctx), gl::FRAMEBUFFER_COMPLETE);
-    ctx.framebuffer_texture_2d(gl::FRAMEBUFFER, gl::COLOR_ATTACHMENT2, gl::TEXTURE_2D, tex, 1);
+    ctx.framebuffer_texture_2d(
+        gl::FRAMEBUFFER,
+        gl::COLOR_ATTACHMENT2,
+        gl::TEXTURE_2D,
+        tex,
+        1,
+    );
     assert_eq!(status(&mut ctx), gl::FRAMEBUFFER_INCOMPLETE_ATTACHMENT);
     ctx.framebuffer_texture_2d(gl::FRAMEBUFFER, gl::COLOR_ATTACHMENT2, gl::TEXTURE_2D, 0, 0);
     let t3 = ctx.gen_textures(1)[0];
     ctx.bind_texture(gl::TEXTURE_3D, t3);
-    ctx.tex_image_3d(gl::TEXTURE_3D, 0, gl::RGBA8 as i32, 4, 4, 2, 0, gl::RGBA, gl::UNSIGNED_BYTE, Pixels::None);
+    ctx.tex_image_3d(
+        gl::TEXTURE_3D,
+        0,
+        gl::RGBA8 as i32,
+        4,
+        4,
+        2,
+        0,
+        gl::RGBA,
+        gl::UNSIGNED_BYTE,
+        Pixels::None,
+    );
     ctx.framebuffer_texture_layer(gl::FRAMEBUFFER, gl::COLOR_ATTACHMENT3, t3, 0, 2);
     assert_eq!(status(&mut ctx), gl::FRAMEBUFFER_INCOMPLETE_ATTACHMENT);
     ctx.framebuffer_texture_layer(gl::FRAMEBUFFER, gl::COLOR_ATTACHMENT3, t3, 0, 1);
@@ -492,7 +648,9 @@ fn completeness_rules() {
     assert_eq!(ctx.get_error(), Some(GlError::InvalidFramebufferOperation));
     quad(&mut ctx, -1.0, -1.0, 1.0, 1.0, 0.0);
     assert_eq!(ctx.get_error(), Some(GlError::InvalidFramebufferOperation));
-    assert!(ctx.read_pixels(0, 0, 1, 1, gl::RGBA, gl::UNSIGNED_BYTE).is_empty());
+    assert!(ctx
+        .read_pixels(0, 0, 1, 1, gl::RGBA, gl::UNSIGNED_BYTE)
+        .is_empty());
     assert_eq!(ctx.get_error(), Some(GlError::InvalidFramebufferOperation));
     ctx.bind_framebuffer(gl::READ_FRAMEBUFFER, 0);
     ctx.blit_framebuffer(0, 0, 1, 1, 0, 0, 1, 1, gl::COLOR_BUFFER_BIT, gl::NEAREST);
@@ -518,12 +676,24 @@ fn multiple_render_targets_take_gl_frag_data_by_draw_buffer() {
     let mut ctx = Context::with_framebuffer(8, 8, true);
     assert!(ctx.get_integerv(gl::MAX_DRAW_BUFFERS)[0] >= 4);
     assert!(ctx.get_integerv(gl::MAX_COLOR_ATTACHMENTS)[0] >= 4);
-    let rbs: Vec<u32> = (0..4).map(|_| renderbuffer(&mut ctx, 0, gl::RGBA8, 8, 8)).collect();
-    let atts: Vec<(u32, u32)> = (0..4).map(|i| (gl::COLOR_ATTACHMENT0 + i, rbs[i as usize])).collect();
+    let rbs: Vec<u32> = (0..4)
+        .map(|_| renderbuffer(&mut ctx, 0, gl::RGBA8, 8, 8))
+        .collect();
+    let atts: Vec<(u32, u32)> = (0..4)
+        .map(|i| (gl::COLOR_ATTACHMENT0 + i, rbs[i as usize]))
+        .collect();
     framebuffer(&mut ctx, &atts);
-    let all = [gl::COLOR_ATTACHMENT0, gl::COLOR_ATTACHMENT1, gl::COLOR_ATTACHMENT2, gl::COLOR_ATTACHMENT3];
+    let all = [
+        gl::COLOR_ATTACHMENT0,
+        gl::COLOR_ATTACHMENT1,
+        gl::COLOR_ATTACHMENT2,
+        gl::COLOR_ATTACHMENT3,
+    ];
     ctx.draw_buffers(&all);
-    assert_eq!(ctx.check_framebuffer_status(gl::FRAMEBUFFER), gl::FRAMEBUFFER_COMPLETE);
+    assert_eq!(
+        ctx.check_framebuffer_status(gl::FRAMEBUFFER),
+        gl::FRAMEBUFFER_COMPLETE
+    );
     // glClear clears every draw buffer.
     ctx.clear_color(0.2, 0.2, 0.2, 0.2);
     ctx.clear(gl::COLOR_BUFFER_BIT);
@@ -547,15 +717,30 @@ fn multiple_render_targets_take_gl_frag_data_by_draw_buffer() {
         rgba8(ctx, x, 4, 1, 1)[0]
     };
     // 0.5 * 255 = 127.5 rounds to 128; 0.2 * 255 = 51.
-    let want = [[255, 0, 0, 255], [0, 255, 0, 255], [0, 0, 255, 255], [255, 255, 0, 128]];
+    let want = [
+        [255, 0, 0, 255],
+        [0, 255, 0, 255],
+        [0, 0, 255, 255],
+        [255, 255, 0, 128],
+    ];
     for (i, &b) in all.iter().enumerate() {
         assert_eq!(read(&mut ctx, b, 1), want[i], "attachment {i}");
-        assert_eq!(read(&mut ctx, b, 6), [51; 4], "attachment {i} outside the quad");
+        assert_eq!(
+            read(&mut ctx, b, 6),
+            [51; 4],
+            "attachment {i} outside the quad"
+        );
     }
     // Permuted: gl_FragData[0] to attachment 2, [2] to attachment 0; 1 and 3 keep theirs.
     ctx.draw_buffers(&[gl::COLOR_ATTACHMENT2, gl::NONE, gl::COLOR_ATTACHMENT0]);
-    assert_eq!(ctx.get_integerv(gl::DRAW_BUFFER0 + 2), vec![gl::COLOR_ATTACHMENT0 as i32]);
-    assert_eq!(ctx.get_integerv(gl::DRAW_BUFFER0 + 1), vec![gl::NONE as i32]);
+    assert_eq!(
+        ctx.get_integerv(gl::DRAW_BUFFER0 + 2),
+        vec![gl::COLOR_ATTACHMENT0 as i32]
+    );
+    assert_eq!(
+        ctx.get_integerv(gl::DRAW_BUFFER0 + 1),
+        vec![gl::NONE as i32]
+    );
     ctx.clear(gl::COLOR_BUFFER_BIT);
     quad(&mut ctx, -1.0, -1.0, 0.0, 1.0, 0.0);
     no_error(&mut ctx);
@@ -574,7 +759,10 @@ fn rgb_renderbuffers_keep_alpha_one() {
     let mut ctx = Context::with_framebuffer(4, 4, false);
     let rb = renderbuffer(&mut ctx, 0, gl::RGB8, 4, 4);
     framebuffer(&mut ctx, &[(gl::COLOR_ATTACHMENT0, rb)]);
-    assert_eq!(ctx.get_renderbuffer_parameter_iv(gl::RENDERBUFFER, gl::RENDERBUFFER_ALPHA_SIZE), Some(0));
+    assert_eq!(
+        ctx.get_renderbuffer_parameter_iv(gl::RENDERBUFFER, gl::RENDERBUFFER_ALPHA_SIZE),
+        Some(0)
+    );
     ctx.clear_color(0.0, 1.0, 0.0, 0.0);
     ctx.clear(gl::COLOR_BUFFER_BIT);
     assert_eq!(rgba8(&mut ctx, 1, 1, 1, 1)[0], [0, 255, 0, 255]);
@@ -590,7 +778,13 @@ fn mipmaps_generated_from_a_rendered_level() {
     let tex = texture_2d(&mut ctx, gl::RGBA8, gl::RGBA, 4, 4);
     let fb = ctx.gen_framebuffers(1)[0];
     ctx.bind_framebuffer(gl::FRAMEBUFFER, fb);
-    ctx.framebuffer_texture_2d(gl::FRAMEBUFFER, gl::COLOR_ATTACHMENT0, gl::TEXTURE_2D, tex, 0);
+    ctx.framebuffer_texture_2d(
+        gl::FRAMEBUFFER,
+        gl::COLOR_ATTACHMENT0,
+        gl::TEXTURE_2D,
+        tex,
+        0,
+    );
     // Left half white, right half black: the 2x2 level averages to a column each, the
     // 1x1 level to 127.5, which the 8-bit box filter rounds to 128.
     ctx.clear_color(0.0, 0.0, 0.0, 1.0);
@@ -606,7 +800,10 @@ fn mipmaps_generated_from_a_rendered_level() {
     assert_eq!(l1.texel(0, 0, 0), [1.0, 1.0, 1.0, 1.0]);
     assert_eq!(l1.texel(1, 1, 0), [0.0, 0.0, 0.0, 1.0]);
     let l2 = t.image(0, 2).unwrap();
-    assert_eq!(l2.texel(0, 0, 0), [128.0 / 255.0, 128.0 / 255.0, 128.0 / 255.0, 1.0]);
+    assert_eq!(
+        l2.texel(0, 0, 0),
+        [128.0 / 255.0, 128.0 / 255.0, 128.0 / 255.0, 1.0]
+    );
 }
 
 #[test]
@@ -616,22 +813,64 @@ fn cube_faces_and_3d_slices_are_render_targets() {
     ctx.bind_texture(gl::TEXTURE_CUBE_MAP, cube);
     for f in 0..6 {
         let face = gl::TEXTURE_CUBE_MAP_POSITIVE_X + f;
-        ctx.tex_image_2d(face, 0, gl::RGBA8 as i32, 4, 4, 0, gl::RGBA, gl::UNSIGNED_BYTE, Pixels::None);
+        ctx.tex_image_2d(
+            face,
+            0,
+            gl::RGBA8 as i32,
+            4,
+            4,
+            0,
+            gl::RGBA,
+            gl::UNSIGNED_BYTE,
+            Pixels::None,
+        );
     }
     let t3 = ctx.gen_textures(1)[0];
     ctx.bind_texture(gl::TEXTURE_3D, t3);
-    ctx.tex_image_3d(gl::TEXTURE_3D, 0, gl::RGBA16F as i32, 4, 4, 4, 0, gl::RGBA, gl::FLOAT, Pixels::None);
+    ctx.tex_image_3d(
+        gl::TEXTURE_3D,
+        0,
+        gl::RGBA16F as i32,
+        4,
+        4,
+        4,
+        0,
+        gl::RGBA,
+        gl::FLOAT,
+        Pixels::None,
+    );
     let fb = ctx.gen_framebuffers(1)[0];
     ctx.bind_framebuffer(gl::FRAMEBUFFER, fb);
     let pos_z = gl::TEXTURE_CUBE_MAP_POSITIVE_X + 4;
     ctx.framebuffer_texture_2d(gl::FRAMEBUFFER, gl::COLOR_ATTACHMENT0, pos_z, cube, 0);
-    ctx.framebuffer_texture_3d(gl::FRAMEBUFFER, gl::COLOR_ATTACHMENT1, gl::TEXTURE_3D, t3, 0, 2);
+    ctx.framebuffer_texture_3d(
+        gl::FRAMEBUFFER,
+        gl::COLOR_ATTACHMENT1,
+        gl::TEXTURE_3D,
+        t3,
+        0,
+        2,
+    );
     ctx.draw_buffers(&[gl::COLOR_ATTACHMENT0, gl::COLOR_ATTACHMENT1]);
-    assert_eq!(ctx.check_framebuffer_status(gl::FRAMEBUFFER), gl::FRAMEBUFFER_COMPLETE);
-    let q = |ctx: &mut Context, p| ctx.get_framebuffer_attachment_parameter_iv(gl::FRAMEBUFFER, gl::COLOR_ATTACHMENT1, p);
-    assert_eq!(q(&mut ctx, gl::FRAMEBUFFER_ATTACHMENT_TEXTURE_LAYER), Some(2));
-    assert_eq!(q(&mut ctx, gl::FRAMEBUFFER_ATTACHMENT_OBJECT_NAME), Some(t3 as i32));
-    assert_eq!(q(&mut ctx, gl::FRAMEBUFFER_ATTACHMENT_COMPONENT_TYPE), Some(gl::FLOAT as i32));
+    assert_eq!(
+        ctx.check_framebuffer_status(gl::FRAMEBUFFER),
+        gl::FRAMEBUFFER_COMPLETE
+    );
+    let q = |ctx: &mut Context, p| {
+        ctx.get_framebuffer_attachment_parameter_iv(gl::FRAMEBUFFER, gl::COLOR_ATTACHMENT1, p)
+    };
+    assert_eq!(
+        q(&mut ctx, gl::FRAMEBUFFER_ATTACHMENT_TEXTURE_LAYER),
+        Some(2)
+    );
+    assert_eq!(
+        q(&mut ctx, gl::FRAMEBUFFER_ATTACHMENT_OBJECT_NAME),
+        Some(t3 as i32)
+    );
+    assert_eq!(
+        q(&mut ctx, gl::FRAMEBUFFER_ATTACHMENT_COMPONENT_TYPE),
+        Some(gl::FLOAT as i32)
+    );
     assert_eq!(
         ctx.get_framebuffer_attachment_parameter_iv(
             gl::FRAMEBUFFER,
@@ -640,17 +879,25 @@ fn cube_faces_and_3d_slices_are_render_targets() {
         ),
         Some(pos_z as i32)
     );
-    // 0.1 is stored in the half-float slice as binary16's nearest value, 0.0999755859375.
+    // 0.1 is stored in the half-float slice as binary16's nearest value, 1638 / 16384.
     ctx.clear_color(0.1, 1.0, 0.0, 1.0);
     ctx.clear(gl::COLOR_BUFFER_BIT);
     // Deleting the framebuffer gives the textures what was rendered.
     ctx.delete_framebuffers(&[fb]);
-    let face = ctx.bound_texture(0, TexTarget::Cube).image(4, 0).unwrap().texel(3, 3, 0);
+    let face = ctx
+        .bound_texture(0, TexTarget::Cube)
+        .image(4, 0)
+        .unwrap()
+        .texel(3, 3, 0);
     assert_eq!(face, [26.0 / 255.0, 1.0, 0.0, 1.0]);
-    let other = ctx.bound_texture(0, TexTarget::Cube).image(3, 0).unwrap().texel(3, 3, 0);
+    let other = ctx
+        .bound_texture(0, TexTarget::Cube)
+        .image(3, 0)
+        .unwrap()
+        .texel(3, 3, 0);
     assert_eq!(other, [0.0; 4]);
     let slices = ctx.bound_texture(0, TexTarget::D3).image(0, 0).unwrap();
-    assert_eq!(slices.texel(1, 1, 2), [0.0999755859375, 1.0, 0.0, 1.0]);
+    assert_eq!(slices.texel(1, 1, 2), [1638.0 / 16384.0, 1.0, 0.0, 1.0]);
     assert_eq!(slices.texel(1, 1, 1), [0.0; 4]);
     no_error(&mut ctx);
 }
@@ -661,12 +908,18 @@ fn shared_renderbuffer_between_framebuffers() {
     let depth = renderbuffer(&mut ctx, 0, gl::DEPTH_COMPONENT24, 4, 4);
     let c1 = renderbuffer(&mut ctx, 0, gl::RGBA8, 4, 4);
     let c2 = renderbuffer(&mut ctx, 0, gl::RGBA8, 4, 4);
-    let a = framebuffer(&mut ctx, &[(gl::COLOR_ATTACHMENT0, c1), (gl::DEPTH_ATTACHMENT, depth)]);
+    let a = framebuffer(
+        &mut ctx,
+        &[(gl::COLOR_ATTACHMENT0, c1), (gl::DEPTH_ATTACHMENT, depth)],
+    );
     ctx.clear_depth(1.0);
     ctx.clear(gl::DEPTH_BUFFER_BIT);
     ctx.enable(gl::DEPTH_TEST);
     quad(&mut ctx, -1.0, -1.0, 1.0, 1.0, 0.0);
-    framebuffer(&mut ctx, &[(gl::COLOR_ATTACHMENT0, c2), (gl::DEPTH_ATTACHMENT, depth)]);
+    framebuffer(
+        &mut ctx,
+        &[(gl::COLOR_ATTACHMENT0, c2), (gl::DEPTH_ATTACHMENT, depth)],
+    );
     // Exact: z = 0 is window depth 0.5, drawn through the other framebuffer.
     assert_eq!(depth_at(&mut ctx, 2, 2), d24(0.5));
     // A draw behind it fails the depth test in the second framebuffer.
@@ -690,7 +943,9 @@ fn queries_and_attachment_parameters() {
     assert_eq!(ctx.get_integerv(gl::READ_BUFFER), vec![gl::FRONT as i32]);
     assert_eq!(ctx.get_booleanv(gl::DOUBLEBUFFER), vec![false]);
     let bits = |ctx: &mut Context| -> Vec<i32> {
-        (gl::RED_BITS..=gl::STENCIL_BITS).map(|p| ctx.get_integerv(p)[0]).collect()
+        (gl::RED_BITS..=gl::STENCIL_BITS)
+            .map(|p| ctx.get_integerv(p)[0])
+            .collect()
     };
     assert_eq!(bits(&mut ctx), vec![8, 8, 8, 8, 24, 8], "the surface");
     let rb = renderbuffer(&mut ctx, 0, gl::DEPTH24_STENCIL8, 3, 2);
@@ -698,39 +953,121 @@ fn queries_and_attachment_parameters() {
     let q = |ctx: &mut Context, p| ctx.get_renderbuffer_parameter_iv(gl::RENDERBUFFER, p);
     assert_eq!(q(&mut ctx, gl::RENDERBUFFER_WIDTH), Some(3));
     assert_eq!(q(&mut ctx, gl::RENDERBUFFER_HEIGHT), Some(2));
-    assert_eq!(q(&mut ctx, gl::RENDERBUFFER_INTERNAL_FORMAT), Some(gl::DEPTH24_STENCIL8 as i32));
+    assert_eq!(
+        q(&mut ctx, gl::RENDERBUFFER_INTERNAL_FORMAT),
+        Some(gl::DEPTH24_STENCIL8 as i32)
+    );
     assert_eq!(q(&mut ctx, gl::RENDERBUFFER_DEPTH_SIZE), Some(24));
     assert_eq!(q(&mut ctx, gl::RENDERBUFFER_STENCIL_SIZE), Some(8));
     assert_eq!(q(&mut ctx, gl::RENDERBUFFER_RED_SIZE), Some(0));
     assert_eq!(q(&mut ctx, gl::RENDERBUFFER_SAMPLES), Some(0));
     let fb = framebuffer(&mut ctx, &[(gl::DEPTH_STENCIL_ATTACHMENT, rb)]);
     assert_eq!(ctx.get_integerv(gl::FRAMEBUFFER_BINDING), vec![fb as i32]);
-    assert_eq!(bits(&mut ctx), vec![0, 0, 0, 0, 24, 8], "a depth-stencil renderbuffer");
-    assert_eq!(ctx.get_integerv(gl::READ_FRAMEBUFFER_BINDING), vec![fb as i32]);
-    assert_eq!(ctx.get_integerv(gl::DRAW_BUFFER), vec![gl::COLOR_ATTACHMENT0 as i32]);
-    assert_eq!(ctx.get_integerv(gl::READ_BUFFER), vec![gl::COLOR_ATTACHMENT0 as i32]);
-    let a = |ctx: &mut Context, att, p| ctx.get_framebuffer_attachment_parameter_iv(gl::FRAMEBUFFER, att, p);
+    assert_eq!(
+        bits(&mut ctx),
+        vec![0, 0, 0, 0, 24, 8],
+        "a depth-stencil renderbuffer"
+    );
+    assert_eq!(
+        ctx.get_integerv(gl::READ_FRAMEBUFFER_BINDING),
+        vec![fb as i32]
+    );
+    assert_eq!(
+        ctx.get_integerv(gl::DRAW_BUFFER),
+        vec![gl::COLOR_ATTACHMENT0 as i32]
+    );
+    assert_eq!(
+        ctx.get_integerv(gl::READ_BUFFER),
+        vec![gl::COLOR_ATTACHMENT0 as i32]
+    );
+    let a = |ctx: &mut Context, att, p| {
+        ctx.get_framebuffer_attachment_parameter_iv(gl::FRAMEBUFFER, att, p)
+    };
     let ds = gl::DEPTH_STENCIL_ATTACHMENT;
-    assert_eq!(a(&mut ctx, ds, gl::FRAMEBUFFER_ATTACHMENT_OBJECT_TYPE), Some(gl::RENDERBUFFER as i32));
-    assert_eq!(a(&mut ctx, ds, gl::FRAMEBUFFER_ATTACHMENT_OBJECT_NAME), Some(rb as i32));
-    assert_eq!(a(&mut ctx, gl::STENCIL_ATTACHMENT, gl::FRAMEBUFFER_ATTACHMENT_STENCIL_SIZE), Some(8));
-    assert_eq!(a(&mut ctx, gl::DEPTH_ATTACHMENT, gl::FRAMEBUFFER_ATTACHMENT_COMPONENT_TYPE), Some(gl::UNSIGNED_NORMALIZED as i32));
-    assert_eq!(a(&mut ctx, gl::COLOR_ATTACHMENT0, gl::FRAMEBUFFER_ATTACHMENT_OBJECT_TYPE), Some(gl::NONE as i32));
-    assert_eq!(a(&mut ctx, gl::COLOR_ATTACHMENT0, gl::FRAMEBUFFER_ATTACHMENT_RED_SIZE), None);
+    assert_eq!(
+        a(&mut ctx, ds, gl::FRAMEBUFFER_ATTACHMENT_OBJECT_TYPE),
+        Some(gl::RENDERBUFFER as i32)
+    );
+    assert_eq!(
+        a(&mut ctx, ds, gl::FRAMEBUFFER_ATTACHMENT_OBJECT_NAME),
+        Some(rb as i32)
+    );
+    assert_eq!(
+        a(
+            &mut ctx,
+            gl::STENCIL_ATTACHMENT,
+            gl::FRAMEBUFFER_ATTACHMENT_STENCIL_SIZE
+        ),
+        Some(8)
+    );
+    assert_eq!(
+        a(
+            &mut ctx,
+            gl::DEPTH_ATTACHMENT,
+            gl::FRAMEBUFFER_ATTACHMENT_COMPONENT_TYPE
+        ),
+        Some(gl::UNSIGNED_NORMALIZED as i32)
+    );
+    assert_eq!(
+        a(
+            &mut ctx,
+            gl::COLOR_ATTACHMENT0,
+            gl::FRAMEBUFFER_ATTACHMENT_OBJECT_TYPE
+        ),
+        Some(gl::NONE as i32)
+    );
+    assert_eq!(
+        a(
+            &mut ctx,
+            gl::COLOR_ATTACHMENT0,
+            gl::FRAMEBUFFER_ATTACHMENT_RED_SIZE
+        ),
+        None
+    );
     assert_eq!(ctx.get_error(), Some(GlError::InvalidEnum));
-    assert_eq!(a(&mut ctx, ds, gl::FRAMEBUFFER_ATTACHMENT_TEXTURE_LEVEL), None);
+    assert_eq!(
+        a(&mut ctx, ds, gl::FRAMEBUFFER_ATTACHMENT_TEXTURE_LEVEL),
+        None
+    );
     assert_eq!(ctx.get_error(), Some(GlError::InvalidEnum));
     // Depth and stencil of different images cannot be queried as one.
     let s = renderbuffer(&mut ctx, 0, gl::STENCIL_INDEX8, 3, 2);
     ctx.framebuffer_renderbuffer(gl::FRAMEBUFFER, gl::STENCIL_ATTACHMENT, gl::RENDERBUFFER, s);
-    assert_eq!(a(&mut ctx, ds, gl::FRAMEBUFFER_ATTACHMENT_OBJECT_NAME), None);
+    assert_eq!(
+        a(&mut ctx, ds, gl::FRAMEBUFFER_ATTACHMENT_OBJECT_NAME),
+        None
+    );
     assert_eq!(ctx.get_error(), Some(GlError::InvalidOperation));
     // The default framebuffer.
     ctx.bind_framebuffer(gl::FRAMEBUFFER, 0);
-    assert_eq!(a(&mut ctx, gl::FRONT_LEFT, gl::FRAMEBUFFER_ATTACHMENT_OBJECT_TYPE), Some(gl::FRAMEBUFFER_DEFAULT as i32));
-    assert_eq!(a(&mut ctx, gl::FRONT_LEFT, gl::FRAMEBUFFER_ATTACHMENT_RED_SIZE), Some(8));
-    assert_eq!(a(&mut ctx, gl::DEPTH, gl::FRAMEBUFFER_ATTACHMENT_DEPTH_SIZE), Some(24));
-    assert_eq!(a(&mut ctx, gl::BACK_LEFT, gl::FRAMEBUFFER_ATTACHMENT_OBJECT_TYPE), Some(gl::NONE as i32));
+    assert_eq!(
+        a(
+            &mut ctx,
+            gl::FRONT_LEFT,
+            gl::FRAMEBUFFER_ATTACHMENT_OBJECT_TYPE
+        ),
+        Some(gl::FRAMEBUFFER_DEFAULT as i32)
+    );
+    assert_eq!(
+        a(
+            &mut ctx,
+            gl::FRONT_LEFT,
+            gl::FRAMEBUFFER_ATTACHMENT_RED_SIZE
+        ),
+        Some(8)
+    );
+    assert_eq!(
+        a(&mut ctx, gl::DEPTH, gl::FRAMEBUFFER_ATTACHMENT_DEPTH_SIZE),
+        Some(24)
+    );
+    assert_eq!(
+        a(
+            &mut ctx,
+            gl::BACK_LEFT,
+            gl::FRAMEBUFFER_ATTACHMENT_OBJECT_TYPE
+        ),
+        Some(gl::NONE as i32)
+    );
     no_error(&mut ctx);
 }
 
@@ -748,67 +1085,189 @@ fn errors_each_call_names() {
     expect(&mut ctx, GlError::InvalidEnum, "glBindRenderbuffer target");
     // Storage with renderbuffer 0 bound, bad format, size, target.
     ctx.renderbuffer_storage(gl::RENDERBUFFER, gl::RGBA8, 4, 4);
-    expect(&mut ctx, GlError::InvalidOperation, "storage of renderbuffer 0");
+    expect(
+        &mut ctx,
+        GlError::InvalidOperation,
+        "storage of renderbuffer 0",
+    );
     let rb = ctx.gen_renderbuffers(1)[0];
-    assert!(!ctx.is_renderbuffer(rb), "a generated name is no object before its bind");
+    assert!(
+        !ctx.is_renderbuffer(rb),
+        "a generated name is no object before its bind"
+    );
     ctx.bind_renderbuffer(gl::RENDERBUFFER, rb);
     assert!(ctx.is_renderbuffer(rb));
     ctx.renderbuffer_storage(gl::RENDERBUFFER, gl::LUMINANCE8, 4, 4);
-    expect(&mut ctx, GlError::InvalidEnum, "LUMINANCE8 is no renderbuffer format");
+    expect(
+        &mut ctx,
+        GlError::InvalidEnum,
+        "LUMINANCE8 is no renderbuffer format",
+    );
     ctx.renderbuffer_storage(gl::RENDERBUFFER, gl::RGBA8, 8193, 4);
-    expect(&mut ctx, GlError::InvalidValue, "width beyond GL_MAX_RENDERBUFFER_SIZE");
+    expect(
+        &mut ctx,
+        GlError::InvalidValue,
+        "width beyond GL_MAX_RENDERBUFFER_SIZE",
+    );
     ctx.renderbuffer_storage(gl::RENDERBUFFER, gl::RGBA8, -1, 4);
     expect(&mut ctx, GlError::InvalidValue, "negative width");
     ctx.renderbuffer_storage(gl::TEXTURE_2D, gl::RGBA8, 4, 4);
     expect(&mut ctx, GlError::InvalidEnum, "storage target");
     ctx.renderbuffer_storage(gl::RENDERBUFFER, gl::RGBA8, 4, 4);
-    assert_eq!(ctx.get_renderbuffer_parameter_iv(gl::RENDERBUFFER, gl::TEXTURE_WIDTH), None);
+    assert_eq!(
+        ctx.get_renderbuffer_parameter_iv(gl::RENDERBUFFER, gl::TEXTURE_WIDTH),
+        None
+    );
     expect(&mut ctx, GlError::InvalidEnum, "renderbuffer parameter");
     // Attaching to framebuffer 0.
     ctx.framebuffer_renderbuffer(gl::FRAMEBUFFER, gl::COLOR_ATTACHMENT0, gl::RENDERBUFFER, rb);
-    expect(&mut ctx, GlError::InvalidOperation, "attach to the default framebuffer");
+    expect(
+        &mut ctx,
+        GlError::InvalidOperation,
+        "attach to the default framebuffer",
+    );
     let fb = ctx.gen_framebuffers(1)[0];
     ctx.bind_framebuffer(gl::FRAMEBUFFER, fb);
-    ctx.framebuffer_renderbuffer(gl::FRAMEBUFFER, gl::COLOR_ATTACHMENT0, gl::RENDERBUFFER, 999);
-    expect(&mut ctx, GlError::InvalidOperation, "attach a name that is no renderbuffer");
+    ctx.framebuffer_renderbuffer(
+        gl::FRAMEBUFFER,
+        gl::COLOR_ATTACHMENT0,
+        gl::RENDERBUFFER,
+        999,
+    );
+    expect(
+        &mut ctx,
+        GlError::InvalidOperation,
+        "attach a name that is no renderbuffer",
+    );
     ctx.framebuffer_renderbuffer(gl::FRAMEBUFFER, gl::TEXTURE_2D, gl::RENDERBUFFER, rb);
     expect(&mut ctx, GlError::InvalidEnum, "attachment point");
-    ctx.framebuffer_renderbuffer(gl::FRAMEBUFFER, gl::COLOR_ATTACHMENT0 + 8, gl::RENDERBUFFER, rb);
-    expect(&mut ctx, GlError::InvalidOperation, "colour attachment beyond the limit");
+    ctx.framebuffer_renderbuffer(
+        gl::FRAMEBUFFER,
+        gl::COLOR_ATTACHMENT0 + 8,
+        gl::RENDERBUFFER,
+        rb,
+    );
+    expect(
+        &mut ctx,
+        GlError::InvalidOperation,
+        "colour attachment beyond the limit",
+    );
     ctx.framebuffer_renderbuffer(gl::FRAMEBUFFER, gl::COLOR_ATTACHMENT0, gl::TEXTURE_2D, rb);
     expect(&mut ctx, GlError::InvalidEnum, "renderbuffer target");
     // Texture attachments.
     let tex = texture_2d(&mut ctx, gl::RGBA8, gl::RGBA, 4, 4);
-    ctx.framebuffer_texture_2d(gl::FRAMEBUFFER, gl::COLOR_ATTACHMENT0, gl::TEXTURE_3D, tex, 0);
-    expect(&mut ctx, GlError::InvalidEnum, "3D target for glFramebufferTexture2D");
-    ctx.framebuffer_texture_2d(gl::FRAMEBUFFER, gl::COLOR_ATTACHMENT0, gl::TEXTURE_RECTANGLE, tex, 0);
-    expect(&mut ctx, GlError::InvalidOperation, "a 2D texture as a rectangle");
-    ctx.framebuffer_texture_2d(gl::FRAMEBUFFER, gl::COLOR_ATTACHMENT0, gl::TEXTURE_2D, tex, 13);
-    expect(&mut ctx, GlError::InvalidValue, "level beyond log2(max size)");
-    ctx.framebuffer_texture_2d(gl::FRAMEBUFFER, gl::COLOR_ATTACHMENT0, gl::TEXTURE_2D, 777, 0);
-    expect(&mut ctx, GlError::InvalidOperation, "a name that is no texture");
+    ctx.framebuffer_texture_2d(
+        gl::FRAMEBUFFER,
+        gl::COLOR_ATTACHMENT0,
+        gl::TEXTURE_3D,
+        tex,
+        0,
+    );
+    expect(
+        &mut ctx,
+        GlError::InvalidEnum,
+        "3D target for glFramebufferTexture2D",
+    );
+    ctx.framebuffer_texture_2d(
+        gl::FRAMEBUFFER,
+        gl::COLOR_ATTACHMENT0,
+        gl::TEXTURE_RECTANGLE,
+        tex,
+        0,
+    );
+    expect(
+        &mut ctx,
+        GlError::InvalidOperation,
+        "a 2D texture as a rectangle",
+    );
+    ctx.framebuffer_texture_2d(
+        gl::FRAMEBUFFER,
+        gl::COLOR_ATTACHMENT0,
+        gl::TEXTURE_2D,
+        tex,
+        13,
+    );
+    expect(
+        &mut ctx,
+        GlError::InvalidValue,
+        "level beyond log2(max size)",
+    );
+    ctx.framebuffer_texture_2d(
+        gl::FRAMEBUFFER,
+        gl::COLOR_ATTACHMENT0,
+        gl::TEXTURE_2D,
+        777,
+        0,
+    );
+    expect(
+        &mut ctx,
+        GlError::InvalidOperation,
+        "a name that is no texture",
+    );
     ctx.framebuffer_texture_layer(gl::FRAMEBUFFER, gl::COLOR_ATTACHMENT0, tex, 0, 0);
-    expect(&mut ctx, GlError::InvalidOperation, "glFramebufferTextureLayer of a 2D texture");
-    ctx.framebuffer_texture_1d(gl::FRAMEBUFFER, gl::COLOR_ATTACHMENT0, gl::TEXTURE_2D, tex, 0);
-    expect(&mut ctx, GlError::InvalidEnum, "2D target for glFramebufferTexture1D");
+    expect(
+        &mut ctx,
+        GlError::InvalidOperation,
+        "glFramebufferTextureLayer of a 2D texture",
+    );
+    ctx.framebuffer_texture_1d(
+        gl::FRAMEBUFFER,
+        gl::COLOR_ATTACHMENT0,
+        gl::TEXTURE_2D,
+        tex,
+        0,
+    );
+    expect(
+        &mut ctx,
+        GlError::InvalidEnum,
+        "2D target for glFramebufferTexture1D",
+    );
     // Draw and read buffers.
     ctx.draw_buffer(gl::BACK);
-    expect(&mut ctx, GlError::InvalidOperation, "GL_BACK in a framebuffer object");
+    expect(
+        &mut ctx,
+        GlError::InvalidOperation,
+        "GL_BACK in a framebuffer object",
+    );
     ctx.draw_buffers(&[gl::COLOR_ATTACHMENT0, gl::COLOR_ATTACHMENT0]);
-    expect(&mut ctx, GlError::InvalidOperation, "a draw buffer named twice");
+    expect(
+        &mut ctx,
+        GlError::InvalidOperation,
+        "a draw buffer named twice",
+    );
     ctx.draw_buffers(&[gl::NONE; 9]);
-    expect(&mut ctx, GlError::InvalidValue, "more than GL_MAX_DRAW_BUFFERS");
+    expect(
+        &mut ctx,
+        GlError::InvalidValue,
+        "more than GL_MAX_DRAW_BUFFERS",
+    );
     ctx.draw_buffers(&[gl::TEXTURE_2D]);
     expect(&mut ctx, GlError::InvalidEnum, "no buffer name");
     ctx.read_buffer(gl::FRONT);
-    expect(&mut ctx, GlError::InvalidOperation, "GL_FRONT in a framebuffer object");
+    expect(
+        &mut ctx,
+        GlError::InvalidOperation,
+        "GL_FRONT in a framebuffer object",
+    );
     ctx.bind_framebuffer(gl::FRAMEBUFFER, 0);
     ctx.draw_buffer(gl::BACK);
-    expect(&mut ctx, GlError::InvalidOperation, "GL_BACK of the single-buffered surface");
+    expect(
+        &mut ctx,
+        GlError::InvalidOperation,
+        "GL_BACK of the single-buffered surface",
+    );
     ctx.draw_buffer(gl::COLOR_ATTACHMENT0);
-    expect(&mut ctx, GlError::InvalidOperation, "an attachment of the surface");
+    expect(
+        &mut ctx,
+        GlError::InvalidOperation,
+        "an attachment of the surface",
+    );
     ctx.draw_buffers(&[gl::FRONT]);
-    expect(&mut ctx, GlError::InvalidOperation, "GL_FRONT names two buffers in glDrawBuffers");
+    expect(
+        &mut ctx,
+        GlError::InvalidOperation,
+        "GL_FRONT names two buffers in glDrawBuffers",
+    );
     ctx.draw_buffers(&[gl::FRONT_LEFT]);
     ctx.draw_buffer(gl::FRONT);
     no_error(&mut ctx);
@@ -832,7 +1291,11 @@ fn blit_cases() -> Vec<([i32; 4], [i32; 4], bool)> {
                 .split(',')
                 .map(|n| n.trim().parse().expect("a number"))
                 .collect();
-            ([v[0], v[1], v[2], v[3]], [v[4], v[5], v[6], v[7]], v[8] != 0)
+            (
+                [v[0], v[1], v[2], v[3]],
+                [v[4], v[5], v[6], v[7]],
+                v[8] != 0,
+            )
         })
         .collect()
 }
@@ -853,7 +1316,11 @@ fn llvmpipe_blits() -> Option<Vec<Vec<u8>>> {
         return None;
     }
     let out = std::process::Command::new(&exe).output().ok()?;
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let text = String::from_utf8(out.stdout).ok()?;
     Some(
         text.lines()
@@ -878,13 +1345,30 @@ fn scaled_mirrored_and_linear_blits_match_llvmpipe() {
     for ((src, d, linear), want) in cases.iter().zip(&reference) {
         ctx.clear(gl::COLOR_BUFFER_BIT);
         let filter = if *linear { gl::LINEAR } else { gl::NEAREST };
-        ctx.blit_framebuffer(src[0], src[1], src[2], src[3], d[0], d[1], d[2], d[3], gl::COLOR_BUFFER_BIT, filter);
+        ctx.blit_framebuffer(
+            src[0],
+            src[1],
+            src[2],
+            src[3],
+            d[0],
+            d[1],
+            d[2],
+            d[3],
+            gl::COLOR_BUFFER_BIT,
+            filter,
+        );
         no_error(&mut ctx);
         let got: Vec<u8> = read_dst(&mut ctx, dst).concat();
-        let diffs: Vec<i32> = got.iter().zip(want).map(|(&a, &b)| (i32::from(a) - i32::from(b)).abs()).collect();
+        let diffs: Vec<i32> = got
+            .iter()
+            .zip(want)
+            .map(|(&a, &b)| (i32::from(a) - i32::from(b)).abs())
+            .collect();
         let worst = diffs.iter().copied().max().unwrap_or(0);
         let off = diffs.iter().filter(|&&d| d > 0).count();
-        eprintln!("blit {src:?} -> {d:?} linear {linear}: largest difference {worst}, {off} bytes differ");
+        eprintln!(
+            "blit {src:?} -> {d:?} linear {linear}: largest difference {worst}, {off} bytes differ"
+        );
         // NEAREST copies bytes: exact, except where a pixel centre maps exactly onto a
         // source pixel edge (s = src0 + (x + 0.5 - dst0) * scale is an integer): there
         // llvmpipe's interpolated float coordinate falls just below the edge and it takes
@@ -893,13 +1377,18 @@ fn scaled_mirrored_and_linear_blits_match_llvmpipe() {
         // f64, so interpolated bytes may differ by 1.
         let tolerance = i32::from(*linear);
         let on_edge = |a0: i32, a1: i32, b0: i32, b1: i32, p: usize| {
-            let s = f64::from(a0) + (p as f64 + 0.5 - f64::from(b0)) * f64::from(a1 - a0) / f64::from(b1 - b0);
+            let s = f64::from(a0)
+                + (p as f64 + 0.5 - f64::from(b0)) * f64::from(a1 - a0) / f64::from(b1 - b0);
             s.fract() == 0.0
         };
         let mut ties = 0;
         for (i, &dv) in diffs.iter().enumerate() {
             let (x, y) = (i / 4 % 16, i / 64);
-            if !linear && dv > 0 && (on_edge(src[0], src[2], d[0], d[2], x) || on_edge(src[1], src[3], d[1], d[3], y)) {
+            if !linear
+                && dv > 0
+                && (on_edge(src[0], src[2], d[0], d[2], x)
+                    || on_edge(src[1], src[3], d[1], d[3], y))
+            {
                 ties += 1;
                 continue;
             }
@@ -930,17 +1419,40 @@ fn packed_depth_stencil_texture_as_a_shadow_map() {
     let tex = ctx.gen_textures(1)[0];
     ctx.bind_texture(gl::TEXTURE_2D, tex);
     let (internal, format) = (gl::DEPTH24_STENCIL8 as i32, gl::DEPTH_STENCIL);
-    ctx.tex_image_2d(gl::TEXTURE_2D, 0, internal, 16, 16, 0, format, gl::UNSIGNED_INT_24_8, Pixels::None);
+    ctx.tex_image_2d(
+        gl::TEXTURE_2D,
+        0,
+        internal,
+        16,
+        16,
+        0,
+        format,
+        gl::UNSIGNED_INT_24_8,
+        Pixels::None,
+    );
     no_error(&mut ctx);
     ctx.tex_parameter_i(gl::TEXTURE_2D, gl::TEXTURE_MIN_FILTER, gl::NEAREST as i32);
-    ctx.tex_parameter_i(gl::TEXTURE_2D, gl::TEXTURE_COMPARE_MODE, gl::COMPARE_R_TO_TEXTURE as i32);
+    ctx.tex_parameter_i(
+        gl::TEXTURE_2D,
+        gl::TEXTURE_COMPARE_MODE,
+        gl::COMPARE_R_TO_TEXTURE as i32,
+    );
     ctx.tex_parameter_i(gl::TEXTURE_2D, gl::TEXTURE_COMPARE_FUNC, gl::LEQUAL as i32);
     let fb = ctx.gen_framebuffers(1)[0];
     ctx.bind_framebuffer(gl::FRAMEBUFFER, fb);
-    ctx.framebuffer_texture_2d(gl::FRAMEBUFFER, gl::DEPTH_ATTACHMENT, gl::TEXTURE_2D, tex, 0);
+    ctx.framebuffer_texture_2d(
+        gl::FRAMEBUFFER,
+        gl::DEPTH_ATTACHMENT,
+        gl::TEXTURE_2D,
+        tex,
+        0,
+    );
     ctx.draw_buffer(gl::NONE);
     ctx.read_buffer(gl::NONE);
-    assert_eq!(ctx.check_framebuffer_status(gl::FRAMEBUFFER), gl::FRAMEBUFFER_COMPLETE);
+    assert_eq!(
+        ctx.check_framebuffer_status(gl::FRAMEBUFFER),
+        gl::FRAMEBUFFER_COMPLETE
+    );
     ctx.clear(gl::DEPTH_BUFFER_BIT);
     ctx.enable(gl::DEPTH_TEST);
     quad(&mut ctx, -1.0, -1.0, 0.0, 1.0, 0.5); // window depth 0.75
@@ -949,7 +1461,9 @@ fn packed_depth_stencil_texture_as_a_shadow_map() {
     ctx.bind_framebuffer(gl::FRAMEBUFFER, 0);
     let p = program(
         &mut ctx,
-        Some("varying vec2 uv; void main() { uv = gl_MultiTexCoord0.xy; gl_Position = gl_Vertex; }"),
+        Some(
+            "varying vec2 uv; void main() { uv = gl_MultiTexCoord0.xy; gl_Position = gl_Vertex; }",
+        ),
         Some(
             "uniform sampler2DShadow d; varying vec2 uv;
              void main() { gl_FragColor = shadow2D(d, vec3(uv, 0.5)); }",
@@ -967,10 +1481,22 @@ fn packed_depth_stencil_texture_as_a_shadow_map() {
     assert_eq!(r(&mut ctx, 12), 0.0);
     // The stencil half: rendered through the texture's framebuffer, kept in the texture
     // when the framebuffer is deleted, and found again by a new one.
-    assert_eq!(ctx.get_tex_level_parameter_iv(gl::TEXTURE_2D, 0, gl::TEXTURE_STENCIL_SIZE), Some(8));
+    assert_eq!(
+        ctx.get_tex_level_parameter_iv(gl::TEXTURE_2D, 0, gl::TEXTURE_STENCIL_SIZE),
+        Some(8)
+    );
     ctx.bind_framebuffer(gl::FRAMEBUFFER, fb);
-    ctx.framebuffer_texture_2d(gl::FRAMEBUFFER, gl::DEPTH_STENCIL_ATTACHMENT, gl::TEXTURE_2D, tex, 0);
-    assert_eq!(ctx.check_framebuffer_status(gl::FRAMEBUFFER), gl::FRAMEBUFFER_COMPLETE);
+    ctx.framebuffer_texture_2d(
+        gl::FRAMEBUFFER,
+        gl::DEPTH_STENCIL_ATTACHMENT,
+        gl::TEXTURE_2D,
+        tex,
+        0,
+    );
+    assert_eq!(
+        ctx.check_framebuffer_status(gl::FRAMEBUFFER),
+        gl::FRAMEBUFFER_COMPLETE
+    );
     ctx.enable(gl::SCISSOR_TEST);
     ctx.scissor(0, 0, 2, 2);
     ctx.clear_stencil(3);
@@ -979,7 +1505,13 @@ fn packed_depth_stencil_texture_as_a_shadow_map() {
     ctx.delete_framebuffers(&[fb]);
     let fb2 = ctx.gen_framebuffers(1)[0];
     ctx.bind_framebuffer(gl::FRAMEBUFFER, fb2);
-    ctx.framebuffer_texture_2d(gl::FRAMEBUFFER, gl::DEPTH_STENCIL_ATTACHMENT, gl::TEXTURE_2D, tex, 0);
+    ctx.framebuffer_texture_2d(
+        gl::FRAMEBUFFER,
+        gl::DEPTH_STENCIL_ATTACHMENT,
+        gl::TEXTURE_2D,
+        tex,
+        0,
+    );
     ctx.draw_buffer(gl::NONE);
     ctx.read_buffer(gl::NONE);
     assert_eq!(stencil_at(&mut ctx, 1, 1), 3);
@@ -987,6 +1519,16 @@ fn packed_depth_stencil_texture_as_a_shadow_map() {
     assert_eq!(depth_at(&mut ctx, 12, 1), d24(0.25));
     no_error(&mut ctx);
     // Data in the packed type has no slice form here.
-    ctx.tex_image_2d(gl::TEXTURE_2D, 0, internal, 1, 1, 0, format, gl::UNSIGNED_INT_24_8, Pixels::U8(&[0; 4]));
+    ctx.tex_image_2d(
+        gl::TEXTURE_2D,
+        0,
+        internal,
+        1,
+        1,
+        0,
+        format,
+        gl::UNSIGNED_INT_24_8,
+        Pixels::U8(&[0; 4]),
+    );
     assert_eq!(ctx.get_error(), Some(GlError::InvalidEnum));
 }

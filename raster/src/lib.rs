@@ -66,8 +66,8 @@ pub use draw::{
     VertexKernel, VertexOutputs,
 };
 pub use framebuffer::{
-    ColorFormat, ColorPixels, ColorPixelsMut, DepthFormat, DepthPixels, DepthPixelsMut, Framebuffer,
-    FramebufferError,
+    ColorFormat, ColorPixels, ColorPixelsMut, DepthFormat, DepthPixels, DepthPixelsMut,
+    Framebuffer, FramebufferError,
 };
 pub use pipeline_state::RasterState;
 pub use sched::{draw, Renderer, TileOrder};
