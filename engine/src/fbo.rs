@@ -1693,7 +1693,9 @@ impl Context {
             let iw = img.width as usize;
             for y in 0..h.min(img.height as usize) {
                 for x in 0..w.min(iw) {
-                    put_color(&mut dst, y * w + x, img.texels[first + y * iw + x]);
+                    if let Some(&t) = img.texels.get(first + y * iw + x) {
+                        put_color(&mut dst, y * w + x, t);
+                    }
                 }
             }
         } else if let Some(src) = self.renderbuffer_store(image) {
@@ -1728,8 +1730,9 @@ impl Context {
             let iw = img.width as usize;
             for y in 0..h.min(img.height as usize) {
                 for x in 0..w.min(iw) {
-                    let d = Depth::F32(img.texels[first + y * iw + x][0]);
-                    put_depth(&mut dst, y * w + x, d);
+                    if let Some(t) = img.texels.get(first + y * iw + x) {
+                        put_depth(&mut dst, y * w + x, Depth::F32(t[0]));
+                    }
                 }
             }
         } else if let Some(src) = self.renderbuffer_store(image) {
@@ -1763,7 +1766,9 @@ impl Context {
             for y in 0..h.min(img.height as usize) {
                 for x in 0..w.min(iw) {
                     // The index kept in A; `as` saturates, and the value is an integer.
-                    dst[y * w + x] = img.texels[first + y * iw + x][3] as u8;
+                    if let Some(t) = img.texels.get(first + y * iw + x) {
+                        dst[y * w + x] = t[3] as u8;
+                    }
                 }
             }
             return;

@@ -1532,3 +1532,167 @@ fn packed_depth_stencil_texture_as_a_shadow_map() {
     );
     assert_eq!(ctx.get_error(), Some(GlError::InvalidEnum));
 }
+
+#[test]
+fn texture_uploads_reach_the_framebuffer_that_renders_into_the_texture() {
+    let mut ctx = Context::with_framebuffer(8, 8, false);
+    let tex = texture_2d(&mut ctx, gl::RGBA8, gl::RGBA, 8, 8);
+    let fb = ctx.gen_framebuffers(1)[0];
+    ctx.bind_framebuffer(gl::FRAMEBUFFER, fb);
+    ctx.framebuffer_texture_2d(
+        gl::FRAMEBUFFER,
+        gl::COLOR_ATTACHMENT0,
+        gl::TEXTURE_2D,
+        tex,
+        0,
+    );
+    ctx.clear_color(1.0, 0.0, 0.0, 1.0);
+    ctx.clear(gl::COLOR_BUFFER_BIT);
+    // A sub-image over what was rendered: both are in the texture, and the framebuffer
+    // reads them.
+    let blue = [0u8, 0, 255, 255].repeat(4);
+    ctx.tex_sub_image_2d(
+        gl::TEXTURE_2D,
+        0,
+        2,
+        2,
+        2,
+        2,
+        gl::RGBA,
+        gl::UNSIGNED_BYTE,
+        Pixels::U8(&blue),
+    );
+    no_error(&mut ctx);
+    let px = rgba8(&mut ctx, 0, 0, 8, 8);
+    assert_eq!(px[2 * 8 + 3], [0, 0, 255, 255]);
+    assert_eq!(px[2 * 8 + 4], [255, 0, 0, 255]);
+    assert_eq!(px[7 * 8 + 7], [255, 0, 0, 255]);
+    // A new image of another size replaces the contents (zeros) and the size.
+    ctx.tex_image_2d(
+        gl::TEXTURE_2D,
+        0,
+        gl::RGBA8 as i32,
+        4,
+        4,
+        0,
+        gl::RGBA,
+        gl::UNSIGNED_BYTE,
+        Pixels::None,
+    );
+    assert_eq!(rgba8(&mut ctx, 3, 3, 1, 1)[0], [0, 0, 0, 0]);
+    ctx.clear(gl::COLOR_BUFFER_BIT);
+    assert_eq!(rgba8(&mut ctx, 3, 3, 1, 1)[0], [255, 0, 0, 255]);
+    // Outside the 4x4 image: GL leaves reads outside the framebuffer undefined; zeros here.
+    assert_eq!(rgba8(&mut ctx, 5, 5, 1, 1)[0], [0, 0, 0, 0]);
+    no_error(&mut ctx);
+}
+
+#[test]
+fn levels_1d_and_rectangle_textures_are_render_targets() {
+    let mut ctx = Context::with_framebuffer(8, 8, false);
+    // Level 1 (4x4) of an 8x8 texture.
+    let tex = texture_2d(&mut ctx, gl::RGBA8, gl::RGBA, 8, 8);
+    ctx.tex_image_2d(
+        gl::TEXTURE_2D,
+        1,
+        gl::RGBA8 as i32,
+        4,
+        4,
+        0,
+        gl::RGBA,
+        gl::UNSIGNED_BYTE,
+        Pixels::None,
+    );
+    let t1 = ctx.gen_textures(1)[0];
+    ctx.bind_texture(gl::TEXTURE_1D, t1);
+    ctx.tex_image_1d(
+        gl::TEXTURE_1D,
+        0,
+        gl::RGB8 as i32,
+        8,
+        0,
+        gl::RGB,
+        gl::UNSIGNED_BYTE,
+        Pixels::None,
+    );
+    let rect = ctx.gen_textures(1)[0];
+    ctx.bind_texture(gl::TEXTURE_RECTANGLE, rect);
+    ctx.tex_image_2d(
+        gl::TEXTURE_RECTANGLE,
+        0,
+        gl::RGBA32F as i32,
+        5,
+        3,
+        0,
+        gl::RGBA,
+        gl::FLOAT,
+        Pixels::None,
+    );
+    let fb = ctx.gen_framebuffers(1)[0];
+    ctx.bind_framebuffer(gl::FRAMEBUFFER, fb);
+    ctx.framebuffer_texture_2d(
+        gl::FRAMEBUFFER,
+        gl::COLOR_ATTACHMENT0,
+        gl::TEXTURE_2D,
+        tex,
+        1,
+    );
+    ctx.framebuffer_texture_1d(
+        gl::FRAMEBUFFER,
+        gl::COLOR_ATTACHMENT1,
+        gl::TEXTURE_1D,
+        t1,
+        0,
+    );
+    ctx.framebuffer_texture_2d(
+        gl::FRAMEBUFFER,
+        gl::COLOR_ATTACHMENT2,
+        gl::TEXTURE_RECTANGLE,
+        rect,
+        0,
+    );
+    ctx.framebuffer_texture_2d(
+        gl::FRAMEBUFFER,
+        gl::COLOR_ATTACHMENT3,
+        gl::TEXTURE_RECTANGLE,
+        rect,
+        1,
+    );
+    assert_eq!(
+        ctx.get_error(),
+        Some(GlError::InvalidValue),
+        "rectangle level 1"
+    );
+    ctx.draw_buffers(&[
+        gl::COLOR_ATTACHMENT0,
+        gl::COLOR_ATTACHMENT1,
+        gl::COLOR_ATTACHMENT2,
+    ]);
+    assert_eq!(
+        ctx.check_framebuffer_status(gl::FRAMEBUFFER),
+        gl::FRAMEBUFFER_COMPLETE
+    );
+    // The render area is the intersection of the images, 4x1. GL 2.1 clamps the clear
+    // colour to [0, 1], so red is 1 in every buffer, float or not.
+    ctx.clear_color(2.0, 0.5, 0.0, 0.25);
+    ctx.clear(gl::COLOR_BUFFER_BIT);
+    ctx.delete_framebuffers(&[fb]);
+    let level1 = ctx.bound_texture(0, TexTarget::D2).image(0, 1).unwrap();
+    assert_eq!(
+        level1.texel(3, 0, 0),
+        [1.0, 128.0 / 255.0, 0.0, 64.0 / 255.0]
+    );
+    assert_eq!(level1.texel(0, 1, 0), [0.0; 4], "outside the render area");
+    let one_d = ctx.bound_texture(0, TexTarget::D1).image(0, 0).unwrap();
+    // RGB: alpha reads 1.
+    assert_eq!(one_d.texel(2, 0, 0), [1.0, 128.0 / 255.0, 0.0, 1.0]);
+    assert_eq!(
+        one_d.texel(5, 0, 0),
+        [0.0, 0.0, 0.0, 1.0],
+        "outside the render area"
+    );
+    let r = ctx.bound_texture(0, TexTarget::Rect).image(0, 0).unwrap();
+    assert_eq!(r.texel(3, 0, 0), [1.0, 0.5, 0.0, 0.25]);
+    assert_eq!(r.texel(4, 0, 0), [0.0; 4], "outside the render area");
+    no_error(&mut ctx);
+}
