@@ -1696,3 +1696,252 @@ fn levels_1d_and_rectangle_textures_are_render_targets() {
     assert_eq!(r.texel(4, 0, 0), [0.0; 4], "outside the render area");
     no_error(&mut ctx);
 }
+
+/// One random framebuffer-related call with valid, invalid and extreme arguments.
+fn random_call(ctx: &mut Context, r: &mut tessera_testkit::Rng) {
+    let name = |r: &mut tessera_testkit::Rng| r.pick(&[0u32, 1, 2, 3, 4, 999]);
+    let int = |r: &mut tessera_testkit::Rng| {
+        r.pick(&[-1, 0, 1, 2, 3, 7, 16, 13, 9000, i32::MIN, i32::MAX])
+    };
+    let coord =
+        |r: &mut tessera_testkit::Rng| r.pick(&[-5, 0, 1, 3, 8, 16, 17, i32::MIN, i32::MAX]);
+    let target = |r: &mut tessera_testkit::Rng| {
+        r.pick(&[
+            gl::FRAMEBUFFER,
+            gl::READ_FRAMEBUFFER,
+            gl::DRAW_FRAMEBUFFER,
+            gl::TEXTURE_2D,
+        ])
+    };
+    let attachment = |r: &mut tessera_testkit::Rng| {
+        r.pick(&[
+            gl::COLOR_ATTACHMENT0,
+            gl::COLOR_ATTACHMENT1,
+            gl::COLOR_ATTACHMENT3,
+            gl::COLOR_ATTACHMENT0 + 9,
+            gl::DEPTH_ATTACHMENT,
+            gl::STENCIL_ATTACHMENT,
+            gl::DEPTH_STENCIL_ATTACHMENT,
+            gl::FRONT,
+            gl::NONE,
+        ])
+    };
+    let format = |r: &mut tessera_testkit::Rng| {
+        r.pick(&[
+            gl::RGBA8,
+            gl::RGB8,
+            gl::RGBA16F,
+            gl::RGBA32F,
+            gl::RGB16,
+            gl::DEPTH_COMPONENT16,
+            gl::DEPTH_COMPONENT32F,
+            gl::DEPTH24_STENCIL8,
+            gl::DEPTH32F_STENCIL8,
+            gl::STENCIL_INDEX8,
+            gl::LUMINANCE8,
+            0,
+        ])
+    };
+    let textarget = |r: &mut tessera_testkit::Rng| {
+        r.pick(&[
+            gl::TEXTURE_1D,
+            gl::TEXTURE_2D,
+            gl::TEXTURE_3D,
+            gl::TEXTURE_RECTANGLE,
+            gl::TEXTURE_CUBE_MAP_POSITIVE_X + 3,
+            gl::TEXTURE_CUBE_MAP,
+        ])
+    };
+    match r.next_u64() % 22 {
+        0 => {
+            ctx.gen_framebuffers(int(r).clamp(-1, 3));
+        }
+        1 => ctx.bind_framebuffer(target(r), name(r)),
+        2 => ctx.delete_framebuffers(&[name(r)]),
+        3 => {
+            ctx.gen_renderbuffers(int(r).clamp(-1, 3));
+        }
+        4 => ctx.bind_renderbuffer(r.pick(&[gl::RENDERBUFFER, gl::FRAMEBUFFER]), name(r)),
+        5 => ctx.delete_renderbuffers(&[name(r)]),
+        6 => {
+            let t = r.pick(&[gl::RENDERBUFFER, 0]);
+            let samples = r.pick(&[-1, 0, 1, 2]);
+            let size = |r: &mut tessera_testkit::Rng| r.pick(&[-1, 0, 1, 3, 16, 9000]);
+            let (f, w, h) = (format(r), size(r), size(r));
+            ctx.renderbuffer_storage_multisample(t, samples, f, w, h);
+        }
+        7 => ctx.framebuffer_renderbuffer(target(r), attachment(r), gl::RENDERBUFFER, name(r)),
+        8 => match r.next_u64() % 4 {
+            0 => {
+                ctx.framebuffer_texture_1d(target(r), attachment(r), textarget(r), name(r), int(r))
+            }
+            1 => {
+                ctx.framebuffer_texture_2d(target(r), attachment(r), textarget(r), name(r), int(r))
+            }
+            2 => ctx.framebuffer_texture_3d(
+                target(r),
+                attachment(r),
+                textarget(r),
+                name(r),
+                int(r),
+                int(r),
+            ),
+            _ => ctx.framebuffer_texture_layer(target(r), attachment(r), name(r), int(r), int(r)),
+        },
+        9 => {
+            let t = textarget(r);
+            let size = r.pick(&[0, 1, 4, 5]);
+            let (f, ext, ty) = r.pick(&[
+                (gl::RGBA8, gl::RGBA, gl::UNSIGNED_BYTE),
+                (gl::RGB16F, gl::RGB, gl::FLOAT),
+                (gl::DEPTH_COMPONENT24, gl::DEPTH_COMPONENT, gl::FLOAT),
+                (
+                    gl::DEPTH24_STENCIL8,
+                    gl::DEPTH_STENCIL,
+                    gl::UNSIGNED_INT_24_8,
+                ),
+                (gl::LUMINANCE_ALPHA, gl::LUMINANCE_ALPHA, gl::UNSIGNED_BYTE),
+            ]);
+            let level = r.pick(&[0, 1]);
+            if t == gl::TEXTURE_3D {
+                ctx.tex_image_3d(
+                    t,
+                    level,
+                    f as i32,
+                    size,
+                    size,
+                    size,
+                    0,
+                    ext,
+                    ty,
+                    Pixels::None,
+                );
+            } else if t == gl::TEXTURE_1D {
+                ctx.tex_image_1d(t, level, f as i32, size, 0, ext, ty, Pixels::None);
+            } else {
+                ctx.tex_image_2d(t, level, f as i32, size, size, 0, ext, ty, Pixels::None);
+            }
+        }
+        10 => {
+            let t = r.pick(&[
+                gl::TEXTURE_1D,
+                gl::TEXTURE_2D,
+                gl::TEXTURE_3D,
+                gl::TEXTURE_RECTANGLE,
+                gl::TEXTURE_CUBE_MAP,
+            ]);
+            ctx.bind_texture(t, name(r));
+        }
+        11 => ctx.delete_textures(&[name(r)]),
+        12 => ctx.draw_buffer(attachment(r)),
+        13 => {
+            let n = (r.next_u64() % 10) as usize;
+            let bufs: Vec<u32> = (0..n).map(|_| attachment(r)).collect();
+            ctx.draw_buffers(&bufs);
+        }
+        14 => ctx.read_buffer(attachment(r)),
+        15 => ctx.clear(r.pick(&[
+            gl::COLOR_BUFFER_BIT,
+            gl::DEPTH_BUFFER_BIT | gl::STENCIL_BUFFER_BIT,
+            0x4700,
+        ])),
+        16 => {
+            ctx.enable(gl::DEPTH_TEST);
+            quad(ctx, -1.0, -1.0, 1.0, 1.0, 0.25);
+        }
+        17 => {
+            let (f, ty) = r.pick(&[
+                (gl::RGBA, gl::UNSIGNED_BYTE),
+                (gl::RGB, gl::FLOAT),
+                (gl::DEPTH_COMPONENT, gl::FLOAT),
+                (gl::STENCIL_INDEX, gl::UNSIGNED_BYTE),
+            ]);
+            let (x, y) = (coord(r), coord(r));
+            let (w, h) = (r.pick(&[-1, 0, 1, 5, 17]), r.pick(&[-1, 0, 1, 5, 17]));
+            ctx.read_pixels(x, y, w, h, f, ty);
+        }
+        18 => {
+            let src = [coord(r), coord(r), coord(r), coord(r)];
+            let dst = [coord(r), coord(r), coord(r), coord(r)];
+            let mask = r.pick(&[
+                gl::COLOR_BUFFER_BIT,
+                gl::DEPTH_BUFFER_BIT,
+                gl::STENCIL_BUFFER_BIT,
+                gl::COLOR_BUFFER_BIT | gl::DEPTH_BUFFER_BIT | gl::STENCIL_BUFFER_BIT,
+                0x10,
+            ]);
+            let filter = r.pick(&[gl::NEAREST, gl::LINEAR, gl::TEXTURE_2D]);
+            ctx.blit_framebuffer(
+                src[0], src[1], src[2], src[3], dst[0], dst[1], dst[2], dst[3], mask, filter,
+            );
+        }
+        19 => {
+            ctx.check_framebuffer_status(target(r));
+        }
+        20 => {
+            let p = r.pick(&[
+                gl::FRAMEBUFFER_ATTACHMENT_OBJECT_TYPE,
+                gl::FRAMEBUFFER_ATTACHMENT_OBJECT_NAME,
+                gl::FRAMEBUFFER_ATTACHMENT_TEXTURE_LAYER,
+                gl::FRAMEBUFFER_ATTACHMENT_STENCIL_SIZE,
+                gl::FRAMEBUFFER_ATTACHMENT_COMPONENT_TYPE,
+            ]);
+            let any = attachment(r);
+            let a = r.pick(&[any, gl::DEPTH, gl::BACK_LEFT, gl::FRONT_LEFT]);
+            ctx.get_framebuffer_attachment_parameter_iv(target(r), a, p);
+            ctx.get_renderbuffer_parameter_iv(
+                gl::RENDERBUFFER,
+                r.pick(&[gl::RENDERBUFFER_WIDTH, gl::RENDERBUFFER_SAMPLES, 0]),
+            );
+        }
+        _ => {
+            for p in [
+                gl::SAMPLES,
+                gl::DRAW_BUFFER0 + 3,
+                gl::READ_BUFFER,
+                gl::RED_BITS,
+                gl::STENCIL_BITS,
+            ] {
+                ctx.get_integerv(p);
+            }
+            if r.one_in(4) {
+                ctx.generate_mipmap(gl::TEXTURE_2D);
+            }
+        }
+    }
+}
+
+#[test]
+fn random_framebuffer_calls_never_panic_and_leave_a_working_context() {
+    // Deterministic walks; `SEED=n` runs another (seeds 0-15 ran clean when it was written).
+    let seeds: Vec<u64> = match std::env::var("SEED") {
+        Ok(s) => vec![s.parse().expect("SEED is a number")],
+        Err(_) => (0..4).collect(),
+    };
+    for seed in seeds {
+        let mut ctx = Context::with_framebuffer(16, 16, true);
+        let mut r = tessera_testkit::Rng::new(seed);
+        for _ in 0..10_000 {
+            random_call(&mut ctx, &mut r);
+        }
+        while ctx.get_error().is_some() {}
+        // Afterwards the surface still renders.
+        ctx.bind_framebuffer(gl::FRAMEBUFFER, 0);
+        ctx.draw_buffer(gl::FRONT);
+        ctx.read_buffer(gl::FRONT);
+        ctx.disable(gl::DEPTH_TEST);
+        ctx.disable(gl::SCISSOR_TEST);
+        ctx.use_program(0);
+        ctx.disable(gl::TEXTURE_2D);
+        ctx.color_mask(true, true, true, true);
+        ctx.viewport(0, 0, 16, 16);
+        ctx.color_3f(0.0, 1.0, 0.0);
+        quad(&mut ctx, -1.0, -1.0, 1.0, 1.0, 0.0);
+        assert_eq!(ctx.get_error(), None, "seed {seed}");
+        assert_eq!(
+            rgba8(&mut ctx, 8, 8, 1, 1)[0],
+            [0, 255, 0, 255],
+            "seed {seed}"
+        );
+    }
+}
