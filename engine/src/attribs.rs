@@ -10,6 +10,7 @@ use std::sync::Arc;
 use crate::context::Context;
 use crate::error::GlError;
 use crate::gl::{self, GLboolean, GLenum, GLfloat, GLint, GLsizei, GLuint};
+use crate::lists::slot;
 use crate::macros::gl_enum;
 use tessera_glsl::uniform_state::limits::{MAX_TEXTURE_COORDS, MAX_VERTEX_ATTRIBS};
 
@@ -222,6 +223,8 @@ pub struct Arrays {
     pub tex_coord: [ArraySpec; TEX_UNITS],
     /// `glVertexAttribPointer` per generic attribute.
     pub generic: [ArraySpec; GENERIC],
+    /// `glEdgeFlagPointer` (one `GLboolean` byte per vertex).
+    pub edge_flag: ArraySpec,
     /// `glClientActiveTexture` - `GL_TEXTURE0`.
     pub client_active: usize,
 }
@@ -236,6 +239,10 @@ impl Default for Arrays {
             fog_coord: ArraySpec::new(1),
             tex_coord: std::array::from_fn(|_| ArraySpec::new(4)),
             generic: std::array::from_fn(|_| ArraySpec::new(4)),
+            edge_flag: ArraySpec {
+                ty: AttribType::UnsignedByte,
+                ..ArraySpec::new(1)
+            },
             client_active: 0,
         }
     }
@@ -249,6 +256,7 @@ impl Arrays {
             &mut self.color,
             &mut self.secondary_color,
             &mut self.fog_coord,
+            &mut self.edge_flag,
         ]
         .into_iter()
         .chain(self.tex_coord.iter_mut())
@@ -276,6 +284,33 @@ pub struct Current {
     pub fog_coord: f32,
     /// `GL_CURRENT_VERTEX_ATTRIB` per generic attribute, initially (0, 0, 0, 1).
     pub generic: [[f32; 4]; GENERIC],
+    /// `GL_EDGE_FLAG`, initially true.
+    pub edge_flag: bool,
+}
+
+impl Current {
+    /// Appends a vertex at `position` with these attributes in the immediate-mode layout
+    /// ([`ImmediatePrimitive`]); also the raster position's vertex.
+    /// Only the first `width` floats of the layout are stored (`ImmediatePrimitive::width`).
+    pub(crate) fn push_vertex(&self, d: &mut Vec<f32>, position: [f32; 4], width: usize) {
+        d.extend_from_slice(&position);
+        d.extend_from_slice(&self.normal);
+        d.extend_from_slice(&self.color);
+        d.extend_from_slice(&self.secondary_color);
+        d.push(self.fog_coord);
+        if width > imm::TEX {
+            let sets = ((width - imm::TEX) / 4).min(TEX_UNITS);
+            self.tex_coord[..sets]
+                .iter()
+                .for_each(|t| d.extend_from_slice(t));
+        }
+        if width > imm::GENERIC_BASE {
+            let n = ((width - imm::GENERIC_BASE) / 4).min(GENERIC);
+            self.generic[..n]
+                .iter()
+                .for_each(|g| d.extend_from_slice(g));
+        }
+    }
 }
 
 impl Default for Current {
@@ -287,6 +322,7 @@ impl Default for Current {
             tex_coord: [[0.0, 0.0, 0.0, 1.0]; TEX_UNITS],
             fog_coord: 0.0,
             generic: [[0.0, 0.0, 0.0, 1.0]; GENERIC],
+            edge_flag: true,
         }
     }
 }
@@ -306,22 +342,68 @@ pub(crate) mod imm {
 
 /// A primitive specified between `glBegin` and `glEnd`: each vertex carries the value of
 /// every attribute current when it was emitted.
+///
+/// Vertices store only a prefix of the [`imm`] layout, `width` floats: position, normal,
+/// colours and fog always, texture coordinates and generic attributes only up to the last
+/// one set between `glBegin` and `glEnd`. The rest cannot change within the primitive and
+/// is kept once, in `tail`. A typical `glColor`/`glNormal`/`glVertex` stream copies 64 bytes
+/// per vertex instead of the whole 448-byte layout.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ImmediatePrimitive {
     /// The `glBegin` mode.
     pub mode: PrimitiveMode,
     pub(crate) data: Vec<f32>,
+    /// Floats stored per vertex (a prefix of the layout, ending at an attribute boundary).
+    pub(crate) width: usize,
+    /// Layout floats `width..imm::STRIDE`, the same for every vertex.
+    pub(crate) tail: Vec<f32>,
+    /// Per vertex: the current edge flag when it was emitted.
+    pub(crate) edge_flags: Vec<bool>,
 }
 
 impl ImmediatePrimitive {
     /// Number of vertices.
     pub fn vertex_count(&self) -> usize {
-        self.data.len() / imm::STRIDE
+        self.data.len() / self.width
+    }
+
+    /// Layout float `at` of vertex `v`.
+    pub(crate) fn value(&self, v: usize, at: usize) -> f32 {
+        if at < self.width {
+            self.data[v * self.width + at]
+        } else {
+            self.tail[at - self.width]
+        }
     }
 
     fn field(&self, v: usize, at: usize, n: usize) -> &[f32] {
-        let base = v * imm::STRIDE + at;
-        &self.data[base..base + n]
+        if at < self.width {
+            let base = v * self.width + at;
+            &self.data[base..base + n]
+        } else {
+            &self.tail[at - self.width..at - self.width + n]
+        }
+    }
+
+    /// Stores layout floats up to `end` per vertex (widening the prefix and re-laying the
+    /// vertices emitted so far, which held the tail's values there).
+    fn widen(&mut self, end: usize) -> Result<(), GlError> {
+        if end <= self.width {
+            return Ok(());
+        }
+        let n = self.vertex_count();
+        let grown = end - self.width;
+        let mut data = Vec::new();
+        data.try_reserve_exact(n * end)
+            .map_err(|_| GlError::OutOfMemory)?;
+        for v in self.data.chunks_exact(self.width) {
+            data.extend_from_slice(v);
+            data.extend_from_slice(&self.tail[..grown]);
+        }
+        self.data = data;
+        self.tail.drain(..grown);
+        self.width = end;
+        Ok(())
     }
 
     /// Position of vertex `v` (x, y, z, w).
@@ -372,15 +454,25 @@ pub(crate) struct Immediate {
 impl Context {
     /// `glBegin`.
     pub fn begin(&mut self, mode: GLenum) {
+        if self.lists.compiling() && !self.compile_begin(mode) {
+            return;
+        }
         if self.immediate.is_some() {
             return self.record(GlError::InvalidOperation);
         }
         match PrimitiveMode::from_gl(mode) {
             Some(mode) => {
+                let c = &self.current;
+                let mut tail = Vec::with_capacity(imm::STRIDE - imm::TEX);
+                c.tex_coord.iter().for_each(|t| tail.extend_from_slice(t));
+                c.generic.iter().for_each(|g| tail.extend_from_slice(g));
                 self.immediate = Some(Immediate {
                     prim: ImmediatePrimitive {
                         mode,
                         data: Vec::new(),
+                        width: imm::TEX,
+                        tail,
+                        edge_flags: Vec::new(),
                     },
                 })
             }
@@ -391,6 +483,9 @@ impl Context {
     /// `glEnd`: the primitive is complete and is drawn (errors as for `glDrawArrays`, the
     /// cause in [`Context::last_draw_failure`]).
     pub fn end(&mut self) {
+        if self.lists.compiling() && !self.compile_end() {
+            return;
+        }
         match self.immediate.take() {
             Some(imm) => {
                 self.draw_immediate(&imm.prim);
@@ -408,25 +503,48 @@ impl Context {
     /// Emits a vertex at `position` with the current attributes (inside `glBegin` only;
     /// GL leaves a vertex outside undefined, here it is ignored).
     fn emit_vertex(&mut self, position: [f32; 4]) {
+        if self.lists.compiling() && !self.compile_attrib(slot::POSITION, position) {
+            return;
+        }
+        self.push_vertex(position);
+    }
+
+    /// [`Self::emit_vertex`] after its display-list line.
+    fn push_vertex(&mut self, position: [f32; 4]) {
         let c = &self.current;
         let Some(imm) = self.immediate.as_mut() else {
             return;
         };
+        let width = imm.prim.width;
         let d = &mut imm.prim.data;
-        if d.try_reserve(imm::STRIDE).is_err() {
+        if d.try_reserve(width).is_err() {
             return self.record(GlError::OutOfMemory);
         }
-        d.extend_from_slice(&position);
-        d.extend_from_slice(&c.normal);
-        d.extend_from_slice(&c.color);
-        d.extend_from_slice(&c.secondary_color);
-        d.push(c.fog_coord);
-        for t in &c.tex_coord {
-            d.extend_from_slice(t);
+        c.push_vertex(d, position, width);
+        imm.prim.edge_flags.push(c.edge_flag);
+    }
+
+    /// After a current attribute whose layout floats end at `end` changed: inside
+    /// `glBegin`/`glEnd` the primitive stores it per vertex from now on.
+    fn attribute_changed(&mut self, end: usize) {
+        if let Some(imm) = self.immediate.as_mut() {
+            if let Err(e) = imm.prim.widen(end) {
+                self.record(e);
+            }
         }
-        for g in &c.generic {
-            d.extend_from_slice(g);
-        }
+    }
+
+    /// `glEdgeFlag` (allowed between `glBegin` and `glEnd`). Compiled into a display list
+    /// inside a primitive, it takes effect before the primitive's draw (the list's arrays
+    /// carry no edge flags), so such a primitive's vertices share the last flag.
+    pub fn edge_flag(&mut self, flag: GLboolean) {
+        crate::lists::compiled_in_begin!(self, move |c| c.edge_flag(flag));
+        self.current.edge_flag = flag;
+    }
+
+    /// `glEdgeFlagv`.
+    pub fn edge_flag_v(&mut self, flag: &[GLboolean; 1]) {
+        self.edge_flag(flag[0]);
     }
 
     /// `glVertex2f`.
@@ -456,6 +574,9 @@ impl Context {
 
     /// `glColor4f`. Under `GL_COLOR_MATERIAL` the tracked material colours follow.
     pub fn color_4f(&mut self, r: GLfloat, g: GLfloat, b: GLfloat, a: GLfloat) {
+        if self.lists.compiling() && !self.compile_attrib(slot::COLOR, [r, g, b, a]) {
+            return;
+        }
         self.current.color = [r, g, b, a];
         self.sync_color_material();
     }
@@ -483,11 +604,17 @@ impl Context {
 
     /// `glSecondaryColor3f`.
     pub fn secondary_color_3f(&mut self, r: GLfloat, g: GLfloat, b: GLfloat) {
+        if self.lists.compiling() && !self.compile_attrib(slot::SECONDARY, [r, g, b, 1.0]) {
+            return;
+        }
         self.current.secondary_color = [r, g, b, 1.0];
     }
 
     /// `glNormal3f`.
     pub fn normal_3f(&mut self, x: GLfloat, y: GLfloat, z: GLfloat) {
+        if self.lists.compiling() && !self.compile_attrib(slot::NORMAL, [x, y, z, 1.0]) {
+            return;
+        }
         self.current.normal = [x, y, z];
     }
 
@@ -498,22 +625,38 @@ impl Context {
 
     /// `glTexCoord1f` (set 0).
     pub fn tex_coord_1f(&mut self, s: GLfloat) {
+        if self.lists.compiling() && !self.compile_attrib(slot::tex(0), [s, 0.0, 0.0, 1.0]) {
+            return;
+        }
         self.current.tex_coord[0] = [s, 0.0, 0.0, 1.0];
+        self.attribute_changed(imm::TEX + 4);
     }
 
     /// `glTexCoord2f`.
     pub fn tex_coord_2f(&mut self, s: GLfloat, t: GLfloat) {
+        if self.lists.compiling() && !self.compile_attrib(slot::tex(0), [s, t, 0.0, 1.0]) {
+            return;
+        }
         self.current.tex_coord[0] = [s, t, 0.0, 1.0];
+        self.attribute_changed(imm::TEX + 4);
     }
 
     /// `glTexCoord3f`.
     pub fn tex_coord_3f(&mut self, s: GLfloat, t: GLfloat, r: GLfloat) {
+        if self.lists.compiling() && !self.compile_attrib(slot::tex(0), [s, t, r, 1.0]) {
+            return;
+        }
         self.current.tex_coord[0] = [s, t, r, 1.0];
+        self.attribute_changed(imm::TEX + 4);
     }
 
     /// `glTexCoord4f`.
     pub fn tex_coord_4f(&mut self, s: GLfloat, t: GLfloat, r: GLfloat, q: GLfloat) {
+        if self.lists.compiling() && !self.compile_attrib(slot::tex(0), [s, t, r, q]) {
+            return;
+        }
         self.current.tex_coord[0] = [s, t, r, q];
+        self.attribute_changed(imm::TEX + 4);
     }
 
     /// `glMultiTexCoord4f`: `GL_INVALID_ENUM` beyond `GL_MAX_TEXTURE_COORDS`.
@@ -526,8 +669,20 @@ impl Context {
         q: GLfloat,
     ) {
         let unit = target.wrapping_sub(gl::TEXTURE0) as usize;
+        if self.lists.compiling() {
+            let go_on = match unit < TEX_UNITS {
+                true => self.compile_attrib(slot::tex(unit), [s, t, r, q]),
+                false => self.compile_error(GlError::InvalidEnum),
+            };
+            if !go_on {
+                return;
+            }
+        }
         match self.current.tex_coord.get_mut(unit) {
-            Some(tc) => *tc = [s, t, r, q],
+            Some(tc) => {
+                *tc = [s, t, r, q];
+                self.attribute_changed(imm::TEX + 4 * (unit + 1));
+            }
             None => self.record(GlError::InvalidEnum),
         }
     }
@@ -549,6 +704,9 @@ impl Context {
 
     /// `glFogCoordf`.
     pub fn fog_coord_f(&mut self, c: GLfloat) {
+        if self.lists.compiling() && !self.compile_attrib(slot::FOG, [c, 0.0, 0.0, 1.0]) {
+            return;
+        }
         self.current.fog_coord = c;
     }
 
@@ -562,13 +720,23 @@ impl Context {
         z: GLfloat,
         w: GLfloat,
     ) {
+        if self.lists.compiling() {
+            let go_on = match index < MAX_VERTEX_ATTRIBS {
+                true => self.compile_attrib(slot::generic(index as usize), [x, y, z, w]),
+                false => self.compile_error(GlError::InvalidValue),
+            };
+            if !go_on {
+                return;
+            }
+        }
         if index >= MAX_VERTEX_ATTRIBS {
             return self.record(GlError::InvalidValue);
         }
         if index == 0 && self.immediate.is_some() {
-            return self.emit_vertex([x, y, z, w]);
+            return self.push_vertex([x, y, z, w]);
         }
         self.current.generic[index as usize] = [x, y, z, w];
+        self.attribute_changed(imm::GENERIC_BASE + 4 * (index as usize + 1));
     }
 
     /// `glVertexAttrib1f`.
@@ -641,6 +809,7 @@ impl Context {
             gl::SECONDARY_COLOR_ARRAY => &mut a.secondary_color,
             gl::FOG_COORD_ARRAY => &mut a.fog_coord,
             gl::TEXTURE_COORD_ARRAY => &mut a.tex_coord[a.client_active],
+            gl::EDGE_FLAG_ARRAY => &mut a.edge_flag,
             _ => return None,
         })
     }
@@ -846,6 +1015,21 @@ impl Context {
             &[Float, Double],
             1,
             ty,
+            false,
+            stride,
+            ptr,
+        );
+    }
+
+    /// `glEdgeFlagPointer`: one `GLboolean` byte per vertex, `stride` bytes apart (0: packed).
+    pub fn edge_flag_pointer(&mut self, stride: GLsizei, ptr: Pointer) {
+        use AttribType::*;
+        self.set_pointer(
+            |a| &mut a.edge_flag,
+            &[1],
+            &[UnsignedByte],
+            1,
+            gl::UNSIGNED_BYTE,
             false,
             stride,
             ptr,

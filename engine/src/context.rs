@@ -4,7 +4,8 @@
 //! Mesa's `main/` spreads `gl_context`): [`crate::objects`] (shaders and programs),
 //! [`crate::uniforms`], [`crate::attribs`] (current values, immediate mode, vertex arrays),
 //! [`crate::buffer`], [`crate::matrix`], [`crate::fixed_state`] (lighting, fog, raster state),
-//! [`crate::texture`], [`crate::query`].
+//! [`crate::texture`], [`crate::query`], [`crate::lists`] (display lists, and the line that
+//! compiles each call into one), [`crate::share`].
 
 use crate::attribs::{Arrays, Current, Immediate, ImmediatePrimitive};
 use crate::buffer::Buffers;
@@ -16,9 +17,11 @@ use crate::fixed_state::lighting::Lighting;
 use crate::fixed_state::raster::{Hints, RasterState};
 use crate::fixed_state::{Generations, Group};
 use crate::gl::{self, GLboolean, GLenum};
+use crate::lists::{compiled, ListState};
 use crate::matrix::Transform;
 use crate::objects::Objects;
 use crate::options::Output;
+use crate::share::ShareGroup;
 use crate::texture::{PixelStore, Textures};
 use tessera_glsl::uniform_state::limits::{MAX_CLIP_PLANES, MAX_LIGHTS};
 
@@ -48,6 +51,9 @@ pub struct Context {
     pub(crate) fixed: FixedCache,
     pub(crate) output: Output,
     pub(crate) fbo: Fbos,
+    pub(crate) lists: ListState,
+    pub(crate) share: ShareGroup,
+    pub(crate) pixel: crate::pixel::PixelState,
 }
 
 impl Default for Context {
@@ -81,6 +87,9 @@ impl Context {
             fixed: FixedCache::default(),
             output: Output::default(),
             fbo: Fbos::default(),
+            lists: ListState::default(),
+            share: ShareGroup::default(),
+            pixel: crate::pixel::PixelState::default(),
         }
     }
 
@@ -149,6 +158,7 @@ impl Context {
     }
 
     fn set_capability(&mut self, cap: GLenum, on: bool) {
+        compiled!(self, move |c| c.set_capability(cap, on));
         if !self.check_outside_begin_end() {
             return;
         }
@@ -174,6 +184,8 @@ impl Context {
             gl::POINT_SMOOTH => r.point.smooth,
             gl::POINT_SPRITE => r.point.sprite,
             gl::LINE_SMOOTH => r.line_smooth,
+            gl::LINE_STIPPLE => r.line_stipple,
+            gl::POLYGON_STIPPLE => r.polygon_stipple,
             gl::POLYGON_SMOOTH => r.polygon_smooth,
             gl::POLYGON_OFFSET_POINT => r.offset_enable[0],
             gl::POLYGON_OFFSET_LINE => r.offset_enable[1],
@@ -211,6 +223,8 @@ impl Context {
             gl::POINT_SMOOTH => r.point.smooth = on,
             gl::POINT_SPRITE => r.point.sprite = on,
             gl::LINE_SMOOTH => r.line_smooth = on,
+            gl::LINE_STIPPLE => r.line_stipple = on,
+            gl::POLYGON_STIPPLE => r.polygon_stipple = on,
             gl::POLYGON_SMOOTH => r.polygon_smooth = on,
             gl::POLYGON_OFFSET_POINT => r.offset_enable[0] = on,
             gl::POLYGON_OFFSET_LINE => r.offset_enable[1] = on,

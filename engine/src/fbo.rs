@@ -38,6 +38,7 @@
 //! object, not only the bound ones (GL keeps the image alive in the others).
 
 use std::collections::HashMap;
+use std::sync::Arc;
 
 use tessera_raster::framebuffer::{depth_to_d24, unorm8, D24_MAX};
 use tessera_raster::limits::{MAX_DRAW_BUFFERS, MAX_TARGET_SIZE};
@@ -50,7 +51,7 @@ use crate::context::Context;
 use crate::error::{GlError, GlResult};
 use crate::gl::{self, GLbitfield, GLenum, GLint, GLsizei, GLuint};
 use crate::texture::format::{BaseFormat, Storage};
-use crate::texture::object::{TexImage, TexTarget};
+use crate::texture::object::{TexImage, TexTarget, TextureObject};
 use crate::texture::{MAX_3D_TEXTURE_SIZE, MAX_CUBE_MAP_TEXTURE_SIZE, MAX_TEXTURE_SIZE};
 
 /// `GL_MAX_COLOR_ATTACHMENTS` (and `GL_MAX_DRAW_BUFFERS`): the rasterizer's colour buffers.
@@ -941,7 +942,7 @@ impl Context {
             return;
         }
         if texture != 0 {
-            let t = self.textures.object(texture).and_then(|t| t.target);
+            let t = self.texture_object(texture).and_then(|t| t.target);
             if t != Some(TexTarget::D3) {
                 // A texture that does not exist or is not 3D.
                 let e = if self.binding_of(target).is_err() {
@@ -1003,8 +1004,7 @@ impl Context {
                 return Err(GlError::InvalidEnum);
             }
             let obj = self
-                .textures
-                .object(texture)
+                .texture_object(texture)
                 .ok_or(GlError::InvalidOperation)?;
             if obj.target != Some(tex_target) {
                 return Err(GlError::InvalidOperation);
@@ -1058,7 +1058,7 @@ impl Context {
                 layer,
                 ..
             } => {
-                let obj = self.textures.object(name)?;
+                let obj = self.texture_object(name)?;
                 let img = obj.image(face, level)?;
                 if img.width == 0 || img.height == 0 || layer >= img.depth {
                     return None;
@@ -1432,7 +1432,7 @@ impl Context {
 
     /// `GL_RED_BITS` .. `GL_STENCIL_BITS` of the draw framebuffer: of draw buffer 0 (or
     /// the first colour attachment) and the depth and stencil attachments.
-    fn draw_framebuffer_bits(&self) -> [GLint; 6] {
+    pub(crate) fn draw_framebuffer_bits(&self) -> [GLint; 6] {
         let f = &self.fbo;
         let color = |k: Option<Kind>| {
             k.map_or([0; 4], |k| {
@@ -1653,8 +1653,27 @@ impl Context {
         })
     }
 
-    /// The texture image behind `image`, with the index of its first texel.
-    fn texture_image(&self, image: &Image) -> Option<(&TexImage, usize)> {
+    /// The texture object named `name` in the share group (not the defaults of name 0).
+    fn texture_object(&self, name: GLuint) -> Option<Arc<TextureObject>> {
+        self.share.textures().objects.get(&name).cloned()
+    }
+
+    /// Edits texture `name` as the group and this context's bindings see it.
+    fn edit_texture(&mut self, name: GLuint, edit: impl FnOnce(&mut TextureObject)) {
+        let mut names = self.share.textures();
+        let Some(obj) = names.objects.get_mut(&name) else {
+            return;
+        };
+        // This context's bindings let go of the object, so that the edit copies it only if
+        // another context holds it, and then hold the edited object.
+        let held = self.textures.release_bindings(obj.id);
+        edit(Arc::make_mut(obj));
+        self.textures.rebind(&held, obj);
+    }
+
+    /// The texture object and image behind `image`, with the image's face and level and
+    /// the index of its first texel.
+    fn texture_image(&self, image: &Image) -> Option<(Arc<TextureObject>, usize, usize, usize)> {
         let Image::Texture {
             name,
             face,
@@ -1665,9 +1684,10 @@ impl Context {
         else {
             return None;
         };
-        let img = self.textures.object(name)?.image(face, level)?;
+        let obj = self.texture_object(name)?;
+        let img = obj.image(face, level)?;
         let first = layer as usize * img.width as usize * img.height as usize;
-        Some((img, first))
+        Some((obj, face, level, first))
     }
 
     fn renderbuffer_store(&self, image: &Image) -> Option<&Framebuffer> {
@@ -1689,7 +1709,10 @@ impl Context {
         let Some(mut dst) = fb.color_pixels_mut(buf) else {
             return;
         };
-        if let Some((img, first)) = self.texture_image(image) {
+        if let Some((obj, face, level, first)) = self.texture_image(image) {
+            let Some(img) = obj.image(face, level) else {
+                return;
+            };
             let iw = img.width as usize;
             for y in 0..h.min(img.height as usize) {
                 for x in 0..w.min(iw) {
@@ -1726,7 +1749,10 @@ impl Context {
         let Some(mut dst) = fb.depth_pixels_mut() else {
             return;
         };
-        if let Some((img, first)) = self.texture_image(image) {
+        if let Some((obj, face, level, first)) = self.texture_image(image) {
+            let Some(img) = obj.image(face, level) else {
+                return;
+            };
             let iw = img.width as usize;
             for y in 0..h.min(img.height as usize) {
                 for x in 0..w.min(iw) {
@@ -1761,7 +1787,10 @@ impl Context {
         let Some(dst) = fb.stencil_pixels_mut() else {
             return;
         };
-        if let Some((img, first)) = self.texture_image(image) {
+        if let Some((obj, face, level, first)) = self.texture_image(image) {
+            let Some(img) = obj.image(face, level) else {
+                return;
+            };
             let iw = img.width as usize;
             for y in 0..h.min(img.height as usize) {
                 for x in 0..w.min(iw) {
@@ -1796,24 +1825,22 @@ impl Context {
                 layer,
                 ..
             } => {
-                let Some(img) = self
-                    .textures
-                    .object_mut(name)
-                    .and_then(|t| t.image_mut(face, level))
-                else {
-                    return;
-                };
-                let (iw, ih) = (img.width as usize, img.height as usize);
-                let first = layer as usize * iw * ih;
-                let (base, storage) = (img.base, img.storage);
-                for y in 0..h.min(ih) {
-                    for x in 0..w.min(iw) {
-                        let v = stored_color(base, storage, get_color(&src, y * w + x));
-                        if let Some(t) = img.texels.get_mut(first + y * iw + x) {
-                            *t = v;
+                self.edit_texture(name, |t| {
+                    let Some(img) = t.image_mut(face, level) else {
+                        return;
+                    };
+                    let (iw, ih) = (img.width as usize, img.height as usize);
+                    let first = layer as usize * iw * ih;
+                    let (base, storage) = (img.base, img.storage);
+                    for y in 0..h.min(ih) {
+                        for x in 0..w.min(iw) {
+                            let v = stored_color(base, storage, get_color(&src, y * w + x));
+                            if let Some(t) = img.texels.get_mut(first + y * iw + x) {
+                                *t = v;
+                            }
                         }
                     }
-                }
+                });
             }
             Image::Renderbuffer(_) => {
                 let Some(rb) = self.renderbuffer_store_mut(image) else {
@@ -1867,25 +1894,23 @@ impl Context {
                 layer,
                 ..
             } => {
-                let Some(img) = self
-                    .textures
-                    .object_mut(name)
-                    .and_then(|t| t.image_mut(face, level))
-                else {
-                    return;
-                };
-                let (iw, ih) = (img.width as usize, img.height as usize);
-                let first = layer as usize * iw * ih;
-                let packed = packed_depth_stencil(img);
-                for y in 0..h.min(ih) {
-                    for x in 0..w.min(iw) {
-                        let d = depth_f32(get_depth(&src, y * w + x));
-                        if let Some(t) = img.texels.get_mut(first + y * iw + x) {
-                            // A packed depth-stencil texel keeps its stencil index in A.
-                            *t = [d, d, d, if packed { t[3] } else { 1.0 }];
+                self.edit_texture(name, |t| {
+                    let Some(img) = t.image_mut(face, level) else {
+                        return;
+                    };
+                    let (iw, ih) = (img.width as usize, img.height as usize);
+                    let first = layer as usize * iw * ih;
+                    let packed = packed_depth_stencil(img);
+                    for y in 0..h.min(ih) {
+                        for x in 0..w.min(iw) {
+                            let d = depth_f32(get_depth(&src, y * w + x));
+                            if let Some(t) = img.texels.get_mut(first + y * iw + x) {
+                                // A packed depth-stencil texel keeps its stencil index in A.
+                                *t = [d, d, d, if packed { t[3] } else { 1.0 }];
+                            }
                         }
                     }
-                }
+                });
             }
             Image::Renderbuffer(_) => {
                 let Some(rb) = self.renderbuffer_store_mut(image) else {
@@ -1931,22 +1956,20 @@ impl Context {
             ..
         } = *image
         {
-            let Some(img) = self
-                .textures
-                .object_mut(name)
-                .and_then(|t| t.image_mut(face, level))
-            else {
-                return;
-            };
-            let (iw, ih) = (img.width as usize, img.height as usize);
-            let first = layer as usize * iw * ih;
-            for y in 0..h.min(ih) {
-                for x in 0..w.min(iw) {
-                    if let Some(t) = img.texels.get_mut(first + y * iw + x) {
-                        t[3] = f32::from(src[y * w + x]);
+            self.edit_texture(name, |t| {
+                let Some(img) = t.image_mut(face, level) else {
+                    return;
+                };
+                let (iw, ih) = (img.width as usize, img.height as usize);
+                let first = layer as usize * iw * ih;
+                for y in 0..h.min(ih) {
+                    for x in 0..w.min(iw) {
+                        if let Some(t) = img.texels.get_mut(first + y * iw + x) {
+                            t[3] = f32::from(src[y * w + x]);
+                        }
                     }
                 }
-            }
+            });
             return;
         }
         let Some(rb) = self.renderbuffer_store_mut(image) else {

@@ -206,7 +206,10 @@ impl Context {
         }
     }
 
-    fn array_bytes<'a>(&'a self, spec: &'a ArraySpec) -> Result<(&'a [u8], usize), GlError> {
+    pub(crate) fn array_bytes<'a>(
+        &'a self,
+        spec: &'a ArraySpec,
+    ) -> Result<(&'a [u8], usize), GlError> {
         match &spec.source {
             ArraySource::Client(c) => Ok((c.bytes(), 0)),
             ArraySource::Buffer { name, offset } => {
@@ -214,6 +217,27 @@ impl Context {
                 Ok((data, *offset))
             }
             ArraySource::Unset => Err(GlError::InvalidOperation),
+        }
+    }
+
+    /// Element `index` of array `spec` as four floats, missing components (0, 0, 0, 1);
+    /// `GL_INVALID_OPERATION` when it lies outside the data. For display lists, which read
+    /// the arrays of a draw when it is compiled.
+    pub(crate) fn array_element_value(
+        &self,
+        spec: &ArraySpec,
+        index: u64,
+    ) -> Result<[f32; 4], GlError> {
+        let (bytes, offset) = self.array_bytes(spec)?;
+        match spec.ty {
+            AttribType::Byte => element::<i8>(bytes, offset, spec, index),
+            AttribType::UnsignedByte => element::<u8>(bytes, offset, spec, index),
+            AttribType::Short => element::<i16>(bytes, offset, spec, index),
+            AttribType::UnsignedShort => element::<u16>(bytes, offset, spec, index),
+            AttribType::Int => element::<i32>(bytes, offset, spec, index),
+            AttribType::UnsignedInt => element::<u32>(bytes, offset, spec, index),
+            AttribType::Float => element::<f32>(bytes, offset, spec, index),
+            AttribType::Double => element::<f64>(bytes, offset, spec, index),
         }
     }
 
@@ -329,20 +353,19 @@ impl Context {
                     imm::FOG => 1,
                     _ => 4,
                 };
-                for vtx in 0..n {
-                    let base = vtx * imm::STRIDE + at;
-                    for r in 0..rows {
-                        if first + r >= n_inputs {
-                            break;
-                        }
-                        let v = if r < stored {
-                            prim.data[base + r]
-                        } else if r == 3 {
-                            1.0
-                        } else {
-                            0.0
-                        };
-                        out.put(vtx, first + r, v);
+                for r in 0..rows.min(n_inputs.saturating_sub(first)) {
+                    let slot = first + r;
+                    if r >= stored {
+                        let v = if r == 3 { 1.0 } else { 0.0 };
+                        (0..n).for_each(|vtx| out.put(vtx, slot, v));
+                    } else if at + r < prim.width {
+                        let column = prim.data.iter().skip(at + r).step_by(prim.width);
+                        column
+                            .enumerate()
+                            .for_each(|(vtx, &v)| out.put(vtx, slot, v));
+                    } else {
+                        let v = prim.value(0, at + r);
+                        (0..n).for_each(|vtx| out.put(vtx, slot, v));
                     }
                 }
             }
@@ -388,6 +411,27 @@ impl Context {
         }));
         Ok(())
     }
+}
+
+/// Element `index` of an array of `T` (see [`Context::array_element_value`]).
+fn element<T: Component>(
+    bytes: &[u8],
+    offset: usize,
+    spec: &ArraySpec,
+    index: u64,
+) -> Result<[f32; 4], GlError> {
+    let size = spec.size as usize;
+    // In u128: offsets and strides come from the application.
+    let start = offset as u128 + index as u128 * spec.effective_stride() as u128;
+    if start + (size * T::SIZE) as u128 > bytes.len() as u128 {
+        return Err(GlError::InvalidOperation);
+    }
+    let start = start as usize;
+    let mut value = [0.0, 0.0, 0.0, 1.0];
+    for (c, dst) in value.iter_mut().take(size).enumerate() {
+        *dst = T::read(&bytes[start + c * T::SIZE..]).to_f32(spec.normalized);
+    }
+    Ok(value)
 }
 
 /// One array feeding `slots` consecutive input slots.

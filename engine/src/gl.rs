@@ -22,6 +22,8 @@ pub type GLsizei = i32;
 pub type GLfloat = f32;
 /// `GLdouble`.
 pub type GLdouble = f64;
+/// `GLshort`.
+pub type GLshort = i16;
 /// `GLbitfield`.
 pub type GLbitfield = u32;
 /// `GLsizeiptr`.
@@ -107,6 +109,9 @@ pub const LINE_SMOOTH: GLenum = 0x0B20;
 pub const LINE_STIPPLE: GLenum = 0x0B24;
 pub const POLYGON_SMOOTH: GLenum = 0x0B41;
 pub const POLYGON_STIPPLE: GLenum = 0x0B42;
+pub const LINE_STIPPLE_PATTERN: GLenum = 0x0B25;
+pub const LINE_STIPPLE_REPEAT: GLenum = 0x0B26;
+pub const EDGE_FLAG: GLenum = 0x0B43;
 pub const CULL_FACE: GLenum = 0x0B44;
 pub const LIGHTING: GLenum = 0x0B50;
 pub const COLOR_MATERIAL: GLenum = 0x0B57;
@@ -148,6 +153,7 @@ pub const COLOR_ARRAY: GLenum = 0x8076;
 pub const INDEX_ARRAY: GLenum = 0x8077;
 pub const TEXTURE_COORD_ARRAY: GLenum = 0x8078;
 pub const EDGE_FLAG_ARRAY: GLenum = 0x8079;
+pub const EDGE_FLAG_ARRAY_STRIDE: GLenum = 0x808C;
 pub const FOG_COORD_ARRAY: GLenum = 0x8457;
 pub const SECONDARY_COLOR_ARRAY: GLenum = 0x845E;
 
@@ -160,6 +166,18 @@ pub const INT: GLenum = 0x1404;
 pub const UNSIGNED_INT: GLenum = 0x1405;
 pub const FLOAT: GLenum = 0x1406;
 pub const DOUBLE: GLenum = 0x140A;
+// `GL_2_BYTES`, `GL_3_BYTES`, `GL_4_BYTES` (a Rust name cannot start with a digit).
+pub const TWO_BYTES: GLenum = 0x1407;
+pub const THREE_BYTES: GLenum = 0x1408;
+pub const FOUR_BYTES: GLenum = 0x1409;
+
+// Display lists.
+pub const COMPILE: GLenum = 0x1300;
+pub const COMPILE_AND_EXECUTE: GLenum = 0x1301;
+pub const LIST_MODE: GLenum = 0x0B30;
+pub const MAX_LIST_NESTING: GLenum = 0x0B31;
+pub const LIST_BASE: GLenum = 0x0B32;
+pub const LIST_INDEX: GLenum = 0x0B33;
 
 // Matrices.
 pub const MATRIX_MODE: GLenum = 0x0BA0;
@@ -667,4 +685,84 @@ pub const GREEN_BITS: GLenum = 0x0D53;
 pub const BLUE_BITS: GLenum = 0x0D54;
 pub const ALPHA_BITS: GLenum = 0x0D55;
 pub const DEPTH_BITS: GLenum = 0x0D56;
+// Raster position, pixel rectangles, bitmaps and the accumulation buffer (`pixel`).
+pub const CURRENT_RASTER_COLOR: GLenum = 0x0B04;
+pub const CURRENT_RASTER_INDEX: GLenum = 0x0B05;
+pub const CURRENT_RASTER_TEXTURE_COORDS: GLenum = 0x0B06;
+pub const CURRENT_RASTER_POSITION: GLenum = 0x0B07;
+pub const CURRENT_RASTER_POSITION_VALID: GLenum = 0x0B08;
+pub const CURRENT_RASTER_DISTANCE: GLenum = 0x0B09;
+pub const CURRENT_RASTER_SECONDARY_COLOR: GLenum = 0x845F;
+pub const COLOR_INDEX: GLenum = 0x1900;
+pub const BITMAP: GLenum = 0x1A00;
+pub const UNSIGNED_BYTE_3_3_2: GLenum = 0x8032;
+pub const UNSIGNED_SHORT_4_4_4_4: GLenum = 0x8033;
+pub const UNSIGNED_SHORT_5_5_5_1: GLenum = 0x8034;
+pub const UNSIGNED_INT_8_8_8_8: GLenum = 0x8035;
+pub const UNSIGNED_INT_10_10_10_2: GLenum = 0x8036;
+pub const UNSIGNED_BYTE_2_3_3_REV: GLenum = 0x8362;
+pub const UNSIGNED_SHORT_5_6_5: GLenum = 0x8363;
+pub const UNSIGNED_SHORT_5_6_5_REV: GLenum = 0x8364;
+pub const UNSIGNED_SHORT_4_4_4_4_REV: GLenum = 0x8365;
+pub const UNSIGNED_SHORT_1_5_5_5_REV: GLenum = 0x8366;
+pub const UNSIGNED_INT_8_8_8_8_REV: GLenum = 0x8367;
+pub const UNSIGNED_INT_2_10_10_10_REV: GLenum = 0x8368;
+pub const MAP_COLOR: GLenum = 0x0D10;
+pub const MAP_STENCIL: GLenum = 0x0D11;
+pub const INDEX_SHIFT: GLenum = 0x0D12;
+pub const INDEX_OFFSET: GLenum = 0x0D13;
+pub const RED_SCALE: GLenum = 0x0D14;
+pub const RED_BIAS: GLenum = 0x0D15;
+pub const ZOOM_X: GLenum = 0x0D16;
+pub const ZOOM_Y: GLenum = 0x0D17;
+pub const GREEN_SCALE: GLenum = 0x0D18;
+pub const GREEN_BIAS: GLenum = 0x0D19;
+pub const BLUE_SCALE: GLenum = 0x0D1A;
+pub const BLUE_BIAS: GLenum = 0x0D1B;
+pub const ALPHA_BIAS: GLenum = 0x0D1D;
+pub const DEPTH_SCALE: GLenum = 0x0D1E;
+pub const DEPTH_BIAS: GLenum = 0x0D1F;
+pub const PIXEL_MAP_I_TO_I: GLenum = 0x0C70;
+pub const PIXEL_MAP_S_TO_S: GLenum = 0x0C71;
+pub const PIXEL_MAP_I_TO_R: GLenum = 0x0C72;
+pub const PIXEL_MAP_I_TO_G: GLenum = 0x0C73;
+pub const PIXEL_MAP_I_TO_B: GLenum = 0x0C74;
+pub const PIXEL_MAP_I_TO_A: GLenum = 0x0C75;
+pub const PIXEL_MAP_R_TO_R: GLenum = 0x0C76;
+pub const PIXEL_MAP_G_TO_G: GLenum = 0x0C77;
+pub const PIXEL_MAP_B_TO_B: GLenum = 0x0C78;
+pub const PIXEL_MAP_A_TO_A: GLenum = 0x0C79;
+pub const PIXEL_MAP_I_TO_I_SIZE: GLenum = 0x0CB0;
+pub const PIXEL_MAP_S_TO_S_SIZE: GLenum = 0x0CB1;
+pub const PIXEL_MAP_I_TO_R_SIZE: GLenum = 0x0CB2;
+pub const PIXEL_MAP_I_TO_G_SIZE: GLenum = 0x0CB3;
+pub const PIXEL_MAP_I_TO_B_SIZE: GLenum = 0x0CB4;
+pub const PIXEL_MAP_I_TO_A_SIZE: GLenum = 0x0CB5;
+pub const PIXEL_MAP_R_TO_R_SIZE: GLenum = 0x0CB6;
+pub const PIXEL_MAP_G_TO_G_SIZE: GLenum = 0x0CB7;
+pub const PIXEL_MAP_B_TO_B_SIZE: GLenum = 0x0CB8;
+pub const PIXEL_MAP_A_TO_A_SIZE: GLenum = 0x0CB9;
+pub const MAX_PIXEL_MAP_TABLE: GLenum = 0x0D34;
+pub const COLOR: GLenum = 0x1800;
+pub const ACCUM: GLenum = 0x0100;
+pub const LOAD: GLenum = 0x0101;
+pub const RETURN: GLenum = 0x0102;
+pub const MULT: GLenum = 0x0103;
+pub const ACCUM_BUFFER_BIT: GLbitfield = 0x0000_0200;
+pub const ACCUM_CLEAR_VALUE: GLenum = 0x0B80;
+pub const ACCUM_RED_BITS: GLenum = 0x0D58;
+pub const ACCUM_GREEN_BITS: GLenum = 0x0D59;
+pub const ACCUM_BLUE_BITS: GLenum = 0x0D5A;
+pub const ACCUM_ALPHA_BITS: GLenum = 0x0D5B;
+pub const TEXTURE_COMPRESSED_IMAGE_SIZE: GLenum = 0x86A0;
+pub const TEXTURE_COMPRESSED: GLenum = 0x86A1;
+pub const NUM_COMPRESSED_TEXTURE_FORMATS: GLenum = 0x86A2;
+pub const COMPRESSED_TEXTURE_FORMATS: GLenum = 0x86A3;
+
+/// `GL_RED_BITS` ... `GL_STENCIL_BITS`: the framebuffer's bit depths.
+/// `GL_GREEN_BITS`.
+/// `GL_BLUE_BITS`.
+/// `GL_ALPHA_BITS`.
+/// `GL_DEPTH_BITS`.
+/// `GL_STENCIL_BITS`.
 pub const STENCIL_BITS: GLenum = 0x0D57;

@@ -74,6 +74,15 @@ fn one(v: impl Into<i64>) -> Value {
 impl Context {
     fn query(&mut self, pname: GLenum) -> Result<Value, GlError> {
         use Value::*;
+        if let Some(v) = self.pixel_query(pname) {
+            use crate::pixel::PixelValue as P;
+            return Ok(match v {
+                P::Bool(b) => Bools(vec![b]),
+                P::Int(i) => Ints(vec![i]),
+                P::Floats(f) => Floats(f),
+                P::Color(c) => Normalized(c),
+            });
+        }
         if let Some(v) = self.framebuffer_integer(pname) {
             return Ok(Ints(v));
         }
@@ -138,6 +147,10 @@ impl Context {
                 gl::UPPER_LEFT
             }),
             gl::LINE_WIDTH => floats(&[r.line_width]),
+            gl::LINE_STIPPLE_PATTERN => one(i32::from(r.line_stipple_pattern)),
+            gl::LINE_STIPPLE_REPEAT => one(r.line_stipple_repeat),
+            gl::EDGE_FLAG => Bools(vec![self.current.edge_flag]),
+            gl::EDGE_FLAG_ARRAY_STRIDE => one(self.arrays.edge_flag.stride),
             gl::POLYGON_MODE => ints(&r.polygon_mode.map(|m| m.to_gl())),
             gl::POLYGON_OFFSET_FACTOR => floats(&[r.offset_factor]),
             gl::POLYGON_OFFSET_UNITS => floats(&[r.offset_units]),
@@ -260,9 +273,10 @@ impl Context {
             gl::PACK_SWAP_BYTES => Bools(vec![self.pixel_store.pack_swap_bytes]),
             gl::PACK_LSB_FIRST => Bools(vec![self.pixel_store.pack_lsb_first]),
 
-            cap => match self.client_capability(cap) {
-                Some(v) => Bools(vec![v]),
-                None => Bools(vec![self.capability(cap)?]),
+            cap => match (self.list_query(cap), self.client_capability(cap)) {
+                (Some(v), _) => one(v),
+                (_, Some(v)) => Bools(vec![v]),
+                _ => Bools(vec![self.capability(cap)?]),
             },
         })
     }

@@ -13,6 +13,7 @@ use std::ptr;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Arc, OnceLock};
 
+use tessera_engine::share::ShareGroup;
 use tessera_engine::{ColorFormat, Context, ContextOptions, DepthFormat, MAX_SURFACE_SIZE};
 use tessera_jit::{Jit, JitOptions};
 
@@ -89,6 +90,10 @@ pub struct OsContext {
     pub(crate) gl: Context,
     /// `OSMESA_RGBA`, ... as created.
     pub(crate) format: GLenum,
+    /// `OSMesaColorClamp`: clamp the colours of a float buffer when writing it.
+    pub(crate) clamp: bool,
+    /// Whether the context has an accumulation buffer (`accumBits` > 0).
+    accum: bool,
     /// The buffer of the last successful `OSMesaMakeCurrent`.
     pub(crate) bound: Option<Bound>,
     /// `OSMESA_ROW_LENGTH` in pixels (0: the buffer's width).
@@ -102,6 +107,8 @@ pub struct OsContext {
     owner: AtomicU64,
     /// What `OSMesaGetDepthBuffer` last returned, kept alive for the caller.
     pub(crate) depth_values: Vec<u32>,
+    /// The context's share group, for contexts created with this one as their sharelist.
+    group: ShareGroup,
     /// The `gl*Pointer` calls, for the draws and `glGetPointerv`.
     pub(crate) arrays: crate::gl::ClientArrays,
 }
@@ -129,7 +136,7 @@ impl OsContext {
         if let (Some(b), Some(layout), Some(fb)) = (self.bound, self.layout(), self.gl.surface()) {
             // SAFETY: the caller promised `OSMesaMakeCurrent` a buffer of this layout that
             // stays valid while it is bound.
-            unsafe { buffer::store(fb, &layout, b.ptr) };
+            unsafe { buffer::store(fb, &layout, b.ptr, self.clamp) };
         }
     }
 }
@@ -153,7 +160,9 @@ fn create(a: Attribs, share: *mut OsContext) -> *mut OsContext {
         }
         return ptr::null_mut();
     }
-    let _ = share;
+    // SAFETY: a non-null sharelist is a live handle (the contract of the create calls); its
+    // group handle is set at creation and never changes, so reading it races with nothing.
+    let group = (!share.is_null()).then(|| unsafe { (*share).group.clone() });
     // 1..=24 bits of depth are a 24-bit buffer, more a 32-bit float one: GL's bit counts
     // are minimums, and the rasterizer has these two depth formats.
     let depth = match a.depth_bits {
@@ -167,14 +176,19 @@ fn create(a: Attribs, share: *mut OsContext) -> *mut OsContext {
         depth,
         stencil,
         jit: jit(),
+        share: group,
         ..ContextOptions::new(1, 1)
     };
     let Ok(gl) = Context::with_options(opts) else {
         return ptr::null_mut();
     };
+    let group = gl.share_group();
     Box::into_raw(Box::new(OsContext {
+        group,
         gl,
         format: a.format,
+        accum: a.accum_bits > 0,
+        clamp: false,
         bound: None,
         row_length: 0,
         y_up: true,
@@ -347,8 +361,14 @@ fn bind(os: &mut OsContext, ptr: *mut c_void, ty: PixelType, width: u32, height:
     let same = os.gl.surface().is_some_and(|fb| {
         fb.width() == width && fb.height() == height && fb.color_formats().first() == Some(&color)
     });
-    if !same && os.gl.resize_surface(width, height, color).is_err() {
-        return false;
+    if !same {
+        if os.gl.resize_surface(width, height, color).is_err() {
+            return false;
+        }
+        if os.accum {
+            // Sized as the new surface; 16 bits per channel whatever was asked, as Mesa's.
+            os.gl.set_accum_bits(16);
+        }
     }
     if !os.sized {
         let (w, h) = (width as GLint, height as GLint);
@@ -539,14 +559,12 @@ pub unsafe extern "C" fn OSMesaGetProcAddress(name: *const c_char) -> *const c_v
         .map_or(ptr::null(), |i| crate::EXPORTS[i].1 .0)
 }
 
-/// `OSMesaColorClamp`: whether fragment colours are clamped to [0, 1] before they are
-/// written. Tessera's contexts always clamp (GL 2.1 without `ARB_color_buffer_float`), so
-/// `GL_FALSE` is refused with a line on stderr; see docs/osmesa.md.
+/// `OSMesaColorClamp`: whether the colours written into a `GL_FLOAT` buffer of the current
+/// context are clamped to [0, 1] (off by default, as `GL/osmesa.h` says; the other buffer
+/// types hold [0, 1] by their range).
 #[no_mangle]
 pub extern "C" fn OSMesaColorClamp(enable: GLboolean) {
-    if enable == GL_FALSE {
-        eprintln!("libOSMesa (Tessera): OSMesaColorClamp(GL_FALSE) is not supported; colours stay clamped");
-    }
+    crate::current::with_os("OSMesaColorClamp", |os| os.clamp = enable != GL_FALSE)
 }
 
 /// `OSMesaPostprocess`: Mesa's post-processing filters (`pp_*`) are not provided; a

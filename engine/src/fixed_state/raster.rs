@@ -6,6 +6,7 @@ use crate::context::Context;
 use crate::error::GlError;
 use crate::fixed_state::Group;
 use crate::gl::{self, GLboolean, GLenum, GLfloat, GLint, GLsizei, GLuint};
+use crate::lists::compiled;
 use crate::macros::gl_enum;
 
 /// Largest viewport width and height (`GL_MAX_VIEWPORT_DIMS`); larger requests are clamped.
@@ -278,6 +279,16 @@ pub struct RasterState {
     pub line_width: f32,
     /// `GL_LINE_SMOOTH`.
     pub line_smooth: bool,
+    /// `GL_LINE_STIPPLE`.
+    pub line_stipple: bool,
+    /// `glLineStipple` factor, clamped to [1, 256].
+    pub line_stipple_repeat: i32,
+    /// `glLineStipple` pattern.
+    pub line_stipple_pattern: u16,
+    /// `GL_POLYGON_STIPPLE`.
+    pub polygon_stipple: bool,
+    /// `glPolygonStipple`: row `y` (bottom row first), bit `x` is window column `x % 32`.
+    pub polygon_stipple_pattern: [u32; 32],
     /// `GL_POLYGON_SMOOTH`.
     pub polygon_smooth: bool,
     /// `glPolygonMode` (front, back).
@@ -347,6 +358,11 @@ impl Default for RasterState {
             program_two_side: false,
             line_width: 1.0,
             line_smooth: false,
+            line_stipple: false,
+            line_stipple_repeat: 1,
+            line_stipple_pattern: 0xffff,
+            polygon_stipple: false,
+            polygon_stipple_pattern: [!0; 32],
             polygon_smooth: false,
             polygon_mode: [PolygonMode::Fill; 2],
             offset_factor: 0.0,
@@ -393,6 +409,46 @@ impl Default for Hints {
     }
 }
 
+/// Where the bits of a 32x32 `GL_BITMAP` image lie in client memory (GL 2.1 section 3.6.4:
+/// rows of `row_length` (or 32) bits, each starting at a multiple of the alignment; the
+/// skipped pixels are bits).
+struct BitmapLayout {
+    row_bytes: usize,
+    first_bit: usize,
+    lsb_first: bool,
+}
+
+impl BitmapLayout {
+    fn new(l: &crate::texture::format::PixelLayout, lsb_first: bool) -> Self {
+        let bits = if l.row_length > 0 { l.row_length } else { 32 } as usize;
+        let align = l.alignment.max(1) as usize;
+        let row_bytes = bits.div_ceil(8 * align).saturating_mul(align);
+        // Saturating: absurd skips make `end` huge, which the callers refuse.
+        let skipped_rows =
+            (l.skip_rows.max(0) as usize).saturating_mul(row_bytes.saturating_mul(8));
+        Self {
+            row_bytes,
+            first_bit: skipped_rows.saturating_add(l.skip_pixels.max(0) as usize),
+            lsb_first,
+        }
+    }
+
+    /// Byte and bit (0 = least significant) of pixel `(x, y)`.
+    fn bit(&self, x: usize, y: usize) -> (usize, u32) {
+        let at = self
+            .first_bit
+            .saturating_add(y.saturating_mul(self.row_bytes.saturating_mul(8)))
+            .saturating_add(x);
+        let bit = (at % 8) as u32;
+        (at / 8, if self.lsb_first { bit } else { 7 - bit })
+    }
+
+    /// One past the last byte the image touches.
+    fn end(&self) -> usize {
+        self.bit(31, 31).0.saturating_add(1)
+    }
+}
+
 fn clamp01(v: f32) -> f32 {
     // NaN becomes 0: a clamped GL value is never NaN.
     if v >= 1.0 {
@@ -431,6 +487,7 @@ impl Context {
 
     /// `glDepthFunc`.
     pub fn depth_func(&mut self, func: GLenum) {
+        compiled!(self, move |c| c.depth_func(func));
         if self.check_outside_begin_end() {
             match CompareFunc::from_gl(func) {
                 Some(f) => self.raster.depth_func = f,
@@ -441,6 +498,7 @@ impl Context {
 
     /// `glDepthMask`.
     pub fn depth_mask(&mut self, flag: GLboolean) {
+        compiled!(self, move |c| c.depth_mask(flag));
         if self.check_outside_begin_end() {
             self.raster.depth_mask = flag;
         }
@@ -448,6 +506,7 @@ impl Context {
 
     /// `glStencilFunc`: both faces.
     pub fn stencil_func(&mut self, func: GLenum, reference: GLint, mask: GLuint) {
+        compiled!(self, move |c| c.stencil_func(func, reference, mask));
         self.stencil_func_separate(gl::FRONT_AND_BACK, func, reference, mask);
     }
 
@@ -459,6 +518,8 @@ impl Context {
         reference: GLint,
         mask: GLuint,
     ) {
+        compiled!(self, move |c| c
+            .stencil_func_separate(face, func, reference, mask));
         if !self.check_outside_begin_end() {
             return;
         }
@@ -475,6 +536,7 @@ impl Context {
 
     /// `glStencilOp`: both faces.
     pub fn stencil_op(&mut self, fail: GLenum, depth_fail: GLenum, depth_pass: GLenum) {
+        compiled!(self, move |c| c.stencil_op(fail, depth_fail, depth_pass));
         self.stencil_op_separate(gl::FRONT_AND_BACK, fail, depth_fail, depth_pass);
     }
 
@@ -486,6 +548,8 @@ impl Context {
         depth_fail: GLenum,
         depth_pass: GLenum,
     ) {
+        compiled!(self, move |c| c
+            .stencil_op_separate(face, fail, depth_fail, depth_pass));
         if !self.check_outside_begin_end() {
             return;
         }
@@ -508,11 +572,13 @@ impl Context {
 
     /// `glStencilMask`: both faces.
     pub fn stencil_mask(&mut self, mask: GLuint) {
+        compiled!(self, move |c| c.stencil_mask(mask));
         self.stencil_mask_separate(gl::FRONT_AND_BACK, mask);
     }
 
     /// `glStencilMaskSeparate`.
     pub fn stencil_mask_separate(&mut self, face: GLenum, mask: GLuint) {
+        compiled!(self, move |c| c.stencil_mask_separate(face, mask));
         if !self.check_outside_begin_end() {
             return;
         }
@@ -526,6 +592,7 @@ impl Context {
 
     /// `glBlendFunc`.
     pub fn blend_func(&mut self, src: GLenum, dst: GLenum) {
+        compiled!(self, move |c| c.blend_func(src, dst));
         self.blend_func_separate(src, dst, src, dst);
     }
 
@@ -537,6 +604,8 @@ impl Context {
         src_alpha: GLenum,
         dst_alpha: GLenum,
     ) {
+        compiled!(self, move |c| c
+            .blend_func_separate(src_rgb, dst_rgb, src_alpha, dst_alpha));
         if !self.check_outside_begin_end() {
             return;
         }
@@ -559,11 +628,13 @@ impl Context {
 
     /// `glBlendEquation`.
     pub fn blend_equation(&mut self, mode: GLenum) {
+        compiled!(self, move |c| c.blend_equation(mode));
         self.blend_equation_separate(mode, mode);
     }
 
     /// `glBlendEquationSeparate`.
     pub fn blend_equation_separate(&mut self, rgb: GLenum, alpha: GLenum) {
+        compiled!(self, move |c| c.blend_equation_separate(rgb, alpha));
         if !self.check_outside_begin_end() {
             return;
         }
@@ -575,6 +646,7 @@ impl Context {
 
     /// `glBlendColor` (clamped to [0, 1], as GL 2.1 specifies).
     pub fn blend_color(&mut self, r: GLfloat, g: GLfloat, b: GLfloat, a: GLfloat) {
+        compiled!(self, move |c| c.blend_color(r, g, b, a));
         if self.check_outside_begin_end() {
             self.raster.blend_color = [r, g, b, a].map(clamp01);
         }
@@ -582,6 +654,7 @@ impl Context {
 
     /// `glColorMask`.
     pub fn color_mask(&mut self, r: GLboolean, g: GLboolean, b: GLboolean, a: GLboolean) {
+        compiled!(self, move |c| c.color_mask(r, g, b, a));
         if self.check_outside_begin_end() {
             self.raster.color_mask = [r, g, b, a];
         }
@@ -589,6 +662,7 @@ impl Context {
 
     /// `glAlphaFunc` (the reference is clamped to [0, 1]).
     pub fn alpha_func(&mut self, func: GLenum, reference: GLfloat) {
+        compiled!(self, move |c| c.alpha_func(func, reference));
         if !self.check_outside_begin_end() {
             return;
         }
@@ -603,6 +677,7 @@ impl Context {
 
     /// `glCullFace`.
     pub fn cull_face(&mut self, mode: GLenum) {
+        compiled!(self, move |c| c.cull_face(mode));
         if !self.check_outside_begin_end() {
             return;
         }
@@ -614,6 +689,7 @@ impl Context {
 
     /// `glFrontFace`.
     pub fn front_face(&mut self, mode: GLenum) {
+        compiled!(self, move |c| c.front_face(mode));
         if !self.check_outside_begin_end() {
             return;
         }
@@ -625,6 +701,7 @@ impl Context {
 
     /// `glShadeModel`.
     pub fn shade_model(&mut self, mode: GLenum) {
+        compiled!(self, move |c| c.shade_model(mode));
         if !self.check_outside_begin_end() {
             return;
         }
@@ -636,6 +713,7 @@ impl Context {
 
     /// `glPointSize`: sizes <= 0 are `GL_INVALID_VALUE`.
     pub fn point_size(&mut self, size: GLfloat) {
+        compiled!(self, move |c| c.point_size(size));
         if !self.check_outside_begin_end() {
             return;
         }
@@ -649,6 +727,7 @@ impl Context {
     /// `glPointParameterf`: the scalar parameters only (`GL_INVALID_ENUM` for
     /// `GL_POINT_DISTANCE_ATTENUATION`, like the other scalar forms of vector parameters).
     pub fn point_parameter_f(&mut self, pname: GLenum, param: GLfloat) {
+        compiled!(self, move |c| c.point_parameter_f(pname, param));
         if pname == gl::POINT_DISTANCE_ATTENUATION {
             return self.record(GlError::InvalidEnum);
         }
@@ -657,6 +736,10 @@ impl Context {
 
     /// `glPointParameterfv`.
     pub fn point_parameter_fv(&mut self, pname: GLenum, params: &[GLfloat]) {
+        compiled!(self, {
+            let params = params.to_vec();
+            move |c| c.point_parameter_fv(pname, &params)
+        });
         if !self.check_outside_begin_end() {
             return;
         }
@@ -699,17 +782,23 @@ impl Context {
 
     /// `glPointParameteri`.
     pub fn point_parameter_i(&mut self, pname: GLenum, param: GLint) {
+        compiled!(self, move |c| c.point_parameter_i(pname, param));
         self.point_parameter_f(pname, param as f32);
     }
 
     /// `glPointParameteriv`.
     pub fn point_parameter_iv(&mut self, pname: GLenum, params: &[GLint]) {
+        compiled!(self, {
+            let params = params.to_vec();
+            move |c| c.point_parameter_iv(pname, &params)
+        });
         let f: Vec<f32> = params.iter().take(3).map(|&v| v as f32).collect();
         self.point_parameter_fv(pname, &f);
     }
 
     /// `glLineWidth`: widths <= 0 are `GL_INVALID_VALUE`.
     pub fn line_width(&mut self, width: GLfloat) {
+        compiled!(self, move |c| c.line_width(width));
         if !self.check_outside_begin_end() {
             return;
         }
@@ -721,6 +810,7 @@ impl Context {
 
     /// `glPolygonMode`. GL 2.1 accepts `GL_FRONT`, `GL_BACK` and `GL_FRONT_AND_BACK`.
     pub fn polygon_mode(&mut self, face: GLenum, mode: GLenum) {
+        compiled!(self, move |c| c.polygon_mode(face, mode));
         if !self.check_outside_begin_end() {
             return;
         }
@@ -732,8 +822,90 @@ impl Context {
         }
     }
 
+    /// `glLineStipple`: the factor is clamped to [1, 256].
+    pub fn line_stipple(&mut self, factor: GLint, pattern: u16) {
+        compiled!(self, move |c| c.line_stipple(factor, pattern));
+        if self.check_outside_begin_end() {
+            self.raster.line_stipple_repeat = factor.clamp(1, 256);
+            self.raster.line_stipple_pattern = pattern;
+        }
+    }
+
+    /// `glPolygonStipple`: a 32x32 `GL_BITMAP` image unpacked from `mask` under the
+    /// `GL_UNPACK_*` state (alignment, row length, skipped rows and pixels, `LSB_FIRST`; swap
+    /// bytes does not apply to bitmaps). A `mask` too short for the image is
+    /// `GL_INVALID_OPERATION` (GL reads client memory unchecked).
+    pub fn polygon_stipple(&mut self, mask: &[u8]) {
+        // Unpacked now, also when compiled into a display list (GL 2.1 section 5.4: a list
+        // holds the image, not the pixel-store state).
+        let Some(rows) = self.unpack_polygon_stipple(mask) else {
+            return self.record(GlError::InvalidOperation);
+        };
+        compiled!(self, move |c| c.set_polygon_stipple(rows));
+        self.set_polygon_stipple(rows);
+    }
+
+    fn set_polygon_stipple(&mut self, rows: [u32; 32]) {
+        if self.check_outside_begin_end() {
+            self.raster.polygon_stipple_pattern = rows;
+        }
+    }
+
+    /// The 32 rows of a `glPolygonStipple` image, `None` if `mask` is too short.
+    fn unpack_polygon_stipple(&self, mask: &[u8]) -> Option<[u32; 32]> {
+        let store = &self.pixel_store;
+        let layout = BitmapLayout::new(&store.unpack, store.unpack_lsb_first);
+        if layout.end() > mask.len() {
+            return None;
+        }
+        let mut rows = [0u32; 32];
+        for (y, row) in rows.iter_mut().enumerate() {
+            for x in 0..32 {
+                let (byte, bit) = layout.bit(x, y);
+                *row |= u32::from((mask[byte] >> bit) & 1) << x;
+            }
+        }
+        Some(rows)
+    }
+
+    /// The bytes `glPolygonStipple` reads (`pack` false) or `glGetPolygonStipple` writes
+    /// (`pack` true) under the current pixel-store state: the length of the client memory a C
+    /// binding hands to [`Context::polygon_stipple`] or [`Context::get_polygon_stipple`]
+    /// (saturated at `usize::MAX` for absurd skips, which those calls then refuse).
+    pub fn polygon_stipple_len(&self, pack: bool) -> usize {
+        let store = &self.pixel_store;
+        let layout = if pack {
+            BitmapLayout::new(&store.pack, store.pack_lsb_first)
+        } else {
+            BitmapLayout::new(&store.unpack, store.unpack_lsb_first)
+        };
+        layout.end()
+    }
+
+    /// `glGetPolygonStipple`: the pattern packed into `out` as a 32x32 `GL_BITMAP` under the
+    /// `GL_PACK_*` state; bits of `out` outside the image are left alone. `out` too short is
+    /// `GL_INVALID_OPERATION`.
+    pub fn get_polygon_stipple(&mut self, out: &mut [u8]) {
+        if !self.check_outside_begin_end() {
+            return;
+        }
+        let store = &self.pixel_store;
+        let layout = BitmapLayout::new(&store.pack, store.pack_lsb_first);
+        if layout.end() > out.len() {
+            return self.record(GlError::InvalidOperation);
+        }
+        for (y, row) in self.raster.polygon_stipple_pattern.iter().enumerate() {
+            for x in 0..32 {
+                let (byte, bit) = layout.bit(x, y);
+                let on = (row >> x) & 1 != 0;
+                out[byte] = (out[byte] & !(1 << bit)) | (u8::from(on) << bit);
+            }
+        }
+    }
+
     /// `glPolygonOffset`.
     pub fn polygon_offset(&mut self, factor: GLfloat, units: GLfloat) {
+        compiled!(self, move |c| c.polygon_offset(factor, units));
         if self.check_outside_begin_end() {
             self.raster.offset_factor = factor;
             self.raster.offset_units = units;
@@ -742,6 +914,7 @@ impl Context {
 
     /// `glScissor`: a negative width or height is `GL_INVALID_VALUE`.
     pub fn scissor(&mut self, x: GLint, y: GLint, width: GLsizei, height: GLsizei) {
+        compiled!(self, move |c| c.scissor(x, y, width, height));
         if !self.check_outside_begin_end() {
             return;
         }
@@ -754,6 +927,7 @@ impl Context {
     /// `glViewport`: a negative width or height is `GL_INVALID_VALUE`; larger than
     /// `GL_MAX_VIEWPORT_DIMS` is clamped.
     pub fn viewport(&mut self, x: GLint, y: GLint, width: GLsizei, height: GLsizei) {
+        compiled!(self, move |c| c.viewport(x, y, width, height));
         if !self.check_outside_begin_end() {
             return;
         }
@@ -770,6 +944,7 @@ impl Context {
 
     /// `glDepthRange` (both clamped to [0, 1]).
     pub fn depth_range(&mut self, near: f64, far: f64) {
+        compiled!(self, move |c| c.depth_range(near, far));
         if self.check_outside_begin_end() {
             self.raster.depth_range = [clamp01d(near), clamp01d(far)];
             self.bump(Group::DepthRange);
@@ -778,6 +953,7 @@ impl Context {
 
     /// `glClearColor` (clamped to [0, 1]).
     pub fn clear_color(&mut self, r: GLfloat, g: GLfloat, b: GLfloat, a: GLfloat) {
+        compiled!(self, move |c| c.clear_color(r, g, b, a));
         if self.check_outside_begin_end() {
             self.raster.clear_color = [r, g, b, a].map(clamp01);
         }
@@ -785,6 +961,7 @@ impl Context {
 
     /// `glClearDepth` (clamped to [0, 1]).
     pub fn clear_depth(&mut self, depth: f64) {
+        compiled!(self, move |c| c.clear_depth(depth));
         if self.check_outside_begin_end() {
             self.raster.clear_depth = clamp01d(depth);
         }
@@ -792,6 +969,7 @@ impl Context {
 
     /// `glClearStencil`.
     pub fn clear_stencil(&mut self, s: GLint) {
+        compiled!(self, move |c| c.clear_stencil(s));
         if self.check_outside_begin_end() {
             self.raster.clear_stencil = s;
         }
@@ -799,6 +977,7 @@ impl Context {
 
     /// `glHint`.
     pub fn hint(&mut self, target: GLenum, mode: GLenum) {
+        compiled!(self, move |c| c.hint(target, mode));
         if !self.check_outside_begin_end() {
             return;
         }

@@ -137,6 +137,8 @@ pub struct TextureObject {
     /// Counts the changes of the images, so that a framebuffer object holding a copy of one
     /// (`crate::fbo`) knows when its copy is stale.
     pub(crate) generation: u64,
+    /// The object's identity across its copy-on-write copies ([`crate::share`]).
+    pub(crate) id: u64,
 }
 
 /// Levels `base..=last` of a complete texture in the sampler's storage (level 0 of
@@ -156,6 +158,7 @@ impl TextureObject {
             faces: Vec::new(),
             sampled: OnceLock::new(),
             generation: 0,
+            id: crate::share::new_object_id(),
         };
         if let Some(target) = target {
             t.bind_target(target);
