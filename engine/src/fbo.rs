@@ -50,6 +50,7 @@ use tessera_raster::{
 use crate::context::Context;
 use crate::error::{GlError, GlResult};
 use crate::gl::{self, GLbitfield, GLenum, GLint, GLsizei, GLuint};
+use crate::lists::compiled;
 use crate::texture::format::{BaseFormat, Storage};
 use crate::texture::object::{TexImage, TexTarget, TextureObject};
 use crate::texture::{MAX_3D_TEXTURE_SIZE, MAX_CUBE_MAP_TEXTURE_SIZE, MAX_TEXTURE_SIZE};
@@ -1285,6 +1286,7 @@ impl Context {
     /// `GL_FRONT_LEFT`, `GL_LEFT` or `GL_FRONT_AND_BACK`. Buffers that do not exist are
     /// `GL_INVALID_OPERATION`, other values `GL_INVALID_ENUM`.
     pub fn draw_buffer(&mut self, mode: GLenum) {
+        compiled!(self, move |c| c.draw_buffer(mode));
         if !self.check_outside_begin_end() {
             return;
         }
@@ -1312,6 +1314,8 @@ impl Context {
     /// `GL_INVALID_VALUE`, a buffer named twice or one that does not exist
     /// `GL_INVALID_OPERATION`, another value `GL_INVALID_ENUM`.
     pub fn draw_buffers(&mut self, buffers: &[GLenum]) {
+        let list = buffers.to_vec();
+        compiled!(self, move |c| c.draw_buffers(&list));
         if !self.check_outside_begin_end() {
             return;
         }
@@ -1354,6 +1358,7 @@ impl Context {
     /// `glReadBuffer`: the colour buffer `glReadPixels` and `glBlitFramebuffer` read, with
     /// the values and errors of [`Context::draw_buffer`].
     pub fn read_buffer(&mut self, mode: GLenum) {
+        compiled!(self, move |c| c.read_buffer(mode));
         if !self.check_outside_begin_end() {
             return;
         }
@@ -2129,6 +2134,9 @@ impl Context {
         mask: GLbitfield,
         filter: GLenum,
     ) {
+        compiled!(self, move |c| c.blit_framebuffer(
+            src_x0, src_y0, src_x1, src_y1, dst_x0, dst_y0, dst_x1, dst_y1, mask, filter
+        ));
         if !self.check_outside_begin_end() {
             return;
         }

@@ -1945,3 +1945,54 @@ fn random_framebuffer_calls_never_panic_and_leave_a_working_context() {
         );
     }
 }
+
+#[test]
+fn draw_and_read_buffers_and_blits_compile_into_display_lists() {
+    let mut ctx = Context::with_framebuffer(8, 8, false);
+    let rbs: Vec<u32> = (0..2)
+        .map(|_| renderbuffer(&mut ctx, 0, gl::RGBA8, 8, 8))
+        .collect();
+    framebuffer(
+        &mut ctx,
+        &[
+            (gl::COLOR_ATTACHMENT0, rbs[0]),
+            (gl::COLOR_ATTACHMENT1, rbs[1]),
+        ],
+    );
+    ctx.new_list(1, gl::COMPILE);
+    ctx.read_buffer(gl::COLOR_ATTACHMENT1);
+    ctx.draw_buffers(&[gl::COLOR_ATTACHMENT1]);
+    ctx.blit_framebuffer(0, 0, 1, 1, 1, 1, 2, 2, gl::COLOR_BUFFER_BIT, gl::NEAREST);
+    ctx.end_list();
+    // Compiling changed nothing.
+    assert_eq!(
+        ctx.get_integerv(gl::READ_BUFFER),
+        vec![gl::COLOR_ATTACHMENT0 as i32]
+    );
+    assert_eq!(
+        ctx.get_integerv(gl::DRAW_BUFFER0),
+        vec![gl::COLOR_ATTACHMENT0 as i32]
+    );
+    // Attachment 1: black with one red pixel at (0, 0).
+    ctx.draw_buffers(&[gl::COLOR_ATTACHMENT1]);
+    ctx.clear(gl::COLOR_BUFFER_BIT);
+    ctx.enable(gl::SCISSOR_TEST);
+    ctx.scissor(0, 0, 1, 1);
+    ctx.clear_color(1.0, 0.0, 0.0, 1.0);
+    ctx.clear(gl::COLOR_BUFFER_BIT);
+    ctx.disable(gl::SCISSOR_TEST);
+    ctx.draw_buffers(&[gl::COLOR_ATTACHMENT0]);
+    ctx.call_list(1);
+    no_error(&mut ctx);
+    assert_eq!(
+        ctx.get_integerv(gl::READ_BUFFER),
+        vec![gl::COLOR_ATTACHMENT1 as i32]
+    );
+    assert_eq!(
+        ctx.get_integerv(gl::DRAW_BUFFER0),
+        vec![gl::COLOR_ATTACHMENT1 as i32]
+    );
+    // The blit copied attachment 1's red at (0, 0) to (1, 1) of attachment 1.
+    assert_eq!(rgba8(&mut ctx, 1, 1, 1, 1)[0], [255, 0, 0, 255]);
+    assert_eq!(rgba8(&mut ctx, 2, 2, 1, 1)[0], [0, 0, 0, 0]);
+}
