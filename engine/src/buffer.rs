@@ -6,6 +6,15 @@
 //! out for the duration so that an object no other context holds is edited in place, and
 //! puts the result back; another context holding the object sees the edit when it binds the
 //! name again, as for textures ([`crate::texture`]).
+//!
+//! Mapping: `glMapBuffer` hands out the address of the data store of this context's copy of
+//! the object, made unique first, and flags the group's version as mapped too. Until
+//! `glUnmapBuffer` publishes the copy back to the group, the copy stays in place: rebinding
+//! the name keeps it, and the calls that would replace it (`glBufferSubData`,
+//! `glGetBufferSubData`, drawing from it) are `GL_INVALID_OPERATION` as GL 2.1 section 2.9.1
+//! says; `glBufferData` and `glDeleteBuffers` unmap (the address is then invalid, as in GL).
+//! While a buffer is mapped `Buffers::data` does not see it, which is how draws that
+//! source it fail.
 
 use std::collections::HashMap;
 use std::sync::Arc;
@@ -19,6 +28,11 @@ use crate::gl::{self, GLenum, GLint, GLintptr, GLsizei, GLsizeiptr, GLuint};
 pub(crate) struct BufferObject {
     pub data: Vec<u8>,
     pub usage: GLenum,
+    /// `GL_BUFFER_MAPPED`.
+    pub mapped: bool,
+    /// `GL_BUFFER_ACCESS`: `GL_READ_WRITE` initially and after `glBufferData`, else the
+    /// access of the last `glMapBuffer` (unmapping keeps it).
+    pub access: GLenum,
     /// The object's identity across its copy-on-write copies ([`crate::share`]).
     id: u64,
 }
@@ -29,6 +43,8 @@ impl BufferObject {
         Self {
             data: Vec::new(),
             usage: gl::STATIC_DRAW,
+            mapped: false,
+            access: gl::READ_WRITE,
             id: crate::share::new_object_id(),
         }
     }
@@ -42,12 +58,23 @@ pub(crate) struct Buffers {
     pub array: GLuint,
     /// `GL_ELEMENT_ARRAY_BUFFER_BINDING`.
     pub element: GLuint,
+    /// The buffers this context has mapped: their copies here are the mappings' stores.
+    mapped_here: Vec<GLuint>,
 }
 
 impl Buffers {
-    /// The data of buffer `name`, if it exists.
+    /// The data of buffer `name`, if it exists and is not mapped (GL forbids sourcing a
+    /// mapped buffer).
     pub fn data(&self, name: GLuint) -> Option<&[u8]> {
-        self.objects.get(&name).map(|b| b.data.as_slice())
+        self.objects
+            .get(&name)
+            .filter(|b| !b.mapped)
+            .map(|b| b.data.as_slice())
+    }
+
+    /// Whether the object bound to `target` is mapped (false on any error).
+    fn bound_mapped(&self, target: GLenum) -> bool {
+        self.bound(target).is_ok_and(|b| b.mapped)
     }
 
     fn binding(&self, target: GLenum) -> Result<GLuint, GlError> {
@@ -122,7 +149,8 @@ impl Context {
             _ => return self.record(GlError::InvalidEnum),
         };
         *slot = name;
-        if name != 0 {
+        // This context's mapped copy stays until it is unmapped (its address is in use).
+        if name != 0 && !b.mapped_here.contains(&name) {
             // The group's current object: edits other contexts made become visible here.
             let obj = self
                 .share
@@ -182,6 +210,7 @@ impl Context {
             }
             // Other contexts keep the object while they have it bound.
             self.buffers.objects.remove(&name);
+            self.buffers.mapped_here.retain(|&n| n != name);
             if self.buffers.array == name {
                 self.buffers.array = 0;
             }
@@ -233,10 +262,16 @@ impl Context {
         let r = self.edit_bound(target, |b| {
             b.data = store;
             b.usage = usage;
+            b.mapped = false;
+            b.access = gl::READ_WRITE;
             Ok(())
         });
-        if let Err(e) = r {
-            self.record(e);
+        match r {
+            Ok(()) => {
+                let name = self.buffers.binding(target).unwrap_or(0);
+                self.buffers.mapped_here.retain(|&n| n != name);
+            }
+            Err(e) => self.record(e),
         }
     }
 
@@ -244,6 +279,9 @@ impl Context {
     pub fn buffer_sub_data(&mut self, target: GLenum, offset: GLintptr, data: &[u8]) {
         if !self.check_outside_begin_end() {
             return;
+        }
+        if self.buffers.bound_mapped(target) {
+            return self.record(GlError::InvalidOperation);
         }
         let r = self.edit_bound(target, |b| {
             let range = usize::try_from(offset)
@@ -259,9 +297,10 @@ impl Context {
         }
     }
 
-    /// `glGetBufferSubData`: fills `out` from `offset`.
+    /// `glGetBufferSubData`: fills `out` from `offset` (`GL_INVALID_OPERATION` while mapped).
     pub fn get_buffer_sub_data(&mut self, target: GLenum, offset: GLintptr, out: &mut [u8]) {
         let b = match self.buffers.bound(target) {
+            Ok(b) if b.mapped => return self.record(GlError::InvalidOperation),
             Ok(b) => b,
             Err(e) => return self.record(e),
         };
@@ -274,13 +313,129 @@ impl Context {
         }
     }
 
-    /// `glGetBufferParameteriv` (`GL_BUFFER_SIZE`, `GL_BUFFER_USAGE`).
+    /// `glGetBufferParameteriv` (`GL_BUFFER_SIZE`, `GL_BUFFER_USAGE`, `GL_BUFFER_ACCESS`,
+    /// `GL_BUFFER_MAPPED`).
     pub fn get_buffer_parameter_iv(&mut self, target: GLenum, pname: GLenum) -> Option<GLint> {
         let r = self.buffers.bound(target).and_then(|b| match pname {
             gl::BUFFER_SIZE => Ok(GLint::try_from(b.data.len()).unwrap_or(GLint::MAX)),
             gl::BUFFER_USAGE => Ok(b.usage as GLint),
+            gl::BUFFER_ACCESS => Ok(b.access as GLint),
+            gl::BUFFER_MAPPED => Ok(GLint::from(b.mapped)),
             _ => Err(GlError::InvalidEnum),
         });
+        r.map_err(|e| self.record(e)).ok()
+    }
+}
+
+impl Context {
+    /// This context's object bound to `target`, unique (copied from the share group's if
+    /// shared), for the mapping calls; `GL_INVALID_ENUM` for a bad target,
+    /// `GL_INVALID_OPERATION` when 0 is bound.
+    fn bound_unique(&mut self, target: GLenum) -> Result<&mut BufferObject, GlError> {
+        let name = self.buffers.binding(target)?;
+        self.buffers
+            .objects
+            .get_mut(&name)
+            .filter(|_| name != 0)
+            .map(Arc::make_mut)
+            .ok_or(GlError::InvalidOperation)
+    }
+
+    /// `glMapBuffer`: maps the data store of the buffer bound to `target` and returns its
+    /// address, valid until `glUnmapBuffer`, `glBufferData` or `glDeleteBuffers` of that
+    /// buffer (a binding hands it to C; Rust callers use [`Context::mapped_buffer_mut`]).
+    /// `None` on error: `GL_INVALID_ENUM` for a bad target or access, `GL_INVALID_OPERATION`
+    /// when 0 is bound or the buffer is already mapped. A zero-size store maps to a dangling,
+    /// non-null address that must not be read.
+    pub fn map_buffer(&mut self, target: GLenum, access: GLenum) -> Option<*mut u8> {
+        if !self.check_outside_begin_end() {
+            return None;
+        }
+        if let Err(e) = self.buffers.binding(target) {
+            self.record(e);
+            return None;
+        }
+        if !matches!(access, gl::READ_ONLY | gl::WRITE_ONLY | gl::READ_WRITE) {
+            self.record(GlError::InvalidEnum);
+            return None;
+        }
+        if self.buffers.bound_mapped(target) {
+            self.record(GlError::InvalidOperation);
+            return None;
+        }
+        // The group's latest version, flagged, becomes this context's; then this context's
+        // copy is made unique, so that its store is the mapping's alone.
+        let flagged = self.edit_bound(target, |b| {
+            b.mapped = true;
+            b.access = access;
+            Ok(())
+        });
+        let r = flagged.and_then(|()| self.bound_unique(target).map(|b| b.data.as_mut_ptr()));
+        if r.is_ok() {
+            let name = self.buffers.binding(target).unwrap_or(0);
+            self.buffers.mapped_here.push(name);
+        }
+        r.map_err(|e| self.record(e)).ok()
+    }
+
+    /// The data store of the mapped buffer bound to `target`, to read and write through
+    /// while it is mapped; `None` (no error: this is not a GL call) when nothing mapped is
+    /// bound there.
+    pub fn mapped_buffer_mut(&mut self, target: GLenum) -> Option<&mut [u8]> {
+        if !self.buffers.bound_mapped(target) {
+            return None;
+        }
+        self.bound_unique(target)
+            .ok()
+            .map(|b| b.data.as_mut_slice())
+    }
+
+    /// `glUnmapBuffer`: true (the store is never corrupted here); false and
+    /// `GL_INVALID_OPERATION` when the buffer is not mapped or 0 is bound,
+    /// `GL_INVALID_ENUM` for a bad target. The written store becomes the group's version.
+    pub fn unmap_buffer(&mut self, target: GLenum) -> bool {
+        if !self.check_outside_begin_end() {
+            return false;
+        }
+        let r = match self.buffers.bound(target) {
+            Ok(b) if b.mapped => Ok(()),
+            Ok(_) => Err(GlError::InvalidOperation),
+            Err(e) => Err(e),
+        };
+        if let Err(e) = r {
+            self.record(e);
+            return false;
+        }
+        let Ok(name) = self.buffers.binding(target) else {
+            return false;
+        };
+        self.buffers.mapped_here.retain(|&n| n != name);
+        if let Some(own) = self.buffers.objects.get_mut(&name) {
+            Arc::make_mut(own).mapped = false;
+            let own = own.clone();
+            // Published where the group still holds this object under the name (another
+            // context may have deleted it, or made a new one under the name meanwhile).
+            let mut group = self.share.buffers();
+            if group.objects.get(&name).is_some_and(|o| o.id == own.id) {
+                group.objects.insert(name, own);
+            }
+        }
+        true
+    }
+
+    /// `glGetBufferPointerv` (`GL_BUFFER_MAP_POINTER`): the mapping's address, or null
+    /// when the buffer is not mapped; `None` on error (`GL_INVALID_ENUM` for a bad target or
+    /// name, `GL_INVALID_OPERATION` when 0 is bound).
+    pub fn get_buffer_pointer_v(&mut self, target: GLenum, pname: GLenum) -> Option<*mut u8> {
+        if pname != gl::BUFFER_MAP_POINTER {
+            self.record(GlError::InvalidEnum);
+            return None;
+        }
+        let r = match self.buffers.bound(target) {
+            Ok(b) if b.mapped => self.bound_unique(target).map(|b| b.data.as_mut_ptr()),
+            Ok(_) => Ok(std::ptr::null_mut()),
+            Err(e) => Err(e),
+        };
         r.map_err(|e| self.record(e)).ok()
     }
 }

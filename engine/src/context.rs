@@ -54,6 +54,9 @@ pub struct Context {
     pub(crate) lists: ListState,
     pub(crate) share: ShareGroup,
     pub(crate) pixel: crate::pixel::PixelState,
+    pub(crate) color_ops: crate::color_ops::ColorOps,
+    pub(crate) queries: crate::queries::Queries,
+    pub(crate) attrib_stacks: crate::attrib_stack::AttribStacks,
 }
 
 impl Default for Context {
@@ -90,6 +93,9 @@ impl Context {
             lists: ListState::default(),
             share: ShareGroup::default(),
             pixel: crate::pixel::PixelState::default(),
+            color_ops: Default::default(),
+            queries: Default::default(),
+            attrib_stacks: Default::default(),
         }
     }
 
@@ -198,6 +204,8 @@ impl Context {
             gl::RESCALE_NORMAL => l.rescale_normal,
             gl::FOG => self.fog.enabled,
             gl::COLOR_SUM => self.textures.color_sum,
+            gl::COLOR_LOGIC_OP => self.color_ops.logic_op,
+            gl::INDEX_LOGIC_OP => self.color_ops.index_logic_op,
             c if c.wrapping_sub(gl::LIGHT0) < MAX_LIGHTS => {
                 l.lights[(c - gl::LIGHT0) as usize].enabled
             }
@@ -208,7 +216,7 @@ impl Context {
         })
     }
 
-    fn write_capability(&mut self, cap: GLenum, on: bool) -> Result<(), GlError> {
+    pub(crate) fn write_capability(&mut self, cap: GLenum, on: bool) -> Result<(), GlError> {
         let r = &mut self.raster;
         match cap {
             gl::DEPTH_TEST => r.depth_test = on,
@@ -240,6 +248,8 @@ impl Context {
             gl::RESCALE_NORMAL => self.lighting.rescale_normal = on,
             gl::FOG => self.fog.enabled = on,
             gl::COLOR_SUM => self.textures.color_sum = on,
+            gl::COLOR_LOGIC_OP => self.color_ops.logic_op = on,
+            gl::INDEX_LOGIC_OP => self.color_ops.index_logic_op = on,
             c if c.wrapping_sub(gl::LIGHT0) < MAX_LIGHTS => {
                 self.lighting.lights[(c - gl::LIGHT0) as usize].enabled = on;
                 self.bump(Group::Lights);

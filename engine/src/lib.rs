@@ -39,7 +39,13 @@
 //!   ([`fbo`]);
 //! - display lists: every compiled call, geometry gathered into vertex arrays, nesting,
 //!   `glCallLists` of every type ([`lists`]); share groups ([`share`]);
-//! - queries: `glGet*v`, `glIsEnabled`, `glGetString` ([`query`]);
+//! - queries: `glGet*v`, `glIsEnabled`, `glGetString` ([`query`]), the integer and double
+//!   forms of the parameter getters ([`getters`]), occlusion queries ([`queries`]);
+//! - attribute stacks: `glPushAttrib`/`glPopAttrib`, `glPushClientAttrib`/`glPopClientAttrib`
+//!   ([`attrib_stack`]);
+//! - buffer mapping (`glMapBuffer`, [`buffer`]), `glInterleavedArrays` and the multi-draws
+//!   ([`array_helpers`]), `glLogicOp` and the colour-index state of an RGBA context
+//!   ([`color_ops`]);
 //! - drawing: `glDrawArrays`, `glDrawElements`, `glDrawRangeElements` and `glEnd` in every
 //!   primitive mode ([`draw`]), `glClear`, the image and PNG ([`framebuffer`]); context creation and options ([`options`]);
 //! - pixels: the raster position (`glRasterPos`, `glWindowPos`), `glDrawPixels`, `glBitmap`,
@@ -95,8 +101,11 @@
 mod macros;
 
 pub mod aligned;
+pub mod array_helpers;
+pub mod attrib_stack;
 pub mod attribs;
 pub mod buffer;
+pub mod color_ops;
 pub mod context;
 mod derived;
 pub mod draw;
@@ -106,6 +115,7 @@ pub mod fetch;
 pub mod fixed;
 pub mod fixed_state;
 pub mod framebuffer;
+pub mod getters;
 pub mod gl;
 pub mod lists;
 pub mod math;
@@ -115,6 +125,7 @@ pub mod options;
 pub mod pack;
 pub mod pixel;
 mod prepare;
+pub mod queries;
 pub mod query;
 pub mod reference;
 pub mod share;

@@ -27,7 +27,7 @@ use crate::draw::DrawStats;
 use crate::fpenv::FtzGuard;
 use crate::framebuffer::{saturate, unorm8, ColorTarget, DepthTarget, Targets};
 use crate::limits::{BLOCK_SIZE, FIXED_ONE, MAX_DRAW_BUFFERS, SUBTILE_SIZE, TILE_SIZE};
-use crate::pipeline_state::{AlphaTest, BlendState, DepthState, LineStipple};
+use crate::pipeline_state::{AlphaTest, BlendState, DepthState, LineStipple, LogicOp};
 use crate::setup::{Coverage, Edge, PixRect, Prim, Segment, SmoothLine};
 use crate::stencil::Face;
 
@@ -41,6 +41,8 @@ pub(crate) struct FragOps {
     pub stencil: Option<[Face; 2]>,
     pub depth: Option<DepthState>,
     pub blend: Option<BlendState>,
+    /// Replaces `blend` on RGBA8 targets.
+    pub logic_op: Option<LogicOp>,
     /// The blend constant clamped to [0, 1], for fixed-point buffers.
     pub blend_color_clamped: [f32; 4],
     pub color_mask: [bool; 4],
@@ -85,6 +87,7 @@ impl Job<'_> {
         ops.stencil.is_none()
             && ops.alpha.is_none()
             && ops.blend.is_none()
+            && ops.logic_op.is_none()
             && ops.color_mask == [true; 4]
             && !ops.writes_depth
             && depth_ok
@@ -814,12 +817,13 @@ fn pixel_index(t: &Targets, x: i32, y: i32, l: usize) -> usize {
 #[inline]
 fn store_rgba8(ops: &FragOps, dst: &mut [u8; 4], src: [f32; 4]) {
     let clamped = src.map(saturate);
-    let out = match &ops.blend {
-        Some(b) => {
+    let out = match (&ops.logic_op, &ops.blend) {
+        (Some(op), _) => logic_op(*op, clamped, dst),
+        (None, Some(b)) => {
             let d = dst.map(|c| f32::from(c) / 255.0);
             blend(b, &clamped, &d, &ops.blend_color_clamped).map(unorm8)
         }
-        None => clamped.map(unorm8),
+        (None, None) => clamped.map(unorm8),
     };
     if ops.color_mask == [true; 4] {
         *dst = out;
@@ -830,6 +834,14 @@ fn store_rgba8(ops: &FragOps, dst: &mut [u8; 4], src: [f32; 4]) {
             }
         }
     }
+}
+
+/// `op` on the source's 8-bit value and the stored one. Kept out of line: it is rare, and
+/// inlined it made the common paths of `shade` longer.
+#[inline(never)]
+fn logic_op(op: LogicOp, src: [f32; 4], dst: &[u8; 4]) -> [u8; 4] {
+    let s = src.map(unorm8);
+    [0, 1, 2, 3].map(|k| op.apply(s[k], dst[k]))
 }
 
 #[inline]
