@@ -10,6 +10,7 @@
 use crate::attribs::{Arrays, Current, Immediate, ImmediatePrimitive};
 use crate::buffer::Buffers;
 use crate::error::GlError;
+use crate::fbo::Fbos;
 use crate::fixed::FixedCache;
 use crate::fixed_state::fog::Fog;
 use crate::fixed_state::lighting::Lighting;
@@ -49,6 +50,7 @@ pub struct Context {
     pub(crate) gens: Generations,
     pub(crate) fixed: FixedCache,
     pub(crate) output: Output,
+    pub(crate) fbo: Fbos,
     pub(crate) lists: ListState,
     pub(crate) share: ShareGroup,
     pub(crate) pixel: crate::pixel::PixelState,
@@ -87,6 +89,7 @@ impl Context {
             gens: Generations::default(),
             fixed: FixedCache::default(),
             output: Output::default(),
+            fbo: Fbos::default(),
             lists: ListState::default(),
             share: ShareGroup::default(),
             pixel: crate::pixel::PixelState::default(),

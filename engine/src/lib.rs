@@ -10,8 +10,8 @@
 //! fixed-function processing as generated GLSL.
 //!
 //! **Non-goals.** Evaluators, selection and feedback, colour-index mode, the imaging
-//! subset, compressed texture formats, framebuffer objects and render-to-texture, GL 3.x,
-//! and any window system: rendering targets the offscreen framebuffer the context owns.
+//! subset, compressed texture formats, GL 3.x, and any window system: rendering targets the
+//! offscreen framebuffer the context owns, or its framebuffer objects.
 //!
 //! **GL subset covered** (every call validates its arguments as the specification says and
 //! records `GL_INVALID_ENUM`/`_VALUE`/`_OPERATION`, `GL_STACK_OVERFLOW`/`_UNDERFLOW` or
@@ -33,6 +33,10 @@
 //!   `ARB_texture_float`, sub-images, pixel storage, all sampler parameters, mipmap
 //!   generation, completeness, eight fixed-function units with environments (including
 //!   `GL_COMBINE`) and coordinate generation ([`texture`]);
+//! - framebuffer objects (`ARB_framebuffer_object` on 2.1): renderbuffers, texture
+//!   attachments (render to texture), completeness, `glDrawBuffers`/`glReadBuffer` with
+//!   multiple render targets, `glBlitFramebuffer`, single-sample multisample renderbuffers
+//!   ([`fbo`]);
 //! - display lists: every compiled call, geometry gathered into vertex arrays, nesting,
 //!   `glCallLists` of every type ([`lists`]); share groups ([`share`]);
 //! - queries: `glGet*v`, `glIsEnabled`, `glGetString` ([`query`]), the integer and double
@@ -106,6 +110,7 @@ pub mod context;
 mod derived;
 pub mod draw;
 pub mod error;
+pub mod fbo;
 pub mod fetch;
 pub mod fixed;
 pub mod fixed_state;

@@ -27,14 +27,16 @@ pub const VENDOR: &str = "Tessera";
 pub const RENDERER: &str = "Tessera (CPU rasterizer, Cranelift JIT)";
 /// `GL_EXTENSIONS`: the extensions whose API this context implements (most are core in 2.1;
 /// listed because applications and piglit `[require]` sections test for the names).
-pub const EXTENSIONS: &str = "GL_ARB_depth_texture GL_ARB_fragment_shader GL_ARB_multitexture \
-GL_ARB_point_parameters GL_ARB_point_sprite GL_ARB_shader_objects GL_ARB_shading_language_100 \
+pub const EXTENSIONS: &str = "GL_ARB_depth_texture GL_ARB_draw_buffers GL_ARB_fragment_shader \
+GL_ARB_multitexture GL_ARB_point_parameters GL_ARB_point_sprite GL_ARB_shader_objects \
+GL_ARB_shading_language_100 \
 GL_ARB_shadow GL_ARB_texture_border_clamp GL_ARB_texture_cube_map GL_ARB_texture_env_add \
 GL_ARB_texture_env_combine GL_ARB_texture_env_crossbar GL_ARB_texture_env_dot3 GL_ARB_texture_float \
 GL_ARB_texture_mirrored_repeat GL_ARB_texture_non_power_of_two GL_ARB_texture_rectangle \
 GL_ARB_transpose_matrix GL_ARB_vertex_buffer_object GL_ARB_vertex_shader GL_EXT_bgra \
 GL_EXT_blend_color GL_EXT_blend_equation_separate GL_EXT_blend_func_separate GL_EXT_blend_minmax \
-GL_EXT_blend_subtract GL_EXT_fog_coord GL_EXT_rescale_normal GL_EXT_secondary_color \
+GL_EXT_blend_subtract GL_EXT_fog_coord GL_EXT_framebuffer_blit GL_EXT_framebuffer_multisample \
+GL_EXT_framebuffer_object GL_EXT_rescale_normal GL_EXT_secondary_color \
 GL_EXT_separate_specular_color GL_EXT_stencil_wrap GL_EXT_texture3D GL_EXT_texture_edge_clamp \
 GL_EXT_texture_lod_bias GL_SGIS_generate_mipmap GL_SGIS_texture_edge_clamp GL_SGIS_texture_lod";
 /// `GL_SUBPIXEL_BITS` of the rasterizer's fixed-point vertex positions.
@@ -81,6 +83,9 @@ impl Context {
                 P::Color(c) => Normalized(c),
             });
         }
+        if let Some(v) = self.framebuffer_integer(pname) {
+            return Ok(Ints(v));
+        }
         let r = &self.raster;
         let e = |v: GLenum| one(v);
         Ok(match pname {
@@ -97,26 +102,6 @@ impl Context {
             gl::MAX_VARYING_FLOATS => one(limits::MAX_VARYING_FLOATS),
             gl::MAX_DRAW_BUFFERS => one(limits::MAX_DRAW_BUFFERS),
             gl::MAX_TEXTURE_SIZE => one(MAX_TEXTURE_SIZE),
-            gl::RED_BITS | gl::GREEN_BITS | gl::BLUE_BITS | gl::ALPHA_BITS => {
-                let fb = self.output.fb.as_ref();
-                match fb.and_then(|f| f.color_formats().first().copied()) {
-                    Some(tessera_raster::ColorFormat::Rgba8) => one(8),
-                    Some(tessera_raster::ColorFormat::Rgba32f) => one(32),
-                    None => one(0),
-                }
-            }
-            gl::DEPTH_BITS => match self.output.fb.as_ref().and_then(|f| f.depth_format()) {
-                Some(tessera_raster::DepthFormat::D24) => one(24),
-                Some(tessera_raster::DepthFormat::F32) => one(32),
-                None => one(0),
-            },
-            gl::STENCIL_BITS => one(
-                if self.output.fb.as_ref().is_some_and(|f| f.has_stencil()) {
-                    8
-                } else {
-                    0
-                },
-            ),
             gl::MAX_3D_TEXTURE_SIZE => one(MAX_3D_TEXTURE_SIZE),
             gl::MAX_CUBE_MAP_TEXTURE_SIZE => one(MAX_CUBE_MAP_TEXTURE_SIZE),
             gl::MAX_RECTANGLE_TEXTURE_SIZE => one(MAX_RECTANGLE_TEXTURE_SIZE),

@@ -95,10 +95,11 @@ impl Context {
 
     /// `GL_INVALID_OPERATION` for a depth or stencil format without that buffer.
     fn check_buffer_for(&self, f: Format) -> Result<(), GlError> {
-        let fb = self.output.fb.as_ref();
+        // The draw framebuffer's depth and stencil bits (`crate::fbo`).
+        let bits = self.draw_framebuffer_bits();
         let missing = match f {
-            Format::Depth => fb.is_none_or(|fb| fb.depth_format().is_none()),
-            Format::Stencil => fb.is_none_or(|fb| !fb.has_stencil()),
+            Format::Depth => bits[4] == 0,
+            Format::Stencil => bits[5] == 0,
             _ => false,
         };
         if missing {
@@ -294,18 +295,21 @@ impl Context {
             _ => return Err(GlError::InvalidEnum),
         };
         self.check_buffer_for(f)?;
-        if !self.pixel.raster.valid || self.output.fb.is_none() {
+        if !self.pixel.raster.valid || !self.has_draw_target() {
             return Ok(());
         }
-        // Only the part of the source inside the surface is copied (its other pixels are
-        // undefined), moved by as much, zoomed, at the destination: Mesa's clipping.
-        let Some(fb) = self.output.fb.as_ref() else {
+        // Only the part of the source inside the read framebuffer (`crate::fbo`) is copied
+        // (its other pixels are undefined), moved by as much, zoomed, at the destination:
+        // Mesa's clipping.
+        self.prepare_read()?;
+        let Ok((fb, _)) = self.read_framebuffer() else {
             return Ok(());
         };
+        let (fw, fh) = (fb.width(), fb.height());
         let x0 = i64::from(x).max(0);
         let y0 = i64::from(y).max(0);
-        let x1 = (i64::from(x) + i64::from(width)).min(i64::from(fb.width()));
-        let y1 = (i64::from(y) + i64::from(height)).min(i64::from(fb.height()));
+        let x1 = (i64::from(x) + i64::from(width)).min(i64::from(fw));
+        let y1 = (i64::from(y) + i64::from(height)).min(i64::from(fh));
         if x0 >= x1 || y0 >= y1 {
             return Ok(());
         }
@@ -338,9 +342,11 @@ impl Context {
             Format::Stencil | Format::ColorIndex => Groups::Index(alloc(n, 0)?),
             Format::Color(_) => Groups::Color(alloc(n, [0.0; 4])?),
         };
-        let Some(fb) = self.output.fb.as_ref() else {
+        // The read framebuffer after `prepare_read` (`crate::fbo`).
+        let Ok((fb, buffer)) = self.read_framebuffer() else {
             return Ok(groups);
         };
+        let buffer = buffer.unwrap_or(0);
         let x0 = i64::from(x).max(0);
         let y0 = i64::from(y).max(0);
         let x1 = (i64::from(x) + w as i64).min(i64::from(fb.width()));
@@ -386,13 +392,13 @@ impl Context {
             }
             Groups::Color(out) => {
                 // 8-bit channels exactly (k / 255 in f64), so 16- and 32-bit packing is exact.
-                if fb.color_formats().first() == Some(&tessera_raster::ColorFormat::Rgba8) {
-                    let px = fb.read_rgba8(0, rect).unwrap_or_default();
+                if fb.color_formats().get(buffer) == Some(&tessera_raster::ColorFormat::Rgba8) {
+                    let px = fb.read_rgba8(buffer, rect).unwrap_or_default();
                     for (k, c) in px.chunks_exact(4).enumerate() {
                         out[at(k)] = [0, 1, 2, 3].map(|i| f64::from(c[i]) / 255.0);
                     }
                 } else {
-                    let px = fb.read_rgba_f32(0, rect).unwrap_or_default();
+                    let px = fb.read_rgba_f32(buffer, rect).unwrap_or_default();
                     for (k, c) in px.chunks_exact(4).enumerate() {
                         out[at(k)] = [0, 1, 2, 3].map(|i| f64::from(c[i]));
                     }

@@ -297,9 +297,10 @@ impl Context {
     /// [`Context::last_draw_failure`].
     pub(crate) fn draw_pixel_rect(&mut self, rect: &PixelRect, ops: Ops) -> Result<(), GlError> {
         let (w, h) = rect.size;
-        if w == 0 || h == 0 || self.output.fb.is_none() {
+        if w == 0 || h == 0 || !self.has_draw_target() {
             return Ok(());
         }
+        self.check_draw_framebuffer()?;
         // Shaded rectangles need the current program prepared and compiled as for a draw.
         let compiled = if ops == Ops::All {
             self.prepare_draw()?;
@@ -316,11 +317,12 @@ impl Context {
             self.prepare_fixed_raster_pos()?;
             None
         };
-        let Some(mut fb) = self.output.fb.take() else {
+        // The draw framebuffer (`crate::fbo`).
+        let Some(mut target) = self.take_draw_target()? else {
             return Ok(());
         };
-        let result = self.rasterize_rect(rect, ops, compiled.as_deref(), &mut fb);
-        self.output.fb = Some(fb);
+        let result = self.rasterize_rect(rect, ops, compiled.as_deref(), &mut target.fb);
+        self.put_draw_target(target);
         match result {
             // Pixel-rectangle fragments count for occlusion queries like any others.
             Ok(fragments) => self.queries.count(fragments),

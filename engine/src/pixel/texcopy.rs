@@ -38,13 +38,8 @@ impl Context {
         storage: crate::texture::format::Storage,
     ) -> GlResult<Vec<[f32; 4]>> {
         let depth = base == BaseFormat::Depth;
-        if depth
-            && self
-                .output
-                .fb
-                .as_ref()
-                .is_none_or(|fb| fb.depth_format().is_none())
-        {
+        let (fb, buffer) = self.read_framebuffer()?;
+        if depth && fb.depth_format().is_none() || !depth && buffer.is_none() {
             return Err(GlError::InvalidOperation);
         }
         let f = if depth {
@@ -178,6 +173,9 @@ impl Context {
             w: inner[0] as usize,
             h: inner[1] as usize,
         };
+        // The read framebuffer's pixels, and every texture's rendered contents (`crate::fbo`).
+        self.prepare_read()?;
+        self.resolve_rendered_textures();
         let texels = self.copy_texels(src, base, storage)?;
         let mut image = TexImage::new((inner[0], inner[1], 1), internal, base, storage)?;
         image.texels = texels;
@@ -304,6 +302,8 @@ impl Context {
             }
         }
         let (w, h) = (size[0] as usize, size[1] as usize);
+        self.prepare_read()?;
+        self.resolve_rendered_textures();
         let texels = self.copy_texels(Source { x, y, w, h }, base, storage)?;
         let mut obj = self.textures.bound_mut(t, &self.share);
         let image = obj
@@ -372,6 +372,8 @@ impl Context {
         ty: GLenum,
         out: Option<&mut [u8]>,
     ) -> GlResult<Vec<u8>> {
+        // What framebuffer objects rendered into textures (`crate::fbo`).
+        self.resolve_rendered_textures();
         if self.in_begin_end() {
             return Err(GlError::InvalidOperation);
         }

@@ -107,6 +107,30 @@ impl Textures {
         }
     }
 
+    /// Unbinds the object `id` from this context's units, returning where it was bound, for
+    /// an edit by name (`crate::fbo`) that puts it back with [`Textures::rebind`].
+    pub(crate) fn release_bindings(&mut self, id: u64) -> Vec<(usize, usize)> {
+        let mut held = Vec::new();
+        for (u, unit) in self.bound.iter_mut().enumerate() {
+            for (i, b) in unit.iter_mut().enumerate() {
+                if b.as_ref().is_some_and(|o| o.id == id) {
+                    *b = None;
+                    held.push((u, i));
+                }
+            }
+        }
+        held
+    }
+
+    /// Binds `obj` where [`Textures::release_bindings`] found it.
+    pub(crate) fn rebind(&mut self, at: &[(usize, usize)], obj: &Arc<TextureObject>) {
+        for &(u, i) in at {
+            if let Some(b) = self.bound.get_mut(u).and_then(|unit| unit.get_mut(i)) {
+                *b = Some(obj.clone());
+            }
+        }
+    }
+
     /// The name bound to `target` on `unit` (0 for the default object).
     pub fn bound_name(&self, unit: usize, target: TexTarget) -> GLuint {
         self.units.get(unit).map_or(0, |u| u[target.index()])
@@ -430,6 +454,9 @@ impl Context {
     pub fn delete_textures(&mut self, names: &[GLuint]) {
         if !self.check_outside_begin_end() {
             return;
+        }
+        for &name in names {
+            self.detach_texture(name);
         }
         let mut group = self.share.textures();
         let t = &mut self.textures;
@@ -759,6 +786,7 @@ impl Context {
         if !self.check_outside_begin_end() {
             return;
         }
+        self.resolve_rendered_textures();
         if let Err(e) = self.try_tex_image(up, internal, border) {
             self.record(e);
         }
@@ -854,6 +882,7 @@ impl Context {
         if !self.check_outside_begin_end() {
             return;
         }
+        self.resolve_rendered_textures();
         if let Err(e) = self.try_tex_sub_image(up, offset) {
             self.record(e);
         }
@@ -917,6 +946,7 @@ impl Context {
         let Some(t) = TexTarget::from_gl(target).filter(|&t| t != TexTarget::Rect) else {
             return self.record(GlError::InvalidEnum);
         };
+        self.resolve_rendered_textures();
         let obj = self.textures.bound(self.textures.active, t);
         if t == TexTarget::Cube {
             let base = usize::try_from(obj.params.base_level).unwrap_or(MAX_LEVELS);
@@ -1062,6 +1092,11 @@ impl Context {
                 }
                 gl::TEXTURE_INTENSITY_SIZE => bits(base == Some(B::Intensity)),
                 gl::TEXTURE_DEPTH_SIZE => bits(base == Some(B::Depth)),
+                // A GL_DEPTH_STENCIL image keeps an 8-bit stencil index (`crate::fbo`).
+                gl::TEXTURE_STENCIL_SIZE => match img.map(|i| i.internal_format) {
+                    Some(gl::DEPTH_STENCIL | gl::DEPTH24_STENCIL8) => 8,
+                    _ => 0,
+                },
                 // No compressed internal format exists.
                 gl::TEXTURE_COMPRESSED => 0,
                 gl::TEXTURE_COMPRESSED_IMAGE_SIZE => return Err(GlError::InvalidOperation),
