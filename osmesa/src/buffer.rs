@@ -90,7 +90,10 @@ impl Layout {
     /// Whether the buffer is laid out as the engine's RGBA8 surface (RGBA bytes, bottom row
     /// first, no padding between rows), so that the rasterizer can draw into it directly.
     pub(crate) fn is_surface_layout(&self) -> bool {
-        self.format == OSMESA_RGBA && self.ty == PixelType::U8 && self.y_up && self.row_length == self.width
+        self.format == OSMESA_RGBA
+            && self.ty == PixelType::U8
+            && self.y_up
+            && self.row_length == self.width
     }
 
     /// For each channel in memory order, the RGBA channel it holds.

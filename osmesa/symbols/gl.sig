@@ -125,6 +125,7 @@ glDisableVertexAttribArrayARB|void|GLuint index|=glDisableVertexAttribArray
 glDrawArrays|void|GLenum mode, GLint first, GLsizei count
 glDrawBuffer|void|GLenum mode
 glDrawBuffers|void|GLsizei n, const GLenum *bufs
+glDrawBuffersARB|void|GLsizei n, const GLenum *bufs|=glDrawBuffers
 glDrawElements|void|GLenum mode, GLsizei count, GLenum type, const GLvoid *indices
 glDrawPixels|void|GLsizei width, GLsizei height, GLenum format, GLenum type, const GLvoid *pixels
 glDrawRangeElements|void|GLenum mode, GLuint start, GLuint end, GLsizei count, GLenum type, const GLvoid *indices

@@ -541,7 +541,10 @@ impl Framebuffer {
 
     /// Whether colour buffer `buffer` draws into lent memory.
     pub fn is_lent(&self, buffer: usize) -> bool {
-        matches!(self.colors.get(buffer), Some(ColorBuffer::Rgba8(Rgba8Store::Lent(..))))
+        matches!(
+            self.colors.get(buffer),
+            Some(ColorBuffer::Rgba8(Rgba8Store::Lent(..)))
+        )
     }
 
     /// Copies lent storage back into memory the framebuffer owns (the lender leaves its

@@ -28,6 +28,7 @@ pub(crate) enum Slot {
     TexCoord(usize),
     Generic(u32),
     EdgeFlag,
+    Index,
 }
 
 /// The arguments of one `gl*Pointer` call.
@@ -93,6 +94,7 @@ fn engine_pointer(c: &mut Context, slot: Slot, p: &ArrayPointer, ptr: Pointer) {
             c.vertex_attrib_pointer(i, p.size, p.ty, p.normalized != 0, p.stride, ptr)
         }
         Slot::EdgeFlag => c.edge_flag_pointer(p.stride, ptr),
+        Slot::Index => c.index_pointer(p.ty, p.stride, ptr),
     }
 }
 
@@ -148,6 +150,8 @@ fn enabled(c: &mut Context, slot: Slot) -> bool {
         Slot::SecondaryColor => e::SECONDARY_COLOR_ARRAY,
         Slot::FogCoord => e::FOG_COORD_ARRAY,
         Slot::EdgeFlag => e::EDGE_FLAG_ARRAY,
+        // GL_INDEX_ARRAY.
+        Slot::Index => 0x8077,
         Slot::TexCoord(unit) => {
             let active = c.get_integerv(e::CLIENT_ACTIVE_TEXTURE).first().copied();
             c.client_active_texture(e::TEXTURE0 + unit as GLenum);
@@ -318,7 +322,13 @@ fn array_element(os: &mut OsContext, i: GLint) {
 /// `glInterleavedArrays`: the engine sets the arrays up (its table 2.5) and this crate
 /// keeps each array's client address, as for the separate pointer calls.
 fn interleaved_arrays(os: &mut OsContext, format: GLenum, stride: GLsizei, ptr: *const c_void) {
-    let bound = os.gl.get_integerv(e::ARRAY_BUFFER_BINDING).first().copied().unwrap_or(0) != 0;
+    let bound = os
+        .gl
+        .get_integerv(e::ARRAY_BUFFER_BINDING)
+        .first()
+        .copied()
+        .unwrap_or(0)
+        != 0;
     let engine_ptr = if bound {
         Pointer::Offset(ptr as usize)
     } else {
@@ -340,7 +350,12 @@ fn interleaved_arrays(os: &mut OsContext, format: GLenum, stride: GLsizei, ptr: 
     let get = |c: &mut Context, pname: GLenum| c.get_integerv(pname).first().copied().unwrap_or(0);
     let unit = get(&mut os.gl, e::CLIENT_ACTIVE_TEXTURE) as GLenum;
     let slots = [
-        (Slot::TexCoord(unit.wrapping_sub(e::TEXTURE0) as usize), 0x8088, 0x8089, 0x808A),
+        (
+            Slot::TexCoord(unit.wrapping_sub(e::TEXTURE0) as usize),
+            0x8088,
+            0x8089,
+            0x808A,
+        ),
         (Slot::Color, 0x8081, 0x8082, 0x8083),
         (Slot::Normal, 0, 0x807E, 0x807F),
         (Slot::Vertex, 0x807A, 0x807B, 0x807C),
@@ -379,6 +394,7 @@ entries! {
     fn glVertexAttribPointer(index: GLuint, size: GLint, type_: GLenum, normalized: GLboolean, stride: GLsizei, pointer: *const c_void) = os |o| set_pointer(o, Slot::Generic(index), size, type_, normalized, stride, pointer);
     // An edge flag is one GLboolean (an unsigned byte) per vertex.
     fn glEdgeFlagPointer(stride: GLsizei, ptr: *const c_void) = os |o| set_pointer(o, Slot::EdgeFlag, 1, e::UNSIGNED_BYTE, 0, stride, ptr);
+    fn glIndexPointer(type_: GLenum, stride: GLsizei, ptr: *const c_void) = os |o| set_pointer(o, Slot::Index, 1, type_, 0, stride, ptr);
     fn glEnableClientState(cap: GLenum) = gl |c| c.enable_client_state(cap);
     fn glDisableClientState(cap: GLenum) = gl |c| c.disable_client_state(cap);
     fn glClientActiveTexture(texture: GLenum) = gl |c| c.client_active_texture(texture);
@@ -405,6 +421,7 @@ entries! {
             0x845D => Slot::SecondaryColor,
             0x8456 => Slot::FogCoord,
             0x8093 => Slot::EdgeFlag,
+            0x8091 => Slot::Index,
             0x8092 => {
                 let unit = o.gl.get_integerv(e::CLIENT_ACTIVE_TEXTURE).first().map_or(0, |&u| (u as GLenum).wrapping_sub(e::TEXTURE0) as usize);
                 Slot::TexCoord(unit)

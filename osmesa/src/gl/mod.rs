@@ -28,6 +28,7 @@ macro_rules! entries {
 
 mod core;
 mod draw;
+mod fbo;
 mod lists;
 mod objects;
 mod pixel;
@@ -38,6 +39,7 @@ mod vertex;
 
 pub use core::*;
 pub use draw::*;
+pub use fbo::*;
 pub use lists::*;
 pub use objects::*;
 pub use pixel::*;
