@@ -49,6 +49,7 @@ mod block;
 mod clip;
 mod depth;
 pub mod draw;
+pub mod feedback;
 pub mod fpenv;
 pub mod framebuffer;
 pub mod kernel;

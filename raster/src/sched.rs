@@ -92,7 +92,7 @@ pub fn draw(
     }
 }
 
-fn validate(draw: &Draw) -> Result<(), DrawError> {
+pub(crate) fn validate(draw: &Draw) -> Result<(), DrawError> {
     let vk = draw.program.vertex();
     let fk = draw.program.fragment();
     let slot = |what: &str, s: u32, width: u32| {
@@ -173,7 +173,8 @@ fn rect_of(r: crate::pipeline_state::Rect) -> PixRect {
     }
 }
 
-fn build_setup(fb: &Framebuffer, draw: &Draw, st: &RasterState) -> Setup {
+/// The viewport and depth-range transform: window = ndc * scale + offset, for x, y, z.
+pub(crate) fn viewport_transform(st: &RasterState) -> ([f64; 3], [f64; 3]) {
     let vp = st.viewport;
     let vw = f64::from(vp.width.clamp(0, MAX_VIEWPORT_SIZE as i32));
     let vh = f64::from(vp.height.clamp(0, MAX_VIEWPORT_SIZE as i32));
@@ -187,6 +188,14 @@ fn build_setup(fb: &Framebuffer, draw: &Draw, st: &RasterState) -> Setup {
         f64::from(vp.y) + vh / 2.0,
         (f + n) / 2.0,
     ];
+    (scale, offset)
+}
+
+fn build_setup(fb: &Framebuffer, draw: &Draw, st: &RasterState) -> Setup {
+    let vp = st.viewport;
+    let vw = f64::from(vp.width.clamp(0, MAX_VIEWPORT_SIZE as i32));
+    let vh = f64::from(vp.height.clamp(0, MAX_VIEWPORT_SIZE as i32));
+    let (scale, offset) = viewport_transform(st);
     let guard = [
         (-GUARD_BAND - offset[0]) / scale[0],
         (GUARD_BAND - offset[0]) / scale[0],

@@ -189,6 +189,11 @@ impl Scratch {
             point_size: 1.0,
         }
     }
+
+    /// The clip polygon `gather` loads and its clipping scratch, for feedback.
+    pub(crate) fn polygons(&mut self) -> (&mut Polygon, &mut Polygon) {
+        (&mut self.poly, &mut self.tmp)
+    }
 }
 
 #[inline]
@@ -320,7 +325,7 @@ impl Setup {
         self.triangle(win, attr, front, self.two_side && !front, chunk);
     }
 
-    fn culled(&self, front: bool) -> bool {
+    pub(crate) fn culled(&self, front: bool) -> bool {
         match self.cull {
             Some(CullFace::FrontAndBack) => true,
             Some(CullFace::Front) => front,
@@ -330,7 +335,7 @@ impl Setup {
     }
 
     /// Loads the primitive's vertices into `sc.poly`; false if a position is not finite.
-    fn gather(
+    pub(crate) fn gather(
         &self,
         shaded: &Shaded,
         elements: &Elements,
