@@ -52,6 +52,8 @@ pub struct Context {
     pub(crate) lists: ListState,
     pub(crate) share: ShareGroup,
     pub(crate) pixel: crate::pixel::PixelState,
+    pub(crate) render: crate::feedback::RenderState,
+    pub(crate) eval: crate::eval::EvalState,
 }
 
 impl Default for Context {
@@ -87,6 +89,8 @@ impl Context {
             lists: ListState::default(),
             share: ShareGroup::default(),
             pixel: crate::pixel::PixelState::default(),
+            render: crate::feedback::RenderState::default(),
+            eval: crate::eval::EvalState::default(),
         }
     }
 
@@ -166,6 +170,9 @@ impl Context {
 
     /// The value of server capability `cap`.
     pub(crate) fn capability(&self, cap: GLenum) -> Result<bool, GlError> {
+        if let Some(v) = self.eval.capability(cap) {
+            return Ok(v);
+        }
         let r = &self.raster;
         let l = &self.lighting;
         Ok(match cap {
@@ -204,6 +211,9 @@ impl Context {
     }
 
     fn write_capability(&mut self, cap: GLenum, on: bool) -> Result<(), GlError> {
+        if self.eval.set_capability(cap, on) {
+            return Ok(());
+        }
         let r = &mut self.raster;
         match cap {
             gl::DEPTH_TEST => r.depth_test = on,

@@ -31,6 +31,7 @@ use tessera_raster::{
 use crate::attribs::{ImmediatePrimitive, Pointer, PrimitiveMode};
 use crate::context::Context;
 use crate::error::GlError;
+use crate::feedback::{FedPrimitive, FedSlots, RenderMode};
 use crate::fetch::{VertexInputs, VertexRange};
 use crate::fixed_state::raster::{
     BlendEquation, BlendFactor, CompareFunc, Face, FrontFace, ShadeModel, StencilFace, StencilOp,
@@ -303,10 +304,15 @@ impl Context {
         let Some(mut fb) = self.output.fb.take() else {
             return Ok(());
         };
-        let r = self.rasterize(mode, source, &compiled, &mut scratch, &mut fb);
+        let mut fed = (self.render.mode != RenderMode::Render).then(Vec::new);
+        let r = self.rasterize(mode, source, &compiled, &mut scratch, &mut fb, fed.as_mut());
         self.output.fb = Some(fb);
         self.output.scratch = scratch;
         let stats = r?;
+        if let Some(fed) = fed {
+            fed.iter().for_each(|p| self.render.take(p));
+            return Ok(());
+        }
         if let Some(exe) = self.current_executable_mut() {
             if exe.compiled.as_ref().is_some_and(|k| k.quick) {
                 exe.quick_work += stats.fragment_calls + stats.vertices_shaded.div_ceil(8);
@@ -388,6 +394,7 @@ impl Context {
         compiled: &CompiledProgram,
         scratch: &mut Scratch,
         fb: &mut Framebuffer,
+        fed: Option<&mut Vec<FedPrimitive>>,
     ) -> Result<DrawStats, Failure> {
         let exe = self
             .current_executable()
@@ -529,6 +536,13 @@ impl Context {
             state: &state,
             loop_budget: self.output.loop_budget,
         };
+        if let Some(fed) = fed {
+            // Selection and feedback: the primitives setup would get, not rasterized.
+            let slots = FedSlots::of(program, state.two_side);
+            tessera_raster::feedback::feedback(&draw, &mut |p| fed.push(slots.primitive(p)))
+                .map_err(|e| Failure::Other(e.to_string()))?;
+            return Ok(DrawStats::default());
+        }
         let result = match &self.output.renderer {
             Some(r) => r.draw(fb, &draw),
             None => tessera_raster::draw(fb, &draw, None),

@@ -9,7 +9,7 @@
 //! values derived from all that (`gl_NormalMatrix`, `gl_LightSource[i].halfVector`, ...), and
 //! fixed-function processing as generated GLSL.
 //!
-//! **Non-goals.** Evaluators, selection and feedback, colour-index mode, the imaging
+//! **Non-goals.** Colour-index mode, the imaging
 //! subset, compressed texture formats, framebuffer objects and render-to-texture, GL 3.x,
 //! and any window system: rendering targets the offscreen framebuffer the context owns.
 //!
@@ -41,7 +41,8 @@
 //! - pixels: the raster position (`glRasterPos`, `glWindowPos`), `glDrawPixels`, `glBitmap`,
 //!   `glCopyPixels`, `glReadPixels` with every format and type, pixel transfer and maps,
 //!   `glPixelZoom`, `glRect`, `glCopyTexImage`/`glCopyTexSubImage`, `glGetTexImage`, and the
-//!   accumulation buffer ([`pixel`]).
+//!   accumulation buffer ([`pixel`]);
+//! - render modes: selection and feedback ([`feedback`]); evaluators ([`eval`]).
 //!
 //! **Rendering.** [`Context::with_framebuffer`] makes a context current on an offscreen
 //! surface (RGBA8, optional 24-bit depth and 8-bit stencil; viewport and scissor box the
@@ -97,6 +98,8 @@ pub mod context;
 mod derived;
 pub mod draw;
 pub mod error;
+pub mod eval;
+pub mod feedback;
 pub mod fetch;
 pub mod fixed;
 pub mod fixed_state;

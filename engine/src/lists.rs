@@ -162,6 +162,11 @@ impl ListState {
     pub(crate) fn compiling(&self) -> bool {
         self.executing == 0 && self.building.is_some()
     }
+
+    /// Whether calls are being compiled inside a `glBegin`/`glEnd` of the list.
+    pub(crate) fn compiling_primitive(&self) -> bool {
+        self.compiling() && self.building.as_ref().is_some_and(|b| b.primitive.is_some())
+    }
 }
 
 /// A list under construction.

@@ -81,6 +81,12 @@ impl Context {
                 P::Color(c) => Normalized(c),
             });
         }
+        if let Some(v) = self.render_mode_query(pname) {
+            return Ok(Ints(vec![v]));
+        }
+        if let Some(v) = self.eval_query(pname) {
+            return Ok(Floats(v));
+        }
         let r = &self.raster;
         let e = |v: GLenum| one(v);
         Ok(match pname {

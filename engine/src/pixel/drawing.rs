@@ -62,7 +62,7 @@ impl Context {
         }
         let (f, t) = codec::parse(format, ty)?;
         self.check_buffer_for(f)?;
-        if !self.pixel.raster.valid {
+        if !self.pixel.raster.valid || self.pixel_primitive(gl::DRAW_PIXEL_TOKEN) {
             return Ok(());
         }
         let (w, h) = (width as usize, height as usize);
@@ -211,7 +211,7 @@ impl Context {
             return Ok(());
         }
         let (w, h) = (width as usize, height as usize);
-        if w > 0 && h > 0 {
+        if !self.pixel_primitive(gl::BITMAP_TOKEN) && w > 0 && h > 0 {
             let ps = &self.pixel_store;
             let store = Store {
                 layout: &ps.unpack,
@@ -276,7 +276,10 @@ impl Context {
             _ => return Err(GlError::InvalidEnum),
         };
         self.check_buffer_for(f)?;
-        if !self.pixel.raster.valid || self.output.fb.is_none() {
+        if !self.pixel.raster.valid || self.pixel_primitive(gl::COPY_PIXEL_TOKEN) {
+            return Ok(());
+        }
+        if self.output.fb.is_none() {
             return Ok(());
         }
         // Only the part of the source inside the surface is copied (its other pixels are
