@@ -370,3 +370,262 @@ fn display_lists_replay_names_and_pass_through() {
     assert_eq!(c.get_integerv(gl::NAME_STACK_DEPTH), vec![1]);
     c.render_mode(gl::RENDER);
 }
+
+/// The primitives of a feedback buffer: token and vertices of `size` values.
+fn primitives(v: &[f32], size: usize) -> Vec<(u32, Vec<Vec<f32>>)> {
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i < v.len() {
+        let token = v[i] as u32;
+        i += 1;
+        let n = match token {
+            gl::POLYGON_TOKEN => {
+                i += 1;
+                v[i - 1] as usize
+            }
+            gl::LINE_TOKEN | gl::LINE_RESET_TOKEN => 2,
+            gl::PASS_THROUGH_TOKEN => {
+                out.push((token, vec![vec![v[i]]]));
+                i += 1;
+                continue;
+            }
+            _ => 1,
+        };
+        let verts = (0..n).map(|k| v[i + k * size..i + (k + 1) * size].to_vec()).collect();
+        i += n * size;
+        out.push((token, verts));
+    }
+    out
+}
+
+/// Twice the summed signed area of the polygons, and their distinct vertices.
+fn coverage(p: &[(u32, Vec<Vec<f32>>)]) -> (f32, Vec<Vec<f32>>) {
+    let mut area = 0.0;
+    let mut verts: Vec<Vec<f32>> = Vec::new();
+    for (_, vs) in p {
+        for k in 1..vs.len() - 1 {
+            let (a, b, c) = (&vs[0], &vs[k], &vs[k + 1]);
+            area += (b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1]);
+        }
+        for v in vs {
+            if !verts.iter().any(|w| w.iter().zip(v).all(|(x, y)| (x - y).abs() <= EPS)) {
+                verts.push(v.clone());
+            }
+        }
+    }
+    verts.sort_by(|a, b| a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1])));
+    (area, verts)
+}
+
+/// Mesa's values for the scenes below (`engine/tests/feedback_mesa/mesa.c`, whose header
+/// gives the one command that regenerates them).
+const MESA: &str = include_str!("feedback_mesa/mesa.txt");
+
+fn mesa(name: &str) -> Vec<f64> {
+    let line = MESA
+        .lines()
+        .find(|l| l.split(' ').next() == Some(name))
+        .unwrap_or_else(|| panic!("no scene {name} in mesa.txt"));
+    line.split(' ').skip(2).map(|x| x.parse().unwrap_or(f64::NAN)).collect()
+}
+
+/// Runs scene `name` of mesa.c in feedback mode of type `ty` (vertex size `size`).
+fn scene(ty: u32, draw: impl FnOnce(&mut Context)) -> Vec<f32> {
+    let mut c = ctx();
+    c.feedback_buffer(4096, ty);
+    c.render_mode(gl::FEEDBACK);
+    draw(&mut c);
+    assert!(c.render_mode(gl::RENDER) >= 0);
+    assert_eq!(c.get_error(), None);
+    c.feedback_values().to_vec()
+}
+
+/// Compares with Mesa primitive by primitive; `GL_LINE_TOKEN` and `GL_LINE_RESET_TOKEN`
+/// count as one: Mesa 22's draw module resets the stipple counter for every segment of a
+/// strip or loop, while section 5.3 resets it (and reports `GL_LINE_RESET_TOKEN`) only at the
+/// start of each strip and each segment of `GL_LINES`, which is what the engine does.
+fn same_as_mesa(name: &str, ours: &[f32], size: usize) {
+    let theirs: Vec<f32> = mesa(name).iter().map(|&x| x as f32).collect();
+    let (a, b) = (primitives(ours, size), primitives(&theirs, size));
+    assert_eq!(a.len(), b.len(), "{name}: ours {ours:?}\nMesa {theirs:?}");
+    let line = |t: u32| if t == gl::LINE_RESET_TOKEN { gl::LINE_TOKEN } else { t };
+    for ((ta, va), (tb, vb)) in a.iter().zip(&b) {
+        assert_eq!(line(*ta), line(*tb), "{name}: ours {ours:?}\nMesa {theirs:?}");
+        let fa: Vec<f32> = va.concat();
+        close(&fa, &vb.concat());
+    }
+}
+
+#[test]
+fn mesa_reference() {
+    let ours = scene(gl::GL_3D_COLOR, |c| {
+        c.begin(gl::TRIANGLES);
+        c.color_4f(1.0, 0.0, 0.0, 1.0);
+        c.vertex_3f(10.0, 10.0, 0.0);
+        c.color_4f(0.0, 1.0, 0.0, 0.5);
+        c.vertex_3f(90.0, 10.0, 0.5);
+        c.color_4f(0.0, 0.0, 1.0, 0.25);
+        c.vertex_3f(50.0, 80.0, -0.5);
+        c.end();
+    });
+    same_as_mesa("triangle", &ours, 7);
+
+    // Mesa splits the clipped polygon into a fan of triangles, the engine reports it whole
+    // (section 5.3: "the polygon's vertices after clipping"): the same region, the same
+    // vertices and colours.
+    let ours = scene(gl::GL_3D_COLOR, |c| {
+        c.begin(gl::TRIANGLES);
+        c.color_3f(1.0, 0.0, 0.0);
+        c.vertex_2f(50.0, 10.0);
+        c.color_3f(0.0, 1.0, 0.0);
+        c.vertex_2f(150.0, 10.0);
+        c.color_3f(0.0, 0.0, 1.0);
+        c.vertex_2f(50.0, 90.0);
+        c.end();
+    });
+    let theirs: Vec<f32> = mesa("clipped").iter().map(|&x| x as f32).collect();
+    let (area, verts) = coverage(&primitives(&ours, 7));
+    let (m_area, m_verts) = coverage(&primitives(&theirs, 7));
+    assert!((area - m_area).abs() <= 1e-2, "{area} vs Mesa {m_area}");
+    close(&verts.concat(), &m_verts.concat());
+
+    let ours = scene(gl::GL_2D, |c| {
+        c.begin(gl::POINTS);
+        c.vertex_2f(1.0, 2.0);
+        c.vertex_2f(-5.0, 2.0);
+        c.end();
+        c.pass_through(7.5);
+        c.begin(gl::LINE_STRIP);
+        for (x, y) in [(10.0, 10.0), (20.0, 10.0), (20.0, 30.0)] {
+            c.vertex_2f(x, y);
+        }
+        c.end();
+        c.begin(gl::LINES);
+        for (x, y) in [(0.0, 50.0), (200.0, 50.0), (5.0, 5.0), (6.0, 6.0)] {
+            c.vertex_2f(x, y);
+        }
+        c.end();
+        c.begin(gl::LINE_LOOP);
+        for (x, y) in [(10.0, 10.0), (20.0, 10.0), (20.0, 30.0)] {
+            c.vertex_2f(x, y);
+        }
+        c.end();
+    });
+    same_as_mesa("points_lines", &ours, 2);
+
+    let ours = scene(gl::GL_3D_COLOR, |c| {
+        c.enable(gl::LIGHTING);
+        c.enable(gl::LIGHT0);
+        c.enable(gl::CULL_FACE);
+        c.normal_3f(0.0, 0.0, 1.0);
+        c.begin(gl::TRIANGLES);
+        for (x, y) in [(10.0, 10.0), (20.0, 10.0), (10.0, 20.0)] {
+            c.vertex_2f(x, y);
+        }
+        for (x, y) in [(10.0, 10.0), (10.0, 20.0), (20.0, 10.0)] {
+            c.vertex_2f(x, y);
+        }
+        c.end();
+    });
+    same_as_mesa("lit_culled", &ours, 7);
+
+    // Quads and polygons: both split into triangles, along different diagonals (the engine
+    // fans from the first vertex, as the rasterizer draws them): the same region and
+    // vertices.
+    let ours = scene(gl::GL_2D, |c| {
+        c.begin(gl::QUADS);
+        for (x, y) in [(10.0, 10.0), (30.0, 10.0), (30.0, 30.0), (10.0, 30.0)] {
+            c.vertex_2f(x, y);
+        }
+        c.end();
+        c.begin(gl::POLYGON);
+        for (x, y) in [(40.0, 40.0), (60.0, 40.0), (70.0, 50.0), (60.0, 60.0), (40.0, 60.0)] {
+            c.vertex_2f(x, y);
+        }
+        c.end();
+    });
+    let theirs: Vec<f32> = mesa("quad_polygon").iter().map(|&x| x as f32).collect();
+    let (p, q) = (primitives(&ours, 2), primitives(&theirs, 2));
+    assert_eq!(p.len(), q.len());
+    let (area, verts) = coverage(&p);
+    let (m_area, m_verts) = coverage(&q);
+    assert!((area - m_area).abs() <= 1e-2, "{area} vs Mesa {m_area}");
+    close(&verts.concat(), &m_verts.concat());
+
+    let ours = scene(gl::GL_4D_COLOR_TEXTURE, |c| {
+        let tex = c.gen_textures(1)[0];
+        c.bind_texture(gl::TEXTURE_2D, tex);
+        c.tex_parameter_i(gl::TEXTURE_2D, gl::TEXTURE_MIN_FILTER, gl::NEAREST as i32);
+        let white = Pixels::U8(&[255; 4]);
+        c.tex_image_2d(gl::TEXTURE_2D, 0, gl::RGBA as i32, 1, 1, 0, gl::RGBA, gl::UNSIGNED_BYTE, white);
+        c.enable(gl::TEXTURE_2D);
+        c.matrix_mode(gl::TEXTURE);
+        c.translate_f(0.5, 0.0, 0.0);
+        c.matrix_mode(gl::MODELVIEW);
+        c.begin(gl::POINTS);
+        c.color_4f(0.25, 0.5, 0.75, 1.0);
+        c.tex_coord_2f(0.25, 0.5);
+        c.vertex_3f(30.0, 40.0, 0.0);
+        c.end();
+    });
+    same_as_mesa("texture_4d", &ours, 12);
+
+    let ours = scene(gl::GL_3D, |c| {
+        c.raster_pos_2f(12.0, 34.0);
+        c.bitmap(0, 0, 0.0, 0.0, 5.0, 0.0, &[]);
+        c.draw_pixels(1, 1, gl::RGBA, gl::UNSIGNED_BYTE, &[0, 0, 0, 0]);
+        c.copy_pixels(0, 0, 1, 1, gl::COLOR);
+    });
+    same_as_mesa("raster_pos", &ours, 3);
+
+    let ours = scene(gl::GL_3D_COLOR, |c| {
+        let pts = [10.0, 10.0, 0.0, 30.0, 90.0, 0.5, 70.0, 5.0, -0.5, 90.0, 60.0, 0.25];
+        let colors = [1.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 0.0];
+        c.map_1f(gl::MAP1_VERTEX_3, 2.0, 4.0, 3, 4, &pts);
+        c.map_1f(gl::MAP1_COLOR_4, 2.0, 4.0, 4, 2, &colors);
+        c.enable(gl::MAP1_VERTEX_3);
+        c.enable(gl::MAP1_COLOR_4);
+        c.map_grid_1f(8, 2.0, 4.0);
+        c.eval_mesh_1(gl::POINT, 0, 8);
+    });
+    same_as_mesa("eval_curve", &ours, 7);
+
+    let mut c = ctx();
+    c.select_buffer(256);
+    c.render_mode(gl::SELECT);
+    c.init_names();
+    c.push_name(1);
+    c.begin(gl::TRIANGLES);
+    c.vertex_3f(10.0, 10.0, 0.0);
+    c.vertex_3f(20.0, 10.0, 0.0);
+    c.vertex_3f(10.0, 20.0, 0.0);
+    c.end();
+    c.load_name(2);
+    c.begin(gl::TRIANGLES);
+    c.vertex_2f(200.0, 10.0);
+    c.vertex_2f(220.0, 10.0);
+    c.vertex_2f(200.0, 20.0);
+    c.end();
+    c.push_name(3);
+    c.begin(gl::TRIANGLES);
+    c.vertex_3f(10.0, 10.0, 0.0);
+    c.vertex_3f(20.0, 10.0, -0.5);
+    c.vertex_3f(10.0, 20.0, -2.0);
+    c.end();
+    c.pop_name();
+    c.begin(gl::LINES);
+    c.vertex_3f(10.0, 10.0, 0.5);
+    c.vertex_3f(20.0, 10.0, -0.5);
+    c.end();
+    let hits = c.render_mode(gl::RENDER);
+    let theirs = mesa("selection");
+    assert_eq!(f64::from(hits), 3.0);
+    // Mesa scales z = 1.0 in f32, where 2^32 - 1 rounds to 2^32, and its conversion to an
+    // unsigned int gives 0; section 5.2 maps 1.0 to 2^32 - 1, which the engine writes.
+    let want: Vec<i64> = theirs
+        .iter()
+        .enumerate()
+        .map(|(i, &x)| if i == 6 && x == 0.0 { 4294967295 } else { x as i64 })
+        .collect();
+    hits_close(c.selection_values(), &want);
+}
