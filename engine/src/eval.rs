@@ -306,8 +306,9 @@ impl Context {
         points: &[GLdouble],
     ) {
         let p = points.to_vec();
-        compiled!(self, move |c| c
-            .map_2d(target, u1, u2, ustride, uorder, v1, v2, vstride, vorder, &p));
+        compiled!(self, move |c| c.map_2d(
+            target, u1, u2, ustride, uorder, v1, v2, vstride, vorder, &p
+        ));
         let r = self.try_map2(
             target,
             [u1, u2, v1, v2],
@@ -387,7 +388,10 @@ impl Context {
                 return self.record(GlError::InvalidValue);
             }
             for (o, x) in out.iter_mut().zip(&v) {
-                *o = x.round().clamp(f64::from(GLint::MIN), f64::from(GLint::MAX)) as GLint;
+                *o = x
+                    .round()
+                    .clamp(f64::from(GLint::MIN), f64::from(GLint::MAX))
+                    as GLint;
             }
         }
     }

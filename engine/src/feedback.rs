@@ -314,7 +314,8 @@ impl Context {
             return;
         }
         if self.render.mode == RenderMode::Feedback {
-            self.render.write_feedback(gl::PASS_THROUGH_TOKEN as GLfloat);
+            self.render
+                .write_feedback(gl::PASS_THROUGH_TOKEN as GLfloat);
             self.render.write_feedback(token);
         }
     }
@@ -425,13 +426,7 @@ impl FedSlots {
     /// The slots of `program`'s vertex outputs; `two_side` as the draw's raster state says
     /// (back-facing polygons then report `gl_BackColor`).
     pub fn of(program: &tessera_glsl::program::Program, two_side: bool) -> Self {
-        let find = |name: &str| {
-            program
-                .vertex
-                .outputs
-                .iter()
-                .position(|o| o.name == name)
-        };
+        let find = |name: &str| program.vertex.outputs.iter().position(|o| o.name == name);
         Self {
             front: find("gl_FrontColor.x"),
             back: find("gl_BackColor.x"),
@@ -449,7 +444,11 @@ impl FedSlots {
             K::Line { reset: false } => (gl::LINE_TOKEN, false),
             K::Polygon { front } => (gl::POLYGON_TOKEN, self.two_side && !front),
         };
-        let color_slot = if back { self.back.or(self.front) } else { self.front };
+        let color_slot = if back {
+            self.back.or(self.front)
+        } else {
+            self.front
+        };
         let four = |o: &[f32], s: Option<usize>| -> Option<[f32; 4]> {
             let s = s?;
             o.get(s..s + 4).map(|v| [v[0], v[1], v[2], v[3]])

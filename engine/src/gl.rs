@@ -109,6 +109,9 @@ pub const LINE_SMOOTH: GLenum = 0x0B20;
 pub const LINE_STIPPLE: GLenum = 0x0B24;
 pub const POLYGON_SMOOTH: GLenum = 0x0B41;
 pub const POLYGON_STIPPLE: GLenum = 0x0B42;
+pub const LINE_STIPPLE_PATTERN: GLenum = 0x0B25;
+pub const LINE_STIPPLE_REPEAT: GLenum = 0x0B26;
+pub const EDGE_FLAG: GLenum = 0x0B43;
 pub const CULL_FACE: GLenum = 0x0B44;
 pub const LIGHTING: GLenum = 0x0B50;
 pub const COLOR_MATERIAL: GLenum = 0x0B57;
@@ -150,6 +153,7 @@ pub const COLOR_ARRAY: GLenum = 0x8076;
 pub const INDEX_ARRAY: GLenum = 0x8077;
 pub const TEXTURE_COORD_ARRAY: GLenum = 0x8078;
 pub const EDGE_FLAG_ARRAY: GLenum = 0x8079;
+pub const EDGE_FLAG_ARRAY_STRIDE: GLenum = 0x808C;
 pub const FOG_COORD_ARRAY: GLenum = 0x8457;
 pub const SECONDARY_COLOR_ARRAY: GLenum = 0x845E;
 
@@ -722,3 +726,16 @@ pub const MAP2_GRID_SEGMENTS: GLenum = 0x0DD3;
 pub const COEFF: GLenum = 0x0A00;
 pub const ORDER: GLenum = 0x0A01;
 pub const DOMAIN: GLenum = 0x0A02;
+
+/// `GL_RED_BITS` ... `GL_STENCIL_BITS`: the framebuffer's bit depths.
+pub const RED_BITS: GLenum = 0x0D52;
+/// `GL_GREEN_BITS`.
+pub const GREEN_BITS: GLenum = 0x0D53;
+/// `GL_BLUE_BITS`.
+pub const BLUE_BITS: GLenum = 0x0D54;
+/// `GL_ALPHA_BITS`.
+pub const ALPHA_BITS: GLenum = 0x0D55;
+/// `GL_DEPTH_BITS`.
+pub const DEPTH_BITS: GLenum = 0x0D56;
+/// `GL_STENCIL_BITS`.
+pub const STENCIL_BITS: GLenum = 0x0D57;

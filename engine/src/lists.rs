@@ -165,7 +165,11 @@ impl ListState {
 
     /// Whether calls are being compiled inside a `glBegin`/`glEnd` of the list.
     pub(crate) fn compiling_primitive(&self) -> bool {
-        self.compiling() && self.building.as_ref().is_some_and(|b| b.primitive.is_some())
+        self.compiling()
+            && self
+                .building
+                .as_ref()
+                .is_some_and(|b| b.primitive.is_some())
     }
 }
 

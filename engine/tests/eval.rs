@@ -43,7 +43,10 @@ fn bernstein(points: &[f64], dim: usize, t: f64) -> Vec<f64> {
 fn close(got: &[f32], want: &[f32]) {
     assert_eq!(got.len(), want.len(), "got {got:?}\nwant {want:?}");
     for (i, (g, w)) in got.iter().zip(want).enumerate() {
-        assert!((g - w).abs() <= EPS, "value {i}: got {g}, want {w}\n{got:?}");
+        assert!(
+            (g - w).abs() <= EPS,
+            "value {i}: got {g}, want {w}\n{got:?}"
+        );
     }
 }
 
@@ -119,7 +122,9 @@ fn cubic_curve_points_follow_bernstein() {
 fn rational_curve_divides_by_w() {
     let mut c = ctx();
     // A quadratic with weights 1, 2, 1 (homogeneous control points w * (x, y)).
-    let pts = [10.0, 10.0, 0.0, 1.0, 100.0, 100.0, 0.0, 2.0, 90.0, 10.0, 0.0, 1.0];
+    let pts = [
+        10.0, 10.0, 0.0, 1.0, 100.0, 100.0, 0.0, 2.0, 90.0, 10.0, 0.0, 1.0,
+    ];
     c.map_1f(gl::MAP1_VERTEX_4, 0.0, 1.0, 4, 3, &pts);
     c.enable(gl::MAP1_VERTEX_4);
     c.enable(gl::MAP1_VERTEX_3); // VERTEX_4 wins when both are enabled
@@ -131,7 +136,11 @@ fn rational_curve_divides_by_w() {
     let h = bernstein(&f64s(&pts), 4, 0.25);
     close(
         &got,
-        &[gl::POINT_TOKEN as f32, (h[0] / h[3]) as f32, (h[1] / h[3]) as f32],
+        &[
+            gl::POINT_TOKEN as f32,
+            (h[0] / h[3]) as f32,
+            (h[1] / h[3]) as f32,
+        ],
     );
 }
 
@@ -186,7 +195,9 @@ fn auto_normal_lights_a_patch_facing_the_viewer() {
     let mut c = ctx();
     // The plane z = 0 spanned by +x (u) and +y (v): dP/du x dP/dv is +z, so light 0 from +z
     // on the default material gives 0.2 * 0.2 + 0.8 = 0.84.
-    let pts = [10.0, 10.0, 0.0, 10.0, 60.0, 0.0, 60.0, 10.0, 0.0, 60.0, 60.0, 0.0];
+    let pts = [
+        10.0, 10.0, 0.0, 10.0, 60.0, 0.0, 60.0, 10.0, 0.0, 60.0, 60.0, 0.0,
+    ];
     c.map_2f(gl::MAP2_VERTEX_3, 0.0, 1.0, 6, 2, 0.0, 1.0, 3, 2, &pts);
     c.enable(gl::MAP2_VERTEX_3);
     c.enable(gl::AUTO_NORMAL);
@@ -200,7 +211,16 @@ fn auto_normal_lights_a_patch_facing_the_viewer() {
     });
     close(
         &got,
-        &[gl::POINT_TOKEN as f32, 35.0, 35.0, 0.5, 0.84, 0.84, 0.84, 1.0],
+        &[
+            gl::POINT_TOKEN as f32,
+            35.0,
+            35.0,
+            0.5,
+            0.84,
+            0.84,
+            0.84,
+            1.0,
+        ],
     );
     assert_eq!(c.get_floatv(gl::CURRENT_NORMAL), vec![0.0, 0.0, -1.0]);
 }
@@ -215,9 +235,24 @@ fn get_map_and_state() {
     c.get_map_dv(gl::MAP2_NORMAL, gl::COEFF, &mut v);
     assert_eq!(&v[..3], &[0.0, 0.0, 1.0]);
     let pts = [1.5, 2.5, 3.5, 4.5];
-    c.map_2d(gl::MAP2_TEXTURE_COORD_1, 0.0, 2.0, 1, 2, -1.0, 3.0, 2, 2, &pts);
+    c.map_2d(
+        gl::MAP2_TEXTURE_COORD_1,
+        0.0,
+        2.0,
+        1,
+        2,
+        -1.0,
+        3.0,
+        2,
+        2,
+        &pts,
+    );
     c.get_map_dv(gl::MAP2_TEXTURE_COORD_1, gl::COEFF, &mut v);
-    assert_eq!(&v[..4], &[1.5, 3.5, 2.5, 4.5], "point (i, j) at i * ustride + j * vstride");
+    assert_eq!(
+        &v[..4],
+        &[1.5, 3.5, 2.5, 4.5],
+        "point (i, j) at i * ustride + j * vstride"
+    );
     let mut o = [0i32; 4];
     c.get_map_iv(gl::MAP2_TEXTURE_COORD_1, gl::ORDER, &mut o);
     assert_eq!(&o[..2], &[2, 2]);
@@ -240,15 +275,36 @@ fn errors() {
     let mut c = ctx();
     let p = [0.0f32; 200];
     let cases: [(&dyn Fn(&mut Context), GlError); 9] = [
-        (&|c| c.map_1f(0x1234, 0.0, 1.0, 3, 2, &p), GlError::InvalidEnum),
-        (&|c| c.map_1f(gl::MAP1_VERTEX_3, 1.0, 1.0, 3, 2, &p), GlError::InvalidValue),
-        (&|c| c.map_1f(gl::MAP1_VERTEX_3, 0.0, 1.0, 2, 2, &p), GlError::InvalidValue),
-        (&|c| c.map_1f(gl::MAP1_VERTEX_3, 0.0, 1.0, 3, 0, &p), GlError::InvalidValue),
-        (&|c| c.map_1f(gl::MAP1_VERTEX_3, 0.0, 1.0, 3, 31, &p), GlError::InvalidValue),
-        (&|c| c.map_1f(gl::MAP1_VERTEX_4, 0.0, 1.0, 4, 30, &p[..100]), GlError::InvalidValue),
+        (
+            &|c| c.map_1f(0x1234, 0.0, 1.0, 3, 2, &p),
+            GlError::InvalidEnum,
+        ),
+        (
+            &|c| c.map_1f(gl::MAP1_VERTEX_3, 1.0, 1.0, 3, 2, &p),
+            GlError::InvalidValue,
+        ),
+        (
+            &|c| c.map_1f(gl::MAP1_VERTEX_3, 0.0, 1.0, 2, 2, &p),
+            GlError::InvalidValue,
+        ),
+        (
+            &|c| c.map_1f(gl::MAP1_VERTEX_3, 0.0, 1.0, 3, 0, &p),
+            GlError::InvalidValue,
+        ),
+        (
+            &|c| c.map_1f(gl::MAP1_VERTEX_3, 0.0, 1.0, 3, 31, &p),
+            GlError::InvalidValue,
+        ),
+        (
+            &|c| c.map_1f(gl::MAP1_VERTEX_4, 0.0, 1.0, 4, 30, &p[..100]),
+            GlError::InvalidValue,
+        ),
         (&|c| c.map_grid_1f(0, 0.0, 1.0), GlError::InvalidValue),
         (&|c| c.eval_mesh_1(gl::FILL, 0, 1), GlError::InvalidEnum),
-        (&|c| c.eval_mesh_2(gl::POLYGON, 0, 1, 0, 1), GlError::InvalidEnum),
+        (
+            &|c| c.eval_mesh_2(gl::POLYGON, 0, 1, 0, 1),
+            GlError::InvalidEnum,
+        ),
     ];
     for (i, (call, e)) in cases.iter().enumerate() {
         call(&mut c);
@@ -263,7 +319,11 @@ fn errors() {
     assert_eq!(c.get_error(), Some(GlError::InvalidEnum));
     c.active_texture(gl::TEXTURE1);
     c.map_1f(gl::MAP1_VERTEX_3, 0.0, 1.0, 3, 2, &p);
-    assert_eq!(c.get_error(), Some(GlError::InvalidOperation), "texture unit 1 active");
+    assert_eq!(
+        c.get_error(),
+        Some(GlError::InvalidOperation),
+        "texture unit 1 active"
+    );
     c.active_texture(gl::TEXTURE0);
     c.begin(gl::POINTS);
     c.eval_mesh_1(gl::POINT, 0, 1);
@@ -280,7 +340,14 @@ fn display_lists_evaluate_at_execution() {
     c.new_list(l, gl::COMPILE);
     c.eval_mesh_1(gl::POINT, 1, 1);
     c.end_list();
-    c.map_1f(gl::MAP1_VERTEX_3, 0.0, 1.0, 3, 2, &[0.0, 0.0, 0.0, 42.0, 24.0, 0.0]);
+    c.map_1f(
+        gl::MAP1_VERTEX_3,
+        0.0,
+        1.0,
+        3,
+        2,
+        &[0.0, 0.0, 0.0, 42.0, 24.0, 0.0],
+    );
     let got = fed(&mut c, gl::GL_2D, |c| c.call_list(l));
     close(&got, &[gl::POINT_TOKEN as f32, 42.0, 24.0]);
 }

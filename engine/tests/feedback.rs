@@ -23,7 +23,10 @@ fn ctx() -> Context {
 fn close(got: &[f32], want: &[f32]) {
     assert_eq!(got.len(), want.len(), "got {got:?}\nwant {want:?}");
     for (i, (g, w)) in got.iter().zip(want).enumerate() {
-        assert!((g - w).abs() <= EPS, "value {i}: got {g}, want {w}\n{got:?}");
+        assert!(
+            (g - w).abs() <= EPS,
+            "value {i}: got {g}, want {w}\n{got:?}"
+        );
     }
 }
 
@@ -141,7 +144,10 @@ fn points_lines_pass_through_and_vertex_types() {
     // GL_3D_COLOR_TEXTURE and GL_4D_COLOR_TEXTURE: texture coordinates after the texture
     // matrix (a translation by 0.5 in s), on a unit with a complete texture (the engine's
     // fixed-function stage writes the coordinates only of units that sample).
-    for (ty, four) in [(gl::GL_3D_COLOR_TEXTURE, false), (gl::GL_4D_COLOR_TEXTURE, true)] {
+    for (ty, four) in [
+        (gl::GL_3D_COLOR_TEXTURE, false),
+        (gl::GL_4D_COLOR_TEXTURE, true),
+    ] {
         let mut c = ctx();
         let tex = c.gen_textures(1)[0];
         c.bind_texture(gl::TEXTURE_2D, tex);
@@ -220,7 +226,10 @@ fn overflow_returns_minus_one_and_keeps_the_prefix() {
     c.vertex_2f(3.0, 4.0);
     c.end();
     assert_eq!(c.render_mode(gl::RENDER), -1);
-    close(c.feedback_values(), &[tok(gl::POINT_TOKEN), 1.0, 2.0, tok(gl::POINT_TOKEN)]);
+    close(
+        c.feedback_values(),
+        &[tok(gl::POINT_TOKEN), 1.0, 2.0, tok(gl::POINT_TOKEN)],
+    );
 }
 
 #[test]
@@ -251,7 +260,10 @@ fn z(x: f64) -> i64 {
 fn hits_close(got: &[u32], want: &[i64]) {
     assert_eq!(got.len(), want.len(), "got {got:?}\nwant {want:?}");
     for (i, (&g, &w)) in got.iter().zip(want).enumerate() {
-        assert!((i64::from(g) - w).abs() <= Z_EPS, "value {i}: got {g}, want {w}\n{got:?}");
+        assert!(
+            (i64::from(g) - w).abs() <= Z_EPS,
+            "value {i}: got {g}, want {w}\n{got:?}"
+        );
     }
 }
 
@@ -330,9 +342,17 @@ fn selection_overflow_and_name_stack_errors() {
 fn render_mode_errors() {
     let mut c = ctx();
     assert_eq!(c.render_mode(gl::FEEDBACK), 0);
-    assert_eq!(c.get_error(), Some(GlError::InvalidOperation), "no feedback buffer");
+    assert_eq!(
+        c.get_error(),
+        Some(GlError::InvalidOperation),
+        "no feedback buffer"
+    );
     c.render_mode(gl::SELECT);
-    assert_eq!(c.get_error(), Some(GlError::InvalidOperation), "no select buffer");
+    assert_eq!(
+        c.get_error(),
+        Some(GlError::InvalidOperation),
+        "no select buffer"
+    );
     c.render_mode(0x1234);
     assert_eq!(c.get_error(), Some(GlError::InvalidEnum));
     c.feedback_buffer(-1, gl::GL_2D);
@@ -347,7 +367,10 @@ fn render_mode_errors() {
     c.end();
     c.feedback_buffer(8, gl::GL_3D);
     assert_eq!(c.get_integerv(gl::FEEDBACK_BUFFER_SIZE), vec![8]);
-    assert_eq!(c.get_integerv(gl::FEEDBACK_BUFFER_TYPE), vec![gl::GL_3D as i32]);
+    assert_eq!(
+        c.get_integerv(gl::FEEDBACK_BUFFER_TYPE),
+        vec![gl::GL_3D as i32]
+    );
     assert_eq!(c.get_integerv(gl::RENDER_MODE), vec![gl::RENDER as i32]);
 }
 
@@ -391,7 +414,9 @@ fn primitives(v: &[f32], size: usize) -> Vec<(u32, Vec<Vec<f32>>)> {
             }
             _ => 1,
         };
-        let verts = (0..n).map(|k| v[i + k * size..i + (k + 1) * size].to_vec()).collect();
+        let verts = (0..n)
+            .map(|k| v[i + k * size..i + (k + 1) * size].to_vec())
+            .collect();
         i += n * size;
         out.push((token, verts));
     }
@@ -408,7 +433,10 @@ fn coverage(p: &[(u32, Vec<Vec<f32>>)]) -> (f32, Vec<Vec<f32>>) {
             area += (b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1]);
         }
         for v in vs {
-            if !verts.iter().any(|w| w.iter().zip(v).all(|(x, y)| (x - y).abs() <= EPS)) {
+            if !verts
+                .iter()
+                .any(|w| w.iter().zip(v).all(|(x, y)| (x - y).abs() <= EPS))
+            {
                 verts.push(v.clone());
             }
         }
@@ -426,7 +454,10 @@ fn mesa(name: &str) -> Vec<f64> {
         .lines()
         .find(|l| l.split(' ').next() == Some(name))
         .unwrap_or_else(|| panic!("no scene {name} in mesa.txt"));
-    line.split(' ').skip(2).map(|x| x.parse().unwrap_or(f64::NAN)).collect()
+    line.split(' ')
+        .skip(2)
+        .map(|x| x.parse().unwrap_or(f64::NAN))
+        .collect()
 }
 
 /// Runs scene `name` of mesa.c in feedback mode of type `ty` (vertex size `size`).
@@ -448,9 +479,19 @@ fn same_as_mesa(name: &str, ours: &[f32], size: usize) {
     let theirs: Vec<f32> = mesa(name).iter().map(|&x| x as f32).collect();
     let (a, b) = (primitives(ours, size), primitives(&theirs, size));
     assert_eq!(a.len(), b.len(), "{name}: ours {ours:?}\nMesa {theirs:?}");
-    let line = |t: u32| if t == gl::LINE_RESET_TOKEN { gl::LINE_TOKEN } else { t };
+    let line = |t: u32| {
+        if t == gl::LINE_RESET_TOKEN {
+            gl::LINE_TOKEN
+        } else {
+            t
+        }
+    };
     for ((ta, va), (tb, vb)) in a.iter().zip(&b) {
-        assert_eq!(line(*ta), line(*tb), "{name}: ours {ours:?}\nMesa {theirs:?}");
+        assert_eq!(
+            line(*ta),
+            line(*tb),
+            "{name}: ours {ours:?}\nMesa {theirs:?}"
+        );
         let fa: Vec<f32> = va.concat();
         close(&fa, &vb.concat());
     }
@@ -539,7 +580,13 @@ fn mesa_reference() {
         }
         c.end();
         c.begin(gl::POLYGON);
-        for (x, y) in [(40.0, 40.0), (60.0, 40.0), (70.0, 50.0), (60.0, 60.0), (40.0, 60.0)] {
+        for (x, y) in [
+            (40.0, 40.0),
+            (60.0, 40.0),
+            (70.0, 50.0),
+            (60.0, 60.0),
+            (40.0, 60.0),
+        ] {
             c.vertex_2f(x, y);
         }
         c.end();
@@ -557,7 +604,17 @@ fn mesa_reference() {
         c.bind_texture(gl::TEXTURE_2D, tex);
         c.tex_parameter_i(gl::TEXTURE_2D, gl::TEXTURE_MIN_FILTER, gl::NEAREST as i32);
         let white = Pixels::U8(&[255; 4]);
-        c.tex_image_2d(gl::TEXTURE_2D, 0, gl::RGBA as i32, 1, 1, 0, gl::RGBA, gl::UNSIGNED_BYTE, white);
+        c.tex_image_2d(
+            gl::TEXTURE_2D,
+            0,
+            gl::RGBA as i32,
+            1,
+            1,
+            0,
+            gl::RGBA,
+            gl::UNSIGNED_BYTE,
+            white,
+        );
         c.enable(gl::TEXTURE_2D);
         c.matrix_mode(gl::TEXTURE);
         c.translate_f(0.5, 0.0, 0.0);
@@ -579,7 +636,9 @@ fn mesa_reference() {
     same_as_mesa("raster_pos", &ours, 3);
 
     let ours = scene(gl::GL_3D_COLOR, |c| {
-        let pts = [10.0, 10.0, 0.0, 30.0, 90.0, 0.5, 70.0, 5.0, -0.5, 90.0, 60.0, 0.25];
+        let pts = [
+            10.0, 10.0, 0.0, 30.0, 90.0, 0.5, 70.0, 5.0, -0.5, 90.0, 60.0, 0.25,
+        ];
         let colors = [1.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 0.0];
         c.map_1f(gl::MAP1_VERTEX_3, 2.0, 4.0, 3, 4, &pts);
         c.map_1f(gl::MAP1_COLOR_4, 2.0, 4.0, 4, 2, &colors);
@@ -625,7 +684,13 @@ fn mesa_reference() {
     let want: Vec<i64> = theirs
         .iter()
         .enumerate()
-        .map(|(i, &x)| if i == 6 && x == 0.0 { 4294967295 } else { x as i64 })
+        .map(|(i, &x)| {
+            if i == 6 && x == 0.0 {
+                4294967295
+            } else {
+                x as i64
+            }
+        })
         .collect();
     hits_close(c.selection_values(), &want);
 }

@@ -90,6 +90,8 @@ pub struct OsContext {
     pub(crate) gl: Context,
     /// `OSMESA_RGBA`, ... as created.
     pub(crate) format: GLenum,
+    /// `OSMesaColorClamp`: clamp the colours of a float buffer when writing it.
+    pub(crate) clamp: bool,
     /// The buffer of the last successful `OSMesaMakeCurrent`.
     pub(crate) bound: Option<Bound>,
     /// `OSMESA_ROW_LENGTH` in pixels (0: the buffer's width).
@@ -132,7 +134,7 @@ impl OsContext {
         if let (Some(b), Some(layout), Some(fb)) = (self.bound, self.layout(), self.gl.surface()) {
             // SAFETY: the caller promised `OSMesaMakeCurrent` a buffer of this layout that
             // stays valid while it is bound.
-            unsafe { buffer::store(fb, &layout, b.ptr) };
+            unsafe { buffer::store(fb, &layout, b.ptr, self.clamp) };
         }
     }
 }
@@ -175,14 +177,19 @@ fn create(a: Attribs, share: *mut OsContext) -> *mut OsContext {
         share: group,
         ..ContextOptions::new(1, 1)
     };
-    let Ok(gl) = Context::with_options(opts) else {
+    let Ok(mut gl) = Context::with_options(opts) else {
         return ptr::null_mut();
     };
+    if a.accum_bits > 0 {
+        // 16 bits per channel whatever was asked, as Mesa's; it follows the surface's size.
+        gl.set_accum_bits(16);
+    }
     let group = gl.share_group();
     Box::into_raw(Box::new(OsContext {
         group,
         gl,
         format: a.format,
+        clamp: false,
         bound: None,
         row_length: 0,
         y_up: true,
@@ -547,14 +554,12 @@ pub unsafe extern "C" fn OSMesaGetProcAddress(name: *const c_char) -> *const c_v
         .map_or(ptr::null(), |i| crate::EXPORTS[i].1 .0)
 }
 
-/// `OSMesaColorClamp`: whether fragment colours are clamped to [0, 1] before they are
-/// written. Tessera's contexts always clamp (GL 2.1 without `ARB_color_buffer_float`), so
-/// `GL_FALSE` is refused with a line on stderr; see docs/osmesa.md.
+/// `OSMesaColorClamp`: whether the colours written into a `GL_FLOAT` buffer of the current
+/// context are clamped to [0, 1] (off by default, as `GL/osmesa.h` says; the other buffer
+/// types hold [0, 1] by their range).
 #[no_mangle]
 pub extern "C" fn OSMesaColorClamp(enable: GLboolean) {
-    if enable == GL_FALSE {
-        eprintln!("libOSMesa (Tessera): OSMesaColorClamp(GL_FALSE) is not supported; colours stay clamped");
-    }
+    crate::current::with_os("OSMesaColorClamp", |os| os.clamp = enable != GL_FALSE)
 }
 
 /// `OSMesaPostprocess`: Mesa's post-processing filters (`pp_*`) are not provided; a

@@ -11,7 +11,7 @@
 
 use crate::clip::{clip_polygon, clip_segment, ClipPlanes};
 use crate::draw::{Draw, DrawError};
-use crate::limits::{MAX_CLIP_PLANES, MAX_CLIPPED_VERTICES};
+use crate::limits::{MAX_CLIPPED_VERTICES, MAX_CLIP_PLANES};
 use crate::pipeline_state::{FrontFace, ShadeModel};
 use crate::prim::{self, Shape};
 use crate::setup::{Scratch, Setup, SlotRef};
@@ -56,6 +56,14 @@ pub struct FeedbackPrimitive<'a> {
     pub vertices: &'a [FeedbackVertex<'a>],
 }
 
+/// The empty pixel rectangle: feedback produces no fragments.
+const NOWHERE: crate::setup::PixRect = crate::setup::PixRect {
+    x0: 0,
+    y0: 0,
+    x1: 0,
+    y1: 0,
+};
+
 /// Shades and clips `draw` as [`crate::draw()`] would and calls `sink` with every primitive
 /// that reaches setup, in primitive order, on the calling thread; nothing is rasterized.
 /// Errors are those of a draw (bad slots, indices beyond the vertex data, the loop limit).
@@ -87,8 +95,9 @@ pub fn feedback(
         mode: draw.mode,
         scale,
         offset,
-        rect: crate::setup::PixRect { x0: 0, y0: 0, x1: 0, y1: 0 },
-        point_rect: crate::setup::PixRect { x0: 0, y0: 0, x1: 0, y1: 0 },
+        rect: NOWHERE,
+        point_rect: NOWHERE,
+        viewport: NOWHERE,
         clip: ClipPlanes {
             guard: [-1.0, 1.0, -1.0, 1.0],
             n_user: st.clip_planes.len(),
@@ -109,9 +118,24 @@ pub fn feedback(
         point_size: draw.outputs.point_size,
         clip_vertex: draw.outputs.clip_vertex,
         point: st.point,
+        // Rasterization-only state: feedback reports geometry, not fragments.
+        line: st.line,
+        line_width: 1,
+        stippled: false,
+        polygon_mode: st.polygon_mode,
+        depth_offset: crate::setup::DepthOffset {
+            state: st.polygon_offset,
+            float_depth: false,
+        },
+        polygon_stipple: false,
         tiles_x: 0,
     };
-    let shaded = vertex::shade(draw, draw.program.env(), None, &mut SpareVertices::default())?;
+    let shaded = vertex::shade(
+        draw,
+        draw.program.env(),
+        None,
+        &mut SpareVertices::default(),
+    )?;
     let shape = prim::shape(draw.mode);
     let nv = match shape {
         Shape::Point => 1,

@@ -13,6 +13,7 @@ use super::fragments::{Ops, PerPixel, PixelRect};
 use crate::context::Context;
 use crate::error::GlError;
 use crate::gl::{self, GLenum, GLfloat};
+use crate::lists::compiled;
 
 /// Bits per channel of the accumulation buffer, when there is one.
 pub const ACCUM_BITS: u8 = 16;
@@ -54,15 +55,33 @@ impl Context {
 
     /// `glClearAccum`: the clear value, each component clamped to [-1, 1].
     pub fn clear_accum(&mut self, r: GLfloat, g: GLfloat, b: GLfloat, a: GLfloat) {
+        compiled!(self, move |c| c.clear_accum(r, g, b, a));
         if !self.check_outside_begin_end() {
             return;
         }
         self.pixel.accum.clear = [r, g, b, a].map(|v| v.clamp(-1.0, 1.0));
     }
 
+    /// Reallocates the accumulation buffer (cleared to 0, as a new buffer's contents are
+    /// undefined) when the surface changed size since it was made
+    /// ([`Context::resize_surface`]).
+    fn sync_accum_size(&mut self) {
+        let a = &mut self.pixel.accum;
+        if a.bits == 0 {
+            return;
+        }
+        let n = self
+            .output
+            .fb
+            .as_ref()
+            .map_or(0, |fb| fb.width() as usize * fb.height() as usize);
+        if a.buffer.len() != n {
+            a.buffer = vec![[0.0; 4]; n];
+        }
+    }
+
     /// The region `glClear` and `glAccum` work on: the surface, cut to the scissor box when
-    /// the scissor test is on; `None` when empty or without an accumulation buffer of the
-    /// surface's size.
+    /// the scissor test is on; `None` when empty or without an accumulation buffer.
     fn accum_region(&self) -> Option<(Rect, usize)> {
         let fb = self.output.fb.as_ref()?;
         let (fw, fh) = (fb.width() as i32, fb.height() as i32);
@@ -83,6 +102,7 @@ impl Context {
 
     /// `glClear(GL_ACCUM_BUFFER_BIT)`'s part: the region takes the clear value.
     pub(crate) fn clear_accum_buffer(&mut self) {
+        self.sync_accum_size();
         let Some((rect, stride)) = self.accum_region() else {
             return;
         };
@@ -101,6 +121,7 @@ impl Context {
     /// `GL_INVALID_ENUM`; without an accumulation buffer, or inside `glBegin`/`glEnd`,
     /// `GL_INVALID_OPERATION`.
     pub fn accum(&mut self, op: GLenum, value: GLfloat) {
+        compiled!(self, move |c| c.accum(op, value));
         let r = self.try_accum(op, value);
         super::record_result(self, r);
     }
@@ -115,6 +136,7 @@ impl Context {
         if self.pixel.accum.bits == 0 {
             return Err(GlError::InvalidOperation);
         }
+        self.sync_accum_size();
         let Some((rect, stride)) = self.accum_region() else {
             return Ok(());
         };
@@ -131,7 +153,7 @@ impl Context {
                     let a = &mut buf[index(k)];
                     for ch in 0..4 {
                         let base = if op == gl::ACCUM { a[ch] } else { 0.0 };
-                        a[ch] = store(base + value * c[ch]);
+                        a[ch] = store(base + value * c[ch] as f32);
                     }
                 }
             }

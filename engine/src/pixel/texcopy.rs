@@ -12,6 +12,7 @@ use super::codec::{self, Format, Groups, Store};
 use crate::context::Context;
 use crate::error::GlError;
 use crate::gl::{self, GLenum, GLint, GLsizei};
+use crate::lists::compiled;
 use crate::texture::format::{internal_format, store, BaseFormat};
 use crate::texture::max_size;
 use crate::texture::object::{image_target, TexImage, TexTarget};
@@ -57,11 +58,11 @@ impl Context {
         Ok(match groups {
             Groups::Depth(v) => v
                 .into_iter()
-                .map(|d| store(base, storage, [t.depth(d), 0.0, 0.0, 1.0]))
+                .map(|d| store(base, storage, [t.depth(d) as f32, 0.0, 0.0, 1.0]))
                 .collect(),
             Groups::Color(v) => v
                 .into_iter()
-                .map(|c| store(base, storage, t.color(maps, c)))
+                .map(|c| store(base, storage, t.color(maps, c).map(|x| x as f32)))
                 .collect(),
             Groups::Index(_) => return Err(GlError::InvalidOperation),
         })
@@ -79,6 +80,15 @@ impl Context {
         width: GLsizei,
         border: GLint,
     ) {
+        compiled!(self, move |c| c.copy_tex_image_1d(
+            target,
+            level,
+            internal_format,
+            x,
+            y,
+            width,
+            border
+        ));
         let r =
             self.try_copy_tex_image(1, target, level, internal_format, x, y, [width, 1], border);
         super::record_result(self, r);
@@ -102,6 +112,9 @@ impl Context {
         height: GLsizei,
         border: GLint,
     ) {
+        compiled!(self, move |c| {
+            c.copy_tex_image_2d(target, level, internal_format, x, y, width, height, border)
+        });
         let r = self.try_copy_tex_image(
             2,
             target,
@@ -189,6 +202,8 @@ impl Context {
         y: GLint,
         width: GLsizei,
     ) {
+        compiled!(self, move |c| c
+            .copy_tex_sub_image_1d(target, level, xoffset, x, y, width));
         let r = self.try_copy_tex_sub_image(1, target, level, [xoffset, 0, 0], x, y, [width, 1]);
         super::record_result(self, r);
     }
@@ -208,6 +223,9 @@ impl Context {
         width: GLsizei,
         height: GLsizei,
     ) {
+        compiled!(self, move |c| {
+            c.copy_tex_sub_image_2d(target, level, xoffset, yoffset, x, y, width, height)
+        });
         let r = self.try_copy_tex_sub_image(
             2,
             target,
@@ -234,6 +252,11 @@ impl Context {
         width: GLsizei,
         height: GLsizei,
     ) {
+        compiled!(self, move |c| {
+            c.copy_tex_sub_image_3d(
+                target, level, xoffset, yoffset, zoffset, x, y, width, height,
+            )
+        });
         let r = self.try_copy_tex_sub_image(
             3,
             target,
@@ -370,7 +393,7 @@ impl Context {
         }
         let (w, h, d) = (img.width as usize, img.height as usize, img.depth as usize);
         let groups = if f == Format::Depth {
-            Groups::Depth(img.texels.iter().map(|t| t[0]).collect())
+            Groups::Depth(img.texels.iter().map(|t| f64::from(t[0])).collect())
         } else {
             Groups::Color(
                 img.texels
@@ -383,6 +406,7 @@ impl Context {
                             BaseFormat::Rgb => [t[0], t[1], t[2], 1.0],
                             _ => *t,
                         };
+                        let c = c.map(f64::from);
                         if ty == codec::Type::parse(gl::FLOAT)? {
                             Ok(c)
                         } else {

@@ -5,6 +5,7 @@
 use crate::context::Context;
 use crate::error::GlError;
 use crate::gl::{self, GLenum, GLfloat, GLint};
+use crate::lists::compiled;
 
 /// `GL_MAX_PIXEL_MAP_TABLE` (Mesa's value).
 pub const MAX_PIXEL_MAP_TABLE: usize = 256;
@@ -75,10 +76,10 @@ impl PixelMaps {
 
     /// A colour component through `R_TO_R` + `c`: entry `round(c * (size - 1))` of the
     /// clamped component.
-    fn by_color(&self, c: usize, v: f32) -> f32 {
+    fn by_color(&self, c: usize, v: f64) -> f64 {
         let t = &self.tables[R_TO_R + c];
-        let i = (v.clamp(0.0, 1.0) * (t.len() - 1) as f32 + 0.5) as usize;
-        t[i.min(t.len() - 1)]
+        let i = (v.clamp(0.0, 1.0) * (t.len() - 1) as f64 + 0.5) as usize;
+        t[i.min(t.len() - 1)].into()
     }
 }
 
@@ -102,6 +103,7 @@ impl Context {
     /// `GL_INDEX_SHIFT`/`_OFFSET` take the value rounded; other names are
     /// `GL_INVALID_ENUM`.
     pub fn pixel_transfer_f(&mut self, pname: GLenum, param: GLfloat) {
+        compiled!(self, move |c| c.pixel_transfer_f(pname, param));
         if !self.check_outside_begin_end() {
             return;
         }
@@ -127,6 +129,7 @@ impl Context {
 
     /// `glPixelTransferi`.
     pub fn pixel_transfer_i(&mut self, pname: GLenum, param: GLint) {
+        compiled!(self, move |c| c.pixel_transfer_i(pname, param));
         match pname {
             // Exact for every integer (a float would round large shifts and offsets).
             gl::INDEX_SHIFT | gl::INDEX_OFFSET => {
@@ -150,12 +153,20 @@ impl Context {
     /// index-addressed map (`I_TO_*`, `S_TO_S`) whose size is not a power of two, or a slice
     /// shorter than `mapsize` `GL_INVALID_VALUE`.
     pub fn pixel_map_fv(&mut self, map: GLenum, mapsize: GLint, values: &[GLfloat]) {
+        compiled!(self, {
+            let values = values.to_vec();
+            move |c| c.pixel_map_fv(map, mapsize, &values)
+        });
         let r = self.set_pixel_map(map, mapsize, values.len(), |i| values[i], |v| v);
         super::record_result(self, r);
     }
 
     /// `glPixelMapuiv`: colour maps take `v / (2^32 - 1)`, index maps the value.
     pub fn pixel_map_uiv(&mut self, map: GLenum, mapsize: GLint, values: &[u32]) {
+        compiled!(self, {
+            let values = values.to_vec();
+            move |c| c.pixel_map_uiv(map, mapsize, &values)
+        });
         let r = self.set_pixel_map(
             map,
             mapsize,
@@ -168,6 +179,10 @@ impl Context {
 
     /// `glPixelMapusv`: colour maps take `v / 65535`, index maps the value.
     pub fn pixel_map_usv(&mut self, map: GLenum, mapsize: GLint, values: &[u16]) {
+        compiled!(self, {
+            let values = values.to_vec();
+            move |c| c.pixel_map_usv(map, mapsize, &values)
+        });
         let r = self.set_pixel_map(
             map,
             mapsize,
@@ -262,9 +277,9 @@ impl Transfer {
 
     /// An RGBA group through scale and bias and, with `GL_MAP_COLOR`, the colour maps, then
     /// clamped to [0, 1] (the final conversion of section 3.6.5).
-    pub fn color(&self, maps: &PixelMaps, c: [f32; 4]) -> [f32; 4] {
+    pub fn color(&self, maps: &PixelMaps, c: [f64; 4]) -> [f64; 4] {
         std::array::from_fn(|k| {
-            let v = c[k] * self.scale[k] + self.bias[k];
+            let v = c[k] * f64::from(self.scale[k]) + f64::from(self.bias[k]);
             let v = if self.map_color {
                 maps.by_color(k, v)
             } else {
@@ -276,9 +291,9 @@ impl Transfer {
 
     /// A colour index through shift and offset, then the `I_TO_R..A` maps (RGBA mode always
     /// maps indices to colours).
-    pub fn index_to_color(&self, maps: &PixelMaps, index: i64) -> [f32; 4] {
+    pub fn index_to_color(&self, maps: &PixelMaps, index: i64) -> [f64; 4] {
         let i = self.shift_offset(index);
-        std::array::from_fn(|k| maps.by_index(I_TO_R + k, i).clamp(0.0, 1.0))
+        std::array::from_fn(|k| f64::from(maps.by_index(I_TO_R + k, i).clamp(0.0, 1.0)))
     }
 
     /// A stencil index through shift and offset and, with `GL_MAP_STENCIL`, the `S_TO_S` map.
@@ -303,7 +318,7 @@ impl Transfer {
     }
 
     /// A depth value through scale and bias, clamped to [0, 1].
-    pub fn depth(&self, d: f32) -> f32 {
-        (d * self.depth_scale + self.depth_bias).clamp(0.0, 1.0)
+    pub fn depth(&self, d: f64) -> f64 {
+        (d * f64::from(self.depth_scale) + f64::from(self.depth_bias)).clamp(0.0, 1.0)
     }
 }
