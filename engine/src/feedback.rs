@@ -134,8 +134,8 @@ impl RenderState {
     fn feedback_vertex(&mut self, v: &FedVertex) {
         let ty = self.feedback_type;
         let n_pos = match ty {
-            gl::GL_2D => 2,
-            gl::GL_4D_COLOR_TEXTURE => 4,
+            gl::TWO_D => 2,
+            gl::FOUR_D_COLOR_TEXTURE => 4,
             _ => 3,
         };
         for &x in &v.window[..n_pos] {
@@ -143,13 +143,13 @@ impl RenderState {
         }
         if matches!(
             ty,
-            gl::GL_3D_COLOR | gl::GL_3D_COLOR_TEXTURE | gl::GL_4D_COLOR_TEXTURE
+            gl::THREE_D_COLOR | gl::THREE_D_COLOR_TEXTURE | gl::FOUR_D_COLOR_TEXTURE
         ) {
             for &c in &v.color {
                 self.write_feedback(c);
             }
         }
-        if matches!(ty, gl::GL_3D_COLOR_TEXTURE | gl::GL_4D_COLOR_TEXTURE) {
+        if matches!(ty, gl::THREE_D_COLOR_TEXTURE | gl::FOUR_D_COLOR_TEXTURE) {
             for &t in &v.tex {
                 self.write_feedback(t);
             }
@@ -270,7 +270,8 @@ impl Context {
 
     /// `glFeedbackBuffer` with a buffer of `size` values the engine owns (read it with
     /// [`Context::feedback_values`]) and vertex type `ty` (`GL_2D`, `GL_3D`, `GL_3D_COLOR`,
-    /// `GL_3D_COLOR_TEXTURE`, `GL_4D_COLOR_TEXTURE`). `GL_INVALID_ENUM` for another type,
+    /// `GL_3D_COLOR_TEXTURE`, `GL_4D_COLOR_TEXTURE`; `gl::TWO_D` ... in Rust).
+    /// `GL_INVALID_ENUM` for another type,
     /// `GL_INVALID_VALUE` for a negative size, `GL_INVALID_OPERATION` in `GL_FEEDBACK` mode
     /// or inside `glBegin`/`glEnd`.
     pub fn feedback_buffer(&mut self, size: GLsizei, ty: GLenum) {
@@ -279,11 +280,11 @@ impl Context {
         }
         if !matches!(
             ty,
-            gl::GL_2D
-                | gl::GL_3D
-                | gl::GL_3D_COLOR
-                | gl::GL_3D_COLOR_TEXTURE
-                | gl::GL_4D_COLOR_TEXTURE
+            gl::TWO_D
+                | gl::THREE_D
+                | gl::THREE_D_COLOR
+                | gl::THREE_D_COLOR_TEXTURE
+                | gl::FOUR_D_COLOR_TEXTURE
         ) {
             return self.record(GlError::InvalidEnum);
         }
@@ -407,7 +408,7 @@ impl Context {
             gl::FEEDBACK_BUFFER_TYPE => i64::from(if r.feedback_size.is_some() {
                 r.feedback_type
             } else {
-                gl::GL_2D
+                gl::TWO_D
             }),
             _ => return None,
         })

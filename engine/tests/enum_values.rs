@@ -53,6 +53,11 @@ fn enumerants_match_the_khronos_headers() {
             "TWO_BYTES" => "2_BYTES",
             "THREE_BYTES" => "3_BYTES",
             "FOUR_BYTES" => "4_BYTES",
+            "TWO_D" => "2D",
+            "THREE_D" => "3D",
+            "THREE_D_COLOR" => "3D_COLOR",
+            "THREE_D_COLOR_TEXTURE" => "3D_COLOR_TEXTURE",
+            "FOUR_D_COLOR_TEXTURE" => "4D_COLOR_TEXTURE",
             n => n,
         };
         let theirs = ["", "_ARB", "_EXT"]

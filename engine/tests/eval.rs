@@ -83,7 +83,9 @@ fn cubic_curve_points_follow_bernstein() {
     c.enable(gl::MAP1_VERTEX_3);
     c.enable(gl::MAP1_COLOR_4);
     c.map_grid_1f(8, 2.0, 4.0);
-    let got = fed(&mut c, gl::GL_3D_COLOR, |c| c.eval_mesh_1(gl::POINT, 0, 8));
+    let got = fed(&mut c, gl::THREE_D_COLOR, |c| {
+        c.eval_mesh_1(gl::POINT, 0, 8)
+    });
     let mut want = Vec::new();
     for i in 0..=8 {
         let t = i as f64 / 8.0;
@@ -98,7 +100,7 @@ fn cubic_curve_points_follow_bernstein() {
     assert_eq!(c.get_floatv(gl::CURRENT_COLOR), vec![1.0, 1.0, 1.0, 1.0]);
 
     // glEvalCoord1 inside glBegin/glEnd, and glEvalPoint1, give the same points.
-    let got = fed(&mut c, gl::GL_2D, |c| {
+    let got = fed(&mut c, gl::TWO_D, |c| {
         c.begin(gl::POINTS);
         c.eval_coord_1f(3.0);
         c.eval_point_1(2);
@@ -112,7 +114,7 @@ fn cubic_curve_points_follow_bernstein() {
         &[pt, p[0] as f32, p[1] as f32, qt, q[0] as f32, q[1] as f32],
     );
     // A line mesh is one strip: a reset token, then line tokens.
-    let got = fed(&mut c, gl::GL_2D, |c| c.eval_mesh_1(gl::LINE, 0, 3));
+    let got = fed(&mut c, gl::TWO_D, |c| c.eval_mesh_1(gl::LINE, 0, 3));
     assert_eq!(got.len(), 3 * 5);
     assert_eq!(got[0], gl::LINE_RESET_TOKEN as f32);
     assert_eq!(got[5], gl::LINE_TOKEN as f32);
@@ -128,7 +130,7 @@ fn rational_curve_divides_by_w() {
     c.map_1f(gl::MAP1_VERTEX_4, 0.0, 1.0, 4, 3, &pts);
     c.enable(gl::MAP1_VERTEX_4);
     c.enable(gl::MAP1_VERTEX_3); // VERTEX_4 wins when both are enabled
-    let got = fed(&mut c, gl::GL_2D, |c| {
+    let got = fed(&mut c, gl::TWO_D, |c| {
         c.begin(gl::POINTS);
         c.eval_coord_1f(0.25);
         c.end();
@@ -172,7 +174,9 @@ fn patch_points_follow_bernstein() {
     c.map_2f(gl::MAP2_VERTEX_3, 0.0, 1.0, 6, 3, -1.0, 1.0, 3, 2, &pts);
     c.enable(gl::MAP2_VERTEX_3);
     c.map_grid_2d(4, 0.0, 1.0, 2, -1.0, 1.0);
-    let got = fed(&mut c, gl::GL_3D, |c| c.eval_mesh_2(gl::POINT, 0, 4, 0, 2));
+    let got = fed(&mut c, gl::THREE_D, |c| {
+        c.eval_mesh_2(gl::POINT, 0, 4, 0, 2)
+    });
     let mut want = Vec::new();
     for j in 0..=2 {
         for i in 0..=4 {
@@ -183,10 +187,10 @@ fn patch_points_follow_bernstein() {
     }
     close(&got, &want);
     // GL_FILL: one quad strip per grid row, each quad two triangles: 4 x 2 x 2 polygons.
-    let got = fed(&mut c, gl::GL_2D, |c| c.eval_mesh_2(gl::FILL, 0, 4, 0, 2));
+    let got = fed(&mut c, gl::TWO_D, |c| c.eval_mesh_2(gl::FILL, 0, 4, 0, 2));
     assert_eq!(got.len(), 16 * (2 + 3 * 2));
     // GL_LINE: 3 strips of 4 segments in u, 5 strips of 2 in v.
-    let got = fed(&mut c, gl::GL_2D, |c| c.eval_mesh_2(gl::LINE, 0, 4, 0, 2));
+    let got = fed(&mut c, gl::TWO_D, |c| c.eval_mesh_2(gl::LINE, 0, 4, 0, 2));
     assert_eq!(got.len(), (3 * 4 + 5 * 2) * 5);
 }
 
@@ -204,7 +208,7 @@ fn auto_normal_lights_a_patch_facing_the_viewer() {
     c.enable(gl::LIGHTING);
     c.enable(gl::LIGHT0);
     c.normal_3f(0.0, 0.0, -1.0); // the current normal would light nothing
-    let got = fed(&mut c, gl::GL_3D_COLOR, |c| {
+    let got = fed(&mut c, gl::THREE_D_COLOR, |c| {
         c.begin(gl::POINTS);
         c.eval_coord_2f(0.5, 0.5);
         c.end();
@@ -270,11 +274,14 @@ fn get_map_and_state() {
     assert_eq!(c.get_booleanv(gl::AUTO_NORMAL), vec![false]);
 }
 
+/// A GL call to check.
+type Call<'a> = dyn Fn(&mut Context) + 'a;
+
 #[test]
 fn errors() {
     let mut c = ctx();
     let p = [0.0f32; 200];
-    let cases: [(&dyn Fn(&mut Context), GlError); 9] = [
+    let cases: [(&Call<'_>, GlError); 9] = [
         (
             &|c| c.map_1f(0x1234, 0.0, 1.0, 3, 2, &p),
             GlError::InvalidEnum,
@@ -348,6 +355,6 @@ fn display_lists_evaluate_at_execution() {
         2,
         &[0.0, 0.0, 0.0, 42.0, 24.0, 0.0],
     );
-    let got = fed(&mut c, gl::GL_2D, |c| c.call_list(l));
+    let got = fed(&mut c, gl::TWO_D, |c| c.call_list(l));
     close(&got, &[gl::POINT_TOKEN as f32, 42.0, 24.0]);
 }

@@ -37,7 +37,7 @@ fn tok(t: u32) -> f32 {
 #[test]
 fn triangle_in_3d_color_feedback() {
     let mut c = ctx();
-    c.feedback_buffer(100, gl::GL_3D_COLOR);
+    c.feedback_buffer(100, gl::THREE_D_COLOR);
     assert_eq!(c.render_mode(gl::FEEDBACK), 0);
     c.begin(gl::TRIANGLES);
     c.color_4f(1.0, 0.0, 0.0, 1.0);
@@ -82,7 +82,7 @@ fn rotated(got: &[f32], stride: usize, first: &[f32]) -> Vec<f32> {
 #[test]
 fn clipped_polygon_reports_its_clipped_vertices() {
     let mut c = ctx();
-    c.feedback_buffer(100, gl::GL_3D_COLOR);
+    c.feedback_buffer(100, gl::THREE_D_COLOR);
     c.render_mode(gl::FEEDBACK);
     c.begin(gl::TRIANGLES);
     c.color_3f(1.0, 0.0, 0.0);
@@ -110,7 +110,7 @@ fn clipped_polygon_reports_its_clipped_vertices() {
 #[test]
 fn points_lines_pass_through_and_vertex_types() {
     let mut c = ctx();
-    c.feedback_buffer(100, gl::GL_2D);
+    c.feedback_buffer(100, gl::TWO_D);
     c.render_mode(gl::FEEDBACK);
     c.begin(gl::POINTS);
     c.vertex_2f(1.0, 2.0);
@@ -141,12 +141,12 @@ fn points_lines_pass_through_and_vertex_types() {
     assert_eq!(n, want.len() as i32);
     close(c.feedback_values(), &want);
 
-    // GL_3D_COLOR_TEXTURE and GL_4D_COLOR_TEXTURE: texture coordinates after the texture
+    // THREE_D_COLOR_TEXTURE and FOUR_D_COLOR_TEXTURE: texture coordinates after the texture
     // matrix (a translation by 0.5 in s), on a unit with a complete texture (the engine's
     // fixed-function stage writes the coordinates only of units that sample).
     for (ty, four) in [
-        (gl::GL_3D_COLOR_TEXTURE, false),
-        (gl::GL_4D_COLOR_TEXTURE, true),
+        (gl::THREE_D_COLOR_TEXTURE, false),
+        (gl::FOUR_D_COLOR_TEXTURE, true),
     ] {
         let mut c = ctx();
         let tex = c.gen_textures(1)[0];
@@ -191,7 +191,7 @@ fn lighting_colours_and_culling() {
     c.enable(gl::LIGHTING);
     c.enable(gl::LIGHT0);
     c.enable(gl::CULL_FACE);
-    c.feedback_buffer(200, gl::GL_3D_COLOR);
+    c.feedback_buffer(200, gl::THREE_D_COLOR);
     c.render_mode(gl::FEEDBACK);
     c.normal_3f(0.0, 0.0, 1.0);
     c.begin(gl::TRIANGLES);
@@ -219,7 +219,7 @@ fn lighting_colours_and_culling() {
 #[test]
 fn overflow_returns_minus_one_and_keeps_the_prefix() {
     let mut c = ctx();
-    c.feedback_buffer(4, gl::GL_2D);
+    c.feedback_buffer(4, gl::TWO_D);
     c.render_mode(gl::FEEDBACK);
     c.begin(gl::POINTS);
     c.vertex_2f(1.0, 2.0);
@@ -235,7 +235,7 @@ fn overflow_returns_minus_one_and_keeps_the_prefix() {
 #[test]
 fn raster_position_tokens() {
     let mut c = ctx();
-    c.feedback_buffer(100, gl::GL_3D);
+    c.feedback_buffer(100, gl::THREE_D);
     c.render_mode(gl::FEEDBACK);
     c.raster_pos_2f(12.0, 34.0);
     c.bitmap(0, 0, 0.0, 0.0, 5.0, 0.0, &[]);
@@ -355,7 +355,7 @@ fn render_mode_errors() {
     );
     c.render_mode(0x1234);
     assert_eq!(c.get_error(), Some(GlError::InvalidEnum));
-    c.feedback_buffer(-1, gl::GL_2D);
+    c.feedback_buffer(-1, gl::TWO_D);
     assert_eq!(c.get_error(), Some(GlError::InvalidValue));
     c.feedback_buffer(4, gl::RGBA);
     assert_eq!(c.get_error(), Some(GlError::InvalidEnum));
@@ -365,11 +365,11 @@ fn render_mode_errors() {
     c.render_mode(gl::RENDER);
     assert_eq!(c.get_error(), Some(GlError::InvalidOperation));
     c.end();
-    c.feedback_buffer(8, gl::GL_3D);
+    c.feedback_buffer(8, gl::THREE_D);
     assert_eq!(c.get_integerv(gl::FEEDBACK_BUFFER_SIZE), vec![8]);
     assert_eq!(
         c.get_integerv(gl::FEEDBACK_BUFFER_TYPE),
-        vec![gl::GL_3D as i32]
+        vec![gl::THREE_D as i32]
     );
     assert_eq!(c.get_integerv(gl::RENDER_MODE), vec![gl::RENDER as i32]);
 }
@@ -382,7 +382,7 @@ fn display_lists_replay_names_and_pass_through() {
     c.pass_through(3.0);
     c.push_name(5);
     c.end_list();
-    c.feedback_buffer(10, gl::GL_2D);
+    c.feedback_buffer(10, gl::TWO_D);
     c.render_mode(gl::FEEDBACK);
     c.call_list(l);
     assert_eq!(c.render_mode(gl::RENDER), 2);
@@ -499,7 +499,7 @@ fn same_as_mesa(name: &str, ours: &[f32], size: usize) {
 
 #[test]
 fn mesa_reference() {
-    let ours = scene(gl::GL_3D_COLOR, |c| {
+    let ours = scene(gl::THREE_D_COLOR, |c| {
         c.begin(gl::TRIANGLES);
         c.color_4f(1.0, 0.0, 0.0, 1.0);
         c.vertex_3f(10.0, 10.0, 0.0);
@@ -514,7 +514,7 @@ fn mesa_reference() {
     // Mesa splits the clipped polygon into a fan of triangles, the engine reports it whole
     // (section 5.3: "the polygon's vertices after clipping"): the same region, the same
     // vertices and colours.
-    let ours = scene(gl::GL_3D_COLOR, |c| {
+    let ours = scene(gl::THREE_D_COLOR, |c| {
         c.begin(gl::TRIANGLES);
         c.color_3f(1.0, 0.0, 0.0);
         c.vertex_2f(50.0, 10.0);
@@ -530,7 +530,7 @@ fn mesa_reference() {
     assert!((area - m_area).abs() <= 1e-2, "{area} vs Mesa {m_area}");
     close(&verts.concat(), &m_verts.concat());
 
-    let ours = scene(gl::GL_2D, |c| {
+    let ours = scene(gl::TWO_D, |c| {
         c.begin(gl::POINTS);
         c.vertex_2f(1.0, 2.0);
         c.vertex_2f(-5.0, 2.0);
@@ -554,7 +554,7 @@ fn mesa_reference() {
     });
     same_as_mesa("points_lines", &ours, 2);
 
-    let ours = scene(gl::GL_3D_COLOR, |c| {
+    let ours = scene(gl::THREE_D_COLOR, |c| {
         c.enable(gl::LIGHTING);
         c.enable(gl::LIGHT0);
         c.enable(gl::CULL_FACE);
@@ -573,7 +573,7 @@ fn mesa_reference() {
     // Quads and polygons: both split into triangles, along different diagonals (the engine
     // fans from the first vertex, as the rasterizer draws them): the same region and
     // vertices.
-    let ours = scene(gl::GL_2D, |c| {
+    let ours = scene(gl::TWO_D, |c| {
         c.begin(gl::QUADS);
         for (x, y) in [(10.0, 10.0), (30.0, 10.0), (30.0, 30.0), (10.0, 30.0)] {
             c.vertex_2f(x, y);
@@ -599,7 +599,7 @@ fn mesa_reference() {
     assert!((area - m_area).abs() <= 1e-2, "{area} vs Mesa {m_area}");
     close(&verts.concat(), &m_verts.concat());
 
-    let ours = scene(gl::GL_4D_COLOR_TEXTURE, |c| {
+    let ours = scene(gl::FOUR_D_COLOR_TEXTURE, |c| {
         let tex = c.gen_textures(1)[0];
         c.bind_texture(gl::TEXTURE_2D, tex);
         c.tex_parameter_i(gl::TEXTURE_2D, gl::TEXTURE_MIN_FILTER, gl::NEAREST as i32);
@@ -627,7 +627,7 @@ fn mesa_reference() {
     });
     same_as_mesa("texture_4d", &ours, 12);
 
-    let ours = scene(gl::GL_3D, |c| {
+    let ours = scene(gl::THREE_D, |c| {
         c.raster_pos_2f(12.0, 34.0);
         c.bitmap(0, 0, 0.0, 0.0, 5.0, 0.0, &[]);
         c.draw_pixels(1, 1, gl::RGBA, gl::UNSIGNED_BYTE, &[0, 0, 0, 0]);
@@ -635,7 +635,7 @@ fn mesa_reference() {
     });
     same_as_mesa("raster_pos", &ours, 3);
 
-    let ours = scene(gl::GL_3D_COLOR, |c| {
+    let ours = scene(gl::THREE_D_COLOR, |c| {
         let pts = [
             10.0, 10.0, 0.0, 30.0, 90.0, 0.5, 70.0, 5.0, -0.5, 90.0, 60.0, 0.25,
         ];
