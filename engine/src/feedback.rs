@@ -17,9 +17,14 @@
 //! session wrote, for a C binding to copy to the application's pointer when
 //! [`Context::render_mode`] returns (GL leaves the buffer's contents undefined before).
 //!
-//! **Deviations.** Polygon modes other than fill and edge flags are not applied in
-//! feedback (polygons are reported filled); a vertex stage that writes no `gl_FrontColor`
-//! or `gl_TexCoord[0]` reports (0, 0, 0, 1) for them. Colour-index mode does not exist.
+//! `glPolygonMode` applies as in drawing: outlines are reported as the boundary edges the
+//! edge flags leave (`GL_LINE_RESET_TOKEN` first), points as their vertices.
+//!
+//! **Deviations.** A vertex stage that writes no `gl_FrontColor` or `gl_TexCoord[0]`
+//! reports (0, 0, 0, 1) for them; in particular the generated fixed-function stage writes
+//! the coordinates of texture units that sample a complete texture only (Mesa makes its
+//! fixed-function stage write set 0 in feedback mode). Polygon outlines and points of
+//! two-sided lit polygons report the front colour. Colour-index mode does not exist.
 
 use crate::context::Context;
 use crate::error::GlError;

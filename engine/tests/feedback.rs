@@ -472,9 +472,10 @@ fn scene(ty: u32, draw: impl FnOnce(&mut Context)) -> Vec<f32> {
 }
 
 /// Compares with Mesa primitive by primitive; `GL_LINE_TOKEN` and `GL_LINE_RESET_TOKEN`
-/// count as one: Mesa 22's draw module resets the stipple counter for every segment of a
-/// strip or loop, while section 5.3 resets it (and reports `GL_LINE_RESET_TOKEN`) only at the
-/// start of each strip and each segment of `GL_LINES`, which is what the engine does.
+/// count as one: Mesa 22 reports `GL_LINE_TOKEN` for every segment of lines, strips and
+/// loops (only polygon outlines start with a reset), while section 5.3 reports
+/// `GL_LINE_RESET_TOKEN` where the stipple counter restarts — each strip, loop and
+/// polygon outline, and each segment of `GL_LINES` — which is what the engine does.
 fn same_as_mesa(name: &str, ours: &[f32], size: usize) {
     let theirs: Vec<f32> = mesa(name).iter().map(|&x| x as f32).collect();
     let (a, b) = (primitives(ours, size), primitives(&theirs, size));
@@ -598,6 +599,54 @@ fn mesa_reference() {
     let (m_area, m_verts) = coverage(&q);
     assert!((area - m_area).abs() <= 1e-2, "{area} vs Mesa {m_area}");
     close(&verts.concat(), &m_verts.concat());
+
+    // glPolygonMode: a quad's four boundary edges (not the diagonal the split adds) and a
+    // triangle's three vertices; compared as sets, since Mesa splits the quad along the
+    // other diagonal and so meets the edges in another order.
+    let ours = scene(gl::TWO_D, |c| {
+        c.polygon_mode(gl::FRONT_AND_BACK, gl::LINE);
+        c.begin(gl::QUADS);
+        for (x, y) in [(10.0, 10.0), (30.0, 10.0), (30.0, 30.0), (10.0, 30.0)] {
+            c.vertex_2f(x, y);
+        }
+        c.end();
+        c.polygon_mode(gl::FRONT_AND_BACK, gl::POINT);
+        c.begin(gl::TRIANGLES);
+        for (x, y) in [(50.0, 50.0), (60.0, 50.0), (50.0, 60.0)] {
+            c.vertex_2f(x, y);
+        }
+        c.end();
+    });
+    let theirs: Vec<f32> = mesa("polygon_modes").iter().map(|&x| x as f32).collect();
+    let sorted = |v: &[f32]| {
+        let line = |t: u32| {
+            if t == gl::LINE_RESET_TOKEN {
+                gl::LINE_TOKEN
+            } else {
+                t
+            }
+        };
+        let mut p: Vec<(u32, Vec<f32>)> = primitives(v, 2)
+            .into_iter()
+            .map(|(t, vs)| (line(t), vs.concat()))
+            .collect();
+        p.sort_by(|a, b| {
+            a.0.cmp(&b.0)
+                .then(a.1.partial_cmp(&b.1).unwrap_or(std::cmp::Ordering::Equal))
+        });
+        p
+    };
+    let (a, b) = (sorted(&ours), sorted(&theirs));
+    assert_eq!(a.len(), b.len(), "ours {ours:?}\nMesa {theirs:?}");
+    for ((ta, va), (tb, vb)) in a.iter().zip(&b) {
+        assert_eq!(ta, tb);
+        close(va, vb);
+    }
+    assert_eq!(
+        ours[0],
+        gl::LINE_RESET_TOKEN as f32,
+        "an outline restarts the stipple"
+    );
 
     let ours = scene(gl::FOUR_D_COLOR_TEXTURE, |c| {
         let tex = c.gen_textures(1)[0];

@@ -7,12 +7,13 @@
 //! difference is the x/y clip: a draw clips at a guard band and lets the viewport rectangle
 //! cut the rest, while feedback must report vertices on the view volume, so here the guard
 //! planes are the volume's own `-w <= x, y <= w`. Window coordinates are not snapped to the
-//! sub-pixel grid (GL feedback returns them in floating point).
+//! sub-pixel grid (GL feedback returns them in floating point). `glPolygonMode` turns a
+//! polygon into its boundary edges or their vertices, with the rasterizer's edge flags.
 
 use crate::clip::{clip_polygon, clip_segment, ClipPlanes};
 use crate::draw::{Draw, DrawError};
 use crate::limits::{MAX_CLIPPED_VERTICES, MAX_CLIP_PLANES};
-use crate::pipeline_state::{FrontFace, ShadeModel};
+use crate::pipeline_state::{FrontFace, PolygonMode, PrimitiveMode, ShadeModel};
 use crate::prim::{self, Shape};
 use crate::setup::{Scratch, Setup, SlotRef};
 use crate::vertex::{self, SpareVertices};
@@ -157,23 +158,27 @@ pub fn feedback(
         if !setup.gather(&shaded, &draw.elements, &a, nv, &mut sc) {
             continue;
         }
+        let unfilled = shape == Shape::Triangle && setup.polygon_mode != [PolygonMode::Fill; 2];
+        if unfilled {
+            setup.mark_edges(&a, i, n_elem, draw.edge_flags, &mut sc);
+        }
         let (poly, tmp) = sc.polygons();
-        let kind = match shape {
+        // What to report: primitives over indices into `poly`'s vertices.
+        let mut out: Vec<(FeedbackKind, Vec<usize>)> = Vec::new();
+        match shape {
             Shape::Point => {
                 if !setup.clip.point_visible(&poly.verts[0]) {
                     continue;
                 }
-                FeedbackKind::Point
+                out.push((FeedbackKind::Point, vec![0]));
             }
             Shape::Line => {
                 let mask = setup.clip.outcode(&poly.verts[0]) | setup.clip.outcode(&poly.verts[1]);
                 if mask != 0 && !clip_segment(&setup.clip, mask, poly, tmp) {
                     continue;
                 }
-                use crate::pipeline_state::PrimitiveMode as M;
-                FeedbackKind::Line {
-                    reset: draw.mode == M::Lines || i == 0,
-                }
+                let reset = draw.mode == PrimitiveMode::Lines || i == 0;
+                out.push((FeedbackKind::Line { reset }, vec![0, 1]));
             }
             Shape::Triangle => {
                 let codes: Vec<u32> = (0..3).map(|k| setup.clip.outcode(&poly.verts[k])).collect();
@@ -187,9 +192,10 @@ pub fn feedback(
                         continue;
                     }
                 }
-                let w: Vec<[f64; 4]> = (0..poly.n).map(|k| window(&poly.verts[k].pos)).collect();
+                let n = poly.n.min(MAX_CLIPPED_VERTICES);
+                let w: Vec<[f64; 4]> = (0..n).map(|k| window(&poly.verts[k].pos)).collect();
                 let mut area = 0.0;
-                for k in 1..poly.n - 1 {
+                for k in 1..n - 1 {
                     let (a, b, c) = (w[0], w[k], w[k + 1]);
                     area += (b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1]);
                 }
@@ -201,24 +207,39 @@ pub fn feedback(
                 if setup.culled(front) {
                     continue;
                 }
-                FeedbackKind::Polygon { front }
+                // glPolygonMode: the boundary edges (edge flags and clipping kept) as lines,
+                // or their first vertices as points, as the rasterizer draws them.
+                let edges = (0..n).filter(|&k| poly.edge[k]);
+                match setup.polygon_mode[usize::from(!front)] {
+                    PolygonMode::Fill => {
+                        out.push((FeedbackKind::Polygon { front }, (0..n).collect()))
+                    }
+                    PolygonMode::Line => {
+                        let first = prim::starts_polygon(draw.mode, i);
+                        for (e, k) in edges.enumerate() {
+                            let reset = first && e == 0;
+                            out.push((FeedbackKind::Line { reset }, vec![k, (k + 1) % n]));
+                        }
+                    }
+                    PolygonMode::Point => {
+                        out.extend(edges.map(|k| (FeedbackKind::Point, vec![k])));
+                    }
+                }
             }
-        };
-        let n = match kind {
-            FeedbackKind::Point => 1,
-            FeedbackKind::Line { .. } => 2,
-            FeedbackKind::Polygon { .. } => poly.n.min(MAX_CLIPPED_VERTICES),
-        };
-        let verts: Vec<FeedbackVertex<'_>> = (0..n)
-            .map(|k| FeedbackVertex {
-                window: window(&poly.verts[k].pos),
-                outputs: poly.attr(k),
-            })
-            .collect();
-        sink(&FeedbackPrimitive {
-            kind,
-            vertices: &verts,
-        });
+        }
+        for (kind, idx) in out {
+            let verts: Vec<FeedbackVertex<'_>> = idx
+                .iter()
+                .map(|&k| FeedbackVertex {
+                    window: window(&poly.verts[k].pos),
+                    outputs: poly.attr(k),
+                })
+                .collect();
+            sink(&FeedbackPrimitive {
+                kind,
+                vertices: &verts,
+            });
+        }
     }
     Ok(())
 }

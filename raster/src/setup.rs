@@ -423,7 +423,7 @@ impl Setup {
     /// Sets the edge flags of the gathered triangle `i`: its polygon's boundary edges that
     /// the elements' flags do not turn off.
     #[inline(never)]
-    fn mark_edges(
+    pub(crate) fn mark_edges(
         &self,
         a: &prim::Assembled,
         i: usize,

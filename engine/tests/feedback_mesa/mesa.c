@@ -101,6 +101,18 @@ int main(void)
     glEnd();
     end_fb("quad_polygon");
 
+    begin_fb(GL_2D);
+    glPolygonMode(GL_FRONT_AND_BACK, GL_LINE);
+    glBegin(GL_QUADS);
+    glVertex2f(10, 10); glVertex2f(30, 10); glVertex2f(30, 30); glVertex2f(10, 30);
+    glEnd();
+    glPolygonMode(GL_FRONT_AND_BACK, GL_POINT);
+    glBegin(GL_TRIANGLES);
+    glVertex2f(50, 50); glVertex2f(60, 50); glVertex2f(50, 60);
+    glEnd();
+    glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
+    end_fb("polygon_modes");
+
     {
         GLuint tex;
         static const unsigned char white[4] = {255, 255, 255, 255};
