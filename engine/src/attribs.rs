@@ -225,6 +225,8 @@ pub struct Arrays {
     pub generic: [ArraySpec; GENERIC],
     /// `glEdgeFlagPointer` (one `GLboolean` byte per vertex).
     pub edge_flag: ArraySpec,
+    /// `glIndexPointer`: colour-index state, never fetched in an RGBA context.
+    pub index: ArraySpec,
     /// `glClientActiveTexture` - `GL_TEXTURE0`.
     pub client_active: usize,
 }
@@ -243,6 +245,7 @@ impl Default for Arrays {
                 ty: AttribType::UnsignedByte,
                 ..ArraySpec::new(1)
             },
+            index: ArraySpec::new(1),
             client_active: 0,
         }
     }
@@ -257,6 +260,7 @@ impl Arrays {
             &mut self.secondary_color,
             &mut self.fog_coord,
             &mut self.edge_flag,
+            &mut self.index,
         ]
         .into_iter()
         .chain(self.tex_coord.iter_mut())
@@ -502,6 +506,7 @@ impl Context {
 
     /// Emits a vertex at `position` with the current attributes (inside `glBegin` only;
     /// GL leaves a vertex outside undefined, here it is ignored).
+    #[inline]
     fn emit_vertex(&mut self, position: [f32; 4]) {
         if self.lists.compiling() && !self.compile_attrib(slot::POSITION, position) {
             return;
@@ -548,16 +553,21 @@ impl Context {
     }
 
     /// `glVertex2f`.
+    // Inline: the per-vertex calls stay small enough for callers in other crates (the C
+    // entry points) with their display-list line.
+    #[inline]
     pub fn vertex_2f(&mut self, x: GLfloat, y: GLfloat) {
         self.emit_vertex([x, y, 0.0, 1.0]);
     }
 
     /// `glVertex3f`.
+    #[inline]
     pub fn vertex_3f(&mut self, x: GLfloat, y: GLfloat, z: GLfloat) {
         self.emit_vertex([x, y, z, 1.0]);
     }
 
     /// `glVertex4f`.
+    #[inline]
     pub fn vertex_4f(&mut self, x: GLfloat, y: GLfloat, z: GLfloat, w: GLfloat) {
         self.emit_vertex([x, y, z, w]);
     }
@@ -573,6 +583,7 @@ impl Context {
     }
 
     /// `glColor4f`. Under `GL_COLOR_MATERIAL` the tracked material colours follow.
+    #[inline]
     pub fn color_4f(&mut self, r: GLfloat, g: GLfloat, b: GLfloat, a: GLfloat) {
         if self.lists.compiling() && !self.compile_attrib(slot::COLOR, [r, g, b, a]) {
             return;
@@ -611,6 +622,7 @@ impl Context {
     }
 
     /// `glNormal3f`.
+    #[inline]
     pub fn normal_3f(&mut self, x: GLfloat, y: GLfloat, z: GLfloat) {
         if self.lists.compiling() && !self.compile_attrib(slot::NORMAL, [x, y, z, 1.0]) {
             return;
@@ -633,6 +645,7 @@ impl Context {
     }
 
     /// `glTexCoord2f`.
+    #[inline]
     pub fn tex_coord_2f(&mut self, s: GLfloat, t: GLfloat) {
         if self.lists.compiling() && !self.compile_attrib(slot::tex(0), [s, t, 0.0, 1.0]) {
             return;
@@ -810,6 +823,7 @@ impl Context {
             gl::FOG_COORD_ARRAY => &mut a.fog_coord,
             gl::TEXTURE_COORD_ARRAY => &mut a.tex_coord[a.client_active],
             gl::EDGE_FLAG_ARRAY => &mut a.edge_flag,
+            gl::INDEX_ARRAY => &mut a.index,
             _ => return None,
         })
     }
@@ -861,7 +875,7 @@ impl Context {
 
     /// Validates and stores one array's format and pointer.
     #[allow(clippy::too_many_arguments)] // the fields of one array
-    fn set_pointer(
+    pub(crate) fn set_pointer(
         &mut self,
         which: impl FnOnce(&mut Arrays) -> &mut ArraySpec,
         sizes: &[i32],

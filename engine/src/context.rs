@@ -10,6 +10,7 @@
 use crate::attribs::{Arrays, Current, Immediate, ImmediatePrimitive};
 use crate::buffer::Buffers;
 use crate::error::GlError;
+use crate::fbo::Fbos;
 use crate::fixed::FixedCache;
 use crate::fixed_state::fog::Fog;
 use crate::fixed_state::lighting::Lighting;
@@ -49,11 +50,15 @@ pub struct Context {
     pub(crate) gens: Generations,
     pub(crate) fixed: FixedCache,
     pub(crate) output: Output,
+    pub(crate) fbo: Fbos,
     pub(crate) lists: ListState,
     pub(crate) share: ShareGroup,
     pub(crate) pixel: crate::pixel::PixelState,
     pub(crate) render: crate::feedback::RenderState,
     pub(crate) eval: crate::eval::EvalState,
+    pub(crate) color_ops: crate::color_ops::ColorOps,
+    pub(crate) queries: crate::queries::Queries,
+    pub(crate) attrib_stacks: crate::attrib_stack::AttribStacks,
 }
 
 impl Default for Context {
@@ -86,11 +91,15 @@ impl Context {
             gens: Generations::default(),
             fixed: FixedCache::default(),
             output: Output::default(),
+            fbo: Fbos::default(),
             lists: ListState::default(),
             share: ShareGroup::default(),
             pixel: crate::pixel::PixelState::default(),
             render: crate::feedback::RenderState::default(),
             eval: crate::eval::EvalState::default(),
+            color_ops: Default::default(),
+            queries: Default::default(),
+            attrib_stacks: Default::default(),
         }
     }
 
@@ -202,6 +211,8 @@ impl Context {
             gl::RESCALE_NORMAL => l.rescale_normal,
             gl::FOG => self.fog.enabled,
             gl::COLOR_SUM => self.textures.color_sum,
+            gl::COLOR_LOGIC_OP => self.color_ops.logic_op,
+            gl::INDEX_LOGIC_OP => self.color_ops.index_logic_op,
             c if c.wrapping_sub(gl::LIGHT0) < MAX_LIGHTS => {
                 l.lights[(c - gl::LIGHT0) as usize].enabled
             }
@@ -212,7 +223,7 @@ impl Context {
         })
     }
 
-    fn write_capability(&mut self, cap: GLenum, on: bool) -> Result<(), GlError> {
+    pub(crate) fn write_capability(&mut self, cap: GLenum, on: bool) -> Result<(), GlError> {
         if self.eval.set_capability(cap, on) {
             return Ok(());
         }
@@ -247,6 +258,8 @@ impl Context {
             gl::RESCALE_NORMAL => self.lighting.rescale_normal = on,
             gl::FOG => self.fog.enabled = on,
             gl::COLOR_SUM => self.textures.color_sum = on,
+            gl::COLOR_LOGIC_OP => self.color_ops.logic_op = on,
+            gl::INDEX_LOGIC_OP => self.color_ops.index_logic_op = on,
             c if c.wrapping_sub(gl::LIGHT0) < MAX_LIGHTS => {
                 self.lighting.lights[(c - gl::LIGHT0) as usize].enabled = on;
                 self.bump(Group::Lights);

@@ -29,6 +29,7 @@ use tessera_raster::{
 };
 
 use crate::attribs::{ImmediatePrimitive, Pointer, PrimitiveMode};
+use crate::color_ops::LogicOp;
 use crate::context::Context;
 use crate::error::GlError;
 use crate::feedback::{FedPrimitive, FedSlots, RenderMode};
@@ -291,6 +292,8 @@ impl Context {
                  fixed-function stage failed to build",
             )
         })?;
+        self.check_draw_framebuffer()
+            .map_err(|e| Failure::gl(e, "the draw framebuffer is incomplete"))?;
         let empty = match source {
             Source::Arrays { count, .. } => count == 0 || !self.arrays_emit_vertices(),
             Source::Elements => {
@@ -298,23 +301,34 @@ impl Context {
             }
             Source::Immediate(p) => p.vertex_count() == 0,
         };
-        if empty || self.output.fb.is_none() {
+        if empty || !self.has_draw_target() {
             return Ok(());
         }
         let compiled = self.compile_current()?;
-        let mut scratch = std::mem::take(&mut self.output.scratch);
-        let Some(mut fb) = self.output.fb.take() else {
+        let target = self
+            .take_draw_target()
+            .map_err(|e| Failure::gl(e, "the draw framebuffer is incomplete"))?;
+        let Some(mut target) = target else {
             return Ok(());
         };
+        let mut scratch = std::mem::take(&mut self.output.scratch);
         let mut fed = (self.render.mode != RenderMode::Render).then(Vec::new);
-        let r = self.rasterize(mode, source, &compiled, &mut scratch, &mut fb, fed.as_mut());
-        self.output.fb = Some(fb);
+        let r = self.rasterize(
+            mode,
+            source,
+            &compiled,
+            &mut scratch,
+            &mut target.fb,
+            fed.as_mut(),
+        );
+        self.put_draw_target(target);
         self.output.scratch = scratch;
         let stats = r?;
         if let Some(fed) = fed {
             fed.iter().for_each(|p| self.render.take(p));
             return Ok(());
         }
+        self.queries.count(stats.fragments);
         if let Some(exe) = self.current_executable_mut() {
             if exe.compiled.as_ref().is_some_and(|k| k.quick) {
                 exe.quick_work += stats.fragment_calls + stats.vertices_shaded.div_ceil(8);
@@ -768,8 +782,18 @@ impl Context {
                 eq_alpha: blend_equation(r.blend_equation[1]),
                 color: r.blend_color,
             }),
-            color_mask: r.color_mask,
-            draw_buffers: 1,
+            logic_op: self
+                .color_ops
+                .logic_op
+                .then_some(logic_op(self.color_ops.logic_op_mode)),
+            // Colour buffers without alpha keep alpha 1 (`crate::fbo`).
+            color_mask: [
+                r.color_mask[0],
+                r.color_mask[1],
+                r.color_mask[2],
+                r.color_mask[3] && self.fbo.alpha_writes,
+            ],
+            draw_buffers: self.fbo.draw_mask,
         }
     }
 }
@@ -907,5 +931,26 @@ fn blend_equation(e: BlendEquation) -> rs::BlendEquation {
         BlendEquation::ReverseSubtract => rs::BlendEquation::ReverseSubtract,
         BlendEquation::Min => rs::BlendEquation::Min,
         BlendEquation::Max => rs::BlendEquation::Max,
+    }
+}
+
+fn logic_op(op: LogicOp) -> rs::LogicOp {
+    match op {
+        LogicOp::Clear => rs::LogicOp::Clear,
+        LogicOp::And => rs::LogicOp::And,
+        LogicOp::AndReverse => rs::LogicOp::AndReverse,
+        LogicOp::Copy => rs::LogicOp::Copy,
+        LogicOp::AndInverted => rs::LogicOp::AndInverted,
+        LogicOp::Noop => rs::LogicOp::Noop,
+        LogicOp::Xor => rs::LogicOp::Xor,
+        LogicOp::Or => rs::LogicOp::Or,
+        LogicOp::Nor => rs::LogicOp::Nor,
+        LogicOp::Equiv => rs::LogicOp::Equiv,
+        LogicOp::Invert => rs::LogicOp::Invert,
+        LogicOp::OrReverse => rs::LogicOp::OrReverse,
+        LogicOp::CopyInverted => rs::LogicOp::CopyInverted,
+        LogicOp::OrInverted => rs::LogicOp::OrInverted,
+        LogicOp::Nand => rs::LogicOp::Nand,
+        LogicOp::Set => rs::LogicOp::Set,
     }
 }

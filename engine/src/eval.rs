@@ -186,6 +186,38 @@ impl Map2 {
     }
 }
 
+/// What `GL_EVAL_BIT` saves: the enables and the grids (the maps are not in the group).
+#[derive(Clone, Debug)]
+pub(crate) struct EvalGroup {
+    enabled1: [bool; KINDS],
+    enabled2: [bool; KINDS],
+    auto_normal: bool,
+    grid1: (GLint, [f64; 2]),
+    grid2: ([GLint; 2], [f64; 4]),
+}
+
+impl EvalState {
+    /// The `GL_EVAL_BIT` group of this state.
+    pub fn group(&self) -> EvalGroup {
+        EvalGroup {
+            enabled1: self.enabled1,
+            enabled2: self.enabled2,
+            auto_normal: self.auto_normal,
+            grid1: self.grid1,
+            grid2: self.grid2,
+        }
+    }
+
+    /// Restores a `GL_EVAL_BIT` group.
+    pub fn restore_group(&mut self, g: &EvalGroup) {
+        self.enabled1 = g.enabled1;
+        self.enabled2 = g.enabled2;
+        self.auto_normal = g.auto_normal;
+        self.grid1 = g.grid1;
+        self.grid2 = g.grid2;
+    }
+}
+
 /// `glEvalMesh`'s modes.
 #[derive(Clone, Copy, PartialEq, Eq)]
 enum MeshMode {

@@ -3,7 +3,10 @@
 //!
 //! The framebuffer is one RGBA8 colour buffer with an optional 24-bit depth and 8-bit stencil
 //! buffer, stored bottom row first as GL's window coordinates are. Draws complete before
-//! the call returns, so `glFinish` has nothing to wait for.
+//! the call returns, so `glFinish` has nothing to wait for. `glClear` and `glReadPixels` use
+//! the bound draw and read framebuffers ([`crate::fbo`]); the other read-backs here
+//! ([`Context::read_pixels_rgba8`], [`Context::read_depth`], [`Context::read_stencil`],
+//! [`Context::image`]) always read the surface.
 
 use std::path::Path;
 
@@ -41,15 +44,23 @@ impl Context {
         if mask & gl::ACCUM_BUFFER_BIT != 0 {
             self.clear_accum_buffer();
         }
-        let r = &self.raster;
-        let Some(fb) = self.output.fb.as_mut() else {
-            return;
+        // The draw framebuffer (`crate::fbo`): every draw buffer is cleared.
+        let mut target = match self.take_draw_target() {
+            Ok(Some(t)) => t,
+            Ok(None) => return,
+            Err(e) => return self.record(e),
         };
+        let r = &self.raster;
+        let fb = &mut target.fb;
         let scissor = r
             .scissor_test
             .then(|| Rect::new(r.scissor[0], r.scissor[1], r.scissor[2], r.scissor[3]));
         if mask & gl::COLOR_BUFFER_BIT != 0 {
-            fb.clear_color(0, r.clear_color, r.color_mask, scissor);
+            for buf in (0..fb.color_buffer_count()).filter(|b| target.mask & (1 << b) != 0) {
+                let mut m = r.color_mask;
+                m[3] &= target.alpha[buf];
+                fb.clear_color(buf, r.clear_color, m, scissor);
+            }
         }
         if mask & gl::DEPTH_BUFFER_BIT != 0 && r.depth_mask {
             fb.clear_depth(r.clear_depth, scissor);
@@ -57,6 +68,7 @@ impl Context {
         if mask & gl::STENCIL_BUFFER_BIT != 0 {
             fb.clear_stencil(r.clear_stencil, r.stencil[0].write_mask, scissor);
         }
+        self.put_draw_target(target);
     }
 
     /// `glFinish`. Draws complete before they return, so there is nothing to wait for.

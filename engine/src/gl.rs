@@ -598,6 +598,93 @@ pub const SHADING_LANGUAGE_VERSION: GLenum = 0x8B8C;
 // Framebuffer sizes reported by queries.
 pub const SUBPIXEL_BITS: GLenum = 0x0D50;
 
+// Framebuffer and renderbuffer objects (ARB_framebuffer_object), draw and read buffers.
+pub const INVALID_FRAMEBUFFER_OPERATION: GLenum = 0x0506;
+pub const FRAMEBUFFER: GLenum = 0x8D40;
+pub const READ_FRAMEBUFFER: GLenum = 0x8CA8;
+pub const DRAW_FRAMEBUFFER: GLenum = 0x8CA9;
+pub const RENDERBUFFER: GLenum = 0x8D41;
+pub const FRAMEBUFFER_BINDING: GLenum = 0x8CA6;
+pub const DRAW_FRAMEBUFFER_BINDING: GLenum = 0x8CA6;
+pub const READ_FRAMEBUFFER_BINDING: GLenum = 0x8CAA;
+pub const RENDERBUFFER_BINDING: GLenum = 0x8CA7;
+pub const MAX_RENDERBUFFER_SIZE: GLenum = 0x84E8;
+pub const MAX_COLOR_ATTACHMENTS: GLenum = 0x8CDF;
+pub const MAX_SAMPLES: GLenum = 0x8D57;
+pub const COLOR_ATTACHMENT0: GLenum = 0x8CE0;
+pub const COLOR_ATTACHMENT1: GLenum = 0x8CE1;
+pub const COLOR_ATTACHMENT2: GLenum = 0x8CE2;
+pub const COLOR_ATTACHMENT3: GLenum = 0x8CE3;
+pub const COLOR_ATTACHMENT15: GLenum = 0x8CEF;
+pub const DEPTH_ATTACHMENT: GLenum = 0x8D00;
+pub const STENCIL_ATTACHMENT: GLenum = 0x8D20;
+pub const DEPTH_STENCIL_ATTACHMENT: GLenum = 0x821A;
+pub const FRAMEBUFFER_COMPLETE: GLenum = 0x8CD5;
+pub const FRAMEBUFFER_INCOMPLETE_ATTACHMENT: GLenum = 0x8CD6;
+pub const FRAMEBUFFER_INCOMPLETE_MISSING_ATTACHMENT: GLenum = 0x8CD7;
+pub const FRAMEBUFFER_INCOMPLETE_DRAW_BUFFER: GLenum = 0x8CDB;
+pub const FRAMEBUFFER_INCOMPLETE_READ_BUFFER: GLenum = 0x8CDC;
+pub const FRAMEBUFFER_UNSUPPORTED: GLenum = 0x8CDD;
+pub const FRAMEBUFFER_INCOMPLETE_MULTISAMPLE: GLenum = 0x8D56;
+pub const FRAMEBUFFER_UNDEFINED: GLenum = 0x8219;
+pub const RENDERBUFFER_WIDTH: GLenum = 0x8D42;
+pub const RENDERBUFFER_HEIGHT: GLenum = 0x8D43;
+pub const RENDERBUFFER_INTERNAL_FORMAT: GLenum = 0x8D44;
+pub const RENDERBUFFER_RED_SIZE: GLenum = 0x8D50;
+pub const RENDERBUFFER_GREEN_SIZE: GLenum = 0x8D51;
+pub const RENDERBUFFER_BLUE_SIZE: GLenum = 0x8D52;
+pub const RENDERBUFFER_ALPHA_SIZE: GLenum = 0x8D53;
+pub const RENDERBUFFER_DEPTH_SIZE: GLenum = 0x8D54;
+pub const RENDERBUFFER_STENCIL_SIZE: GLenum = 0x8D55;
+pub const RENDERBUFFER_SAMPLES: GLenum = 0x8CAB;
+pub const FRAMEBUFFER_ATTACHMENT_OBJECT_TYPE: GLenum = 0x8CD0;
+pub const FRAMEBUFFER_ATTACHMENT_OBJECT_NAME: GLenum = 0x8CD1;
+pub const FRAMEBUFFER_ATTACHMENT_TEXTURE_LEVEL: GLenum = 0x8CD2;
+pub const FRAMEBUFFER_ATTACHMENT_TEXTURE_CUBE_MAP_FACE: GLenum = 0x8CD3;
+pub const FRAMEBUFFER_ATTACHMENT_TEXTURE_LAYER: GLenum = 0x8CD4;
+pub const FRAMEBUFFER_ATTACHMENT_COLOR_ENCODING: GLenum = 0x8210;
+pub const FRAMEBUFFER_ATTACHMENT_COMPONENT_TYPE: GLenum = 0x8211;
+pub const FRAMEBUFFER_ATTACHMENT_RED_SIZE: GLenum = 0x8212;
+pub const FRAMEBUFFER_ATTACHMENT_GREEN_SIZE: GLenum = 0x8213;
+pub const FRAMEBUFFER_ATTACHMENT_BLUE_SIZE: GLenum = 0x8214;
+pub const FRAMEBUFFER_ATTACHMENT_ALPHA_SIZE: GLenum = 0x8215;
+pub const FRAMEBUFFER_ATTACHMENT_DEPTH_SIZE: GLenum = 0x8216;
+pub const FRAMEBUFFER_ATTACHMENT_STENCIL_SIZE: GLenum = 0x8217;
+pub const FRAMEBUFFER_DEFAULT: GLenum = 0x8218;
+pub const UNSIGNED_NORMALIZED: GLenum = 0x8C17;
+pub const DEPTH_STENCIL: GLenum = 0x84F9;
+pub const DEPTH24_STENCIL8: GLenum = 0x88F0;
+pub const DEPTH_COMPONENT32F: GLenum = 0x8CAC;
+pub const DEPTH32F_STENCIL8: GLenum = 0x8CAD;
+pub const STENCIL_INDEX1: GLenum = 0x8D46;
+pub const STENCIL_INDEX4: GLenum = 0x8D47;
+pub const STENCIL_INDEX8: GLenum = 0x8D48;
+pub const STENCIL_INDEX16: GLenum = 0x8D49;
+pub const RGB565: GLenum = 0x8D62;
+pub const DRAW_BUFFER: GLenum = 0x0C01;
+pub const READ_BUFFER: GLenum = 0x0C02;
+pub const DRAW_BUFFER0: GLenum = 0x8825;
+pub const FRONT_LEFT: GLenum = 0x0400;
+pub const FRONT_RIGHT: GLenum = 0x0401;
+pub const BACK_LEFT: GLenum = 0x0402;
+pub const BACK_RIGHT: GLenum = 0x0403;
+pub const LEFT: GLenum = 0x0406;
+pub const RIGHT: GLenum = 0x0407;
+pub const AUX0: GLenum = 0x0409;
+pub const AUX3: GLenum = 0x040C;
+pub const DOUBLEBUFFER: GLenum = 0x0C32;
+pub const STEREO: GLenum = 0x0C33;
+pub const SAMPLE_BUFFERS: GLenum = 0x80A8;
+pub const SAMPLES: GLenum = 0x80A9;
+pub const DEPTH: GLenum = 0x1801;
+pub const STENCIL: GLenum = 0x1802;
+pub const UNSIGNED_INT_24_8: GLenum = 0x84FA;
+pub const TEXTURE_STENCIL_SIZE: GLenum = 0x88F1;
+pub const RED_BITS: GLenum = 0x0D52;
+pub const GREEN_BITS: GLenum = 0x0D53;
+pub const BLUE_BITS: GLenum = 0x0D54;
+pub const ALPHA_BITS: GLenum = 0x0D55;
+pub const DEPTH_BITS: GLenum = 0x0D56;
 // Raster position, pixel rectangles, bitmaps and the accumulation buffer (`pixel`).
 pub const CURRENT_RASTER_COLOR: GLenum = 0x0B04;
 pub const CURRENT_RASTER_INDEX: GLenum = 0x0B05;
@@ -657,8 +744,6 @@ pub const PIXEL_MAP_B_TO_B_SIZE: GLenum = 0x0CB8;
 pub const PIXEL_MAP_A_TO_A_SIZE: GLenum = 0x0CB9;
 pub const MAX_PIXEL_MAP_TABLE: GLenum = 0x0D34;
 pub const COLOR: GLenum = 0x1800;
-pub const DEPTH: GLenum = 0x1801;
-pub const STENCIL: GLenum = 0x1802;
 pub const ACCUM: GLenum = 0x0100;
 pub const LOAD: GLenum = 0x0101;
 pub const RETURN: GLenum = 0x0102;
@@ -728,14 +813,118 @@ pub const ORDER: GLenum = 0x0A01;
 pub const DOMAIN: GLenum = 0x0A02;
 
 /// `GL_RED_BITS` ... `GL_STENCIL_BITS`: the framebuffer's bit depths.
-pub const RED_BITS: GLenum = 0x0D52;
 /// `GL_GREEN_BITS`.
-pub const GREEN_BITS: GLenum = 0x0D53;
 /// `GL_BLUE_BITS`.
-pub const BLUE_BITS: GLenum = 0x0D54;
 /// `GL_ALPHA_BITS`.
-pub const ALPHA_BITS: GLenum = 0x0D55;
 /// `GL_DEPTH_BITS`.
-pub const DEPTH_BITS: GLenum = 0x0D56;
 /// `GL_STENCIL_BITS`.
 pub const STENCIL_BITS: GLenum = 0x0D57;
+
+// Attribute stacks (glPushAttrib/glPushClientAttrib masks and depths).
+pub const CURRENT_BIT: GLbitfield = 0x0000_0001;
+pub const POINT_BIT: GLbitfield = 0x0000_0002;
+pub const LINE_BIT: GLbitfield = 0x0000_0004;
+pub const POLYGON_BIT: GLbitfield = 0x0000_0008;
+pub const POLYGON_STIPPLE_BIT: GLbitfield = 0x0000_0010;
+pub const PIXEL_MODE_BIT: GLbitfield = 0x0000_0020;
+pub const LIGHTING_BIT: GLbitfield = 0x0000_0040;
+pub const FOG_BIT: GLbitfield = 0x0000_0080;
+pub const VIEWPORT_BIT: GLbitfield = 0x0000_0800;
+pub const TRANSFORM_BIT: GLbitfield = 0x0000_1000;
+pub const ENABLE_BIT: GLbitfield = 0x0000_2000;
+pub const HINT_BIT: GLbitfield = 0x0000_8000;
+pub const EVAL_BIT: GLbitfield = 0x0001_0000;
+pub const LIST_BIT: GLbitfield = 0x0002_0000;
+pub const TEXTURE_BIT: GLbitfield = 0x0004_0000;
+pub const SCISSOR_BIT: GLbitfield = 0x0008_0000;
+pub const MULTISAMPLE_BIT: GLbitfield = 0x2000_0000;
+pub const ALL_ATTRIB_BITS: GLbitfield = 0xFFFF_FFFF;
+pub const CLIENT_PIXEL_STORE_BIT: GLbitfield = 0x0000_0001;
+pub const CLIENT_VERTEX_ARRAY_BIT: GLbitfield = 0x0000_0002;
+pub const CLIENT_ALL_ATTRIB_BITS: GLbitfield = 0xFFFF_FFFF;
+pub const MAX_ATTRIB_STACK_DEPTH: GLenum = 0x0D35;
+pub const MAX_CLIENT_ATTRIB_STACK_DEPTH: GLenum = 0x0D3B;
+pub const ATTRIB_STACK_DEPTH: GLenum = 0x0BB0;
+pub const CLIENT_ATTRIB_STACK_DEPTH: GLenum = 0x0BB1;
+
+// Buffer mapping.
+pub const READ_ONLY: GLenum = 0x88B8;
+pub const WRITE_ONLY: GLenum = 0x88B9;
+pub const READ_WRITE: GLenum = 0x88BA;
+pub const BUFFER_ACCESS: GLenum = 0x88BB;
+pub const BUFFER_MAPPED: GLenum = 0x88BC;
+pub const BUFFER_MAP_POINTER: GLenum = 0x88BD;
+
+// Occlusion queries.
+pub const SAMPLES_PASSED: GLenum = 0x8914;
+pub const QUERY_COUNTER_BITS: GLenum = 0x8864;
+pub const CURRENT_QUERY: GLenum = 0x8865;
+pub const QUERY_RESULT: GLenum = 0x8866;
+pub const QUERY_RESULT_AVAILABLE: GLenum = 0x8867;
+
+// Logic ops.
+pub const LOGIC_OP_MODE: GLenum = 0x0BF0;
+pub const INDEX_LOGIC_OP: GLenum = 0x0BF1;
+pub const CLEAR: GLenum = 0x1500;
+pub const AND: GLenum = 0x1501;
+pub const AND_REVERSE: GLenum = 0x1502;
+pub const COPY: GLenum = 0x1503;
+pub const AND_INVERTED: GLenum = 0x1504;
+pub const NOOP: GLenum = 0x1505;
+pub const XOR: GLenum = 0x1506;
+pub const OR: GLenum = 0x1507;
+pub const NOR: GLenum = 0x1508;
+pub const EQUIV: GLenum = 0x1509;
+pub const OR_REVERSE: GLenum = 0x150B;
+pub const COPY_INVERTED: GLenum = 0x150C;
+pub const OR_INVERTED: GLenum = 0x150D;
+pub const NAND: GLenum = 0x150E;
+pub const SET: GLenum = 0x150F;
+
+// Colour-index state of an RGBA context.
+pub const CURRENT_INDEX: GLenum = 0x0B01;
+pub const INDEX_WRITEMASK: GLenum = 0x0C21;
+pub const INDEX_CLEAR_VALUE: GLenum = 0x0C20;
+pub const INDEX_ARRAY_TYPE: GLenum = 0x8085;
+pub const INDEX_ARRAY_STRIDE: GLenum = 0x8086;
+pub const INDEX_ARRAY_BUFFER_BINDING: GLenum = 0x8899;
+
+// Vertex array state queries.
+pub const VERTEX_ARRAY_SIZE: GLenum = 0x807A;
+pub const VERTEX_ARRAY_TYPE: GLenum = 0x807B;
+pub const VERTEX_ARRAY_STRIDE: GLenum = 0x807C;
+pub const NORMAL_ARRAY_TYPE: GLenum = 0x807E;
+pub const NORMAL_ARRAY_STRIDE: GLenum = 0x807F;
+pub const COLOR_ARRAY_SIZE: GLenum = 0x8081;
+pub const COLOR_ARRAY_TYPE: GLenum = 0x8082;
+pub const COLOR_ARRAY_STRIDE: GLenum = 0x8083;
+pub const TEXTURE_COORD_ARRAY_SIZE: GLenum = 0x8088;
+pub const TEXTURE_COORD_ARRAY_TYPE: GLenum = 0x8089;
+pub const TEXTURE_COORD_ARRAY_STRIDE: GLenum = 0x808A;
+pub const SECONDARY_COLOR_ARRAY_SIZE: GLenum = 0x845A;
+pub const SECONDARY_COLOR_ARRAY_TYPE: GLenum = 0x845B;
+pub const SECONDARY_COLOR_ARRAY_STRIDE: GLenum = 0x845C;
+pub const FOG_COORD_ARRAY_TYPE: GLenum = 0x8454;
+pub const FOG_COORD_ARRAY_STRIDE: GLenum = 0x8455;
+pub const VERTEX_ARRAY_BUFFER_BINDING: GLenum = 0x8896;
+pub const NORMAL_ARRAY_BUFFER_BINDING: GLenum = 0x8897;
+pub const COLOR_ARRAY_BUFFER_BINDING: GLenum = 0x8898;
+pub const TEXTURE_COORD_ARRAY_BUFFER_BINDING: GLenum = 0x889A;
+pub const SECONDARY_COLOR_ARRAY_BUFFER_BINDING: GLenum = 0x889C;
+pub const FOG_COORD_ARRAY_BUFFER_BINDING: GLenum = 0x889D;
+
+// glInterleavedArrays formats.
+pub const V2F: GLenum = 0x2A20;
+pub const V3F: GLenum = 0x2A21;
+pub const C4UB_V2F: GLenum = 0x2A22;
+pub const C4UB_V3F: GLenum = 0x2A23;
+pub const C3F_V3F: GLenum = 0x2A24;
+pub const N3F_V3F: GLenum = 0x2A25;
+pub const C4F_N3F_V3F: GLenum = 0x2A26;
+pub const T2F_V3F: GLenum = 0x2A27;
+pub const T4F_V4F: GLenum = 0x2A28;
+pub const T2F_C4UB_V3F: GLenum = 0x2A29;
+pub const T2F_C3F_V3F: GLenum = 0x2A2A;
+pub const T2F_N3F_V3F: GLenum = 0x2A2B;
+pub const T2F_C4F_N3F_V3F: GLenum = 0x2A2C;
+pub const T4F_C4F_N3F_V4F: GLenum = 0x2A2D;

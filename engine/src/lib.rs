@@ -9,9 +9,9 @@
 //! values derived from all that (`gl_NormalMatrix`, `gl_LightSource[i].halfVector`, ...), and
 //! fixed-function processing as generated GLSL.
 //!
-//! **Non-goals.** Colour-index mode, the imaging
-//! subset, compressed texture formats, framebuffer objects and render-to-texture, GL 3.x,
-//! and any window system: rendering targets the offscreen framebuffer the context owns.
+//! **Non-goals.** Colour-index mode, the imaging subset, compressed texture formats, GL 3.x,
+//! and any window system: rendering targets the offscreen framebuffer the context owns, or
+//! its framebuffer objects.
 //!
 //! **GL subset covered** (every call validates its arguments as the specification says and
 //! records `GL_INVALID_ENUM`/`_VALUE`/`_OPERATION`, `GL_STACK_OVERFLOW`/`_UNDERFLOW` or
@@ -33,9 +33,19 @@
 //!   `ARB_texture_float`, sub-images, pixel storage, all sampler parameters, mipmap
 //!   generation, completeness, eight fixed-function units with environments (including
 //!   `GL_COMBINE`) and coordinate generation ([`texture`]);
+//! - framebuffer objects (`ARB_framebuffer_object` on 2.1): renderbuffers, texture
+//!   attachments (render to texture), completeness, `glDrawBuffers`/`glReadBuffer` with
+//!   multiple render targets, `glBlitFramebuffer`, single-sample multisample renderbuffers
+//!   ([`fbo`]);
 //! - display lists: every compiled call, geometry gathered into vertex arrays, nesting,
 //!   `glCallLists` of every type ([`lists`]); share groups ([`share`]);
-//! - queries: `glGet*v`, `glIsEnabled`, `glGetString` ([`query`]);
+//! - queries: `glGet*v`, `glIsEnabled`, `glGetString` ([`query`]), the integer and double
+//!   forms of the parameter getters ([`getters`]), occlusion queries ([`queries`]);
+//! - attribute stacks: `glPushAttrib`/`glPopAttrib`, `glPushClientAttrib`/`glPopClientAttrib`
+//!   ([`attrib_stack`]);
+//! - buffer mapping (`glMapBuffer`, [`buffer`]), `glInterleavedArrays` and the multi-draws
+//!   ([`array_helpers`]), `glLogicOp` and the colour-index state of an RGBA context
+//!   ([`color_ops`]);
 //! - drawing: `glDrawArrays`, `glDrawElements`, `glDrawRangeElements` and `glEnd` in every
 //!   primitive mode ([`draw`]), `glClear`, the image and PNG ([`framebuffer`]); context creation and options ([`options`]);
 //! - pixels: the raster position (`glRasterPos`, `glWindowPos`), `glDrawPixels`, `glBitmap`,
@@ -92,18 +102,23 @@
 mod macros;
 
 pub mod aligned;
+pub mod array_helpers;
+pub mod attrib_stack;
 pub mod attribs;
 pub mod buffer;
+pub mod color_ops;
 pub mod context;
 mod derived;
 pub mod draw;
 pub mod error;
 pub mod eval;
+pub mod fbo;
 pub mod feedback;
 pub mod fetch;
 pub mod fixed;
 pub mod fixed_state;
 pub mod framebuffer;
+pub mod getters;
 pub mod gl;
 pub mod lists;
 pub mod math;
@@ -113,6 +128,7 @@ pub mod options;
 pub mod pack;
 pub mod pixel;
 mod prepare;
+pub mod queries;
 pub mod query;
 pub mod reference;
 pub mod share;

@@ -27,14 +27,16 @@ pub const VENDOR: &str = "Tessera";
 pub const RENDERER: &str = "Tessera (CPU rasterizer, Cranelift JIT)";
 /// `GL_EXTENSIONS`: the extensions whose API this context implements (most are core in 2.1;
 /// listed because applications and piglit `[require]` sections test for the names).
-pub const EXTENSIONS: &str = "GL_ARB_depth_texture GL_ARB_fragment_shader GL_ARB_multitexture \
-GL_ARB_point_parameters GL_ARB_point_sprite GL_ARB_shader_objects GL_ARB_shading_language_100 \
+pub const EXTENSIONS: &str = "GL_ARB_depth_texture GL_ARB_draw_buffers GL_ARB_fragment_shader \
+GL_ARB_multitexture GL_ARB_point_parameters GL_ARB_point_sprite GL_ARB_shader_objects \
+GL_ARB_shading_language_100 \
 GL_ARB_shadow GL_ARB_texture_border_clamp GL_ARB_texture_cube_map GL_ARB_texture_env_add \
 GL_ARB_texture_env_combine GL_ARB_texture_env_crossbar GL_ARB_texture_env_dot3 GL_ARB_texture_float \
 GL_ARB_texture_mirrored_repeat GL_ARB_texture_non_power_of_two GL_ARB_texture_rectangle \
 GL_ARB_transpose_matrix GL_ARB_vertex_buffer_object GL_ARB_vertex_shader GL_EXT_bgra \
 GL_EXT_blend_color GL_EXT_blend_equation_separate GL_EXT_blend_func_separate GL_EXT_blend_minmax \
-GL_EXT_blend_subtract GL_EXT_fog_coord GL_EXT_rescale_normal GL_EXT_secondary_color \
+GL_EXT_blend_subtract GL_EXT_fog_coord GL_EXT_framebuffer_blit GL_EXT_framebuffer_multisample \
+GL_EXT_framebuffer_object GL_EXT_rescale_normal GL_EXT_secondary_color \
 GL_EXT_separate_specular_color GL_EXT_stencil_wrap GL_EXT_texture3D GL_EXT_texture_edge_clamp \
 GL_EXT_texture_lod_bias GL_SGIS_generate_mipmap GL_SGIS_texture_edge_clamp GL_SGIS_texture_lod";
 /// `GL_SUBPIXEL_BITS` of the rasterizer's fixed-point vertex positions.
@@ -87,6 +89,9 @@ impl Context {
         if let Some(v) = self.eval_query(pname) {
             return Ok(Floats(v));
         }
+        if let Some(v) = self.framebuffer_integer(pname) {
+            return Ok(Ints(v));
+        }
         let r = &self.raster;
         let e = |v: GLenum| one(v);
         Ok(match pname {
@@ -103,26 +108,6 @@ impl Context {
             gl::MAX_VARYING_FLOATS => one(limits::MAX_VARYING_FLOATS),
             gl::MAX_DRAW_BUFFERS => one(limits::MAX_DRAW_BUFFERS),
             gl::MAX_TEXTURE_SIZE => one(MAX_TEXTURE_SIZE),
-            gl::RED_BITS | gl::GREEN_BITS | gl::BLUE_BITS | gl::ALPHA_BITS => {
-                let fb = self.output.fb.as_ref();
-                match fb.and_then(|f| f.color_formats().first().copied()) {
-                    Some(tessera_raster::ColorFormat::Rgba8) => one(8),
-                    Some(tessera_raster::ColorFormat::Rgba32f) => one(32),
-                    None => one(0),
-                }
-            }
-            gl::DEPTH_BITS => match self.output.fb.as_ref().and_then(|f| f.depth_format()) {
-                Some(tessera_raster::DepthFormat::D24) => one(24),
-                Some(tessera_raster::DepthFormat::F32) => one(32),
-                None => one(0),
-            },
-            gl::STENCIL_BITS => one(
-                if self.output.fb.as_ref().is_some_and(|f| f.has_stencil()) {
-                    8
-                } else {
-                    0
-                },
-            ),
             gl::MAX_3D_TEXTURE_SIZE => one(MAX_3D_TEXTURE_SIZE),
             gl::MAX_CUBE_MAP_TEXTURE_SIZE => one(MAX_CUBE_MAP_TEXTURE_SIZE),
             gl::MAX_RECTANGLE_TEXTURE_SIZE => one(MAX_RECTANGLE_TEXTURE_SIZE),
@@ -294,10 +279,15 @@ impl Context {
             gl::PACK_SWAP_BYTES => Bools(vec![self.pixel_store.pack_swap_bytes]),
             gl::PACK_LSB_FIRST => Bools(vec![self.pixel_store.pack_lsb_first]),
 
-            cap => match (self.list_query(cap), self.client_capability(cap)) {
-                (Some(v), _) => one(v),
-                (_, Some(v)) => Bools(vec![v]),
-                _ => Bools(vec![self.capability(cap)?]),
+            other => match (
+                self.rest_query(other),
+                self.list_query(other),
+                self.client_capability(other),
+            ) {
+                (Some(v), _, _) => v,
+                (_, Some(v), _) => one(v),
+                (_, _, Some(v)) => Bools(vec![v]),
+                _ => Bools(vec![self.capability(other)?]),
             },
         })
     }
@@ -386,5 +376,77 @@ impl Context {
             }
         };
         Some(s)
+    }
+}
+
+impl Context {
+    /// The attribute-stack, logic-op, colour-index and vertex-array parameters.
+    fn rest_query(&self, pname: GLenum) -> Option<Value> {
+        use crate::attrib_stack::{MAX_ATTRIB_STACK_DEPTH, MAX_CLIENT_ATTRIB_STACK_DEPTH};
+        use crate::attribs::{ArraySource, ArraySpec};
+        let a = &self.arrays;
+        let o = &self.color_ops;
+        let size = |s: &ArraySpec| one(s.size);
+        let ty = |s: &ArraySpec| one(s.ty.to_gl());
+        let stride = |s: &ArraySpec| one(s.stride);
+        let buffer = |s: &ArraySpec| match s.source {
+            ArraySource::Buffer { name, .. } => one(name),
+            _ => one(0),
+        };
+        let tex = a.tex_coord.get(a.client_active)?;
+        let (depth, client_depth) = self.attrib_stack_depths();
+        Some(match pname {
+            gl::ATTRIB_STACK_DEPTH => one(depth as i64),
+            gl::CLIENT_ATTRIB_STACK_DEPTH => one(client_depth as i64),
+            gl::MAX_ATTRIB_STACK_DEPTH => one(MAX_ATTRIB_STACK_DEPTH as i64),
+            gl::MAX_CLIENT_ATTRIB_STACK_DEPTH => one(MAX_CLIENT_ATTRIB_STACK_DEPTH as i64),
+            gl::LOGIC_OP_MODE => one(o.logic_op_mode.to_gl()),
+            gl::CURRENT_INDEX => floats(&[o.current_index]),
+            gl::INDEX_CLEAR_VALUE => floats(&[o.clear_index]),
+            gl::INDEX_WRITEMASK => one(o.index_mask as i32),
+            gl::VERTEX_ARRAY_SIZE => size(&a.vertex),
+            gl::VERTEX_ARRAY_TYPE => ty(&a.vertex),
+            gl::VERTEX_ARRAY_STRIDE => stride(&a.vertex),
+            gl::VERTEX_ARRAY_BUFFER_BINDING => buffer(&a.vertex),
+            gl::NORMAL_ARRAY_TYPE => ty(&a.normal),
+            gl::NORMAL_ARRAY_STRIDE => stride(&a.normal),
+            gl::NORMAL_ARRAY_BUFFER_BINDING => buffer(&a.normal),
+            gl::COLOR_ARRAY_SIZE => size(&a.color),
+            gl::COLOR_ARRAY_TYPE => ty(&a.color),
+            gl::COLOR_ARRAY_STRIDE => stride(&a.color),
+            gl::COLOR_ARRAY_BUFFER_BINDING => buffer(&a.color),
+            gl::SECONDARY_COLOR_ARRAY_SIZE => size(&a.secondary_color),
+            gl::SECONDARY_COLOR_ARRAY_TYPE => ty(&a.secondary_color),
+            gl::SECONDARY_COLOR_ARRAY_STRIDE => stride(&a.secondary_color),
+            gl::SECONDARY_COLOR_ARRAY_BUFFER_BINDING => buffer(&a.secondary_color),
+            gl::FOG_COORD_ARRAY_TYPE => ty(&a.fog_coord),
+            gl::FOG_COORD_ARRAY_STRIDE => stride(&a.fog_coord),
+            gl::FOG_COORD_ARRAY_BUFFER_BINDING => buffer(&a.fog_coord),
+            gl::TEXTURE_COORD_ARRAY_SIZE => size(tex),
+            gl::TEXTURE_COORD_ARRAY_TYPE => ty(tex),
+            gl::TEXTURE_COORD_ARRAY_STRIDE => stride(tex),
+            gl::TEXTURE_COORD_ARRAY_BUFFER_BINDING => buffer(tex),
+            gl::INDEX_ARRAY_TYPE => ty(&a.index),
+            gl::INDEX_ARRAY_STRIDE => stride(&a.index),
+            gl::INDEX_ARRAY_BUFFER_BINDING => buffer(&a.index),
+            _ => return None,
+        })
+    }
+
+    /// `glGetInteger64v` (GL 3.2, provided over the GL 2.1 state): as
+    /// [`Context::get_integerv`] without the 32-bit clamp, normalised values mapped to the
+    /// full 64-bit range (GL 3.2 equation 2.4).
+    pub fn get_integer64v(&mut self, pname: GLenum) -> Vec<i64> {
+        match self.query_or_record(pname) {
+            Some(Value::Bools(v)) => v.into_iter().map(i64::from).collect(),
+            Some(Value::Ints(v)) => v,
+            // `as` saturates: out-of-range floats become the extreme integers.
+            Some(Value::Floats(v)) => v.into_iter().map(|x| x.round() as i64).collect(),
+            Some(Value::Normalized(v)) => v
+                .into_iter()
+                .map(|x| (x * i64::MAX as f64) as i64)
+                .collect(),
+            None => Vec::new(),
+        }
     }
 }

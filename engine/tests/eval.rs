@@ -358,3 +358,29 @@ fn display_lists_evaluate_at_execution() {
     let got = fed(&mut c, gl::TWO_D, |c| c.call_list(l));
     close(&got, &[gl::POINT_TOKEN as f32, 42.0, 24.0]);
 }
+
+#[test]
+fn eval_bit_saves_enables_and_grids_not_maps() {
+    let mut c = ctx();
+    c.enable(gl::MAP2_VERTEX_4);
+    c.map_grid_1f(5, 1.0, 2.0);
+    c.push_attrib(gl::EVAL_BIT);
+    c.disable(gl::MAP2_VERTEX_4);
+    c.enable(gl::AUTO_NORMAL);
+    c.map_grid_1f(7, 0.0, 3.0);
+    c.map_1f(gl::MAP1_INDEX, 0.0, 1.0, 1, 2, &[4.0, 5.0]);
+    c.pop_attrib();
+    assert!(c.is_enabled(gl::MAP2_VERTEX_4));
+    assert!(!c.is_enabled(gl::AUTO_NORMAL));
+    assert_eq!(c.get_integerv(gl::MAP1_GRID_SEGMENTS), vec![5]);
+    assert_eq!(c.get_floatv(gl::MAP1_GRID_DOMAIN), vec![1.0, 2.0]);
+    let mut v = [0.0f32; 2];
+    c.get_map_fv(gl::MAP1_INDEX, gl::COEFF, &mut v);
+    assert_eq!(v, [4.0, 5.0]);
+    // GL_ENABLE_BIT saves the map enables too.
+    c.push_attrib(gl::ENABLE_BIT);
+    c.enable(gl::MAP1_COLOR_4);
+    c.pop_attrib();
+    assert!(!c.is_enabled(gl::MAP1_COLOR_4));
+    assert_eq!(c.get_error(), None);
+}

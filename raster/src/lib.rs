@@ -9,7 +9,7 @@
 //!
 //! Non-goals: GLSL and Cranelift (kernels are `extern "C"` functions over the `#[repr(C)]`
 //! types of [`abi`]; this crate's tests write them in Rust), GL's state machine and texture
-//! objects (the `engine` crate), multisampling, polygon antialiasing, logic ops, dithering,
+//! objects (the `engine` crate), multisampling, polygon antialiasing, dithering,
 //! accumulation. Polygon modes (with edge flags), polygon offset, wide, stippled and
 //! antialiased lines, antialiased points and polygon stipple are drawn; fill-mode triangles
 //! take the same path as without them.
@@ -69,8 +69,8 @@ pub use draw::{
     VertexKernel, VertexOutputs,
 };
 pub use framebuffer::{
-    ColorFormat, ColorPixels, ColorPixelsMut, DepthFormat, DepthPixels, Framebuffer,
-    FramebufferError,
+    ColorFormat, ColorPixels, ColorPixelsMut, DepthFormat, DepthPixels, DepthPixelsMut,
+    Framebuffer, FramebufferError,
 };
 pub use pipeline_state::RasterState;
 pub use sched::{draw, Renderer, TileOrder};

@@ -297,9 +297,10 @@ impl Context {
     /// [`Context::last_draw_failure`].
     pub(crate) fn draw_pixel_rect(&mut self, rect: &PixelRect, ops: Ops) -> Result<(), GlError> {
         let (w, h) = rect.size;
-        if w == 0 || h == 0 || self.output.fb.is_none() {
+        if w == 0 || h == 0 || !self.has_draw_target() {
             return Ok(());
         }
+        self.check_draw_framebuffer()?;
         // Shaded rectangles need the current program prepared and compiled as for a draw.
         let compiled = if ops == Ops::All {
             self.prepare_draw()?;
@@ -316,13 +317,16 @@ impl Context {
             self.prepare_fixed_raster_pos()?;
             None
         };
-        let Some(mut fb) = self.output.fb.take() else {
+        // The draw framebuffer (`crate::fbo`).
+        let Some(mut target) = self.take_draw_target()? else {
             return Ok(());
         };
-        let result = self.rasterize_rect(rect, ops, compiled.as_deref(), &mut fb);
-        self.output.fb = Some(fb);
-        if let Err(m) = result {
-            self.output.last_failure = Some(m);
+        let result = self.rasterize_rect(rect, ops, compiled.as_deref(), &mut target.fb);
+        self.put_draw_target(target);
+        match result {
+            // Pixel-rectangle fragments count for occlusion queries like any others.
+            Ok(fragments) => self.queries.count(fragments),
+            Err(m) => self.output.last_failure = Some(m),
         }
         Ok(())
     }
@@ -333,7 +337,7 @@ impl Context {
         ops: Ops,
         compiled: Option<&tessera_jit::CompiledProgram>,
         fb: &mut Framebuffer,
-    ) -> Result<(), String> {
+    ) -> Result<u64, String> {
         let exe = match compiled {
             Some(_) => self.current_executable(),
             None => self.fixed_raster_pos_executable(),
@@ -512,6 +516,6 @@ impl Context {
             Some(r) => r.draw(fb, &draw),
             None => tessera_raster::draw(fb, &draw, None),
         };
-        result.map(|_| ()).map_err(|e| e.to_string())
+        result.map(|s| s.fragments).map_err(|e| e.to_string())
     }
 }

@@ -33,7 +33,8 @@ impl Context {
         out: &mut [u8],
     ) {
         let r = self
-            .read_pixels_shape(width, height, format, ty)
+            .prepare_read()
+            .and_then(|()| self.read_pixels_shape(width, height, format, ty))
             .and_then(|(f, t)| self.pack_region(x, y, width as usize, height as usize, f, t, out));
         super::record_result(self, r);
     }
@@ -51,7 +52,8 @@ impl Context {
         ty: GLenum,
     ) -> Vec<u8> {
         let r = self
-            .read_pixels_shape(width, height, format, ty)
+            .prepare_read()
+            .and_then(|()| self.read_pixels_shape(width, height, format, ty))
             .and_then(|(f, t)| {
                 let ps = &self.pixel_store;
                 let store = Store {
@@ -92,12 +94,13 @@ impl Context {
             return Err(GlError::InvalidValue);
         }
         let (f, t) = codec::parse(format, ty)?;
-        let fb = self.output.fb.as_ref().ok_or(GlError::InvalidOperation)?;
+        // The read framebuffer and its read buffer (`crate::fbo`).
+        let (fb, buffer) = self.read_framebuffer()?;
         let ok = match f {
             Format::ColorIndex => false,
             Format::Depth => fb.depth_format().is_some(),
             Format::Stencil => fb.has_stencil(),
-            Format::Color(_) => true,
+            Format::Color(_) => buffer.is_some(),
         };
         if ok {
             Ok((f, t))
@@ -160,9 +163,8 @@ impl Context {
         out: &mut [u8],
     ) -> Result<(), GlError> {
         let (first, row) = codec::rgba8_rows(store, w)?;
-        let Some(fb) = self.output.fb.as_ref() else {
-            return Err(GlError::InvalidOperation);
-        };
+        let (fb, buffer) = self.read_framebuffer()?;
+        let buffer = buffer.ok_or(GlError::InvalidOperation)?;
         for j in 0..h {
             out[first + j * row..first + j * row + 4 * w].fill(0);
         }
@@ -174,7 +176,7 @@ impl Context {
             return Ok(());
         }
         let rect = Rect::new(x0 as i32, y0 as i32, (x1 - x0) as i32, (y1 - y0) as i32);
-        let bytes = fb.read_rgba8(0, rect).unwrap_or_default();
+        let bytes = fb.read_rgba8(buffer, rect).unwrap_or_default();
         let src_row = (x1 - x0) as usize * 4;
         let dx = (x0 - i64::from(x)) as usize * 4;
         for (j, src) in bytes.chunks_exact(src_row).enumerate() {
