@@ -384,3 +384,50 @@ fn eval_bit_saves_enables_and_grids_not_maps() {
     assert!(!c.is_enabled(gl::MAP1_COLOR_4));
     assert_eq!(c.get_error(), None);
 }
+
+#[test]
+fn degenerate_arguments_never_panic() {
+    let mut c = ctx();
+    let nan = f32::NAN;
+    c.map_1f(
+        gl::MAP1_VERTEX_4,
+        nan,
+        1.0,
+        4,
+        2,
+        &[nan, 1.0, f32::INFINITY, 0.0, 1.0, 2.0, 3.0, 0.0],
+    );
+    c.map_2f(
+        gl::MAP2_VERTEX_3,
+        0.0,
+        f32::INFINITY,
+        3,
+        1,
+        0.0,
+        1.0,
+        3,
+        1,
+        &[1.0, 2.0, 3.0],
+    );
+    c.enable(gl::MAP1_VERTEX_4);
+    c.enable(gl::MAP2_VERTEX_3);
+    c.enable(gl::AUTO_NORMAL);
+    c.map_grid_1f(i32::MAX, nan, f32::INFINITY);
+    c.map_grid_2f(1, 0.0, 0.0, 1, 0.0, 0.0);
+    c.feedback_buffer(64, gl::FOUR_D_COLOR_TEXTURE);
+    c.render_mode(gl::FEEDBACK);
+    c.eval_mesh_1(gl::LINE, i32::MIN, i32::MIN + 3);
+    c.eval_mesh_1(gl::POINT, i32::MAX - 2, i32::MAX);
+    c.eval_mesh_2(gl::FILL, 0, 2, 0, 2);
+    c.eval_mesh_2(gl::LINE, 5, 1, 7, 2); // empty ranges
+    c.begin(gl::TRIANGLES);
+    c.eval_coord_2f(nan, f32::INFINITY);
+    c.eval_coord_1f(f32::NEG_INFINITY);
+    c.eval_point_2(i32::MIN, i32::MAX);
+    c.end();
+    c.render_mode(gl::RENDER);
+    let _ = c.get_error();
+    let mut out = [0.0f64; 1];
+    c.get_map_dv(gl::MAP2_VERTEX_3, gl::COEFF, &mut out);
+    assert_eq!(c.get_error(), Some(GlError::InvalidValue));
+}
