@@ -24,7 +24,7 @@
 //!   not in the group, as in Mesa; there is no read buffer state).
 //! - `GL_ACCUM_BUFFER_BIT`: the accumulation clear value.
 //! - `GL_LIST_BIT`: the list base.
-//! - `GL_EVAL_BIT`: accepted, nothing to save (the engine has no evaluators).
+//! - `GL_EVAL_BIT`: the map enables, `GL_AUTO_NORMAL` and both grids (not the maps).
 //! - `GL_LIGHTING_BIT`: lighting enable, every light's parameters and enable, the light
 //!   model, both materials, colour-material enable, face and mode, shade model.
 //! - `GL_FOG_BIT`: all fog state including its enable, and `GL_COLOR_SUM`.
@@ -111,6 +111,25 @@ pub const ENABLE_CAPS: &[GLenum] = &[
     gl::STENCIL_TEST,
     gl::VERTEX_PROGRAM_POINT_SIZE,
     gl::VERTEX_PROGRAM_TWO_SIDE,
+    gl::AUTO_NORMAL,
+    gl::MAP1_COLOR_4,
+    gl::MAP1_INDEX,
+    gl::MAP1_NORMAL,
+    gl::MAP1_TEXTURE_COORD_1,
+    gl::MAP1_TEXTURE_COORD_2,
+    gl::MAP1_TEXTURE_COORD_3,
+    gl::MAP1_TEXTURE_COORD_4,
+    gl::MAP1_VERTEX_3,
+    gl::MAP1_VERTEX_4,
+    gl::MAP2_COLOR_4,
+    gl::MAP2_INDEX,
+    gl::MAP2_NORMAL,
+    gl::MAP2_TEXTURE_COORD_1,
+    gl::MAP2_TEXTURE_COORD_2,
+    gl::MAP2_TEXTURE_COORD_3,
+    gl::MAP2_TEXTURE_COORD_4,
+    gl::MAP2_VERTEX_3,
+    gl::MAP2_VERTEX_4,
 ];
 
 /// Both stacks of a context.
@@ -143,6 +162,7 @@ enum Saved {
     PixelMode(Box<(Transfer, [f32; 2])>),
     PolygonStipple(Box<[u32; 32]>),
     Accum([f32; 4]),
+    Eval(Box<crate::eval::EvalGroup>),
 }
 
 /// One saved client attribute group.
@@ -784,6 +804,9 @@ impl Context {
         if has(gl::ACCUM_BUFFER_BIT) {
             saved.push(Saved::Accum(self.pixel.accum.clear));
         }
+        if has(gl::EVAL_BIT) {
+            saved.push(Saved::Eval(Box::new(self.eval.group())));
+        }
         self.attrib_stacks.server.push(saved);
     }
 
@@ -819,6 +842,7 @@ impl Context {
                 Saved::PixelMode(g) => (self.pixel.transfer, self.pixel.zoom) = *g,
                 Saved::Accum(clear) => self.pixel.accum.clear = clear,
                 Saved::PolygonStipple(p) => self.raster.polygon_stipple_pattern = *p,
+                Saved::Eval(g) => self.eval.restore_group(&g),
             }
         }
     }

@@ -32,6 +32,7 @@ use crate::attribs::{ImmediatePrimitive, Pointer, PrimitiveMode};
 use crate::color_ops::LogicOp;
 use crate::context::Context;
 use crate::error::GlError;
+use crate::feedback::{FedPrimitive, FedSlots, RenderMode};
 use crate::fetch::{VertexInputs, VertexRange};
 use crate::fixed_state::raster::{
     BlendEquation, BlendFactor, CompareFunc, Face, FrontFace, PolygonMode, ShadeModel, StencilFace,
@@ -311,10 +312,22 @@ impl Context {
             return Ok(());
         };
         let mut scratch = std::mem::take(&mut self.output.scratch);
-        let r = self.rasterize(mode, source, &compiled, &mut scratch, &mut target.fb);
+        let mut fed = (self.render.mode != RenderMode::Render).then(Vec::new);
+        let r = self.rasterize(
+            mode,
+            source,
+            &compiled,
+            &mut scratch,
+            &mut target.fb,
+            fed.as_mut(),
+        );
         self.put_draw_target(target);
         self.output.scratch = scratch;
         let stats = r?;
+        if let Some(fed) = fed {
+            fed.iter().for_each(|p| self.render.take(p));
+            return Ok(());
+        }
         self.queries.count(stats.fragments);
         if let Some(exe) = self.current_executable_mut() {
             if exe.compiled.as_ref().is_some_and(|k| k.quick) {
@@ -397,6 +410,7 @@ impl Context {
         compiled: &CompiledProgram,
         scratch: &mut Scratch,
         fb: &mut Framebuffer,
+        fed: Option<&mut Vec<FedPrimitive>>,
     ) -> Result<DrawStats, Failure> {
         let exe = self
             .current_executable()
@@ -551,6 +565,13 @@ impl Context {
             state: &state,
             loop_budget: self.output.loop_budget,
         };
+        if let Some(fed) = fed {
+            // Selection and feedback: the primitives setup would get, not rasterized.
+            let slots = FedSlots::of(program, state.two_side);
+            tessera_raster::feedback::feedback(&draw, &mut |p| fed.push(slots.primitive(p)))
+                .map_err(|e| Failure::Other(e.to_string()))?;
+            return Ok(DrawStats::default());
+        }
         let result = match &self.output.renderer {
             Some(r) => r.draw(fb, &draw),
             None => tessera_raster::draw(fb, &draw, None),

@@ -759,6 +759,59 @@ pub const TEXTURE_COMPRESSED: GLenum = 0x86A1;
 pub const NUM_COMPRESSED_TEXTURE_FORMATS: GLenum = 0x86A2;
 pub const COMPRESSED_TEXTURE_FORMATS: GLenum = 0x86A3;
 
+// Render modes, selection and feedback.
+pub const RENDER: GLenum = 0x1C00;
+pub const FEEDBACK: GLenum = 0x1C01;
+pub const SELECT: GLenum = 0x1C02;
+pub const TWO_D: GLenum = 0x0600;
+pub const THREE_D: GLenum = 0x0601;
+pub const THREE_D_COLOR: GLenum = 0x0602;
+pub const THREE_D_COLOR_TEXTURE: GLenum = 0x0603;
+pub const FOUR_D_COLOR_TEXTURE: GLenum = 0x0604;
+pub const PASS_THROUGH_TOKEN: GLenum = 0x0700;
+pub const POINT_TOKEN: GLenum = 0x0701;
+pub const LINE_TOKEN: GLenum = 0x0702;
+pub const POLYGON_TOKEN: GLenum = 0x0703;
+pub const BITMAP_TOKEN: GLenum = 0x0704;
+pub const DRAW_PIXEL_TOKEN: GLenum = 0x0705;
+pub const COPY_PIXEL_TOKEN: GLenum = 0x0706;
+pub const LINE_RESET_TOKEN: GLenum = 0x0707;
+pub const FEEDBACK_BUFFER_SIZE: GLenum = 0x0DF1;
+pub const FEEDBACK_BUFFER_TYPE: GLenum = 0x0DF2;
+pub const SELECTION_BUFFER_SIZE: GLenum = 0x0DF4;
+pub const RENDER_MODE: GLenum = 0x0C40;
+pub const NAME_STACK_DEPTH: GLenum = 0x0D70;
+pub const MAX_NAME_STACK_DEPTH: GLenum = 0x0D37;
+
+// Evaluators.
+pub const MAX_EVAL_ORDER: GLenum = 0x0D30;
+pub const AUTO_NORMAL: GLenum = 0x0D80;
+pub const MAP1_COLOR_4: GLenum = 0x0D90;
+pub const MAP1_INDEX: GLenum = 0x0D91;
+pub const MAP1_NORMAL: GLenum = 0x0D92;
+pub const MAP1_TEXTURE_COORD_1: GLenum = 0x0D93;
+pub const MAP1_TEXTURE_COORD_2: GLenum = 0x0D94;
+pub const MAP1_TEXTURE_COORD_3: GLenum = 0x0D95;
+pub const MAP1_TEXTURE_COORD_4: GLenum = 0x0D96;
+pub const MAP1_VERTEX_3: GLenum = 0x0D97;
+pub const MAP1_VERTEX_4: GLenum = 0x0D98;
+pub const MAP2_COLOR_4: GLenum = 0x0DB0;
+pub const MAP2_INDEX: GLenum = 0x0DB1;
+pub const MAP2_NORMAL: GLenum = 0x0DB2;
+pub const MAP2_TEXTURE_COORD_1: GLenum = 0x0DB3;
+pub const MAP2_TEXTURE_COORD_2: GLenum = 0x0DB4;
+pub const MAP2_TEXTURE_COORD_3: GLenum = 0x0DB5;
+pub const MAP2_TEXTURE_COORD_4: GLenum = 0x0DB6;
+pub const MAP2_VERTEX_3: GLenum = 0x0DB7;
+pub const MAP2_VERTEX_4: GLenum = 0x0DB8;
+pub const MAP1_GRID_DOMAIN: GLenum = 0x0DD0;
+pub const MAP1_GRID_SEGMENTS: GLenum = 0x0DD1;
+pub const MAP2_GRID_DOMAIN: GLenum = 0x0DD2;
+pub const MAP2_GRID_SEGMENTS: GLenum = 0x0DD3;
+pub const COEFF: GLenum = 0x0A00;
+pub const ORDER: GLenum = 0x0A01;
+pub const DOMAIN: GLenum = 0x0A02;
+
 /// `GL_RED_BITS` ... `GL_STENCIL_BITS`: the framebuffer's bit depths.
 /// `GL_GREEN_BITS`.
 /// `GL_BLUE_BITS`.

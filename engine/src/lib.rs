@@ -9,9 +9,9 @@
 //! values derived from all that (`gl_NormalMatrix`, `gl_LightSource[i].halfVector`, ...), and
 //! fixed-function processing as generated GLSL.
 //!
-//! **Non-goals.** Evaluators, selection and feedback, colour-index mode, the imaging
-//! subset, compressed texture formats, GL 3.x, and any window system: rendering targets the
-//! offscreen framebuffer the context owns, or its framebuffer objects.
+//! **Non-goals.** Colour-index mode, the imaging subset, compressed texture formats, GL 3.x,
+//! and any window system: rendering targets the offscreen framebuffer the context owns, or
+//! its framebuffer objects.
 //!
 //! **GL subset covered** (every call validates its arguments as the specification says and
 //! records `GL_INVALID_ENUM`/`_VALUE`/`_OPERATION`, `GL_STACK_OVERFLOW`/`_UNDERFLOW` or
@@ -51,7 +51,8 @@
 //! - pixels: the raster position (`glRasterPos`, `glWindowPos`), `glDrawPixels`, `glBitmap`,
 //!   `glCopyPixels`, `glReadPixels` with every format and type, pixel transfer and maps,
 //!   `glPixelZoom`, `glRect`, `glCopyTexImage`/`glCopyTexSubImage`, `glGetTexImage`, and the
-//!   accumulation buffer ([`pixel`]).
+//!   accumulation buffer ([`pixel`]);
+//! - render modes: selection and feedback ([`feedback`]); evaluators ([`eval`]).
 //!
 //! **Rendering.** [`Context::with_framebuffer`] makes a context current on an offscreen
 //! surface (RGBA8, optional 24-bit depth and 8-bit stencil; viewport and scissor box the
@@ -110,7 +111,9 @@ pub mod context;
 mod derived;
 pub mod draw;
 pub mod error;
+pub mod eval;
 pub mod fbo;
+pub mod feedback;
 pub mod fetch;
 pub mod fixed;
 pub mod fixed_state;

@@ -83,6 +83,12 @@ impl Context {
                 P::Color(c) => Normalized(c),
             });
         }
+        if let Some(v) = self.render_mode_query(pname) {
+            return Ok(Ints(vec![v]));
+        }
+        if let Some(v) = self.eval_query(pname) {
+            return Ok(Floats(v));
+        }
         if let Some(v) = self.framebuffer_integer(pname) {
             return Ok(Ints(v));
         }

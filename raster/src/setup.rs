@@ -284,6 +284,11 @@ impl Scratch {
             stipple: 0,
         }
     }
+
+    /// The clip polygon `gather` loads and its clipping scratch, for feedback.
+    pub(crate) fn polygons(&mut self) -> (&mut Polygon, &mut Polygon) {
+        (&mut self.poly, &mut self.tmp)
+    }
 }
 
 #[inline]
@@ -418,7 +423,7 @@ impl Setup {
     /// Sets the edge flags of the gathered triangle `i`: its polygon's boundary edges that
     /// the elements' flags do not turn off.
     #[inline(never)]
-    fn mark_edges(
+    pub(crate) fn mark_edges(
         &self,
         a: &prim::Assembled,
         i: usize,
@@ -470,7 +475,7 @@ impl Setup {
         self.triangle(win, attr, front, self.two_side && !front, chunk);
     }
 
-    fn culled(&self, front: bool) -> bool {
+    pub(crate) fn culled(&self, front: bool) -> bool {
         match self.cull {
             Some(CullFace::FrontAndBack) => true,
             Some(CullFace::Front) => front,
@@ -480,7 +485,7 @@ impl Setup {
     }
 
     /// Loads the primitive's vertices into `sc.poly`; false if a position is not finite.
-    fn gather(
+    pub(crate) fn gather(
         &self,
         shaded: &Shaded,
         elements: &Elements,

@@ -67,7 +67,7 @@ impl Context {
         }
         let (f, t) = codec::parse(format, ty)?;
         self.check_buffer_for(f)?;
-        if !self.pixel.raster.valid {
+        if !self.pixel.raster.valid || self.pixel_primitive(gl::DRAW_PIXEL_TOKEN) {
             return Ok(());
         }
         let (w, h) = (width as usize, height as usize);
@@ -229,7 +229,7 @@ impl Context {
             return Ok(());
         }
         let (w, h) = (width as usize, height as usize);
-        if w > 0 && h > 0 {
+        if !self.pixel_primitive(gl::BITMAP_TOKEN) && w > 0 && h > 0 {
             let ps = &self.pixel_store;
             let store = Store {
                 layout: &ps.unpack,
@@ -295,7 +295,10 @@ impl Context {
             _ => return Err(GlError::InvalidEnum),
         };
         self.check_buffer_for(f)?;
-        if !self.pixel.raster.valid || !self.has_draw_target() {
+        if !self.pixel.raster.valid || self.pixel_primitive(gl::COPY_PIXEL_TOKEN) {
+            return Ok(());
+        }
+        if !self.has_draw_target() {
             return Ok(());
         }
         // Only the part of the source inside the read framebuffer (`crate::fbo`) is copied
