@@ -109,6 +109,9 @@ pub struct OsContext {
     group: ShareGroup,
     /// The `gl*Pointer` calls, for the draws and `glGetPointerv`.
     pub(crate) arrays: crate::gl::ClientArrays,
+    /// The caller's `glSelectBuffer`/`glFeedbackBuffer` memory (null before the call).
+    pub(crate) select_buffer: *mut GLuint,
+    pub(crate) feedback_buffer: *mut GLfloat,
     /// Per `glPushClientAttrib`, the arrays it saved (`None` without the vertex-array bit).
     pub(crate) client_stack: Vec<Option<crate::gl::ClientArrays>>,
 }
@@ -212,6 +215,8 @@ fn create(a: Attribs, share: *mut OsContext) -> *mut OsContext {
         depth_values: Vec::new(),
         arrays: Default::default(),
         client_stack: Vec::new(),
+        select_buffer: ptr::null_mut(),
+        feedback_buffer: ptr::null_mut(),
     }))
 }
 

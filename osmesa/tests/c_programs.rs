@@ -700,7 +700,16 @@ fn legacy_gl_of_batch_renderers() {
     let Some((mesa, ours)) = both("legacy", &[]) else {
         return;
     };
-    let mut failures = compare_values(&mesa, &ours, &[]);
+    let mut failures = compare_values(
+        &mesa,
+        &ours,
+        &[Rule::Ours(
+            "feedback_tokens",
+            "1795 3 10 10 30 10 10 30 1792 7 1799 40 40 50 45 ",
+            "a GL_LINES segment resets the stipple counter, so GL 2.1 section 5.3 gives it \
+             GL_LINE_RESET_TOKEN (0x707); Mesa writes GL_LINE_TOKEN (0x702)",
+        )],
+    );
     failures.extend(compare_images(
         &mesa,
         &ours,

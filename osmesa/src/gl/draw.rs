@@ -426,6 +426,9 @@ entries! {
                 let unit = o.gl.get_integerv(e::CLIENT_ACTIVE_TEXTURE).first().map_or(0, |&u| (u as GLenum).wrapping_sub(e::TEXTURE0) as usize);
                 Slot::TexCoord(unit)
             }
+            // GL_FEEDBACK_BUFFER_POINTER, GL_SELECTION_BUFFER_POINTER.
+            0x0DF0 => return out(params, &[o.feedback_buffer.cast()]),
+            0x0DF3 => return out(params, &[o.select_buffer.cast()]),
             _ => return o.gl.record_error(GlError::InvalidEnum),
         };
         out(params, &[o.arrays.pointer(slot).cast_mut()])

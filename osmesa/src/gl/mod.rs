@@ -28,6 +28,7 @@ macro_rules! entries {
 
 mod core;
 mod draw;
+mod eval;
 mod fbo;
 mod lists;
 mod objects;
@@ -39,6 +40,7 @@ mod vertex;
 
 pub use core::*;
 pub use draw::*;
+pub use eval::*;
 pub use fbo::*;
 pub use lists::*;
 pub use objects::*;

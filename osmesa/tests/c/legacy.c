@@ -85,7 +85,7 @@ static void feedback(void)
         snprintf(v, sizeof v, "%g ", fb[i]);
         strncat(line, v, sizeof line - strlen(line) - 1);
     }
-    value("feedback", "%s", line);
+    value("feedback_tokens", "%s", line);
     check_error("feedback");
 }
 
