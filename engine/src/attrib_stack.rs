@@ -44,7 +44,8 @@
 //!   coordinate-generation enables, environment, coordinate generation and LOD bias, and the
 //!   sampler state of every bound object (the images are not state of the group).
 //! - `GL_SCISSOR_BIT`: test enable and box.
-//! - `GL_MULTISAMPLE_BIT`: `GL_MULTISAMPLE`, `GL_SAMPLE_ALPHA_TO_COVERAGE`.
+//! - `GL_MULTISAMPLE_BIT`: `GL_MULTISAMPLE`, `GL_SAMPLE_ALPHA_TO_COVERAGE`,
+//!   `GL_SAMPLE_ALPHA_TO_ONE`, `GL_SAMPLE_COVERAGE`, the sample coverage value and invert.
 //! - client `GL_CLIENT_PIXEL_STORE_BIT`: pack and unpack pixel storage.
 //! - client `GL_CLIENT_VERTEX_ARRAY_BIT`: every array's enable, size, type, normalisation,
 //!   stride and pointer (with its buffer), the index and edge-flag arrays, the client-active
@@ -97,6 +98,8 @@ pub const ENABLE_CAPS: &[GLenum] = &[
     gl::LINE_SMOOTH,
     gl::LINE_STIPPLE,
     gl::MULTISAMPLE,
+    gl::SAMPLE_ALPHA_TO_ONE,
+    gl::SAMPLE_COVERAGE,
     gl::NORMALIZE,
     gl::POINT_SMOOTH,
     gl::POINT_SPRITE,
@@ -659,6 +662,10 @@ impl ScissorGroup {
 struct MultisampleGroup {
     multisample: bool,
     alpha_to_coverage: bool,
+    alpha_to_one: bool,
+    sample_coverage: bool,
+    coverage_value: f32,
+    coverage_invert: bool,
 }
 
 impl MultisampleGroup {
@@ -666,12 +673,20 @@ impl MultisampleGroup {
         Self {
             multisample: c.raster.multisample,
             alpha_to_coverage: c.raster.alpha_to_coverage,
+            alpha_to_one: c.raster.alpha_to_one,
+            sample_coverage: c.raster.sample_coverage,
+            coverage_value: c.raster.sample_coverage_value,
+            coverage_invert: c.raster.sample_coverage_invert,
         }
     }
 
     fn restore(self, c: &mut Context) {
         c.raster.multisample = self.multisample;
         c.raster.alpha_to_coverage = self.alpha_to_coverage;
+        c.raster.alpha_to_one = self.alpha_to_one;
+        c.raster.sample_coverage = self.sample_coverage;
+        c.raster.sample_coverage_value = self.coverage_value;
+        c.raster.sample_coverage_invert = self.coverage_invert;
     }
 }
 

@@ -138,6 +138,14 @@ pub const LIGHT0: GLenum = 0x4000;
 pub const RESCALE_NORMAL: GLenum = 0x803A;
 pub const TEXTURE_3D: GLenum = 0x806F;
 pub const MULTISAMPLE: GLenum = 0x809D;
+/// `GL_SAMPLE_ALPHA_TO_ONE`.
+pub const SAMPLE_ALPHA_TO_ONE: GLenum = 0x809F;
+/// `GL_SAMPLE_COVERAGE`.
+pub const SAMPLE_COVERAGE: GLenum = 0x80A0;
+/// `GL_SAMPLE_COVERAGE_VALUE`.
+pub const SAMPLE_COVERAGE_VALUE: GLenum = 0x80AA;
+/// `GL_SAMPLE_COVERAGE_INVERT`.
+pub const SAMPLE_COVERAGE_INVERT: GLenum = 0x80AB;
 pub const SAMPLE_ALPHA_TO_COVERAGE: GLenum = 0x809E;
 pub const COLOR_SUM: GLenum = 0x8458;
 pub const TEXTURE_CUBE_MAP: GLenum = 0x8513;

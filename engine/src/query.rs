@@ -129,6 +129,8 @@ impl Context {
             gl::STENCIL_CLEAR_VALUE => one(r.clear_stencil),
             gl::DEPTH_FUNC => e(r.depth_func.to_gl()),
             gl::DEPTH_WRITEMASK => Bools(vec![r.depth_mask]),
+            gl::SAMPLE_COVERAGE_VALUE => floats(&[r.sample_coverage_value]),
+            gl::SAMPLE_COVERAGE_INVERT => Bools(vec![r.sample_coverage_invert]),
             gl::COLOR_WRITEMASK => Bools(r.color_mask.to_vec()),
             gl::BLEND_SRC | gl::BLEND_SRC_RGB => e(r.blend_src[0].to_gl()),
             gl::BLEND_DST | gl::BLEND_DST_RGB => e(r.blend_dst[0].to_gl()),

@@ -2247,3 +2247,26 @@ fn texture_priorities_and_residency() {
     );
     no_error(&mut c);
 }
+
+/// `glSampleCoverage` and the multisample enables are state (no framebuffer here is
+/// multisampled, so GL applies none of them): their values as set and clamped, and
+/// `GL_MULTISAMPLE_BIT` saves and restores them.
+#[test]
+fn sample_coverage_state_is_kept_and_pushed_with_the_multisample_bit() {
+    let mut c = Context::with_framebuffer(4, 4, true);
+    assert_eq!(c.get_floatv(gl::SAMPLE_COVERAGE_VALUE), vec![1.0]);
+    assert_eq!(c.get_booleanv(gl::SAMPLE_COVERAGE_INVERT), vec![false]);
+    c.sample_coverage(1.5, true);
+    assert_eq!(c.get_floatv(gl::SAMPLE_COVERAGE_VALUE), vec![1.0]);
+    c.push_attrib(gl::MULTISAMPLE_BIT);
+    c.sample_coverage(0.25, false);
+    c.enable(gl::SAMPLE_COVERAGE);
+    c.enable(gl::SAMPLE_ALPHA_TO_ONE);
+    assert_eq!(c.get_floatv(gl::SAMPLE_COVERAGE_VALUE), vec![0.25]);
+    assert!(c.is_enabled(gl::SAMPLE_COVERAGE) && c.is_enabled(gl::SAMPLE_ALPHA_TO_ONE));
+    c.pop_attrib();
+    assert_eq!(c.get_floatv(gl::SAMPLE_COVERAGE_VALUE), vec![1.0]);
+    assert_eq!(c.get_booleanv(gl::SAMPLE_COVERAGE_INVERT), vec![true]);
+    assert!(!c.is_enabled(gl::SAMPLE_COVERAGE) && !c.is_enabled(gl::SAMPLE_ALPHA_TO_ONE));
+    assert_eq!(c.get_error(), None);
+}

@@ -319,6 +319,16 @@ pub struct RasterState {
     pub multisample: bool,
     /// `GL_SAMPLE_ALPHA_TO_COVERAGE`.
     pub alpha_to_coverage: bool,
+    /// `GL_SAMPLE_ALPHA_TO_ONE`.
+    pub alpha_to_one: bool,
+    /// `GL_SAMPLE_COVERAGE`.
+    pub sample_coverage: bool,
+    /// `glSampleCoverage`: the value (clamped to [0, 1]) and whether it is inverted. Like
+    /// the three enables above, they apply only to a multisample framebuffer, which no
+    /// framebuffer here is (`GL_SAMPLE_BUFFERS` is 0), so they are state only.
+    pub sample_coverage_value: f32,
+    /// See `sample_coverage_value`.
+    pub sample_coverage_invert: bool,
     /// `GL_FRAGMENT_SHADER_DERIVATIVE_HINT`.
     pub derivative_hint: HintMode,
 }
@@ -378,6 +388,10 @@ impl Default for RasterState {
             dither: true,
             multisample: true,
             alpha_to_coverage: false,
+            alpha_to_one: false,
+            sample_coverage: false,
+            sample_coverage_value: 1.0,
+            sample_coverage_invert: false,
             derivative_hint: HintMode::DontCare,
         }
     }
@@ -657,6 +671,15 @@ impl Context {
         compiled!(self, move |c| c.color_mask(r, g, b, a));
         if self.check_outside_begin_end() {
             self.raster.color_mask = [r, g, b, a];
+        }
+    }
+
+    /// `glSampleCoverage` (the value is clamped to [0, 1]).
+    pub fn sample_coverage(&mut self, value: GLfloat, invert: GLboolean) {
+        compiled!(self, move |c| c.sample_coverage(value, invert));
+        if self.check_outside_begin_end() {
+            self.raster.sample_coverage_value = value.clamp(0.0, 1.0);
+            self.raster.sample_coverage_invert = invert;
         }
     }
 

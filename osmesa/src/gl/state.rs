@@ -97,6 +97,7 @@ entries! {
     fn glLineWidth(width: GLfloat) = gl |c| c.line_width(width);
     fn glPolygonMode(face: GLenum, mode: GLenum) = gl |c| c.polygon_mode(face, mode);
     fn glPolygonOffset(factor: GLfloat, units: GLfloat) = gl |c| c.polygon_offset(factor, units);
+    fn glSampleCoverage(value: GLclampf, invert: GLboolean) = gl |c| c.sample_coverage(value, invert != 0);
     fn glLineStipple(factor: GLint, pattern: GLushort) = gl |c| c.line_stipple(factor, pattern);
     fn glPolygonStipple(mask: *const GLubyte) = gl |c| {
         let len = c.polygon_stipple_len(false);
