@@ -101,7 +101,7 @@ fn main() {
                 out,
                 "/// `{name}`: not implemented yet; records `GL_INVALID_OPERATION`.\n\
                  #[no_mangle]\npub unsafe extern \"C\" fn {name}({args}){arrow} {{\n    \
-                 crate::current::not_implemented(\"{name}\");\n    {value}\n}}"
+                 crate::not_implemented(\"{name}\");\n    {value}\n}}"
             )
             .unwrap();
         }
@@ -142,6 +142,14 @@ fn main() {
         unimplemented
     )
     .unwrap();
+    if !unimplemented.is_empty() {
+        out.push_str(
+            "/// What an entry point the engine does not implement does: records\n\
+             /// `GL_INVALID_OPERATION` on the current context, if any.\n\
+             fn not_implemented(name: &str) {\n    \
+             crate::current::with(name, |c| c.record_error(tessera_engine::GlError::InvalidOperation));\n}\n",
+        );
+    }
     let path = Path::new(&env::var("OUT_DIR").expect("OUT_DIR")).join("exports.rs");
     fs::write(path, out).expect("write exports.rs");
 }

@@ -65,9 +65,3 @@ pub(crate) fn with_os<R: Default>(name: &str, f: impl FnOnce(&mut OsContext) -> 
 pub(crate) fn with<R: Default>(name: &str, f: impl FnOnce(&mut Context) -> R) -> R {
     with_os(name, |os| f(&mut os.gl))
 }
-
-/// What an entry point the engine does not implement does: records `GL_INVALID_OPERATION`
-/// on the current context, if any.
-pub(crate) fn not_implemented(name: &str) {
-    with(name, |c| c.record_error(GlError::InvalidOperation));
-}
