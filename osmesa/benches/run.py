@@ -11,7 +11,10 @@ against both libraries (ours first on LD_LIBRARY_PATH, as for the tests in osmes
   after a warm-up frame), and the largest pixel difference between the two libraries' last
   frames, so a fast wrong picture shows;
 - first frame: context creation + compile + upload + first draw + glFinish at 512x512, one
-  fresh process per scene (Mesa's on-disk shader cache disabled, so both compile cold).
+  fresh process per scene (Mesa's on-disk shader cache disabled, so both compile cold);
+- the C ABI against the Rust API: the same scenes drawn by `tessera render` (the Rust API,
+  `scenes/tutorial/*.toml`) at the same size and frame count, run alternately with the C
+  runs, so that the cost of the binding shows as a ratio.
 
 Both libraries use every core: llvmpipe's LP_NUM_THREADS defaults to the core count, as does
 our rayon pool. Numbers on a shared machine are noisy; the runner says how many cores it saw.
@@ -149,6 +152,28 @@ def main():
         if a.exists() and b.exists():
             results["scenes"][name]["difference"] = image_difference(a, b)
 
+    tessera = ROOT / "target" / "release" / "tessera"
+    if not tessera.exists():
+        subprocess.run(["cargo", "build", "--release", "--bin", "tessera"], cwd=ROOT, check=True)
+    results["rust_api"] = {}
+    for name in scenes:
+        c_abi, rust = [], []
+        for _ in range(rounds):
+            rows, _ = run(bins["scenes"], [SHADERS, 1920, 1080, frames, name], "ours", ours_dir, ours)
+            c_abi += [float(r[2]) for r in rows if r[0] == "frame_ms"]
+            p = subprocess.run(
+                [str(tessera), "render", str(ROOT / "scenes" / "tutorial" / (name + ".toml")),
+                 "--size", "1920x1080", "--frames", str(frames),
+                 "-o", str(work / "runs" / (name + "-rust.png"))],
+                capture_output=True, text=True, check=True)
+            for line in (p.stdout + p.stderr).splitlines():
+                if "frames: median" in line:
+                    rust.append(float(line.split("median")[1].split()[0]))
+        if c_abi and rust:
+            c_abi.sort()
+            rust.sort()
+            results["rust_api"][name] = {"c_abi": c_abi[len(c_abi) // 2], "rust": rust[len(rust) // 2]}
+
     for name in scenes:
         for lib, path in libs.items():
             rows, _ = run(bins["first_frame"], [SHADERS, name, 512, 512], lib, ours_dir, path)
@@ -176,6 +201,19 @@ def main():
     for name in scenes:
         f = results["first_frame"].get(name, {})
         print("| %s | %.1f | %.1f |" % (name, f.get("mesa", float("nan")), f.get("ours", float("nan"))))
+    print("\n| scene at 1920x1080, ms per frame (median of %d rounds) | C ABI | Rust API | ratio |"
+          "\n|---|---|---|---|" % rounds)
+    ratios = []
+    for name in scenes:
+        r = results["rust_api"].get(name)
+        if r:
+            ratios.append(r["c_abi"] / r["rust"])
+            print("| %s | %.1f | %.1f | %.3f |" % (name, r["c_abi"], r["rust"], ratios[-1]))
+    if ratios:
+        g = 1.0
+        for x in ratios:
+            g *= x
+        print("| geomean | | | %.3f |" % g ** (1 / len(ratios)))
     if opts.json:
         opts.json.write_text(json.dumps(results, indent=1))
 
