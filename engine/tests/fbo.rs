@@ -1518,7 +1518,7 @@ fn packed_depth_stencil_texture_as_a_shadow_map() {
     assert_eq!(depth_at(&mut ctx, 1, 1), d24(0.75));
     assert_eq!(depth_at(&mut ctx, 12, 1), d24(0.25));
     no_error(&mut ctx);
-    // Data in the packed type has no slice form here.
+    // Data in the packed type is accepted (tests/pixel_uploads.rs checks its values).
     ctx.tex_image_2d(
         gl::TEXTURE_2D,
         0,
@@ -1530,7 +1530,7 @@ fn packed_depth_stencil_texture_as_a_shadow_map() {
         gl::UNSIGNED_INT_24_8,
         Pixels::U8(&[0; 4]),
     );
-    assert_eq!(ctx.get_error(), Some(GlError::InvalidEnum));
+    assert_eq!(ctx.get_error(), None);
 }
 
 #[test]

@@ -194,8 +194,8 @@ fn specification_errors() {
             gl::FLOAT,
             u8s
         ),
-        Some(GlError::InvalidOperation),
-        "bytes given as GL_FLOAT"
+        None,
+        "the raw bytes of GL_FLOAT data (64 bytes: 2x2 RGBA floats)"
     );
     assert_eq!(
         up(

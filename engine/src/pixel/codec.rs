@@ -40,6 +40,9 @@ pub enum Format {
     Stencil,
     /// `GL_DEPTH_COMPONENT`.
     Depth,
+    /// `GL_DEPTH_STENCIL` (`EXT_packed_depth_stencil`): a depth value and a stencil index
+    /// per pixel, in one `GL_UNSIGNED_INT_24_8` element.
+    DepthStencil,
 }
 
 impl Format {
@@ -60,6 +63,7 @@ impl Format {
             gl::COLOR_INDEX => Format::ColorIndex,
             gl::STENCIL_INDEX => Format::Stencil,
             gl::DEPTH_COMPONENT => Format::Depth,
+            gl::DEPTH_STENCIL => Format::DepthStencil,
             _ => return Err(GlError::InvalidEnum),
         })
     }
@@ -98,6 +102,8 @@ pub enum Type {
         /// `_REV`: the first component is in the low bits.
         rev: bool,
     },
+    /// `GL_UNSIGNED_INT_24_8`: depth in the high 24 bits, the stencil index in the low 8.
+    DepthStencil24_8,
 }
 
 impl Type {
@@ -130,6 +136,7 @@ impl Type {
             gl::UNSIGNED_INT_8_8_8_8_REV => p(4, &[8, 8, 8, 8], true),
             gl::UNSIGNED_INT_10_10_10_2 => p(4, &[10, 10, 10, 2], false),
             gl::UNSIGNED_INT_2_10_10_10_REV => p(4, &[10, 10, 10, 2], true),
+            gl::UNSIGNED_INT_24_8 => Type::DepthStencil24_8,
             _ => return Err(GlError::InvalidEnum),
         })
     }
@@ -137,17 +144,23 @@ impl Type {
 
 /// Parses and cross-checks a format and type as `glDrawPixels`/`glReadPixels` do: unknown
 /// values and `GL_BITMAP` with a non-index format are `GL_INVALID_ENUM`; a packed type with
-/// a format of another component count (3 for `3_3_2` and `5_6_5`, 4 for the others, which
-/// also exclude `GL_RGB`/`GL_BGR` by that count) is `GL_INVALID_OPERATION`, as are packed types
-/// with index and depth formats.
+/// a format table 3.8 does not pair it with (`GL_RGB` for `3_3_2` and `5_6_5`, a
+/// 4-component format for the others) is `GL_INVALID_OPERATION`, as are packed types
+/// with index and depth formats. `GL_DEPTH_STENCIL` takes only `GL_UNSIGNED_INT_24_8`
+/// (`GL_INVALID_ENUM` otherwise, `EXT_packed_depth_stencil`), and that type only that format
+/// (`GL_INVALID_OPERATION`, the packed types' rule, as Mesa reports it).
 pub fn parse(format: GLenum, ty: GLenum) -> Result<(Format, Type), GlError> {
     let f = Format::parse(format)?;
     let t = Type::parse(ty)?;
     match (f, t) {
+        (Format::DepthStencil, Type::DepthStencil24_8) => {}
+        (Format::DepthStencil, _) => return Err(GlError::InvalidEnum),
+        (_, Type::DepthStencil24_8) => return Err(GlError::InvalidOperation),
         (Format::ColorIndex | Format::Stencil, Type::Bitmap) => {}
         (_, Type::Bitmap) => return Err(GlError::InvalidEnum),
         (Format::Color(roles), Type::Packed { widths, .. }) => {
-            let rgb_like = roles.len() == 3 && !roles.contains(&Role::L);
+            // Table 3.8: the 3-component packed types go with `GL_RGB` only.
+            let rgb_like = roles == [Role::R, Role::G, Role::B];
             let rgba_like = roles.len() == 4;
             if !(widths.len() == 3 && rgb_like || widths.len() == 4 && rgba_like) {
                 return Err(GlError::InvalidOperation);
@@ -222,6 +235,7 @@ impl Addressing {
         let (elem, per_pixel) = match ty {
             Type::Scalar { size, .. } => (size, format.components()),
             Type::Packed { size, .. } => (size, 1),
+            Type::DepthStencil24_8 => (4, 1),
             Type::Bitmap => (1, 1),
         };
         let pixel = elem * per_pixel;
@@ -297,6 +311,90 @@ pub fn image_bytes_rows(
         .ok_or(GlError::OutOfMemory)
 }
 
+/// Where a `w x h x d` image lies in client memory: the images of section 3.8.1 (each of
+/// `IMAGE_HEIGHT` rows, or `h`, after `SKIP_IMAGES` of them), each laid out as a 2D image.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Volume {
+    /// Byte offset of pixel (0, 0, 0).
+    pub first: usize,
+    /// Bytes per row.
+    pub row: usize,
+    /// Bytes per image.
+    pub image: usize,
+    /// Bytes the image spans from the start of memory (0 for an empty image).
+    pub end: usize,
+}
+
+/// The [`Volume`] of a `w x h x d` image of `format`/`ty` under `store`; `None` when the
+/// layout overflows.
+pub fn volume(
+    store: &Store,
+    (w, h, d): (usize, usize, usize),
+    format: Format,
+    ty: Type,
+) -> Option<Volume> {
+    let a = Addressing::new(store, w, h, format, ty)?;
+    let l = store.layout;
+    let rows = if l.image_height > 0 {
+        l.image_height as usize
+    } else {
+        h
+    };
+    let image = a.row.checked_mul(rows)?;
+    let skipped = (l.skip_images.max(0) as usize).checked_mul(image)?;
+    let end = if a.end == 0 || d == 0 {
+        0
+    } else {
+        skipped
+            .checked_add((d - 1).checked_mul(image)?)?
+            .checked_add(a.end)?
+    };
+    Some(Volume {
+        first: skipped.checked_add(a.first)?,
+        row: a.row,
+        image,
+        end,
+    })
+}
+
+/// [`unpack`] of a `w x h x d` image (texture uploads): the groups of image 0, then image 1,
+/// and so on. A slice shorter than the span is `GL_INVALID_VALUE`.
+pub fn unpack_volume(
+    store: &Store,
+    (w, h, d): (usize, usize, usize),
+    format: Format,
+    ty: Type,
+    bytes: &[u8],
+) -> Result<Groups, GlError> {
+    if d == 0 {
+        return unpack(store, (0, 0), format, ty, bytes);
+    }
+    let v = volume(store, (w, h, d), format, ty).ok_or(GlError::OutOfMemory)?;
+    if v.end > bytes.len() {
+        return Err(GlError::InvalidValue);
+    }
+    let skipped = v.first - Addressing::new(store, w, h, format, ty).map_or(0, |a| a.first);
+    let mut out = unpack(
+        store,
+        (w, h),
+        format,
+        ty,
+        bytes.get(skipped..).unwrap_or(&[]),
+    )?;
+    for z in 1..d {
+        let at = skipped + z * v.image;
+        let next = unpack(store, (w, h), format, ty, bytes.get(at..).unwrap_or(&[]))?;
+        match (&mut out, next) {
+            (Groups::Color(a), Groups::Color(b)) => a.extend(b),
+            (Groups::Index(a), Groups::Index(b)) => a.extend(b),
+            (Groups::Depth(a), Groups::Depth(b)) => a.extend(b),
+            (Groups::DepthStencil(a), Groups::DepthStencil(b)) => a.extend(b),
+            _ => return Err(GlError::InvalidOperation),
+        }
+    }
+    Ok(out)
+}
+
 /// The offset of pixel (0, 0) and the row stride in bytes of a `GL_RGBA`/`GL_UNSIGNED_BYTE`
 /// image `w` pixels wide.
 pub fn rgba8_rows(store: &Store, w: usize) -> Result<(usize, usize), GlError> {
@@ -315,7 +413,12 @@ pub enum Groups {
     Index(Vec<i64>),
     /// Depth values, unclamped.
     Depth(Vec<f64>),
+    /// Depth values and stencil indices (`GL_DEPTH_STENCIL`).
+    DepthStencil(Vec<(f64, i64)>),
 }
+
+/// The largest 24-bit depth value, the divisor of `GL_UNSIGNED_INT_24_8`'s depth field.
+const D24_MAX: f64 = 16_777_215.0;
 
 fn read_elem(bytes: &[u8], at: usize, size: usize, swap: bool) -> u32 {
     let mut b = [0u8; 4];
@@ -516,6 +619,16 @@ pub fn unpack(
             }
             Ok(Groups::Index(out))
         }
+        (Format::DepthStencil, Type::DepthStencil24_8) => {
+            let mut out = Vec::with_capacity(n);
+            for j in 0..h {
+                for i in 0..w {
+                    let raw = read_elem(bytes, a.at(i, j), 4, swap);
+                    out.push((f64::from(raw >> 8) / D24_MAX, i64::from(raw & 0xff)));
+                }
+            }
+            Ok(Groups::DepthStencil(out))
+        }
         // `parse` rejects the other combinations.
         _ => Err(GlError::InvalidOperation),
     }
@@ -594,7 +707,9 @@ pub fn pack(
                                 write_elem(bytes, at + k * size, size, swap, raw);
                             }
                         }
-                        Type::Bitmap => return Err(GlError::InvalidEnum),
+                        Type::Bitmap | Type::DepthStencil24_8 => {
+                            return Err(GlError::InvalidOperation)
+                        }
                     }
                 }
             }
@@ -639,6 +754,16 @@ pub fn pack(
                         (x & mask) as u32
                     };
                     write_elem(bytes, a.at(i, j), size, swap, raw);
+                }
+            }
+        }
+        (Format::DepthStencil, Type::DepthStencil24_8, Groups::DepthStencil(v)) => {
+            for j in 0..h {
+                for i in 0..w {
+                    let (d, s) = v[j * w + i];
+                    let depth = (d.clamp(0.0, 1.0) * D24_MAX).round() as u32;
+                    let raw = depth << 8 | (s & 0xff) as u32;
+                    write_elem(bytes, a.at(i, j), 4, swap, raw);
                 }
             }
         }

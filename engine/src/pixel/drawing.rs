@@ -19,6 +19,8 @@ pub(crate) enum Transferred {
     Depth(Vec<f32>),
     /// Stencil values, masked to the 8-bit buffer.
     Stencil(Vec<u8>),
+    /// Depths and stencil values (`GL_DEPTH_STENCIL`).
+    DepthStencil(Vec<f32>, Vec<u8>),
 }
 
 impl Context {
@@ -27,14 +29,17 @@ impl Context {
     /// fragments: colour formats and `GL_COLOR_INDEX` (through the `I_TO_*` maps) with the
     /// raster position's depth, `GL_DEPTH_COMPONENT` with the raster colour, both through
     /// every per-fragment operation; `GL_STENCIL_INDEX` written to the stencil buffer under
-    /// the scissor test and stencil write mask only. Nothing is drawn while the raster
-    /// position is invalid.
+    /// the scissor test and stencil write mask only; `GL_DEPTH_STENCIL` (of
+    /// `GL_UNSIGNED_INT_24_8`) as the depth image drawn as `GL_DEPTH_COMPONENT`, then the
+    /// stencil image as `GL_STENCIL_INDEX` (`EXT_packed_depth_stencil`: each part written
+    /// as its own format writes it). Nothing is drawn while the raster position is invalid.
     ///
     /// Errors: negative sizes `GL_INVALID_VALUE`; an unknown format or type, or `GL_BITMAP`
-    /// with a non-index format, `GL_INVALID_ENUM`; a packed type whose component count does
-    /// not match the format, a depth or stencil format without that buffer (or without a
-    /// surface), or a call inside `glBegin`/`glEnd` `GL_INVALID_OPERATION`; a slice shorter
-    /// than the image's span `GL_INVALID_VALUE`.
+    /// with a non-index format, or `GL_DEPTH_STENCIL` with another type than
+    /// `GL_UNSIGNED_INT_24_8`, `GL_INVALID_ENUM`; a packed type whose component count does
+    /// not match the format, a depth or stencil format without that buffer (both for
+    /// `GL_DEPTH_STENCIL`; or without a surface), or a call inside `glBegin`/`glEnd`
+    /// `GL_INVALID_OPERATION`; a slice shorter than the image's span `GL_INVALID_VALUE`.
     pub fn draw_pixels(
         &mut self,
         width: GLsizei,
@@ -93,13 +98,15 @@ impl Context {
         [(w[0] + 0.5).floor(), (w[1] + 0.5).floor()]
     }
 
-    /// `GL_INVALID_OPERATION` for a depth or stencil format without that buffer.
+    /// `GL_INVALID_OPERATION` for a depth or stencil format without that buffer (without
+    /// either for `GL_DEPTH_STENCIL`).
     fn check_buffer_for(&self, f: Format) -> Result<(), GlError> {
         // The draw framebuffer's depth and stencil bits (`crate::fbo`).
         let bits = self.draw_framebuffer_bits();
         let missing = match f {
             Format::Depth => bits[4] == 0,
             Format::Stencil => bits[5] == 0,
+            Format::DepthStencil => bits[4] == 0 || bits[5] == 0,
             _ => false,
         };
         if missing {
@@ -127,6 +134,12 @@ impl Context {
             (_, Groups::Depth(v)) => {
                 Transferred::Depth(v.into_iter().map(|d| t.depth(d) as f32).collect())
             }
+            (_, Groups::DepthStencil(v)) => Transferred::DepthStencil(
+                v.iter().map(|&(d, _)| t.depth(d) as f32).collect(),
+                v.iter()
+                    .map(|&(_, s)| (t.stencil(maps, s) & 0xff) as u8)
+                    .collect(),
+            ),
             (_, Groups::Color(v)) => Transferred::Color(
                 v.into_iter()
                     .map(|c| t.color(maps, c).map(|x| x as f32))
@@ -161,24 +174,35 @@ impl Context {
                 rect.depth = PerPixel::Image(d);
                 self.draw_pixel_rect(&rect, Ops::All)
             }
-            Transferred::Stencil(s) => {
-                // One pass per distinct value: the rasterizer writes stencil values only
-                // through the stencil operations, whose reference is one per draw.
-                let mut seen = [false; 256];
-                for &v in s.iter() {
-                    seen[v as usize] = true;
-                }
-                for value in (0..256).filter(|&v| seen[v]) {
-                    let keep: Vec<bool> = s.iter().map(|&v| v as usize == value).collect();
-                    let pass = PixelRect {
-                        keep: Some(&keep),
-                        ..rect
-                    };
-                    self.draw_pixel_rect(&pass, Ops::Stencil(value as u8))?;
-                }
-                Ok(())
+            Transferred::Stencil(s) => self.draw_stencil_rect(&rect, s),
+            Transferred::DepthStencil(d, s) => {
+                let depth = PixelRect {
+                    depth: PerPixel::Image(d),
+                    ..rect
+                };
+                self.draw_pixel_rect(&depth, Ops::All)?;
+                self.draw_stencil_rect(&rect, s)
             }
         }
+    }
+
+    /// Writes the stencil values `s` over `rect`: one pass per distinct value, since the
+    /// rasterizer writes stencil values only through the stencil operations, whose
+    /// reference is one per draw.
+    fn draw_stencil_rect(&mut self, rect: &PixelRect, s: &[u8]) -> Result<(), GlError> {
+        let mut seen = [false; 256];
+        for &v in s.iter() {
+            seen[v as usize] = true;
+        }
+        for value in (0..256).filter(|&v| seen[v]) {
+            let keep: Vec<bool> = s.iter().map(|&v| v as usize == value).collect();
+            let pass = PixelRect {
+                keep: Some(&keep),
+                ..*rect
+            };
+            self.draw_pixel_rect(&pass, Ops::Stencil(value as u8))?;
+        }
+        Ok(())
     }
 
     /// `glBitmap`: the ones of a `width x height` bitmap (unpacked as `GL_COLOR_INDEX`,
@@ -263,7 +287,8 @@ impl Context {
     }
 
     /// `glCopyPixels`: the `width x height` rectangle at window (x, y) of the colour
-    /// (`GL_COLOR`), depth (`GL_DEPTH`) or stencil (`GL_STENCIL`) buffer, transferred as
+    /// (`GL_COLOR`), depth (`GL_DEPTH`), stencil (`GL_STENCIL`) or depth and stencil
+    /// (`GL_DEPTH_STENCIL`, `EXT_packed_depth_stencil`) buffers, transferred as
     /// `glReadPixels` then `glDrawPixels` would (without unpacking), drawn at the raster
     /// position with the zoom. Source pixels outside the surface make no fragments. An
     /// unknown type is `GL_INVALID_ENUM`, negative sizes `GL_INVALID_VALUE`, a missing depth
@@ -292,6 +317,7 @@ impl Context {
             gl::COLOR => Format::Color(&[]),
             gl::DEPTH => Format::Depth,
             gl::STENCIL => Format::Stencil,
+            gl::DEPTH_STENCIL => Format::DepthStencil,
             _ => return Err(GlError::InvalidEnum),
         };
         self.check_buffer_for(f)?;
@@ -339,6 +365,7 @@ impl Context {
         let n = w.checked_mul(h).ok_or(GlError::OutOfMemory)?;
         let mut groups = match f {
             Format::Depth => Groups::Depth(alloc(n, 0.0)?),
+            Format::DepthStencil => Groups::DepthStencil(alloc(n, (0.0, 0))?),
             Format::Stencil | Format::ColorIndex => Groups::Index(alloc(n, 0)?),
             Format::Color(_) => Groups::Color(alloc(n, [0.0; 4])?),
         };
@@ -359,34 +386,40 @@ impl Context {
         let dx = (x0 - i64::from(x)) as usize;
         let dy = (y0 - i64::from(y)) as usize;
         let at = |k: usize| (k / iw + dy) * w + dx + k % iw;
+        // 24-bit values exactly (k / (2^24 - 1) in f64), so 32-bit packing is exact.
+        let depth = || -> Vec<f64> {
+            match fb.depth_format() {
+                Some(tessera_raster::DepthFormat::D24) => fb
+                    .read_depth_d24(rect)
+                    .unwrap_or_default()
+                    .into_iter()
+                    .map(|v| f64::from(v) / f64::from(tessera_raster::framebuffer::D24_MAX))
+                    .collect(),
+                _ => fb
+                    .read_depth(rect)
+                    .unwrap_or_default()
+                    .into_iter()
+                    .map(f64::from)
+                    .collect(),
+            }
+        };
+        let stencil = || fb.read_stencil(rect).unwrap_or_default();
         match &mut groups {
             Groups::Depth(out) => {
-                // 24-bit values exactly (k / (2^24 - 1) in f64), so 32-bit packing is exact.
-                let d: Vec<f64> = match fb.depth_format() {
-                    Some(tessera_raster::DepthFormat::D24) => fb
-                        .read_depth_d24(rect)
-                        .unwrap_or_default()
-                        .into_iter()
-                        .map(|v| f64::from(v) / f64::from(tessera_raster::framebuffer::D24_MAX))
-                        .collect(),
-                    _ => fb
-                        .read_depth(rect)
-                        .unwrap_or_default()
-                        .into_iter()
-                        .map(f64::from)
-                        .collect(),
-                };
-                for (k, v) in d.into_iter().enumerate() {
+                for (k, v) in depth().into_iter().enumerate() {
                     out[at(k)] = v;
                 }
             }
+            Groups::DepthStencil(out) => {
+                for (k, v) in depth().into_iter().enumerate() {
+                    out[at(k)].0 = v;
+                }
+                for (k, s) in stencil().into_iter().enumerate() {
+                    out[at(k)].1 = i64::from(s);
+                }
+            }
             Groups::Index(out) => {
-                for (k, s) in fb
-                    .read_stencil(rect)
-                    .unwrap_or_default()
-                    .into_iter()
-                    .enumerate()
-                {
+                for (k, s) in stencil().into_iter().enumerate() {
                     out[at(k)] = i64::from(s);
                 }
             }

@@ -9,7 +9,8 @@ use tessera_raster::pipeline_state::Rect;
 impl Context {
     /// `glReadPixels` into `out` as C does: the `width x height` rectangle at window (x, y)
     /// of the colour buffer (any colour format; `GL_LUMINANCE` is R + G + B clamped), the
-    /// depth buffer (`GL_DEPTH_COMPONENT`) or the stencil buffer (`GL_STENCIL_INDEX`),
+    /// depth buffer (`GL_DEPTH_COMPONENT`), the stencil buffer (`GL_STENCIL_INDEX`) or both
+    /// (`GL_DEPTH_STENCIL` of `GL_UNSIGNED_INT_24_8`, depth in the high 24 bits),
     /// through the pixel transfer operations (scale, bias and `GL_MAP_COLOR` for colours,
     /// clamped to [0, 1]; scale and bias for depth; shift, offset and `GL_MAP_STENCIL` for
     /// stencil), packed as `format`/`type` under the pack `glPixelStore` state. Only the
@@ -17,9 +18,11 @@ impl Context {
     /// surface read as zero (GL leaves them undefined).
     ///
     /// Errors: negative sizes, or `out` shorter than the image's span, `GL_INVALID_VALUE`;
-    /// unknown formats or types, or `GL_BITMAP` with a non-index format, `GL_INVALID_ENUM`;
+    /// unknown formats or types, `GL_BITMAP` with a non-index format, or `GL_DEPTH_STENCIL`
+    /// with another type than `GL_UNSIGNED_INT_24_8`, `GL_INVALID_ENUM`;
     /// `GL_COLOR_INDEX` (an RGBA context), a packed type whose component count does not
-    /// match the format, a missing depth or stencil buffer, no surface, or a call inside
+    /// match the format, `GL_UNSIGNED_INT_24_8` with another format than `GL_DEPTH_STENCIL`, a
+    /// missing depth or stencil buffer (either, for `GL_DEPTH_STENCIL`), no surface, or a call inside
     /// `glBegin`/`glEnd` `GL_INVALID_OPERATION`.
     #[allow(clippy::too_many_arguments)] // glReadPixels' own parameters and the destination
     pub fn read_pixels_into(
@@ -100,6 +103,7 @@ impl Context {
             Format::ColorIndex => false,
             Format::Depth => fb.depth_format().is_some(),
             Format::Stencil => fb.has_stencil(),
+            Format::DepthStencil => fb.depth_format().is_some() && fb.has_stencil(),
             Format::Color(_) => buffer.is_some(),
         };
         if ok {
@@ -146,6 +150,11 @@ impl Context {
             Groups::Color(v) => Groups::Color(v.into_iter().map(|c| tr.color(maps, c)).collect()),
             Groups::Depth(v) => Groups::Depth(v.into_iter().map(|d| tr.depth(d)).collect()),
             Groups::Index(v) => Groups::Index(v.into_iter().map(|s| tr.stencil(maps, s)).collect()),
+            Groups::DepthStencil(v) => Groups::DepthStencil(
+                v.into_iter()
+                    .map(|(d, s)| (tr.depth(d), tr.stencil(maps, s)))
+                    .collect(),
+            ),
         };
         codec::pack(&store, (w, h), f, t, &groups, out)
     }

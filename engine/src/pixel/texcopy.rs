@@ -13,7 +13,7 @@ use crate::context::Context;
 use crate::error::GlError;
 use crate::gl::{self, GLenum, GLint, GLsizei};
 use crate::lists::compiled;
-use crate::texture::format::{internal_format, store, BaseFormat};
+use crate::texture::format::{internal_format, is_depth_stencil, store, BaseFormat};
 use crate::texture::max_size;
 use crate::texture::object::{image_target, TexImage, TexTarget};
 
@@ -29,23 +29,26 @@ struct Source {
 }
 
 impl Context {
-    /// Reads `src` of the colour buffer (or of the depth buffer for a depth `base`) through
-    /// pixel transfer, as texels of `base` quantised by `storage`.
+    /// Reads `src` of the colour buffer (or of the depth buffer for a depth `base`, and of
+    /// the stencil buffer too for a packed depth-stencil image, `stencil`) through pixel
+    /// transfer, as texels of `base` quantised by `storage` (the stencil index in A).
     fn copy_texels(
         &self,
         src: Source,
-        base: BaseFormat,
-        storage: crate::texture::format::Storage,
+        (base, storage, stencil): (BaseFormat, crate::texture::format::Storage, bool),
     ) -> GlResult<Vec<[f32; 4]>> {
         let depth = base == BaseFormat::Depth;
         let (fb, buffer) = self.read_framebuffer()?;
-        if depth && fb.depth_format().is_none() || !depth && buffer.is_none() {
+        if depth && fb.depth_format().is_none()
+            || stencil && !fb.has_stencil()
+            || !depth && buffer.is_none()
+        {
             return Err(GlError::InvalidOperation);
         }
-        let f = if depth {
-            Format::Depth
-        } else {
-            Format::Color(&[])
+        let f = match (depth, stencil) {
+            (true, true) => Format::DepthStencil,
+            (true, false) => Format::Depth,
+            _ => Format::Color(&[]),
         };
         let t = &self.pixel.transfer;
         let maps = &self.pixel.maps;
@@ -58,6 +61,13 @@ impl Context {
             Groups::Color(v) => v
                 .into_iter()
                 .map(|c| store(base, storage, t.color(maps, c).map(|x| x as f32)))
+                .collect(),
+            Groups::DepthStencil(v) => v
+                .into_iter()
+                .map(|(d, s)| {
+                    let t0 = store(base, storage, [t.depth(d) as f32, 0.0, 0.0, 1.0]);
+                    [t0[0], t0[1], t0[2], (t.stencil(maps, s) & 0xff) as f32]
+                })
                 .collect(),
             Groups::Index(_) => return Err(GlError::InvalidOperation),
         })
@@ -176,7 +186,8 @@ impl Context {
         // The read framebuffer's pixels, and every texture's rendered contents (`crate::fbo`).
         self.prepare_read()?;
         self.resolve_rendered_textures();
-        let texels = self.copy_texels(src, base, storage)?;
+        let stencil = is_depth_stencil(internal);
+        let texels = self.copy_texels(src, (base, storage, stencil))?;
         let mut image = TexImage::new((inner[0], inner[1], 1), internal, base, storage)?;
         image.texels = texels;
         let mut obj = self.textures.bound_mut(t, &self.share);
@@ -292,8 +303,13 @@ impl Context {
                 .bound(self.textures.active_unit(), t)
                 .image(face, level)
                 .ok_or(GlError::InvalidOperation)?;
-            (img.base, img.storage, [img.width, img.height, img.depth])
+            (
+                img.base,
+                (img.storage, is_depth_stencil(img.internal_format)),
+                [img.width, img.height, img.depth],
+            )
         };
+        let (storage, stencil) = storage;
         let extent = [size[0], size[1], 1];
         for i in 0..3 {
             let end = i64::from(offset[i]) + i64::from(extent[i]);
@@ -304,7 +320,7 @@ impl Context {
         let (w, h) = (size[0] as usize, size[1] as usize);
         self.prepare_read()?;
         self.resolve_rendered_textures();
-        let texels = self.copy_texels(Source { x, y, w, h }, base, storage)?;
+        let texels = self.copy_texels(Source { x, y, w, h }, (base, storage, stencil))?;
         let mut obj = self.textures.bound_mut(t, &self.share);
         let image = obj
             .image_mut(face, level)
@@ -328,8 +344,9 @@ impl Context {
     /// `glGetTexImage` into `out`: level `level` of the bound texture of `target` (a cube
     /// face for cube maps) as `format`/`type` under the pack state, rows (and images) bottom
     /// first; the images of a 3D level follow each other as more rows
-    /// (`GL_PACK_IMAGE_HEIGHT` and `GL_PACK_SKIP_IMAGES` are not applied). Colour formats read colour textures, `GL_DEPTH_COMPONENT` depth textures;
-    /// the other combination is `GL_INVALID_OPERATION`, index formats and unknown values
+    /// (`GL_PACK_IMAGE_HEIGHT` and `GL_PACK_SKIP_IMAGES` are not applied). Colour formats read colour textures, `GL_DEPTH_COMPONENT` depth textures,
+    /// `GL_DEPTH_STENCIL` (of `GL_UNSIGNED_INT_24_8`) packed depth-stencil textures;
+    /// the other combinations are `GL_INVALID_OPERATION`, index formats and unknown values
     /// `GL_INVALID_ENUM`, a bad level `GL_INVALID_VALUE`, as is an `out` shorter than the
     /// image. Nothing is written when the level has no image.
     pub fn get_tex_image_into(
@@ -390,12 +407,23 @@ impl Context {
         else {
             return Ok(Vec::new());
         };
-        if (f == Format::Depth) != (img.base == BaseFormat::Depth) {
+        let depth = matches!(f, Format::Depth | Format::DepthStencil);
+        if depth != (img.base == BaseFormat::Depth)
+            || f == Format::DepthStencil && !is_depth_stencil(img.internal_format)
+        {
             return Err(GlError::InvalidOperation);
         }
         let (w, h, d) = (img.width as usize, img.height as usize, img.depth as usize);
         let groups = if f == Format::Depth {
             Groups::Depth(img.texels.iter().map(|t| f64::from(t[0])).collect())
+        } else if f == Format::DepthStencil {
+            // The stencil index is kept in A (`crate::fbo`).
+            Groups::DepthStencil(
+                img.texels
+                    .iter()
+                    .map(|t| (f64::from(t[0]), t[3] as i64))
+                    .collect(),
+            )
         } else {
             Groups::Color(
                 img.texels

@@ -13,6 +13,7 @@
 
 use crate::error::GlError;
 use crate::gl::{self, GLenum};
+use crate::pixel::codec;
 use tessera_jit::sample::UNORM8;
 
 /// The base internal format: which components a texture has (table 3.15).
@@ -183,15 +184,15 @@ pub fn internal_format(internal: i32) -> Option<(BaseFormat, Storage)> {
     })
 }
 
-/// Client pixel data for an upload. The element type must agree with the `type` argument:
-/// `U8` with `GL_UNSIGNED_BYTE`, `F32` with `GL_FLOAT`.
+/// Client pixel data for an upload.
 #[derive(Clone, Copy, Debug)]
 pub enum Pixels<'a> {
     /// No data: the image is allocated with undefined (here: zero) contents.
     None,
-    /// Unsigned bytes (components normalised by 255).
+    /// The bytes of client memory, of any type (`GL_FLOAT` included), in the host's byte
+    /// order; the upload's `type` says how to read them.
     U8(&'a [u8]),
-    /// Floats.
+    /// Floats: only with `GL_FLOAT`.
     F32(&'a [f32]),
 }
 
@@ -226,96 +227,23 @@ impl Default for PixelLayout {
 }
 
 impl PixelLayout {
-    /// Elements per row and per image of a `w x h` image of `n`-component pixels with
-    /// `size`-byte elements, or `None` if the layout does not fit in memory at all.
-    fn addressing(&self, w: usize, h: usize, n: usize, size: usize) -> Option<(usize, usize)> {
-        let row_len = if self.row_length > 0 {
-            self.row_length as usize
-        } else {
-            w
-        };
-        let a = self.alignment.max(1) as usize;
-        let row_elems = if size >= a {
-            n.checked_mul(row_len)?
-        } else {
-            size.checked_mul(n)?
-                .checked_mul(row_len)?
-                .div_ceil(a)
-                .checked_mul(a)?
-                / size
-        };
-        let img_h = if self.image_height > 0 {
-            self.image_height as usize
-        } else {
-            h
-        };
-        Some((row_elems, row_elems.checked_mul(img_h)?))
-    }
-}
-
-impl PixelLayout {
     /// The bytes a `w x h x d` client image of `format` and `ty` spans under this layout
     /// (from its first byte to the end of its last pixel, skips included), for bindings that
-    /// receive a bare pointer; `None` for a format or type GL does not define or a size
-    /// that overflows. Zero for an empty image.
+    /// receive a bare pointer; `None` for a format or type GL does not define for pixel
+    /// data, a mismatched pair, or a size that overflows. Zero for an empty image.
     pub fn client_len(
         &self,
-        (w, h, d): (usize, usize, usize),
+        dims: (usize, usize, usize),
         format: GLenum,
         ty: GLenum,
     ) -> Option<usize> {
-        let (n, size) = match ty {
-            gl::BYTE | gl::UNSIGNED_BYTE => (format_components(format)?, 1),
-            gl::SHORT | gl::UNSIGNED_SHORT => (format_components(format)?, 2),
-            gl::INT | gl::UNSIGNED_INT | gl::FLOAT => (format_components(format)?, 4),
-            // Packed types: one element per pixel.
-            0x8032 | 0x8362 => (1, 1), // UNSIGNED_BYTE_3_3_2, _2_3_3_REV
-            0x8363 | 0x8364 | 0x8033 | 0x8365 | 0x8034 | 0x8366 => (1, 2),
-            0x8035 | 0x8367 | 0x8036 | 0x8368 => (1, 4),
-            _ => return None,
+        let (f, t) = codec::parse(format, ty).ok()?;
+        let store = codec::Store {
+            layout: self,
+            swap_bytes: false,
+            lsb_first: false,
         };
-        if w == 0 || h == 0 || d == 0 {
-            return Some(0);
-        }
-        let (row, image) = self.addressing(w, h, n, size)?;
-        let skip = |v: i32, unit: usize| (v.max(0) as usize).checked_mul(unit);
-        let elems = skip(self.skip_images, image)?
-            .checked_add(skip(self.skip_rows, row)?)?
-            .checked_add(skip(self.skip_pixels, n)?)?
-            .checked_add((d - 1).checked_mul(image)?)?
-            .checked_add((h - 1).checked_mul(row)?)?
-            .checked_add(w.checked_mul(n)?)?;
-        elems.checked_mul(size)
-    }
-}
-
-/// Components per pixel of an external format, or `None` if the format is not accepted.
-pub fn format_components(format: GLenum) -> Option<usize> {
-    Some(match format {
-        gl::RED | gl::GREEN | gl::BLUE | gl::ALPHA | gl::LUMINANCE | gl::DEPTH_COMPONENT => 1,
-        gl::DEPTH_STENCIL => 1,
-        gl::LUMINANCE_ALPHA => 2,
-        gl::RGB | gl::BGR => 3,
-        gl::RGBA | gl::BGRA => 4,
-        _ => return None,
-    })
-}
-
-/// One external pixel as RGBA (GL 2.1 section 3.6.4: luminance is copied into R, G and B;
-/// missing colour components are 0, missing alpha 1); depth is returned in R.
-fn to_rgba(format: GLenum, p: &[f32]) -> [f32; 4] {
-    match format {
-        gl::RED => [p[0], 0.0, 0.0, 1.0],
-        gl::GREEN => [0.0, p[0], 0.0, 1.0],
-        gl::BLUE => [0.0, 0.0, p[0], 1.0],
-        gl::ALPHA => [0.0, 0.0, 0.0, p[0]],
-        gl::LUMINANCE => [p[0], p[0], p[0], 1.0],
-        gl::LUMINANCE_ALPHA => [p[0], p[0], p[0], p[1]],
-        gl::RGB => [p[0], p[1], p[2], 1.0],
-        gl::BGR => [p[2], p[1], p[0], 1.0],
-        gl::RGBA => [p[0], p[1], p[2], p[3]],
-        gl::BGRA => [p[2], p[1], p[0], p[3]],
-        _ => [p[0], p[0], p[0], 1.0],
+        codec::volume(&store, dims, f, t).map(|v| v.end)
     }
 }
 
@@ -347,97 +275,111 @@ pub fn store(base: BaseFormat, storage: Storage, c: [f32; 4]) -> [f32; 4] {
     }
 }
 
-/// Checks that `format`/`type`/data agree and that a depth format is used exactly with a
-/// depth internal format (GL 2.1 section 3.8.1).
+/// The external format and type of an upload, checked against the image's base and
+/// internal formats (GL 2.1 section 3.8.1 and `EXT_packed_depth_stencil`): unknown values,
+/// `GL_BITMAP`, and the index formats (no colour-index or stencil texture exists)
+/// `GL_INVALID_ENUM`; a packed type of another component count, float slices with a type
+/// other than `GL_FLOAT`, depth data for a non-depth image or colour data for a depth image,
+/// and `GL_DEPTH_STENCIL` data for an image without stencil `GL_INVALID_OPERATION`.
 pub fn check_upload(
     base: BaseFormat,
+    internal: GLenum,
     format: GLenum,
     ty: GLenum,
     pixels: &Pixels,
-) -> Result<(), GlError> {
-    format_components(format).ok_or(GlError::InvalidEnum)?;
-    if format == gl::DEPTH_STENCIL {
-        // Allocation only (a render target for a shadow map): `GL_UNSIGNED_INT_24_8` has no
-        // slice form here, so data is `GL_INVALID_ENUM` as the other such types are.
-        return match (ty, pixels, base) {
-            (gl::UNSIGNED_INT_24_8, Pixels::None, BaseFormat::Depth) => Ok(()),
-            (gl::UNSIGNED_INT_24_8, Pixels::None, _) => Err(GlError::InvalidOperation),
-            _ => Err(GlError::InvalidEnum),
-        };
-    }
-    match ty {
-        gl::UNSIGNED_BYTE | gl::FLOAT => {}
-        gl::BYTE | gl::SHORT | gl::UNSIGNED_SHORT | gl::INT | gl::UNSIGNED_INT => {
-            // Valid GL types that this API has no slice form for.
-            return Err(GlError::InvalidEnum);
+) -> Result<(codec::Format, codec::Type), GlError> {
+    let (f, t) = codec::parse(format, ty)?;
+    match (f, t) {
+        (codec::Format::ColorIndex | codec::Format::Stencil, _) | (_, codec::Type::Bitmap) => {
+            return Err(GlError::InvalidEnum)
         }
-        _ => return Err(GlError::InvalidEnum),
+        _ => {}
     }
-    match (ty, pixels) {
-        (_, Pixels::None) | (gl::UNSIGNED_BYTE, Pixels::U8(_)) | (gl::FLOAT, Pixels::F32(_)) => {}
-        _ => return Err(GlError::InvalidOperation),
-    }
-    if (format == gl::DEPTH_COMPONENT) != (base == BaseFormat::Depth) {
+    if matches!(pixels, Pixels::F32(_)) && ty != gl::FLOAT {
         return Err(GlError::InvalidOperation);
     }
-    Ok(())
+    let depth_data = matches!(f, codec::Format::Depth | codec::Format::DepthStencil);
+    if depth_data != (base == BaseFormat::Depth) {
+        return Err(GlError::InvalidOperation);
+    }
+    if f == codec::Format::DepthStencil && !is_depth_stencil(internal) {
+        return Err(GlError::InvalidOperation);
+    }
+    Ok((f, t))
 }
 
-/// Reads a `w x h x d` block of client pixels into stored texels, calling `put(x, y, z, t)`
-/// for each. The slice must cover every addressed element (`GL_INVALID_VALUE` otherwise).
+/// Whether an internal format is a packed depth-stencil one, whose texels keep the stencil
+/// index in A (`crate::fbo`).
+pub fn is_depth_stencil(internal: GLenum) -> bool {
+    matches!(internal, gl::DEPTH_STENCIL | gl::DEPTH24_STENCIL8)
+}
+
+/// Reads a `w x h x d` block of client pixels of the checked `format`/`ty`
+/// ([`check_upload`]) into stored texels, calling `put(x, y, z, t)` for each. `stencil`:
+/// the image keeps a stencil index in A (set from `GL_DEPTH_STENCIL` data, 0 from depth
+/// data). The data must cover every addressed byte (`GL_INVALID_VALUE` otherwise).
 #[allow(clippy::too_many_arguments)] // the dimensions and formats of a GL upload
 pub fn unpack(
-    layout: &PixelLayout,
+    client: &codec::Store,
     (w, h, d): (usize, usize, usize),
-    format: GLenum,
+    (format, ty): (codec::Format, codec::Type),
     pixels: &Pixels,
-    base: BaseFormat,
-    storage: Storage,
+    (base, storage, stencil): (BaseFormat, Storage, bool),
     mut put: impl FnMut(usize, usize, usize, [f32; 4]),
 ) -> Result<(), GlError> {
-    let n = format_components(format).ok_or(GlError::InvalidEnum)?;
-    let (len, size) = match pixels {
+    let texel = |c: [f32; 4]| {
+        let t = store(base, storage, c);
+        if stencil {
+            [t[0], t[1], t[2], 0.0]
+        } else {
+            t
+        }
+    };
+    let floats;
+    let bytes: &[u8] = match pixels {
         Pixels::None => {
+            let t = texel([0.0; 4]);
             for z in 0..d {
                 for y in 0..h {
                     for x in 0..w {
-                        put(x, y, z, store(base, storage, [0.0, 0.0, 0.0, 0.0]));
+                        put(x, y, z, t);
                     }
                 }
             }
             return Ok(());
         }
-        Pixels::U8(s) => (s.len(), 1),
-        Pixels::F32(s) => (s.len(), 4),
+        Pixels::U8(s) => s,
+        Pixels::F32(s) => {
+            floats = s.iter().flat_map(|v| v.to_ne_bytes()).collect::<Vec<u8>>();
+            &floats
+        }
     };
     if w == 0 || h == 0 || d == 0 {
         return Ok(());
     }
-    // Checked arithmetic: the pixel store values and sizes come from the application, and a
-    // layout that overflows cannot fit in the slice either.
-    let span = || -> Option<(usize, usize, usize)> {
-        let (row, image) = layout.addressing(w, h, n, size)?;
-        let skip = |v: i32, unit: usize| (v.max(0) as usize).checked_mul(unit);
-        let first = skip(layout.skip_images, image)?
-            .checked_add(skip(layout.skip_rows, row)?)?
-            .checked_add(skip(layout.skip_pixels, n)?)?;
-        let last = first
-            .checked_add((d - 1).checked_mul(image)?)?
-            .checked_add((h - 1).checked_mul(row)?)?
-            .checked_add(w.checked_mul(n)?)?;
-        (last <= len).then_some((row, image, first))
-    };
-    let (row, image, first) = span().ok_or(GlError::InvalidValue)?;
     // RGBA bytes into an 8-bit RGBA texture: each channel is k / 255 already, which the
     // conversion and the quantisation leave as it is (the unit test below checks), so the
     // texel is four table reads.
-    if let (Pixels::U8(s), gl::RGBA, BaseFormat::Rgba, Storage::Unorm8) =
-        (pixels, format, base, storage)
-    {
+    const RGBA: codec::Format = codec::Format::Color(&[
+        codec::Role::R,
+        codec::Role::G,
+        codec::Role::B,
+        codec::Role::A,
+    ]);
+    const UBYTE: codec::Type = codec::Type::Scalar {
+        size: 1,
+        signed: false,
+        float: false,
+    };
+    if (format, ty, base, storage) == (RGBA, UBYTE, BaseFormat::Rgba, Storage::Unorm8) {
+        let v = codec::volume(client, (w, h, d), format, ty).ok_or(GlError::OutOfMemory)?;
+        if v.end > bytes.len() {
+            return Err(GlError::InvalidValue);
+        }
         for z in 0..d {
             for y in 0..h {
-                let start = first + z * image + y * row;
-                for (x, t) in s[start..start + 4 * w].chunks_exact(4).enumerate() {
+                let start = v.first + z * v.image + y * v.row;
+                for (x, t) in bytes[start..start + 4 * w].chunks_exact(4).enumerate() {
                     let c = |k: usize| UNORM8[t[k] as usize];
                     put(x, y, z, [c(0), c(1), c(2), c(3)]);
                 }
@@ -445,23 +387,27 @@ pub fn unpack(
         }
         return Ok(());
     }
-    let mut px = [0.0f32; 4];
-    for z in 0..d {
-        for y in 0..h {
-            let start = first + z * image + y * row;
-            for x in 0..w {
-                let at = start + x * n;
-                for (c, v) in px.iter_mut().take(n).enumerate() {
-                    *v = match pixels {
-                        Pixels::U8(s) => UNORM8[s[at + c] as usize],
-                        Pixels::F32(s) => s[at + c],
-                        Pixels::None => 0.0,
-                    };
-                }
-                let rgba = to_rgba(format, &px[..n]);
-                put(x, y, z, store(base, storage, rgba));
+    let groups = codec::unpack_volume(client, (w, h, d), format, ty, bytes)?;
+    let mut each = |i: usize, t: [f32; 4]| put(i % w, i / w % h, i / (w * h), t);
+    match groups {
+        codec::Groups::Color(v) => {
+            for (i, c) in v.into_iter().enumerate() {
+                each(i, texel(c.map(|x| x as f32)));
             }
         }
+        codec::Groups::Depth(v) => {
+            for (i, z) in v.into_iter().enumerate() {
+                each(i, texel([z as f32, 0.0, 0.0, 1.0]));
+            }
+        }
+        codec::Groups::DepthStencil(v) => {
+            for (i, (z, s)) in v.into_iter().enumerate() {
+                let t = texel([z as f32, 0.0, 0.0, 1.0]);
+                each(i, [t[0], t[1], t[2], (s & 0xff) as f32]);
+            }
+        }
+        // `check_upload` rejects the index formats.
+        codec::Groups::Index(_) => return Err(GlError::InvalidEnum),
     }
     Ok(())
 }
@@ -527,14 +473,21 @@ mod tests {
         // 3x2 RGB bytes with the default alignment of 4: rows are 9 bytes padded to 12.
         let mut data = vec![0u8; 12 + 9];
         data[12] = 255; // pixel (0, 1) red
+        let layout = PixelLayout::default();
+        let client = codec::Store {
+            layout: &layout,
+            swap_bytes: false,
+            lsb_first: false,
+        };
+        let ft = codec::parse(gl::RGB, gl::UNSIGNED_BYTE).unwrap();
+        let rgb8 = (BaseFormat::Rgb, Storage::Unorm8, false);
         let mut got = Vec::new();
         unpack(
-            &PixelLayout::default(),
+            &client,
             (3, 2, 1),
-            gl::RGB,
+            ft,
             &Pixels::U8(&data),
-            BaseFormat::Rgb,
-            Storage::Unorm8,
+            rgb8,
             |x, y, _, t| got.push((x, y, t)),
         )
         .unwrap();
@@ -542,12 +495,11 @@ mod tests {
         // One byte short of the padded layout's last pixel.
         let short = &data[..20];
         let r = unpack(
-            &PixelLayout::default(),
+            &client,
             (3, 2, 1),
-            gl::RGB,
+            ft,
             &Pixels::U8(short),
-            BaseFormat::Rgb,
-            Storage::Unorm8,
+            rgb8,
             |_, _, _, _| {},
         );
         assert_eq!(r, Err(GlError::InvalidValue));

@@ -28,7 +28,7 @@ use crate::gl::{self, GLenum, GLfloat, GLint, GLsizei, GLuint};
 use crate::lists::{compiled, OwnedPixels};
 use crate::share::{ShareGroup, TextureNames};
 use env::FixedUnit;
-use format::{check_upload, internal_format, unpack, PixelLayout, Pixels};
+use format::{check_upload, internal_format, is_depth_stencil, unpack, PixelLayout, Pixels};
 use object::{image_target, TexImage, TexTarget, TextureObject, MAX_LEVELS};
 use params::SamplerParams;
 use tessera_glsl::uniform_state::limits::{MAX_COMBINED_TEXTURE_IMAGE_UNITS, MAX_TEXTURE_UNITS};
@@ -815,7 +815,8 @@ impl Context {
         if target == TexTarget::Cube && size[0] != size[1] {
             return Err(GlError::InvalidValue);
         }
-        check_upload(base, up.format, up.ty, &up.pixels)?;
+        let ft = check_upload(base, internal as GLenum, up.format, up.ty, &up.pixels)?;
+        let stencil = is_depth_stencil(internal as GLenum);
         let mut image = TexImage::new(
             (size[0], size[1], size[2]),
             internal as GLenum,
@@ -823,7 +824,12 @@ impl Context {
             storage,
         )?;
         let b = border as usize;
-        let layout = self.pixel_store.unpack;
+        let ps = &self.pixel_store;
+        let client = crate::pixel::codec::Store {
+            layout: &ps.unpack,
+            swap_bytes: ps.unpack_swap_bytes,
+            lsb_first: ps.unpack_lsb_first,
+        };
         let full = (
             up.size[0] as usize,
             up.size[1] as usize,
@@ -836,15 +842,12 @@ impl Context {
                 Some(v)
             }
         };
-        let swapped = self.swapped_pixels(&up.pixels);
-        let pixels = swapped.as_ref().map_or(up.pixels, |v| Pixels::F32(v));
         unpack(
-            &layout,
+            &client,
             full,
-            up.format,
-            &pixels,
-            base,
-            storage,
+            ft,
+            &up.pixels,
+            (base, storage, stencil),
             |x, y, z, t| {
                 if let (Some(x), Some(y), Some(z)) = (strip(0, x), strip(1, y), strip(2, z)) {
                     if x < size[0] as usize && y < size[1] as usize && z < size[2] as usize {
@@ -865,19 +868,6 @@ impl Context {
         Ok(())
     }
 
-    /// Byte-swapped float pixels when `GL_UNPACK_SWAP_BYTES` is set (bytes have nothing to
-    /// swap).
-    fn swapped_pixels(&self, pixels: &Pixels) -> Option<Vec<f32>> {
-        match pixels {
-            Pixels::F32(s) if self.pixel_store.unpack_swap_bytes => Some(
-                s.iter()
-                    .map(|v| f32::from_bits(v.to_bits().swap_bytes()))
-                    .collect(),
-            ),
-            _ => None,
-        }
-    }
-
     fn tex_sub_image(&mut self, up: Upload, offset: [GLint; 3]) {
         if !self.check_outside_begin_end() {
             return;
@@ -894,9 +884,12 @@ impl Context {
         if up.size.iter().any(|&s| s < 0) {
             return Err(GlError::InvalidValue);
         }
-        let layout = self.pixel_store.unpack;
-        let swapped = self.swapped_pixels(&up.pixels);
-        let pixels = swapped.as_ref().map_or(up.pixels, |v| Pixels::F32(v));
+        let ps = self.pixel_store;
+        let client = crate::pixel::codec::Store {
+            layout: &ps.unpack,
+            swap_bytes: ps.unpack_swap_bytes,
+            lsb_first: ps.unpack_lsb_first,
+        };
         let mut obj = self.textures.bound_mut(target, &self.share);
         let image = obj
             .image_mut(face, level)
@@ -908,7 +901,14 @@ impl Context {
                 return Err(GlError::InvalidValue);
             }
         }
-        check_upload(image.base, up.format, up.ty, &pixels)?;
+        let ft = check_upload(
+            image.base,
+            image.internal_format,
+            up.format,
+            up.ty,
+            &up.pixels,
+        )?;
+        let stencil = is_depth_stencil(image.internal_format);
         let (base, storage) = (image.base, image.storage);
         let size = (
             up.size[0] as usize,
@@ -918,12 +918,11 @@ impl Context {
         let o = offset.map(|v| v as usize);
         let (w, h) = (image.width as usize, image.height as usize);
         unpack(
-            &layout,
+            &client,
             size,
-            up.format,
-            &pixels,
-            base,
-            storage,
+            ft,
+            &up.pixels,
+            (base, storage, stencil),
             |x, y, z, t| {
                 image.texels[((z + o[2]) * h + y + o[1]) * w + x + o[0]] = t;
             },
