@@ -28,7 +28,7 @@ pub const RENDERER: &str = "Tessera (CPU rasterizer, Cranelift JIT)";
 /// `GL_EXTENSIONS`: the extensions whose API this context implements (most are core in 2.1;
 /// listed because applications and piglit `[require]` sections test for the names).
 pub const EXTENSIONS: &str = "GL_ARB_depth_texture GL_ARB_draw_buffers GL_ARB_fragment_shader \
-GL_ARB_multitexture GL_ARB_point_parameters GL_ARB_point_sprite GL_ARB_shader_objects \
+GL_ARB_framebuffer_object GL_ARB_multitexture GL_ARB_point_parameters GL_ARB_point_sprite GL_ARB_shader_objects \
 GL_ARB_shading_language_100 \
 GL_ARB_shadow GL_ARB_texture_border_clamp GL_ARB_texture_cube_map GL_ARB_texture_env_add \
 GL_ARB_texture_env_combine GL_ARB_texture_env_crossbar GL_ARB_texture_env_dot3 GL_ARB_texture_float \
@@ -36,7 +36,7 @@ GL_ARB_texture_mirrored_repeat GL_ARB_texture_non_power_of_two GL_ARB_texture_re
 GL_ARB_transpose_matrix GL_ARB_vertex_buffer_object GL_ARB_vertex_shader GL_EXT_bgra \
 GL_EXT_blend_color GL_EXT_blend_equation_separate GL_EXT_blend_func_separate GL_EXT_blend_minmax \
 GL_EXT_blend_subtract GL_EXT_fog_coord GL_EXT_framebuffer_blit GL_EXT_framebuffer_multisample \
-GL_EXT_framebuffer_object GL_EXT_rescale_normal GL_EXT_secondary_color \
+GL_EXT_framebuffer_object GL_EXT_packed_depth_stencil GL_EXT_rescale_normal GL_EXT_secondary_color \
 GL_EXT_separate_specular_color GL_EXT_stencil_wrap GL_EXT_texture3D GL_EXT_texture_edge_clamp \
 GL_EXT_texture_lod_bias GL_SGIS_generate_mipmap GL_SGIS_texture_edge_clamp GL_SGIS_texture_lod";
 /// `GL_SUBPIXEL_BITS` of the rasterizer's fixed-point vertex positions.

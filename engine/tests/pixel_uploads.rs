@@ -408,7 +408,9 @@ fn volumes_and_sub_images() {
     assert_eq!(got, [0, 0, 0, 0, 0x33, 0x22, 0x11, 0xff]);
 }
 
-/// The errors of table 3.8's pairing and section 3.8.1's format rules.
+/// The errors of table 3.8's pairing and section 3.8.1's format rules (those of the
+/// packed types, `GL_DEPTH_STENCIL` and `GL_BITMAP` checked against Mesa's llvmpipe,
+/// `libOSMesa.so.8`, by a C program run while writing this test: the same errors).
 #[test]
 fn upload_errors() {
     let mut c = Context::new();
@@ -432,10 +434,6 @@ fn upload_errors() {
     let u8s = Pixels::U8(&px);
     assert_eq!(
         up(gl::RGBA, gl::RGBA, gl::BITMAP, u8s),
-        Some(GlError::InvalidEnum)
-    );
-    assert_eq!(
-        up(gl::RGBA, gl::COLOR_INDEX, gl::UNSIGNED_BYTE, u8s),
         Some(GlError::InvalidEnum)
     );
     assert_eq!(
@@ -470,15 +468,6 @@ fn upload_errors() {
             u8s
         ),
         Some(GlError::InvalidEnum)
-    );
-    assert_eq!(
-        up(
-            gl::DEPTH_COMPONENT24,
-            gl::DEPTH_STENCIL,
-            gl::UNSIGNED_INT_24_8,
-            u8s
-        ),
-        Some(GlError::InvalidOperation)
     );
     assert_eq!(
         up(gl::RGBA8, gl::DEPTH_STENCIL, gl::UNSIGNED_INT_24_8, u8s),
@@ -718,4 +707,56 @@ fn depth_stencil_transfer_errors() {
     assert_eq!(c.get_error(), Some(GlError::InvalidOperation));
     c.copy_pixels(0, 0, 1, 1, gl::DEPTH_STENCIL);
     assert_eq!(c.get_error(), Some(GlError::InvalidOperation));
+}
+
+/// `GL_COLOR_INDEX` data becomes RGBA through the `I_TO_*` maps (section 3.6.5; an index
+/// is masked by the map size): indices 0 and 3 of 2-entry maps read map entries 0 and 1.
+#[test]
+fn color_index_uploads_go_through_the_index_maps() {
+    let mut c = Context::new();
+    c.pixel_store_i(gl::UNPACK_ALIGNMENT, 1);
+    c.pixel_map_fv(gl::PIXEL_MAP_I_TO_R, 2, &[0.25, 0.5]);
+    c.pixel_map_fv(gl::PIXEL_MAP_I_TO_G, 2, &[1.0, 0.0]);
+    c.pixel_map_fv(gl::PIXEL_MAP_I_TO_B, 2, &[0.0, 0.75]);
+    c.pixel_map_fv(gl::PIXEL_MAP_I_TO_A, 2, &[1.0, 0.5]);
+    let got = upload_rgba32f(&mut c, (2, 1), gl::COLOR_INDEX, gl::UNSIGNED_BYTE, &[0, 3]).unwrap();
+    assert_eq!(got, [[0.25, 1.0, 0.0, 1.0], [0.5, 0.0, 0.75, 0.5]]);
+}
+
+/// `GL_DEPTH_STENCIL` data into a depth-only texture keeps the depth (GL 3.0's rule, and
+/// Mesa's, which accepts the call); depth data into a depth-stencil texture leaves stencil 0.
+#[test]
+fn depth_stencil_data_and_depth_only_textures() {
+    let mut c = Context::new();
+    let t = c.gen_textures(1)[0];
+    c.bind_texture(gl::TEXTURE_2D, t);
+    c.tex_image_2d(
+        gl::TEXTURE_2D,
+        0,
+        gl::DEPTH_COMPONENT24 as i32,
+        1,
+        1,
+        0,
+        gl::DEPTH_STENCIL,
+        gl::UNSIGNED_INT_24_8,
+        Pixels::U8(&ds_bytes(&[0x8000_00ff])),
+    );
+    assert_eq!(c.get_error(), None);
+    let d = c.get_tex_image(gl::TEXTURE_2D, 0, gl::DEPTH_COMPONENT, gl::FLOAT);
+    let want = (f64::from(0x80_0000u32) / 16_777_215.0) as f32;
+    assert_eq!(f32::from_ne_bytes([d[0], d[1], d[2], d[3]]), want);
+    c.tex_image_2d(
+        gl::TEXTURE_2D,
+        0,
+        gl::DEPTH24_STENCIL8 as i32,
+        1,
+        1,
+        0,
+        gl::DEPTH_COMPONENT,
+        gl::FLOAT,
+        Pixels::F32(&[0.5]),
+    );
+    let got = c.get_tex_image(gl::TEXTURE_2D, 0, gl::DEPTH_STENCIL, gl::UNSIGNED_INT_24_8);
+    // round(0.5 * (2^24 - 1)) = 8388608 (8388607.5 rounds up).
+    assert_eq!(words(&got), [8_388_608 << 8]);
 }

@@ -1,7 +1,9 @@
 //! Client pixel memory (GL 2.1 sections 3.6.4 and 4.3.2): the formats and types of tables
-//! 3.5-3.8, including the packed types and `GL_BITMAP`, addressed under a `glPixelStore`
-//! layout (alignment, row length, skipped pixels and rows, byte swapping, bit order), read
-//! into pixel groups and written back from them.
+//! 3.5-3.8, including the packed types and `GL_BITMAP`, and `GL_DEPTH_STENCIL` of
+//! `GL_UNSIGNED_INT_24_8` (`EXT_packed_depth_stencil`), addressed under a `glPixelStore`
+//! layout (alignment, row length, skipped pixels and rows, byte swapping, bit order; image
+//! height and skipped images for the 3D images of texture uploads), read into pixel groups
+//! and written back from them. Every path that takes client pixels uses this codec.
 //!
 //! Conversions (table 2.9 and the GL 4.2 signed rule Mesa follows): an unsigned `b`-bit
 //! component `c` is `c / (2^b - 1)`; a signed one is `max(c / (2^(b-1) - 1), -1)` (GL 2.1

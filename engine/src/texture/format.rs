@@ -1,6 +1,10 @@
 //! Texture formats: the internal formats GL 2.1 (plus `ARB_texture_float`) names, the
-//! external pixel formats and types an upload can use, the unpacking of client pixels
-//! (`glPixelStore`), and the conversion to the stored representation.
+//! checks of an upload's external format and type, the unpacking of client pixels (every
+//! format and type of tables 3.5-3.8 and `GL_DEPTH_STENCIL`, decoded by
+//! [`crate::pixel::codec`] under the unpack `glPixelStore` state, with a direct path for
+//! `GL_RGBA`/`GL_UNSIGNED_BYTE` into 8-bit RGBA), and the conversion to the stored
+//! representation. The pixel transfer operations are not applied to uploads (scale, bias
+//! and the colour maps), except the index-to-RGBA maps that `GL_COLOR_INDEX` data needs.
 //!
 //! Storage: every texel is four f32 (RGBA), already expanded from the base internal format
 //! as table 3.20 of the GL 2.1 specification says a lookup sees it (`LUMINANCE` L becomes
@@ -275,24 +279,23 @@ pub fn store(base: BaseFormat, storage: Storage, c: [f32; 4]) -> [f32; 4] {
     }
 }
 
-/// The external format and type of an upload, checked against the image's base and
-/// internal formats (GL 2.1 section 3.8.1 and `EXT_packed_depth_stencil`): unknown values,
-/// `GL_BITMAP`, and the index formats (no colour-index or stencil texture exists)
-/// `GL_INVALID_ENUM`; a packed type of another component count, float slices with a type
-/// other than `GL_FLOAT`, depth data for a non-depth image or colour data for a depth image,
-/// and `GL_DEPTH_STENCIL` data for an image without stencil `GL_INVALID_OPERATION`.
+/// The external format and type of an upload, checked against the image's base format
+/// (GL 2.1 section 3.8.1 and `EXT_packed_depth_stencil`): unknown values, `GL_BITMAP` and
+/// `GL_STENCIL_INDEX` (no stencil texture exists) `GL_INVALID_ENUM`; a packed type of
+/// another component count, float slices with a type other than `GL_FLOAT`, depth or
+/// depth-stencil data for a non-depth image, or colour data for a depth image
+/// `GL_INVALID_OPERATION`. Depth-stencil data for a depth image without stencil, and depth
+/// data for a depth-stencil image, are accepted (GL 3.0's rule, and Mesa's): the stencil
+/// part is dropped, or 0. `GL_COLOR_INDEX` data is accepted, mapped to RGBA (`unpack`).
 pub fn check_upload(
     base: BaseFormat,
-    internal: GLenum,
     format: GLenum,
     ty: GLenum,
     pixels: &Pixels,
 ) -> Result<(codec::Format, codec::Type), GlError> {
     let (f, t) = codec::parse(format, ty)?;
     match (f, t) {
-        (codec::Format::ColorIndex | codec::Format::Stencil, _) | (_, codec::Type::Bitmap) => {
-            return Err(GlError::InvalidEnum)
-        }
+        (codec::Format::Stencil, _) | (_, codec::Type::Bitmap) => return Err(GlError::InvalidEnum),
         _ => {}
     }
     if matches!(pixels, Pixels::F32(_)) && ty != gl::FLOAT {
@@ -300,9 +303,6 @@ pub fn check_upload(
     }
     let depth_data = matches!(f, codec::Format::Depth | codec::Format::DepthStencil);
     if depth_data != (base == BaseFormat::Depth) {
-        return Err(GlError::InvalidOperation);
-    }
-    if f == codec::Format::DepthStencil && !is_depth_stencil(internal) {
         return Err(GlError::InvalidOperation);
     }
     Ok((f, t))
@@ -317,7 +317,9 @@ pub fn is_depth_stencil(internal: GLenum) -> bool {
 /// Reads a `w x h x d` block of client pixels of the checked `format`/`ty`
 /// ([`check_upload`]) into stored texels, calling `put(x, y, z, t)` for each. `stencil`:
 /// the image keeps a stencil index in A (set from `GL_DEPTH_STENCIL` data, 0 from depth
-/// data). The data must cover every addressed byte (`GL_INVALID_VALUE` otherwise).
+/// data). `index` maps a `GL_COLOR_INDEX` index to RGBA (the context's shift, offset and
+/// `I_TO_*` maps, section 3.6.5). The data must cover every addressed byte
+/// (`GL_INVALID_VALUE` otherwise).
 #[allow(clippy::too_many_arguments)] // the dimensions and formats of a GL upload
 pub fn unpack(
     client: &codec::Store,
@@ -325,6 +327,7 @@ pub fn unpack(
     (format, ty): (codec::Format, codec::Type),
     pixels: &Pixels,
     (base, storage, stencil): (BaseFormat, Storage, bool),
+    index: impl Fn(i64) -> [f64; 4],
     mut put: impl FnMut(usize, usize, usize, [f32; 4]),
 ) -> Result<(), GlError> {
     let texel = |c: [f32; 4]| {
@@ -403,11 +406,15 @@ pub fn unpack(
         codec::Groups::DepthStencil(v) => {
             for (i, (z, s)) in v.into_iter().enumerate() {
                 let t = texel([z as f32, 0.0, 0.0, 1.0]);
-                each(i, [t[0], t[1], t[2], (s & 0xff) as f32]);
+                let a = if stencil { (s & 0xff) as f32 } else { t[3] };
+                each(i, [t[0], t[1], t[2], a]);
             }
         }
-        // `check_upload` rejects the index formats.
-        codec::Groups::Index(_) => return Err(GlError::InvalidEnum),
+        codec::Groups::Index(v) => {
+            for (i, k) in v.into_iter().enumerate() {
+                each(i, texel(index(k).map(|x| x as f32)));
+            }
+        }
     }
     Ok(())
 }
@@ -488,6 +495,7 @@ mod tests {
             ft,
             &Pixels::U8(&data),
             rgb8,
+            |_| [0.0; 4],
             |x, y, _, t| got.push((x, y, t)),
         )
         .unwrap();
@@ -500,6 +508,7 @@ mod tests {
             ft,
             &Pixels::U8(short),
             rgb8,
+            |_| [0.0; 4],
             |_, _, _, _| {},
         );
         assert_eq!(r, Err(GlError::InvalidValue));

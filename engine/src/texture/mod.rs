@@ -815,7 +815,7 @@ impl Context {
         if target == TexTarget::Cube && size[0] != size[1] {
             return Err(GlError::InvalidValue);
         }
-        let ft = check_upload(base, internal as GLenum, up.format, up.ty, &up.pixels)?;
+        let ft = check_upload(base, up.format, up.ty, &up.pixels)?;
         let stencil = is_depth_stencil(internal as GLenum);
         let mut image = TexImage::new(
             (size[0], size[1], size[2]),
@@ -848,6 +848,7 @@ impl Context {
             ft,
             &up.pixels,
             (base, storage, stencil),
+            |i| self.pixel.transfer.index_to_color(&self.pixel.maps, i),
             |x, y, z, t| {
                 if let (Some(x), Some(y), Some(z)) = (strip(0, x), strip(1, y), strip(2, z)) {
                     if x < size[0] as usize && y < size[1] as usize && z < size[2] as usize {
@@ -901,13 +902,7 @@ impl Context {
                 return Err(GlError::InvalidValue);
             }
         }
-        let ft = check_upload(
-            image.base,
-            image.internal_format,
-            up.format,
-            up.ty,
-            &up.pixels,
-        )?;
+        let ft = check_upload(image.base, up.format, up.ty, &up.pixels)?;
         let stencil = is_depth_stencil(image.internal_format);
         let (base, storage) = (image.base, image.storage);
         let size = (
@@ -923,6 +918,7 @@ impl Context {
             ft,
             &up.pixels,
             (base, storage, stencil),
+            |i| self.pixel.transfer.index_to_color(&self.pixel.maps, i),
             |x, y, z, t| {
                 image.texels[((z + o[2]) * h + y + o[1]) * w + x + o[0]] = t;
             },
