@@ -590,9 +590,6 @@ fn ds_context() -> Context {
     c.clear_depth(1.0);
     c.clear_stencil(0);
     c.clear(gl::COLOR_BUFFER_BIT | gl::DEPTH_BUFFER_BIT | gl::STENCIL_BUFFER_BIT);
-    // Depth values reach the depth buffer only through the depth test (section 4.1.6).
-    c.enable(gl::DEPTH_TEST);
-    c.depth_func(gl::ALWAYS);
     c.pixel_store_i(gl::PACK_ALIGNMENT, 1);
     c
 }
@@ -759,4 +756,51 @@ fn depth_stencil_data_and_depth_only_textures() {
     let got = c.get_tex_image(gl::TEXTURE_2D, 0, gl::DEPTH_STENCIL, gl::UNSIGNED_INT_24_8);
     // round(0.5 * (2^24 - 1)) = 8388608 (8388607.5 rounds up).
     assert_eq!(words(&got), [8_388_608 << 8]);
+}
+
+/// `glDrawPixels(GL_DEPTH_STENCIL)` writes the depth and stencil buffers whatever the depth
+/// and stencil tests say, under the depth and stencil write masks and the scissor, and
+/// writes no colour: the values below are what Mesa's llvmpipe (`libOSMesa.so.8`) gives
+/// for the same calls (a C program run while writing this test).
+#[test]
+fn depth_stencil_draws_bypass_the_tests() {
+    let mut c = Context::with_framebuffer(W, W, true);
+    c.pixel_store_i(gl::PACK_ALIGNMENT, 1);
+    c.clear_color(0.0, 0.0, 0.0, 0.0);
+    c.clear_depth(0.0);
+    c.clear(gl::COLOR_BUFFER_BIT | gl::DEPTH_BUFFER_BIT | gl::STENCIL_BUFFER_BIT);
+    c.color_4f(1.0, 1.0, 1.0, 1.0);
+    let ds = ds_bytes(&[0x1234_5678]);
+    let at = |c: &mut Context, x: i32| {
+        let d = c.read_pixels(x, x, 1, 1, gl::DEPTH_STENCIL, gl::UNSIGNED_INT_24_8);
+        let rgba = c.read_pixels(x, x, 1, 1, gl::RGBA, gl::UNSIGNED_BYTE);
+        (words(&d)[0], rgba)
+    };
+    // A depth test no fragment passes.
+    c.enable(gl::DEPTH_TEST);
+    c.depth_func(gl::LESS);
+    c.window_pos_2i(2, 2);
+    c.draw_pixels(1, 1, gl::DEPTH_STENCIL, gl::UNSIGNED_INT_24_8, &ds);
+    assert_eq!(at(&mut c, 2), (0x1234_5678, vec![0, 0, 0, 0]));
+    // No depth test, depth writes masked: the stencil only.
+    c.disable(gl::DEPTH_TEST);
+    c.depth_mask(false);
+    c.window_pos_2i(3, 3);
+    c.draw_pixels(1, 1, gl::DEPTH_STENCIL, gl::UNSIGNED_INT_24_8, &ds);
+    assert_eq!(at(&mut c, 3), (0x78, vec![0, 0, 0, 0]));
+    c.depth_mask(true);
+    // Scissored out: nothing.
+    c.enable(gl::SCISSOR_TEST);
+    c.scissor(0, 0, 4, 4);
+    c.window_pos_2i(5, 5);
+    c.draw_pixels(1, 1, gl::DEPTH_STENCIL, gl::UNSIGNED_INT_24_8, &ds);
+    assert_eq!(at(&mut c, 5).0, 0);
+    c.disable(gl::SCISSOR_TEST);
+    // A stencil test no fragment passes.
+    c.enable(gl::STENCIL_TEST);
+    c.stencil_func(gl::NEVER, 0, 0xff);
+    c.window_pos_2i(6, 6);
+    c.draw_pixels(1, 1, gl::DEPTH_STENCIL, gl::UNSIGNED_INT_24_8, &ds);
+    assert_eq!(at(&mut c, 6).0, 0x1234_5678);
+    assert_eq!(c.get_error(), None);
 }

@@ -30,9 +30,10 @@ impl Context {
     /// raster position's depth, `GL_DEPTH_COMPONENT` with the raster colour, both through
     /// every per-fragment operation; `GL_STENCIL_INDEX` written to the stencil buffer under
     /// the scissor test and stencil write mask only; `GL_DEPTH_STENCIL` (of
-    /// `GL_UNSIGNED_INT_24_8`) as the depth image drawn as `GL_DEPTH_COMPONENT`, then the
-    /// stencil image as `GL_STENCIL_INDEX` (`EXT_packed_depth_stencil`: each part written
-    /// as its own format writes it). Nothing is drawn while the raster position is invalid.
+    /// `GL_UNSIGNED_INT_24_8`) written to the depth buffer under the scissor test and depth
+    /// write mask only, and to the stencil buffer as `GL_STENCIL_INDEX` is, with no colour
+    /// (what Mesa's llvmpipe does: the depth and stencil tests do not apply). Nothing is
+    /// drawn while the raster position is invalid.
     ///
     /// Errors: negative sizes `GL_INVALID_VALUE`; an unknown format or type, or `GL_BITMAP`
     /// with a non-index format, or `GL_DEPTH_STENCIL` with another type than
@@ -180,7 +181,7 @@ impl Context {
                     depth: PerPixel::Image(d),
                     ..rect
                 };
-                self.draw_pixel_rect(&depth, Ops::All)?;
+                self.draw_pixel_rect(&depth, Ops::DepthWrite)?;
                 self.draw_stencil_rect(&rect, s)
             }
         }

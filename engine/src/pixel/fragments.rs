@@ -82,6 +82,11 @@ pub(crate) enum Ops {
     Stencil(u8),
     /// `glAccum(GL_RETURN)`: the scissor test and the colour write mask only.
     ColorWrite,
+    /// The depth part of a `GL_DEPTH_STENCIL` rectangle: the depth buffer takes the
+    /// fragments' depths under the scissor test and the depth write mask only, and no
+    /// colour is written (Mesa's `glDrawPixels` writes the depth and stencil buffers of
+    /// such rectangles directly, whatever the depth and stencil tests).
+    DepthWrite,
 }
 
 impl PixelRect<'_> {
@@ -383,6 +388,18 @@ impl Context {
                 state.alpha_test = None;
                 state.depth = None;
                 state.blend = None;
+                state.stencil = None;
+            }
+            Ops::DepthWrite => {
+                state.alpha_test = None;
+                state.depth = (fb.depth_format().is_some() && self.raster.depth_mask).then_some(
+                    rs::DepthState {
+                        func: rs::CompareFunc::Always,
+                        write: true,
+                    },
+                );
+                state.blend = None;
+                state.color_mask = [false; 4];
                 state.stencil = None;
             }
         }
