@@ -140,10 +140,6 @@ impl Layout {
     }
 }
 
-/// An address that crosses to the pool's threads; each row task touches its own bytes.
-#[derive(Clone, Copy)]
-struct Address(usize);
-
 /// Surface rows handed to tasks: large images in parallel, small ones in one go.
 fn for_rows(height: usize, width: usize, f: impl Fn(usize) + Send + Sync) {
     if height * width >= 1 << 16 {
@@ -166,11 +162,12 @@ pub(crate) unsafe fn store(fb: &Framebuffer, layout: &Layout, ptr: *mut c_void, 
     let Some(px) = fb.color_pixels(0) else {
         return;
     };
-    let base = Address(ptr as usize);
+    // As an integer, the address crosses to the pool's threads; each row task touches its
+    // own bytes.
+    let base = ptr as usize;
     let (order, n, stride) = (layout.order(), layout.row_pixels(), layout.stride());
     for_rows(h, w, move |y| {
-        let base = base;
-        let row = (base.0 + layout.memory_row(y) * stride) as *mut u8;
+        let row = (base + layout.memory_row(y) * stride) as *mut u8;
         let src = y * w..y * w + n;
         // SAFETY: the row lies inside the buffer the caller gave (the contract above), and
         // each task writes a different row.
@@ -231,14 +228,16 @@ pub(crate) unsafe fn load(fb: &mut Framebuffer, layout: &Layout, ptr: *const c_v
     let Some(px) = fb.color_pixels_mut(0) else {
         return;
     };
-    let base = Address(ptr as usize);
+    // As an integer, the address crosses to the pool's threads; each row task touches its
+    // own bytes.
+    let base = ptr as usize;
     let (order, n, stride, ty) = (
         layout.order(),
         layout.row_pixels(),
         layout.stride(),
         layout.ty,
     );
-    let row_of = move |y: usize| (base.0 + layout.memory_row(y) * stride) as *const u8;
+    let row_of = move |y: usize| (base + layout.memory_row(y) * stride) as *const u8;
     match px {
         ColorPixelsMut::Rgba8(p) => p.par_chunks_mut(w).enumerate().for_each(|(y, dst)| {
             let row = row_of(y);

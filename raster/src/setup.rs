@@ -365,7 +365,7 @@ impl Setup {
             let a = prim::get(self.mode, n_elem, i);
             chunk.stats.primitives += 1;
             let before = chunk.stats.primitives_rasterized;
-            let unclipped = post.and_then(|post| {
+            let triangle = post.map(|post| {
                 // Arrays spelled out: `[T; 3]::map` was not inlined here and cost about 9 %
                 // of a vertex-bound frame in its closure calls.
                 let vertex = |k: usize| shaded.vertex_of(elements, a.verts[k]);
@@ -375,21 +375,15 @@ impl Setup {
                     &post[v[1] as usize],
                     &post[v[2] as usize],
                 ];
-                (p[0].code | p[1].code | p[2].code == 0).then_some((v, p))
+                (v, p)
             });
             // All three vertices outside one clip plane: nothing of the triangle is
             // visible (the trivial reject), so its attributes are not gathered for clipping.
-            let outside = post.is_some_and(|post| {
-                shape == Shape::Triangle && {
-                    let code =
-                        |k: usize| post[shaded.vertex_of(elements, a.verts[k]) as usize].code;
-                    code(0) & code(1) & code(2) != 0
-                }
-            });
-            if outside {
+            if triangle.is_some_and(|(_, p)| p[0].code & p[1].code & p[2].code != 0) {
                 chunk.stats.primitives_dropped += 1;
                 continue;
             }
+            let unclipped = triangle.filter(|(_, p)| p[0].code | p[1].code | p[2].code == 0);
             if let Some((v, p)) = unclipped {
                 self.unclipped_triangle(shaded, elements, &a, v, p, chunk);
             } else if self.gather(shaded, elements, &a, nv, sc) {

@@ -5,7 +5,7 @@ use std::ffi::c_void;
 
 use tessera_engine::GlError;
 
-use super::{arr, out, out1, slice};
+use super::{accepted, arr, out, out1, slice};
 use crate::osmesa::OsContext;
 use crate::types::*;
 
@@ -15,29 +15,17 @@ const CLIENT_VERTEX_ARRAY_BIT: GLbitfield = 0x2;
 /// `glPushClientAttrib`: the engine saves its state; the client addresses of the arrays,
 /// which only this crate knows, are saved beside it when the engine accepted the push.
 fn push_client_attrib(os: &mut OsContext, mask: GLbitfield) {
-    let pending = os.gl.get_error();
-    os.gl.push_client_attrib(mask);
-    let failed = os.gl.get_error();
-    if failed.is_none() {
+    if accepted(&mut os.gl, |c| c.push_client_attrib(mask)) {
         let saved = (mask & CLIENT_VERTEX_ARRAY_BIT != 0).then(|| os.arrays.clone());
         os.client_stack.push(saved);
-    }
-    if let Some(e) = pending.or(failed) {
-        os.gl.record_error(e);
     }
 }
 
 fn pop_client_attrib(os: &mut OsContext) {
-    let pending = os.gl.get_error();
-    os.gl.pop_client_attrib();
-    let failed = os.gl.get_error();
-    if failed.is_none() {
+    if accepted(&mut os.gl, |c| c.pop_client_attrib()) {
         if let Some(Some(arrays)) = os.client_stack.pop() {
             os.arrays = arrays;
         }
-    }
-    if let Some(e) = pending.or(failed) {
-        os.gl.record_error(e);
     }
 }
 

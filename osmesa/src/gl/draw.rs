@@ -13,7 +13,7 @@ use std::ffi::c_void;
 use tessera_engine::gl as e;
 use tessera_engine::{ClientArray, Context, GlError, Pointer};
 
-use super::{out, slice};
+use super::{accepted, integer, out, slice};
 use crate::osmesa::OsContext;
 use crate::types::*;
 
@@ -41,6 +41,22 @@ pub(crate) struct ArrayPointer {
     ptr: *const c_void,
     /// Whether it was given with no array buffer bound (an address, not an offset).
     client: bool,
+}
+
+impl ArrayPointer {
+    /// Bytes of one element.
+    fn element_bytes(&self) -> usize {
+        usize::try_from(self.size).unwrap_or(0) * type_size(self.ty)
+    }
+
+    /// Bytes from one element to the next (a stride of 0 packs the elements).
+    fn stride_bytes(&self) -> usize {
+        if self.stride > 0 {
+            self.stride as usize
+        } else {
+            self.element_bytes()
+        }
+    }
 }
 
 /// The pointer calls of a context, by slot.
@@ -75,6 +91,41 @@ fn type_size(ty: GLenum) -> usize {
     }
 }
 
+/// `f` with texture unit `unit` client-active (the texture-coordinate array calls act on
+/// the client-active unit), the application's choice restored afterwards.
+fn on_client_unit<R>(c: &mut Context, unit: usize, f: impl FnOnce(&mut Context) -> R) -> R {
+    let active = integer(c, e::CLIENT_ACTIVE_TEXTURE) as GLenum;
+    c.client_active_texture(e::TEXTURE0 + unit as GLenum);
+    let r = f(c);
+    c.client_active_texture(active);
+    r
+}
+
+/// The client-active texture unit.
+fn client_unit(c: &mut Context) -> usize {
+    (integer(c, e::CLIENT_ACTIVE_TEXTURE) as GLenum).wrapping_sub(e::TEXTURE0) as usize
+}
+
+/// `f` with no array buffer bound, its errors dropped and an error pending before kept: for
+/// re-issuing pointer calls the application already made (and the engine validated then)
+/// with client bytes, which the engine takes only with no array buffer bound, as GL reads
+/// an address then. The binding at the draw does not change what the pointer call meant.
+fn reissuing(c: &mut Context, f: impl FnOnce(&mut Context)) {
+    let pending = c.get_error();
+    let array_buffer = integer(c, e::ARRAY_BUFFER_BINDING) as GLuint;
+    if array_buffer != 0 {
+        c.bind_buffer(e::ARRAY_BUFFER, 0);
+    }
+    f(c);
+    if array_buffer != 0 {
+        c.bind_buffer(e::ARRAY_BUFFER, array_buffer);
+    }
+    let _ = c.get_error();
+    if let Some(err) = pending {
+        c.record_error(err);
+    }
+}
+
 fn engine_pointer(c: &mut Context, slot: Slot, p: &ArrayPointer, ptr: Pointer) {
     match slot {
         Slot::Vertex => c.vertex_pointer(p.size, p.ty, p.stride, ptr),
@@ -82,14 +133,9 @@ fn engine_pointer(c: &mut Context, slot: Slot, p: &ArrayPointer, ptr: Pointer) {
         Slot::Color => c.color_pointer(p.size, p.ty, p.stride, ptr),
         Slot::SecondaryColor => c.secondary_color_pointer(p.size, p.ty, p.stride, ptr),
         Slot::FogCoord => c.fog_coord_pointer(p.ty, p.stride, ptr),
-        Slot::TexCoord(unit) => {
-            let active = c.get_integerv(e::CLIENT_ACTIVE_TEXTURE).first().copied();
-            c.client_active_texture(e::TEXTURE0 + unit as GLenum);
-            c.tex_coord_pointer(p.size, p.ty, p.stride, ptr);
-            if let Some(a) = active {
-                c.client_active_texture(a as GLenum);
-            }
-        }
+        Slot::TexCoord(unit) => on_client_unit(c, unit, |c| {
+            c.tex_coord_pointer(p.size, p.ty, p.stride, ptr)
+        }),
         Slot::Generic(i) => {
             c.vertex_attrib_pointer(i, p.size, p.ty, p.normalized != 0, p.stride, ptr)
         }
@@ -111,12 +157,7 @@ fn set_pointer(
     ptr: *const c_void,
 ) {
     let c = &mut os.gl;
-    let bound = c
-        .get_integerv(e::ARRAY_BUFFER_BINDING)
-        .first()
-        .copied()
-        .unwrap_or(0)
-        != 0;
+    let bound = integer(c, e::ARRAY_BUFFER_BINDING) != 0;
     let p = ArrayPointer {
         size,
         ty,
@@ -130,13 +171,7 @@ fn set_pointer(
     } else {
         Pointer::Client(ClientArray::from_bytes(Vec::new()))
     };
-    let before = c.get_error();
-    engine_pointer(c, slot, &p, engine_ptr);
-    let failed = c.get_error();
-    if let Some(err) = before.or(failed) {
-        c.record_error(err);
-    }
-    if failed.is_none() {
+    if accepted(c, |c| engine_pointer(c, slot, &p, engine_ptr)) {
         os.arrays.set(slot, p);
     }
 }
@@ -153,84 +188,52 @@ fn enabled(c: &mut Context, slot: Slot) -> bool {
         // GL_INDEX_ARRAY.
         Slot::Index => 0x8077,
         Slot::TexCoord(unit) => {
-            let active = c.get_integerv(e::CLIENT_ACTIVE_TEXTURE).first().copied();
-            c.client_active_texture(e::TEXTURE0 + unit as GLenum);
-            let on = c.is_enabled(e::TEXTURE_COORD_ARRAY);
-            if let Some(a) = active {
-                c.client_active_texture(a as GLenum);
-            }
-            return on;
+            return on_client_unit(c, unit, |c| c.is_enabled(e::TEXTURE_COORD_ARRAY))
         }
         Slot::Generic(i) => {
-            return c
-                .get_vertex_attrib_iv(i, e::VERTEX_ATTRIB_ARRAY_ENABLED)
-                .first()
-                .copied()
-                .unwrap_or(0)
-                != 0
+            let on = c.get_vertex_attrib_iv(i, e::VERTEX_ATTRIB_ARRAY_ENABLED);
+            return on.first().is_some_and(|&v| v != 0);
         }
     };
     c.is_enabled(cap)
 }
 
 /// Hands the engine the client bytes of every enabled client array for `vertices`
-/// vertices (indices `0..vertices`).
+/// vertices (indices `0..vertices`). Nothing to do, per draw, for arrays in buffer objects.
 fn upload_client_arrays(os: &mut OsContext, vertices: usize) {
-    let c = &mut os.gl;
-    let pending = c.get_error();
-    // The engine takes client bytes only with no array buffer bound, as GL reads an
-    // address then; the binding at the draw does not change what the pointer call meant.
-    let array_buffer = c
-        .get_integerv(e::ARRAY_BUFFER_BINDING)
-        .first()
-        .copied()
-        .unwrap_or(0);
-    if array_buffer != 0 {
-        c.bind_buffer(e::ARRAY_BUFFER, 0);
+    if !os
+        .arrays
+        .slots
+        .iter()
+        .any(|(_, p)| p.client && !p.ptr.is_null())
+    {
+        return;
     }
-    for (slot, p) in &os.arrays.slots {
-        if !p.client || p.ptr.is_null() || !enabled(c, *slot) {
-            continue;
+    let slots = &os.arrays.slots;
+    reissuing(&mut os.gl, |c| {
+        for (slot, p) in slots {
+            if !p.client || p.ptr.is_null() || !enabled(c, *slot) {
+                continue;
+            }
+            let len = match vertices {
+                0 => 0,
+                n => (n - 1)
+                    .saturating_mul(p.stride_bytes())
+                    .saturating_add(p.element_bytes()),
+            };
+            // SAFETY: an enabled client array addresses the vertices a draw reads (GL's
+            // contract for the application).
+            let bytes: &[u8] = unsafe { slice(p.ptr.cast::<u8>(), len) };
+            let client = Pointer::Client(ClientArray::from_bytes(bytes.to_vec()));
+            engine_pointer(c, *slot, p, client);
         }
-        let elem = usize::try_from(p.size).unwrap_or(0) * type_size(p.ty);
-        let stride = if p.stride > 0 {
-            p.stride as usize
-        } else {
-            elem
-        };
-        let len = match vertices {
-            0 => 0,
-            n => (n - 1).saturating_mul(stride).saturating_add(elem),
-        };
-        // SAFETY: an enabled client array addresses the vertices a draw reads (GL's
-        // contract for the application).
-        let bytes: &[u8] = unsafe { slice(p.ptr.cast::<u8>(), len) };
-        engine_pointer(
-            c,
-            *slot,
-            p,
-            Pointer::Client(ClientArray::from_bytes(bytes.to_vec())),
-        );
-    }
-    if array_buffer != 0 {
-        c.bind_buffer(e::ARRAY_BUFFER, array_buffer as GLuint);
-    }
-    // The re-issued pointer calls were validated when they were first made.
-    let _ = c.get_error();
-    if let Some(err) = pending {
-        c.record_error(err);
-    }
+    });
 }
 
 /// The index pointer of `glDrawElements`: an offset with an element buffer bound, else
 /// `count` indices copied from client memory.
 fn index_pointer(c: &mut Context, count: GLsizei, ty: GLenum, indices: *const c_void) -> Pointer {
-    let bound = c
-        .get_integerv(e::ELEMENT_ARRAY_BUFFER_BINDING)
-        .first()
-        .copied()
-        .unwrap_or(0)
-        != 0;
+    let bound = integer(c, e::ELEMENT_ARRAY_BUFFER_BINDING) != 0;
     if bound {
         return Pointer::Offset(indices as usize);
     }
@@ -280,78 +283,44 @@ fn array_element(os: &mut OsContext, i: GLint) {
         upload_client_arrays(os, index + 1);
         return os.gl.array_element(i);
     }
-    let pending = os.gl.get_error();
-    let array_buffer = os
-        .gl
-        .get_integerv(e::ARRAY_BUFFER_BINDING)
-        .first()
-        .copied()
-        .unwrap_or(0);
-    if array_buffer != 0 {
-        os.gl.bind_buffer(e::ARRAY_BUFFER, 0);
-    }
-    for (slot, p) in &os.arrays.slots {
-        if !enabled_slots.contains(slot) || p.ptr.is_null() {
-            continue;
+    let slots = &os.arrays.slots;
+    reissuing(&mut os.gl, |c| {
+        for (slot, p) in slots {
+            if !enabled_slots.contains(slot) || p.ptr.is_null() {
+                continue;
+            }
+            let at = p.ptr.cast::<u8>().wrapping_add(index * p.stride_bytes());
+            // SAFETY: an enabled client array addresses element `i` (GL's contract).
+            let bytes: &[u8] = unsafe { slice(at, p.element_bytes()) };
+            let client = Pointer::Client(ClientArray::from_bytes(bytes.to_vec()));
+            engine_pointer(c, *slot, p, client);
         }
-        let elem = usize::try_from(p.size).unwrap_or(0) * type_size(p.ty);
-        let stride = if p.stride > 0 {
-            p.stride as usize
-        } else {
-            elem
-        };
-        // SAFETY: an enabled client array addresses element `i` (GL's contract).
-        let bytes: &[u8] = unsafe { slice(p.ptr.cast::<u8>().wrapping_add(index * stride), elem) };
-        engine_pointer(
-            &mut os.gl,
-            *slot,
-            p,
-            Pointer::Client(ClientArray::from_bytes(bytes.to_vec())),
-        );
-    }
-    if array_buffer != 0 {
-        os.gl.bind_buffer(e::ARRAY_BUFFER, array_buffer as GLuint);
-    }
-    let _ = os.gl.get_error();
-    if let Some(err) = pending {
-        os.gl.record_error(err);
-    }
+    });
     os.gl.array_element(0);
 }
 
 /// `glInterleavedArrays`: the engine sets the arrays up (its table 2.5) and this crate
 /// keeps each array's client address, as for the separate pointer calls.
 fn interleaved_arrays(os: &mut OsContext, format: GLenum, stride: GLsizei, ptr: *const c_void) {
-    let bound = os
-        .gl
-        .get_integerv(e::ARRAY_BUFFER_BINDING)
-        .first()
-        .copied()
-        .unwrap_or(0)
-        != 0;
+    let bound = integer(&mut os.gl, e::ARRAY_BUFFER_BINDING) != 0;
     let engine_ptr = if bound {
         Pointer::Offset(ptr as usize)
     } else {
         Pointer::Client(ClientArray::from_bytes(Vec::new()))
     };
-    let pending = os.gl.get_error();
-    os.gl.interleaved_arrays(format, stride, engine_ptr);
-    let failed = os.gl.get_error();
-    if let Some(err) = pending.or(failed) {
-        os.gl.record_error(err);
+    if !accepted(&mut os.gl, |c| {
+        c.interleaved_arrays(format, stride, engine_ptr)
+    }) {
+        return;
     }
     let Some(offsets) = tessera_engine::array_helpers::interleaved_offsets(format) else {
         return;
     };
-    if failed.is_some() {
-        return;
-    }
     // The sizes, types and stride the engine chose, read back by slot.
-    let get = |c: &mut Context, pname: GLenum| c.get_integerv(pname).first().copied().unwrap_or(0);
-    let unit = get(&mut os.gl, e::CLIENT_ACTIVE_TEXTURE) as GLenum;
+    let get = integer;
     let slots = [
         (
-            Slot::TexCoord(unit.wrapping_sub(e::TEXTURE0) as usize),
+            Slot::TexCoord(client_unit(&mut os.gl)),
             0x8088,
             0x8089,
             0x808A,
@@ -388,7 +357,7 @@ entries! {
     fn glSecondaryColorPointer(size: GLint, type_: GLenum, stride: GLsizei, ptr: *const c_void) = os |o| set_pointer(o, Slot::SecondaryColor, size, type_, 1, stride, ptr);
     fn glFogCoordPointer(type_: GLenum, stride: GLsizei, ptr: *const c_void) = os |o| set_pointer(o, Slot::FogCoord, 1, type_, 0, stride, ptr);
     fn glTexCoordPointer(size: GLint, type_: GLenum, stride: GLsizei, ptr: *const c_void) = os |o| {
-        let unit = o.gl.get_integerv(e::CLIENT_ACTIVE_TEXTURE).first().map_or(0, |&u| (u as GLenum).wrapping_sub(e::TEXTURE0) as usize);
+        let unit = client_unit(&mut o.gl);
         set_pointer(o, Slot::TexCoord(unit), size, type_, 0, stride, ptr)
     };
     fn glVertexAttribPointer(index: GLuint, size: GLint, type_: GLenum, normalized: GLboolean, stride: GLsizei, pointer: *const c_void) = os |o| set_pointer(o, Slot::Generic(index), size, type_, normalized, stride, pointer);
@@ -422,10 +391,7 @@ entries! {
             0x8456 => Slot::FogCoord,
             0x8093 => Slot::EdgeFlag,
             0x8091 => Slot::Index,
-            0x8092 => {
-                let unit = o.gl.get_integerv(e::CLIENT_ACTIVE_TEXTURE).first().map_or(0, |&u| (u as GLenum).wrapping_sub(e::TEXTURE0) as usize);
-                Slot::TexCoord(unit)
-            }
+            0x8092 => Slot::TexCoord(client_unit(&mut o.gl)),
             // GL_FEEDBACK_BUFFER_POINTER, GL_SELECTION_BUFFER_POINTER.
             0x0DF0 => return out(params, &[o.feedback_buffer.cast()]),
             0x0DF3 => return out(params, &[o.select_buffer.cast()]),

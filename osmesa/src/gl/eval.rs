@@ -6,7 +6,7 @@
 
 use tessera_engine::{Context, GlError};
 
-use super::{arr, slice};
+use super::{accepted, arr, integer, slice};
 use crate::osmesa::OsContext;
 use crate::types::*;
 
@@ -64,19 +64,9 @@ fn map_query_len(c: &mut Context, target: GLenum, query: GLenum) -> usize {
 }
 
 fn render_mode(os: &mut OsContext, mode: GLenum) -> GLint {
-    let before = os
-        .gl
-        .get_integerv(RENDER_MODE)
-        .first()
-        .copied()
-        .unwrap_or(0);
+    let before = integer(&mut os.gl, RENDER_MODE);
     let n = os.gl.render_mode(mode);
-    let now = os
-        .gl
-        .get_integerv(RENDER_MODE)
-        .first()
-        .copied()
-        .unwrap_or(0);
+    let now = integer(&mut os.gl, RENDER_MODE);
     if now != before {
         // SAFETY: the buffers were given with their sizes (GL's contract); the engine
         // writes at most that many values.
@@ -97,14 +87,8 @@ fn select_buffer(os: &mut OsContext, size: GLsizei, buffer: *mut GLuint) {
     if buffer.is_null() && size > 0 {
         return os.gl.record_error(GlError::InvalidValue);
     }
-    let pending = os.gl.get_error();
-    os.gl.select_buffer(size);
-    let failed = os.gl.get_error();
-    if failed.is_none() {
+    if accepted(&mut os.gl, |c| c.select_buffer(size)) {
         os.select_buffer = buffer;
-    }
-    if let Some(e) = pending.or(failed) {
-        os.gl.record_error(e);
     }
 }
 
@@ -112,14 +96,8 @@ fn feedback_buffer(os: &mut OsContext, size: GLsizei, ty: GLenum, buffer: *mut G
     if buffer.is_null() && size > 0 {
         return os.gl.record_error(GlError::InvalidValue);
     }
-    let pending = os.gl.get_error();
-    os.gl.feedback_buffer(size, ty);
-    let failed = os.gl.get_error();
-    if failed.is_none() {
+    if accepted(&mut os.gl, |c| c.feedback_buffer(size, ty)) {
         os.feedback_buffer = buffer;
-    }
-    if let Some(e) = pending.or(failed) {
-        os.gl.record_error(e);
     }
 }
 

@@ -7,6 +7,8 @@
 
 use std::ffi::{c_char, CStr};
 
+use tessera_engine::Context;
+
 /// Defines `#[no_mangle] pub unsafe extern "C"` entry points. `= gl |c| body` runs `body`
 /// on the current context's `tessera_engine::Context`; `= os |o| body` on the whole
 /// OSMesa context (for the calls that touch the caller's buffer or the C-side state).
@@ -123,4 +125,22 @@ pub(crate) unsafe fn out_str(s: &str, size: i32, length: *mut i32, buf: *mut c_c
     };
     // SAFETY: per the contract.
     unsafe { out1(length, n as i32) };
+}
+
+/// The first value of `glGetIntegerv(pname)` (0 if there is none).
+pub(crate) fn integer(c: &mut Context, pname: u32) -> i32 {
+    c.get_integerv(pname).first().copied().unwrap_or(0)
+}
+
+/// Runs `f` on the engine and says whether it raised no error, keeping GL's one error flag:
+/// an error pending before the call stays the one `glGetError` returns. For bindings that
+/// keep C-side state only when the engine accepted the call.
+pub(crate) fn accepted(c: &mut Context, f: impl FnOnce(&mut Context)) -> bool {
+    let pending = c.get_error();
+    f(c);
+    let failed = c.get_error();
+    if let Some(e) = pending.or(failed) {
+        c.record_error(e);
+    }
+    failed.is_none()
 }

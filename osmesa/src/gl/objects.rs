@@ -262,7 +262,7 @@ entries! {
             return 0;
         }
         // GL_CURRENT_PROGRAM.
-        c.get_integerv(0x8B8D).first().map_or(0, |&p| p as GLhandleARB)
+        super::integer(c, 0x8B8D) as GLhandleARB
     };
     fn glGetObjectParameterivARB(obj: GLhandleARB, pname: GLenum, params: *mut GLint) = gl |c| if let Some(v) = object_parameter(c, obj, pname) { out1(params, v) };
     fn glGetObjectParameterfvARB(obj: GLhandleARB, pname: GLenum, params: *mut GLfloat) = gl |c| if let Some(v) = object_parameter(c, obj, pname) { out1(params, v as GLfloat) };

@@ -175,12 +175,12 @@ static char *text_file_read(const char *path)
     return s;
 }
 
-/* dir/name, in a static buffer per call site's use (copied by the callers that keep it). */
-static const char *join(const char *dir, const char *name)
+/* The whole file dir/name (the path is built per call, so that threads can read at once). */
+static char *text_file_read_in(const char *dir, const char *name)
 {
-    static char path[4096];
+    char path[4096];
     snprintf(path, sizeof path, "%s/%s", dir, name);
-    return path;
+    return text_file_read(path);
 }
 
 /* The tutorial's printShaderInfoLog, returning whether a log was printed; the log itself goes

@@ -203,9 +203,9 @@ static int tut_prepare(const struct tut_scene *s, const char *shader_dir, int w,
     int unit;
     memset(p, 0, sizeof *p);
     snprintf(name, sizeof name, "%s.vert", s->name);
-    vs = text_file_read(join(shader_dir, name));
+    vs = text_file_read_in(shader_dir, name);
     snprintf(name, sizeof name, "%s.frag", s->name);
-    fs = text_file_read(join(shader_dir, name));
+    fs = text_file_read_in(shader_dir, name);
     p->program = build_program(s->name, vs, fs);
     free(vs);
     free(fs);

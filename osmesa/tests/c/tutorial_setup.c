@@ -75,8 +75,8 @@ static void toon_frame(const char *shader_dir)
     float *vertices;
     GLuint *indices;
     GLsizei n;
-    char *vs = text_file_read(join(shader_dir, "toon3.vert"));
-    char *fs = text_file_read(join(shader_dir, "toon3.frag"));
+    char *vs = text_file_read_in(shader_dir, "toon3.vert");
+    char *fs = text_file_read_in(shader_dir, "toon3.frag");
     GLint st = 0;
     setShaders(vs, fs);
     shader_status("toon_vertex", v);
@@ -113,7 +113,7 @@ static void broken_shader(const char *shader_dir)
     GLint st = -1, len = 0;
     char log[4096] = "";
     char *vs = strdup("void main()\n{\n  gl_Position = ftransform() * undefinedThing;\n}\n");
-    char *fs = text_file_read(join(shader_dir, "toon3.frag"));
+    char *fs = text_file_read_in(shader_dir, "toon3.frag");
     setShaders(vs, fs);
     shader_status("broken_vertex", v);
     glGetShaderInfoLog(v, sizeof log, &len, log);
