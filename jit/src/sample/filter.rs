@@ -530,7 +530,8 @@ impl Axis2 {
     /// arithmetic lane by lane, so the same texels and weights. The texel indices come back
     /// as floats holding integers in `[0, n - 1]` (0 and weight 0 for a non-finite
     /// coordinate); `f32::clamp` is spelled as its two comparisons, which keep NaN as it does.
-    #[inline]
+    // Always inlined, so that inside `bilinear8_rgba8_avx2` the lane loops compile to AVX2.
+    #[inline(always)]
     fn linear8(self, s: &[f32; 8], n: u32) -> ([f32; 8], [f32; 8], [f32; 8]) {
         let nf = n as f32;
         let (lo, hi) = (0.5 / nf, 1.0 - 0.5 / nf);
@@ -616,6 +617,95 @@ fn bilinear8_rgba8(
     }
 }
 
+/// Whether [`bilinear8_rgba8_avx2`] may run: the CPU has AVX2 and `TESSERA_CPU=baseline` does
+/// not force the SSE2 path (both give the same bits; CI runs the suites on each).
+fn avx2_sampling() -> bool {
+    static AVX2: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    *AVX2.get_or_init(|| {
+        std::arch::is_x86_feature_detected!("avx2") && !crate::isa::baseline_forced()
+    })
+}
+
+/// [`bilinear8_rgba8`] with the 8 lanes in 256-bit registers: each of the four taps is one
+/// gather of 8 texels, its channels are converted and divided by 255 eight at a time, and the
+/// weighted sum runs in the same order with the same roundings (multiply, then add; no FMA),
+/// so the result is the same bit for bit. Lanes outside `lanes` keep their values in `out`.
+///
+/// # Safety
+/// The CPU must have AVX2, and `texels` must hold `img.width * img.height` texels (the texel
+/// coordinates [`Axis2::linear8`] returns are inside the level, so every gathered index is).
+#[target_feature(enable = "avx2")]
+unsafe fn bilinear8_rgba8_avx2(
+    img: &Image,
+    texels: &[[u8; 4]],
+    (ws, wt): (Axis2, Axis2),
+    (s, t): (&[f32; 8], &[f32; 8]),
+    lanes: u32,
+    out: &mut [[f32; 8]; 4],
+) {
+    use std::arch::x86_64::*;
+    let (x0, x1, ax) = ws.linear8(s, img.width);
+    let (y0, y1, ay) = wt.linear8(t, img.height);
+    // SAFETY: AVX2 is present (the caller's contract); every load and store below is an
+    // unaligned access of exactly 8 floats inside the arrays named, and every gathered index
+    // is `y * width + x` with x and y inside the level, so below `texels.len()`.
+    unsafe {
+        let load = |a: &[f32; 8]| _mm256_loadu_ps(a.as_ptr());
+        let (x0, x1, ax) = (load(&x0), load(&x1), load(&ax));
+        let (y0, y1, ay) = (load(&y0), load(&y1), load(&ay));
+        let one = _mm256_set1_ps(1.0);
+        let width = _mm256_set1_epi32(img.width as i32);
+        let row = |y: __m256| _mm256_mullo_epi32(_mm256_cvttps_epi32(y), width);
+        let (r0, r1) = (row(y0), row(y1));
+        let (c0, c1) = (_mm256_cvttps_epi32(x0), _mm256_cvttps_epi32(x1));
+        let byte = _mm256_set1_epi32(0xff);
+        let scale = _mm256_set1_ps(255.0);
+        let base = texels.as_ptr().cast::<i32>();
+        let mut acc = [_mm256_setzero_ps(); 4];
+        for (r, wy) in [(r0, _mm256_sub_ps(one, ay)), (r1, ay)] {
+            for (c, wx) in [(c0, _mm256_sub_ps(one, ax)), (c1, ax)] {
+                let texel = _mm256_i32gather_epi32::<4>(base, _mm256_add_epi32(r, c));
+                let w = _mm256_mul_ps(wx, wy);
+                let channel = |k: i32| {
+                    let v =
+                        _mm256_and_si256(_mm256_srlv_epi32(texel, _mm256_set1_epi32(8 * k)), byte);
+                    _mm256_div_ps(_mm256_cvtepi32_ps(v), scale)
+                };
+                for (k, a) in acc.iter_mut().enumerate() {
+                    *a = _mm256_add_ps(*a, _mm256_mul_ps(w, channel(k as i32)));
+                }
+            }
+        }
+        let bit = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
+        let keep = _mm256_castsi256_ps(_mm256_cmpeq_epi32(
+            _mm256_and_si256(_mm256_set1_epi32(lanes as i32), bit),
+            bit,
+        ));
+        for (o, a) in out.iter_mut().zip(acc) {
+            let old = _mm256_loadu_ps(o.as_ptr());
+            _mm256_storeu_ps(o.as_mut_ptr(), _mm256_blendv_ps(old, a, keep));
+        }
+    }
+}
+
+/// [`bilinear8_rgba8`] on the widest path this CPU runs ([`bilinear8_rgba8_avx2`] or the
+/// SSE2 one).
+fn bilinear8_rgba8_best(
+    img: &Image,
+    texels: &[[u8; 4]],
+    wrap: (Axis2, Axis2),
+    st: (&[f32; 8], &[f32; 8]),
+    lanes: u32,
+    out: &mut [[f32; 8]; 4],
+) {
+    if avx2_sampling() && texels.len() >= img.width as usize * img.height as usize {
+        // SAFETY: AVX2 was detected, and the level holds its width x height texels.
+        unsafe { bilinear8_rgba8_avx2(img, texels, wrap, st, lanes, out) }
+    } else {
+        bilinear8_rgba8(img, texels, wrap, st, lanes, out)
+    }
+}
+
 /// How [`sample8`] serves one sampler-table entry, decided once per draw from the bound
 /// texture and its state (per block it would be the same answer every time).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -696,7 +786,7 @@ pub(crate) fn sample8(
         let levels = bt.texture.levels();
         let img = &levels[(st.base_level as usize).min(levels.len() - 1)];
         if let (Path::Bilinear8(ws, wt), TexelData::Rgba8(texels)) = (path, &img.data) {
-            bilinear8_rgba8(img, texels, (ws, wt), (&comps[0], &comps[1]), lanes, out);
+            bilinear8_rgba8_best(img, texels, (ws, wt), (&comps[0], &comps[1]), lanes, out);
             return;
         }
         for l in (0..8).filter(|&l| wanted(l)) {
@@ -820,6 +910,37 @@ mod tests {
                         (ss[lane], ts[lane]) = (s, t);
                         let mut out = [[-1.0; 8]; 4];
                         bilinear8_rgba8(&img, &texels, (wrap, wrap), (&ss, &ts), 0xff, &mut out);
+                        if std::arch::is_x86_feature_detected!("avx2") {
+                            // Half the lanes asked for: the others must keep their values.
+                            let mut wide = [[-2.0; 8]; 4];
+                            // SAFETY: AVX2 is present and the level holds w x h texels.
+                            unsafe {
+                                bilinear8_rgba8_avx2(
+                                    &img,
+                                    &texels,
+                                    (wrap, wrap),
+                                    (&ss, &ts),
+                                    0x5a,
+                                    &mut wide,
+                                )
+                            };
+                            for l in 0..8 {
+                                for k in 0..4 {
+                                    let want = if 0x5a & (1 << l) != 0 {
+                                        out[k][l]
+                                    } else {
+                                        -2.0
+                                    };
+                                    assert_eq!(
+                                        wide[k][l].to_bits(),
+                                        want.to_bits(),
+                                        "AVX2, {w}x{h} {wrap:?} at ({}, {}) lane {l}",
+                                        ss[l],
+                                        ts[l]
+                                    );
+                                }
+                            }
+                        }
                         for l in 0..8 {
                             let want = filter_level(
                                 &img,
