@@ -21,7 +21,7 @@ use tessera_jit::sample::{
     BoundTexture, CompareFunc as SCompare, DepthMode as SDepth, Filter, SamplerState, SamplerTable,
     Wrap as SWrap,
 };
-use tessera_jit::{CompiledProgram, Jit, JitOptions, RegAlloc};
+use tessera_jit::{CompiledProgram, Jit, JitOptions, Precision, RegAlloc};
 use tessera_raster::abi::{FragmentKernelFn, KernelEnv, VertexKernelFn};
 use tessera_raster::pipeline_state as rs;
 use tessera_raster::{
@@ -347,22 +347,54 @@ impl Context {
         self.compile_current().map_err(|f| f.message())
     }
 
-    fn compile_current(&mut self) -> Result<Arc<CompiledProgram>, Failure> {
-        let jit = match &self.output.jit {
-            Some(j) => j.clone(),
+    /// The context's JIT, started with default options on first use.
+    fn context_jit(&mut self) -> Result<Arc<Jit>, Failure> {
+        match &self.output.jit {
+            Some(j) => Ok(j.clone()),
             None => {
                 let j = Jit::new(JitOptions::default())
                     .map(Arc::new)
                     .map_err(|e| Failure::Other(format!("the JIT cannot start: {e}")))?;
                 self.output.jit = Some(j.clone());
-                j
+                Ok(j)
             }
-        };
-        let precision = match self.objects.current {
-            0 => None,
-            cur => self.objects.programs.get(&cur).and_then(|p| p.precision),
         }
-        .unwrap_or(self.output.precision);
+    }
+
+    /// The tier draws of program `name` (0: fixed function) compile with.
+    fn draw_precision(&self, name: GLuint) -> Precision {
+        match name {
+            0 => None,
+            n => self.objects.programs.get(&n).and_then(|p| p.precision),
+        }
+        .unwrap_or(self.output.precision)
+    }
+
+    /// [`ContextOptions::compile_ahead`](crate::ContextOptions::compile_ahead) for program
+    /// `name`, just linked into `program`: compiles on a background thread what its first
+    /// draw would (the single-pass twin's kernels, at the draw's tier), into the JIT's cache.
+    /// Nothing to do for the reference interpreter; a failed compile is found again, and
+    /// reported, by that draw, as is a JIT that cannot start.
+    pub(crate) fn compile_ahead(&mut self, name: GLuint, program: &Arc<Program>) {
+        if !self.output.compile_ahead || self.output.reference {
+            return;
+        }
+        let Ok(jit) = self.context_jit() else {
+            return;
+        };
+        let precision = self.draw_precision(name);
+        let program = program.clone();
+        // A thread that cannot start only means the draw compiles, as without this option.
+        let _ = std::thread::Builder::new()
+            .name("tessera-compile".into())
+            .spawn(move || {
+                let _ = first_compiler(&jit).compile_with(&program, precision);
+            });
+    }
+
+    fn compile_current(&mut self) -> Result<Arc<CompiledProgram>, Failure> {
+        let jit = self.context_jit()?;
+        let precision = self.draw_precision(self.objects.current);
         let exe = self
             .current_executable_mut()
             .ok_or_else(|| Failure::Other("no executable after draw preparation".into()))?;
@@ -374,12 +406,9 @@ impl Context {
             k.quick && k.result.is_ok() && exe.quick_work >= crate::pack::TIER_UP_WORK
         });
         if first || tier_up {
-            // Without a single-pass twin every program is simply compiled once, fully.
-            let quick = (first && jit.options().regalloc == RegAlloc::Backtracking)
-                .then(|| jit.single_pass())
-                .flatten();
-            let result = quick
-                .unwrap_or(&jit)
+            let compiler = if first { first_compiler(&jit) } else { &jit };
+            let quick = !std::ptr::eq(compiler, &*jit);
+            let result = compiler
                 .compile_with(&exe.program, precision)
                 .map_err(|e| e.to_string());
             match (result, exe.compiled.as_mut()) {
@@ -389,7 +418,7 @@ impl Context {
                 (result, _) => {
                     exe.compiled = Some(Kernels {
                         precision,
-                        quick: quick.is_some(),
+                        quick,
                         result,
                     })
                 }
@@ -799,6 +828,16 @@ impl Context {
 }
 
 /// `(unit, component)` of a fragment input slot named `gl_TexCoord[unit].c`.
+/// The JIT a program's first kernels come from: the single-pass twin of a backtracking
+/// JIT ([`Jit::single_pass`]), tiered up later; without a twin, the JIT itself, which compiles
+/// every program once, fully.
+fn first_compiler(jit: &Jit) -> &Jit {
+    match jit.options().regalloc {
+        RegAlloc::Backtracking => jit.single_pass().unwrap_or(jit),
+        RegAlloc::SinglePass => jit,
+    }
+}
+
 fn tex_coord_component(name: &str) -> Option<(usize, u8)> {
     let rest = name.strip_prefix("gl_TexCoord[")?;
     let (unit, c) = rest.split_once("].")?;

@@ -653,6 +653,11 @@ impl Context {
         } else {
             Err(log)
         };
+        if let Ok(exe) = &built {
+            if !missing.vertex && !missing.fragment {
+                self.compile_ahead(program, &exe.program);
+            }
+        }
         let current = self.objects.current == program;
         let Ok(p) = self.objects.program_mut(program) else {
             return;

@@ -56,6 +56,12 @@ pub struct ContextOptions {
     /// The share group to join (`OSMesaCreateContext`'s `sharelist`): the context sees the
     /// group's display lists ([`crate::share`]). `None`: a group of its own.
     pub share: Option<ShareGroup>,
+    /// Whether `glLinkProgram` starts compiling a linked GLSL program's kernels on a
+    /// background thread, as GL drivers compile at link: the application's uploads between
+    /// link and first draw then hide the compile, and the first draw takes the kernels from
+    /// the JIT's cache (or waits for the compile in flight). Draws give the same result
+    /// either way; a runner that links many programs it never draws turns this off.
+    pub compile_ahead: bool,
 }
 
 impl ContextOptions {
@@ -72,6 +78,7 @@ impl ContextOptions {
             jit: None,
             precision: Precision::Precise,
             share: None,
+            compile_ahead: true,
         }
     }
 }
@@ -88,6 +95,7 @@ impl fmt::Debug for ContextOptions {
             .field("shared_jit", &self.jit.is_some())
             .field("precision", &self.precision)
             .field("share", &self.share)
+            .field("compile_ahead", &self.compile_ahead)
             .finish()
     }
 }
@@ -131,6 +139,8 @@ pub(crate) struct Output {
     pub precision: Precision,
     /// Draws shade on the reference interpreter (`crate::reference`).
     pub reference: bool,
+    /// [`ContextOptions::compile_ahead`].
+    pub compile_ahead: bool,
     pub scratch: Scratch,
     pub last_failure: Option<String>,
     pub loop_budget: i64,
@@ -144,6 +154,7 @@ impl Default for Output {
             jit: None,
             precision: Precision::Precise,
             reference: false,
+            compile_ahead: false,
             scratch: Scratch::default(),
             last_failure: None,
             loop_budget: DEFAULT_LOOP_BUDGET,
@@ -216,6 +227,7 @@ impl Context {
         ctx.output.renderer = renderer(opts.threads)?;
         ctx.output.jit = opts.jit;
         ctx.output.precision = opts.precision;
+        ctx.output.compile_ahead = opts.compile_ahead;
         ctx.share = opts.share.unwrap_or_default();
         ctx.output.fb = Some(fb);
         // The size was checked above, so it fits an i32.

@@ -957,3 +957,50 @@ fn programs_tier_up_to_the_full_allocator_with_the_same_image() {
     );
     assert!(quick.pixels().any(|p| p.0[0] != 0), "something was drawn");
 }
+
+/// Compiling ahead: `glLinkProgram` starts what the first draw would compile (the single-pass
+/// twin's kernels) on a background thread, so that draw takes them from the JIT's cache, which
+/// counts one compile and one hit; without the option the draw compiles and nothing hits.
+/// Both draw the same image.
+#[test]
+fn linking_compiles_ahead_for_the_first_draw() {
+    let render = |ahead: bool| {
+        let jit = std::sync::Arc::new(tessera_jit::Jit::new(Default::default()).expect("jit"));
+        let twin = jit.single_pass().expect("the single-pass twin");
+        let mut ctx = Context::with_options(ContextOptions {
+            jit: Some(jit.clone()),
+            compile_ahead: ahead,
+            ..ContextOptions::new(64, 64)
+        })
+        .expect("context");
+        let p = program(
+            &mut ctx,
+            Some("varying vec2 v; void main() { v = gl_Vertex.xy; gl_Position = gl_Vertex; }"),
+            Some("varying vec2 v; void main() { gl_FragColor = vec4(fract(v * 3.7), 0.25, 1.0); }"),
+        );
+        if ahead {
+            // The compile counts as a miss when it starts; waiting for that (not for its
+            // end) makes the draw below meet it in flight or finished, a hit either way.
+            let deadline = std::time::Instant::now() + std::time::Duration::from_secs(60);
+            while twin.cache_stats().misses == 0 {
+                assert!(
+                    std::time::Instant::now() < deadline,
+                    "no compile started at link"
+                );
+                std::thread::sleep(std::time::Duration::from_millis(1));
+            }
+        }
+        ctx.use_program(p);
+        ctx.clear(gl::COLOR_BUFFER_BIT);
+        quad(&mut ctx, -1.0, -1.0, 1.0, 1.0, 0.0);
+        draw_ok(&mut ctx);
+        let s = twin.cache_stats();
+        (ctx.image(), s.misses, s.hits)
+    };
+    let (ahead, misses, hits) = render(true);
+    assert_eq!((misses, hits), (1, 1), "the draw found the link's compile");
+    let (at_draw, misses, hits) = render(false);
+    assert_eq!((misses, hits), (1, 0), "the draw compiled");
+    assert!(ahead == at_draw, "compiling ahead changed the image");
+    assert!(ahead.pixels().any(|p| p.0[0] != 0), "something was drawn");
+}
