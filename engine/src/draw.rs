@@ -384,12 +384,9 @@ impl Context {
         };
         let precision = self.draw_precision(name);
         let program = program.clone();
-        // A thread that cannot start only means the draw compiles, as without this option.
-        let _ = std::thread::Builder::new()
-            .name("tessera-compile".into())
-            .spawn(move || {
-                let _ = first_compiler(&jit).compile_with(&program, precision);
-            });
+        ahead::submit(Box::new(move || {
+            let _ = first_compiler(&jit).compile_with(&program, precision);
+        }));
     }
 
     fn compile_current(&mut self) -> Result<Arc<CompiledProgram>, Failure> {
@@ -828,6 +825,59 @@ impl Context {
 }
 
 /// `(unit, component)` of a fragment input slot named `gl_TexCoord[unit].c`.
+/// The background compiles of [`Context::compile_ahead`]: a queue served by a few threads
+/// of the process, started at the first link, so that an application linking hundreds of
+/// programs at start-up queues them instead of starting hundreds of threads.
+mod ahead {
+    use std::sync::mpsc::{channel, Receiver, Sender};
+    use std::sync::{Arc, Mutex, OnceLock};
+
+    /// A compile to run.
+    pub type Job = Box<dyn FnOnce() + Send>;
+
+    /// Threads serving the queue (at most; fewer on fewer cores).
+    const WORKERS: usize = 2;
+
+    /// Queues `job`. Without a worker (no thread could start) it is dropped: the draw then
+    /// compiles, as without compiling ahead.
+    pub fn submit(job: Job) {
+        static QUEUE: OnceLock<Option<Mutex<Sender<Job>>>> = OnceLock::new();
+        let queue = QUEUE.get_or_init(|| {
+            let (tx, rx) = channel::<Job>();
+            let rx = Arc::new(Mutex::new(rx));
+            let n = std::thread::available_parallelism().map_or(1, |n| n.get().min(WORKERS));
+            let started = (0..n)
+                .filter(|_| {
+                    let rx = rx.clone();
+                    std::thread::Builder::new()
+                        .name("tessera-compile".into())
+                        .spawn(move || serve(&rx))
+                        .is_ok()
+                })
+                .count();
+            (started > 0).then(|| Mutex::new(tx))
+        });
+        if let Some(tx) = queue {
+            // Sending fails only when every worker is gone; the draw compiles then.
+            let _ = tx.lock().map(|tx| tx.send(job));
+        }
+    }
+
+    fn serve(rx: &Mutex<Receiver<Job>>) {
+        loop {
+            // The lock is held only to take a job, not while it runs.
+            let job = match rx.lock() {
+                Ok(rx) => rx.recv(),
+                Err(_) => return,
+            };
+            match job {
+                Ok(job) => job(),
+                Err(_) => return,
+            }
+        }
+    }
+}
+
 /// The JIT a program's first kernels come from: the single-pass twin of a backtracking
 /// JIT ([`Jit::single_pass`]), tiered up later; without a twin, the JIT itself, which compiles
 /// every program once, fully.
