@@ -26,7 +26,8 @@
 //! - `GL_LIST_BIT`: the list base.
 //! - `GL_EVAL_BIT`: the map enables, `GL_AUTO_NORMAL` and both grids (not the maps).
 //! - `GL_LIGHTING_BIT`: lighting enable, every light's parameters and enable, the light
-//!   model, both materials, colour-material enable, face and mode, shade model.
+//!   model, both materials, colour-material enable, face and mode, shade model, the vertex
+//!   colour clamp.
 //! - `GL_FOG_BIT`: all fog state including its enable, and `GL_COLOR_SUM`.
 //! - `GL_DEPTH_BUFFER_BIT`: test enable, function, write mask, clear value.
 //! - `GL_STENCIL_BUFFER_BIT`: test enable, both faces' function, reference, masks and
@@ -35,10 +36,11 @@
 //! - `GL_TRANSFORM_BIT`: matrix mode, clip-plane equations and enables, `GL_NORMALIZE`,
 //!   `GL_RESCALE_NORMAL`.
 //! - `GL_ENABLE_BIT`: every capability of [`ENABLE_CAPS`] and each unit's texture-target and
-//!   coordinate-generation enables.
+//!   coordinate-generation enables, the vertex and fragment colour clamps.
 //! - `GL_COLOR_BUFFER_BIT`: alpha test (enable, function, reference), blending (enable,
 //!   factors, equations, colour), dither, logic op (enable, mode), index logic op, index
-//!   and colour write masks, clear colour and index. Not yet: the draw buffer.
+//!   and colour write masks, clear colour and index, the fragment and read colour clamps.
+//!   Not yet: the draw buffer.
 //! - `GL_HINT_BIT`: every hint.
 //! - `GL_TEXTURE_BIT`: the active unit, each unit's bindings of all targets, target and
 //!   coordinate-generation enables, environment, coordinate generation and LOD bias, and the
@@ -56,6 +58,7 @@
 //! done to bound state.
 
 use crate::attribs::{ArraySource, Arrays, Current};
+use crate::color_clamp::ClampMode;
 use crate::color_ops::{ColorOps, LogicOp};
 use crate::context::Context;
 use crate::error::GlError;
@@ -303,6 +306,7 @@ struct LightingGroup {
     /// All of it but `normalize` and `rescale_normal` (transform and enable groups).
     lighting: Lighting,
     shade_model: ShadeModel,
+    clamp_vertex: ClampMode,
 }
 
 impl LightingGroup {
@@ -310,6 +314,7 @@ impl LightingGroup {
         Self {
             lighting: c.lighting.clone(),
             shade_model: c.raster.shade_model,
+            clamp_vertex: c.color_clamp.vertex,
         }
     }
 
@@ -319,6 +324,7 @@ impl LightingGroup {
         c.lighting.normalize = normalize;
         c.lighting.rescale_normal = rescale;
         c.raster.shade_model = self.shade_model;
+        c.color_clamp.vertex = self.clamp_vertex;
         c.bump(Group::Lights);
         c.bump(Group::Material);
         c.bump(Group::LightModel);
@@ -458,6 +464,8 @@ struct EnableGroup {
     clip_planes: [bool; MAX_CLIP_PLANES as usize],
     /// Per fixed-function unit: target enables, then S, T, R, Q generation.
     units: Vec<([bool; 5], [bool; 4])>,
+    /// The vertex and fragment colour clamps.
+    clamps: (ClampMode, ClampMode),
 }
 
 impl EnableGroup {
@@ -475,6 +483,7 @@ impl EnableGroup {
                 .iter()
                 .map(|u| (u.enabled, u.texgen.map(|g| g.enabled)))
                 .collect(),
+            clamps: (c.color_clamp.vertex, c.color_clamp.fragment),
         }
     }
 
@@ -487,6 +496,7 @@ impl EnableGroup {
             l.enabled = on;
         }
         c.transform.clip_enabled = self.clip_planes;
+        (c.color_clamp.vertex, c.color_clamp.fragment) = self.clamps;
         for (u, (targets, gens)) in c.textures.fixed.iter_mut().zip(self.units) {
             u.enabled = targets;
             for (g, on) in u.texgen.iter_mut().zip(gens) {
@@ -516,6 +526,8 @@ struct ColorBufferGroup {
     index_logic_op: bool,
     index_mask: u32,
     clear_index: f32,
+    /// The fragment and read colour clamps.
+    clamps: (ClampMode, ClampMode),
 }
 
 impl ColorBufferGroup {
@@ -539,6 +551,7 @@ impl ColorBufferGroup {
             index_logic_op: o.index_logic_op,
             index_mask: o.index_mask,
             clear_index: o.clear_index,
+            clamps: (c.color_clamp.fragment, c.color_clamp.read),
         }
     }
 
@@ -561,6 +574,7 @@ impl ColorBufferGroup {
         o.index_logic_op = self.index_logic_op;
         o.index_mask = self.index_mask;
         o.clear_index = self.clear_index;
+        (c.color_clamp.fragment, c.color_clamp.read) = self.clamps;
     }
 }
 

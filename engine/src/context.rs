@@ -57,6 +57,7 @@ pub struct Context {
     pub(crate) render: crate::feedback::RenderState,
     pub(crate) eval: crate::eval::EvalState,
     pub(crate) color_ops: crate::color_ops::ColorOps,
+    pub(crate) color_clamp: crate::color_clamp::ColorClamp,
     pub(crate) queries: crate::queries::Queries,
     pub(crate) attrib_stacks: crate::attrib_stack::AttribStacks,
 }
@@ -98,6 +99,7 @@ impl Context {
             render: crate::feedback::RenderState::default(),
             eval: crate::eval::EvalState::default(),
             color_ops: Default::default(),
+            color_clamp: Default::default(),
             queries: Default::default(),
             attrib_stacks: Default::default(),
         }

@@ -520,13 +520,13 @@ impl Context {
         }
         scratch.frag_inputs.clear();
         let fixed_units = &self.textures.fixed;
+        let (clamp_vertex, _) = self.draw_clamps();
         scratch.frag_inputs.extend(program.varyings.iter().map(|v| {
             FragInput {
                 front: v.front,
                 back: v.back,
                 color: v.is_color,
-                // GL_CLAMP_VERTEX_COLOR is TRUE in a GL 2.1 context.
-                clamp: v.is_color,
+                clamp: v.is_color && clamp_vertex,
                 sprite_coord: program
                     .fragment
                     .inputs
@@ -593,7 +593,7 @@ impl Context {
         };
         if let Some(fed) = fed {
             // Selection and feedback: the primitives setup would get, not rasterized.
-            let slots = FedSlots::of(program, state.two_side);
+            let slots = FedSlots::of(program, state.two_side, clamp_vertex);
             tessera_raster::feedback::feedback(&draw, &mut |p| fed.push(slots.primitive(p)))
                 .map_err(|e| Failure::Other(e.to_string()))?;
             return Ok(DrawStats::default());
@@ -820,6 +820,7 @@ impl Context {
                 r.color_mask[3] && self.fbo.alpha_writes,
             ],
             draw_buffers: self.fbo.draw_mask,
+            clamp_fragment_color: self.draw_clamps().1,
         }
     }
 }

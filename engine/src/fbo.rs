@@ -1426,6 +1426,7 @@ impl Context {
                 }
             }
             gl::DOUBLEBUFFER | gl::STEREO => 0,
+            gl::RGBA_FLOAT_MODE_ARB => i64::from(self.draw_color_is_float()),
             gl::RED_BITS..=gl::STENCIL_BITS => {
                 let bits = self.draw_framebuffer_bits();
                 i64::from(bits[(pname - gl::RED_BITS) as usize])
@@ -1433,6 +1434,43 @@ impl Context {
             _ => return None,
         };
         Some(vec![v])
+    }
+
+    /// Whether a colour buffer of framebuffer `name` (0: the surface) that `buffers` select
+    /// stores floating-point values (`ARB_color_buffer_float`'s `GL_FIXED_ONLY`).
+    fn color_is_float(&self, name: GLuint, buffers: &[GLenum]) -> bool {
+        match self.fbo.framebuffers.get(&name) {
+            Some(Some(o)) if name != 0 => buffers.iter().any(|&b| {
+                color_buffer_index(b)
+                    .ok()
+                    .flatten()
+                    .and_then(|p| o.attachments[p].and_then(|a| self.image_info(&a)))
+                    .is_some_and(|i| i.kind.component_type() == gl::FLOAT)
+            }),
+            _ => self
+                .output
+                .fb
+                .as_ref()
+                .is_some_and(|fb| fb.color_formats().contains(&ColorFormat::Rgba32f)),
+        }
+    }
+
+    /// [`Self::color_is_float`] of the draw framebuffer's draw buffers.
+    pub(crate) fn draw_color_is_float(&self) -> bool {
+        let f = &self.fbo;
+        match f.framebuffers.get(&f.draw) {
+            Some(Some(o)) if f.draw != 0 => self.color_is_float(f.draw, &o.draw_buffers),
+            _ => self.color_is_float(0, &[]),
+        }
+    }
+
+    /// [`Self::color_is_float`] of the read framebuffer's read buffer.
+    pub(crate) fn read_color_is_float(&self) -> bool {
+        let f = &self.fbo;
+        match f.framebuffers.get(&f.read) {
+            Some(Some(o)) if f.read != 0 => self.color_is_float(f.read, &[o.read_buffer]),
+            _ => self.color_is_float(0, &[]),
+        }
     }
 
     /// `GL_RED_BITS` .. `GL_STENCIL_BITS` of the draw framebuffer: of draw buffer 0 (or

@@ -426,18 +426,21 @@ pub(crate) struct FedSlots {
     back: Option<usize>,
     tex: Option<usize>,
     two_side: bool,
+    /// `GL_CLAMP_VERTEX_COLOR` applies ([`crate::color_clamp`]).
+    clamp: bool,
 }
 
 impl FedSlots {
     /// The slots of `program`'s vertex outputs; `two_side` as the draw's raster state says
-    /// (back-facing polygons then report `gl_BackColor`).
-    pub fn of(program: &tessera_glsl::program::Program, two_side: bool) -> Self {
+    /// (back-facing polygons then report `gl_BackColor`), colours clamped when `clamp`.
+    pub fn of(program: &tessera_glsl::program::Program, two_side: bool, clamp: bool) -> Self {
         let find = |name: &str| program.vertex.outputs.iter().position(|o| o.name == name);
         Self {
             front: find("gl_FrontColor.x"),
             back: find("gl_BackColor.x"),
             tex: find("gl_TexCoord[0].x"),
             two_side,
+            clamp,
         }
     }
 
@@ -464,9 +467,13 @@ impl FedSlots {
             .iter()
             .map(|v| FedVertex {
                 window: v.window.map(|x| x as f32),
-                // GL_CLAMP_VERTEX_COLOR is TRUE in a GL 2.1 context.
-                color: four(v.outputs, color_slot)
-                    .map_or([0.0, 0.0, 0.0, 1.0], |c| c.map(|x| x.clamp(0.0, 1.0))),
+                color: four(v.outputs, color_slot).map_or([0.0, 0.0, 0.0, 1.0], |c| {
+                    if self.clamp {
+                        c.map(|x| x.clamp(0.0, 1.0))
+                    } else {
+                        c
+                    }
+                }),
                 tex: four(v.outputs, self.tex).unwrap_or([0.0, 0.0, 0.0, 1.0]),
             })
             .collect();

@@ -106,6 +106,7 @@ pub mod array_helpers;
 pub mod attrib_stack;
 pub mod attribs;
 pub mod buffer;
+pub mod color_clamp;
 pub mod color_ops;
 pub mod context;
 mod derived;

@@ -27,7 +27,7 @@ pub const VENDOR: &str = "Tessera";
 pub const RENDERER: &str = "Tessera (CPU rasterizer, Cranelift JIT)";
 /// `GL_EXTENSIONS`: the extensions whose API this context implements (most are core in 2.1;
 /// listed because applications and piglit `[require]` sections test for the names).
-pub const EXTENSIONS: &str = "GL_ARB_depth_texture GL_ARB_draw_buffers GL_ARB_fragment_shader \
+pub const EXTENSIONS: &str = "GL_ARB_color_buffer_float GL_ARB_depth_texture GL_ARB_draw_buffers GL_ARB_fragment_shader \
 GL_ARB_framebuffer_object GL_ARB_multitexture GL_ARB_point_parameters GL_ARB_point_sprite GL_ARB_shader_objects \
 GL_ARB_shading_language_100 \
 GL_ARB_shadow GL_ARB_texture_border_clamp GL_ARB_texture_cube_map GL_ARB_texture_env_add \
@@ -403,6 +403,9 @@ impl Context {
             gl::MAX_ATTRIB_STACK_DEPTH => one(MAX_ATTRIB_STACK_DEPTH as i64),
             gl::MAX_CLIENT_ATTRIB_STACK_DEPTH => one(MAX_CLIENT_ATTRIB_STACK_DEPTH as i64),
             gl::LOGIC_OP_MODE => one(o.logic_op_mode.to_gl()),
+            gl::CLAMP_VERTEX_COLOR => one(self.color_clamp.vertex.to_gl()),
+            gl::CLAMP_FRAGMENT_COLOR => one(self.color_clamp.fragment.to_gl()),
+            gl::CLAMP_READ_COLOR => one(self.color_clamp.read.to_gl()),
             gl::CURRENT_INDEX => floats(&[o.current_index]),
             gl::INDEX_CLEAR_VALUE => floats(&[o.clear_index]),
             gl::INDEX_WRITEMASK => one(o.index_mask as i32),

@@ -38,6 +38,7 @@ glCallList|void|GLuint list
 glCallLists|void|GLsizei n, GLenum type, const GLvoid *lists
 glCheckFramebufferStatus|GLenum|GLenum target
 glCheckFramebufferStatusEXT|GLenum|GLenum target
+glClampColorARB|void|GLenum target, GLenum clamp
 glClear|void|GLbitfield mask
 glClearAccum|void|GLfloat red, GLfloat green, GLfloat blue, GLfloat alpha
 glClearColor|void|GLclampf red, GLclampf green, GLclampf blue, GLclampf alpha

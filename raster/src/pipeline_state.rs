@@ -524,6 +524,10 @@ pub struct RasterState {
     pub color_mask: [bool; 4],
     /// Bit `i`: colour buffer `i` of the framebuffer is written (`glDrawBuffers`).
     pub draw_buffers: u32,
+    /// Fragment colours (and the blend constant) are clamped to [0, 1] before blending into
+    /// floating-point colour buffers too (`ARB_color_buffer_float`'s fragment clamp; RGBA8
+    /// buffers are always clamped, as their conversion requires).
+    pub clamp_fragment_color: bool,
 }
 
 impl Default for RasterState {
@@ -549,6 +553,7 @@ impl Default for RasterState {
             logic_op: None,
             color_mask: [true; 4],
             draw_buffers: 1,
+            clamp_fragment_color: false,
         }
     }
 }

@@ -335,6 +335,7 @@ fn build_ops(fb: &Framebuffer, draw: &Draw) -> FragOps {
         blend: st.blend,
         logic_op: st.logic_op,
         blend_color_clamped: st.blend.map_or([0.0; 4], |b| b.color.map(saturate)),
+        clamp_float: st.clamp_fragment_color,
         color_mask: st.color_mask,
         writes,
         n_writes,

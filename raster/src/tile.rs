@@ -45,6 +45,9 @@ pub(crate) struct FragOps {
     pub logic_op: Option<LogicOp>,
     /// The blend constant clamped to [0, 1], for fixed-point buffers.
     pub blend_color_clamped: [f32; 4],
+    /// Float buffers take clamped colours too
+    /// ([`crate::pipeline_state::RasterState::clamp_fragment_color`]).
+    pub clamp_float: bool,
     pub color_mask: [bool; 4],
     /// `(colour buffer, kernel output)` pairs to write.
     pub writes: [(usize, usize); MAX_DRAW_BUFFERS],
@@ -846,9 +849,11 @@ fn logic_op(op: LogicOp, src: [f32; 4], dst: &[u8; 4]) -> [u8; 4] {
 
 #[inline]
 fn store_rgba32f(ops: &FragOps, dst: &mut [f32; 4], src: [f32; 4]) {
-    let out = match &ops.blend {
-        Some(b) => blend(b, &src, dst, &b.color),
-        None => src,
+    let out = match (&ops.blend, ops.clamp_float) {
+        (Some(b), false) => blend(b, &src, dst, &b.color),
+        (Some(b), true) => blend(b, &src.map(saturate), dst, &ops.blend_color_clamped),
+        (None, false) => src,
+        (None, true) => src.map(saturate),
     };
     for k in 0..4 {
         if ops.color_mask[k] {

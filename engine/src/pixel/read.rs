@@ -8,7 +8,8 @@ use tessera_raster::pipeline_state::Rect;
 
 impl Context {
     /// `glReadPixels` into `out` as C does: the `width x height` rectangle at window (x, y)
-    /// of the colour buffer (any colour format; `GL_LUMINANCE` is R + G + B clamped), the
+    /// of the colour buffer (any colour format; `GL_LUMINANCE` is R + G + B clamped; colours
+    /// clamped to [0, 1] as `GL_CLAMP_READ_COLOR` says, [`crate::color_clamp`]), the
     /// depth buffer (`GL_DEPTH_COMPONENT`), the stencil buffer (`GL_STENCIL_INDEX`) or both
     /// (`GL_DEPTH_STENCIL` of `GL_UNSIGNED_INT_24_8`, depth in the high 24 bits),
     /// through the pixel transfer operations (scale, bias and `GL_MAP_COLOR` for colours,
@@ -145,9 +146,14 @@ impl Context {
             return self.pack_rgba8(&store, x, y, w, h, out);
         }
         let maps = &self.pixel.maps;
+        let clamp = self.read_clamps();
         let groups = self.read_region(x, y, w, h, f)?;
         let groups = match groups {
-            Groups::Color(v) => Groups::Color(v.into_iter().map(|c| tr.color(maps, c)).collect()),
+            Groups::Color(v) => Groups::Color(
+                v.into_iter()
+                    .map(|c| tr.color_clamped_if(maps, c, clamp))
+                    .collect(),
+            ),
             Groups::Depth(v) => Groups::Depth(v.into_iter().map(|d| tr.depth(d)).collect()),
             Groups::Index(v) => Groups::Index(v.into_iter().map(|s| tr.stencil(maps, s)).collect()),
             Groups::DepthStencil(v) => Groups::DepthStencil(

@@ -278,6 +278,12 @@ impl Transfer {
     /// An RGBA group through scale and bias and, with `GL_MAP_COLOR`, the colour maps, then
     /// clamped to [0, 1] (the final conversion of section 3.6.5).
     pub fn color(&self, maps: &PixelMaps, c: [f64; 4]) -> [f64; 4] {
+        self.color_clamped_if(maps, c, true)
+    }
+
+    /// [`Self::color`], clamped only when `clamp` (`glReadPixels` under
+    /// `GL_CLAMP_READ_COLOR`, [`crate::color_clamp`]).
+    pub fn color_clamped_if(&self, maps: &PixelMaps, c: [f64; 4], clamp: bool) -> [f64; 4] {
         std::array::from_fn(|k| {
             let v = c[k] * f64::from(self.scale[k]) + f64::from(self.bias[k]);
             let v = if self.map_color {
@@ -285,7 +291,11 @@ impl Transfer {
             } else {
                 v
             };
-            v.clamp(0.0, 1.0)
+            if clamp {
+                v.clamp(0.0, 1.0)
+            } else {
+                v
+            }
         })
     }
 

@@ -85,6 +85,7 @@ entries! {
     fn glBlendEquation(mode: GLenum) = gl |c| c.blend_equation(mode);
     fn glBlendEquationSeparate(modeRGB: GLenum, modeAlpha: GLenum) = gl |c| c.blend_equation_separate(modeRGB, modeAlpha);
     fn glBlendColor(red: GLclampf, green: GLclampf, blue: GLclampf, alpha: GLclampf) = gl |c| c.blend_color(red, green, blue, alpha);
+    fn glClampColorARB(target: GLenum, clamp: GLenum) = gl |c| c.clamp_color(target, clamp);
     fn glColorMask(red: GLboolean, green: GLboolean, blue: GLboolean, alpha: GLboolean) = gl |c| c.color_mask(red != 0, green != 0, blue != 0, alpha != 0);
     fn glAlphaFunc(func: GLenum, ref_: GLclampf) = gl |c| c.alpha_func(func, ref_);
     fn glCullFace(mode: GLenum) = gl |c| c.cull_face(mode);
