@@ -1,4 +1,5 @@
-//! Buffer objects (`ARB_vertex_buffer_object`, core in GL 1.5) for vertex and index data.
+//! Buffer objects (`ARB_vertex_buffer_object`, core in GL 1.5) for vertex and index data,
+//! and pixel buffer objects (`ARB_pixel_buffer_object`, core in GL 2.1) for pixel data.
 //!
 //! Sharing: the named objects live in the context's share group ([`crate::share`]); each
 //! context keeps the objects it has bound (and that its arrays may source) in its own map,
@@ -15,6 +16,17 @@
 //! says; `glBufferData` and `glDeleteBuffers` unmap (the address is then invalid, as in GL).
 //! While a buffer is mapped `Buffers::data` does not see it, which is how draws that
 //! source it fail.
+//!
+//! Pixel buffers: with a nonzero `GL_PIXEL_UNPACK_BUFFER` the commands that unpack an image
+//! read it from that buffer at an offset, with a nonzero `GL_PIXEL_PACK_BUFFER` the
+//! commands that pack one write it there ([`crate::pixel::pbo`]). Both go through
+//! [`Context::unpack_buffer`] and [`Context::pack_into_buffer`], which hold the checks of
+//! the ARB text (section 3.6.4 and 4.3.2 as amended): `GL_INVALID_OPERATION` when the buffer
+//! is mapped, when the offset is not a multiple of the size of the type's datum, or when
+//! the bytes the command addresses pass the end of the store. Packing writes into a copy of
+//! the addressed bytes which then replaces them through the same edit as
+//! `glBufferSubData`, so that a buffer shared with another context is edited as that call
+//! edits it.
 
 use std::collections::HashMap;
 use std::sync::Arc;
@@ -50,7 +62,7 @@ impl BufferObject {
     }
 }
 
-/// The buffer objects this context has bound, and the two binding points of GL 2.1.
+/// The buffer objects this context has bound, and the four binding points of GL 2.1.
 #[derive(Debug, Default)]
 pub(crate) struct Buffers {
     pub objects: HashMap<GLuint, Arc<BufferObject>>,
@@ -58,6 +70,10 @@ pub(crate) struct Buffers {
     pub array: GLuint,
     /// `GL_ELEMENT_ARRAY_BUFFER_BINDING`.
     pub element: GLuint,
+    /// `GL_PIXEL_PACK_BUFFER_BINDING`.
+    pub pack: GLuint,
+    /// `GL_PIXEL_UNPACK_BUFFER_BINDING`.
+    pub unpack: GLuint,
     /// The buffers this context has mapped: their copies here are the mappings' stores.
     mapped_here: Vec<GLuint>,
 }
@@ -81,6 +97,8 @@ impl Buffers {
         match target {
             gl::ARRAY_BUFFER => Ok(self.array),
             gl::ELEMENT_ARRAY_BUFFER => Ok(self.element),
+            gl::PIXEL_PACK_BUFFER => Ok(self.pack),
+            gl::PIXEL_UNPACK_BUFFER => Ok(self.unpack),
             _ => Err(GlError::InvalidEnum),
         }
     }
@@ -139,8 +157,8 @@ impl Context {
         names
     }
 
-    /// `glBindBuffer` (`GL_ARRAY_BUFFER`, `GL_ELEMENT_ARRAY_BUFFER`); an unused name creates
-    /// the object.
+    /// `glBindBuffer` (`GL_ARRAY_BUFFER`, `GL_ELEMENT_ARRAY_BUFFER`, `GL_PIXEL_PACK_BUFFER`,
+    /// `GL_PIXEL_UNPACK_BUFFER`); an unused name creates the object.
     pub fn bind_buffer(&mut self, target: GLenum, name: GLuint) {
         if !self.check_outside_begin_end() {
             return;
@@ -149,6 +167,8 @@ impl Context {
         let slot = match target {
             gl::ARRAY_BUFFER => &mut b.array,
             gl::ELEMENT_ARRAY_BUFFER => &mut b.element,
+            gl::PIXEL_PACK_BUFFER => &mut b.pack,
+            gl::PIXEL_UNPACK_BUFFER => &mut b.unpack,
             _ => return self.record(GlError::InvalidEnum),
         };
         *slot = name;
@@ -225,6 +245,12 @@ impl Context {
             }
             if self.buffers.element == name {
                 self.buffers.element = 0;
+            }
+            if self.buffers.pack == name {
+                self.buffers.pack = 0;
+            }
+            if self.buffers.unpack == name {
+                self.buffers.unpack = 0;
             }
             self.arrays.forget_buffer(name);
         }
@@ -446,5 +472,115 @@ impl Context {
             Err(e) => Err(e),
         };
         r.map_err(|e| self.record(e)).ok()
+    }
+}
+
+/// The bytes of a pixel unpack buffer an unpacking command reads, held for the command (the
+/// object is shared, not copied).
+pub(crate) struct UnpackSource {
+    object: Arc<BufferObject>,
+    range: std::ops::Range<usize>,
+}
+
+impl UnpackSource {
+    /// The addressed bytes: the image starts at the first.
+    pub fn bytes(&self) -> &[u8] {
+        &self.object.data[self.range.clone()]
+    }
+}
+
+/// The size in bytes of one datum of pixel type `ty` (table 3.5), the alignment a pixel
+/// buffer offset needs; 1 for `GL_BITMAP`, which has no such rule, and for a type GL rejects
+/// (the command reports that itself).
+pub(crate) fn datum_size(ty: GLenum) -> usize {
+    use crate::pixel::codec::Type;
+    match Type::parse(ty) {
+        Ok(Type::Scalar { size, .. } | Type::Packed { size, .. }) => size,
+        Ok(Type::DepthStencil24_8) => 4,
+        Ok(Type::Bitmap) | Err(_) => 1,
+    }
+}
+
+impl Context {
+    /// Whether a nonzero buffer is bound to `GL_PIXEL_UNPACK_BUFFER` (`pack` false) or
+    /// `GL_PIXEL_PACK_BUFFER`: a C binding then passes its pointer argument as an offset.
+    pub fn pixel_buffer_bound(&self, pack: bool) -> bool {
+        if pack {
+            self.buffers.pack != 0
+        } else {
+            self.buffers.unpack != 0
+        }
+    }
+
+    /// The object bound to a pixel target for a command that accesses `len` bytes at
+    /// `offset` with datums of `align` bytes, and the addressed range; see the module
+    /// documentation for the errors (also when 0 is bound).
+    fn pixel_buffer_access(
+        &self,
+        name: GLuint,
+        offset: usize,
+        len: usize,
+        align: usize,
+    ) -> Result<(&Arc<BufferObject>, std::ops::Range<usize>), GlError> {
+        let object = self
+            .buffers
+            .objects
+            .get(&name)
+            .filter(|_| name != 0)
+            .ok_or(GlError::InvalidOperation)?;
+        if object.mapped || !offset.is_multiple_of(align.max(1)) {
+            return Err(GlError::InvalidOperation);
+        }
+        // An empty image addresses nothing, wherever the offset points.
+        if len == 0 {
+            return Ok((object, 0..0));
+        }
+        let range = offset
+            .checked_add(len)
+            .filter(|&end| end <= object.data.len())
+            .map(|end| offset..end)
+            .ok_or(GlError::InvalidOperation)?;
+        Ok((object, range))
+    }
+
+    /// The `len` bytes at `offset` of the buffer bound to `GL_PIXEL_UNPACK_BUFFER`, for a
+    /// command reading datums of `align` bytes.
+    pub(crate) fn unpack_buffer(
+        &self,
+        offset: usize,
+        len: usize,
+        align: usize,
+    ) -> Result<UnpackSource, GlError> {
+        let (object, range) = self.pixel_buffer_access(self.buffers.unpack, offset, len, align)?;
+        Ok(UnpackSource {
+            object: object.clone(),
+            range,
+        })
+    }
+
+    /// Runs `fill` on the `len` bytes at `offset` of the buffer bound to
+    /// `GL_PIXEL_PACK_BUFFER` (a copy of them, so that the bytes `fill` leaves alone keep
+    /// their values) and stores them back if it succeeds, for a command writing datums of
+    /// `align` bytes.
+    pub(crate) fn pack_into_buffer(
+        &mut self,
+        offset: usize,
+        len: usize,
+        align: usize,
+        fill: impl FnOnce(&mut Context, &mut [u8]) -> Result<(), GlError>,
+    ) -> Result<(), GlError> {
+        let (object, range) = self.pixel_buffer_access(self.buffers.pack, offset, len, align)?;
+        let mut bytes = object.data[range.clone()].to_vec();
+        fill(self, &mut bytes)?;
+        if bytes.is_empty() {
+            return Ok(());
+        }
+        self.edit_bound(gl::PIXEL_PACK_BUFFER, |b| {
+            b.data
+                .get_mut(range)
+                .ok_or(GlError::InvalidOperation)?
+                .copy_from_slice(&bytes);
+            Ok(())
+        })
     }
 }

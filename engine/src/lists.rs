@@ -326,7 +326,7 @@ fn float_array(size: usize, data: ClientArray) -> ArraySpec {
     }
 }
 
-/// Client pixel data copied for a compiled texture upload.
+/// Pixel data copied for a compiled texture upload (`Context::owned_pixels`).
 pub(crate) enum OwnedPixels {
     None,
     U8(Vec<u8>),
@@ -334,15 +334,6 @@ pub(crate) enum OwnedPixels {
 }
 
 impl OwnedPixels {
-    /// A copy of `p`.
-    pub(crate) fn new(p: &Pixels) -> Self {
-        match p {
-            Pixels::None => OwnedPixels::None,
-            Pixels::U8(b) => OwnedPixels::U8(b.to_vec()),
-            Pixels::F32(f) => OwnedPixels::F32(f.to_vec()),
-        }
-    }
-
     /// The copy as the upload calls take it.
     pub(crate) fn get(&self) -> Pixels<'_> {
         match self {

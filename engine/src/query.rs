@@ -235,6 +235,8 @@ impl Context {
             gl::TEXTURE_BINDING_RECTANGLE => one(self.binding(TexTarget::Rect)),
             gl::ARRAY_BUFFER_BINDING => one(self.buffers.array),
             gl::ELEMENT_ARRAY_BUFFER_BINDING => one(self.buffers.element),
+            gl::PIXEL_PACK_BUFFER_BINDING => one(self.buffers.pack),
+            gl::PIXEL_UNPACK_BUFFER_BINDING => one(self.buffers.unpack),
 
             gl::LIGHT_MODEL_AMBIENT => Normalized(
                 self.lighting

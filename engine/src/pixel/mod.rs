@@ -27,6 +27,8 @@
 //! - [`read`]: `glReadPixels` (section 4.3.2).
 //! - [`texcopy`]: `glCopyTexImage`, `glCopyTexSubImage`, `glGetTexImage`, and the compressed
 //!   texture calls (no compressed format is advertised).
+//! - [`pbo`]: the pixel commands with a pixel buffer object as their source or
+//!   destination (`ARB_pixel_buffer_object`, core in GL 2.1).
 //! - [`accum`]: `glAccum`, `glClearAccum` (section 4.2.4); `GL_RETURN` writes through the
 //!   fragment path with every test off, so that the colour write mask and the scissor apply.
 //!
@@ -39,6 +41,7 @@ pub mod accum;
 pub mod codec;
 pub mod drawing;
 pub mod fragments;
+pub mod pbo;
 pub mod raster_pos;
 pub mod read;
 pub mod texcopy;

@@ -35,11 +35,25 @@ impl Context {
         ty: GLenum,
         out: &mut [u8],
     ) {
-        let r = self
-            .prepare_read()
-            .and_then(|()| self.read_pixels_shape(width, height, format, ty))
-            .and_then(|(f, t)| self.pack_region(x, y, width as usize, height as usize, f, t, out));
+        let r = self.try_read_pixels_into(x, y, width, height, format, ty, out);
         super::record_result(self, r);
+    }
+
+    /// [`Context::read_pixels_into`] returning its error.
+    #[allow(clippy::too_many_arguments)] // glReadPixels' own parameters and the destination
+    pub(crate) fn try_read_pixels_into(
+        &mut self,
+        x: GLint,
+        y: GLint,
+        width: GLsizei,
+        height: GLsizei,
+        format: GLenum,
+        ty: GLenum,
+        out: &mut [u8],
+    ) -> Result<(), GlError> {
+        self.prepare_read()
+            .and_then(|()| self.read_pixels_shape(width, height, format, ty))
+            .and_then(|(f, t)| self.pack_region(x, y, width as usize, height as usize, f, t, out))
     }
 
     /// `glReadPixels` returning the bytes: as [`Context::read_pixels_into`] into a buffer of

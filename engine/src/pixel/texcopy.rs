@@ -381,7 +381,28 @@ impl Context {
         }
     }
 
-    fn try_get_tex_image(
+    /// The bytes `glGetTexImage` of level `level` of `target` as `format`/`ty` writes under
+    /// the pack state (its rows and images stacked as [`Context::get_tex_image_into`] packs
+    /// them); `None` when the arguments are wrong or the level has no image.
+    pub(crate) fn tex_image_pack_len(
+        &self,
+        target: GLenum,
+        level: GLint,
+        format: GLenum,
+        ty: GLenum,
+    ) -> Option<usize> {
+        let (t, face) = image_target(target)?;
+        let level = Self::check_level(t, level).ok()?;
+        let img = self
+            .textures
+            .bound(self.textures.active_unit(), t)
+            .image(face, level)?;
+        let rows = GLsizei::try_from(u64::from(img.height) * u64::from(img.depth)).ok()?;
+        let width = GLsizei::try_from(img.width).ok()?;
+        Some(self.client_image_len(true, width, rows, format, ty)).filter(|&n| n > 0)
+    }
+
+    pub(crate) fn try_get_tex_image(
         &mut self,
         target: GLenum,
         level: GLint,

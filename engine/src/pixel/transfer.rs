@@ -84,7 +84,7 @@ impl PixelMaps {
 }
 
 /// The map index of a `GL_PIXEL_MAP_*` enumerant.
-fn map_index(map: GLenum) -> Result<usize, GlError> {
+pub(crate) fn map_index(map: GLenum) -> Result<usize, GlError> {
     let i = map.wrapping_sub(gl::PIXEL_MAP_I_TO_I) as usize;
     if i < 10 {
         Ok(i)

@@ -198,6 +198,12 @@ pub enum Pixels<'a> {
     U8(&'a [u8]),
     /// Floats: only with `GL_FLOAT`.
     F32(&'a [f32]),
+    /// The image at this byte offset of the buffer bound to `GL_PIXEL_UNPACK_BUFFER`: what
+    /// C's pointer argument means while one is bound (`ARB_pixel_buffer_object`). With no
+    /// unpack buffer bound, with the buffer mapped, with an offset that is not a multiple
+    /// of the size of the type's datum, or with an image that passes the buffer's end, the
+    /// upload is `GL_INVALID_OPERATION` (after its other checks, as in Mesa).
+    Buffer(usize),
 }
 
 /// `glPixelStore` state of one direction.
@@ -319,7 +325,8 @@ pub fn is_depth_stencil(internal: GLenum) -> bool {
 /// the image keeps a stencil index in A (set from `GL_DEPTH_STENCIL` data, 0 from depth
 /// data). `index` maps a `GL_COLOR_INDEX` index to RGBA (the context's shift, offset and
 /// `I_TO_*` maps, section 3.6.5). The data must cover every addressed byte
-/// (`GL_INVALID_VALUE` otherwise).
+/// (`GL_INVALID_VALUE` otherwise). A [`Pixels::Buffer`] is the caller's to read: here it
+/// is `GL_INVALID_OPERATION`.
 #[allow(clippy::too_many_arguments)] // the dimensions and formats of a GL upload
 pub fn unpack(
     client: &codec::Store,
@@ -352,6 +359,7 @@ pub fn unpack(
             return Ok(());
         }
         Pixels::U8(s) => s,
+        Pixels::Buffer(_) => return Err(GlError::InvalidOperation),
         Pixels::F32(s) => {
             floats = s.iter().flat_map(|v| v.to_ne_bytes()).collect::<Vec<u8>>();
             &floats

@@ -25,6 +25,7 @@ use std::sync::{Arc, MutexGuard};
 use crate::context::Context;
 use crate::error::{GlError, GlResult};
 use crate::gl::{self, GLenum, GLfloat, GLint, GLsizei, GLuint};
+use crate::buffer::{datum_size, UnpackSource};
 use crate::lists::{compiled, OwnedPixels};
 use crate::share::{ShareGroup, TextureNames};
 use env::FixedUnit;
@@ -517,8 +518,15 @@ impl Context {
         pixels: Pixels,
     ) {
         compiled!(self, {
-            let (pixels, store) = (OwnedPixels::new(&pixels), self.pixel_store);
+            let (pixels, store) = (
+                self.owned_pixels(&pixels, [width, 1, 1], format, ty),
+                self.pixel_store,
+            );
             move |c| {
+                let pixels = match &pixels {
+                    Ok(p) => p,
+                    Err(e) => return c.record_error(*e),
+                };
                 c.unpacked(store, |c| {
                     c.tex_image_1d(
                         target,
@@ -560,8 +568,15 @@ impl Context {
         pixels: Pixels,
     ) {
         compiled!(self, {
-            let (pixels, store) = (OwnedPixels::new(&pixels), self.pixel_store);
+            let (pixels, store) = (
+                self.owned_pixels(&pixels, [width, height, 1], format, ty),
+                self.pixel_store,
+            );
             move |c| {
+                let pixels = match &pixels {
+                    Ok(p) => p,
+                    Err(e) => return c.record_error(*e),
+                };
                 c.unpacked(store, |c| {
                     c.tex_image_2d(
                         target,
@@ -605,8 +620,15 @@ impl Context {
         pixels: Pixels,
     ) {
         compiled!(self, {
-            let (pixels, store) = (OwnedPixels::new(&pixels), self.pixel_store);
+            let (pixels, store) = (
+                self.owned_pixels(&pixels, [width, height, depth], format, ty),
+                self.pixel_store,
+            );
             move |c| {
+                let pixels = match &pixels {
+                    Ok(p) => p,
+                    Err(e) => return c.record_error(*e),
+                };
                 c.unpacked(store, |c| {
                     c.tex_image_3d(
                         target,
@@ -648,8 +670,15 @@ impl Context {
         pixels: Pixels,
     ) {
         compiled!(self, {
-            let (pixels, store) = (OwnedPixels::new(&pixels), self.pixel_store);
+            let (pixels, store) = (
+                self.owned_pixels(&pixels, [width, 1, 1], format, ty),
+                self.pixel_store,
+            );
             move |c| {
+                let pixels = match &pixels {
+                    Ok(p) => p,
+                    Err(e) => return c.record_error(*e),
+                };
                 c.unpacked(store, |c| {
                     c.tex_sub_image_1d(target, level, xoffset, width, format, ty, pixels.get())
                 })
@@ -682,8 +711,15 @@ impl Context {
         pixels: Pixels,
     ) {
         compiled!(self, {
-            let (pixels, store) = (OwnedPixels::new(&pixels), self.pixel_store);
+            let (pixels, store) = (
+                self.owned_pixels(&pixels, [width, height, 1], format, ty),
+                self.pixel_store,
+            );
             move |c| {
+                let pixels = match &pixels {
+                    Ok(p) => p,
+                    Err(e) => return c.record_error(*e),
+                };
                 c.unpacked(store, |c| {
                     c.tex_sub_image_2d(
                         target,
@@ -728,8 +764,15 @@ impl Context {
         pixels: Pixels,
     ) {
         compiled!(self, {
-            let (pixels, store) = (OwnedPixels::new(&pixels), self.pixel_store);
+            let (pixels, store) = (
+                self.owned_pixels(&pixels, [width, height, depth], format, ty),
+                self.pixel_store,
+            );
             move |c| {
+                let pixels = match &pixels {
+                    Ok(p) => p,
+                    Err(e) => return c.record_error(*e),
+                };
                 c.unpacked(store, |c| {
                     c.tex_sub_image_3d(
                         target,
@@ -757,6 +800,57 @@ impl Context {
             pixels,
         };
         self.tex_sub_image(up, [xoffset, yoffset, zoffset]);
+    }
+
+    /// The pixels a compiled upload keeps: a copy of client data, or of the bytes the
+    /// unpack buffer holds at a [`Pixels::Buffer`] offset now (a display list keeps the
+    /// image, not the binding). The error of a buffer that cannot be read is raised when
+    /// the list executes, as for the arrays of a compiled draw.
+    fn owned_pixels(
+        &self,
+        pixels: &Pixels,
+        size: [GLsizei; 3],
+        format: GLenum,
+        ty: GLenum,
+    ) -> GlResult<OwnedPixels> {
+        match pixels {
+            Pixels::None => Ok(OwnedPixels::None),
+            Pixels::U8(b) => Ok(OwnedPixels::U8(b.to_vec())),
+            Pixels::F32(f) => Ok(OwnedPixels::F32(f.to_vec())),
+            &Pixels::Buffer(offset) => {
+                let dims = size.map(|v| usize::try_from(v).unwrap_or(0));
+                // Arguments GL rejects address nothing; the executed call reports them.
+                let len = self
+                    .pixel_store
+                    .unpack
+                    .client_len((dims[0], dims[1], dims[2]), format, ty)
+                    .unwrap_or(0);
+                self.unpack_buffer(offset, len, datum_size(ty))
+                    .map(|src| OwnedPixels::U8(src.bytes().to_vec()))
+            }
+        }
+    }
+
+    /// The bytes of the unpack buffer a [`Pixels::Buffer`] upload reads (`None` for other
+    /// pixels, and for a format or type GL rejects, which the upload reports).
+    fn upload_source(&self, up: &Upload) -> GlResult<Option<UnpackSource>> {
+        let Pixels::Buffer(offset) = up.pixels else {
+            return Ok(None);
+        };
+        let Ok((f, t)) = crate::pixel::codec::parse(up.format, up.ty) else {
+            return Ok(None);
+        };
+        let ps = &self.pixel_store;
+        let client = crate::pixel::codec::Store {
+            layout: &ps.unpack,
+            swap_bytes: ps.unpack_swap_bytes,
+            lsb_first: ps.unpack_lsb_first,
+        };
+        let dims = up.size.map(|v| usize::try_from(v).unwrap_or(0));
+        // A span that overflows passes the end of any buffer.
+        let len = crate::pixel::codec::volume(&client, (dims[0], dims[1], dims[2]), f, t)
+            .map_or(usize::MAX, |v| v.end);
+        self.unpack_buffer(offset, len, datum_size(up.ty)).map(Some)
     }
 
     /// The image target of an upload, checked against the call's dimensionality.
@@ -816,6 +910,8 @@ impl Context {
             return Err(GlError::InvalidValue);
         }
         let ft = check_upload(base, up.format, up.ty, &up.pixels)?;
+        let src = self.upload_source(&up)?;
+        let pixels = src.as_ref().map_or(up.pixels, |s| Pixels::U8(s.bytes()));
         let stencil = is_depth_stencil(internal as GLenum);
         let mut image = TexImage::new(
             (size[0], size[1], size[2]),
@@ -846,7 +942,7 @@ impl Context {
             &client,
             full,
             ft,
-            &up.pixels,
+            &pixels,
             (base, storage, stencil),
             |i| self.pixel.transfer.index_to_color(&self.pixel.maps, i),
             |x, y, z, t| {
@@ -885,6 +981,9 @@ impl Context {
         if up.size.iter().any(|&s| s < 0) {
             return Err(GlError::InvalidValue);
         }
+        // Read before the texture is borrowed for writing; its errors come after the
+        // upload's own (Mesa's order).
+        let src = self.upload_source(&up);
         let ps = self.pixel_store;
         let client = crate::pixel::codec::Store {
             layout: &ps.unpack,
@@ -903,6 +1002,8 @@ impl Context {
             }
         }
         let ft = check_upload(image.base, up.format, up.ty, &up.pixels)?;
+        let src = src?;
+        let pixels = src.as_ref().map_or(up.pixels, |s| Pixels::U8(s.bytes()));
         let stencil = is_depth_stencil(image.internal_format);
         let (base, storage) = (image.base, image.storage);
         let size = (
@@ -916,7 +1017,7 @@ impl Context {
             &client,
             size,
             ft,
-            &up.pixels,
+            &pixels,
             (base, storage, stencil),
             |i| self.pixel.transfer.index_to_color(&self.pixel.maps, i),
             |x, y, z, t| {

@@ -3,7 +3,10 @@
 //! buffer.
 //!
 //! A client image pointer carries no size: the bytes GL reads or writes are the span the
-//! unpack or pack state gives for the image (`Context::client_image_len`).
+//! unpack or pack state gives for the image (`Context::client_image_len`). While a pixel
+//! unpack (pack) buffer is bound, the pointer of a command that unpacks (packs) is an
+//! offset into it and is never dereferenced: the engine's `*_from_buffer`
+//! (`*_to_buffer`) form takes it.
 
 use std::ffi::c_void;
 
@@ -15,6 +18,10 @@ use crate::types::*;
 // GL_COLOR_INDEX, GL_BITMAP: how glBitmap's image is laid out.
 const GL_COLOR_INDEX: GLenum = 0x1900;
 const GL_BITMAP: GLenum = 0x1A00;
+// The value types of the pixel map calls.
+const GL_UNSIGNED_SHORT: GLenum = 0x1403;
+const GL_UNSIGNED_INT: GLenum = 0x1405;
+const GL_FLOAT: GLenum = 0x1406;
 
 /// The client image at `p` for an unpacking call (empty for NULL, which GL reads as no
 /// data only for a zero-sized image).
@@ -70,22 +77,75 @@ unsafe fn get_tex_image(
         c.get_tex_level_parameter_iv(target, level, pname)
             .unwrap_or(0)
     };
+    if c.pixel_buffer_bound(true) {
+        return c.get_tex_image_to_buffer(target, level, format, ty, pixels as usize);
+    }
     let (w, h, d) = (size(c, 0x1000), size(c, 0x1001), size(c, 0x8071).max(1));
     let _ = c.get_error();
     let dst = packed(c, w, h.saturating_mul(d), format, ty, pixels);
     c.get_tex_image_into(target, level, format, ty, dst)
 }
 
-/// The compressed-image calls read `imageSize` bytes.
+/// The compressed-image calls read `imageSize` bytes: of the caller's memory, or copied
+/// from the pixel unpack buffer at the offset `data` while one is bound.
 ///
 /// # Safety
-/// `data` is NULL or addresses `size` bytes.
-unsafe fn compressed<'a>(c: &mut Context, size: GLsizei, data: *const c_void) -> Option<&'a [u8]> {
+/// `data` is NULL or addresses `size` bytes, or is an offset while an unpack buffer is bound.
+unsafe fn compressed<'a>(
+    c: &mut Context,
+    size: GLsizei,
+    data: *const c_void,
+) -> Option<std::borrow::Cow<'a, [u8]>> {
+    if c.pixel_buffer_bound(false) {
+        return c
+            .compressed_data_from_buffer(data as usize, size)
+            .map(std::borrow::Cow::Owned);
+    }
     if size < 0 {
         c.record_error(GlError::InvalidValue);
         return None;
     }
-    Some(slice(data.cast::<u8>(), size))
+    Some(std::borrow::Cow::Borrowed(slice(data.cast::<u8>(), size)))
+}
+
+/// `glPixelMap*v`: `mapsize` values at `values`, or at that offset of the pixel unpack buffer
+/// while one is bound (`ty` the values' GL type).
+///
+/// # Safety
+/// `values` is NULL or addresses `mapsize` values, or is an offset while an unpack buffer is
+/// bound.
+unsafe fn pixel_map<T: Copy>(
+    c: &mut Context,
+    map: GLenum,
+    mapsize: GLsizei,
+    ty: GLenum,
+    values: *const T,
+    set: fn(&mut Context, GLenum, GLsizei, &[T]),
+) {
+    if c.pixel_buffer_bound(false) {
+        c.pixel_map_from_buffer(map, mapsize, ty, values as usize)
+    } else {
+        set(c, map, mapsize, slice(values, mapsize))
+    }
+}
+
+/// `glGetPixelMap*v`: the map's values to `values`, or to that offset of the pixel pack
+/// buffer while one is bound (`ty` the values' GL type).
+///
+/// # Safety
+/// `values` is NULL or has room for the map, or is an offset while a pack buffer is bound.
+unsafe fn get_pixel_map<T: Copy>(
+    c: &mut Context,
+    map: GLenum,
+    ty: GLenum,
+    values: *mut T,
+    get: fn(&mut Context, GLenum) -> Vec<T>,
+) {
+    if c.pixel_buffer_bound(true) {
+        c.get_pixel_map_to_buffer(map, ty, values as usize)
+    } else {
+        out(values, &get(c, map))
+    }
 }
 
 entries! {
@@ -138,10 +198,16 @@ entries! {
     fn glRectd(x1: GLdouble, y1: GLdouble, x2: GLdouble, y2: GLdouble) = gl |c| c.rect_d(x1, y1, x2, y2);
     fn glRectdv(v1: *const GLdouble, v2: *const GLdouble) = gl |c| if let (Some(a), Some(b)) = (arr(v1), arr(v2)) { c.rect_dv(&a, &b) };
     fn glDrawPixels(width: GLsizei, height: GLsizei, format: GLenum, type_: GLenum, pixels: *const c_void) = gl |c| {
+        if c.pixel_buffer_bound(false) {
+            return c.draw_pixels_from_buffer(width, height, format, type_, pixels as usize);
+        }
         let data = unpacked(c, width, height, format, type_, pixels);
         c.draw_pixels(width, height, format, type_, data)
     };
     fn glBitmap(width: GLsizei, height: GLsizei, xorig: GLfloat, yorig: GLfloat, xmove: GLfloat, ymove: GLfloat, bitmap: *const GLubyte) = gl |c| {
+        if c.pixel_buffer_bound(false) {
+            return c.bitmap_from_buffer(width, height, xorig, yorig, xmove, ymove, bitmap as usize);
+        }
         let data = unpacked(c, width, height, GL_COLOR_INDEX, GL_BITMAP, bitmap.cast());
         c.bitmap(width, height, xorig, yorig, xmove, ymove, data)
     };
@@ -149,13 +215,16 @@ entries! {
     fn glPixelZoom(xfactor: GLfloat, yfactor: GLfloat) = gl |c| c.pixel_zoom(xfactor, yfactor);
     fn glPixelTransferf(pname: GLenum, param: GLfloat) = gl |c| c.pixel_transfer_f(pname, param);
     fn glPixelTransferi(pname: GLenum, param: GLint) = gl |c| c.pixel_transfer_i(pname, param);
-    fn glPixelMapfv(map: GLenum, mapsize: GLsizei, values: *const GLfloat) = gl |c| c.pixel_map_fv(map, mapsize, slice(values, mapsize));
-    fn glPixelMapuiv(map: GLenum, mapsize: GLsizei, values: *const GLuint) = gl |c| c.pixel_map_uiv(map, mapsize, slice(values, mapsize));
-    fn glPixelMapusv(map: GLenum, mapsize: GLsizei, values: *const GLushort) = gl |c| c.pixel_map_usv(map, mapsize, slice(values, mapsize));
-    fn glGetPixelMapfv(map: GLenum, values: *mut GLfloat) = gl |c| out(values, &c.get_pixel_mapfv(map));
-    fn glGetPixelMapuiv(map: GLenum, values: *mut GLuint) = gl |c| out(values, &c.get_pixel_mapuiv(map));
-    fn glGetPixelMapusv(map: GLenum, values: *mut GLushort) = gl |c| out(values, &c.get_pixel_mapusv(map));
+    fn glPixelMapfv(map: GLenum, mapsize: GLsizei, values: *const GLfloat) = gl |c| pixel_map(c, map, mapsize, GL_FLOAT, values, Context::pixel_map_fv);
+    fn glPixelMapuiv(map: GLenum, mapsize: GLsizei, values: *const GLuint) = gl |c| pixel_map(c, map, mapsize, GL_UNSIGNED_INT, values, Context::pixel_map_uiv);
+    fn glPixelMapusv(map: GLenum, mapsize: GLsizei, values: *const GLushort) = gl |c| pixel_map(c, map, mapsize, GL_UNSIGNED_SHORT, values, Context::pixel_map_usv);
+    fn glGetPixelMapfv(map: GLenum, values: *mut GLfloat) = gl |c| get_pixel_map(c, map, GL_FLOAT, values, Context::get_pixel_mapfv);
+    fn glGetPixelMapuiv(map: GLenum, values: *mut GLuint) = gl |c| get_pixel_map(c, map, GL_UNSIGNED_INT, values, Context::get_pixel_mapuiv);
+    fn glGetPixelMapusv(map: GLenum, values: *mut GLushort) = gl |c| get_pixel_map(c, map, GL_UNSIGNED_SHORT, values, Context::get_pixel_mapusv);
     fn glReadPixels(x: GLint, y: GLint, width: GLsizei, height: GLsizei, format: GLenum, type_: GLenum, pixels: *mut c_void) = gl |c| {
+        if c.pixel_buffer_bound(true) {
+            return c.read_pixels_to_buffer(x, y, width, height, format, type_, pixels as usize);
+        }
         let dst = packed(c, width, height, format, type_, pixels);
         c.read_pixels_into(x, y, width, height, format, type_, dst)
     };
@@ -166,15 +235,19 @@ entries! {
     fn glCopyTexSubImage3D(target: GLenum, level: GLint, xoffset: GLint, yoffset: GLint, zoffset: GLint, x: GLint, y: GLint, width: GLsizei, height: GLsizei) = gl |c| c.copy_tex_sub_image_3d(target, level, xoffset, yoffset, zoffset, x, y, width, height);
     fn glGetTexImage(target: GLenum, level: GLint, format: GLenum, type_: GLenum, pixels: *mut c_void) = gl |c| get_tex_image(c, target, level, format, type_, pixels);
     fn glGetCompressedTexImage(target: GLenum, level: GLint, img: *mut c_void) = gl |c| {
+        // No image is compressed: the call fails and writes nothing, client memory or
+        // pack buffer alike.
         let v = c.get_compressed_tex_image(target, level);
-        out(img.cast::<u8>(), &v)
+        if !c.pixel_buffer_bound(true) {
+            out(img.cast::<u8>(), &v)
+        }
     };
-    fn glCompressedTexImage1D(target: GLenum, level: GLint, internalformat: GLenum, width: GLsizei, border: GLint, imageSize: GLsizei, data: *const c_void) = gl |c| if let Some(d) = compressed(c, imageSize, data) { c.compressed_tex_image_1d(target, level, internalformat, width, border, d) };
-    fn glCompressedTexImage2D(target: GLenum, level: GLint, internalformat: GLenum, width: GLsizei, height: GLsizei, border: GLint, imageSize: GLsizei, data: *const c_void) = gl |c| if let Some(d) = compressed(c, imageSize, data) { c.compressed_tex_image_2d(target, level, internalformat, width, height, border, d) };
-    fn glCompressedTexImage3D(target: GLenum, level: GLint, internalformat: GLenum, width: GLsizei, height: GLsizei, depth: GLsizei, border: GLint, imageSize: GLsizei, data: *const c_void) = gl |c| if let Some(d) = compressed(c, imageSize, data) { c.compressed_tex_image_3d(target, level, internalformat, width, height, depth, border, d) };
-    fn glCompressedTexSubImage1D(target: GLenum, level: GLint, xoffset: GLint, width: GLsizei, format: GLenum, imageSize: GLsizei, data: *const c_void) = gl |c| if let Some(d) = compressed(c, imageSize, data) { c.compressed_tex_sub_image_1d(target, level, xoffset, width, format, d) };
-    fn glCompressedTexSubImage2D(target: GLenum, level: GLint, xoffset: GLint, yoffset: GLint, width: GLsizei, height: GLsizei, format: GLenum, imageSize: GLsizei, data: *const c_void) = gl |c| if let Some(d) = compressed(c, imageSize, data) { c.compressed_tex_sub_image_2d(target, level, xoffset, yoffset, width, height, format, d) };
-    fn glCompressedTexSubImage3D(target: GLenum, level: GLint, xoffset: GLint, yoffset: GLint, zoffset: GLint, width: GLsizei, height: GLsizei, depth: GLsizei, format: GLenum, imageSize: GLsizei, data: *const c_void) = gl |c| if let Some(d) = compressed(c, imageSize, data) { c.compressed_tex_sub_image_3d(target, level, [xoffset, yoffset, zoffset], [width, height, depth], format, d) };
+    fn glCompressedTexImage1D(target: GLenum, level: GLint, internalformat: GLenum, width: GLsizei, border: GLint, imageSize: GLsizei, data: *const c_void) = gl |c| if let Some(d) = compressed(c, imageSize, data) { c.compressed_tex_image_1d(target, level, internalformat, width, border, &d) };
+    fn glCompressedTexImage2D(target: GLenum, level: GLint, internalformat: GLenum, width: GLsizei, height: GLsizei, border: GLint, imageSize: GLsizei, data: *const c_void) = gl |c| if let Some(d) = compressed(c, imageSize, data) { c.compressed_tex_image_2d(target, level, internalformat, width, height, border, &d) };
+    fn glCompressedTexImage3D(target: GLenum, level: GLint, internalformat: GLenum, width: GLsizei, height: GLsizei, depth: GLsizei, border: GLint, imageSize: GLsizei, data: *const c_void) = gl |c| if let Some(d) = compressed(c, imageSize, data) { c.compressed_tex_image_3d(target, level, internalformat, width, height, depth, border, &d) };
+    fn glCompressedTexSubImage1D(target: GLenum, level: GLint, xoffset: GLint, width: GLsizei, format: GLenum, imageSize: GLsizei, data: *const c_void) = gl |c| if let Some(d) = compressed(c, imageSize, data) { c.compressed_tex_sub_image_1d(target, level, xoffset, width, format, &d) };
+    fn glCompressedTexSubImage2D(target: GLenum, level: GLint, xoffset: GLint, yoffset: GLint, width: GLsizei, height: GLsizei, format: GLenum, imageSize: GLsizei, data: *const c_void) = gl |c| if let Some(d) = compressed(c, imageSize, data) { c.compressed_tex_sub_image_2d(target, level, xoffset, yoffset, width, height, format, &d) };
+    fn glCompressedTexSubImage3D(target: GLenum, level: GLint, xoffset: GLint, yoffset: GLint, zoffset: GLint, width: GLsizei, height: GLsizei, depth: GLsizei, format: GLenum, imageSize: GLsizei, data: *const c_void) = gl |c| if let Some(d) = compressed(c, imageSize, data) { c.compressed_tex_sub_image_3d(target, level, [xoffset, yoffset, zoffset], [width, height, depth], format, &d) };
     fn glAccum(op: GLenum, value: GLfloat) = gl |c| c.accum(op, value);
     fn glClearAccum(red: GLfloat, green: GLfloat, blue: GLfloat, alpha: GLfloat) = gl |c| c.clear_accum(red, green, blue, alpha);
 }

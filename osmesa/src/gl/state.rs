@@ -101,11 +101,17 @@ entries! {
     fn glLineStipple(factor: GLint, pattern: GLushort) = gl |c| c.line_stipple(factor, pattern);
     fn glPolygonStipple(mask: *const GLubyte) = gl |c| {
         let len = c.polygon_stipple_len(false);
-        c.polygon_stipple(slice(mask, len))
+        if c.pixel_buffer_bound(false) {
+            c.polygon_stipple_from_buffer(mask as usize)
+        } else {
+            c.polygon_stipple(slice(mask, len))
+        }
     };
     fn glGetPolygonStipple(mask: *mut GLubyte) = gl |c| {
         let len = c.polygon_stipple_len(true);
-        if !mask.is_null() {
+        if c.pixel_buffer_bound(true) {
+            c.get_polygon_stipple_to_buffer(mask as usize)
+        } else if !mask.is_null() {
             c.get_polygon_stipple(std::slice::from_raw_parts_mut(mask, len))
         }
     };

@@ -2,7 +2,8 @@
 //!
 //! A client image pointer carries no size: the bytes GL reads are the span the unpack
 //! state gives for the image's size, format and type (`PixelLayout::client_len`), and that
-//! many bytes are handed to the engine as a slice.
+//! many bytes are handed to the engine as a slice. While a pixel unpack buffer is bound the
+//! pointer is an offset into it (NULL is offset 0), handed over as `Pixels::Buffer`.
 
 use std::ffi::c_void;
 
@@ -30,10 +31,12 @@ impl Texels<'_> {
 
 /// The client image at `p` of `dims`, `format` and `ty` as the engine takes it. NULL is
 /// "no data" (the image is allocated). An unknown format or type gives an empty slice,
-/// which the engine rejects with the error GL names.
+/// which the engine rejects with the error GL names. While an unpack buffer is bound, `p`
+/// is the offset of the image in it.
 ///
 /// # Safety
-/// `p` is NULL or addresses the image as the unpack state lays it out.
+/// `p` is NULL or addresses the image as the unpack state lays it out, or is an offset
+/// while an unpack buffer is bound.
 unsafe fn texels<'a>(
     c: &Context,
     dims: (i32, i32, i32),
@@ -41,6 +44,9 @@ unsafe fn texels<'a>(
     ty: GLenum,
     p: *const c_void,
 ) -> Texels<'a> {
+    if c.pixel_buffer_bound(false) {
+        return Texels::Borrowed(Pixels::Buffer(p as usize));
+    }
     if p.is_null() {
         return Texels::Borrowed(Pixels::None);
     }
