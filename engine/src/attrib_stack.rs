@@ -46,7 +46,9 @@
 //! - `GL_SCISSOR_BIT`: test enable and box.
 //! - `GL_MULTISAMPLE_BIT`: `GL_MULTISAMPLE`, `GL_SAMPLE_ALPHA_TO_COVERAGE`,
 //!   `GL_SAMPLE_ALPHA_TO_ONE`, `GL_SAMPLE_COVERAGE`, the sample coverage value and invert.
-//! - client `GL_CLIENT_PIXEL_STORE_BIT`: pack and unpack pixel storage.
+//! - client `GL_CLIENT_PIXEL_STORE_BIT`: pack and unpack pixel storage, and the pixel pack
+//!   and unpack buffer bindings (their attribute group in `ARB_pixel_buffer_object`'s state
+//!   table, and Mesa's).
 //! - client `GL_CLIENT_VERTEX_ARRAY_BIT`: every array's enable, size, type, normalisation,
 //!   stride and pointer (with its buffer), the index and edge-flag arrays, the client-active
 //!   texture, and the array and element-array buffer bindings.
@@ -171,7 +173,8 @@ enum Saved {
 /// One saved client attribute group.
 #[derive(Debug)]
 enum SavedClient {
-    PixelStore(PixelStore),
+    /// The pixel store modes and the pack and unpack buffer bindings.
+    PixelStore(PixelStore, [GLuint; 2]),
     VertexArray(Box<VertexArrayGroup>),
 }
 
@@ -874,7 +877,8 @@ impl Context {
         }
         let mut saved = Vec::new();
         if mask & gl::CLIENT_PIXEL_STORE_BIT != 0 {
-            saved.push(SavedClient::PixelStore(self.pixel_store));
+            let bindings = [self.buffers.pack, self.buffers.unpack];
+            saved.push(SavedClient::PixelStore(self.pixel_store, bindings));
         }
         if mask & gl::CLIENT_VERTEX_ARRAY_BIT != 0 {
             saved.push(SavedClient::VertexArray(Box::new(VertexArrayGroup::save(
@@ -894,7 +898,13 @@ impl Context {
         };
         for group in saved {
             match group {
-                SavedClient::PixelStore(p) => self.pixel_store = p,
+                SavedClient::PixelStore(p, [pack, unpack]) => {
+                    self.pixel_store = p;
+                    // A buffer deleted meanwhile is unbound, as for the array bindings.
+                    let live = |c: &Context, name: GLuint| if c.is_buffer(name) { name } else { 0 };
+                    self.buffers.pack = live(self, pack);
+                    self.buffers.unpack = live(self, unpack);
+                }
                 SavedClient::VertexArray(g) => g.restore(self),
             }
         }
