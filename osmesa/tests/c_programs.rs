@@ -774,3 +774,32 @@ fn a_client_that_loads_every_function_by_proc_address() {
     ));
     assert_none("proc_loader", &failures);
 }
+
+/// Program 14: pixel buffer objects. Every pointer argument is an offset while a buffer is
+/// bound, so a library that dereferenced one would crash the run. The values (bindings,
+/// errors, the buffer contents of the exact paths by checksum, the pack bytes written and
+/// kept, the raster position, the maps) are compared exactly. Images: the texture, the
+/// rectangles, the bitmaps and the stipple have every pixel edge between pixel centres, so
+/// they are exact; `pack_rgb` reads back a smooth-shaded triangle, whose interpolation may
+/// round one step differently on at most 2% of its 4096 pixels, and whose edges may go
+/// either way on 16.
+#[test]
+fn pixel_buffer_objects() {
+    let Some((mesa, ours)) = both("pbo", &[]) else {
+        return;
+    };
+    let mut failures = compare_values(&mesa, &ours, &[]);
+    failures.extend(compare_images(
+        &mesa,
+        &ours,
+        &["tex_from_pbo", "draw_pixels_bitmap_stipple"],
+        Tolerance::EXACT,
+    ));
+    failures.extend(compare_images(
+        &mesa,
+        &ours,
+        &["pack_rgb"],
+        Tolerance(&[(1, 82), (255, 16)]),
+    ));
+    assert_none("pbo", &failures);
+}
