@@ -120,7 +120,15 @@ fn read_pixels_into_a_pack_buffer_with_offset_and_pack_state() {
     // The same command into client memory writes the same bytes at the same places.
     c.bind_buffer(gl::PIXEL_PACK_BUFFER, 0);
     let mut client = vec![0xABu8; span];
-    c.read_pixels_into(1, 0, w as i32, h as i32, gl::RGB, gl::UNSIGNED_BYTE, &mut client);
+    c.read_pixels_into(
+        1,
+        0,
+        w as i32,
+        h as i32,
+        gl::RGB,
+        gl::UNSIGNED_BYTE,
+        &mut client,
+    );
     assert_eq!(c.get_error(), None);
     assert_eq!(&got[offset..offset + span], &client[..]);
 }
@@ -179,7 +187,10 @@ fn tex_image_from_an_unpack_buffer_and_get_tex_image_into_a_pack_buffer() {
             want.extend_from_slice(&texel(i, j));
         }
     }
-    assert_eq!(c.get_tex_image(gl::TEXTURE_2D, 0, gl::RGBA, gl::UNSIGNED_BYTE), want);
+    assert_eq!(
+        c.get_tex_image(gl::TEXTURE_2D, 0, gl::RGBA, gl::UNSIGNED_BYTE),
+        want
+    );
 
     // A sub-image from the buffer: texel (1, 1) from the bytes at offset 8.
     c.pixel_store_i(gl::UNPACK_ROW_LENGTH, 0);
@@ -197,7 +208,10 @@ fn tex_image_from_an_unpack_buffer_and_get_tex_image_into_a_pack_buffer() {
     );
     assert_eq!(c.get_error(), None);
     want[16..20].copy_from_slice(&data[8..12]);
-    assert_eq!(c.get_tex_image(gl::TEXTURE_2D, 0, gl::RGBA, gl::UNSIGNED_BYTE), want);
+    assert_eq!(
+        c.get_tex_image(gl::TEXTURE_2D, 0, gl::RGBA, gl::UNSIGNED_BYTE),
+        want
+    );
 
     // glGetTexImage into a pack buffer at offset 3 (GL_UNSIGNED_BYTE: any offset).
     buffer(&mut c, gl::PIXEL_PACK_BUFFER, &[7; 3 + 24 + 2]);
@@ -247,7 +261,11 @@ fn draw_pixels_and_bitmap_from_an_unpack_buffer() {
             } else {
                 [0, 0, 0, 0]
             };
-            assert_eq!(c.read_pixels_rgba8(8 + x, 8 + y, 1, 1), want, "bit ({x}, {y})");
+            assert_eq!(
+                c.read_pixels_rgba8(8 + x, 8 + y, 1, 1),
+                want,
+                "bit ({x}, {y})"
+            );
         }
     }
     // The raster position moved by (5, 0).
@@ -342,22 +360,37 @@ fn unpack_errors() {
         c.get_error()
     };
     // No unpack buffer bound: an offset has nothing to address.
-    assert_eq!(upload(&mut c, gl::UNSIGNED_BYTE, 0), Some(GlError::InvalidOperation));
+    assert_eq!(
+        upload(&mut c, gl::UNSIGNED_BYTE, 0),
+        Some(GlError::InvalidOperation)
+    );
     c.draw_pixels_from_buffer(1, 1, gl::RGBA, gl::UNSIGNED_BYTE, 0);
     assert_eq!(c.get_error(), Some(GlError::InvalidOperation));
 
     buffer(&mut c, gl::PIXEL_UNPACK_BUFFER, &[0; 16]);
     assert_eq!(upload(&mut c, gl::UNSIGNED_BYTE, 0), None);
     // 16 bytes from offset 1 pass the end by one.
-    assert_eq!(upload(&mut c, gl::UNSIGNED_BYTE, 1), Some(GlError::InvalidOperation));
+    assert_eq!(
+        upload(&mut c, gl::UNSIGNED_BYTE, 1),
+        Some(GlError::InvalidOperation)
+    );
     // GL_UNSIGNED_SHORT at an odd offset (2x2x4 shorts are 32 bytes: make room first).
     c.buffer_data(gl::PIXEL_UNPACK_BUFFER, 64, None, gl::STREAM_DRAW);
     assert_eq!(upload(&mut c, gl::UNSIGNED_SHORT, 2), None);
-    assert_eq!(upload(&mut c, gl::UNSIGNED_SHORT, 3), Some(GlError::InvalidOperation));
-    assert_eq!(upload(&mut c, gl::FLOAT, 6), Some(GlError::InvalidOperation));
+    assert_eq!(
+        upload(&mut c, gl::UNSIGNED_SHORT, 3),
+        Some(GlError::InvalidOperation)
+    );
+    assert_eq!(
+        upload(&mut c, gl::FLOAT, 6),
+        Some(GlError::InvalidOperation)
+    );
     // The row length widens the span: 2 rows of 20 pixels pass 64 bytes.
     c.pixel_store_i(gl::UNPACK_ROW_LENGTH, 20);
-    assert_eq!(upload(&mut c, gl::UNSIGNED_BYTE, 0), Some(GlError::InvalidOperation));
+    assert_eq!(
+        upload(&mut c, gl::UNSIGNED_BYTE, 0),
+        Some(GlError::InvalidOperation)
+    );
     c.pixel_store_i(gl::UNPACK_ROW_LENGTH, 0);
     // The upload's own errors come first.
     c.tex_image_2d(
@@ -376,8 +409,13 @@ fn unpack_errors() {
     assert_eq!(c.get_error(), Some(GlError::InvalidEnum));
 
     // A mapped buffer is not a source.
-    assert!(c.map_buffer(gl::PIXEL_UNPACK_BUFFER, gl::WRITE_ONLY).is_some());
-    assert_eq!(upload(&mut c, gl::UNSIGNED_BYTE, 0), Some(GlError::InvalidOperation));
+    assert!(c
+        .map_buffer(gl::PIXEL_UNPACK_BUFFER, gl::WRITE_ONLY)
+        .is_some());
+    assert_eq!(
+        upload(&mut c, gl::UNSIGNED_BYTE, 0),
+        Some(GlError::InvalidOperation)
+    );
     c.tex_sub_image_2d(
         gl::TEXTURE_2D,
         0,

@@ -106,8 +106,7 @@ impl Context {
             .filter(|n| (1..=MAX_PIXEL_MAP_TABLE).contains(n));
         let bytes = match n {
             // The map and size errors come first, as the slice form reports them.
-            Some(n) if map_index(map).is_ok() => match self.unpack_buffer(offset, n * size, size)
-            {
+            Some(n) if map_index(map).is_ok() => match self.unpack_buffer(offset, n * size, size) {
                 Ok(src) => src.bytes().to_vec(),
                 Err(e) => return self.record(e),
             },

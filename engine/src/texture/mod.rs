@@ -22,10 +22,10 @@ pub mod params;
 
 use std::sync::{Arc, MutexGuard};
 
+use crate::buffer::{datum_size, UnpackSource};
 use crate::context::Context;
 use crate::error::{GlError, GlResult};
 use crate::gl::{self, GLenum, GLfloat, GLint, GLsizei, GLuint};
-use crate::buffer::{datum_size, UnpackSource};
 use crate::lists::{compiled, OwnedPixels};
 use crate::share::{ShareGroup, TextureNames};
 use env::FixedUnit;
