@@ -275,7 +275,7 @@ fn draw_pixels_and_bitmap_from_an_unpack_buffer() {
 #[test]
 fn a_display_list_keeps_the_image_the_buffer_held_when_compiled() {
     let mut c = ctx();
-    buffer(&mut c, gl::PIXEL_UNPACK_BUFFER, &[200, 100, 50, 255]);
+    let b = buffer(&mut c, gl::PIXEL_UNPACK_BUFFER, &[200, 100, 50, 255]);
     let list = c.gen_lists(1);
     c.new_list(list, gl::COMPILE);
     c.draw_pixels_from_buffer(1, 1, gl::RGBA, gl::UNSIGNED_BYTE, 0);
@@ -286,6 +286,29 @@ fn a_display_list_keeps_the_image_the_buffer_held_when_compiled() {
     c.call_list(list);
     assert_eq!(c.get_error(), None);
     assert_eq!(c.read_pixels_rgba8(5, 5, 1, 1), [200, 100, 50, 255]);
+
+    // A buffer that cannot be read: the error is the list's, raised when it executes (as
+    // for every compiled call; section 5.4), for pixel rectangles and textures alike.
+    c.bind_buffer(gl::PIXEL_UNPACK_BUFFER, b);
+    let bad = c.gen_lists(1);
+    c.new_list(bad, gl::COMPILE);
+    c.draw_pixels_from_buffer(2, 1, gl::RGBA, gl::UNSIGNED_BYTE, 0);
+    c.tex_image_2d(
+        gl::TEXTURE_2D,
+        0,
+        gl::RGBA8 as i32,
+        1,
+        1,
+        0,
+        gl::RGBA,
+        gl::UNSIGNED_BYTE,
+        Pixels::Buffer(2),
+    );
+    c.end_list();
+    assert_eq!(c.get_error(), None);
+    c.call_list(bad);
+    assert_eq!(c.get_error(), Some(GlError::InvalidOperation));
+    assert_eq!(c.get_error(), None);
 }
 
 #[test]

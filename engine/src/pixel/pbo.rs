@@ -16,7 +16,8 @@
 //! empty slice to the slice form, which reports them as it does for client memory; the
 //! buffer's own errors (no buffer, mapped, misaligned offset, out of range) are
 //! `GL_INVALID_OPERATION`. Compiled into a display list, an unpacking command keeps the
-//! bytes the buffer holds when it is compiled (section 5.4: a list holds the image).
+//! bytes the buffer holds when it is compiled (section 5.4: a list holds the image), and
+//! the buffer's errors are raised when the list executes (Mesa raises them at compilation).
 
 use super::codec;
 use super::transfer::{map_index, MAX_PIXEL_MAP_TABLE};
@@ -26,6 +27,15 @@ use crate::error::GlError;
 use crate::gl::{self, GLenum, GLfloat, GLint, GLsizei};
 
 impl Context {
+    /// Records the error of an unpack buffer that cannot be read. Compiled into a display
+    /// list, it is raised when the list executes (as a compiled draw's unreadable arrays
+    /// are), and now too under `GL_COMPILE_AND_EXECUTE`.
+    fn buffer_error(&mut self, e: GlError) {
+        if !self.lists.compiling() || self.compile_error(e) {
+            self.record(e);
+        }
+    }
+
     /// `glDrawPixels` from the pixel unpack buffer: the image starts at byte `offset` of
     /// the buffer, laid out by the unpack state; otherwise as [`Context::draw_pixels`].
     /// `GL_INVALID_OPERATION` also when no unpack buffer is bound, it is mapped, `offset`
@@ -44,7 +54,7 @@ impl Context {
         let len = self.client_image_len(false, width, height, format, ty);
         match self.unpack_buffer(offset, len, datum_size(ty)) {
             Ok(src) => self.draw_pixels(width, height, format, ty, src.bytes()),
-            Err(e) => self.record(e),
+            Err(e) => self.buffer_error(e),
         }
     }
 
@@ -68,7 +78,7 @@ impl Context {
         let len = self.client_image_len(false, width, height, gl::COLOR_INDEX, gl::BITMAP);
         match self.unpack_buffer(offset, len, 1) {
             Ok(src) => self.bitmap(width, height, xorig, yorig, xmove, ymove, src.bytes()),
-            Err(e) => self.record(e),
+            Err(e) => self.buffer_error(e),
         }
     }
 
@@ -79,7 +89,7 @@ impl Context {
         let len = self.polygon_stipple_len(false);
         match self.unpack_buffer(offset, len, 1) {
             Ok(src) => self.polygon_stipple(src.bytes()),
-            Err(e) => self.record(e),
+            Err(e) => self.buffer_error(e),
         }
     }
 
@@ -108,7 +118,7 @@ impl Context {
             // The map and size errors come first, as the slice form reports them.
             Some(n) if map_index(map).is_ok() => match self.unpack_buffer(offset, n * size, size) {
                 Ok(src) => src.bytes().to_vec(),
-                Err(e) => return self.record(e),
+                Err(e) => return self.buffer_error(e),
             },
             _ => Vec::new(),
         };
