@@ -213,6 +213,34 @@ fn tex_image_from_an_unpack_buffer_and_get_tex_image_into_a_pack_buffer() {
         want
     );
 
+    // Floats from the buffer at offset 4 (a multiple of 4) into a float texture: exact.
+    let texels = [0.125f32, -2.0, 3.5, 1.0, 0.0, 0.75, 1e-3, 65536.0];
+    let mut floats = vec![0u8; 4];
+    floats.extend(texels.iter().flat_map(|v| v.to_ne_bytes()));
+    c.buffer_data(
+        gl::PIXEL_UNPACK_BUFFER,
+        floats.len() as isize,
+        Some(&floats),
+        gl::STREAM_DRAW,
+    );
+    let ft = c.gen_textures(1)[0];
+    c.bind_texture(gl::TEXTURE_2D, ft);
+    c.tex_image_2d(
+        gl::TEXTURE_2D,
+        0,
+        gl::RGBA32F as i32,
+        2,
+        1,
+        0,
+        gl::RGBA,
+        gl::FLOAT,
+        Pixels::Buffer(4),
+    );
+    assert_eq!(c.get_error(), None);
+    let back = c.get_tex_image(gl::TEXTURE_2D, 0, gl::RGBA, gl::FLOAT);
+    assert_eq!(&back[..], &floats[4..]);
+    c.bind_texture(gl::TEXTURE_2D, t);
+
     // glGetTexImage into a pack buffer at offset 3 (GL_UNSIGNED_BYTE: any offset).
     buffer(&mut c, gl::PIXEL_PACK_BUFFER, &[7; 3 + 24 + 2]);
     c.get_tex_image_to_buffer(gl::TEXTURE_2D, 0, gl::RGBA, gl::UNSIGNED_BYTE, 3);
