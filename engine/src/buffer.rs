@@ -20,7 +20,7 @@
 //! Pixel buffers: with a nonzero `GL_PIXEL_UNPACK_BUFFER` the commands that unpack an image
 //! read it from that buffer at an offset, with a nonzero `GL_PIXEL_PACK_BUFFER` the
 //! commands that pack one write it there ([`crate::pixel::pbo`]). Both go through
-//! [`Context::unpack_buffer`] and [`Context::pack_into_buffer`], which hold the checks of
+//! `Context::unpack_buffer` and `Context::pack_into_buffer`, which hold the checks of
 //! the ARB text (section 3.6.4 and 4.3.2 as amended): `GL_INVALID_OPERATION` when the buffer
 //! is mapped, when the offset is not a multiple of the size of the type's datum, or when
 //! the bytes the command addresses pass the end of the store. Packing writes into a copy of

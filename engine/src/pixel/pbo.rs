@@ -10,8 +10,8 @@
 //! buffer form while [`Context::pixel_buffer_bound`] says a buffer is bound.
 //!
 //! **Design.** Each form checks its arguments as far as the span of the image depends on
-//! them, takes the addressed bytes of the buffer ([`Context::unpack_buffer`], which shares
-//! the store), or a copy to write into ([`Context::pack_into_buffer`]), and runs the slice
+//! them, takes the addressed bytes of the buffer (`Context::unpack_buffer`, which shares
+//! the store), or a copy to write into (`Context::pack_into_buffer`), and runs the slice
 //! form on them, so that every command has one implementation. Arguments GL rejects give an
 //! empty slice to the slice form, which reports them as it does for client memory; the
 //! buffer's own errors (no buffer, mapped, misaligned offset, out of range) are
