@@ -29,7 +29,11 @@ fn run_python(
 ) -> (PathBuf, std::process::Output) {
     let dir = support::out_dir(test, lib);
     let mut cmd = Command::new(python);
-    cmd.arg(script(name)).arg(&dir).envs(env.iter().copied());
+    // In the output directory: MuJoCo writes its MUJOCO_LOG.TXT into the working directory.
+    cmd.arg(script(name))
+        .arg(&dir)
+        .current_dir(&dir)
+        .envs(env.iter().copied());
     let out = support::with_lib(&mut cmd, lib)
         .output()
         .expect("starting python");
