@@ -10,7 +10,7 @@
 //! - `matCxR` / `matRxC`: the 1.20 matrices with C columns and R rows (and their transpose);
 //!   `vecC` / `vecR`: vectors of those sizes. Overloads with a non-square matrix need 1.20.
 //!
-//! The 115 lines expand to 313 overloads of 81 functions. The semantics of every [`Func`]
+//! The 118 lines expand to 325 overloads of 84 functions. The semantics of every [`Func`]
 //! live in `builtins::lower`, the only place that knows what a built-in computes.
 
 use crate::ast::SamplerKind;
@@ -100,6 +100,12 @@ pub enum Func {
     Fwidth,
     /// `noise1`..`noise4`: the result size says which.
     Noise,
+    /// `min3` (`GL_AMD_shader_trinary_minmax`).
+    Min3,
+    /// `max3` (`GL_AMD_shader_trinary_minmax`).
+    Max3,
+    /// `mid3` (`GL_AMD_shader_trinary_minmax`): the median.
+    Mid3,
 }
 
 /// Where a built-in function exists.
@@ -109,23 +115,34 @@ pub struct Avail {
     pub stage: Option<Stage>,
     /// First GLSL version (110 or 120).
     pub min_version: u32,
+    /// The extension a shader must enable (`#extension NAME : enable`) to see it.
+    pub extension: Option<&'static str>,
 }
 
 const ALL: Avail = Avail {
     stage: None,
     min_version: 110,
+    extension: None,
 };
 const V120: Avail = Avail {
     stage: None,
     min_version: 120,
+    extension: None,
 };
 const VS: Avail = Avail {
     stage: Some(Stage::Vertex),
     min_version: 110,
+    extension: None,
 };
 const FS: Avail = Avail {
     stage: Some(Stage::Fragment),
     min_version: 110,
+    extension: None,
+};
+const TRINARY: Avail = Avail {
+    stage: None,
+    min_version: 110,
+    extension: Some("GL_AMD_shader_trinary_minmax"),
 };
 
 /// One line of the table: a signature in the specification's notation, its operation and
@@ -289,6 +306,10 @@ pub const PROTOS: &[Proto] = &[
     ("vec2 noise2(genType)", Noise, ALL),
     ("vec3 noise3(genType)", Noise, ALL),
     ("vec4 noise4(genType)", Noise, ALL),
+    // GL_AMD_shader_trinary_minmax (its integer forms need GLSL 1.30).
+    ("genType min3(genType, genType, genType)", Min3, TRINARY),
+    ("genType max3(genType, genType, genType)", Max3, TRINARY),
+    ("genType mid3(genType, genType, genType)", Mid3, TRINARY),
 ];
 
 /// One concrete overload of a built-in function.
@@ -305,9 +326,14 @@ pub struct Overload {
 }
 
 impl Overload {
-    /// Whether the overload exists in `stage` at `version`.
-    pub fn available(&self, stage: Stage, version: u32) -> bool {
-        self.avail.stage.is_none_or(|s| s == stage) && version >= self.avail.min_version
+    /// Whether the overload exists in `stage` at `version` with these extensions enabled.
+    pub fn available(&self, stage: Stage, version: u32, extensions: &[String]) -> bool {
+        self.avail.stage.is_none_or(|s| s == stage)
+            && version >= self.avail.min_version
+            && self
+                .avail
+                .extension
+                .is_none_or(|e| extensions.iter().any(|x| x == e))
     }
 }
 
@@ -485,11 +511,25 @@ pub fn overloads() -> &'static HashMap<&'static str, Vec<Overload>> {
     })
 }
 
-/// The overloads of built-in `name` available in `stage` at `version`.
+/// The overloads of built-in `name` available in `stage` at `version` without extensions.
 pub fn lookup(name: &str, stage: Stage, version: u32) -> Vec<&'static Overload> {
+    lookup_with(name, stage, version, &[])
+}
+
+/// [`lookup`] in a shader that enabled `extensions`.
+pub fn lookup_with(
+    name: &str,
+    stage: Stage,
+    version: u32,
+    extensions: &[String],
+) -> Vec<&'static Overload> {
     overloads()
         .get(name)
-        .map(|v| v.iter().filter(|o| o.available(stage, version)).collect())
+        .map(|v| {
+            v.iter()
+                .filter(|o| o.available(stage, version, extensions))
+                .collect()
+        })
         .unwrap_or_default()
 }
 
@@ -524,6 +564,11 @@ mod tests {
         assert_eq!(count("matrixCompMult", Vertex, 110), 3);
         assert_eq!(count("matrixCompMult", Vertex, 120), 9);
         assert_eq!(count("transpose", Vertex, 110), 0);
+        // Extension functions exist only where the shader enables their extension.
+        assert_eq!(count("mid3", Fragment, 110), 0);
+        let on = ["GL_AMD_shader_trinary_minmax".to_string()];
+        assert_eq!(lookup_with("mid3", Fragment, 110, &on).len(), 4);
+        assert_eq!(lookup_with("min3", Vertex, 120, &on).len(), 4);
         assert_eq!(count("outerProduct", Vertex, 120), 9);
         // Stage restrictions.
         assert_eq!(count("ftransform", Fragment, 110), 0);

@@ -63,6 +63,21 @@ pub(crate) fn call<E: Emit>(
         Func::Mod => bin(e, BinOp::FMod),
         Func::Min => bin(e, BinOp::FMin),
         Func::Max => bin(e, BinOp::FMax),
+        Func::Min3 => {
+            let m = ops::componentwise(e, BinOp::FMin, a(0), a(1));
+            ops::componentwise(e, BinOp::FMin, &m, a(2))
+        }
+        Func::Max3 => {
+            let m = ops::componentwise(e, BinOp::FMax, a(0), a(1));
+            ops::componentwise(e, BinOp::FMax, &m, a(2))
+        }
+        Func::Mid3 => {
+            // The median: max(min(x, y), min(max(x, y), z)).
+            let lo = ops::componentwise(e, BinOp::FMin, a(0), a(1));
+            let hi = ops::componentwise(e, BinOp::FMax, a(0), a(1));
+            let m = ops::componentwise(e, BinOp::FMin, &hi, a(2));
+            ops::componentwise(e, BinOp::FMax, &lo, &m)
+        }
         Func::Clamp => {
             let lo = ops::componentwise(e, BinOp::FMax, a(0), a(1));
             ops::componentwise(e, BinOp::FMin, &lo, a(2))

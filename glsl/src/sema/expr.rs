@@ -842,7 +842,7 @@ impl Checker<'_> {
                     target: Target::User(f),
                 })
                 .collect(),
-            None => bf::lookup(name, self.hir.stage, self.hir.version)
+            None => bf::lookup_with(name, self.hir.stage, self.hir.version, &self.ast.extensions)
                 .into_iter()
                 .map(|o| Candidate {
                     params: o.params.iter().map(|t| (t.clone(), ParamDir::In)).collect(),
@@ -851,8 +851,13 @@ impl Checker<'_> {
                 .collect(),
         };
         if candidates.is_empty() {
-            let exists_elsewhere = bf::overloads().contains_key(name);
-            let msg = if exists_elsewhere {
+            let exists_elsewhere = bf::overloads().get(name);
+            let needs = exists_elsewhere
+                .and_then(|v| v.iter().find_map(|o| o.avail.extension))
+                .filter(|e| !self.ast.extensions.iter().any(|x| x == e));
+            let msg = if let Some(ext) = needs {
+                format!("function '{name}' needs `#extension {ext} : enable`")
+            } else if exists_elsewhere.is_some() {
                 format!("no function with name '{name}' in this stage or version")
             } else {
                 format!("no function with name '{name}'")
