@@ -218,3 +218,42 @@ fn skipped_quads_do_not_change_the_image() {
     );
     assert!(max_diff(&r, &j) <= 1);
 }
+
+/// `GL_ARB_shader_texture_lod`'s explicit gradients, on a mipmapped texture: the JIT (whose
+/// lookups pass the derivatives through the sampler's operand block) and the reference
+/// interpreter pick the same levels, within one 8-bit step; and the gradients matter (the
+/// image differs from sampling the base level).
+#[test]
+fn explicit_gradients_sample_like_the_reference() {
+    let grad = "#extension GL_ARB_shader_texture_lod : require
+        uniform sampler2D tex; varying vec2 uv;
+        void main() {
+            vec2 p = uv * 0.5 + 0.5;
+            gl_FragColor = texture2DGradARB(tex, p, vec2(abs(uv.x) * 0.4, 0.0), vec2(0.0, 0.05));
+        }";
+    let base = "#extension GL_ARB_shader_texture_lod : require
+        uniform sampler2D tex; varying vec2 uv;
+        void main() { gl_FragColor = texture2DLod(tex, uv * 0.5 + 0.5, 0.0); }";
+    let image = |fs: &str, reference: bool| {
+        let mut ctx = Context::with_framebuffer(W, W, true);
+        uv_program(&mut ctx, fs);
+        bind_texture(&mut ctx, 37);
+        ctx.generate_mipmap(gl::TEXTURE_2D);
+        ctx.tex_parameter_i(
+            gl::TEXTURE_2D,
+            gl::TEXTURE_MIN_FILTER,
+            gl::LINEAR_MIPMAP_LINEAR as i32,
+        );
+        ctx.set_reference_shading(reference);
+        full_window_quad(&mut ctx);
+        assert_eq!(ctx.last_draw_failure(), None);
+        assert_eq!(ctx.get_error(), None);
+        ctx.read_pixels_rgba8(0, 0, W, W)
+    };
+    let (r, j) = (image(grad, true), image(grad, false));
+    assert!(max_diff(&r, &j) <= 1, "JIT and reference differ");
+    assert!(
+        max_diff(&j, &image(base, false)) > 16,
+        "the gradients chose no other level than the base"
+    );
+}

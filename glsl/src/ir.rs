@@ -337,6 +337,29 @@ pub enum TexLod {
     Bias(ValueId),
     /// An explicit level (the `*Lod` functions, vertex stage).
     Explicit(ValueId),
+    /// Explicit derivatives of the coordinates (`GL_ARB_shader_texture_lod`'s `*GradARB`
+    /// functions), d/dx then d/dy: the first `dim.coords()` of each are the operands (the rest
+    /// repeat the first and are not operands).
+    Grad([ValueId; 3], [ValueId; 3]),
+}
+
+impl TexLod {
+    /// The operands of this LOD selection for a lookup of `dim`, in order.
+    pub fn operands(&self, dim: TexDim) -> impl Iterator<Item = ValueId> + '_ {
+        let n = dim.coords();
+        let (one, grads): (Option<ValueId>, &[ValueId]) = match self {
+            TexLod::Implicit => (None, &[]),
+            TexLod::Bias(v) | TexLod::Explicit(v) => (Some(*v), &[]),
+            TexLod::Grad(x, _) => (None, &x[..n]),
+        };
+        let dy: &[ValueId] = match self {
+            TexLod::Grad(_, y) => &y[..n],
+            _ => &[],
+        };
+        one.into_iter()
+            .chain(grads.iter().copied())
+            .chain(dy.iter().copied())
+    }
 }
 
 /// A texture lookup. Projective forms are lowered by the front-end into a division before the
@@ -452,9 +475,7 @@ impl Op {
                 if let Some(r) = t.shadow_ref {
                     f(r)
                 }
-                if let TexLod::Bias(v) | TexLod::Explicit(v) = t.lod {
-                    f(v)
-                }
+                t.lod.operands(t.dim).for_each(&mut f);
             }
             Op::Noise { args, .. } => args.iter().for_each(|v| f(*v)),
         }
@@ -489,8 +510,18 @@ impl Op {
                 if let Some(r) = &mut t.shadow_ref {
                     f(r)
                 }
-                if let TexLod::Bias(v) | TexLod::Explicit(v) = &mut t.lod {
-                    f(v)
+                let n = t.dim.coords();
+                match &mut t.lod {
+                    TexLod::Implicit => {}
+                    TexLod::Bias(v) | TexLod::Explicit(v) => f(v),
+                    TexLod::Grad(x, y) => {
+                        x[..n].iter_mut().for_each(&mut f);
+                        y[..n].iter_mut().for_each(&mut f);
+                        // The padding follows the first derivative it repeats.
+                        let (x0, y0) = (x[0], y[0]);
+                        x[n..].fill(x0);
+                        y[n..].fill(y0);
+                    }
                 }
             }
             Op::Noise { args, .. } => args.iter_mut().for_each(f),

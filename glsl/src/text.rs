@@ -363,6 +363,14 @@ fn inst_text(out: &mut String, inst: &Inst, names: &Names) -> Option<String> {
                 TexLod::Explicit(l) => {
                     let _ = write!(out, " lod v{}", l.0);
                 }
+                TexLod::Grad(x, y) => {
+                    let n = t.dim.coords();
+                    out.push_str(" grad (");
+                    write_values(out, &x[..n]);
+                    out.push_str(") (");
+                    write_values(out, &y[..n]);
+                    out.push(')');
+                }
             }
             comment = names.sampler(t.sampler);
         }
@@ -1153,6 +1161,17 @@ impl Parser {
                     TexLod::Bias(self.value()?)
                 } else if self.eat_ident("lod") {
                     TexLod::Explicit(self.value()?)
+                } else if self.eat_ident("grad") {
+                    let (x, y) = (self.value_list()?, self.value_list()?);
+                    let pad = |v: &[ValueId]| -> Option<[ValueId; 3]> {
+                        let first = *v.first()?;
+                        (v.len() == dim.coords())
+                            .then(|| [0, 1, 2].map(|k| v.get(k).copied().unwrap_or(first)))
+                    };
+                    match (pad(&x), pad(&y)) {
+                        (Some(x), Some(y)) => TexLod::Grad(x, y),
+                        _ => return self.error("a gradient needs one value per coordinate"),
+                    }
                 } else {
                     TexLod::Implicit
                 };

@@ -732,6 +732,11 @@ impl<'a> FunctionChecker<'a> {
                         self.expect(at, b, Type::F, "LOD bias");
                     }
                     TexLod::Explicit(l) => self.expect(at, l, Type::F, "LOD"),
+                    TexLod::Grad(..) => {
+                        for d in t.lod.operands(t.dim) {
+                            self.expect(at, d, Type::F, "derivative");
+                        }
+                    }
                 }
                 Some(Type::Vec4)
             }

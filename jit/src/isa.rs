@@ -214,5 +214,9 @@ pub(crate) fn jit_builder(isa: &OwnedTargetIsa) -> JITBuilder {
         crate::sample::SAMPLE_SYMBOL,
         crate::sample::sample_entry_ptr(),
     );
+    jb.symbol(
+        crate::sample::SAMPLE_BLOCK_SYMBOL,
+        crate::sample::sample_block_entry_ptr(),
+    );
     jb
 }

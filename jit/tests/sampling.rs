@@ -157,6 +157,32 @@ fn implicit_lod_from_quad_derivatives() {
 }
 
 #[test]
+fn explicit_gradients_select_the_level() {
+    // Coordinates, then d/dx of s and t, then d/dy of s and t (`*GradARB`), per lane.
+    let t = mipmapped(Filter::NearestMipmapNearest);
+    let at = |dx: [f32; 2], dy: [f32; 2]| {
+        let c = [
+            [0.3; 8], [0.3; 8], [dx[0]; 8], [dx[1]; 8], [dy[0]; 8], [dy[1]; 8],
+        ];
+        t.sample(0, &c, Lod::Grad)[0][0]
+    };
+    // rho = max(|d/dx|, |d/dy|) in texels of the 8x8 base: 2 -> lambda 1 -> level 1.
+    assert_eq!(at([0.25, 0.0], [0.0, 0.125]), 2.0);
+    // rho = 8 along y: lambda 3, the last level.
+    assert_eq!(at([0.0, 0.0], [0.0, 1.0]), 4.0);
+    // Zero gradients magnify: the base level.
+    assert_eq!(at([0.0, 0.0], [0.0, 0.0]), 1.0);
+    // The quad derivatives of `implicit_lod_from_quad_derivatives`, given explicitly, choose
+    // what the implicit rule chooses from the lanes.
+    let mut c = vec![[0.0f32; 8]; 6];
+    c[0] = std::array::from_fn(|l| 0.1 + 0.25 * (l & 3) as f32);
+    c[1] = std::array::from_fn(|l| 0.1 + 0.125 * (l >> 2) as f32);
+    let implicit = t.sample(0, &c[..2], Lod::Implicit);
+    (c[2], c[5]) = ([0.25; 8], [0.125; 8]);
+    assert_eq!(t.sample(0, &c, Lod::Grad), implicit);
+}
+
+#[test]
 fn cube_face_selection() {
     // Face k has red = k (+X, -X, +Y, -Y, +Z, -Z).
     let texels: Vec<[f32; 4]> = (0..6)

@@ -10,7 +10,7 @@
 //! - `matCxR` / `matRxC`: the 1.20 matrices with C columns and R rows (and their transpose);
 //!   `vecC` / `vecR`: vectors of those sizes. Overloads with a non-square matrix need 1.20.
 //!
-//! The 118 lines expand to 325 overloads of 84 functions. The semantics of every [`Func`]
+//! The 151 lines expand to 358 overloads of 99 functions. The semantics of every [`Func`]
 //! live in `builtins::lower`, the only place that knows what a built-in computes.
 
 use crate::ast::SamplerKind;
@@ -26,8 +26,11 @@ pub enum LodArg {
     Implicit,
     /// A trailing `bias` argument (fragment shaders only).
     Bias,
-    /// A trailing `lod` argument (the `*Lod` functions, vertex shaders only in 1.10/1.20).
+    /// A trailing `lod` argument (the `*Lod` functions, vertex shaders only in 1.10/1.20,
+    /// and fragment shaders with `GL_ARB_shader_texture_lod`).
     Lod,
+    /// Trailing `dPdx` and `dPdy` arguments (`GL_ARB_shader_texture_lod`'s `*GradARB`).
+    Grad,
 }
 
 /// A texture lookup function: the sampler argument gives the dimensionality.
@@ -139,6 +142,16 @@ const FS: Avail = Avail {
     min_version: 110,
     extension: None,
 };
+const TEX_LOD: Avail = Avail {
+    stage: None,
+    min_version: 110,
+    extension: Some("GL_ARB_shader_texture_lod"),
+};
+const FS_TEX_LOD: Avail = Avail {
+    stage: Some(Stage::Fragment),
+    min_version: 110,
+    extension: Some("GL_ARB_shader_texture_lod"),
+};
 const TRINARY: Avail = Avail {
     stage: None,
     min_version: 110,
@@ -158,6 +171,8 @@ const TL: Func = tex(false, LodArg::Lod);
 const TP: Func = tex(true, LodArg::Implicit);
 const TPB: Func = tex(true, LodArg::Bias);
 const TPL: Func = tex(true, LodArg::Lod);
+const TG: Func = tex(false, LodArg::Grad);
+const TPG: Func = tex(true, LodArg::Grad);
 
 use Func::*;
 
@@ -297,6 +312,151 @@ pub const PROTOS: &[Proto] = &[
     ("vec4 texture2DRectProj(sampler2DRect, vec4)", TP, ALL),
     ("vec4 shadow2DRect(sampler2DRectShadow, vec3)", T, ALL),
     ("vec4 shadow2DRectProj(sampler2DRectShadow, vec4)", TP, ALL),
+    // GL_ARB_shader_texture_lod: the *Lod functions in fragment shaders too, and the
+    // *GradARB functions (rectangle forms included) in both stages.
+    ("vec4 texture1DLod(sampler1D, float, float)", TL, FS_TEX_LOD),
+    (
+        "vec4 texture1DProjLod(sampler1D, vec2, float)",
+        TPL,
+        FS_TEX_LOD,
+    ),
+    (
+        "vec4 texture1DProjLod(sampler1D, vec4, float)",
+        TPL,
+        FS_TEX_LOD,
+    ),
+    ("vec4 texture2DLod(sampler2D, vec2, float)", TL, FS_TEX_LOD),
+    (
+        "vec4 texture2DProjLod(sampler2D, vec3, float)",
+        TPL,
+        FS_TEX_LOD,
+    ),
+    (
+        "vec4 texture2DProjLod(sampler2D, vec4, float)",
+        TPL,
+        FS_TEX_LOD,
+    ),
+    ("vec4 texture3DLod(sampler3D, vec3, float)", TL, FS_TEX_LOD),
+    (
+        "vec4 texture3DProjLod(sampler3D, vec4, float)",
+        TPL,
+        FS_TEX_LOD,
+    ),
+    (
+        "vec4 textureCubeLod(samplerCube, vec3, float)",
+        TL,
+        FS_TEX_LOD,
+    ),
+    (
+        "vec4 shadow1DLod(sampler1DShadow, vec3, float)",
+        TL,
+        FS_TEX_LOD,
+    ),
+    (
+        "vec4 shadow1DProjLod(sampler1DShadow, vec4, float)",
+        TPL,
+        FS_TEX_LOD,
+    ),
+    (
+        "vec4 shadow2DLod(sampler2DShadow, vec3, float)",
+        TL,
+        FS_TEX_LOD,
+    ),
+    (
+        "vec4 shadow2DProjLod(sampler2DShadow, vec4, float)",
+        TPL,
+        FS_TEX_LOD,
+    ),
+    (
+        "vec4 texture1DGradARB(sampler1D, float, float, float)",
+        TG,
+        TEX_LOD,
+    ),
+    (
+        "vec4 texture1DProjGradARB(sampler1D, vec2, float, float)",
+        TPG,
+        TEX_LOD,
+    ),
+    (
+        "vec4 texture1DProjGradARB(sampler1D, vec4, float, float)",
+        TPG,
+        TEX_LOD,
+    ),
+    (
+        "vec4 texture2DGradARB(sampler2D, vec2, vec2, vec2)",
+        TG,
+        TEX_LOD,
+    ),
+    (
+        "vec4 texture2DProjGradARB(sampler2D, vec3, vec2, vec2)",
+        TPG,
+        TEX_LOD,
+    ),
+    (
+        "vec4 texture2DProjGradARB(sampler2D, vec4, vec2, vec2)",
+        TPG,
+        TEX_LOD,
+    ),
+    (
+        "vec4 texture3DGradARB(sampler3D, vec3, vec3, vec3)",
+        TG,
+        TEX_LOD,
+    ),
+    (
+        "vec4 texture3DProjGradARB(sampler3D, vec4, vec3, vec3)",
+        TPG,
+        TEX_LOD,
+    ),
+    (
+        "vec4 textureCubeGradARB(samplerCube, vec3, vec3, vec3)",
+        TG,
+        TEX_LOD,
+    ),
+    (
+        "vec4 shadow1DGradARB(sampler1DShadow, vec3, float, float)",
+        TG,
+        TEX_LOD,
+    ),
+    (
+        "vec4 shadow1DProjGradARB(sampler1DShadow, vec4, float, float)",
+        TPG,
+        TEX_LOD,
+    ),
+    (
+        "vec4 shadow2DGradARB(sampler2DShadow, vec3, vec2, vec2)",
+        TG,
+        TEX_LOD,
+    ),
+    (
+        "vec4 shadow2DProjGradARB(sampler2DShadow, vec4, vec2, vec2)",
+        TPG,
+        TEX_LOD,
+    ),
+    (
+        "vec4 texture2DRectGradARB(sampler2DRect, vec2, vec2, vec2)",
+        TG,
+        TEX_LOD,
+    ),
+    (
+        "vec4 texture2DRectProjGradARB(sampler2DRect, vec3, vec2, vec2)",
+        TPG,
+        TEX_LOD,
+    ),
+    (
+        "vec4 texture2DRectProjGradARB(sampler2DRect, vec4, vec2, vec2)",
+        TPG,
+        TEX_LOD,
+    ),
+    (
+        "vec4 shadow2DRectGradARB(sampler2DRectShadow, vec3, vec2, vec2)",
+        TG,
+        TEX_LOD,
+    ),
+    (
+        "vec4 shadow2DRectProjGradARB(sampler2DRectShadow, vec4, vec2, vec2)",
+        TPG,
+        TEX_LOD,
+    ),
     // 8.8 Fragment processing functions.
     ("genType dFdx(genType)", DFdx, FS),
     ("genType dFdy(genType)", DFdy, FS),

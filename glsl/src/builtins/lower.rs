@@ -283,6 +283,10 @@ pub(crate) fn call<E: Emit>(
                 LodArg::Implicit => TexLodArg::Implicit,
                 LodArg::Bias => TexLodArg::Bias(a(2)[0]),
                 LodArg::Lod => TexLodArg::Explicit(a(2)[0]),
+                LodArg::Grad => {
+                    let pad = |v: &[E::V]| [0, 1, 2].map(|k| v.get(k).copied().unwrap_or(v[0]));
+                    TexLodArg::Grad(pad(a(2)), pad(a(3)))
+                }
             };
             debug_assert!(dim != TexDim::Cube || !t.proj);
             e.texture(TexRequest {

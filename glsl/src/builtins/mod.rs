@@ -5,8 +5,8 @@
 //! folder and the IR lowering).
 //!
 //! Non-goals: the built-ins of GLSL 1.30+ and of extensions other than
-//! `GL_ARB_texture_rectangle` and `GL_AMD_shader_trinary_minmax` (whose functions exist only
-//! in shaders that enable it, [`functions::Avail::extension`]).
+//! `GL_ARB_texture_rectangle`, `GL_AMD_shader_trinary_minmax` and `GL_ARB_shader_texture_lod`
+//! (whose functions exist only in shaders that enable them, [`functions::Avail::extension`]).
 
 pub mod functions;
 pub(crate) mod lower;

@@ -890,6 +890,15 @@ impl<'m, F: Real> Machine<'m, F> {
             }
             TexLod::Bias(b) => LodInput::Explicit(self.float(frame, b, l)?.to_f32()),
             TexLod::Explicit(x) => LodInput::Explicit(self.float(frame, x, l)?.to_f32()),
+            // The derivatives are given, in either stage: the implicit rule on them.
+            TexLod::Grad(x, y) => {
+                let (mut ddx, mut ddy) = ([0.0; 3], [0.0; 3]);
+                for k in 0..n {
+                    ddx[k] = self.float(frame, x[k], l)?.to_f32();
+                    ddy[k] = self.float(frame, y[k], l)?.to_f32();
+                }
+                LodInput::Implicit { ddx, ddy }
+            }
         };
         let shadow_ref = match t.shadow_ref {
             Some(r) => Some(self.float(frame, r, l)?.to_f32()),

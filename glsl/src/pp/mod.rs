@@ -47,7 +47,8 @@ pub const MAX_EXPR_NESTING: u32 = 256;
 
 /// The extensions this implementation knows, with the value of their predefined macro.
 ///
-/// `GL_AMD_shader_trinary_minmax` adds `min3`, `max3` and `mid3` to shaders that enable it.
+/// `GL_AMD_shader_trinary_minmax` adds `min3`, `max3` and `mid3` to shaders that enable it,
+/// `GL_ARB_shader_texture_lod` the `*Lod` lookups to fragment shaders and the `*GradARB` ones.
 /// `GL_ARB_draw_buffers` is core in OpenGL 2.0 (`gl_FragData` always exists) and
 /// `GL_ARB_texture_rectangle` is always enabled in desktop GLSL (as in Mesa, the
 /// `sampler2DRect` types are keywords whether or not the extension is named). Extensions not
@@ -55,6 +56,7 @@ pub const MAX_EXPR_NESTING: u32 = 256;
 pub const KNOWN_EXTENSIONS: &[&str] = &[
     "GL_AMD_shader_trinary_minmax",
     "GL_ARB_draw_buffers",
+    "GL_ARB_shader_texture_lod",
     "GL_ARB_texture_rectangle",
 ];
 

@@ -28,6 +28,8 @@ pub(crate) enum TexLodArg<V> {
     Implicit,
     Bias(V),
     Explicit(V),
+    /// d/dx and d/dy of the coordinates, padded to 3 with the first ([`crate::ir::TexLod::Grad`]).
+    Grad([V; 3], [V; 3]),
 }
 
 /// Something that can evaluate or emit scalar operations. `V` is a scalar value (a constant

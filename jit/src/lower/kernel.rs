@@ -112,6 +112,15 @@ fn uses_textures(m: &ir::Module) -> bool {
         .any(|f| f.insts.iter().any(|i| matches!(i.op, Op::Texture(_))))
 }
 
+/// Whether `m` has lookups with explicit gradients (they call the sampler's block entry).
+fn uses_gradients(m: &ir::Module) -> bool {
+    m.functions.iter().any(|f| {
+        f.insts
+            .iter()
+            .any(|i| matches!(&i.op, Op::Texture(t) if matches!(t.lod, ir::TexLod::Grad(..))))
+    })
+}
+
 fn count_insts(f: &cranelift_codegen::ir::Function) -> usize {
     f.layout
         .blocks()
@@ -124,6 +133,15 @@ fn sample_sig() -> Signature {
     let mut p = vec![types::I64, types::I32, types::I64];
     p.extend([types::F32X4; 8]);
     sig(&p, &[])
+}
+
+/// Signature of the entry point for lookups with more operands than registers
+/// (`sample::sample_block_entry`): table, descriptor, out, operand block, operand count.
+fn sample_block_sig() -> Signature {
+    sig(
+        &[types::I64, types::I32, types::I64, types::I64, types::I32],
+        &[],
+    )
 }
 
 /// Signature of callee `f`: env, tc, two stage pointers, shared globals, alive mask, outs,
@@ -182,7 +200,19 @@ pub(crate) fn compile_stage(
         }
     }
     let sample = if uses_textures(m) {
-        Some(jm.declare_function(crate::sample::SAMPLE_SYMBOL, Linkage::Import, &sample_sig())?)
+        let block = if uses_gradients(m) {
+            Some(jm.declare_function(
+                crate::sample::SAMPLE_BLOCK_SYMBOL,
+                Linkage::Import,
+                &sample_block_sig(),
+            )?)
+        } else {
+            None
+        };
+        Some((
+            jm.declare_function(crate::sample::SAMPLE_SYMBOL, Linkage::Import, &sample_sig())?,
+            block,
+        ))
     } else {
         None
     };
@@ -266,13 +296,16 @@ fn declare_refs(
     fl: &mut FnLower,
     jm: &mut JITModule,
     ids: &HashMap<FuncId, ClFuncId>,
-    sample: Option<ClFuncId>,
+    sample: Option<(ClFuncId, Option<ClFuncId>)>,
 ) {
     for (&f, &id) in ids {
         let r = jm.declare_func_in_func(id, fl.b.func);
         fl.callees.insert(f, r);
     }
-    fl.sample_fn = sample.map(|id| jm.declare_func_in_func(id, fl.b.func));
+    fl.sample_fn = sample.map(|(id, _)| jm.declare_func_in_func(id, fl.b.func));
+    fl.sample_block_fn = sample
+        .and_then(|(_, id)| id)
+        .map(|id| jm.declare_func_in_func(id, fl.b.func));
 }
 
 /// Loads the uniform and derived block pointers and the loop budget.
@@ -408,7 +441,7 @@ fn build_kernel(
     input: &StageInput,
     jm: &mut JITModule,
     ids: &HashMap<FuncId, ClFuncId>,
-    sample: Option<ClFuncId>,
+    sample: Option<(ClFuncId, Option<ClFuncId>)>,
 ) -> Result<(), JitError> {
     let entry = b.create_block();
     b.append_block_params_for_function_params(entry);
@@ -537,7 +570,7 @@ fn build_callee(
     fid: FuncId,
     jm: &mut JITModule,
     ids: &HashMap<FuncId, ClFuncId>,
-    sample: Option<ClFuncId>,
+    sample: Option<(ClFuncId, Option<ClFuncId>)>,
 ) -> Result<(), JitError> {
     let entry = b.create_block();
     b.append_block_params_for_function_params(entry);

@@ -245,6 +245,8 @@ pub(crate) struct FnLower<'a, 'b> {
     /// Declared callees and runtime functions.
     pub callees: HashMap<FuncId, FuncRef>,
     pub sample_fn: Option<FuncRef>,
+    /// The sampler's operand-block entry (lookups with gradients).
+    pub sample_block_fn: Option<FuncRef>,
     /// Pointer to the shared-globals block (when the stage has callees).
     pub globals_ptr: Option<Value>,
     /// The two stage pointers passed on to callees (vertex: inputs, 0; fragment: prim, quad).
@@ -341,6 +343,7 @@ impl<'a, 'b> FnLower<'a, 'b> {
             params: Vec::new(),
             callees: HashMap::new(),
             sample_fn: None,
+            sample_block_fn: None,
             globals_ptr: None,
             stage_ptrs: (dummy, dummy),
         })

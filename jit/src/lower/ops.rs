@@ -788,10 +788,14 @@ impl FnLower<'_, '_> {
             // The vertex stage has no derivatives: level 0 plus the bias.
             TexLod::Bias(v) => (crate::sample::LOD_EXPLICIT, Some(v)),
             TexLod::Explicit(v) => (crate::sample::LOD_EXPLICIT, Some(v)),
+            TexLod::Grad(..) => (crate::sample::LOD_GRAD, None),
         };
         let mut comps: Vec<ValueId> = t.coords.clone();
         comps.extend(t.shadow_ref);
         comps.extend(lod);
+        if let TexLod::Grad(..) = t.lod {
+            comps.extend(t.lod.operands(t.dim));
+        }
         let mut args = Vec::with_capacity(11);
         let samplers =
             self.b
@@ -838,21 +842,47 @@ impl FnLower<'_, '_> {
         let out = self.b.ins().stack_addr(types::I64, ss, 0);
         args.push(out);
         let zero = self.vf(0.0);
-        for i in 0..4 {
-            match comps.get(i) {
-                Some(&c) => {
-                    let v = self.val(c)?;
-                    let (lo, hi) = self.vec(v, ScalarType::Float);
-                    args.push(lo);
-                    args.push(hi);
-                }
-                None => {
-                    args.push(zero);
-                    args.push(zero);
+        if matches!(t.lod, TexLod::Grad(..)) || comps.len() > 4 {
+            // Gradients make more operands than the register convention carries (up to 10):
+            // 8 lanes of each in a stack block, component after component.
+            let Some(block_fn) = self.sample_block_fn else {
+                return Err(self.err_unsupported("texture lookup in the per-draw prologue"));
+            };
+            let bytes = comps.len() as u32 * 32;
+            let bs = self.b.create_sized_stack_slot(StackSlotData::new(
+                StackSlotKind::ExplicitSlot,
+                bytes,
+                4,
+            ));
+            let block = self.b.ins().stack_addr(types::I64, bs, 0);
+            for (k, &c) in comps.iter().enumerate() {
+                let v = self.val(c)?;
+                let (lo, hi) = self.vec(v, ScalarType::Float);
+                let at = k as i32 * 32;
+                self.b.ins().store(self.mem.ctx, lo, block, at);
+                self.b.ins().store(self.mem.ctx, hi, block, at + 16);
+            }
+            args.push(block);
+            let count = self.b.ins().iconst(types::I32, comps.len() as i64);
+            args.push(count);
+            self.b.ins().call(block_fn, &args);
+        } else {
+            for i in 0..4 {
+                match comps.get(i) {
+                    Some(&c) => {
+                        let v = self.val(c)?;
+                        let (lo, hi) = self.vec(v, ScalarType::Float);
+                        args.push(lo);
+                        args.push(hi);
+                    }
+                    None => {
+                        args.push(zero);
+                        args.push(zero);
+                    }
                 }
             }
+            self.b.ins().call(callee, &args);
         }
-        self.b.ins().call(callee, &args);
         let mut r = [Val::S(zero); 4];
         for (c, item) in r.iter_mut().enumerate() {
             let lo = self

@@ -758,7 +758,7 @@ pub(crate) fn path(bound: Option<&BoundTexture>, dim: TexDim, shadow: bool) -> P
 /// exactly what the reference interpreter hands its sampler.
 pub(crate) fn sample8(
     e: &Entry,
-    comps: &[[f32; 8]; 4],
+    comps: &[[f32; 8]],
     lod: Lod,
     lanes: u32,
     out: &mut [[f32; 8]; 4],
@@ -767,10 +767,11 @@ pub(crate) fn sample8(
     let wanted = |l: usize| lanes & (1 << l) != 0;
     let n = dim.coords();
     let extra = n + shadow as usize;
+    let comp = |k: usize, l: usize| comps.get(k).map_or(0.0, |c| c[l]);
     let coord = |l: usize| {
         let mut c = [0.0f32; 3];
         for (k, x) in c.iter_mut().enumerate().take(n) {
-            *x = comps[k][l];
+            *x = comp(k, l);
         }
         c
     };
@@ -785,8 +786,10 @@ pub(crate) fn sample8(
         let st = &bt.state;
         let levels = bt.texture.levels();
         let img = &levels[(st.base_level as usize).min(levels.len() - 1)];
-        if let (Path::Bilinear8(ws, wt), TexelData::Rgba8(texels)) = (path, &img.data) {
-            bilinear8_rgba8_best(img, texels, (ws, wt), (&comps[0], &comps[1]), lanes, out);
+        if let (Path::Bilinear8(ws, wt), TexelData::Rgba8(texels), [s, t, ..]) =
+            (path, &img.data, comps)
+        {
+            bilinear8_rgba8_best(img, texels, (ws, wt), (s, t), lanes, out);
             return;
         }
         for l in (0..8).filter(|&l| wanted(l)) {
@@ -808,7 +811,7 @@ pub(crate) fn sample8(
                 [0, 1, 2].map(|k| hi[k] - lo[k]),
             )
         };
-        let extra_v = if extra < 4 { comps[extra][l] } else { 0.0 };
+        let extra_v = comp(extra, l);
         let li = match lod {
             Lod::Implicit => {
                 let (ddx, ddy) = deriv();
@@ -823,8 +826,12 @@ pub(crate) fn sample8(
                 }
             }
             Lod::Explicit => LodInput::Explicit(extra_v),
+            Lod::Grad => LodInput::Implicit {
+                ddx: [0, 1, 2].map(|k| if k < n { comp(extra + k, l) } else { 0.0 }),
+                ddy: [0, 1, 2].map(|k| if k < n { comp(extra + n + k, l) } else { 0.0 }),
+            },
         };
-        let r = if shadow { Some(comps[n][l]) } else { None };
+        let r = if shadow { Some(comp(n, l)) } else { None };
         let t = sample_one(dim, shadow, bound, c, r, li);
         for k in 0..4 {
             out[k][l] = t[k];

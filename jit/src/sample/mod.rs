@@ -32,6 +32,13 @@ pub(crate) const LOD_IMPLICIT: u32 = 0;
 pub(crate) const LOD_BIAS: u32 = 1;
 /// A per-lane explicit level (the `*Lod` functions, and level 0 in the vertex stage).
 pub(crate) const LOD_EXPLICIT: u32 = 2;
+/// Per-lane derivatives after the coordinates and shadow reference (`*GradARB`): d/dx of
+/// each coordinate, then d/dy; only through [`sample_block_entry`].
+pub(crate) const LOD_GRAD: u32 = 3;
+/// Name under which the JIT imports [`sample_block_entry`].
+pub(crate) const SAMPLE_BLOCK_SYMBOL: &str = "tessera_sample_block";
+/// The most operands a lookup has: 3 coordinates, a reference, 3 + 3 derivatives.
+const MAX_OPERANDS: usize = 10;
 
 /// Packs a sampler-table index and an LOD mode into the entry point's `desc` argument; the
 /// kernel may add [`SKIP_LANES_SHIFT`] bits at run time.
@@ -327,10 +334,11 @@ impl SamplerTable {
     }
 
     /// Samples 8 lanes of entry `index` (what the kernels call). `comps` holds the coordinates (`dim.coords()` of
-    /// them), then the shadow reference for shadow samplers, then the bias or explicit LOD;
-    /// `lod` says how the level of detail is chosen. With [`Lod::Implicit`]/[`Lod::Bias`] the
+    /// them), then the shadow reference for shadow samplers, then the bias or explicit LOD, or
+    /// for [`Lod::Grad`] the d/dx then the d/dy of each coordinate; `lod` says how the level
+    /// of detail is chosen. With [`Lod::Implicit`]/[`Lod::Bias`] the
     /// lanes must be a 4x2 block in kernel-ABI order. Returns RGBA per lane.
-    pub fn sample(&self, index: usize, comps: &[[f32; 8]; 4], lod: Lod) -> [[f32; 8]; 4] {
+    pub fn sample(&self, index: usize, comps: &[[f32; 8]], lod: Lod) -> [[f32; 8]; 4] {
         self.sample_lanes(index, comps, lod, 0xff)
     }
 
@@ -342,7 +350,7 @@ impl SamplerTable {
     pub fn sample_lanes(
         &self,
         index: usize,
-        comps: &[[f32; 8]; 4],
+        comps: &[[f32; 8]],
         lod: Lod,
         lanes: u32,
     ) -> [[f32; 8]; 4] {
@@ -398,6 +406,9 @@ pub enum Lod {
     Bias,
     /// The per-lane level in the component after the coordinates (0 when absent).
     Explicit,
+    /// The derivatives of the coordinates, per lane, after the coordinates and the shadow
+    /// reference: d/dx of each coordinate, then d/dy (GL's implicit rule on them).
+    Grad,
 }
 
 /// The function JIT code calls: `desc` = table index | LOD mode << 24, RGBA results to
@@ -458,6 +469,55 @@ pub(crate) unsafe extern "C" fn sample_entry(
             unsafe { *out.add(c * 8 + l) = v };
         }
     }
+}
+
+/// [`sample_entry`] for lookups whose operands do not fit the registers: `count` 8-lane
+/// components at `block` (lane `l` of component `k` at `block[k * 8 + l]`).
+///
+/// # Safety
+/// As [`sample_entry`]; `block` must be valid for `count * 8` `f32` reads.
+pub(crate) unsafe extern "C" fn sample_block_entry(
+    table: *const SamplerTable,
+    desc: u32,
+    out: *mut f32,
+    block: *const f32,
+    count: u32,
+) {
+    let n = (count as usize).min(MAX_OPERANDS);
+    let mut comps = [[0.0f32; 8]; MAX_OPERANDS];
+    for (k, c) in comps.iter_mut().enumerate().take(n) {
+        // SAFETY: the caller guarantees `count * 8` readable floats at `block`.
+        *c = unsafe { std::ptr::read_unaligned(block.add(k * 8).cast::<[f32; 8]>()) };
+    }
+    let lod = match desc >> 24 {
+        LOD_BIAS => Lod::Bias,
+        LOD_EXPLICIT => Lod::Explicit,
+        LOD_GRAD => Lod::Grad,
+        _ => Lod::Implicit,
+    };
+    // SAFETY: the caller guarantees `table` is null or live.
+    let result = match unsafe { table.as_ref() } {
+        Some(t) => {
+            let lanes = !(desc >> SKIP_LANES_SHIFT) & 0xff;
+            t.sample_lanes((desc & 0xffff) as usize, &comps[..n], lod, lanes)
+        }
+        None => {
+            let mut r = [[0.0; 8]; 4];
+            r[3] = [1.0; 8];
+            r
+        }
+    };
+    for (c, lanes) in result.iter().enumerate() {
+        for (l, v) in lanes.iter().enumerate() {
+            // SAFETY: the caller guarantees `out` is valid for 32 writes.
+            unsafe { *out.add(c * 8 + l) = *v };
+        }
+    }
+}
+
+/// The address of [`sample_block_entry`] for `JITBuilder::symbol`.
+pub(crate) fn sample_block_entry_ptr() -> *const u8 {
+    sample_block_entry as *const u8
 }
 
 /// The address of [`sample_entry`] for `JITBuilder::symbol`.

@@ -754,6 +754,7 @@ impl Emit for FnLower<'_, '_, '_> {
             TexLodArg::Implicit => ir::TexLod::Implicit,
             TexLodArg::Bias(b) => ir::TexLod::Bias(b),
             TexLodArg::Explicit(l) => ir::TexLod::Explicit(l),
+            TexLodArg::Grad(x, y) => ir::TexLod::Grad(x, y),
         };
         let lookup = |l: &mut Self, sampler: u32| -> [ValueId; 4] {
             let t = ir::Texture {
