@@ -3,7 +3,7 @@
 Tessera's, each C program of osmesa/benches/c built once against Mesa's headers and run
 against both libraries (ours first on LD_LIBRARY_PATH, as for the tests in osmesa/tests).
 
-    python3 osmesa/benches/run.py [--quick] [--json FILE]
+    python3 osmesa/benches/run.py [--quick] [--only PART]... [--json FILE]
 
 - immediate: ns per call of glColor4f/glNormal3f/glVertex3f, 1M vertices (3M calls) in
   glBegin/glEnd batches, median of 5 rounds; the calls alone and with glEnd + glFinish;
@@ -11,7 +11,8 @@ against both libraries (ours first on LD_LIBRARY_PATH, as for the tests in osmes
   after a warm-up frame), and the largest pixel difference between the two libraries' last
   frames, so a fast wrong picture shows;
 - first frame: context creation + compile + upload + first draw + glFinish at 512x512, one
-  fresh process per scene (Mesa's on-disk shader cache disabled, so both compile cold);
+  fresh process per scene and library, alternating, median of the rounds (Mesa's on-disk
+  shader cache disabled, so both compile cold), with the ratio per scene and its geomean;
 - the C ABI against the Rust API: the same scenes drawn by `tessera render` (the Rust API,
   `scenes/tutorial/*.toml`) at the same size and frame count, run alternately with the C
   runs, so that the cost of the binding shows as a ratio.
@@ -34,6 +35,7 @@ ROOT = Path(__file__).resolve().parents[2]
 HERE = Path(__file__).resolve().parent
 SHADERS = ROOT / "shaders" / "tutorial"
 MESA_LIB = Path("/usr/lib/x86_64-linux-gnu/libOSMesa.so.8")
+PARTS = ["immediate", "scenes", "rust_api", "first_frame"]
 SCENES = [
     "hello", "color", "flatten", "wave", "toon1", "toon2", "toon3", "dirlight1", "dirlight2",
     "dirlight_pixel", "pointlight_pixel", "spotlight_pixel", "texture_simple",
@@ -124,6 +126,8 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--quick", action="store_true", help="3 scenes, 2 frames, 2 rounds")
     ap.add_argument("--json", type=Path, help="also write the results here")
+    ap.add_argument("--only", action="append", choices=PARTS,
+                    help="run only this part (repeatable); default: all")
     opts = ap.parse_args()
     work = ROOT / "target" / "osmesa-bench"
     shutil.rmtree(work / "runs", ignore_errors=True)
@@ -134,29 +138,30 @@ def main():
     scenes = ["hello", "toon3", "multitex_glow"] if opts.quick else SCENES
     frames = 2 if opts.quick else 5
     rounds = 2 if opts.quick else 5
-    results = {"cores": os.cpu_count(), "immediate": {}, "scenes": {}, "first_frame": {}}
+    results = {"cores": os.cpu_count(), "immediate": {}, "scenes": {}, "first_frame": {},
+               "rust_api": {}}
+    parts = set(opts.only or PARTS)
 
-    for lib, path in libs.items():
+    for lib, path in libs.items() if "immediate" in parts else []:
         rows, _ = run(bins["immediate"], [rounds], lib, ours_dir, path)
         results["immediate"][lib] = {r[0]: float(r[1]) for r in rows}
 
     outs = {}
-    for lib, path in libs.items():
+    for lib, path in libs.items() if "scenes" in parts else []:
         rows, out = run(bins["scenes"], [SHADERS, 1920, 1080, frames] + scenes, lib, ours_dir, path)
         outs[lib] = out
         for r in rows:
             if r[0] == "frame_ms":
                 results["scenes"].setdefault(r[1], {})[lib] = {"median": r[2], "min": r[3]}
-    for name in scenes:
+    for name in scenes if outs else []:
         a, b = outs["mesa"] / (name + ".pam"), outs["ours"] / (name + ".pam")
         if a.exists() and b.exists():
             results["scenes"][name]["difference"] = image_difference(a, b)
 
     tessera = ROOT / "target" / "release" / "tessera"
-    if not tessera.exists():
+    if "rust_api" in parts and not tessera.exists():
         subprocess.run(["cargo", "build", "--release", "--bin", "tessera"], cwd=ROOT, check=True)
-    results["rust_api"] = {}
-    for name in scenes:
+    for name in scenes if "rust_api" in parts else []:
         c_abi, rust = [], []
         for _ in range(rounds):
             rows, _ = run(bins["scenes"], [SHADERS, 1920, 1080, frames, name], "ours", ours_dir, ours)
@@ -174,35 +179,53 @@ def main():
             rust.sort()
             results["rust_api"][name] = {"c_abi": c_abi[len(c_abi) // 2], "rust": rust[len(rust) // 2]}
 
-    for name in scenes:
-        for lib, path in libs.items():
-            rows, _ = run(bins["first_frame"], [SHADERS, name, 512, 512], lib, ours_dir, path)
-            for r in rows:
-                if r[0] == "first_frame_ms":
-                    results["first_frame"].setdefault(name, {})[lib] = float(r[2])
+    samples = {}
+    for _ in range(rounds if "first_frame" in parts else 0):
+        for name in scenes:
+            for lib, path in libs.items():
+                rows, _ = run(bins["first_frame"], [SHADERS, name, 512, 512], lib, ours_dir, path)
+                for r in rows:
+                    if r[0] == "first_frame_ms":
+                        samples.setdefault(name, {}).setdefault(lib, []).append(float(r[2]))
+    for name, by_lib in samples.items():
+        for lib, v in by_lib.items():
+            v.sort()
+            results["first_frame"].setdefault(name, {})[lib] = v[len(v) // 2]
 
     print("## libOSMesa through the C ABI: Mesa 22.3 (llvmpipe) and Tessera (%d cores seen;"
           " a shared machine, so the numbers are noisy)\n" % results["cores"])
-    print("| immediate mode, ns per call | Mesa | Tessera |\n|---|---|---|")
-    for key, label in [("calls_ns_per_call", "glColor4f/glNormal3f/glVertex3f"),
-                       ("total_ns_per_call", "with glEnd + glFinish")]:
-        print("| %s | %.1f | %.1f |" % (label, results["immediate"]["mesa"][key],
-                                        results["immediate"]["ours"][key]))
-    print("\n| scene at 1920x1080, ms per frame (median / min of %d) | Mesa | Tessera |"
-          " largest difference, pixels > 2/255 |\n|---|---|---|---|" % frames)
-    for name in scenes:
+    if results["immediate"]:
+        print("| immediate mode, ns per call | Mesa | Tessera |\n|---|---|---|")
+        for key, label in [("calls_ns_per_call", "glColor4f/glNormal3f/glVertex3f"),
+                           ("total_ns_per_call", "with glEnd + glFinish")]:
+            print("| %s | %.1f | %.1f |" % (label, results["immediate"]["mesa"][key],
+                                            results["immediate"]["ours"][key]))
+    if results["scenes"]:
+        print("\n| scene at 1920x1080, ms per frame (median / min of %d) | Mesa | Tessera |"
+              " largest difference, pixels > 2/255 |\n|---|---|---|---|" % frames)
+    for name in scenes if results["scenes"] else []:
         s = results["scenes"].get(name, {})
         cell = lambda lib: "%s / %s" % (s[lib]["median"], s[lib]["min"]) if lib in s else "-"
         diff = s.get("difference")
         print("| %s | %s | %s | %s |" % (name, cell("mesa"), cell("ours"),
                                          "%d/255, %d" % tuple(diff) if diff else "-"))
-    print("\n| first frame at 512x512, ms (create + compile + draw + glFinish) | Mesa | Tessera |"
-          "\n|---|---|---|")
-    for name in scenes:
+    if results["first_frame"]:
+        print("\n| first frame at 512x512, ms (create + compile + draw + glFinish), median of %d"
+              " | Mesa | Tessera | Mesa / Tessera |\n|---|---|---|---|" % rounds)
+    speedups = []
+    for name in scenes if results["first_frame"] else []:
         f = results["first_frame"].get(name, {})
-        print("| %s | %.1f | %.1f |" % (name, f.get("mesa", float("nan")), f.get("ours", float("nan"))))
-    print("\n| scene at 1920x1080, ms per frame (median of %d rounds) | C ABI | Rust API | ratio |"
-          "\n|---|---|---|---|" % rounds)
+        m, o = f.get("mesa", float("nan")), f.get("ours", float("nan"))
+        speedups.append(m / o)
+        print("| %s | %.1f | %.1f | %.2fx |" % (name, m, o, speedups[-1]))
+    if speedups:
+        g = 1.0
+        for x in speedups:
+            g *= x
+        print("| geomean | | | %.2fx |" % g ** (1 / len(speedups)))
+    if results["rust_api"]:
+        print("\n| scene at 1920x1080, ms per frame (median of %d rounds) | C ABI | Rust API |"
+              " ratio |\n|---|---|---|---|" % rounds)
     ratios = []
     for name in scenes:
         r = results["rust_api"].get(name)
