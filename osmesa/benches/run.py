@@ -13,6 +13,8 @@ against both libraries (ours first on LD_LIBRARY_PATH, as for the tests in osmes
 - first frame: context creation + compile + upload + first draw + glFinish at 512x512, one
   fresh process per scene and library, alternating, median of the rounds (Mesa's on-disk
   shader cache disabled, so both compile cold), with the ratio per scene and its geomean;
+  the program's own work before its first GL call (shader files, torus, texture images) is
+  done before the clock starts;
 - the C ABI against the Rust API: the same scenes drawn by `tessera render` (the Rust API,
   `scenes/tutorial/*.toml`) at the same size and frame count, run alternately with the C
   runs, so that the cost of the binding shows as a ratio.

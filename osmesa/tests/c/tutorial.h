@@ -190,34 +190,65 @@ static void tut_state(enum tut_light light, int w, int h)
     glColor4f(1, 1, 1, 1);
 }
 
-/* Uploads `s` (shaders from shader_dir/NAME.vert, .frag) for a w x h frame on an nu x nv
- * torus. Returns 0 when the program does not build. */
-static int tut_prepare(const struct tut_scene *s, const char *shader_dir, int w, int h, int nu,
-                       int nv, struct tut_prepared *p)
-{
-    char name[256];
+/* What a scene's program reads from disk and computes before it makes a GL call: the shader
+ * sources, the torus and the texture images. */
+struct tut_data {
     char *vs, *fs;
     float *vertices;
     GLuint *indices;
-    GLint loc;
+    GLsizei index_count;
+    int nu, nv;
+    unsigned char *images[2];
+};
+
+/* Loads `s` (shaders from shader_dir/NAME.vert, .frag) on an nu x nv torus; no GL call. */
+static void tut_load(const struct tut_scene *s, const char *shader_dir, int nu, int nv,
+                     struct tut_data *d)
+{
+    char name[256];
     int unit;
-    memset(p, 0, sizeof *p);
+    memset(d, 0, sizeof *d);
     snprintf(name, sizeof name, "%s.vert", s->name);
-    vs = text_file_read_in(shader_dir, name);
+    d->vs = text_file_read_in(shader_dir, name);
     snprintf(name, sizeof name, "%s.frag", s->name);
-    fs = text_file_read_in(shader_dir, name);
-    p->program = build_program(s->name, vs, fs);
-    free(vs);
-    free(fs);
+    d->fs = text_file_read_in(shader_dir, name);
+    d->nu = nu;
+    d->nv = nv;
+    d->index_count = tut_torus(nu, nv, &d->vertices, &d->indices);
+    for (unit = 0; unit < s->samplers; unit++) {
+        d->images[unit] = malloc(256 * 256 * 4);
+        if (!d->images[unit])
+            die("out of memory");
+        tut_texture_image(unit, d->images[unit]);
+    }
+}
+
+static void tut_free(struct tut_data *d)
+{
+    free(d->vs);
+    free(d->fs);
+    free(d->vertices);
+    free(d->indices);
+    free(d->images[0]);
+    free(d->images[1]);
+    memset(d, 0, sizeof *d);
+}
+
+/* Builds and uploads loaded scene `s` to the current context for a w x h frame. Returns 0
+ * when the program does not build. */
+static int tut_upload(const struct tut_scene *s, const struct tut_data *d, int w, int h,
+                      struct tut_prepared *p)
+{
+    GLint loc;
+    int unit, nu = d->nu, nv = d->nv;
+    memset(p, 0, sizeof *p);
+    p->program = build_program(s->name, d->vs, d->fs);
     if (!p->program)
         return 0;
     tut_state(s->light, w, h);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
     for (unit = 0; unit < s->samplers; unit++) {
-        unsigned char *img = malloc(256 * 256 * 4);
-        if (!img)
-            die("out of memory");
-        tut_texture_image(unit, img);
+        const unsigned char *img = d->images[unit];
         glActiveTexture(GL_TEXTURE0 + unit);
         glGenTextures(1, &p->textures[unit]);
         glBindTexture(GL_TEXTURE_2D, p->textures[unit]);
@@ -226,21 +257,18 @@ static int tut_prepare(const struct tut_scene *s, const char *shader_dir, int w,
         glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
         glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
         glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
-        free(img);
     }
     glActiveTexture(GL_TEXTURE0);
-    p->index_count = tut_torus(nu, nv, &vertices, &indices);
+    p->index_count = d->index_count;
     glGenBuffers(1, &p->vbo);
     glBindBuffer(GL_ARRAY_BUFFER, p->vbo);
     glBufferData(GL_ARRAY_BUFFER,
-                 (GLsizeiptr)((size_t)(nu + 1) * (nv + 1) * TUT_STRIDE * sizeof(float)), vertices,
-                 GL_STATIC_DRAW);
+                 (GLsizeiptr)((size_t)(nu + 1) * (nv + 1) * TUT_STRIDE * sizeof(float)),
+                 d->vertices, GL_STATIC_DRAW);
     glGenBuffers(1, &p->ibo);
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, p->ibo);
-    glBufferData(GL_ELEMENT_ARRAY_BUFFER, (GLsizeiptr)(p->index_count * sizeof(GLuint)), indices,
-                 GL_STATIC_DRAW);
-    free(vertices);
-    free(indices);
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER, (GLsizeiptr)(p->index_count * sizeof(GLuint)),
+                 d->indices, GL_STATIC_DRAW);
     glEnableClientState(GL_VERTEX_ARRAY);
     glEnableClientState(GL_NORMAL_ARRAY);
     glEnableClientState(GL_TEXTURE_COORD_ARRAY);
@@ -258,6 +286,18 @@ static int tut_prepare(const struct tut_scene *s, const char *shader_dir, int w,
         glUniform3f(loc, 0.577350259f, 0.577350259f, 0.577350259f);
     p->time_location = glGetUniformLocation(p->program, "time");
     return 1;
+}
+
+/* tut_load then tut_upload. */
+static int tut_prepare(const struct tut_scene *s, const char *shader_dir, int w, int h, int nu,
+                       int nv, struct tut_prepared *p)
+{
+    struct tut_data d;
+    int ok;
+    tut_load(s, shader_dir, nu, nv, &d);
+    ok = tut_upload(s, &d, w, h, p);
+    tut_free(&d);
+    return ok;
 }
 
 /* One frame: time uniform, clear, the torus; the caller finishes it (glFinish). */
