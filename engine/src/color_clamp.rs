@@ -94,9 +94,10 @@ impl Context {
         self.color_clamp
     }
 
-    /// Whether the draw framebuffer's vertex and fragment colours are clamped.
+    /// Whether the vertex and fragment colours of the draw in flight are clamped (after
+    /// [`Context::take_draw_target`]).
     pub(crate) fn draw_clamps(&self) -> (bool, bool) {
-        let float = self.draw_color_is_float();
+        let float = self.fbo.draw_float;
         (
             self.color_clamp.vertex.applies(float),
             self.color_clamp.fragment.applies(float),

@@ -319,9 +319,11 @@ pub(crate) struct Fbos {
     default_draw: GLenum,
     default_read: GLenum,
     /// For the draw in flight (set by [`Context::take_draw_target`]): the colour buffers it
-    /// writes and whether any has alpha.
+    /// writes, whether any has alpha, and whether any stores floats
+    /// ([`Context::draw_color_is_float`], which cannot look once the target is taken).
     pub(crate) draw_mask: u32,
     pub(crate) alpha_writes: bool,
+    pub(crate) draw_float: bool,
 }
 
 impl Default for Fbos {
@@ -338,6 +340,7 @@ impl Default for Fbos {
             default_read: gl::FRONT,
             draw_mask: 1,
             alpha_writes: true,
+            draw_float: false,
         }
     }
 }
@@ -2050,10 +2053,11 @@ impl Context {
     /// The framebuffer a draw or clear writes, taken from its owner until
     /// [`Context::put_draw_target`]; `None` for the surface of a context without one.
     /// Textures rendered by other framebuffer objects are flushed first, so the draw
-    /// samples what was rendered into them. Sets `self.fbo.draw_mask`/`alpha_writes` for
-    /// the draw's raster state.
+    /// samples what was rendered into them. Sets `self.fbo.draw_mask`/`alpha_writes`/
+    /// `draw_float` for the draw's raster state.
     pub(crate) fn take_draw_target(&mut self) -> GlResult<Option<DrawTarget>> {
         let name = self.fbo.draw;
+        self.fbo.draw_float = self.draw_color_is_float();
         self.flush_textures_except(name);
         let mut alpha = [true; COLORS];
         let target = if name == 0 {

@@ -174,3 +174,28 @@ fn attribute_groups_and_display_lists() {
     assert_eq!(get(&mut ctx, gl::CLAMP_VERTEX_COLOR), gl::FALSE as i32);
     assert_eq!(ctx.get_error(), None);
 }
+
+/// A floating-point surface (an OSMesa `GL_FLOAT` buffer) follows the same rules as a float
+/// framebuffer object: unclamped under the defaults, clamped with the fragment clamp on.
+#[test]
+fn a_float_surface_is_a_float_buffer() {
+    let mut ctx = Context::with_options(ContextOptions {
+        color: tessera_raster::ColorFormat::Rgba32f,
+        ..ContextOptions::new(W as u32, W as u32)
+    })
+    .expect("context");
+    assert_eq!(get(&mut ctx, gl::RGBA_FLOAT_MODE_ARB), 1);
+    let p = program(&mut ctx, None, Some(OVER));
+    ctx.use_program(p);
+    fill(&mut ctx);
+    assert_eq!(read(&mut ctx), [2.0, -0.5, 0.25, 3.0]);
+    ctx.clamp_color(gl::CLAMP_FRAGMENT_COLOR, gl::TRUE);
+    fill(&mut ctx);
+    assert_eq!(read(&mut ctx), [1.0, 0.0, 0.25, 1.0]);
+    ctx.use_program(0);
+    ctx.clamp_color(gl::CLAMP_FRAGMENT_COLOR, gl::FIXED_ONLY);
+    ctx.color_4f(2.0, 0.5, -1.0, 1.0);
+    ctx.clamp_color(gl::CLAMP_VERTEX_COLOR, gl::FALSE);
+    fill(&mut ctx);
+    assert_eq!(read(&mut ctx), [2.0, 0.5, -1.0, 1.0]);
+}
