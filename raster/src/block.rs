@@ -9,6 +9,11 @@
 //! a fused multiply-add, so results do not depend on the CPU.
 //!
 //! Memory layout: a block is two rows of four pixels; row 0 at `p`, row 1 at `p + stride`.
+//!
+//! Two builds of the per-block steps: [`depth_plane_d24`] and [`store_rgba8`] run either the
+//! 8-lane loops here (baseline x86-64: two SSE2 halves per array) or their 256-bit AVX2
+//! versions in `crate::avx2`, written with intrinsics (LLVM does not widen these loops to
+//! 256 bits by itself), which compute the same bits; `avx2`'s tests compare the two.
 
 use crate::abi::{Plane, LANES};
 use crate::pipeline_state::CompareFunc;
@@ -21,7 +26,7 @@ const ROW: [f32; LANES] = [0.0, 0.0, 0.0, 0.0, 1.0, 1.0, 1.0, 1.0];
 /// `plane` at the 8 lanes of the block whose lane 0 is `(fx, fy)` pixels from the plane's
 /// reference pixel: lane `l` is exactly `plane.at(fx + (l & 3), fy + (l >> 2))` (the offsets
 /// are small integers, so adding them to `fx`, `fy` is exact).
-#[inline]
+#[inline(always)]
 pub(crate) fn plane(p: &Plane, fx: f32, fy: f32) -> [f32; LANES] {
     let mut out = [0.0; LANES];
     for l in 0..LANES {
@@ -45,7 +50,7 @@ fn saturate(c: f32) -> f32 {
 /// `f - s >= 1/2`, to `n - 1` when `f - s < -1/2` and to `n` otherwise. `f - 1/2` and
 /// `f + 1/2` are exact (for `Z >= 1`, `f` is a multiple of 2^-23 below 1; for `Z < 1` the
 /// tests are decided by sign alone), so both comparisons are exact.
-#[inline]
+#[inline(always)]
 pub(crate) fn d24(z: &[f32; LANES]) -> [u32; LANES] {
     let mut out = [0u32; LANES];
     for l in 0..LANES {
@@ -77,7 +82,7 @@ fn unorm8(c: &[f32; LANES]) -> [u32; LANES] {
 
 /// The 8 pixels of a colour output (`color[k][l]` = channel `k` of lane `l`) as RGBA8 words
 /// in memory order (R in the lowest byte on little-endian targets, as `[u8; 4]` stores it).
-#[inline]
+#[inline(always)]
 pub(crate) fn rgba8(color: &[[f32; LANES]]) -> [u32; LANES] {
     let (r, g, b, a) = (
         unorm8(&color[0]),
@@ -147,7 +152,7 @@ unsafe fn store(p: *mut u32, stride: usize, v: &[u32; LANES]) {
 /// # Safety
 /// The block (rows at `p` and `p + stride`, four pixels each) must lie inside the buffer and
 /// belong to the calling tile task.
-#[inline]
+#[inline(always)]
 pub(crate) unsafe fn depth_d24(
     func: CompareFunc,
     write: bool,
@@ -190,7 +195,7 @@ pub(crate) unsafe fn depth_d24(
 ///
 /// # Safety
 /// As for [`depth_d24`], for the colour buffer.
-#[inline]
+#[inline(always)]
 pub(crate) unsafe fn store_masked(p: *mut u32, stride: usize, px: &[u32; LANES], mask: u32) {
     if mask == 0xff {
         // SAFETY: forwarded to the caller.
@@ -206,6 +211,48 @@ pub(crate) unsafe fn store_masked(p: *mut u32, stride: usize, px: &[u32; LANES],
     }
     // SAFETY: forwarded to the caller.
     unsafe { store(p, stride, &out) };
+}
+
+/// [`depth_d24`] of the block's depth from `z` at `(fx, fy)` (see [`plane`]), on the widest
+/// build this CPU runs.
+///
+/// # Safety
+/// As for [`depth_d24`].
+#[inline]
+#[allow(clippy::too_many_arguments)]
+pub(crate) unsafe fn depth_plane_d24(
+    func: CompareFunc,
+    write: bool,
+    p: *mut u32,
+    stride: usize,
+    mask: u32,
+    z: &Plane,
+    fx: f32,
+    fy: f32,
+) -> u32 {
+    #[cfg(target_arch = "x86_64")]
+    if crate::avx2::enabled() {
+        // SAFETY: `enabled` checked that the CPU has AVX2; the rest is the caller's contract.
+        return unsafe { crate::avx2::depth_plane_d24(func, write, p, stride, mask, z, fx, fy) };
+    }
+    // SAFETY: forwarded to the caller.
+    unsafe { depth_d24(func, write, p, stride, mask, &plane(z, fx, fy)) }
+}
+
+/// [`rgba8`] of `color`, stored by [`store_masked`], on the widest build this
+/// CPU runs.
+///
+/// # Safety
+/// As for [`store_masked`].
+#[inline]
+pub(crate) unsafe fn store_rgba8(p: *mut u32, stride: usize, color: &[[f32; LANES]], mask: u32) {
+    #[cfg(target_arch = "x86_64")]
+    if crate::avx2::enabled() {
+        // SAFETY: `enabled` checked that the CPU has AVX2; the rest is the caller's contract.
+        return unsafe { crate::avx2::store_rgba8(p, stride, color, mask) };
+    }
+    // SAFETY: forwarded to the caller.
+    unsafe { store_masked(p, stride, &rgba8(color), mask) }
 }
 
 #[cfg(test)]

@@ -45,6 +45,7 @@
 #![warn(missing_docs)]
 
 pub mod abi;
+mod avx2;
 mod bin;
 mod blend;
 mod block;

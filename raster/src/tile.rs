@@ -195,9 +195,21 @@ impl TriBounds {
     }
 }
 
-/// Bit `4 * j + i`: pixel `(x + i, y + j)` is inside all three edges.
+/// Bit `4 * j + i`: pixel `(x + i, y + j)` is inside all three edges, on the widest build
+/// this CPU runs.
 #[inline]
-fn coverage_4x4(edges: &[Edge; 3], x: i32, y: i32) -> u32 {
+fn coverage(edges: &[Edge; 3], x: i32, y: i32) -> u32 {
+    #[cfg(target_arch = "x86_64")]
+    if crate::avx2::enabled() {
+        // SAFETY: `enabled` checked that the CPU has AVX2.
+        return unsafe { crate::avx2::coverage_4x4(edges, x, y) };
+    }
+    coverage_4x4(edges, x, y)
+}
+
+/// [`coverage`] in baseline x86-64.
+#[inline]
+pub(crate) fn coverage_4x4(edges: &[Edge; 3], x: i32, y: i32) -> u32 {
     // The OR of the three edge values at each pixel is negative when any of them is. Written
     // as whole-array adds (no multiply, no per-bit branch) so that it vectorises: the scalar
     // per-pixel loop was a third of a simple scene's frame.
@@ -452,7 +464,7 @@ impl TileRaster<'_> {
         y: i32,
         clip: &PixRect,
     ) {
-        let mask16 = coverage_4x4(edges, x, y);
+        let mask16 = coverage(edges, x, y);
         for half in 0..2 {
             let by = y + 2 * half;
             let mask = (mask16 >> (8 * half)) & 0xff & rect_mask(x, by, clip);
@@ -658,11 +670,14 @@ impl TileRaster<'_> {
             (Some(d), DepthTarget::D24(p)) => Some((d, unsafe { p.add(base) })),
             _ => None,
         };
-        let z = block::plane(&prim.z, (x - prim.ref_x) as f32, (y - prim.ref_y) as f32);
+        let (fx, fy) = ((x - prim.ref_x) as f32, (y - prim.ref_y) as f32);
+        // SAFETY (both): as above.
+        let test = |(d, p): (&DepthState, *mut u32), mask| unsafe {
+            block::depth_plane_d24(d.func, d.write, p, t.width, mask, &prim.z, fx, fy)
+        };
         if ops.early {
-            if let Some((d, p)) = depth {
-                // SAFETY: as above.
-                mask = unsafe { block::depth_d24(d.func, d.write, p, t.width, mask, &z) };
+            if let Some(d) = depth {
+                mask = test(d, mask);
                 if mask == 0 {
                     return;
                 }
@@ -670,9 +685,8 @@ impl TileRaster<'_> {
         }
         mask = self.run_kernel(fp, x, y, mask);
         if !ops.early {
-            if let Some((d, p)) = depth {
-                // SAFETY: as above.
-                mask = unsafe { block::depth_d24(d.func, d.write, p, t.width, mask, &z) };
+            if let Some(d) = depth {
+                mask = test(d, mask);
             }
         }
         if mask == 0 {
@@ -681,9 +695,9 @@ impl TileRaster<'_> {
         self.stats.fragments += u64::from(mask.count_ones());
         for &(buf, out) in &ops.writes[..ops.n_writes] {
             if let ColorTarget::Rgba8(p) = t.colors[buf] {
-                let px = block::rgba8(&self.quad.color[out * 4..out * 4 + 4]);
+                let color = &self.quad.color[out * 4..out * 4 + 4];
                 // SAFETY: as above, for the colour buffer; `[u8; 4]` pixels are one word.
-                unsafe { block::store_masked(p.add(base).cast::<u32>(), t.width, &px, mask) };
+                unsafe { block::store_rgba8(p.add(base).cast::<u32>(), t.width, color, mask) };
             }
         }
     }

@@ -1,0 +1,353 @@
+//! 256-bit versions of the rasterizer's per-block loops, for CPUs with AVX2.
+//!
+//! Why intrinsics: the baseline build of `block` and `tile` is for x86-64's SSE2, and LLVM
+//! does not widen those fixed 8-lane (and 16-lane) loops to 256-bit registers even inside a
+//! `#[target_feature(enable = "avx2")]` function; it keeps two 128-bit halves and shuffles
+//! between them. Here each 8-lane array is one register.
+//!
+//! Each function computes exactly what its baseline counterpart does, bit for bit: the same
+//! operations in the same order on the same types (f32 adds and multiplies, never a fused
+//! multiply-add; `maxps` returns its second operand for NaN, as `f32::max(NaN, 0)` gives 0;
+//! integer compares on values below 2^24). The tests run both on the same inputs and compare
+//! every lane and every byte written. [`enabled`] is read once per process; callers
+//! dispatch on it.
+
+#![cfg(target_arch = "x86_64")]
+
+use std::arch::x86_64::*;
+
+use crate::abi::{Plane, LANES};
+use crate::pipeline_state::CompareFunc;
+use crate::setup::Edge;
+
+/// The variable that, set to `baseline`, keeps this process on the baseline loops: the one
+/// `tessera_jit::baseline_forced` reads, so CI's baseline pass covers both crates (this crate
+/// does not depend on the JIT).
+const FORCE_BASELINE_VAR: &str = "TESSERA_CPU";
+
+/// Whether the AVX2 loops run: the CPU has AVX2 and `TESSERA_CPU=baseline` is not set.
+#[inline]
+pub(crate) fn enabled() -> bool {
+    static ENABLED: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    *ENABLED.get_or_init(|| {
+        std::arch::is_x86_feature_detected!("avx2")
+            && !std::env::var(FORCE_BASELINE_VAR).is_ok_and(|v| v == "baseline")
+    })
+}
+
+/// Lane `l`'s bit, `1 << l`, for turning a bit mask into lane masks.
+#[inline]
+#[target_feature(enable = "avx2")]
+fn lane_masks(bits: u32) -> __m256i {
+    let sel = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
+    _mm256_cmpeq_epi32(_mm256_and_si256(_mm256_set1_epi32(bits as i32), sel), sel)
+}
+
+/// `c.max(0.0).min(1.0)` of 8 lanes: `maxps` returns its second operand (0) for NaN.
+#[inline]
+#[target_feature(enable = "avx2")]
+fn saturate(c: __m256) -> __m256 {
+    _mm256_min_ps(_mm256_max_ps(c, _mm256_setzero_ps()), _mm256_set1_ps(1.0))
+}
+
+/// Loads a block: row 0 at `p` in the low half, row 1 at `p + stride` in the high half.
+///
+/// # Safety
+/// Both rows of four words must be readable.
+#[inline]
+#[target_feature(enable = "avx2")]
+unsafe fn load(p: *const u32, stride: usize) -> __m256i {
+    // SAFETY: forwarded to the caller; rows may be unaligned.
+    unsafe {
+        let lo = _mm_loadu_si128(p.cast());
+        let hi = _mm_loadu_si128(p.add(stride).cast());
+        _mm256_inserti128_si256::<1>(_mm256_castsi128_si256(lo), hi)
+    }
+}
+
+/// Stores a block laid out as [`load`] reads it.
+///
+/// # Safety
+/// Both rows of four words must be writable and owned by the caller.
+#[inline]
+#[target_feature(enable = "avx2")]
+unsafe fn store(p: *mut u32, stride: usize, v: __m256i) {
+    // SAFETY: forwarded to the caller.
+    unsafe {
+        _mm_storeu_si128(p.cast(), _mm256_castsi256_si128(v));
+        _mm_storeu_si128(p.add(stride).cast(), _mm256_extracti128_si256::<1>(v));
+    }
+}
+
+/// `block::depth_d24(func, write, p, stride, mask, &block::plane(z, fx, fy))` in 8 lanes.
+///
+/// # Safety
+/// As for `block::depth_d24`; the CPU must have AVX2.
+#[inline]
+#[target_feature(enable = "avx2")]
+#[allow(clippy::too_many_arguments)]
+pub(crate) unsafe fn depth_plane_d24(
+    func: CompareFunc,
+    write: bool,
+    p: *mut u32,
+    stride: usize,
+    mask: u32,
+    z: &Plane,
+    fx: f32,
+    fy: f32,
+) -> u32 {
+    // block::plane: a + dx * (fx + col) + dy * (fy + row), left to right.
+    let xs = _mm256_add_ps(
+        _mm256_set1_ps(fx),
+        _mm256_setr_ps(0.0, 1.0, 2.0, 3.0, 0.0, 1.0, 2.0, 3.0),
+    );
+    let ys = _mm256_add_ps(
+        _mm256_set1_ps(fy),
+        _mm256_setr_ps(0.0, 0.0, 0.0, 0.0, 1.0, 1.0, 1.0, 1.0),
+    );
+    let zs = _mm256_add_ps(
+        _mm256_add_ps(_mm256_set1_ps(z.a), _mm256_mul_ps(_mm256_set1_ps(z.dx), xs)),
+        _mm256_mul_ps(_mm256_set1_ps(z.dy), ys),
+    );
+    // block::d24: n = trunc(s * 2^24), then n + 1 if f - 1/2 >= s, n - 1 if f + 1/2 < s.
+    let s = saturate(zs);
+    let big = _mm256_mul_ps(s, _mm256_set1_ps(16_777_216.0));
+    let n = _mm256_cvttps_epi32(big);
+    let f = _mm256_sub_ps(big, _mm256_cvtepi32_ps(n));
+    let up = _mm256_cmp_ps::<_CMP_GE_OQ>(_mm256_sub_ps(f, _mm256_set1_ps(0.5)), s);
+    let down = _mm256_cmp_ps::<_CMP_LT_OQ>(_mm256_add_ps(f, _mm256_set1_ps(0.5)), s);
+    // Compare masks are -1 where true.
+    let zf = _mm256_add_epi32(
+        _mm256_sub_epi32(n, _mm256_castps_si256(up)),
+        _mm256_castps_si256(down),
+    );
+    // SAFETY: forwarded to the caller.
+    let stored = unsafe { load(p, stride) };
+    let ones = _mm256_set1_epi32(-1);
+    // Values below 2^24 order the same signed or unsigned.
+    let t = match func {
+        CompareFunc::Never => _mm256_setzero_si256(),
+        CompareFunc::Less => _mm256_cmpgt_epi32(stored, zf),
+        CompareFunc::Equal => _mm256_cmpeq_epi32(zf, stored),
+        CompareFunc::Lequal => _mm256_xor_si256(_mm256_cmpgt_epi32(zf, stored), ones),
+        CompareFunc::Greater => _mm256_cmpgt_epi32(zf, stored),
+        CompareFunc::Notequal => _mm256_xor_si256(_mm256_cmpeq_epi32(zf, stored), ones),
+        CompareFunc::Gequal => _mm256_xor_si256(_mm256_cmpgt_epi32(stored, zf), ones),
+        CompareFunc::Always => ones,
+    };
+    let pass = mask & _mm256_movemask_ps(_mm256_castsi256_ps(t)) as u32;
+    if write && pass != 0 {
+        let out = _mm256_blendv_epi8(stored, zf, lane_masks(pass));
+        // SAFETY: forwarded to the caller.
+        unsafe { store(p, stride, out) };
+    }
+    pass
+}
+
+/// `block::unorm8` of 8 lanes: truncate, plus one when the remainder is at least 1/2.
+#[inline]
+#[target_feature(enable = "avx2")]
+fn unorm8(c: __m256) -> __m256i {
+    let v = _mm256_mul_ps(saturate(c), _mm256_set1_ps(255.0));
+    let t = _mm256_cvttps_epi32(v);
+    let half =
+        _mm256_cmp_ps::<_CMP_GE_OQ>(_mm256_sub_ps(v, _mm256_cvtepi32_ps(t)), _mm256_set1_ps(0.5));
+    _mm256_sub_epi32(t, _mm256_castps_si256(half))
+}
+
+/// `block::store_masked(p, stride, &block::rgba8(color), mask)` in 8 lanes.
+///
+/// # Safety
+/// As for `block::store_masked`; `color` has at least four channels; the CPU must have AVX2.
+#[inline]
+#[target_feature(enable = "avx2")]
+pub(crate) unsafe fn store_rgba8(p: *mut u32, stride: usize, color: &[[f32; LANES]], mask: u32) {
+    // SAFETY: each channel is 8 f32s; `loadu` has no alignment requirement.
+    let ch = |k: usize| unorm8(unsafe { _mm256_loadu_ps(color[k].as_ptr()) });
+    let px = _mm256_or_si256(
+        _mm256_or_si256(ch(0), _mm256_slli_epi32::<8>(ch(1))),
+        _mm256_or_si256(
+            _mm256_slli_epi32::<16>(ch(2)),
+            _mm256_slli_epi32::<24>(ch(3)),
+        ),
+    );
+    let out = if mask == 0xff {
+        px
+    } else {
+        // SAFETY: forwarded to the caller.
+        let old = unsafe { load(p, stride) };
+        _mm256_blendv_epi8(old, px, lane_masks(mask))
+    };
+    // SAFETY: forwarded to the caller.
+    unsafe { store(p, stride, out) };
+}
+
+/// `tile::coverage_4x4`: bit `4 * j + i` is set when pixel `(x + i, y + j)` is inside all
+/// three edges (no edge value negative), from 64-bit edge values, four pixels per register.
+#[inline]
+#[target_feature(enable = "avx2")]
+pub(crate) fn coverage_4x4(edges: &[Edge; 3], x: i32, y: i32) -> u32 {
+    let mut any_negative = [_mm256_setzero_si256(); 4];
+    for e in edges {
+        let v = e.at(i64::from(x), i64::from(y));
+        let row0 = _mm256_add_epi64(
+            _mm256_set1_epi64x(v),
+            _mm256_setr_epi64x(0, e.a, 2 * e.a, 3 * e.a),
+        );
+        for (j, acc) in any_negative.iter_mut().enumerate() {
+            let row = _mm256_add_epi64(row0, _mm256_set1_epi64x(e.b * j as i64));
+            *acc = _mm256_or_si256(*acc, row);
+        }
+    }
+    let mut negative = 0u32;
+    for (j, acc) in any_negative.iter().enumerate() {
+        negative |= (_mm256_movemask_pd(_mm256_castsi256_pd(*acc)) as u32) << (4 * j);
+    }
+    !negative & 0xffff
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::block;
+    use crate::framebuffer::depth_to_d24;
+
+    /// A small xorshift generator: the tests need many varied inputs, not statistical quality.
+    struct Rng(u64);
+
+    impl Rng {
+        fn next(&mut self) -> u64 {
+            self.0 ^= self.0 << 13;
+            self.0 ^= self.0 >> 7;
+            self.0 ^= self.0 << 17;
+            self.0
+        }
+
+        /// Mostly ordinary values in and around [0, 1], sometimes special ones.
+        fn f32(&mut self) -> f32 {
+            let r = self.next();
+            match r % 16 {
+                0 => {
+                    [f32::NAN, f32::INFINITY, -f32::INFINITY, -0.0, 0.0, 1.0][(r >> 8) as usize % 6]
+                }
+                1 => f32::from_bits((r >> 16) as u32),
+                // Next to a half step of the 8-bit conversion.
+                2 => (((r >> 20) % 256) as f32 + 0.5) / 255.0,
+                _ => (r >> 11) as f32 / (1u64 << 53) as f32 * 1.5 - 0.25,
+            }
+        }
+    }
+
+    const FUNCS: [CompareFunc; 8] = [
+        CompareFunc::Never,
+        CompareFunc::Less,
+        CompareFunc::Equal,
+        CompareFunc::Lequal,
+        CompareFunc::Greater,
+        CompareFunc::Notequal,
+        CompareFunc::Gequal,
+        CompareFunc::Always,
+    ];
+
+    /// Both builds of the depth step, on random planes, stored depths (half of them equal to
+    /// the incoming value, so that `EQUAL` and the boundaries of the others are hit), masks,
+    /// functions and write flags: the same passing lanes and the same buffer, exactly.
+    #[test]
+    fn depth_plane_d24_equals_the_baseline() {
+        if !enabled() {
+            eprintln!("no AVX2 (or TESSERA_CPU=baseline): nothing to compare");
+            return;
+        }
+        let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
+        for _ in 0..200_000 {
+            let z = Plane {
+                a: rng.f32(),
+                dx: rng.f32() * 1e-2,
+                dy: rng.f32() * 1e-2,
+            };
+            let (fx, fy) = (
+                (rng.next() % 4096) as f32 - 64.0,
+                (rng.next() % 4096) as f32,
+            );
+            let want_z = block::plane(&z, fx, fy);
+            // Two rows of four inside rows of six, so that stray writes show.
+            let buf: Vec<u32> = (0..12usize)
+                .map(|i| {
+                    let l = (i / 6) * 4 + (i % 6).saturating_sub(1).min(3);
+                    match rng.next() % 3 {
+                        0 => depth_to_d24(want_z[l]),
+                        1 => depth_to_d24(want_z[l]).wrapping_add(1) & 0xff_ffff,
+                        _ => (rng.next() as u32) & 0xff_ffff,
+                    }
+                })
+                .collect();
+            let func = FUNCS[(rng.next() % 8) as usize];
+            let write = rng.next() % 2 == 0;
+            let mask = (rng.next() % 256) as u32;
+            let (mut a, mut b) = (buf.clone(), buf.clone());
+            let got =
+                unsafe { depth_plane_d24(func, write, a.as_mut_ptr().add(1), 6, mask, &z, fx, fy) };
+            let want =
+                unsafe { block::depth_d24(func, write, b.as_mut_ptr().add(1), 6, mask, &want_z) };
+            assert_eq!(got, want, "{func:?} {z:?} at ({fx}, {fy})");
+            assert_eq!(a, b, "{func:?} {z:?} at ({fx}, {fy})");
+        }
+    }
+
+    /// Both builds of the colour conversion and store, on random colours (with NaN,
+    /// infinities and values next to every half step) and masks: the same bytes.
+    #[test]
+    fn store_rgba8_equals_the_baseline() {
+        if !enabled() {
+            eprintln!("no AVX2 (or TESSERA_CPU=baseline): nothing to compare");
+            return;
+        }
+        let mut rng = Rng(0x2545_f491_4f6c_dd1d);
+        for _ in 0..200_000 {
+            let color: [[f32; LANES]; 4] =
+                std::array::from_fn(|_| std::array::from_fn(|_| rng.f32()));
+            let mask = match rng.next() % 4 {
+                0 => 0xff,
+                _ => (rng.next() % 256) as u32,
+            };
+            let buf: Vec<u32> = (0..12).map(|_| rng.next() as u32).collect();
+            let (mut a, mut b) = (buf.clone(), buf);
+            unsafe { store_rgba8(a.as_mut_ptr().add(1), 6, &color, mask) };
+            unsafe { block::store_masked(b.as_mut_ptr().add(1), 6, &block::rgba8(&color), mask) };
+            assert_eq!(a, b, "{color:?} mask {mask:#x}");
+        }
+    }
+
+    /// Both builds of the 4x4 coverage, on random edges (large and small coefficients, edge
+    /// values near zero so that both signs occur in one block).
+    #[test]
+    fn coverage_4x4_equals_the_baseline() {
+        if !enabled() {
+            eprintln!("no AVX2 (or TESSERA_CPU=baseline): nothing to compare");
+            return;
+        }
+        let mut rng = Rng(0x1234_5678_9abc_def1);
+        let coef = |rng: &mut Rng| {
+            let bits = 1 + rng.next() % 24;
+            (rng.next() % (1 << bits)) as i64 - (1 << (bits - 1))
+        };
+        for _ in 0..200_000 {
+            let (x, y) = ((rng.next() % 8192) as i32 - 16, (rng.next() % 8192) as i32);
+            let edges: [Edge; 3] = std::array::from_fn(|_| {
+                let (a, b) = (coef(&mut rng), coef(&mut rng));
+                let near = coef(&mut rng) % 64;
+                Edge {
+                    a,
+                    b,
+                    c: near - a * i64::from(x) - b * i64::from(y) - a - b,
+                }
+            });
+            let want = crate::tile::coverage_4x4(&edges, x, y);
+            assert_eq!(
+                unsafe { coverage_4x4(&edges, x, y) },
+                want,
+                "{edges:?} at ({x}, {y})"
+            );
+        }
+    }
+}
