@@ -19,6 +19,7 @@ use std::arch::x86_64::*;
 use crate::abi::{Plane, LANES};
 use crate::pipeline_state::CompareFunc;
 use crate::setup::Edge;
+use crate::tile::Classes;
 
 /// The variable that, set to `baseline`, keeps this process on the baseline loops: the one
 /// `tessera_jit::baseline_forced` reads, so CI's baseline pass covers both crates (this crate
@@ -206,6 +207,50 @@ pub(crate) fn coverage_4x4(edges: &[Edge; 3], x: i32, y: i32) -> u32 {
     !negative & 0xffff
 }
 
+/// `tile::classify_grid`: the reject and per-edge accept tests of the 4x4 grid of
+/// `sub`-square blocks at `(x, y)`, four blocks per register.
+#[inline]
+#[target_feature(enable = "avx2")]
+pub(crate) fn classify(
+    edges: &[Edge; 3],
+    hi: &[i64; 3],
+    lo: &[i64; 3],
+    x: i32,
+    y: i32,
+    sub: i32,
+    inside: u32,
+) -> Classes {
+    let last = i64::from(sub - 1);
+    let mut c = Classes {
+        reject: 0,
+        accept: [0; 3],
+    };
+    for (k, e) in edges.iter().enumerate() {
+        if inside & (1 << k) != 0 {
+            continue;
+        }
+        let v = e.at(i64::from(x), i64::from(y));
+        let (sa, sb) = (e.a * i64::from(sub), e.b * i64::from(sub));
+        let row0 = _mm256_add_epi64(
+            _mm256_set1_epi64x(v),
+            _mm256_setr_epi64x(0, sa, 2 * sa, 3 * sa),
+        );
+        let (h, l) = (
+            _mm256_set1_epi64x(hi[k] * last),
+            _mm256_set1_epi64x(lo[k] * last),
+        );
+        let mut outside = 0u32;
+        for j in 0..4 {
+            let row = _mm256_add_epi64(row0, _mm256_set1_epi64x(sb * j as i64));
+            let sign = |v| _mm256_movemask_pd(_mm256_castsi256_pd(v)) as u32;
+            c.reject |= sign(_mm256_add_epi64(row, h)) << (4 * j);
+            outside |= sign(_mm256_add_epi64(row, l)) << (4 * j);
+        }
+        c.accept[k] = !outside & 0xffff;
+    }
+    c
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -318,10 +363,11 @@ mod tests {
         }
     }
 
-    /// Both builds of the 4x4 coverage, on random edges (large and small coefficients, edge
-    /// values near zero so that both signs occur in one block).
+    /// Both builds of the 4x4 coverage and of the block classification, on random edges
+    /// (large and small coefficients, edge values near zero so that both signs occur in one
+    /// block, every subset of edges already known inside).
     #[test]
-    fn coverage_4x4_equals_the_baseline() {
+    fn coverage_and_classify_equal_the_baseline() {
         if !enabled() {
             eprintln!("no AVX2 (or TESSERA_CPU=baseline): nothing to compare");
             return;
@@ -347,6 +393,17 @@ mod tests {
                 unsafe { coverage_4x4(&edges, x, y) },
                 want,
                 "{edges:?} at ({x}, {y})"
+            );
+            let hi = edges.map(|e| e.a.max(0) + e.b.max(0));
+            let lo = edges.map(|e| e.a.min(0) + e.b.min(0));
+            let sub = [4, 16][(rng.next() % 2) as usize];
+            let inside = (rng.next() % 8) as u32;
+            let want = crate::tile::classify_grid(&edges, &hi, &lo, x, y, sub, inside);
+            let got = unsafe { classify(&edges, &hi, &lo, x, y, sub, inside) };
+            assert_eq!(
+                (got.reject, got.accept),
+                (want.reject, want.accept),
+                "{edges:?}"
             );
         }
     }

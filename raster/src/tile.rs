@@ -195,6 +195,93 @@ impl TriBounds {
     }
 }
 
+/// The edge tests of the 4x4 grid of `sub`-square blocks at `(x, y)`: bit `4 * j + i` is
+/// block `(x + i * sub, y + j * sub)`.
+pub(crate) struct Classes {
+    /// Some edge has the whole block outside.
+    pub reject: u32,
+    /// Per edge, the edge has the whole block inside (edges of the caller's `inside` are left
+    /// out: the caller knows).
+    pub accept: [u32; 3],
+}
+
+/// [`Classes`] of the grid at `(x, y)`, testing the edges not in `inside`, on the widest build
+/// this CPU runs.
+#[inline]
+fn classify(
+    edges: &[Edge; 3],
+    bounds: &TriBounds,
+    x: i32,
+    y: i32,
+    sub: i32,
+    inside: u32,
+) -> Classes {
+    #[cfg(target_arch = "x86_64")]
+    if crate::avx2::enabled() {
+        // SAFETY: `enabled` checked that the CPU has AVX2.
+        return unsafe { crate::avx2::classify(edges, &bounds.hi, &bounds.lo, x, y, sub, inside) };
+    }
+    classify_grid(edges, &bounds.hi, &bounds.lo, x, y, sub, inside)
+}
+
+/// [`classify`] in baseline x86-64: per edge, the tests `TileRaster::descend` makes of one
+/// block, `v + hi * (sub - 1) < 0` (reject) and `v + lo * (sub - 1) >= 0` (accept), for the 16
+/// blocks, with `v` the edge at each block's corner (`c + a * x + b * y` stepped by
+/// `a * sub`, `b * sub`: the same integers).
+#[inline]
+pub(crate) fn classify_grid(
+    edges: &[Edge; 3],
+    hi: &[i64; 3],
+    lo: &[i64; 3],
+    x: i32,
+    y: i32,
+    sub: i32,
+    inside: u32,
+) -> Classes {
+    let last = i64::from(sub - 1);
+    let mut c = Classes {
+        reject: 0,
+        accept: [0; 3],
+    };
+    for (k, e) in edges.iter().enumerate() {
+        if inside & (1 << k) != 0 {
+            continue;
+        }
+        let v = e.at(i64::from(x), i64::from(y));
+        let (sa, sb) = (e.a * i64::from(sub), e.b * i64::from(sub));
+        let (h, l) = (hi[k] * last, lo[k] * last);
+        for j in 0..4 {
+            for i in 0..4 {
+                let w = v + sa * i + sb * j;
+                let bit = 4 * j + i;
+                c.reject |= u32::from(w + h < 0) << bit;
+                c.accept[k] |= u32::from(w + l >= 0) << bit;
+            }
+        }
+    }
+    c
+}
+
+/// Bits (as in [`Classes`]) of the `sub`-square blocks of the grid at `(x, y)` that meet `clip`.
+#[inline]
+fn grid_mask(x: i32, y: i32, sub: i32, clip: &PixRect) -> u32 {
+    let span = |origin: i32, lo: i32, hi: i32| {
+        (0..4).fold(0u32, |m, i| {
+            let start = origin + i * sub;
+            m | u32::from(start + sub > lo && start < hi) << i
+        })
+    };
+    let cols = span(x, clip.x0, clip.x1);
+    let rows = span(y, clip.y0, clip.y1);
+    (0..4).fold(0, |m, j| {
+        m | if rows & (1 << j) != 0 {
+            cols << (4 * j)
+        } else {
+            0
+        }
+    })
+}
+
 /// Bit `4 * j + i`: pixel `(x + i, y + j)` is inside all three edges, on the widest build
 /// this CPU runs.
 #[inline]
@@ -430,25 +517,53 @@ impl TileRaster<'_> {
                 inside |= 1 << k;
             }
         }
+        self.visit::<STIPPLE>(prim, fp, edges, bounds, x, y, size, inside, clip);
+    }
+
+    /// The `size`-square block at `(x, y)`, which no edge rejects, with `inside` its edges
+    /// that contain it: filled, tested per pixel (4x4), or split into a 4x4 grid of blocks.
+    #[allow(clippy::too_many_arguments)]
+    fn visit<const STIPPLE: bool>(
+        &mut self,
+        prim: &Prim,
+        fp: &FragPrim,
+        edges: &[Edge; 3],
+        bounds: &TriBounds,
+        x: i32,
+        y: i32,
+        size: i32,
+        inside: u32,
+        clip: &PixRect,
+    ) {
         if inside == 0b111 {
             self.full::<STIPPLE>(prim, fp, x, y, size, clip);
-        } else if size == BLOCK_SIZE {
+            return;
+        }
+        if size == BLOCK_SIZE {
             self.partial_block::<STIPPLE>(prim, fp, edges, x, y, clip);
-        } else {
-            let sub = if size == TILE_SIZE {
-                SUBTILE_SIZE
-            } else {
-                BLOCK_SIZE
-            };
-            let mut sy = y.max(clip.y0 & !(sub - 1));
-            while sy < (y + size).min(clip.y1) {
-                let mut sx = x.max(clip.x0 & !(sub - 1));
-                while sx < (x + size).min(clip.x1) {
-                    self.descend::<STIPPLE>(prim, fp, edges, bounds, sx, sy, sub, inside, clip);
-                    sx += sub;
-                }
-                sy += sub;
-            }
+            return;
+        }
+        // All 16 sub-blocks are tested against the edges at once, and visited in rows from
+        // the top, as a loop over them testing each would.
+        let sub = size / 4;
+        let classes = classify(edges, bounds, x, y, sub, inside);
+        let mut live = grid_mask(x, y, sub, clip) & !classes.reject;
+        while live != 0 {
+            let b = live.trailing_zeros();
+            live &= live - 1;
+            let accepted = (0..3).fold(0, |m, k| m | ((classes.accept[k] >> b) & 1) << k);
+            let (sx, sy) = (x + (b & 3) as i32 * sub, y + (b >> 2) as i32 * sub);
+            self.visit::<STIPPLE>(
+                prim,
+                fp,
+                edges,
+                bounds,
+                sx,
+                sy,
+                sub,
+                inside | accepted,
+                clip,
+            );
         }
     }
 
