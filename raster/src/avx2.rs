@@ -18,7 +18,7 @@ use std::arch::x86_64::*;
 
 use crate::abi::{Plane, LANES};
 use crate::pipeline_state::CompareFunc;
-use crate::setup::Edge;
+use crate::setup::{Edge, PixRect};
 use crate::tile::Classes;
 
 /// The variable that, set to `baseline`, keeps this process on the baseline loops: the one
@@ -163,8 +163,14 @@ fn unorm8(c: __m256) -> __m256i {
 #[inline]
 #[target_feature(enable = "avx2")]
 pub(crate) unsafe fn store_rgba8(p: *mut u32, stride: usize, color: &[[f32; LANES]], mask: u32) {
+    // Two 128-bit loads, not one of 256: the kernel wrote each channel as two 128-bit halves
+    // (Cranelift's widest vectors), and a load spanning two recent stores cannot take its
+    // value from the store buffer (a stall of the order of 15 cycles per channel).
     // SAFETY: each channel is 8 f32s; `loadu` has no alignment requirement.
-    let ch = |k: usize| unorm8(unsafe { _mm256_loadu_ps(color[k].as_ptr()) });
+    let ch = |k: usize| {
+        let c = color[k].as_ptr();
+        unorm8(unsafe { _mm256_loadu2_m128(c.add(4), c) })
+    };
     let px = _mm256_or_si256(
         _mm256_or_si256(ch(0), _mm256_slli_epi32::<8>(ch(1))),
         _mm256_or_si256(
@@ -249,6 +255,39 @@ pub(crate) fn classify(
         c.accept[k] = !outside & 0xffff;
     }
     c
+}
+
+/// `setup::small_coverage_steps`: bit `8 * j + i` is set when pixel `(b.x0 + i, b.y0 + j)`
+/// of a bounding box at most 8 pixels square is inside all three edges; a row of eight
+/// pixels is two registers per edge (the edge values are the same integers, `c + a * x +
+/// b * y`, stepped by additions).
+#[inline]
+#[target_feature(enable = "avx2")]
+pub(crate) fn small_coverage(edges: &[Edge; 3], b: &PixRect) -> u64 {
+    let (w, h) = (b.x1 - b.x0, b.y1 - b.y0);
+    let cols = (1u64 << w.clamp(0, 8)) - 1;
+    let mut lo = [_mm256_setzero_si256(); 3];
+    let mut hi = [_mm256_setzero_si256(); 3];
+    let mut step = [_mm256_setzero_si256(); 3];
+    for (k, e) in edges.iter().enumerate() {
+        let v = _mm256_set1_epi64x(e.at(i64::from(b.x0), i64::from(b.y0)));
+        lo[k] = _mm256_add_epi64(v, _mm256_setr_epi64x(0, e.a, 2 * e.a, 3 * e.a));
+        hi[k] = _mm256_add_epi64(lo[k], _mm256_set1_epi64x(4 * e.a));
+        step[k] = _mm256_set1_epi64x(e.b);
+    }
+    let sign = |v| _mm256_movemask_pd(_mm256_castsi256_pd(v)) as u64;
+    let mut mask = 0u64;
+    for j in 0..h.clamp(0, 8) {
+        let any_lo = _mm256_or_si256(_mm256_or_si256(lo[0], lo[1]), lo[2]);
+        let any_hi = _mm256_or_si256(_mm256_or_si256(hi[0], hi[1]), hi[2]);
+        let negative = sign(any_lo) | sign(any_hi) << 4;
+        mask |= (!negative & cols) << (8 * j);
+        for k in 0..3 {
+            lo[k] = _mm256_add_epi64(lo[k], step[k]);
+            hi[k] = _mm256_add_epi64(hi[k], step[k]);
+        }
+    }
+    mask
 }
 
 #[cfg(test)]
@@ -363,7 +402,8 @@ mod tests {
         }
     }
 
-    /// Both builds of the 4x4 coverage and of the block classification, on random edges
+    /// Both builds of the 4x4 coverage, of the small triangles' coverage (every box size up to
+    /// 8x8) and of the block classification, on random edges
     /// (large and small coefficients, edge values near zero so that both signs occur in one
     /// block, every subset of edges already known inside).
     #[test]
@@ -377,6 +417,8 @@ mod tests {
             let bits = 1 + rng.next() % 24;
             (rng.next() % (1 << bits)) as i64 - (1 << (bits - 1))
         };
+        // Boxes with some pixels in and some out, which the inputs must produce in numbers.
+        let mut partial = 0u32;
         for _ in 0..200_000 {
             let (x, y) = ((rng.next() % 8192) as i32 - 16, (rng.next() % 8192) as i32);
             let edges: [Edge; 3] = std::array::from_fn(|_| {
@@ -398,6 +440,18 @@ mod tests {
             let lo = edges.map(|e| e.a.min(0) + e.b.min(0));
             let sub = [4, 16][(rng.next() % 2) as usize];
             let inside = (rng.next() % 8) as u32;
+            let bbox = PixRect {
+                x0: x,
+                y0: y,
+                x1: x + 1 + (rng.next() % 8) as i32,
+                y1: y + 1 + (rng.next() % 8) as i32,
+            };
+            let want = crate::setup::small_coverage_steps(&edges, &bbox);
+            let full = (0..bbox.y1 - bbox.y0).fold(0u64, |m, j| {
+                m | ((1u64 << (bbox.x1 - bbox.x0)) - 1) << (8 * j)
+            });
+            partial += u32::from(want != 0 && want != full);
+            assert_eq!(unsafe { small_coverage(&edges, &bbox) }, want, "{edges:?} {bbox:?}");
             let want = crate::tile::classify_grid(&edges, &hi, &lo, x, y, sub, inside);
             let got = unsafe { classify(&edges, &hi, &lo, x, y, sub, inside) };
             assert_eq!(
@@ -406,5 +460,6 @@ mod tests {
                 "{edges:?}"
             );
         }
+        assert!(partial > 20_000, "only {partial} partial boxes");
     }
 }

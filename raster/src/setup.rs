@@ -1154,8 +1154,19 @@ fn triangle_slope(v: &[Win; 3]) -> Option<f64> {
     Some(dzdx.abs().max(dzdy.abs()))
 }
 /// The coverage of a triangle within its (at most [`MASK_SIDE`]-square) bounding box, in
-/// the layout of [`Coverage::Mask`]: the edge functions stepped exactly, pixel by pixel.
+/// the layout of [`Coverage::Mask`], on the widest build this CPU runs.
+#[inline]
 fn small_coverage(edges: &[Edge; 3], b: &PixRect) -> u64 {
+    #[cfg(target_arch = "x86_64")]
+    if crate::avx2::enabled() {
+        // SAFETY: `enabled` checked that the CPU has AVX2.
+        return unsafe { crate::avx2::small_coverage(edges, b) };
+    }
+    small_coverage_steps(edges, b)
+}
+
+/// [`small_coverage`] in baseline x86-64: the edge functions stepped exactly, pixel by pixel.
+pub(crate) fn small_coverage_steps(edges: &[Edge; 3], b: &PixRect) -> u64 {
     let mut row = edges.map(|e| e.at(i64::from(b.x0), i64::from(b.y0)));
     let mut mask = 0u64;
     for j in 0..b.y1 - b.y0 {
