@@ -451,7 +451,11 @@ mod tests {
                 m | ((1u64 << (bbox.x1 - bbox.x0)) - 1) << (8 * j)
             });
             partial += u32::from(want != 0 && want != full);
-            assert_eq!(unsafe { small_coverage(&edges, &bbox) }, want, "{edges:?} {bbox:?}");
+            assert_eq!(
+                unsafe { small_coverage(&edges, &bbox) },
+                want,
+                "{edges:?} {bbox:?}"
+            );
             let want = crate::tile::classify_grid(&edges, &hi, &lo, x, y, sub, inside);
             let got = unsafe { classify(&edges, &hi, &lo, x, y, sub, inside) };
             assert_eq!(
