@@ -366,7 +366,7 @@ mod tests {
                 })
                 .collect();
             let func = FUNCS[(rng.next() % 8) as usize];
-            let write = rng.next() % 2 == 0;
+            let write = rng.next() & 1 == 0;
             let mask = (rng.next() % 256) as u32;
             let (mut a, mut b) = (buf.clone(), buf.clone());
             let got =
