@@ -3,7 +3,7 @@
 //!
 //! Why a module of its own: these run once per block of every primitive, and written as
 //! fixed 8-lane loops without lane-dependent branches LLVM turns each into a handful of SSE2
-//! instructions (baseline x86-64, no runtime detection needed). Each function computes
+//! instructions (baseline x86-64). Each function computes
 //! exactly what its scalar reference does (`Plane::at`, `depth_to_d24`, `unorm8`); the tests
 //! compare them lane by lane, exhaustively where the input space allows. None of them uses
 //! a fused multiply-add, so results do not depend on the CPU.

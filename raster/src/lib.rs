@@ -40,7 +40,10 @@
 //!
 //! Stages, one module each: `vertex` shading and reuse, `prim` assembly, `clip`,
 //! `setup`, `bin`, `tile` (descent, lines, points, fragment pipeline), `stencil`, `depth`,
-//! `blend`, [`framebuffer`], `sched` (the phases on the pool), [`limits`].
+//! `blend`, [`framebuffer`], `sched` (the phases on the pool), [`limits`]; `avx2` holds the
+//! 256-bit builds of the hot per-block loops (depth test, colour store, coverage, block
+//! classification, small-triangle masks), chosen at run time when the CPU has AVX2 and
+//! `TESSERA_CPU=baseline` is not set, bit for bit the baseline loops.
 
 #![warn(missing_docs)]
 
