@@ -1004,6 +1004,91 @@ mod tests {
         assert_eq!(rect_mask(4, 4, &clip), 0b0110_0110);
     }
 
+    /// The grid classification against the per-block tests it replaced: for each of the 16
+    /// blocks, each edge not known inside evaluated at the block's corner, rejected when its
+    /// largest value over the block is negative, accepted when its smallest is not; and the
+    /// grid's clip mask against the sub-block loop bounds of the descent.
+    #[test]
+    fn classify_grid_matches_per_block_tests() {
+        let mut seed = 0x5851_f42d_4c95_7f2du64;
+        let mut next = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            seed
+        };
+        let mut mixed = 0;
+        for _ in 0..20_000 {
+            let sub = [4, 16][(next() % 2) as usize];
+            let (x, y) = (
+                (next() % 64) as i32 * 4 * sub,
+                (next() % 64) as i32 * 4 * sub,
+            );
+            let edges: [Edge; 3] = std::array::from_fn(|_| {
+                let a = (next() % 4096) as i64 - 2048;
+                let b = (next() % 4096) as i64 - 2048;
+                // Through a random point of the grid.
+                let (px, py) = (
+                    i64::from(x) + (next() % (4 * sub as u64)) as i64,
+                    i64::from(y) + (next() % (4 * sub as u64)) as i64,
+                );
+                Edge {
+                    a,
+                    b,
+                    c: -a * px - b * py,
+                }
+            });
+            let bounds = TriBounds::new(&edges);
+            let inside = (next() % 8) as u32;
+            let got = classify_grid(&edges, &bounds.hi, &bounds.lo, x, y, sub, inside);
+            let last = i64::from(sub - 1);
+            for bit in 0..16 {
+                let (sx, sy) = (x + (bit & 3) * sub, y + (bit >> 2) * sub);
+                let mut reject = false;
+                for (k, e) in edges.iter().enumerate() {
+                    if inside & (1 << k) != 0 {
+                        continue;
+                    }
+                    let v = e.at(i64::from(sx), i64::from(sy));
+                    reject |= v + bounds.hi[k] * last < 0;
+                    let accept = v + bounds.lo[k] * last >= 0;
+                    assert_eq!(
+                        got.accept[k] >> bit & 1 != 0,
+                        accept,
+                        "edge {k} block {bit}"
+                    );
+                }
+                assert_eq!(got.reject >> bit & 1 != 0, reject, "block {bit}");
+            }
+            mixed += u32::from(got.reject != 0 && got.reject != 0xffff);
+            let clip = PixRect {
+                x0: x + (next() % (4 * sub as u64)) as i32,
+                y0: y + (next() % (4 * sub as u64)) as i32,
+                x1: x + 1 + (next() % (4 * sub as u64)) as i32,
+                y1: y + 1 + (next() % (4 * sub as u64)) as i32,
+            };
+            let mut want = 0u32;
+            let mut sy = y.max(clip.y0 & !(sub - 1));
+            while sy < (y + 4 * sub).min(clip.y1) {
+                let mut sx = x.max(clip.x0 & !(sub - 1));
+                while sx < (x + 4 * sub).min(clip.x1) {
+                    want |= 1 << ((sy - y) / sub * 4 + (sx - x) / sub);
+                    sx += sub;
+                }
+                sy += sub;
+            }
+            assert_eq!(
+                grid_mask(x, y, sub, &clip),
+                want,
+                "{clip:?} at ({x}, {y}) by {sub}"
+            );
+        }
+        assert!(
+            mixed > 5_000,
+            "only {mixed} grids with both rejected and live blocks"
+        );
+    }
+
     /// Diamond exit for one pixel computed independently: the segment, with both endpoints
     /// moved by `(-e, -e^2)`, is clipped against the four open half-planes of the diamond in
     /// f64 (Liang-Barsky); the fragment exists iff something remains and the end is outside.
