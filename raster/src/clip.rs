@@ -90,6 +90,28 @@ impl ClipPlanes {
         code
     }
 
+    /// [`ClipPlanes::outcode`] of a position when there are no user planes: the seven
+    /// equations of [`ClipPlanes::distance`] spelled out, with the same arithmetic (the loop
+    /// went through `distance`'s jump table once per equation, for every vertex of a draw).
+    #[inline]
+    pub fn view_outcode(&self, pos: &[f64; 4]) -> u32 {
+        let [x, y, z, w] = *pos;
+        let g = &self.guard;
+        let d = [
+            z + w,
+            w - z,
+            w - MIN_CLIP_W,
+            x - g[0] * w,
+            g[1] * w - x,
+            y - g[2] * w,
+            g[3] * w - y,
+        ];
+        // Outside when negative or NaN, as in `outcode`.
+        d.iter().enumerate().fold(0, |code, (k, &d)| {
+            code | u32::from(d.is_nan() || d < 0.0) << k
+        })
+    }
+
     /// Whether a point is inside GL's view volume (`|x|, |y|, |z| <= w`) and the user planes:
     /// points are not clipped, only kept or dropped.
     pub fn point_visible(&self, v: &ClipVertex) -> bool {
@@ -262,6 +284,44 @@ mod tests {
         }
         p.n = pos.len();
         p
+    }
+
+    #[test]
+    fn view_outcode_equals_outcode() {
+        let c = planes();
+        let values = [
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            0.5,
+            -2.5,
+            1e-30,
+            -1e-30,
+            3e5,
+            -3e5,
+            1e300,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+        ];
+        let mut seen = 0u32;
+        for &x in &values {
+            for &y in &values {
+                for &z in &values {
+                    for &w in &values {
+                        let v = ClipVertex {
+                            pos: [x, y, z, w],
+                            ..ClipVertex::default()
+                        };
+                        let code = c.outcode(&v);
+                        assert_eq!(c.view_outcode(&v.pos), code, "{:?}", v.pos);
+                        seen |= code;
+                    }
+                }
+            }
+        }
+        assert_eq!(seen, 0b111_1111, "every equation rejects some position");
     }
 
     #[test]

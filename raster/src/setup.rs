@@ -329,7 +329,12 @@ impl Setup {
             ..ClipVertex::default()
         };
         let finite = v.pos.iter().all(|p| p.is_finite());
-        let code = self.clip.outcode(&v) | if finite { 0 } else { NOT_FINITE };
+        let outside = if self.clip.n_user == 0 {
+            self.clip.view_outcode(&v.pos)
+        } else {
+            self.clip.outcode(&v)
+        };
+        let code = outside | if finite { 0 } else { NOT_FINITE };
         let (x, y, z, iw) = self.window(&v);
         PostVertex {
             // `snap` keeps fixed-point coordinates within ±2^24.
