@@ -198,9 +198,108 @@ impl TriBounds {
     }
 }
 
-/// Bit `4 * j + i`: pixel `(x + i, y + j)` is inside all three edges.
+/// The edge tests of the 4x4 grid of `sub`-square blocks at `(x, y)`: bit `4 * j + i` is
+/// block `(x + i * sub, y + j * sub)`.
+pub(crate) struct Classes {
+    /// Some edge has the whole block outside.
+    pub reject: u32,
+    /// Per edge, the edge has the whole block inside (edges of the caller's `inside` are left
+    /// out: the caller knows).
+    pub accept: [u32; 3],
+}
+
+/// [`Classes`] of the grid at `(x, y)`, testing the edges not in `inside`, on the widest build
+/// this CPU runs.
 #[inline]
-fn coverage_4x4(edges: &[Edge; 3], x: i32, y: i32) -> u32 {
+fn classify(
+    edges: &[Edge; 3],
+    bounds: &TriBounds,
+    x: i32,
+    y: i32,
+    sub: i32,
+    inside: u32,
+) -> Classes {
+    #[cfg(target_arch = "x86_64")]
+    if crate::avx2::enabled() {
+        // SAFETY: `enabled` checked that the CPU has AVX2.
+        return unsafe { crate::avx2::classify(edges, &bounds.hi, &bounds.lo, x, y, sub, inside) };
+    }
+    classify_grid(edges, &bounds.hi, &bounds.lo, x, y, sub, inside)
+}
+
+/// [`classify`] in baseline x86-64: per edge, the tests `TileRaster::descend` makes of one
+/// block, `v + hi * (sub - 1) < 0` (reject) and `v + lo * (sub - 1) >= 0` (accept), for the 16
+/// blocks, with `v` the edge at each block's corner (`c + a * x + b * y` stepped by
+/// `a * sub`, `b * sub`: the same integers).
+#[inline]
+pub(crate) fn classify_grid(
+    edges: &[Edge; 3],
+    hi: &[i64; 3],
+    lo: &[i64; 3],
+    x: i32,
+    y: i32,
+    sub: i32,
+    inside: u32,
+) -> Classes {
+    let last = i64::from(sub - 1);
+    let mut c = Classes {
+        reject: 0,
+        accept: [0; 3],
+    };
+    for (k, e) in edges.iter().enumerate() {
+        if inside & (1 << k) != 0 {
+            continue;
+        }
+        let v = e.at(i64::from(x), i64::from(y));
+        let (sa, sb) = (e.a * i64::from(sub), e.b * i64::from(sub));
+        let (h, l) = (hi[k] * last, lo[k] * last);
+        for j in 0..4 {
+            for i in 0..4 {
+                let w = v + sa * i + sb * j;
+                let bit = 4 * j + i;
+                c.reject |= u32::from(w + h < 0) << bit;
+                c.accept[k] |= u32::from(w + l >= 0) << bit;
+            }
+        }
+    }
+    c
+}
+
+/// Bits (as in [`Classes`]) of the `sub`-square blocks of the grid at `(x, y)` that meet `clip`.
+#[inline]
+fn grid_mask(x: i32, y: i32, sub: i32, clip: &PixRect) -> u32 {
+    let span = |origin: i32, lo: i32, hi: i32| {
+        (0..4).fold(0u32, |m, i| {
+            let start = origin + i * sub;
+            m | u32::from(start + sub > lo && start < hi) << i
+        })
+    };
+    let cols = span(x, clip.x0, clip.x1);
+    let rows = span(y, clip.y0, clip.y1);
+    (0..4).fold(0, |m, j| {
+        m | if rows & (1 << j) != 0 {
+            cols << (4 * j)
+        } else {
+            0
+        }
+    })
+}
+
+/// Bit `4 * j + i`: pixel `(x + i, y + j)` is inside all three edges, on the widest build
+/// this CPU runs.
+#[inline]
+fn coverage(edges: &[Edge; 3], x: i32, y: i32) -> u32 {
+    #[cfg(target_arch = "x86_64")]
+    if crate::avx2::enabled() {
+        // SAFETY: `enabled` checked that the CPU has AVX2.
+        return unsafe { crate::avx2::coverage_4x4(edges, x, y) };
+    }
+    coverage_4x4(edges, x, y)
+}
+
+/// [`coverage`] in baseline x86-64.
+#[inline]
+pub(crate) fn coverage_4x4(edges: &[Edge; 3], x: i32, y: i32) -> u32 {
     // The OR of the three edge values at each pixel is negative when any of them is. Written
     // as whole-array adds (no multiply, no per-bit branch) so that it vectorises: the scalar
     // per-pixel loop was a third of a simple scene's frame.
@@ -421,25 +520,53 @@ impl TileRaster<'_> {
                 inside |= 1 << k;
             }
         }
+        self.visit::<STIPPLE>(prim, fp, edges, bounds, x, y, size, inside, clip);
+    }
+
+    /// The `size`-square block at `(x, y)`, which no edge rejects, with `inside` its edges
+    /// that contain it: filled, tested per pixel (4x4), or split into a 4x4 grid of blocks.
+    #[allow(clippy::too_many_arguments)]
+    fn visit<const STIPPLE: bool>(
+        &mut self,
+        prim: &Prim,
+        fp: &FragPrim,
+        edges: &[Edge; 3],
+        bounds: &TriBounds,
+        x: i32,
+        y: i32,
+        size: i32,
+        inside: u32,
+        clip: &PixRect,
+    ) {
         if inside == 0b111 {
             self.full::<STIPPLE>(prim, fp, x, y, size, clip);
-        } else if size == BLOCK_SIZE {
+            return;
+        }
+        if size == BLOCK_SIZE {
             self.partial_block::<STIPPLE>(prim, fp, edges, x, y, clip);
-        } else {
-            let sub = if size == TILE_SIZE {
-                SUBTILE_SIZE
-            } else {
-                BLOCK_SIZE
-            };
-            let mut sy = y.max(clip.y0 & !(sub - 1));
-            while sy < (y + size).min(clip.y1) {
-                let mut sx = x.max(clip.x0 & !(sub - 1));
-                while sx < (x + size).min(clip.x1) {
-                    self.descend::<STIPPLE>(prim, fp, edges, bounds, sx, sy, sub, inside, clip);
-                    sx += sub;
-                }
-                sy += sub;
-            }
+            return;
+        }
+        // All 16 sub-blocks are tested against the edges at once, and visited in rows from
+        // the top, as a loop over them testing each would.
+        let sub = size / 4;
+        let classes = classify(edges, bounds, x, y, sub, inside);
+        let mut live = grid_mask(x, y, sub, clip) & !classes.reject;
+        while live != 0 {
+            let b = live.trailing_zeros();
+            live &= live - 1;
+            let accepted = (0..3).fold(0, |m, k| m | ((classes.accept[k] >> b) & 1) << k);
+            let (sx, sy) = (x + (b & 3) as i32 * sub, y + (b >> 2) as i32 * sub);
+            self.visit::<STIPPLE>(
+                prim,
+                fp,
+                edges,
+                bounds,
+                sx,
+                sy,
+                sub,
+                inside | accepted,
+                clip,
+            );
         }
     }
 
@@ -455,7 +582,7 @@ impl TileRaster<'_> {
         y: i32,
         clip: &PixRect,
     ) {
-        let mask16 = coverage_4x4(edges, x, y);
+        let mask16 = coverage(edges, x, y);
         for half in 0..2 {
             let by = y + 2 * half;
             let mask = (mask16 >> (8 * half)) & 0xff & rect_mask(x, by, clip);
@@ -661,11 +788,14 @@ impl TileRaster<'_> {
             (Some(d), DepthTarget::D24(p)) => Some((d, unsafe { p.add(base) })),
             _ => None,
         };
-        let z = block::plane(&prim.z, (x - prim.ref_x) as f32, (y - prim.ref_y) as f32);
+        let (fx, fy) = ((x - prim.ref_x) as f32, (y - prim.ref_y) as f32);
+        // SAFETY (both): as above.
+        let test = |(d, p): (&DepthState, *mut u32), mask| unsafe {
+            block::depth_plane_d24(d.func, d.write, p, t.width, mask, &prim.z, fx, fy)
+        };
         if ops.early {
-            if let Some((d, p)) = depth {
-                // SAFETY: as above.
-                mask = unsafe { block::depth_d24(d.func, d.write, p, t.width, mask, &z) };
+            if let Some(d) = depth {
+                mask = test(d, mask);
                 if mask == 0 {
                     return;
                 }
@@ -673,9 +803,8 @@ impl TileRaster<'_> {
         }
         mask = self.run_kernel(fp, x, y, mask);
         if !ops.early {
-            if let Some((d, p)) = depth {
-                // SAFETY: as above.
-                mask = unsafe { block::depth_d24(d.func, d.write, p, t.width, mask, &z) };
+            if let Some(d) = depth {
+                mask = test(d, mask);
             }
         }
         if mask == 0 {
@@ -684,9 +813,9 @@ impl TileRaster<'_> {
         self.stats.fragments += u64::from(mask.count_ones());
         for &(buf, out) in &ops.writes[..ops.n_writes] {
             if let ColorTarget::Rgba8(p) = t.colors[buf] {
-                let px = block::rgba8(&self.quad.color[out * 4..out * 4 + 4]);
+                let color = &self.quad.color[out * 4..out * 4 + 4];
                 // SAFETY: as above, for the colour buffer; `[u8; 4]` pixels are one word.
-                unsafe { block::store_masked(p.add(base).cast::<u32>(), t.width, &px, mask) };
+                unsafe { block::store_rgba8(p.add(base).cast::<u32>(), t.width, color, mask) };
             }
         }
     }
@@ -878,6 +1007,91 @@ mod tests {
         assert_eq!(rect_mask(4, 2, &clip), 0b0110 << 4);
         assert_eq!(rect_mask(8, 4, &clip), 0);
         assert_eq!(rect_mask(4, 4, &clip), 0b0110_0110);
+    }
+
+    /// The grid classification against the per-block tests it replaced: for each of the 16
+    /// blocks, each edge not known inside evaluated at the block's corner, rejected when its
+    /// largest value over the block is negative, accepted when its smallest is not; and the
+    /// grid's clip mask against the sub-block loop bounds of the descent.
+    #[test]
+    fn classify_grid_matches_per_block_tests() {
+        let mut seed = 0x5851_f42d_4c95_7f2du64;
+        let mut next = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            seed
+        };
+        let mut mixed = 0;
+        for _ in 0..20_000 {
+            let sub = [4, 16][(next() % 2) as usize];
+            let (x, y) = (
+                (next() % 64) as i32 * 4 * sub,
+                (next() % 64) as i32 * 4 * sub,
+            );
+            let edges: [Edge; 3] = std::array::from_fn(|_| {
+                let a = (next() % 4096) as i64 - 2048;
+                let b = (next() % 4096) as i64 - 2048;
+                // Through a random point of the grid.
+                let (px, py) = (
+                    i64::from(x) + (next() % (4 * sub as u64)) as i64,
+                    i64::from(y) + (next() % (4 * sub as u64)) as i64,
+                );
+                Edge {
+                    a,
+                    b,
+                    c: -a * px - b * py,
+                }
+            });
+            let bounds = TriBounds::new(&edges);
+            let inside = (next() % 8) as u32;
+            let got = classify_grid(&edges, &bounds.hi, &bounds.lo, x, y, sub, inside);
+            let last = i64::from(sub - 1);
+            for bit in 0..16 {
+                let (sx, sy) = (x + (bit & 3) * sub, y + (bit >> 2) * sub);
+                let mut reject = false;
+                for (k, e) in edges.iter().enumerate() {
+                    if inside & (1 << k) != 0 {
+                        continue;
+                    }
+                    let v = e.at(i64::from(sx), i64::from(sy));
+                    reject |= v + bounds.hi[k] * last < 0;
+                    let accept = v + bounds.lo[k] * last >= 0;
+                    assert_eq!(
+                        got.accept[k] >> bit & 1 != 0,
+                        accept,
+                        "edge {k} block {bit}"
+                    );
+                }
+                assert_eq!(got.reject >> bit & 1 != 0, reject, "block {bit}");
+            }
+            mixed += u32::from(got.reject != 0 && got.reject != 0xffff);
+            let clip = PixRect {
+                x0: x + (next() % (4 * sub as u64)) as i32,
+                y0: y + (next() % (4 * sub as u64)) as i32,
+                x1: x + 1 + (next() % (4 * sub as u64)) as i32,
+                y1: y + 1 + (next() % (4 * sub as u64)) as i32,
+            };
+            let mut want = 0u32;
+            let mut sy = y.max(clip.y0 & !(sub - 1));
+            while sy < (y + 4 * sub).min(clip.y1) {
+                let mut sx = x.max(clip.x0 & !(sub - 1));
+                while sx < (x + 4 * sub).min(clip.x1) {
+                    want |= 1 << ((sy - y) / sub * 4 + (sx - x) / sub);
+                    sx += sub;
+                }
+                sy += sub;
+            }
+            assert_eq!(
+                grid_mask(x, y, sub, &clip),
+                want,
+                "{clip:?} at ({x}, {y}) by {sub}"
+            );
+        }
+        assert!(
+            mixed > 5_000,
+            "only {mixed} grids with both rejected and live blocks"
+        );
     }
 
     /// Diamond exit for one pixel computed independently: the segment, with both endpoints
