@@ -18,6 +18,7 @@
 
 #![warn(missing_docs)]
 
+pub mod affine;
 pub mod analysis;
 pub mod arena;
 pub mod ast;
