@@ -47,6 +47,11 @@ pub(crate) struct BufferObject {
     pub access: GLenum,
     /// The object's identity across its copy-on-write copies ([`crate::share`]).
     id: u64,
+    /// A stamp that changes with every edit of the data (a fresh [`crate::share::new_object_id`]),
+    /// so that what was derived from the data can tell it is stale.
+    generation: u64,
+    /// The culling BVHs of meshes in this buffer ([`crate::cull`]), emptied by every edit.
+    pub cull: crate::cull::CacheSlot,
 }
 
 impl BufferObject {
@@ -58,7 +63,20 @@ impl BufferObject {
             mapped: false,
             access: gl::READ_WRITE,
             id: crate::share::new_object_id(),
+            generation: crate::share::new_object_id(),
+            cull: Default::default(),
         }
+    }
+
+    /// The object's identity and the generation of its data.
+    pub fn stamp(&self) -> (u64, u64) {
+        (self.id, self.generation)
+    }
+
+    /// Records that the data changed (or may have: a mapping hands out its address).
+    fn touched(&mut self) {
+        self.generation = crate::share::new_object_id();
+        self.cull.clear();
     }
 }
 
@@ -214,7 +232,9 @@ impl Context {
             }
             None => own,
         };
-        let r = edit(Arc::make_mut(&mut obj));
+        let editing = Arc::make_mut(&mut obj);
+        let r = edit(editing);
+        editing.touched();
         if publish {
             group.objects.insert(name, obj.clone());
         }
@@ -446,7 +466,10 @@ impl Context {
         };
         self.buffers.mapped_here.retain(|&n| n != name);
         if let Some(own) = self.buffers.objects.get_mut(&name) {
-            Arc::make_mut(own).mapped = false;
+            let own_mut = Arc::make_mut(own);
+            own_mut.mapped = false;
+            // Whatever was written through the mapping is in the data now.
+            own_mut.touched();
             let own = own.clone();
             // Published where the group still holds this object under the name (another
             // context may have deleted it, or made a new one under the name meanwhile).

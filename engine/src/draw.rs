@@ -31,6 +31,7 @@ use tessera_raster::{
 use crate::attribs::{ImmediatePrimitive, Pointer, PrimitiveMode};
 use crate::color_ops::LogicOp;
 use crate::context::Context;
+use crate::cull::{CullReport, ElementSource, Outcome, Triangles};
 use crate::error::GlError;
 use crate::feedback::{FedPrimitive, FedSlots, RenderMode};
 use crate::fetch::{VertexInputs, VertexRange};
@@ -80,14 +81,16 @@ pub(crate) struct Scratch {
     derived: Vec<f32>,
     frag_inputs: Vec<FragInput>,
     edge_flags: Vec<bool>,
+    pub(crate) cull: crate::cull::CullScratch,
 }
 
 /// Which vertices a draw reads.
 enum Source<'a> {
     /// `glDrawArrays`.
     Arrays { first: u32, count: u32 },
-    /// `glDrawElements`: the indices are in `Scratch::indices`.
-    Elements,
+    /// `glDrawElements`: the indices are in `Scratch::indices`, read from `source` when
+    /// that is an element buffer.
+    Elements { source: Option<ElementSource> },
     /// `glEnd`.
     Immediate(&'a ImmediatePrimitive),
 }
@@ -218,6 +221,15 @@ impl Context {
         }
         let mut list = std::mem::take(&mut self.output.scratch.indices);
         let read = self.read_indices(count, ty, indices, &mut list);
+        let source = match indices {
+            Pointer::Offset(offset) if self.buffers.element != 0 => Some(ElementSource {
+                buffer: self.buffers.element,
+                offset: *offset,
+                ty,
+                count: list.len(),
+            }),
+            _ => None,
+        };
         self.output.scratch.indices = list;
         read.map_err(|e| {
             Failure::gl(
@@ -226,7 +238,7 @@ impl Context {
                  GL_ELEMENT_ARRAY_BUFFER binding",
             )
         })?;
-        self.run(mode, Source::Elements)
+        self.run(mode, Source::Elements { source })
     }
 
     /// `glEnd`'s draw.
@@ -272,6 +284,10 @@ impl Context {
         if self.immediate.is_some() {
             return Err(inside_begin_end());
         }
+        self.output.scratch.cull.report = CullReport {
+            skipped: Some("the draw did not reach the vertex fetch".into()),
+            ..CullReport::default()
+        };
         let cur = self.objects.current;
         if cur != 0
             && self
@@ -296,7 +312,7 @@ impl Context {
             .map_err(|e| Failure::gl(e, "the draw framebuffer is incomplete"))?;
         let empty = match source {
             Source::Arrays { count, .. } => count == 0 || !self.arrays_emit_vertices(),
-            Source::Elements => {
+            Source::Elements { .. } => {
                 self.output.scratch.indices.is_empty() || !self.arrays_emit_vertices()
             }
             Source::Immediate(p) => p.vertex_count() == 0,
@@ -458,6 +474,36 @@ impl Context {
         let edge_flags = self
             .edge_flags(mode, &source, &scratch.indices, &mut scratch.edge_flags)
             .map_err(fetch_error)?;
+        let state = self.raster_for_draw(program, fb);
+        let tris = match source {
+            Source::Arrays { first, count } => Some(Triangles::Arrays { first, count }),
+            Source::Elements { source } => Some(Triangles::Elements { source }),
+            Source::Immediate(_) => None,
+        };
+        let mut source = source;
+        if let Some(tris) = tris {
+            let outcome = self.cull_draw(
+                mode == PrimitiveMode::Triangles,
+                fed.is_some(),
+                tris,
+                program,
+                crate::cull::affinity(&exe.affinity, program),
+                exe.uniform_block(),
+                &state,
+                &mut scratch.indices,
+                &mut scratch.cull,
+            );
+            match outcome {
+                Outcome::Unchanged => {}
+                Outcome::Compacted => source = Source::Elements { source: None },
+                Outcome::Empty => return Ok(DrawStats::default()),
+            }
+        } else {
+            scratch.cull.report = CullReport {
+                skipped: Some("immediate mode".into()),
+                ..CullReport::default()
+            };
+        }
         let elements = match source {
             Source::Arrays { first, count } => {
                 self.fetch_vertices(
@@ -476,7 +522,7 @@ impl Context {
                     count: prim.vertex_count() as u32,
                 }
             }
-            Source::Elements => {
+            Source::Elements { .. } => {
                 let ix = &mut scratch.indices;
                 let (lo, hi) = ix
                     .iter()
@@ -537,7 +583,6 @@ impl Context {
             }
         }));
 
-        let state = self.raster_for_draw(program, fb);
         let reference = self.output.reference.then(|| RefEnv {
             program,
             words: exe.uniform_block().iter().map(|f| f.to_bits()).collect(),

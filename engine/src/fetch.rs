@@ -93,7 +93,7 @@ impl VertexInputs {
 }
 
 /// Where one column of an attribute comes from.
-enum Feed<'a> {
+pub(crate) enum Feed<'a> {
     Array(&'a ArraySpec),
     Constant([f32; 4]),
 }
@@ -153,7 +153,8 @@ impl Context {
         self.arrays.vertex.enabled || self.arrays.generic[0].enabled
     }
 
-    fn feed(&self, a: &ActiveAttribute, column: usize) -> Feed<'_> {
+    /// Where column `column` of attribute `a` comes from.
+    pub(crate) fn feed(&self, a: &ActiveAttribute, column: usize) -> Feed<'_> {
         let ar = &self.arrays;
         let cur = &self.current;
         match a.builtin {
@@ -229,16 +230,27 @@ impl Context {
         index: u64,
     ) -> Result<[f32; 4], GlError> {
         let (bytes, offset) = self.array_bytes(spec)?;
-        match spec.ty {
-            AttribType::Byte => element::<i8>(bytes, offset, spec, index),
-            AttribType::UnsignedByte => element::<u8>(bytes, offset, spec, index),
-            AttribType::Short => element::<i16>(bytes, offset, spec, index),
-            AttribType::UnsignedShort => element::<u16>(bytes, offset, spec, index),
-            AttribType::Int => element::<i32>(bytes, offset, spec, index),
-            AttribType::UnsignedInt => element::<u32>(bytes, offset, spec, index),
-            AttribType::Float => element::<f32>(bytes, offset, spec, index),
-            AttribType::Double => element::<f64>(bytes, offset, spec, index),
+        element_value(bytes, offset, spec, index)
+    }
+
+    /// `GL_INVALID_OPERATION` unless every enabled array `program` reads is set and holds
+    /// vertex `max` (the check [`Context::fetch_vertices`] makes before fetching).
+    pub(crate) fn check_array_bounds(&self, program: &Program, max: u64) -> Result<(), GlError> {
+        for a in &program.attributes {
+            for c in 0..shape(a).1 {
+                if let Feed::Array(spec) = self.feed(a, c) {
+                    let (bytes, offset) = self.array_bytes(spec)?;
+                    // In u128: offsets and strides come from the application.
+                    let end = offset as u128
+                        + max as u128 * spec.effective_stride() as u128
+                        + spec.size as u128 * spec.ty.size() as u128;
+                    if end > bytes.len() as u128 {
+                        return Err(GlError::InvalidOperation);
+                    }
+                }
+            }
         }
+        Ok(())
     }
 
     /// Fills `out` with the inputs of `program`'s vertex stage for the vertices of `range`.
@@ -255,20 +267,7 @@ impl Context {
         // Every array must hold the largest index before anything is allocated, so that a
         // bad draw fails fast and cannot ask for memory in proportion to a bogus count.
         if let Some(max) = range.max_index() {
-            for a in &program.attributes {
-                for c in 0..shape(a).1 {
-                    if let Feed::Array(spec) = self.feed(a, c) {
-                        let (bytes, offset) = self.array_bytes(spec)?;
-                        // In u128: offsets and strides come from the application.
-                        let end = offset as u128
-                            + max as u128 * spec.effective_stride() as u128
-                            + spec.size as u128 * spec.ty.size() as u128;
-                        if end > bytes.len() as u128 {
-                            return Err(GlError::InvalidOperation);
-                        }
-                    }
-                }
-            }
+            self.check_array_bounds(program, max)?;
         }
         out.prepare(n, n_inputs)?;
         for a in &program.attributes {
@@ -410,6 +409,26 @@ impl Context {
             _ => u32::from_ne_bytes([c[0], c[1], c[2], c[3]]),
         }));
         Ok(())
+    }
+}
+
+/// Element `index` of array `spec` whose data are `bytes` from byte `offset`, as four floats
+/// (missing components (0, 0, 0, 1)); `GL_INVALID_OPERATION` when it lies outside them.
+pub(crate) fn element_value(
+    bytes: &[u8],
+    offset: usize,
+    spec: &ArraySpec,
+    index: u64,
+) -> Result<[f32; 4], GlError> {
+    match spec.ty {
+        AttribType::Byte => element::<i8>(bytes, offset, spec, index),
+        AttribType::UnsignedByte => element::<u8>(bytes, offset, spec, index),
+        AttribType::Short => element::<i16>(bytes, offset, spec, index),
+        AttribType::UnsignedShort => element::<u16>(bytes, offset, spec, index),
+        AttribType::Int => element::<i32>(bytes, offset, spec, index),
+        AttribType::UnsignedInt => element::<u32>(bytes, offset, spec, index),
+        AttribType::Float => element::<f32>(bytes, offset, spec, index),
+        AttribType::Double => element::<f64>(bytes, offset, spec, index),
     }
 }
 

@@ -109,6 +109,7 @@ pub mod buffer;
 pub mod color_clamp;
 pub mod color_ops;
 pub mod context;
+pub mod cull;
 mod derived;
 pub mod draw;
 pub mod error;

@@ -62,6 +62,10 @@ pub struct ContextOptions {
     /// the JIT's cache (or waits for the compile in flight). Draws give the same result
     /// either way; a runner that links many programs it never draws turns this off.
     pub compile_ahead: bool,
+    /// Whether draws of static triangle meshes from buffer objects skip, before vertex
+    /// shading, the clusters of triangles that provably produce no fragment ([`crate::cull`]);
+    /// images are identical either way. On by default.
+    pub cull: bool,
 }
 
 impl ContextOptions {
@@ -79,6 +83,7 @@ impl ContextOptions {
             precision: Precision::Precise,
             share: None,
             compile_ahead: true,
+            cull: true,
         }
     }
 }
@@ -96,6 +101,7 @@ impl fmt::Debug for ContextOptions {
             .field("precision", &self.precision)
             .field("share", &self.share)
             .field("compile_ahead", &self.compile_ahead)
+            .field("cull", &self.cull)
             .finish()
     }
 }
@@ -141,6 +147,8 @@ pub(crate) struct Output {
     pub reference: bool,
     /// [`ContextOptions::compile_ahead`].
     pub compile_ahead: bool,
+    /// [`ContextOptions::cull`].
+    pub cull: bool,
     pub scratch: Scratch,
     pub last_failure: Option<String>,
     pub loop_budget: i64,
@@ -155,6 +163,7 @@ impl Default for Output {
             precision: Precision::Precise,
             reference: false,
             compile_ahead: false,
+            cull: true,
             scratch: Scratch::default(),
             last_failure: None,
             loop_budget: DEFAULT_LOOP_BUDGET,
@@ -228,6 +237,7 @@ impl Context {
         ctx.output.jit = opts.jit;
         ctx.output.precision = opts.precision;
         ctx.output.compile_ahead = opts.compile_ahead;
+        ctx.output.cull = opts.cull;
         ctx.share = opts.share.unwrap_or_default();
         ctx.output.fb = Some(fb);
         // The size was checked above, so it fits an i32.

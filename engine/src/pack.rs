@@ -66,6 +66,9 @@ pub struct Executable {
     /// Work done with quick kernels since they were built: 4x2 fragment blocks plus groups
     /// of 8 vertices. Past [`TIER_UP_WORK`] the program is rebuilt with the full allocator.
     pub(crate) quick_work: u64,
+    /// Whether the vertex stage's position is an affine map of one attribute, proved at the
+    /// first draw that asks ([`crate::cull`]).
+    pub(crate) affinity: std::sync::OnceLock<tessera_glsl::affine::VertexAffinity>,
 }
 
 /// An executable's kernels and how they were built.
@@ -105,6 +108,7 @@ impl Executable {
             packed_at: 0,
             compiled: None,
             quick_work: 0,
+            affinity: std::sync::OnceLock::new(),
         }
     }
 
