@@ -193,7 +193,12 @@ impl ClusterBvh {
     /// `planes` (a cluster outside any one of them is culled with that plane's fate) and,
     /// for the clusters that survive, `facing`. Returns the number of clusters whose own
     /// box or cone was tested (the rest were decided by a BVH node).
-    pub fn classify(&self, planes: &[Plane], facing: Option<&Facing>, fates: &mut Vec<Fate>) -> usize {
+    pub fn classify(
+        &self,
+        planes: &[Plane],
+        facing: Option<&Facing>,
+        fates: &mut Vec<Fate>,
+    ) -> usize {
         fates.clear();
         fates.resize(self.clusters.len(), Fate::Drawn);
         let nodes = &self.bvh.nodes;
@@ -227,7 +232,9 @@ impl ClusterBvh {
                 let prims = first..first + node.prim_count as usize;
                 for &c in self.bvh.primitive_indices.get(prims).unwrap_or(&[]) {
                     let c = c as usize;
-                    let Some(cl) = self.clusters.get(c) else { continue };
+                    let Some(cl) = self.clusters.get(c) else {
+                        continue;
+                    };
                     tested += 1;
                     fates[c] = dropped.unwrap_or_else(|| cluster_fate(cl, planes, open, facing));
                 }
@@ -245,7 +252,9 @@ impl ClusterBvh {
     fn mark(&self, i: usize, fate: Fate, fates: &mut [Fate]) {
         let mut stack = vec![i];
         while let Some(i) = stack.pop() {
-            let Some(node) = self.bvh.nodes.get(i) else { continue };
+            let Some(node) = self.bvh.nodes.get(i) else {
+                continue;
+            };
             let first = node.first_index as usize;
             if node.is_leaf() {
                 let prims = first..first + node.prim_count as usize;
@@ -438,7 +447,11 @@ mod tests {
                 .flat_map(|t| (0..3).map(move |k| 3 * t + k))
                 .map(|k| v[ix[k]][1])
                 .fold(f32::MIN, f32::max);
-            let want = if max_y < 32.5 { Fate::Frustum } else { Fate::Drawn };
+            let want = if max_y < 32.5 {
+                Fate::Frustum
+            } else {
+                Fate::Drawn
+            };
             assert_eq!(*f, want, "cluster {c}");
         }
         assert!(fates.contains(&Fate::Frustum) && fates.contains(&Fate::Drawn));
@@ -460,7 +473,10 @@ mod tests {
             b.classify(&[], Some(&f), &mut fates);
             let all = fates.iter().all(|&x| x == Fate::BackFace);
             let none = fates.iter().all(|&x| x == Fate::Drawn);
-            assert!(if culled { all } else { none }, "eye z {ez} sign {sign}: {fates:?}");
+            assert!(
+                if culled { all } else { none },
+                "eye z {ez} sign {sign}: {fates:?}"
+            );
         }
         // The eye in the plane of the grid: no facing is provable.
         let f = Facing {

@@ -160,8 +160,15 @@ struct MeshKey {
 
 #[derive(Clone, Debug, PartialEq, Eq)]
 enum TriKey {
-    Arrays { first: u32, count: u32 },
-    Elements { id: u64, generation: u64, source: ElementSource },
+    Arrays {
+        first: u32,
+        count: u32,
+    },
+    Elements {
+        id: u64,
+        generation: u64,
+        source: ElementSource,
+    },
 }
 
 /// A cached BVH; its bytes count against [`MEMORY_BUDGET`] until dropped.
@@ -332,7 +339,10 @@ impl Context {
             return Err(format!("attribute `{}` is not fed by an array", attr.name));
         };
         let ArraySource::Buffer { name, offset } = spec.source else {
-            return Err(format!("attribute `{}` is not in a buffer object", attr.name));
+            return Err(format!(
+                "attribute `{}` is not in a buffer object",
+                attr.name
+            ));
         };
         let object = self
             .buffers
@@ -450,7 +460,14 @@ impl Context {
         notes: &mut Vec<String>,
     ) -> Vec<Plane> {
         let mut planes = Vec::with_capacity(16);
-        for (axis, sign) in [(0, 1.0), (0, -1.0), (1, 1.0), (1, -1.0), (2, 1.0), (2, -1.0)] {
+        for (axis, sign) in [
+            (0, 1.0),
+            (0, -1.0),
+            (1, 1.0),
+            (1, -1.0),
+            (2, 1.0),
+            (2, -1.0),
+        ] {
             let mut p = [0.0; 4];
             p[axis] = sign;
             p[3] = 1.0;
