@@ -6,7 +6,7 @@
 //! - `tessera run PATH...`: run the conformance tests found under the paths (piglit
 //!   `.shader_test` files and glslparsertests), in parallel, in a worker process that is
 //!   restarted when a test kills it (`--no-isolation`: in this process).
-//! - `tessera render SCENE [--size WxH] [-o out.png] [--frames N] [--threads N]`: render a
+//! - `tessera render SCENE [--size WxH] [-o out.png] [--frames N] [--threads N] [--cull on|off]`: render a
 //!   scene file, print build and frame times.
 //! - `tessera merge FILE... -o OUT`: combine piglit results files (e.g. of shards).
 //! - `tessera gallery [--write-docs]`: the gallery alone; with `--write-docs` it refreshes the
@@ -60,6 +60,15 @@ struct Cli {
     /// (default precise), the gallery's scenes with it in place of their own `precision`.
     #[arg(long, value_enum)]
     precision: Option<PrecisionArg>,
+}
+
+/// A switch on the command line.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum OnOff {
+    /// Enabled.
+    On,
+    /// Disabled.
+    Off,
 }
 
 /// A JIT precision tier on the command line.
@@ -226,6 +235,10 @@ enum Command {
         /// The JIT's precision tier (default: the scene's `precision`, else precise).
         #[arg(long, value_enum)]
         precision: Option<PrecisionArg>,
+        /// Culling of static geometry before vertex shading (the mesh is drawn from buffer
+        /// objects either way; images are identical).
+        #[arg(long, value_enum, default_value = "on")]
+        cull: OnOff,
     },
     /// Render every bundled scene into out/ with the page out/gallery.md, comparing each with
     /// the llvmpipe reference image (the default job's first half).
@@ -332,6 +345,7 @@ fn main() -> ExitCode {
             frames,
             threads,
             precision,
+            cull,
         }) => render::run(
             &scene,
             size.as_deref(),
@@ -339,6 +353,7 @@ fn main() -> ExitCode {
             frames,
             threads,
             precision.map(Precision::from),
+            cull == OnOff::On,
         ),
         Some(Command::Gallery {
             write_docs,

@@ -17,6 +17,7 @@ pub fn run(
     frames: Option<u32>,
     threads: Option<usize>,
     precision: Option<Precision>,
+    cull: bool,
 ) -> ExitCode {
     let run = || -> Result<(), String> {
         let size = size.map(parse_size).transpose()?;
@@ -26,6 +27,7 @@ pub fn run(
             frames: frames.unwrap_or(0),
             threads,
             precision,
+            cull: Some(cull),
         };
         let report = render(&scene, &opts).map_err(|e| e.to_string())?;
         for w in &report.warnings {
@@ -74,6 +76,26 @@ pub fn run(
                 ms(max),
                 mpix
             );
+        }
+        let c = &report.cull;
+        match &c.skipped {
+            Some(why) => println!("  culling: not applied ({why})"),
+            None => println!(
+                "  culling: {} clusters, {} tested, {} drawn; culled {} frustum, {} clip \
+                 plane, {} scissor, {} facing; {} of {} triangles drawn; BVH {} bytes, built \
+                 in {:.2} ms",
+                c.clusters,
+                c.tested,
+                c.drawn,
+                c.frustum,
+                c.clip_plane,
+                c.scissor,
+                c.back_face,
+                c.triangles_drawn,
+                c.triangles,
+                c.bvh_bytes,
+                ms(c.build_time)
+            ),
         }
         println!("  wrote {}", out.display());
         Ok(())

@@ -42,6 +42,7 @@ fn render_scene(path: &Path, size: (u32, u32)) -> image::RgbaImage {
         frames: 0,
         threads: None,
         precision: None,
+        cull: None,
     };
     render(&scene, &opts)
         .unwrap_or_else(|e| panic!("{e}"))
@@ -153,6 +154,7 @@ fn thread_counts_give_identical_images() {
             frames: 0,
             threads: Some(threads),
             precision: None,
+            cull: None,
         };
         render(&scene, &opts).unwrap().image
     };
@@ -169,6 +171,7 @@ fn wave_animates_with_frames_but_the_image_is_frame_zero() {
             frames: 0,
             threads: None,
             precision: None,
+            cull: None,
         },
     )
     .unwrap();
@@ -179,6 +182,7 @@ fn wave_animates_with_frames_but_the_image_is_frame_zero() {
             frames: 3,
             threads: None,
             precision: None,
+            cull: None,
         },
     )
     .unwrap();

@@ -113,6 +113,7 @@ pub fn run(opts: &GalleryOptions) -> Result<Gallery, String> {
         frames: opts.frames,
         threads: opts.threads,
         precision: opts.precision,
+        cull: None,
     };
     for path in &opts.scenes {
         let result = Scene::load(path)

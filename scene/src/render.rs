@@ -79,6 +79,10 @@ pub struct RenderOptions {
     /// The JIT precision tier, in place of the scene's own `precision` key; `None` takes the
     /// scene's (precise if it has none). See [`effective_precision`].
     pub precision: Option<Precision>,
+    /// `None`: the mesh in client arrays, as the gallery and the llvmpipe comparison draw
+    /// it. `Some(on)`: the mesh in buffer objects ([`Scene::setup_in_buffers`]) with culling
+    /// before vertex shading on or off (`tessera render --cull on|off`).
+    pub cull: Option<bool>,
 }
 
 /// The tier a scene renders with: the explicit choice (`--precision`) if any, else the scene
@@ -112,6 +116,8 @@ pub struct RenderReport {
     pub image: image::RgbaImage,
     /// Non-fatal notes from the scene setup.
     pub warnings: Vec<String>,
+    /// What culling did in the last frame's draw.
+    pub cull: tessera_engine::cull::CullReport,
 }
 
 impl RenderReport {
@@ -172,22 +178,34 @@ pub fn render(scene: &Scene, opts: &RenderOptions) -> Result<RenderReport, Rende
     let mut ctx = Context::with_options(ContextOptions {
         threads,
         precision,
+        cull: opts.cull.unwrap_or(true),
         ..ContextOptions::new(width, height)
     })
     .map_err(|e| RenderError::Context(e.to_string()))?;
-    let prepared = scene.setup(&mut ctx, width, height)?;
+    let prepared = match opts.cull {
+        Some(_) => scene.setup_in_buffers(&mut ctx, width, height)?,
+        None => scene.setup(&mut ctx, width, height)?,
+    };
     let draw_failed = |message: String| RenderError::Draw {
         scene: scene.path.clone(),
         message,
     };
 
+    // Client indices need element buffer 0 bound (GL 2.1 section 2.9.2).
     let degenerate = Pointer::Client(ClientArray::from_slice(&[0u32, 0, 0]));
+    ctx.bind_buffer(gl::ELEMENT_ARRAY_BUFFER, 0);
     let start = Instant::now();
     ctx.draw_elements_checked(gl::TRIANGLES, 3, gl::UNSIGNED_INT, &degenerate)
         .map_err(draw_failed)?;
     let kernels = start.elapsed();
 
-    let indices = Pointer::Client(ClientArray::from_slice(&prepared.indices));
+    let indices = match prepared.element_buffer {
+        Some(e) => {
+            ctx.bind_buffer(gl::ELEMENT_ARRAY_BUFFER, e);
+            Pointer::Offset(0)
+        }
+        None => Pointer::Client(ClientArray::from_slice(&prepared.indices)),
+    };
     let count = i32::try_from(prepared.indices.len())
         .map_err(|_| draw_failed("more than 2^31 - 1 indices".into()))?;
     let frame = |ctx: &mut Context, k: u64| -> Result<Duration, RenderError> {
@@ -221,6 +239,7 @@ pub fn render(scene: &Scene, opts: &RenderOptions) -> Result<RenderReport, Rende
         frames,
         image,
         warnings: prepared.warnings,
+        cull: ctx.last_cull_report().clone(),
     })
 }
 

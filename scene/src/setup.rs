@@ -22,6 +22,9 @@ pub struct Prepared {
     pub program: GLuint,
     /// Wall time of compiling the shaders and linking the program (0 for fixed function).
     pub build_time: Duration,
+    /// The element buffer holding [`Prepared::indices`] (bound), for a scene set up with
+    /// [`Scene::setup_in_buffers`].
+    pub element_buffer: Option<GLuint>,
     /// The triangle indices (`GL_TRIANGLES`, `GL_UNSIGNED_INT`).
     pub indices: Vec<u32>,
     /// Number of vertices of the mesh.
@@ -124,6 +127,29 @@ impl Scene {
         width: u32,
         height: u32,
     ) -> Result<Prepared, SceneError> {
+        self.setup_with(ctx, width, height, false)
+    }
+
+    /// [`Scene::setup`] with the mesh in buffer objects: one `GL_ARRAY_BUFFER` per attribute
+    /// and the indices in the bound `GL_ELEMENT_ARRAY_BUFFER` ([`Prepared::element_buffer`]),
+    /// so draws read them with `Pointer::Offset(0)`, as an application that keeps a static
+    /// mesh on the GL side does (and as culling before vertex shading requires).
+    pub fn setup_in_buffers(
+        &self,
+        ctx: &mut Context,
+        width: u32,
+        height: u32,
+    ) -> Result<Prepared, SceneError> {
+        self.setup_with(ctx, width, height, true)
+    }
+
+    fn setup_with(
+        &self,
+        ctx: &mut Context,
+        width: u32,
+        height: u32,
+        buffers: bool,
+    ) -> Result<Prepared, SceneError> {
         // Clear any error a previous user of the context left, so failures below are ours.
         while ctx.get_error().is_some() {}
         let mesh = self.build_mesh()?;
@@ -132,11 +158,17 @@ impl Scene {
         self.set_transforms_and_lights(ctx, width, height)?;
         self.set_materials(ctx)?;
         self.upload_textures(ctx, &images)?;
-        self.set_arrays(ctx, &mesh)?;
+        let element_buffer = if buffers {
+            Some(self.set_buffer_arrays(ctx, &mesh)?)
+        } else {
+            self.set_arrays(ctx, &mesh)?;
+            None
+        };
         let (program, build_time) = self.build_program(ctx)?;
         let mut prepared = Prepared {
             program,
             build_time,
+            element_buffer,
             indices: mesh.indices.clone(),
             vertex_count: mesh.vertex_count(),
             warnings: Vec::new(),
@@ -414,6 +446,45 @@ impl Scene {
             ctx.enable_client_state(gl::COLOR_ARRAY);
         }
         self.check(ctx, "vertex arrays (glVertexPointer, ...)")
+    }
+
+    /// The mesh's arrays and indices in buffer objects; returns the element buffer (bound).
+    fn set_buffer_arrays(&self, ctx: &mut Context, mesh: &Mesh) -> Result<GLuint, SceneError> {
+        let names = ctx.gen_buffers(5);
+        let upload = |ctx: &mut Context, target, name, bytes: &[u8]| {
+            ctx.bind_buffer(target, name);
+            ctx.buffer_data(target, bytes.len() as isize, Some(bytes), gl::STATIC_DRAW);
+        };
+        let floats = |v: &[f32]| v.iter().flat_map(|f| f.to_ne_bytes()).collect::<Vec<u8>>();
+        let (Some(&p), Some(&n), Some(&t), Some(&c), Some(&e)) = (
+            names.first(),
+            names.get(1),
+            names.get(2),
+            names.get(3),
+            names.get(4),
+        ) else {
+            return self.check(ctx, "glGenBuffers").map(|()| 0);
+        };
+        upload(ctx, gl::ARRAY_BUFFER, p, &floats(mesh.positions.as_flattened()));
+        ctx.vertex_pointer(3, gl::FLOAT, 0, Pointer::Offset(0));
+        upload(ctx, gl::ARRAY_BUFFER, n, &floats(mesh.normals.as_flattened()));
+        ctx.normal_pointer(gl::FLOAT, 0, Pointer::Offset(0));
+        upload(ctx, gl::ARRAY_BUFFER, t, &floats(mesh.texcoords.as_flattened()));
+        ctx.client_active_texture(gl::TEXTURE0);
+        ctx.tex_coord_pointer(2, gl::FLOAT, 0, Pointer::Offset(0));
+        upload(ctx, gl::ARRAY_BUFFER, c, &floats(mesh.colors.as_flattened()));
+        ctx.color_pointer(4, gl::FLOAT, 0, Pointer::Offset(0));
+        ctx.bind_buffer(gl::ARRAY_BUFFER, 0);
+        let indices: Vec<u8> = mesh.indices.iter().flat_map(|i| i.to_ne_bytes()).collect();
+        upload(ctx, gl::ELEMENT_ARRAY_BUFFER, e, &indices);
+        ctx.enable_client_state(gl::VERTEX_ARRAY);
+        ctx.enable_client_state(gl::NORMAL_ARRAY);
+        ctx.enable_client_state(gl::TEXTURE_COORD_ARRAY);
+        if self.file.state.color_array {
+            ctx.enable_client_state(gl::COLOR_ARRAY);
+        }
+        self.check(ctx, "buffer objects (glBufferData, glVertexPointer, ...)")?;
+        Ok(e)
     }
 
     /// Compiles and links the program (timed), or selects fixed function.
