@@ -78,6 +78,7 @@ pub(crate) struct Scratch {
     inputs: VertexInputs,
     indices: Vec<u32>,
     unique: Vec<u32>,
+    remap: Vec<u32>,
     derived: Vec<f32>,
     frag_inputs: Vec<FragInput>,
     edge_flags: Vec<bool>,
@@ -541,6 +542,29 @@ impl Context {
                     )
                     .map_err(fetch_error)?;
                     ix.iter_mut().for_each(|i| *i -= lo);
+                } else if span <= 16 * ix.len() + 4096 {
+                    // Sparse within a bounded span (what culling's compaction leaves): the
+                    // same distinct indices in the same order as sorting them, through a
+                    // table over the span instead of a sort and a search per element.
+                    let map = &mut scratch.remap;
+                    map.clear();
+                    map.resize(span, u32::MAX);
+                    for &i in ix.iter() {
+                        map[(i - lo) as usize] = 0;
+                    }
+                    let u = &mut scratch.unique;
+                    u.clear();
+                    for (k, m) in map.iter_mut().enumerate() {
+                        if *m == 0 {
+                            *m = u.len() as u32;
+                            u.push(lo + k as u32);
+                        }
+                    }
+                    self.fetch_vertices(program, VertexRange::Indices(u), &mut scratch.inputs)
+                        .map_err(fetch_error)?;
+                    for i in ix.iter_mut() {
+                        *i = map[(*i - lo) as usize];
+                    }
                 } else {
                     let u = &mut scratch.unique;
                     u.clear();

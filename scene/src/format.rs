@@ -181,6 +181,27 @@ pub struct MeshSpec {
     pub cube: Option<CubeSpec>,
     /// A Wavefront OBJ file, relative to the scene file.
     pub obj: Option<String>,
+    /// Copies of the mesh on a grid, baked into one mesh (one draw, one buffer).
+    pub instances: Option<InstancesSpec>,
+}
+
+/// `[mesh] instances`: `count[0] x count[1]` copies of the mesh, copy `(i, j)` translated by
+/// `i * spacing[0]` along object x and `j * spacing[1]` along object `axis` (1: y, 2: z),
+/// the grid centred on the origin.
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct InstancesSpec {
+    /// Copies along x and along `axis`.
+    pub count: [u32; 2],
+    /// Distance between copies along x and along `axis`.
+    pub spacing: [f64; 2],
+    /// The second grid axis of object space: 1 (y) or 2 (z).
+    #[serde(default = "default_instance_axis")]
+    pub axis: u32,
+}
+
+fn default_instance_axis() -> u32 {
+    1
 }
 
 /// Torus parameters.

@@ -200,6 +200,10 @@ impl Scene {
         } else {
             unreachable_mesh()
         };
+        let built = match (built, m.instances) {
+            (Ok(one), Some(i)) => mesh::instances(&one, i.count, i.spacing, i.axis as usize),
+            (b, _) => b,
+        };
         built.map_err(|e| self.error(SceneErrorKind::Mesh(e)))
     }
 
@@ -487,6 +491,17 @@ fn validate_mesh(m: &format::MeshSpec) -> Result<(), Invalid> {
     }
     if let Some(c) = m.cube {
         positive("mesh.cube.half", c.half)?;
+    }
+    if let Some(i) = m.instances {
+        if i.count[0] == 0 || i.count[1] == 0 {
+            return Err(bad("mesh.instances.count", "must be at least 1 each"));
+        }
+        if !i.spacing.iter().all(|v| v.is_finite()) {
+            return Err(bad("mesh.instances.spacing", "must be finite"));
+        }
+        if !matches!(i.axis, 1 | 2) {
+            return Err(bad("mesh.instances.axis", "must be 1 (y) or 2 (z)"));
+        }
     }
     Ok(())
 }

@@ -223,6 +223,48 @@ impl TorusGrid {
     }
 }
 
+/// `count[0] x count[1]` copies of `mesh` in one mesh, in copy order (x fastest): copy
+/// `(i, j)` translated by `(i - (count[0] - 1) / 2) * spacing[0]` along x and likewise along
+/// object axis `axis` (1 or 2) with `spacing[1]`. `TooLarge` past the 32-bit index range.
+pub fn instances(
+    mesh: &Mesh,
+    count: [u32; 2],
+    spacing: [f64; 2],
+    axis: usize,
+) -> Result<Mesh, MeshError> {
+    let copies = u64::from(count[0]) * u64::from(count[1]);
+    let vertices = mesh.positions.len() as u64 * copies;
+    let triangles = (mesh.indices.len() / 3) as u64 * copies;
+    if vertices > u64::from(u32::MAX) || triangles * 3 > u64::from(u32::MAX) {
+        return Err(MeshError::TooLarge {
+            vertices,
+            triangles,
+        });
+    }
+    let mut out = Mesh::with_capacity(vertices as usize, triangles as usize);
+    let centre = |n: u32, k: u32, d: f64| (f64::from(k) - f64::from(n - 1) / 2.0) * d;
+    for j in 0..count[1] {
+        for i in 0..count[0] {
+            let base = out.positions.len() as u32;
+            let (dx, da) = (
+                centre(count[0], i, spacing[0]),
+                centre(count[1], j, spacing[1]),
+            );
+            out.positions.extend(mesh.positions.iter().map(|p| {
+                let mut q = *p;
+                q[0] = (f64::from(q[0]) + dx) as f32;
+                q[axis] = (f64::from(q[axis]) + da) as f32;
+                q
+            }));
+            out.normals.extend_from_slice(&mesh.normals);
+            out.texcoords.extend_from_slice(&mesh.texcoords);
+            out.colors.extend_from_slice(&mesh.colors);
+            out.indices.extend(mesh.indices.iter().map(|k| k + base));
+        }
+    }
+    Ok(out)
+}
+
 /// The torus of major radius `major` (`R`) and minor radius `minor` (`r`) around the `z` axis,
 /// exactly as `scene.json["mesh"]` specifies it (see the module docs); the tutorial torus is
 /// `torus(TUTORIAL_TORUS_MAJOR, TUTORIAL_TORUS_MINOR, TorusGrid::TRIS_20K)`.

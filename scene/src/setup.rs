@@ -465,14 +465,34 @@ impl Scene {
         ) else {
             return self.check(ctx, "glGenBuffers").map(|()| 0);
         };
-        upload(ctx, gl::ARRAY_BUFFER, p, &floats(mesh.positions.as_flattened()));
+        upload(
+            ctx,
+            gl::ARRAY_BUFFER,
+            p,
+            &floats(mesh.positions.as_flattened()),
+        );
         ctx.vertex_pointer(3, gl::FLOAT, 0, Pointer::Offset(0));
-        upload(ctx, gl::ARRAY_BUFFER, n, &floats(mesh.normals.as_flattened()));
+        upload(
+            ctx,
+            gl::ARRAY_BUFFER,
+            n,
+            &floats(mesh.normals.as_flattened()),
+        );
         ctx.normal_pointer(gl::FLOAT, 0, Pointer::Offset(0));
-        upload(ctx, gl::ARRAY_BUFFER, t, &floats(mesh.texcoords.as_flattened()));
+        upload(
+            ctx,
+            gl::ARRAY_BUFFER,
+            t,
+            &floats(mesh.texcoords.as_flattened()),
+        );
         ctx.client_active_texture(gl::TEXTURE0);
         ctx.tex_coord_pointer(2, gl::FLOAT, 0, Pointer::Offset(0));
-        upload(ctx, gl::ARRAY_BUFFER, c, &floats(mesh.colors.as_flattened()));
+        upload(
+            ctx,
+            gl::ARRAY_BUFFER,
+            c,
+            &floats(mesh.colors.as_flattened()),
+        );
         ctx.color_pointer(4, gl::FLOAT, 0, Pointer::Offset(0));
         ctx.bind_buffer(gl::ARRAY_BUFFER, 0);
         let indices: Vec<u8> = mesh.indices.iter().flat_map(|i| i.to_ne_bytes()).collect();
