@@ -213,3 +213,48 @@ fn animated_time_moves_the_wave() {
     assert!(d.differing > 500, "{d:?}");
     assert_eq!(a, a_again);
 }
+
+/// The culling benchmarks (`scenes/bench/`) and every tutorial scene, drawn from buffer
+/// objects with culling before vertex shading on and off: identical images (tolerance 0),
+/// identical to the client-array rendering, and on the benchmarks most clusters culled.
+#[test]
+fn culling_on_and_off_give_identical_images() {
+    let draw = |path: &Path, cull: Option<bool>| {
+        let scene = Scene::load(path).unwrap_or_else(|e| panic!("{e}"));
+        let opts = RenderOptions {
+            size: Some((192, 192)),
+            frames: 0,
+            threads: None,
+            precision: None,
+            cull,
+        };
+        render(&scene, &opts).unwrap_or_else(|e| panic!("{e}"))
+    };
+    let mut paths: Vec<PathBuf> = ["city", "closeup"]
+        .iter()
+        .map(|n| root().join(format!("scenes/bench/{n}.toml")))
+        .collect();
+    paths.extend(
+        tutorial_names()
+            .iter()
+            .map(|n| root().join(format!("scenes/tutorial/{n}.toml"))),
+    );
+    for path in &paths {
+        let on = draw(path, Some(true));
+        let off = draw(path, Some(false));
+        let name = path.display();
+        assert!(on.image == off.image, "{name}: culling changes the image");
+        assert_eq!(off.cull.skipped.as_deref(), Some("culling is off"));
+        if path.parent().is_some_and(|p| p.ends_with("bench")) {
+            let c = &on.cull;
+            assert_eq!(c.skipped, None, "{name}");
+            assert!(c.drawn * 4 < c.clusters, "{name}: {c:?}");
+        } else {
+            let client = draw(path, None);
+            assert!(
+                on.image == client.image,
+                "{name}: buffer objects change the image"
+            );
+        }
+    }
+}

@@ -60,7 +60,7 @@ fn tutorial_vertex_stages() {
         );
         let m = map.evaluate(&block_with(&p, "gl_ModelViewProjectionMatrix"));
         for (r, row) in m.iter().enumerate() {
-            for c in 0..4 {
+            for (c, &got) in row.iter().take(4).enumerate() {
                 // Column-major: entry (row r, column c) is word c * 4 + r, holding c*4+r+2;
                 // flatten writes z = 0, so its column 2 multiplies an exact zero.
                 let want = if *name == "flatten" && c == 2 {
@@ -68,7 +68,7 @@ fn tutorial_vertex_stages() {
                 } else {
                     (c * 4 + r) as f64 + 2.0
                 };
-                assert_eq!(row[c], want, "{name} row {r} column {c}");
+                assert_eq!(got, want, "{name} row {r} column {c}");
             }
             // flatten's z term (M[2][r] * 0.0) lands in the constant column as an exact 0.
             assert_eq!(row[4], 0.0, "{name}: constant");

@@ -213,6 +213,9 @@ pub struct Report {
     pub depth: DepthRow,
     /// Per tier.
     pub tiers: Vec<TierRow>,
+    /// Whether draws of this program can be culled before vertex shading
+    /// (`tessera_glsl::affine`): the proved map, or why not.
+    pub culling: String,
 }
 
 fn scalar_name(t: ScalarType) -> &'static str {
@@ -501,7 +504,27 @@ pub fn build(input: &Input, tiers: &[Precision], jit: &Jit) -> Result<Report, St
         samplers,
         depth,
         tiers: rows,
+        culling: culling(&p),
     })
+}
+
+/// What [`Report::culling`] says about `p`.
+fn culling(p: &Program) -> String {
+    let a = tessera_glsl::affine::vertex_affinity(p);
+    match (&a.position, &a.clip_vertex) {
+        (Err(why), _) => format!("no ({why})"),
+        (Ok(m), clip) => {
+            let name = p
+                .attributes
+                .get(m.attribute)
+                .map_or("?", |a| a.name.as_str());
+            let planes = match clip {
+                None | Some(Ok(_)) => "",
+                Some(Err(_)) => "; gl_ClipVertex is not affine, so user clip planes are not used",
+            };
+            format!("yes (gl_Position = M * {name} + c, M from uniforms{planes})")
+        }
+    }
 }
 
 fn list(v: &[String]) -> String {
@@ -598,6 +621,7 @@ pub fn text(r: &Report) -> String {
         })
         .collect();
     let _ = writeln!(s, "  attributes: {}", list(&attrs));
+    let _ = writeln!(s, "  culling before vertex shading: {}", r.culling);
     let _ = writeln!(
         s,
         "  varyings: {} fragment input slots (fragment slots <- vertex output slots)",

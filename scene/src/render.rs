@@ -285,6 +285,7 @@ mod tests {
             frames: frames.iter().map(|&m| Duration::from_millis(m)).collect(),
             image: image::RgbaImage::new(1, 1),
             warnings: Vec::new(),
+            cull: Default::default(),
         }
     }
 
