@@ -482,6 +482,7 @@ impl Context {
             Source::Immediate(_) => None,
         };
         let mut source = source;
+        let mut compacted = false;
         if let Some(tris) = tris {
             let outcome = self.cull_draw(
                 mode == PrimitiveMode::Triangles,
@@ -496,7 +497,10 @@ impl Context {
             );
             match outcome {
                 Outcome::Unchanged => {}
-                Outcome::Compacted => source = Source::Elements { source: None },
+                Outcome::Compacted => {
+                    source = Source::Elements { source: None };
+                    compacted = true;
+                }
                 Outcome::Empty => return Ok(DrawStats::default()),
             }
         } else {
@@ -530,8 +534,10 @@ impl Context {
                     .fold((u32::MAX, 0), |(lo, hi), &i| (lo.min(i), hi.max(i)));
                 let span = (hi - lo) as usize + 1;
                 // Fetch each referenced vertex once: the index range when it is dense, else
-                // the sorted distinct indices, and renumber the elements to match.
-                if span <= 2 * ix.len() + 64 {
+                // the sorted distinct indices, and renumber the elements to match. A list
+                // culling compacted is never taken as dense: its gaps are the culled
+                // clusters' vertices, which would be shaded for nothing.
+                if span <= 2 * ix.len() + 64 && !compacted {
                     self.fetch_vertices(
                         program,
                         VertexRange::Range {

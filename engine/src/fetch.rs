@@ -403,11 +403,18 @@ impl Context {
         let src = bytes.get(offset..end).ok_or(GlError::InvalidOperation)?;
         out.clear();
         out.try_reserve(count).map_err(|_| GlError::OutOfMemory)?;
-        out.extend(src.chunks_exact(size).map(|c| match size {
-            1 => c[0] as u32,
-            2 => u16::from_ne_bytes([c[0], c[1]]) as u32,
-            _ => u32::from_ne_bytes([c[0], c[1], c[2], c[3]]),
-        }));
+        // One loop per type, so that each converts without a branch per index.
+        match size {
+            1 => out.extend(src.iter().map(|&b| b as u32)),
+            2 => out.extend(
+                src.chunks_exact(2)
+                    .map(|c| u16::from_ne_bytes([c[0], c[1]]) as u32),
+            ),
+            _ => out.extend(
+                src.chunks_exact(4)
+                    .map(|c| u32::from_ne_bytes([c[0], c[1], c[2], c[3]])),
+            ),
+        }
         Ok(())
     }
 }
