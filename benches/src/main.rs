@@ -3,6 +3,7 @@
 //! ```text
 //! cargo build --release && cargo run --release -p tessera-bench -- compare [--quick]
 //!     [--threads 1,2] [--out docs/benchmarks.md] [--json FILE] [--no-suite]
+//!     [--only GROUP,...]
 //! ```
 //!
 //! Each thread count runs in a child process (`compare-phase`), because Mesa takes
@@ -50,6 +51,10 @@ enum Cmd {
         /// Directory holding the tutorial scene files (NAME.toml).
         #[arg(long, default_value_os_t = TutorialSet::default_dir())]
         tutorial: PathBuf,
+        /// Only these workload groups (build, fill, scenes-256, scenes-1080, vertex, cull),
+        /// comma-separated; all by default.
+        #[arg(long, value_delimiter = ',')]
+        only: Vec<String>,
     },
     /// Rewrite the report (Markdown and chart) from the JSON a `compare --json` run saved.
     Report {
@@ -90,6 +95,8 @@ enum Cmd {
         json: PathBuf,
         #[arg(long)]
         tutorial: PathBuf,
+        #[arg(long, value_delimiter = ',')]
+        only: Vec<String>,
     },
 }
 
@@ -120,10 +127,16 @@ fn utc_now() -> String {
         .unwrap_or_default()
 }
 
-fn phase(threads: usize, quick: bool, json: &Path, tutorial: &Path) -> Result<(), String> {
+fn phase(
+    threads: usize,
+    quick: bool,
+    json: &Path,
+    tutorial: &Path,
+    only: &[String],
+) -> Result<(), String> {
     let set = TutorialSet::load(tutorial).map_err(|e| e.to_string())?;
     let effort = if quick { Effort::QUICK } else { Effort::FULL };
-    let result = compare::run_phase(&set, threads, effort, |line| println!("{line}"))?;
+    let result = compare::run_phase(&set, threads, effort, only, |line| println!("{line}"))?;
     let text = serde_json::to_string_pretty(&result).map_err(|e| e.to_string())?;
     std::fs::write(json, text).map_err(|e| format!("{}: {e}", json.display()))
 }
@@ -135,6 +148,7 @@ fn run_compare(
     json: Option<PathBuf>,
     no_suite: bool,
     tutorial: &Path,
+    only: &[String],
 ) -> Result<(), String> {
     let exe = std::env::current_exe().map_err(|e| e.to_string())?;
     let tmp = std::env::temp_dir().join(format!("tessera-bench-{}", std::process::id()));
@@ -149,6 +163,9 @@ fn run_compare(
             .arg(tutorial);
         if quick {
             cmd.arg("--quick");
+        }
+        if !only.is_empty() {
+            cmd.arg("--only").arg(only.join(","));
         }
         let status = cmd
             .status()
@@ -294,7 +311,8 @@ fn main() -> ExitCode {
             json,
             no_suite,
             tutorial,
-        } => run_compare(quick, &threads, out, json, no_suite, &tutorial),
+            only,
+        } => run_compare(quick, &threads, out, json, no_suite, &tutorial, &only),
         Cmd::Report { json, out } => rewrite_report(&json, &out),
         Cmd::Accuracy {
             quick,
@@ -308,7 +326,8 @@ fn main() -> ExitCode {
             quick,
             json,
             tutorial,
-        } => phase(threads, quick, &json, &tutorial),
+            only,
+        } => phase(threads, quick, &json, &tutorial, &only),
     };
     match r {
         Ok(()) => ExitCode::SUCCESS,

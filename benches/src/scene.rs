@@ -13,15 +13,17 @@
 //! Vulkan port.
 //!
 //! Deriving checks that the scene stays within what those drivers implement (one light under
-//! the view matrix, the tutorial's raster state, a torus or the fill quad, ...), so an edited
+//! the view matrix, the tutorial's raster state with either winding, a GLSL program, ...;
+//! any mesh of the scene format), so an edited
 //! scene file is an error naming the key rather than renderers drawing different scenes.
 //!
 //! [`Reference`] holds the reference data of `shaders/tutorial/scene.json` (the file the scene
 //! files were generated from): llvmpipe's measured built-in uniforms (`probe_*`), its matrices
 //! table and its scene list, which the tests hold the derived state to.
 //!
-//! Non-goals: scenes beyond the tutorial's (the other scene files have fixed-function or
-//! teapot variants the Mesa and Vulkan drivers do not implement).
+//! Besides the 17 tutorial scenes, the harness draws the culling scenes of `scenes/bench`
+//! ([`CULLING_SCENES`]). Non-goals: fixed-function scenes (the Mesa and Vulkan drivers
+//! implement the tutorial's shader-only state).
 
 use std::collections::BTreeMap;
 use std::error::Error;
@@ -96,6 +98,8 @@ pub struct TutorialScene {
     pub current_color: [f32; 4],
     /// `glClearColor` (depth clears to 1).
     pub clear_color: [f32; 4],
+    /// `glFrontFace`: counter-clockwise for the tutorial, clockwise for GLUT's teapot.
+    pub front_face: Winding,
 }
 
 /// Which mesh a scene draws.
@@ -115,22 +119,21 @@ pub enum MeshChoice {
         /// Cells per side.
         grid: u32,
     },
+    /// Another mesh of the scene file (the culling scenes' teapot instances and sphere),
+    /// built by [`Scene::build_mesh`].
+    Other {
+        /// Number of triangles.
+        triangles: u64,
+    },
 }
 
 impl MeshChoice {
-    /// Builds the mesh.
-    pub fn build(&self) -> Result<Mesh, MeshError> {
-        match *self {
-            MeshChoice::Torus { major, minor, grid } => mesh::torus(major, minor, grid),
-            MeshChoice::FillQuad { grid } => mesh::fill_quad(grid),
-        }
-    }
-
     /// Number of triangles the mesh has.
     pub fn triangle_count(&self) -> u64 {
         match *self {
             MeshChoice::Torus { grid, .. } => grid.triangle_count(),
             MeshChoice::FillQuad { grid } => 2 * u64::from(grid) * u64::from(grid),
+            MeshChoice::Other { triangles } => triangles,
         }
     }
 }
@@ -412,7 +415,10 @@ impl TutorialScene {
         } else if let (Some(q), None) = (f.mesh.fill_quad, f.mesh.torus) {
             MeshChoice::FillQuad { grid: q.grid }
         } else {
-            return Err(invalid("mesh", "must be a torus or the fill quad"));
+            let mesh = source.build_mesh().map_err(SceneError::Scene)?;
+            MeshChoice::Other {
+                triangles: mesh.triangle_count() as u64,
+            }
         };
 
         let (Some(p), None, Some(l)) = (f.camera.perspective, f.camera.ortho, f.camera.look_at)
@@ -435,13 +441,12 @@ impl TutorialScene {
             && st.disable == [Capability::Dither, Capability::Blend]
             && st.depth_func == CompareFunc::Less
             && st.cull_face == Face::Back
-            && st.front_face == Winding::Ccw
             && st.shade_model == ShadeModel::Smooth
             && st.color_array;
         if !tutorial_state || f.clear_depth != 1.0 || f.precision.is_some() {
             return Err(invalid(
                 "state",
-                "expected the tutorial's raster state (depth test, back-face culling, CCW, \
+                "expected the tutorial's raster state (depth test, back-face culling, \
                  smooth shading, the colour array, clear depth 1, no precision)",
             ));
         }
@@ -586,6 +591,7 @@ impl TutorialScene {
             uniforms,
             current_color: f.state.color,
             clear_color: f.clear_color,
+            front_face: st.front_face,
             source,
         })
     }
@@ -615,6 +621,24 @@ impl TutorialScene {
             "spot"
         } else {
             "point"
+        }
+    }
+
+    /// Builds the mesh the scene draws.
+    pub fn build_mesh(&self) -> Result<Mesh, SceneError> {
+        match self.mesh {
+            MeshChoice::Torus { major, minor, grid } => {
+                mesh::torus(major, minor, grid).map_err(|e| self.mesh_error(e))
+            }
+            MeshChoice::FillQuad { grid } => mesh::fill_quad(grid).map_err(|e| self.mesh_error(e)),
+            MeshChoice::Other { .. } => self.source.build_mesh().map_err(SceneError::Scene),
+        }
+    }
+
+    fn mesh_error(&self, e: MeshError) -> SceneError {
+        SceneError::Invalid {
+            path: self.source.path.clone(),
+            msg: format!("mesh: {e}"),
         }
     }
 
@@ -715,6 +739,10 @@ pub struct Probe {
     pub state: BuiltinState,
 }
 
+/// The culling scenes of `scenes/bench` the harness draws: 1000 teapots in one buffer seen
+/// from street level, and a 2M-triangle sphere seen from close to its surface.
+pub const CULLING_SCENES: [&str; 2] = ["city", "closeup"];
+
 /// The tutorial scenes, derived from their scene files.
 #[derive(Clone, Debug)]
 pub struct TutorialSet {
@@ -729,6 +757,12 @@ impl TutorialSet {
     /// The repository's tutorial scene directory (`scenes/tutorial`).
     pub fn default_dir() -> PathBuf {
         Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenes/tutorial")
+    }
+
+    /// The repository's benchmark scene directory (`scenes/bench`, holding the
+    /// [`CULLING_SCENES`]).
+    pub fn bench_dir() -> PathBuf {
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenes/bench")
     }
 
     /// Loads `dir/NAME.toml` for each of the [`TUTORIAL_SCENES`].
@@ -1171,15 +1205,14 @@ mod tests {
     #[test]
     fn a_scene_the_drivers_cannot_draw_is_rejected_with_the_key_named() {
         let dir = TutorialSet::default_dir();
-        for (file, key) in [
-            ("hello_teapot.toml", "key `mesh`"),
-            ("ff_dirlight.toml", "key `program`"),
-        ] {
-            let err = TutorialScene::load(&dir.join(file))
-                .unwrap_err()
-                .to_string();
-            assert!(err.contains(key), "{file}: {err}");
-        }
+        let err = TutorialScene::load(&dir.join("ff_dirlight.toml"))
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("key `program`"), "ff_dirlight: {err}");
+        // Any mesh of the scene format is drawn (the drivers upload what it builds), with
+        // GLUT's clockwise teapot winding.
+        let teapot = TutorialScene::load(&dir.join("hello_teapot.toml")).unwrap();
+        assert!(matches!(teapot.mesh, MeshChoice::Other { triangles } if triangles > 0));
         let text = std::fs::read_to_string(dir.join("hello.toml")).unwrap();
         let edited = text.replace("matrix = \"view\"", "matrix = \"identity\"");
         let scene = Scene::from_toml(&dir.join("hello.toml"), &edited).unwrap();

@@ -1,5 +1,6 @@
 //! [`TesseraGl`]: the tutorial scenes through Tessera's Rust API (`tessera_engine::Context`),
-//! set up by [`tessera_scene::Scene::setup`] from the same scene file `tessera render` draws.
+//! set up by [`tessera_scene::Scene::setup_in_buffers`] from the same scene file `tessera render`
+//! draws (with culling on, its default).
 //! Its GL state is the one [`crate::mesa::MesaGl`] sets on llvmpipe from the derived
 //! [`TutorialScene`] (the same GLUT order: projection, view, light 0 under the view matrix,
 //! model, material), so that the two differ only in the implementation.
@@ -9,7 +10,7 @@ use std::fmt;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-use tessera_engine::{gl, ClientArray, Context, ContextError, ContextOptions, Pointer};
+use tessera_engine::{gl, Context, ContextError, ContextOptions, Pointer};
 use tessera_engine::{GlError, Threads};
 use tessera_jit::{Jit, JitOptions};
 
@@ -62,7 +63,9 @@ impl TesseraGl {
             jit: Some(self.jit.clone()),
             ..ContextOptions::new(width, height)
         })?;
-        let setup = scene.source.setup(&mut ctx, width, height)?;
+        // The mesh in buffer objects, as the Mesa and Vulkan drivers draw it (and as culling
+        // needs it).
+        let setup = scene.source.setup_in_buffers(&mut ctx, width, height)?;
         let index_count = i32::try_from(setup.indices.len()).map_err(|_| TesseraError::Draw {
             message: "more than 2^31 - 1 indices".into(),
         })?;
@@ -79,7 +82,7 @@ impl TesseraGl {
         }
         Ok(Prepared {
             ctx,
-            indices: Pointer::Client(ClientArray::from_slice(&setup.indices)),
+            indices: Pointer::Offset(0),
             index_count,
             time_location,
             time: scene.uniforms.time,

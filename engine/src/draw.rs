@@ -90,8 +90,12 @@ enum Source<'a> {
     /// `glDrawArrays`.
     Arrays { first: u32, count: u32 },
     /// `glDrawElements`: the indices are in `Scratch::indices`, read from `source` when
-    /// that is an element buffer.
-    Elements { source: Option<ElementSource> },
+    /// that is an element buffer, or, when `deferred`, still only there: culling reads
+    /// only the clusters it keeps (the list of a static mesh is read once, into its BVH).
+    Elements {
+        source: Option<ElementSource>,
+        deferred: bool,
+    },
     /// `glEnd`.
     Immediate(&'a ImmediatePrimitive),
 }
@@ -221,15 +225,27 @@ impl Context {
             return Err(inside_begin_end());
         }
         let mut list = std::mem::take(&mut self.output.scratch.indices);
-        let read = self.read_indices(count, ty, indices, &mut list);
         let source = match indices {
             Pointer::Offset(offset) if self.buffers.element != 0 => Some(ElementSource {
                 buffer: self.buffers.element,
                 offset: *offset,
                 ty,
-                count: list.len(),
+                count: count.max(0) as usize,
             }),
             _ => None,
+        };
+        // A large triangle list in an element buffer, which culling may take: checked but
+        // not read (see `Source::Elements`).
+        let deferred = source.is_some()
+            && self.output.cull
+            && mode == PrimitiveMode::Triangles
+            && self.raster.polygon_mode == [PolygonMode::Fill; 2]
+            && count as usize >= 3 * crate::cull::MIN_TRIANGLES;
+        let read = if deferred {
+            list.clear();
+            self.index_bytes(count, ty, indices).map(|_| ())
+        } else {
+            self.read_indices(count, ty, indices, &mut list)
         };
         self.output.scratch.indices = list;
         read.map_err(|e| {
@@ -239,7 +255,7 @@ impl Context {
                  GL_ELEMENT_ARRAY_BUFFER binding",
             )
         })?;
-        self.run(mode, Source::Elements { source })
+        self.run(mode, Source::Elements { source, deferred })
     }
 
     /// `glEnd`'s draw.
@@ -313,6 +329,10 @@ impl Context {
             .map_err(|e| Failure::gl(e, "the draw framebuffer is incomplete"))?;
         let empty = match source {
             Source::Arrays { count, .. } => count == 0 || !self.arrays_emit_vertices(),
+            Source::Elements {
+                deferred: true,
+                source,
+            } => source.is_none_or(|s| s.count == 0) || !self.arrays_emit_vertices(),
             Source::Elements { .. } => {
                 self.output.scratch.indices.is_empty() || !self.arrays_emit_vertices()
             }
@@ -478,27 +498,32 @@ impl Context {
         let state = self.raster_for_draw(program, fb);
         let tris = match source {
             Source::Arrays { first, count } => Some(Triangles::Arrays { first, count }),
-            Source::Elements { source } => Some(Triangles::Elements { source }),
+            Source::Elements { source, deferred } => Some(Triangles::Elements { source, deferred }),
             Source::Immediate(_) => None,
         };
         let mut source = source;
         let mut compacted = false;
         if let Some(tris) = tris {
-            let outcome = self.cull_draw(
-                mode == PrimitiveMode::Triangles,
-                fed.is_some(),
-                tris,
-                program,
-                crate::cull::affinity(&exe.affinity, program),
-                exe.uniform_block(),
-                &state,
-                &mut scratch.indices,
-                &mut scratch.cull,
-            );
+            let outcome = self
+                .cull_draw(
+                    mode == PrimitiveMode::Triangles,
+                    fed.is_some(),
+                    tris,
+                    program,
+                    crate::cull::affinity(&exe.affinity, program),
+                    exe.uniform_block(),
+                    &state,
+                    &mut scratch.indices,
+                    &mut scratch.cull,
+                )
+                .map_err(|e| Failure::gl(e, "the indices lie outside their buffer"))?;
             match outcome {
                 Outcome::Unchanged => {}
                 Outcome::Compacted => {
-                    source = Source::Elements { source: None };
+                    source = Source::Elements {
+                        source: None,
+                        deferred: false,
+                    };
                     compacted = true;
                 }
                 Outcome::Empty => return Ok(DrawStats::default()),

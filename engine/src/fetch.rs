@@ -381,12 +381,23 @@ impl Context {
         indices: &Pointer,
         out: &mut Vec<u32>,
     ) -> Result<(), GlError> {
-        let size = match ty {
-            gl::UNSIGNED_BYTE => 1,
-            gl::UNSIGNED_SHORT => 2,
-            gl::UNSIGNED_INT => 4,
-            _ => return Err(GlError::InvalidEnum),
-        };
+        let src = self.index_bytes(count, ty, indices)?;
+        out.clear();
+        out.try_reserve(src.len() / index_size(ty)?)
+            .map_err(|_| GlError::OutOfMemory)?;
+        extend_indices(src, ty, out);
+        Ok(())
+    }
+
+    /// The bytes of the `count` indices of type `ty` a `glDrawElements` reads, checked
+    /// against their buffer as [`Context::read_indices`] checks them.
+    pub(crate) fn index_bytes<'a>(
+        &'a self,
+        count: GLsizei,
+        ty: GLenum,
+        indices: &'a Pointer,
+    ) -> Result<&'a [u8], GlError> {
+        let size = index_size(ty)?;
         let count = usize::try_from(count).map_err(|_| GlError::InvalidValue)?;
         let (bytes, offset): (&[u8], usize) = match (indices, self.buffers.element) {
             (Pointer::Client(c), 0) => (c.bytes(), 0),
@@ -400,22 +411,33 @@ impl Context {
             .checked_mul(size)
             .and_then(|n| n.checked_add(offset))
             .ok_or(GlError::InvalidOperation)?;
-        let src = bytes.get(offset..end).ok_or(GlError::InvalidOperation)?;
-        out.clear();
-        out.try_reserve(count).map_err(|_| GlError::OutOfMemory)?;
-        // One loop per type, so that each converts without a branch per index.
-        match size {
-            1 => out.extend(src.iter().map(|&b| b as u32)),
-            2 => out.extend(
-                src.chunks_exact(2)
-                    .map(|c| u16::from_ne_bytes([c[0], c[1]]) as u32),
-            ),
-            _ => out.extend(
-                src.chunks_exact(4)
-                    .map(|c| u32::from_ne_bytes([c[0], c[1], c[2], c[3]])),
-            ),
-        }
-        Ok(())
+        bytes.get(offset..end).ok_or(GlError::InvalidOperation)
+    }
+}
+
+/// Bytes per index of type `ty`.
+pub(crate) fn index_size(ty: GLenum) -> Result<usize, GlError> {
+    match ty {
+        gl::UNSIGNED_BYTE => Ok(1),
+        gl::UNSIGNED_SHORT => Ok(2),
+        gl::UNSIGNED_INT => Ok(4),
+        _ => Err(GlError::InvalidEnum),
+    }
+}
+
+/// Appends the indices of type `ty` held in `src` (a whole number of them) to `out`.
+pub(crate) fn extend_indices(src: &[u8], ty: GLenum, out: &mut Vec<u32>) {
+    // One loop per type, so that each converts without a branch per index.
+    match ty {
+        gl::UNSIGNED_BYTE => out.extend(src.iter().map(|&b| b as u32)),
+        gl::UNSIGNED_SHORT => out.extend(
+            src.chunks_exact(2)
+                .map(|c| u16::from_ne_bytes([c[0], c[1]]) as u32),
+        ),
+        _ => out.extend(
+            src.chunks_exact(4)
+                .map(|c| u32::from_ne_bytes([c[0], c[1], c[2], c[3]])),
+        ),
     }
 }
 

@@ -6,7 +6,7 @@
 use crate::context::Context;
 use crate::error::GlError;
 use crate::fixed_state::Group;
-use crate::gl::{self, GLdouble, GLenum, GLfloat};
+use crate::gl::{self, GLdouble, GLenum, GLfloat, GLint};
 use crate::lists::compiled;
 use crate::math::{transform_plane, Matrix};
 use tessera_glsl::uniform_state::limits::{MAX_CLIP_PLANES, MAX_TEXTURE_COORDS};
@@ -370,6 +370,29 @@ impl Context {
         m[11] = -1.0;
         m[14] = -2.0 * near * far / delta_z;
         self.mult_matrix_d(&m);
+    }
+
+    /// `gluPickMatrix` (SGI libGLU: `glTranslatef` then `glScalef` in single precision):
+    /// restricts drawing to a `width x height` region centred on window point `(x, y)` of
+    /// `viewport`; a width or height that is not positive changes nothing, as in libGLU.
+    pub fn glu_pick_matrix(
+        &mut self,
+        x: GLdouble,
+        y: GLdouble,
+        width: GLdouble,
+        height: GLdouble,
+        viewport: [GLint; 4],
+    ) {
+        if width <= 0.0 || height <= 0.0 {
+            return;
+        }
+        let [vx, vy, vw, vh] = viewport.map(f64::from);
+        self.translate_f(
+            ((vw - 2.0 * (x - vx)) / width) as f32,
+            ((vh - 2.0 * (y - vy)) / height) as f32,
+            0.0,
+        );
+        self.scale_f((vw / width) as f32, (vh / height) as f32, 1.0);
     }
 
     /// `gluLookAt` (SGI libGLU: single-precision vectors, `glMultMatrixf`, then

@@ -635,3 +635,82 @@ fn a_plane_loses_exactly_its_culled_facing() {
         }
     }
 }
+
+/// Selection through `gluPickMatrix` on the torus field, culling on and off: the hit records
+/// (names, depth ranges, order) are identical, and the BVH drops the clusters outside the
+/// pick volume (the report of the selecting draw).
+#[test]
+fn picks_select_the_same_hits_and_cull_outside_the_pick_volume() {
+    let mesh = field(3);
+    let per_torus = Mesh::torus().indices.len() as i32;
+    let mut ctxs: Vec<Context> = (0..2)
+        .map(|_| Context::with_framebuffer(160, 120, true))
+        .collect();
+    let vbos: Vec<Vbo> = ctxs.iter_mut().map(|c| upload_mesh(c, &mesh)).collect();
+    ctxs[1].set_cull(false);
+    let mut rng = Rng::new(0x91C4);
+    let (mut hits, mut frustum, mut disabled) = (0usize, 0u32, 0u32);
+    for case in 0..48 {
+        let (x, y) = (rng.range(0.0, 160.0), rng.range(0.0, 120.0));
+        let size = rng.range(1.0, 12.0);
+        let fovy = rng.range(30.0, 90.0);
+        let cull = rng.one_in(2);
+        // Selection does not apply the scissor: a tiny box must not drop anything.
+        let scissor = rng.one_in(3);
+        let mut out = Vec::new();
+        for (ctx, vbo) in ctxs.iter_mut().zip(&vbos) {
+            ctx.select_buffer(4096);
+            ctx.render_mode(gl::SELECT);
+            ctx.init_names();
+            ctx.push_name(0);
+            ctx.matrix_mode(gl::PROJECTION);
+            ctx.load_identity();
+            ctx.glu_pick_matrix(x, y, size, size, [0, 0, 160, 120]);
+            ctx.glu_perspective(fovy, 160.0 / 120.0, 0.5, 40.0);
+            ctx.matrix_mode(gl::MODELVIEW);
+            ctx.load_identity();
+            ctx.glu_look_at(0.0, -9.0, 6.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0);
+            if cull {
+                ctx.enable(gl::CULL_FACE);
+            } else {
+                ctx.disable(gl::CULL_FACE);
+            }
+            if scissor {
+                ctx.scissor(0, 0, 2, 2);
+                ctx.enable(gl::SCISSOR_TEST);
+            } else {
+                ctx.disable(gl::SCISSOR_TEST);
+            }
+            // One name per torus, then the whole field under one name in one draw.
+            for t in 0..9 {
+                ctx.load_name(t + 1);
+                let r = ctx.draw_elements_checked(
+                    gl::TRIANGLES,
+                    per_torus,
+                    gl::UNSIGNED_INT,
+                    &Pointer::Offset(t as usize * per_torus as usize * 4),
+                );
+                assert_eq!(r, Ok(()));
+            }
+            ctx.load_name(100);
+            let report = draw(ctx, vbo);
+            let n = ctx.render_mode(gl::RENDER);
+            assert_eq!(ctx.get_error(), None, "case {case}");
+            out.push((n, ctx.selection_values().to_vec(), report));
+        }
+        assert_eq!(out[0].0, out[1].0, "case {case}: hit count");
+        assert_eq!(out[0].1, out[1].1, "case {case}: hit records");
+        hits += out[0].0.max(0) as usize;
+        let (on, off) = (&out[0].2, &out[1].2);
+        assert_eq!(on.skipped, None, "case {case}");
+        assert!(off.skipped.is_some(), "case {case}");
+        assert_eq!(on.scissor, 0, "selection ignores the scissor");
+        frustum += on.frustum;
+        disabled += u32::from(on.drawn < on.clusters);
+    }
+    println!("{hits} hits, {frustum} clusters outside pick volumes, {disabled} draws culled");
+    assert!(
+        hits > 0 && frustum > 0 && disabled > 40,
+        "{hits} {frustum} {disabled}"
+    );
+}

@@ -23,7 +23,7 @@ use crate::lavapipe::Lavapipe;
 use crate::mesa::MesaGl;
 use crate::renderer::SceneRenderer;
 use crate::rgba::{self, RgbaImage};
-use crate::scene::{MeshChoice, TutorialScene, TutorialSet};
+use crate::scene::{MeshChoice, TutorialScene, TutorialSet, CULLING_SCENES};
 use crate::stats::{load_average, FrameStats};
 use crate::tessera_gl::TesseraGl;
 
@@ -38,6 +38,10 @@ pub struct Effort {
     pub builds: usize,
     /// Render the 1920x1080 tutorial scenes.
     pub full_hd_scenes: bool,
+    /// Render the culling scenes of `scenes/bench` (`city`, `closeup`: millions of
+    /// triangles, mostly invisible).
+    #[serde(default)]
+    pub culling_scenes: bool,
 }
 
 impl Effort {
@@ -47,6 +51,7 @@ impl Effort {
         frames: 2,
         builds: 1,
         full_hd_scenes: false,
+        culling_scenes: false,
     };
     /// The default.
     pub const FULL: Effort = Effort {
@@ -54,6 +59,7 @@ impl Effort {
         frames: 5,
         builds: 3,
         full_hd_scenes: true,
+        culling_scenes: true,
     };
 }
 
@@ -424,8 +430,10 @@ pub fn run_phase(
     set: &TutorialSet,
     threads: usize,
     effort: Effort,
+    only: &[String],
     mut progress: impl FnMut(&str),
 ) -> Result<PhaseResult, String> {
+    let wanted = |group: &str| only.is_empty() || only.iter().any(|g| g == group);
     let start = Instant::now();
     let load_before = load_average();
     let (benches, missing) = renderers(threads);
@@ -457,22 +465,25 @@ pub fn run_phase(
         ));
         workloads.push(w);
     };
-    for s in &torus_scenes {
+    for s in torus_scenes.iter().filter(|_| wanted("build")) {
         push(build(&benches, s, effort), &mut progress);
     }
-    if let Some(fill) = small.iter().find(|s| s.name == "fill_spotlight_quad") {
+    if let Some(fill) = small
+        .iter()
+        .find(|s| s.name == "fill_spotlight_quad" && wanted("fill"))
+    {
         push(
             frames(&benches, "fill", fill, (1920, 1080), effort),
             &mut progress,
         );
     }
-    for s in &torus_scenes {
+    for s in torus_scenes.iter().filter(|_| wanted("scenes-256")) {
         push(
             frames(&benches, "scenes-256", s, (256, 256), effort),
             &mut progress,
         );
     }
-    if effort.full_hd_scenes {
+    if effort.full_hd_scenes && wanted("scenes-1080") {
         for s in &torus_scenes {
             push(
                 frames(&benches, "scenes-1080", s, (1920, 1080), effort),
@@ -480,11 +491,24 @@ pub fn run_phase(
             );
         }
     }
-    if let Some(s) = big.iter().find(|s| s.name == "dirlight2") {
+    if let Some(s) = big
+        .iter()
+        .find(|s| s.name == "dirlight2" && wanted("vertex"))
+    {
         push(
             frames(&benches, "vertex", s, (256, 256), effort),
             &mut progress,
         );
+    }
+    if effort.culling_scenes && wanted("cull") {
+        for name in CULLING_SCENES {
+            let path = TutorialSet::bench_dir().join(format!("{name}.toml"));
+            let s = TutorialScene::load(&path).map_err(|e| e.to_string())?;
+            push(
+                frames(&benches, "cull", &s, s.source.size(), effort),
+                &mut progress,
+            );
+        }
     }
     Ok(PhaseResult {
         threads,

@@ -29,7 +29,7 @@ pub struct Comparison {
 }
 
 /// The project's targets: group, what is compared, the speed-up over llvmpipe asked for.
-const TARGETS: [(&str, &str, f64); 5] = [
+const TARGETS: [(&str, &str, f64); 6] = [
     (
         "build",
         "program build to first pixel (geomean of the 16 programs)",
@@ -37,6 +37,11 @@ const TARGETS: [(&str, &str, f64); 5] = [
     ),
     ("fill", "fill rate, fill_spotlight_quad 1920x1080", 1.5),
     ("vertex", "vertex-bound, 200k-triangle torus 256x256", 2.0),
+    (
+        "cull",
+        "culling scenes, city and closeup 512x512 (geomean)",
+        5.0,
+    ),
     (
         "scenes",
         "the 16 tutorial scenes (geomean, 256x256 and 1920x1080)",

@@ -32,7 +32,7 @@ use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 use ash::vk;
-use tessera_scene::mesh::MeshError;
+use tessera_scene::format::Winding;
 
 use crate::mesa::env::EnvLease;
 use crate::rgba::RgbaImage;
@@ -295,7 +295,7 @@ impl Lavapipe {
                 max: self.max_side,
             });
         }
-        let mesh = scene.mesh.build()?;
+        let mesh = scene.build_mesh()?;
         let ports = ports_dir();
         let spirv_start = Instant::now();
         let (vs_path, vs) = spirv::port_source(&ports, &scene.vertex_shader, Stage::Vertex)?;
@@ -380,7 +380,7 @@ impl Lavapipe {
         p.descriptors(state_buffer, sampler, [views[0], views[1]])?;
 
         let build_start = Instant::now();
-        p.pipeline(&vs, &fs)?;
+        p.pipeline(&vs, &fs, front_face(scene.front_face))?;
         p.build_time = build_start.elapsed();
         p.record(scene.clear_color)?;
         Ok(p)
@@ -1091,7 +1091,12 @@ impl Prepared<'_> {
     }
 
     /// Shader modules and the graphics pipeline with GL's fixed state.
-    fn pipeline(&mut self, vs: &[u32], fs: &[u32]) -> Result<(), VkError> {
+    fn pipeline(
+        &mut self,
+        vs: &[u32],
+        fs: &[u32],
+        front_face: vk::FrontFace,
+    ) -> Result<(), VkError> {
         let mut module = |code: &[u32]| {
             let info = vk::ShaderModuleCreateInfo::default().code(code);
             self.create("vkCreateShaderModule", Object::Shader, |d| {
@@ -1159,7 +1164,7 @@ impl Prepared<'_> {
         let raster = vk::PipelineRasterizationStateCreateInfo::default()
             .polygon_mode(vk::PolygonMode::FILL)
             .cull_mode(vk::CullModeFlags::BACK)
-            .front_face(vk::FrontFace::COUNTER_CLOCKWISE)
+            .front_face(front_face)
             .line_width(1.0);
         let multisample = vk::PipelineMultisampleStateCreateInfo::default()
             .rasterization_samples(vk::SampleCountFlags::TYPE_1);
@@ -1350,10 +1355,8 @@ pub enum VkError {
     },
     /// A [`Prepared`] was passed to another renderer than its own.
     ForeignPrepared,
-    /// The scene's files could not be read.
+    /// The scene's files could not be read, or its mesh could not be built.
     Scene(SceneError),
-    /// The scene's mesh could not be built.
-    Mesh(MeshError),
 }
 
 impl fmt::Display for VkError {
@@ -1375,7 +1378,6 @@ impl fmt::Display for VkError {
             VkError::ThreadCountConflict { active, requested } => write!(f, "Mesa already runs with LP_NUM_THREADS={active} in this process; {requested} threads need a separate process (or dropping every Mesa renderer first)"),
             VkError::ForeignPrepared => write!(f, "a Prepared scene was used with another renderer than its own"),
             VkError::Scene(e) => e.fmt(f),
-            VkError::Mesh(e) => e.fmt(f),
         }
     }
 }
@@ -1385,21 +1387,23 @@ impl Error for VkError {
         match self {
             VkError::Io { err, .. } => Some(err),
             VkError::Scene(e) => Some(e),
-            VkError::Mesh(e) => Some(e),
             _ => None,
         }
+    }
+}
+
+/// GL's `glFrontFace` for the pipeline: the negative-height viewport keeps GL's winding, so
+/// counter-clockwise stays counter-clockwise.
+fn front_face(w: Winding) -> vk::FrontFace {
+    match w {
+        Winding::Ccw => vk::FrontFace::COUNTER_CLOCKWISE,
+        Winding::Cw => vk::FrontFace::CLOCKWISE,
     }
 }
 
 impl From<SceneError> for VkError {
     fn from(e: SceneError) -> Self {
         VkError::Scene(e)
-    }
-}
-
-impl From<MeshError> for VkError {
-    fn from(e: MeshError) -> Self {
-        VkError::Mesh(e)
     }
 }
 

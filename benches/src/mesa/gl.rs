@@ -30,6 +30,7 @@ pub(super) const BLEND: GLenum = 0x0BE2;
 pub(super) const LIGHTING: GLenum = 0x0B50;
 pub(super) const LESS: GLenum = 0x0201;
 pub(super) const BACK: GLenum = 0x0405;
+pub(super) const CW: GLenum = 0x0900;
 pub(super) const CCW: GLenum = 0x0901;
 pub(super) const COLOR_BUFFER_BIT: u32 = 0x4000;
 pub(super) const DEPTH_BUFFER_BIT: u32 = 0x0100;

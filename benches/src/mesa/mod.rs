@@ -44,8 +44,8 @@ use std::fmt;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
+use tessera_scene::format::Winding;
 use tessera_scene::math;
-use tessera_scene::mesh::MeshError;
 
 use crate::rgba::RgbaImage;
 use crate::scene::{SceneError, TutorialScene};
@@ -140,7 +140,7 @@ impl MesaGl {
     ) -> Result<Prepared<'_>, MesaError> {
         let gl = self.gl()?;
         let (w, h) = self.check_size(width, height)?;
-        let mesh = scene.mesh.build()?;
+        let mesh = scene.build_mesh()?;
         let vertices = mesh.vertex_count();
         if mesh.indices.iter().any(|&i| i as usize >= vertices) {
             return Err(MesaError::BadArgument {
@@ -332,7 +332,10 @@ fn apply_scene_state(
     gl.depth_func(gl::LESS)?;
     gl.enable(gl::CULL_FACE)?;
     gl.cull_face(gl::BACK)?;
-    gl.front_face(gl::CCW)?;
+    gl.front_face(match scene.front_face {
+        Winding::Ccw => gl::CCW,
+        Winding::Cw => gl::CW,
+    })?;
     gl.clear_color(scene.clear_color)?;
     gl.clear_depth(1.0)?;
 
@@ -596,10 +599,8 @@ pub enum MesaError {
     },
     /// A [`Prepared`] was passed to a renderer other than the one that made it.
     ForeignPrepared,
-    /// The scene's files could not be read.
+    /// The scene's files could not be read, or its mesh could not be built.
     Scene(SceneError),
-    /// The scene's mesh could not be built.
-    Mesh(MeshError),
 }
 
 impl fmt::Display for MesaError {
@@ -686,7 +687,6 @@ impl fmt::Display for MesaError {
                 )
             }
             MesaError::Scene(e) => e.fmt(f),
-            MesaError::Mesh(e) => e.fmt(f),
         }
     }
 }
@@ -695,7 +695,6 @@ impl Error for MesaError {
     fn source(&self) -> Option<&(dyn Error + 'static)> {
         match self {
             MesaError::Scene(e) => Some(e),
-            MesaError::Mesh(e) => Some(e),
             _ => None,
         }
     }
@@ -704,12 +703,6 @@ impl Error for MesaError {
 impl From<SceneError> for MesaError {
     fn from(e: SceneError) -> Self {
         MesaError::Scene(e)
-    }
-}
-
-impl From<MeshError> for MesaError {
-    fn from(e: MeshError) -> Self {
-        MesaError::Mesh(e)
     }
 }
 

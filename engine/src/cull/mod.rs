@@ -25,8 +25,13 @@
 //! holding every `n` and a box holding every `x` prove one facing for the whole cluster.
 //! Slivers (which subpixel snapping may flip) leave their cluster without a cone.
 //!
+//! Feedback and selection (`glRenderMode`) use the same BVH: they record the primitives that
+//! clipping and facing leave, so the same clusters can go, except by the scissor, which they
+//! do not apply. A `gluPickMatrix` pick volume is part of the projection, so whole clusters
+//! outside it are dropped before the exact per-primitive test.
+//!
 //! Off (the draw goes through unchanged, and [`CullReport::skipped`] says why): the switch
-//! ([`Context::set_cull`]), primitives other than separate triangles, feedback and selection,
+//! ([`Context::set_cull`]), primitives other than separate triangles,
 //! polygon modes other than fill or polygon stipple, draws under [`MIN_TRIANGLES`], indices
 //! in client memory, positions not from a buffer object, a vertex stage without the proof,
 //! a non-finite matrix, an exhausted memory budget. Occlusion queries and stencil operations
@@ -53,7 +58,8 @@ use tessera_raster::pipeline_state as rs;
 
 use crate::attribs::{ArraySource, ArraySpec, AttribType};
 use crate::context::Context;
-use crate::fetch::Feed;
+use crate::error::GlError;
+use crate::fetch::{extend_indices, index_size, Feed};
 use crate::gl::{GLenum, GLuint};
 use bvh::{ClusterBvh, Facing, Fate, Plane};
 
@@ -121,9 +127,13 @@ impl CullReport {
 pub(crate) enum Triangles {
     /// `glDrawArrays(first, count)`.
     Arrays { first: u32, count: u32 },
-    /// `glDrawElements` with the element list already read; `source` when it came from an
-    /// element buffer.
-    Elements { source: Option<ElementSource> },
+    /// `glDrawElements` with the element list already read, `source` when it came from an
+    /// element buffer; or, when `deferred`, checked but not read (culling reads what it
+    /// keeps, and the whole list when it does not apply).
+    Elements {
+        source: Option<ElementSource>,
+        deferred: bool,
+    },
 }
 
 /// Where an element list was read from.
@@ -176,6 +186,8 @@ enum TriKey {
 struct Entry {
     bvh: ClusterBvh,
     bytes: usize,
+    /// The largest vertex index the triangles use (the draw's array bounds check).
+    max_index: u32,
 }
 
 impl Drop for Entry {
@@ -262,7 +274,8 @@ impl Context {
 
     /// Decides and applies culling for a draw about to be fetched (see the module
     /// documentation); the report goes to `scratch.report`. `indices` holds the element list
-    /// of an element draw and receives the compacted list.
+    /// of an element draw (or, deferred, receives it unless the draw is culled) and receives
+    /// the compacted list.
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn cull_draw(
         &self,
@@ -275,8 +288,8 @@ impl Context {
         state: &rs::RasterState,
         indices: &mut Vec<u32>,
         scratch: &mut CullScratch,
-    ) -> Outcome {
-        match self.cull_inner(
+    ) -> Result<Outcome, GlError> {
+        let outcome = match self.cull_inner(
             triangles_mode,
             feedback,
             tris,
@@ -292,7 +305,42 @@ impl Context {
                 scratch.report = CullReport::skipped(why);
                 Outcome::Unchanged
             }
+        };
+        if outcome == Outcome::Unchanged {
+            if let Triangles::Elements {
+                source: Some(source),
+                deferred: true,
+            } = tris
+            {
+                self.read_all(source, indices)?;
+            }
         }
+        Ok(outcome)
+    }
+
+    /// Reads a deferred element list whole.
+    fn read_all(&self, source: ElementSource, indices: &mut Vec<u32>) -> Result<(), GlError> {
+        let bytes = self.element_bytes(source)?;
+        indices.clear();
+        indices
+            .try_reserve(source.count)
+            .map_err(|_| GlError::OutOfMemory)?;
+        extend_indices(bytes, source.ty, indices);
+        Ok(())
+    }
+
+    /// The bytes of a deferred element list (checked when the draw was issued).
+    fn element_bytes(&self, source: ElementSource) -> Result<&[u8], GlError> {
+        let size = index_size(source.ty)?;
+        let end = source
+            .count
+            .checked_mul(size)
+            .and_then(|n| n.checked_add(source.offset))
+            .ok_or(GlError::InvalidOperation)?;
+        self.buffers
+            .data(source.buffer)
+            .and_then(|b| b.get(source.offset..end))
+            .ok_or(GlError::InvalidOperation)
     }
 
     #[allow(clippy::too_many_arguments)]
@@ -314,9 +362,6 @@ impl Context {
         if !triangles_mode {
             return Err("the primitive is not GL_TRIANGLES".into());
         }
-        if feedback {
-            return Err("feedback or selection mode".into());
-        }
         if state.polygon_mode != [rs::PolygonMode::Fill; 2] {
             return Err("a polygon mode is not GL_FILL".into());
         }
@@ -325,6 +370,10 @@ impl Context {
         }
         let count = match tris {
             Triangles::Arrays { count, .. } => count as usize,
+            Triangles::Elements {
+                source: Some(s),
+                deferred: true,
+            } => s.count,
             Triangles::Elements { .. } => indices.len(),
         } / 3;
         if count < MIN_TRIANGLES {
@@ -352,11 +401,12 @@ impl Context {
             .ok_or("the vertex buffer is mapped or gone")?;
         let tri_key = match tris {
             Triangles::Arrays { first, count } => TriKey::Arrays { first, count },
-            Triangles::Elements { source: None } => {
+            Triangles::Elements { source: None, .. } => {
                 return Err("the indices are in client memory".into())
             }
             Triangles::Elements {
                 source: Some(source),
+                ..
             } => {
                 let eb = self
                     .buffers
@@ -371,22 +421,12 @@ impl Context {
                 }
             }
         };
-        // A draw whose arrays are too short fails in the fetch, with its GL error, as if
-        // nothing were culled: leave it to the fetch.
-        let max = match tris {
-            Triangles::Arrays { first, count } => first as u64 + count as u64 - 1,
-            Triangles::Elements { .. } => indices.iter().copied().max().unwrap_or(0) as u64,
-        };
-        if self.check_array_bounds(program, max).is_err() {
-            return Err("an array is too short (the fetch reports it)".into());
-        }
-
         let m = map.evaluate(block);
         if m.iter().flatten().any(|v| !v.is_finite()) {
             return Err("the position matrix is not finite".into());
         }
         let mut notes = Vec::new();
-        let planes = self.planes(&m, affinity, map, block, state, &mut notes);
+        let planes = self.planes(&m, affinity, map, block, state, feedback, &mut notes);
 
         let key = MeshKey {
             generation: object.stamp().1,
@@ -401,11 +441,28 @@ impl Context {
         let (entry, built) = match slot.get(&key) {
             Some(e) => (e, false),
             None => {
+                if let Triangles::Elements {
+                    source: Some(source),
+                    deferred: true,
+                } = tris
+                {
+                    self.read_all(source, indices)
+                        .map_err(|e| format!("reading the indices: {e:?}"))?;
+                }
                 let e = build(&object.data, offset, spec, tris, count, indices)?;
                 slot.put(key, e.clone());
                 (e, true)
             }
         };
+        // A draw whose arrays are too short fails in the fetch, with its GL error, as if
+        // nothing were culled: leave it to the fetch.
+        let max = match tris {
+            Triangles::Arrays { first, count } => first as u64 + count as u64 - 1,
+            Triangles::Elements { .. } => u64::from(entry.max_index),
+        };
+        if self.check_array_bounds(program, max).is_err() {
+            return Err("an array is too short (the fetch reports it)".into());
+        }
         let bvh = &entry.bvh;
         let facing = match state.cull {
             Some(face) if bvh.unit_w => Some(facing(&m, face, state.front_face)),
@@ -441,7 +498,18 @@ impl Context {
         } else if r.drawn == 0 {
             Outcome::Empty
         } else {
-            compact(tris, count, &scratch.fates, indices);
+            match tris {
+                Triangles::Elements {
+                    source: Some(source),
+                    deferred: true,
+                } => {
+                    let bytes = self
+                        .element_bytes(source)
+                        .map_err(|e| format!("reading the indices: {e:?}"))?;
+                    compact_from(bytes, source.ty, count, &scratch.fates, indices);
+                }
+                _ => compact(tris, count, &scratch.fates, indices),
+            }
             r.triangles_drawn = (indices.len() / 3) as u64;
             Outcome::Compacted
         };
@@ -457,6 +525,7 @@ impl Context {
         map: &AffineMap,
         block: &[f32],
         state: &rs::RasterState,
+        feedback: bool,
         notes: &mut Vec<String>,
     ) -> Vec<Plane> {
         let mut planes = Vec::with_capacity(16);
@@ -499,7 +568,9 @@ impl Context {
             }
         }
         let vp = state.viewport;
-        if let Some(s) = state.scissor {
+        // Feedback and selection report what clipping and culling leave; the scissor test
+        // comes later, with the fragments.
+        if let Some(s) = state.scissor.filter(|_| !feedback) {
             if vp.width > 0 && vp.height > 0 {
                 // Window x_w = vx + (x / w + 1) vw / 2; the rectangle widened by a pixel.
                 let k = |s: f64, v: i32, size: i32| 2.0 * (s - v as f64) / size as f64 - 1.0;
@@ -617,8 +688,32 @@ fn build(
     };
     let bvh = ClusterBvh::build(count, &corner, &position);
     let bytes = bvh.bytes();
+    let max_index = if elements {
+        indices[..count * 3].iter().copied().max().unwrap_or(0)
+    } else {
+        (first + (count * 3).max(1) - 1) as u32
+    };
     MEMORY.fetch_add(bytes, Ordering::Relaxed);
-    Ok(Arc::new(Entry { bvh, bytes }))
+    Ok(Arc::new(Entry {
+        bvh,
+        bytes,
+        max_index,
+    }))
+}
+
+/// Reads the surviving clusters' elements, in order, from the element list `bytes` of
+/// type `ty` into `indices`.
+fn compact_from(bytes: &[u8], ty: GLenum, count: usize, fates: &[Fate], indices: &mut Vec<u32>) {
+    let per = bvh::CLUSTER_TRIANGLES * 3;
+    let size = index_size(ty).unwrap_or(4);
+    indices.clear();
+    for (c, f) in fates.iter().enumerate() {
+        if *f == Fate::Drawn {
+            let start = c * per;
+            let end = ((c + 1) * per).min(count * 3);
+            extend_indices(&bytes[start * size..end * size], ty, indices);
+        }
+    }
 }
 
 /// Writes the surviving clusters' elements, in order, into `indices`.
