@@ -77,26 +77,7 @@ pub fn run(
                 mpix
             );
         }
-        let c = &report.cull;
-        match &c.skipped {
-            Some(why) => println!("  culling: not applied ({why})"),
-            None => println!(
-                "  culling: {} clusters, {} tested, {} drawn; culled {} frustum, {} clip \
-                 plane, {} scissor, {} facing; {} of {} triangles drawn; BVH {} bytes, built \
-                 in {:.2} ms",
-                c.clusters,
-                c.tested,
-                c.drawn,
-                c.frustum,
-                c.clip_plane,
-                c.scissor,
-                c.back_face,
-                c.triangles_drawn,
-                c.triangles,
-                c.bvh_bytes,
-                ms(c.build_time)
-            ),
-        }
+        println!("  culling: {}", report.cull);
         println!("  wrote {}", out.display());
         Ok(())
     };

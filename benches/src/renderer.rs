@@ -36,6 +36,10 @@ pub trait SceneRenderer {
     fn set_time(p: &mut Self::Prepared<'_>, time: f32);
     /// The time spent building the program in `prepare` (the JIT may still run at first draw).
     fn build_time(p: &Self::Prepared<'_>) -> Duration;
+    /// What the renderer says about its last frame beyond its time (Tessera: culling).
+    fn note(_p: &Self::Prepared<'_>) -> Option<String> {
+        None
+    }
 }
 
 impl SceneRenderer for MesaGl {
@@ -140,5 +144,8 @@ impl SceneRenderer for TesseraGl {
     }
     fn build_time(p: &tessera_gl::Prepared) -> Duration {
         p.build_time()
+    }
+    fn note(p: &tessera_gl::Prepared) -> Option<String> {
+        Some(format!("culling: {}", p.cull_report()))
     }
 }

@@ -120,6 +120,11 @@ pub struct Prepared {
 }
 
 impl Prepared {
+    /// What culling did in the last frame's draw.
+    pub fn cull_report(&self) -> &tessera_engine::cull::CullReport {
+        self.ctx.last_cull_report()
+    }
+
     /// Chooses the JIT's precision tier for the following frames.
     pub fn set_precision(&mut self, precision: tessera_engine::Precision) {
         self.ctx.set_precision(precision);

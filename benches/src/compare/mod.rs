@@ -92,6 +92,8 @@ pub trait PreparedBench {
     fn image(&self) -> Result<RgbaImage, String>;
     /// Sets the `time` uniform.
     fn set_time(&mut self, time: f32);
+    /// What the renderer says about its last frame (see [`SceneRenderer::note`]).
+    fn note(&self) -> Option<String>;
 }
 
 struct Held<'a, R: SceneRenderer + 'a> {
@@ -112,6 +114,9 @@ impl<'a, R: SceneRenderer> PreparedBench for Held<'a, R> {
     }
     fn set_time(&mut self, time: f32) {
         R::set_time(&mut self.prepared, time);
+    }
+    fn note(&self) -> Option<String> {
+        R::note(&self.prepared)
     }
 }
 
@@ -208,6 +213,9 @@ pub struct Figure {
     pub vs_tessera: Option<(u64, u8)>,
     /// The error, when this renderer failed the workload (then the timings are empty).
     pub error: Option<String>,
+    /// What the renderer said about its first frame (Tessera: what culling did).
+    #[serde(default)]
+    pub note: Option<String>,
 }
 
 /// One workload's result.
@@ -281,6 +289,7 @@ impl Figure {
             rounds_ms: Vec::new(),
             vs_tessera: None,
             error: None,
+            note: None,
         }
     }
 
@@ -340,6 +349,7 @@ fn frames(
             // The first frame includes the JIT (llvmpipe's and Tessera's); it is the image
             // compared across renderers, at the scene's own time value.
             p.frame()?;
+            let note = p.note();
             let image = p.image()?;
             let vs = reference
                 .as_ref()
@@ -348,12 +358,13 @@ fn frames(
             if reference.is_none() {
                 reference = Some(image);
             }
-            Ok((p, vs))
+            Ok((p, vs, note))
         });
         match p {
-            Ok((p, vs)) => {
+            Ok((p, vs, note)) => {
                 figures.push(Figure {
                     vs_tessera: vs,
+                    note,
                     ..Figure::new(b.name())
                 });
                 prepared.push(Some(p));

@@ -221,6 +221,23 @@ pub fn markdown(c: &Comparison, chart: &str) -> String {
         if !errors.is_empty() {
             let _ = writeln!(s, "\nFailures:\n{}", errors.join("\n"));
         }
+        let culling: Vec<String> = p
+            .workloads
+            .iter()
+            .filter(|w| w.group == "cull")
+            .filter_map(|w| {
+                let note = w.figure("tessera")?.note.as_ref()?;
+                Some(format!("- {}: {note}", w.name))
+            })
+            .collect();
+        if !culling.is_empty() {
+            let _ = writeln!(
+                s,
+                "\nCulling in Tessera's first frame of each culling scene (the BVH is built \
+                 at that draw and cached on the buffer object):\n{}",
+                culling.join("\n")
+            );
+        }
     }
 
     let _ = writeln!(s, "\n## Piglit suite (glsl-1.10 sets)\n");

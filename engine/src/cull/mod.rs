@@ -113,6 +113,31 @@ pub struct CullReport {
     pub notes: Vec<String>,
 }
 
+/// One line, as `tessera render` prints it: `not applied (why)`, or the counts.
+impl std::fmt::Display for CullReport {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match &self.skipped {
+            Some(why) => write!(f, "not applied ({why})"),
+            None => write!(
+                f,
+                "{} clusters, {} tested, {} drawn; culled {} frustum, {} clip plane, {} \
+                 scissor, {} facing; {} of {} triangles drawn; BVH {} bytes, built in {:.2} ms",
+                self.clusters,
+                self.tested,
+                self.drawn,
+                self.frustum,
+                self.clip_plane,
+                self.scissor,
+                self.back_face,
+                self.triangles_drawn,
+                self.triangles,
+                self.bvh_bytes,
+                self.build_time.as_secs_f64() * 1e3
+            ),
+        }
+    }
+}
+
 impl CullReport {
     fn skipped(why: impl Into<String>) -> Self {
         Self {
