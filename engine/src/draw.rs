@@ -33,6 +33,7 @@ use crate::color_ops::LogicOp;
 use crate::context::Context;
 use crate::cull::{CullReport, ElementSource, Outcome, Triangles};
 use crate::error::GlError;
+use crate::fbo::DrawTarget;
 use crate::feedback::{FedPrimitive, FedSlots, RenderMode};
 use crate::fetch::{VertexInputs, VertexRange};
 use crate::fixed_state::raster::{
@@ -335,7 +336,7 @@ impl Context {
             source,
             &compiled,
             &mut scratch,
-            &mut target.fb,
+            &mut target,
             fed.as_mut(),
         );
         self.put_draw_target(target);
@@ -452,7 +453,7 @@ impl Context {
         source: Source,
         compiled: &CompiledProgram,
         scratch: &mut Scratch,
-        fb: &mut Framebuffer,
+        target: &mut DrawTarget,
         fed: Option<&mut Vec<FedPrimitive>>,
     ) -> Result<DrawStats, Failure> {
         let exe = self
@@ -475,7 +476,27 @@ impl Context {
         let edge_flags = self
             .edge_flags(mode, &source, &scratch.indices, &mut scratch.edge_flags)
             .map_err(fetch_error)?;
-        let state = self.raster_for_draw(program, fb);
+        let state = self.raster_for_draw(program, &target.fb);
+        // A multisample framebuffer is drawn once per sample, each pass with its pixel
+        // centres on that sample's position (`crate::fbo`).
+        let sample_states: Vec<rs::RasterState> = match target.multisample() {
+            true => target
+                .offsets
+                .iter()
+                .enumerate()
+                .map(|(sample, &window_offset)| rs::RasterState {
+                    window_offset,
+                    alpha_to_coverage: target.alpha_to_coverage.then(|| {
+                        // Sample s is covered from alpha (s + 1/2) / n on: k of n samples
+                        // for alpha k / n.
+                        (sample as f32 + 0.5) / target.offsets.len() as f32
+                    }),
+                    alpha_to_one: target.alpha_to_one,
+                    ..state.clone()
+                })
+                .collect(),
+            false => Vec::new(),
+        };
         let tris = match source {
             Source::Arrays { first, count } => Some(Triangles::Arrays { first, count }),
             Source::Elements { source } => Some(Triangles::Elements { source }),
@@ -651,7 +672,7 @@ impl Context {
         // the packed block of `program.block_words` words, the prologue's output and the
         // sampler table, all of which outlive the draw below.
         let kernels = unsafe { tessera_raster::Program::new(vertex, fragment, env) };
-        let draw = Draw {
+        let mut draw = Draw {
             program: &kernels,
             vertices: scratch.inputs.data.as_slice(),
             elements,
@@ -673,11 +694,26 @@ impl Context {
                 .map_err(|e| Failure::Other(e.to_string()))?;
             return Ok(DrawStats::default());
         }
-        let result = match &self.output.renderer {
-            Some(r) => r.draw(fb, &draw),
-            None => tessera_raster::draw(fb, &draw, None),
+        let run = |fb: &mut Framebuffer, draw: &Draw| {
+            match &self.output.renderer {
+                Some(r) => r.draw(fb, draw),
+                None => tessera_raster::draw(fb, draw, None),
+            }
+            .map_err(|e| Failure::Other(e.to_string()))
         };
-        result.map_err(|e| Failure::Other(e.to_string()))
+        if !target.multisample() {
+            return run(&mut target.fb, &draw);
+        }
+        let coverage = target.coverage;
+        let mut stats = DrawStats::default();
+        for (sample, fb) in target.planes_mut().enumerate() {
+            if coverage & (1 << sample) == 0 {
+                continue;
+            }
+            draw.state = &sample_states[sample];
+            stats.add(&run(fb, &draw)?);
+        }
+        Ok(stats)
     }
 
     /// The texture and sampler state of every sampler of `exe`, in sampler-table order
@@ -805,6 +841,11 @@ impl Context {
             .collect();
         rs::RasterState {
             viewport: rect(r.viewport),
+            // Set per sample for a multisample framebuffer (`Context::rasterize`), as are
+            // the alpha-to-coverage and alpha-to-one operations.
+            window_offset: [0.0; 2],
+            alpha_to_coverage: None,
+            alpha_to_one: false,
             depth_range: rs::DepthRange {
                 near: r.depth_range[0],
                 far: r.depth_range[1],

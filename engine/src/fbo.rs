@@ -30,9 +30,23 @@
 //! without alpha keep alpha 1: their alpha is masked from clears, and from draws when no
 //! drawn buffer has alpha.
 //!
-//! **Multisampling.** `GL_MAX_SAMPLES` is 1, the minimum `ARB_framebuffer_object` allows: a
-//! renderbuffer asked for one sample stores one sample per pixel, at its centre, which is
-//! exactly what `GL_RENDERBUFFER_SAMPLES` = 1 reports; a blit from it is the resolve.
+//! **Multisampling.** `GL_MAX_SAMPLES` is 4, as llvmpipe's: a request for 1 to 4 samples
+//! gets 4 (the spec lets an implementation round up to a count it supports, and Mesa on
+//! llvmpipe does the same), at the standard positions of [`SAMPLE_POSITIONS`]. A
+//! multisample renderbuffer keeps one `Framebuffer` per sample (a *plane*), and so does the
+//! shadow of a framebuffer object with multisample attachments (all of its images then have
+//! 4 samples: textures have none, and different counts are
+//! `GL_FRAMEBUFFER_INCOMPLETE_MULTISAMPLE`). A draw into it runs the rasterizer once per
+//! plane, with window coordinates shifted so that pixel centres fall on that sample's
+//! position (`tessera_raster::RasterState::window_offset`): coverage, depth, stencil,
+//! blending and every interpolated value are per sample, as GL 2.1 section 3.2.1 allows
+//! (colour may be evaluated at each sample). Vertices are shaded again for each plane and
+//! every fragment costs four kernel runs: a draw costs four single-sample draws
+//! (docs/engine.md has the measurement). `GL_MULTISAMPLE` off puts every sample at the
+//! pixel centre; `GL_SAMPLE_COVERAGE` leaves out the planes its mask clears;
+//! `GL_SAMPLE_ALPHA_TO_COVERAGE` and `_TO_ONE` act in the rasterizer's fragment stage
+//! (`tessera_raster::RasterState::alpha_to_coverage`). A blit from a multisample read
+//! framebuffer resolves: colour is the average of the samples, depth and stencil sample 0's.
 //!
 //! **Departures.** Deleting a renderbuffer or texture detaches it from every framebuffer
 //! object, not only the bound ones (GL keeps the image alive in the others).
@@ -59,8 +73,25 @@ use crate::texture::{MAX_3D_TEXTURE_SIZE, MAX_CUBE_MAP_TEXTURE_SIZE, MAX_TEXTURE
 pub const MAX_COLOR_ATTACHMENTS: u32 = MAX_DRAW_BUFFERS as u32;
 /// `GL_MAX_RENDERBUFFER_SIZE`: the rasterizer's largest target.
 pub const MAX_RENDERBUFFER_SIZE: u32 = MAX_TARGET_SIZE;
-/// `GL_MAX_SAMPLES`: one sample per pixel (see the module documentation).
-pub const MAX_SAMPLES: u32 = 1;
+/// `GL_MAX_SAMPLES`, and the sample count of every multisample image (see the module
+/// documentation).
+pub const MAX_SAMPLES: u32 = 4;
+
+/// Where the samples of a 4x pixel are, from its lower left corner in pixels: the standard
+/// pattern of Direct3D and llvmpipe. Multiples of 1/8, so exact on the rasterizer's
+/// sub-pixel grid.
+pub const SAMPLE_POSITIONS: [[f32; 2]; MAX_SAMPLES as usize] =
+    [[0.375, 0.125], [0.875, 0.375], [0.125, 0.625], [0.625, 0.875]];
+
+/// The sample count a renderbuffer asked for `requested` samples gets: 0 stays
+/// single-sample, anything up to [`MAX_SAMPLES`] is rounded up to the one count supported.
+fn supported_samples(requested: u32) -> u32 {
+    if requested == 0 {
+        0
+    } else {
+        MAX_SAMPLES
+    }
+}
 
 const COLORS: usize = MAX_DRAW_BUFFERS;
 /// Attachment point indices after the colour attachments.
@@ -200,7 +231,8 @@ struct Renderbuffer {
     kind: Option<Kind>,
     width: u32,
     height: u32,
-    store: Option<Framebuffer>,
+    /// One plane per sample (one for a single-sample renderbuffer); empty without storage.
+    store: Vec<Framebuffer>,
     generation: u64,
 }
 
@@ -212,7 +244,7 @@ impl Default for Renderbuffer {
             kind: None,
             width: 0,
             height: 0,
-            store: None,
+            store: Vec::new(),
             generation: 0,
         }
     }
@@ -270,8 +302,10 @@ struct Key {
 /// A framebuffer object's render target (see the module documentation).
 #[derive(Debug)]
 struct Shadow {
-    /// `None` while a draw or clear holds it.
+    /// `None` while a draw or clear holds it. Sample 0 of a multisample object.
     fb: Option<Framebuffer>,
+    /// Samples 1.. of a multisample object (empty otherwise), held with `fb`.
+    more: Vec<Framebuffer>,
     /// Colour buffer `i` of `fb` holds colour attachment `colors[i]` (`None`: a placeholder
     /// for a draw buffer `GL_NONE` before a used one).
     colors: Vec<Option<usize>>,
@@ -347,13 +381,38 @@ impl Default for Fbos {
 
 /// The framebuffer a draw or clear writes, taken from its owner for the operation.
 pub(crate) struct DrawTarget {
+    /// The framebuffer, or sample 0 of a multisample one.
     pub fb: Framebuffer,
+    /// Samples 1.. of a multisample framebuffer (empty otherwise).
+    pub more: Vec<Framebuffer>,
+    /// Where each plane's pixel centre goes ([`SAMPLE_POSITIONS`] less 0.5; zero for a
+    /// single-sample framebuffer or with `GL_MULTISAMPLE` off).
+    pub offsets: Vec<[f32; 2]>,
+    /// Bit `s`: plane `s` is drawn (`GL_SAMPLE_COVERAGE`'s mask; all ones otherwise).
+    pub coverage: u32,
+    /// `GL_SAMPLE_ALPHA_TO_COVERAGE` applies (on, into a multisample framebuffer with
+    /// `GL_MULTISAMPLE` on).
+    pub alpha_to_coverage: bool,
+    /// `GL_SAMPLE_ALPHA_TO_ONE` applies, as `alpha_to_coverage`.
+    pub alpha_to_one: bool,
     /// 0: the surface.
     fbo: GLuint,
     /// Colour buffers written (bit `i`: buffer `i` of `fb`).
     pub mask: u32,
     /// Whether colour buffer `i` has alpha.
     pub alpha: [bool; COLORS],
+}
+
+impl DrawTarget {
+    /// Every plane: the framebuffer, then its other samples.
+    pub fn planes_mut(&mut self) -> impl Iterator<Item = &mut Framebuffer> {
+        std::iter::once(&mut self.fb).chain(self.more.iter_mut())
+    }
+
+    /// Whether the framebuffer has more than one sample.
+    pub fn multisample(&self) -> bool {
+        !self.more.is_empty()
+    }
 }
 
 fn gen_names<T>(map: &mut HashMap<GLuint, Option<T>>, next: &mut GLuint, n: usize) -> Vec<GLuint> {
@@ -767,26 +826,28 @@ impl Context {
             self.flush_shadow(n);
         }
         let (w, h) = (width as u32, height as u32);
-        let store = if w == 0 || h == 0 {
-            None
-        } else {
+        let samples = supported_samples(samples as u32);
+        let mut store = Vec::new();
+        if w != 0 && h != 0 {
             let (colors, depth, stencil) = match kind {
                 Kind::Color { .. } => (vec![kind.color_format()], None, false),
                 Kind::Depth { format, stencil } => (vec![], Some(format), stencil),
                 Kind::Stencil => (vec![], None, true),
             };
-            let mut fb = Framebuffer::new(w, h, &colors, depth, stencil)
-                .map_err(|_| GlError::OutOfMemory)?;
-            if !kind.has_alpha() {
-                fb.clear_color(0, [0.0, 0.0, 0.0, 1.0], [false, false, false, true], None);
+            for _ in 0..samples.max(1) {
+                let mut fb = Framebuffer::new(w, h, &colors, depth, stencil)
+                    .map_err(|_| GlError::OutOfMemory)?;
+                if !kind.has_alpha() {
+                    fb.clear_color(0, [0.0, 0.0, 0.0, 1.0], [false, false, false, true], None);
+                }
+                store.push(fb);
             }
-            Some(fb)
-        };
+        }
         let Some(Some(rb)) = self.fbo.renderbuffers.get_mut(&name) else {
             return Err(GlError::InvalidOperation);
         };
         rb.internal_format = internal_format;
-        rb.samples = samples as u32;
+        rb.samples = samples;
         rb.kind = Some(kind);
         rb.width = w;
         rb.height = h;
@@ -1046,7 +1107,7 @@ impl Context {
         match *image {
             Image::Renderbuffer(n) => {
                 let rb = self.fbo.renderbuffers.get(&n)?.as_ref()?;
-                rb.store.as_ref()?;
+                rb.store.first()?;
                 Some(ImageInfo {
                     width: rb.width,
                     height: rb.height,
@@ -1544,18 +1605,21 @@ impl Context {
             return;
         };
         let Some(fb) = sh.fb.take() else { return };
+        let more = std::mem::take(&mut sh.more);
         let key = sh.key.clone();
         let colors = sh.colors.clone();
-        for (buf, a) in colors.iter().enumerate() {
-            if let Some((image, _)) = a.and_then(|a| key.images[a]) {
-                self.store_color(&image, &fb, buf);
+        for (sample, plane) in std::iter::once(&fb).chain(&more).enumerate() {
+            for (buf, a) in colors.iter().enumerate() {
+                if let Some((image, _)) = a.and_then(|a| key.images[a]) {
+                    self.store_color(&image, plane, buf, sample);
+                }
             }
-        }
-        if let Some((image, _)) = key.images[DEPTH] {
-            self.store_depth(&image, &fb);
-        }
-        if let Some((image, _)) = key.images[STENCIL] {
-            self.store_stencil(&image, &fb);
+            if let Some((image, _)) = key.images[DEPTH] {
+                self.store_depth(&image, plane, sample);
+            }
+            if let Some((image, _)) = key.images[STENCIL] {
+                self.store_stencil(&image, plane, sample);
+            }
         }
         // The homes now hold the shadow's contents: record their new generations, so the
         // shadow stays valid.
@@ -1568,6 +1632,7 @@ impl Context {
         if let Some(Some(o)) = self.fbo.framebuffers.get_mut(&name) {
             if let Some(sh) = o.shadow.as_mut() {
                 sh.fb = Some(fb);
+                sh.more = more;
                 sh.key = new_key;
                 sh.dirty = false;
             }
@@ -1677,21 +1742,29 @@ impl Context {
             .collect();
         let depth = key.images[DEPTH].and_then(|(_, i)| i.kind.depth_format());
         let stencil = key.images[STENCIL].is_some();
-        let mut fb = Framebuffer::new(width, height, &formats, depth, stencil)
-            .map_err(|_| GlError::OutOfMemory)?;
-        for (buf, a) in colors.iter().enumerate() {
-            if let Some((image, _)) = a.and_then(|a| key.images[a]) {
-                self.load_color(&image, &mut fb, buf);
+        // A complete object's images agree on the sample count.
+        let samples = key.images.iter().flatten().map_or(0, |(_, i)| i.samples);
+        let mut planes = Vec::new();
+        for sample in 0..samples.max(1) as usize {
+            let mut fb = Framebuffer::new(width, height, &formats, depth, stencil)
+                .map_err(|_| GlError::OutOfMemory)?;
+            for (buf, a) in colors.iter().enumerate() {
+                if let Some((image, _)) = a.and_then(|a| key.images[a]) {
+                    self.load_color(&image, &mut fb, buf, sample);
+                }
             }
+            if let Some((image, _)) = key.images[DEPTH] {
+                self.load_depth(&image, &mut fb, sample);
+            }
+            if let Some((image, _)) = key.images[STENCIL] {
+                self.load_stencil(&image, &mut fb, sample);
+            }
+            planes.push(fb);
         }
-        if let Some((image, _)) = key.images[DEPTH] {
-            self.load_depth(&image, &mut fb);
-        }
-        if let Some((image, _)) = key.images[STENCIL] {
-            self.load_stencil(&image, &mut fb);
-        }
+        let more = planes.split_off(1);
         Ok(Shadow {
-            fb: Some(fb),
+            fb: planes.pop(),
+            more,
             colors,
             alpha,
             key,
@@ -1736,11 +1809,12 @@ impl Context {
         Some((obj, face, level, first))
     }
 
-    fn renderbuffer_store(&self, image: &Image) -> Option<&Framebuffer> {
+    /// Plane `sample` of renderbuffer `image`.
+    fn renderbuffer_store(&self, image: &Image, sample: usize) -> Option<&Framebuffer> {
         let Image::Renderbuffer(n) = *image else {
             return None;
         };
-        self.fbo.renderbuffers.get(&n)?.as_ref()?.store.as_ref()
+        self.fbo.renderbuffers.get(&n)?.as_ref()?.store.get(sample)
     }
 
     fn renderbuffer_store_mut(&mut self, image: &Image) -> Option<&mut Renderbuffer> {
@@ -1750,12 +1824,12 @@ impl Context {
         self.fbo.renderbuffers.get_mut(&n)?.as_mut()
     }
 
-    fn load_color(&self, image: &Image, fb: &mut Framebuffer, buf: usize) {
+    fn load_color(&self, image: &Image, fb: &mut Framebuffer, buf: usize, sample: usize) {
         let (w, h) = (fb.width() as usize, fb.height() as usize);
         let Some(mut dst) = fb.color_pixels_mut(buf) else {
             return;
         };
-        if let Some((obj, face, level, first)) = self.texture_image(image) {
+        if let Some((obj, face, level, first)) = self.texture_image(image).filter(|_| sample == 0) {
             let Some(img) = obj.image(face, level) else {
                 return;
             };
@@ -1767,7 +1841,7 @@ impl Context {
                     }
                 }
             }
-        } else if let Some(src) = self.renderbuffer_store(image) {
+        } else if let Some(src) = self.renderbuffer_store(image, sample) {
             let sw = src.width() as usize;
             let Some(px) = src.color_pixels(0) else {
                 return;
@@ -1790,12 +1864,12 @@ impl Context {
         }
     }
 
-    fn load_depth(&self, image: &Image, fb: &mut Framebuffer) {
+    fn load_depth(&self, image: &Image, fb: &mut Framebuffer, sample: usize) {
         let (w, h) = (fb.width() as usize, fb.height() as usize);
         let Some(mut dst) = fb.depth_pixels_mut() else {
             return;
         };
-        if let Some((obj, face, level, first)) = self.texture_image(image) {
+        if let Some((obj, face, level, first)) = self.texture_image(image).filter(|_| sample == 0) {
             let Some(img) = obj.image(face, level) else {
                 return;
             };
@@ -1807,7 +1881,7 @@ impl Context {
                     }
                 }
             }
-        } else if let Some(src) = self.renderbuffer_store(image) {
+        } else if let Some(src) = self.renderbuffer_store(image, sample) {
             let sw = src.width() as usize;
             let Some(px) = src.depth_pixels() else { return };
             let rows = (w.min(sw), h.min(src.height() as usize));
@@ -1828,12 +1902,12 @@ impl Context {
         }
     }
 
-    fn load_stencil(&self, image: &Image, fb: &mut Framebuffer) {
+    fn load_stencil(&self, image: &Image, fb: &mut Framebuffer, sample: usize) {
         let (w, h) = (fb.width() as usize, fb.height() as usize);
         let Some(dst) = fb.stencil_pixels_mut() else {
             return;
         };
-        if let Some((obj, face, level, first)) = self.texture_image(image) {
+        if let Some((obj, face, level, first)) = self.texture_image(image).filter(|_| sample == 0) {
             let Some(img) = obj.image(face, level) else {
                 return;
             };
@@ -1848,7 +1922,7 @@ impl Context {
             }
             return;
         }
-        let Some(src) = self.renderbuffer_store(image) else {
+        let Some(src) = self.renderbuffer_store(image, sample) else {
             return;
         };
         let sw = src.width() as usize;
@@ -1858,7 +1932,7 @@ impl Context {
         copy_rows(dst, w, px, sw, (w.min(sw), h.min(src.height() as usize)));
     }
 
-    fn store_color(&mut self, image: &Image, fb: &Framebuffer, buf: usize) {
+    fn store_color(&mut self, image: &Image, fb: &Framebuffer, buf: usize, sample: usize) {
         let (w, h) = (fb.width() as usize, fb.height() as usize);
         let Some(src) = fb.color_pixels(buf) else {
             return;
@@ -1896,7 +1970,7 @@ impl Context {
                     return;
                 };
                 rb.generation = rb.generation.wrapping_add(1);
-                let Some(store) = rb.store.as_mut() else {
+                let Some(store) = rb.store.get_mut(sample) else {
                     return;
                 };
                 let (sw, sh) = (store.width() as usize, store.height() as usize);
@@ -1927,7 +2001,7 @@ impl Context {
         }
     }
 
-    fn store_depth(&mut self, image: &Image, fb: &Framebuffer) {
+    fn store_depth(&mut self, image: &Image, fb: &Framebuffer, sample: usize) {
         let (w, h) = (fb.width() as usize, fb.height() as usize);
         let Some(src) = fb.depth_pixels() else {
             return;
@@ -1963,7 +2037,7 @@ impl Context {
                     return;
                 };
                 rb.generation = rb.generation.wrapping_add(1);
-                let Some(store) = rb.store.as_mut() else {
+                let Some(store) = rb.store.get_mut(sample) else {
                     return;
                 };
                 let (sw, sh) = (store.width() as usize, store.height() as usize);
@@ -1989,7 +2063,7 @@ impl Context {
         }
     }
 
-    fn store_stencil(&mut self, image: &Image, fb: &Framebuffer) {
+    fn store_stencil(&mut self, image: &Image, fb: &Framebuffer, sample: usize) {
         let (w, h) = (fb.width() as usize, fb.height() as usize);
         let Some(src) = fb.stencil_pixels() else {
             return;
@@ -2022,7 +2096,7 @@ impl Context {
             return;
         };
         rb.generation = rb.generation.wrapping_add(1);
-        let Some(store) = rb.store.as_mut() else {
+        let Some(store) = rb.store.get_mut(sample) else {
             return;
         };
         let sw = store.width() as usize;
@@ -2064,6 +2138,11 @@ impl Context {
             let mask = u32::from(self.fbo.default_draw != gl::NONE);
             self.output.fb.take().map(|fb| DrawTarget {
                 fb,
+                more: Vec::new(),
+                offsets: vec![[0.0; 2]],
+                coverage: 1,
+                alpha_to_coverage: false,
+                alpha_to_one: false,
                 fbo: 0,
                 mask,
                 alpha,
@@ -2087,9 +2166,21 @@ impl Context {
                 *a = s;
             }
             let fb = sh.fb.take().ok_or(GlError::InvalidFramebufferOperation)?;
+            let more = std::mem::take(&mut sh.more);
             sh.dirty = true;
+            let (offsets, coverage) = if more.is_empty() {
+                (vec![[0.0; 2]], 1)
+            } else {
+                self.sample_passes()
+            };
+            let multisample = !more.is_empty() && self.raster.multisample;
             Some(DrawTarget {
                 fb,
+                more,
+                offsets,
+                coverage,
+                alpha_to_coverage: multisample && self.raster.alpha_to_coverage,
+                alpha_to_one: multisample && self.raster.alpha_to_one,
                 fbo: name,
                 mask,
                 alpha,
@@ -2109,16 +2200,52 @@ impl Context {
         } else if let Some(Some(o)) = self.fbo.framebuffers.get_mut(&target.fbo) {
             if let Some(sh) = o.shadow.as_mut() {
                 sh.fb = Some(target.fb);
+                sh.more = target.more;
             }
         }
     }
 
-    /// Makes the read framebuffer's pixels current (`GL_INVALID_FRAMEBUFFER_OPERATION` if
-    /// it is an incomplete object).
+    /// The window offset of each sample of a 4x framebuffer and the mask of the samples a
+    /// draw writes. With `GL_MULTISAMPLE` off every sample sits at the pixel centre and
+    /// every sample is written (GL 2.1 section 3.2.1); with it on, the samples sit at
+    /// [`SAMPLE_POSITIONS`] and `GL_SAMPLE_COVERAGE` keeps the first `round(value * 4)`
+    /// samples (inverted by `GL_SAMPLE_COVERAGE_INVERT`; which samples is the
+    /// implementation's choice, section 4.1.3).
+    fn sample_passes(&self) -> (Vec<[f32; 2]>, u32) {
+        let r = &self.raster;
+        let all = (1u32 << MAX_SAMPLES) - 1;
+        if !r.multisample {
+            return (vec![[0.0; 2]; MAX_SAMPLES as usize], all);
+        }
+        let offsets = SAMPLE_POSITIONS
+            .iter()
+            .map(|p| [0.5 - p[0], 0.5 - p[1]])
+            .collect();
+        let mut coverage = all;
+        if r.sample_coverage {
+            let k = (r.sample_coverage_value.clamp(0.0, 1.0) * MAX_SAMPLES as f32).round() as u32;
+            coverage = (1u32 << k) - 1;
+            if r.sample_coverage_invert {
+                coverage = !coverage & all;
+            }
+        }
+        (offsets, coverage)
+    }
+
+    /// Makes the read framebuffer's pixels current for `glReadPixels`, `glCopyPixels` and
+    /// `glCopyTex*Image*`: `GL_INVALID_FRAMEBUFFER_OPERATION` if it is an incomplete
+    /// object, `GL_INVALID_OPERATION` if it is multisampled (ARB_framebuffer_object
+    /// section 4.3: only a blit reads a multisample framebuffer).
     pub(crate) fn prepare_read(&mut self) -> GlResult<()> {
         match self.fbo.read {
             0 => Ok(()),
-            n => self.prepare_shadow(n),
+            n => {
+                self.prepare_shadow(n)?;
+                if self.samples_of(n) > 0 {
+                    return Err(GlError::InvalidOperation);
+                }
+                Ok(())
+            }
         }
     }
 
@@ -2144,6 +2271,16 @@ impl Context {
             .flatten()
             .and_then(|a| sh.colors.iter().position(|&c| c == Some(a)));
         Ok((fb, buffer))
+    }
+
+    /// Samples 1.. of the read framebuffer after [`Context::prepare_shadow`] (empty for a
+    /// single-sample one).
+    fn read_samples(&self) -> &[Framebuffer] {
+        let f = &self.fbo;
+        match f.framebuffers.get(&f.read) {
+            Some(Some(o)) if f.read != 0 => o.shadow.as_ref().map_or(&[], |s| &s.more),
+            _ => &[],
+        }
     }
 
     // ---- blits ----------------------------------------------------------------------------------
@@ -2228,21 +2365,42 @@ impl Context {
         if self.samples_of(self.fbo.draw) > 0 {
             return Err(GlError::InvalidOperation);
         }
+        // A resolve does not scale: the rectangles must have the same size (moved and
+        // mirrored resolves are accepted, as Mesa accepts them).
         let same_size = (src[2] - src[0]).abs() == (dst[2] - dst[0]).abs()
             && (src[3] - src[1]).abs() == (dst[3] - dst[1]).abs();
         if self.samples_of(self.fbo.read) > 0 && !same_size {
             return Err(GlError::InvalidOperation);
         }
-        self.prepare_read()?;
+        if self.fbo.read != 0 {
+            self.prepare_shadow(self.fbo.read)?;
+        }
         // Read what the blit needs, then write it; the two may be one framebuffer.
         let (color, depth, stencil, (rw, rh)) = {
             let (fb, buffer) = self.read_framebuffer()?;
+            let more = self.read_samples();
             let color = buffer
                 .filter(|_| mask & gl::COLOR_BUFFER_BIT != 0)
                 .and_then(|b| {
                     let px = fb.color_pixels(b)?;
                     let n = fb.width() as usize * fb.height() as usize;
-                    Some((0..n).map(|i| get_color(&px, i)).collect::<Vec<_>>())
+                    let mut sum: Vec<[f32; 4]> = (0..n).map(|i| get_color(&px, i)).collect();
+                    if more.is_empty() {
+                        return Some(sum);
+                    }
+                    // The resolve: the average of the samples, in f32 as llvmpipe's.
+                    for plane in more {
+                        let px = plane.color_pixels(b)?;
+                        for (i, v) in sum.iter_mut().enumerate() {
+                            let c = get_color(&px, i);
+                            for k in 0..4 {
+                                v[k] += c[k];
+                            }
+                        }
+                    }
+                    let scale = 1.0 / (more.len() + 1) as f32;
+                    sum.iter_mut().for_each(|v| *v = v.map(|c| c * scale));
+                    Some(sum)
                 });
             let depth = (mask & gl::DEPTH_BUFFER_BIT != 0)
                 .then(|| fb.depth_pixels())

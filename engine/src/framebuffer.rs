@@ -51,22 +51,25 @@ impl Context {
             Err(e) => return self.record(e),
         };
         let r = &self.raster;
-        let fb = &mut target.fb;
         let scissor = r
             .scissor_test
             .then(|| Rect::new(r.scissor[0], r.scissor[1], r.scissor[2], r.scissor[3]));
-        if mask & gl::COLOR_BUFFER_BIT != 0 {
-            for buf in (0..fb.color_buffer_count()).filter(|b| target.mask & (1 << b) != 0) {
-                let mut m = r.color_mask;
-                m[3] &= target.alpha[buf];
-                fb.clear_color(buf, r.clear_color, m, scissor);
+        let (buffers, alpha) = (target.mask, target.alpha);
+        // Every sample of a multisample framebuffer (GL 2.1 section 4.2.3).
+        for fb in target.planes_mut() {
+            if mask & gl::COLOR_BUFFER_BIT != 0 {
+                for buf in (0..fb.color_buffer_count()).filter(|b| buffers & (1 << b) != 0) {
+                    let mut m = r.color_mask;
+                    m[3] &= alpha[buf];
+                    fb.clear_color(buf, r.clear_color, m, scissor);
+                }
             }
-        }
-        if mask & gl::DEPTH_BUFFER_BIT != 0 && r.depth_mask {
-            fb.clear_depth(r.clear_depth, scissor);
-        }
-        if mask & gl::STENCIL_BUFFER_BIT != 0 {
-            fb.clear_stencil(r.clear_stencil, r.stencil[0].write_mask, scissor);
+            if mask & gl::DEPTH_BUFFER_BIT != 0 && r.depth_mask {
+                fb.clear_depth(r.clear_depth, scissor);
+            }
+            if mask & gl::STENCIL_BUFFER_BIT != 0 {
+                fb.clear_stencil(r.clear_stencil, r.stencil[0].write_mask, scissor);
+            }
         }
         self.put_draw_target(target);
     }

@@ -803,3 +803,34 @@ fn pixel_buffer_objects() {
     ));
     assert_none("pbo", &failures);
 }
+
+/// Program 15: multisample renderbuffers (`tests/c/msaa.c`). Sample counts, completeness and
+/// the `GL_SAMPLES`/`GL_SAMPLE_BUFFERS` queries, `glSampleCoverage` and alpha-to-coverage
+/// values and every error are compared exactly. The resolved images (a sloped triangle, two
+/// intersecting quads under per-sample depth, a per-sample stencil mask, `GL_MULTISAMPLE` off)
+/// use the same standard 4x positions and top-left fill rule as llvmpipe, so they are
+/// compared exactly too. One departure: a blit into a multisample framebuffer is
+/// `GL_INVALID_OPERATION`, as `ARB_framebuffer_object` (the extension offered) says; Mesa 22.3
+/// follows GL 4.4, which allows it.
+#[test]
+fn msaa_resolves_like_mesa() {
+    let Some((mesa, ours)) = both("msaa", &[]) else {
+        return;
+    };
+    let mut failures = compare_values(
+        &mesa,
+        &ours,
+        &[Rule::Ours(
+            "error blit_into_ms",
+            "0x0502",
+            "ARB_framebuffer_object forbids blits into a multisample framebuffer",
+        )],
+    );
+    failures.extend(compare_images(
+        &mesa,
+        &ours,
+        &["edges", "intersection", "stencil", "multisample_off", "surface"],
+        Tolerance::EXACT,
+    ));
+    assert_none("msaa", &failures);
+}

@@ -207,7 +207,9 @@ pub struct DrawStats {
 }
 
 impl DrawStats {
-    pub(crate) fn add(&mut self, o: &DrawStats) {
+    /// Adds the counters of `o` (the passes of one draw, such as the samples of a
+    /// multisample framebuffer drawn one after another).
+    pub fn add(&mut self, o: &DrawStats) {
         self.vertices_shaded += o.vertices_shaded;
         self.primitives += o.primitives;
         self.primitives_dropped += o.primitives_dropped;

@@ -482,6 +482,11 @@ impl Default for LineState {
 pub struct RasterState {
     /// `glViewport`.
     pub viewport: Rect,
+    /// Added to window x and y after the viewport transform, in pixels: a multisample
+    /// framebuffer is drawn once per sample with each pixel centre moved onto that sample's
+    /// position (a shift of `0.5 - position`; multiples of 1/8 are exact on the sub-pixel
+    /// grid). Zero for a single-sample framebuffer.
+    pub window_offset: [f32; 2],
     /// `glDepthRange`.
     pub depth_range: DepthRange,
     /// `GL_CULL_FACE` and `glCullFace`.
@@ -509,6 +514,14 @@ pub struct RasterState {
     pub polygon_stipple: Option<[u32; 32]>,
     /// `GL_SCISSOR_TEST` and `glScissor`.
     pub scissor: Option<Rect>,
+    /// `GL_SAMPLE_ALPHA_TO_COVERAGE` for the pass of one sample of a multisample
+    /// framebuffer: a fragment whose alpha (colour output 0, clamped to [0, 1]) is below
+    /// this is not covered at that sample. The multisample operations come before the
+    /// alpha test (GL 2.1 section 4.1.3).
+    pub alpha_to_coverage: Option<f32>,
+    /// `GL_SAMPLE_ALPHA_TO_ONE` (multisample framebuffers only): every colour output's alpha
+    /// becomes 1 after alpha-to-coverage, before the alpha test.
+    pub alpha_to_one: bool,
     /// `GL_ALPHA_TEST` and `glAlphaFunc`.
     pub alpha_test: Option<AlphaTest>,
     /// `GL_STENCIL_TEST` and the stencil functions.
@@ -534,6 +547,7 @@ impl Default for RasterState {
     fn default() -> Self {
         Self {
             viewport: Rect::new(0, 0, 0, 0),
+            window_offset: [0.0; 2],
             depth_range: DepthRange::default(),
             cull: None,
             front_face: FrontFace::Ccw,
@@ -546,6 +560,8 @@ impl Default for RasterState {
             polygon_offset: PolygonOffset::default(),
             polygon_stipple: None,
             scissor: None,
+            alpha_to_coverage: None,
+            alpha_to_one: false,
             alpha_test: None,
             stencil: None,
             depth: None,

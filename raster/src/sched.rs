@@ -195,8 +195,8 @@ pub(crate) fn viewport_transform(st: &RasterState) -> ([f64; 3], [f64; 3]) {
     );
     let scale = [vw / 2.0, vh / 2.0, (f - n) / 2.0];
     let offset = [
-        f64::from(vp.x) + vw / 2.0,
-        f64::from(vp.y) + vh / 2.0,
+        f64::from(vp.x) + vw / 2.0 + f64::from(st.window_offset[0]),
+        f64::from(vp.y) + vh / 2.0 + f64::from(st.window_offset[1]),
         (f + n) / 2.0,
     ];
     (scale, offset)
@@ -321,8 +321,10 @@ fn build_ops(fb: &Framebuffer, draw: &Draw) -> FragOps {
         early: crate::draw::early_fragment_tests(
             fk.discards,
             fk.writes_depth,
-            st.alpha_test.is_some(),
+            st.alpha_test.is_some() || st.alpha_to_coverage.is_some(),
         ),
+        alpha_coverage: st.alpha_to_coverage,
+        alpha_to_one: st.alpha_to_one,
         alpha: st.alpha_test.map(|mut a| {
             a.reference = saturate(a.reference);
             a

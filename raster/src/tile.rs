@@ -37,6 +37,11 @@ pub(crate) struct FragOps {
     /// there is no alpha test, so the order cannot be observed).
     pub early: bool,
     pub alpha: Option<AlphaTest>,
+    /// [`crate::pipeline_state::RasterState::alpha_to_coverage`]'s threshold (never with
+    /// `early`).
+    pub alpha_coverage: Option<f32>,
+    /// [`crate::pipeline_state::RasterState::alpha_to_one`].
+    pub alpha_to_one: bool,
     /// Front and back faces; `None` when disabled or without a stencil buffer.
     pub stencil: Option<[Face; 2]>,
     pub depth: Option<DepthState>,
@@ -89,6 +94,8 @@ impl Job<'_> {
         };
         ops.stencil.is_none()
             && ops.alpha.is_none()
+            && ops.alpha_coverage.is_none()
+            && !ops.alpha_to_one
             && ops.blend.is_none()
             && ops.logic_op.is_none()
             && ops.color_mask == [true; 4]
@@ -850,6 +857,19 @@ impl TileRaster<'_> {
                 for (a, &cl) in self.quad.color[out * 4 + 3].iter_mut().zip(c) {
                     *a *= cl;
                 }
+            }
+        }
+        // GL 2.1 section 4.1.3, before the alpha test: alpha to coverage, alpha to one.
+        if let Some(threshold) = ops.alpha_coverage {
+            for (l, &a) in self.quad.color[3].iter().enumerate() {
+                if saturate(a) < threshold {
+                    mask &= !(1 << l);
+                }
+            }
+        }
+        if ops.alpha_to_one {
+            for out in 0..ops.color_outputs {
+                self.quad.color[out * 4 + 3] = [1.0; LANES];
             }
         }
         if !ops.early {

@@ -315,7 +315,8 @@ pub struct RasterState {
     pub clear_stencil: i32,
     /// `GL_DITHER` (default on; Tessera never dithers, the value is only reported).
     pub dither: bool,
-    /// `GL_MULTISAMPLE` (default on; no multisampled framebuffers exist, so no effect).
+    /// `GL_MULTISAMPLE` (default on). This and the four below act only on a multisample
+    /// framebuffer object (`crate::fbo`); the surface has `GL_SAMPLE_BUFFERS` 0.
     pub multisample: bool,
     /// `GL_SAMPLE_ALPHA_TO_COVERAGE`.
     pub alpha_to_coverage: bool,
@@ -323,9 +324,7 @@ pub struct RasterState {
     pub alpha_to_one: bool,
     /// `GL_SAMPLE_COVERAGE`.
     pub sample_coverage: bool,
-    /// `glSampleCoverage`: the value (clamped to [0, 1]) and whether it is inverted. Like
-    /// the three enables above, they apply only to a multisample framebuffer, which no
-    /// framebuffer here is (`GL_SAMPLE_BUFFERS` is 0), so they are state only.
+    /// `glSampleCoverage`: the value (clamped to [0, 1]) and whether it is inverted.
     pub sample_coverage_value: f32,
     /// See `sample_coverage_value`.
     pub sample_coverage_invert: bool,

@@ -326,10 +326,21 @@ impl Context {
         let Some(mut target) = self.take_draw_target()? else {
             return Ok(());
         };
-        let result = self.rasterize_rect(rect, ops, compiled.as_deref(), &mut target.fb);
+        // A pixel rectangle's fragments cover every sample of their pixel: each plane of a
+        // multisample framebuffer gets them.
+        let mut result = Ok(0);
+        for fb in target.planes_mut() {
+            result = self
+                .rasterize_rect(rect, ops, compiled.as_deref(), fb)
+                .and_then(|n| result.map(|m| m + n));
+            if result.is_err() {
+                break;
+            }
+        }
         self.put_draw_target(target);
         match result {
-            // Pixel-rectangle fragments count for occlusion queries like any others.
+            // Pixel-rectangle fragments count for occlusion queries like any others (per
+            // sample in a multisample framebuffer, as section 4.1.7 counts them).
             Ok(fragments) => self.queries.count(fragments),
             Err(m) => self.output.last_failure = Some(m),
         }
