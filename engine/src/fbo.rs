@@ -1743,7 +1743,7 @@ impl Context {
         let depth = key.images[DEPTH].and_then(|(_, i)| i.kind.depth_format());
         let stencil = key.images[STENCIL].is_some();
         // A complete object's images agree on the sample count.
-        let samples = key.images.iter().flatten().map_or(0, |(_, i)| i.samples);
+        let samples = key.images.iter().flatten().next().map_or(0, |(_, i)| i.samples);
         let mut planes = Vec::new();
         for sample in 0..samples.max(1) as usize {
             let mut fb = Framebuffer::new(width, height, &formats, depth, stencil)
@@ -2149,6 +2149,7 @@ impl Context {
             })
         } else {
             self.prepare_shadow(name)?;
+            let passes = self.sample_passes();
             let Some(Some(o)) = self.fbo.framebuffers.get_mut(&name) else {
                 return Err(GlError::InvalidFramebufferOperation);
             };
@@ -2171,7 +2172,7 @@ impl Context {
             let (offsets, coverage) = if more.is_empty() {
                 (vec![[0.0; 2]], 1)
             } else {
-                self.sample_passes()
+                passes
             };
             let multisample = !more.is_empty() && self.raster.multisample;
             Some(DrawTarget {

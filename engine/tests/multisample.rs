@@ -354,8 +354,9 @@ fn stencil_is_kept_per_sample() {
         assert_eq!(at(&px, 5, y), [0, 0, 0, 255]);
     }
     ctx.bind_framebuffer(gl::FRAMEBUFFER, t.resolve);
+    // One row of 3 bytes, padded to GL_PACK_ALIGNMENT 4.
     let s = ctx.read_pixels(3, 0, 3, 1, gl::STENCIL_INDEX, gl::UNSIGNED_BYTE);
-    assert_eq!(s, vec![1, 1, 0]);
+    assert_eq!(s[..3], [1, 1, 0]);
     assert_eq!(ctx.get_error(), None);
 }
 
@@ -438,7 +439,9 @@ fn alpha_to_coverage_and_to_one() {
             let px = resolve(&mut ctx, &t, gl::COLOR_BUFFER_BIT);
             let c = unorm8(f64::from(k) / 4.0);
             let stored_alpha = if one { 1.0 } else { f64::from(alpha) };
-            let a = unorm8((f64::from(k) * stored_alpha + f64::from(4 - k)) / 4.0);
+            // The samples hold 8-bit values; the resolve averages those.
+            let sample_alpha = f64::from(unorm8(stored_alpha)) / 255.0;
+            let a = unorm8((f64::from(k) * sample_alpha + f64::from(4 - k)) / 4.0);
             assert!(
                 px.iter().all(|&p| p == [c, c, c, a]),
                 "alpha {alpha} to one {one}: {:?}",
