@@ -479,8 +479,10 @@ impl Context {
         let state = self.raster_for_draw(program, &target.fb);
         // A multisample framebuffer is drawn once per sample, each pass with its pixel
         // centres on that sample's position (`crate::fbo`).
-        let sample_states: Vec<rs::RasterState> = match target.multisample() {
-            true => target
+        let sample_states: Vec<rs::RasterState> = if !target.multisample() {
+            Vec::new()
+        } else {
+            target
                 .offsets
                 .iter()
                 .enumerate()
@@ -494,8 +496,7 @@ impl Context {
                     alpha_to_one: target.alpha_to_one,
                     ..state.clone()
                 })
-                .collect(),
-            false => Vec::new(),
+                .collect()
         };
         let tris = match source {
             Source::Arrays { first, count } => Some(Triangles::Arrays { first, count }),
@@ -710,7 +711,10 @@ impl Context {
             if coverage & (1 << sample) == 0 {
                 continue;
             }
-            draw.state = &sample_states[sample];
+            let Some(st) = sample_states.get(sample) else {
+                break;
+            };
+            draw.state = st;
             stats.add(&run(fb, &draw)?);
         }
         Ok(stats)

@@ -385,9 +385,10 @@ pub(crate) struct DrawTarget {
     pub fb: Framebuffer,
     /// Samples 1.. of a multisample framebuffer (empty otherwise).
     pub more: Vec<Framebuffer>,
-    /// Where each plane's pixel centre goes ([`SAMPLE_POSITIONS`] less 0.5; zero for a
-    /// single-sample framebuffer or with `GL_MULTISAMPLE` off).
-    pub offsets: Vec<[f32; 2]>,
+    /// The window offset of each plane's pass (`0.5 - `[`SAMPLE_POSITIONS`]; zero for a
+    /// single-sample framebuffer or with `GL_MULTISAMPLE` off). An array, so that a
+    /// single-sample draw allocates nothing for it.
+    pub offsets: [[f32; 2]; MAX_SAMPLES as usize],
     /// Bit `s`: plane `s` is drawn (`GL_SAMPLE_COVERAGE`'s mask; all ones otherwise).
     pub coverage: u32,
     /// `GL_SAMPLE_ALPHA_TO_COVERAGE` applies (on, into a multisample framebuffer with
@@ -2139,7 +2140,7 @@ impl Context {
             self.output.fb.take().map(|fb| DrawTarget {
                 fb,
                 more: Vec::new(),
-                offsets: vec![[0.0; 2]],
+                offsets: [[0.0; 2]; MAX_SAMPLES as usize],
                 coverage: 1,
                 alpha_to_coverage: false,
                 alpha_to_one: false,
@@ -2170,7 +2171,7 @@ impl Context {
             let more = std::mem::take(&mut sh.more);
             sh.dirty = true;
             let (offsets, coverage) = if more.is_empty() {
-                (vec![[0.0; 2]], 1)
+                ([[0.0; 2]; MAX_SAMPLES as usize], 1)
             } else {
                 passes
             };
@@ -2212,16 +2213,13 @@ impl Context {
     /// [`SAMPLE_POSITIONS`] and `GL_SAMPLE_COVERAGE` keeps the first `round(value * 4)`
     /// samples (inverted by `GL_SAMPLE_COVERAGE_INVERT`; which samples is the
     /// implementation's choice, section 4.1.3).
-    fn sample_passes(&self) -> (Vec<[f32; 2]>, u32) {
+    fn sample_passes(&self) -> ([[f32; 2]; MAX_SAMPLES as usize], u32) {
         let r = &self.raster;
         let all = (1u32 << MAX_SAMPLES) - 1;
         if !r.multisample {
-            return (vec![[0.0; 2]; MAX_SAMPLES as usize], all);
+            return ([[0.0; 2]; MAX_SAMPLES as usize], all);
         }
-        let offsets = SAMPLE_POSITIONS
-            .iter()
-            .map(|p| [0.5 - p[0], 0.5 - p[1]])
-            .collect();
+        let offsets = SAMPLE_POSITIONS.map(|p| [0.5 - p[0], 0.5 - p[1]]);
         let mut coverage = all;
         if r.sample_coverage {
             let k = (r.sample_coverage_value.clamp(0.0, 1.0) * MAX_SAMPLES as f32).round() as u32;

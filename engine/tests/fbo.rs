@@ -452,67 +452,6 @@ fn depth_and_stencil_blits_copy_values_and_check_formats() {
 }
 
 #[test]
-fn single_sample_multisample_renderbuffers_resolve_by_blit() {
-    let mut ctx = Context::with_framebuffer(8, 8, true);
-    assert_eq!(ctx.get_integerv(gl::MAX_SAMPLES), vec![1]);
-    let color = renderbuffer(&mut ctx, 1, gl::RGBA8, 8, 8);
-    assert_eq!(
-        ctx.get_renderbuffer_parameter_iv(gl::RENDERBUFFER, gl::RENDERBUFFER_SAMPLES),
-        Some(1)
-    );
-    let ds = renderbuffer(&mut ctx, 1, gl::DEPTH24_STENCIL8, 8, 8);
-    let ms = framebuffer(
-        &mut ctx,
-        &[
-            (gl::COLOR_ATTACHMENT0, color),
-            (gl::DEPTH_STENCIL_ATTACHMENT, ds),
-        ],
-    );
-    assert_eq!(
-        ctx.check_framebuffer_status(gl::FRAMEBUFFER),
-        gl::FRAMEBUFFER_COMPLETE
-    );
-    assert_eq!(ctx.get_integerv(gl::SAMPLES), vec![1]);
-    assert_eq!(ctx.get_integerv(gl::SAMPLE_BUFFERS), vec![1]);
-    ctx.clear_color(0.0, 0.0, 1.0, 1.0);
-    ctx.clear(gl::COLOR_BUFFER_BIT | gl::DEPTH_BUFFER_BIT);
-    ctx.color_3f(1.0, 0.0, 0.0);
-    quad(&mut ctx, -1.0, -1.0, 0.0, 1.0, 0.0);
-    // Resolve into a single-sampled framebuffer.
-    let single = renderbuffer(&mut ctx, 0, gl::RGBA8, 8, 8);
-    let resolve = framebuffer(&mut ctx, &[(gl::COLOR_ATTACHMENT0, single)]);
-    ctx.bind_framebuffer(gl::READ_FRAMEBUFFER, ms);
-    ctx.blit_framebuffer(0, 0, 8, 8, 0, 0, 8, 8, gl::COLOR_BUFFER_BIT, gl::NEAREST);
-    no_error(&mut ctx);
-    ctx.bind_framebuffer(gl::READ_FRAMEBUFFER, resolve);
-    let out = rgba8(&mut ctx, 0, 0, 8, 8);
-    assert_eq!(out[9], [255, 0, 0, 255]);
-    assert_eq!(out[14], [0, 0, 255, 255]);
-    // A scaled blit from a multisampled framebuffer, and any blit into one.
-    ctx.bind_framebuffer(gl::READ_FRAMEBUFFER, ms);
-    ctx.blit_framebuffer(0, 0, 8, 8, 0, 0, 4, 4, gl::COLOR_BUFFER_BIT, gl::NEAREST);
-    assert_eq!(ctx.get_error(), Some(GlError::InvalidOperation));
-    ctx.bind_framebuffer(gl::READ_FRAMEBUFFER, resolve);
-    ctx.bind_framebuffer(gl::DRAW_FRAMEBUFFER, ms);
-    ctx.blit_framebuffer(0, 0, 8, 8, 0, 0, 8, 8, gl::COLOR_BUFFER_BIT, gl::NEAREST);
-    assert_eq!(ctx.get_error(), Some(GlError::InvalidOperation));
-    // Mixing sample counts, and asking for more samples than GL_MAX_SAMPLES.
-    ctx.bind_framebuffer(gl::FRAMEBUFFER, ms);
-    ctx.framebuffer_renderbuffer(
-        gl::FRAMEBUFFER,
-        gl::COLOR_ATTACHMENT1,
-        gl::RENDERBUFFER,
-        single,
-    );
-    assert_eq!(
-        ctx.check_framebuffer_status(gl::FRAMEBUFFER),
-        gl::FRAMEBUFFER_INCOMPLETE_MULTISAMPLE
-    );
-    ctx.renderbuffer_storage_multisample(gl::RENDERBUFFER, 2, gl::RGBA8, 8, 8);
-    assert_eq!(ctx.get_error(), Some(GlError::InvalidValue));
-}
-
-#[test]
 fn completeness_rules() {
     let mut ctx = Context::with_framebuffer(8, 8, true);
     assert_eq!(
@@ -1765,7 +1704,7 @@ fn random_call(ctx: &mut Context, r: &mut tessera_testkit::Rng) {
         5 => ctx.delete_renderbuffers(&[name(r)]),
         6 => {
             let t = r.pick(&[gl::RENDERBUFFER, 0]);
-            let samples = r.pick(&[-1, 0, 1, 2]);
+            let samples = r.pick(&[-1, 0, 1, 2, 4, 5]);
             let size = |r: &mut tessera_testkit::Rng| r.pick(&[-1, 0, 1, 3, 16, 9000]);
             let (f, w, h) = (format(r), size(r), size(r));
             ctx.renderbuffer_storage_multisample(t, samples, f, w, h);

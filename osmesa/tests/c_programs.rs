@@ -809,9 +809,10 @@ fn pixel_buffer_objects() {
 /// values and every error are compared exactly. The resolved images (a sloped triangle, two
 /// intersecting quads under per-sample depth, a per-sample stencil mask, `GL_MULTISAMPLE` off)
 /// use the same standard 4x positions and top-left fill rule as llvmpipe, so they are
-/// compared exactly too. One departure: a blit into a multisample framebuffer is
-/// `GL_INVALID_OPERATION`, as `ARB_framebuffer_object` (the extension offered) says; Mesa 22.3
-/// follows GL 4.4, which allows it.
+/// compared exactly too (measured: identical). Two departures, both where Mesa 22.3 follows
+/// the GL 4.5 it implements rather than `ARB_framebuffer_object`, the extension offered here:
+/// a blit into a multisample framebuffer is `GL_INVALID_OPERATION` (Mesa allows it), and more
+/// samples than `GL_MAX_SAMPLES` are `GL_INVALID_VALUE` (Mesa: `GL_INVALID_OPERATION`).
 #[test]
 fn msaa_resolves_like_mesa() {
     let Some((mesa, ours)) = both("msaa", &[]) else {
@@ -820,11 +821,18 @@ fn msaa_resolves_like_mesa() {
     let mut failures = compare_values(
         &mesa,
         &ours,
-        &[Rule::Ours(
-            "error blit_into_ms",
-            "0x0502",
-            "ARB_framebuffer_object forbids blits into a multisample framebuffer",
-        )],
+        &[
+            Rule::Ours(
+                "error blit_into_ms",
+                "blit_into_ms 0x0502",
+                "ARB_framebuffer_object forbids blits into a multisample framebuffer",
+            ),
+            Rule::Ours(
+                "error samples_beyond_max",
+                "samples_beyond_max 0x0501",
+                "ARB_framebuffer_object: more than GL_MAX_SAMPLES is GL_INVALID_VALUE",
+            ),
+        ],
     );
     failures.extend(compare_images(
         &mesa,
