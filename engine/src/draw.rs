@@ -478,16 +478,27 @@ impl Context {
             .map_err(fetch_error)?;
         let state = self.raster_for_draw(program, &target.fb);
         // A multisample framebuffer is drawn once per sample, each pass with its pixel
-        // centres on that sample's position (`crate::fbo`).
+        // centres on that sample's position (`crate::fbo`). With GL_MULTISAMPLE on, the
+        // samples antialias: GL_LINE_SMOOTH and GL_POINT_SMOOTH are ignored (GL 2.1
+        // sections 3.3.3 and 3.4.4).
         let sample_states: Vec<rs::RasterState> = if !target.multisample() {
             Vec::new()
         } else {
+            let on = self.raster.multisample;
             target
                 .offsets
                 .iter()
                 .enumerate()
                 .map(|(sample, &window_offset)| rs::RasterState {
                     window_offset,
+                    point: rs::PointState {
+                        smooth: state.point.smooth && !on,
+                        ..state.point
+                    },
+                    line: rs::LineState {
+                        smooth: state.line.smooth && !on,
+                        ..state.line
+                    },
                     alpha_to_coverage: target.alpha_to_coverage.then(|| {
                         // Sample s is covered from alpha (s + 1/2) / n on: k of n samples
                         // for alpha k / n.

@@ -777,10 +777,12 @@ impl Context {
     /// `glRenderbufferStorageMultisample`: storage of `internal_format` (a colour format of
     /// GL 2.1 or `ARB_texture_float`, `GL_DEPTH_COMPONENT*`, `GL_DEPTH_STENCIL`,
     /// `GL_DEPTH24_STENCIL8`, `GL_DEPTH32F_STENCIL8`, `GL_STENCIL_INDEX*`) for the bound
-    /// renderbuffer, with undefined (here: zero, depth 0) contents. `GL_INVALID_ENUM` for
-    /// another target or format, `GL_INVALID_VALUE` for sizes outside
-    /// 0..=`GL_MAX_RENDERBUFFER_SIZE` or `samples` outside 0..=`GL_MAX_SAMPLES`,
-    /// `GL_INVALID_OPERATION` with renderbuffer 0 bound.
+    /// renderbuffer, with undefined (here: zero, depth 0) contents. `samples` 1 to
+    /// `GL_MAX_SAMPLES` gives 4 samples, 0 a single-sample image (see the module
+    /// documentation). `GL_INVALID_ENUM` for another target or format, `GL_INVALID_VALUE`
+    /// for sizes outside 0..=`GL_MAX_RENDERBUFFER_SIZE` or `samples` outside
+    /// 0..=`GL_MAX_SAMPLES` (`ARB_framebuffer_object`'s error; GL 4.5, and so Mesa, says
+    /// `GL_INVALID_OPERATION`), `GL_INVALID_OPERATION` with renderbuffer 0 bound.
     pub fn renderbuffer_storage_multisample(
         &mut self,
         target: GLenum,
@@ -2291,11 +2293,13 @@ impl Context {
     /// `filter` `GL_NEAREST` or `GL_LINEAR` (colour only). Each destination pixel centre
     /// maps to a source position; NEAREST takes the pixel there, LINEAR interpolates the
     /// four nearest pixel centres, clamped to the read buffer's edges (as llvmpipe samples
-    /// its source with clamp-to-edge). Only the scissor test applies. A buffer missing in
-    /// either framebuffer is skipped. Errors: mask bits beyond the three
-    /// `GL_INVALID_VALUE`; another filter `GL_INVALID_ENUM`; LINEAR with depth or stencil,
-    /// depth or stencil formats that differ, a multisampled draw framebuffer, or a
-    /// multisampled read framebuffer with rectangles of different sizes
+    /// its source with clamp-to-edge). A multisample read framebuffer is resolved first:
+    /// the average of the samples for colour, sample 0 for depth and stencil. Only the
+    /// scissor test applies. A buffer missing in either framebuffer is skipped. Errors:
+    /// mask bits beyond the three `GL_INVALID_VALUE`; another filter `GL_INVALID_ENUM`;
+    /// LINEAR with depth or stencil, depth or stencil formats that differ, a multisampled
+    /// draw framebuffer (`ARB_framebuffer_object`'s rule; Mesa follows GL 4.5, which allows
+    /// it), or a multisampled read framebuffer with rectangles of different sizes
     /// `GL_INVALID_OPERATION`; an incomplete framebuffer
     /// `GL_INVALID_FRAMEBUFFER_OPERATION`.
     #[allow(clippy::too_many_arguments)] // GL's signature

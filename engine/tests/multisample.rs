@@ -552,3 +552,39 @@ fn errors_of_reading_and_blitting() {
     ctx.blit_framebuffer(0, 0, W, H, 0, 0, W, H, gl::COLOR_BUFFER_BIT, gl::NEAREST);
     assert_eq!(ctx.get_error(), Some(GlError::InvalidOperation));
 }
+
+/// GL 2.1 sections 3.3.3 and 3.4.4: with GL_MULTISAMPLE on and sample buffers, points and
+/// lines are antialiased by the samples and GL_POINT_SMOOTH/GL_LINE_SMOOTH are ignored: the
+/// smooth and aliased renderings resolve to the same image (and differ from the
+/// single-sample smooth one, whose coverage goes into alpha).
+#[test]
+fn smooth_points_and_lines_are_ignored_under_multisampling() {
+    let mut ctx = Context::with_framebuffer(W as u32, H as u32, true);
+    let t = targets(&mut ctx);
+    let draw = |ctx: &mut Context, smooth: bool| {
+        for cap in [gl::POINT_SMOOTH, gl::LINE_SMOOTH] {
+            if smooth {
+                ctx.enable(cap);
+            } else {
+                ctx.disable(cap);
+            }
+        }
+        ctx.clear(gl::COLOR_BUFFER_BIT);
+        ctx.color_3f(1.0, 1.0, 1.0);
+        ctx.point_size(5.0);
+        ctx.begin(gl::POINTS);
+        ctx.vertex_2f(8.3, 8.6);
+        ctx.end();
+        ctx.begin(gl::LINES);
+        ctx.vertex_2f(2.2, 20.1);
+        ctx.vertex_2f(29.7, 27.4);
+        ctx.end();
+    };
+    draw(&mut ctx, true);
+    let smooth = resolve(&mut ctx, &t, gl::COLOR_BUFFER_BIT);
+    draw(&mut ctx, false);
+    let aliased = resolve(&mut ctx, &t, gl::COLOR_BUFFER_BIT);
+    assert_eq!(smooth, aliased);
+    // Partial coverage at the edges: some resolved pixel is neither black nor white.
+    assert!(aliased.iter().any(|p| p[0] != 0 && p[0] != 255));
+}
