@@ -128,11 +128,15 @@ fn mujoco_python() -> Option<PathBuf> {
 /// Program 11: MuJoCo renders a small model (RGB and depth) through its osmesa backend,
 /// against Mesa's images. MuJoCo renders into a multisample framebuffer object, resolves it
 /// with `glBlitFramebuffer` and draws its shadow map into a depth texture. It asks for 4
-/// samples: Mesa's llvmpipe resolves 4 per pixel, ours offers `GL_MAX_SAMPLES` 1, so the
-/// pixels on silhouettes and shadow edges differ by up to the edge's contrast (348 of the
-/// 6,912 pixels beyond 1/255 and 309 beyond 2/255 measured, all on edges) while the
-/// interiors agree within 1/255. Depth has no such edge blending in MuJoCo's read-back
-/// (it reads the resolved depth): measured identical, allowed one grey step on 8 pixels.
+/// samples and gets 4 from both libraries (`offscreen_samples`, compared exactly: its own
+/// count and the renderbuffer's `GL_RENDERBUFFER_SAMPLES`), at the same positions, so the
+/// silhouettes agree. Ours shades each sample where llvmpipe shades each pixel once (both
+/// allowed by GL 2.1 section 3.2.1): the shadow-map lookup of a pixel on a shadow's edge is
+/// made at four positions here and at the centre there, so those pixels are mixtures of lit
+/// and shadowed floor here and one or the other there, and lit interiors may move by a step.
+/// Measured 243 of the 6,912 pixels beyond 1/255 and 179 beyond 2/255 (largest 60/255, on
+/// shadow edges), against 348 and 309 with the one sample before. Depth (MuJoCo reads the
+/// resolved depth, sample 0 here): measured identical, allowed one grey step on 8 pixels.
 #[test]
 fn mujoco_renders_rgb_and_depth() {
     if support::setup().is_none() {
@@ -163,7 +167,7 @@ fn mujoco_renders_rgb_and_depth() {
         &mesa,
         &ours,
         &["rgb"],
-        Tolerance(&[(1, 450), (2, 400)]),
+        Tolerance(&[(1, 300), (2, 230)]),
     ));
     failures.extend(compare_images(
         &mesa,

@@ -49,6 +49,18 @@ def record_library(out):
                 break
 
 
+def offscreen_samples(renderer):
+    """The sample count MuJoCo settled on for its offscreen buffer and what GL says its colour
+    renderbuffer has (MuJoCo asks for 4 and lowers the request to GL_MAX_SAMPLES); its
+    context is still current."""
+    from OpenGL import GL
+
+    con = renderer._mjr_context
+    GL.glBindRenderbuffer(GL.GL_RENDERBUFFER, con.offColor)
+    got = GL.glGetRenderbufferParameteriv(GL.GL_RENDERBUFFER, GL.GL_RENDERBUFFER_SAMPLES)
+    return con.offSamples, int(got)
+
+
 def main():
     out = sys.argv[1]
     values = open(os.path.join(out, "values.txt"), "w")
@@ -66,6 +78,7 @@ def main():
         renderer.enable_depth_rendering()
         renderer.update_scene(data, camera="front")
         depth = renderer.render()
+        samples = offscreen_samples(renderer)
     except Exception as e:  # the set-up error MuJoCo raises, reported for the test
         record_library(out)
         traceback.print_exc()
@@ -75,6 +88,7 @@ def main():
     write_pam(out, "rgb", rgb)
     grey = np.clip((depth - 0.5) / 3.0 * 255 + 0.5, 0, 255).astype(np.uint8)
     write_pam(out, "depth", np.repeat(grey[:, :, None], 3, axis=2))
+    values.write("offscreen_samples %d %d\n" % samples)
     values.write("depth_centre %.4f\n" % depth[H // 2, W // 2])
     values.write("rendered 1\n")
     values.close()
