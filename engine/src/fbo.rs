@@ -80,8 +80,12 @@ pub const MAX_SAMPLES: u32 = 4;
 /// Where the samples of a 4x pixel are, from its lower left corner in pixels: the standard
 /// pattern of Direct3D and llvmpipe. Multiples of 1/8, so exact on the rasterizer's
 /// sub-pixel grid.
-pub const SAMPLE_POSITIONS: [[f32; 2]; MAX_SAMPLES as usize] =
-    [[0.375, 0.125], [0.875, 0.375], [0.125, 0.625], [0.625, 0.875]];
+pub const SAMPLE_POSITIONS: [[f32; 2]; MAX_SAMPLES as usize] = [
+    [0.375, 0.125],
+    [0.875, 0.375],
+    [0.125, 0.625],
+    [0.625, 0.875],
+];
 
 /// The sample count a renderbuffer asked for `requested` samples gets: 0 stays
 /// single-sample, anything up to [`MAX_SAMPLES`] is rounded up to the one count supported.
@@ -1746,7 +1750,12 @@ impl Context {
         let depth = key.images[DEPTH].and_then(|(_, i)| i.kind.depth_format());
         let stencil = key.images[STENCIL].is_some();
         // A complete object's images agree on the sample count.
-        let samples = key.images.iter().flatten().next().map_or(0, |(_, i)| i.samples);
+        let samples = key
+            .images
+            .iter()
+            .flatten()
+            .next()
+            .map_or(0, |(_, i)| i.samples);
         let mut planes = Vec::new();
         for sample in 0..samples.max(1) as usize {
             let mut fb = Framebuffer::new(width, height, &formats, depth, stencil)

@@ -16,7 +16,12 @@ use tessera_engine::{gl, Context, GlError};
 
 const W: i32 = 32;
 const H: i32 = 32;
-const POSITIONS: [[f64; 2]; 4] = [[0.375, 0.125], [0.875, 0.375], [0.125, 0.625], [0.625, 0.875]];
+const POSITIONS: [[f64; 2]; 4] = [
+    [0.375, 0.125],
+    [0.875, 0.375],
+    [0.125, 0.625],
+    [0.625, 0.875],
+];
 
 /// GL's colour conversion to 8 bits: round(clamp(c) * 255).
 fn unorm8(v: f64) -> u8 {
@@ -133,7 +138,11 @@ fn covered_samples(v: [[f32; 2]; 3], x: i32, y: i32) -> u32 {
         .iter()
         .filter(|s| {
             let p = [f64::from(x) + s[0], f64::from(y) + s[1]];
-            let e = [edge(v[0], v[1], p), edge(v[1], v[2], p), edge(v[2], v[0], p)];
+            let e = [
+                edge(v[0], v[1], p),
+                edge(v[1], v[2], p),
+                edge(v[2], v[0], p),
+            ];
             assert!(e.iter().all(|&e| e != 0.0), "sample on an edge at {x},{y}");
             e.iter().all(|&e| e > 0.0)
         })
@@ -251,7 +260,11 @@ fn straight_edges_resolve_to_the_covered_fraction() {
         assert_eq!(at(&px, 3, r), [255; 4], "inside");
         assert_eq!(at(&px, 5, r), [0, 0, 0, 255], "outside");
         let c = 20 + 2 * row as i32;
-        assert_eq!(at(&px, c, 24), [v, v, v, 255], "horizontal edge, {k} samples");
+        assert_eq!(
+            at(&px, c, 24),
+            [v, v, v, 255],
+            "horizontal edge, {k} samples"
+        );
         assert_eq!(at(&px, c, 23), [255; 4]);
         assert_eq!(at(&px, c, 25), [0, 0, 0, 255]);
     }
@@ -265,7 +278,11 @@ fn sloped_edges_resolve_to_the_covered_fraction_everywhere() {
     let t = targets(&mut ctx);
     // On the 1/64 grid (exact after snapping to 1/256); no sample lies on an edge (checked
     // by `covered_samples`).
-    let v = [[2.296875, 1.703125], [29.59375, 6.203125], [11.09375, 30.40625]];
+    let v = [
+        [2.296875, 1.703125],
+        [29.59375, 6.203125],
+        [11.09375, 30.40625],
+    ];
     ctx.color_3f(1.0, 1.0, 1.0);
     triangle(&mut ctx, v);
     let px = resolve(&mut ctx, &t, gl::COLOR_BUFFER_BIT);
@@ -541,7 +558,18 @@ fn errors_of_reading_and_blitting() {
     ctx.bind_framebuffer(gl::READ_FRAMEBUFFER, t.ms);
     ctx.bind_framebuffer(gl::DRAW_FRAMEBUFFER, t.resolve);
     // A scaled resolve.
-    ctx.blit_framebuffer(0, 0, W, H, 0, 0, W / 2, H / 2, gl::COLOR_BUFFER_BIT, gl::NEAREST);
+    ctx.blit_framebuffer(
+        0,
+        0,
+        W,
+        H,
+        0,
+        0,
+        W / 2,
+        H / 2,
+        gl::COLOR_BUFFER_BIT,
+        gl::NEAREST,
+    );
     assert_eq!(ctx.get_error(), Some(GlError::InvalidOperation));
     // LINEAR on an unscaled resolve is fine.
     ctx.blit_framebuffer(0, 0, W, H, 0, 0, W, H, gl::COLOR_BUFFER_BIT, gl::LINEAR);

@@ -837,7 +837,13 @@ fn msaa_resolves_like_mesa() {
     failures.extend(compare_images(
         &mesa,
         &ours,
-        &["edges", "intersection", "stencil", "multisample_off", "surface"],
+        &[
+            "edges",
+            "intersection",
+            "stencil",
+            "multisample_off",
+            "surface",
+        ],
         Tolerance::EXACT,
     ));
     assert_none("msaa", &failures);
