@@ -838,3 +838,85 @@ fn each_referenced_vertex_is_shaded_once() {
     let full = Rect::new(0, 0, 64, 64);
     assert_eq!(fa.read_rgba_f32(0, full), fb2.read_rgba_f32(0, full));
 }
+
+/// `RasterState::window_offset` (the engine's per-sample passes) gives exactly the image of
+/// the primitive moved by the offset in window space: coverage, interpolated colour and
+/// depth. Offsets and vertices on the 1/256 grid, so both snap to the same positions.
+#[test]
+fn window_offset_is_a_window_space_translation() {
+    let r = Renderer::new(1).unwrap();
+    let (w, h) = (24u32, 20u32);
+    let tri = [
+        (2.296875, 1.703125, -0.5, [1.0, 0.0, 0.0, 1.0]),
+        (21.59375, 6.203125, 0.25, [0.0, 1.0, 0.0, 1.0]),
+        (9.09375, 18.40625, 0.75, [0.0, 0.0, 1.0, 1.0]),
+    ];
+    for offset in [
+        [0.125f32, -0.375],
+        [-0.375, 0.125],
+        [0.375, 0.375],
+        [-0.125, -0.125],
+    ] {
+        let scene = |dx: f64, dy: f64, window_offset: [f32; 2]| {
+            let mut s = Scene::new(PrimitiveMode::Triangles, 4, w, h, fs_inputs);
+            s.state.window_offset = window_offset;
+            s.state.depth = Some(DepthState {
+                func: CompareFunc::Always,
+                write: true,
+            });
+            for &(x, y, z, c) in &tri {
+                s.vertex_window(w, h, x + dx, y + dy, z, 1.0, &c);
+            }
+            s
+        };
+        let mut shifted = rgba8_fb(w, h);
+        scene(0.0, 0.0, offset).draw_on(&r, &mut shifted).unwrap();
+        let mut moved = rgba8_fb(w, h);
+        scene(f64::from(offset[0]), f64::from(offset[1]), [0.0; 2])
+            .draw_on(&r, &mut moved)
+            .unwrap();
+        let all = Rect::new(0, 0, w as i32, h as i32);
+        assert_eq!(
+            shifted.read_rgba8(0, all),
+            moved.read_rgba8(0, all),
+            "{offset:?}"
+        );
+        assert_eq!(
+            shifted.read_depth_d24(all),
+            moved.read_depth_d24(all),
+            "{offset:?}"
+        );
+        // The offset moved the coverage: the image differs from the unshifted one.
+        let mut plain = rgba8_fb(w, h);
+        scene(0.0, 0.0, [0.0; 2]).draw_on(&r, &mut plain).unwrap();
+        assert_ne!(shifted.read_rgba8(0, all), plain.read_rgba8(0, all));
+    }
+}
+
+/// GL 2.1 section 4.1.3 before 4.1.4: alpha to coverage drops the fragments whose alpha is
+/// below the pass's threshold, then alpha to one sets alpha to 1, and only then does the
+/// alpha test see the fragment.
+#[test]
+fn alpha_to_coverage_and_to_one_come_before_the_alpha_test() {
+    let r = Renderer::new(1).unwrap();
+    for alpha in [0.25f32, 0.5, 0.625, 1.0] {
+        for one in [false, true] {
+            let mut s = uniform_scene(4, 2, 0.0, [1.0, 1.0, 1.0, alpha]);
+            s.state.alpha_to_coverage = Some(0.5);
+            s.state.alpha_to_one = one;
+            // Passes only an alpha of 1: after alpha to one, every covered fragment.
+            s.state.alpha_test = Some(AlphaTest {
+                func: CompareFunc::Gequal,
+                reference: 1.0,
+            });
+            let mut fb = Framebuffer::new(4, 2, &[ColorFormat::Rgba8], None, false).unwrap();
+            s.draw_on(&r, &mut fb).unwrap();
+            let px = fb.pixel(0, 0, 0).unwrap();
+            let want = alpha >= 0.5 && (one || alpha >= 1.0);
+            assert_eq!(px[0] == 1.0, want, "alpha {alpha} to one {one}");
+            if want {
+                assert_eq!(px[3], if one { 1.0 } else { alpha });
+            }
+        }
+    }
+}
