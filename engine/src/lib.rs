@@ -35,8 +35,8 @@
 //!   `GL_COMBINE`) and coordinate generation ([`texture`]);
 //! - framebuffer objects (`ARB_framebuffer_object` on 2.1): renderbuffers, texture
 //!   attachments (render to texture), completeness, `glDrawBuffers`/`glReadBuffer` with
-//!   multiple render targets, `glBlitFramebuffer`, single-sample multisample renderbuffers
-//!   ([`fbo`]);
+//!   multiple render targets, `glBlitFramebuffer`, 4x multisample renderbuffers drawn one
+//!   sample plane per rasterizer pass and resolved by blits ([`fbo`]);
 //! - display lists: every compiled call, geometry gathered into vertex arrays, nesting,
 //!   `glCallLists` of every type ([`lists`]); share groups ([`share`]);
 //! - queries: `glGet*v`, `glIsEnabled`, `glGetString` ([`query`]), the integer and double

@@ -9,8 +9,9 @@
 //!
 //! Non-goals: GLSL and Cranelift (kernels are `extern "C"` functions over the `#[repr(C)]`
 //! types of [`abi`]; this crate's tests write them in Rust), GL's state machine and texture
-//! objects (the `engine` crate), multisampling, polygon antialiasing, dithering,
-//! accumulation. Polygon modes (with edge flags), polygon offset, wide, stippled and
+//! objects (the `engine` crate), multisample storage (the engine draws a multisample
+//! framebuffer as one pass per sample, moved by [`RasterState::window_offset`]), polygon
+//! antialiasing, dithering, accumulation. Polygon modes (with edge flags), polygon offset, wide, stippled and
 //! antialiased lines, antialiased points and polygon stipple are drawn; fill-mode triangles
 //! take the same path as without them.
 //!
