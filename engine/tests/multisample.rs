@@ -616,3 +616,35 @@ fn smooth_points_and_lines_are_ignored_under_multisampling() {
     // Partial coverage at the edges: some resolved pixel is neither black nor white.
     assert!(aliased.iter().any(|p| p[0] != 0 && p[0] != 255));
 }
+
+/// glDrawPixels writes every sample of its pixels (resolving to the pixel's colour), less
+/// those glSampleCoverage or alpha to coverage masks.
+#[test]
+fn pixel_rectangles_cover_every_sample() {
+    let mut ctx = Context::with_framebuffer(W as u32, H as u32, true);
+    let t = targets(&mut ctx);
+    let white = vec![255u8; 4 * 4 * 4];
+    ctx.raster_pos_2f(2.0, 2.0);
+    ctx.draw_pixels(4, 4, gl::RGBA, gl::UNSIGNED_BYTE, &white);
+    ctx.enable(gl::SAMPLE_COVERAGE);
+    ctx.sample_coverage(0.5, false);
+    ctx.raster_pos_2f(10.0, 2.0);
+    ctx.draw_pixels(4, 4, gl::RGBA, gl::UNSIGNED_BYTE, &white);
+    ctx.disable(gl::SAMPLE_COVERAGE);
+    // Alpha 0.75 under alpha to coverage and to one: 3 of 4 samples, alpha 1.
+    ctx.enable(gl::SAMPLE_ALPHA_TO_COVERAGE);
+    ctx.enable(gl::SAMPLE_ALPHA_TO_ONE);
+    let translucent: Vec<u8> = [255, 255, 255, 191].repeat(16);
+    ctx.raster_pos_2f(18.0, 2.0);
+    ctx.draw_pixels(4, 4, gl::RGBA, gl::UNSIGNED_BYTE, &translucent);
+    ctx.disable(gl::SAMPLE_ALPHA_TO_COVERAGE);
+    ctx.disable(gl::SAMPLE_ALPHA_TO_ONE);
+    assert_eq!(ctx.get_error(), None);
+    let px = resolve(&mut ctx, &t, gl::COLOR_BUFFER_BIT);
+    assert_eq!(at(&px, 3, 3), [255; 4]);
+    let h = unorm8(0.5);
+    assert_eq!(at(&px, 11, 3), [h, h, h, 255], "2 of 4 samples");
+    assert_eq!(at(&px, 7, 3), [0, 0, 0, 255]);
+    let q = unorm8(0.75);
+    assert_eq!(at(&px, 19, 3), [q, q, q, 255], "3 of 4 samples");
+}

@@ -296,6 +296,14 @@ unsafe extern "C" fn shaded_fragment(
     q.mask &= alive;
 }
 
+/// The multisample operations of one sample plane's pass
+/// (`tessera_raster::RasterState::alpha_to_coverage` and `alpha_to_one`).
+#[derive(Clone, Copy)]
+struct MultisampleOps {
+    alpha_to_coverage: Option<f32>,
+    alpha_to_one: bool,
+}
+
 impl Context {
     /// Draws `rect` through the rasterizer with `ops`. Without a surface nothing happens;
     /// a rasterizer failure (which GL has no error for) is kept in
@@ -327,11 +335,25 @@ impl Context {
             return Ok(());
         };
         // A pixel rectangle's fragments cover every sample of their pixel: each plane of a
-        // multisample framebuffer gets them.
+        // multisample framebuffer gets them, through the multisample operations as a draw's
+        // fragments (`crate::fbo`).
         let mut result = Ok(0);
-        for fb in target.planes_mut() {
+        let (coverage, to_one, planes) = (
+            target.coverage,
+            target.alpha_to_one,
+            target.offsets.len() as f32,
+        );
+        let to_coverage = target.alpha_to_coverage;
+        for (sample, fb) in target.planes_mut().enumerate() {
+            if coverage & (1 << sample) == 0 {
+                continue;
+            }
+            let multisample = MultisampleOps {
+                alpha_to_coverage: to_coverage.then_some((sample as f32 + 0.5) / planes),
+                alpha_to_one: to_one,
+            };
             result = self
-                .rasterize_rect(rect, ops, compiled.as_deref(), fb)
+                .rasterize_rect(rect, ops, compiled.as_deref(), fb, multisample)
                 .and_then(|n| result.map(|m| m + n));
             if result.is_err() {
                 break;
@@ -353,6 +375,7 @@ impl Context {
         ops: Ops,
         compiled: Option<&tessera_jit::CompiledProgram>,
         fb: &mut Framebuffer,
+        multisample: MultisampleOps,
     ) -> Result<u64, String> {
         let exe = match compiled {
             Some(_) => self.current_executable(),
@@ -375,7 +398,10 @@ impl Context {
         state.polygon_offset = rs::PolygonOffset::default();
         state.polygon_stipple = None;
         match ops {
-            Ops::All => {}
+            Ops::All => {
+                state.alpha_to_coverage = multisample.alpha_to_coverage;
+                state.alpha_to_one = multisample.alpha_to_one;
+            }
             Ops::Stencil(value) => {
                 let face = rs::StencilFace {
                     func: rs::CompareFunc::Always,
