@@ -11,9 +11,9 @@
 //! types of [`abi`]; this crate's tests write them in Rust), GL's state machine and texture
 //! objects (the `engine` crate), multisample storage (the engine draws a multisample
 //! framebuffer as one pass per sample, moved by [`RasterState::window_offset`]), polygon
-//! antialiasing, dithering, accumulation. Polygon modes (with edge flags), polygon offset, wide, stippled and
-//! antialiased lines, antialiased points and polygon stipple are drawn; fill-mode triangles
-//! take the same path as without them.
+//! antialiasing, dithering, accumulation. Polygon modes (with edge flags), polygon offset,
+//! wide, stippled and antialiased lines, antialiased points and polygon stipple are drawn;
+//! fill-mode triangles take the same path as without them.
 //!
 //! Measured: filling 1920x1080 with two triangles and a flat kernel costs 66 ms of CPU per
 //! frame on one thread (31.6 Mpixels per CPU-second; the kernels and scenes of
