@@ -806,7 +806,8 @@ fn pixel_buffer_objects() {
 
 /// Program 15: multisample renderbuffers (`tests/c/msaa.c`). Sample counts, completeness and
 /// the `GL_SAMPLES`/`GL_SAMPLE_BUFFERS` queries, `glSampleCoverage` and alpha-to-coverage
-/// values and every error are compared exactly. The resolved images (a sloped triangle, two
+/// values, the depth and stencil rows a resolving blit gives (sample 0's in both), and every
+/// error are compared exactly. The resolved images (a sloped triangle, two
 /// intersecting quads under per-sample depth, a per-sample stencil mask, `GL_MULTISAMPLE` off)
 /// use the same standard 4x positions and top-left fill rule as llvmpipe, so they are
 /// compared exactly too (measured: identical). Two departures, both where Mesa 22.3 follows

@@ -134,6 +134,43 @@ static void edges(void)
     resolve_and_save("edges");
 }
 
+/* The depth and stencil a resolving blit gives along row `y`, into a single-sample
+ * DEPTH24_STENCIL8 framebuffer (which sample, or what combination, is the implementation's
+ * choice; ours and Mesa's take sample 0). */
+static void depth_stencil_resolve(const char *tag, int y)
+{
+    char line[W * 12], *at;
+    int x;
+    GLuint fbo, c = renderbuffer(0, GL_RGBA8), ds = renderbuffer(0, GL_DEPTH24_STENCIL8);
+    GLfloat z[W];
+    GLubyte st[W];
+    glGenFramebuffers(1, &fbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, c);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER, ds);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, g_ms_fbo);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, fbo);
+    glBlitFramebuffer(0, 0, W, H, 0, 0, W, H, GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT,
+                      GL_NEAREST);
+    check_error(tag);
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    glReadPixels(0, y, W, 1, GL_DEPTH_COMPONENT, GL_FLOAT, z);
+    glReadPixels(0, y, W, 1, GL_STENCIL_INDEX, GL_UNSIGNED_BYTE, st);
+    for (x = 0, at = line; x < W; x++)
+        at += sprintf(at, " %.5f", z[x]);
+    value(tag, "depth%s", line);
+    for (x = 0, at = line; x < W; x++)
+        at += sprintf(at, " %d", st[x]);
+    value(tag, "stencil%s", line);
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    glDeleteFramebuffers(1, &fbo);
+    glDeleteRenderbuffers(1, &c);
+    glDeleteRenderbuffers(1, &ds);
+    check_error("depth_stencil_read");
+    glBindFramebuffer(GL_FRAMEBUFFER, g_ms_fbo);
+}
+
 /* Two intersecting quads, red rising in depth along x and green falling: per-sample depth makes
  * the pixels the intersection crosses mixtures of both. */
 static void intersection(void)
@@ -154,6 +191,7 @@ static void intersection(void)
     glEnd();
     glDisable(GL_DEPTH_TEST);
     resolve_and_save("intersection");
+    depth_stencil_resolve("intersection_resolved", 10);
 }
 
 /* A triangle writes stencil 1 per sample (colour masked off); a full-window blue quad drawn
@@ -177,6 +215,7 @@ static void stencil(void)
     glRecti(0, 0, W, H);
     glDisable(GL_STENCIL_TEST);
     resolve_and_save("stencil");
+    depth_stencil_resolve("stencil_resolved", 16);
 }
 
 /* GL_MULTISAMPLE off: the pixel centre decides for every sample. */
