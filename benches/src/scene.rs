@@ -80,7 +80,7 @@ pub struct TutorialScene {
     /// `gluPerspective` / `gluLookAt` parameters.
     pub camera: Camera,
     /// The model transform, multiplied on after the view (the product of the scene's model
-    /// transform calls, in `f64`).
+    /// transform calls, in `f64`, and a teapot's own transform).
     pub model: Mat4,
     /// Light 0, in world space.
     pub light: Light,
@@ -583,7 +583,14 @@ impl TutorialScene {
             fragment_shader: source.resolve(fs),
             mesh,
             camera,
-            model: math::model_matrix(&f.model.transforms),
+            // A teapot is drawn under glutSolidTeapot's own transform, after the model's.
+            model: match f.mesh.teapot {
+                Some(t) => math::mul(
+                    &math::model_matrix(&f.model.transforms),
+                    &mesh::teapot_transform(t.size),
+                ),
+                None => math::model_matrix(&f.model.transforms),
+            },
             light,
             light_model_ambient,
             material,
