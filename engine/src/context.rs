@@ -37,6 +37,7 @@ pub struct Context {
     /// The primitive of the last `glEnd`, for the draw path.
     pub(crate) submitted: Option<ImmediatePrimitive>,
     pub(crate) objects: Objects,
+    pub(crate) arb: crate::arb_program::ArbState,
     pub(crate) transform: Transform,
     pub(crate) lighting: Lighting,
     pub(crate) fog: Fog,
@@ -79,6 +80,7 @@ impl Context {
             immediate: None,
             submitted: None,
             objects: Objects::default(),
+            arb: Default::default(),
             transform: Transform::default(),
             lighting: Lighting::default(),
             fog: Fog::default(),
@@ -184,6 +186,9 @@ impl Context {
         if let Some(v) = self.eval.capability(cap) {
             return Ok(v);
         }
+        if let Some(v) = self.arb_capability(cap) {
+            return Ok(v);
+        }
         let r = &self.raster;
         let l = &self.lighting;
         Ok(match cap {
@@ -228,7 +233,7 @@ impl Context {
     }
 
     pub(crate) fn write_capability(&mut self, cap: GLenum, on: bool) -> Result<(), GlError> {
-        if self.eval.set_capability(cap, on) {
+        if self.eval.set_capability(cap, on) || self.set_arb_capability(cap, on) {
             return Ok(());
         }
         let r = &mut self.raster;

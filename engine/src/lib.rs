@@ -102,6 +102,7 @@
 mod macros;
 
 pub mod aligned;
+pub mod arb_program;
 pub mod array_helpers;
 pub mod attrib_stack;
 pub mod attribs;

@@ -30,6 +30,35 @@ impl Context {
         if self.immediate.is_some() {
             return Err(GlError::InvalidOperation);
         }
+        if self.arb_active() {
+            self.select_arb_executable()?;
+            let Context {
+                arb,
+                transform,
+                lighting,
+                fog,
+                raster,
+                textures,
+                gens,
+                ..
+            } = self;
+            let Some(exe) = arb.current_executable_mut() else {
+                return Err(GlError::InvalidOperation);
+            };
+            let mut view = StateView {
+                transform,
+                lighting,
+                fog,
+                raster,
+                units: &textures.fixed,
+                gens,
+            };
+            exe.pack(&mut view);
+            if sampler_conflict(exe).is_some() {
+                return Err(GlError::InvalidOperation);
+            }
+            return Ok(());
+        }
         let cur = self.objects.current;
         let key = match self
             .objects
@@ -94,6 +123,9 @@ impl Context {
     /// The executable the last successful [`Context::prepare_draw`] selected for the current
     /// program (`None` before any, or after its program was deleted).
     pub fn current_executable(&self) -> Option<&Executable> {
+        if self.arb_active() {
+            return self.arb.current_executable();
+        }
         let cur = self.objects.current;
         if cur == 0 {
             let key = self.fixed.current.as_ref()?;
@@ -104,6 +136,9 @@ impl Context {
 
     /// [`Context::current_executable`], mutable.
     pub(crate) fn current_executable_mut(&mut self) -> Option<&mut Executable> {
+        if self.arb_active() {
+            return self.arb.current_executable_mut();
+        }
         let cur = self.objects.current;
         if cur == 0 {
             let key = self.fixed.current.as_ref()?;
@@ -147,9 +182,12 @@ pub struct DrawConfig {
 }
 
 impl Context {
-    /// Whether the current program's vertex stage is generated (program 0, or a program
-    /// without a vertex shader).
+    /// Whether the current program's vertex stage is generated (program 0 without an
+    /// enabled ARB vertex program, or a program without a vertex shader).
     pub fn vertex_stage_is_fixed_function(&self) -> bool {
+        if self.arb_vertex_active() {
+            return false;
+        }
         let cur = self.objects.current;
         match self
             .objects

@@ -28,13 +28,13 @@ pub const RENDERER: &str = "Tessera (CPU rasterizer, Cranelift JIT)";
 /// `GL_EXTENSIONS`: the extensions whose API this context implements (most are core in 2.1;
 /// listed because applications and piglit `[require]` sections test for the names).
 pub const EXTENSIONS: &str = "GL_AMD_shader_trinary_minmax GL_ARB_color_buffer_float GL_ARB_depth_texture GL_ARB_draw_buffers \
-GL_ARB_fragment_shader GL_ARB_framebuffer_object GL_ARB_multitexture GL_ARB_pixel_buffer_object \
+GL_ARB_fragment_program GL_ARB_fragment_shader GL_ARB_framebuffer_object GL_ARB_multitexture GL_ARB_pixel_buffer_object \
 GL_ARB_point_parameters GL_ARB_point_sprite GL_ARB_shader_objects GL_ARB_shader_texture_lod \
 GL_ARB_shading_language_100 \
 GL_ARB_shadow GL_ARB_texture_border_clamp GL_ARB_texture_cube_map GL_ARB_texture_env_add \
 GL_ARB_texture_env_combine GL_ARB_texture_env_crossbar GL_ARB_texture_env_dot3 GL_ARB_texture_float \
 GL_ARB_texture_mirrored_repeat GL_ARB_texture_non_power_of_two GL_ARB_texture_rectangle \
-GL_ARB_transpose_matrix GL_ARB_vertex_buffer_object GL_ARB_vertex_shader GL_EXT_bgra \
+GL_ARB_transpose_matrix GL_ARB_vertex_buffer_object GL_ARB_vertex_program GL_ARB_vertex_shader GL_EXT_bgra \
 GL_EXT_blend_color GL_EXT_blend_equation_separate GL_EXT_blend_func_separate GL_EXT_blend_minmax \
 GL_EXT_blend_subtract GL_EXT_fog_coord GL_EXT_framebuffer_blit GL_EXT_framebuffer_multisample \
 GL_EXT_framebuffer_object GL_EXT_packed_depth_stencil GL_EXT_pixel_buffer_object GL_EXT_rescale_normal GL_EXT_secondary_color \
@@ -227,6 +227,8 @@ impl Context {
             }
             gl::CURRENT_FOG_COORD => floats(&[self.current.fog_coord]),
             gl::CURRENT_PROGRAM => one(self.objects.current),
+            gl::PROGRAM_ERROR_POSITION_ARB => one(self.arb.error_position),
+            gl::MAX_PROGRAM_MATRICES_ARB => one(crate::arb_program::MAX_PROGRAM_MATRICES),
             gl::ACTIVE_TEXTURE => e(gl::TEXTURE0 + self.textures.active_unit() as GLenum),
             gl::CLIENT_ACTIVE_TEXTURE => e(gl::TEXTURE0 + self.arrays.client_active as GLenum),
             gl::TEXTURE_BINDING_1D => one(self.binding(TexTarget::D1)),

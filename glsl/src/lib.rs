@@ -20,6 +20,7 @@
 
 pub mod affine;
 pub mod analysis;
+pub mod arb;
 pub mod arena;
 pub mod ast;
 pub mod builtins;

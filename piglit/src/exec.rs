@@ -235,7 +235,38 @@ impl Exec<'_> {
         }
     }
 
+    /// shader_runner's `compile_and_bind_program` for each ARB program section: generate,
+    /// bind, load (a load error fails the test with its position and message, as
+    /// `piglit_compile_program` does), enable the target.
+    fn load_arb_programs(&mut self) -> Step {
+        for p in &self.test.programs {
+            let name = self.ctx.gen_programs_arb(1).first().copied().unwrap_or(0);
+            self.ctx.bind_program_arb(p.target, name);
+            self.ctx
+                .program_string_arb(p.target, gl::PROGRAM_FORMAT_ASCII_ARB, p.source.as_bytes());
+            let pos = self
+                .ctx
+                .get_integerv(gl::PROGRAM_ERROR_POSITION_ARB)
+                .first()
+                .copied()
+                .unwrap_or(-1);
+            if self.ctx.get_error().is_some() || pos != -1 {
+                let (_, section) = p.requirement();
+                return Err(fail(format!(
+                    "Failed to compile the [{section}] at line {}: error at position {pos}: {}",
+                    p.line,
+                    self.ctx.program_error_string_arb()
+                )));
+            }
+            self.ctx.enable(p.target);
+            self.link_ok = true;
+            self.prog_in_use = true;
+        }
+        Ok(())
+    }
+
     fn compile_and_link(&mut self) -> Step {
+        self.load_arb_programs()?;
         let shaders = &self.test.shaders;
         if shaders.is_empty() {
             return Ok(());
@@ -341,6 +372,18 @@ impl Exec<'_> {
             Command::ClearColor(c) => {
                 self.ctx.clear_color(c[0], c[1], c[2], c[3]);
                 self.clear_bits |= gl::COLOR_BUFFER_BIT;
+            }
+            Command::Parameter {
+                target,
+                env,
+                index,
+                value,
+            } => {
+                if *env {
+                    self.ctx.program_env_parameter_4f_arb(*target, *index, *value);
+                } else {
+                    self.ctx.program_local_parameter_4f_arb(*target, *index, *value);
+                }
             }
             Command::ClearDepth(d) => {
                 self.ctx.clear_depth(f64::from(*d));

@@ -297,6 +297,20 @@ pub fn check_requirements(
 /// shader_runner checks before it compiles that section ([`shader_test::stage_requirement`]).
 /// `None` when the test has no such section.
 pub fn stage_skip(test: &shader_test::ShaderTest, caps: &Capabilities) -> Option<Outcome> {
+    // shader_runner's `compile_and_bind_program` checks the extension of each ARB program
+    // section.
+    for p in &test.programs {
+        let (ext, name) = p.requirement();
+        if !caps.has_extension(ext) {
+            return Some(Outcome::new(
+                Status::Skip,
+                format!(
+                    "Test requires unsupported extension {ext} ([{name}] at line {})",
+                    p.line
+                ),
+            ));
+        }
+    }
     let s = test.unsupported_stage.as_ref()?;
     let at = format!("[{}] at line {}", s.item, s.line);
     let reason = match shader_test::stage_requirement(&s.item) {
@@ -829,7 +843,8 @@ mod tests {
     /// whatever the commands after it say.
     #[test]
     fn stage_skips_name_the_extension() {
-        let caps = Capabilities::tessera();
+        let mut caps = Capabilities::tessera();
+        caps.extensions.remove("GL_ARB_vertex_program");
         let reason = |text: &str| {
             let t = shader_test::parse(text).expect("parses");
             stage_skip(&t, &caps).map(|o| (o.status, o.reason))

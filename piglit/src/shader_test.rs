@@ -226,6 +226,28 @@ pub struct Shader {
     pub line: usize,
 }
 
+/// An ARB assembly program section.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ArbProgram {
+    /// `GL_VERTEX_PROGRAM_ARB` or `GL_FRAGMENT_PROGRAM_ARB`.
+    pub target: GLenum,
+    /// The program string: the section's text.
+    pub source: String,
+    /// Line of the section header.
+    pub line: usize,
+}
+
+impl ArbProgram {
+    /// The extension the section needs, and its section name.
+    pub fn requirement(&self) -> (&'static str, &'static str) {
+        if self.target == gl::VERTEX_PROGRAM_ARB {
+            ("GL_ARB_vertex_program", "vertex program")
+        } else {
+            ("GL_ARB_fragment_program", "fragment program")
+        }
+    }
+}
+
 /// GL data type of a `[vertex data]` column.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum DataType {
@@ -614,6 +636,18 @@ pub enum Command {
         /// Values.
         values: LightValues,
     },
+    /// `parameter local_vp|env_vp|local_fp|env_fp N (x, y, z, w)`: an ARB program
+    /// parameter (`glProgramLocalParameter4fvARB` / `glProgramEnvParameter4fvARB`).
+    Parameter {
+        /// `GL_VERTEX_PROGRAM_ARB` or `GL_FRAGMENT_PROGRAM_ARB`.
+        target: GLenum,
+        /// Environment (true) or local parameter.
+        env: bool,
+        /// Parameter index.
+        index: u32,
+        /// The value.
+        value: [f32; 4],
+    },
     /// `color r g b a`: the current colour (`glColor4fv`).
     Color([f32; 4]),
     /// `texcoord unit (s, t, r, q)`: `glMultiTexCoord4fv`.
@@ -656,6 +690,8 @@ pub struct ShaderTest {
     pub require: Require,
     /// Shader sections of GL 2.1 stages, in file order.
     pub shaders: Vec<Shader>,
+    /// `[vertex program]` / `[fragment program]` sections (ARB assembly), in file order.
+    pub programs: Vec<ArbProgram>,
     /// The first section of a stage GL 2.1 lacks (`geometry shader`, `vertex program`, ...);
     /// the sections after it and `[test]` are not read, as shader_runner skips there
     /// ([`stage_requirement`]).
@@ -769,7 +805,7 @@ fn require_section(sec: &Section) -> Result<Require, ParseError> {
 /// set `req` and give `None`. Every other line is ignored, as shader_runner ignores it:
 /// comments, and extension names without `GL_` (`ARB_vertex_program` in the ARB assembly
 /// tests: the skip there comes from the `[vertex program]` section, see
-/// [`stage_requirement`]).
+/// [`crate::stage_skip`]).
 fn requirement(
     line: usize,
     text: &str,
@@ -939,17 +975,14 @@ fn version(line: usize, c: &mut Cursor, scale: u32) -> Result<VersionReq, ParseE
 /// extension it checks and, when the stage is core in some GL version, that version (as 10 *
 /// major + minor). `None` for names that are not such sections.
 ///
-/// From shader_runner.c: `compile_and_bind_program` skips `[vertex program]` /
-/// `[fragment program]` without `GL_ARB_vertex_program` / `GL_ARB_fragment_program`;
-/// `compile_glsl` skips geometry shaders below GL 3.2 without `GL_ARB_geometry_shader4`,
+/// From shader_runner.c (`[vertex program]` / `[fragment program]` are run, their extension
+/// checked by [`crate::stage_skip`]): `compile_glsl` skips geometry shaders below GL 3.2 without `GL_ARB_geometry_shader4`,
 /// tessellation below 4.0 without `GL_ARB_tessellation_shader`, compute below 4.3 without
 /// `GL_ARB_compute_shader`; `[shader include]` needs `GL_ARB_shading_language_include`.
 /// `[geometry layout]` sets geometry-shader program parameters, and `[elements]` feeds
 /// `glDrawElements` from a buffer object, which Tessera's runner does not implement.
 pub fn stage_requirement(section: &str) -> Option<(&'static str, Option<u32>)> {
     Some(match section {
-        "vertex program" => ("GL_ARB_vertex_program", None),
-        "fragment program" => ("GL_ARB_fragment_program", None),
         "geometry shader" | "geometry layout" => ("GL_ARB_geometry_shader4", Some(32)),
         "tessellation control shader" | "tessellation evaluation shader" => {
             ("GL_ARB_tessellation_shader", Some(40))
@@ -966,6 +999,7 @@ pub fn parse(text: &str) -> Result<ShaderTest, ParseError> {
     let secs = sections(text);
     let mut require = None;
     let mut shaders = Vec::new();
+    let mut programs = Vec::new();
     let mut unsupported_stage = None;
     let mut vertex_data = None;
     let mut commands = Vec::new();
@@ -987,6 +1021,15 @@ pub fn parse(text: &str) -> Result<ShaderTest, ParseError> {
                     Stage::Fragment
                 },
                 source: Some(body_text(sec)),
+                line: sec.header_line,
+            }),
+            "vertex program" | "fragment program" => programs.push(ArbProgram {
+                target: if sec.name == "vertex program" {
+                    gl::VERTEX_PROGRAM_ARB
+                } else {
+                    gl::FRAGMENT_PROGRAM_ARB
+                },
+                source: body_text(sec),
                 line: sec.header_line,
             }),
             "vertex shader passthrough" => shaders.push(Shader {
@@ -1012,8 +1055,6 @@ pub fn parse(text: &str) -> Result<ShaderTest, ParseError> {
             | "tessellation control shader"
             | "tessellation evaluation shader"
             | "compute shader"
-            | "vertex program"
-            | "fragment program"
             | "shader include"
             | "shader include paths"
             | "elements" => {
@@ -1039,6 +1080,7 @@ pub fn parse(text: &str) -> Result<ShaderTest, ParseError> {
     Ok(ShaderTest {
         require,
         shaders,
+        programs,
         unsupported_stage,
         vertex_data,
         commands,
@@ -1291,6 +1333,29 @@ fn half_from_f32(v: f32) -> u16 {
     let rem = man & 0x1fff;
     let round = u32::from(rem > 0x1000 || (rem == 0x1000 && half & 1 == 1));
     sign | (half + round) as u16
+}
+
+/// `parameter TYPE N (x, y, z, w)` (shader_runner's `set_parameter`).
+fn parameter(line: usize, c: &mut Cursor) -> Result<Command, ParseError> {
+    let kind = c.word().unwrap_or("");
+    let (target, env) = match kind {
+        "env_vp" => (gl::VERTEX_PROGRAM_ARB, true),
+        "local_vp" => (gl::VERTEX_PROGRAM_ARB, false),
+        "env_fp" => (gl::FRAGMENT_PROGRAM_ARB, true),
+        "local_fp" => (gl::FRAGMENT_PROGRAM_ARB, false),
+        _ => return err(line, format!("unknown parameter type `{kind}'")),
+    };
+    let index = c.scanf_int();
+    let value = paren_f32(c, 4);
+    match (index, value) {
+        (Some(i), Some(v)) if i >= 0 => Ok(Command::Parameter {
+            target,
+            env,
+            index: i as u32,
+            value: array(&v),
+        }),
+        _ => err(line, "`parameter' needs an index and (x, y, z, w)"),
+    }
 }
 
 /// Strips a trailing `# comment`.
@@ -1668,6 +1733,8 @@ fn command(
         Command::LinkSuccess
     } else if c.literal("light ") {
         light(line, &mut c)?
+    } else if c.literal("parameter ") {
+        parameter(line, &mut c)?
     } else if trimmed == "tessera-test-abort"
         && std::env::var_os("TESSERA_TEST_ABORT").is_some_and(|v| v == "1")
     {
@@ -2437,28 +2504,34 @@ link success
     #[test]
     fn stages_skip_before_test_commands() {
         // An ARB assembly test: `ARB_vertex_program` is ignored, the `[vertex program]`
-        // section is recorded, and the `[test]` commands after it are not read (shader_runner
-        // skips when that section ends).
+        // section is recorded as a program (its extension is checked when the test runs),
+        // and the `parameter` commands are read.
         let t = parse(
-            "[require]\nGL >= 1.3\nARB_vertex_program\n\n[vertex program]\n!!ARBvp1.0\nEND\n\n[test]\nparameter local_vp 0 (1.0, 0.0, 0.0, 0.0)\ndraw rect -1 -1 2 2\n",
+            "[require]\nGL >= 1.3\nARB_vertex_program\n\n[vertex program]\n!!ARBvp1.0\nEND\n\n[test]\nparameter local_vp 0 (1.0, 0.0, 0.5, 0.25)\ndraw rect -1 -1 2 2\n",
         )
         .expect("parses");
+        assert_eq!(t.unsupported_stage, None);
         assert_eq!(
-            t.unsupported_stage,
-            Some(Located {
-                line: 5,
-                item: "vertex program".into()
-            })
+            t.programs,
+            vec![ArbProgram {
+                target: gl::VERTEX_PROGRAM_ARB,
+                source: "!!ARBvp1.0\nEND\n\n".into(),
+                line: 5
+            }]
         );
+        assert_eq!(
+            t.commands[0].item,
+            Command::Parameter {
+                target: gl::VERTEX_PROGRAM_ARB,
+                env: false,
+                index: 0,
+                value: [1.0, 0.0, 0.5, 0.25]
+            }
+        );
+        // A geometry shader still skips before the commands are read.
+        let t = parse("[require]\nGLSL >= 1.10\n[geometry shader]\nvoid main() {}\n[test]\nbogus\n")
+            .expect("parses");
         assert!(t.commands.is_empty());
-        assert_eq!(
-            stage_requirement("vertex program"),
-            Some(("GL_ARB_vertex_program", None))
-        );
-        assert_eq!(
-            stage_requirement("fragment program"),
-            Some(("GL_ARB_fragment_program", None))
-        );
         assert_eq!(
             stage_requirement("geometry shader"),
             Some(("GL_ARB_geometry_shader4", Some(32)))
@@ -2466,7 +2539,7 @@ link success
         assert_eq!(stage_requirement("vertex shader"), None);
         // Without such a section, a bad command is still an error.
         assert!(
-            parse("[require]\nGL >= 1.3\n[test]\nparameter local_vp 0 (1, 0, 0, 0)\n").is_err()
+            parse("[require]\nGL >= 1.3\n[test]\nparameter bogus_vp 0 (1, 0, 0, 0)\n").is_err()
         );
     }
 
