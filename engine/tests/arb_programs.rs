@@ -115,8 +115,7 @@ fn dst_xpd_dph_and_swz() {
         [0.5; 4],
         "DPH",
     );
-    // -x, 1, w, 0 of (0.2, 0.4, 0.6, 0.8), then + (1, 0, 0, 0); and the operand's own sign
-    // flips every component: -(-y) = y.
+    // -x, 1, w, 0 of (0.2, 0.4, 0.6, 0.8), then + (1, 0, 0, 0).
     close(
         vertex_result(
             "SWZ R0, a, -x, 1, w, 0;\nADD R0, R0, {1, 0, 0, 0};",
@@ -126,9 +125,12 @@ fn dst_xpd_dph_and_swz() {
         "SWZ",
     );
     close(
-        vertex_result("SWZ R0, -a, -y, 0, 1, -1;\nMUL R0, R0, {1, 1, 1, -1};", &[[0.2, 0.4, 0.6, 0.8]]),
-        [0.4, 0.0, 0.0, 1.0],
-        "SWZ negated operand",
+        vertex_result(
+            "SWZ R0, a, -y, 0, +1, -w;\nADD R0, R0, {1, 0, 0, 1};",
+            &[[0.2, 0.4, 0.6, 0.8]],
+        ),
+        [0.6, 0.0, 1.0, 0.2],
+        "SWZ signs",
     );
 }
 

@@ -83,8 +83,9 @@ pub struct Limits {
 }
 
 impl Target {
-    /// The limits Tessera advertises: the specifications' minimums raised to what the GLSL
-    /// path handles comfortably (Mesa's software drivers advertise similar figures).
+    /// The limits Tessera advertises: the specifications' minimums raised to Mesa's
+    /// software drivers' figures (4096 local parameters, 256 environment parameters), which
+    /// piglit's tests rely on (`big-param` binds `program.local[0..1020]`).
     pub fn limits(self) -> Limits {
         match self {
             Target::Vertex => Limits {
@@ -93,10 +94,10 @@ impl Target {
                 tex_instructions: 0,
                 tex_indirections: 0,
                 temporaries: 64,
-                parameters: 256,
+                parameters: 4096,
                 attribs: crate::uniform_state::limits::MAX_VERTEX_ATTRIBS,
                 address_registers: 1,
-                local_parameters: 256,
+                local_parameters: 4096,
                 env_parameters: 256,
             },
             Target::Fragment => Limits {
@@ -105,10 +106,10 @@ impl Target {
                 tex_instructions: 4096,
                 tex_indirections: 4096,
                 temporaries: 64,
-                parameters: 256,
+                parameters: 4096,
                 attribs: 12,
                 address_registers: 0,
-                local_parameters: 256,
+                local_parameters: 4096,
                 env_parameters: 256,
             },
         }

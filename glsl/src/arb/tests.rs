@@ -169,7 +169,8 @@ fn errors_carry_the_byte_position() {
         (Target::Fragment, "!!ARBfp1.0\nTEMP a;\nARL a.x, a.x;\nEND", "ARL", "unknown"),
         (Target::Vertex, "!!ARBvp1.0\nTEMP a;\nMOV_SAT a, a;\nEND", "MOV_SAT", "unknown"),
         (Target::Vertex, "!!ARBvp1.0\nPARAM p = state.light[8].ambient;\nEND", "[8]", "out of range"),
-        (Target::Vertex, "!!ARBvp1.0\nPARAM p = program.local[256];\nEND", "256", "out of range"),
+        (Target::Vertex, "!!ARBvp1.0\nPARAM p = program.env[256];\nEND", "256", "out of range"),
+        (Target::Vertex, "!!ARBvp1.0\nPARAM p = program.local[4096];\nEND", "4096", "out of range"),
         (Target::Vertex, "!!ARBvp1.0\nPARAM p = state.matrix.mvp;\nEND", "state", "array"),
         (Target::Vertex, "!!ARBvp1.0\nPARAM p[3] = { 1, 2 };\nEND", "3]", "3 elements"),
         (Target::Vertex, "!!ARBvp1.0\nOPTION ARB_position_invariant;\nMOV result.position, vertex.color;\nEND", "position,", "position-invariant"),
@@ -177,8 +178,11 @@ fn errors_carry_the_byte_position() {
         (Target::Fragment, "!!ARBfp1.0\nTEX result.color, fragment.texcoord[0], texture[0], 2D;\nTEX result.color, fragment.texcoord[0], texture[0], 3D;\nEND", "3D", "two targets"),
         (Target::Vertex, "!!ARBvp1.0\nPARAM p = state.matrix.program[0].row[0];\nEND", "program[0]", "not supported"),
         (Target::Vertex, "!!ARBvp1.0\nMOV result.color, vertex.weight;\nEND", "vertex.weight", "ARB_vertex_blend"),
-        (Target::Vertex, "!!ARBvp1.0\nADDRESS A;\nPARAM p[2] = {1, 2};\nMOV result.color, p[A.x + 64];\nEND", "64]", "-64 to 63"),
+        (Target::Vertex, "!!ARBvp1.0\nADDRESS A;\nPARAM p[2] = {1, 2};\nMOV result.color, p[A.x + 4096];\nEND", "4096]", "-4095 to 4095"),
         (Target::Vertex, "!!ARBvp1.0\nTEMP a;\nMOV a, a;\n@\nEND", "@", "unexpected character"),
+        (Target::Vertex, "!!ARBvp1.0\nTEMP a;\nSWZ a, -a, x, y, z, w;\nEND", "-a", "no sign"),
+        (Target::Vertex, "!!ARBvp1.0\nTEMP a;\nSWZ a, a, x, y, 2, w;\nEND", "2,", "0, 1, x"),
+        (Target::Vertex, "!!ARBvp1.0\nTEMP a;\nSWZ a, a, x, y, r, w;\nEND", "r,", "extended swizzle"),
     ];
     for &(target, src, at, what) in cases {
         let (pos, msg) = error(target, src);
@@ -212,7 +216,7 @@ fn limits_are_enforced() {
     assert_eq!(pos, src.rfind("MOV").unwrap_or(0));
 
     let src = format!(
-        "!!ARBvp1.0\nPARAM p[{n}] = {{ program.env[0..{last}] }};\nPARAM q = 1;\nEND",
+        "!!ARBvp1.0\nPARAM p[{n}] = {{ program.local[0..{last}] }};\nPARAM q = 1;\nEND",
         n = l.parameters,
         last = l.parameters - 1
     );

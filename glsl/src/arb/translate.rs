@@ -1308,10 +1308,13 @@ impl Parser {
                 } else {
                     sign * i64::from(self.integer()?)
                 };
-                if !(-64..=63).contains(&off) {
+                // The specifications allow -64 to 63; Mesa accepts any offset within its
+                // parameter limit, and piglit's tests use such offsets (109).
+                let max = i64::from(self.target.limits().parameters);
+                if off <= -max || off >= max {
                     return Err(ArbError {
                         position: off_at,
-                        message: "a relative offset must be within -64 to 63".into(),
+                        message: format!("a relative offset must be within -{} to {}", max - 1, max - 1),
                     });
                 }
                 // Out-of-range relative reads are undefined in the specification; the clamp
@@ -1368,17 +1371,21 @@ impl Parser {
         Ok(if neg { format!("(-{e})") } else { e })
     }
 
-    /// `SWZ dst, src, c, c, c, c;` with each `c` one of `[-+]0`, `[-+]1`, `[-+]x..w`.
+    /// `SWZ dst, src, c, c, c, c;` with each `c` one of `[-+]0`, `[-+]1`, `[-+]x..w` (in
+    /// fragment programs `r..a` too).
     fn swz(&mut self, sat: bool) -> R<()> {
         self.alu += 1;
         let dest = self.dest(false)?;
         self.expect(',')?;
-        let neg = self.sign();
+        // The grammar's `srcReg`: the signs are the components' own.
+        if self.is_punct('-') || self.is_punct('+') {
+            return self.error("SWZ takes no sign on its source: sign the components");
+        }
         let reg = self.src_register()?;
         let mut comps = Vec::new();
         for _ in 0..4 {
             self.expect(',')?;
-            let cneg = self.sign() != neg;
+            let cneg = self.sign();
             let at = self.pos();
             let c = match self.bump() {
                 Tok::Num(v, true) if v == 0.0 => "0.0".to_string(),
