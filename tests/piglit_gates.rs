@@ -151,6 +151,6 @@ fn gl2_extension_sets_match_expectations() {
         ],
         None,
         "tests/expected/extensions.txt",
-        Some(153),
+        Some(242),
     );
 }

@@ -145,6 +145,12 @@ fn options_and_inputs_compile() {
          ADD t, t, vertex.texcoord[7];\nADD t, t, vertex.color.primary;\n\
          MOV result.color.front.primary, t;\nEND",
     );
+    let t = compiles(
+        Target::Fragment,
+        "!!ARBfp1.0\nOPTION ARB_fragment_coord_pixel_center_integer;\n\
+         MOV result.color, fragment.position;\nEND",
+    );
+    assert!(t.glsl.contains("gl_FragCoord - vec4(0.5, 0.5, 0.0, 0.0)"), "{}", t.glsl);
     for fog in ["ARB_fog_linear", "ARB_fog_exp"] {
         compiles(
             Target::Fragment,
@@ -181,6 +187,7 @@ fn errors_carry_the_byte_position() {
         (Target::Vertex, "!!ARBvp1.0\nADDRESS A;\nPARAM p[2] = {1, 2};\nMOV result.color, p[A.x + 4096];\nEND", "4096]", "-4095 to 4095"),
         (Target::Vertex, "!!ARBvp1.0\nTEMP a;\nMOV a, a;\n@\nEND", "@", "unexpected character"),
         (Target::Vertex, "!!ARBvp1.0\nTEMP a;\nSWZ a, -a, x, y, z, w;\nEND", "-a", "no sign"),
+        (Target::Vertex, "!!ARBvp1.0\nTEMP a;\nADD a, vertex.position, vertex.attrib[0];\nEND", "vertex.attrib", "alias"),
         (Target::Vertex, "!!ARBvp1.0\nTEMP a;\nSWZ a, a, x, y, 2, w;\nEND", "2,", "0, 1, x"),
         (Target::Vertex, "!!ARBvp1.0\nTEMP a;\nSWZ a, a, x, y, r, w;\nEND", "r,", "extended swizzle"),
     ];

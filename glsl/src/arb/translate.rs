@@ -167,7 +167,10 @@ struct Parser {
     fog: Option<&'static str>,
     precision_hint: bool,
     shadow_option: bool,
-    reads_conventional_position: bool,
+    pixel_center_integer: bool,
+    /// How the vertex position was bound: `vertex.position` (false) or `vertex.attrib[0]`
+    /// (true); the two alias, and a program may not bind both (ARB_vertex_program 2.14.3.1).
+    position_binding: Option<bool>,
 }
 
 type R<T> = Result<T, ArbError>;
@@ -199,7 +202,8 @@ impl Parser {
             fog: None,
             precision_hint: false,
             shadow_option: false,
-            reads_conventional_position: false,
+            pixel_center_integer: false,
+            position_binding: None,
         }
     }
 
@@ -388,6 +392,13 @@ impl Parser {
                 self.precision_hint = true;
             }
             (Target::Fragment, "ARB_fragment_program_shadow") => self.shadow_option = true,
+            // ARB_fragment_coord_conventions' integer pixel centres (Mesa accepts the option
+            // in fragment programs, and piglit's fp-arb-fragment-coord-conventions-integer
+            // needs no more than ARB_fragment_program). The upper-left origin would need the
+            // drawable's height, which the GLSL built-ins do not have: not supported.
+            (Target::Fragment, "ARB_fragment_coord_pixel_center_integer") => {
+                self.pixel_center_integer = true
+            }
             _ => return err(&format!("unknown option `{name}'")),
         }
         Ok(())
@@ -491,7 +502,7 @@ impl Parser {
                 let what = self.dot_ident()?;
                 match what.as_str() {
                     "position" => {
-                        self.reads_conventional_position = true;
+                        self.bind_position(false, at)?;
                         "gl_Vertex".to_string()
                     }
                     "normal" => "vec4(gl_Normal, 1.0)".into(),
@@ -520,7 +531,7 @@ impl Parser {
                             iat,
                         )?;
                         if n == 0 {
-                            self.reads_conventional_position = true;
+                            self.bind_position(true, at)?;
                             "gl_Vertex".into()
                         } else {
                             if !self.generic.contains(&n) {
@@ -564,6 +575,9 @@ impl Parser {
                         format!("gl_TexCoord[{n}]")
                     }
                     "fogcoord" => "vec4(gl_FogFragCoord, 0.0, 0.0, 1.0)".into(),
+                    "position" if self.pixel_center_integer => {
+                        "(gl_FragCoord - vec4(0.5, 0.5, 0.0, 0.0))".into()
+                    }
                     "position" => "gl_FragCoord".into(),
                     _ => {
                         return Err(ArbError {
@@ -583,6 +597,19 @@ impl Parser {
             });
         }
         Ok(e)
+    }
+
+    fn bind_position(&mut self, generic: bool, at: usize) -> R<()> {
+        match self.position_binding {
+            Some(g) if g != generic => Err(ArbError {
+                position: at,
+                message: "vertex.position and vertex.attrib[0] alias: a program binds one".into(),
+            }),
+            _ => {
+                self.position_binding = Some(generic);
+                Ok(())
+            }
+        }
     }
 
     /// `result.*`.
