@@ -283,7 +283,8 @@ impl Context {
 
     /// `glProgramEnvParameter4fARB`.
     pub fn program_env_parameter_4f_arb(&mut self, target: GLenum, index: GLuint, v: [f32; 4]) {
-        compiled!(self, move |c| c.program_env_parameter_4f_arb(target, index, v));
+        compiled!(self, move |c| c
+            .program_env_parameter_4f_arb(target, index, v));
         if !self.check_outside_begin_end() {
             return;
         }
@@ -299,13 +300,9 @@ impl Context {
     }
 
     /// `glProgramLocalParameter4fARB`: sets a local parameter of the bound program.
-    pub fn program_local_parameter_4f_arb(
-        &mut self,
-        target: GLenum,
-        index: GLuint,
-        v: [f32; 4],
-    ) {
-        compiled!(self, move |c| c.program_local_parameter_4f_arb(target, index, v));
+    pub fn program_local_parameter_4f_arb(&mut self, target: GLenum, index: GLuint, v: [f32; 4]) {
+        compiled!(self, move |c| c
+            .program_local_parameter_4f_arb(target, index, v));
         if !self.check_outside_begin_end() {
             return;
         }
@@ -381,7 +378,12 @@ impl Context {
             self.record(GlError::InvalidEnum);
             return None;
         }
-        Some(self.arb.bound(t).map(|p| p.source.clone()).unwrap_or_default())
+        Some(
+            self.arb
+                .bound(t)
+                .map(|p| p.source.clone())
+                .unwrap_or_default(),
+        )
     }
 
     /// `glGetProgramivARB`.
@@ -424,12 +426,8 @@ impl Context {
                 l.parameters as GLint
             }
             gl::PROGRAM_ATTRIBS_ARB | gl::PROGRAM_NATIVE_ATTRIBS_ARB => count(|t| t.attribs),
-            gl::MAX_PROGRAM_ATTRIBS_ARB | gl::MAX_PROGRAM_NATIVE_ATTRIBS_ARB => {
-                l.attribs as GLint
-            }
-            gl::PROGRAM_ADDRESS_REGISTERS_ARB | gl::PROGRAM_NATIVE_ADDRESS_REGISTERS_ARB
-                if !fp =>
-            {
+            gl::MAX_PROGRAM_ATTRIBS_ARB | gl::MAX_PROGRAM_NATIVE_ATTRIBS_ARB => l.attribs as GLint,
+            gl::PROGRAM_ADDRESS_REGISTERS_ARB | gl::PROGRAM_NATIVE_ADDRESS_REGISTERS_ARB if !fp => {
                 count(|t| t.address_registers)
             }
             gl::MAX_PROGRAM_ADDRESS_REGISTERS_ARB
@@ -460,8 +458,7 @@ impl Context {
             {
                 l.tex_instructions as GLint
             }
-            gl::MAX_PROGRAM_TEX_INDIRECTIONS_ARB
-            | gl::MAX_PROGRAM_NATIVE_TEX_INDIRECTIONS_ARB
+            gl::MAX_PROGRAM_TEX_INDIRECTIONS_ARB | gl::MAX_PROGRAM_NATIVE_TEX_INDIRECTIONS_ARB
                 if fp =>
             {
                 l.tex_indirections as GLint
@@ -497,7 +494,11 @@ impl Context {
             let fp = self.arb.enabled_program(Target::Fragment)?;
             let mut shaders = Vec::new();
             let mut bindings = Vec::new();
-            for (tr, shader) in [vp, fp].into_iter().flatten().filter_map(|p| p.loaded.as_ref()) {
+            for (tr, shader) in [vp, fp]
+                .into_iter()
+                .flatten()
+                .filter_map(|p| p.loaded.as_ref())
+            {
                 shaders.push(Arc::clone(shader));
                 bindings.extend(tr.attrib_bindings.iter().cloned());
             }

@@ -97,7 +97,10 @@ fn lit_clamps_and_takes_zero_to_the_zero_as_one() {
 #[test]
 fn dst_xpd_dph_and_swz() {
     close(
-        vertex_result("DST R0, a, b;", &[[9.0, 0.5, 0.7, 9.0], [9.0, 0.6, 9.0, 0.3]]),
+        vertex_result(
+            "DST R0, a, b;",
+            &[[9.0, 0.5, 0.7, 9.0], [9.0, 0.6, 9.0, 0.3]],
+        ),
         [1.0, 0.3, 0.7, 0.3],
         "DST",
     );
@@ -111,7 +114,10 @@ fn dst_xpd_dph_and_swz() {
         "XPD",
     );
     close(
-        vertex_result("DPH R0, a, b;", &[[0.1, 0.2, 0.3, 9.0], [0.5, 0.5, 0.5, 0.2]]),
+        vertex_result(
+            "DPH R0, a, b;",
+            &[[0.1, 0.2, 0.3, 9.0], [0.5, 0.5, 0.5, 0.2]],
+        ),
         [0.5; 4],
         "DPH",
     );
@@ -184,7 +190,10 @@ fn exp_log_and_scalar_instructions() {
         "FLR FRC MAD",
     );
     close(
-        vertex_result("SGE R0.xy, a, b;\nSLT R0.zw, a, b;", &[[0.5, 0.2, 0.5, 0.2], [0.5, 0.3, 0.5, 0.3]]),
+        vertex_result(
+            "SGE R0.xy, a, b;\nSLT R0.zw, a, b;",
+            &[[0.5, 0.2, 0.5, 0.2], [0.5, 0.3, 0.5, 0.3]],
+        ),
         [1.0, 0.0, 0.0, 1.0],
         "SGE SLT",
     );
@@ -281,11 +290,7 @@ fn cmp_and_lrp_values() {
     );
     ctx.program_local_parameter_4f_arb(FP, 0, [-1.0, 1.0, -1.0, 1.0]);
     // t = (0.25, 0.125, 0.75, 0.125); 0.5 t + 0.5 (1, 0, 1, 0), w = 1 * 0.125 + 0.
-    close(
-        draw(&mut ctx),
-        [0.625, 0.0625, 0.875, 0.125],
-        "CMP LRP",
-    );
+    close(draw(&mut ctx), [0.625, 0.0625, 0.875, 0.125], "CMP LRP");
 }
 
 #[test]
@@ -345,7 +350,8 @@ fn load_errors_set_position_and_string_and_keep_the_program() {
     // The previous string stays loaded.
     close(draw(&mut ctx), [1.0, 0.0, 0.0, 1.0], "old program");
     assert_eq!(
-        ctx.get_program_string_arb(VP, gl::PROGRAM_STRING_ARB).as_deref(),
+        ctx.get_program_string_arb(VP, gl::PROGRAM_STRING_ARB)
+            .as_deref(),
         Some(good)
     );
     // A successful load resets the position to -1.
@@ -355,7 +361,11 @@ fn load_errors_set_position_and_string_and_keep_the_program() {
     // Wrong format and target.
     ctx.program_string_arb(VP, gl::RGBA, good.as_bytes());
     assert_eq!(ctx.get_error(), Some(GlError::InvalidEnum));
-    ctx.program_string_arb(gl::TEXTURE_2D, gl::PROGRAM_FORMAT_ASCII_ARB, good.as_bytes());
+    ctx.program_string_arb(
+        gl::TEXTURE_2D,
+        gl::PROGRAM_FORMAT_ASCII_ARB,
+        good.as_bytes(),
+    );
     assert_eq!(ctx.get_error(), Some(GlError::InvalidEnum));
 }
 
@@ -409,4 +419,79 @@ fn binding_and_queries() {
     // Out-of-range parameters.
     ctx.program_env_parameter_4f_arb(VP, 100_000, [0.0; 4]);
     assert_eq!(ctx.get_error(), Some(GlError::InvalidValue));
+}
+
+/// Renders a 32x32 window with the programs loaded, on the JIT or the reference
+/// interpreter.
+fn render_both(vp: Option<&str>, fp: Option<&str>) -> [Vec<u8>; 2] {
+    [false, true].map(|reference| {
+        let mut ctx = Context::with_framebuffer(32, 32, false);
+        ctx.clear(gl::COLOR_BUFFER_BIT);
+        for (target, src) in [(VP, vp), (FP, fp)] {
+            if let Some(src) = src {
+                load(&mut ctx, target, src);
+            }
+        }
+        ctx.program_local_parameter_4f_arb(VP, 0, [0.3, -0.7, 1.9, 0.25]);
+        ctx.program_local_parameter_4f_arb(FP, 0, [0.6, -0.2, 1.3, 0.5]);
+        ctx.set_reference_shading(reference);
+        ctx.begin(gl::QUADS);
+        for (i, (x, y)) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)]
+            .into_iter()
+            .enumerate()
+        {
+            ctx.tex_coord_4f(
+                x * 1.5,
+                y * 0.75 + 0.2,
+                0.5 + i as f32,
+                1.0 + 0.25 * i as f32,
+            );
+            ctx.color_4f(0.2 * i as f32, 0.9, 0.4, 1.0);
+            ctx.vertex_2f(x, y);
+        }
+        ctx.end();
+        assert_eq!(ctx.last_draw_failure(), None);
+        assert_eq!(ctx.get_error(), None);
+        ctx.read_pixels_rgba8(0, 0, 32, 32)
+    })
+}
+
+/// The JIT against the reference interpreter (f64) on programs using every instruction with
+/// inputs that vary per vertex and per fragment: within one 8-bit step, as for GLSL
+/// (`reference.rs`).
+#[test]
+fn jit_matches_the_reference_interpreter_on_every_instruction() {
+    let vp = "!!ARBvp1.0\nOPTION ARB_position_invariant;\nADDRESS A0;\nTEMP a, b, c, r;\n\
+        PARAM k = program.local[0];\nPARAM t[3] = { {0.1, 0.2, 0.3, 0.4}, program.local[0], {0.9, 0.8, 0.7, 0.6} };\n\
+        MUL a, vertex.texcoord[0], k;\nABS b, a;\nADD c, a, b;\nARL A0.x, vertex.texcoord[0].z;\n\
+        DP3 r.x, a, t[A0.x];\nDP4 r.y, b, c;\nDPH r.z, a, k;\nDST c, a, b;\nEX2 r.w, a.x;\n\
+        EXP b, a.y;\nFLR c, a;\nFRC a, c;\nLG2 a.x, b.z;\nLIT b, a;\nLOG c, a.w;\nMAD a, b, c, k;\n\
+        MAX b, a, c;\nMIN c, a, -b;\nPOW a.y, b.x, k.w;\nRCP a.z, c.y;\nRSQ a.w, b.x;\n\
+        SGE b, a, c;\nSLT c, a, b;\nSUB a, a, c;\nSWZ b, a, -w, 1, z, 0;\nXPD c.xyz, a, b;\n\
+        ADD r, r, a;\nADD r, r, b;\nADD r, r, c;\nMUL r, r, 0.05;\nFRC result.color, r;\nEND\n";
+    let fp = "!!ARBfp1.0\nTEMP a, b, c, r;\nPARAM k = program.local[0];\n\
+        MUL a, fragment.texcoord[0], k;\nADD a, a, fragment.color;\nABS b, a;\nCMP c, a, b, k;\n\
+        COS r.x, a.x;\nSIN r.y, b.y;\nSCS c.xy, a.z;\nDP3 r.z, a, b;\nDP4 r.w, c, k;\n\
+        DPH b.x, a, c;\nDST b, a, c;\nEX2 c.x, a.y;\nFLR a, b;\nFRC b, c;\nLG2 c.y, b.z;\n\
+        LIT a, c;\nLRP b, a, b, c;\nMAD c, a, b, k;\nMAX a, a, c;\nMIN b, b, -c;\nPOW c.z, a.x, k.w;\n\
+        RCP c.w, b.y;\nRSQ a.y, c.x;\nSGE b, a, c;\nSLT c, a, b;\nSUB a, a, c;\nSWZ b, a, -y, 0, x, 1;\n\
+        XPD c.xyz, a, b;\nADD r, r, a;\nADD r, r, b;\nADD r, r, c;\nMUL r, r, 0.125;\n\
+        FRC_SAT result.color, r;\nEND\n";
+    for (what, vp, fp) in [("vertex", Some(vp), None), ("fragment", None, Some(fp))] {
+        let [jit, reference] = render_both(vp, fp);
+        let worst = jit
+            .iter()
+            .zip(&reference)
+            .map(|(a, b)| a.abs_diff(*b))
+            .max()
+            .unwrap_or(0);
+        assert!(
+            worst <= 1,
+            "{what} program: the JIT differs by {worst} steps"
+        );
+        assert!(
+            reference.chunks(4).any(|p| p != &reference[0..4]),
+            "{what} program: the image is uniform, the test would not see a difference"
+        );
+    }
 }

@@ -44,9 +44,16 @@ RENAMED = {
 }
 
 
+# ARB_vertex_program's calls on its own program objects, whose names the suffix rule would
+# take for the GLSL program calls of GL 2.0.
+NOT_ALIASES = {"glGetProgramivARB", "glIsProgramARB"}
+
+
 def alias_target(name, core):
     if name in RENAMED:
         return RENAMED[name]
+    if name in NOT_ALIASES:
+        return None
     for suffix in ("ARB", "EXT"):
         if name.endswith(suffix) and name[: -len(suffix)] in core:
             return name[: -len(suffix)]

@@ -97,6 +97,6 @@ mod tests {
         for n in listed {
             assert!(names.binary_search(&n).is_ok(), "{n} is not exported");
         }
-        assert_eq!(names.len(), 770);
+        assert_eq!(names.len(), 789);
     }
 }

@@ -15,6 +15,7 @@ glBindBuffer|void|GLenum target, GLuint buffer
 glBindBufferARB|void|GLenum target, GLuint buffer
 glBindFramebuffer|void|GLenum target, GLuint framebuffer
 glBindFramebufferEXT|void|GLenum target, GLuint framebuffer
+glBindProgramARB|void|GLenum target, GLuint program
 glBindRenderbuffer|void|GLenum target, GLuint renderbuffer
 glBindRenderbufferEXT|void|GLenum target, GLuint renderbuffer
 glBindTexture|void|GLenum target, GLuint texture
@@ -109,6 +110,7 @@ glDeleteFramebuffersEXT|void|GLsizei n, const GLuint *framebuffers
 glDeleteLists|void|GLuint list, GLsizei range
 glDeleteObjectARB|void|GLhandleARB obj
 glDeleteProgram|void|GLuint program
+glDeleteProgramsARB|void|GLsizei n, const GLuint *programs
 glDeleteQueries|void|GLsizei n, const GLuint *ids
 glDeleteRenderbuffers|void|GLsizei n, const GLuint *renderbuffers
 glDeleteRenderbuffersEXT|void|GLsizei n, const GLuint *renderbuffers
@@ -185,6 +187,7 @@ glGenBuffersARB|void|GLsizei n, GLuint *buffers
 glGenFramebuffers|void|GLsizei n, GLuint *framebuffers
 glGenFramebuffersEXT|void|GLsizei n, GLuint *framebuffers
 glGenLists|GLuint|GLsizei range
+glGenProgramsARB|void|GLsizei n, GLuint *programs
 glGenQueries|void|GLsizei n, GLuint *ids
 glGenRenderbuffers|void|GLsizei n, GLuint *renderbuffers
 glGenRenderbuffersEXT|void|GLsizei n, GLuint *renderbuffers
@@ -231,8 +234,14 @@ glGetPixelMapuiv|void|GLenum map, GLuint *values
 glGetPixelMapusv|void|GLenum map, GLushort *values
 glGetPointerv|void|GLenum pname, GLvoid **params
 glGetPolygonStipple|void|GLubyte *mask
+glGetProgramEnvParameterdvARB|void|GLenum target, GLuint index, GLdouble *params
+glGetProgramEnvParameterfvARB|void|GLenum target, GLuint index, GLfloat *params
 glGetProgramInfoLog|void|GLuint program, GLsizei bufSize, GLsizei *length, GLchar *infoLog
+glGetProgramLocalParameterdvARB|void|GLenum target, GLuint index, GLdouble *params
+glGetProgramLocalParameterfvARB|void|GLenum target, GLuint index, GLfloat *params
+glGetProgramStringARB|void|GLenum target, GLenum pname, void *string
 glGetProgramiv|void|GLuint program, GLenum pname, GLint *params
+glGetProgramivARB|void|GLenum target, GLenum pname, GLint *params
 glGetQueryObjectiv|void|GLuint id, GLenum pname, GLint *params
 glGetQueryObjectuiv|void|GLuint id, GLenum pname, GLuint *params
 glGetQueryiv|void|GLenum target, GLenum pname, GLint *params
@@ -289,6 +298,7 @@ glIsFramebuffer|GLboolean|GLuint framebuffer
 glIsFramebufferEXT|GLboolean|GLuint framebuffer
 glIsList|GLboolean|GLuint list
 glIsProgram|GLboolean|GLuint program
+glIsProgramARB|GLboolean|GLuint program
 glIsQuery|GLboolean|GLuint id
 glIsRenderbuffer|GLboolean|GLuint renderbuffer
 glIsRenderbufferEXT|GLboolean|GLuint renderbuffer
@@ -440,6 +450,15 @@ glPopClientAttrib|void|
 glPopMatrix|void|
 glPopName|void|
 glPrioritizeTextures|void|GLsizei n, const GLuint *textures, const GLclampf *priorities
+glProgramEnvParameter4dARB|void|GLenum target, GLuint index, GLdouble x, GLdouble y, GLdouble z, GLdouble w
+glProgramEnvParameter4dvARB|void|GLenum target, GLuint index, const GLdouble *params
+glProgramEnvParameter4fARB|void|GLenum target, GLuint index, GLfloat x, GLfloat y, GLfloat z, GLfloat w
+glProgramEnvParameter4fvARB|void|GLenum target, GLuint index, const GLfloat *params
+glProgramLocalParameter4dARB|void|GLenum target, GLuint index, GLdouble x, GLdouble y, GLdouble z, GLdouble w
+glProgramLocalParameter4dvARB|void|GLenum target, GLuint index, const GLdouble *params
+glProgramLocalParameter4fARB|void|GLenum target, GLuint index, GLfloat x, GLfloat y, GLfloat z, GLfloat w
+glProgramLocalParameter4fvARB|void|GLenum target, GLuint index, const GLfloat *params
+glProgramStringARB|void|GLenum target, GLenum format, GLsizei len, const void *string
 glPushAttrib|void|GLbitfield mask
 glPushClientAttrib|void|GLbitfield mask
 glPushMatrix|void|

@@ -242,8 +242,11 @@ impl Exec<'_> {
         for p in &self.test.programs {
             let name = self.ctx.gen_programs_arb(1).first().copied().unwrap_or(0);
             self.ctx.bind_program_arb(p.target, name);
-            self.ctx
-                .program_string_arb(p.target, gl::PROGRAM_FORMAT_ASCII_ARB, p.source.as_bytes());
+            self.ctx.program_string_arb(
+                p.target,
+                gl::PROGRAM_FORMAT_ASCII_ARB,
+                p.source.as_bytes(),
+            );
             let pos = self
                 .ctx
                 .get_integerv(gl::PROGRAM_ERROR_POSITION_ARB)
@@ -380,9 +383,11 @@ impl Exec<'_> {
                 value,
             } => {
                 if *env {
-                    self.ctx.program_env_parameter_4f_arb(*target, *index, *value);
+                    self.ctx
+                        .program_env_parameter_4f_arb(*target, *index, *value);
                 } else {
-                    self.ctx.program_local_parameter_4f_arb(*target, *index, *value);
+                    self.ctx
+                        .program_local_parameter_4f_arb(*target, *index, *value);
                 }
             }
             Command::ClearDepth(d) => {

@@ -2529,8 +2529,9 @@ link success
             }
         );
         // A geometry shader still skips before the commands are read.
-        let t = parse("[require]\nGLSL >= 1.10\n[geometry shader]\nvoid main() {}\n[test]\nbogus\n")
-            .expect("parses");
+        let t =
+            parse("[require]\nGLSL >= 1.10\n[geometry shader]\nvoid main() {}\n[test]\nbogus\n")
+                .expect("parses");
         assert!(t.commands.is_empty());
         assert_eq!(
             stage_requirement("geometry shader"),

@@ -48,8 +48,7 @@ pub fn tokens(src: &str, base: usize) -> Vec<Token> {
                 pos,
             });
             i += 2;
-        } else if c.is_ascii_digit()
-            || (c == b'.' && b.get(i + 1).is_some_and(u8::is_ascii_digit))
+        } else if c.is_ascii_digit() || (c == b'.' && b.get(i + 1).is_some_and(u8::is_ascii_digit))
         {
             let start = i;
             let mut integer = true;

@@ -150,7 +150,11 @@ fn options_and_inputs_compile() {
         "!!ARBfp1.0\nOPTION ARB_fragment_coord_pixel_center_integer;\n\
          MOV result.color, fragment.position;\nEND",
     );
-    assert!(t.glsl.contains("gl_FragCoord - vec4(0.5, 0.5, 0.0, 0.0)"), "{}", t.glsl);
+    assert!(
+        t.glsl.contains("gl_FragCoord - vec4(0.5, 0.5, 0.0, 0.0)"),
+        "{}",
+        t.glsl
+    );
     for fog in ["ARB_fog_linear", "ARB_fog_exp"] {
         compiles(
             Target::Fragment,
@@ -193,7 +197,10 @@ fn errors_carry_the_byte_position() {
     ];
     for &(target, src, at, what) in cases {
         let (pos, msg) = error(target, src);
-        let want = src.rfind(at).filter(|_| !at.is_empty()).unwrap_or(src.len());
+        let want = src
+            .rfind(at)
+            .filter(|_| !at.is_empty())
+            .unwrap_or(src.len());
         assert_eq!(pos, want, "{src}\n{msg}");
         assert!(msg.contains(what), "{src}\n{msg}");
     }

@@ -283,7 +283,8 @@ impl Parser {
 
     /// `.` followed by keyword `k`, consumed only if both match.
     fn member(&mut self, k: &str) -> bool {
-        if self.is_punct('.') && matches!(&self.toks.get(self.i + 1).map(|t| &t.tok), Some(Tok::Ident(s)) if s == k)
+        if self.is_punct('.')
+            && matches!(&self.toks.get(self.i + 1).map(|t| &t.tok), Some(Tok::Ident(s)) if s == k)
         {
             self.i += 2;
             true
@@ -623,8 +624,7 @@ impl Parser {
                 if self.position_invariant {
                     return Err(ArbError {
                         position: at,
-                        message: "a position-invariant program cannot write result.position"
-                            .into(),
+                        message: "a position-invariant program cannot write result.position".into(),
                     });
                 }
                 Out::Position
@@ -699,7 +699,9 @@ impl Parser {
                 if size != n {
                     return Err(ArbError {
                         position: size_at,
-                        message: format!("the array is declared with {size} elements but {n} are given"),
+                        message: format!(
+                            "the array is declared with {size} elements but {n} are given"
+                        ),
                     });
                 }
             }
@@ -866,9 +868,7 @@ impl Parser {
                 let pat = self.pos();
                 let prop = self.ident()?;
                 match prop.as_str() {
-                    "ambient" | "diffuse" | "specular" | "emission" => {
-                        one(format!("{mat}.{prop}"))
-                    }
+                    "ambient" | "diffuse" | "specular" | "emission" => one(format!("{mat}.{prop}")),
                     "shininess" => one(format!("vec4({mat}.shininess, 0.0, 0.0, 1.0)")),
                     _ => Err(unknown(pat, "material property", &prop)),
                 }
@@ -946,9 +946,9 @@ impl Parser {
                 let prop = self.ident()?;
                 match prop.as_str() {
                     "color" => one("gl_Fog.color".into()),
-                    "params" => one(
-                        "vec4(gl_Fog.density, gl_Fog.start, gl_Fog.end, gl_Fog.scale)".into(),
-                    ),
+                    "params" => {
+                        one("vec4(gl_Fog.density, gl_Fog.start, gl_Fog.end, gl_Fog.scale)".into())
+                    }
                     _ => Err(unknown(pat, "fog property", &prop)),
                 }
             }
@@ -965,17 +965,13 @@ impl Parser {
                 let pat = self.pos();
                 let prop = self.ident()?;
                 match prop.as_str() {
-                    "size" => one(
-                        "vec4(gl_Point.size, gl_Point.sizeMin, gl_Point.sizeMax, \
+                    "size" => one("vec4(gl_Point.size, gl_Point.sizeMin, gl_Point.sizeMax, \
                          gl_Point.fadeThresholdSize)"
-                            .into(),
-                    ),
-                    "attenuation" => one(
-                        "vec4(gl_Point.distanceConstantAttenuation, \
+                        .into()),
+                    "attenuation" => one("vec4(gl_Point.distanceConstantAttenuation, \
                          gl_Point.distanceLinearAttenuation, \
                          gl_Point.distanceQuadraticAttenuation, 1.0)"
-                            .into(),
-                    ),
+                        .into()),
                     _ => Err(unknown(pat, "point property", &prop)),
                 }
             }
@@ -1096,10 +1092,7 @@ impl Parser {
             "KIL" if !vp => {
                 let a = self.src_vector()?;
                 self.note_tex_read(&a);
-                let _ = writeln!(
-                    self.body,
-                    "    if (any(lessThan({a}, vec4(0.0)))) discard;"
-                );
+                let _ = writeln!(self.body, "    if (any(lessThan({a}, vec4(0.0)))) discard;");
                 self.tex += 1;
                 return Ok(());
             }
@@ -1341,7 +1334,11 @@ impl Parser {
                 if off <= -max || off >= max {
                     return Err(ArbError {
                         position: off_at,
-                        message: format!("a relative offset must be within -{} to {}", max - 1, max - 1),
+                        message: format!(
+                            "a relative offset must be within -{} to {}",
+                            max - 1,
+                            max - 1
+                        ),
                     });
                 }
                 // Out-of-range relative reads are undefined in the specification; the clamp
@@ -1446,10 +1443,10 @@ impl Parser {
         if self.indirections == 0 {
             self.indirections = 1;
         }
-        let reads_written = self
-            .written_since_tex
-            .iter()
-            .any(|t| e.split(|c: char| !c.is_ascii_alphanumeric() && c != '_').any(|w| w == t));
+        let reads_written = self.written_since_tex.iter().any(|t| {
+            e.split(|c: char| !c.is_ascii_alphanumeric() && c != '_')
+                .any(|w| w == t)
+        });
         if reads_written {
             self.indirections += 1;
             self.written_since_tex.clear();
@@ -1712,5 +1709,8 @@ fn is_reserved(name: &str) -> bool {
         "ATTRIB", "END", "OPTION", "OUTPUT", "PARAM", "TEMP", "fragment", "program", "result",
         "state", "vertex", "texture",
     ];
-    WORDS.contains(&name) || name.strip_suffix("_SAT").is_some_and(|b| WORDS.contains(&b))
+    WORDS.contains(&name)
+        || name
+            .strip_suffix("_SAT")
+            .is_some_and(|b| WORDS.contains(&b))
 }

@@ -28,6 +28,7 @@ macro_rules! entries {
     };
 }
 
+mod arb_program;
 mod core;
 mod draw;
 mod eval;
@@ -40,6 +41,7 @@ mod state;
 mod texture;
 mod vertex;
 
+pub use arb_program::*;
 pub use core::*;
 pub use draw::*;
 pub use eval::*;
