@@ -166,6 +166,4 @@ pub struct Translation {
     pub address_registers: u32,
     /// `(name, generic index)` of the generic attributes read, for the linker's bindings.
     pub attrib_bindings: Vec<(String, u32)>,
-    /// `OPTION ARB_position_invariant`.
-    pub position_invariant: bool,
 }

@@ -239,9 +239,81 @@ fn limits_are_enforced() {
 }
 
 #[test]
+fn huge_constants_compile() {
+    let t = compiles(
+        Target::Vertex,
+        "!!ARBvp1.0\nMOV result.color, {1e50, -1e50, 1e-50, 3};\nEND",
+    );
+    assert!(t.glsl.contains("3.4028235e38"), "{}", t.glsl);
+}
+
+#[test]
 fn text_after_end_is_ignored_and_comments_skipped() {
     compiles(
         Target::Vertex,
         "!!ARBvp1.0 # header comment\nMOV result.color, vertex.color; # MOV\nEND\ngarbage @@",
     );
+}
+
+/// A seeded byte mutation test (a bounded stand-in for a fuzz target): no mutant of the
+/// programs above makes the translator panic, every error points inside the text, and every
+/// mutant it accepts translates to GLSL the front-end compiles (a rejected translation is
+/// always Tessera's bug, never the application's).
+#[test]
+fn mutants_never_panic_and_accepted_ones_compile() {
+    let seeds: [(Target, &str); 3] = [
+        (
+            Target::Vertex,
+            "!!ARBvp1.0\nADDRESS A0;\nTEMP R0, R1;\nPARAM c[3] = { program.local[0..1], {1, 2, 3, 4} };\n\
+             ARL A0.x, vertex.attrib[2].y;\nMAD R0, c[A0.x + 1], vertex.position, -c[0].xyzw;\n\
+             LIT R1, R0;\nSWZ R1, R1, x, -y, 0, 1;\nDP4 result.position.x, state.matrix.mvp.row[0], R0;\n\
+             MOV result.color, R1;\nEXP result.texcoord[1], R0.z;\nEND\n",
+        ),
+        (
+            Target::Fragment,
+            "!!ARBfp1.0\nOPTION ARB_fog_linear;\nTEMP t;\nPARAM k = {0.5, 1.5e1, -2, 1};\n\
+             TEX t, fragment.texcoord[0], texture[1], 2D;\nTXP t.xy, t, texture[2], CUBE;\n\
+             CMP_SAT t, -t, k, state.light[0].half;\nKIL t;\nLRP result.color, t, k, fragment.color;\nEND\n",
+        ),
+        (
+            Target::Fragment,
+            "!!ARBfp1.0\nOPTION ARB_fragment_program_shadow;\nTEMP a;\n\
+             TXB a, fragment.position, texture[0], SHADOW2D;\nSCS a.xy, a.w;\nMOV result.depth.z, a;\nEND\n",
+        ),
+    ];
+    let alphabet: &[u8] = b" ,;.[]{}=+-0123456789xyzw#ARLMOVSWZTEXstateprogramvertexresult\n";
+    let mut rng: u64 = 0x9e37_79b9_7f4a_7c15;
+    let mut next = |n: usize| {
+        rng ^= rng << 13;
+        rng ^= rng >> 7;
+        rng ^= rng << 17;
+        (rng % n as u64) as usize
+    };
+    let mut accepted = 0;
+    for round in 0..3000 {
+        let (target, seed) = seeds[round % seeds.len()];
+        let mut bytes = seed.as_bytes().to_vec();
+        for _ in 0..1 + next(3) {
+            let at = next(bytes.len());
+            match next(3) {
+                0 => {
+                    bytes.remove(at);
+                }
+                1 => bytes.insert(at, alphabet[next(alphabet.len())]),
+                _ => bytes[at] = alphabet[next(alphabet.len())],
+            }
+        }
+        let Ok(src) = String::from_utf8(bytes) else {
+            continue;
+        };
+        match translate(target, &src) {
+            Ok(_) => {
+                compiles(target, &src);
+                accepted += 1;
+            }
+            Err(e) => assert!(e.position <= src.len(), "{src}\n{e}"),
+        }
+    }
+    // Some mutants (in comments, in numbers, after END) stay valid: the compile check ran.
+    assert!(accepted > 40, "{accepted}");
 }

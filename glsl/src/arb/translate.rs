@@ -1610,7 +1610,6 @@ impl Parser {
             attribs: self.attribs.len() as u32,
             address_registers: self.addresses as u32,
             attrib_bindings,
-            position_invariant: self.position_invariant,
         }
     }
 }
@@ -1636,16 +1635,8 @@ fn out_var(o: Out) -> String {
 
 /// A `vec4` literal.
 fn vec4_const(v: [f64; 4]) -> String {
-    let f = |x: f64| {
-        let x = x as f32;
-        if x.is_finite() {
-            format!("{x:?}")
-        } else if x > 0.0 {
-            "1e39".into()
-        } else {
-            "-1e39".into()
-        }
-    };
+    // A constant beyond f32's range is the largest float (GLSL has no infinite literal).
+    let f = |x: f64| format!("{:?}", x.clamp(-f64::from(f32::MAX), f64::from(f32::MAX)) as f32);
     format!("vec4({}, {}, {}, {})", f(v[0]), f(v[1]), f(v[2]), f(v[3]))
 }
 
