@@ -131,6 +131,47 @@ fn shaders_with_uniforms_and_attributes() {
     assert_none("shaders", &failures);
 }
 
+/// ARB assembly programs: a lit vertex program on state bindings and parameters, a textured
+/// fragment program with `TXP` and `KIL`, each with fixed function for the other stage, and
+/// both; load errors, queries and parameter read-back. Values exactly but for the two that
+/// are the implementation's; images within rounding (one step: the program drawn as
+/// triangles, so both implementations interpolate the same per-vertex values).
+#[test]
+fn arb_vertex_and_fragment_programs() {
+    let Some((mesa, ours)) = both("arb_programs", &[]) else {
+        return;
+    };
+    let mut failures = compare_values(
+        &mesa,
+        &ours,
+        &[
+            Rule::Ours(
+                "vp_lit_instructions",
+                "19",
+                "Mesa counts its END opcode; the specification counts the program's 19",
+            ),
+            Rule::Any(
+                "bad_error_position",
+                "Mesa's position is past the start of the undeclared name; ours is its start \
+                 (engine test `load_errors_set_position_and_string_and_keep_the_program`)",
+            ),
+        ],
+    );
+    failures.extend(compare_images(
+        &mesa,
+        &ours,
+        &[
+            "vp_lit_fixed_fragment",
+            "vp_lit_fp_tex",
+            "fixed_vertex_fp_tex",
+            "vp_plain_fp_plain",
+            "after_bad_load",
+        ],
+        Tolerance::ROUNDING,
+    ));
+    assert_none("arb_programs", &failures);
+}
+
 /// One buffer a `formats` run dumped: `buffer_NAME type bpp width height stride total`.
 struct Layout {
     ty: u32,

@@ -1636,7 +1636,12 @@ fn out_var(o: Out) -> String {
 /// A `vec4` literal.
 fn vec4_const(v: [f64; 4]) -> String {
     // A constant beyond f32's range is the largest float (GLSL has no infinite literal).
-    let f = |x: f64| format!("{:?}", x.clamp(-f64::from(f32::MAX), f64::from(f32::MAX)) as f32);
+    let f = |x: f64| {
+        format!(
+            "{:?}",
+            x.clamp(-f64::from(f32::MAX), f64::from(f32::MAX)) as f32
+        )
+    };
     format!("vec4({}, {}, {}, {})", f(v[0]), f(v[1]), f(v[2]), f(v[3]))
 }
 
