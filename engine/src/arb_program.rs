@@ -164,8 +164,8 @@ impl Context {
         let mut out = Vec::with_capacity(n as usize);
         let mut next = 1;
         while out.len() < n as usize {
-            if !self.arb.programs.contains_key(&next) {
-                self.arb.programs.insert(next, ArbProgram::default());
+            if let std::collections::hash_map::Entry::Vacant(e) = self.arb.programs.entry(next) {
+                e.insert(ArbProgram::default());
                 out.push(next);
             }
             next += 1;

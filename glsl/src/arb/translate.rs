@@ -1412,8 +1412,8 @@ impl Parser {
             let cneg = self.sign();
             let at = self.pos();
             let c = match self.bump() {
-                Tok::Num(v, true) if v == 0.0 => "0.0".to_string(),
-                Tok::Num(v, true) if v == 1.0 => "1.0".to_string(),
+                Tok::Num(0.0, true) => "0.0".to_string(),
+                Tok::Num(1.0, true) => "1.0".to_string(),
                 Tok::Ident(s) => match swizzle(&s, self.target) {
                     Some(c) if s.len() == 1 => format!("({reg}).{}", &c[..1]),
                     _ => {
