@@ -845,6 +845,7 @@ mod tests {
     fn stage_skips_name_the_extension() {
         let mut caps = Capabilities::tessera();
         caps.extensions.remove("GL_ARB_vertex_program");
+        caps.extensions.remove("GL_ARB_fragment_program");
         let reason = |text: &str| {
             let t = shader_test::parse(text).expect("parses");
             stage_skip(&t, &caps).map(|o| (o.status, o.reason))
