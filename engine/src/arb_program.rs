@@ -113,6 +113,22 @@ impl ArbState {
         self.cache.get_mut(ids)?.get_mut(key)?.as_mut().ok()
     }
 
+    /// Drops the executables built from the load `serial` (0, "none", is kept: it stands
+    /// for a disabled target), so reloading a program does not accumulate executables.
+    fn forget(&mut self, serial: u64) {
+        if serial == 0 {
+            return;
+        }
+        self.cache.retain(|&(v, f), _| v != serial && f != serial);
+        if self
+            .current
+            .as_ref()
+            .is_some_and(|((v, f), _)| *v == serial || *f == serial)
+        {
+            self.current = None;
+        }
+    }
+
     fn bound_mut(&mut self, t: Target) -> &mut ArbProgram {
         let name = self.bound[slot(t)];
         if name == 0 {
@@ -183,7 +199,8 @@ impl Context {
             if name == 0 {
                 continue;
             }
-            if self.arb.programs.remove(&name).is_some() {
+            if let Some(p) = self.arb.programs.remove(&name) {
+                self.arb.forget(p.serial);
                 for b in &mut self.arb.bound {
                     if *b == name {
                         *b = 0;
@@ -261,9 +278,10 @@ impl Context {
                 let serial = self.arb.next_serial;
                 self.arb.next_serial += 1;
                 let p = self.arb.bound_mut(t);
+                let old = std::mem::replace(&mut p.serial, serial);
                 p.source = text.into_owned();
                 p.loaded = Some(loaded);
-                p.serial = serial;
+                self.arb.forget(old);
                 self.arb.error_position = -1;
                 self.arb.error_string.clear();
             }
@@ -586,5 +604,40 @@ fn copy_params(exe: &mut Executable, name: &str, values: &[[f32; 4]]) {
         if let Some(d) = words.get_mut(at..at + 4) {
             d.copy_from_slice(&v);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Reloading a program replaces its executables instead of adding to them, and the new
+    /// string is what draws use.
+    #[test]
+    fn reloading_keeps_one_executable_per_program() {
+        let mut c = Context::with_framebuffer(4, 4, false);
+        let name = c.gen_programs_arb(1)[0];
+        c.bind_program_arb(gl::VERTEX_PROGRAM_ARB, name);
+        c.enable(gl::VERTEX_PROGRAM_ARB);
+        for i in 0..20 {
+            let src = format!(
+                "!!ARBvp1.0\nOPTION ARB_position_invariant;\n\
+                 MOV result.color, {{0, {}, 0, 1}};\nEND\n",
+                f64::from(i) / 19.0
+            );
+            c.program_string_arb(
+                gl::VERTEX_PROGRAM_ARB,
+                gl::PROGRAM_FORMAT_ASCII_ARB,
+                src.as_bytes(),
+            );
+            c.rect_f(-1.0, -1.0, 1.0, 1.0);
+            assert_eq!(c.get_error(), None);
+            let cached: usize = c.arb.cache.values().map(|m| m.len()).sum();
+            assert_eq!(cached, 1, "after load {i}");
+            let px = c.read_pixels_rgba8(1, 1, 1, 1);
+            assert_eq!(px[1], ((f64::from(i) / 19.0) * 255.0).round() as u8);
+        }
+        c.delete_programs_arb(&[name]);
+        assert!(c.arb.cache.is_empty());
     }
 }
