@@ -119,6 +119,8 @@ pub const ENABLE_CAPS: &[GLenum] = &[
     gl::STENCIL_TEST,
     gl::VERTEX_PROGRAM_POINT_SIZE,
     gl::VERTEX_PROGRAM_TWO_SIDE,
+    gl::VERTEX_PROGRAM_ARB,
+    gl::FRAGMENT_PROGRAM_ARB,
     gl::AUTO_NORMAL,
     gl::MAP1_COLOR_4,
     gl::MAP1_INDEX,

@@ -495,3 +495,16 @@ fn jit_matches_the_reference_interpreter_on_every_instruction() {
         );
     }
 }
+
+#[test]
+fn enable_bit_saves_the_program_enables() {
+    let mut ctx = ctx();
+    ctx.enable(VP);
+    ctx.push_attrib(gl::ENABLE_BIT);
+    ctx.disable(VP);
+    ctx.enable(FP);
+    ctx.pop_attrib();
+    assert!(ctx.is_enabled(VP));
+    assert!(!ctx.is_enabled(FP));
+    assert_eq!(ctx.get_error(), None);
+}
