@@ -14,7 +14,7 @@
 use std::collections::HashMap;
 use std::sync::Arc;
 
-use tessera_glsl::arb::{param_array_name, translate, Target, Translation};
+use tessera_glsl::arb::{param_array_name, translate, Target, Translation, PROGRAM_MATRIX_ARRAY};
 use tessera_glsl::{Shader, Stage};
 
 use crate::context::Context;
@@ -22,11 +22,9 @@ use crate::error::GlError;
 use crate::fixed::{FixedKey, KeyMap, Missing};
 use crate::gl::{self, GLenum, GLint, GLuint};
 use crate::lists::compiled;
+use crate::math::transpose;
 use crate::objects::build_executable;
 use crate::pack::Executable;
-
-/// `GL_MAX_PROGRAM_MATRICES_ARB`: program matrices are not implemented, so none.
-pub const MAX_PROGRAM_MATRICES: GLint = 0;
 
 /// One program object.
 #[derive(Debug, Default)]
@@ -527,8 +525,8 @@ impl Context {
                 .or_default()
                 .insert(key.clone(), built);
         }
-        let arb = &mut self.arb;
-        arb.current = Some((ids, key.clone()));
+        self.arb.current = Some((ids, key.clone()));
+        let Context { arb, transform, .. } = self;
         let ArbState {
             cache,
             env,
@@ -555,6 +553,7 @@ impl Context {
                 copy_params(exe, param_array_name(t, false), local);
             }
         }
+        copy_program_matrices(exe, &mut transform.program);
         Ok(())
     }
 
@@ -585,6 +584,30 @@ fn set_param(v: &mut Vec<[f32; 4]>, index: GLuint, value: [f32; 4]) {
 
 fn get_param(v: &[[f32; 4]], index: GLuint) -> [f32; 4] {
     v.get(index as usize).copied().unwrap_or([0.0; 4])
+}
+
+/// Fills [`PROGRAM_MATRIX_ARRAY`] of `exe`, if it has it, from the tops of the program
+/// matrix stacks: each matrix, its inverse, transpose and inverse transpose.
+fn copy_program_matrices(exe: &mut Executable, stacks: &mut [crate::matrix::Stack]) {
+    let program = Arc::clone(&exe.program);
+    let Some(e) = program
+        .uniforms
+        .iter()
+        .find(|e| e.name.strip_suffix("[]") == Some(PROGRAM_MATRIX_ARRAY))
+    else {
+        return;
+    };
+    let words = exe.block.as_mut_slice();
+    for (n, stack) in stacks.iter_mut().enumerate() {
+        let m = *stack.top().cols();
+        let inv = *stack.top_mut().inverse();
+        for (k, v) in [m, inv, transpose(&m), transpose(&inv)].iter().enumerate() {
+            let at = e.offset as usize + (4 * n + k) * e.components as usize;
+            if let Some(d) = words.get_mut(at..at + 16) {
+                d.copy_from_slice(v);
+            }
+        }
+    }
 }
 
 /// Copies `values` (unset entries 0) into the uniform array `name` of `exe`, if it has one.

@@ -24,7 +24,14 @@ pub(crate) enum MatrixMode {
     ModelView,
     Projection,
     Texture,
+    /// `GL_MATRIXi_ARB`, the program matrices of `ARB_vertex_program`.
+    Program(u8),
 }
+
+/// `GL_MAX_PROGRAM_MATRICES_ARB` (the ARB_vertex_program minimum).
+pub const MAX_PROGRAM_MATRICES: usize = 8;
+/// `GL_MAX_PROGRAM_MATRIX_STACK_DEPTH_ARB`.
+pub const MAX_PROGRAM_MATRIX_STACK_DEPTH: usize = 4;
 
 /// A matrix stack; never empty.
 #[derive(Clone, Debug)]
@@ -63,6 +70,8 @@ pub(crate) struct Transform {
     pub modelview: Stack,
     pub projection: Stack,
     pub texture: Vec<Stack>,
+    /// The program matrices (`state.matrix.program[n]`).
+    pub program: Vec<Stack>,
     /// Clip planes in eye coordinates (transformed by the inverse modelview at the call).
     pub clip_planes: [[f32; 4]; MAX_CLIP_PLANES as usize],
     pub clip_enabled: [bool; MAX_CLIP_PLANES as usize],
@@ -79,6 +88,9 @@ impl Default for Transform {
             projection: Stack::new(MAX_PROJECTION_STACK_DEPTH),
             texture: (0..MAX_TEXTURE_COORDS)
                 .map(|_| Stack::new(MAX_TEXTURE_STACK_DEPTH))
+                .collect(),
+            program: (0..MAX_PROGRAM_MATRICES)
+                .map(|_| Stack::new(MAX_PROGRAM_MATRIX_STACK_DEPTH))
                 .collect(),
             clip_planes: [[0.0; 4]; MAX_CLIP_PLANES as usize],
             clip_enabled: [false; MAX_CLIP_PLANES as usize],
@@ -106,6 +118,18 @@ impl Transform {
 }
 
 impl Context {
+    /// The stack the matrix operations address now (`GL_CURRENT_MATRIX_ARB`); `None` for the
+    /// texture stack of a unit without texture coordinates.
+    pub(crate) fn current_stack_ref(&self) -> Option<&Stack> {
+        let t = &self.transform;
+        match t.mode {
+            MatrixMode::ModelView => Some(&t.modelview),
+            MatrixMode::Projection => Some(&t.projection),
+            MatrixMode::Texture => t.texture.get(self.textures.active_unit()),
+            MatrixMode::Program(i) => t.program.get(usize::from(i)),
+        }
+    }
+
     /// The stack the matrix operations address, and its dirty group; `GL_INVALID_OPERATION`
     /// for the texture stack of a unit without texture coordinates.
     fn current_stack(&mut self) -> Result<(&mut Stack, Group), GlError> {
@@ -120,6 +144,12 @@ impl Context {
                     None => Err(GlError::InvalidOperation),
                 }
             }
+            // No built-in uniform reads them: ARB programs get them copied at every draw
+            // (`arb_program`), so the group bumped only makes a repack.
+            MatrixMode::Program(i) => match t.program.get_mut(usize::from(i)) {
+                Some(s) => Ok((s, Group::ModelView)),
+                None => Err(GlError::InvalidOperation),
+            },
         }
     }
 
@@ -147,6 +177,9 @@ impl Context {
             gl::MODELVIEW => MatrixMode::ModelView,
             gl::PROJECTION => MatrixMode::Projection,
             gl::TEXTURE => MatrixMode::Texture,
+            m if m.wrapping_sub(gl::MATRIX0_ARB) < MAX_PROGRAM_MATRICES as GLenum => {
+                MatrixMode::Program((m - gl::MATRIX0_ARB) as u8)
+            }
             _ => return self.record(GlError::InvalidEnum),
         };
     }

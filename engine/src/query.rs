@@ -190,7 +190,27 @@ impl Context {
                 crate::matrix::MatrixMode::ModelView => gl::MODELVIEW,
                 crate::matrix::MatrixMode::Projection => gl::PROJECTION,
                 crate::matrix::MatrixMode::Texture => gl::TEXTURE,
+                crate::matrix::MatrixMode::Program(i) => gl::MATRIX0_ARB + GLenum::from(i),
             }),
+            gl::CURRENT_MATRIX_ARB => floats(
+                self.current_stack_ref()
+                    .ok_or(GlError::InvalidOperation)?
+                    .top()
+                    .cols(),
+            ),
+            gl::TRANSPOSE_CURRENT_MATRIX_ARB => floats(&transpose(
+                self.current_stack_ref()
+                    .ok_or(GlError::InvalidOperation)?
+                    .top()
+                    .cols(),
+            )),
+            gl::CURRENT_MATRIX_STACK_DEPTH_ARB => one(self
+                .current_stack_ref()
+                .ok_or(GlError::InvalidOperation)?
+                .depth() as i64),
+            gl::MAX_PROGRAM_MATRIX_STACK_DEPTH_ARB => {
+                one(crate::matrix::MAX_PROGRAM_MATRIX_STACK_DEPTH as i64)
+            }
             gl::MODELVIEW_MATRIX => floats(self.transform.modelview.top().cols()),
             gl::PROJECTION_MATRIX => floats(self.transform.projection.top().cols()),
             gl::TEXTURE_MATRIX => floats(self.texture_stack()?.top().cols()),
@@ -228,7 +248,7 @@ impl Context {
             gl::CURRENT_FOG_COORD => floats(&[self.current.fog_coord]),
             gl::CURRENT_PROGRAM => one(self.objects.current),
             gl::PROGRAM_ERROR_POSITION_ARB => one(self.arb.error_position),
-            gl::MAX_PROGRAM_MATRICES_ARB => one(crate::arb_program::MAX_PROGRAM_MATRICES),
+            gl::MAX_PROGRAM_MATRICES_ARB => one(crate::matrix::MAX_PROGRAM_MATRICES as i64),
             gl::ACTIVE_TEXTURE => e(gl::TEXTURE0 + self.textures.active_unit() as GLenum),
             gl::CLIENT_ACTIVE_TEXTURE => e(gl::TEXTURE0 + self.arrays.client_active as GLenum),
             gl::TEXTURE_BINDING_1D => one(self.binding(TexTarget::D1)),

@@ -508,3 +508,47 @@ fn enable_bit_saves_the_program_enables() {
     assert!(!ctx.is_enabled(FP));
     assert_eq!(ctx.get_error(), None);
 }
+
+#[test]
+fn program_matrices_are_matrix_stacks_the_programs_read() {
+    let mut ctx = ctx();
+    assert_eq!(ctx.get_integerv(gl::MAX_PROGRAM_MATRICES_ARB), vec![8]);
+    ctx.matrix_mode(gl::MATRIX0_ARB + 3);
+    assert_eq!(
+        ctx.get_integerv(gl::MATRIX_MODE),
+        vec![(gl::MATRIX0_ARB + 3) as i32]
+    );
+    ctx.load_identity();
+    ctx.translate_f(0.25, 0.5, 0.0);
+    ctx.scale_f(2.0, 4.0, 1.0);
+    ctx.push_matrix();
+    assert_eq!(
+        ctx.get_integerv(gl::CURRENT_MATRIX_STACK_DEPTH_ARB),
+        vec![2]
+    );
+    ctx.load_identity();
+    ctx.pop_matrix();
+    let m = ctx.get_floatv(gl::CURRENT_MATRIX_ARB);
+    assert_eq!(m[0], 2.0);
+    assert_eq!(m[12], 0.25);
+    ctx.matrix_mode(gl::MATRIX0_ARB + 8);
+    assert_eq!(ctx.get_error(), Some(GlError::InvalidEnum));
+    ctx.matrix_mode(gl::MODELVIEW);
+    // M = T(0.25, 0.5) S(2, 4): row 0 = (2, 0, 0, 0.25); the inverse's row 1 =
+    // (0, 0.25, 0, -0.125); the transpose's row 3 = column 3 = (0.25, 0.5, 0, 1).
+    load(
+        &mut ctx,
+        VP,
+        "!!ARBvp1.0\nOPTION ARB_position_invariant;\nTEMP t;\n\
+         PARAM r = state.matrix.program[3].row[0];\n\
+         PARAM i = state.matrix.program[3].inverse.row[1];\n\
+         PARAM c = state.matrix.program[3].transpose.row[3];\n\
+         MUL t.x, r.x, 0.25;\nADD t.y, i.w, 0.5;\nMOV t.z, c.y;\nMOV t.w, r.w;\n\
+         MOV result.color, t;\nEND\n",
+    );
+    close(
+        draw(&mut ctx),
+        [0.5, 0.375, 0.5, 0.25],
+        "program matrix rows",
+    );
+}

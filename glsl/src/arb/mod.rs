@@ -14,6 +14,7 @@
 //!   .halfVector`, ...), so the engine's state packing serves them unchanged;
 //! - `program.env[n]` / `program.local[n]` are elements of the reserved uniform arrays named
 //!   by [`param_array_name`], which the engine fills from the program object before a draw;
+//! - `state.matrix.program[n]` reads the reserved array [`PROGRAM_MATRIX_ARRAY`];
 //! - `vertex.attrib[n]` is a reserved attribute bound to generic location `n` (0 is
 //!   `gl_Vertex`), and `texture[n]` a reserved sampler set to unit `n`.
 //!
@@ -22,8 +23,8 @@
 //! does not compile is an internal error, never the application's (the tests compile every
 //! instruction and binding).
 //!
-//! Not supported (a load error naming it): `state.matrix.program[n]` and
-//! `state.matrix.palette[n]` (program matrices, `ARB_matrix_palette`), `vertex.weight` and
+//! Not supported (a load error naming it): `state.matrix.palette[n]` (`ARB_matrix_palette`),
+//! `state.matrix.modelview[n]` for n > 0, `vertex.weight` and
 //! `vertex.matrixindex` (`ARB_vertex_blend`), `result.color[n]` (`ARB_draw_buffers`).
 
 mod lex;
@@ -134,6 +135,15 @@ pub fn param_array_name(target: Target, env: bool) -> &'static str {
         (Target::Fragment, false) => "_tessera_ff_arbfp_local",
     }
 }
+
+/// `GL_MAX_PROGRAM_MATRICES_ARB`.
+pub const MAX_PROGRAM_MATRICES: u32 = 8;
+
+/// The reserved `mat4` uniform array holding the program matrices (`GL_MATRIXi_ARB`),
+/// `4 * MAX_PROGRAM_MATRICES` entries: matrix `n` at `4n`, its inverse at `4n + 1`, its
+/// transpose at `4n + 2` and its inverse transpose at `4n + 3`. The engine fills it before a
+/// draw of a program that declares it.
+pub const PROGRAM_MATRIX_ARRAY: &str = "_tessera_ff_arb_matrix";
 
 /// The GLSL name of the attribute `vertex.attrib[n]` (n > 0) reads.
 pub fn attrib_name(n: u32) -> String {

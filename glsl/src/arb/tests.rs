@@ -121,6 +121,8 @@ fn every_state_binding_compiles() {
         "state.matrix.mvp.transpose.row[2]",
         "state.matrix.texture[3].invtrans.row[3]",
         "state.matrix.modelview[0].row[3]",
+        "state.matrix.program[7].row[1]",
+        "state.matrix.program[0].invtrans.row[2]",
     ];
     for target in [Target::Vertex, Target::Fragment] {
         let mut src = format!("{}\nTEMP t;\n", target.header());
@@ -186,7 +188,8 @@ fn errors_carry_the_byte_position() {
         (Target::Vertex, "!!ARBvp1.0\nOPTION ARB_position_invariant;\nMOV result.position, vertex.color;\nEND", "position,", "position-invariant"),
         (Target::Fragment, "!!ARBfp1.0\nOPTION ARB_fog_exp;\nOPTION ARB_fog_linear;\nEND", "ARB_fog_linear", "two fog"),
         (Target::Fragment, "!!ARBfp1.0\nTEX result.color, fragment.texcoord[0], texture[0], 2D;\nTEX result.color, fragment.texcoord[0], texture[0], 3D;\nEND", "3D", "two targets"),
-        (Target::Vertex, "!!ARBvp1.0\nPARAM p = state.matrix.program[0].row[0];\nEND", "program[0]", "not supported"),
+        (Target::Vertex, "!!ARBvp1.0\nPARAM p = state.matrix.palette[0].row[0];\nEND", "palette", "ARB_matrix_palette"),
+        (Target::Vertex, "!!ARBvp1.0\nPARAM p = state.matrix.program[8].row[0];\nEND", "[8]", "out of range"),
         (Target::Vertex, "!!ARBvp1.0\nMOV result.color, vertex.weight;\nEND", "vertex.weight", "ARB_vertex_blend"),
         (Target::Vertex, "!!ARBvp1.0\nADDRESS A;\nPARAM p[2] = {1, 2};\nMOV result.color, p[A.x + 4096];\nEND", "4096]", "-4095 to 4095"),
         (Target::Vertex, "!!ARBvp1.0\nTEMP a;\nMOV a, a;\n@\nEND", "@", "unexpected character"),

@@ -168,6 +168,8 @@ struct Parser {
     precision_hint: bool,
     shadow_option: bool,
     pixel_center_integer: bool,
+    /// `state.matrix.program[n]` is read.
+    program_matrices: bool,
     /// How the vertex position was bound: `vertex.position` (false) or `vertex.attrib[0]`
     /// (true); the two alias, and a program may not bind both (ARB_vertex_program 2.14.3.1).
     position_binding: Option<bool>,
@@ -203,6 +205,7 @@ impl Parser {
             precision_hint: false,
             shadow_option: false,
             pixel_center_integer: false,
+            program_matrices: false,
             position_binding: None,
         }
     }
@@ -1017,10 +1020,19 @@ impl Parser {
                 self.check_index(n, MAX_TEXTURE_COORDS, "texture matrix", iat)?;
                 ("gl_TextureMatrix", Some(n))
             }
-            "program" | "palette" => {
+            "program" => {
+                let iat = self.pos();
+                let n = self.index()?;
+                self.check_index(n, super::MAX_PROGRAM_MATRICES, "program matrix", iat)?;
+                self.program_matrices = true;
+                ("", Some(n))
+            }
+            "palette" => {
                 return Err(ArbError {
                     position: at,
-                    message: format!("state.matrix.{name} is not supported by Tessera"),
+                    message: "state.matrix.palette needs ARB_matrix_palette, which is not \
+                              supported"
+                        .into(),
                 })
             }
             _ => return Err(unknown(at, "matrix", &name)),
@@ -1035,6 +1047,16 @@ impl Parser {
             ""
         };
         let m = match index {
+            // Program matrices: four entries per matrix (see `PROGRAM_MATRIX_ARRAY`).
+            Some(n) if base.is_empty() => {
+                let modifier = match suffix {
+                    "" => 0,
+                    "Inverse" => 1,
+                    "Transpose" => 2,
+                    _ => 3,
+                };
+                format!("{}[{}]", super::PROGRAM_MATRIX_ARRAY, n * 4 + modifier)
+            }
             Some(n) => format!("{base}{suffix}[{n}]"),
             None => format!("{base}{suffix}"),
         };
@@ -1545,6 +1567,14 @@ impl Parser {
                 "uniform vec4 {}[{}];",
                 param_array_name(self.target, false),
                 self.local_len
+            );
+        }
+        if self.program_matrices {
+            let _ = writeln!(
+                g,
+                "uniform mat4 {}[{}];",
+                super::PROGRAM_MATRIX_ARRAY,
+                4 * super::MAX_PROGRAM_MATRICES
             );
         }
         for &n in &self.generic {
