@@ -443,15 +443,13 @@ impl Context {
             }
             gl::PROGRAM_ATTRIBS_ARB | gl::PROGRAM_NATIVE_ATTRIBS_ARB => count(|t| t.attribs),
             gl::MAX_PROGRAM_ATTRIBS_ARB | gl::MAX_PROGRAM_NATIVE_ATTRIBS_ARB => l.attribs as GLint,
-            gl::PROGRAM_ADDRESS_REGISTERS_ARB | gl::PROGRAM_NATIVE_ADDRESS_REGISTERS_ARB if !fp => {
+            // Fragment programs have none (0), as Mesa answers; the ALU/TEX queries below
+            // are fragment-only, `GL_INVALID_ENUM` for vertex programs (Mesa's rule too).
+            gl::PROGRAM_ADDRESS_REGISTERS_ARB | gl::PROGRAM_NATIVE_ADDRESS_REGISTERS_ARB => {
                 count(|t| t.address_registers)
             }
             gl::MAX_PROGRAM_ADDRESS_REGISTERS_ARB
-            | gl::MAX_PROGRAM_NATIVE_ADDRESS_REGISTERS_ARB
-                if !fp =>
-            {
-                l.address_registers as GLint
-            }
+            | gl::MAX_PROGRAM_NATIVE_ADDRESS_REGISTERS_ARB => l.address_registers as GLint,
             gl::MAX_PROGRAM_LOCAL_PARAMETERS_ARB => l.local_parameters as GLint,
             gl::MAX_PROGRAM_ENV_PARAMETERS_ARB => l.env_parameters as GLint,
             gl::PROGRAM_UNDER_NATIVE_LIMITS_ARB => GLint::from(tr.is_some()),

@@ -409,9 +409,14 @@ fn binding_and_queries() {
         iv(&mut ctx, gl::MAX_PROGRAM_LOCAL_PARAMETERS_ARB),
         Some(tessera_glsl::arb::Target::Vertex.limits().local_parameters as i32)
     );
-    // Fragment-only queries are enums errors for vertex programs.
+    // Fragment-only queries are enum errors for vertex programs; fragment programs have no
+    // address registers.
     assert_eq!(iv(&mut ctx, gl::PROGRAM_TEX_INSTRUCTIONS_ARB), None);
     assert_eq!(ctx.get_error(), Some(GlError::InvalidEnum));
+    assert_eq!(
+        ctx.get_program_iv_arb(FP, gl::MAX_PROGRAM_ADDRESS_REGISTERS_ARB),
+        Some(0)
+    );
     // Deleting the bound program falls back to the default (name 0).
     ctx.delete_programs_arb(&names);
     assert!(!ctx.is_program_arb(names[0]));
