@@ -63,6 +63,8 @@ pub(crate) struct ArbState {
     cache: HashMap<(u64, u64), KeyMap<Result<Executable, String>>>,
     /// The cache entry the last prepared draw used.
     pub current: Option<((u64, u64), FixedKey)>,
+    /// `glRasterPos`'s executable: the vertex program load it was built from, and it.
+    raster_pos: Option<(u64, Executable)>,
 }
 
 impl Default for ArbState {
@@ -78,6 +80,7 @@ impl Default for ArbState {
             next_serial: 1,
             cache: HashMap::new(),
             current: None,
+            raster_pos: None,
         }
     }
 }
@@ -118,6 +121,9 @@ impl ArbState {
             return;
         }
         self.cache.retain(|&(v, f), _| v != serial && f != serial);
+        if self.raster_pos.as_ref().is_some_and(|(s, _)| *s == serial) {
+            self.raster_pos = None;
+        }
         if self
             .current
             .as_ref()
@@ -125,6 +131,11 @@ impl ArbState {
         {
             self.current = None;
         }
+    }
+
+    /// The raster position's executable ([`Context::prepare_arb_raster_pos`]).
+    pub(crate) fn raster_pos_executable_mut(&mut self) -> Option<&mut Executable> {
+        self.raster_pos.as_mut().map(|(_, e)| e)
     }
 
     fn bound_mut(&mut self, t: Target) -> &mut ArbProgram {
@@ -539,20 +550,65 @@ impl Context {
             .ok_or(GlError::InvalidOperation)?
             .as_mut()
             .map_err(|_| GlError::InvalidOperation)?;
-        for t in [Target::Vertex, Target::Fragment] {
-            let name = bound[slot(t)];
-            let local = if name == 0 {
-                Some(&defaults[slot(t)].local)
-            } else {
-                programs.get(&name).map(|p| &p.local)
-            };
-            copy_params(exe, param_array_name(t, true), &env[slot(t)]);
-            if let Some(local) = local {
-                copy_params(exe, param_array_name(t, false), local);
-            }
-        }
-        copy_program_matrices(exe, &mut transform.program);
+        fill_values(exe, env, programs, defaults, bound, transform);
         Ok(())
+    }
+
+    /// `glRasterPos` with an enabled ARB vertex program (ARB_vertex_program section 2.13: the
+    /// raster position is transformed by the program): the program linked with `fragment`
+    /// (the raster position's stand-in that reads every output), cached per load, its
+    /// parameters copied. `GL_INVALID_OPERATION` without a valid vertex program.
+    pub(crate) fn prepare_arb_raster_pos(
+        &mut self,
+        fragment: impl FnOnce() -> String,
+    ) -> Result<(), GlError> {
+        let vp = self
+            .arb
+            .enabled_program(Target::Vertex)?
+            .ok_or(GlError::InvalidOperation)?;
+        let serial = vp.serial;
+        let (tr, shader) = vp.loaded.as_ref().ok_or(GlError::InvalidOperation)?;
+        if self
+            .arb
+            .raster_pos
+            .as_ref()
+            .is_none_or(|(s, _)| *s != serial)
+        {
+            let frag = tessera_glsl::compile(tessera_glsl::Stage::Fragment, &[&fragment()]);
+            let none = Missing {
+                vertex: false,
+                fragment: false,
+            };
+            let key = FixedKey {
+                vertex: None,
+                fragment: None,
+            };
+            let exe = build_executable(
+                &[Arc::clone(shader), Arc::new(frag)],
+                &key,
+                &tr.attrib_bindings,
+                none,
+            )
+            .map_err(|_| GlError::InvalidOperation)?;
+            self.arb.raster_pos = Some((serial, exe));
+        }
+        let Context { arb, transform, .. } = self;
+        let ArbState {
+            env,
+            programs,
+            defaults,
+            bound,
+            raster_pos,
+            ..
+        } = arb;
+        let (_, exe) = raster_pos.as_mut().ok_or(GlError::InvalidOperation)?;
+        fill_values(exe, env, programs, defaults, bound, transform);
+        Ok(())
+    }
+
+    /// The executable [`Context::prepare_arb_raster_pos`] prepared.
+    pub(crate) fn arb_raster_pos_executable(&self) -> Option<&Executable> {
+        self.arb.raster_pos.as_ref().map(|(_, e)| e)
     }
 
     /// The value of `GL_VERTEX_PROGRAM_ARB` / `GL_FRAGMENT_PROGRAM_ARB`.
@@ -582,6 +638,30 @@ fn set_param(v: &mut Vec<[f32; 4]>, index: GLuint, value: [f32; 4]) {
 
 fn get_param(v: &[[f32; 4]], index: GLuint) -> [f32; 4] {
     v.get(index as usize).copied().unwrap_or([0.0; 4])
+}
+
+/// Copies the parameters of the bound programs and the program matrices into `exe`.
+fn fill_values(
+    exe: &mut Executable,
+    env: &[Vec<[f32; 4]>; 2],
+    programs: &HashMap<GLuint, ArbProgram>,
+    defaults: &[ArbProgram; 2],
+    bound: &[GLuint; 2],
+    transform: &mut crate::matrix::Transform,
+) {
+    for t in [Target::Vertex, Target::Fragment] {
+        let name = bound[slot(t)];
+        let local = if name == 0 {
+            Some(&defaults[slot(t)].local)
+        } else {
+            programs.get(&name).map(|p| &p.local)
+        };
+        copy_params(exe, param_array_name(t, true), &env[slot(t)]);
+        if let Some(local) = local {
+            copy_params(exe, param_array_name(t, false), local);
+        }
+    }
+    copy_program_matrices(exe, &mut transform.program);
 }
 
 /// Fills [`PROGRAM_MATRIX_ARRAY`] of `exe`, if it has it, from the tops of the program

@@ -557,3 +557,30 @@ fn program_matrices_are_matrix_stacks_the_programs_read() {
         "program matrix rows",
     );
 }
+
+#[test]
+fn raster_position_is_transformed_by_the_vertex_program() {
+    // The program moves the point by local[0] and colours it: the raster position follows
+    // the program, not the fixed-function transform (ARB_vertex_program section 2.13).
+    let mut ctx = ctx();
+    load(
+        &mut ctx,
+        VP,
+        "!!ARBvp1.0\nADD result.position, vertex.position, program.local[0];\n\
+         MOV result.color, {0.25, 0.5, 0.75, 1};\nEND\n",
+    );
+    ctx.program_local_parameter_4f_arb(VP, 0, [0.5, -0.5, 0.0, 0.0]);
+    ctx.raster_pos_4f(0.0, 0.0, 0.0, 1.0);
+    assert_eq!(ctx.get_error(), None);
+    // NDC (0.5, -0.5) on an 8x8 window: window (6, 2).
+    let p = ctx.get_floatv(gl::CURRENT_RASTER_POSITION);
+    assert_eq!(&p[..2], &[6.0, 2.0]);
+    let c = ctx.get_floatv(gl::CURRENT_RASTER_COLOR);
+    assert_eq!(c, vec![0.25, 0.5, 0.75, 1.0]);
+    ctx.disable(VP);
+    ctx.raster_pos_4f(0.0, 0.0, 0.0, 1.0);
+    assert_eq!(
+        &ctx.get_floatv(gl::CURRENT_RASTER_POSITION)[..2],
+        &[4.0, 4.0]
+    );
+}

@@ -459,6 +459,32 @@ impl Context {
         Ok(())
     }
 
+    /// Packs the built-in state into the executable [`Context::prepare_arb_raster_pos`] made.
+    fn pack_arb_raster_pos(&mut self) {
+        let Context {
+            arb,
+            transform,
+            lighting,
+            fog,
+            raster,
+            textures,
+            gens,
+            ..
+        } = self;
+        let Some(exe) = arb.raster_pos_executable_mut() else {
+            return;
+        };
+        let mut view = StateView {
+            transform,
+            lighting,
+            fog,
+            raster,
+            units: &textures.fixed,
+            gens,
+        };
+        exe.pack(&mut view);
+    }
+
     /// The program [`Context::prepare_fixed_raster_pos`] prepared.
     pub(crate) fn fixed_raster_pos_executable(&self) -> Option<&Executable> {
         self.fixed
@@ -472,7 +498,11 @@ impl Context {
             return Err(GlError::InvalidOperation);
         }
         let shader = self.raster_pos_uses_shader();
-        let exe = if shader {
+        let exe = if self.arb_vertex_active() {
+            self.prepare_arb_raster_pos(raster_pos_fragment)?;
+            self.pack_arb_raster_pos();
+            self.arb_raster_pos_executable()
+        } else if shader {
             self.prepare_shader_raster_pos()?;
             self.pixel.shader_raster_pos.as_ref().map(|c| &c.exe)
         } else {
