@@ -741,7 +741,7 @@ mod tests {
             "GL < 3.0\nGL == 2.1\nGL COMPAT >= 2.0\nGL CORE >= 2.0",
             "GLSL >= 1.20",
             "!GL_ARB_gl_spirv\n! GL_ARB_separate_shader_objects",
-            "GL_MAX_VERTEX_ATTRIBS >= 16\nINT GL_MAX_TEXTURE_SIZE >= 4096",
+            "GL_MAX_VERTEX_ATTRIBS >= 16\nINT GL_MAX_TEXTURE_SIZE >= 4096\nINT GL_MAX_SAMPLES >= 4",
             "SSO DISABLED\nSPIRV NO\nSIZE 10 10\ndepthbuffer\nrequire GL_ARB_bogus",
             "FLOAT GL_MAX_TEXTURE_LOD_BIAS >= 2.0\n# GL_ARB_bogus",
         ] {

@@ -543,6 +543,7 @@ impl Context {
     }
 
     /// The half-spaces of the draw in attribute space: clip volume, user planes, scissor.
+    #[allow(clippy::too_many_arguments)]
     fn planes(
         &self,
         m: &[[f64; 5]; 4],
