@@ -834,8 +834,8 @@ mod tests {
         fail("rlimit -", "line 2: Invalid rlimit argument at: -");
         // glGetIntegerv of an enum the GL lacks raises GL_INVALID_ENUM: "Error reading".
         fail(
-            "INT GL_MAX_SAMPLES >= 4",
-            "line 2: Error reading GL_MAX_SAMPLES: not an integer the engine's GL 2.1 has",
+            "INT GL_MAX_GEOMETRY_OUTPUT_VERTICES >= 4",
+            "line 2: Error reading GL_MAX_GEOMETRY_OUTPUT_VERTICES: not an integer the engine's GL 2.1 has",
         );
         assert_eq!(check("rlimit 0x100000").ok(), Some(Some(1 << 20)));
     }
