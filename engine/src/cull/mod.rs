@@ -25,6 +25,10 @@
 //! holding every `n` and a box holding every `x` prove one facing for the whole cluster.
 //! Slivers (which subpixel snapping may flip) leave their cluster without a cone.
 //!
+//! A draw where at least 90 % of the clusters survive is drawn whole
+//! ([`KEEP_ALL_NUMERATOR`]): its compacted list would make the vertex fetch sparse for a
+//! handful of saved vertices.
+//!
 //! Feedback and selection (`glRenderMode`) use the same BVH: they record the primitives that
 //! clipping and facing leave, so the same clusters can go, except by the scissor, which they
 //! do not apply. A `gluPickMatrix` pick volume is part of the projection, so whole clusters
@@ -65,6 +69,14 @@ use bvh::{ClusterBvh, Facing, Fate, Plane};
 
 /// Draws with fewer triangles are not culled: their BVH would cost more than it saves.
 pub const MIN_TRIANGLES: usize = 4096;
+
+/// A draw keeps all its triangles when at least this fraction of its clusters survive
+/// (`KEEP_ALL_NUMERATOR / KEEP_ALL_DENOMINATOR`): compacting the element list makes the
+/// vertex fetch sparse, which cost the tutorial's torus (1 of 157 clusters culled) 4 % of
+/// its frame.
+pub const KEEP_ALL_NUMERATOR: u64 = 9;
+/// See [`KEEP_ALL_NUMERATOR`].
+pub const KEEP_ALL_DENOMINATOR: u64 = 10;
 
 /// Bytes all cached cluster BVHs may hold together.
 pub const MEMORY_BUDGET: usize = 256 << 20;
@@ -518,6 +530,17 @@ impl Context {
             }
         }
         let outcome = if r.drawn == r.clusters {
+            r.triangles_drawn = count as u64;
+            Outcome::Unchanged
+        } else if u64::from(r.drawn) * KEEP_ALL_DENOMINATOR
+            >= u64::from(r.clusters) * KEEP_ALL_NUMERATOR
+        {
+            // The survivors' sparse fetch would cost more than the few vertices it saves;
+            // the dropped clusters produce no fragment, so drawing them changes nothing.
+            r.notes.push(format!(
+                "{} of {} clusters survive: drawn whole",
+                r.drawn, r.clusters
+            ));
             r.triangles_drawn = count as u64;
             Outcome::Unchanged
         } else if r.drawn == 0 {
