@@ -312,36 +312,18 @@ impl Context {
     pub fn program_env_parameter_4f_arb(&mut self, target: GLenum, index: GLuint, v: [f32; 4]) {
         compiled!(self, move |c| c
             .program_env_parameter_4f_arb(target, index, v));
-        if !self.check_outside_begin_end() {
-            return;
+        if let Some(params) = self.checked_params(target, index, Params::Env) {
+            set_param(params, index, v);
         }
-        let t = match target_of(target) {
-            Ok(t) => t,
-            Err(e) => return self.record(e),
-        };
-        if index >= t.limits().env_parameters {
-            return self.record(GlError::InvalidValue);
-        }
-        let env = &mut self.arb.env[slot(t)];
-        set_param(env, index, v);
     }
 
     /// `glProgramLocalParameter4fARB`: sets a local parameter of the bound program.
     pub fn program_local_parameter_4f_arb(&mut self, target: GLenum, index: GLuint, v: [f32; 4]) {
         compiled!(self, move |c| c
             .program_local_parameter_4f_arb(target, index, v));
-        if !self.check_outside_begin_end() {
-            return;
+        if let Some(params) = self.checked_params(target, index, Params::Local) {
+            set_param(params, index, v);
         }
-        let t = match target_of(target) {
-            Ok(t) => t,
-            Err(e) => return self.record(e),
-        };
-        if index >= t.limits().local_parameters {
-            return self.record(GlError::InvalidValue);
-        }
-        let p = self.arb.bound_mut(t);
-        set_param(&mut p.local, index, v);
     }
 
     /// `glGetProgramEnvParameterfvARB`.
@@ -350,21 +332,8 @@ impl Context {
         target: GLenum,
         index: GLuint,
     ) -> Option<[f32; 4]> {
-        if !self.check_outside_begin_end() {
-            return None;
-        }
-        let t = match target_of(target) {
-            Ok(t) => t,
-            Err(e) => {
-                self.record(e);
-                return None;
-            }
-        };
-        if index >= t.limits().env_parameters {
-            self.record(GlError::InvalidValue);
-            return None;
-        }
-        Some(get_param(&self.arb.env[slot(t)], index))
+        let params = self.checked_params(target, index, Params::Env)?;
+        Some(get_param(params, index))
     }
 
     /// `glGetProgramLocalParameterfvARB`.
@@ -373,6 +342,19 @@ impl Context {
         target: GLenum,
         index: GLuint,
     ) -> Option<[f32; 4]> {
+        let params = self.checked_params(target, index, Params::Local)?;
+        Some(get_param(params, index))
+    }
+
+    /// The env parameters of `target`, or the local parameters of its bound program, after
+    /// GL's checks (outside `glBegin`/`glEnd`, the target, `index` under the limit); a failed
+    /// check is recorded and gives `None`.
+    fn checked_params(
+        &mut self,
+        target: GLenum,
+        index: GLuint,
+        which: Params,
+    ) -> Option<&mut Vec<[f32; 4]>> {
         if !self.check_outside_begin_end() {
             return None;
         }
@@ -383,12 +365,18 @@ impl Context {
                 return None;
             }
         };
-        if index >= t.limits().local_parameters {
+        let limit = match which {
+            Params::Env => t.limits().env_parameters,
+            Params::Local => t.limits().local_parameters,
+        };
+        if index >= limit {
             self.record(GlError::InvalidValue);
             return None;
         }
-        let p = self.arb.bound_mut(t);
-        Some(get_param(&p.local, index))
+        Some(match which {
+            Params::Env => &mut self.arb.env[slot(t)],
+            Params::Local => &mut self.arb.bound_mut(t).local,
+        })
     }
 
     /// `glGetProgramStringARB` (`pname` `GL_PROGRAM_STRING_ARB`): the bound program's
@@ -626,6 +614,15 @@ impl Context {
             Err(_) => false,
         }
     }
+}
+
+/// Which parameter array a `glProgram*ParameterARB` call names.
+#[derive(Clone, Copy)]
+enum Params {
+    /// `program.env[n]`, per target.
+    Env,
+    /// `program.local[n]`, per program.
+    Local,
 }
 
 fn set_param(v: &mut Vec<[f32; 4]>, index: GLuint, value: [f32; 4]) {

@@ -22,6 +22,22 @@ use crate::math::transpose;
 use crate::matrix::Transform;
 use crate::texture::env::FixedUnit;
 
+/// The [`StateView`] of context `$c`, borrowed field by field, so that the caller may hold
+/// a borrow of another field (the executable it packs).
+macro_rules! state_view {
+    ($c:expr) => {
+        $crate::derived::StateView {
+            transform: &mut $c.transform,
+            lighting: &$c.lighting,
+            fog: &$c.fog,
+            raster: &$c.raster,
+            units: &$c.textures.fixed,
+            gens: &$c.gens,
+        }
+    };
+}
+pub(crate) use state_view;
+
 /// The state the derived values are computed from (borrowed apart from the program
 /// objects, so the packer can write into a program's block while reading it).
 pub(crate) struct StateView<'a> {
@@ -331,15 +347,7 @@ impl crate::context::Context {
     /// (column-major), `gl_LightSource[0].halfVector` as 4, ...
     pub fn builtin_state(&mut self, field: StateField) -> Vec<f32> {
         let mut out = vec![0.0; field.ty().components() as usize];
-        let mut view = StateView {
-            transform: &mut self.transform,
-            lighting: &self.lighting,
-            fog: &self.fog,
-            raster: &self.raster,
-            units: &self.textures.fixed,
-            gens: &self.gens,
-        };
-        write_field(&mut view, field, field.element, &mut out);
+        write_field(&mut state_view!(self), field, field.element, &mut out);
         out
     }
 }
@@ -364,14 +372,7 @@ mod tests {
                         field,
                     };
                     let mut out = vec![0.0; f.ty().components() as usize];
-                    let mut view = StateView {
-                        transform: &mut ctx.transform,
-                        lighting: &ctx.lighting,
-                        fog: &ctx.fog,
-                        raster: &ctx.raster,
-                        units: &ctx.textures.fixed,
-                        gens: &ctx.gens,
-                    };
+                    let mut view = state_view!(ctx);
                     assert!(write_field(&mut view, f, element, &mut out), "{}", f.name());
                 }
             }

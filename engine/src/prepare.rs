@@ -6,7 +6,7 @@
 //! validation of GL 2.1 section 2.15.4.
 
 use crate::context::Context;
-use crate::derived::StateView;
+use crate::derived::{state_view, StateView};
 use crate::error::GlError;
 use crate::fixed::{FixedKey, Missing};
 use crate::objects::build_executable;
@@ -32,28 +32,10 @@ impl Context {
         }
         if self.arb_active() {
             self.select_arb_executable()?;
-            let Context {
-                arb,
-                transform,
-                lighting,
-                fog,
-                raster,
-                textures,
-                gens,
-                ..
-            } = self;
-            let Some(exe) = arb.current_executable_mut() else {
+            let Some(exe) = self.arb.current_executable_mut() else {
                 return Err(GlError::InvalidOperation);
             };
-            let mut view = StateView {
-                transform,
-                lighting,
-                fog,
-                raster,
-                units: &textures.fixed,
-                gens,
-            };
-            exe.pack(&mut view);
+            exe.pack(&mut state_view!(self));
             if sampler_conflict(exe).is_some() {
                 return Err(GlError::InvalidOperation);
             }

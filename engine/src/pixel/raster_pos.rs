@@ -19,7 +19,7 @@ use tessera_jit::sample::{SamplerTable, SamplerUse};
 
 use crate::attribs::{imm, ImmediatePrimitive, PrimitiveMode};
 use crate::context::Context;
-use crate::derived::StateView;
+use crate::derived::{state_view, StateView};
 use crate::error::GlError;
 use crate::fetch::VertexInputs;
 use crate::fixed::{FixedKey, Missing};
@@ -435,54 +435,17 @@ impl Context {
                 exe,
             });
         }
-        let Context {
-            transform,
-            lighting,
-            fog,
-            raster,
-            textures,
-            gens,
-            pixel,
-            ..
-        } = self;
-        let mut view = StateView {
-            transform,
-            lighting,
-            fog,
-            raster,
-            units: &textures.fixed,
-            gens,
-        };
-        if let Some(c) = pixel.shader_raster_pos.as_mut() {
-            c.exe.pack(&mut view);
+        if let Some(c) = self.pixel.shader_raster_pos.as_mut() {
+            c.exe.pack(&mut state_view!(self));
         }
         Ok(())
     }
 
     /// Packs the built-in state into the executable [`Context::prepare_arb_raster_pos`] made.
     fn pack_arb_raster_pos(&mut self) {
-        let Context {
-            arb,
-            transform,
-            lighting,
-            fog,
-            raster,
-            textures,
-            gens,
-            ..
-        } = self;
-        let Some(exe) = arb.raster_pos_executable_mut() else {
-            return;
-        };
-        let mut view = StateView {
-            transform,
-            lighting,
-            fog,
-            raster,
-            units: &textures.fixed,
-            gens,
-        };
-        exe.pack(&mut view);
+        if let Some(exe) = self.arb.raster_pos_executable_mut() {
+            exe.pack(&mut state_view!(self));
+        }
     }
 
     /// The program [`Context::prepare_fixed_raster_pos`] prepared.
