@@ -397,7 +397,6 @@ impl Context {
         ty: GLenum,
         indices: &'a Pointer,
     ) -> Result<&'a [u8], GlError> {
-        let size = index_size(ty)?;
         let count = usize::try_from(count).map_err(|_| GlError::InvalidValue)?;
         let (bytes, offset): (&[u8], usize) = match (indices, self.buffers.element) {
             (Pointer::Client(c), 0) => (c.bytes(), 0),
@@ -407,12 +406,23 @@ impl Context {
             ),
             _ => return Err(GlError::InvalidOperation),
         };
-        let end = count
-            .checked_mul(size)
-            .and_then(|n| n.checked_add(offset))
-            .ok_or(GlError::InvalidOperation)?;
-        bytes.get(offset..end).ok_or(GlError::InvalidOperation)
+        index_range(bytes, offset, count, ty)
     }
+}
+
+/// The `count` indices of type `ty` at byte `offset` of `bytes`; `GL_INVALID_OPERATION` when
+/// they lie outside.
+pub(crate) fn index_range(
+    bytes: &[u8],
+    offset: usize,
+    count: usize,
+    ty: GLenum,
+) -> Result<&[u8], GlError> {
+    let end = count
+        .checked_mul(index_size(ty)?)
+        .and_then(|n| n.checked_add(offset))
+        .ok_or(GlError::InvalidOperation)?;
+    bytes.get(offset..end).ok_or(GlError::InvalidOperation)
 }
 
 /// Bytes per index of type `ty`.

@@ -63,7 +63,7 @@ use tessera_raster::pipeline_state as rs;
 use crate::attribs::{ArraySource, ArraySpec, AttribType};
 use crate::context::Context;
 use crate::error::GlError;
-use crate::fetch::{extend_indices, index_size, Feed};
+use crate::fetch::{extend_indices, index_range, index_size, Feed};
 use crate::gl::{GLenum, GLuint};
 use bvh::{ClusterBvh, Facing, Fate, Plane};
 
@@ -223,7 +223,8 @@ enum TriKey {
 struct Entry {
     bvh: ClusterBvh,
     bytes: usize,
-    /// The largest vertex index the triangles use (the draw's array bounds check).
+    /// The largest vertex index an element draw's triangles use (its array bounds check;
+    /// 0 for array draws).
     max_index: u32,
 }
 
@@ -368,16 +369,11 @@ impl Context {
 
     /// The bytes of a deferred element list (checked when the draw was issued).
     fn element_bytes(&self, source: ElementSource) -> Result<&[u8], GlError> {
-        let size = index_size(source.ty)?;
-        let end = source
-            .count
-            .checked_mul(size)
-            .and_then(|n| n.checked_add(source.offset))
-            .ok_or(GlError::InvalidOperation)?;
-        self.buffers
+        let buffer = self
+            .buffers
             .data(source.buffer)
-            .and_then(|b| b.get(source.offset..end))
-            .ok_or(GlError::InvalidOperation)
+            .ok_or(GlError::InvalidOperation)?;
+        index_range(buffer, source.offset, source.count, source.ty)
     }
 
     #[allow(clippy::too_many_arguments)]
@@ -737,10 +733,11 @@ fn build(
     };
     let bvh = ClusterBvh::build(count, &corner, &position);
     let bytes = bvh.bytes();
+    // Array draws know their bounds from `first` and `count`.
     let max_index = if elements {
         indices[..count * 3].iter().copied().max().unwrap_or(0)
     } else {
-        (first + (count * 3).max(1) - 1) as u32
+        0
     };
     MEMORY.fetch_add(bytes, Ordering::Relaxed);
     Ok(Arc::new(Entry {
