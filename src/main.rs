@@ -78,6 +78,8 @@ pub enum PrecisionArg {
     Precise,
     /// Lower-degree polynomials and fused multiply-adds, for previews and benchmarks.
     Fast,
+    /// The fast tier plus the approximations of drafts (PSNR of at least 40 dB).
+    Draft,
 }
 
 impl From<PrecisionArg> for Precision {
@@ -85,6 +87,7 @@ impl From<PrecisionArg> for Precision {
         match p {
             PrecisionArg::Precise => Precision::Precise,
             PrecisionArg::Fast => Precision::Fast,
+            PrecisionArg::Draft => Precision::Draft,
         }
     }
 }
@@ -96,7 +99,9 @@ pub enum TiersArg {
     Precise,
     /// The fast tier.
     Fast,
-    /// Both, side by side.
+    /// The draft tier.
+    Draft,
+    /// All three, side by side.
     All,
 }
 
@@ -106,6 +111,7 @@ impl TiersArg {
         match self {
             TiersArg::Precise => vec![Precision::Precise],
             TiersArg::Fast => vec![Precision::Fast],
+            TiersArg::Draft => vec![Precision::Draft],
             TiersArg::All => Precision::ALL.to_vec(),
         }
     }
@@ -239,6 +245,10 @@ enum Command {
         /// objects either way; images are identical).
         #[arg(long, value_enum, default_value = "on")]
         cull: OnOff,
+        /// The approximations to make in place of the tier's: a comma-separated list of knob
+        /// names (see docs/accuracy.md), or `none`.
+        #[arg(long, value_name = "LIST")]
+        knobs: Option<tessera_engine::Knobs>,
     },
     /// Render every bundled scene into out/ with the page out/gallery.md, comparing each with
     /// the llvmpipe reference image (the default job's first half).
@@ -346,6 +356,7 @@ fn main() -> ExitCode {
             threads,
             precision,
             cull,
+            knobs,
         }) => render::run(
             &scene,
             size.as_deref(),
@@ -354,6 +365,7 @@ fn main() -> ExitCode {
             threads,
             precision.map(Precision::from),
             cull == OnOff::On,
+            knobs,
         ),
         Some(Command::Gallery {
             write_docs,

@@ -18,6 +18,7 @@ pub fn run(
     threads: Option<usize>,
     precision: Option<Precision>,
     cull: bool,
+    knobs: Option<tessera_engine::Knobs>,
 ) -> ExitCode {
     let run = || -> Result<(), String> {
         let size = size.map(parse_size).transpose()?;
@@ -28,6 +29,7 @@ pub fn run(
             threads,
             precision,
             cull: Some(cull),
+            knobs,
         };
         let report = render(&scene, &opts).map_err(|e| e.to_string())?;
         for w in &report.warnings {
@@ -44,7 +46,7 @@ pub fn run(
             .to_string()
         })?;
         println!(
-            "{}: {}x{}, {} triangles, {}, precision {}",
+            "{}: {}x{}, {} triangles, {}, precision {} (knobs {})",
             report.name,
             report.width,
             report.height,
@@ -53,7 +55,8 @@ pub fn run(
                 Some(n) => format!("{n} rasterizer threads"),
                 None => format!("{} rasterizer threads", rayon::current_num_threads()),
             },
-            report.precision
+            report.precision,
+            report.knobs
         );
         println!(
             "  build {:.2} ms (compile+link {:.2} ms, kernels {:.2} ms); warm-up frame {:.2} ms",

@@ -155,7 +155,7 @@ fn assert_rgba(what: &str, got: [u8; 4], want: [f64; 4], tol: u8) {
 fn tolerance(p: Precision) -> u8 {
     match p {
         Precision::Precise => 1,
-        Precision::Fast => 2,
+        Precision::Fast | Precision::Draft => 2,
     }
 }
 

@@ -43,6 +43,7 @@ fn render_scene(path: &Path, size: (u32, u32)) -> image::RgbaImage {
         threads: None,
         precision: None,
         cull: None,
+        knobs: None,
     };
     render(&scene, &opts)
         .unwrap_or_else(|e| panic!("{e}"))
@@ -155,6 +156,7 @@ fn thread_counts_give_identical_images() {
             threads: Some(threads),
             precision: None,
             cull: None,
+            knobs: None,
         };
         render(&scene, &opts).unwrap().image
     };
@@ -172,6 +174,7 @@ fn wave_animates_with_frames_but_the_image_is_frame_zero() {
             threads: None,
             precision: None,
             cull: None,
+            knobs: None,
         },
     )
     .unwrap();
@@ -183,6 +186,7 @@ fn wave_animates_with_frames_but_the_image_is_frame_zero() {
             threads: None,
             precision: None,
             cull: None,
+            knobs: None,
         },
     )
     .unwrap();
@@ -227,6 +231,7 @@ fn culling_on_and_off_give_identical_images() {
             threads: None,
             precision: None,
             cull,
+            knobs: None,
         };
         render(&scene, &opts).unwrap_or_else(|e| panic!("{e}"))
     };

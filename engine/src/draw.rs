@@ -21,7 +21,7 @@ use tessera_jit::sample::{
     BoundTexture, CompareFunc as SCompare, DepthMode as SDepth, Filter, SamplerState, SamplerTable,
     Wrap as SWrap,
 };
-use tessera_jit::{CompiledProgram, Jit, JitOptions, Precision, RegAlloc};
+use tessera_jit::{CompiledProgram, Jit, JitOptions, Knobs, Precision, RegAlloc};
 use tessera_raster::abi::{FragmentKernelFn, KernelEnv, VertexKernelFn};
 use tessera_raster::pipeline_state as rs;
 use tessera_raster::{
@@ -399,13 +399,21 @@ impl Context {
         }
     }
 
-    /// The tier draws of program `name` (0: fixed function) compile with.
+    /// The approximations draws of program `name` (0: fixed function) make: the context's
+    /// override, else their tier's.
+    pub(crate) fn draw_knobs(&self, name: GLuint) -> Knobs {
+        self.output.knobs.unwrap_or_else(|| {
+            let tier = match name {
+                0 => None,
+                n => self.objects.programs.get(&n).and_then(|p| p.precision),
+            };
+            Knobs::of(tier.unwrap_or(self.output.precision))
+        })
+    }
+
+    /// The math tier draws of program `name` compile with.
     fn draw_precision(&self, name: GLuint) -> Precision {
-        match name {
-            0 => None,
-            n => self.objects.programs.get(&n).and_then(|p| p.precision),
-        }
-        .unwrap_or(self.output.precision)
+        self.draw_knobs(name).math()
     }
 
     /// [`ContextOptions::compile_ahead`](crate::ContextOptions::compile_ahead) for program

@@ -146,7 +146,7 @@ pub use options::{ContextError, ContextOptions, Threads, MAX_SURFACE_SIZE};
 pub use pack::Executable;
 pub use prepare::DrawConfig;
 pub use share::ShareGroup;
-pub use tessera_jit::Precision;
+pub use tessera_jit::{Knobs, Precision};
 pub use tessera_raster::{
     ColorFormat, ColorPixels, ColorPixelsMut, DepthFormat, DepthPixels, Framebuffer,
 };

@@ -7,7 +7,7 @@
 use std::fmt;
 use std::sync::Arc;
 
-use tessera_jit::{Jit, Precision};
+use tessera_jit::{Jit, Knobs, Precision};
 use tessera_raster::limits::MAX_TARGET_SIZE;
 use tessera_raster::{ColorFormat, DepthFormat, Framebuffer, Renderer};
 
@@ -53,6 +53,9 @@ pub struct ContextOptions {
     /// The precision tier of the context's programs (each program can choose its own with
     /// [`Context::set_program_precision`]); it overrides the tier in the JIT's options.
     pub precision: Precision,
+    /// The approximations every draw makes, in place of its tier's ([`Knobs::of`]); `None`
+    /// follows the tier. For measuring one knob at a time.
+    pub knobs: Option<Knobs>,
     /// The share group to join (`OSMesaCreateContext`'s `sharelist`): the context sees the
     /// group's display lists ([`crate::share`]). `None`: a group of its own.
     pub share: Option<ShareGroup>,
@@ -81,6 +84,7 @@ impl ContextOptions {
             threads: Threads::Caller,
             jit: None,
             precision: Precision::Precise,
+            knobs: None,
             share: None,
             compile_ahead: true,
             cull: true,
@@ -99,6 +103,7 @@ impl fmt::Debug for ContextOptions {
             .field("threads", &self.threads)
             .field("shared_jit", &self.jit.is_some())
             .field("precision", &self.precision)
+            .field("knobs", &self.knobs)
             .field("share", &self.share)
             .field("compile_ahead", &self.compile_ahead)
             .field("cull", &self.cull)
@@ -143,6 +148,8 @@ pub(crate) struct Output {
     pub jit: Option<Arc<Jit>>,
     /// The context's precision tier.
     pub precision: Precision,
+    /// [`ContextOptions::knobs`].
+    pub knobs: Option<Knobs>,
     /// Draws shade on the reference interpreter (`crate::reference`).
     pub reference: bool,
     /// [`ContextOptions::compile_ahead`].
@@ -161,6 +168,7 @@ impl Default for Output {
             renderer: None,
             jit: None,
             precision: Precision::Precise,
+            knobs: None,
             reference: false,
             compile_ahead: false,
             cull: true,
@@ -236,6 +244,7 @@ impl Context {
         ctx.output.renderer = renderer(opts.threads)?;
         ctx.output.jit = opts.jit;
         ctx.output.precision = opts.precision;
+        ctx.output.knobs = opts.knobs;
         ctx.output.compile_ahead = opts.compile_ahead;
         ctx.output.cull = opts.cull;
         ctx.share = opts.share.unwrap_or_default();
@@ -300,6 +309,18 @@ impl Context {
     /// takes the other tier's kernels from the JIT's cache).
     pub fn set_precision(&mut self, precision: Precision) {
         self.output.precision = precision;
+    }
+
+    /// The approximations set in place of the tiers' (`None`: each draw makes its tier's,
+    /// [`Knobs::of`]).
+    pub fn knobs(&self) -> Option<Knobs> {
+        self.output.knobs
+    }
+
+    /// Sets the approximations every draw makes whatever its tier (`None`: each draw follows
+    /// its tier); programs whose math changes recompile at their next draw.
+    pub fn set_knobs(&mut self, knobs: Option<Knobs>) {
+        self.output.knobs = knobs;
     }
 
     /// The tier `program` chose, `None` when it follows the context's.

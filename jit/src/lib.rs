@@ -42,6 +42,7 @@ mod cache;
 mod contract;
 mod error;
 mod isa;
+mod knobs;
 mod layout;
 mod lower;
 mod math;
@@ -60,6 +61,7 @@ use tessera_raster::abi::{FragmentKernelFn, VertexKernelFn};
 pub use cache::CacheStats;
 pub use error::JitError;
 pub use isa::{baseline_forced, CpuLevel, JitOptions, OptLevel, RegAlloc, FORCE_BASELINE_VAR};
+pub use knobs::Knobs;
 pub use math::Precision;
 pub use sample::{SamplerTable, SamplerUse};
 
@@ -247,6 +249,7 @@ impl Jit {
         program: &Program,
         precision: Precision,
     ) -> Result<Arc<CompiledProgram>, JitError> {
+        let precision = precision.math();
         let opts = JitOptions {
             precision,
             ..self.opts.clone()

@@ -65,6 +65,8 @@ pub enum PrecisionSpec {
     Precise,
     /// [`tessera_engine::Precision::Fast`].
     Fast,
+    /// [`tessera_engine::Precision::Draft`].
+    Draft,
 }
 
 impl From<PrecisionSpec> for tessera_engine::Precision {
@@ -72,6 +74,7 @@ impl From<PrecisionSpec> for tessera_engine::Precision {
         match p {
             PrecisionSpec::Precise => tessera_engine::Precision::Precise,
             PrecisionSpec::Fast => tessera_engine::Precision::Fast,
+            PrecisionSpec::Draft => tessera_engine::Precision::Draft,
         }
     }
 }

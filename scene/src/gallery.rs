@@ -114,6 +114,7 @@ pub fn run(opts: &GalleryOptions) -> Result<Gallery, String> {
         threads: opts.threads,
         precision: opts.precision,
         cull: None,
+        knobs: None,
     };
     for path in &opts.scenes {
         let result = Scene::load(path)

@@ -83,6 +83,9 @@ pub struct RenderOptions {
     /// it. `Some(on)`: the mesh in buffer objects ([`Scene::setup_in_buffers`]) with culling
     /// before vertex shading on or off (`tessera render --cull on|off`).
     pub cull: Option<bool>,
+    /// The approximations in place of the tier's ([`tessera_engine::Knobs`]); `None` follows
+    /// the tier (`tessera render --knobs`).
+    pub knobs: Option<tessera_engine::Knobs>,
 }
 
 /// The tier a scene renders with: the explicit choice (`--precision`) if any, else the scene
@@ -104,6 +107,8 @@ pub struct RenderReport {
     pub triangles: usize,
     /// The JIT precision tier the frames were shaded with.
     pub precision: Precision,
+    /// The approximations the draws made.
+    pub knobs: tessera_engine::Knobs,
     /// `glCompileShader` + `glLinkProgram`.
     pub compile_link: Duration,
     /// The first draw (JIT compilation of the kernels).
@@ -178,6 +183,7 @@ pub fn render(scene: &Scene, opts: &RenderOptions) -> Result<RenderReport, Rende
     let mut ctx = Context::with_options(ContextOptions {
         threads,
         precision,
+        knobs: opts.knobs,
         cull: opts.cull.unwrap_or(true),
         ..ContextOptions::new(width, height)
     })
@@ -233,6 +239,7 @@ pub fn render(scene: &Scene, opts: &RenderOptions) -> Result<RenderReport, Rende
         height,
         triangles: prepared.triangle_count(),
         precision,
+        knobs: opts.knobs.unwrap_or(tessera_engine::Knobs::of(precision)),
         compile_link: prepared.build_time,
         kernels,
         warm_up,
@@ -279,6 +286,7 @@ mod tests {
             height: 1000,
             triangles: 0,
             precision: Precision::Precise,
+            knobs: Default::default(),
             compile_link: Duration::ZERO,
             kernels: Duration::ZERO,
             warm_up: Duration::ZERO,

@@ -46,8 +46,14 @@ pub enum Precision {
     /// reduction, `inversesqrt` (and so `normalize`) as a bit-trick seed with two Newton
     /// steps (5e-6 relative), `a * b + c` contracted into one `fma`, and no special-value
     /// fix-ups in `exp2`/`log2` (NaN and infinity inputs give unspecified finite or infinite
-    /// results; `log2(0)` is -127).
+    /// results; `log2(0)` is -127). With the per-draw approximations of
+    /// [`crate::Knobs::of`]`(Fast)` the tier promises at most 2/255 error on 99.9 % of pixels
+    /// against the f64 reference render.
     Fast,
+    /// For drafts: the `Fast` tier's math and every approximation of
+    /// [`crate::Knobs::of`]`(Draft)`, with a PSNR of at least 40 dB against the f64 reference
+    /// render as its promise. Compiles as `Fast` does.
+    Draft,
 }
 
 impl Precision {
@@ -56,11 +62,21 @@ impl Precision {
         match self {
             Precision::Precise => "precise",
             Precision::Fast => "fast",
+            Precision::Draft => "draft",
+        }
+    }
+
+    /// The tier of the generated code: `Draft` compiles as `Fast`, so both share one cache
+    /// entry.
+    pub fn math(self) -> Precision {
+        match self {
+            Precision::Precise => Precision::Precise,
+            Precision::Fast | Precision::Draft => Precision::Fast,
         }
     }
 
     /// Every tier, most accurate first.
-    pub const ALL: [Precision; 2] = [Precision::Precise, Precision::Fast];
+    pub const ALL: [Precision; 3] = [Precision::Precise, Precision::Fast, Precision::Draft];
 }
 
 impl std::fmt::Display for Precision {
@@ -75,7 +91,9 @@ impl std::str::FromStr for Precision {
         Precision::ALL
             .into_iter()
             .find(|p| p.name() == s)
-            .ok_or_else(|| format!("unknown precision tier `{s}` (expected `precise` or `fast`)"))
+            .ok_or_else(|| {
+                format!("unknown precision tier `{s}` (expected `precise`, `fast` or `draft`)")
+            })
     }
 }
 

@@ -1,0 +1,145 @@
+//! The approximations a draw may make, one named knob each, and the tiers that compose them.
+//!
+//! A tier ([`Precision`]) is a promise about error against the f64 reference render; a knob is
+//! one approximation with a bound of its own (each field's documentation). [`Knobs::of`] gives
+//! the knobs of a tier; the engine applies a tier's knobs to each draw unless the context sets
+//! others, which is how the accuracy harness measures one knob at a time.
+
+use std::fmt;
+
+use crate::Precision;
+
+/// Which approximations a draw makes; all off is the precise pipeline, bit for bit.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub struct Knobs {
+    /// The [`Precision::Fast`] math: lower-degree transcendentals, Newton `inversesqrt`,
+    /// contracted `a * b + c` (errors of 1e-6 to 1e-4 relative per built-in; the tables are in
+    /// `docs/accuracy.md`).
+    pub fast_math: bool,
+}
+
+impl Knobs {
+    /// Every knob's name, as `--knobs` and the harness spell it.
+    pub const NAMES: &'static [&'static str] = &["fast_math"];
+
+    /// The knobs of tier `tier`.
+    pub const fn of(tier: Precision) -> Knobs {
+        match tier {
+            Precision::Precise => Knobs { fast_math: false },
+            Precision::Fast | Precision::Draft => Knobs { fast_math: true },
+        }
+    }
+
+    /// Knob `name` alone; `None` for an unknown name.
+    pub fn only(name: &str) -> Option<Knobs> {
+        let mut k = Knobs::default();
+        k.set(name, true).then_some(k)
+    }
+
+    /// Turns knob `name` on or off; false for an unknown name.
+    pub fn set(&mut self, name: &str, on: bool) -> bool {
+        match self.field(name) {
+            Some(f) => {
+                *f = on;
+                true
+            }
+            None => false,
+        }
+    }
+
+    /// Whether knob `name` is on; `None` for an unknown name.
+    pub fn get(mut self, name: &str) -> Option<bool> {
+        self.field(name).map(|f| *f)
+    }
+
+    /// The math tier programs compile with under these knobs.
+    pub fn math(self) -> Precision {
+        if self.fast_math {
+            Precision::Fast
+        } else {
+            Precision::Precise
+        }
+    }
+
+    fn field(&mut self, name: &str) -> Option<&mut bool> {
+        match name {
+            "fast_math" => Some(&mut self.fast_math),
+            _ => None,
+        }
+    }
+
+    /// The names of the knobs that are on, in [`Knobs::NAMES`] order.
+    pub fn on(self) -> impl Iterator<Item = &'static str> {
+        Knobs::NAMES
+            .iter()
+            .copied()
+            .filter(move |n| self.get(n) == Some(true))
+    }
+}
+
+/// The knobs that are on, comma-separated (`none` when none is): the form
+/// [`Knobs::from_str`](std::str::FromStr) reads.
+impl fmt::Display for Knobs {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let mut any = false;
+        for n in self.on() {
+            if any {
+                f.write_str(",")?;
+            }
+            f.write_str(n)?;
+            any = true;
+        }
+        if !any {
+            f.write_str("none")?;
+        }
+        Ok(())
+    }
+}
+
+/// A comma-separated list of knob names, or `none`.
+impl std::str::FromStr for Knobs {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        let mut k = Knobs::default();
+        if s.trim() == "none" {
+            return Ok(k);
+        }
+        for name in s.split(',').map(str::trim).filter(|n| !n.is_empty()) {
+            if !k.set(name, true) {
+                return Err(format!(
+                    "unknown knob `{name}` (expected a comma-separated list of {}, or `none`)",
+                    Knobs::NAMES.join(", ")
+                ));
+            }
+        }
+        Ok(k)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_round_trip() {
+        for &n in Knobs::NAMES {
+            let k = Knobs::only(n).expect("a listed name is a knob");
+            assert_eq!(k.to_string(), n);
+            assert_eq!(n.parse::<Knobs>(), Ok(k));
+        }
+        assert_eq!(Knobs::default().to_string(), "none");
+        assert_eq!("none".parse::<Knobs>(), Ok(Knobs::default()));
+        assert!("fast_math,bogus".parse::<Knobs>().is_err());
+        assert!(Knobs::only("bogus").is_none());
+    }
+
+    #[test]
+    fn precise_has_no_knob_and_tiers_nest() {
+        assert_eq!(Knobs::of(Precision::Precise), Knobs::default());
+        for &n in Knobs::NAMES {
+            let fast = Knobs::of(Precision::Fast).get(n);
+            let draft = Knobs::of(Precision::Draft).get(n);
+            assert!(fast <= draft, "{n} is in fast but not in draft");
+        }
+    }
+}
