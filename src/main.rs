@@ -208,6 +208,10 @@ enum Command {
         /// The JIT's precision tier; recorded in the results file and the summary line.
         #[arg(long, value_enum, default_value_t = PrecisionArg::Precise)]
         precision: PrecisionArg,
+        /// The approximations to make in place of the tier's: a comma-separated list of knob
+        /// names (see docs/accuracy.md), or `none`; recorded in the summary line.
+        #[arg(long, value_name = "LIST")]
+        knobs: Option<tessera_engine::Knobs>,
         /// Add each test's program report (what `tessera check --report` prints, for the
         /// run's tier) to the results file.
         #[arg(long, requires = "results")]
@@ -314,6 +318,7 @@ fn main() -> ExitCode {
             quiet,
             profile,
             precision,
+            knobs,
             report,
             no_isolation,
         }) => run::run(run::RunArgs {
@@ -337,6 +342,7 @@ fn main() -> ExitCode {
             quiet,
             profile,
             precision: precision.into(),
+            knobs,
             report,
             no_isolation,
         }),

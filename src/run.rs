@@ -60,6 +60,8 @@ pub struct RunArgs {
     pub profile: bool,
     /// The JIT precision tier.
     pub precision: tessera_jit::Precision,
+    /// The approximations in place of the tier's (`None`: the tier's).
+    pub knobs: Option<tessera_jit::Knobs>,
     /// Add each test's program report to the results file.
     pub report: bool,
     /// Run in this process instead of a supervised worker process.
@@ -88,6 +90,7 @@ impl RunArgs {
             quiet: false,
             profile: false,
             precision: tessera_jit::Precision::Precise,
+            knobs: None,
             report: false,
             no_isolation: false,
         }
@@ -158,6 +161,7 @@ pub fn run(args: RunArgs) -> ExitCode {
         timeout: Duration::from_secs_f64(args.timeout),
         memory_budget: args.memory_budget_mib.saturating_mul(1 << 20),
         precision: args.precision,
+        knobs: args.knobs,
         report: args.report,
     };
     let opts_jobs = opts.jobs;
@@ -323,7 +327,13 @@ pub fn run(args: RunArgs) -> ExitCode {
             p.probes.as_secs_f64()
         );
     }
-    println!("{counts} in {secs:.2} s, precision {}", args.precision);
+    match args.knobs {
+        Some(k) => println!(
+            "{counts} in {secs:.2} s, precision {}, knobs {k}",
+            args.precision
+        ),
+        None => println!("{counts} in {secs:.2} s, precision {}", args.precision),
+    }
     if io_error {
         ExitCode::from(2)
     } else if ok {

@@ -17,7 +17,10 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 
 use clap::{Parser, Subcommand};
-use tessera_bench::accuracy::{self, trade::TradeEffort};
+use tessera_bench::accuracy::{
+    self,
+    trade::{TimingConfig, TradeEffort},
+};
 use tessera_bench::compare::report::{self, Comparison};
 use tessera_bench::compare::{self, suite, Effort, PhaseResult};
 use tessera_bench::scene::TutorialSet;
@@ -255,13 +258,22 @@ fn run_accuracy(
 ) -> Result<(), String> {
     let trade = (!no_trade).then_some(if quick {
         TradeEffort {
-            timing_size: (256, 256),
+            configs: vec![TimingConfig {
+                size: (256, 256),
+                threads: 1,
+            }],
             frames: 5,
             reference_size: (64, 64),
         }
     } else {
+        let config = |size, threads| TimingConfig { size, threads };
         TradeEffort {
-            timing_size: (1920, 1080),
+            configs: vec![
+                config((1920, 1080), 1),
+                config((1920, 1080), 2),
+                config((256, 256), 1),
+                config((256, 256), 2),
+            ],
             frames: 15,
             reference_size: (256, 256),
         }

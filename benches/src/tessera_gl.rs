@@ -130,6 +130,12 @@ impl Prepared {
         self.ctx.set_precision(precision);
     }
 
+    /// Sets the approximations of the following frames in place of the tier's (`None`: the
+    /// tier's).
+    pub fn set_knobs(&mut self, knobs: Option<tessera_engine::Knobs>) {
+        self.ctx.set_knobs(knobs);
+    }
+
     /// Shades the following frames on the reference interpreter in f64 (about 100x slower;
     /// for accuracy measurements on small images).
     pub fn set_reference_shading(&mut self, on: bool) {

@@ -124,6 +124,7 @@ pub fn run(test: &ShaderTest, env: &Env, cancel: &Cancel) -> Outcome {
         threads: Threads::Caller,
         jit: env.jit.clone(),
         precision: env.precision,
+        knobs: env.knobs,
         // The run's workers are the parallelism, and many tests link programs they never
         // draw with: compiling at link would only add threads and work.
         compile_ahead: false,

@@ -46,7 +46,7 @@ use std::sync::Arc;
 use std::time::{Duration, SystemTime};
 
 use tessera_engine::{gl, Context};
-use tessera_jit::{Jit, JitOptions, Precision};
+use tessera_jit::{Jit, JitOptions, Knobs, Precision};
 
 use results::{Counts, Outcome, Run, Status, TestResult};
 use schedule::Cancel;
@@ -170,6 +170,8 @@ pub struct Env {
     pub jit: Option<Arc<Jit>>,
     /// The precision tier of every context.
     pub precision: Precision,
+    /// The approximations every context makes in place of its tier's (`None`: the tier's).
+    pub knobs: Option<Knobs>,
     /// Whether each `.shader_test` gets a program report ([`crate::report`]) in its outcome.
     pub report: bool,
 }
@@ -178,11 +180,12 @@ impl Env {
     /// The engine's capabilities and a JIT tuned for many small programs: a piglit draw
     /// shades a few thousand 4x2 blocks, below the break-even of the backtracking allocator
     /// (docs/jit.md), so the single-pass allocator's faster compile wins.
-    pub fn new(precision: Precision, report: bool) -> Self {
+    pub fn new(precision: Precision, knobs: Option<Knobs>, report: bool) -> Self {
         Self {
             caps: Capabilities::tessera(),
             jit: Jit::new(JitOptions::quick_compile()).ok().map(Arc::new),
             precision,
+            knobs,
             report,
         }
     }
@@ -190,7 +193,7 @@ impl Env {
 
 impl Default for Env {
     fn default() -> Self {
-        Self::new(Precision::Precise, false)
+        Self::new(Precision::Precise, None, false)
     }
 }
 
@@ -499,6 +502,8 @@ pub struct Options {
     pub memory_budget: u64,
     /// The JIT precision tier of every test's context.
     pub precision: Precision,
+    /// The approximations of every test's context in place of the tier's (`None`: the tier's).
+    pub knobs: Option<Knobs>,
     /// Attach a program report to each `.shader_test` result.
     pub report: bool,
 }
@@ -572,7 +577,7 @@ pub fn run_tests_with(
     on_start: impl Fn(usize) + Send + Sync + 'static,
     mut on_result: impl FnMut(usize, &TestResult),
 ) -> Result<Run, String> {
-    let env = Arc::new(Env::new(opts.precision, opts.report));
+    let env = Arc::new(Env::new(opts.precision, opts.knobs, opts.report));
     let tests = Arc::new(tests);
     let start = SystemTime::now();
     let mut results: Vec<TestResult> = Vec::with_capacity(tests.len());

@@ -41,6 +41,8 @@ struct WireOptions {
     timeout: Duration,
     memory_budget: u64,
     precision: String,
+    /// `None`: the tier's knobs; else [`tessera_jit::Knobs`]' text form.
+    knobs: Option<String>,
     report: bool,
 }
 
@@ -82,11 +84,18 @@ pub fn worker_main() -> Result<(), String> {
         .precision
         .parse()
         .map_err(|e| format!("bad precision `{}': {e}", wire.precision))?;
+    let knobs = wire
+        .knobs
+        .as_deref()
+        .map(str::parse)
+        .transpose()
+        .map_err(|e| format!("bad knobs: {e}"))?;
     let opts = Options {
         jobs: wire.jobs,
         timeout: wire.timeout,
         memory_budget: wire.memory_budget,
         precision,
+        knobs,
         report: wire.report,
     };
     let mut indices = Vec::new();
@@ -271,6 +280,7 @@ fn run_worker(
         timeout: opts.timeout,
         memory_budget: opts.memory_budget,
         precision: opts.precision.name().to_string(),
+        knobs: opts.knobs.map(|k| k.to_string()),
         report: opts.report,
     };
     let line = |v: Result<String, serde_json::Error>| v.map_err(|e| format!("worker input: {e}"));

@@ -15,6 +15,9 @@ use std::f64::consts::PI;
 
 use tessera_glsl::{compile, link, LinkOptions, Program, Stage};
 use tessera_jit::{Jit, JitOptions, Precision};
+
+/// The tiers whose generated code differs (`draft` compiles as `fast`).
+pub const MATH_TIERS: [Precision; 2] = [Precision::Precise, Precision::Fast];
 use tessera_raster::abi::{KernelEnv, ThreadCtx, VertexBatch, LANES};
 use tessera_raster::fpenv::FtzGuard;
 use tessera_testkit::Rng;
@@ -105,7 +108,7 @@ pub struct Special {
     pub input: String,
     /// The f64 (C libm) value of the first component.
     pub exact: f64,
-    /// The result per tier, in [`Precision::ALL`] order.
+    /// The result per tier, in [`MATH_TIERS`] order.
     pub got: Vec<f32>,
 }
 
@@ -869,7 +872,13 @@ fn program(expr: &str) -> Result<Harness, String> {
             return Err(format!("`{expr}`: {}", s.info_log));
         }
     }
-    let p = link(&[&v, &f], &LinkOptions::default())?;
+    // Kept whole: a component that is constant (`cross(..), 0.0`) would otherwise move into
+    // the fragment stage, and the vertex kernel would not write it.
+    let options = LinkOptions {
+        keep_per_draw_varyings: true,
+        ..LinkOptions::default()
+    };
+    let p = link(&[&v, &f], &options)?;
     let mut out = [0u32; 4];
     for (k, o) in out.iter_mut().enumerate() {
         let link = p
@@ -944,7 +953,7 @@ fn run(
 
 /// One function's measurements: the errors per tier and its special-value rows.
 pub struct Measured {
-    /// Per tier, in [`Precision::ALL`] order.
+    /// Per tier, in [`MATH_TIERS`] order.
     pub errors: Vec<Errors>,
     /// The special inputs.
     pub specials: Vec<Special>,
@@ -975,7 +984,7 @@ pub fn measure(jit: &Jit, f: &Builtin, n: usize, seed: u64) -> Result<Measured, 
         .collect();
     let mut errors = Vec::new();
     let mut special_results = Vec::new();
-    for tier in Precision::ALL {
+    for tier in MATH_TIERS {
         let all = run(jit, &p, tier, outs, ins, &batch)?;
         let (got, special) = all.split_at(samples.len());
         special_results.push(special.to_vec());

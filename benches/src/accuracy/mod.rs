@@ -3,10 +3,11 @@
 //!
 //! 1. [`builtins`]: max and mean error, in ulp and absolute, of every float built-in per tier
 //!    over dense samples of its domain against f64, and the special inputs;
-//! 2. [`trade`]: frame time and image error of the 17 tutorial scenes per tier, against the
-//!    precise image and an f64 reference render;
+//! 2. [`trade`]: frame time and image error of the 17 tutorial scenes per knob and per tier,
+//!    against the precise image and an f64 reference render;
 //! 3. piglit's generated GLSL 1.10/1.20 tests (`generated_tests/spec/glsl-1.{10,20}`, 1452 +
-//!    930 `.shader_test` files) run by `tessera run --precision T`: pass counts per tier.
+//!    930 `.shader_test` files) run by `tessera run --precision T` (or `--knobs K`): pass
+//!    counts per knob and tier.
 
 pub mod builtins;
 pub mod trade;
@@ -16,12 +17,12 @@ use std::path::{Path, PathBuf};
 
 use plotters::prelude::*;
 use serde::{Deserialize, Serialize};
-use tessera_engine::Precision;
+use tessera_engine::{Knobs, Precision};
 
 use crate::compare::suite::{collect, piglit_dir, run_tessera_with};
 use crate::scene::TutorialSet;
-use builtins::{Errors, Special};
-use trade::{SceneTrade, TradeEffort};
+use builtins::{Errors, Special, MATH_TIERS};
+use trade::{psnr, Group, SceneTrade, TimingConfig, TradeEffort};
 
 /// One built-in's row.
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -32,15 +33,15 @@ pub struct BuiltinRow {
     pub domain: String,
     /// The later Khronos bound.
     pub required: String,
-    /// Per tier, in [`Precision::ALL`] order.
+    /// Per tier, in [`MATH_TIERS`] order.
     pub errors: Vec<Errors>,
 }
 
-/// Pass counts of one tier on piglit's generated tests.
+/// Pass counts of one tier or knob on piglit's generated tests.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct PiglitCount {
-    /// The tier.
-    pub tier: String,
+    /// The [`trade::Variant`]'s name.
+    pub variant: String,
     /// Tests passed, tests run and the run's wall time in seconds, or why the run failed.
     pub result: Result<(usize, usize, f64), String>,
 }
@@ -60,9 +61,11 @@ pub struct Accuracy {
     pub specials: Vec<Special>,
     /// The scenes (empty with `--no-trade`).
     pub trade: Vec<SceneTrade>,
-    /// The trade's sizes and frame count.
+    /// The trade's frame count and reference size.
     pub trade_setup: String,
-    /// Piglit pass counts per tier (empty with `--no-piglit`).
+    /// Where the trade's frames were timed, in [`trade::VariantResult::frame_ms`] order.
+    pub trade_configs: Vec<TimingConfig>,
+    /// Piglit pass counts per variant (empty with `--no-piglit`).
     pub piglit: Vec<PiglitCount>,
 }
 
@@ -91,7 +94,7 @@ pub fn run(
     let mut specials = Vec::new();
     for (i, f) in builtins::builtins().iter().enumerate() {
         let m = builtins::measure(&jit, f, opts.samples, 0x5eed + i as u64)?;
-        let line: Vec<String> = Precision::ALL
+        let line: Vec<String> = MATH_TIERS
             .iter()
             .zip(&m.errors)
             .map(|(t, e)| format!("{t} max {:.2} ulp", e.max_ulp))
@@ -105,39 +108,41 @@ pub fn run(
         });
         specials.extend(m.specials);
     }
-    let (trade, trade_setup) = match opts.trade {
+    let (trade, trade_setup, trade_configs) = match &opts.trade {
         Some(effort) => {
             let set = TutorialSet::load(&opts.tutorial).map_err(|e| e.to_string())?;
             let rows = trade::measure(&set, effort, &mut progress)?;
             let setup = format!(
-                "frame time: median of {} frames per tier at {}x{}, one thread, tiers interleaved; \
-                 f64 reference and its comparisons at {}x{}",
+                "Frame times are medians of {} frames per variant, the variants interleaved \
+                 frame by frame in one context per scene and configuration; the images compared \
+                 with precise are {}x{}, the f64 reference and its comparisons {}x{}",
                 effort.frames,
-                effort.timing_size.0,
-                effort.timing_size.1,
+                effort.configs.first().map_or(0, |c| c.size.0),
+                effort.configs.first().map_or(0, |c| c.size.1),
                 effort.reference_size.0,
                 effort.reference_size.1
             );
-            (rows, setup)
+            (rows, setup, effort.configs.clone())
         }
-        None => (Vec::new(), String::new()),
+        None => (Vec::new(), String::new(), Vec::new()),
     };
     let mut piglit = Vec::new();
     if opts.piglit {
         let files = generated_tests();
-        for tier in Precision::ALL {
+        for v in trade::variants() {
             let result = if files.is_empty() {
                 Err(format!(
                     "no tests under {}: apt-get install -y piglit",
                     piglit_dir().display()
                 ))
             } else {
-                run_tessera_with(&files, 2, &["--precision", tier.name()])
-                    .map(|r| (r.passed, r.total, r.seconds))
+                let args = v.run_args();
+                let args: Vec<&str> = args.iter().map(String::as_str).collect();
+                run_tessera_with(&files, 2, &args).map(|r| (r.passed, r.total, r.seconds))
             };
-            progress(&format!("piglit generated tests, {tier}: {result:?}"));
+            progress(&format!("piglit generated tests, {}: {result:?}", v.name));
             piglit.push(PiglitCount {
-                tier: tier.name().to_string(),
+                variant: v.name,
                 result,
             });
         }
@@ -150,6 +155,7 @@ pub fn run(
         specials,
         trade,
         trade_setup,
+        trade_configs,
         piglit,
     })
 }
@@ -198,8 +204,8 @@ const TIERS_TEXT: &str = "\
 Both tiers run with flush-to-zero and denormals-are-zero (the rasterizer sets MXCSR around every
 kernel), so a denormal input reads as 0 and a denormal result is 0 in both. Select a tier with
 `ContextOptions::precision`, `Context::set_precision`, `Context::set_program_precision`,
-`tessera run|render|check --precision fast`, or `precision = \"fast\"` in a scene file; it is
-part of the JIT's cache key.
+`tessera run|render|check --precision fast|draft`, or `precision = \"fast\"` in a scene file;
+it is part of the JIT's cache key (`draft` compiles as `fast`).
 
 The yardstick: GLSL 1.20 states no error bounds. The *required* column gives the bounds Khronos
 later wrote down for single precision (the precision table of GLSL.std.450 in the Vulkan
@@ -209,14 +215,36 @@ specification, as in GLSL ES 3.0), which the `precise` tier meets everywhere.
 /// Writes the Markdown report.
 pub fn markdown(a: &Accuracy, command: &str) -> String {
     let mut s = String::new();
-    let tiers: Vec<&str> = Precision::ALL.iter().map(|t| t.name()).collect();
+    let tiers: Vec<&str> = MATH_TIERS.iter().map(|t| t.name()).collect();
     let _ = writeln!(s, "# Accuracy of the precision tiers\n");
     let _ = writeln!(
         s,
         "Generated by `{command}` on {} ({}); {} samples per function. Do not edit by hand.\n",
         a.date, a.machine, a.samples
     );
-    let _ = writeln!(s, "## The tiers\n\n{TIERS_TEXT}");
+    let _ = writeln!(s, "## The tiers\n");
+    let _ = writeln!(
+        s,
+        "A tier is a promise about the image against the f64 reference render; it turns on \
+         the approximations (knobs, `tessera_engine::Knobs`) that keep it. Each knob can also \
+         be set alone (`ContextOptions::knobs`, `Context::set_knobs`, `tessera run|render \
+         --knobs a,b`), which is how the trade below measures them one at a time.\n"
+    );
+    let _ = writeln!(
+        s,
+        "| tier | promise against the f64 reference render | knobs |\n|---|---|---|"
+    );
+    for t in Precision::ALL {
+        let promise = match t {
+            Precision::Precise => {
+                "spec-exact: the reference interpreter's f32 results, bit for bit"
+            }
+            Precision::Fast => "at most 2/255 on at least 99.9 % of pixels",
+            Precision::Draft => "a PSNR of at least 40 dB",
+        };
+        let _ = writeln!(s, "| `{t}` | {promise} | {} |", tier_knobs(t));
+    }
+    let _ = writeln!(s, "\nThe math of the two code tiers:\n\n{TIERS_TEXT}");
     let _ = writeln!(s, "## Error of every float built-in, per tier\n");
     let _ = writeln!(
         s,
@@ -293,25 +321,29 @@ pub fn markdown(a: &Accuracy, command: &str) -> String {
         trade_section(&mut s, a);
     }
     if !a.piglit.is_empty() {
-        let _ = writeln!(s, "\n## Piglit's generated built-in tests per tier\n");
         let _ = writeln!(
             s,
-            "`tessera run --precision T` over `generated_tests/spec/glsl-1.10` and \
-             `glsl-1.20` (every `.shader_test`: the built-in function tests with piglit's own \
-             tolerances, plus interpolation, variable indexing, uniform initialisers and \
-             outerProduct). llvmpipe passes all of them.\n"
+            "\n## Piglit's generated built-in tests per knob and tier\n"
         );
         let _ = writeln!(
             s,
-            "| tier | passed | of | wall time (2 jobs) |\n|---|---|---|---|"
+            "`tessera run --precision T` (a tier) or `tessera run --knobs K` (one knob on the \
+             precise tier) over `generated_tests/spec/glsl-1.10` and `glsl-1.20` (every \
+             `.shader_test`: the built-in function tests with piglit's own tolerances, plus \
+             interpolation, variable indexing, uniform initialisers and outerProduct). \
+             llvmpipe passes all of them.\n"
+        );
+        let _ = writeln!(
+            s,
+            "| tier or knob | passed | of | wall time (2 jobs) |\n|---|---|---|---|"
         );
         for p in &a.piglit {
             match &p.result {
                 Ok((passed, total, secs)) => {
-                    let _ = writeln!(s, "| {} | {passed} | {total} | {secs:.2} s |", p.tier);
+                    let _ = writeln!(s, "| {} | {passed} | {total} | {secs:.2} s |", p.variant);
                 }
                 Err(e) => {
-                    let _ = writeln!(s, "| {} | not run: {e} | | |", p.tier);
+                    let _ = writeln!(s, "| {} | not run: {e} | | |", p.variant);
                 }
             }
         }
@@ -319,114 +351,247 @@ pub fn markdown(a: &Accuracy, command: &str) -> String {
     s
 }
 
-fn trade_section(s: &mut String, a: &Accuracy) {
-    let _ = writeln!(s, "\n## The trade on the tutorial scenes\n");
-    let _ = writeln!(
-        s,
-        "{}. Image errors are per channel in 1/255 steps (max over every channel of every \
-         pixel / mean over all of them); \"f64\" is the scene drawn with reference shading (the \
-         program on the reference interpreter in f64, the rasterizer, interpolation and texture \
-         filtering shared). The plot is `docs/accuracy.png`.\n",
-        a.trade_setup
-    );
-    let _ = writeln!(
-        s,
-        "| scene | precise ms | fast ms | fast speed-up | fast vs precise (max / mean) | precise vs f64 | fast vs f64 |\n|---|---|---|---|---|---|---|"
-    );
-    let mut logs = Vec::new();
-    for r in &a.trade {
-        let (Some(p), Some(f)) = (r.tiers.first(), r.tiers.get(1)) else {
-            continue;
-        };
-        let speedup = p.frame_ms / f.frame_ms;
-        logs.push(speedup.ln());
-        let _ = writeln!(
-            s,
-            "| {} | {:.2} | {:.2} | {:.3}x | {} / {:.4} | {} / {:.4} | {} / {:.4} |",
-            r.scene,
-            p.frame_ms,
-            f.frame_ms,
-            speedup,
-            f.vs_precise.max,
-            f.vs_precise.mean,
-            p.vs_reference.max,
-            p.vs_reference.mean,
-            f.vs_reference.max,
-            f.vs_reference.mean
-        );
+fn geomean(v: impl IntoIterator<Item = f64>) -> Option<f64> {
+    let (mut sum, mut n) = (0.0, 0usize);
+    for x in v {
+        sum += x.ln();
+        n += 1;
     }
-    if !logs.is_empty() {
-        let geo = (logs.iter().sum::<f64>() / logs.len() as f64).exp();
-        let _ = writeln!(
-            s,
-            "\nGeometric mean speed-up of `fast` over `precise`: **{geo:.3}x**."
-        );
+    (n > 0).then(|| (sum / n as f64).exp())
+}
+
+/// The speed-up of variant `v` over precise (variant 0) on `row` at configuration `c`.
+fn speedup(row: &SceneTrade, v: usize, c: usize) -> Option<f64> {
+    let base = row.variants.first()?.frame_ms.get(c)?;
+    let t = row.variants.get(v)?.frame_ms.get(c)?;
+    Some(base / t)
+}
+
+fn percent(f: f64) -> String {
+    if f == 0.0 {
+        "0".into()
+    } else {
+        format!("{:.3} %", f * 100.0)
     }
 }
 
-/// Draws the trade: per scene, frame time relative to `precise` against the largest channel
-/// error versus the f64 reference, one colour per tier.
+fn trade_section(s: &mut String, a: &Accuracy) {
+    let variants = trade::variants();
+    let names: Vec<&str> = variants.iter().map(|v| v.name.as_str()).collect();
+    let configs: Vec<String> = a.trade_configs.iter().map(TimingConfig::label).collect();
+    let _ = writeln!(s, "\n## The trade on the tutorial scenes\n");
+    let _ = writeln!(
+        s,
+        "One point per knob (alone, on the precise tier) and per tier. {}. Image errors are \
+         over the R, G and B channels in 1/255 steps; a pixel's error is its largest channel \
+         difference: max and p99.9 (the error 99.9 % of pixels stay within) are pixel errors, \
+         mean is the mean channel difference, PSNR is over all channels (inf: identical), and \
+         \"> 1\" and \"> 2\" are the fractions of pixels whose error exceeds 1/255 and 2/255. \
+         \"f64\" is the scene drawn with reference shading (the program on the reference \
+         interpreter in f64, the rest of the pipeline precise). The plot is \
+         `docs/accuracy.png`.\n",
+        a.trade_setup
+    );
+
+    let _ = writeln!(s, "### Summary\n");
+    let mut head = String::from("| tier or knob |");
+    let mut rule = String::from("|---|");
+    for c in &configs {
+        let _ = write!(head, " geomean speed-up, {c} |");
+        rule.push_str("---|");
+    }
+    let _ = writeln!(
+        s,
+        "{head} worst p99.9 vs f64 | lowest PSNR vs f64 | scenes within the fast tier's bound | scenes at 40 dB or more |\n{rule}---|---|---|---|"
+    );
+    for (vi, v) in variants.iter().enumerate() {
+        let mut line = format!("| {} |", v.name);
+        for ci in 0..configs.len() {
+            let g = geomean(a.trade.iter().filter_map(|r| speedup(r, vi, ci)));
+            let _ = write!(line, " {} |", g.map_or("-".into(), |g| format!("{g:.3}x")));
+        }
+        let errs: Vec<_> = a
+            .trade
+            .iter()
+            .filter_map(|r| r.variants.get(vi).map(|x| x.vs_reference))
+            .collect();
+        let worst = errs.iter().map(|e| e.p999).max().unwrap_or(0);
+        let lowest = errs.iter().filter_map(|e| e.psnr_db).min_by(f64::total_cmp);
+        let fast = errs.iter().filter(|e| e.meets(Precision::Fast)).count();
+        let draft = errs.iter().filter(|e| e.meets(Precision::Draft)).count();
+        let _ = writeln!(
+            s,
+            "{line} {worst} | {} | {fast} of {} | {draft} of {} |",
+            psnr(lowest),
+            errs.len(),
+            errs.len()
+        );
+    }
+    let _ = writeln!(s);
+    for (vi, v) in variants.iter().enumerate().skip(1) {
+        if v.is_tier() {
+            continue;
+        }
+        let best = a
+            .trade
+            .iter()
+            .filter_map(|r| speedup(r, vi, 0))
+            .fold(0.0f64, f64::max);
+        if best < 1.02 {
+            let _ = writeln!(
+                s,
+                "- `{}` buys less than 2 % on every scene at {} (best {best:.3}x).",
+                v.name,
+                configs.first().map_or("", String::as_str)
+            );
+        }
+    }
+
+    for (ci, c) in configs.iter().enumerate() {
+        let _ = writeln!(s, "\n### Speed-up over precise, {c}\n");
+        let mut head = String::from("| scene | group | precise ms |");
+        let mut rule = String::from("|---|---|---|");
+        for n in &names[1..] {
+            let _ = write!(head, " {n} |");
+            rule.push_str("---|");
+        }
+        let _ = writeln!(s, "{head}\n{rule}");
+        for r in &a.trade {
+            let base = r
+                .variants
+                .first()
+                .and_then(|v| v.frame_ms.get(ci))
+                .copied()
+                .unwrap_or(0.0);
+            let mut line = format!("| {} | {} | {base:.2} |", r.scene, r.group.name());
+            for vi in 1..names.len() {
+                let _ = write!(
+                    line,
+                    " {} |",
+                    speedup(r, vi, ci).map_or("-".into(), |x| format!("{x:.3}x"))
+                );
+            }
+            let _ = writeln!(s, "{line}");
+        }
+    }
+
+    for (vi, v) in variants.iter().enumerate() {
+        let _ = writeln!(s, "\n### Error of `{}`\n", v.name);
+        let _ = writeln!(
+            s,
+            "| scene | vs f64: max | p99.9 | mean | PSNR dB | > 1 | > 2 | vs precise: max | p99.9 | PSNR dB |\n|---|---|---|---|---|---|---|---|---|---|"
+        );
+        for r in &a.trade {
+            let Some(x) = r.variants.get(vi) else {
+                continue;
+            };
+            let (e, p) = (x.vs_reference, x.vs_precise);
+            let _ = writeln!(
+                s,
+                "| {} | {} | {} | {:.4} | {} | {} | {} | {} | {} | {} |",
+                r.scene,
+                e.max,
+                e.p999,
+                e.mean,
+                psnr(e.psnr_db),
+                percent(e.over_1),
+                percent(e.over_2),
+                p.max,
+                p.p999,
+                psnr(p.psnr_db)
+            );
+        }
+    }
+}
+
+/// The plot's cap on PSNR: identical images and anything above sit on this line.
+const PSNR_CAP: f64 = 100.0;
+
+/// Draws the trade: one panel per scene group; in each, one point per knob and tier at its
+/// geometric-mean speed-up over precise (first timing configuration) and the lowest PSNR
+/// against the f64 reference over the group's scenes.
 pub fn plot(a: &Accuracy, path: &Path) -> Result<(), String> {
     crate::compare::report::register_font()?;
-    let root = BitMapBackend::new(path, (900, 560)).into_drawing_area();
+    let variants = trade::variants();
+    let root = BitMapBackend::new(path, (1200, 480)).into_drawing_area();
     let e = |e: DrawingAreaErrorKind<_>| format!("{}: {e:?}", path.display());
     root.fill(&WHITE).map_err(e)?;
-    let points: Vec<(usize, f64, f64)> = a
-        .trade
-        .iter()
-        .flat_map(|r| {
-            let base = r.tiers.first().map_or(1.0, |t| t.frame_ms);
-            r.tiers
-                .iter()
-                .enumerate()
-                .map(move |(i, t)| (i, t.frame_ms / base, t.vs_reference.max as f64))
-        })
-        .collect();
-    let xmax = points.iter().map(|p| p.1).fold(1.2f64, f64::max) * 1.05;
-    let xmin = points.iter().map(|p| p.1).fold(0.8f64, f64::min) * 0.95;
-    let ymax = points.iter().map(|p| p.2).fold(4.0f64, f64::max) + 1.0;
-    let mut chart = ChartBuilder::on(&root)
-        .caption(
-            "Precision tiers on the 17 tutorial scenes: time vs error",
-            ("sans-serif", 20),
-        )
-        .margin(15)
-        .x_label_area_size(40)
-        .y_label_area_size(60)
-        .build_cartesian_2d(xmin..xmax, -0.5f64..ymax)
-        .map_err(e)?;
-    chart
-        .configure_mesh()
-        .x_desc("frame time relative to precise (lower is faster)")
-        .y_desc("max channel error vs f64 reference (1/255)")
-        .draw()
-        .map_err(e)?;
-    let colours = [RGBColor(66, 110, 180), RGBColor(220, 120, 40)];
-    // The most accurate tier last, as rings, so that points which coincide stay visible.
-    for (i, tier) in Precision::ALL.iter().enumerate().rev() {
-        let c = colours[i % colours.len()];
-        let style = if i == 0 {
-            c.stroke_width(2)
-        } else {
-            c.filled()
-        };
-        chart
-            .draw_series(
-                points
+    let panels = root.split_evenly((1, Group::ALL.len()));
+    let config = a
+        .trade_configs
+        .first()
+        .map_or(String::new(), TimingConfig::label);
+    let points = |group: Group| -> Vec<(String, bool, f64, f64)> {
+        let rows: Vec<&SceneTrade> = a.trade.iter().filter(|r| r.group == group).collect();
+        variants
+            .iter()
+            .enumerate()
+            .filter_map(|(vi, v)| {
+                let x = geomean(rows.iter().filter_map(|r| speedup(r, vi, 0)))?;
+                let y = rows
                     .iter()
-                    .filter(|p| p.0 == i)
-                    .map(move |p| Circle::new((p.1, p.2), 6, style)),
-            )
-            .map_err(e)?
-            .label(tier.name())
-            .legend(move |(x, y)| Circle::new((x, y), 6, style));
+                    .filter_map(|r| r.variants.get(vi))
+                    .map(|x| x.vs_reference.psnr_db.unwrap_or(PSNR_CAP).min(PSNR_CAP))
+                    .fold(PSNR_CAP, f64::min);
+                Some((v.name.clone(), v.is_tier(), x, y))
+            })
+            .collect()
+    };
+    let all: Vec<_> = Group::ALL.iter().flat_map(|&g| points(g)).collect();
+    let xmax = all.iter().map(|p| p.2).fold(1.2f64, f64::max) * 1.1;
+    let xmin = all.iter().map(|p| p.2).fold(0.9f64, f64::min) * 0.95;
+    let ymin = all.iter().map(|p| p.3).fold(35.0f64, f64::min) - 3.0;
+    for (panel, &group) in panels.iter().zip(&Group::ALL) {
+        let n = a.trade.iter().filter(|r| r.group == group).count();
+        let mut chart = ChartBuilder::on(panel)
+            .caption(format!("{} ({n} scenes)", group.name()), ("sans-serif", 18))
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(50)
+            .build_cartesian_2d(xmin..xmax, ymin..PSNR_CAP + 3.0)
+            .map_err(e)?;
+        chart
+            .configure_mesh()
+            .x_desc(format!("geomean speed-up over precise ({config})"))
+            .y_desc("lowest PSNR vs f64 (dB; 100 = identical)")
+            .draw()
+            .map_err(e)?;
+        // The draft tier's promise.
+        chart
+            .draw_series(std::iter::once(PathElement::new(
+                vec![(xmin, 40.0), (xmax, 40.0)],
+                RGBColor(180, 180, 180).stroke_width(1),
+            )))
+            .map_err(e)?;
+        for (name, tier, x, y) in points(group) {
+            let c = if tier {
+                RGBColor(220, 120, 40)
+            } else {
+                RGBColor(66, 110, 180)
+            };
+            chart
+                .draw_series(std::iter::once(Circle::new((x, y), 5, c.filled())))
+                .map_err(e)?;
+            chart
+                .draw_series(std::iter::once(Text::new(
+                    name,
+                    (x, y),
+                    ("sans-serif", 13).into_font().color(&BLACK),
+                )))
+                .map_err(e)?;
+        }
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE)
-        .border_style(BLACK)
-        .draw()
-        .map_err(e)?;
     root.present().map_err(e)?;
     Ok(())
+}
+
+/// The knobs a tier turns on, for the tier table.
+pub fn tier_knobs(tier: Precision) -> String {
+    let k = Knobs::of(tier);
+    let names: Vec<String> = k.on().map(|n| format!("`{n}`")).collect();
+    if names.is_empty() {
+        "none".into()
+    } else {
+        names.join(", ")
+    }
 }
