@@ -22,23 +22,53 @@ use std::path::{Path, PathBuf};
 use std::time::Duration;
 
 /// A small, fast, seedable generator (SplitMix64), so that a failing case reproduces from its
-/// seed and no test needs a dependency for randomness.
+/// seed and no test needs a dependency for randomness. [`Rng::from_tape`] makes one whose
+/// first draws are given bytes, for fuzzing.
 #[derive(Clone, Debug)]
-pub struct Rng(u64);
+pub struct Rng {
+    state: u64,
+    tape: Vec<u8>,
+    pos: usize,
+}
 
 impl Rng {
     /// A generator for `seed`.
     pub fn new(seed: u64) -> Self {
-        Rng(seed)
+        Rng {
+            state: seed,
+            tape: Vec::new(),
+            pos: 0,
+        }
+    }
+
+    /// A generator whose draws take their bits from `tape`, eight bytes a draw (little
+    /// endian; the last draw's missing bytes and every later draw come from the SplitMix64
+    /// sequence seeded by the tape's length): a fuzzer's mutations of the bytes then steer
+    /// each choice of a generator built on it, and any tape is a valid input.
+    pub fn from_tape(tape: &[u8]) -> Self {
+        Rng {
+            state: tape.len() as u64,
+            tape: tape.to_vec(),
+            pos: 0,
+        }
     }
 
     /// The next 64 random bits.
     pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
+        self.state = self.state.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = self.state;
         z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
         z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
+        z ^= z >> 31;
+        let rest = &self.tape[self.pos.min(self.tape.len())..];
+        if rest.is_empty() {
+            return z;
+        }
+        let n = rest.len().min(8);
+        let mut bytes = z.to_le_bytes();
+        bytes[..n].copy_from_slice(&rest[..n]);
+        self.pos += n;
+        u64::from_le_bytes(bytes)
     }
 
     /// Uniform in `0..n` (0 when `n` is 0).
@@ -260,6 +290,19 @@ mod tests {
             assert!(r.below(5) < 5);
         }
         assert_eq!(r.below(0), 0);
+    }
+
+    #[test]
+    fn tape_bytes_come_first_then_the_sequence_of_its_length() {
+        let mut r = Rng::from_tape(&[1, 2, 3, 4, 5, 6, 7, 8, 0xaa]);
+        assert_eq!(r.next_u64(), 0x0807_0605_0403_0201);
+        // The ninth byte is the low byte of the next draw; the rest is SplitMix64 seeded 9.
+        let mut seq = Rng::new(9);
+        seq.next_u64();
+        let second = seq.next_u64();
+        assert_eq!(r.next_u64(), (second & !0xff) | 0xaa);
+        assert_eq!(r.next_u64(), seq.next_u64());
+        assert_eq!(Rng::from_tape(&[]).next_u64(), Rng::new(0).next_u64());
     }
 
     #[test]

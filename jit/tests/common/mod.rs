@@ -2,6 +2,8 @@
 //! guard, and runs the reference interpreter on the same inputs.
 #![allow(dead_code)] // each test binary uses a different part of the harness
 
+pub mod diff;
+
 use std::sync::Arc;
 
 use tessera_glsl::interp::{self, Env, LaneResult, Limits, Quad, Scalar};
