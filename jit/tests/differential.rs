@@ -74,3 +74,25 @@ fn generated_programs_match_without_avx_fma() {
     run_stage(&jit, Stage::Fragment, 5000..5040, 4);
     run_stage(&jit, Stage::Vertex, 6000..6040, 2);
 }
+
+/// The inputs the `jit_diff` fuzz target found (`fuzz/fuzz_targets/jit_diff.rs`: the first
+/// byte picks the stage, the rest is the generator's tape), replayed.
+#[test]
+fn fuzz_findings_stay_fixed() {
+    let jit = jit();
+    // dFdx of a uniform +inf: the kernel folded it to 0, the quad difference is NaN.
+    for (name, data) in [(
+        "dfdx_of_uniform_infinity",
+        &include_bytes!("fuzz_regressions/dfdx_of_uniform_infinity")[..],
+    )] {
+        let (&first, tape) = data.split_first().expect("a stage byte");
+        let stage = if first & 1 == 0 {
+            Stage::Fragment
+        } else {
+            Stage::Vertex
+        };
+        if let Err(e) = check_module(&jit, stage, &mut Rng::from_tape(tape), 2, name) {
+            panic!("{e}");
+        }
+    }
+}

@@ -326,8 +326,8 @@ impl FnLower<'_, '_> {
     }
 
     /// Coarse derivatives inside each 2x2 quad (docs/kernel-abi.md): dFdx = right column
-    /// minus left column per row, dFdy = row y+1 minus row y. Zero outside the fragment stage
-    /// and for uniform values.
+    /// minus left column per row, dFdy = row y+1 minus row y; `x - x` for a uniform value.
+    /// Zero outside the fragment stage.
     fn derivative(&mut self, dx: bool, x: Val) -> Val {
         match (x, self.sc.stage()) {
             (Val::V(lo, hi), Stage::Fragment) => {
@@ -345,6 +345,9 @@ impl FnLower<'_, '_> {
                     Val::V(d, d)
                 }
             }
+            // The same value in every lane: the difference of two lanes is `x - x`, 0 for a
+            // finite x and NaN for an infinite or NaN one, as the interpreter's difference.
+            (Val::S(v), Stage::Fragment) => Val::S(self.b.ins().fsub(v, v)),
             _ => Val::S(self.b.ins().f32const(0.0)),
         }
     }

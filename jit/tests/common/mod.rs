@@ -119,7 +119,7 @@ pub fn test_table(p: &CompiledProgram) -> SamplerTable {
                         (v >> 3) as u8,
                         (v >> 11) as u8,
                         (v >> 19) as u8,
-                        (v >> 27) as u8 * 16,
+                        ((v >> 27) as u8).wrapping_mul(16),
                     ]
                 })
                 .collect(),
