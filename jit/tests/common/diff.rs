@@ -55,7 +55,7 @@ pub fn exact_only(m: &mut Module, fused: bool) {
     }
 }
 
-fn frag_case(rng: &mut Rng, n_in: usize) -> FragCase {
+pub fn frag_case(rng: &mut Rng, n_in: usize) -> FragCase {
     // Planes with small dyadic steps so every interpolated value is exact in f32.
     let step = |rng: &mut Rng| (rng.below(17) as f32 - 8.0) * 0.125;
     let plane = |rng: &mut Rng| Plane {
@@ -96,7 +96,6 @@ pub fn check_module(
     // The interpreter fuses `fma` exactly when the kernels do (the host's FMA, the CPU level,
     // `TESSERA_CPU=baseline`), so the comparison stays bit for bit either way.
     let fused = jit.fuses_multiply_add();
-    let mut checked = Checked::default();
     let mut m = irgen::module(
         rng,
         &GenOptions {
@@ -111,12 +110,30 @@ pub fn check_module(
             tessera_glsl::valid::render(&e)
         ));
     }
-    let prog = program_of(m.clone());
+    check_stage(jit, &program_of(m), stage, rng, calls, label)
+}
+
+/// Compiles `prog` and compares its `stage` kernel with the interpreter running that stage's
+/// module, on inputs and uniforms drawn from `rng` (as [`check_module`]). The module should
+/// be [`exact_only`] for a bit-for-bit comparison.
+pub fn check_stage(
+    jit: &Jit,
+    prog: &tessera_glsl::Program,
+    stage: Stage,
+    rng: &mut Rng,
+    calls: usize,
+    label: &str,
+) -> Result<Checked, String> {
+    let mut checked = Checked::default();
+    let m = match stage {
+        Stage::Vertex => &prog.vertex,
+        Stage::Fragment => &prog.fragment,
+    };
     let p = jit
-        .compile(&prog)
+        .compile(prog)
         .map_err(|e| format!("{label}: {e}\n{m}"))?;
     let table = test_table(&p);
-    let mut uniforms = irgen::uniforms(rng, &m, true);
+    let mut uniforms = irgen::uniforms(rng, m, true);
     for u in &m.uniforms {
         if u.ty == ScalarType::Float {
             let at = u.offset as usize;
@@ -130,23 +147,23 @@ pub fn check_module(
             let sampler = table.for_stage(0);
             for call in 0..calls {
                 let case = frag_case(rng, m.inputs.len());
-                let Some(expect) = interp_fragment(&m, &uniforms, &sampler, &case) else {
+                let Some(expect) = interp_fragment(m, &uniforms, &sampler, &case) else {
                     continue;
                 };
                 let (quad, status) = run_fragment(&p, &uniforms, Some(&table), &case);
                 if status != 0 {
                     return Err(format!("{label}: loop limit\n{m}"));
                 }
-                if compare_fragment(&quad, &expect).is_err() {
+                if compare_fragment_depth(&quad, &expect, prog.frag_depth_slot).is_err() {
                     // The interpreter keeps denormals; if the kernel agrees once it does
                     // too, the difference is a flushed intermediate, not a miscompile.
                     let (q2, _) = run_fragment_mode(&p, &uniforms, Some(&table), &case, false);
-                    if compare_fragment(&q2, &expect).is_ok() {
+                    if compare_fragment_depth(&q2, &expect, prog.frag_depth_slot).is_ok() {
                         checked.flushed += 1;
                         continue;
                     }
                 }
-                if let Err(e) = compare_fragment(&quad, &expect) {
+                if let Err(e) = compare_fragment_depth(&quad, &expect, prog.frag_depth_slot) {
                     return Err(format!(
                         "{label} call {call}: {e}\ninputs: {case:?}\nuniforms: {uniforms:x?}\n{m}"
                     ));
@@ -157,7 +174,7 @@ pub fn check_module(
         Stage::Vertex => {
             let sampler = table.for_stage(0);
             let verts: Vec<Vec<f32>> = (0..8 * calls)
-                .map(|_| irgen::vertex_inputs(rng, &m, false))
+                .map(|_| irgen::vertex_inputs(rng, m, false))
                 .collect();
             let (outs, status) = run_vertex(
                 &p,
@@ -180,7 +197,7 @@ pub fn check_module(
                 return Err(format!("{label}: loop limit\n{m}"));
             }
             for (v, vin) in verts.iter().enumerate() {
-                let Some(expect) = interp_vertex(&m, &uniforms, &sampler, vin) else {
+                let Some(expect) = interp_vertex(m, &uniforms, &sampler, vin) else {
                     continue;
                 };
                 let flushed = expect

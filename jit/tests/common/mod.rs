@@ -336,6 +336,16 @@ pub fn interp_fragment(
 /// Compares a kernel call with the interpreter lane by lane; `Err` describes the first
 /// mismatch.
 pub fn compare_fragment(quad: &FragQuad, expect: &[LaneResult<f32>; 8]) -> Result<(), String> {
+    compare_fragment_depth(quad, expect, None)
+}
+
+/// [`compare_fragment`] for a program whose output slot `depth_slot` is `gl_FragDepth`,
+/// which the kernel writes to `quad.depth`.
+pub fn compare_fragment_depth(
+    quad: &FragQuad,
+    expect: &[LaneResult<f32>; 8],
+    depth_slot: Option<u32>,
+) -> Result<(), String> {
     for (l, e) in expect.iter().enumerate() {
         let alive = quad.mask >> l & 1 == 1;
         match e {
@@ -353,7 +363,11 @@ pub fn compare_fragment(quad: &FragQuad, expect: &[LaneResult<f32>; 8]) -> Resul
                     ));
                 }
                 for (k, o) in outs.iter().enumerate() {
-                    let got = quad.color[k][l].to_bits();
+                    let got = if depth_slot == Some(k as u32) {
+                        quad.depth[l].to_bits()
+                    } else {
+                        quad.color[k][l].to_bits()
+                    };
                     if !same_bits(got, bits_of(o)) {
                         return Err(format!(
                             "lane {l} output {k}: JIT {:e} ({got:#x}), interpreter {o:?}",
