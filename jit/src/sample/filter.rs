@@ -1,4 +1,7 @@
-//! Sampler state and the filtering arithmetic of GL 2.1 section 3.8.8, per lane in f32.
+//! Sampler state and the filtering arithmetic of GL 2.1 section 3.8.8, per lane in f32, and
+//! (with the `fixed_filter` knob) in 8-bit fixed point for unorm8 textures ([`fixed`]).
+
+mod fixed;
 
 use tessera_glsl::ir::TexDim;
 
@@ -344,17 +347,25 @@ fn filter_level(
     acc
 }
 
-/// Samples one lane at level-of-detail `lambda` (already biased and clamped).
-fn sample_lane(
-    bt: &BoundTexture,
-    dim: TexDim,
-    c: [f32; 3],
-    layer: i64,
-    lambda: f32,
-    cmp: Option<(CompareFunc, f32)>,
-) -> [f32; 4] {
+/// The levels a lookup at one level of detail reads (GL 2.1 sections 3.8.8 and 3.8.9), as
+/// indices into the texture's levels (callers clamp them to the last one), and whether each
+/// is filtered LINEAR.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum LevelPick {
+    /// One level.
+    One { level: usize, linear: bool },
+    /// `(1 - f) * lo + f * hi` (the `*_MIPMAP_LINEAR` filters).
+    Two {
+        lo: usize,
+        hi: usize,
+        f: f32,
+        linear: bool,
+    },
+}
+
+/// The levels a lookup at level-of-detail `lambda` (already biased and clamped) reads.
+fn pick_levels(bt: &BoundTexture, lambda: f32) -> LevelPick {
     let st = &bt.state;
-    let levels = bt.texture.levels();
     let base = st.base_level as usize;
     // Switch-over point c (GL 2.1 section 3.8.9).
     let c0 = if st.mag_filter == Filter::Linear
@@ -366,40 +377,65 @@ fn sample_lane(
     } else {
         0.0
     };
-    let img = |l: usize| &levels[l.min(levels.len() - 1)];
     if lambda <= c0 || !lambda.is_finite() && lambda < 0.0 {
-        return filter_level(
-            img(base),
-            dim,
-            st,
-            c,
-            layer,
-            st.mag_filter == Filter::Linear,
-            cmp,
-        );
+        return LevelPick::One {
+            level: base,
+            linear: st.mag_filter == Filter::Linear,
+        };
     }
     let q = bt.max_level;
     let linear = st.min_filter.linear_texels();
     match st.min_filter {
-        Filter::Nearest | Filter::Linear => filter_level(img(base), dim, st, c, layer, linear, cmp),
+        Filter::Nearest | Filter::Linear => LevelPick::One {
+            level: base,
+            linear,
+        },
         Filter::NearestMipmapNearest | Filter::LinearMipmapNearest => {
             let d = if lambda <= 0.5 {
                 base
             } else {
                 (base as f32 + (lambda + 0.5).ceil() - 1.0) as usize
             };
-            filter_level(img(d.min(q)), dim, st, c, layer, linear, cmp)
+            LevelPick::One {
+                level: d.min(q),
+                linear,
+            }
         }
         Filter::NearestMipmapLinear | Filter::LinearMipmapLinear => {
             let top = q as f32 - base as f32;
             if lambda >= top {
-                return filter_level(img(q), dim, st, c, layer, linear, cmp);
+                return LevelPick::One { level: q, linear };
             }
             let d1 = base + lambda.floor() as usize;
-            let d2 = (d1 + 1).min(q);
-            let f = lambda - lambda.floor();
-            let t1 = filter_level(img(d1), dim, st, c, layer, linear, cmp);
-            let t2 = filter_level(img(d2), dim, st, c, layer, linear, cmp);
+            LevelPick::Two {
+                lo: d1,
+                hi: (d1 + 1).min(q),
+                f: lambda - lambda.floor(),
+                linear,
+            }
+        }
+    }
+}
+
+/// Samples one lane at level-of-detail `lambda` (already biased and clamped).
+fn sample_lane(
+    bt: &BoundTexture,
+    dim: TexDim,
+    c: [f32; 3],
+    layer: i64,
+    lambda: f32,
+    cmp: Option<(CompareFunc, f32)>,
+) -> [f32; 4] {
+    let st = &bt.state;
+    let levels = bt.texture.levels();
+    let img = |l: usize| &levels[l.min(levels.len() - 1)];
+    match pick_levels(bt, lambda) {
+        LevelPick::One { level, linear } => {
+            filter_level(img(level), dim, st, c, layer, linear, cmp)
+        }
+        LevelPick::Two { lo, hi, f, linear } => {
+            let t1 = filter_level(img(lo), dim, st, c, layer, linear, cmp);
+            let t2 = filter_level(img(hi), dim, st, c, layer, linear, cmp);
             [0, 1, 2, 3].map(|k| (1.0 - f) * t1[k] + f * t2[k])
         }
     }
@@ -430,6 +466,25 @@ fn implicit_lambda(dim: TexDim, c: [f32; 3], ddx: [f32; 3], ddy: [f32; 3], scale
     lod_from_derivatives(sx, sy)
 }
 
+/// The level of detail of one lane at raw coordinates `c`: from `lod`, plus the texture's
+/// bias, clamped to [MIN_LOD, MAX_LOD] (GL 2.1 section 3.8.8).
+fn lane_lambda(bt: &BoundTexture, dim: TexDim, c: [f32; 3], lod: LodInput) -> f32 {
+    let st = &bt.state;
+    let levels = bt.texture.levels();
+    let base = &levels[(st.base_level as usize).min(levels.len() - 1)];
+    let scale = if dim == TexDim::Rect {
+        [1.0, 1.0, 1.0]
+    } else {
+        [base.width as f32, base.height as f32, base.depth as f32]
+    };
+    let lambda = match lod {
+        LodInput::Implicit { ddx, ddy } => implicit_lambda(dim, c, ddx, ddy, scale),
+        LodInput::Bias { ddx, ddy, bias } => implicit_lambda(dim, c, ddx, ddy, scale) + bias,
+        LodInput::Explicit(l) => l,
+    };
+    (lambda + st.lod_bias).clamp(st.min_lod, st.max_lod)
+}
+
 /// Samples one lane: coordinates (unused ones 0), the depth reference of a shadow lookup, and
 /// the LOD input (derivatives of the raw coordinates, or an explicit level).
 pub(crate) fn sample_one(
@@ -444,19 +499,7 @@ pub(crate) fn sample_one(
         return [0.0, 0.0, 0.0, 1.0];
     };
     let st = &bt.state;
-    let levels = bt.texture.levels();
-    let base = &levels[(st.base_level as usize).min(levels.len() - 1)];
-    let scale = if dim == TexDim::Rect {
-        [1.0, 1.0, 1.0]
-    } else {
-        [base.width as f32, base.height as f32, base.depth as f32]
-    };
-    let lambda = match lod {
-        LodInput::Implicit { ddx, ddy } => implicit_lambda(dim, c, ddx, ddy, scale),
-        LodInput::Bias { ddx, ddy, bias } => implicit_lambda(dim, c, ddx, ddy, scale) + bias,
-        LodInput::Explicit(l) => l,
-    };
-    let lam = (lambda + st.lod_bias).clamp(st.min_lod, st.max_lod);
+    let lam = lane_lambda(bt, dim, c, lod);
     let (coords, layer) = if dim == TexDim::Cube {
         let (f, s, t) = cube_face(c[0], c[1], c[2]);
         ([s, t, 0.0], f as i64)
@@ -723,10 +766,22 @@ pub(crate) enum Path {
     /// [`Path::LodFree`] with LINEAR filtering of a 2D RGBA8 base level wrapped with these
     /// modes along s and t: [`bilinear8_rgba8`].
     Bilinear8(Axis2, Axis2),
+    /// The `fixed_filter` knob's [`Path::Bilinear8`]: [`fixed::bilinear8_fixed`].
+    Fixed8Bilinear(Axis2, Axis2),
+    /// The `fixed_filter` knob on a complete 2D RGBA8 colour texture with any filters whose
+    /// wrap modes along s and t never read the border: GL's level of detail per lane, then
+    /// [`fixed::sample_lane8`].
+    Fixed8,
 }
 
-/// The path of an entry of dimension `dim` (a shadow sampler when `shadow`) bound to `bound`.
-pub(crate) fn path(bound: Option<&BoundTexture>, dim: TexDim, shadow: bool) -> Path {
+/// The path of an entry of dimension `dim` (a shadow sampler when `shadow`) bound to `bound`;
+/// `fixed_filter` is the knob of that name (filter unorm8 textures in fixed point).
+pub(crate) fn path(
+    bound: Option<&BoundTexture>,
+    dim: TexDim,
+    shadow: bool,
+    fixed_filter: bool,
+) -> Path {
     let Some(bt) = bound else {
         return Path::General;
     };
@@ -736,19 +791,26 @@ pub(crate) fn path(bound: Option<&BoundTexture>, dim: TexDim, shadow: bool) -> P
         (st.min_filter, linear),
         (Filter::Nearest, false) | (Filter::Linear, true)
     );
-    if !(bt.complete && same && !shadow && dim != TexDim::Cube && !bt.texture.is_depth()) {
-        return Path::General;
-    }
+    let colour = bt.complete && !shadow && dim != TexDim::Cube && !bt.texture.is_depth();
     let levels = bt.texture.levels();
     let base = &levels[(st.base_level as usize).min(levels.len() - 1)];
-    match (
-        dim,
-        &base.data,
-        linear,
-        Axis2::of(st.wrap[0]),
-        Axis2::of(st.wrap[1]),
-    ) {
-        (TexDim::D2, TexelData::Rgba8(_), true, Some(ws), Some(wt)) => Path::Bilinear8(ws, wt),
+    let rgba8_2d = dim == TexDim::D2 && matches!(base.data, TexelData::Rgba8(_));
+    let (ws, wt) = (Axis2::of(st.wrap[0]), Axis2::of(st.wrap[1]));
+    if fixed_filter && colour && rgba8_2d {
+        if let (true, true, Some(ws), Some(wt)) = (same, linear, ws, wt) {
+            return Path::Fixed8Bilinear(ws, wt);
+        }
+        // NEAREST without mipmaps is exact in float already (and cheaper on its own path).
+        let nearest_only = same && !linear;
+        if !nearest_only && fixed::wrap_ok(st.wrap[0]) && fixed::wrap_ok(st.wrap[1]) {
+            return Path::Fixed8;
+        }
+    }
+    if !(colour && same) {
+        return Path::General;
+    }
+    match (rgba8_2d, linear, ws, wt) {
+        (true, true, Some(ws), Some(wt)) => Path::Bilinear8(ws, wt),
         _ => Path::LodFree { linear },
     }
 }
@@ -776,9 +838,9 @@ pub(crate) fn sample8(
         c
     };
     let lod_free = match path {
-        Path::General => None,
+        Path::General | Path::Fixed8 => None,
         Path::LodFree { linear } => Some(linear),
-        Path::Bilinear8(..) => Some(true),
+        Path::Bilinear8(..) | Path::Fixed8Bilinear(..) => Some(true),
     };
     if let (Some(linear), Some(bt)) = (lod_free, bound) {
         // The level of detail cannot change the result: skip the derivatives, the
@@ -786,11 +848,18 @@ pub(crate) fn sample8(
         let st = &bt.state;
         let levels = bt.texture.levels();
         let img = &levels[(st.base_level as usize).min(levels.len() - 1)];
-        if let (Path::Bilinear8(ws, wt), TexelData::Rgba8(texels), [s, t, ..]) =
-            (path, &img.data, comps)
-        {
-            bilinear8_rgba8_best(img, texels, (ws, wt), (s, t), lanes, out);
-            return;
+        if let (TexelData::Rgba8(texels), [s, t, ..]) = (&img.data, comps) {
+            match path {
+                Path::Bilinear8(ws, wt) => {
+                    bilinear8_rgba8_best(img, texels, (ws, wt), (s, t), lanes, out);
+                    return;
+                }
+                Path::Fixed8Bilinear(ws, wt) => {
+                    fixed::bilinear8_fixed_best(img, texels, (ws, wt), (s, t), lanes, out);
+                    return;
+                }
+                _ => {}
+            }
         }
         for l in (0..8).filter(|&l| wanted(l)) {
             let t = filter_level(img, dim, st, coord(l), 0, linear, None);
@@ -831,8 +900,13 @@ pub(crate) fn sample8(
                 ddy: [0, 1, 2].map(|k| if k < n { comp(extra + n + k, l) } else { 0.0 }),
             },
         };
-        let r = if shadow { Some(comp(n, l)) } else { None };
-        let t = sample_one(dim, shadow, bound, c, r, li);
+        let t = match (path, bound) {
+            (Path::Fixed8, Some(bt)) => fixed::sample_lane8(bt, c, li),
+            _ => {
+                let r = if shadow { Some(comp(n, l)) } else { None };
+                sample_one(dim, shadow, bound, c, r, li)
+            }
+        };
         for k in 0..4 {
             out[k][l] = t[k];
         }

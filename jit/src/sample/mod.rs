@@ -320,12 +320,24 @@ impl SamplerTable {
                 Entry {
                     dim: u.dim,
                     shadow: u.shadow,
-                    path: filter::path(bound.as_ref(), u.dim, u.shadow),
+                    path: filter::path(bound.as_ref(), u.dim, u.shadow, false),
                     bound,
                 }
             })
             .collect();
         SamplerTable { entries }
+    }
+
+    /// The table with the `fixed_filter` knob set to `on` (it starts off): the kernels then
+    /// filter complete 2D RGBA8 colour textures whose wrap modes never read the border in
+    /// 8-bit fixed point, as llvmpipe does, within 2/255 of the float filter bilinearly and
+    /// 3/255 trilinearly (module `filter::fixed`); the interpreter's view
+    /// ([`Self::for_stage`]) stays exact. Off, every lookup is the spec-exact float one.
+    pub fn with_fixed_filter(mut self, on: bool) -> Self {
+        for e in &mut self.entries {
+            e.path = filter::path(e.bound.as_ref(), e.dim, e.shadow, on);
+        }
+        self
     }
 
     /// The pointer to put in `KernelEnv::samplers`; valid while the table lives.

@@ -1,0 +1,687 @@
+//! Texture filtering of unorm8 textures in 8-bit fixed point (the `fixed_filter` knob), the
+//! way llvmpipe filters 8-bit textures: each weight is quantised to 8 fraction bits, each lerp
+//! runs on 8-bit values in 16-bit integer lanes and rounds its result back to 8 bits, and the
+//! filtered value becomes a float once, at the end (`k / 255`). No texel is converted to float.
+//!
+//! # Arithmetic
+//! A weight `a` in [0, 1) becomes `w = floor(256 a + 1/2)` in [0, 256] (round to nearest; 256
+//! picks the second texel whole). A lerp of bytes `p`, `q` is
+//! `(p (256 - w) + q w + 128) >> 8`, which is in [0, 255]; in 16-bit lanes it is computed as
+//! `((p << 8) + (q - p) w + 128) >> 8` with wrapping arithmetic, exact because the true sum is
+//! in [0, 65408]. Bilinear filtering lerps the two rows along s, then the results along t;
+//! the `*_MIPMAP_LINEAR` filters lerp the two levels' results with the mip weight quantised
+//! the same way. NEAREST texels and the level selection are GL's (the float path's).
+//!
+//! # Error bound (in units of 1/255, against the float filter at the same coordinates)
+//! Quantising a weight moves it by at most 1/512, which moves a lerp of values at most 255
+//! apart by at most 255/512 < 0.5; each rounding adds at most 0.5. Along s: two row lerps,
+//! each within 0.5 + 255/512 of the exact row value; along t: a convex combination of them
+//! (no larger error), plus 255/512 for the t weight, plus 0.5 for the rounding:
+//! **bilinear <= 1 + 2 * 255/512 ~ 1.996 / 255** (below the `fast` tier's 2/255).
+//! A mip lerp of two such results adds 255/512 + 0.5: **trilinear <= 1.5 + 3 * 255/512 ~
+//! 2.994 / 255**. NEAREST
+//! filtering without a mip lerp is exact. `tests::fixed_filter_error_bound` measures these
+//! against the float filter on random textures and coordinates.
+
+use std::arch::x86_64::*;
+
+use super::super::{BoundTexture, Image, TexelData};
+use super::{axis, lane_lambda, pick_levels, Axis2, LevelPick, SamplerState, Wrap, UNORM8};
+use tessera_glsl::interp::LodInput;
+use tessera_glsl::ir::TexDim;
+
+/// A weight in [0, 1) quantised to 8 fraction bits, `floor(256 a + 1/2)` in [0, 256]; the
+/// SIMD paths compute the same f32 sum and truncate it, so they agree bit for bit.
+#[inline(always)]
+fn weight8(a: f32) -> u32 {
+    (a * 256.0 + 0.5) as u32
+}
+
+/// `(p (256 - w) + q w + 128) >> 8`: the lerp of two bytes with an 8-bit weight, rounded.
+#[inline(always)]
+fn lerp8(p: u32, q: u32, w: u32) -> u32 {
+    (p * (256 - w) + q * w + 128) >> 8
+}
+
+/// [`lerp8`] per channel of two RGBA8 texels.
+fn lerp8x4(p: [u8; 4], q: [u8; 4], w: u32) -> [u8; 4] {
+    [0, 1, 2, 3].map(|k| lerp8(p[k] as u32, q[k] as u32, w) as u8)
+}
+
+/// Whether [`sample_lane8`] serves a texture with wrap mode `w` along an axis: every mode
+/// whose texel indices stay inside the level (the border colour is not an 8-bit texel).
+pub(super) fn wrap_ok(w: Wrap) -> bool {
+    matches!(w, Wrap::Repeat | Wrap::ClampToEdge | Wrap::MirroredRepeat)
+}
+
+/// One level of a 2D RGBA8 texture at normalised coordinates (s, t), NEAREST or LINEAR, in
+/// fixed point; the wrap modes must pass [`wrap_ok`].
+fn filter_level8(
+    img: &Image,
+    texels: &[[u8; 4]],
+    st: &SamplerState,
+    s: f32,
+    t: f32,
+    linear: bool,
+) -> [u8; 4] {
+    let (x0, x1, ax) = axis(s, img.width, st.wrap[0], linear, true);
+    let (y0, y1, ay) = axis(t, img.height, st.wrap[1], linear, true);
+    let w = img.width as usize;
+    // `wrap_ok` modes give indices inside the level; 0s rather than a panic if not.
+    let fetch = |x: i64, y: i64| {
+        texels
+            .get(y as usize * w + x as usize)
+            .copied()
+            .unwrap_or([0; 4])
+    };
+    if !linear {
+        return fetch(x0, y0);
+    }
+    let wx = weight8(ax);
+    let r0 = lerp8x4(fetch(x0, y0), fetch(x1, y0), wx);
+    let r1 = lerp8x4(fetch(x0, y1), fetch(x1, y1), wx);
+    lerp8x4(r0, r1, weight8(ay))
+}
+
+/// One lane of a 2D RGBA8 texture in fixed point, any filter: GL's level of detail and level
+/// selection (the float path's), then [`filter_level8`] per level and the mip lerp in fixed
+/// point. The texture must be complete, RGBA8, with wrap modes passing [`wrap_ok`].
+pub(super) fn sample_lane8(bt: &BoundTexture, c: [f32; 3], lod: LodInput) -> [f32; 4] {
+    let st = &bt.state;
+    let levels = bt.texture.levels();
+    let level = |l: usize| -> (&Image, &[[u8; 4]]) {
+        let img = &levels[l.min(levels.len() - 1)];
+        match &img.data {
+            TexelData::Rgba8(t) => (img, t.as_slice()),
+            // `path` sends only RGBA8 textures here, and all levels share the format.
+            _ => (img, &[]),
+        }
+    };
+    let lam = lane_lambda(bt, TexDim::D2, c, lod);
+    let one = |l: usize, linear: bool| {
+        let (img, t) = level(l);
+        filter_level8(img, t, st, c[0], c[1], linear)
+    };
+    let v = match pick_levels(bt, lam) {
+        LevelPick::One { level, linear } => one(level, linear),
+        LevelPick::Two { lo, hi, f, linear } => {
+            lerp8x4(one(lo, linear), one(hi, linear), weight8(f))
+        }
+    };
+    v.map(|k| UNORM8[k as usize])
+}
+
+/// The four taps of 8 lanes (`[t00, t10, t01, t11]`, texel (x, y) as a little-endian `u32`)
+/// and the quantised weights along s and t, of a bilinear lookup of a 2D RGBA8 level with
+/// REPEAT or CLAMP_TO_EDGE wrapping: [`Axis2::linear8`]'s texels and weights.
+#[inline(always)]
+fn taps8(
+    img: &Image,
+    texels: &[[u8; 4]],
+    (ws, wt): (Axis2, Axis2),
+    (s, t): (&[f32; 8], &[f32; 8]),
+) -> ([[u32; 8]; 4], [i32; 8], [i32; 8]) {
+    let (x0, x1, ax) = ws.linear8(s, img.width);
+    let (y0, y1, ay) = wt.linear8(t, img.height);
+    let w = img.width as usize;
+    let get = |x: f32, y: f32| {
+        texels
+            .get(y as usize * w + x as usize)
+            .map_or(0, |t| u32::from_le_bytes(*t))
+    };
+    let mut taps = [[0u32; 8]; 4];
+    for l in 0..8 {
+        taps[0][l] = get(x0[l], y0[l]);
+        taps[1][l] = get(x1[l], y0[l]);
+        taps[2][l] = get(x0[l], y1[l]);
+        taps[3][l] = get(x1[l], y1[l]);
+    }
+    (
+        taps,
+        ax.map(|a| weight8(a) as i32),
+        ay.map(|a| weight8(a) as i32),
+    )
+}
+
+/// Bilinear lookup of a 2D RGBA8 level with REPEAT or CLAMP_TO_EDGE wrapping in fixed point,
+/// for the lanes set in `lanes` (the others keep their values in `out`): what
+/// [`sample_lane8`] gives for LINEAR filtering of that level, bit for bit, with four lanes'
+/// channels (16 values) in two 128-bit registers of 16-bit lanes.
+pub(super) fn bilinear8_fixed(
+    img: &Image,
+    texels: &[[u8; 4]],
+    wrap: (Axis2, Axis2),
+    st: (&[f32; 8], &[f32; 8]),
+    lanes: u32,
+    out: &mut [[f32; 8]; 4],
+) {
+    let (taps, wx, wy) = taps8(img, texels, wrap, st);
+    let mut res = [[0.0f32; 8]; 4];
+    // SAFETY: SSE2 is part of x86-64, the only target of this crate; every load and store is
+    // an unaligned access of 4 lanes inside the 8-lane arrays named (`h` is 0 or 4).
+    unsafe {
+        let zero = _mm_setzero_si128();
+        let round = _mm_set1_epi16(128);
+        let lerp = |p: __m128i, q: __m128i, w: __m128i| {
+            let t = _mm_add_epi16(
+                _mm_slli_epi16::<8>(p),
+                _mm_mullo_epi16(_mm_sub_epi16(q, p), w),
+            );
+            _mm_srli_epi16::<8>(_mm_add_epi16(t, round))
+        };
+        // Each 32-bit weight w as the 16-bit pair (w, w), then each pair twice: lanes
+        // (0, 1) and (2, 3) of the four, four channels each, as the texels unpack.
+        let spread = |w: __m128i| {
+            let w = _mm_or_si128(w, _mm_slli_epi32::<16>(w));
+            (_mm_unpacklo_epi32(w, w), _mm_unpackhi_epi32(w, w))
+        };
+        let byte = _mm_set1_epi32(0xff);
+        let scale = _mm_set1_ps(255.0);
+        for h in [0, 4] {
+            let load = |a: &[u32; 8]| _mm_loadu_si128(a.as_ptr().add(h).cast());
+            let [t00, t10, t01, t11] = [0, 1, 2, 3].map(|k| load(&taps[k]));
+            let (wx_lo, wx_hi) = spread(_mm_loadu_si128(wx.as_ptr().add(h).cast()));
+            let (wy_lo, wy_hi) = spread(_mm_loadu_si128(wy.as_ptr().add(h).cast()));
+            let bilerp = |[p00, p10, p01, p11]: [__m128i; 4], wx: __m128i, wy: __m128i| {
+                lerp(lerp(p00, p10, wx), lerp(p01, p11, wx), wy)
+            };
+            let taps = [t00, t10, t01, t11];
+            let lo = bilerp(taps.map(|t| _mm_unpacklo_epi8(t, zero)), wx_lo, wy_lo);
+            let hi = bilerp(taps.map(|t| _mm_unpackhi_epi8(t, zero)), wx_hi, wy_hi);
+            let v = _mm_packus_epi16(lo, hi);
+            for (k, r) in res.iter_mut().enumerate() {
+                let ch = match k {
+                    0 => v,
+                    1 => _mm_srli_epi32::<8>(v),
+                    2 => _mm_srli_epi32::<16>(v),
+                    _ => _mm_srli_epi32::<24>(v),
+                };
+                // A correctly rounded k / 255: exactly UNORM8[k].
+                let f = _mm_div_ps(_mm_cvtepi32_ps(_mm_and_si128(ch, byte)), scale);
+                _mm_storeu_ps(r.as_mut_ptr().add(h), f);
+            }
+        }
+    }
+    for l in (0..8).filter(|&l| lanes & (1 << l) != 0) {
+        for k in 0..4 {
+            out[k][l] = res[k][l];
+        }
+    }
+}
+
+/// [`bilinear8_fixed`] with the 8 lanes in 256-bit registers: the taps are gathered eight at a
+/// time and the lerps run on 8 lanes' channels (32 values) in two registers, with the same
+/// arithmetic, so the same bits.
+///
+/// # Safety
+/// The CPU must have AVX2, and `texels` must hold `img.width * img.height` texels (the texel
+/// coordinates [`Axis2::linear8`] returns are inside the level, so every gathered index is).
+#[target_feature(enable = "avx2")]
+pub(super) unsafe fn bilinear8_fixed_avx2(
+    img: &Image,
+    texels: &[[u8; 4]],
+    (ws, wt): (Axis2, Axis2),
+    (s, t): (&[f32; 8], &[f32; 8]),
+    lanes: u32,
+    out: &mut [[f32; 8]; 4],
+) {
+    let (x0, x1, ax) = ws.linear8(s, img.width);
+    let (y0, y1, ay) = wt.linear8(t, img.height);
+    // SAFETY: AVX2 is present (the caller's contract); every load and store below is an
+    // unaligned access of exactly 8 lanes inside the arrays named, and every gathered index
+    // is `y * width + x` with x and y inside the level, so below `texels.len()`.
+    unsafe {
+        let load = |a: &[f32; 8]| _mm256_loadu_ps(a.as_ptr());
+        let width = _mm256_set1_epi32(img.width as i32);
+        let row = |y: &[f32; 8]| _mm256_mullo_epi32(_mm256_cvttps_epi32(load(y)), width);
+        let (r0, r1) = (row(&y0), row(&y1));
+        let (c0, c1) = (
+            _mm256_cvttps_epi32(load(&x0)),
+            _mm256_cvttps_epi32(load(&x1)),
+        );
+        let base = texels.as_ptr().cast::<i32>();
+        let gather =
+            |r: __m256i, c: __m256i| _mm256_i32gather_epi32::<4>(base, _mm256_add_epi32(r, c));
+        let (t00, t10, t01, t11) = (
+            gather(r0, c0),
+            gather(r0, c1),
+            gather(r1, c0),
+            gather(r1, c1),
+        );
+        let quant = |a: &[f32; 8]| {
+            _mm256_cvttps_epi32(_mm256_add_ps(
+                _mm256_mul_ps(load(a), _mm256_set1_ps(256.0)),
+                _mm256_set1_ps(0.5),
+            ))
+        };
+        // As in `bilinear8_fixed`; the unpacks work within each 128-bit half, so the low
+        // result holds lanes (0, 1 | 4, 5) and the high one (2, 3 | 6, 7), and so do these.
+        let spread = |w: __m256i| {
+            let w = _mm256_or_si256(w, _mm256_slli_epi32::<16>(w));
+            (_mm256_unpacklo_epi32(w, w), _mm256_unpackhi_epi32(w, w))
+        };
+        let (wx_lo, wx_hi) = spread(quant(&ax));
+        let (wy_lo, wy_hi) = spread(quant(&ay));
+        let zero = _mm256_setzero_si256();
+        let round = _mm256_set1_epi16(128);
+        let lerp = |p: __m256i, q: __m256i, w: __m256i| {
+            let t = _mm256_add_epi16(
+                _mm256_slli_epi16::<8>(p),
+                _mm256_mullo_epi16(_mm256_sub_epi16(q, p), w),
+            );
+            _mm256_srli_epi16::<8>(_mm256_add_epi16(t, round))
+        };
+        let bilerp = |[p00, p10, p01, p11]: [__m256i; 4], wx: __m256i, wy: __m256i| {
+            lerp(lerp(p00, p10, wx), lerp(p01, p11, wx), wy)
+        };
+        let taps = [t00, t10, t01, t11];
+        let lo = bilerp(taps.map(|t| _mm256_unpacklo_epi8(t, zero)), wx_lo, wy_lo);
+        let hi = bilerp(taps.map(|t| _mm256_unpackhi_epi8(t, zero)), wx_hi, wy_hi);
+        // Packing within the halves undoes the unpacks: lane order 0..8 again.
+        let v = _mm256_packus_epi16(lo, hi);
+        let byte = _mm256_set1_epi32(0xff);
+        let scale = _mm256_set1_ps(255.0);
+        let bit = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
+        let keep = _mm256_castsi256_ps(_mm256_cmpeq_epi32(
+            _mm256_and_si256(_mm256_set1_epi32(lanes as i32), bit),
+            bit,
+        ));
+        for (k, o) in out.iter_mut().enumerate() {
+            let ch = _mm256_srlv_epi32(v, _mm256_set1_epi32(8 * k as i32));
+            let f = _mm256_div_ps(_mm256_cvtepi32_ps(_mm256_and_si256(ch, byte)), scale);
+            let old = _mm256_loadu_ps(o.as_ptr());
+            _mm256_storeu_ps(o.as_mut_ptr(), _mm256_blendv_ps(old, f, keep));
+        }
+    }
+}
+
+/// [`bilinear8_fixed`] on the widest path this CPU runs ([`bilinear8_fixed_avx2`] or the
+/// SSE2 one).
+pub(super) fn bilinear8_fixed_best(
+    img: &Image,
+    texels: &[[u8; 4]],
+    wrap: (Axis2, Axis2),
+    st: (&[f32; 8], &[f32; 8]),
+    lanes: u32,
+    out: &mut [[f32; 8]; 4],
+) {
+    if super::avx2_sampling() && texels.len() >= img.width as usize * img.height as usize {
+        // SAFETY: AVX2 was detected, and the level holds its width x height texels.
+        unsafe { bilinear8_fixed_avx2(img, texels, wrap, st, lanes, out) }
+    } else {
+        bilinear8_fixed(img, texels, wrap, st, lanes, out)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::sync::Arc;
+
+    use super::super::super::{SamplerTable, SamplerUse, TexTarget, Texture};
+    use super::super::{filter_level, sample_one, Filter, Lod, Path};
+    use super::*;
+
+    /// The analytic bounds of the module docs, in units of 1/255, plus a margin for the f32
+    /// rounding of the float filter and of the weights' `256 a + 1/2` (both ~1e-5 units).
+    const BILINEAR: f64 = 1.0 + 2.0 * 255.0 / 512.0 + 1e-3;
+    const TRILINEAR: f64 = 1.5 + 3.0 * 255.0 / 512.0 + 1e-3;
+
+    struct Rng(u64);
+    impl Rng {
+        fn next(&mut self) -> u64 {
+            self.0 ^= self.0 << 13;
+            self.0 ^= self.0 >> 7;
+            self.0 ^= self.0 << 17;
+            self.0
+        }
+        /// Uniform in [lo, hi).
+        fn f(&mut self, lo: f32, hi: f32) -> f32 {
+            lo + (hi - lo) * ((self.next() >> 40) as f32 / (1u64 << 24) as f32)
+        }
+        fn texels(&mut self, n: usize) -> Vec<[u8; 4]> {
+            (0..n)
+                .map(|_| {
+                    let b = self.next().to_le_bytes();
+                    [b[0], b[1], b[2], b[3]]
+                })
+                .collect()
+        }
+    }
+
+    fn image(w: u32, h: u32, texels: Vec<[u8; 4]>) -> Image {
+        Image {
+            width: w,
+            height: h,
+            depth: 1,
+            data: TexelData::Rgba8(texels),
+        }
+    }
+
+    fn state(wrap: Wrap, min: Filter, mag: Filter) -> SamplerState {
+        SamplerState {
+            wrap: [wrap; 3],
+            min_filter: min,
+            mag_filter: mag,
+            ..SamplerState::default()
+        }
+    }
+
+    /// Textures of extreme contrast (0 and 255 alternating per texel and channel), random
+    /// bytes, and a constant, in sizes from 1x1 to 256x256, odd ones included.
+    fn textures(rng: &mut Rng) -> Vec<(u32, u32, Vec<[u8; 4]>)> {
+        let mut v = Vec::new();
+        for (w, h) in [(1, 1), (2, 2), (5, 3), (64, 32), (256, 256)] {
+            v.push((w, h, rng.texels((w * h) as usize)));
+            let checker = (0..w * h)
+                .map(|i| {
+                    let odd = (i % w + i / w) % 2 == 1;
+                    if odd {
+                        [255, 0, 255, 0]
+                    } else {
+                        [0, 255, 0, 255]
+                    }
+                })
+                .collect();
+            v.push((w, h, checker));
+        }
+        v.push((7, 9, vec![[17, 0, 255, 128]; 63]));
+        v
+    }
+
+    /// The SSE2 and AVX2 8-lane paths give [`filter_level8`]'s bits in every lane asked for
+    /// and leave the others alone, for both wrap modes, at coordinates inside, far outside
+    /// and not finite.
+    #[test]
+    fn simd_paths_are_the_scalar_fixed_filter() {
+        let mut rng = Rng(0x2545_f491_4f6c_dd1d);
+        for (w, h, texels) in textures(&mut rng) {
+            let img = image(w, h, texels.clone());
+            for wrap in [Axis2::Repeat, Axis2::ClampToEdge] {
+                let st = state(
+                    match wrap {
+                        Axis2::Repeat => Wrap::Repeat,
+                        Axis2::ClampToEdge => Wrap::ClampToEdge,
+                    },
+                    Filter::Linear,
+                    Filter::Linear,
+                );
+                for round in 0..300 {
+                    let mut ss = [0.0f32; 8];
+                    let mut ts = [0.0f32; 8];
+                    for l in 0..8 {
+                        ss[l] = rng.f(-3.0, 3.0);
+                        ts[l] = rng.f(-3.0, 3.0);
+                    }
+                    if round == 0 {
+                        ss = [0.0, 1.0, -1.0, 0.5, 1e10, -1e30, f32::NAN, f32::INFINITY];
+                        ts = [0.5 / h as f32, 1.0, f32::NAN, -0.0, 1e30, 0.25, 2.0, -7.5];
+                    }
+                    let lanes = (rng.next() & 0xff) as u32 | 1;
+                    let mut narrow = [[-1.0f32; 8]; 4];
+                    bilinear8_fixed(&img, &texels, (wrap, wrap), (&ss, &ts), lanes, &mut narrow);
+                    let mut wide = [[-1.0f32; 8]; 4];
+                    let avx2 = std::arch::is_x86_feature_detected!("avx2");
+                    if avx2 {
+                        // SAFETY: AVX2 is present and the level holds w x h texels.
+                        unsafe {
+                            bilinear8_fixed_avx2(
+                                &img,
+                                &texels,
+                                (wrap, wrap),
+                                (&ss, &ts),
+                                lanes,
+                                &mut wide,
+                            )
+                        };
+                    }
+                    for l in 0..8 {
+                        let want = if lanes & (1 << l) != 0 {
+                            filter_level8(&img, &texels, &st, ss[l], ts[l], true)
+                                .map(|k| UNORM8[k as usize])
+                        } else {
+                            [-1.0; 4]
+                        };
+                        let got = [0, 1, 2, 3].map(|k| narrow[k][l]);
+                        assert_eq!(
+                            got.map(f32::to_bits),
+                            want.map(f32::to_bits),
+                            "SSE2 {w}x{h} {wrap:?} at ({}, {}) lane {l}",
+                            ss[l],
+                            ts[l]
+                        );
+                        if avx2 {
+                            let got = [0, 1, 2, 3].map(|k| wide[k][l]);
+                            assert_eq!(
+                                got.map(f32::to_bits),
+                                want.map(f32::to_bits),
+                                "AVX2 {w}x{h} {wrap:?} at ({}, {}) lane {l}",
+                                ss[l],
+                                ts[l]
+                            );
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// Fixed-point bilinear filtering against the float filter over random textures and
+    /// coordinates: within the analytic bound everywhere, exact at texel centres and on a
+    /// constant texture. Prints the measured maximum and mean error.
+    #[test]
+    fn fixed_filter_error_bound() {
+        let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
+        let (mut max, mut sum, mut n) = (0.0f64, 0.0f64, 0u64);
+        for (w, h, texels) in textures(&mut rng) {
+            let constant = texels.iter().all(|t| *t == texels[0]);
+            let img = image(w, h, texels.clone());
+            for wrap in [Wrap::Repeat, Wrap::ClampToEdge, Wrap::MirroredRepeat] {
+                let st = state(wrap, Filter::Linear, Filter::Linear);
+                for i in 0..4000 {
+                    let (s, t) = if i % 8 == 0 {
+                        // Texel centres: every weight is 0.
+                        let x = (rng.next() % w as u64) as f32;
+                        let y = (rng.next() % h as u64) as f32;
+                        ((x + 0.5) / w as f32, (y + 0.5) / h as f32)
+                    } else {
+                        (rng.f(-2.0, 2.0), rng.f(-2.0, 2.0))
+                    };
+                    let exact = filter_level(&img, TexDim::D2, &st, [s, t, 0.0], 0, true, None);
+                    let fixed = filter_level8(&img, &texels, &st, s, t, true);
+                    for k in 0..4 {
+                        let e = (fixed[k] as f64 - exact[k] as f64 * 255.0).abs();
+                        assert!(
+                            e <= BILINEAR,
+                            "{w}x{h} {wrap:?} at ({s}, {t}) channel {k}: {} vs {}",
+                            fixed[k],
+                            exact[k] * 255.0
+                        );
+                        if i % 8 == 0 && (s * w as f32).fract() == 0.5 || constant {
+                            assert!(e < 1e-3, "{w}x{h} {wrap:?} at ({s}, {t}): not exact");
+                        }
+                        max = max.max(e);
+                        sum += e;
+                        n += 1;
+                    }
+                }
+            }
+        }
+        println!(
+            "fixed_filter bilinear vs float: max {max:.3}/255, mean {:.4}/255 over {n} channels (bound {BILINEAR:.3})",
+            sum / n as f64
+        );
+        // The bound is nearly reached: the test's textures do exercise the worst case.
+        assert!(max > 1.0, "max error {max} suspiciously small");
+    }
+
+    fn use_2d() -> SamplerUse {
+        SamplerUse {
+            stage: tessera_glsl::Stage::Fragment,
+            name: "t".into(),
+            unit_entry: 0,
+            element: 0,
+            dim: TexDim::D2,
+            shadow: false,
+        }
+    }
+
+    /// A 32x16 RGBA8 texture with a full random mipmap chain (down to 1x1).
+    fn mipmapped(rng: &mut Rng) -> Arc<Texture> {
+        let mut levels = Vec::new();
+        let (mut w, mut h) = (32u32, 16u32);
+        loop {
+            levels.push(image(w, h, rng.texels((w * h) as usize)));
+            if w == 1 && h == 1 {
+                break;
+            }
+            (w, h) = ((w / 2).max(1), (h / 2).max(1));
+        }
+        Arc::new(Texture::new(TexTarget::D2, levels).unwrap_or_else(|e| panic!("{e}")))
+    }
+
+    /// Every minification and magnification filter through the sampler table with the knob
+    /// on, explicit and implicit levels of detail, magnified and minified, against the same
+    /// table with the knob off (the float filters): within the bilinear bound without a mip
+    /// lerp, the trilinear one with it, and exact when only NEAREST texels of one level are
+    /// read. CLAMP_TO_BORDER keeps the float path.
+    #[test]
+    fn fixed_filter_mipmaps_and_paths() {
+        let mut rng = Rng(0x1234_5678_9abc_def1);
+        let tex = mipmapped(&mut rng);
+        let mins = [
+            Filter::Nearest,
+            Filter::Linear,
+            Filter::NearestMipmapNearest,
+            Filter::LinearMipmapNearest,
+            Filter::NearestMipmapLinear,
+            Filter::LinearMipmapLinear,
+        ];
+        let mut report = Vec::new();
+        for wrap in [
+            Wrap::Repeat,
+            Wrap::ClampToEdge,
+            Wrap::MirroredRepeat,
+            Wrap::ClampToBorder,
+        ] {
+            for min in mins {
+                for mag in [Filter::Nearest, Filter::Linear] {
+                    let st = state(wrap, min, mag);
+                    let bt = BoundTexture::new(Arc::clone(&tex), st);
+                    let precise = SamplerTable::new(&[use_2d()], |_| Some(bt.clone()));
+                    let fixed = precise.clone().with_fixed_filter(true);
+                    let p = fixed.entries[0].path;
+                    let nearest_only = min == Filter::Nearest && mag == Filter::Nearest;
+                    let want_fixed = wrap != Wrap::ClampToBorder && !nearest_only;
+                    assert_eq!(
+                        matches!(p, Path::Fixed8 | Path::Fixed8Bilinear(..)),
+                        want_fixed,
+                        "{wrap:?} {min:?}/{mag:?}: path {p:?}"
+                    );
+                    assert!(!matches!(
+                        precise.entries[0].path,
+                        Path::Fixed8 | Path::Fixed8Bilinear(..)
+                    ));
+                    let mip_lerp = matches!(
+                        min,
+                        Filter::NearestMipmapLinear | Filter::LinearMipmapLinear
+                    );
+                    let texel_lerp = mag == Filter::Linear || min.linear_texels();
+                    let bound = match (mip_lerp, texel_lerp) {
+                        (true, _) => TRILINEAR,
+                        (false, true) => BILINEAR,
+                        (false, false) => 1e-6,
+                    };
+                    let (mut max, mut sum, mut n) = (0.0f64, 0.0f64, 0u64);
+                    for i in 0..400 {
+                        let mut c = [[0.0f32; 8]; 3];
+                        // A 4x2 block with a common footprint scale, magnified to minified
+                        // by up to 2^6 (past the last level).
+                        let (s0, t0) = (rng.f(-1.5, 1.5), rng.f(-1.5, 1.5));
+                        let scale = 2f32.powf(rng.f(-4.0, 6.0)) / 32.0;
+                        for l in 0..8 {
+                            c[0][l] = s0 + (l % 4) as f32 * scale;
+                            c[1][l] = t0 + (l / 4) as f32 * scale;
+                            c[2][l] = rng.f(-1.0, 7.0);
+                        }
+                        let lod = if i % 2 == 0 {
+                            Lod::Implicit
+                        } else {
+                            Lod::Explicit
+                        };
+                        let comps = [c[0], c[1], c[2]];
+                        let a = precise.sample(0, &comps, lod);
+                        let b = fixed.sample(0, &comps, lod);
+                        for l in 0..8 {
+                            for k in 0..4 {
+                                let e = (a[k][l] as f64 - b[k][l] as f64).abs() * 255.0;
+                                assert!(
+                                    e <= bound,
+                                    "{wrap:?} {min:?}/{mag:?} {lod:?} lane {l} at ({}, {}) lod {}: {} vs {}",
+                                    c[0][l],
+                                    c[1][l],
+                                    c[2][l],
+                                    a[k][l] * 255.0,
+                                    b[k][l] * 255.0
+                                );
+                                max = max.max(e);
+                                sum += e;
+                                n += 1;
+                            }
+                        }
+                    }
+                    if want_fixed {
+                        report.push(format!(
+                            "{wrap:?} {min:?}/{mag:?}: max {max:.3}, mean {:.4}",
+                            sum / n as f64
+                        ));
+                    }
+                }
+            }
+        }
+        println!("fixed_filter vs float, in 1/255:\n{}", report.join("\n"));
+    }
+
+    /// [`sample_lane8`] reads the levels the float path reads: on a texture whose every level
+    /// is one colour it gives one level's colour exactly, the one the float path gives (to
+    /// its rounding of the weighted sum).
+    #[test]
+    fn one_colour_levels_are_exact() {
+        let colours = [
+            [0u8, 255, 7, 128],
+            [255, 0, 200, 1],
+            [3, 3, 3, 3],
+            [90, 91, 92, 93],
+        ];
+        let levels: Vec<Image> = (0..4u32)
+            .map(|i| {
+                image(
+                    8 >> i,
+                    8 >> i,
+                    vec![colours[i as usize]; (64 >> (2 * i)) as usize],
+                )
+            })
+            .collect();
+        let tex = Arc::new(Texture::new(TexTarget::D2, levels).unwrap_or_else(|e| panic!("{e}")));
+        for min in [Filter::LinearMipmapNearest, Filter::NearestMipmapNearest] {
+            let bt = BoundTexture::new(Arc::clone(&tex), state(Wrap::Repeat, min, Filter::Linear));
+            for lambda in [-1.0f32, 0.0, 0.7, 1.2, 2.0, 2.6, 3.0, 9.0] {
+                let c = [0.3, 0.8, 0.0];
+                let want = sample_one(
+                    TexDim::D2,
+                    false,
+                    Some(&bt),
+                    c,
+                    None,
+                    LodInput::Explicit(lambda),
+                );
+                let got = sample_lane8(&bt, c, LodInput::Explicit(lambda));
+                let exact = colours.iter().any(|c| c.map(|k| UNORM8[k as usize]) == got);
+                let near = (0..4).all(|k| (got[k] - want[k]).abs() < 1e-6);
+                assert!(
+                    exact && near,
+                    "{min:?} at lod {lambda}: {got:?} vs {want:?}"
+                );
+            }
+        }
+    }
+}
