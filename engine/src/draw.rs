@@ -492,7 +492,8 @@ impl Context {
             .prepare(exe.uniform_block(), &mut scratch.derived)
             .map_err(|e| Failure::Other(format!("uniform prologue: {e}")))?;
         let mut bound = self.bound_samplers(exe).into_iter();
-        let samplers = SamplerTable::new(compiled.samplers(), |_| bound.next().flatten());
+        let samplers = SamplerTable::new(compiled.samplers(), |_| bound.next().flatten())
+            .with_fixed_filter(self.draw_knobs(self.objects.current).fixed_filter);
 
         let fetch_error = |e: GlError| {
             Failure::gl(

@@ -16,17 +16,28 @@ pub struct Knobs {
     /// contracted `a * b + c` (errors of 1e-6 to 1e-4 relative per built-in; the tables are in
     /// `docs/accuracy.md`).
     pub fast_math: bool,
+    /// Unorm8 textures (complete 2D RGBA8, wrap modes that never read the border) filtered
+    /// in 8-bit fixed point as llvmpipe does: weights quantised to 1/256, each lerp rounded
+    /// to 8 bits; within 1.996/255 of the float filter per channel bilinearly, 2.994/255
+    /// with a mip lerp, NEAREST exact (`jit/src/sample/filter/fixed.rs`).
+    pub fixed_filter: bool,
 }
 
 impl Knobs {
     /// Every knob's name, as `--knobs` and the harness spell it.
-    pub const NAMES: &'static [&'static str] = &["fast_math"];
+    pub const NAMES: &'static [&'static str] = &["fast_math", "fixed_filter"];
 
     /// The knobs of tier `tier`.
     pub const fn of(tier: Precision) -> Knobs {
         match tier {
-            Precision::Precise => Knobs { fast_math: false },
-            Precision::Fast | Precision::Draft => Knobs { fast_math: true },
+            Precision::Precise => Knobs {
+                fast_math: false,
+                fixed_filter: false,
+            },
+            Precision::Fast | Precision::Draft => Knobs {
+                fast_math: true,
+                fixed_filter: true,
+            },
         }
     }
 
@@ -64,6 +75,7 @@ impl Knobs {
     fn field(&mut self, name: &str) -> Option<&mut bool> {
         match name {
             "fast_math" => Some(&mut self.fast_math),
+            "fixed_filter" => Some(&mut self.fixed_filter),
             _ => None,
         }
     }

@@ -472,7 +472,11 @@ impl Context {
             c.prepare(exe.uniform_block(), &mut derived)
                 .map_err(|e| format!("uniform prologue: {e}"))?;
             let mut bound = self.bound_samplers(exe).into_iter();
-            table = Some(SamplerTable::new(c.samplers(), |_| bound.next().flatten()));
+            let fixed = self.draw_knobs(self.objects.current).fixed_filter;
+            table = Some(
+                SamplerTable::new(c.samplers(), |_| bound.next().flatten())
+                    .with_fixed_filter(fixed),
+            );
         }
         let reference = match (&table, self.output.reference) {
             (Some(t), true) => Some(RefEnv {

@@ -4,8 +4,12 @@
 //! filtered value becomes a float once, at the end (`k / 255`). No texel is converted to float.
 //!
 //! # Arithmetic
-//! A weight `a` in [0, 1) becomes `w = floor(256 a + 1/2)` in [0, 256] (round to nearest; 256
-//! picks the second texel whole). A lerp of bytes `p`, `q` is
+//! Along an axis wrapped with REPEAT or CLAMP_TO_EDGE, the texel-space coordinate less 1/2 is
+//! rounded to a multiple of 1/256 texel; its integer part picks the two texels, its 8
+//! fraction bits are the weight `w` in [0, 255] ([`axis8`], as llvmpipe does). Elsewhere
+//! (MIRRORED_REPEAT, and the mip weight) GL's float weight `a` in [0, 1) becomes
+//! `w = floor(256 a + 1/2)` in [0, 256] (256 picks the second texel whole). Either way the
+//! weight is within 1/512 of the exact one. A lerp of bytes `p`, `q` is
 //! `(p (256 - w) + q w + 128) >> 8`, which is in [0, 255]; in 16-bit lanes it is computed as
 //! `((p << 8) + (q - p) w + 128) >> 8` with wrapping arithmetic, exact because the true sum is
 //! in [0, 65408]. Bilinear filtering lerps the two rows along s, then the results along t;
@@ -64,8 +68,20 @@ fn filter_level8(
     t: f32,
     linear: bool,
 ) -> [u8; 4] {
-    let (x0, x1, ax) = axis(s, img.width, st.wrap[0], linear, true);
-    let (y0, y1, ay) = axis(t, img.height, st.wrap[1], linear, true);
+    // REPEAT and CLAMP_TO_EDGE in fixed point (`axis8`, what the 8-lane paths compute);
+    // MIRRORED_REPEAT and NEAREST through GL's `axis`, whose weight is then quantised.
+    let lin = |c: f32, n: u32, wrap: Wrap| match Axis2::of(wrap).filter(|_| linear) {
+        Some(a) => {
+            let (i0, i1, w) = axis8(c, n, a);
+            (i0 as i64, i1 as i64, w)
+        }
+        None => {
+            let (i0, i1, a) = axis(c, n, wrap, linear, true);
+            (i0, i1, weight8(a))
+        }
+    };
+    let (x0, x1, wx) = lin(s, img.width, st.wrap[0]);
+    let (y0, y1, wy) = lin(t, img.height, st.wrap[1]);
     let w = img.width as usize;
     // `wrap_ok` modes give indices inside the level; 0s rather than a panic if not.
     let fetch = |x: i64, y: i64| {
@@ -77,10 +93,9 @@ fn filter_level8(
     if !linear {
         return fetch(x0, y0);
     }
-    let wx = weight8(ax);
     let r0 = lerp8x4(fetch(x0, y0), fetch(x1, y0), wx);
     let r1 = lerp8x4(fetch(x0, y1), fetch(x1, y1), wx);
-    lerp8x4(r0, r1, weight8(ay))
+    lerp8x4(r0, r1, wy)
 }
 
 /// One lane of a 2D RGBA8 texture in fixed point, any filter: GL's level of detail and level
@@ -111,36 +126,40 @@ pub(super) fn sample_lane8(bt: &BoundTexture, c: [f32; 3], lod: LodInput) -> [f3
     v.map(|k| UNORM8[k as usize])
 }
 
-/// The four taps of 8 lanes (`[t00, t10, t01, t11]`, texel (x, y) as a little-endian `u32`)
-/// and the quantised weights along s and t, of a bilinear lookup of a 2D RGBA8 level with
-/// REPEAT or CLAMP_TO_EDGE wrapping: [`Axis2::linear8`]'s texels and weights.
+/// The texel columns `(x0, x1)` and the 8-bit weight of `x1` of a LINEAR lookup along one
+/// axis of `n` texels at normalised coordinate `s`, in fixed point as llvmpipe computes them:
+/// the texel-space coordinate less 1/2 in units of 1/256 texel, rounded to an integer, whose
+/// integer part picks the texels and whose low 8 bits are the weight (in [0, 255]). REPEAT
+/// first drops the integer part of `s` exactly (GL 2.1 section 3.8.7), CLAMP_TO_EDGE clamps
+/// to the centres of the edge texels; a NaN coordinate (or REPEAT of an infinite one) reads
+/// the texel pair at the start. The rounding moves the sample point by at most 1/512 texel,
+/// which moves the result as much as quantising the weight does (the module's bound).
+/// Every step is one f32 operation the AVX2 path ([`axis8_avx2`]) repeats in the same order.
 #[inline(always)]
-fn taps8(
-    img: &Image,
-    texels: &[[u8; 4]],
-    (ws, wt): (Axis2, Axis2),
-    (s, t): (&[f32; 8], &[f32; 8]),
-) -> ([[u32; 8]; 4], [i32; 8], [i32; 8]) {
-    let (x0, x1, ax) = ws.linear8(s, img.width);
-    let (y0, y1, ay) = wt.linear8(t, img.height);
-    let w = img.width as usize;
-    let get = |x: f32, y: f32| {
-        texels
-            .get(y as usize * w + x as usize)
-            .map_or(0, |t| u32::from_le_bytes(*t))
+fn axis8(s: f32, n: u32, wrap: Axis2) -> (u32, u32, u32) {
+    let nf = n as f32;
+    let u = match wrap {
+        Axis2::Repeat => (s - super::floor(s)) * (nf * 256.0) - 128.0,
+        Axis2::ClampToEdge => (s * nf).max(0.5).min(nf - 0.5) * 256.0 - 128.0,
     };
-    let mut taps = [[0u32; 8]; 4];
-    for l in 0..8 {
-        taps[0][l] = get(x0[l], y0[l]);
-        taps[1][l] = get(x1[l], y0[l]);
-        taps[2][l] = get(x0[l], y1[l]);
-        taps[3][l] = get(x1[l], y1[l]);
+    // f32::max keeps -128 for NaN, as `maxps` does with -128 second; `cvtss2si` rounds to
+    // nearest even as `cvtps2dq` does (`f32::round_ties_even` is a libm call on baseline
+    // x86-64).
+    // SAFETY: SSE is part of x86-64, the only target of this crate.
+    let iu = unsafe { _mm_cvtss_si32(_mm_set_ss(u.max(-128.0))) };
+    let (i0, w) = (iu >> 8, (iu & 255) as u32);
+    match wrap {
+        Axis2::Repeat => {
+            let x0 = if i0 < 0 { n - 1 } else { i0 as u32 };
+            let x1 = if i0 + 1 == n as i32 {
+                0
+            } else {
+                (i0 + 1) as u32
+            };
+            (x0, x1, w)
+        }
+        Axis2::ClampToEdge => (i0 as u32, (i0 as u32 + 1).min(n - 1), w),
     }
-    (
-        taps,
-        ax.map(|a| weight8(a) as i32),
-        ay.map(|a| weight8(a) as i32),
-    )
 }
 
 /// Bilinear lookup of a 2D RGBA8 level with REPEAT or CLAMP_TO_EDGE wrapping in fixed point,
@@ -155,7 +174,21 @@ pub(super) fn bilinear8_fixed(
     lanes: u32,
     out: &mut [[f32; 8]; 4],
 ) {
-    let (taps, wx, wy) = taps8(img, texels, wrap, st);
+    let (ws, wt) = wrap;
+    let width = img.width as usize;
+    let get = |x: u32, y: u32| {
+        texels
+            .get(y as usize * width + x as usize)
+            .map_or(0, |t| u32::from_le_bytes(*t))
+    };
+    let (mut taps, mut wx, mut wy) = ([[0u32; 8]; 4], [0i32; 8], [0i32; 8]);
+    for l in 0..8 {
+        let (x0, x1, a) = axis8(st.0[l], img.width, ws);
+        let (y0, y1, b) = axis8(st.1[l], img.height, wt);
+        (taps[0][l], taps[1][l], taps[2][l], taps[3][l]) =
+            (get(x0, y0), get(x1, y0), get(x0, y1), get(x1, y1));
+        (wx[l], wy[l]) = (a as i32, b as i32);
+    }
     let mut res = [[0.0f32; 8]; 4];
     // SAFETY: SSE2 is part of x86-64, the only target of this crate; every load and store is
     // an unaligned access of 4 lanes inside the 8-lane arrays named (`h` is 0 or 4).
@@ -209,9 +242,10 @@ pub(super) fn bilinear8_fixed(
     }
 }
 
-/// [`bilinear8_fixed`] with the 8 lanes in 256-bit registers: the taps are gathered eight at a
-/// time and the lerps run on 8 lanes' channels (32 values) in two registers, with the same
-/// arithmetic, so the same bits.
+/// [`bilinear8_fixed`] with the 8 lanes in 256-bit registers and the same arithmetic, so the
+/// same bits. The texel fetch is most of the cost, so a row's two texels come in one 64-bit
+/// gather when they are adjacent in memory ([`pair_weights`]); otherwise (a lane on REPEAT's
+/// seam, a level 1 texel wide) each of the four taps is a 32-bit gather of 8 texels.
 ///
 /// # Safety
 /// The CPU must have AVX2, and `texels` must hold `img.width * img.height` texels (the texel
@@ -225,74 +259,204 @@ pub(super) unsafe fn bilinear8_fixed_avx2(
     lanes: u32,
     out: &mut [[f32; 8]; 4],
 ) {
-    let (x0, x1, ax) = ws.linear8(s, img.width);
-    let (y0, y1, ay) = wt.linear8(t, img.height);
-    // SAFETY: AVX2 is present (the caller's contract); every load and store below is an
-    // unaligned access of exactly 8 lanes inside the arrays named, and every gathered index
-    // is `y * width + x` with x and y inside the level, so below `texels.len()`.
+    // SAFETY: AVX2 is present (the caller's contract); the loads are unaligned accesses of
+    // exactly 8 lanes inside the arrays named; every 32-bit gather reads texel
+    // `y * width + x` with x and y inside the level (`axis8_avx2`), every 64-bit one texels
+    // `y * width + x` and the next with x <= width - 2, so all below `texels.len()`.
     unsafe {
-        let load = |a: &[f32; 8]| _mm256_loadu_ps(a.as_ptr());
+        let (c0, c1, wx) = axis8_avx2(_mm256_loadu_ps(s.as_ptr()), img.width, ws);
+        let (y0, y1, wy) = axis8_avx2(_mm256_loadu_ps(t.as_ptr()), img.height, wt);
         let width = _mm256_set1_epi32(img.width as i32);
-        let row = |y: &[f32; 8]| _mm256_mullo_epi32(_mm256_cvttps_epi32(load(y)), width);
-        let (r0, r1) = (row(&y0), row(&y1));
-        let (c0, c1) = (
-            _mm256_cvttps_epi32(load(&x0)),
-            _mm256_cvttps_epi32(load(&x1)),
-        );
+        let (r0, r1) = (_mm256_mullo_epi32(y0, width), _mm256_mullo_epi32(y1, width));
         let base = texels.as_ptr().cast::<i32>();
-        let gather =
-            |r: __m256i, c: __m256i| _mm256_i32gather_epi32::<4>(base, _mm256_add_epi32(r, c));
-        let (t00, t10, t01, t11) = (
-            gather(r0, c0),
-            gather(r0, c1),
-            gather(r1, c0),
-            gather(r1, c1),
-        );
-        let quant = |a: &[f32; 8]| {
-            _mm256_cvttps_epi32(_mm256_add_ps(
-                _mm256_mul_ps(load(a), _mm256_set1_ps(256.0)),
-                _mm256_set1_ps(0.5),
-            ))
+        let v = match pair_weights(c0, c1, wx, img.width) {
+            Some((pair, wx)) => bilerp_pairs(base.cast::<i64>(), (r0, r1), pair, (wx, wy)),
+            None => {
+                let gather = |r: __m256i, c: __m256i| {
+                    _mm256_i32gather_epi32::<4>(base, _mm256_add_epi32(r, c))
+                };
+                let taps = [
+                    gather(r0, c0),
+                    gather(r0, c1),
+                    gather(r1, c0),
+                    gather(r1, c1),
+                ];
+                bilerp_taps(taps, (wx, wy))
+            }
         };
-        // As in `bilinear8_fixed`; the unpacks work within each 128-bit half, so the low
-        // result holds lanes (0, 1 | 4, 5) and the high one (2, 3 | 6, 7), and so do these.
-        let spread = |w: __m256i| {
-            let w = _mm256_or_si256(w, _mm256_slli_epi32::<16>(w));
-            (_mm256_unpacklo_epi32(w, w), _mm256_unpackhi_epi32(w, w))
-        };
-        let (wx_lo, wx_hi) = spread(quant(&ax));
-        let (wy_lo, wy_hi) = spread(quant(&ay));
-        let zero = _mm256_setzero_si256();
-        let round = _mm256_set1_epi16(128);
-        let lerp = |p: __m256i, q: __m256i, w: __m256i| {
-            let t = _mm256_add_epi16(
-                _mm256_slli_epi16::<8>(p),
-                _mm256_mullo_epi16(_mm256_sub_epi16(q, p), w),
-            );
-            _mm256_srli_epi16::<8>(_mm256_add_epi16(t, round))
-        };
-        let bilerp = |[p00, p10, p01, p11]: [__m256i; 4], wx: __m256i, wy: __m256i| {
-            lerp(lerp(p00, p10, wx), lerp(p01, p11, wx), wy)
-        };
-        let taps = [t00, t10, t01, t11];
-        let lo = bilerp(taps.map(|t| _mm256_unpacklo_epi8(t, zero)), wx_lo, wy_lo);
-        let hi = bilerp(taps.map(|t| _mm256_unpackhi_epi8(t, zero)), wx_hi, wy_hi);
-        // Packing within the halves undoes the unpacks: lane order 0..8 again.
-        let v = _mm256_packus_epi16(lo, hi);
-        let byte = _mm256_set1_epi32(0xff);
-        let scale = _mm256_set1_ps(255.0);
-        let bit = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
-        let keep = _mm256_castsi256_ps(_mm256_cmpeq_epi32(
-            _mm256_and_si256(_mm256_set1_epi32(lanes as i32), bit),
-            bit,
-        ));
-        for (k, o) in out.iter_mut().enumerate() {
-            let ch = _mm256_srlv_epi32(v, _mm256_set1_epi32(8 * k as i32));
-            let f = _mm256_div_ps(_mm256_cvtepi32_ps(_mm256_and_si256(ch, byte)), scale);
-            let old = _mm256_loadu_ps(o.as_ptr());
-            _mm256_storeu_ps(o.as_mut_ptr(), _mm256_blendv_ps(old, f, keep));
+        store_lanes(v, lanes, out);
+    }
+}
+
+/// Converts 8 lanes of RGBA8 (one per 32-bit lane) to floats (`k / 255`, correctly rounded,
+/// so exactly [`UNORM8`]) and stores the lanes set in `lanes` into `out`, channel-planar.
+/// A whole block is stored directly; a partial one through a scalar loop, because a blend
+/// with the old values followed by a store becomes `vmaskmovps`, which AMD's Zen cores run
+/// microcoded (tens of cycles per store: half of the lookup's time, measured).
+#[target_feature(enable = "avx2")]
+fn store_lanes(v: __m256i, lanes: u32, out: &mut [[f32; 8]; 4]) {
+    let byte = _mm256_set1_epi32(0xff);
+    let scale = _mm256_set1_ps(255.0);
+    let mut res = [[0.0f32; 8]; 4];
+    let all = lanes & 0xff == 0xff;
+    for (k, r) in res.iter_mut().enumerate() {
+        let ch = _mm256_srlv_epi32(v, _mm256_set1_epi32(8 * k as i32));
+        let f = _mm256_div_ps(_mm256_cvtepi32_ps(_mm256_and_si256(ch, byte)), scale);
+        let dst = if all { &mut out[k] } else { r };
+        // SAFETY: an unaligned store of 8 floats into an array of 8.
+        unsafe { _mm256_storeu_ps(dst.as_mut_ptr(), f) };
+    }
+    if !all {
+        for l in (0..8).filter(|&l| lanes & (1 << l) != 0) {
+            for k in 0..4 {
+                out[k][l] = res[k][l];
+            }
         }
     }
+}
+
+/// [`axis8`] for 8 lanes: the same f32 operations in the same order (no FMA; `floor` is
+/// exact either way), the texel columns and weights as 32-bit integers.
+#[target_feature(enable = "avx2")]
+fn axis8_avx2(s: __m256, n: u32, wrap: Axis2) -> (__m256i, __m256i, __m256i) {
+    let nf = n as f32;
+    let f = _mm256_set1_ps;
+    let u = match wrap {
+        Axis2::Repeat => _mm256_sub_ps(
+            _mm256_mul_ps(_mm256_sub_ps(s, _mm256_floor_ps(s)), f(nf * 256.0)),
+            f(128.0),
+        ),
+        Axis2::ClampToEdge => {
+            let c = _mm256_min_ps(_mm256_max_ps(_mm256_mul_ps(s, f(nf)), f(0.5)), f(nf - 0.5));
+            _mm256_sub_ps(_mm256_mul_ps(c, f(256.0)), f(128.0))
+        }
+    };
+    // Rounds to nearest even, as `round_ties_even` (Rust keeps MXCSR at its default).
+    let iu = _mm256_cvtps_epi32(_mm256_max_ps(u, f(-128.0)));
+    let i0 = _mm256_srai_epi32::<8>(iu);
+    let w = _mm256_and_si256(iu, _mm256_set1_epi32(255));
+    let last = _mm256_set1_epi32(n as i32 - 1);
+    let next = _mm256_add_epi32(i0, _mm256_set1_epi32(1));
+    match wrap {
+        Axis2::Repeat => {
+            // i0 is -1 or in [0, n - 1]: its sign picks the last column.
+            let x0 = _mm256_blendv_epi8(i0, last, _mm256_srai_epi32::<31>(i0));
+            let x1 =
+                _mm256_andnot_si256(_mm256_cmpeq_epi32(next, _mm256_set1_epi32(n as i32)), next);
+            (x0, x1, w)
+        }
+        Axis2::ClampToEdge => (i0, _mm256_min_epi32(next, last), w),
+    }
+}
+
+/// The lerp of [`lerp8`] on 16 bytes widened to 16-bit lanes, with wrapping arithmetic.
+#[target_feature(enable = "avx2")]
+fn lerp16(p: __m256i, q: __m256i, w: __m256i) -> __m256i {
+    let t = _mm256_add_epi16(
+        _mm256_slli_epi16::<8>(p),
+        _mm256_mullo_epi16(_mm256_sub_epi16(q, p), w),
+    );
+    _mm256_srli_epi16::<8>(_mm256_add_epi16(t, _mm256_set1_epi16(128)))
+}
+
+/// Each lane's weight (8 lanes of `i32`) as `(w, w)` in its two 16-bit halves.
+#[target_feature(enable = "avx2")]
+fn doubled(w: __m256i) -> __m256i {
+    _mm256_or_si256(w, _mm256_slli_epi32::<16>(w))
+}
+
+/// The bilinear result of 8 lanes (RGBA8 per 32-bit lane, lane order) from the four taps
+/// `[t00, t10, t01, t11]` and the quantised weights along s and t.
+#[target_feature(enable = "avx2")]
+fn bilerp_taps(taps: [__m256i; 4], (wx, wy): (__m256i, __m256i)) -> __m256i {
+    // The byte unpacks work within each 128-bit half, so the low result holds lanes
+    // (0, 1 | 4, 5) and the high one (2, 3 | 6, 7), four channels each; so do the weights.
+    let spread = |w: __m256i| {
+        let w = doubled(w);
+        (_mm256_unpacklo_epi32(w, w), _mm256_unpackhi_epi32(w, w))
+    };
+    let (wx_lo, wx_hi) = spread(wx);
+    let (wy_lo, wy_hi) = spread(wy);
+    let zero = _mm256_setzero_si256();
+    let bilerp = |[p00, p10, p01, p11]: [__m256i; 4], wx: __m256i, wy: __m256i| {
+        lerp16(lerp16(p00, p10, wx), lerp16(p01, p11, wx), wy)
+    };
+    let lo = bilerp(taps.map(|t| _mm256_unpacklo_epi8(t, zero)), wx_lo, wy_lo);
+    let hi = bilerp(taps.map(|t| _mm256_unpackhi_epi8(t, zero)), wx_hi, wy_hi);
+    // Packing within the halves undoes the unpacks: lane order 0..8 again.
+    _mm256_packus_epi16(lo, hi)
+}
+
+/// Whether every lane's two texels along s are adjacent in memory, so that one 64-bit load
+/// at column `pair` fetches both: then `Some((pair, weight))`. Clamped lanes read one texel
+/// twice (x0 = x1, at 0 or at the last column); they load the pair starting at
+/// `min(x0, width - 2)` and take its first or second texel whole (weight 0 or 256), which
+/// [`lerp8`] gives exactly as it does for two equal texels. REPEAT's seam (x0 = last,
+/// x1 = 0) and a level 1 texel wide have no such pair: `None`.
+#[target_feature(enable = "avx2")]
+fn pair_weights(c0: __m256i, c1: __m256i, wx: __m256i, width: u32) -> Option<(__m256i, __m256i)> {
+    if width < 2 {
+        return None;
+    }
+    let pair = _mm256_min_epi32(c0, _mm256_set1_epi32(width as i32 - 2));
+    let adjacent = _mm256_cmpeq_epi32(c1, _mm256_add_epi32(c0, _mm256_set1_epi32(1)));
+    let same = _mm256_cmpeq_epi32(c0, c1);
+    if _mm256_movemask_epi8(_mm256_or_si256(adjacent, same)) != -1 {
+        return None;
+    }
+    let second = _mm256_and_si256(_mm256_cmpgt_epi32(c0, pair), _mm256_set1_epi32(256));
+    Some((pair, _mm256_blendv_epi8(wx, second, same)))
+}
+
+/// The bilinear result of 8 lanes (RGBA8 per 32-bit lane, lane order) from 64-bit gathers of
+/// texel pairs: row `r0` or `r1` (texel index of the row's start) plus column `pair`, lerped
+/// with the weights along s of [`pair_weights`] and the quantised ones along t.
+///
+/// # Safety
+/// `base + r + pair` and the texel after it must be readable for every lane and both rows.
+#[target_feature(enable = "avx2")]
+unsafe fn bilerp_pairs(
+    base: *const i64,
+    (r0, r1): (__m256i, __m256i),
+    pair: __m256i,
+    (wx, wy): (__m256i, __m256i),
+) -> __m256i {
+    // Four lanes per register, as (0, 1 | 2, 3) and (4, 5 | 6, 7); a lane's weight as four
+    // 16-bit copies, one per channel.
+    let quad = |w: __m256i, first: i32| {
+        let f = first;
+        _mm256_permutevar8x32_epi32(
+            doubled(w),
+            _mm256_setr_epi32(f, f, f + 1, f + 1, f + 2, f + 2, f + 3, f + 3),
+        )
+    };
+    let zero = _mm256_setzero_si256();
+    let half = |first: i32| {
+        let sel = |v: __m256i| {
+            if first == 0 {
+                _mm256_castsi256_si128(v)
+            } else {
+                _mm256_extracti128_si256::<1>(v)
+            }
+        };
+        let p = sel(pair);
+        let wxq = quad(wx, first);
+        let row = |r: __m256i| {
+            // SAFETY: the caller guarantees both texels of each pair are readable.
+            let g = unsafe { _mm256_i32gather_epi64::<4>(base, _mm_add_epi32(sel(r), p)) };
+            // Per 128-bit half: lane a's pair, then lane b's, as 16-bit channels.
+            let (a, b) = (_mm256_unpacklo_epi8(g, zero), _mm256_unpackhi_epi8(g, zero));
+            lerp16(
+                _mm256_unpacklo_epi64(a, b),
+                _mm256_unpackhi_epi64(a, b),
+                wxq,
+            )
+        };
+        lerp16(row(r0), row(r1), quad(wy, first))
+    };
+    let v = _mm256_packus_epi16(half(0), half(4));
+    // The pack interleaves the halves: lanes (0, 1, 4, 5 | 2, 3, 6, 7).
+    _mm256_permutevar8x32_epi32(v, _mm256_setr_epi32(0, 1, 4, 5, 2, 3, 6, 7))
 }
 
 /// [`bilinear8_fixed`] on the widest path this CPU runs ([`bilinear8_fixed_avx2`] or the
