@@ -629,6 +629,41 @@ mod tests {
         }
     }
 
+    /// The AVX2 path's two fetches are both exercised by the test above: a level at least 2
+    /// wide loads texel pairs unless a lane sits on REPEAT's seam; CLAMP_TO_EDGE's clamped
+    /// lanes take the first or second texel of their pair whole.
+    #[test]
+    fn pair_fetch_selection() {
+        if !std::arch::is_x86_feature_detected!("avx2") {
+            return;
+        }
+        let cols = |c: [i32; 8]| c.map(|x| x as u32);
+        let pick = |c0: [i32; 8], c1: [i32; 8], width: u32| {
+            // SAFETY: AVX2 is present; the loads read 8 lanes of 8-lane arrays.
+            unsafe {
+                let load = |a: &[i32; 8]| _mm256_loadu_si256(a.as_ptr().cast());
+                pair_weights(load(&c0), load(&c1), _mm256_set1_epi32(77), width).map(|(p, w)| {
+                    let t = |v: __m256i| std::mem::transmute::<__m256i, [i32; 8]>(v);
+                    (cols(t(p)), t(w))
+                })
+            }
+        };
+        // Adjacent columns, and one texel read twice: the last column (3, 3) of 4, and the
+        // first (0, 0) (which CLAMP_TO_EDGE's fixed point does not produce, but the pair
+        // would serve).
+        let got = pick([0, 1, 2, 3, 0, 1, 2, 2], [1, 2, 3, 3, 0, 2, 3, 3], 4);
+        assert_eq!(
+            got,
+            Some(([0, 1, 2, 2, 0, 1, 2, 2], [77, 77, 77, 256, 0, 77, 77, 77]))
+        );
+        // REPEAT's seam (3, 0), and a level 1 texel wide.
+        assert_eq!(
+            pick([0, 1, 2, 3, 0, 1, 2, 2], [1, 2, 3, 0, 1, 2, 3, 3], 4),
+            None
+        );
+        assert_eq!(pick([0; 8], [0; 8], 1), None);
+    }
+
     /// Fixed-point bilinear filtering against the float filter over random textures and
     /// coordinates: within the analytic bound everywhere, exact at texel centres and on a
     /// constant texture. Prints the measured maximum and mean error.
