@@ -792,16 +792,15 @@ mod tests {
                     };
                     let (mut max, mut sum, mut n) = (0.0f64, 0.0f64, 0u64);
                     for i in 0..400 {
-                        let mut c = [[0.0f32; 8]; 3];
                         // A 4x2 block with a common footprint scale, magnified to minified
                         // by up to 2^6 (past the last level).
                         let (s0, t0) = (rng.f(-1.5, 1.5), rng.f(-1.5, 1.5));
                         let scale = 2f32.powf(rng.f(-4.0, 6.0)) / 32.0;
-                        for l in 0..8 {
-                            c[0][l] = s0 + (l % 4) as f32 * scale;
-                            c[1][l] = t0 + (l / 4) as f32 * scale;
-                            c[2][l] = rng.f(-1.0, 7.0);
-                        }
+                        let c = [
+                            std::array::from_fn(|l| s0 + (l % 4) as f32 * scale),
+                            std::array::from_fn(|l| t0 + (l / 4) as f32 * scale),
+                            std::array::from_fn(|_| rng.f(-1.0, 7.0)),
+                        ];
                         let lod = if i % 2 == 0 {
                             Lod::Implicit
                         } else {
