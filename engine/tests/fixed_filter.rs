@@ -5,8 +5,9 @@
 
 use tessera_engine::{gl, Context, ContextOptions, Knobs, Pixels, Precision};
 
-/// Framebuffer width: one row of pixels across the texture.
-const W: u32 = 256;
+/// Framebuffer width: one row of pixels across the texture (not a multiple of 3 * 256 / 2^k,
+/// so that the texel-space coordinates are not all halfway between multiples of 1/256).
+const W: u32 = 250;
 /// The texture: 3 texels, red 0, 255, 0 (green 10, 200, 90 for a second slope).
 const TEXELS: [[u8; 4]; 3] = [[0, 10, 0, 255], [255, 200, 0, 255], [0, 90, 0, 255]];
 

@@ -796,7 +796,7 @@ pub(crate) fn path(
     let base = &levels[(st.base_level as usize).min(levels.len() - 1)];
     let rgba8_2d = dim == TexDim::D2 && matches!(base.data, TexelData::Rgba8(_));
     let (ws, wt) = (Axis2::of(st.wrap[0]), Axis2::of(st.wrap[1]));
-    if fixed_filter && colour && rgba8_2d {
+    if fixed_filter && colour && rgba8_2d && fixed::size_ok(base) {
         if let (true, true, Some(ws), Some(wt)) = (same, linear, ws, wt) {
             return Path::Fixed8Bilinear(ws, wt);
         }

@@ -58,6 +58,15 @@ pub(super) fn wrap_ok(w: Wrap) -> bool {
     matches!(w, Wrap::Repeat | Wrap::ClampToEdge | Wrap::MirroredRepeat)
 }
 
+/// Whether the fixed-point paths serve a texture whose largest level is `base`: a side of
+/// at most 2^15 texels keeps the 24.8 coordinates below 2^23 (exact in f32, and in `i32`
+/// range), and at most 2^30 texels keep the gathers' `i32` indices in range. (The engine's
+/// textures are at most 4096 wide.)
+pub(super) fn size_ok(base: &Image) -> bool {
+    const SIDE: u32 = 1 << 15;
+    base.width <= SIDE && base.height <= SIDE && base.width as u64 * base.height as u64 <= 1 << 30
+}
+
 /// One level of a 2D RGBA8 texture at normalised coordinates (s, t), NEAREST or LINEAR, in
 /// fixed point; the wrap modes must pass [`wrap_ok`].
 fn filter_level8(
