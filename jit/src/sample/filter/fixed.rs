@@ -18,14 +18,16 @@
 //!
 //! # Error bound (in units of 1/255, against the float filter at the same coordinates)
 //! Quantising a weight moves it by at most 1/512, which moves a lerp of values at most 255
-//! apart by at most 255/512 < 0.5; each rounding adds at most 0.5. Along s: two row lerps,
+//! apart by at most 255/512 < 0.5; each rounding adds at most 0.5. (Rounding the coordinate
+//! instead may pick the neighbouring texel pair, but the bilinear interpolant is continuous
+//! and has slopes of at most 255 per texel, so a move of 1/512 texel costs the same 255/512.) Along s: two row lerps,
 //! each within 0.5 + 255/512 of the exact row value; along t: a convex combination of them
 //! (no larger error), plus 255/512 for the t weight, plus 0.5 for the rounding:
 //! **bilinear <= 1 + 2 * 255/512 ~ 1.996 / 255** (below the `fast` tier's 2/255).
 //! A mip lerp of two such results adds 255/512 + 0.5: **trilinear <= 1.5 + 3 * 255/512 ~
-//! 2.994 / 255**. NEAREST
-//! filtering without a mip lerp is exact. `tests::fixed_filter_error_bound` measures these
-//! against the float filter on random textures and coordinates.
+//! 2.994 / 255**. NEAREST filtering without a mip lerp is exact.
+//! `tests::fixed_filter_error_bound` and `tests::fixed_filter_mipmaps_and_paths` measure the
+//! errors against the float filter on random textures and coordinates (maxima 1.40 and 1.55).
 
 use std::arch::x86_64::*;
 
@@ -34,8 +36,8 @@ use super::{axis, lane_lambda, pick_levels, Axis2, LevelPick, SamplerState, Wrap
 use tessera_glsl::interp::LodInput;
 use tessera_glsl::ir::TexDim;
 
-/// A weight in [0, 1) quantised to 8 fraction bits, `floor(256 a + 1/2)` in [0, 256]; the
-/// SIMD paths compute the same f32 sum and truncate it, so they agree bit for bit.
+/// A float weight in [0, 1) (MIRRORED_REPEAT's, the mip lerp's) quantised to 8 fraction
+/// bits, `floor(256 a + 1/2)` in [0, 256].
 #[inline(always)]
 fn weight8(a: f32) -> u32 {
     (a * 256.0 + 0.5) as u32
@@ -141,7 +143,7 @@ pub(super) fn sample_lane8(bt: &BoundTexture, c: [f32; 3], lod: LodInput) -> [f3
 /// integer part picks the texels and whose low 8 bits are the weight (in [0, 255]). REPEAT
 /// first drops the integer part of `s` exactly (GL 2.1 section 3.8.7), CLAMP_TO_EDGE clamps
 /// to the centres of the edge texels; a NaN coordinate (or REPEAT of an infinite one) reads
-/// the texel pair at the start. The rounding moves the sample point by at most 1/512 texel,
+/// some pair inside the level (GL leaves the result undefined). The rounding moves the sample point by at most 1/512 texel,
 /// which moves the result as much as quantising the weight does (the module's bound).
 /// Every step is one f32 operation the AVX2 path ([`axis8_avx2`]) repeats in the same order.
 #[inline(always)]
