@@ -770,8 +770,12 @@ pub(crate) enum Path {
     Fixed8Bilinear(Axis2, Axis2),
     /// The `fixed_filter` knob on a complete 2D RGBA8 colour texture with any filters whose
     /// wrap modes along s and t never read the border: GL's level of detail per lane, then
-    /// [`fixed::sample_lane8`].
-    Fixed8,
+    /// [`fixed::sample_lane8`]; or, when the level of detail cannot change the lookup (as
+    /// for [`Path::LodFree`]), the base level's LINEAR filter per lane at once.
+    Fixed8 {
+        /// No level of detail needed.
+        lod_free: bool,
+    },
 }
 
 /// The path of an entry of dimension `dim` (a shadow sampler when `shadow`) bound to `bound`;
@@ -803,7 +807,7 @@ pub(crate) fn path(
         // NEAREST without mipmaps is exact in float already (and cheaper on its own path).
         let nearest_only = same && !linear;
         if !nearest_only && fixed::wrap_ok(st.wrap[0]) && fixed::wrap_ok(st.wrap[1]) {
-            return Path::Fixed8;
+            return Path::Fixed8 { lod_free: same };
         }
     }
     if !(colour && same) {
@@ -838,9 +842,11 @@ pub(crate) fn sample8(
         c
     };
     let lod_free = match path {
-        Path::General | Path::Fixed8 => None,
+        Path::General | Path::Fixed8 { lod_free: false } => None,
         Path::LodFree { linear } => Some(linear),
-        Path::Bilinear8(..) | Path::Fixed8Bilinear(..) => Some(true),
+        Path::Bilinear8(..) | Path::Fixed8Bilinear(..) | Path::Fixed8 { lod_free: true } => {
+            Some(true)
+        }
     };
     if let (Some(linear), Some(bt)) = (lod_free, bound) {
         // The level of detail cannot change the result: skip the derivatives, the
@@ -856,6 +862,15 @@ pub(crate) fn sample8(
                 }
                 Path::Fixed8Bilinear(ws, wt) => {
                     fixed::bilinear8_fixed_best(img, texels, (ws, wt), (s, t), lanes, out);
+                    return;
+                }
+                Path::Fixed8 { .. } => {
+                    for l in (0..8).filter(|&l| wanted(l)) {
+                        let v = fixed::filter_level8(img, texels, st, s[l], t[l], true);
+                        for k in 0..4 {
+                            out[k][l] = UNORM8[v[k] as usize];
+                        }
+                    }
                     return;
                 }
                 _ => {}
@@ -901,7 +916,7 @@ pub(crate) fn sample8(
             },
         };
         let t = match (path, bound) {
-            (Path::Fixed8, Some(bt)) => fixed::sample_lane8(bt, c, li),
+            (Path::Fixed8 { .. }, Some(bt)) => fixed::sample_lane8(bt, c, li),
             _ => {
                 let r = if shadow { Some(comp(n, l)) } else { None };
                 sample_one(dim, shadow, bound, c, r, li)

@@ -69,9 +69,37 @@ pub(super) fn size_ok(base: &Image) -> bool {
     base.width <= SIDE && base.height <= SIDE && base.width as u64 * base.height as u64 <= 1 << 30
 }
 
+/// [`lerp8x4`] along s of the rows `(t00, t10)` and `(t01, t11)`, then along t: one lane's
+/// bilinear lerps in SSE2, both rows' 8 channels in one register of 16-bit lanes (the same
+/// integer arithmetic, so the same bytes).
+#[inline]
+fn bilerp8x4([t00, t10, t01, t11]: [[u8; 4]; 4], wx: u32, wy: u32) -> [u8; 4] {
+    // SAFETY: SSE2 is part of x86-64, the only target of this crate.
+    unsafe {
+        let zero = _mm_setzero_si128();
+        let pair = |a: [u8; 4], b: [u8; 4]| {
+            let v = _mm_cvtsi64_si128(
+                (u32::from_le_bytes(a) as u64 | (u32::from_le_bytes(b) as u64) << 32) as i64,
+            );
+            _mm_unpacklo_epi8(v, zero)
+        };
+        let lerp = |p: __m128i, q: __m128i, w: u32| {
+            let t = _mm_add_epi16(
+                _mm_slli_epi16::<8>(p),
+                _mm_mullo_epi16(_mm_sub_epi16(q, p), _mm_set1_epi16(w as i16)),
+            );
+            _mm_srli_epi16::<8>(_mm_add_epi16(t, _mm_set1_epi16(128)))
+        };
+        // Rows 0 and 1 side by side, lerped along s at once.
+        let rows = lerp(pair(t00, t01), pair(t10, t11), wx);
+        let v = lerp(rows, _mm_srli_si128::<8>(rows), wy);
+        (_mm_cvtsi128_si32(_mm_packus_epi16(v, v)) as u32).to_le_bytes()
+    }
+}
+
 /// One level of a 2D RGBA8 texture at normalised coordinates (s, t), NEAREST or LINEAR, in
 /// fixed point; the wrap modes must pass [`wrap_ok`].
-fn filter_level8(
+pub(super) fn filter_level8(
     img: &Image,
     texels: &[[u8; 4]],
     st: &SamplerState,
@@ -104,9 +132,11 @@ fn filter_level8(
     if !linear {
         return fetch(x0, y0);
     }
-    let r0 = lerp8x4(fetch(x0, y0), fetch(x1, y0), wx);
-    let r1 = lerp8x4(fetch(x0, y1), fetch(x1, y1), wx);
-    lerp8x4(r0, r1, wy)
+    bilerp8x4(
+        [fetch(x0, y0), fetch(x1, y0), fetch(x0, y1), fetch(x1, y1)],
+        wx,
+        wy,
+    )
 }
 
 /// One lane of a 2D RGBA8 texture in fixed point, any filter: GL's level of detail and level
@@ -640,6 +670,29 @@ mod tests {
         }
     }
 
+    /// The SSE2 bilinear lerps of one lane are [`lerp8x4`] twice along s and once along t,
+    /// for every weight and extreme and random bytes.
+    #[test]
+    fn bilerp8x4_is_three_lerps() {
+        let mut rng = Rng(0x0bad_5eed_1234_5678);
+        let mut quads = vec![
+            [[0u8; 4]; 4],
+            [[255; 4]; 4],
+            [[0; 4], [255; 4], [255; 4], [0; 4]],
+        ];
+        quads.extend((0..200).map(|_| {
+            let t = rng.texels(4);
+            [t[0], t[1], t[2], t[3]]
+        }));
+        for q in quads {
+            for wx in 0..=256 {
+                let wy = (wx * 7 + 3) % 257;
+                let want = lerp8x4(lerp8x4(q[0], q[1], wx), lerp8x4(q[2], q[3], wx), wy);
+                assert_eq!(bilerp8x4(q, wx, wy), want, "{q:?} at ({wx}, {wy})");
+            }
+        }
+    }
+
     /// The AVX2 path's two fetches are both exercised by the test above: a level at least 2
     /// wide loads texel pairs unless a lane sits on REPEAT's seam; CLAMP_TO_EDGE's clamped
     /// lanes take the first or second texel of their pair whole.
@@ -783,13 +836,13 @@ mod tests {
                     let nearest_only = min == Filter::Nearest && mag == Filter::Nearest;
                     let want_fixed = wrap != Wrap::ClampToBorder && !nearest_only;
                     assert_eq!(
-                        matches!(p, Path::Fixed8 | Path::Fixed8Bilinear(..)),
+                        matches!(p, Path::Fixed8 { .. } | Path::Fixed8Bilinear(..)),
                         want_fixed,
                         "{wrap:?} {min:?}/{mag:?}: path {p:?}"
                     );
                     assert!(!matches!(
                         precise.entries[0].path,
-                        Path::Fixed8 | Path::Fixed8Bilinear(..)
+                        Path::Fixed8 { .. } | Path::Fixed8Bilinear(..)
                     ));
                     let mip_lerp = matches!(
                         min,
