@@ -394,7 +394,7 @@ mod tests {
     #[test]
     fn error_statistics_of_known_differences() {
         // 1000 pixels: 997 equal, one off by 1 (red), one by 2 (green), one by 10 (blue).
-        let want = image(&vec![[100, 100, 100, 255]; 1000]);
+        let want = image(&[[100, 100, 100, 255]; 1000]);
         let mut g = vec![[100, 100, 100, 255]; 1000];
         g[0][0] = 101;
         g[1][1] = 102;
@@ -426,7 +426,7 @@ mod tests {
     #[test]
     fn the_promises() {
         // 2 of 1000 pixels off by 3: over the fast tier's 0.1 %.
-        let want = image(&vec![[0, 0, 0, 255]; 1000]);
+        let want = image(&[[0, 0, 0, 255]; 1000]);
         let mut g = vec![[0, 0, 0, 255]; 1000];
         g[0][0] = 3;
         g[1][0] = 3;
@@ -434,8 +434,8 @@ mod tests {
         assert!(!e.meets(Precision::Fast));
         // Every channel off by 3: PSNR 38.6 dB, under the draft tier's 40.
         let e = ImageError::of(
-            &image(&vec![[3, 3, 3, 255]; 10]),
-            &image(&vec![[0, 0, 0, 255]; 10]),
+            &image(&[[3, 3, 3, 255]; 10]),
+            &image(&[[0, 0, 0, 255]; 10]),
         )
         .unwrap();
         assert!(!e.meets(Precision::Draft));
