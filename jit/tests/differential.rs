@@ -80,11 +80,19 @@ fn generated_programs_match_without_avx_fma() {
 #[test]
 fn fuzz_findings_stay_fixed() {
     let jit = jit();
-    // dFdx of a uniform +inf: the kernel folded it to 0, the quad difference is NaN.
-    for (name, data) in [(
-        "dfdx_of_uniform_infinity",
-        &include_bytes!("fuzz_regressions/dfdx_of_uniform_infinity")[..],
-    )] {
+    for (name, data) in [
+        // dFdx of a uniform +inf: the kernel folded it to 0, the quad difference is NaN.
+        (
+            "dfdx_of_uniform_infinity",
+            &include_bytes!("fuzz_regressions/dfdx_of_uniform_infinity")[..],
+        ),
+        // A vertex output of 1 / FLT_MAX, computed per draw: the prologue runs with FTZ even
+        // when the kernel runs without it, so the harness counts it as flushed.
+        (
+            "per_draw_denormal_output",
+            &include_bytes!("fuzz_regressions/per_draw_denormal_output")[..],
+        ),
+    ] {
         let (&first, tape) = data.split_first().expect("a stage byte");
         let stage = if first & 1 == 0 {
             Stage::Fragment

@@ -73,6 +73,32 @@ pub fn frag_case(rng: &mut Rng, n_in: usize) -> FragCase {
     }
 }
 
+/// A float's bits with a denormal flushed to a zero of its sign.
+fn flush_bits(b: u32) -> u32 {
+    if b & 0x7f80_0000 == 0 {
+        b & 0x8000_0000
+    } else {
+        b
+    }
+}
+
+/// The interpreter's results with every denormal float output flushed: what the kernel
+/// stores when the value was computed per draw, in the prologue that `prepare` always runs
+/// with FTZ/DAZ (so the rerun with denormals kept cannot tell).
+fn flush_lanes(expect: &[LaneResult<f32>; 8]) -> [LaneResult<f32>; 8] {
+    expect.clone().map(|r| match r {
+        LaneResult::Shaded(outs) => LaneResult::Shaded(
+            outs.into_iter()
+                .map(|s| match s {
+                    Scalar::Float(f) => Scalar::Float(daz(f)),
+                    other => other,
+                })
+                .collect(),
+        ),
+        other => other,
+    })
+}
+
 /// What [`check_module`] compared.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Checked {
@@ -158,7 +184,14 @@ pub fn check_stage(
                     // The interpreter keeps denormals; if the kernel agrees once it does
                     // too, the difference is a flushed intermediate, not a miscompile.
                     let (q2, _) = run_fragment_mode(&p, &uniforms, Some(&table), &case, false);
-                    if compare_fragment_depth(&q2, &expect, prog.frag_depth_slot).is_ok() {
+                    if compare_fragment_depth(&q2, &expect, prog.frag_depth_slot).is_ok()
+                        || compare_fragment_depth(
+                            &quad,
+                            &flush_lanes(&expect),
+                            prog.frag_depth_slot,
+                        )
+                        .is_ok()
+                    {
                         checked.flushed += 1;
                         continue;
                     }
@@ -200,14 +233,18 @@ pub fn check_stage(
                 let Some(expect) = interp_vertex(m, &uniforms, &sampler, vin) else {
                     continue;
                 };
-                let flushed = expect
-                    .iter()
-                    .zip(&outs[v])
-                    .any(|(&e, g)| !same_bits(g.to_bits(), e))
-                    && expect
-                        .iter()
-                        .zip(&exact_outs[v])
-                        .all(|(&e, g)| same_bits(g.to_bits(), e));
+                let matches = |got: &[f32], flush: bool| {
+                    expect.iter().zip(got).zip(&m.outputs).all(|((&e, g), o)| {
+                        let e = if flush && o.ty == ScalarType::Float {
+                            flush_bits(e)
+                        } else {
+                            e
+                        };
+                        same_bits(g.to_bits(), e)
+                    })
+                };
+                let flushed = !matches(&outs[v], false)
+                    && (matches(&exact_outs[v], false) || matches(&outs[v], true));
                 if flushed {
                     checked.flushed += 1;
                     continue;
