@@ -17,6 +17,7 @@
 use std::arch::x86_64::*;
 
 use crate::abi::{Plane, LANES};
+use crate::blend::IntBlend;
 use crate::pipeline_state::CompareFunc;
 use crate::setup::{Edge, PixRect};
 use crate::tile::Classes;
@@ -156,13 +157,13 @@ fn unorm8(c: __m256) -> __m256i {
     _mm256_sub_epi32(t, _mm256_castps_si256(half))
 }
 
-/// `block::store_masked(p, stride, &block::rgba8(color), mask)` in 8 lanes.
+/// `block::rgba8(color)` in 8 lanes.
 ///
 /// # Safety
-/// As for `block::store_masked`; `color` has at least four channels; the CPU must have AVX2.
+/// `color` has at least four channels; the CPU must have AVX2.
 #[inline]
 #[target_feature(enable = "avx2")]
-pub(crate) unsafe fn store_rgba8(p: *mut u32, stride: usize, color: &[[f32; LANES]], mask: u32) {
+unsafe fn rgba8(color: &[[f32; LANES]]) -> __m256i {
     // Two 128-bit loads, not one of 256: the kernel wrote each channel as two 128-bit halves
     // (Cranelift's widest vectors), and a load spanning two recent stores cannot take its
     // value from the store buffer (a stall of the order of 15 cycles per channel).
@@ -171,13 +172,24 @@ pub(crate) unsafe fn store_rgba8(p: *mut u32, stride: usize, color: &[[f32; LANE
         let c = color[k].as_ptr();
         unorm8(unsafe { _mm256_loadu2_m128(c.add(4), c) })
     };
-    let px = _mm256_or_si256(
+    _mm256_or_si256(
         _mm256_or_si256(ch(0), _mm256_slli_epi32::<8>(ch(1))),
         _mm256_or_si256(
             _mm256_slli_epi32::<16>(ch(2)),
             _mm256_slli_epi32::<24>(ch(3)),
         ),
-    );
+    )
+}
+
+/// `block::store_masked(p, stride, &block::rgba8(color), mask)` in 8 lanes.
+///
+/// # Safety
+/// As for `block::store_masked`; `color` has at least four channels; the CPU must have AVX2.
+#[inline]
+#[target_feature(enable = "avx2")]
+pub(crate) unsafe fn store_rgba8(p: *mut u32, stride: usize, color: &[[f32; LANES]], mask: u32) {
+    // SAFETY: forwarded to the caller.
+    let px = unsafe { rgba8(color) };
     let out = if mask == 0xff {
         px
     } else {
@@ -185,6 +197,38 @@ pub(crate) unsafe fn store_rgba8(p: *mut u32, stride: usize, color: &[[f32; LANE
         let old = unsafe { load(p, stride) };
         _mm256_blendv_epi8(old, px, lane_masks(mask))
     };
+    // SAFETY: forwarded to the caller.
+    unsafe { store(p, stride, out) };
+}
+
+/// `block::blend_masked(p, stride, color, mask, blend)` with 256-bit registers: the
+/// conversion as in [`store_rgba8`], [`IntBlend::apply`]'s loops compiled for AVX2 (32
+/// 16-bit lanes are two registers).
+///
+/// # Safety
+/// As for `block::store_masked`; `color` has at least four channels; the CPU must have AVX2.
+#[inline]
+#[target_feature(enable = "avx2")]
+pub(crate) unsafe fn blend_rgba8(
+    p: *mut u32,
+    stride: usize,
+    color: &[[f32; LANES]],
+    mask: u32,
+    blend: &IntBlend,
+) {
+    let mut src = [0u32; LANES];
+    let mut dst = [0u32; LANES];
+    // SAFETY: forwarded to the caller; the arrays are 32 bytes.
+    let old = unsafe {
+        _mm256_storeu_si256(src.as_mut_ptr().cast(), rgba8(color));
+        let old = load(p, stride);
+        _mm256_storeu_si256(dst.as_mut_ptr().cast(), old);
+        old
+    };
+    let px = blend.apply(&src, &dst);
+    // SAFETY: `px` is 32 bytes.
+    let px = unsafe { _mm256_loadu_si256(px.as_ptr().cast()) };
+    let out = _mm256_blendv_epi8(old, px, lane_masks(mask));
     // SAFETY: forwarded to the caller.
     unsafe { store(p, stride, out) };
 }

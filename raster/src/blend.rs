@@ -56,3 +56,422 @@ pub(crate) fn blend(b: &BlendState, s: &[f32; 4], d: &[f32; 4], c: &[f32; 4]) ->
         combine(b.eq_alpha, s[3], sfa, d[3], dfa),
     ]
 }
+
+/// A blend state for unorm8 arithmetic: the `integer_color` approximation
+/// ([`crate::pipeline_state::RasterState::integer_color`]) on RGBA8 colour buffers.
+///
+/// Source, destination, constant colour and factors are unorm8 values (the source converted
+/// once by GL's `round(clamp(c) * 255)`, the constant likewise); each channel's
+/// `s * fs (+|-) d * fd` is computed exactly in 16 bits (each product is at most 255 * 255,
+/// the sum saturates at 65535 and the difference at 0, which are the clamps to [0, 1]) and
+/// divided by 255 once, rounding to nearest: the only roundings besides the reference's are
+/// those of the source colour and of the factors made from it or from the constant.
+///
+/// Error against GL's formula evaluated exactly on the float source (clamped), the stored
+/// destination and the clamped constant, then rounded by `round(x * 255)`: at most 2/255
+/// per channel. With `s8 = 255 s + e_s`, `fs8 = 255 fs + e_f` (`|e| <= 1/2`, and `e_f = 0`
+/// for `ZERO`, `ONE` and destination factors), `s8 * fs8 / 255` is off by at most
+/// `(|e_s| fs + |e_f| s) + 1/1020 <= 1 + 1/1020` units of 1/255; the destination term by at
+/// most 1/2 (only its factor may be rounded); so the exact quotient is within 1.5 + 1/1020
+/// of the reference's unrounded value and the two roundings differ by at most 2. `MIN` and
+/// `MAX` are exact (rounding is monotonic and the destination is already unorm8), as is every
+/// state whose factors are `ZERO`, `ONE` or destination colours and whose source is exactly
+/// representable. Every factor and equation of GL 2.0 is covered.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct IntBlend {
+    src_rgb: BlendFactor,
+    dst_rgb: BlendFactor,
+    src_alpha: BlendFactor,
+    dst_alpha: BlendFactor,
+    eq_rgb: BlendEquation,
+    eq_alpha: BlendEquation,
+    /// The constant colour in unorm8, per channel.
+    color: [u16; 4],
+}
+
+/// Bytes of a 4x2 block of RGBA8 pixels: element `4 * l + k` is channel `k` of lane `l`.
+const BYTES: usize = 4 * crate::abi::LANES;
+
+impl IntBlend {
+    /// `b` with its constant colour (already clamped to [0, 1]) converted to unorm8.
+    pub(crate) fn new(b: &BlendState, color_clamped: &[f32; 4]) -> Self {
+        Self {
+            src_rgb: b.src_rgb,
+            dst_rgb: b.dst_rgb,
+            src_alpha: b.src_alpha,
+            dst_alpha: b.dst_alpha,
+            eq_rgb: b.eq_rgb,
+            eq_alpha: b.eq_alpha,
+            color: color_clamped.map(|c| u16::from(crate::framebuffer::unorm8(c))),
+        }
+    }
+
+    /// The blended block of source pixels `src` over destination pixels `dst` (RGBA8 words
+    /// in memory order, as `block::rgba8` makes them).
+    ///
+    /// Written as fixed loops over the block's 32 bytes, with the factor and equation chosen
+    /// outside them, so that LLVM vectorizes each into 16-bit lanes (SSE2 baseline, or AVX2
+    /// where the caller is compiled for it).
+    #[inline(always)]
+    pub(crate) fn apply(&self, src: &[u32; crate::abi::LANES], dst: &[u32; crate::abi::LANES]) -> [u32; crate::abi::LANES] {
+        let s = widen(src);
+        let d = widen(dst);
+        let fs = self.factors(self.src_rgb, self.src_alpha, &s, &d);
+        let fd = self.factors(self.dst_rgb, self.dst_alpha, &s, &d);
+        let out = if self.eq_rgb == self.eq_alpha {
+            combine8(self.eq_rgb, &s, &fs, &d, &fd)
+        } else {
+            let rgb = combine8(self.eq_rgb, &s, &fs, &d, &fd);
+            let alpha = combine8(self.eq_alpha, &s, &fs, &d, &fd);
+            merge(&rgb, &alpha)
+        };
+        narrow(&out)
+    }
+
+    /// The factors of every byte: `rgb`'s form for R, G, B and `alpha`'s for A.
+    #[inline(always)]
+    fn factors(&self, rgb: BlendFactor, alpha: BlendFactor, s: &[u16; BYTES], d: &[u16; BYTES]) -> [u16; BYTES] {
+        // One factor serves all four channels unless their forms differ: `SRC_ALPHA_SATURATE`
+        // is 1 for alpha.
+        if rgb == alpha && rgb != BlendFactor::SrcAlphaSaturate {
+            self.factor8(rgb, s, d)
+        } else {
+            let alpha = if alpha == BlendFactor::SrcAlphaSaturate {
+                [255; BYTES]
+            } else {
+                self.factor8(alpha, s, d)
+            };
+            merge(&self.factor8(rgb, s, d), &alpha)
+        }
+    }
+
+    /// Factor `f` of every byte in its RGB form (which is also the alpha form of every
+    /// factor but `SRC_ALPHA_SATURATE`).
+    #[inline(always)]
+    fn factor8(&self, f: BlendFactor, s: &[u16; BYTES], d: &[u16; BYTES]) -> [u16; BYTES] {
+        use BlendFactor::*;
+        let c = &self.color;
+        match f {
+            Zero => [0; BYTES],
+            One => [255; BYTES],
+            SrcColor => *s,
+            OneMinusSrcColor => each(|i| 255 - s[i]),
+            DstColor => *d,
+            OneMinusDstColor => each(|i| 255 - d[i]),
+            SrcAlpha => each(|i| s[i | 3]),
+            OneMinusSrcAlpha => each(|i| 255 - s[i | 3]),
+            DstAlpha => each(|i| d[i | 3]),
+            OneMinusDstAlpha => each(|i| 255 - d[i | 3]),
+            ConstantColor => each(|i| c[i & 3]),
+            OneMinusConstantColor => each(|i| 255 - c[i & 3]),
+            ConstantAlpha => [c[3]; BYTES],
+            OneMinusConstantAlpha => [255 - c[3]; BYTES],
+            SrcAlphaSaturate => each(|i| s[i | 3].min(255 - d[i | 3])),
+        }
+    }
+}
+
+/// `[g(0), g(1), ...]` over the block's bytes.
+#[inline(always)]
+fn each(g: impl Fn(usize) -> u16) -> [u16; BYTES] {
+    std::array::from_fn(g)
+}
+
+/// The block's bytes as 16-bit values.
+#[inline(always)]
+fn widen(px: &[u32; crate::abi::LANES]) -> [u16; BYTES] {
+    std::array::from_fn(|i| u16::from(px[i >> 2].to_le_bytes()[i & 3]))
+}
+
+/// Bytes (each at most 255) back into RGBA8 words.
+#[inline(always)]
+fn narrow(v: &[u16; BYTES]) -> [u32; crate::abi::LANES] {
+    std::array::from_fn(|l| {
+        u32::from_le_bytes([0, 1, 2, 3].map(|k| v[4 * l + k] as u8))
+    })
+}
+
+/// R, G and B from `rgb`, A from `alpha`.
+#[inline(always)]
+fn merge(rgb: &[u16; BYTES], alpha: &[u16; BYTES]) -> [u16; BYTES] {
+    std::array::from_fn(|i| if i & 3 == 3 { alpha[i] } else { rgb[i] })
+}
+
+/// `round(t / 255)` for every `t` in [0, 65535] that is at most 255 * 255, and 255 above
+/// that (the saturating steps keep 16 bits): `x = t + 128`, then `(x + (x >> 8)) >> 8`.
+#[inline(always)]
+pub(crate) fn div255(t: u16) -> u16 {
+    let x = t.saturating_add(128);
+    x.saturating_add(x >> 8) >> 8
+}
+
+/// `eq` of every byte, in unorm8.
+#[inline(always)]
+fn combine8(
+    eq: BlendEquation,
+    s: &[u16; BYTES],
+    fs: &[u16; BYTES],
+    d: &[u16; BYTES],
+    fd: &[u16; BYTES],
+) -> [u16; BYTES] {
+    // The products are at most 255 * 255 = 65025, so 16 bits hold them exactly.
+    match eq {
+        BlendEquation::Add => each(|i| div255((s[i] * fs[i]).saturating_add(d[i] * fd[i]))),
+        BlendEquation::Subtract => each(|i| div255((s[i] * fs[i]).saturating_sub(d[i] * fd[i]))),
+        BlendEquation::ReverseSubtract => {
+            each(|i| div255((d[i] * fd[i]).saturating_sub(s[i] * fs[i])))
+        }
+        BlendEquation::Min => each(|i| s[i].min(d[i])),
+        BlendEquation::Max => each(|i| s[i].max(d[i])),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::abi::LANES;
+    use crate::block;
+    use BlendEquation as E;
+    use BlendFactor as F;
+
+    const FACTORS: [BlendFactor; 15] = [
+        F::Zero,
+        F::One,
+        F::SrcColor,
+        F::OneMinusSrcColor,
+        F::DstColor,
+        F::OneMinusDstColor,
+        F::SrcAlpha,
+        F::OneMinusSrcAlpha,
+        F::DstAlpha,
+        F::OneMinusDstAlpha,
+        F::ConstantColor,
+        F::OneMinusConstantColor,
+        F::ConstantAlpha,
+        F::OneMinusConstantAlpha,
+        F::SrcAlphaSaturate,
+    ];
+    const EQUATIONS: [BlendEquation; 5] = [E::Add, E::Subtract, E::ReverseSubtract, E::Min, E::Max];
+
+    /// A small xorshift generator.
+    struct Rng(u64);
+
+    impl Rng {
+        fn next(&mut self) -> u64 {
+            self.0 ^= self.0 << 13;
+            self.0 ^= self.0 >> 7;
+            self.0 ^= self.0 << 17;
+            self.0
+        }
+
+        fn below(&mut self, n: usize) -> usize {
+            (self.next() % n as u64) as usize
+        }
+
+        /// Colours in and around [0, 1], some next to a half step of the 8-bit conversion.
+        fn colour(&mut self) -> f32 {
+            let r = self.next();
+            match r % 8 {
+                0 => [0.0, 1.0, -0.5, 1.5, f32::NAN][(r >> 8) as usize % 5],
+                1 => (((r >> 20) % 256) as f32 + 0.5) / 255.0,
+                _ => (r >> 11) as f32 / (1u64 << 53) as f32 * 1.2 - 0.1,
+            }
+        }
+    }
+
+    /// GL 2.1's factor (table 4.1 with the GL 2.0 additions) for channel `k`, in f64.
+    fn spec_factor(f: BlendFactor, k: usize, s: [f64; 4], d: [f64; 4], c: [f64; 4]) -> f64 {
+        match f {
+            F::Zero => 0.0,
+            F::One => 1.0,
+            F::SrcColor => s[k],
+            F::OneMinusSrcColor => 1.0 - s[k],
+            F::DstColor => d[k],
+            F::OneMinusDstColor => 1.0 - d[k],
+            F::SrcAlpha => s[3],
+            F::OneMinusSrcAlpha => 1.0 - s[3],
+            F::DstAlpha => d[3],
+            F::OneMinusDstAlpha => 1.0 - d[3],
+            F::ConstantColor => c[k],
+            F::OneMinusConstantColor => 1.0 - c[k],
+            F::ConstantAlpha => c[3],
+            F::OneMinusConstantAlpha => 1.0 - c[3],
+            F::SrcAlphaSaturate if k == 3 => 1.0,
+            F::SrcAlphaSaturate => s[3].min(1.0 - d[3]),
+        }
+    }
+
+    /// The RGBA8 result GL's blend gives in exact arithmetic: the source and constant
+    /// clamped (NaN as 0), the destination its stored value / 255, the result clamped and
+    /// rounded.
+    fn reference(b: &BlendState, src: [f32; 4], dst: [u8; 4]) -> [i32; 4] {
+        let clamp = |v: f32| if v.is_nan() { 0.0 } else { f64::from(v).clamp(0.0, 1.0) };
+        let s = src.map(clamp);
+        let d = dst.map(|v| f64::from(v) / 255.0);
+        let c = b.color.map(clamp);
+        std::array::from_fn(|k| {
+            let (sf, df, eq) = if k < 3 {
+                (b.src_rgb, b.dst_rgb, b.eq_rgb)
+            } else {
+                (b.src_alpha, b.dst_alpha, b.eq_alpha)
+            };
+            let (sf, df) = (spec_factor(sf, k, s, d, c), spec_factor(df, k, s, d, c));
+            let v = match eq {
+                E::Add => s[k] * sf + d[k] * df,
+                E::Subtract => s[k] * sf - d[k] * df,
+                E::ReverseSubtract => d[k] * df - s[k] * sf,
+                E::Min => s[k].min(d[k]),
+                E::Max => s[k].max(d[k]),
+            };
+            (v.clamp(0.0, 1.0) * 255.0).round() as i32
+        })
+    }
+
+    /// A random state; `exact` draws the constant from unorm8 values.
+    fn state(rng: &mut Rng, exact: bool) -> BlendState {
+        let mut c = || {
+            if exact {
+                rng.below(256) as f32 / 255.0
+            } else {
+                rng.colour()
+            }
+        };
+        BlendState {
+            src_rgb: FACTORS[0],
+            dst_rgb: FACTORS[0],
+            src_alpha: FACTORS[0],
+            dst_alpha: FACTORS[0],
+            eq_rgb: E::Add,
+            eq_alpha: E::Add,
+            color: [c(), c(), c(), c()],
+        }
+    }
+
+    /// Runs `b` on a block of `src` colours over `dst` through the baseline loops; returns
+    /// each lane's bytes.
+    fn run(b: &BlendState, src: &[[f32; 4]; LANES], dst: &[[u8; 4]; LANES]) -> [[u8; 4]; LANES] {
+        let ib = IntBlend::new(b, &b.color.map(crate::framebuffer::saturate));
+        let color: [[f32; LANES]; 4] = std::array::from_fn(|k| std::array::from_fn(|l| src[l][k]));
+        let mut buf: Vec<u32> = dst.iter().map(|&d| u32::from_le_bytes(d)).collect();
+        // SAFETY: two rows of four words.
+        unsafe { block::blend_masked(buf.as_mut_ptr(), 4, &color, 0xff, &ib) };
+        std::array::from_fn(|l| buf[l].to_le_bytes())
+    }
+
+    #[test]
+    fn div255_rounds_to_nearest_and_saturates() {
+        for t in 0..=u16::MAX {
+            let want = ((2 * u32::from(t) + 255) / 510).min(255);
+            assert_eq!(u32::from(div255(t)), want, "{t}");
+        }
+    }
+
+    /// The precise path's RGBA8 result: [`blend`] in f32 on the clamped source, then GL's
+    /// conversion.
+    fn float_path(b: &BlendState, src: [f32; 4], dst: [u8; 4]) -> [u8; 4] {
+        use crate::framebuffer::{saturate, unorm8};
+        let d = dst.map(|c| f32::from(c) / 255.0);
+        blend(b, &src.map(saturate), &d, &b.color.map(saturate)).map(unorm8)
+    }
+
+    /// Every source and destination factor pair, with random alpha factors and equations,
+    /// on random colours: within the documented 2/255 of the exact formula on every
+    /// channel; `MIN` and `MAX` exactly as the precise path (whose f32 conversion may
+    /// round a source within 2^-24 of a half step the other way than f64 does). Also checks that the bound is not loose by much:
+    /// the inputs reach an error of 2 somewhere.
+    #[test]
+    fn unorm8_blend_is_within_two_of_the_exact_formula() {
+        let mut rng = Rng(0x5851_f42d_4c95_7f2d);
+        let mut worst = 0;
+        let mut histogram = [0u64; 3];
+        for &src_rgb in &FACTORS {
+            for &dst_rgb in &FACTORS {
+                for _ in 0..400 {
+                    let mut b = state(&mut rng, false);
+                    b.src_rgb = src_rgb;
+                    b.dst_rgb = dst_rgb;
+                    b.src_alpha = FACTORS[rng.below(15)];
+                    b.dst_alpha = FACTORS[rng.below(15)];
+                    b.eq_rgb = EQUATIONS[rng.below(5)];
+                    b.eq_alpha = if rng.below(2) == 0 { b.eq_rgb } else { EQUATIONS[rng.below(5)] };
+                    let src: [[f32; 4]; LANES] =
+                        std::array::from_fn(|_| std::array::from_fn(|_| rng.colour()));
+                    let dst: [[u8; 4]; LANES] =
+                        std::array::from_fn(|_| std::array::from_fn(|_| rng.next() as u8));
+                    let got = run(&b, &src, &dst);
+                    for l in 0..LANES {
+                        let want = reference(&b, src[l], dst[l]);
+                        let float = float_path(&b, src[l], dst[l]);
+                        for k in 0..4 {
+                            let err = (i32::from(got[l][k]) - want[k]).abs();
+                            let eq = if k < 3 { b.eq_rgb } else { b.eq_alpha };
+                            if matches!(eq, E::Min | E::Max) {
+                                assert_eq!(got[l][k], float[k], "{b:?} {:?} {:?}", src[l], dst[l]);
+                            }
+                            assert!(
+                                err <= 2,
+                                "{b:?} src {:?} dst {:?} channel {k}: {} vs {}",
+                                src[l],
+                                dst[l],
+                                got[l][k],
+                                want[k]
+                            );
+                            worst = worst.max(err);
+                            histogram[err as usize] += 1;
+                        }
+                    }
+                }
+            }
+        }
+        eprintln!("errors 0/1/2: {histogram:?}");
+        assert_eq!(worst, 2, "{histogram:?}");
+    }
+
+    /// Sources and constants that are unorm8 values make every factor exact, and then the
+    /// unorm8 blend is exactly GL's (the one division by 255 rounds what the reference
+    /// rounds; no tie occurs, as 255 is odd).
+    #[test]
+    fn unorm8_blend_is_exact_for_unorm8_inputs() {
+        let mut rng = Rng(0x1405_7b7e_f767_814f);
+        for _ in 0..100_000 {
+            let mut b = state(&mut rng, true);
+            b.src_rgb = FACTORS[rng.below(15)];
+            b.dst_rgb = FACTORS[rng.below(15)];
+            b.src_alpha = FACTORS[rng.below(15)];
+            b.dst_alpha = FACTORS[rng.below(15)];
+            b.eq_rgb = EQUATIONS[rng.below(5)];
+            b.eq_alpha = EQUATIONS[rng.below(5)];
+            let src: [[f32; 4]; LANES] =
+                std::array::from_fn(|_| std::array::from_fn(|_| rng.below(256) as f32 / 255.0));
+            let dst: [[u8; 4]; LANES] =
+                std::array::from_fn(|_| std::array::from_fn(|_| rng.next() as u8));
+            let got = run(&b, &src, &dst);
+            for l in 0..LANES {
+                assert_eq!(got[l].map(i32::from), reference(&b, src[l], dst[l]), "{b:?}");
+            }
+        }
+    }
+
+    /// The edges of the range: sources of 0 and 1 (and beyond) over destinations of 0 and
+    /// 255 with the factors that reach the clamps of `ADD` and `SUBTRACT`.
+    #[test]
+    fn unorm8_blend_clamps_at_0_and_255() {
+        let mut b = state(&mut Rng(1), true);
+        for (sf, df, eq) in [
+            (F::One, F::One, E::Add),
+            (F::One, F::One, E::Subtract),
+            (F::One, F::One, E::ReverseSubtract),
+            (F::SrcAlpha, F::OneMinusSrcAlpha, E::Add),
+            (F::DstColor, F::SrcColor, E::Add),
+        ] {
+            (b.src_rgb, b.dst_rgb, b.src_alpha, b.dst_alpha, b.eq_rgb, b.eq_alpha) =
+                (sf, df, sf, df, eq, eq);
+            for s in [-1.0f32, 0.0, 1.0, 2.0] {
+                for d in [0u8, 1, 254, 255] {
+                    let got = run(&b, &[[s; 4]; LANES], &[[d; 4]; LANES]);
+                    assert_eq!(got[5].map(i32::from), reference(&b, [s; 4], [d; 4]), "{b:?} {s} {d}");
+                }
+            }
+        }
+    }
+}

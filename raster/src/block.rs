@@ -16,6 +16,7 @@
 //! 256 bits by itself), which compute the same bits; `avx2`'s tests compare the two.
 
 use crate::abi::{Plane, LANES};
+use crate::blend::IntBlend;
 use crate::pipeline_state::CompareFunc;
 
 /// Lane `l`'s column offset in the block.
@@ -211,6 +212,52 @@ pub(crate) unsafe fn store_masked(p: *mut u32, stride: usize, px: &[u32; LANES],
     }
     // SAFETY: forwarded to the caller.
     unsafe { store(p, stride, &out) };
+}
+
+/// [`rgba8`] of `color` blended over the block at `p` in unorm8 by `blend`
+/// ([`IntBlend::apply`]); the lanes in `mask` are stored, the others keep what is there.
+///
+/// # Safety
+/// As for [`store_masked`].
+#[inline(always)]
+pub(crate) unsafe fn blend_masked(
+    p: *mut u32,
+    stride: usize,
+    color: &[[f32; LANES]],
+    mask: u32,
+    blend: &IntBlend,
+) {
+    // SAFETY: forwarded to the caller.
+    let old = unsafe { load(p, stride) };
+    let px = blend.apply(&rgba8(color), &old);
+    let m = lanes(mask);
+    let mut out = [0u32; LANES];
+    for l in 0..LANES {
+        out[l] = (px[l] & m[l]) | (old[l] & !m[l]);
+    }
+    // SAFETY: forwarded to the caller.
+    unsafe { store(p, stride, &out) };
+}
+
+/// [`blend_masked`] on the widest build this CPU runs.
+///
+/// # Safety
+/// As for [`store_masked`].
+#[inline]
+pub(crate) unsafe fn blend_rgba8(
+    p: *mut u32,
+    stride: usize,
+    color: &[[f32; LANES]],
+    mask: u32,
+    blend: &IntBlend,
+) {
+    #[cfg(target_arch = "x86_64")]
+    if crate::avx2::enabled() {
+        // SAFETY: `enabled` checked that the CPU has AVX2; the rest is the caller's contract.
+        return unsafe { crate::avx2::blend_rgba8(p, stride, color, mask, blend) };
+    }
+    // SAFETY: forwarded to the caller.
+    unsafe { blend_masked(p, stride, color, mask, blend) }
 }
 
 /// [`depth_d24`] of the block's depth from `z` at `(fx, fy)` (see [`plane`]), on the widest

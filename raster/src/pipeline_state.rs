@@ -541,6 +541,10 @@ pub struct RasterState {
     /// floating-point colour buffers too (`ARB_color_buffer_float`'s fragment clamp; RGBA8
     /// buffers are always clamped, as their conversion requires).
     pub clamp_fragment_color: bool,
+    /// The `integer_color` approximation (`tessera_jit::Knobs::integer_color`): blending into
+    /// RGBA8 colour buffers in unorm8 arithmetic with 16-bit intermediates, within 2/255 of
+    /// GL's formula per channel (`crate::blend::IntBlend`). Off: the exact float blend.
+    pub integer_color: bool,
 }
 
 impl Default for RasterState {
@@ -570,6 +574,7 @@ impl Default for RasterState {
             color_mask: [true; 4],
             draw_buffers: 1,
             clamp_fragment_color: false,
+            integer_color: false,
         }
     }
 }

@@ -5,6 +5,7 @@
 //! the order in which tiles run.
 
 use crate::bin::Chunk;
+use crate::blend::IntBlend;
 use crate::clip::ClipPlanes;
 use crate::draw::{Draw, DrawError, DrawStats};
 use crate::framebuffer::DepthFormat;
@@ -335,6 +336,11 @@ fn build_ops(fb: &Framebuffer, draw: &Draw) -> FragOps {
             .map(|s| [Face::new(&s.front), Face::new(&s.back)]),
         depth: st.depth.filter(|_| fb.depth_format().is_some()),
         blend: st.blend,
+        // Logic ops replace blending on RGBA8 buffers; float buffers blend in float.
+        int_blend: st
+            .blend
+            .filter(|_| st.integer_color && st.logic_op.is_none())
+            .map(|b| IntBlend::new(&b, &b.color.map(saturate))),
         logic_op: st.logic_op,
         blend_color_clamped: st.blend.map_or([0.0; 4], |b| b.color.map(saturate)),
         clamp_float: st.clamp_fragment_color,

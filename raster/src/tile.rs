@@ -20,7 +20,7 @@
 
 use crate::abi::{FragPrim, FragQuad, FragmentKernelFn, KernelEnv, ThreadCtx, LANES};
 use crate::bin::Chunk;
-use crate::blend::blend;
+use crate::blend::{blend, IntBlend};
 use crate::block;
 use crate::depth;
 use crate::draw::DrawStats;
@@ -46,6 +46,9 @@ pub(crate) struct FragOps {
     pub stencil: Option<[Face; 2]>,
     pub depth: Option<DepthState>,
     pub blend: Option<BlendState>,
+    /// `blend` in unorm8 arithmetic for RGBA8 targets, under the `integer_color` knob (never
+    /// with `logic_op`); the whole-block path then takes blended draws too.
+    pub int_blend: Option<IntBlend>,
     /// Replaces `blend` on RGBA8 targets.
     pub logic_op: Option<LogicOp>,
     /// The blend constant clamped to [0, 1], for fixed-point buffers.
@@ -83,7 +86,8 @@ pub(crate) struct Job<'a> {
 
 impl Job<'_> {
     /// Whether every block can run through `block` functions: no stencil, depth absent or
-    /// 24-bit, no alpha test, no blending, all channels written, RGBA8 targets only, depth
+    /// 24-bit, no alpha test, no blending (or blending in unorm8, `FragOps::int_blend`),
+    /// all channels written, RGBA8 targets only, depth
     /// from the plane. That is the common state of opaque geometry, and the one the
     /// benchmarks measure; everything else takes the per-lane path.
     pub fn block_path(ops: &FragOps, targets: &Targets) -> bool {
@@ -96,7 +100,7 @@ impl Job<'_> {
             && ops.alpha.is_none()
             && ops.alpha_coverage.is_none()
             && !ops.alpha_to_one
-            && ops.blend.is_none()
+            && (ops.blend.is_none() || ops.int_blend.is_some())
             && ops.logic_op.is_none()
             && ops.color_mask == [true; 4]
             && !ops.writes_depth
@@ -821,8 +825,13 @@ impl TileRaster<'_> {
         for &(buf, out) in &ops.writes[..ops.n_writes] {
             if let ColorTarget::Rgba8(p) = t.colors[buf] {
                 let color = &self.quad.color[out * 4..out * 4 + 4];
-                // SAFETY: as above, for the colour buffer; `[u8; 4]` pixels are one word.
-                unsafe { block::store_rgba8(p.add(base).cast::<u32>(), t.width, color, mask) };
+                // SAFETY (all three): as above, for the colour buffer; `[u8; 4]` pixels are
+                // one word.
+                let p = unsafe { p.add(base) }.cast::<u32>();
+                match &ops.int_blend {
+                    Some(b) => unsafe { block::blend_rgba8(p, t.width, color, mask, b) },
+                    None => unsafe { block::store_rgba8(p, t.width, color, mask) },
+                }
             }
         }
     }
