@@ -985,6 +985,7 @@ impl Context {
             ],
             draw_buffers: self.fbo.draw_mask,
             clamp_fragment_color: self.draw_clamps().1,
+            integer_color: self.draw_knobs(self.objects.current).integer_color,
         }
     }
 }

@@ -16,17 +16,28 @@ pub struct Knobs {
     /// contracted `a * b + c` (errors of 1e-6 to 1e-4 relative per built-in; the tables are in
     /// `docs/accuracy.md`).
     pub fast_math: bool,
+    /// Blending into RGBA8 colour buffers in unorm8 integer arithmetic with 16-bit
+    /// intermediates (every GL 2.0 factor and equation), in place of the f32 formula: within
+    /// 2/255 per channel of GL's formula in exact arithmetic (`MIN`/`MAX` exact; exact too
+    /// when source and constant are unorm8 values). Unblended stores are unchanged.
+    pub integer_color: bool,
 }
 
 impl Knobs {
     /// Every knob's name, as `--knobs` and the harness spell it.
-    pub const NAMES: &'static [&'static str] = &["fast_math"];
+    pub const NAMES: &'static [&'static str] = &["fast_math", "integer_color"];
 
     /// The knobs of tier `tier`.
     pub const fn of(tier: Precision) -> Knobs {
         match tier {
-            Precision::Precise => Knobs { fast_math: false },
-            Precision::Fast | Precision::Draft => Knobs { fast_math: true },
+            Precision::Precise => Knobs {
+                fast_math: false,
+                integer_color: false,
+            },
+            Precision::Fast | Precision::Draft => Knobs {
+                fast_math: true,
+                integer_color: true,
+            },
         }
     }
 
@@ -64,6 +75,7 @@ impl Knobs {
     fn field(&mut self, name: &str) -> Option<&mut bool> {
         match name {
             "fast_math" => Some(&mut self.fast_math),
+            "integer_color" => Some(&mut self.integer_color),
             _ => None,
         }
     }

@@ -3,7 +3,8 @@
 //! `valgrind --tool=callgrind` (one thread, one frame) for instruction counts.
 //!
 //! `cargo run --release -p tessera-raster --example raster_profile -- [SCENE] [THREADS] [FRAMES]`
-//! with SCENE one of `fill-flat`, `fill-spot`, `torus-flat`, `torus-spot` or `all` (default), THREADS 1,
+//! with SCENE one of `fill-flat`, `fill-spot`, `torus-flat`, `torus-spot`, `all` (default) or
+//! `over` (both fills blended, in f32 and with the `integer_color` knob), THREADS 1,
 //! FRAMES 20. Prints per scene: CPU ms and wall ms of the draw (medians; the depth clear
 //! before each draw is not counted), the rate per
 //! CPU-second, and an FNV-1a hash of the colour and depth buffers so that optimisations can
@@ -63,6 +64,15 @@ fn main() {
         "fill-spot" => vec![Scene::fill(Shading::Spot)],
         "torus-flat" => vec![Scene::torus(Shading::Flat)],
         "torus-spot" => vec![Scene::torus(Shading::Spot)],
+        "over" => [false, true]
+            .into_iter()
+            .flat_map(|i| {
+                [
+                    Scene::fill(Shading::Flat).over(i),
+                    Scene::fill(Shading::Spot).over(i),
+                ]
+            })
+            .collect(),
         "all" => vec![
             Scene::fill(Shading::Flat),
             Scene::fill(Shading::Spot),
@@ -71,7 +81,7 @@ fn main() {
         ],
         other => {
             eprintln!(
-                "unknown scene {other:?}: use fill-flat, fill-spot, torus-flat, torus-spot or all"
+                "unknown scene {other:?}: use fill-flat, fill-spot, torus-flat, torus-spot, over or all"
             );
             std::process::exit(2);
         }

@@ -18,7 +18,7 @@ use std::arch::x86_64::*;
 
 use crate::abi::{Plane, LANES};
 use crate::blend::IntBlend;
-use crate::pipeline_state::CompareFunc;
+use crate::pipeline_state::{BlendEquation, BlendFactor, CompareFunc};
 use crate::setup::{Edge, PixRect};
 use crate::tile::Classes;
 
@@ -201,9 +201,120 @@ pub(crate) unsafe fn store_rgba8(p: *mut u32, stride: usize, color: &[[f32; LANE
     unsafe { store(p, stride, out) };
 }
 
-/// `block::blend_masked(p, stride, color, mask, blend)` with 256-bit registers: the
-/// conversion as in [`store_rgba8`], [`IntBlend::apply`]'s loops compiled for AVX2 (32
-/// 16-bit lanes are two registers).
+/// Lane `k` of every pixel is channel `k` of `c`.
+#[inline]
+#[target_feature(enable = "avx2")]
+fn channels(c: &[u16; 4]) -> __m256i {
+    let [r, g, b, a] = c.map(|v| v as i16);
+    _mm256_setr_epi16(r, g, b, a, r, g, b, a, r, g, b, a, r, g, b, a)
+}
+
+/// Each pixel's alpha in all four of its lanes.
+#[inline]
+#[target_feature(enable = "avx2")]
+fn alpha(v: __m256i) -> __m256i {
+    _mm256_shufflehi_epi16::<0xff>(_mm256_shufflelo_epi16::<0xff>(v))
+}
+
+/// `255 - v` (lanes are at most 255).
+#[inline]
+#[target_feature(enable = "avx2")]
+fn inv(v: __m256i) -> __m256i {
+    _mm256_xor_si256(v, _mm256_set1_epi16(255))
+}
+
+/// R, G, B from `rgb`, A from `a` (lanes 3 and 7 of each 128-bit half).
+#[inline]
+#[target_feature(enable = "avx2")]
+fn merge(rgb: __m256i, a: __m256i) -> __m256i {
+    _mm256_blend_epi16::<0x88>(rgb, a)
+}
+
+/// `blend::sse2`'s factor on 256-bit registers.
+#[inline]
+#[target_feature(enable = "avx2")]
+fn factor(f: BlendFactor, s: __m256i, d: __m256i, c: __m256i) -> __m256i {
+    use BlendFactor::*;
+    match f {
+        Zero => _mm256_setzero_si256(),
+        One => _mm256_set1_epi16(255),
+        SrcColor => s,
+        OneMinusSrcColor => inv(s),
+        DstColor => d,
+        OneMinusDstColor => inv(d),
+        SrcAlpha => alpha(s),
+        OneMinusSrcAlpha => inv(alpha(s)),
+        DstAlpha => alpha(d),
+        OneMinusDstAlpha => inv(alpha(d)),
+        ConstantColor => c,
+        OneMinusConstantColor => inv(c),
+        ConstantAlpha => alpha(c),
+        OneMinusConstantAlpha => inv(alpha(c)),
+        // Lanes are at most 255, so the signed minimum is the unsigned one.
+        SrcAlphaSaturate => _mm256_min_epi16(alpha(s), inv(alpha(d))),
+    }
+}
+
+/// The factors of every lane: `rgb`'s form for R, G, B and `a`'s for A.
+#[inline]
+#[target_feature(enable = "avx2")]
+fn factors(rgb: BlendFactor, a: BlendFactor, s: __m256i, d: __m256i, c: __m256i) -> __m256i {
+    if rgb == a && rgb != BlendFactor::SrcAlphaSaturate {
+        factor(rgb, s, d, c)
+    } else {
+        let fa = if a == BlendFactor::SrcAlphaSaturate {
+            _mm256_set1_epi16(255)
+        } else {
+            factor(a, s, d, c)
+        };
+        merge(factor(rgb, s, d, c), fa)
+    }
+}
+
+/// `blend::div255` of every lane.
+#[inline]
+#[target_feature(enable = "avx2")]
+fn div255(t: __m256i) -> __m256i {
+    let x = _mm256_adds_epu16(t, _mm256_set1_epi16(128));
+    _mm256_srli_epi16::<8>(_mm256_adds_epu16(x, _mm256_srli_epi16::<8>(x)))
+}
+
+/// Equation `eq` of every lane: exact 16-bit products, saturating sum or difference, one
+/// rounded division by 255.
+#[inline]
+#[target_feature(enable = "avx2")]
+fn combine(eq: BlendEquation, s: __m256i, fs: __m256i, d: __m256i, fd: __m256i) -> __m256i {
+    let (p, q) = (_mm256_mullo_epi16(s, fs), _mm256_mullo_epi16(d, fd));
+    match eq {
+        BlendEquation::Add => div255(_mm256_adds_epu16(p, q)),
+        BlendEquation::Subtract => div255(_mm256_subs_epu16(p, q)),
+        BlendEquation::ReverseSubtract => div255(_mm256_subs_epu16(q, p)),
+        BlendEquation::Min => _mm256_min_epi16(s, d),
+        BlendEquation::Max => _mm256_max_epi16(s, d),
+    }
+}
+
+/// `IntBlend::apply` of four pixels widened to 16 bits (two in each 128-bit half).
+#[inline]
+#[target_feature(enable = "avx2")]
+fn blend_pixels(b: &IntBlend, s: __m256i, d: __m256i) -> __m256i {
+    let c = channels(&b.color);
+    let fs = factors(b.src_rgb, b.src_alpha, s, d, c);
+    let fd = factors(b.dst_rgb, b.dst_alpha, s, d, c);
+    if b.eq_rgb == b.eq_alpha {
+        combine(b.eq_rgb, s, fs, d, fd)
+    } else {
+        merge(
+            combine(b.eq_rgb, s, fs, d, fd),
+            combine(b.eq_alpha, s, fs, d, fd),
+        )
+    }
+}
+
+/// `block::blend_masked(p, stride, color, mask, blend)` in 256-bit registers: the
+/// conversion of [`store_rgba8`], then the block's 32 bytes as two registers of 16-bit
+/// lanes (the unpacks and the pack work within 128-bit halves, so pixels return to their
+/// places).
 ///
 /// # Safety
 /// As for `block::store_masked`; `color` has at least four channels; the CPU must have AVX2.
@@ -216,18 +327,20 @@ pub(crate) unsafe fn blend_rgba8(
     mask: u32,
     blend: &IntBlend,
 ) {
-    let mut src = [0u32; LANES];
-    let mut dst = [0u32; LANES];
-    // SAFETY: forwarded to the caller; the arrays are 32 bytes.
-    let old = unsafe {
-        _mm256_storeu_si256(src.as_mut_ptr().cast(), rgba8(color));
-        let old = load(p, stride);
-        _mm256_storeu_si256(dst.as_mut_ptr().cast(), old);
-        old
-    };
-    let px = blend.apply(&src, &dst);
-    // SAFETY: `px` is 32 bytes.
-    let px = unsafe { _mm256_loadu_si256(px.as_ptr().cast()) };
+    // SAFETY: forwarded to the caller.
+    let (src, old) = unsafe { (rgba8(color), load(p, stride)) };
+    let z = _mm256_setzero_si256();
+    let lo = blend_pixels(
+        blend,
+        _mm256_unpacklo_epi8(src, z),
+        _mm256_unpacklo_epi8(old, z),
+    );
+    let hi = blend_pixels(
+        blend,
+        _mm256_unpackhi_epi8(src, z),
+        _mm256_unpackhi_epi8(old, z),
+    );
+    let px = _mm256_packus_epi16(lo, hi);
     let out = _mm256_blendv_epi8(old, px, lane_masks(mask));
     // SAFETY: forwarded to the caller.
     unsafe { store(p, stride, out) };
@@ -443,6 +556,63 @@ mod tests {
             unsafe { store_rgba8(a.as_mut_ptr().add(1), 6, &color, mask) };
             unsafe { block::store_masked(b.as_mut_ptr().add(1), 6, &block::rgba8(&color), mask) };
             assert_eq!(a, b, "{color:?} mask {mask:#x}");
+        }
+    }
+
+    /// Both builds of the unorm8 blend, on random states (every factor and equation, RGB
+    /// and alpha chosen apart), colours, destinations and masks: the same bytes.
+    #[test]
+    fn blend_rgba8_equals_the_baseline() {
+        use crate::pipeline_state::BlendState;
+        if !enabled() {
+            eprintln!("no AVX2 (or TESSERA_CPU=baseline): nothing to compare");
+            return;
+        }
+        use BlendEquation as E;
+        use BlendFactor as F;
+        let factors = [
+            F::Zero,
+            F::One,
+            F::SrcColor,
+            F::OneMinusSrcColor,
+            F::DstColor,
+            F::OneMinusDstColor,
+            F::SrcAlpha,
+            F::OneMinusSrcAlpha,
+            F::DstAlpha,
+            F::OneMinusDstAlpha,
+            F::ConstantColor,
+            F::OneMinusConstantColor,
+            F::ConstantAlpha,
+            F::OneMinusConstantAlpha,
+            F::SrcAlphaSaturate,
+        ];
+        let equations = [E::Add, E::Subtract, E::ReverseSubtract, E::Min, E::Max];
+        let mut rng = Rng(0x6c07_8965_d5b1_3a2f);
+        for _ in 0..200_000 {
+            let mut pick = |n: usize| (rng.next() % n as u64) as usize;
+            let b = BlendState {
+                src_rgb: factors[pick(15)],
+                dst_rgb: factors[pick(15)],
+                src_alpha: factors[pick(15)],
+                dst_alpha: factors[pick(15)],
+                eq_rgb: equations[pick(5)],
+                eq_alpha: equations[pick(5)],
+                color: [0.0; 4],
+            };
+            let constant: [f32; 4] = std::array::from_fn(|_| rng.f32());
+            let ib = IntBlend::new(&b, &constant.map(crate::framebuffer::saturate));
+            let color: [[f32; LANES]; 4] =
+                std::array::from_fn(|_| std::array::from_fn(|_| rng.f32()));
+            let mask = match rng.next() % 4 {
+                0 => 0xff,
+                _ => (rng.next() % 256) as u32,
+            };
+            let buf: Vec<u32> = (0..12).map(|_| rng.next() as u32).collect();
+            let (mut a, mut c) = (buf.clone(), buf);
+            unsafe { blend_rgba8(a.as_mut_ptr().add(1), 6, &color, mask, &ib) };
+            unsafe { block::blend_masked(c.as_mut_ptr().add(1), 6, &color, mask, &ib) };
+            assert_eq!(a, c, "{ib:?} {color:?} mask {mask:#x}");
         }
     }
 

@@ -79,14 +79,14 @@ pub(crate) fn blend(b: &BlendState, s: &[f32; 4], d: &[f32; 4], c: &[f32; 4]) ->
 /// representable. Every factor and equation of GL 2.0 is covered.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct IntBlend {
-    src_rgb: BlendFactor,
-    dst_rgb: BlendFactor,
-    src_alpha: BlendFactor,
-    dst_alpha: BlendFactor,
-    eq_rgb: BlendEquation,
-    eq_alpha: BlendEquation,
+    pub(crate) src_rgb: BlendFactor,
+    pub(crate) dst_rgb: BlendFactor,
+    pub(crate) src_alpha: BlendFactor,
+    pub(crate) dst_alpha: BlendFactor,
+    pub(crate) eq_rgb: BlendEquation,
+    pub(crate) eq_alpha: BlendEquation,
     /// The constant colour in unorm8, per channel.
-    color: [u16; 4],
+    pub(crate) color: [u16; 4],
 }
 
 /// Bytes of a 4x2 block of RGBA8 pixels: element `4 * l + k` is channel `k` of lane `l`.
@@ -109,11 +109,15 @@ impl IntBlend {
     /// The blended block of source pixels `src` over destination pixels `dst` (RGBA8 words
     /// in memory order, as `block::rgba8` makes them).
     ///
-    /// Written as fixed loops over the block's 32 bytes, with the factor and equation chosen
-    /// outside them, so that LLVM vectorizes each into 16-bit lanes (SSE2 baseline, or AVX2
-    /// where the caller is compiled for it).
-    #[inline(always)]
-    pub(crate) fn apply(&self, src: &[u32; crate::abi::LANES], dst: &[u32; crate::abi::LANES]) -> [u32; crate::abi::LANES] {
+    /// One byte at a time: the definition the SIMD builds ([`sse2::blend`],
+    /// `crate::avx2::blend_rgba8`) are tested against, and the build on other targets (LLVM
+    /// does not vectorize these loops well: the alpha broadcasts defeat it).
+    #[cfg_attr(target_arch = "x86_64", allow(dead_code))]
+    pub(crate) fn apply(
+        &self,
+        src: &[u32; crate::abi::LANES],
+        dst: &[u32; crate::abi::LANES],
+    ) -> [u32; crate::abi::LANES] {
         let s = widen(src);
         let d = widen(dst);
         let fs = self.factors(self.src_rgb, self.src_alpha, &s, &d);
@@ -130,7 +134,13 @@ impl IntBlend {
 
     /// The factors of every byte: `rgb`'s form for R, G, B and `alpha`'s for A.
     #[inline(always)]
-    fn factors(&self, rgb: BlendFactor, alpha: BlendFactor, s: &[u16; BYTES], d: &[u16; BYTES]) -> [u16; BYTES] {
+    fn factors(
+        &self,
+        rgb: BlendFactor,
+        alpha: BlendFactor,
+        s: &[u16; BYTES],
+        d: &[u16; BYTES],
+    ) -> [u16; BYTES] {
         // One factor serves all four channels unless their forms differ: `SRC_ALPHA_SATURATE`
         // is 1 for alpha.
         if rgb == alpha && rgb != BlendFactor::SrcAlphaSaturate {
@@ -171,6 +181,136 @@ impl IntBlend {
     }
 }
 
+/// The per-register steps of [`IntBlend::apply`] in SSE2 (x86-64's baseline): a register
+/// holds two pixels as eight 16-bit lanes (R, G, B, A, R, G, B, A). `crate::avx2` has the
+/// same steps on 256-bit registers.
+#[cfg(target_arch = "x86_64")]
+pub(crate) mod sse2 {
+    use super::IntBlend;
+    use crate::pipeline_state::{BlendEquation, BlendFactor};
+    use std::arch::x86_64::*;
+
+    /// Lane `k` of every pixel is channel `k` of `c`.
+    #[inline]
+    #[target_feature(enable = "sse2")]
+    fn channels(c: &[u16; 4]) -> __m128i {
+        let [r, g, b, a] = c.map(|v| v as i16);
+        _mm_setr_epi16(r, g, b, a, r, g, b, a)
+    }
+
+    /// Each pixel's alpha in all four of its lanes.
+    #[inline]
+    #[target_feature(enable = "sse2")]
+    fn alpha(v: __m128i) -> __m128i {
+        _mm_shufflehi_epi16::<0xff>(_mm_shufflelo_epi16::<0xff>(v))
+    }
+
+    /// `255 - v` (lanes are at most 255).
+    #[inline]
+    #[target_feature(enable = "sse2")]
+    fn inv(v: __m128i) -> __m128i {
+        _mm_xor_si128(v, _mm_set1_epi16(255))
+    }
+
+    /// R, G, B from `rgb`, A from `a`.
+    #[inline]
+    #[target_feature(enable = "sse2")]
+    fn merge(rgb: __m128i, a: __m128i) -> __m128i {
+        let m = _mm_setr_epi16(0, 0, 0, -1, 0, 0, 0, -1);
+        _mm_or_si128(_mm_and_si128(m, a), _mm_andnot_si128(m, rgb))
+    }
+
+    /// `IntBlend::factor8` of two pixels.
+    #[inline]
+    #[target_feature(enable = "sse2")]
+    fn factor(f: BlendFactor, s: __m128i, d: __m128i, c: __m128i) -> __m128i {
+        use BlendFactor::*;
+        match f {
+            Zero => _mm_setzero_si128(),
+            One => _mm_set1_epi16(255),
+            SrcColor => s,
+            OneMinusSrcColor => inv(s),
+            DstColor => d,
+            OneMinusDstColor => inv(d),
+            SrcAlpha => alpha(s),
+            OneMinusSrcAlpha => inv(alpha(s)),
+            DstAlpha => alpha(d),
+            OneMinusDstAlpha => inv(alpha(d)),
+            ConstantColor => c,
+            OneMinusConstantColor => inv(c),
+            ConstantAlpha => alpha(c),
+            OneMinusConstantAlpha => inv(alpha(c)),
+            // Lanes are at most 255, so the signed minimum is the unsigned one.
+            SrcAlphaSaturate => _mm_min_epi16(alpha(s), inv(alpha(d))),
+        }
+    }
+
+    /// `IntBlend::factors` of two pixels.
+    #[inline]
+    #[target_feature(enable = "sse2")]
+    fn factors(rgb: BlendFactor, a: BlendFactor, s: __m128i, d: __m128i, c: __m128i) -> __m128i {
+        if rgb == a && rgb != BlendFactor::SrcAlphaSaturate {
+            factor(rgb, s, d, c)
+        } else {
+            let fa = if a == BlendFactor::SrcAlphaSaturate {
+                _mm_set1_epi16(255)
+            } else {
+                factor(a, s, d, c)
+            };
+            merge(factor(rgb, s, d, c), fa)
+        }
+    }
+
+    /// `super::div255` of every lane.
+    #[inline]
+    #[target_feature(enable = "sse2")]
+    fn div255(t: __m128i) -> __m128i {
+        let x = _mm_adds_epu16(t, _mm_set1_epi16(128));
+        _mm_srli_epi16::<8>(_mm_adds_epu16(x, _mm_srli_epi16::<8>(x)))
+    }
+
+    /// `super::combine8` of two pixels.
+    #[inline]
+    #[target_feature(enable = "sse2")]
+    fn combine(eq: BlendEquation, s: __m128i, fs: __m128i, d: __m128i, fd: __m128i) -> __m128i {
+        let (p, q) = (_mm_mullo_epi16(s, fs), _mm_mullo_epi16(d, fd));
+        match eq {
+            BlendEquation::Add => div255(_mm_adds_epu16(p, q)),
+            BlendEquation::Subtract => div255(_mm_subs_epu16(p, q)),
+            BlendEquation::ReverseSubtract => div255(_mm_subs_epu16(q, p)),
+            BlendEquation::Min => _mm_min_epi16(s, d),
+            BlendEquation::Max => _mm_max_epi16(s, d),
+        }
+    }
+
+    /// `IntBlend::apply` of two pixels widened to 16 bits.
+    #[inline]
+    #[target_feature(enable = "sse2")]
+    fn pixels(b: &IntBlend, s: __m128i, d: __m128i) -> __m128i {
+        let c = channels(&b.color);
+        let fs = factors(b.src_rgb, b.src_alpha, s, d, c);
+        let fd = factors(b.dst_rgb, b.dst_alpha, s, d, c);
+        if b.eq_rgb == b.eq_alpha {
+            combine(b.eq_rgb, s, fs, d, fd)
+        } else {
+            merge(
+                combine(b.eq_rgb, s, fs, d, fd),
+                combine(b.eq_alpha, s, fs, d, fd),
+            )
+        }
+    }
+
+    /// [`IntBlend::apply`] of four RGBA8 pixels (a row of a block).
+    #[inline]
+    #[target_feature(enable = "sse2")]
+    pub(crate) fn blend(b: &IntBlend, src: __m128i, dst: __m128i) -> __m128i {
+        let z = _mm_setzero_si128();
+        let lo = pixels(b, _mm_unpacklo_epi8(src, z), _mm_unpacklo_epi8(dst, z));
+        let hi = pixels(b, _mm_unpackhi_epi8(src, z), _mm_unpackhi_epi8(dst, z));
+        _mm_packus_epi16(lo, hi)
+    }
+}
+
 /// `[g(0), g(1), ...]` over the block's bytes.
 #[inline(always)]
 fn each(g: impl Fn(usize) -> u16) -> [u16; BYTES] {
@@ -186,9 +326,7 @@ fn widen(px: &[u32; crate::abi::LANES]) -> [u16; BYTES] {
 /// Bytes (each at most 255) back into RGBA8 words.
 #[inline(always)]
 fn narrow(v: &[u16; BYTES]) -> [u32; crate::abi::LANES] {
-    std::array::from_fn(|l| {
-        u32::from_le_bytes([0, 1, 2, 3].map(|k| v[4 * l + k] as u8))
-    })
+    std::array::from_fn(|l| u32::from_le_bytes([0, 1, 2, 3].map(|k| v[4 * l + k] as u8)))
 }
 
 /// R, G and B from `rgb`, A from `alpha`.
@@ -305,7 +443,13 @@ mod tests {
     /// clamped (NaN as 0), the destination its stored value / 255, the result clamped and
     /// rounded.
     fn reference(b: &BlendState, src: [f32; 4], dst: [u8; 4]) -> [i32; 4] {
-        let clamp = |v: f32| if v.is_nan() { 0.0 } else { f64::from(v).clamp(0.0, 1.0) };
+        let clamp = |v: f32| {
+            if v.is_nan() {
+                0.0
+            } else {
+                f64::from(v).clamp(0.0, 1.0)
+            }
+        };
         let s = src.map(clamp);
         let d = dst.map(|v| f64::from(v) / 255.0);
         let c = b.color.map(clamp);
@@ -347,14 +491,17 @@ mod tests {
         }
     }
 
-    /// Runs `b` on a block of `src` colours over `dst` through the baseline loops; returns
-    /// each lane's bytes.
+    /// Runs `b` on a block of `src` colours over `dst` through the baseline build; returns
+    /// each lane's bytes, after checking that [`IntBlend::apply`] gives the same.
     fn run(b: &BlendState, src: &[[f32; 4]; LANES], dst: &[[u8; 4]; LANES]) -> [[u8; 4]; LANES] {
         let ib = IntBlend::new(b, &b.color.map(crate::framebuffer::saturate));
         let color: [[f32; LANES]; 4] = std::array::from_fn(|k| std::array::from_fn(|l| src[l][k]));
         let mut buf: Vec<u32> = dst.iter().map(|&d| u32::from_le_bytes(d)).collect();
+        let bytes_in: [u32; LANES] = std::array::from_fn(|l| buf[l]);
         // SAFETY: two rows of four words.
         unsafe { block::blend_masked(buf.as_mut_ptr(), 4, &color, 0xff, &ib) };
+        // The SIMD build (SSE2 on x86-64) gives the bytes of the one-byte-at-a-time one.
+        assert_eq!(buf, ib.apply(&block::rgba8(&color), &bytes_in), "{b:?}");
         std::array::from_fn(|l| buf[l].to_le_bytes())
     }
 
@@ -393,7 +540,11 @@ mod tests {
                     b.src_alpha = FACTORS[rng.below(15)];
                     b.dst_alpha = FACTORS[rng.below(15)];
                     b.eq_rgb = EQUATIONS[rng.below(5)];
-                    b.eq_alpha = if rng.below(2) == 0 { b.eq_rgb } else { EQUATIONS[rng.below(5)] };
+                    b.eq_alpha = if rng.below(2) == 0 {
+                        b.eq_rgb
+                    } else {
+                        EQUATIONS[rng.below(5)]
+                    };
                     let src: [[f32; 4]; LANES] =
                         std::array::from_fn(|_| std::array::from_fn(|_| rng.colour()));
                     let dst: [[u8; 4]; LANES] =
@@ -447,7 +598,11 @@ mod tests {
                 std::array::from_fn(|_| std::array::from_fn(|_| rng.next() as u8));
             let got = run(&b, &src, &dst);
             for l in 0..LANES {
-                assert_eq!(got[l].map(i32::from), reference(&b, src[l], dst[l]), "{b:?}");
+                assert_eq!(
+                    got[l].map(i32::from),
+                    reference(&b, src[l], dst[l]),
+                    "{b:?}"
+                );
             }
         }
     }
@@ -464,12 +619,22 @@ mod tests {
             (F::SrcAlpha, F::OneMinusSrcAlpha, E::Add),
             (F::DstColor, F::SrcColor, E::Add),
         ] {
-            (b.src_rgb, b.dst_rgb, b.src_alpha, b.dst_alpha, b.eq_rgb, b.eq_alpha) =
-                (sf, df, sf, df, eq, eq);
+            (
+                b.src_rgb,
+                b.dst_rgb,
+                b.src_alpha,
+                b.dst_alpha,
+                b.eq_rgb,
+                b.eq_alpha,
+            ) = (sf, df, sf, df, eq, eq);
             for s in [-1.0f32, 0.0, 1.0, 2.0] {
                 for d in [0u8, 1, 254, 255] {
                     let got = run(&b, &[[s; 4]; LANES], &[[d; 4]; LANES]);
-                    assert_eq!(got[5].map(i32::from), reference(&b, [s; 4], [d; 4]), "{b:?} {s} {d}");
+                    assert_eq!(
+                        got[5].map(i32::from),
+                        reference(&b, [s; 4], [d; 4]),
+                        "{b:?} {s} {d}"
+                    );
                 }
             }
         }

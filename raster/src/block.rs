@@ -229,7 +229,7 @@ pub(crate) unsafe fn blend_masked(
 ) {
     // SAFETY: forwarded to the caller.
     let old = unsafe { load(p, stride) };
-    let px = blend.apply(&rgba8(color), &old);
+    let px = blend_block(blend, &rgba8(color), &old);
     let m = lanes(mask);
     let mut out = [0u32; LANES];
     for l in 0..LANES {
@@ -237,6 +237,28 @@ pub(crate) unsafe fn blend_masked(
     }
     // SAFETY: forwarded to the caller.
     unsafe { store(p, stride, &out) };
+}
+
+/// [`IntBlend::apply`] in SSE2 on x86-64 (the same bytes), one row at a time.
+#[inline(always)]
+fn blend_block(blend: &IntBlend, src: &[u32; LANES], dst: &[u32; LANES]) -> [u32; LANES] {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::*;
+        let mut out = [0u32; LANES];
+        for row in 0..2 {
+            // SAFETY: each row is four words of the arrays.
+            unsafe {
+                let s = _mm_loadu_si128(src.as_ptr().add(4 * row).cast());
+                let d = _mm_loadu_si128(dst.as_ptr().add(4 * row).cast());
+                let px = crate::blend::sse2::blend(blend, s, d);
+                _mm_storeu_si128(out.as_mut_ptr().add(4 * row).cast(), px);
+            }
+        }
+        out
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    blend.apply(src, dst)
 }
 
 /// [`blend_masked`] on the widest build this CPU runs.
@@ -420,6 +442,40 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// The unorm8 blend stores exactly the covered lanes, each as the full block's result,
+    /// and leaves the others (and the pixels around the block) as they were.
+    #[test]
+    fn masked_blend_touches_only_covered_lanes() {
+        use crate::pipeline_state::{BlendFactor, BlendState};
+        let b = BlendState {
+            src_rgb: BlendFactor::SrcAlpha,
+            dst_rgb: BlendFactor::OneMinusSrcAlpha,
+            ..BlendState::default()
+        };
+        let ib = IntBlend::new(&b, &[0.0; 4]);
+        let color: [[f32; LANES]; 4] =
+            std::array::from_fn(|k| std::array::from_fn(|l| (k * 8 + l) as f32 / 40.0));
+        let old: Vec<u32> = (0..12).map(|i| 0x8040_2010u32.rotate_left(i)).collect();
+        let mut full = old.clone();
+        unsafe { blend_masked(full.as_mut_ptr().add(1), 6, &color, 0xff, &ib) };
+        for mask in [0x81, 0x3c, 0] {
+            let mut buf = old.clone();
+            unsafe { blend_masked(buf.as_mut_ptr().add(1), 6, &color, mask, &ib) };
+            for (i, &v) in buf.iter().enumerate() {
+                let lane = match (i / 6, i % 6) {
+                    (r @ 0..=1, c @ 1..=4) => Some(r * 4 + c - 1),
+                    _ => None,
+                };
+                let want = match lane {
+                    Some(l) if mask & (1 << l) != 0 => full[i],
+                    _ => old[i],
+                };
+                assert_eq!(v, want, "mask {mask:#x} index {i}");
+            }
+        }
+        assert_ne!(full, old);
     }
 
     #[test]

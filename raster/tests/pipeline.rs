@@ -76,6 +76,20 @@ fn spec_equation(e: BlendEquation, s: f64, sf: f64, d: f64, df: f64) -> f64 {
 
 #[test]
 fn blending_matches_the_spec_for_every_factor_and_equation() {
+    blend_every_factor_pair(false, 1);
+}
+
+/// The `integer_color` knob: the same draws blended in unorm8, within its documented
+/// 2/255 of the exact formula.
+#[test]
+fn integer_blending_is_within_its_bound_for_every_factor_and_equation() {
+    blend_every_factor_pair(true, 2);
+}
+
+/// Every source and destination RGB factor pair (random alpha factors and equations) on a
+/// 4x2 target (one whole block), blended with `integer_color` as given: each channel
+/// within `tolerance` of GL's formula in f64.
+fn blend_every_factor_pair(integer_color: bool, tolerance: i32) {
     let r = Renderer::new(1).unwrap();
     let equations = [
         BlendEquation::Add,
@@ -90,6 +104,7 @@ fn blending_matches_the_spec_for_every_factor_and_equation() {
     let constant = [0.3f32, 0.5, 1.7, 0.6];
     let mut rng = Rng::new(9);
     let mut n = 0;
+    let mut differ = 0;
     for &src_rgb in &FACTORS {
         for &dst_rgb in &FACTORS {
             let src_alpha = FACTORS[rng.below(15)];
@@ -106,10 +121,21 @@ fn blending_matches_the_spec_for_every_factor_and_equation() {
             };
             let mut s = uniform_scene(4, 2, 0.0, src);
             s.state.blend = Some(b);
+            s.state.integer_color = integer_color;
             let mut fb = Framebuffer::new(4, 2, &[ColorFormat::Rgba8], None, false).unwrap();
             fb.clear_color(0, dst, [true; 4], None);
             s.draw_on(&r, &mut fb).unwrap();
             let got = fb.read_rgba8(0, Rect::new(1, 1, 1, 1)).unwrap();
+            if integer_color {
+                // The knob must reach the draw: some states round differently from f32.
+                s.state.integer_color = false;
+                let mut precise =
+                    Framebuffer::new(4, 2, &[ColorFormat::Rgba8], None, false).unwrap();
+                precise.clear_color(0, dst, [true; 4], None);
+                s.draw_on(&r, &mut precise).unwrap();
+                let p = precise.read_rgba8(0, Rect::new(1, 1, 1, 1)).unwrap();
+                differ += got.iter().zip(&p).filter(|(a, b)| a != b).count();
+            }
             let s64 = src.map(|v| f64::from(v).clamp(0.0, 1.0));
             let d64 = dst.map(|v| f64::from(unorm8(v)) / 255.0);
             let c64 = constant.map(|v| f64::from(v).clamp(0.0, 1.0));
@@ -128,7 +154,7 @@ fn blending_matches_the_spec_for_every_factor_and_equation() {
                 );
                 let want = (v.clamp(0.0, 1.0) * 255.0).round() as i32;
                 assert!(
-                    (i32::from(got[k]) - want).abs() <= 1,
+                    (i32::from(got[k]) - want).abs() <= tolerance,
                     "{b:?} channel {k}: {} vs {want}",
                     got[k]
                 );
@@ -137,6 +163,11 @@ fn blending_matches_the_spec_for_every_factor_and_equation() {
         }
     }
     assert_eq!(n, 15 * 15 * 4);
+    assert_eq!(
+        differ > 0,
+        integer_color,
+        "{differ} channels differ from f32 blending"
+    );
 }
 
 #[test]

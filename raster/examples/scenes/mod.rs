@@ -7,13 +7,17 @@
 //!   spot-light kernel (perspective-correct normal and position, diffuse, cone, attenuation).
 //! - torus: an indexed 200 000-triangle torus at 256x256 (most triangles cover less than a
 //!   pixel), vertex kernel = 4x4 transform of the position, either fragment kernel.
+//! - over: any of them blended with `(SRC_ALPHA, ONE_MINUS_SRC_ALPHA)`, in f32 or, with the
+//!   `integer_color` knob, in unorm8 ([`Scene::over`]).
 
 use std::ptr;
 use tessera_raster::abi::{
     FragPrim, FragQuad, FragmentKernelFn, KernelEnv, ThreadCtx, VertexBatch, LANES,
 };
 use tessera_raster::kernel::block_plane;
-use tessera_raster::pipeline_state::{CompareFunc, DepthState, PrimitiveMode, RasterState, Rect};
+use tessera_raster::pipeline_state::{
+    BlendFactor, BlendState, CompareFunc, DepthState, PrimitiveMode, RasterState, Rect,
+};
 use tessera_raster::{
     ColorFormat, DepthFormat, Draw, DrawStats, Elements, FragInput, FragmentKernel, Framebuffer,
     Program, Renderer, VertexKernel, VertexOutputs,
@@ -239,6 +243,23 @@ impl Scene {
             256,
             256,
         )
+    }
+
+    /// The scene blended over what is there with `(SRC_ALPHA, ONE_MINUS_SRC_ALPHA)`, in
+    /// unorm8 when `integer` (`RasterState::integer_color`); the name gains `+over` or
+    /// `+over-int`.
+    pub fn over(mut self, integer: bool) -> Self {
+        let name = format!("{}+over{}", self.name, if integer { "-int" } else { "" });
+        self.name = Box::leak(name.into_boxed_str());
+        self.state.blend = Some(BlendState {
+            src_rgb: BlendFactor::SrcAlpha,
+            dst_rgb: BlendFactor::OneMinusSrcAlpha,
+            src_alpha: BlendFactor::SrcAlpha,
+            dst_alpha: BlendFactor::OneMinusSrcAlpha,
+            ..BlendState::default()
+        });
+        self.state.integer_color = integer;
+        self
     }
 
     fn new(
