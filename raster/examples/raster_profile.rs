@@ -4,7 +4,8 @@
 //!
 //! `cargo run --release -p tessera-raster --example raster_profile -- [SCENE] [THREADS] [FRAMES]`
 //! with SCENE one of `fill-flat`, `fill-spot`, `torus-flat`, `torus-spot`, `all` (default) or
-//! `over` (both fills blended, in f32 and with the `integer_color` knob), THREADS 1,
+//! `integer` (both fills, unblended and blended, without and with the `integer_color` knob),
+//! THREADS 1,
 //! FRAMES 20. Prints per scene: CPU ms and wall ms of the draw (medians; the depth clear
 //! before each draw is not counted), the rate per
 //! CPU-second, and an FNV-1a hash of the colour and depth buffers so that optimisations can
@@ -64,12 +65,14 @@ fn main() {
         "fill-spot" => vec![Scene::fill(Shading::Spot)],
         "torus-flat" => vec![Scene::torus(Shading::Flat)],
         "torus-spot" => vec![Scene::torus(Shading::Spot)],
-        "over" => [false, true]
+        "integer" => [Shading::Flat, Shading::Spot]
             .into_iter()
-            .flat_map(|i| {
+            .flat_map(|s| {
                 [
-                    Scene::fill(Shading::Flat).over(i),
-                    Scene::fill(Shading::Spot).over(i),
+                    Scene::fill(s),
+                    Scene::fill(s).integer_color(),
+                    Scene::fill(s).over(),
+                    Scene::fill(s).over().integer_color(),
                 ]
             })
             .collect(),
@@ -81,7 +84,7 @@ fn main() {
         ],
         other => {
             eprintln!(
-                "unknown scene {other:?}: use fill-flat, fill-spot, torus-flat, torus-spot, over or all"
+                "unknown scene {other:?}: use fill-flat, fill-spot, torus-flat, torus-spot, integer or all"
             );
             std::process::exit(2);
         }

@@ -181,15 +181,56 @@ unsafe fn rgba8(color: &[[f32; LANES]]) -> __m256i {
     )
 }
 
-/// `block::store_masked(p, stride, &block::rgba8(color), mask)` in 8 lanes.
+/// `round_ties_even(min(1, c) * 255)` of 8 lanes (see `block::rgba8_nearest_row`).
+#[inline]
+#[target_feature(enable = "avx2")]
+fn nearest_255(c: __m256) -> __m256i {
+    _mm256_cvtps_epi32(_mm256_mul_ps(
+        _mm256_min_ps(_mm256_set1_ps(1.0), c),
+        _mm256_set1_ps(255.0),
+    ))
+}
+
+/// `block::rgba8_nearest(color)` in 8 lanes: `block::rgba8_nearest_row`'s packs and
+/// interleaves, which work within 128-bit halves, so each half is one row.
+///
+/// # Safety
+/// `color` has at least four channels; the CPU must have AVX2.
+#[inline]
+#[target_feature(enable = "avx2")]
+unsafe fn rgba8_nearest(color: &[[f32; LANES]]) -> __m256i {
+    // SAFETY: each channel is 8 f32s; two 128-bit loads as in `rgba8`.
+    let ch = |k: usize| {
+        let c = color[k].as_ptr();
+        unsafe { _mm256_loadu2_m128(c.add(4), c) }
+    };
+    let rb = _mm256_packs_epi32(nearest_255(ch(0)), nearest_255(ch(2)));
+    let ga = _mm256_packs_epi32(nearest_255(ch(1)), nearest_255(ch(3)));
+    let (rg, ba) = (_mm256_unpacklo_epi16(rb, ga), _mm256_unpackhi_epi16(rb, ga));
+    _mm256_packus_epi16(_mm256_unpacklo_epi32(rg, ba), _mm256_unpackhi_epi32(rg, ba))
+}
+
+/// `block::store_rgba8(p, stride, color, mask, nearest)` in 8 lanes.
 ///
 /// # Safety
 /// As for `block::store_masked`; `color` has at least four channels; the CPU must have AVX2.
 #[inline]
 #[target_feature(enable = "avx2")]
-pub(crate) unsafe fn store_rgba8(p: *mut u32, stride: usize, color: &[[f32; LANES]], mask: u32) {
+pub(crate) unsafe fn store_rgba8(
+    p: *mut u32,
+    stride: usize,
+    color: &[[f32; LANES]],
+    mask: u32,
+    nearest: bool,
+) {
     // SAFETY: forwarded to the caller.
-    let px = unsafe { rgba8(color) };
+    let px = unsafe {
+        if nearest {
+            rgba8_nearest(color)
+        } else {
+            rgba8(color)
+        }
+    };
     let out = if mask == 0xff {
         px
     } else {
@@ -312,7 +353,7 @@ fn blend_pixels(b: &IntBlend, s: __m256i, d: __m256i) -> __m256i {
 }
 
 /// `block::blend_masked(p, stride, color, mask, blend)` in 256-bit registers: the
-/// conversion of [`store_rgba8`], then the block's 32 bytes as two registers of 16-bit
+/// conversion of [`rgba8_nearest`], then the block's 32 bytes as two registers of 16-bit
 /// lanes (the unpacks and the pack work within 128-bit halves, so pixels return to their
 /// places).
 ///
@@ -328,7 +369,7 @@ pub(crate) unsafe fn blend_rgba8(
     blend: &IntBlend,
 ) {
     // SAFETY: forwarded to the caller.
-    let (src, old) = unsafe { (rgba8(color), load(p, stride)) };
+    let (src, old) = unsafe { (rgba8_nearest(color), load(p, stride)) };
     let z = _mm256_setzero_si256();
     let lo = blend_pixels(
         blend,
@@ -535,8 +576,9 @@ mod tests {
         }
     }
 
-    /// Both builds of the colour conversion and store, on random colours (with NaN,
-    /// infinities and values next to every half step) and masks: the same bytes.
+    /// Both builds of the colour conversions (exact and `integer_color`'s) and store, on
+    /// random colours (with NaN, infinities and values next to every half step) and masks:
+    /// the same bytes.
     #[test]
     fn store_rgba8_equals_the_baseline() {
         if !enabled() {
@@ -552,10 +594,16 @@ mod tests {
                 _ => (rng.next() % 256) as u32,
             };
             let buf: Vec<u32> = (0..12).map(|_| rng.next() as u32).collect();
+            let nearest = rng.next() & 1 == 0;
             let (mut a, mut b) = (buf.clone(), buf);
-            unsafe { store_rgba8(a.as_mut_ptr().add(1), 6, &color, mask) };
-            unsafe { block::store_masked(b.as_mut_ptr().add(1), 6, &block::rgba8(&color), mask) };
-            assert_eq!(a, b, "{color:?} mask {mask:#x}");
+            unsafe { store_rgba8(a.as_mut_ptr().add(1), 6, &color, mask, nearest) };
+            let px = if nearest {
+                block::rgba8_nearest(&color)
+            } else {
+                block::rgba8(&color)
+            };
+            unsafe { block::store_masked(b.as_mut_ptr().add(1), 6, &px, mask) };
+            assert_eq!(a, b, "{color:?} mask {mask:#x} nearest {nearest}");
         }
     }
 

@@ -61,7 +61,8 @@ pub(crate) fn blend(b: &BlendState, s: &[f32; 4], d: &[f32; 4], c: &[f32; 4]) ->
 /// ([`crate::pipeline_state::RasterState::integer_color`]) on RGBA8 colour buffers.
 ///
 /// Source, destination, constant colour and factors are unorm8 values (the source converted
-/// once by GL's `round(clamp(c) * 255)`, the constant likewise); each channel's
+/// once by `block::rgba8_nearest`, `clamp(c) * 255` rounded with ties to even; the constant
+/// by GL's `round(clamp(c) * 255)`); each channel's
 /// `s * fs (+|-) d * fd` is computed exactly in 16 bits (each product is at most 255 * 255,
 /// the sum saturates at 65535 and the difference at 0, which are the clamps to [0, 1]) and
 /// divided by 255 once, rounding to nearest: the only roundings besides the reference's are
@@ -74,9 +75,10 @@ pub(crate) fn blend(b: &BlendState, s: &[f32; 4], d: &[f32; 4], c: &[f32; 4]) ->
 /// `(|e_s| fs + |e_f| s) + 1/1020 <= 1 + 1/1020` units of 1/255; the destination term by at
 /// most 1/2 (only its factor may be rounded); so the exact quotient is within 1.5 + 1/1020
 /// of the reference's unrounded value and the two roundings differ by at most 2. `MIN` and
-/// `MAX` are exact (rounding is monotonic and the destination is already unorm8), as is every
-/// state whose factors are `ZERO`, `ONE` or destination colours and whose source is exactly
-/// representable. Every factor and equation of GL 2.0 is covered.
+/// `MAX` are as exact as the source's conversion (rounding is monotonic and the destination
+/// is already unorm8), and every state is exact when source and constant are unorm8 values
+/// (the factors are then exact and no quotient is a tie, 255 being odd). Every factor and
+/// equation of GL 2.0 is covered.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct IntBlend {
     pub(crate) src_rgb: BlendFactor,
@@ -501,7 +503,11 @@ mod tests {
         // SAFETY: two rows of four words.
         unsafe { block::blend_masked(buf.as_mut_ptr(), 4, &color, 0xff, &ib) };
         // The SIMD build (SSE2 on x86-64) gives the bytes of the one-byte-at-a-time one.
-        assert_eq!(buf, ib.apply(&block::rgba8(&color), &bytes_in), "{b:?}");
+        assert_eq!(
+            buf,
+            ib.apply(&block::rgba8_nearest(&color), &bytes_in),
+            "{b:?}"
+        );
         std::array::from_fn(|l| buf[l].to_le_bytes())
     }
 
@@ -513,18 +519,24 @@ mod tests {
         }
     }
 
-    /// The precise path's RGBA8 result: [`blend`] in f32 on the clamped source, then GL's
-    /// conversion.
-    fn float_path(b: &BlendState, src: [f32; 4], dst: [u8; 4]) -> [u8; 4] {
-        use crate::framebuffer::{saturate, unorm8};
-        let d = dst.map(|c| f32::from(c) / 255.0);
-        blend(b, &src.map(saturate), &d, &b.color.map(saturate)).map(unorm8)
+    /// `MIN` or `MAX` of the source converted by ties-to-even rounding of its f32 product
+    /// (the knob's conversion) and the stored destination, per channel.
+    fn min_max(b: &BlendState, src: [f32; 4], dst: [u8; 4]) -> [u8; 4] {
+        std::array::from_fn(|k| {
+            let v = crate::framebuffer::saturate(src[k]) * 255.0;
+            let s8 = f64::from(v).round_ties_even() as u8;
+            match if k < 3 { b.eq_rgb } else { b.eq_alpha } {
+                E::Max => s8.max(dst[k]),
+                _ => s8.min(dst[k]),
+            }
+        })
     }
 
     /// Every source and destination factor pair, with random alpha factors and equations,
     /// on random colours: within the documented 2/255 of the exact formula on every
-    /// channel; `MIN` and `MAX` exactly as the precise path (whose f32 conversion may
-    /// round a source within 2^-24 of a half step the other way than f64 does). Also checks that the bound is not loose by much:
+    /// channel; `MIN` and `MAX` exactly the minimum or maximum of the converted source and
+    /// the destination (the conversion's product is f32, so a source within 2^-24 of a half
+    /// step may round the other way than f64 would). Also checks that the bound is not loose by much:
     /// the inputs reach an error of 2 somewhere.
     #[test]
     fn unorm8_blend_is_within_two_of_the_exact_formula() {
@@ -552,12 +564,12 @@ mod tests {
                     let got = run(&b, &src, &dst);
                     for l in 0..LANES {
                         let want = reference(&b, src[l], dst[l]);
-                        let float = float_path(&b, src[l], dst[l]);
+                        let exact = min_max(&b, src[l], dst[l]);
                         for k in 0..4 {
                             let err = (i32::from(got[l][k]) - want[k]).abs();
                             let eq = if k < 3 { b.eq_rgb } else { b.eq_alpha };
                             if matches!(eq, E::Min | E::Max) {
-                                assert_eq!(got[l][k], float[k], "{b:?} {:?} {:?}", src[l], dst[l]);
+                                assert_eq!(got[l][k], exact[k], "{b:?} {:?} {:?}", src[l], dst[l]);
                             }
                             assert!(
                                 err <= 2,

@@ -98,6 +98,69 @@ pub(crate) fn rgba8(color: &[[f32; LANES]]) -> [u32; LANES] {
     out
 }
 
+/// The `integer_color` conversion of a block: `clamp(c) * 255` (the product in f32) rounded
+/// to nearest with ties to even, as x86's `cvtps2dq` does in the default rounding mode.
+/// It differs from [`rgba8`] (ties away from zero) only where the product is exactly
+/// `k + 1/2` with `k` even, by one; it is cheaper because the rounding is one instruction and
+/// the packing saturates, which is the clamp.
+#[inline(always)]
+pub(crate) fn rgba8_nearest(color: &[[f32; LANES]]) -> [u32; LANES] {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::*;
+        let mut out = [0u32; LANES];
+        for row in 0..2 {
+            // SAFETY: each channel is 8 f32s, each row of `out` four words; x86-64 has SSE2.
+            unsafe {
+                let ch = |k: usize| _mm_loadu_ps(color[k].as_ptr().add(4 * row));
+                let px = rgba8_nearest_row(ch(0), ch(1), ch(2), ch(3));
+                _mm_storeu_si128(out.as_mut_ptr().add(4 * row).cast(), px);
+            }
+        }
+        out
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        let ch = |k: usize| color[k].map(|c| (saturate(c) * 255.0).round_ties_even() as u32);
+        let (r, g, b, a) = (ch(0), ch(1), ch(2), ch(3));
+        std::array::from_fn(|l| u32::to_le(r[l] | g[l] << 8 | b[l] << 16 | a[l] << 24))
+    }
+}
+
+/// `round_ties_even(min(1, c) * 255)` of one channel of four pixels, as 32-bit integers
+/// (NaN and out-of-range values become `i32::MIN`, which the saturating packs turn into 0;
+/// `min(1, NaN)` is NaN because `minps` returns its second operand for NaN).
+#[cfg(target_arch = "x86_64")]
+#[inline]
+#[target_feature(enable = "sse2")]
+fn nearest_255(c: std::arch::x86_64::__m128) -> std::arch::x86_64::__m128i {
+    use std::arch::x86_64::*;
+    _mm_cvtps_epi32(_mm_mul_ps(
+        _mm_min_ps(_mm_set1_ps(1.0), c),
+        _mm_set1_ps(255.0),
+    ))
+}
+
+/// Four pixels' channels as RGBA8 words by [`rgba8_nearest`]'s conversion: the signed
+/// and unsigned saturating packs clamp to [0, 255], two interleaves put each pixel's
+/// channels together.
+#[cfg(target_arch = "x86_64")]
+#[inline]
+#[target_feature(enable = "sse2")]
+pub(crate) fn rgba8_nearest_row(
+    r: std::arch::x86_64::__m128,
+    g: std::arch::x86_64::__m128,
+    b: std::arch::x86_64::__m128,
+    a: std::arch::x86_64::__m128,
+) -> std::arch::x86_64::__m128i {
+    use std::arch::x86_64::*;
+    let rb = _mm_packs_epi32(nearest_255(r), nearest_255(b));
+    let ga = _mm_packs_epi32(nearest_255(g), nearest_255(a));
+    // r0 g0 r1 g1 r2 g2 r3 g3 and b0 a0 b1 a1 b2 a2 b3 a3, then pixels 0-1 and 2-3.
+    let (rg, ba) = (_mm_unpacklo_epi16(rb, ga), _mm_unpackhi_epi16(rb, ga));
+    _mm_packus_epi16(_mm_unpacklo_epi32(rg, ba), _mm_unpackhi_epi32(rg, ba))
+}
+
 /// Lane masks: all ones where bit `l` of `mask` is set.
 #[inline(always)]
 fn lanes(mask: u32) -> [u32; LANES] {
@@ -214,7 +277,7 @@ pub(crate) unsafe fn store_masked(p: *mut u32, stride: usize, px: &[u32; LANES],
     unsafe { store(p, stride, &out) };
 }
 
-/// [`rgba8`] of `color` blended over the block at `p` in unorm8 by `blend`
+/// [`rgba8_nearest`] of `color` blended over the block at `p` in unorm8 by `blend`
 /// ([`IntBlend::apply`]); the lanes in `mask` are stored, the others keep what is there.
 ///
 /// # Safety
@@ -229,7 +292,7 @@ pub(crate) unsafe fn blend_masked(
 ) {
     // SAFETY: forwarded to the caller.
     let old = unsafe { load(p, stride) };
-    let px = blend_block(blend, &rgba8(color), &old);
+    let px = blend_block(blend, &rgba8_nearest(color), &old);
     let m = lanes(mask);
     let mut out = [0u32; LANES];
     for l in 0..LANES {
@@ -308,20 +371,31 @@ pub(crate) unsafe fn depth_plane_d24(
     unsafe { depth_d24(func, write, p, stride, mask, &plane(z, fx, fy)) }
 }
 
-/// [`rgba8`] of `color`, stored by [`store_masked`], on the widest build this
-/// CPU runs.
+/// [`rgba8`] of `color` (or [`rgba8_nearest`] when `nearest`, the `integer_color`
+/// knob), stored by [`store_masked`], on the widest build this CPU runs.
 ///
 /// # Safety
 /// As for [`store_masked`].
 #[inline]
-pub(crate) unsafe fn store_rgba8(p: *mut u32, stride: usize, color: &[[f32; LANES]], mask: u32) {
+pub(crate) unsafe fn store_rgba8(
+    p: *mut u32,
+    stride: usize,
+    color: &[[f32; LANES]],
+    mask: u32,
+    nearest: bool,
+) {
     #[cfg(target_arch = "x86_64")]
     if crate::avx2::enabled() {
         // SAFETY: `enabled` checked that the CPU has AVX2; the rest is the caller's contract.
-        return unsafe { crate::avx2::store_rgba8(p, stride, color, mask) };
+        return unsafe { crate::avx2::store_rgba8(p, stride, color, mask, nearest) };
     }
+    let px = if nearest {
+        rgba8_nearest(color)
+    } else {
+        rgba8(color)
+    };
     // SAFETY: forwarded to the caller.
-    unsafe { store_masked(p, stride, &rgba8(color), mask) }
+    unsafe { store_masked(p, stride, &px, mask) }
 }
 
 #[cfg(test)]
@@ -386,6 +460,63 @@ mod tests {
                 assert_eq!(got[l].to_le_bytes(), want, "{:?}", c.map(|ch| ch[l]));
             }
         }
+    }
+
+    /// `integer_color`'s conversion: `round_ties_even(clamp(c) * 255)` with the product in
+    /// f32, near every half step and at 0, 1, beyond them, the infinities and NaN; it equals
+    /// GL's conversion except at exact ties with an even integer part, which it rounds down.
+    #[test]
+    fn rgba8_nearest_rounds_ties_to_even_and_clamps() {
+        let mut values = vec![
+            f32::NAN,
+            f32::INFINITY,
+            -f32::INFINITY,
+            -0.0,
+            -1.0,
+            2.0,
+            3e38,
+        ];
+        for k in 0..=255u32 {
+            for ulps in -3i32..=3 {
+                let half = (k as f32 + 0.5) / 255.0;
+                values.push(f32::from_bits((half.to_bits() as i32 + ulps) as u32));
+                values.push(f32::from_bits(
+                    ((k as f32 / 255.0).to_bits() as i32 + ulps) as u32,
+                ));
+            }
+        }
+        let mut ties = 0;
+        for chunk in values.chunks(LANES) {
+            let mut c = [[0.0f32; LANES]; 4];
+            for (l, &v) in chunk.iter().enumerate() {
+                c[0][l] = v;
+                c[1][l] = 1.0 - v;
+                c[2][l] = v * 0.5;
+                c[3][l] = -v;
+            }
+            let got = rgba8_nearest(&c);
+            for l in 0..chunk.len() {
+                for k in 0..4 {
+                    let v = c[k][l];
+                    let product = if v.is_nan() {
+                        0.0
+                    } else {
+                        v.clamp(0.0, 1.0) * 255.0
+                    };
+                    let want = f64::from(product).round_ties_even() as u8;
+                    let byte = got[l].to_le_bytes()[k];
+                    assert_eq!(byte, want, "{v}");
+                    let gl = unorm8_ref(v);
+                    if product.fract() == 0.5 && (product as u32) % 2 == 0 {
+                        assert_eq!(byte + 1, gl, "{v}");
+                        ties += 1;
+                    } else {
+                        assert_eq!(byte, gl, "{v}");
+                    }
+                }
+            }
+        }
+        assert!(ties > 0, "no tie among the inputs");
     }
 
     #[test]

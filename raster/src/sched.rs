@@ -341,6 +341,7 @@ fn build_ops(fb: &Framebuffer, draw: &Draw) -> FragOps {
             .blend
             .filter(|_| st.integer_color && st.logic_op.is_none())
             .map(|b| IntBlend::new(&b, &b.color.map(saturate))),
+        integer_color: st.integer_color,
         logic_op: st.logic_op,
         blend_color_clamped: st.blend.map_or([0.0; 4], |b| b.color.map(saturate)),
         clamp_float: st.clamp_fragment_color,

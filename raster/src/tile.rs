@@ -49,6 +49,9 @@ pub(crate) struct FragOps {
     /// `blend` in unorm8 arithmetic for RGBA8 targets, under the `integer_color` knob (never
     /// with `logic_op`); the whole-block path then takes blended draws too.
     pub int_blend: Option<IntBlend>,
+    /// The `integer_color` knob: whole-block RGBA8 stores round ties to even
+    /// (`block::rgba8_nearest`).
+    pub integer_color: bool,
     /// Replaces `blend` on RGBA8 targets.
     pub logic_op: Option<LogicOp>,
     /// The blend constant clamped to [0, 1], for fixed-point buffers.
@@ -830,7 +833,9 @@ impl TileRaster<'_> {
                 let p = unsafe { p.add(base) }.cast::<u32>();
                 match &ops.int_blend {
                     Some(b) => unsafe { block::blend_rgba8(p, t.width, color, mask, b) },
-                    None => unsafe { block::store_rgba8(p, t.width, color, mask) },
+                    None => unsafe {
+                        block::store_rgba8(p, t.width, color, mask, ops.integer_color)
+                    },
                 }
             }
         }

@@ -7,8 +7,8 @@
 //!   spot-light kernel (perspective-correct normal and position, diffuse, cone, attenuation).
 //! - torus: an indexed 200 000-triangle torus at 256x256 (most triangles cover less than a
 //!   pixel), vertex kernel = 4x4 transform of the position, either fragment kernel.
-//! - over: any of them blended with `(SRC_ALPHA, ONE_MINUS_SRC_ALPHA)`, in f32 or, with the
-//!   `integer_color` knob, in unorm8 ([`Scene::over`]).
+//! - `+over`, `+int`: any of them blended with `(SRC_ALPHA, ONE_MINUS_SRC_ALPHA)`
+//!   ([`Scene::over`]), and with the `integer_color` knob ([`Scene::integer_color`]).
 
 use std::ptr;
 use tessera_raster::abi::{
@@ -245,12 +245,10 @@ impl Scene {
         )
     }
 
-    /// The scene blended over what is there with `(SRC_ALPHA, ONE_MINUS_SRC_ALPHA)`, in
-    /// unorm8 when `integer` (`RasterState::integer_color`); the name gains `+over` or
-    /// `+over-int`.
-    pub fn over(mut self, integer: bool) -> Self {
-        let name = format!("{}+over{}", self.name, if integer { "-int" } else { "" });
-        self.name = Box::leak(name.into_boxed_str());
+    /// The scene blended over what is there with `(SRC_ALPHA, ONE_MINUS_SRC_ALPHA)`; the
+    /// name gains `+over`.
+    pub fn over(mut self) -> Self {
+        self.name = Box::leak(format!("{}+over", self.name).into_boxed_str());
         self.state.blend = Some(BlendState {
             src_rgb: BlendFactor::SrcAlpha,
             dst_rgb: BlendFactor::OneMinusSrcAlpha,
@@ -258,7 +256,14 @@ impl Scene {
             dst_alpha: BlendFactor::OneMinusSrcAlpha,
             ..BlendState::default()
         });
-        self.state.integer_color = integer;
+        self
+    }
+
+    /// The scene with the `integer_color` knob (`RasterState::integer_color`); the name
+    /// gains `+int`.
+    pub fn integer_color(mut self) -> Self {
+        self.name = Box::leak(format!("{}+int", self.name).into_boxed_str());
+        self.state.integer_color = true;
         self
     }
 
