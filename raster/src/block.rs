@@ -496,8 +496,8 @@ mod tests {
             }
             let got = rgba8_nearest(&c);
             for l in 0..chunk.len() {
-                for k in 0..4 {
-                    let v = c[k][l];
+                for (k, ch) in c.iter().enumerate() {
+                    let v = ch[l];
                     let product = if v.is_nan() {
                         0.0
                     } else {
@@ -507,7 +507,7 @@ mod tests {
                     let byte = got[l].to_le_bytes()[k];
                     assert_eq!(byte, want, "{v}");
                     let gl = unorm8_ref(v);
-                    if product.fract() == 0.5 && (product as u32) % 2 == 0 {
+                    if product.fract() == 0.5 && (product as u32).is_multiple_of(2) {
                         assert_eq!(byte + 1, gl, "{v}");
                         ties += 1;
                     } else {
