@@ -16,11 +16,11 @@ pub struct Knobs {
     /// contracted `a * b + c` (errors of 1e-6 to 1e-4 relative per built-in; the tables are in
     /// `docs/accuracy.md`).
     pub fast_math: bool,
-    /// Colour into RGBA8 buffers in integer SIMD: the conversion rounds ties to even
-    /// (`cvtps2dq`; off by 1/255 from GL's rounding only where `c * 255` is exactly `k + 1/2`
-    /// with `k` even), and blending (every GL 2.0 factor and equation) is unorm8 arithmetic
-    /// with 16-bit intermediates instead of the f32 formula: within 2/255 per channel of
-    /// GL's formula in exact arithmetic (exact when source and constant are unorm8 values).
+    /// Colour into RGBA8 buffers in integer SIMD: the conversion is `trunc(c * 255 + 1/2)`
+    /// in f32 (one step above GL's only where `c * 255` is within half an ulp below a half
+    /// step), and blending (every GL 2.0 factor and equation) is unorm8 arithmetic with
+    /// 16-bit intermediates instead of the f32 formula: within 2/255 per channel of GL's
+    /// formula in exact arithmetic (exact when source and constant are unorm8 values).
     pub integer_color: bool,
 }
 

@@ -181,14 +181,12 @@ unsafe fn rgba8(color: &[[f32; LANES]]) -> __m256i {
     )
 }
 
-/// `round_ties_even(min(1, c) * 255)` of 8 lanes (see `block::rgba8_nearest_row`).
+/// `trunc(min(1, c) * 255 + 1/2)` of 8 lanes (see `block::rgba8_nearest_row`).
 #[inline]
 #[target_feature(enable = "avx2")]
 fn nearest_255(c: __m256) -> __m256i {
-    _mm256_cvtps_epi32(_mm256_mul_ps(
-        _mm256_min_ps(_mm256_set1_ps(1.0), c),
-        _mm256_set1_ps(255.0),
-    ))
+    let v = _mm256_mul_ps(_mm256_min_ps(_mm256_set1_ps(1.0), c), _mm256_set1_ps(255.0));
+    _mm256_cvttps_epi32(_mm256_add_ps(v, _mm256_set1_ps(0.5)))
 }
 
 /// `block::rgba8_nearest(color)` in 8 lanes: `block::rgba8_nearest_row`'s packs and

@@ -61,7 +61,7 @@ pub(crate) fn blend(b: &BlendState, s: &[f32; 4], d: &[f32; 4], c: &[f32; 4]) ->
 /// ([`crate::pipeline_state::RasterState::integer_color`]) on RGBA8 colour buffers.
 ///
 /// Source, destination, constant colour and factors are unorm8 values (the source converted
-/// once by `block::rgba8_nearest`, `clamp(c) * 255` rounded with ties to even; the constant
+/// once by `block::rgba8_nearest`, `trunc(clamp(c) * 255 + 1/2)` in f32; the constant
 /// by GL's `round(clamp(c) * 255)`); each channel's
 /// `s * fs (+|-) d * fd` is computed exactly in 16 bits (each product is at most 255 * 255,
 /// the sum saturates at 65535 and the difference at 0, which are the clamps to [0, 1]) and
@@ -519,12 +519,12 @@ mod tests {
         }
     }
 
-    /// `MIN` or `MAX` of the source converted by ties-to-even rounding of its f32 product
-    /// (the knob's conversion) and the stored destination, per channel.
+    /// `MIN` or `MAX` of the source converted by the knob's conversion (`trunc(v + 1/2)` of
+    /// the f32 product, the sum in f32) and the stored destination, per channel.
     fn min_max(b: &BlendState, src: [f32; 4], dst: [u8; 4]) -> [u8; 4] {
         std::array::from_fn(|k| {
             let v = crate::framebuffer::saturate(src[k]) * 255.0;
-            let s8 = f64::from(v).round_ties_even() as u8;
+            let s8 = (v + 0.5).floor() as u8;
             match if k < 3 { b.eq_rgb } else { b.eq_alpha } {
                 E::Max => s8.max(dst[k]),
                 _ => s8.min(dst[k]),

@@ -98,11 +98,11 @@ pub(crate) fn rgba8(color: &[[f32; LANES]]) -> [u32; LANES] {
     out
 }
 
-/// The `integer_color` conversion of a block: `clamp(c) * 255` (the product in f32) rounded
-/// to nearest with ties to even, as x86's `cvtps2dq` does in the default rounding mode.
-/// It differs from [`rgba8`] (ties away from zero) only where the product is exactly
-/// `k + 1/2` with `k` even, by one; it is cheaper because the rounding is one instruction and
-/// the packing saturates, which is the clamp.
+/// The `integer_color` conversion of a block: `trunc(clamp(c) * 255 + 1/2)` with the
+/// product and the sum in f32. It differs from [`rgba8`] (which truncates and compares the
+/// exact remainder) only where the product lies less than half an ulp below `k + 1/2` and
+/// the sum rounds up to `k + 1`: one more, in a window of one ulp per step. It is cheaper
+/// because the rounding is two instructions and the saturating packs are the clamp.
 #[inline(always)]
 pub(crate) fn rgba8_nearest(color: &[[f32; LANES]]) -> [u32; LANES] {
     #[cfg(target_arch = "x86_64")]
@@ -121,24 +121,23 @@ pub(crate) fn rgba8_nearest(color: &[[f32; LANES]]) -> [u32; LANES] {
     }
     #[cfg(not(target_arch = "x86_64"))]
     {
-        let ch = |k: usize| color[k].map(|c| (saturate(c) * 255.0).round_ties_even() as u32);
+        let ch = |k: usize| color[k].map(|c| (saturate(c) * 255.0 + 0.5) as u32);
         let (r, g, b, a) = (ch(0), ch(1), ch(2), ch(3));
         std::array::from_fn(|l| u32::to_le(r[l] | g[l] << 8 | b[l] << 16 | a[l] << 24))
     }
 }
 
-/// `round_ties_even(min(1, c) * 255)` of one channel of four pixels, as 32-bit integers
-/// (NaN and out-of-range values become `i32::MIN`, which the saturating packs turn into 0;
-/// `min(1, NaN)` is NaN because `minps` returns its second operand for NaN).
+/// `trunc(min(1, c) * 255 + 1/2)` of one channel of four pixels, as 32-bit integers
+/// (negative values stay negative; NaN and values beyond i32 become `i32::MIN`; the
+/// saturating packs turn both into 0; `min(1, NaN)` is NaN because `minps` returns its
+/// second operand for NaN).
 #[cfg(target_arch = "x86_64")]
 #[inline]
 #[target_feature(enable = "sse2")]
 fn nearest_255(c: std::arch::x86_64::__m128) -> std::arch::x86_64::__m128i {
     use std::arch::x86_64::*;
-    _mm_cvtps_epi32(_mm_mul_ps(
-        _mm_min_ps(_mm_set1_ps(1.0), c),
-        _mm_set1_ps(255.0),
-    ))
+    let v = _mm_mul_ps(_mm_min_ps(_mm_set1_ps(1.0), c), _mm_set1_ps(255.0));
+    _mm_cvttps_epi32(_mm_add_ps(v, _mm_set1_ps(0.5)))
 }
 
 /// Four pixels' channels as RGBA8 words by [`rgba8_nearest`]'s conversion: the signed
@@ -462,11 +461,11 @@ mod tests {
         }
     }
 
-    /// `integer_color`'s conversion: `round_ties_even(clamp(c) * 255)` with the product in
-    /// f32, near every half step and at 0, 1, beyond them, the infinities and NaN; it equals
-    /// GL's conversion except at exact ties with an even integer part, which it rounds down.
+    /// `integer_color`'s conversion: `trunc(clamp(c) * 255 + 1/2)` in f32, near every half
+    /// step and every step and at 0, 1, beyond them, the infinities and NaN; it equals GL's
+    /// conversion except where the f32 sum rounded up past an exact value below `k + 1/2`.
     #[test]
-    fn rgba8_nearest_rounds_ties_to_even_and_clamps() {
+    fn rgba8_nearest_rounds_half_up_in_f32_and_clamps() {
         let mut values = vec![
             f32::NAN,
             f32::INFINITY,
@@ -485,7 +484,7 @@ mod tests {
                 ));
             }
         }
-        let mut ties = 0;
+        let mut up = 0;
         for chunk in values.chunks(LANES) {
             let mut c = [[0.0f32; LANES]; 4];
             for (l, &v) in chunk.iter().enumerate() {
@@ -503,20 +502,19 @@ mod tests {
                     } else {
                         v.clamp(0.0, 1.0) * 255.0
                     };
-                    let want = f64::from(product).round_ties_even() as u8;
                     let byte = got[l].to_le_bytes()[k];
-                    assert_eq!(byte, want, "{v}");
+                    assert_eq!(byte, (product + 0.5).floor() as u8, "{v}");
                     let gl = unorm8_ref(v);
-                    if product.fract() == 0.5 && (product as u32).is_multiple_of(2) {
-                        assert_eq!(byte + 1, gl, "{v}");
-                        ties += 1;
-                    } else {
-                        assert_eq!(byte, gl, "{v}");
+                    if byte != gl {
+                        // The exact sum is below the step the f32 sum reached.
+                        assert_eq!(byte, gl + 1, "{v}");
+                        assert!(f64::from(product) + 0.5 < f64::from(byte), "{v}");
+                        up += 1;
                     }
                 }
             }
         }
-        assert!(ties > 0, "no tie among the inputs");
+        assert!(up > 0, "no input where the f32 sum rounds up");
     }
 
     #[test]

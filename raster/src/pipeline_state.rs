@@ -542,8 +542,8 @@ pub struct RasterState {
     /// buffers are always clamped, as their conversion requires).
     pub clamp_fragment_color: bool,
     /// The `integer_color` approximation (`tessera_jit::Knobs::integer_color`) on the
-    /// whole-block path into RGBA8 buffers: the colour conversion rounds ties to even
-    /// (`crate::block::rgba8_nearest`) and blending is unorm8 arithmetic with 16-bit
+    /// whole-block path into RGBA8 buffers: the colour conversion adds 1/2 and truncates in
+    /// f32 (`crate::block::rgba8_nearest`) and blending is unorm8 arithmetic with 16-bit
     /// intermediates, within 2/255 of GL's formula per channel (`crate::blend::IntBlend`).
     /// Off: GL's conversion and the f32 blend.
     pub integer_color: bool,

@@ -49,8 +49,7 @@ pub(crate) struct FragOps {
     /// `blend` in unorm8 arithmetic for RGBA8 targets, under the `integer_color` knob (never
     /// with `logic_op`); the whole-block path then takes blended draws too.
     pub int_blend: Option<IntBlend>,
-    /// The `integer_color` knob: whole-block RGBA8 stores round ties to even
-    /// (`block::rgba8_nearest`).
+    /// The `integer_color` knob: whole-block RGBA8 stores convert by `block::rgba8_nearest`.
     pub integer_color: bool,
     /// Replaces `blend` on RGBA8 targets.
     pub logic_op: Option<LogicOp>,
