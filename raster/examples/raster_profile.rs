@@ -3,8 +3,9 @@
 //! `valgrind --tool=callgrind` (one thread, one frame) for instruction counts.
 //!
 //! `cargo run --release -p tessera-raster --example raster_profile -- [SCENE] [THREADS] [FRAMES]`
-//! with SCENE one of `fill-flat`, `fill-spot`, `torus-flat`, `torus-spot`, `all` (default) or
-//! `integer` (both fills, unblended and blended, without and with the `integer_color` knob),
+//! with SCENE one of `fill-flat`, `fill-spot`, `torus-flat`, `torus-spot` (each with optional
+//! suffixes `+over`, blended, and `+int`, the `integer_color` knob, e.g. `fill-flat+over+int`),
+//! `all` (default) or `integer` (both fills, unblended and blended, without and with the knob),
 //! THREADS 1,
 //! FRAMES 20. Prints per scene: CPU ms and wall ms of the draw (medians; the depth clear
 //! before each draw is not counted), the rate per
@@ -60,34 +61,48 @@ fn main() {
     let which = args.get(1).map_or("all", String::as_str);
     let threads: usize = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(1);
     let frames: usize = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(20);
-    let scenes: Vec<Scene> = match which {
-        "fill-flat" => vec![Scene::fill(Shading::Flat)],
-        "fill-spot" => vec![Scene::fill(Shading::Spot)],
-        "torus-flat" => vec![Scene::torus(Shading::Flat)],
-        "torus-spot" => vec![Scene::torus(Shading::Spot)],
-        "integer" => [Shading::Flat, Shading::Spot]
-            .into_iter()
-            .flat_map(|s| {
-                [
-                    Scene::fill(s),
-                    Scene::fill(s).integer_color(),
-                    Scene::fill(s).over(),
-                    Scene::fill(s).over().integer_color(),
-                ]
-            })
-            .collect(),
-        "all" => vec![
+    // A single scene may carry the suffixes `+over` (blended) and `+int` (the knob).
+    let (base, suffixes) = which.split_once('+').unwrap_or((which, ""));
+    let single = |s: Scene| {
+        suffixes.split('+').try_fold(s, |s, m| match m {
+            "" => Some(s),
+            "over" => Some(s.over()),
+            "int" => Some(s.integer_color()),
+            _ => None,
+        })
+    };
+    let scenes: Option<Vec<Scene>> = match base {
+        "fill-flat" => single(Scene::fill(Shading::Flat)).map(|s| vec![s]),
+        "fill-spot" => single(Scene::fill(Shading::Spot)).map(|s| vec![s]),
+        "torus-flat" => single(Scene::torus(Shading::Flat)).map(|s| vec![s]),
+        "torus-spot" => single(Scene::torus(Shading::Spot)).map(|s| vec![s]),
+        "integer" if suffixes.is_empty() => Some(
+            [Shading::Flat, Shading::Spot]
+                .into_iter()
+                .flat_map(|s| {
+                    [
+                        Scene::fill(s),
+                        Scene::fill(s).integer_color(),
+                        Scene::fill(s).over(),
+                        Scene::fill(s).over().integer_color(),
+                    ]
+                })
+                .collect(),
+        ),
+        "all" if suffixes.is_empty() => Some(vec![
             Scene::fill(Shading::Flat),
             Scene::fill(Shading::Spot),
             Scene::torus(Shading::Flat),
             Scene::torus(Shading::Spot),
-        ],
-        other => {
-            eprintln!(
-                "unknown scene {other:?}: use fill-flat, fill-spot, torus-flat, torus-spot, integer or all"
-            );
-            std::process::exit(2);
-        }
+        ]),
+        _ => None,
+    };
+    let Some(scenes) = scenes else {
+        eprintln!(
+            "unknown scene {which:?}: use fill-flat, fill-spot, torus-flat or torus-spot (each \
+             with optional +over and +int), integer or all"
+        );
+        std::process::exit(2);
     };
     let renderer = match Renderer::new(threads) {
         Ok(r) => r,
