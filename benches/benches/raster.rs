@@ -8,6 +8,8 @@
 //! - `torus/*`: Mtriangles/s for an indexed 200 000-triangle torus at 256x256 (most triangles
 //!   cover less than a pixel), vertex kernel = 4x4 transform of position and normal, flat
 //!   and spot-light fragment kernels.
+//! - `blend/*`: the flat fill blended with `(SRC_ALPHA, ONE_MINUS_SRC_ALPHA)`, in f32 and with
+//!   the `integer_color` knob (`+int`).
 //!
 //! Each at 1 and 2 threads; a frame is a depth clear and the draw. Run:
 //! `cargo bench -p tessera-bench --bench raster`.
@@ -53,6 +55,8 @@ fn bench(c: &mut Criterion) {
     let torus = [Scene::torus(Shading::Flat), Scene::torus(Shading::Spot)];
     let triangles = torus[0].mesh.triangles() as u64;
     group(c, "torus", &torus, triangles);
+    let over = || Scene::fill(Shading::Flat).over();
+    group(c, "blend", &[over(), over().integer_color()], 1920 * 1080);
 }
 
 criterion_group!(benches, bench);
