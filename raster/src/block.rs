@@ -10,7 +10,8 @@
 //!
 //! Memory layout: a block is two rows of four pixels; row 0 at `p`, row 1 at `p + stride`.
 //!
-//! Two builds of the per-block steps: [`depth_plane_d24`] and [`store_rgba8`] run either the
+//! Two builds of the per-block steps: [`depth_plane_d24`], [`store_rgba8`] and [`blend_rgba8`]
+//! (the `integer_color` knob's conversion and unorm8 blend) run either the
 //! 8-lane loops here (baseline x86-64: two SSE2 halves per array) or their 256-bit AVX2
 //! versions in `crate::avx2`, written with intrinsics (LLVM does not widen these loops to
 //! 256 bits by itself), which compute the same bits; `avx2`'s tests compare the two.

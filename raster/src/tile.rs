@@ -15,8 +15,9 @@
 //! Nothing here allocates: a tile's state is a `FragQuad` and a 512-byte line bitmap.
 //!
 //! Two block paths: [`Job::block_path`] states (opaque geometry with 24-bit or no depth into
-//! RGBA8) move whole blocks with the vectorized `block` functions; everything else, and the
-//! blocks that cross the framebuffer's edge, goes one lane at a time.
+//! RGBA8, and blended geometry under the `integer_color` knob) move whole blocks with the
+//! vectorized `block` functions; everything else, and the blocks that cross the
+//! framebuffer's edge, goes one lane at a time.
 
 use crate::abi::{FragPrim, FragQuad, FragmentKernelFn, KernelEnv, ThreadCtx, LANES};
 use crate::bin::Chunk;
