@@ -21,11 +21,17 @@ pub struct Knobs {
     /// to 8 bits; within 1.996/255 of the float filter per channel bilinearly, 2.994/255
     /// with a mip lerp, NEAREST exact (`jit/src/sample/filter/fixed.rs`).
     pub fixed_filter: bool,
+    /// Colour into RGBA8 buffers in integer SIMD: the conversion is `trunc(c * 255 + 1/2)`
+    /// in f32 (one step above GL's only where `c * 255` is within half an ulp below a half
+    /// step), and blending (every GL 2.0 factor and equation) is unorm8 arithmetic with
+    /// 16-bit intermediates instead of the f32 formula: within 2/255 per channel of GL's
+    /// formula in exact arithmetic (exact when source and constant are unorm8 values).
+    pub integer_color: bool,
 }
 
 impl Knobs {
     /// Every knob's name, as `--knobs` and the harness spell it.
-    pub const NAMES: &'static [&'static str] = &["fast_math", "fixed_filter"];
+    pub const NAMES: &'static [&'static str] = &["fast_math", "fixed_filter", "integer_color"];
 
     /// The knobs of tier `tier`.
     pub const fn of(tier: Precision) -> Knobs {
@@ -33,10 +39,12 @@ impl Knobs {
             Precision::Precise => Knobs {
                 fast_math: false,
                 fixed_filter: false,
+                integer_color: false,
             },
             Precision::Fast | Precision::Draft => Knobs {
                 fast_math: true,
                 fixed_filter: true,
+                integer_color: true,
             },
         }
     }
@@ -76,6 +84,7 @@ impl Knobs {
         match name {
             "fast_math" => Some(&mut self.fast_math),
             "fixed_filter" => Some(&mut self.fixed_filter),
+            "integer_color" => Some(&mut self.integer_color),
             _ => None,
         }
     }

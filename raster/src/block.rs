@@ -10,12 +10,14 @@
 //!
 //! Memory layout: a block is two rows of four pixels; row 0 at `p`, row 1 at `p + stride`.
 //!
-//! Two builds of the per-block steps: [`depth_plane_d24`] and [`store_rgba8`] run either the
+//! Two builds of the per-block steps: [`depth_plane_d24`], [`store_rgba8`] and [`blend_rgba8`]
+//! (the `integer_color` knob's conversion and unorm8 blend) run either the
 //! 8-lane loops here (baseline x86-64: two SSE2 halves per array) or their 256-bit AVX2
 //! versions in `crate::avx2`, written with intrinsics (LLVM does not widen these loops to
 //! 256 bits by itself), which compute the same bits; `avx2`'s tests compare the two.
 
 use crate::abi::{Plane, LANES};
+use crate::blend::IntBlend;
 use crate::pipeline_state::CompareFunc;
 
 /// Lane `l`'s column offset in the block.
@@ -95,6 +97,68 @@ pub(crate) fn rgba8(color: &[[f32; LANES]]) -> [u32; LANES] {
         out[l] = u32::to_le(r[l] | g[l] << 8 | b[l] << 16 | a[l] << 24);
     }
     out
+}
+
+/// The `integer_color` conversion of a block: `trunc(clamp(c) * 255 + 1/2)` with the
+/// product and the sum in f32. It differs from [`rgba8`] (which truncates and compares the
+/// exact remainder) only where the product lies less than half an ulp below `k + 1/2` and
+/// the sum rounds up to `k + 1`: one more, in a window of one ulp per step. It is cheaper
+/// because the rounding is two instructions and the saturating packs are the clamp.
+#[inline(always)]
+pub(crate) fn rgba8_nearest(color: &[[f32; LANES]]) -> [u32; LANES] {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::*;
+        let mut out = [0u32; LANES];
+        for row in 0..2 {
+            // SAFETY: each channel is 8 f32s, each row of `out` four words; x86-64 has SSE2.
+            unsafe {
+                let ch = |k: usize| _mm_loadu_ps(color[k].as_ptr().add(4 * row));
+                let px = rgba8_nearest_row(ch(0), ch(1), ch(2), ch(3));
+                _mm_storeu_si128(out.as_mut_ptr().add(4 * row).cast(), px);
+            }
+        }
+        out
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        let ch = |k: usize| color[k].map(|c| (saturate(c) * 255.0 + 0.5) as u32);
+        let (r, g, b, a) = (ch(0), ch(1), ch(2), ch(3));
+        std::array::from_fn(|l| u32::to_le(r[l] | g[l] << 8 | b[l] << 16 | a[l] << 24))
+    }
+}
+
+/// `trunc(min(1, c) * 255 + 1/2)` of one channel of four pixels, as 32-bit integers
+/// (negative values stay negative; NaN and values beyond i32 become `i32::MIN`; the
+/// saturating packs turn both into 0; `min(1, NaN)` is NaN because `minps` returns its
+/// second operand for NaN).
+#[cfg(target_arch = "x86_64")]
+#[inline]
+#[target_feature(enable = "sse2")]
+fn nearest_255(c: std::arch::x86_64::__m128) -> std::arch::x86_64::__m128i {
+    use std::arch::x86_64::*;
+    let v = _mm_mul_ps(_mm_min_ps(_mm_set1_ps(1.0), c), _mm_set1_ps(255.0));
+    _mm_cvttps_epi32(_mm_add_ps(v, _mm_set1_ps(0.5)))
+}
+
+/// Four pixels' channels as RGBA8 words by [`rgba8_nearest`]'s conversion: the signed
+/// and unsigned saturating packs clamp to [0, 255], two interleaves put each pixel's
+/// channels together.
+#[cfg(target_arch = "x86_64")]
+#[inline]
+#[target_feature(enable = "sse2")]
+pub(crate) fn rgba8_nearest_row(
+    r: std::arch::x86_64::__m128,
+    g: std::arch::x86_64::__m128,
+    b: std::arch::x86_64::__m128,
+    a: std::arch::x86_64::__m128,
+) -> std::arch::x86_64::__m128i {
+    use std::arch::x86_64::*;
+    let rb = _mm_packs_epi32(nearest_255(r), nearest_255(b));
+    let ga = _mm_packs_epi32(nearest_255(g), nearest_255(a));
+    // r0 g0 r1 g1 r2 g2 r3 g3 and b0 a0 b1 a1 b2 a2 b3 a3, then pixels 0-1 and 2-3.
+    let (rg, ba) = (_mm_unpacklo_epi16(rb, ga), _mm_unpackhi_epi16(rb, ga));
+    _mm_packus_epi16(_mm_unpacklo_epi32(rg, ba), _mm_unpackhi_epi32(rg, ba))
 }
 
 /// Lane masks: all ones where bit `l` of `mask` is set.
@@ -213,6 +277,74 @@ pub(crate) unsafe fn store_masked(p: *mut u32, stride: usize, px: &[u32; LANES],
     unsafe { store(p, stride, &out) };
 }
 
+/// [`rgba8_nearest`] of `color` blended over the block at `p` in unorm8 by `blend`
+/// ([`IntBlend::apply`]); the lanes in `mask` are stored, the others keep what is there.
+///
+/// # Safety
+/// As for [`store_masked`].
+#[inline(always)]
+pub(crate) unsafe fn blend_masked(
+    p: *mut u32,
+    stride: usize,
+    color: &[[f32; LANES]],
+    mask: u32,
+    blend: &IntBlend,
+) {
+    // SAFETY: forwarded to the caller.
+    let old = unsafe { load(p, stride) };
+    let px = blend_block(blend, &rgba8_nearest(color), &old);
+    let m = lanes(mask);
+    let mut out = [0u32; LANES];
+    for l in 0..LANES {
+        out[l] = (px[l] & m[l]) | (old[l] & !m[l]);
+    }
+    // SAFETY: forwarded to the caller.
+    unsafe { store(p, stride, &out) };
+}
+
+/// [`IntBlend::apply`] in SSE2 on x86-64 (the same bytes), one row at a time.
+#[inline(always)]
+fn blend_block(blend: &IntBlend, src: &[u32; LANES], dst: &[u32; LANES]) -> [u32; LANES] {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::*;
+        let mut out = [0u32; LANES];
+        for row in 0..2 {
+            // SAFETY: each row is four words of the arrays.
+            unsafe {
+                let s = _mm_loadu_si128(src.as_ptr().add(4 * row).cast());
+                let d = _mm_loadu_si128(dst.as_ptr().add(4 * row).cast());
+                let px = crate::blend::sse2::blend(blend, s, d);
+                _mm_storeu_si128(out.as_mut_ptr().add(4 * row).cast(), px);
+            }
+        }
+        out
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    blend.apply(src, dst)
+}
+
+/// [`blend_masked`] on the widest build this CPU runs.
+///
+/// # Safety
+/// As for [`store_masked`].
+#[inline]
+pub(crate) unsafe fn blend_rgba8(
+    p: *mut u32,
+    stride: usize,
+    color: &[[f32; LANES]],
+    mask: u32,
+    blend: &IntBlend,
+) {
+    #[cfg(target_arch = "x86_64")]
+    if crate::avx2::enabled() {
+        // SAFETY: `enabled` checked that the CPU has AVX2; the rest is the caller's contract.
+        return unsafe { crate::avx2::blend_rgba8(p, stride, color, mask, blend) };
+    }
+    // SAFETY: forwarded to the caller.
+    unsafe { blend_masked(p, stride, color, mask, blend) }
+}
+
 /// [`depth_d24`] of the block's depth from `z` at `(fx, fy)` (see [`plane`]), on the widest
 /// build this CPU runs.
 ///
@@ -239,20 +371,31 @@ pub(crate) unsafe fn depth_plane_d24(
     unsafe { depth_d24(func, write, p, stride, mask, &plane(z, fx, fy)) }
 }
 
-/// [`rgba8`] of `color`, stored by [`store_masked`], on the widest build this
-/// CPU runs.
+/// [`rgba8`] of `color` (or [`rgba8_nearest`] when `nearest`, the `integer_color`
+/// knob), stored by [`store_masked`], on the widest build this CPU runs.
 ///
 /// # Safety
 /// As for [`store_masked`].
 #[inline]
-pub(crate) unsafe fn store_rgba8(p: *mut u32, stride: usize, color: &[[f32; LANES]], mask: u32) {
+pub(crate) unsafe fn store_rgba8(
+    p: *mut u32,
+    stride: usize,
+    color: &[[f32; LANES]],
+    mask: u32,
+    nearest: bool,
+) {
     #[cfg(target_arch = "x86_64")]
     if crate::avx2::enabled() {
         // SAFETY: `enabled` checked that the CPU has AVX2; the rest is the caller's contract.
-        return unsafe { crate::avx2::store_rgba8(p, stride, color, mask) };
+        return unsafe { crate::avx2::store_rgba8(p, stride, color, mask, nearest) };
     }
+    let px = if nearest {
+        rgba8_nearest(color)
+    } else {
+        rgba8(color)
+    };
     // SAFETY: forwarded to the caller.
-    unsafe { store_masked(p, stride, &rgba8(color), mask) }
+    unsafe { store_masked(p, stride, &px, mask) }
 }
 
 #[cfg(test)]
@@ -319,6 +462,62 @@ mod tests {
         }
     }
 
+    /// `integer_color`'s conversion: `trunc(clamp(c) * 255 + 1/2)` in f32, near every half
+    /// step and every step and at 0, 1, beyond them, the infinities and NaN; it equals GL's
+    /// conversion except where the f32 sum rounded up past an exact value below `k + 1/2`.
+    #[test]
+    fn rgba8_nearest_rounds_half_up_in_f32_and_clamps() {
+        let mut values = vec![
+            f32::NAN,
+            f32::INFINITY,
+            -f32::INFINITY,
+            -0.0,
+            -1.0,
+            2.0,
+            3e38,
+        ];
+        for k in 0..=255u32 {
+            for ulps in -3i32..=3 {
+                let half = (k as f32 + 0.5) / 255.0;
+                values.push(f32::from_bits((half.to_bits() as i32 + ulps) as u32));
+                values.push(f32::from_bits(
+                    ((k as f32 / 255.0).to_bits() as i32 + ulps) as u32,
+                ));
+            }
+        }
+        let mut up = 0;
+        for chunk in values.chunks(LANES) {
+            let mut c = [[0.0f32; LANES]; 4];
+            for (l, &v) in chunk.iter().enumerate() {
+                c[0][l] = v;
+                c[1][l] = 1.0 - v;
+                c[2][l] = v * 0.5;
+                c[3][l] = -v;
+            }
+            let got = rgba8_nearest(&c);
+            for l in 0..chunk.len() {
+                for (k, ch) in c.iter().enumerate() {
+                    let v = ch[l];
+                    let product = if v.is_nan() {
+                        0.0
+                    } else {
+                        v.clamp(0.0, 1.0) * 255.0
+                    };
+                    let byte = got[l].to_le_bytes()[k];
+                    assert_eq!(byte, (product + 0.5).floor() as u8, "{v}");
+                    let gl = unorm8_ref(v);
+                    if byte != gl {
+                        // The exact sum is below the step the f32 sum reached.
+                        assert_eq!(byte, gl + 1, "{v}");
+                        assert!(f64::from(product) + 0.5 < f64::from(byte), "{v}");
+                        up += 1;
+                    }
+                }
+            }
+        }
+        assert!(up > 0, "no input where the f32 sum rounds up");
+    }
+
     #[test]
     fn plane_equals_plane_at() {
         let p = Plane {
@@ -373,6 +572,40 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// The unorm8 blend stores exactly the covered lanes, each as the full block's result,
+    /// and leaves the others (and the pixels around the block) as they were.
+    #[test]
+    fn masked_blend_touches_only_covered_lanes() {
+        use crate::pipeline_state::{BlendFactor, BlendState};
+        let b = BlendState {
+            src_rgb: BlendFactor::SrcAlpha,
+            dst_rgb: BlendFactor::OneMinusSrcAlpha,
+            ..BlendState::default()
+        };
+        let ib = IntBlend::new(&b, &[0.0; 4]);
+        let color: [[f32; LANES]; 4] =
+            std::array::from_fn(|k| std::array::from_fn(|l| (k * 8 + l) as f32 / 40.0));
+        let old: Vec<u32> = (0..12).map(|i| 0x8040_2010u32.rotate_left(i)).collect();
+        let mut full = old.clone();
+        unsafe { blend_masked(full.as_mut_ptr().add(1), 6, &color, 0xff, &ib) };
+        for mask in [0x81, 0x3c, 0] {
+            let mut buf = old.clone();
+            unsafe { blend_masked(buf.as_mut_ptr().add(1), 6, &color, mask, &ib) };
+            for (i, &v) in buf.iter().enumerate() {
+                let lane = match (i / 6, i % 6) {
+                    (r @ 0..=1, c @ 1..=4) => Some(r * 4 + c - 1),
+                    _ => None,
+                };
+                let want = match lane {
+                    Some(l) if mask & (1 << l) != 0 => full[i],
+                    _ => old[i],
+                };
+                assert_eq!(v, want, "mask {mask:#x} index {i}");
+            }
+        }
+        assert_ne!(full, old);
     }
 
     #[test]

@@ -15,12 +15,13 @@
 //! Nothing here allocates: a tile's state is a `FragQuad` and a 512-byte line bitmap.
 //!
 //! Two block paths: [`Job::block_path`] states (opaque geometry with 24-bit or no depth into
-//! RGBA8) move whole blocks with the vectorized `block` functions; everything else, and the
-//! blocks that cross the framebuffer's edge, goes one lane at a time.
+//! RGBA8, and blended geometry under the `integer_color` knob) move whole blocks with the
+//! vectorized `block` functions; everything else, and the blocks that cross the
+//! framebuffer's edge, goes one lane at a time.
 
 use crate::abi::{FragPrim, FragQuad, FragmentKernelFn, KernelEnv, ThreadCtx, LANES};
 use crate::bin::Chunk;
-use crate::blend::blend;
+use crate::blend::{blend, IntBlend};
 use crate::block;
 use crate::depth;
 use crate::draw::DrawStats;
@@ -46,6 +47,11 @@ pub(crate) struct FragOps {
     pub stencil: Option<[Face; 2]>,
     pub depth: Option<DepthState>,
     pub blend: Option<BlendState>,
+    /// `blend` in unorm8 arithmetic for RGBA8 targets, under the `integer_color` knob (never
+    /// with `logic_op`); the whole-block path then takes blended draws too.
+    pub int_blend: Option<IntBlend>,
+    /// The `integer_color` knob: whole-block RGBA8 stores convert by `block::rgba8_nearest`.
+    pub integer_color: bool,
     /// Replaces `blend` on RGBA8 targets.
     pub logic_op: Option<LogicOp>,
     /// The blend constant clamped to [0, 1], for fixed-point buffers.
@@ -83,7 +89,8 @@ pub(crate) struct Job<'a> {
 
 impl Job<'_> {
     /// Whether every block can run through `block` functions: no stencil, depth absent or
-    /// 24-bit, no alpha test, no blending, all channels written, RGBA8 targets only, depth
+    /// 24-bit, no alpha test, no blending (or blending in unorm8, `FragOps::int_blend`),
+    /// all channels written, RGBA8 targets only, depth
     /// from the plane. That is the common state of opaque geometry, and the one the
     /// benchmarks measure; everything else takes the per-lane path.
     pub fn block_path(ops: &FragOps, targets: &Targets) -> bool {
@@ -96,7 +103,7 @@ impl Job<'_> {
             && ops.alpha.is_none()
             && ops.alpha_coverage.is_none()
             && !ops.alpha_to_one
-            && ops.blend.is_none()
+            && (ops.blend.is_none() || ops.int_blend.is_some())
             && ops.logic_op.is_none()
             && ops.color_mask == [true; 4]
             && !ops.writes_depth
@@ -821,8 +828,15 @@ impl TileRaster<'_> {
         for &(buf, out) in &ops.writes[..ops.n_writes] {
             if let ColorTarget::Rgba8(p) = t.colors[buf] {
                 let color = &self.quad.color[out * 4..out * 4 + 4];
-                // SAFETY: as above, for the colour buffer; `[u8; 4]` pixels are one word.
-                unsafe { block::store_rgba8(p.add(base).cast::<u32>(), t.width, color, mask) };
+                // SAFETY (all three): as above, for the colour buffer; `[u8; 4]` pixels are
+                // one word.
+                let p = unsafe { p.add(base) }.cast::<u32>();
+                match &ops.int_blend {
+                    Some(b) => unsafe { block::blend_rgba8(p, t.width, color, mask, b) },
+                    None => unsafe {
+                        block::store_rgba8(p, t.width, color, mask, ops.integer_color)
+                    },
+                }
             }
         }
     }

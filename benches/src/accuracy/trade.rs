@@ -433,11 +433,8 @@ mod tests {
         let e = ImageError::of(&image(&g), &want).unwrap();
         assert!(!e.meets(Precision::Fast));
         // Every channel off by 3: PSNR 38.6 dB, under the draft tier's 40.
-        let e = ImageError::of(
-            &image(&[[3, 3, 3, 255]; 10]),
-            &image(&[[0, 0, 0, 255]; 10]),
-        )
-        .unwrap();
+        let e =
+            ImageError::of(&image(&[[3, 3, 3, 255]; 10]), &image(&[[0, 0, 0, 255]; 10])).unwrap();
         assert!(!e.meets(Precision::Draft));
     }
 

@@ -7,13 +7,17 @@
 //!   spot-light kernel (perspective-correct normal and position, diffuse, cone, attenuation).
 //! - torus: an indexed 200 000-triangle torus at 256x256 (most triangles cover less than a
 //!   pixel), vertex kernel = 4x4 transform of the position, either fragment kernel.
+//! - `+over`, `+int`: any of them blended with `(SRC_ALPHA, ONE_MINUS_SRC_ALPHA)`
+//!   ([`Scene::over`]), and with the `integer_color` knob ([`Scene::integer_color`]).
 
 use std::ptr;
 use tessera_raster::abi::{
     FragPrim, FragQuad, FragmentKernelFn, KernelEnv, ThreadCtx, VertexBatch, LANES,
 };
 use tessera_raster::kernel::block_plane;
-use tessera_raster::pipeline_state::{CompareFunc, DepthState, PrimitiveMode, RasterState, Rect};
+use tessera_raster::pipeline_state::{
+    BlendFactor, BlendState, CompareFunc, DepthState, PrimitiveMode, RasterState, Rect,
+};
 use tessera_raster::{
     ColorFormat, DepthFormat, Draw, DrawStats, Elements, FragInput, FragmentKernel, Framebuffer,
     Program, Renderer, VertexKernel, VertexOutputs,
@@ -239,6 +243,28 @@ impl Scene {
             256,
             256,
         )
+    }
+
+    /// The scene blended over what is there with `(SRC_ALPHA, ONE_MINUS_SRC_ALPHA)`; the
+    /// name gains `+over`.
+    pub fn over(mut self) -> Self {
+        self.name = Box::leak(format!("{}+over", self.name).into_boxed_str());
+        self.state.blend = Some(BlendState {
+            src_rgb: BlendFactor::SrcAlpha,
+            dst_rgb: BlendFactor::OneMinusSrcAlpha,
+            src_alpha: BlendFactor::SrcAlpha,
+            dst_alpha: BlendFactor::OneMinusSrcAlpha,
+            ..BlendState::default()
+        });
+        self
+    }
+
+    /// The scene with the `integer_color` knob (`RasterState::integer_color`); the name
+    /// gains `+int`.
+    pub fn integer_color(mut self) -> Self {
+        self.name = Box::leak(format!("{}+int", self.name).into_boxed_str());
+        self.state.integer_color = true;
+        self
     }
 
     fn new(
