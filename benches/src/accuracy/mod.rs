@@ -212,6 +212,22 @@ later wrote down for single precision (the precision table of GLSL.std.450 in th
 specification, as in GLSL ES 3.0), which the `precise` tier meets everywhere.
 ";
 
+const KNOBS_TEXT: &str = "\
+| knob | what it does | bound against the precise pipeline |
+|---|---|---|
+| `fast_math` | the `fast` math of the table below | per built-in, in the function table |
+| `fixed_filter` | complete 2D unorm8 textures whose wrap modes never read the border (REPEAT, CLAMP_TO_EDGE, MIRRORED_REPEAT) filtered as llvmpipe filters them: coordinates rounded to 1/256 texel, 8-bit weights, each lerp rounded to a byte in 16-bit lanes, one conversion to float (`jit/src/sample/filter/fixed.rs`, `docs/knobs/fixed_filter.md`) | per channel: bilinear 1 + 2 * 255/512 = 1.996/255, with a mip lerp 2.994/255, NEAREST exact; measured max 1.40/255, mean 0.15/255 over 528,000 random bilinear channels |
+| `integer_color` | colour into RGBA8 buffers in integer SIMD on the whole-block path: the conversion `trunc(clamp(c) * 255 + 1/2)` in f32, and blending (every GL 2.0 factor and equation) in unorm8 with exact 16-bit products, saturating sums and one rounded division by 255 (`raster/src/blend.rs`, `docs/raster.md`) | conversion: one step above GL's only where `c * 255` lies within half an ulp below `k + 1/2`; blending within 2/255 of GL's formula in exact arithmetic (measured over 2.88 M random channels: 92.8 % exact, 7.2 % at 1/255, 0.003 % at 2/255) |
+
+The tutorial scenes do not blend, so `integer_color` is the conversion alone there (under 2 % on every scene, table below);
+it is kept for blended draws, where the whole-block unorm8 path makes a full-screen `SRC_ALPHA, ONE_MINUS_SRC_ALPHA`
+fill 5.0x faster and a blended spot-light fill 3.3x (`cargo run --release -p tessera-raster --example raster_profile --
+integer 1 40`). Affine in place of perspective-correct interpolation was measured and not built: its error is at most
+`R (sqrt(r) - 1) / (sqrt(r) + 1)` for a varying of range `R` over a primitive whose vertices' `1/w` differ by the ratio
+`r`, and its ceiling (every division and multiply of the interpolation removed, wrong images) is 4-12 % on the
+pixel-lit scenes and 0 % on `hello`, while removing the division alone buys 0.3-1.9 % (`docs/raster.md`).
+";
+
 /// Writes the Markdown report.
 pub fn markdown(a: &Accuracy, command: &str) -> String {
     let mut s = String::new();
@@ -244,7 +260,8 @@ pub fn markdown(a: &Accuracy, command: &str) -> String {
         };
         let _ = writeln!(s, "| `{t}` | {promise} | {} |", tier_knobs(t));
     }
-    let _ = writeln!(s, "\nThe math of the two code tiers:\n\n{TIERS_TEXT}");
+    let _ = writeln!(s, "\nThe knobs:\n\n{KNOBS_TEXT}");
+    let _ = writeln!(s, "The math of the two code tiers:\n\n{TIERS_TEXT}");
     let _ = writeln!(s, "## Error of every float built-in, per tier\n");
     let _ = writeln!(
         s,
