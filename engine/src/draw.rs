@@ -702,6 +702,7 @@ impl Context {
             writes_depth: program.frag_depth_slot.is_some(),
             discards: program.discards,
             broadcast: program.broadcast_color,
+            coarse: false,
         };
         // SAFETY: the kernels were compiled by the JIT from `program`, whose vertex module
         // has exactly these input and output slot counts and whose fragment module reads

@@ -24,6 +24,7 @@ pub mod arb;
 pub mod arena;
 pub mod ast;
 pub mod builtins;
+pub mod coarse;
 pub mod diag;
 pub mod interp;
 pub mod ir;

@@ -14,6 +14,9 @@ pub const TILE_SIZE: i32 = 1 << TILE_ORDER;
 pub const SUBTILE_SIZE: i32 = 16;
 /// Side of the smallest level of the descent; each 4x4 block is two 4x2 kernel calls.
 pub const BLOCK_SIZE: i32 = 4;
+/// Pixels (x, y) one coarse-shaded lane covers (`FragmentKernel::coarse`): a kernel call's
+/// 4x2 lanes then cover a region of `4 * x` by `2 * y` pixels.
+pub const COARSE_PIXEL: (i32, i32) = (2, 2);
 
 /// Sub-pixel precision of vertex positions (as llvmpipe and most GPUs).
 pub const SUBPIXEL_BITS: u32 = 8;

@@ -415,10 +415,12 @@ fn execute(fb: &mut Framebuffer, draw: &Draw, order: TileOrder) -> Result<DrawSt
     let fk = draw.program.fragment();
     let targets = fb.targets();
     let ops = build_ops(fb, draw);
+    let block_path = Job::block_path(&ops, &targets);
     let job = Job {
         targets,
         chunks: &chunks,
-        block_path: Job::block_path(&ops, &targets),
+        block_path,
+        coarse: fk.coarse && block_path && ops.early,
         ops,
         kernel: fk.func,
         env,

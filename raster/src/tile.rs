@@ -18,7 +18,7 @@
 //! RGBA8) move whole blocks with the vectorized `block` functions; everything else, and the
 //! blocks that cross the framebuffer's edge, goes one lane at a time.
 
-use crate::abi::{FragPrim, FragQuad, FragmentKernelFn, KernelEnv, ThreadCtx, LANES};
+use crate::abi::{FragPrim, FragQuad, FragmentKernelFn, KernelEnv, Plane, ThreadCtx, LANES};
 use crate::bin::Chunk;
 use crate::blend::blend;
 use crate::block;
@@ -26,7 +26,10 @@ use crate::depth;
 use crate::draw::DrawStats;
 use crate::fpenv::FtzGuard;
 use crate::framebuffer::{saturate, unorm8, ColorTarget, DepthTarget, Targets};
-use crate::limits::{BLOCK_SIZE, FIXED_ONE, MAX_DRAW_BUFFERS, SUBTILE_SIZE, TILE_SIZE};
+use crate::limits::{
+    BLOCK_SIZE, COARSE_PIXEL, FIXED_ONE, MAX_DRAW_BUFFERS, MAX_FRAGMENT_INPUTS, SUBTILE_SIZE,
+    TILE_SIZE,
+};
 use crate::pipeline_state::{AlphaTest, BlendState, DepthState, LineStipple, LogicOp};
 use crate::setup::{Coverage, Edge, PixRect, Prim, Segment, SmoothLine};
 use crate::stencil::Face;
@@ -69,6 +72,10 @@ pub(crate) struct Job<'a> {
     pub ops: FragOps,
     /// The whole-block path of [`TileRaster::shade`] applies (see [`Job::block_path`]).
     pub block_path: bool,
+    /// Fully covered regions are shaded at the coarse rate ([`TileRaster::shade_coarse`]):
+    /// the kernel allows it (`FragmentKernel::coarse`), `block_path` holds and the tests run
+    /// before the kernel.
+    pub coarse: bool,
     pub kernel: FragmentKernelFn,
     pub env: &'a KernelEnv,
     pub n_inputs: u32,
@@ -128,6 +135,7 @@ pub(crate) fn render_tile(job: &Job, tile: usize) -> (DrawStats, u32) {
         },
         stats: DrawStats::default(),
         tile: bounds,
+        coarse_planes: [Plane::default(); MAX_FRAGMENT_INPUTS],
     };
     for chunk in job.chunks {
         for &p in chunk.bin(tile) {
@@ -175,6 +183,58 @@ struct TileRaster<'a> {
     tc: ThreadCtx,
     stats: DrawStats,
     tile: PixRect,
+    /// The input planes of the current primitive on the coarse grid
+    /// ([`TileRaster::coarse_prim`]).
+    coarse_planes: [Plane; MAX_FRAGMENT_INPUTS],
+}
+
+/// Coarse pixel size in x and y ([`COARSE_PIXEL`]).
+const CX: i32 = COARSE_PIXEL.0;
+const CY: i32 = COARSE_PIXEL.1;
+/// A coarse region, the pixels one coarse kernel call shades: 4x2 coarse pixels.
+const REGION_W: i32 = 4 * CX;
+const REGION_H: i32 = 2 * CY;
+
+/// `COARSE_LANE[b][l]`: the coarse lane that covers lane `l` of the region's 4x2 pixel block
+/// `b` (block `b` is at `(4 * (b % CX), 2 * (b / CX))` pixels from the region's corner).
+const COARSE_LANE: [[usize; LANES]; (CX * CY) as usize] = {
+    let mut t = [[0; LANES]; (CX * CY) as usize];
+    let mut b = 0;
+    while b < t.len() {
+        let mut l = 0;
+        while l < LANES {
+            let px = 4 * (b as i32 % CX) + (l & 3) as i32;
+            let py = 2 * (b as i32 / CX) + (l >> 2) as i32;
+            t[b][l] = (px / CX + 4 * (py / CY)) as usize;
+            l += 1;
+        }
+        b += 1;
+    }
+    t
+};
+
+/// `p` on the coarse grid whose pixel `(i, j)` covers pixels `(CX * i.., CY * j..)`: the
+/// value at coarse pixel `(i, j)` is `p` at that pixel's centre, `(CX * i + (CX - 1) / 2,
+/// CY * j + (CY - 1) / 2)` in the pixel-index coordinates of the ABI (pixel centres at
+/// integers), relative to the coarse reference `(rx, ry)` returned by [`coarse_ref`].
+#[inline]
+fn coarse_plane(p: &Plane, ox: f32, oy: f32) -> Plane {
+    Plane {
+        a: p.a + p.dx * ox + p.dy * oy,
+        dx: p.dx * CX as f32,
+        dy: p.dy * CY as f32,
+    }
+}
+
+/// The coarse grid's reference pixel for a primitive whose reference pixel is `(x, y)`, and
+/// the offsets (in pixels) from `(x, y)` to that coarse pixel's centre, which
+/// [`coarse_plane`] folds into each plane's constant.
+#[inline]
+fn coarse_ref(x: i32, y: i32) -> (i32, i32, f32, f32) {
+    let (rx, ry) = (x.div_euclid(CX), y.div_euclid(CY));
+    let ox = (rx * CX - x) as f32 + (CX - 1) as f32 / 2.0;
+    let oy = (ry * CY - y) as f32 + (CY - 1) as f32 / 2.0;
+    (rx, ry, ox, oy)
 }
 
 /// Bits of the 4x2 block at `(x, y)` inside `clip`.
@@ -558,6 +618,27 @@ impl TileRaster<'_> {
         let sub = size / 4;
         let classes = classify(edges, bounds, x, y, sub, inside);
         let mut live = grid_mask(x, y, sub, clip) & !classes.reject;
+        if sub == BLOCK_SIZE && !STIPPLE && self.job.coarse {
+            // Two whole 4x4 blocks side by side at an even column make an 8x4 rectangle that
+            // coarse regions can tile (they need not lie in a whole 16x16 block).
+            let whole = (0..3).fold(live, |m, k| {
+                if inside & (1 << k) != 0 {
+                    m
+                } else {
+                    m & classes.accept[k]
+                }
+            });
+            let mut pairs = whole & (whole >> 1) & 0x5555;
+            live &= !(pairs | pairs << 1);
+            while pairs != 0 {
+                let b = pairs.trailing_zeros() as i32;
+                pairs &= pairs - 1;
+                let (sx, sy) = (x + (b & 3) * sub, y + (b >> 2) * sub);
+                let (xs, xe) = (sx.max(clip.x0), (sx + 2 * sub).min(clip.x1));
+                let (ys, ye) = (sy.max(clip.y0), (sy + sub).min(clip.y1));
+                self.fill::<STIPPLE>(prim, fp, xs, xe, ys, ye);
+            }
+        }
         while live != 0 {
             let b = live.trailing_zeros();
             live &= live - 1;
@@ -611,6 +692,60 @@ impl TileRaster<'_> {
     ) {
         let (xs, xe) = (x.max(clip.x0), (x + size).min(clip.x1));
         let (ys, ye) = (y.max(clip.y0), (y + size).min(clip.y1));
+        self.fill::<STIPPLE>(prim, fp, xs, xe, ys, ye);
+    }
+
+    /// Every pixel of the rectangle `[xs, xe) x [ys, ye)`, which the primitive covers whole:
+    /// with [`Job::coarse`], the aligned coarse regions inside it at the coarse rate and the
+    /// frame around them at full rate.
+    fn fill<const STIPPLE: bool>(
+        &mut self,
+        prim: &Prim,
+        fp: &FragPrim,
+        xs: i32,
+        xe: i32,
+        ys: i32,
+        ye: i32,
+    ) {
+        // The polygon stipple masks pixels inside a region, so stippled primitives stay at
+        // full rate.
+        if !STIPPLE && self.job.coarse {
+            let up = |v: i32, m: i32| (v + m - 1).div_euclid(m) * m;
+            let down = |v: i32, m: i32| v.div_euclid(m) * m;
+            let (cx0, cx1) = (up(xs, REGION_W), down(xe, REGION_W));
+            let (cy0, cy1) = (up(ys, REGION_H), down(ye, REGION_H));
+            if cx0 < cx1 && cy0 < cy1 {
+                let cfp = self.coarse_prim(fp);
+                for ry in (cy0..cy1).step_by(REGION_H as usize) {
+                    for rx in (cx0..cx1).step_by(REGION_W as usize) {
+                        self.shade_coarse(prim, &cfp, rx, ry);
+                    }
+                }
+                // The frame: below, above, left and right of the coarse rectangle.
+                self.full_rate::<STIPPLE>(prim, fp, xs, xe, ys, cy0);
+                self.full_rate::<STIPPLE>(prim, fp, xs, xe, cy1, ye);
+                self.full_rate::<STIPPLE>(prim, fp, xs, cx0, cy0, cy1);
+                self.full_rate::<STIPPLE>(prim, fp, cx1, xe, cy0, cy1);
+                return;
+            }
+        }
+        self.full_rate::<STIPPLE>(prim, fp, xs, xe, ys, ye);
+    }
+
+    /// Every pixel of the rectangle `[xs, xe) x [ys, ye)` (empty if either is reversed), one
+    /// 4x2 block at a time.
+    fn full_rate<const STIPPLE: bool>(
+        &mut self,
+        prim: &Prim,
+        fp: &FragPrim,
+        xs: i32,
+        xe: i32,
+        ys: i32,
+        ye: i32,
+    ) {
+        if xs >= xe || ys >= ye {
+            return;
+        }
         let mut by = ys & !1;
         while by < ye {
             // Rows of the block pair inside the rectangle: low nibble row `by`, high `by + 1`.
@@ -827,6 +962,93 @@ impl TileRaster<'_> {
         }
     }
 
+    /// `fp` on the coarse grid: its planes (inputs in [`TileRaster::coarse_planes`]) scaled
+    /// by the coarse pixel size about the coarse reference pixel, so that lane `l` of a call
+    /// for the region at pixel `(X, Y)` (with `quad.x = X / CX`, `quad.y = Y / CY`) evaluates
+    /// every plane at the centre of the coarse pixel it covers.
+    fn coarse_prim(&mut self, fp: &FragPrim) -> FragPrim {
+        let (rx, ry, ox, oy) = coarse_ref(fp.ref_x, fp.ref_y);
+        let n = fp.n_inputs as usize;
+        if n > 0 {
+            // SAFETY: setup stored `n_inputs` planes at `fp.inputs` (the kernel's contract),
+            // and `n_inputs <= MAX_FRAGMENT_INPUTS` (checked by `sched::validate`).
+            let inputs = unsafe { std::slice::from_raw_parts(fp.inputs, n) };
+            for (c, p) in self.coarse_planes.iter_mut().zip(inputs) {
+                *c = coarse_plane(p, ox, oy);
+            }
+        }
+        FragPrim {
+            ref_x: rx,
+            ref_y: ry,
+            w_plane: coarse_plane(&fp.w_plane, ox, oy),
+            z_plane: coarse_plane(&fp.z_plane, ox, oy),
+            point_coord: fp.point_coord.map(|p| coarse_plane(&p, ox, oy)),
+            inputs: self.coarse_planes.as_ptr(),
+            n_inputs: fp.n_inputs,
+            front_facing: fp.front_facing,
+        }
+    }
+
+    /// The fully covered region of [`REGION_W`] x [`REGION_H`] pixels at `(x, y)` (aligned,
+    /// inside the framebuffer) at the coarse rate: the depth test of each of its 4x2 pixel
+    /// blocks at full rate, one kernel call on the coarse grid (`cfp`, from
+    /// [`TileRaster::coarse_prim`]) for the coarse pixels with a passing pixel (the others run
+    /// as helpers), and each coarse lane's colour stored to the passing pixels it covers.
+    fn shade_coarse(&mut self, prim: &Prim, cfp: &FragPrim, x: i32, y: i32) {
+        let job = self.job;
+        let ops = &job.ops;
+        let t = &job.targets;
+        const BLOCKS: usize = (CX * CY) as usize;
+        let origin = |b: usize| (x + 4 * (b as i32 % CX), y + 2 * (b as i32 / CX));
+        let mut pass = [0xffu32; BLOCKS];
+        if let (Some(d), DepthTarget::D24(p)) = (&ops.depth, t.depth) {
+            for (b, m) in pass.iter_mut().enumerate() {
+                let (bx, by) = origin(b);
+                let (fx, fy) = ((bx - prim.ref_x) as f32, (by - prim.ref_y) as f32);
+                // SAFETY: the region lies inside the framebuffer (it is inside the tile's
+                // clip) and inside this task's tile, which no other task touches.
+                *m = unsafe {
+                    let p = p.add(by as usize * t.width + bx as usize);
+                    block::depth_plane_d24(d.func, d.write, p, t.width, 0xff, &prim.z, fx, fy)
+                };
+            }
+        }
+        let mut lanes = 0u32;
+        for (b, &m) in pass.iter().enumerate() {
+            for (l, &c) in COARSE_LANE[b].iter().enumerate() {
+                lanes |= ((m >> l) & 1) << c;
+            }
+        }
+        if lanes == 0 {
+            return;
+        }
+        let shaded = self.run_kernel(cfp, x / CX, y / CY, lanes);
+        for (b, &m) in pass.iter().enumerate() {
+            // A coarse lane the kernel dropped drops every pixel it covers.
+            let mut mask = m;
+            for (l, &c) in COARSE_LANE[b].iter().enumerate() {
+                mask &= !((((shaded >> c) & 1) ^ 1) << l);
+            }
+            if mask == 0 {
+                continue;
+            }
+            self.stats.fragments += u64::from(mask.count_ones());
+            let (bx, by) = origin(b);
+            let base = by as usize * t.width + bx as usize;
+            for &(buf, out) in &ops.writes[..ops.n_writes] {
+                if let ColorTarget::Rgba8(p) = t.colors[buf] {
+                    let color: [[f32; LANES]; 4] = std::array::from_fn(|k| {
+                        let src = &self.quad.color[out * 4 + k];
+                        COARSE_LANE[b].map(|c| src[c])
+                    });
+                    // SAFETY: as for the depth test, for the colour buffer; `[u8; 4]` pixels
+                    // are one word.
+                    unsafe { block::store_rgba8(p.add(base).cast::<u32>(), t.width, &color, mask) };
+                }
+            }
+        }
+    }
+
     /// The general path, one lane at a time: every state and format, and blocks that
     /// cross the framebuffer's edge.
     /// `coverage`, for antialiased primitives, multiplies each lane's alpha after the kernel.
@@ -1014,6 +1236,45 @@ fn store_rgba32f(ops: &FragOps, dst: &mut [f32; 4], src: [f32; 4]) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A coarse call's lane `l` for the region at `(x, y)` reads each plane at the centre of
+    /// the coarse pixel covering `(x + CX * (l & 3), y + CY * (l >> 2))`, worked out in f64
+    /// from the primitive's own reference, for references of either parity and sign.
+    #[test]
+    fn coarse_planes_sample_the_coarse_pixel_centres() {
+        let p = Plane {
+            a: 0.375,
+            dx: 0.0625,
+            dy: -0.03125,
+        };
+        for (ref_x, ref_y) in [(0, 0), (5, 3), (-7, -2), (130, 77)] {
+            let (rx, ry, ox, oy) = coarse_ref(ref_x, ref_y);
+            let c = coarse_plane(&p, ox, oy);
+            for (x, y) in [(0, 0), (8, 4), (128, 60), (-16, -8)] {
+                let (qx, qy) = (x / CX, y / CY);
+                for l in 0..LANES as i32 {
+                    let got = c.at((qx - rx + (l & 3)) as f32, (qy - ry + (l >> 2)) as f32);
+                    // The coarse pixel's pixels, relative to the reference, and their mean.
+                    let (px, py) = (x + CX * (l & 3), y + CY * (l >> 2));
+                    let cx = f64::from(px - ref_x) + f64::from(CX - 1) / 2.0;
+                    let cy = f64::from(py - ref_y) + f64::from(CY - 1) / 2.0;
+                    let want = f64::from(p.a) + f64::from(p.dx) * cx + f64::from(p.dy) * cy;
+                    assert!(
+                        (f64::from(got) - want).abs() < 1e-6,
+                        "ref ({ref_x}, {ref_y}) region ({x}, {y}) lane {l}: {got} vs {want}"
+                    );
+                }
+            }
+        }
+        // Each coarse lane covers CX * CY pixels of the region.
+        let mut count = [0; LANES];
+        for b in COARSE_LANE {
+            for c in b {
+                count[c] += 1;
+            }
+        }
+        assert_eq!(count, [CX * CY; LANES]);
+    }
 
     #[test]
     fn rect_mask_cuts_columns_and_rows() {

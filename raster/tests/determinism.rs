@@ -160,6 +160,7 @@ fn the_free_draw_function_matches_the_renderer() {
                 writes_depth: false,
                 discards: false,
                 broadcast: true,
+                coarse: false,
             },
             env,
         )

@@ -535,6 +535,7 @@ impl Context {
                 writes_depth: true,
                 discards: true,
                 broadcast: program.broadcast_color,
+                coarse: false,
             },
             None => FragmentKernel {
                 func: rect_fragment,
@@ -543,6 +544,7 @@ impl Context {
                 writes_depth: true,
                 discards: rect.keep.is_some(),
                 broadcast: true,
+                coarse: false,
             },
         };
         // SAFETY: both kernels implement the ABI for these counts (4 slots in and out, no

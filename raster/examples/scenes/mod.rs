@@ -317,6 +317,7 @@ impl Scene {
                     writes_depth: false,
                     discards: false,
                     broadcast: true,
+                    coarse: false,
                 },
                 env,
             )

@@ -183,6 +183,8 @@ pub struct Scene {
     pub fs_flags: (bool, bool), // (writes_depth, discards)
     pub color_outputs: u32,
     pub broadcast: bool,
+    /// `FragmentKernel::coarse`.
+    pub coarse: bool,
     pub point_size_slot: Option<u32>,
     pub clip_vertex_slot: Option<u32>,
     /// Per element: the vertex begins a boundary edge (`Draw::edge_flags`).
@@ -214,6 +216,7 @@ impl Scene {
             fs_flags: (false, false),
             color_outputs: 1,
             broadcast: true,
+            coarse: false,
             point_size_slot: None,
             clip_vertex_slot: None,
             edge_flags: None,
@@ -281,6 +284,7 @@ impl Scene {
                     writes_depth: self.fs_flags.0,
                     discards: self.fs_flags.1,
                     broadcast: self.broadcast,
+                    coarse: self.coarse,
                 },
                 env,
             )
