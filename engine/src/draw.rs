@@ -491,7 +491,10 @@ impl Context {
         compiled
             .prepare(exe.uniform_block(), &mut scratch.derived)
             .map_err(|e| Failure::Other(format!("uniform prologue: {e}")))?;
-        let mut bound = self.bound_samplers(exe).into_iter();
+        let bound = self.bound_samplers(exe);
+        let coarse =
+            self.draw_knobs(self.objects.current).coarse_shading && coarse_allowed(exe, &bound);
+        let mut bound = bound.into_iter();
         let samplers = SamplerTable::new(compiled.samplers(), |_| bound.next().flatten());
 
         let fetch_error = |e: GlError| {
@@ -710,7 +713,7 @@ impl Context {
             writes_depth: program.frag_depth_slot.is_some(),
             discards: program.discards,
             broadcast: program.broadcast_color,
-            coarse: false,
+            coarse,
         };
         // SAFETY: the kernels were compiled by the JIT from `program`, whose vertex module
         // has exactly these input and output slot counts and whose fragment module reads
@@ -1052,6 +1055,29 @@ fn first_compiler(jit: &Jit) -> &Jit {
         RegAlloc::Backtracking => jit.single_pass().unwrap_or(jit),
         RegAlloc::SinglePass => jit,
     }
+}
+
+/// Whether a draw of `exe` with the textures `bound` (in sampler-table order, from
+/// [`Context::bound_samplers`]) may be shaded at a coarse rate: the fragment stage is
+/// eligible (`tessera_glsl::coarse`, decided once per executable) and every sampler its
+/// implicit-LOD lookups read has a texture whose lookups the LOD cannot change
+/// ([`BoundTexture::lod_independent`]; an incomplete texture samples a constant). The
+/// texture half is checked here, at each draw, because the bound texture and its filters are
+/// draw-time state that the same program meets with different values.
+fn coarse_allowed(exe: &Executable, bound: &[Option<BoundTexture>]) -> bool {
+    let p = &exe.program;
+    let Ok(eligible) = exe
+        .coarse
+        .get_or_init(|| tessera_glsl::coarse::coarse_shading(p))
+    else {
+        return false;
+    };
+    let first = p.vertex.samplers.len();
+    eligible.lod_samplers.iter().all(|&s| {
+        bound
+            .get(first + s as usize)
+            .is_some_and(|b| b.as_ref().is_none_or(BoundTexture::lod_independent))
+    })
 }
 
 fn tex_coord_component(name: &str) -> Option<(usize, u8)> {

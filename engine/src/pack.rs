@@ -10,6 +10,7 @@
 
 use std::sync::Arc;
 
+use tessera_glsl::coarse::{Eligible, Ineligible};
 use tessera_glsl::ir::UniformSource;
 use tessera_glsl::uniform_state::StateField;
 use tessera_glsl::Program;
@@ -69,6 +70,9 @@ pub struct Executable {
     /// Whether the vertex stage's position is an affine map of one attribute, proved at the
     /// first draw that asks ([`crate::cull`]).
     pub(crate) affinity: std::sync::OnceLock<tessera_glsl::affine::VertexAffinity>,
+    /// Whether the fragment stage may be shaded at a coarse rate (`tessera_glsl::coarse`),
+    /// found at the first draw with `Knobs::coarse_shading` on.
+    pub(crate) coarse: std::sync::OnceLock<Result<Eligible, Ineligible>>,
 }
 
 /// An executable's kernels and how they were built.
@@ -109,6 +113,7 @@ impl Executable {
             compiled: None,
             quick_work: 0,
             affinity: std::sync::OnceLock::new(),
+            coarse: std::sync::OnceLock::new(),
         }
     }
 

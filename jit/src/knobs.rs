@@ -16,17 +16,34 @@ pub struct Knobs {
     /// contracted `a * b + c` (errors of 1e-6 to 1e-4 relative per built-in; the tables are in
     /// `docs/accuracy.md`).
     pub fast_math: bool,
+    /// One fragment shader call per 2x2 pixels inside the fully covered 8x4 regions of
+    /// opaque draws (`tessera_raster::FragmentKernel::coarse`, `docs/raster.md`), for the
+    /// programs `tessera_glsl::coarse` finds eligible whose implicit-LOD lookups read
+    /// textures without mipmaps; coverage and depth stay per pixel. Error: each input is
+    /// taken at the coarse pixel's centre, half a pixel from the pixel's own in x and in y, so
+    /// a colour affine in the inputs is off by at most `(|dc/dx| + |dc/dy|) / 2`.
+    pub coarse_shading: bool,
 }
 
 impl Knobs {
     /// Every knob's name, as `--knobs` and the harness spell it.
-    pub const NAMES: &'static [&'static str] = &["fast_math"];
+    pub const NAMES: &'static [&'static str] = &["fast_math", "coarse_shading"];
 
     /// The knobs of tier `tier`.
     pub const fn of(tier: Precision) -> Knobs {
         match tier {
-            Precision::Precise => Knobs { fast_math: false },
-            Precision::Fast | Precision::Draft => Knobs { fast_math: true },
+            Precision::Precise => Knobs {
+                fast_math: false,
+                coarse_shading: false,
+            },
+            Precision::Fast => Knobs {
+                fast_math: true,
+                coarse_shading: false,
+            },
+            Precision::Draft => Knobs {
+                fast_math: true,
+                coarse_shading: true,
+            },
         }
     }
 
@@ -64,6 +81,7 @@ impl Knobs {
     fn field(&mut self, name: &str) -> Option<&mut bool> {
         match name {
             "fast_math" => Some(&mut self.fast_math),
+            "coarse_shading" => Some(&mut self.coarse_shading),
             _ => None,
         }
     }

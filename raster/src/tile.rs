@@ -72,7 +72,7 @@ pub(crate) struct Job<'a> {
     pub ops: FragOps,
     /// The whole-block path of [`TileRaster::shade`] applies (see [`Job::block_path`]).
     pub block_path: bool,
-    /// Fully covered regions are shaded at the coarse rate ([`TileRaster::shade_coarse`]):
+    /// Fully covered regions are shaded at the coarse rate ([`TileRaster::shade_region`]):
     /// the kernel allows it (`FragmentKernel::coarse`), `block_path` holds and the tests run
     /// before the kernel.
     pub coarse: bool,
@@ -195,10 +195,24 @@ const CY: i32 = COARSE_PIXEL.1;
 const REGION_W: i32 = 4 * CX;
 const REGION_H: i32 = 2 * CY;
 
+// Regions tile the tiles and the 16x16 blocks of the descent, which are aligned.
+const _: () = assert!(SUBTILE_SIZE % REGION_W == 0 && SUBTILE_SIZE % REGION_H == 0);
+const _: () = assert!(TILE_SIZE % SUBTILE_SIZE == 0);
+
+/// 4x2 pixel blocks in a coarse region.
+const COARSE_BLOCKS: usize = (CX * CY) as usize;
+
+/// The lower-left pixel of pixel block `b` of the region at `(x, y)`: blocks are numbered
+/// along rows of `CX`, from the bottom.
+#[inline]
+fn region_block(x: i32, y: i32, b: usize) -> (i32, i32) {
+    (x + 4 * (b as i32 % CX), y + 2 * (b as i32 / CX))
+}
+
 /// `COARSE_LANE[b][l]`: the coarse lane that covers lane `l` of the region's 4x2 pixel block
 /// `b` (block `b` is at `(4 * (b % CX), 2 * (b / CX))` pixels from the region's corner).
-const COARSE_LANE: [[usize; LANES]; (CX * CY) as usize] = {
-    let mut t = [[0; LANES]; (CX * CY) as usize];
+const COARSE_LANE: [[usize; LANES]; COARSE_BLOCKS] = {
+    let mut t = [[0; LANES]; COARSE_BLOCKS];
     let mut b = 0;
     while b < t.len() {
         let mut l = 0;
@@ -619,8 +633,8 @@ impl TileRaster<'_> {
         let classes = classify(edges, bounds, x, y, sub, inside);
         let mut live = grid_mask(x, y, sub, clip) & !classes.reject;
         if sub == BLOCK_SIZE && !STIPPLE && self.job.coarse {
-            // Two whole 4x4 blocks side by side at an even column make an 8x4 rectangle that
-            // coarse regions can tile (they need not lie in a whole 16x16 block).
+            // The live 4x4 blocks' coverage, gathered into the coarse regions of this 16x16
+            // block (`shade_region` decides which go coarse).
             let whole = (0..3).fold(live, |m, k| {
                 if inside & (1 << k) != 0 {
                     m
@@ -628,16 +642,33 @@ impl TileRaster<'_> {
                     m & classes.accept[k]
                 }
             });
-            let mut pairs = whole & (whole >> 1) & 0x5555;
-            live &= !(pairs | pairs << 1);
-            while pairs != 0 {
-                let b = pairs.trailing_zeros() as i32;
-                pairs &= pairs - 1;
-                let (sx, sy) = (x + (b & 3) * sub, y + (b >> 2) * sub);
-                let (xs, xe) = (sx.max(clip.x0), (sx + 2 * sub).min(clip.x1));
-                let (ys, ye) = (sy.max(clip.y0), (sy + sub).min(clip.y1));
-                self.fill::<STIPPLE>(prim, fp, xs, xe, ys, ye);
+            const ACROSS: usize = (SUBTILE_SIZE / REGION_W) as usize;
+            let mut regions = [[0u32; COARSE_BLOCKS]; ACROSS * (SUBTILE_SIZE / REGION_H) as usize];
+            while live != 0 {
+                let b = live.trailing_zeros() as i32;
+                live &= live - 1;
+                let (sx, sy) = ((b & 3) * sub, (b >> 2) * sub);
+                let mask16 = if whole & (1 << b) != 0 {
+                    0xffff
+                } else {
+                    coverage(edges, x + sx, y + sy)
+                };
+                for half in 0..2 {
+                    let by = sy + 2 * half;
+                    let m = (mask16 >> (8 * half)) & 0xff & rect_mask(x + sx, y + by, clip);
+                    let r = (sx / REGION_W) as usize + ACROSS * (by / REGION_H) as usize;
+                    regions[r][((sx % REGION_W) / 4 + CX * ((by % REGION_H) / 2)) as usize] = m;
+                }
             }
+            let cfp = self.coarse_prim(fp);
+            for (r, masks) in regions.iter().enumerate() {
+                if masks.iter().any(|&m| m != 0) {
+                    let rx = x + (r % ACROSS) as i32 * REGION_W;
+                    let ry = y + (r / ACROSS) as i32 * REGION_H;
+                    self.shade_region(prim, fp, &cfp, rx, ry, masks);
+                }
+            }
+            return;
         }
         while live != 0 {
             let b = live.trailing_zeros();
@@ -709,27 +740,30 @@ impl TileRaster<'_> {
     ) {
         // The polygon stipple masks pixels inside a region, so stippled primitives stay at
         // full rate.
-        if !STIPPLE && self.job.coarse {
-            let up = |v: i32, m: i32| (v + m - 1).div_euclid(m) * m;
-            let down = |v: i32, m: i32| v.div_euclid(m) * m;
-            let (cx0, cx1) = (up(xs, REGION_W), down(xe, REGION_W));
-            let (cy0, cy1) = (up(ys, REGION_H), down(ye, REGION_H));
-            if cx0 < cx1 && cy0 < cy1 {
-                let cfp = self.coarse_prim(fp);
-                for ry in (cy0..cy1).step_by(REGION_H as usize) {
-                    for rx in (cx0..cx1).step_by(REGION_W as usize) {
-                        self.shade_coarse(prim, &cfp, rx, ry);
-                    }
-                }
-                // The frame: below, above, left and right of the coarse rectangle.
-                self.full_rate::<STIPPLE>(prim, fp, xs, xe, ys, cy0);
-                self.full_rate::<STIPPLE>(prim, fp, xs, xe, cy1, ye);
-                self.full_rate::<STIPPLE>(prim, fp, xs, cx0, cy0, cy1);
-                self.full_rate::<STIPPLE>(prim, fp, cx1, xe, cy0, cy1);
-                return;
-            }
+        if STIPPLE || !self.job.coarse {
+            self.full_rate::<STIPPLE>(prim, fp, xs, xe, ys, ye);
+            return;
         }
-        self.full_rate::<STIPPLE>(prim, fp, xs, xe, ys, ye);
+        let rect = PixRect {
+            x0: xs,
+            y0: ys,
+            x1: xe,
+            y1: ye,
+        };
+        let cfp = self.coarse_prim(fp);
+        let mut ry = ys.div_euclid(REGION_H) * REGION_H;
+        while ry < ye {
+            let mut rx = xs.div_euclid(REGION_W) * REGION_W;
+            while rx < xe {
+                let masks = std::array::from_fn(|b| {
+                    let (bx, by) = region_block(rx, ry, b);
+                    rect_mask(bx, by, &rect)
+                });
+                self.shade_region(prim, fp, &cfp, rx, ry, &masks);
+                rx += REGION_W;
+            }
+            ry += REGION_H;
+        }
     }
 
     /// Every pixel of the rectangle `[xs, xe) x [ys, ye)` (empty if either is reversed), one
@@ -779,7 +813,41 @@ impl TileRaster<'_> {
                 bits >> -shift
             };
         }
-        self.emit_rows::<STIPPLE>(prim, fp, &rows[..(clip.y1 - y_start) as usize], y_start);
+        let rows = &rows[..(clip.y1 - y_start) as usize];
+        if !STIPPLE && self.job.coarse {
+            self.emit_regions(prim, fp, rows, y_start);
+        } else {
+            self.emit_rows::<STIPPLE>(prim, fp, rows, y_start);
+        }
+    }
+
+    /// [`TileRaster::emit_rows`] by coarse regions ([`TileRaster::shade_region`]).
+    fn emit_regions(&mut self, prim: &Prim, fp: &FragPrim, rows: &[u64], y0: i32) {
+        let cfp = self.coarse_prim(fp);
+        let y1 = y0 + rows.len() as i32;
+        let row = |y: i32| {
+            if (y0..y1).contains(&y) {
+                rows[(y - y0) as usize]
+            } else {
+                0
+            }
+        };
+        // Tiles are aligned to regions, so tile-relative columns align as absolute ones do.
+        let mut ry = y0.div_euclid(REGION_H) * REGION_H;
+        while ry < y1 {
+            let mut cols = (ry..ry + REGION_H).fold(0, |m, y| m | row(y));
+            while cols != 0 {
+                let rc = cols.trailing_zeros() as i32 & !(REGION_W - 1);
+                cols &= !((u64::MAX >> (64 - REGION_W)) << rc);
+                let masks = std::array::from_fn(|b| {
+                    let (bx, by) = region_block(rc, ry, b);
+                    let nibble = |y: i32| ((row(y) >> bx) & 0xf) as u32;
+                    nibble(by) | nibble(by + 1) << 4
+                });
+                self.shade_region(prim, fp, &cfp, self.tile.x0 + rc, ry, &masks);
+            }
+            ry += REGION_H;
+        }
     }
 
     /// Shades the 4x2 blocks of a coverage bitmap: `rows[r]` bit `c` is pixel
@@ -989,27 +1057,52 @@ impl TileRaster<'_> {
         }
     }
 
-    /// The fully covered region of [`REGION_W`] x [`REGION_H`] pixels at `(x, y)` (aligned,
-    /// inside the framebuffer) at the coarse rate: the depth test of each of its 4x2 pixel
-    /// blocks at full rate, one kernel call on the coarse grid (`cfp`, from
+    /// The region of [`REGION_W`] x [`REGION_H`] pixels at `(x, y)` (aligned), with the
+    /// coverage `masks[b]` of its pixel block `b` ([`region_block`]). With two or more
+    /// covered blocks, all inside the framebuffer, at the coarse rate: the depth test of each
+    /// block at full rate, one kernel call on the coarse grid (`cfp`, from
     /// [`TileRaster::coarse_prim`]) for the coarse pixels with a passing pixel (the others run
     /// as helpers), and each coarse lane's colour stored to the passing pixels it covers.
-    fn shade_coarse(&mut self, prim: &Prim, cfp: &FragPrim, x: i32, y: i32) {
+    /// Otherwise (one block costs a call either way) each block at full rate.
+    fn shade_region(
+        &mut self,
+        prim: &Prim,
+        fp: &FragPrim,
+        cfp: &FragPrim,
+        x: i32,
+        y: i32,
+        masks: &[u32; COARSE_BLOCKS],
+    ) {
         let job = self.job;
         let ops = &job.ops;
         let t = &job.targets;
-        const BLOCKS: usize = (CX * CY) as usize;
-        let origin = |b: usize| (x + 4 * (b as i32 % CX), y + 2 * (b as i32 / CX));
-        let mut pass = [0xffu32; BLOCKS];
+        let covered = masks.iter().filter(|&&m| m != 0).count();
+        let in_buffer = (0..COARSE_BLOCKS).all(|b| {
+            let (bx, by) = region_block(x, y, b);
+            masks[b] == 0 || (bx as usize + 4 <= t.width && by as usize + 2 <= t.height)
+        });
+        if covered < 2 || !in_buffer {
+            for (b, &m) in masks.iter().enumerate() {
+                if m != 0 {
+                    let (bx, by) = region_block(x, y, b);
+                    self.shade::<false>(prim, fp, bx, by, m);
+                }
+            }
+            return;
+        }
+        let mut pass = *masks;
         if let (Some(d), DepthTarget::D24(p)) = (&ops.depth, t.depth) {
             for (b, m) in pass.iter_mut().enumerate() {
-                let (bx, by) = origin(b);
+                if *m == 0 {
+                    continue;
+                }
+                let (bx, by) = region_block(x, y, b);
                 let (fx, fy) = ((bx - prim.ref_x) as f32, (by - prim.ref_y) as f32);
-                // SAFETY: the region lies inside the framebuffer (it is inside the tile's
-                // clip) and inside this task's tile, which no other task touches.
+                // SAFETY: the block lies inside the framebuffer (checked above) and inside
+                // this task's tile (it has covered pixels), which no other task touches.
                 *m = unsafe {
                     let p = p.add(by as usize * t.width + bx as usize);
-                    block::depth_plane_d24(d.func, d.write, p, t.width, 0xff, &prim.z, fx, fy)
+                    block::depth_plane_d24(d.func, d.write, p, t.width, *m, &prim.z, fx, fy)
                 };
             }
         }
@@ -1033,7 +1126,7 @@ impl TileRaster<'_> {
                 continue;
             }
             self.stats.fragments += u64::from(mask.count_ones());
-            let (bx, by) = origin(b);
+            let (bx, by) = region_block(x, y, b);
             let base = by as usize * t.width + bx as usize;
             for &(buf, out) in &ops.writes[..ops.n_writes] {
                 if let ColorTarget::Rgba8(p) = t.colors[buf] {

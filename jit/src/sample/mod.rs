@@ -269,6 +269,14 @@ impl BoundTexture {
     pub fn is_complete(&self) -> bool {
         self.complete
     }
+
+    /// Whether the level of detail cannot change what a lookup returns: no mipmaps in the
+    /// filter and the same filter for minification and magnification (the LOD then chooses
+    /// nothing). Coarse shading (`Knobs::coarse_shading`) doubles implicit LODs' derivatives
+    /// and is exact in the LOD only for such textures.
+    pub fn lod_independent(&self) -> bool {
+        !self.state.min_filter.uses_mipmaps() && self.state.min_filter == self.state.mag_filter
+    }
 }
 
 /// A sampler the compiled program uses, in sampler-table order.
