@@ -227,6 +227,27 @@ const COARSE_LANE: [[usize; LANES]; COARSE_BLOCKS] = {
     t
 };
 
+/// `COARSE_BITS[b][m]`: the coarse lanes that cover a pixel of mask `m` of pixel block `b`.
+const COARSE_BITS: [[u8; 256]; COARSE_BLOCKS] = {
+    let mut t = [[0; 256]; COARSE_BLOCKS];
+    let mut b = 0;
+    while b < COARSE_BLOCKS {
+        let mut m = 0;
+        while m < 256 {
+            let mut l = 0;
+            while l < LANES {
+                if m & (1 << l) != 0 {
+                    t[b][m] |= 1 << COARSE_LANE[b][l];
+                }
+                l += 1;
+            }
+            m += 1;
+        }
+        b += 1;
+    }
+    t
+};
+
 /// `p` on the coarse grid whose pixel `(i, j)` covers pixels `(CX * i.., CY * j..)`: the
 /// value at coarse pixel `(i, j)` is `p` at that pixel's centre, `(CX * i + (CX - 1) / 2,
 /// CY * j + (CY - 1) / 2)` in the pixel-index coordinates of the ABI (pixel centres at
@@ -1106,22 +1127,25 @@ impl TileRaster<'_> {
                 };
             }
         }
-        let mut lanes = 0u32;
-        for (b, &m) in pass.iter().enumerate() {
-            for (l, &c) in COARSE_LANE[b].iter().enumerate() {
-                lanes |= ((m >> l) & 1) << c;
-            }
-        }
+        let lanes = pass
+            .iter()
+            .enumerate()
+            .fold(0, |acc, (b, &m)| acc | u32::from(COARSE_BITS[b][m as usize]));
         if lanes == 0 {
             return;
         }
         let shaded = self.run_kernel(cfp, x / CX, y / CY, lanes);
-        for (b, &m) in pass.iter().enumerate() {
-            // A coarse lane the kernel dropped drops every pixel it covers.
-            let mut mask = m;
-            for (l, &c) in COARSE_LANE[b].iter().enumerate() {
-                mask &= !((((shaded >> c) & 1) ^ 1) << l);
+        if shaded != lanes {
+            // A coarse lane the kernel dropped drops every pixel it covers (eligible
+            // programs do not discard, so this is only for kernels that break the promise).
+            for (b, m) in pass.iter_mut().enumerate() {
+                for (l, &c) in COARSE_LANE[b].iter().enumerate() {
+                    *m &= !((((shaded >> c) & 1) ^ 1) << l);
+                }
             }
+        }
+        let mut color = [[0.0f32; LANES]; 4];
+        for (b, &mask) in pass.iter().enumerate() {
             if mask == 0 {
                 continue;
             }
@@ -1130,10 +1154,12 @@ impl TileRaster<'_> {
             let base = by as usize * t.width + bx as usize;
             for &(buf, out) in &ops.writes[..ops.n_writes] {
                 if let ColorTarget::Rgba8(p) = t.colors[buf] {
-                    let color: [[f32; LANES]; 4] = std::array::from_fn(|k| {
+                    for (k, dst) in color.iter_mut().enumerate() {
                         let src = &self.quad.color[out * 4 + k];
-                        COARSE_LANE[b].map(|c| src[c])
-                    });
+                        for (d, &c) in dst.iter_mut().zip(&COARSE_LANE[b]) {
+                            *d = src[c];
+                        }
+                    }
                     // SAFETY: as for the depth test, for the colour buffer; `[u8; 4]` pixels
                     // are one word.
                     unsafe { block::store_rgba8(p.add(base).cast::<u32>(), t.width, &color, mask) };
