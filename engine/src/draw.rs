@@ -492,8 +492,10 @@ impl Context {
             .prepare(exe.uniform_block(), &mut scratch.derived)
             .map_err(|e| Failure::Other(format!("uniform prologue: {e}")))?;
         let bound = self.bound_samplers(exe);
-        let coarse =
-            self.draw_knobs(self.objects.current).coarse_shading && coarse_allowed(exe, &bound);
+        let coarse = self.draw_knobs(self.objects.current).coarse_shading
+            && (compiled.stats().fragment_insts >= COARSE_MIN_FRAGMENT_INSTS
+                || !program.fragment.samplers.is_empty())
+            && coarse_allowed(exe, &bound);
         let mut bound = bound.into_iter();
         let samplers = SamplerTable::new(compiled.samplers(), |_| bound.next().flatten());
 
@@ -1056,6 +1058,14 @@ fn first_compiler(jit: &Jit) -> &Jit {
         RegAlloc::SinglePass => jit,
     }
 }
+
+/// CLIF instructions (of the 8-lane fragment kernel) below which a program without texture
+/// lookups is not shaded coarsely: such a kernel costs about what the coarse path's bookkeeping
+/// does (a region's masks and depth tests, the colour broadcast), so coarse shading would buy
+/// its error for nothing. On the tutorial scenes at 1920x1080 (docs/raster.md), programs of
+/// 4-39 instructions per fragment ran 0.96-1.03x as fast with it and those of 61 and more
+/// 1.2-1.75x; textured ones (13-37 instructions plus their lookups) 1.3-1.5x.
+const COARSE_MIN_FRAGMENT_INSTS: usize = 48 * 8;
 
 /// Whether a draw of `exe` with the textures `bound` (in sampler-table order, from
 /// [`Context::bound_samplers`]) may be shaded at a coarse rate: the fragment stage is

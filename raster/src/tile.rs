@@ -1127,10 +1127,9 @@ impl TileRaster<'_> {
                 };
             }
         }
-        let lanes = pass
-            .iter()
-            .enumerate()
-            .fold(0, |acc, (b, &m)| acc | u32::from(COARSE_BITS[b][m as usize]));
+        let lanes = pass.iter().enumerate().fold(0, |acc, (b, &m)| {
+            acc | u32::from(COARSE_BITS[b][m as usize])
+        });
         if lanes == 0 {
             return;
         }
