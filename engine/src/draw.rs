@@ -493,8 +493,10 @@ impl Context {
             .map_err(|e| Failure::Other(format!("uniform prologue: {e}")))?;
         let bound = self.bound_samplers(exe);
         let coarse = self.draw_knobs(self.objects.current).coarse_shading
-            && (compiled.stats().fragment_insts >= COARSE_MIN_FRAGMENT_INSTS
-                || !program.fragment.samplers.is_empty())
+            && coarse_pays(
+                compiled.stats().fragment_insts,
+                !program.fragment.samplers.is_empty(),
+            )
             && coarse_allowed(exe, &bound);
         let mut bound = bound.into_iter();
         let samplers = SamplerTable::new(compiled.samplers(), |_| bound.next().flatten());
@@ -1065,7 +1067,15 @@ fn first_compiler(jit: &Jit) -> &Jit {
 /// its error for nothing. On the tutorial scenes at 1920x1080 (docs/raster.md), programs of
 /// 4-39 instructions per fragment ran 0.96-1.03x as fast with it and those of 61 and more
 /// 1.2-1.75x; textured ones (13-37 instructions plus their lookups) 1.3-1.5x.
-const COARSE_MIN_FRAGMENT_INSTS: usize = 48 * 8;
+pub const COARSE_MIN_FRAGMENT_INSTS: usize = 48 * 8;
+
+/// Whether coarse shading (`Knobs::coarse_shading`) pays for a fragment kernel of
+/// `fragment_insts` CLIF instructions that does or does not sample textures
+/// ([`COARSE_MIN_FRAGMENT_INSTS`]). Tools that report on a program (`tessera check --report`)
+/// call this too, so their answer is the engine's.
+pub fn coarse_pays(fragment_insts: usize, samples_textures: bool) -> bool {
+    samples_textures || fragment_insts >= COARSE_MIN_FRAGMENT_INSTS
+}
 
 /// Whether a draw of `exe` with the textures `bound` (in sampler-table order, from
 /// [`Context::bound_samplers`]) may be shaded at a coarse rate: the fragment stage is

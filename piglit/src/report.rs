@@ -216,6 +216,10 @@ pub struct Report {
     /// Whether draws of this program can be culled before vertex shading
     /// (`tessera_glsl::affine`): the proved map, or why not.
     pub culling: String,
+    /// Whether the `coarse_shading` knob shades this program coarsely
+    /// (`tessera_glsl::coarse`, `tessera_engine::draw::coarse_pays`), on what condition,
+    /// or why not.
+    pub coarse_shading: String,
 }
 
 fn scalar_name(t: ScalarType) -> &'static str {
@@ -493,6 +497,7 @@ pub fn build(input: &Input, tiers: &[Precision], jit: &Jit) -> Result<Report, St
             compile_ms: s.compile_time.as_secs_f64() * 1e3,
         });
     }
+    let coarse_shading = coarse_shading(&p, &rows);
     Ok(Report {
         program: input.name.clone(),
         uniform_block_words: p.block_words,
@@ -505,7 +510,45 @@ pub fn build(input: &Input, tiers: &[Precision], jit: &Jit) -> Result<Report, St
         depth,
         tiers: rows,
         culling: culling(&p),
+        coarse_shading,
     })
+}
+
+/// What [`Report::coarse_shading`] says about `p`, whose kernels are `rows`.
+fn coarse_shading(p: &Program, rows: &[TierRow]) -> String {
+    let e = match tessera_glsl::coarse::coarse_shading(p) {
+        Ok(e) => e,
+        Err(why) => return format!("no ({why})"),
+    };
+    // The draft tier's kernel is the one the knob meets by default.
+    let insts = rows
+        .iter()
+        .find(|r| r.precision == Precision::Draft.name())
+        .or(rows.last())
+        .map_or(0, |r| r.fragment_insts);
+    if !tessera_engine::draw::coarse_pays(insts, !p.fragment.samplers.is_empty()) {
+        return format!(
+            "no (a kernel of {:.1} CLIF instructions per fragment without texture lookups \
+             saves no more than the coarse path costs; the engine needs {})",
+            insts as f64 / 8.0,
+            tessera_engine::draw::COARSE_MIN_FRAGMENT_INSTS / 8
+        );
+    }
+    let names: Vec<String> = e
+        .lod_samplers
+        .iter()
+        .filter_map(|&s| p.fragment.samplers.get(s as usize))
+        .map(|s| s.name.clone())
+        .collect();
+    if names.is_empty() {
+        "yes".to_string()
+    } else {
+        format!(
+            "yes where the textures of {} (implicit-LOD lookups) have no mipmaps and equal \
+             min and mag filters",
+            names.join(", ")
+        )
+    }
 }
 
 /// What [`Report::culling`] says about `p`.
@@ -622,6 +665,7 @@ pub fn text(r: &Report) -> String {
         .collect();
     let _ = writeln!(s, "  attributes: {}", list(&attrs));
     let _ = writeln!(s, "  culling before vertex shading: {}", r.culling);
+    let _ = writeln!(s, "  coarse shading: {}", r.coarse_shading);
     let _ = writeln!(
         s,
         "  varyings: {} fragment input slots (fragment slots <- vertex output slots)",
