@@ -6,6 +6,7 @@ mod common;
 
 use common::program;
 use tessera_engine::{gl, Context, Knobs, Pixels, Precision};
+use tessera_raster::limits::COARSE_PIXEL;
 
 const W: u32 = 64;
 
@@ -75,9 +76,9 @@ fn the_draft_tier_shades_coarsely_and_the_others_do_not() {
     assert!(!Knobs::of(Precision::Precise).coarse_shading);
 }
 
-/// Pixel (x, y)'s texture coordinate is texel x + 1/2's centre, so the precise image is
-/// (4x, 4y); a coarse pixel covering pixels 2i, 2i + 1 samples between texels 2i and 2i + 1,
-/// (8i + 2): every pixel is 2 steps off, which is half a coarse pixel of the gradient.
+/// Pixel (x, y)'s texture coordinate is texel (x, y)'s centre, so the precise image is
+/// (4x, 4y); a 2x2 coarse pixel covering pixels 2i, 2i + 1 samples between texels 2i and
+/// 2i + 1, (8i + 2): every pixel is 2 steps off, which is half a coarse pixel of the gradient.
 #[test]
 fn a_textured_ramp_is_shaded_at_the_coarse_pixel_centres() {
     let fine = image(TEXTURED, Knobs::default(), gl::LINEAR, gl::LINEAR);
@@ -85,7 +86,11 @@ fn a_textured_ramp_is_shaded_at_the_coarse_pixel_centres() {
     for (i, (p, q)) in got.chunks_exact(4).zip(fine.chunks_exact(4)).enumerate() {
         let (x, y) = (i as u32 % W, i as u32 / W);
         assert_eq!(q[..2], [4 * x as u8, 4 * y as u8], "precise ({x}, {y})");
-        let want = [8 * (x / 2) + 2, 8 * (y / 2) + 2];
+        let at = |v: u32, c: i32| {
+            let c = c as u32;
+            4 * c * (v / c) + 2 * (c - 1)
+        };
+        let want = [at(x, COARSE_PIXEL.0), at(y, COARSE_PIXEL.1)];
         for k in 0..2 {
             assert!(
                 (i32::from(p[k]) - want[k] as i32).abs() <= 1,
