@@ -16,12 +16,13 @@ pub struct Knobs {
     /// contracted `a * b + c` (errors of 1e-6 to 1e-4 relative per built-in; the tables are in
     /// `docs/accuracy.md`).
     pub fast_math: bool,
-    /// One fragment shader call per 2x2 pixels inside the fully covered 8x4 regions of
-    /// opaque draws (`tessera_raster::FragmentKernel::coarse`, `docs/raster.md`), for the
-    /// programs `tessera_glsl::coarse` finds eligible whose implicit-LOD lookups read
-    /// textures without mipmaps; coverage and depth stay per pixel. Error: each input is
-    /// taken at the coarse pixel's centre, half a pixel from the pixel's own in x and in y, so
-    /// a colour affine in the inputs is off by at most `(|dc/dx| + |dc/dy|) / 2`.
+    /// One fragment shader call per 2x2 pixels of opaque draws
+    /// (`tessera_raster::FragmentKernel::coarse`, `docs/raster.md`), for the programs
+    /// `tessera_glsl::coarse` finds eligible, whose kernels pay for it, and whose implicit-LOD
+    /// lookups read textures without mipmaps (`docs/engine.md`); coverage and depth stay per
+    /// pixel. Error: every input is taken at the coarse pixel's centre, half a pixel from the
+    /// pixel's own in x and in y, so a colour affine in screen space is off by at most
+    /// `(|dc/dx| + |dc/dy|) / 2`; on the tutorial scenes PSNR 41.7-58.8 dB against precise.
     pub coarse_shading: bool,
 }
 

@@ -31,13 +31,13 @@ pub struct FragmentKernel {
     /// Writes `gl_FragColor`: output 0 goes to every draw buffer.
     pub broadcast: bool,
     /// May be shaded at a coarse rate (the `coarse_shading` knob of the `draft` tier,
-    /// `docs/raster.md`): one call per [`crate::limits::COARSE_PIXEL`]-sized pixel in the
-    /// fully covered regions of opaque draws, its colour broadcast to the pixels it covers;
-    /// coverage and depth stay per pixel. The caller vouches that the kernel reads nothing of
+    /// `docs/raster.md`): one lane per [`crate::limits::COARSE_PIXEL`] pixels in opaque
+    /// draws, its colour broadcast to the pixels it covers; coverage and depth stay per
+    /// pixel. The caller vouches that the kernel reads nothing of
     /// the lane layout (no `discard`, no `gl_FragDepth`, no derivatives, no
     /// `gl_FragCoord.xy`) and that its texture lookups do not depend on the level of detail
-    /// (`tessera_glsl::coarse`). Error: an input is sampled at the coarse pixel's centre, up
-    /// to half a coarse pixel (1/sqrt(2) pixels) from the pixel's own.
+    /// (`tessera_glsl::coarse`). Error: an input is sampled at the coarse pixel's centre, half a
+    /// pixel from the pixel's own in x and in y.
     pub coarse: bool,
 }
 

@@ -16,7 +16,9 @@
 //!
 //! Two block paths: [`Job::block_path`] states (opaque geometry with 24-bit or no depth into
 //! RGBA8) move whole blocks with the vectorized `block` functions; everything else, and the
-//! blocks that cross the framebuffer's edge, goes one lane at a time.
+//! blocks that cross the framebuffer's edge, goes one lane at a time. With [`Job::coarse`],
+//! block-path triangles go by 8x4 coarse regions, one kernel lane per 2x2 pixels
+//! ([`TileRaster::shade_region`], `docs/raster.md`).
 
 use crate::abi::{FragPrim, FragQuad, FragmentKernelFn, KernelEnv, Plane, ThreadCtx, LANES};
 use crate::bin::Chunk;
@@ -72,8 +74,8 @@ pub(crate) struct Job<'a> {
     pub ops: FragOps,
     /// The whole-block path of [`TileRaster::shade`] applies (see [`Job::block_path`]).
     pub block_path: bool,
-    /// Fully covered regions are shaded at the coarse rate ([`TileRaster::shade_region`]):
-    /// the kernel allows it (`FragmentKernel::coarse`), `block_path` holds and the tests run
+    /// Triangles and point rectangles are shaded by coarse regions
+    /// ([`TileRaster::shade_region`]): the kernel allows it (`FragmentKernel::coarse`), `block_path` holds and the tests run
     /// before the kernel.
     pub coarse: bool,
     pub kernel: FragmentKernelFn,
@@ -748,8 +750,7 @@ impl TileRaster<'_> {
     }
 
     /// Every pixel of the rectangle `[xs, xe) x [ys, ye)`, which the primitive covers whole:
-    /// with [`Job::coarse`], the aligned coarse regions inside it at the coarse rate and the
-    /// frame around them at full rate.
+    /// with [`Job::coarse`], by the coarse regions it meets ([`TileRaster::shade_region`]).
     fn fill<const STIPPLE: bool>(
         &mut self,
         prim: &Prim,
