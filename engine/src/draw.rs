@@ -492,14 +492,16 @@ impl Context {
             .prepare(exe.uniform_block(), &mut scratch.derived)
             .map_err(|e| Failure::Other(format!("uniform prologue: {e}")))?;
         let bound = self.bound_samplers(exe);
-        let coarse = self.draw_knobs(self.objects.current).coarse_shading
+        let knobs = self.draw_knobs(self.objects.current);
+        let coarse = knobs.coarse_shading
             && coarse_pays(
                 compiled.stats().fragment_insts,
                 !program.fragment.samplers.is_empty(),
             )
             && coarse_allowed(exe, &bound);
         let mut bound = bound.into_iter();
-        let samplers = SamplerTable::new(compiled.samplers(), |_| bound.next().flatten());
+        let samplers = SamplerTable::new(compiled.samplers(), |_| bound.next().flatten())
+            .with_fixed_filter(knobs.fixed_filter);
 
         let fetch_error = |e: GlError| {
             Failure::gl(

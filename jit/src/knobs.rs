@@ -24,25 +24,33 @@ pub struct Knobs {
     /// pixel's own in x and in y, so a colour affine in screen space is off by at most
     /// `(|dc/dx| + |dc/dy|) / 2`; on the tutorial scenes PSNR 41.7-58.8 dB against precise.
     pub coarse_shading: bool,
+    /// Unorm8 textures (complete 2D RGBA8, wrap modes that never read the border) filtered
+    /// in 8-bit fixed point as llvmpipe does: weights quantised to 1/256, each lerp rounded
+    /// to 8 bits; within 1.996/255 of the float filter per channel bilinearly, 2.994/255
+    /// with a mip lerp, NEAREST exact (`jit/src/sample/filter/fixed.rs`).
+    pub fixed_filter: bool,
 }
 
 impl Knobs {
     /// Every knob's name, as `--knobs` and the harness spell it.
-    pub const NAMES: &'static [&'static str] = &["fast_math", "coarse_shading"];
+    pub const NAMES: &'static [&'static str] = &["fast_math", "fixed_filter", "coarse_shading"];
 
     /// The knobs of tier `tier`.
     pub const fn of(tier: Precision) -> Knobs {
         match tier {
             Precision::Precise => Knobs {
                 fast_math: false,
+                fixed_filter: false,
                 coarse_shading: false,
             },
             Precision::Fast => Knobs {
                 fast_math: true,
+                fixed_filter: true,
                 coarse_shading: false,
             },
             Precision::Draft => Knobs {
                 fast_math: true,
+                fixed_filter: true,
                 coarse_shading: true,
             },
         }
@@ -82,6 +90,7 @@ impl Knobs {
     fn field(&mut self, name: &str) -> Option<&mut bool> {
         match name {
             "fast_math" => Some(&mut self.fast_math),
+            "fixed_filter" => Some(&mut self.fixed_filter),
             "coarse_shading" => Some(&mut self.coarse_shading),
             _ => None,
         }
