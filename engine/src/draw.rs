@@ -491,9 +491,17 @@ impl Context {
         compiled
             .prepare(exe.uniform_block(), &mut scratch.derived)
             .map_err(|e| Failure::Other(format!("uniform prologue: {e}")))?;
-        let mut bound = self.bound_samplers(exe).into_iter();
+        let bound = self.bound_samplers(exe);
+        let knobs = self.draw_knobs(self.objects.current);
+        let coarse = knobs.coarse_shading
+            && coarse_pays(
+                compiled.stats().fragment_insts,
+                !program.fragment.samplers.is_empty(),
+            )
+            && coarse_allowed(exe, &bound);
+        let mut bound = bound.into_iter();
         let samplers = SamplerTable::new(compiled.samplers(), |_| bound.next().flatten())
-            .with_fixed_filter(self.draw_knobs(self.objects.current).fixed_filter);
+            .with_fixed_filter(knobs.fixed_filter);
 
         let fetch_error = |e: GlError| {
             Failure::gl(
@@ -711,6 +719,7 @@ impl Context {
             writes_depth: program.frag_depth_slot.is_some(),
             discards: program.discards,
             broadcast: program.broadcast_color,
+            coarse,
         };
         // SAFETY: the kernels were compiled by the JIT from `program`, whose vertex module
         // has exactly these input and output slot counts and whose fragment module reads
@@ -1053,6 +1062,45 @@ fn first_compiler(jit: &Jit) -> &Jit {
         RegAlloc::Backtracking => jit.single_pass().unwrap_or(jit),
         RegAlloc::SinglePass => jit,
     }
+}
+
+/// CLIF instructions (of the 8-lane fragment kernel) below which a program without texture
+/// lookups is not shaded coarsely: such a kernel costs about what the coarse path's bookkeeping
+/// does (a region's masks and depth tests, the colour broadcast), so coarse shading would buy
+/// its error for nothing. On the tutorial scenes at 1920x1080 (docs/raster.md), programs of
+/// 4-39 instructions per fragment ran 0.96-1.03x as fast with it and those of 61 and more
+/// 1.2-1.75x; textured ones (13-37 instructions plus their lookups) 1.3-1.5x.
+pub const COARSE_MIN_FRAGMENT_INSTS: usize = 48 * 8;
+
+/// Whether coarse shading (`Knobs::coarse_shading`) pays for a fragment kernel of
+/// `fragment_insts` CLIF instructions that does or does not sample textures
+/// ([`COARSE_MIN_FRAGMENT_INSTS`]). Tools that report on a program (`tessera check --report`)
+/// call this too, so their answer is the engine's.
+pub fn coarse_pays(fragment_insts: usize, samples_textures: bool) -> bool {
+    samples_textures || fragment_insts >= COARSE_MIN_FRAGMENT_INSTS
+}
+
+/// Whether a draw of `exe` with the textures `bound` (in sampler-table order, from
+/// [`Context::bound_samplers`]) may be shaded at a coarse rate: the fragment stage is
+/// eligible (`tessera_glsl::coarse`, decided once per executable) and every sampler its
+/// implicit-LOD lookups read has a texture whose lookups the LOD cannot change
+/// ([`BoundTexture::lod_independent`]; an incomplete texture samples a constant). The
+/// texture half is checked here, at each draw, because the bound texture and its filters are
+/// draw-time state that the same program meets with different values.
+fn coarse_allowed(exe: &Executable, bound: &[Option<BoundTexture>]) -> bool {
+    let p = &exe.program;
+    let Ok(eligible) = exe
+        .coarse
+        .get_or_init(|| tessera_glsl::coarse::coarse_shading(p))
+    else {
+        return false;
+    };
+    let first = p.vertex.samplers.len();
+    eligible.lod_samplers.iter().all(|&s| {
+        bound
+            .get(first + s as usize)
+            .is_some_and(|b| b.as_ref().is_none_or(BoundTexture::lod_independent))
+    })
 }
 
 fn tex_coord_component(name: &str) -> Option<(usize, u8)> {

@@ -16,6 +16,14 @@ pub struct Knobs {
     /// contracted `a * b + c` (errors of 1e-6 to 1e-4 relative per built-in; the tables are in
     /// `docs/accuracy.md`).
     pub fast_math: bool,
+    /// One fragment shader call per 2x2 pixels of opaque draws
+    /// (`tessera_raster::FragmentKernel::coarse`, `docs/raster.md`), for the programs
+    /// `tessera_glsl::coarse` finds eligible, whose kernels pay for it, and whose implicit-LOD
+    /// lookups read textures without mipmaps (`docs/engine.md`); coverage and depth stay per
+    /// pixel. Error: every input is taken at the coarse pixel's centre, half a pixel from the
+    /// pixel's own in x and in y, so a colour affine in screen space is off by at most
+    /// `(|dc/dx| + |dc/dy|) / 2`; on the tutorial scenes PSNR 41.7-58.8 dB against precise.
+    pub coarse_shading: bool,
     /// Unorm8 textures (complete 2D RGBA8, wrap modes that never read the border) filtered
     /// in 8-bit fixed point as llvmpipe does: weights quantised to 1/256, each lerp rounded
     /// to 8 bits; within 1.996/255 of the float filter per channel bilinearly, 2.994/255
@@ -31,7 +39,12 @@ pub struct Knobs {
 
 impl Knobs {
     /// Every knob's name, as `--knobs` and the harness spell it.
-    pub const NAMES: &'static [&'static str] = &["fast_math", "fixed_filter", "integer_color"];
+    pub const NAMES: &'static [&'static str] = &[
+        "fast_math",
+        "fixed_filter",
+        "integer_color",
+        "coarse_shading",
+    ];
 
     /// The knobs of tier `tier`.
     pub const fn of(tier: Precision) -> Knobs {
@@ -40,11 +53,19 @@ impl Knobs {
                 fast_math: false,
                 fixed_filter: false,
                 integer_color: false,
+                coarse_shading: false,
             },
-            Precision::Fast | Precision::Draft => Knobs {
+            Precision::Fast => Knobs {
                 fast_math: true,
                 fixed_filter: true,
                 integer_color: true,
+                coarse_shading: false,
+            },
+            Precision::Draft => Knobs {
+                fast_math: true,
+                fixed_filter: true,
+                integer_color: true,
+                coarse_shading: true,
             },
         }
     }
@@ -85,6 +106,7 @@ impl Knobs {
             "fast_math" => Some(&mut self.fast_math),
             "fixed_filter" => Some(&mut self.fixed_filter),
             "integer_color" => Some(&mut self.integer_color),
+            "coarse_shading" => Some(&mut self.coarse_shading),
             _ => None,
         }
     }

@@ -422,10 +422,14 @@ fn execute(fb: &mut Framebuffer, draw: &Draw, order: TileOrder) -> Result<DrawSt
     let fk = draw.program.fragment();
     let targets = fb.targets();
     let ops = build_ops(fb, draw);
+    let block_path = Job::block_path(&ops, &targets);
     let job = Job {
         targets,
         chunks: &chunks,
-        block_path: Job::block_path(&ops, &targets),
+        block_path,
+        // Opaque only: the block path also takes blended draws under `integer_color`, and
+        // a coarse region's broadcast colour is meant for opaque stores.
+        coarse: fk.coarse && block_path && ops.early && ops.blend.is_none(),
         ops,
         kernel: fk.func,
         env,

@@ -17,9 +17,11 @@
 //! Two block paths: [`Job::block_path`] states (opaque geometry with 24-bit or no depth into
 //! RGBA8, and blended geometry under the `integer_color` knob) move whole blocks with the
 //! vectorized `block` functions; everything else, and the blocks that cross the
-//! framebuffer's edge, goes one lane at a time.
+//! framebuffer's edge, goes one lane at a time. With [`Job::coarse`], opaque block-path
+//! triangles go by 8x4 coarse regions, one kernel lane per 2x2 pixels
+//! ([`TileRaster::shade_region`], `docs/raster.md`).
 
-use crate::abi::{FragPrim, FragQuad, FragmentKernelFn, KernelEnv, ThreadCtx, LANES};
+use crate::abi::{FragPrim, FragQuad, FragmentKernelFn, KernelEnv, Plane, ThreadCtx, LANES};
 use crate::bin::Chunk;
 use crate::blend::{blend, IntBlend};
 use crate::block;
@@ -27,7 +29,10 @@ use crate::depth;
 use crate::draw::DrawStats;
 use crate::fpenv::FtzGuard;
 use crate::framebuffer::{saturate, unorm8, ColorTarget, DepthTarget, Targets};
-use crate::limits::{BLOCK_SIZE, FIXED_ONE, MAX_DRAW_BUFFERS, SUBTILE_SIZE, TILE_SIZE};
+use crate::limits::{
+    BLOCK_SIZE, COARSE_PIXEL, FIXED_ONE, MAX_DRAW_BUFFERS, MAX_FRAGMENT_INPUTS, SUBTILE_SIZE,
+    TILE_SIZE,
+};
 use crate::pipeline_state::{AlphaTest, BlendState, DepthState, LineStipple, LogicOp};
 use crate::setup::{Coverage, Edge, PixRect, Prim, Segment, SmoothLine};
 use crate::stencil::Face;
@@ -75,6 +80,10 @@ pub(crate) struct Job<'a> {
     pub ops: FragOps,
     /// The whole-block path of [`TileRaster::shade`] applies (see [`Job::block_path`]).
     pub block_path: bool,
+    /// Triangles and point rectangles are shaded by coarse regions
+    /// ([`TileRaster::shade_region`]): the kernel allows it (`FragmentKernel::coarse`), `block_path` holds and the tests run
+    /// before the kernel.
+    pub coarse: bool,
     pub kernel: FragmentKernelFn,
     pub env: &'a KernelEnv,
     pub n_inputs: u32,
@@ -135,6 +144,7 @@ pub(crate) fn render_tile(job: &Job, tile: usize) -> (DrawStats, u32) {
         },
         stats: DrawStats::default(),
         tile: bounds,
+        coarse_planes: [Plane::default(); MAX_FRAGMENT_INPUTS],
     };
     for chunk in job.chunks {
         for &p in chunk.bin(tile) {
@@ -182,6 +192,93 @@ struct TileRaster<'a> {
     tc: ThreadCtx,
     stats: DrawStats,
     tile: PixRect,
+    /// The input planes of the current primitive on the coarse grid
+    /// ([`TileRaster::coarse_prim`]).
+    coarse_planes: [Plane; MAX_FRAGMENT_INPUTS],
+}
+
+/// Coarse pixel size in x and y ([`COARSE_PIXEL`]).
+const CX: i32 = COARSE_PIXEL.0;
+const CY: i32 = COARSE_PIXEL.1;
+/// A coarse region, the pixels one coarse kernel call shades: 4x2 coarse pixels.
+const REGION_W: i32 = 4 * CX;
+const REGION_H: i32 = 2 * CY;
+
+// Regions tile the tiles and the 16x16 blocks of the descent, which are aligned.
+const _: () = assert!(SUBTILE_SIZE % REGION_W == 0 && SUBTILE_SIZE % REGION_H == 0);
+const _: () = assert!(TILE_SIZE % SUBTILE_SIZE == 0);
+
+/// 4x2 pixel blocks in a coarse region.
+const COARSE_BLOCKS: usize = (CX * CY) as usize;
+
+/// The lower-left pixel of pixel block `b` of the region at `(x, y)`: blocks are numbered
+/// along rows of `CX`, from the bottom.
+#[inline]
+fn region_block(x: i32, y: i32, b: usize) -> (i32, i32) {
+    (x + 4 * (b as i32 % CX), y + 2 * (b as i32 / CX))
+}
+
+/// `COARSE_LANE[b][l]`: the coarse lane that covers lane `l` of the region's 4x2 pixel block
+/// `b` (block `b` is at `(4 * (b % CX), 2 * (b / CX))` pixels from the region's corner).
+const COARSE_LANE: [[usize; LANES]; COARSE_BLOCKS] = {
+    let mut t = [[0; LANES]; COARSE_BLOCKS];
+    let mut b = 0;
+    while b < t.len() {
+        let mut l = 0;
+        while l < LANES {
+            let px = 4 * (b as i32 % CX) + (l & 3) as i32;
+            let py = 2 * (b as i32 / CX) + (l >> 2) as i32;
+            t[b][l] = (px / CX + 4 * (py / CY)) as usize;
+            l += 1;
+        }
+        b += 1;
+    }
+    t
+};
+
+/// `COARSE_BITS[b][m]`: the coarse lanes that cover a pixel of mask `m` of pixel block `b`.
+const COARSE_BITS: [[u8; 256]; COARSE_BLOCKS] = {
+    let mut t = [[0; 256]; COARSE_BLOCKS];
+    let mut b = 0;
+    while b < COARSE_BLOCKS {
+        let mut m = 0;
+        while m < 256 {
+            let mut l = 0;
+            while l < LANES {
+                if m & (1 << l) != 0 {
+                    t[b][m] |= 1 << COARSE_LANE[b][l];
+                }
+                l += 1;
+            }
+            m += 1;
+        }
+        b += 1;
+    }
+    t
+};
+
+/// `p` on the coarse grid whose pixel `(i, j)` covers pixels `(CX * i.., CY * j..)`: the
+/// value at coarse pixel `(i, j)` is `p` at that pixel's centre, `(CX * i + (CX - 1) / 2,
+/// CY * j + (CY - 1) / 2)` in the pixel-index coordinates of the ABI (pixel centres at
+/// integers), relative to the coarse reference `(rx, ry)` returned by [`coarse_ref`].
+#[inline]
+fn coarse_plane(p: &Plane, ox: f32, oy: f32) -> Plane {
+    Plane {
+        a: p.a + p.dx * ox + p.dy * oy,
+        dx: p.dx * CX as f32,
+        dy: p.dy * CY as f32,
+    }
+}
+
+/// The coarse grid's reference pixel for a primitive whose reference pixel is `(x, y)`, and
+/// the offsets (in pixels) from `(x, y)` to that coarse pixel's centre, which
+/// [`coarse_plane`] folds into each plane's constant.
+#[inline]
+fn coarse_ref(x: i32, y: i32) -> (i32, i32, f32, f32) {
+    let (rx, ry) = (x.div_euclid(CX), y.div_euclid(CY));
+    let ox = (rx * CX - x) as f32 + (CX - 1) as f32 / 2.0;
+    let oy = (ry * CY - y) as f32 + (CY - 1) as f32 / 2.0;
+    (rx, ry, ox, oy)
 }
 
 /// Bits of the 4x2 block at `(x, y)` inside `clip`.
@@ -565,6 +662,44 @@ impl TileRaster<'_> {
         let sub = size / 4;
         let classes = classify(edges, bounds, x, y, sub, inside);
         let mut live = grid_mask(x, y, sub, clip) & !classes.reject;
+        if sub == BLOCK_SIZE && !STIPPLE && self.job.coarse {
+            // The live 4x4 blocks' coverage, gathered into the coarse regions of this 16x16
+            // block (`shade_region` decides which go coarse).
+            let whole = (0..3).fold(live, |m, k| {
+                if inside & (1 << k) != 0 {
+                    m
+                } else {
+                    m & classes.accept[k]
+                }
+            });
+            const ACROSS: usize = (SUBTILE_SIZE / REGION_W) as usize;
+            let mut regions = [[0u32; COARSE_BLOCKS]; ACROSS * (SUBTILE_SIZE / REGION_H) as usize];
+            while live != 0 {
+                let b = live.trailing_zeros() as i32;
+                live &= live - 1;
+                let (sx, sy) = ((b & 3) * sub, (b >> 2) * sub);
+                let mask16 = if whole & (1 << b) != 0 {
+                    0xffff
+                } else {
+                    coverage(edges, x + sx, y + sy)
+                };
+                for half in 0..2 {
+                    let by = sy + 2 * half;
+                    let m = (mask16 >> (8 * half)) & 0xff & rect_mask(x + sx, y + by, clip);
+                    let r = (sx / REGION_W) as usize + ACROSS * (by / REGION_H) as usize;
+                    regions[r][((sx % REGION_W) / 4 + CX * ((by % REGION_H) / 2)) as usize] = m;
+                }
+            }
+            let cfp = self.coarse_prim(fp);
+            for (r, masks) in regions.iter().enumerate() {
+                if masks.iter().any(|&m| m != 0) {
+                    let rx = x + (r % ACROSS) as i32 * REGION_W;
+                    let ry = y + (r / ACROSS) as i32 * REGION_H;
+                    self.shade_region(prim, fp, &cfp, rx, ry, masks);
+                }
+            }
+            return;
+        }
         while live != 0 {
             let b = live.trailing_zeros();
             live &= live - 1;
@@ -618,6 +753,62 @@ impl TileRaster<'_> {
     ) {
         let (xs, xe) = (x.max(clip.x0), (x + size).min(clip.x1));
         let (ys, ye) = (y.max(clip.y0), (y + size).min(clip.y1));
+        self.fill::<STIPPLE>(prim, fp, xs, xe, ys, ye);
+    }
+
+    /// Every pixel of the rectangle `[xs, xe) x [ys, ye)`, which the primitive covers whole:
+    /// with [`Job::coarse`], by the coarse regions it meets ([`TileRaster::shade_region`]).
+    fn fill<const STIPPLE: bool>(
+        &mut self,
+        prim: &Prim,
+        fp: &FragPrim,
+        xs: i32,
+        xe: i32,
+        ys: i32,
+        ye: i32,
+    ) {
+        // The polygon stipple masks pixels inside a region, so stippled primitives stay at
+        // full rate.
+        if STIPPLE || !self.job.coarse {
+            self.full_rate::<STIPPLE>(prim, fp, xs, xe, ys, ye);
+            return;
+        }
+        let rect = PixRect {
+            x0: xs,
+            y0: ys,
+            x1: xe,
+            y1: ye,
+        };
+        let cfp = self.coarse_prim(fp);
+        let mut ry = ys.div_euclid(REGION_H) * REGION_H;
+        while ry < ye {
+            let mut rx = xs.div_euclid(REGION_W) * REGION_W;
+            while rx < xe {
+                let masks = std::array::from_fn(|b| {
+                    let (bx, by) = region_block(rx, ry, b);
+                    rect_mask(bx, by, &rect)
+                });
+                self.shade_region(prim, fp, &cfp, rx, ry, &masks);
+                rx += REGION_W;
+            }
+            ry += REGION_H;
+        }
+    }
+
+    /// Every pixel of the rectangle `[xs, xe) x [ys, ye)` (empty if either is reversed), one
+    /// 4x2 block at a time.
+    fn full_rate<const STIPPLE: bool>(
+        &mut self,
+        prim: &Prim,
+        fp: &FragPrim,
+        xs: i32,
+        xe: i32,
+        ys: i32,
+        ye: i32,
+    ) {
+        if xs >= xe || ys >= ye {
+            return;
+        }
         let mut by = ys & !1;
         while by < ye {
             // Rows of the block pair inside the rectangle: low nibble row `by`, high `by + 1`.
@@ -651,7 +842,41 @@ impl TileRaster<'_> {
                 bits >> -shift
             };
         }
-        self.emit_rows::<STIPPLE>(prim, fp, &rows[..(clip.y1 - y_start) as usize], y_start);
+        let rows = &rows[..(clip.y1 - y_start) as usize];
+        if !STIPPLE && self.job.coarse {
+            self.emit_regions(prim, fp, rows, y_start);
+        } else {
+            self.emit_rows::<STIPPLE>(prim, fp, rows, y_start);
+        }
+    }
+
+    /// [`TileRaster::emit_rows`] by coarse regions ([`TileRaster::shade_region`]).
+    fn emit_regions(&mut self, prim: &Prim, fp: &FragPrim, rows: &[u64], y0: i32) {
+        let cfp = self.coarse_prim(fp);
+        let y1 = y0 + rows.len() as i32;
+        let row = |y: i32| {
+            if (y0..y1).contains(&y) {
+                rows[(y - y0) as usize]
+            } else {
+                0
+            }
+        };
+        // Tiles are aligned to regions, so tile-relative columns align as absolute ones do.
+        let mut ry = y0.div_euclid(REGION_H) * REGION_H;
+        while ry < y1 {
+            let mut cols = (ry..ry + REGION_H).fold(0, |m, y| m | row(y));
+            while cols != 0 {
+                let rc = cols.trailing_zeros() as i32 & !(REGION_W - 1);
+                cols &= !((u64::MAX >> (64 - REGION_W)) << rc);
+                let masks = std::array::from_fn(|b| {
+                    let (bx, by) = region_block(rc, ry, b);
+                    let nibble = |y: i32| ((row(y) >> bx) & 0xf) as u32;
+                    nibble(by) | nibble(by + 1) << 4
+                });
+                self.shade_region(prim, fp, &cfp, self.tile.x0 + rc, ry, &masks);
+            }
+            ry += REGION_H;
+        }
     }
 
     /// Shades the 4x2 blocks of a coverage bitmap: `rows[r]` bit `c` is pixel
@@ -836,6 +1061,122 @@ impl TileRaster<'_> {
                     None => unsafe {
                         block::store_rgba8(p, t.width, color, mask, ops.integer_color)
                     },
+                }
+            }
+        }
+    }
+
+    /// `fp` on the coarse grid: its planes (inputs in [`TileRaster::coarse_planes`]) scaled
+    /// by the coarse pixel size about the coarse reference pixel, so that lane `l` of a call
+    /// for the region at pixel `(X, Y)` (with `quad.x = X / CX`, `quad.y = Y / CY`) evaluates
+    /// every plane at the centre of the coarse pixel it covers.
+    fn coarse_prim(&mut self, fp: &FragPrim) -> FragPrim {
+        let (rx, ry, ox, oy) = coarse_ref(fp.ref_x, fp.ref_y);
+        let n = fp.n_inputs as usize;
+        if n > 0 {
+            // SAFETY: setup stored `n_inputs` planes at `fp.inputs` (the kernel's contract),
+            // and `n_inputs <= MAX_FRAGMENT_INPUTS` (checked by `sched::validate`).
+            let inputs = unsafe { std::slice::from_raw_parts(fp.inputs, n) };
+            for (c, p) in self.coarse_planes.iter_mut().zip(inputs) {
+                *c = coarse_plane(p, ox, oy);
+            }
+        }
+        FragPrim {
+            ref_x: rx,
+            ref_y: ry,
+            w_plane: coarse_plane(&fp.w_plane, ox, oy),
+            z_plane: coarse_plane(&fp.z_plane, ox, oy),
+            point_coord: fp.point_coord.map(|p| coarse_plane(&p, ox, oy)),
+            inputs: self.coarse_planes.as_ptr(),
+            n_inputs: fp.n_inputs,
+            front_facing: fp.front_facing,
+        }
+    }
+
+    /// The region of [`REGION_W`] x [`REGION_H`] pixels at `(x, y)` (aligned), with the
+    /// coverage `masks[b]` of its pixel block `b` ([`region_block`]). With two or more
+    /// covered blocks, all inside the framebuffer, at the coarse rate: the depth test of each
+    /// block at full rate, one kernel call on the coarse grid (`cfp`, from
+    /// [`TileRaster::coarse_prim`]) for the coarse pixels with a passing pixel (the others run
+    /// as helpers), and each coarse lane's colour stored to the passing pixels it covers.
+    /// Otherwise (one block costs a call either way) each block at full rate.
+    fn shade_region(
+        &mut self,
+        prim: &Prim,
+        fp: &FragPrim,
+        cfp: &FragPrim,
+        x: i32,
+        y: i32,
+        masks: &[u32; COARSE_BLOCKS],
+    ) {
+        let job = self.job;
+        let ops = &job.ops;
+        let t = &job.targets;
+        let covered = masks.iter().filter(|&&m| m != 0).count();
+        let in_buffer = (0..COARSE_BLOCKS).all(|b| {
+            let (bx, by) = region_block(x, y, b);
+            masks[b] == 0 || (bx as usize + 4 <= t.width && by as usize + 2 <= t.height)
+        });
+        if covered < 2 || !in_buffer {
+            for (b, &m) in masks.iter().enumerate() {
+                if m != 0 {
+                    let (bx, by) = region_block(x, y, b);
+                    self.shade::<false>(prim, fp, bx, by, m);
+                }
+            }
+            return;
+        }
+        let mut pass = *masks;
+        if let (Some(d), DepthTarget::D24(p)) = (&ops.depth, t.depth) {
+            for (b, m) in pass.iter_mut().enumerate() {
+                if *m == 0 {
+                    continue;
+                }
+                let (bx, by) = region_block(x, y, b);
+                let (fx, fy) = ((bx - prim.ref_x) as f32, (by - prim.ref_y) as f32);
+                // SAFETY: the block lies inside the framebuffer (checked above) and inside
+                // this task's tile (it has covered pixels), which no other task touches.
+                *m = unsafe {
+                    let p = p.add(by as usize * t.width + bx as usize);
+                    block::depth_plane_d24(d.func, d.write, p, t.width, *m, &prim.z, fx, fy)
+                };
+            }
+        }
+        let lanes = pass.iter().enumerate().fold(0, |acc, (b, &m)| {
+            acc | u32::from(COARSE_BITS[b][m as usize])
+        });
+        if lanes == 0 {
+            return;
+        }
+        let shaded = self.run_kernel(cfp, x / CX, y / CY, lanes);
+        if shaded != lanes {
+            // A coarse lane the kernel dropped drops every pixel it covers (eligible
+            // programs do not discard, so this is only for kernels that break the promise).
+            for (b, m) in pass.iter_mut().enumerate() {
+                for (l, &c) in COARSE_LANE[b].iter().enumerate() {
+                    *m &= !((((shaded >> c) & 1) ^ 1) << l);
+                }
+            }
+        }
+        let mut color = [[0.0f32; LANES]; 4];
+        for (b, &mask) in pass.iter().enumerate() {
+            if mask == 0 {
+                continue;
+            }
+            self.stats.fragments += u64::from(mask.count_ones());
+            let (bx, by) = region_block(x, y, b);
+            let base = by as usize * t.width + bx as usize;
+            for &(buf, out) in &ops.writes[..ops.n_writes] {
+                if let ColorTarget::Rgba8(p) = t.colors[buf] {
+                    for (k, dst) in color.iter_mut().enumerate() {
+                        let src = &self.quad.color[out * 4 + k];
+                        for (d, &c) in dst.iter_mut().zip(&COARSE_LANE[b]) {
+                            *d = src[c];
+                        }
+                    }
+                    // SAFETY: as for the depth test, for the colour buffer; `[u8; 4]` pixels
+                    // are one word.
+                    unsafe { block::store_rgba8(p.add(base).cast::<u32>(), t.width, &color, mask) };
                 }
             }
         }
@@ -1028,6 +1369,45 @@ fn store_rgba32f(ops: &FragOps, dst: &mut [f32; 4], src: [f32; 4]) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A coarse call's lane `l` for the region at `(x, y)` reads each plane at the centre of
+    /// the coarse pixel covering `(x + CX * (l & 3), y + CY * (l >> 2))`, worked out in f64
+    /// from the primitive's own reference, for references of either parity and sign.
+    #[test]
+    fn coarse_planes_sample_the_coarse_pixel_centres() {
+        let p = Plane {
+            a: 0.375,
+            dx: 0.0625,
+            dy: -0.03125,
+        };
+        for (ref_x, ref_y) in [(0, 0), (5, 3), (-7, -2), (130, 77)] {
+            let (rx, ry, ox, oy) = coarse_ref(ref_x, ref_y);
+            let c = coarse_plane(&p, ox, oy);
+            for (x, y) in [(0, 0), (8, 4), (128, 60), (-16, -8)] {
+                let (qx, qy) = (x / CX, y / CY);
+                for l in 0..LANES as i32 {
+                    let got = c.at((qx - rx + (l & 3)) as f32, (qy - ry + (l >> 2)) as f32);
+                    // The coarse pixel's pixels, relative to the reference, and their mean.
+                    let (px, py) = (x + CX * (l & 3), y + CY * (l >> 2));
+                    let cx = f64::from(px - ref_x) + f64::from(CX - 1) / 2.0;
+                    let cy = f64::from(py - ref_y) + f64::from(CY - 1) / 2.0;
+                    let want = f64::from(p.a) + f64::from(p.dx) * cx + f64::from(p.dy) * cy;
+                    assert!(
+                        (f64::from(got) - want).abs() < 1e-6,
+                        "ref ({ref_x}, {ref_y}) region ({x}, {y}) lane {l}: {got} vs {want}"
+                    );
+                }
+            }
+        }
+        // Each coarse lane covers CX * CY pixels of the region.
+        let mut count = [0; LANES];
+        for b in COARSE_LANE {
+            for c in b {
+                count[c] += 1;
+            }
+        }
+        assert_eq!(count, [CX * CY; LANES]);
+    }
 
     #[test]
     fn rect_mask_cuts_columns_and_rows() {

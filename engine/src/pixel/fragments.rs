@@ -539,6 +539,7 @@ impl Context {
                 writes_depth: true,
                 discards: true,
                 broadcast: program.broadcast_color,
+                coarse: false,
             },
             None => FragmentKernel {
                 func: rect_fragment,
@@ -547,6 +548,7 @@ impl Context {
                 writes_depth: true,
                 discards: rect.keep.is_some(),
                 broadcast: true,
+                coarse: false,
             },
         };
         // SAFETY: both kernels implement the ABI for these counts (4 slots in and out, no

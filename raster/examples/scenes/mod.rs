@@ -343,6 +343,7 @@ impl Scene {
                     writes_depth: false,
                     discards: false,
                     broadcast: true,
+                    coarse: false,
                 },
                 env,
             )
