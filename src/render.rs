@@ -4,7 +4,6 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use tessera_engine::Precision;
 use tessera_scene::render::{ms, parse_size, render, RenderError, RenderOptions};
 use tessera_scene::Scene;
 
@@ -14,23 +13,15 @@ pub fn run(
     scene_path: &Path,
     size: Option<&str>,
     output: Option<&Path>,
-    frames: Option<u32>,
-    threads: Option<usize>,
-    precision: Option<Precision>,
-    cull: bool,
-    knobs: Option<tessera_engine::Knobs>,
+    opts: RenderOptions,
 ) -> ExitCode {
+    let threads = opts.threads;
     let run = || -> Result<(), String> {
-        let size = size.map(parse_size).transpose()?;
-        let scene = Scene::load(scene_path).map_err(|e| e.to_string())?;
         let opts = RenderOptions {
-            size,
-            frames: frames.unwrap_or(0),
-            threads,
-            precision,
-            cull: Some(cull),
-            knobs,
+            size: size.map(parse_size).transpose()?,
+            ..opts
         };
+        let scene = Scene::load(scene_path).map_err(|e| e.to_string())?;
         let report = render(&scene, &opts).map_err(|e| e.to_string())?;
         for w in &report.warnings {
             eprintln!("warning: {w}");

@@ -220,6 +220,12 @@ pub struct Report {
     /// (`tessera_glsl::coarse`, `tessera_engine::draw::coarse_pays`), on what condition,
     /// or why not.
     pub coarse_shading: String,
+    /// What the `fast_math` knob changes in this program.
+    pub fast_math: String,
+    /// Which of this program's lookups the `fixed_filter` knob can take, on what condition.
+    pub fixed_filter: String,
+    /// When the `integer_color` knob applies to this program's draws.
+    pub integer_color: String,
 }
 
 fn scalar_name(t: ScalarType) -> &'static str {
@@ -511,7 +517,87 @@ pub fn build(input: &Input, tiers: &[Precision], jit: &Jit) -> Result<Report, St
         tiers: rows,
         culling: culling(&p),
         coarse_shading,
+        fast_math: fast_math(&p),
+        fixed_filter: fixed_filter(&p),
+        integer_color: integer_color(&p),
     })
+}
+
+/// What [`Report::fast_math`] says about `p`: its transcendental operations, which the knob
+/// computes with lower-degree fits, and its multiply-adds, which it contracts.
+fn fast_math(p: &Program) -> String {
+    use tessera_glsl::ir::{BinOp, Op, UnOp};
+    let (mut transcendental, mut multiply_adds) = (0usize, 0usize);
+    for m in [&p.vertex, &p.fragment] {
+        for f in &m.functions {
+            for inst in &f.insts {
+                match &inst.op {
+                    Op::Unary(
+                        UnOp::Exp
+                        | UnOp::Log
+                        | UnOp::Exp2
+                        | UnOp::Log2
+                        | UnOp::Sin
+                        | UnOp::Cos
+                        | UnOp::Tan
+                        | UnOp::Asin
+                        | UnOp::Acos
+                        | UnOp::Atan
+                        | UnOp::InverseSqrt,
+                        _,
+                    )
+                    | Op::Binary(BinOp::Pow | BinOp::Atan2, _, _) => transcendental += 1,
+                    Op::Binary(BinOp::FAdd | BinOp::FSub, a, b)
+                        if [a, b]
+                            .iter()
+                            .any(|&&v| matches!(f.inst(v).op, Op::Binary(BinOp::FMul, _, _))) =>
+                    {
+                        multiply_adds += 1
+                    }
+                    _ => {}
+                }
+            }
+        }
+    }
+    match (transcendental, multiply_adds) {
+        (0, 0) => "no (no transcendental operation or multiply-add)".into(),
+        (t, m) => format!(
+            "yes ({t} transcendental operations on lower-degree fits, up to {m} multiply-adds \
+             contracted into fma)"
+        ),
+    }
+}
+
+/// What [`Report::fixed_filter`] says about `p`: the knob takes the lookups of 2D colour
+/// samplers (`tessera_jit::sample`'s fixed-point path), decided per draw by the texture.
+fn fixed_filter(p: &Program) -> String {
+    use tessera_glsl::ir::TexDim;
+    let names: Vec<&str> = [&p.vertex, &p.fragment]
+        .iter()
+        .flat_map(|m| &m.samplers)
+        .filter(|s| s.dim == TexDim::D2 && !s.shadow)
+        .map(|s| s.name.as_str())
+        .collect();
+    if names.is_empty() {
+        return "no (no 2D colour texture lookups)".into();
+    }
+    format!(
+        "yes for {} where the bound texture is complete, 8 bits per channel, at most 32768 \
+         texels a side, wrapped with REPEAT, CLAMP_TO_EDGE or MIRRORED_REPEAT, and not \
+         NEAREST for both filters",
+        names.join(", ")
+    )
+}
+
+/// What [`Report::integer_color`] says about `p`: the knob is decided per draw by the
+/// framebuffer and the fragment state; the program only has to leave depth alone.
+fn integer_color(p: &Program) -> String {
+    if p.frag_depth_slot.is_some() {
+        return "no (the program writes gl_FragDepth, which takes the per-lane path)".into();
+    }
+    "yes for draws into RGBA8 colour buffers with 24-bit or no depth, no stencil test, alpha \
+     test, logic op or colour mask, blending off or on (every GL 2.0 equation and factor)"
+        .into()
 }
 
 /// What [`Report::coarse_shading`] says about `p`, whose kernels are `rows`.
@@ -665,7 +751,11 @@ pub fn text(r: &Report) -> String {
         .collect();
     let _ = writeln!(s, "  attributes: {}", list(&attrs));
     let _ = writeln!(s, "  culling before vertex shading: {}", r.culling);
-    let _ = writeln!(s, "  coarse shading: {}", r.coarse_shading);
+    let _ = writeln!(s, "  knobs:");
+    let _ = writeln!(s, "    fast_math: {}", r.fast_math);
+    let _ = writeln!(s, "    fixed_filter: {}", r.fixed_filter);
+    let _ = writeln!(s, "    integer_color: {}", r.integer_color);
+    let _ = writeln!(s, "    coarse_shading: {}", r.coarse_shading);
     let _ = writeln!(
         s,
         "  varyings: {} fragment input slots (fragment slots <- vertex output slots)",

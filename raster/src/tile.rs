@@ -1176,7 +1176,15 @@ impl TileRaster<'_> {
                     }
                     // SAFETY: as for the depth test, for the colour buffer; `[u8; 4]` pixels
                     // are one word.
-                    unsafe { block::store_rgba8(p.add(base).cast::<u32>(), t.width, &color, mask) };
+                    unsafe {
+                        block::store_rgba8(
+                            p.add(base).cast::<u32>(),
+                            t.width,
+                            &color,
+                            mask,
+                            ops.integer_color,
+                        )
+                    };
                 }
             }
         }
