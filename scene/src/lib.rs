@@ -595,12 +595,14 @@ mod tests {
         assert_eq!(s.precision(), Some(Precision::Fast));
         let s = load(&format!("precision = \"precise\"\n{MINIMAL}")).unwrap();
         assert_eq!(s.precision(), Some(Precision::Precise));
+        let s = load(&format!("precision = \"draft\"\n{MINIMAL}")).unwrap();
+        assert_eq!(s.precision(), Some(Precision::Draft));
         let m = message(&format!("precision = \"fastest\"\n{MINIMAL}"));
         assert!(
             m.starts_with("dir/example.toml:")
                 && m.contains("line 1")
                 && m.contains("fastest")
-                && m.contains("expected `precise` or `fast`"),
+                && m.contains("expected one of `precise`, `fast`, `draft`"),
             "{m}"
         );
     }
