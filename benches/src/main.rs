@@ -275,7 +275,9 @@ fn run_accuracy(
                 config((256, 256), 2),
             ],
             frames: 15,
-            reference_size: (256, 256),
+            // The tiers' promises hold at the size the speed-ups are claimed for: coarse
+            // shading's error grows as triangles shrink towards its 2x2 pixels.
+            reference_size: (1920, 1080),
         }
     });
     let opts = accuracy::Options {

@@ -441,6 +441,17 @@ impl Context {
         let exe = self
             .current_executable_mut()
             .ok_or_else(|| Failure::Other("no executable after draw preparation".into()))?;
+        if exe
+            .compiled
+            .as_ref()
+            .is_some_and(|k| k.precision != precision)
+        {
+            let current = exe.compiled.take().map(|k| (k, exe.quick_work));
+            (exe.compiled, exe.quick_work) = match std::mem::replace(&mut exe.other_tier, current) {
+                Some((k, work)) => (Some(k), work),
+                None => (None, 0),
+            };
+        }
         let first = exe
             .compiled
             .as_ref()

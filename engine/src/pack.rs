@@ -64,6 +64,10 @@ pub struct Executable {
     /// The JIT's kernels for `program`, compiled at the first draw (or why that failed, so
     /// that a program the JIT rejects is not recompiled at every draw).
     pub(crate) compiled: Option<Kernels>,
+    /// The kernels of the tier drawn before `compiled`'s, kept so that a context switching
+    /// tiers back and forth (the accuracy harness, a preview toggle) swaps them back instead
+    /// of starting again from quick kernels; with their `quick_work`.
+    pub(crate) other_tier: Option<(Kernels, u64)>,
     /// Work done with quick kernels since they were built: 4x2 fragment blocks plus groups
     /// of 8 vertices. Past [`TIER_UP_WORK`] the program is rebuilt with the full allocator.
     pub(crate) quick_work: u64,
@@ -111,6 +115,7 @@ impl Executable {
             state,
             packed_at: 0,
             compiled: None,
+            other_tier: None,
             quick_work: 0,
             affinity: std::sync::OnceLock::new(),
             coarse: std::sync::OnceLock::new(),
