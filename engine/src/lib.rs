@@ -74,6 +74,9 @@
 //! ([`ContextOptions::precision`], [`Context::set_precision`]) or their own
 //! ([`Context::set_program_precision`]); [`Context::set_reference_shading`] runs them on the
 //! reference interpreter in f64 instead (module [`mod@reference`]), the yardstick of the tiers.
+//! A tier is a promise about error; each draw makes the approximations ([`Knobs`]) of its
+//! program's tier, unless [`ContextOptions::knobs`] or [`Context::set_knobs`] name others
+//! (`docs/accuracy.md` has each knob's bound and measured trade).
 //! A `Context` is `Send`: one thread uses it at a time, as a GL context is current on one
 //! thread.
 //!
