@@ -15,9 +15,7 @@ mod common;
 use std::sync::OnceLock;
 
 use libfuzzer_sys::fuzz_target;
-use tessera_glsl::ir::Stage;
 use tessera_jit::{Jit, JitOptions};
-use tessera_testkit::Rng;
 
 /// One JIT for the run, without a cache: every input is a new program.
 fn jit() -> &'static Jit {
@@ -31,16 +29,7 @@ fn jit() -> &'static Jit {
 }
 
 fuzz_target!(|data: &[u8]| {
-    let Some((&first, tape)) = data.split_first() else {
-        return;
-    };
-    let stage = if first & 1 == 0 {
-        Stage::Fragment
-    } else {
-        Stage::Vertex
-    };
-    let mut rng = Rng::from_tape(tape);
-    if let Err(e) = common::diff::check_module(jit(), stage, &mut rng, 2, "input") {
+    if let Err(e) = common::diff::check_fuzz_input(jit(), data, "input") {
         panic!("{e}");
     }
 });

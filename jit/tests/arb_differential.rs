@@ -166,13 +166,18 @@ fn other_stage(target: Target) -> (Stage, String) {
     }
 }
 
+/// The stage a program of `target` runs in.
+fn stage_of(target: Target) -> Stage {
+    match target {
+        Target::Vertex => Stage::Vertex,
+        Target::Fragment => Stage::Fragment,
+    }
+}
+
 /// `source` translated, compiled with the other stage and linked, its module made exact.
 fn link_arb(jit: &Jit, target: Target, source: &str) -> Result<Program, String> {
     let tr = translate(target, source).map_err(|e| format!("translation: {e:?}"))?;
-    let stage = match target {
-        Target::Vertex => Stage::Vertex,
-        Target::Fragment => Stage::Fragment,
-    };
+    let stage = stage_of(target);
     let (other, other_src) = other_stage(target);
     let a = tessera_glsl::compile(stage, &[&tr.glsl]);
     let b = tessera_glsl::compile(other, &[&other_src]);
@@ -199,10 +204,7 @@ fn link_arb(jit: &Jit, target: Target, source: &str) -> Result<Program, String> 
 /// Checks `source` on `seeds` random inputs.
 fn check(jit: &Jit, target: Target, source: &str, name: &str, seeds: u64) -> Checked {
     let p = link_arb(jit, target, source).unwrap_or_else(|e| panic!("{name}: {e}"));
-    let stage = match target {
-        Target::Vertex => Stage::Vertex,
-        Target::Fragment => Stage::Fragment,
-    };
+    let stage = stage_of(target);
     let mut total = Checked::default();
     for seed in 0..seeds {
         let label = format!("{name} seed {seed}");

@@ -15,7 +15,7 @@
 
 mod common;
 
-use common::diff::check_module;
+use common::diff::{check_fuzz_input, check_module};
 use common::*;
 use tessera_glsl::ir::*;
 use tessera_jit::{CpuLevel, Jit, JitOptions};
@@ -93,13 +93,8 @@ fn fuzz_findings_stay_fixed() {
             &include_bytes!("fuzz_regressions/per_draw_denormal_output")[..],
         ),
     ] {
-        let (&first, tape) = data.split_first().expect("a stage byte");
-        let stage = if first & 1 == 0 {
-            Stage::Fragment
-        } else {
-            Stage::Vertex
-        };
-        if let Err(e) = check_module(&jit, stage, &mut Rng::from_tape(tape), 2, name) {
+        assert!(!data.is_empty(), "{name}: an empty input checks nothing");
+        if let Err(e) = check_fuzz_input(&jit, data, name) {
             panic!("{e}");
         }
     }

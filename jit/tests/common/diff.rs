@@ -75,11 +75,21 @@ pub fn frag_case(rng: &mut Rng, n_in: usize) -> FragCase {
 
 /// A float's bits with a denormal flushed to a zero of its sign.
 fn flush_bits(b: u32) -> u32 {
-    if b & 0x7f80_0000 == 0 {
-        b & 0x8000_0000
+    daz(f32::from_bits(b)).to_bits()
+}
+
+/// [`check_module`] on a fuzz input: the first byte picks the stage (even: fragment), the
+/// rest is the generator's tape ([`Rng::from_tape`]); an empty input checks nothing.
+pub fn check_fuzz_input(jit: &Jit, data: &[u8], label: &str) -> Result<Checked, String> {
+    let Some((&first, tape)) = data.split_first() else {
+        return Ok(Checked::default());
+    };
+    let stage = if first & 1 == 0 {
+        Stage::Fragment
     } else {
-        b
-    }
+        Stage::Vertex
+    };
+    check_module(jit, stage, &mut Rng::from_tape(tape), 2, label)
 }
 
 /// The interpreter's results with every denormal float output flushed: what the kernel
@@ -180,23 +190,18 @@ pub fn check_stage(
                 if status != 0 {
                     return Err(format!("{label}: loop limit\n{m}"));
                 }
-                if compare_fragment_depth(&quad, &expect, prog.frag_depth_slot).is_err() {
+                let depth = prog.frag_depth_slot;
+                if let Err(e) = compare_fragment_depth(&quad, &expect, depth) {
                     // The interpreter keeps denormals; if the kernel agrees once it does
-                    // too, the difference is a flushed intermediate, not a miscompile.
+                    // too, or stored a denormal result as zero, the difference is a flushed
+                    // value, not a miscompile.
                     let (q2, _) = run_fragment_mode(&p, &uniforms, Some(&table), &case, false);
-                    if compare_fragment_depth(&q2, &expect, prog.frag_depth_slot).is_ok()
-                        || compare_fragment_depth(
-                            &quad,
-                            &flush_lanes(&expect),
-                            prog.frag_depth_slot,
-                        )
-                        .is_ok()
+                    if compare_fragment_depth(&q2, &expect, depth).is_ok()
+                        || compare_fragment_depth(&quad, &flush_lanes(&expect), depth).is_ok()
                     {
                         checked.flushed += 1;
                         continue;
                     }
-                }
-                if let Err(e) = compare_fragment_depth(&quad, &expect, prog.frag_depth_slot) {
                     return Err(format!(
                         "{label} call {call}: {e}\ninputs: {case:?}\nuniforms: {uniforms:x?}\n{m}"
                     ));
@@ -209,23 +214,12 @@ pub fn check_stage(
             let verts: Vec<Vec<f32>> = (0..8 * calls)
                 .map(|_| irgen::vertex_inputs(rng, m, false))
                 .collect();
-            let (outs, status) = run_vertex(
-                &p,
-                m.inputs.len(),
-                m.outputs.len(),
-                &uniforms,
-                Some(&table),
-                &verts,
-            );
-            let (exact_outs, _) = run_vertex_mode(
-                &p,
-                m.inputs.len(),
-                m.outputs.len(),
-                &uniforms,
-                Some(&table),
-                &verts,
-                false,
-            );
+            let run = |ftz| {
+                let (n_in, n_out) = (m.inputs.len(), m.outputs.len());
+                run_vertex_mode(&p, n_in, n_out, &uniforms, Some(&table), &verts, ftz)
+            };
+            let (outs, status) = run(true);
+            let (exact_outs, _) = run(false);
             if status != 0 {
                 return Err(format!("{label}: loop limit\n{m}"));
             }
