@@ -268,13 +268,15 @@ pub(crate) unsafe fn store_masked(p: *mut u32, stride: usize, px: &[u32; LANES],
     }
     // SAFETY: forwarded to the caller.
     let old = unsafe { load(p, stride) };
-    let m = lanes(mask);
-    let mut out = [0u32; LANES];
-    for l in 0..LANES {
-        out[l] = (px[l] & m[l]) | (old[l] & !m[l]);
-    }
     // SAFETY: forwarded to the caller.
-    unsafe { store(p, stride, &out) };
+    unsafe { store(p, stride, &select(mask, px, &old)) };
+}
+
+/// `new` in the lanes of `mask`, `old` in the others.
+#[inline(always)]
+fn select(mask: u32, new: &[u32; LANES], old: &[u32; LANES]) -> [u32; LANES] {
+    let m = lanes(mask);
+    std::array::from_fn(|l| (new[l] & m[l]) | (old[l] & !m[l]))
 }
 
 /// [`rgba8_nearest`] of `color` blended over the block at `p` in unorm8 by `blend`
@@ -293,13 +295,8 @@ pub(crate) unsafe fn blend_masked(
     // SAFETY: forwarded to the caller.
     let old = unsafe { load(p, stride) };
     let px = blend_block(blend, &rgba8_nearest(color), &old);
-    let m = lanes(mask);
-    let mut out = [0u32; LANES];
-    for l in 0..LANES {
-        out[l] = (px[l] & m[l]) | (old[l] & !m[l]);
-    }
     // SAFETY: forwarded to the caller.
-    unsafe { store(p, stride, &out) };
+    unsafe { store(p, stride, &select(mask, &px, &old)) };
 }
 
 /// [`IntBlend::apply`] in SSE2 on x86-64 (the same bytes), one row at a time.
